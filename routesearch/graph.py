@@ -1,0 +1,217 @@
+"""Angular metrics between orientations and the complete weighted quotient graph.
+
+Two metrics are offered, both on unit quaternions ``(w, x, y, z)``:
+
+``quotient`` (default)
+    ``arccos |q_i . q_j|``: the arc on S^3 between the *orientations*, minimised over the signs of
+    q and -q. This is the true distance on SO(3) = S^3 / {±1}, half the rotation angle.
+``paper``
+    ``arccos (q_i . q_j)`` on the chosen representatives, as in the paper's Table 1. It depends on
+    which of q, -q represents an orientation, and can exceed π/2.
+
+The SO(3) rotation angle of the relative rotation between two orientations is
+``2 arccos |q_i . q_j|`` under either metric.
+"""
+
+from __future__ import annotations
+
+from fractions import Fraction
+
+import networkx as nx
+import numpy as np
+
+from .errors import InvalidInputError
+from .polytopes import TOL, check_quaternions
+
+__all__ = [
+    "METRICS",
+    "angle_matrix",
+    "check_metric",
+    "distance_levels",
+    "parse_angle_symbol",
+    "quotient_graph",
+    "rotation_angle_matrix",
+    "symbolic_angle",
+]
+
+METRICS: tuple[str, ...] = ("quotient", "paper")
+
+
+def check_metric(metric: str) -> str:
+    """Return ``metric`` if it is one of :data:`METRICS`, else raise a clear error."""
+    if metric not in METRICS:
+        raise InvalidInputError(f"unknown metric {metric!r}; accepted: {', '.join(METRICS)}")
+    return metric
+
+
+def _dots(q: np.ndarray) -> np.ndarray:
+    return np.clip(q @ q.T, -1.0, 1.0)
+
+
+def angle_matrix(q, metric: str = "quotient") -> np.ndarray:
+    """Pairwise angular distances in radians.
+
+    Parameters
+    ----------
+    q : array_like, shape (n, 4)
+        Unit quaternions ``(w, x, y, z)``.
+    metric : {"quotient", "paper"}
+
+    Returns
+    -------
+    ndarray, shape (n, n)
+        Symmetric, zero diagonal.
+
+    Examples
+    --------
+    >>> a = angle_matrix([[1, 0, 0, 0], [-0.5, 0.5, 0.5, 0.5]], metric="paper")
+    >>> round(float(a[0, 1] / np.pi), 6)
+    0.666667
+    >>> round(float(angle_matrix([[1, 0, 0, 0], [-0.5, 0.5, 0.5, 0.5]])[0, 1] / np.pi), 6)
+    0.333333
+    """
+    check_metric(metric)
+    d = _dots(check_quaternions(q))
+    if metric == "quotient":
+        d = np.abs(d)
+    a = np.arccos(d)
+    # Snap near-coincident dot products to exact zero angle (arccos is ill-conditioned at 1).
+    a[np.abs(d - 1.0) < TOL] = 0.0
+    np.fill_diagonal(a, 0.0)
+    return a
+
+
+def rotation_angle_matrix(q) -> np.ndarray:
+    """SO(3) rotation angle (radians, in [0, π]) of the relative rotation between orientations.
+
+    Examples
+    --------
+    >>> r = rotation_angle_matrix([[1, 0, 0, 0], [0.5, 0.5, 0.5, 0.5]])
+    >>> round(float(r[0, 1] / np.pi), 6)
+    0.666667
+    """
+    return 2.0 * angle_matrix(q, "quotient")
+
+
+def distance_levels(angles, *, tol: float = TOL) -> tuple[np.ndarray, np.ndarray]:
+    """Distinct off-diagonal distances and each pair's rank among them.
+
+    The comparison is exact up to ``tol`` radians, independent of any integer scaling used by a
+    solver. Level 0 is the smallest distance between distinct orientations.
+
+    Returns
+    -------
+    values : ndarray, shape (L,)
+        Sorted distinct distances (the mean of each cluster of values within ``tol``).
+    level : ndarray of int, shape (n, n)
+        ``level[i, j]`` indexes ``values``; -1 on the diagonal.
+
+    Examples
+    --------
+    >>> v, lev = distance_levels(np.array([[0, 1, 2], [1, 0, 1], [2, 1, 0]], dtype=float))
+    >>> v.tolist(), lev[0].tolist()
+    ([1.0, 2.0], [-1, 0, 1])
+    """
+    a = np.asarray(angles, dtype=np.float64)
+    n = a.shape[0]
+    off = ~np.eye(n, dtype=bool)
+    flat = np.sort(a[off])
+    if flat.size == 0:
+        return np.empty(0), np.full((n, n), -1, dtype=np.int64)
+    breaks = np.flatnonzero(np.diff(flat) > tol) + 1
+    clusters = np.split(flat, breaks)
+    values = np.array([c.mean() for c in clusters])
+    uppers = np.array([c[-1] for c in clusters])
+    level = np.searchsorted(uppers, a - tol / 2, side="left")
+    level = np.where(off, level, -1).astype(np.int64)
+    return values, level
+
+
+def symbolic_angle(theta: float, *, max_denominator: int = 12, tol: float = 1e-9) -> str | None:
+    """``"π/3"``, ``"2π/3"``, ``"0"`` ... if ``theta`` is a simple rational multiple of π.
+
+    Examples
+    --------
+    >>> symbolic_angle(np.pi / 3), symbolic_angle(2 * np.pi / 3), symbolic_angle(0.27)
+    ('π/3', '2π/3', None)
+    """
+    r = Fraction(float(theta) / np.pi).limit_denominator(max_denominator)
+    if abs(float(r) * np.pi - theta) > tol:
+        return None
+    if r == 0:
+        return "0"
+    num = "π" if r.numerator == 1 else f"{r.numerator}π"
+    return num if r.denominator == 1 else f"{num}/{r.denominator}"
+
+
+def parse_angle_symbol(symbol: str) -> float:
+    """Inverse of :func:`symbolic_angle`: ``"2π/3"`` -> 2.0943951...
+
+    Examples
+    --------
+    >>> round(parse_angle_symbol("2π/3"), 6), parse_angle_symbol("0")
+    (2.094395, 0.0)
+    """
+    s = str(symbol).strip().replace("pi", "π").replace(" ", "")
+    try:
+        if "π" not in s:
+            return float(Fraction(s)) * np.pi if s == "0" else float(s)
+        head, _, den = s.partition("/")
+        num = head.replace("π", "") or "1"
+        return float(Fraction(int(num), int(den) if den else 1)) * np.pi
+    except (ValueError, ZeroDivisionError):
+        raise InvalidInputError(
+            f"cannot read angle {symbol!r}; expected e.g. 0, π/3, 2π/3"
+        ) from None
+
+
+def quotient_graph(q, metric: str = "quotient", *, labels=None) -> nx.Graph:
+    """Complete weighted graph on a set of orientations.
+
+    Parameters
+    ----------
+    q : array_like, shape (n, 4)
+        One unit quaternion ``(w, x, y, z)`` per orientation (already one per antipodal pair; see
+        :func:`routesearch.antipode_quotient`).
+    metric : {"quotient", "paper"}
+    labels : sequence of hashable, optional
+        Node names; default ``1..n``.
+
+    Returns
+    -------
+    networkx.Graph
+        Nodes carry ``quaternion``; every edge carries ``angle`` (radians under ``metric``),
+        ``level`` (rank among distinct distances, 0 = shortest), ``symbol`` (e.g. ``"π/3"`` or
+        ``None``) and ``rotation_angle`` (SO(3) angle, radians). The graph attribute ``levels``
+        holds the distinct distances.
+
+    Examples
+    --------
+    >>> from routesearch import orientation_set
+    >>> g = quotient_graph(orientation_set("24-cell").quaternions)
+    >>> g.number_of_nodes(), g.number_of_edges(), g.edges[1, 2]["symbol"]
+    (12, 66, 'π/2')
+    """
+    q = check_quaternions(q)
+    n = len(q)
+    labels = list(range(1, n + 1)) if labels is None else list(labels)
+    if len(labels) != n or len(set(labels)) != n:
+        raise InvalidInputError(f"Expected {n} distinct labels, got {len(labels)}")
+    a = angle_matrix(q, metric)
+    rot = rotation_angle_matrix(q)
+    values, level = distance_levels(a)
+    g = nx.Graph(metric=metric, levels=values.tolist())
+    for i, lab in enumerate(labels):
+        g.add_node(lab, quaternion=q[i].copy())
+    symbols = [symbolic_angle(v) for v in values]
+    for i in range(n):
+        for j in range(i + 1, n):
+            g.add_edge(
+                labels[i],
+                labels[j],
+                angle=float(a[i, j]),
+                level=int(level[i, j]),
+                symbol=symbols[level[i, j]],
+                rotation_angle=float(rot[i, j]),
+            )
+    return g

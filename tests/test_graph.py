@@ -1,0 +1,79 @@
+import math
+from fractions import Fraction
+
+import numpy as np
+import pytest
+from hypothesis import given
+from hypothesis import strategies as st
+
+from routesearch import (
+    InvalidInputError,
+    angle_matrix,
+    distance_levels,
+    orientation_set,
+    quotient_graph,
+    rotation_angle_matrix,
+    symbolic_angle,
+)
+from routesearch.graph import parse_angle_symbol
+
+
+def test_24cell_graph_attributes():
+    s = orientation_set("24-cell")
+    g = quotient_graph(s.quaternions)
+    assert g.number_of_nodes() == 12 and g.number_of_edges() == 66
+    # quotient metric on the 24-cell: only π/3 (level 0) and π/2 (level 1)
+    assert g.graph["levels"] == pytest.approx([math.pi / 3, math.pi / 2])
+    counts = {}
+    for _, _, d in g.edges(data=True):
+        counts[d["symbol"]] = counts.get(d["symbol"], 0) + 1
+        assert d["rotation_angle"] == pytest.approx(2 * d["angle"])
+    # 24-cell = three mutually orthogonal 16-cells: 3 * C(4, 2) = 18 right angles
+    assert counts == {"π/3": 48, "π/2": 18}
+
+
+def test_paper_metric_levels_24cell():
+    g = quotient_graph(orientation_set("24-cell").quaternions, metric="paper")
+    assert [symbolic_angle(v) for v in g.graph["levels"]] == ["π/3", "π/2", "2π/3"]
+
+
+def test_metrics_agree_iff_dot_nonnegative():
+    q = orientation_set("600-cell").quaternions
+    d = q @ q.T
+    same = np.isclose(angle_matrix(q, "paper"), angle_matrix(q, "quotient"))
+    assert np.array_equal(same, d >= -1e-12)
+
+
+def test_rotation_angle_closed_form():
+    # relative rotation between identity and (cos a/2, sin a/2 n) is a
+    for a in (0.3, 1.0, 2.5, math.pi):
+        q = [[1, 0, 0, 0], [math.cos(a / 2), math.sin(a / 2), 0, 0]]
+        assert rotation_angle_matrix(q)[0, 1] == pytest.approx(a, abs=1e-7)
+
+
+def test_distance_levels_rank():
+    q = orientation_set("120-cell").quaternions
+    a = angle_matrix(q)
+    values, level = distance_levels(a)
+    assert np.all(np.diff(values) > 1e-6)
+    off = ~np.eye(len(q), dtype=bool)
+    np.testing.assert_allclose(values[level[off]], a[off], atol=1e-9)
+
+
+def test_unknown_metric():
+    with pytest.raises(InvalidInputError, match="accepted: quotient, paper"):
+        angle_matrix([[1, 0, 0, 0]], "euclid")
+
+
+@given(st.integers(0, 12), st.integers(1, 12))
+def test_symbol_round_trip(p, q):
+    if p > q:
+        return
+    theta = float(Fraction(p, q)) * math.pi
+    s = symbolic_angle(theta)
+    assert s is not None
+    assert parse_angle_symbol(s) == pytest.approx(theta, abs=1e-12)
+
+
+def test_irrational_angle_has_no_symbol():
+    assert symbolic_angle(math.acos((1 + 3 * 5**0.5) / 8)) is None
