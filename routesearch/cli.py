@@ -153,6 +153,15 @@ def _cmd_table1(args) -> int:
     return 0
 
 
+# [solve functions]
+
+# [enumerate functions]
+
+# [interpolate functions]
+
+# [report functions]
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = _Parser(
         prog="routesearch",
@@ -179,6 +188,14 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--verify", action="store_true", help="compare with the printed Table 1")
     _add_metric(p, default="paper")
     p.set_defaults(func=_cmd_table1)
+
+    # [solve parsers]
+
+    # [enumerate parsers]
+
+    # [interpolate parsers]
+
+    # [report parsers]
 
     return parser
 
