@@ -1,0 +1,382 @@
+"""The route file: the versioned JSON interface other tools consume.
+
+Schema ``routesearch.route/1`` (JSON Schema: ``routesearch/schemas/route-1.schema.json``)::
+
+    {
+      "schema": "routesearch.route/1",
+      "polytope": "24-cell",            # or null for a custom quaternion set
+      "metric": "paper",                # "quotient" | "paper"
+      "closed": false,                  # true: a closing step back to the first node
+      "labels": [1, 12, 11, ...],       # 1-based, in route order
+      "quaternions": [[w, x, y, z], ...],   # scalar-first, the representatives in route order
+      "times": null,                    # optional node times (s), strictly increasing
+      "steps": [{"from": 1, "to": 12, "angle": 1.0472, "symbol": "π/3",
+                 "rotation_angle": 2.0944}, ...],
+      "length": 11.5192, "length_symbol": "11π/3",
+      "lower_bound": 11.5192, "gap": 0.0,
+      "status": "OPTIMAL",              # "OPTIMAL" | "FEASIBLE" | "GIVEN" (not solved here)
+      "proof": "...", "solve_time_s": 0.01,
+      "constraints": {"start": 1, "end": null},
+      "generator": "routesearch 0.1.0"
+    }
+
+Angles are radians: ``angle`` under the file's metric, ``rotation_angle`` the SO(3) angle of the
+step's relative rotation. :func:`load_route` validates a file against the schema and then checks
+the numbers (finite, unit norm within :data:`UNIT_TOL`, consistent lengths, distinct
+orientations, increasing times); :func:`validate_route` independently re-derives the route from
+the polytope's own vertices.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+from dataclasses import dataclass, field
+from functools import lru_cache
+from importlib import resources
+from pathlib import Path
+
+import numpy as np
+
+from .errors import RouteFileError, RouteSearchError
+from .graph import check_metric, symbolic_angle
+from .outputs import atomic_output
+from .polytopes import POLYTOPES, OrientationSet, orientation_set
+
+__all__ = [
+    "SCHEMA",
+    "UNIT_TOL",
+    "Route",
+    "load_route",
+    "route_from_labels",
+    "route_schema",
+    "save_route",
+    "validate_route",
+]
+
+SCHEMA = "routesearch.route/1"
+#: Largest deviation of a quaternion norm from 1 accepted in a route file.
+UNIT_TOL = 1e-6
+#: Route files larger than this are refused before parsing (a 120-cell route is ~100 kB).
+MAX_FILE_BYTES = 64 * 1024 * 1024
+
+
+@lru_cache(maxsize=1)
+def route_schema() -> dict:
+    """The JSON Schema of route files, as a dict."""
+    text = resources.files("routesearch").joinpath("schemas/route-1.schema.json").read_text("utf-8")
+    return json.loads(text)
+
+
+def _step_angles(q: np.ndarray, metric: str, closed: bool) -> tuple[np.ndarray, np.ndarray]:
+    a, b = q, np.roll(q, -1, axis=0)
+    if not closed:
+        a, b = a[:-1], b[:-1]
+    d = np.clip(np.einsum("ij,ij->i", a, b), -1.0, 1.0)
+    angle = np.arccos(np.abs(d) if metric == "quotient" else d)
+    rotation = 2.0 * np.arccos(np.abs(d))
+    return angle, rotation
+
+
+@dataclass
+class Route:
+    """A route through orientations, with how it was obtained.
+
+    ``quaternions`` has shape (n, 4), scalar-first, row k the orientation of ``labels[k]``.
+    ``steps``, ``length`` and ``length_symbol`` are derived from the quaternions.
+    """
+
+    labels: list[int]
+    quaternions: np.ndarray
+    metric: str = "quotient"
+    closed: bool = False
+    polytope: str | None = None
+    times: np.ndarray | None = None
+    lower_bound: float | None = None
+    gap: float | None = None
+    status: str = "GIVEN"
+    proof: str | None = None
+    solve_time_s: float | None = None
+    constraints: dict = field(default_factory=lambda: {"start": None, "end": None})
+
+    @property
+    def step_angles(self) -> np.ndarray:
+        """Angle of every step under the route's metric (radians), closing step included."""
+        return _step_angles(self.quaternions, self.metric, self.closed)[0]
+
+    @property
+    def step_rotation_angles(self) -> np.ndarray:
+        """SO(3) rotation angle of every step (radians)."""
+        return _step_angles(self.quaternions, self.metric, self.closed)[1]
+
+    @property
+    def length(self) -> float:
+        return float(self.step_angles.sum())
+
+    def steps(self) -> list[dict]:
+        ang, rot = _step_angles(self.quaternions, self.metric, self.closed)
+        nxt = self.labels[1:] + ([self.labels[0]] if self.closed else [])
+        return [
+            {
+                "from": int(a),
+                "to": int(b),
+                "angle": float(x),
+                "symbol": symbolic_angle(x),
+                "rotation_angle": float(r),
+            }
+            for a, b, x, r in zip(self.labels, nxt, ang, rot, strict=False)
+        ]
+
+    def to_dict(self) -> dict:
+        """The JSON-ready dict of schema :data:`SCHEMA`."""
+        from . import __version__
+
+        length = self.length
+        return {
+            "schema": SCHEMA,
+            "polytope": self.polytope,
+            "metric": self.metric,
+            "closed": self.closed,
+            "labels": [int(x) for x in self.labels],
+            "quaternions": [[float(c) + 0.0 for c in row] for row in self.quaternions],
+            "times": None if self.times is None else [float(t) for t in self.times],
+            "steps": self.steps(),
+            "length": length,
+            "length_symbol": symbolic_angle(length, max_denominator=60),
+            "lower_bound": self.lower_bound,
+            "gap": self.gap,
+            "status": self.status,
+            "proof": self.proof,
+            "solve_time_s": self.solve_time_s,
+            "constraints": dict(self.constraints),
+            "generator": f"routesearch {__version__}",
+        }
+
+
+def route_from_labels(
+    labels,
+    source: OrientationSet | str | np.ndarray,
+    metric: str = "quotient",
+    *,
+    closed: bool = False,
+    **meta,
+) -> Route:
+    """Build a :class:`Route` from 1-based labels into an orientation set.
+
+    Examples
+    --------
+    >>> r = route_from_labels([1, 12, 11, 3, 8, 10, 2, 7, 9, 6, 5, 4], "24-cell", "paper")
+    >>> r.step_angles.round(6).tolist() == [round(float(np.pi / 3), 6)] * 11
+    True
+    """
+    check_metric(metric)
+    if isinstance(source, str):
+        source = orientation_set(source)
+    if isinstance(source, OrientationSet):
+        polytope = source.name if source.name in POLYTOPES else None
+        q = source.quaternions
+        idx = [source.index(x) for x in labels]
+    else:
+        polytope = None
+        q = np.asarray(source, dtype=np.float64)
+        tmp = OrientationSet("custom set", q, "user")
+        idx = [tmp.index(x) for x in labels]
+    return Route(
+        labels=[i + 1 for i in idx],
+        quaternions=q[idx].copy(),
+        metric=metric,
+        closed=closed,
+        polytope=meta.pop("polytope", polytope),
+        **meta,
+    )
+
+
+def save_route(route: Route, path: str | os.PathLike, *, force: bool = False) -> Path:
+    """Write ``route`` as JSON (atomically; an existing file only with ``force``)."""
+    with atomic_output(path, force=force) as fh:
+        json.dump(route.to_dict(), fh, indent=2, ensure_ascii=False)
+        fh.write("\n")
+    return Path(path)
+
+
+def _reject_constant(name: str):
+    raise RouteFileError(f"route file contains {name}; only finite numbers are accepted")
+
+
+def load_route(path: str | os.PathLike) -> Route:
+    """Read and validate a route file of schema :data:`SCHEMA`.
+
+    Raises
+    ------
+    RouteFileError
+        Unreadable, too large, not JSON, not following the schema, or numerically invalid; the
+        message names the problem.
+    """
+    p = Path(path)
+    try:
+        size = p.stat().st_size
+    except OSError as exc:
+        raise RouteFileError(f"cannot read route file {str(p)!r}: {exc.strerror}") from None
+    if p.is_dir():
+        raise RouteFileError(f"route file {str(p)!r} is a directory")
+    if size > MAX_FILE_BYTES:
+        raise RouteFileError(
+            f"route file {str(p)!r} is {size} bytes; route files over {MAX_FILE_BYTES} bytes "
+            "are refused"
+        )
+    try:
+        text = p.read_text(encoding="utf-8")
+    except (OSError, UnicodeDecodeError) as exc:
+        raise RouteFileError(f"cannot read route file {str(p)!r}: {exc}") from None
+    return route_from_json(text, name=str(p))
+
+
+def route_from_json(text: str, *, name: str = "route") -> Route:
+    """Parse and validate the JSON text of a route file (see :func:`load_route`)."""
+    try:
+        data = json.loads(text, parse_constant=_reject_constant)
+    except json.JSONDecodeError as exc:
+        raise RouteFileError(f"{name} is not valid JSON: {exc.msg} at line {exc.lineno}") from None
+    except RecursionError:
+        raise RouteFileError(f"{name} is nested too deeply to be a route file") from None
+    return route_from_dict(data, name=name)
+
+
+def route_from_dict(data, *, name: str = "route") -> Route:
+    """Validate a decoded route-file object and build the :class:`Route`."""
+    import jsonschema
+
+    if not isinstance(data, dict):
+        raise RouteFileError(f"{name}: expected a JSON object of schema {SCHEMA}")
+    if data.get("schema") != SCHEMA:
+        raise RouteFileError(
+            f"{name}: schema is {data.get('schema')!r}; this version reads {SCHEMA!r}"
+        )
+    try:
+        jsonschema.validate(data, route_schema())
+    except jsonschema.ValidationError as exc:
+        where = "/".join(str(x) for x in exc.absolute_path) or "(top level)"
+        raise RouteFileError(f"{name}: field {where}: {exc.message[:200]}") from None
+    q = np.asarray(data["quaternions"], dtype=np.float64)
+    labels = [int(x) for x in data["labels"]]
+    if len(labels) != len(q):
+        raise RouteFileError(
+            f"{name}: {len(labels)} labels but {len(q)} quaternions; one quaternion per label"
+        )
+    if not np.all(np.isfinite(q)):
+        raise RouteFileError(f"{name}: quaternions must be finite numbers")
+    norms = np.linalg.norm(q, axis=1)
+    bad = np.flatnonzero(np.abs(norms - 1) > UNIT_TOL)
+    if bad.size:
+        raise RouteFileError(
+            f"{name}: quaternion {int(bad[0])} has norm {norms[bad[0]]:.9g}; unit norm "
+            f"(within {UNIT_TOL:g}) is required"
+        )
+    q = q / norms[:, None]
+    if len(set(labels)) != len(labels):
+        dup = next(x for x in labels if labels.count(x) > 1)
+        raise RouteFileError(f"{name}: label {dup} appears twice; a route visits each once")
+    d = np.abs(q @ q.T)
+    np.fill_diagonal(d, 0)
+    if np.any(d > 1 - 1e-9):
+        i, j = map(int, np.argwhere(d > 1 - 1e-9)[0])
+        raise RouteFileError(
+            f"{name}: nodes {i} and {j} are the same orientation (q and ±q); each once"
+        )
+    times = data.get("times")
+    if times is not None:
+        times = np.asarray(times, dtype=np.float64)
+        if len(times) != len(q):
+            raise RouteFileError(f"{name}: {len(times)} times for {len(q)} nodes; one per node")
+        if not np.all(np.isfinite(times)) or np.any(np.diff(times) <= 0):
+            raise RouteFileError(f"{name}: times must be finite and strictly increasing")
+    polytope = data.get("polytope")
+    if polytope is not None:
+        s = orientation_set(polytope)
+        if max(labels) > len(s):
+            raise RouteFileError(
+                f"{name}: label {max(labels)} out of range; {polytope} has 1..{len(s)}"
+            )
+        same = np.abs(np.einsum("ij,ij->i", s.quaternions[np.array(labels) - 1], q))
+        off = np.flatnonzero(same < 1 - 1e-6)
+        if off.size:
+            k = int(off[0])
+            raise RouteFileError(
+                f"{name}: quaternion {k} is not ± the {polytope} orientation of label {labels[k]}"
+            )
+    cons = data.get("constraints") or {}
+    route = Route(
+        labels=labels,
+        quaternions=q,
+        metric=data["metric"],
+        closed=bool(data["closed"]),
+        polytope=polytope,
+        times=times,
+        lower_bound=data.get("lower_bound"),
+        gap=data.get("gap"),
+        status=data.get("status", "GIVEN"),
+        proof=data.get("proof"),
+        solve_time_s=data.get("solve_time_s"),
+        constraints={"start": cons.get("start"), "end": cons.get("end")},
+    )
+    if abs(route.length - float(data["length"])) > 1e-6:
+        raise RouteFileError(
+            f"{name}: stated length {data['length']!r} but the quaternions give {route.length:.9f}"
+        )
+    return route
+
+
+def validate_route(route: Route | str | os.PathLike) -> dict:
+    """Independent check of a route against its polytope: each orientation once, length recomputed.
+
+    Recomputes everything from :func:`routesearch.polytope_vertices` through the polytope's
+    labels, not from the file's own quaternions.
+
+    Returns
+    -------
+    dict
+        ``ok`` (bool), ``problems`` (list of str), ``length`` (recomputed), ``orientations``.
+
+    Examples
+    --------
+    >>> r = route_from_labels([1, 12, 11, 3, 8, 10, 2, 7, 9, 6, 5, 4], "24-cell", "paper")
+    >>> validate_route(r)["ok"]
+    True
+    """
+    if not isinstance(route, Route):
+        route = load_route(route)
+    problems: list[str] = []
+    if route.polytope is None:
+        raise RouteSearchError(
+            "validate_route needs a route of a built-in polytope (polytope: null)"
+        )
+    s = orientation_set(route.polytope)
+    want = set(s.labels)
+    got = list(route.labels)
+    missing = sorted(want - set(got))
+    repeated = sorted({x for x in got if got.count(x) > 1})
+    outside = sorted(set(got) - want)
+    if missing:
+        problems.append(f"skips {len(missing)} orientation(s): {missing[:10]}")
+    if repeated:
+        problems.append(f"repeats orientation(s): {repeated[:10]}")
+    if outside:
+        problems.append(f"labels outside 1..{len(s)}: {outside[:10]}")
+    length = float("nan")
+    if not outside:
+        q = s.quaternions[np.array(got) - 1]
+        length = float(_step_angles(q, route.metric, route.closed)[0].sum())
+        if route.metric == "paper":
+            # the paper metric depends on the signs: the file must use the set's representatives
+            sign = np.einsum("ij,ij->i", q, route.quaternions)
+            if np.any(sign < 0):
+                problems.append("quaternions are not the set's representatives (paper metric)")
+        if abs(length - route.length) > 1e-9:
+            problems.append(f"stated length {route.length:.12f} != recomputed {length:.12f}")
+    return {
+        "ok": not problems,
+        "problems": problems,
+        "length": length,
+        "orientations": len(s),
+        "visited": len(set(got)),
+    }
