@@ -265,7 +265,8 @@ def route_from_dict(data, *, name: str = "route") -> Route:
         )
     if not np.all(np.isfinite(q)):
         raise RouteFileError(f"{name}: quaternions must be finite numbers")
-    norms = np.linalg.norm(q, axis=1)
+    with np.errstate(over="ignore", invalid="ignore"):  # huge entries: inf norm, caught below
+        norms = np.linalg.norm(q, axis=1)
     bad = np.flatnonzero(np.abs(norms - 1) > UNIT_TOL)
     if bad.size:
         raise RouteFileError(

@@ -1,0 +1,86 @@
+"""Hostile and malformed inputs: the loader either loads a valid route or raises its own error."""
+
+import json
+
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from routesearch import RouteFileError
+from routesearch.routefile import load_route, route_from_json, route_from_labels
+
+VALID = route_from_labels([1, 12, 11, 3, 8, 10, 2, 7, 9, 6, 5, 4], "24-cell", "paper").to_dict()
+VALID_TEXT = json.dumps(VALID)
+
+json_values = st.recursive(
+    st.none() | st.booleans() | st.integers() | st.floats(allow_nan=False) | st.text(max_size=8),
+    lambda inner: (
+        st.lists(inner, max_size=5) | st.dictionaries(st.text(max_size=8), inner, max_size=5)
+    ),
+    max_leaves=20,
+)
+
+
+def _loads_or_own_error(text: str):
+    try:
+        route = route_from_json(text)
+    except RouteFileError:
+        return None
+    # whatever loads is a valid route
+    assert len(route.labels) == len(route.quaternions) >= 2
+    assert len(set(route.labels)) == len(route.labels)
+    return route
+
+
+@settings(max_examples=150, deadline=None)
+@given(st.text(max_size=200))
+def test_random_text(text):
+    _loads_or_own_error(text)
+
+
+@settings(max_examples=150, deadline=None)
+@given(json_values)
+def test_random_json(value):
+    _loads_or_own_error(json.dumps(value))
+
+
+@settings(max_examples=200, deadline=None)
+@given(st.sampled_from(sorted(VALID)), json_values)
+def test_mutated_field(key, value):
+    d = json.loads(VALID_TEXT)
+    d[key] = value
+    _loads_or_own_error(json.dumps(d))
+
+
+@settings(max_examples=150, deadline=None)
+@given(st.integers(0, len(VALID_TEXT) - 1), st.integers(1, 20), st.text(max_size=5))
+def test_byte_mutations(pos, cut, insert):
+    _loads_or_own_error(VALID_TEXT[:pos] + insert + VALID_TEXT[pos + cut :])
+
+
+@settings(max_examples=100, deadline=None)
+@given(st.integers(0, 11), st.integers(0, 3), st.floats(allow_nan=False, allow_infinity=False))
+def test_mutated_quaternion_entry(row, col, value):
+    d = json.loads(VALID_TEXT)
+    d["quaternions"][row][col] = value
+    _loads_or_own_error(json.dumps(d))
+
+
+def test_huge_file_refused_before_parsing(tmp_path):
+    p = tmp_path / "big.json"
+    with open(p, "wb") as fh:
+        fh.seek(65 * 1024 * 1024)
+        fh.write(b"\n")
+    with pytest.raises(RouteFileError, match="refused"):
+        load_route(p)
+
+
+@pytest.mark.parametrize("name", ["missing.json", ""])
+def test_missing_file(tmp_path, name):
+    with pytest.raises(RouteFileError, match="cannot read|directory"):
+        load_route(tmp_path / name)
+
+
+def test_deeply_nested():
+    with pytest.raises(RouteFileError):
+        route_from_json("[" * 100000 + "]" * 100000)
