@@ -55,6 +55,28 @@ def _add_metric(p: argparse.ArgumentParser, default: str = "quotient") -> None:
     )
 
 
+def _add_source(p: argparse.ArgumentParser, *, default: str | None = "24-cell") -> None:
+    """--polytope NAME, or --quaternions FILE for a user's own orientation set."""
+    _add_polytope(p, default=default)
+    p.add_argument(
+        "--quaternions",
+        "-q",
+        metavar="FILE",
+        help="your own orientations instead of a polytope: .csv (w,x,y,z), .npy (n, 4) or .json",
+    )
+
+
+def _orientation_source(args):
+    """The OrientationSet chosen by --quaternions FILE, else by --polytope."""
+    from .polytopes import orientation_set
+
+    if getattr(args, "quaternions", None):
+        from .quatfile import load_orientation_set
+
+        return load_orientation_set(args.quaternions)
+    return orientation_set(args.polytope)
+
+
 def _print_json(obj) -> None:
     sys.stdout.write(json.dumps(obj, indent=2, ensure_ascii=False) + "\n")
 

@@ -84,3 +84,35 @@ def test_missing_file(tmp_path, name):
 def test_deeply_nested():
     with pytest.raises(RouteFileError):
         route_from_json("[" * 100000 + "]" * 100000)
+
+
+@pytest.mark.parametrize(
+    "name, content, match",
+    [
+        ("a.csv", "w,x,y,z\n1,0,0\n", "shape"),
+        ("a.csv", "1,0,0,0\nfoo,0,0,0\n", "not four numbers"),
+        ("a.csv", "2,0,0,0\n0,1,0,0\n", "norm"),
+        ("a.csv", "1,0,0,0\n-1,0,0,0\n", "fewer than two"),
+        ("a.json", "{", "cannot read"),
+        ("a.xyz", "1,0,0,0", "accepted: .csv, .npy, .json"),
+    ],
+)
+def test_bad_orientation_files(tmp_path, name, content, match):
+    from routesearch.quatfile import load_orientation_set
+
+    p = tmp_path / name
+    p.write_text(content)
+    with pytest.raises(RouteFileError, match=match):
+        load_orientation_set(p)
+
+
+def test_orientation_file_npy_round_trip(tmp_path):
+    import numpy as np
+
+    from routesearch import orientation_set
+    from routesearch.quatfile import load_orientation_set
+
+    q = orientation_set("600-cell").quaternions
+    np.save(tmp_path / "q.npy", -q)  # signs flipped: the same orientations
+    s = load_orientation_set(tmp_path / "q.npy")
+    np.testing.assert_allclose(s.quaternions, q)
