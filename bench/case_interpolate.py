@@ -30,11 +30,12 @@ def paper_route_quaternions() -> tuple[list[int], np.ndarray]:
 
 def _ours(q: np.ndarray, times: np.ndarray):
     """A callable t -> (q(t), R(t)) from routesearch.interpolate, or raise ImportError."""
-    from routesearch import interpolate as ip
+    from routesearch.interpolate import RouteMotion, matrix_from_quaternion
 
     def f(t):
-        qt = ip.interpolate_quaternions(q, t, times=times)
-        return qt, ip.rotation_matrices(qt)
+        # Construction is inside the timing, as Slerp's is on the scipy side.
+        qt = RouteMotion(q, shortest=False, times=times).quaternions(t)
+        return qt, matrix_from_quaternion(qt)
 
     return f
 
@@ -87,5 +88,5 @@ def run(ctx) -> list[dict]:
 
 
 OURS_NAME = (
-    "routesearch.interpolate: q(t) and R(t) (routesearch interpolate ROUTE.json --samples N)"
+    "RouteMotion(q, shortest=False, times=times).quaternions(t) → matrix_from_quaternion"
 )
