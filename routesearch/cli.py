@@ -176,12 +176,139 @@ def _cmd_table1(args) -> int:
 
 
 # [solve functions]
+def _solve_angle_arg(value: str) -> float:
+    from .graph import parse_angle_symbol
+
+    try:
+        x = parse_angle_symbol(value)
+    except RouteSearchError as exc:
+        raise argparse.ArgumentTypeError(str(exc)) from None
+    if not x > 0:
+        raise argparse.ArgumentTypeError(f"angle must be positive, got {value!r}")
+    return x
+
+
+def _solve_fmt_angle(x: float) -> str:
+    s = symbolic_angle(x, max_denominator=60)
+    return f"{s} = {x:.6f} rad" if s else f"{x:.6f} rad"
+
+
+def _cmd_solve(args) -> int:
+    from collections import Counter
+
+    from .outputs import check_output_path
+    from .routefile import save_route
+    from .solve import shortest_route
+
+    if args.output:
+        check_output_path(args.output, force=args.force)  # refuse before a long solve
+    r = shortest_route(
+        _orientation_source(args),
+        args.metric,
+        start=args.start,
+        end=args.end,
+        closed=args.closed,
+        max_step=args.max_step,
+        time_limit=args.time_limit,
+        seed=args.seed,
+        workers=args.workers,
+    )
+    if args.output:
+        save_route(r.to_route(), args.output, force=args.force)
+    if args.json:
+        d = r.to_dict()
+        d["output"] = args.output
+        _print_json(d)
+        return 0
+    name = r.polytope or "custom set"
+    ends = ", ".join(
+        x
+        for x in (
+            f"start {r.start}" if r.start is not None else "",
+            f"end {r.end}" if r.end is not None else "",
+        )
+        if x
+    )
+    kind = "closed tour" if r.closed else "open route"
+    print(f"{name}, metric {r.metric}, {kind}" + (f", {ends}" if ends else ""))
+    arrow = " → ".join(str(x) for x in r.labels) + (f" → {r.labels[0]}" if r.closed else "")
+    print(f"route ({len(r.labels)} orientations): {arrow}")
+    groups = Counter(
+        (int(lv), sym or f"{x:.6f}")
+        for lv, sym, x in zip(r.step_levels, r.step_symbols, r.step_angles, strict=True)
+    )
+    print(
+        f"steps ({len(r.step_angles)}): "
+        + ", ".join(f"{c} × {sym} (level {lv})" for (lv, sym), c in sorted(groups.items()))
+    )
+    print(f"length: {_solve_fmt_angle(r.length)}")
+    print(f"lower bound: {_solve_fmt_angle(r.lower_bound)}  (gap {r.gap:.3g} rad)")
+    print(f"status: {r.status}")
+    print(f"proof: {r.proof}")
+    print(f"time: {r.solve_time_s:.3f} s")
+    if args.output:
+        print(f"route file: {args.output}")
+    return 0
+
+
+def _cmd_validate(args) -> int:
+    import numpy as np
+
+    from .graph import angle_matrix as _am
+    from .polytopes import orientation_set
+    from .routefile import load_route, validate_route
+
+    route = load_route(args.route)
+    v = validate_route(route)
+    # Independent check of the optimality certificate where it applies: every step at the
+    # smallest distance between two orientations of the polytope.
+    cert = None
+    if v["ok"]:
+        a = _am(orientation_set(route.polytope).quaternions, route.metric)
+        v0 = float(a[~np.eye(len(a), dtype=bool)].min())
+        cert = bool(np.all(np.abs(route.step_angles - v0) <= 1e-9))
+    if args.json:
+        _print_json(
+            {
+                **v,
+                "path": args.route,
+                "claimed_status": route.status,
+                "minimum_step_certificate": cert,
+            }
+        )
+    else:
+        state = "valid" if v["ok"] else "INVALID"
+        print(
+            f"{args.route}: {state} {route.polytope} route, metric {route.metric}, "
+            f"{v['visited']} of {v['orientations']} orientations, recomputed length "
+            f"{_solve_fmt_angle(v['length'])}"
+        )
+        for p in v["problems"]:
+            print(f"  problem: {p}")
+        if cert:
+            print(
+                "  optimal: every step has the minimum distance between two orientations "
+                "(certificate checked independently)"
+            )
+        elif v["ok"]:
+            print(f"  claimed status {route.status}; optimality not independently checked here")
+    return 0 if v["ok"] else 1
+
 
 # [enumerate functions]
 
 # [interpolate functions]
 
 # [report functions]
+def _cmd_report(args) -> int:
+    from .report import build_report
+
+    b = build_report(args.out, fast=args.fast, force=args.force, progress=not args.quiet)
+    print(f"report: {len(b.files)} files in {b.out.as_posix()}/ (README.md, index.html, figures/)")
+    if b.missing:
+        print("not yet computed (module missing): " + ", ".join(b.missing))
+    return 0
+
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -212,12 +339,64 @@ def build_parser() -> argparse.ArgumentParser:
     p.set_defaults(func=_cmd_table1)
 
     # [solve parsers]
+    p = sub.add_parser(
+        "solve",
+        help="the shortest route through every orientation, proved optimal",
+        description="Shortest Hamiltonian route through the orientations of a polytope (or "
+        "--quaternions FILE) under a metric, solved exactly with CP-SAT on the distance levels. "
+        "Prints the route, its steps, length, proved lower bound, status (OPTIMAL only with a "
+        "proof) and the proof.",
+    )
+    _add_source(p)
+    _add_metric(p)
+    p.add_argument("--start", metavar="LABEL", help="first orientation (1-based label)")
+    p.add_argument("--end", metavar="LABEL", help="last orientation (open routes only)")
+    p.add_argument("--closed", action="store_true", help="closed tour back to the start")
+    p.add_argument(
+        "--max-step", type=_solve_angle_arg, metavar="ANGLE", help="forbid longer steps, e.g. π/3"
+    )
+    p.add_argument(
+        "--time-limit", type=float, default=60.0, metavar="S", help="seconds (default: 60)"
+    )
+    p.add_argument("--workers", type=int, default=1, help="CP-SAT workers (default: 1)")
+    p.add_argument("--seed", type=int, default=0, help="CP-SAT random seed (default: 0)")
+    p.add_argument("--json", action="store_true", help="the route file as JSON on stdout")
+    p.add_argument("--output", "-o", metavar="FILE", help="write the route file (JSON)")
+    p.add_argument("--force", action="store_true", help="overwrite an existing --output")
+    p.set_defaults(func=_cmd_solve)
+
+    p = sub.add_parser(
+        "validate",
+        help="check a route file independently",
+        description="Check a route file: schema, every orientation of its polytope exactly "
+        "once, length recomputed from the polytope's vertices. Exit 0 valid, 1 invalid, "
+        "2 unreadable.",
+    )
+    p.add_argument("route", metavar="ROUTE.json")
+    p.add_argument("--json", action="store_true", help="machine-readable output")
+    p.set_defaults(func=_cmd_validate)
 
     # [enumerate parsers]
 
     # [interpolate parsers]
 
     # [report parsers]
+    p = sub.add_parser(
+        "report",
+        help="build the study as a report: README.md, index.html, figures, data",
+        description="Recompute the whole study and write it into DIR: README.md, a "
+        "self-contained index.html, figures/, data/, routes/, report.json, and timings.json "
+        "(measured times, the only non-reproducible text file). Files written by a previous "
+        "build (listed in DIR/manifest.json) are replaced; any other file in the way needs "
+        "--force.",
+    )
+    p.add_argument("--out", "-o", required=True, metavar="DIR", help="report directory")
+    p.add_argument(
+        "--fast", action="store_true", help="skip the 600-cell/120-cell solves, 120-cell figure, GIF"
+    )
+    p.add_argument("--force", action="store_true", help="overwrite files not written by a build")
+    p.add_argument("--quiet", action="store_true", help="no progress bar on stderr")
+    p.set_defaults(func=_cmd_report)
 
     return parser
 
