@@ -52,12 +52,15 @@ def nx_hamiltonian_paths(
     For each source, ``all_simple_paths(h, source, other_nodes, cutoff=n-1)`` yields every simple
     path from the source; those with n nodes are Hamiltonian. ``deadline`` is a
     ``time.perf_counter()`` value after which the search stops (``completed`` is then False).
-    Each path written to ``sink`` is one line of space-separated labels.
+    Each path written to ``sink`` is one JSON array of labels per line (routesearch's ``jsonl``).
+    ``checkpoints`` in the result holds ``(paths found, seconds)`` at every power of ten.
     """
     n = h.number_of_nodes()
     sources = list(h) if sources is None else list(sources)
     found = explored = 0
     completed = True
+    checkpoints: list[tuple[int, float]] = []
+    mark = 1000
     t0 = time.perf_counter()
     for s in sources:
         targets = set(h) - {s}
@@ -66,7 +69,10 @@ def nx_hamiltonian_paths(
             if len(p) == n:
                 found += 1
                 if sink is not None:
-                    sink.write(" ".join(map(str, p)) + "\n")
+                    sink.write("[" + ",".join(map(str, p)) + "]\n")
+                if found == mark:
+                    checkpoints.append((found, time.perf_counter() - t0))
+                    mark *= 10
             # Checking the clock every path costs ~5%; every 1024 paths is precise enough.
             if deadline is not None and not explored & 1023 and time.perf_counter() > deadline:
                 completed = False
@@ -78,6 +84,7 @@ def nx_hamiltonian_paths(
         "explored": explored,
         "completed": completed,
         "seconds": time.perf_counter() - t0,
+        "checkpoints": checkpoints,
     }
 
 
@@ -91,6 +98,8 @@ def cpsat_enumerate_paths(
     """Enumerate directed Hamiltonian paths of ``h`` with CP-SAT ``enumerate_all_solutions``.
 
     The open path is a circuit through an extra depot node 0 joined to every node both ways.
+    Solutions go to ``sink`` as JSON arrays of labels, one per line, like routesearch's ``jsonl``;
+    ``checkpoints`` holds ``(solutions, seconds)`` at every power of ten from 1000.
     """
     from ortools.sat.python import cp_model
 
@@ -113,9 +122,14 @@ def cpsat_enumerate_paths(
         def __init__(self) -> None:
             super().__init__()
             self.count = 0
+            self.mark = 1000
+            self.checkpoints: list[tuple[int, float]] = []
 
         def on_solution_callback(self) -> None:
             self.count += 1
+            if self.count == self.mark:
+                self.checkpoints.append((self.count, time.perf_counter() - t0))
+                self.mark *= 10
             if sink is None:
                 return
             succ = {a: b for (a, b), lit in lits.items() if self.value(lit)}
@@ -123,7 +137,7 @@ def cpsat_enumerate_paths(
             while cur != 0:
                 route.append(nodes[cur - 1])
                 cur = succ[cur]
-            sink.write(" ".join(map(str, route)) + "\n")
+            sink.write("[" + ",".join(map(str, route)) + "]\n")
 
     solver = cp_model.CpSolver()
     solver.parameters.enumerate_all_solutions = True
@@ -137,6 +151,7 @@ def cpsat_enumerate_paths(
         "completed": solver.status_name(status) == "OPTIMAL",  # OPTIMAL = search space exhausted
         "status": solver.status_name(status),
         "seconds": time.perf_counter() - t0,
+        "checkpoints": cb.checkpoints,
     }
 
 

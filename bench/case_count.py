@@ -15,6 +15,8 @@ from _harness import measure, row, side, skipped_side
 from baselines import nx_hamiltonian_paths, smallest_level_subgraph
 from case_paper_search import _count
 
+from routesearch import orientation_set
+
 __all__ = ["VARIANTS", "run"]
 
 #: (metric, start) pairs; start None = free ends.
@@ -25,7 +27,7 @@ def _ours_name(metric: str, start) -> str:
     s = f", start={start}" if start else ""
     cli = f" --start {start}" if start else ""
     return (
-        f'count_optimal_routes("24-cell", metric="{metric}"{s})  '
+        f'count_optimal_routes(orientation_set("24-cell"), metric="{metric}"{s})  '
         f"(routesearch enumerate --polytope 24-cell --metric {metric}{cli} --count-only)"
     )
 
@@ -37,6 +39,7 @@ def run(ctx) -> list[dict]:
         count_optimal_routes = None
         missing = f"routesearch.enumeration not importable ({exc})"
     nx_limit = 2.0 if ctx.quick else 10.0
+    oset = orientation_set("24-cell")
     rows = []
     for metric, start in VARIANTS:
         where = "from λ(1)" if start else "free ends, directed"
@@ -47,8 +50,9 @@ def run(ctx) -> list[dict]:
             ours = skipped_side(_ours_name(metric, start), missing)
         else:
             t = measure(
-                lambda m=metric, s=start: count_optimal_routes("24-cell", metric=m, start=s),
+                lambda m=metric, s=start: count_optimal_routes(oset, metric=m, start=s),
                 runs=3 if ctx.quick else 5,
+                warmup=1,
             )
             exact = _count(t.result)
             ours = side(

@@ -87,6 +87,4 @@ def run(ctx) -> list[dict]:
     return rows
 
 
-OURS_NAME = (
-    "RouteMotion(q, shortest=False, times=times).quaternions(t) → matrix_from_quaternion"
-)
+OURS_NAME = "RouteMotion(q, shortest=False, times=times).quaternions(t) → matrix_from_quaternion"

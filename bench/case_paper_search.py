@@ -140,7 +140,9 @@ def run(ctx) -> list[dict]:
         ours = skipped_side("routesearch.solve.shortest_route", f"not importable ({exc})")
     else:
         t = measure(
-            lambda: shortest_route("24-cell", metric="paper", start=1), runs=3 if ctx.quick else 5
+            lambda: shortest_route("24-cell", metric="paper", start=1),
+            runs=3 if ctx.quick else 5,
+            warmup=1,
         )
         res = t.result
         ours = side(
@@ -163,12 +165,13 @@ def run(ctx) -> list[dict]:
         )
     else:
         t = measure(
-            lambda: count_optimal_routes("24-cell", metric="paper", start=1),
+            lambda: count_optimal_routes(orientation_set("24-cell"), metric="paper", start=1),
             runs=3 if ctx.quick else 5,
+            warmup=1,
         )
         cnt = _count(t.result)
         ours_c = side(
-            'count_optimal_routes("24-cell", metric="paper", start=1)  '
+            'count_optimal_routes(orientation_set("24-cell"), metric="paper", start=1)  '
             "(routesearch enumerate --polytope 24-cell --metric paper --start 1 --count-only)",
             t,
             proved_optimal="exact count",
