@@ -1,0 +1,356 @@
+"""Tests of routesearch.solve against independent methods: Held-Karp DP and brute force."""
+
+import itertools
+import json
+
+import numpy as np
+import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+
+import routesearch.solve as solve_mod
+from routesearch import (
+    InfeasibleRouteError,
+    InvalidInputError,
+    orientation_set,
+    polytope_vertices,
+)
+from routesearch.cli import main
+from routesearch.graph import angle_matrix
+from routesearch.routefile import load_route, route_from_labels, save_route, validate_route
+from routesearch.solve import (
+    shortest_route,
+    solve_complete_cpsat,
+    solve_routing_heuristic,
+)
+
+SMALL = ("16-cell", "tesseract", "24-cell")
+PAPER_ROUTE = [1, 12, 11, 3, 8, 10, 2, 7, 9, 6, 5, 4]
+VARIANTS = [
+    {},
+    {"start": 1},
+    {"start": 1, "end": 2},
+    {"start": 2, "end": 1},
+    {"closed": True},
+    {"closed": True, "start": 3},
+]
+
+
+# ------------------------------------------------------------------ independent references
+def held_karp(a, *, start=None, end=None, closed=False) -> float:
+    """Shortest Hamiltonian path/tour length by dynamic programming over subsets (0-based)."""
+    n = len(a)
+    if closed:
+        start, end = 0, None  # a tour may be rotated to begin anywhere
+    full = (1 << n) - 1
+    dp = np.full((1 << n, n), np.inf)
+    for i in range(n):
+        if start is None or i == start:
+            dp[1 << i, i] = 0.0
+    bits = 1 << np.arange(n)
+    for mask in range(1, 1 << n):
+        row = dp[mask]
+        if not np.isfinite(row).any():
+            continue
+        # extend the best path ending at i by the step i -> j, for every j not yet visited
+        cand = (row[:, None] + a).min(axis=0)
+        for j in np.flatnonzero((mask & bits) == 0):
+            m2 = mask | (1 << int(j))
+            if cand[j] < dp[m2, j]:
+                dp[m2, j] = cand[j]
+    last = dp[full]
+    if closed:
+        return float((last + a[:, 0]).min())
+    if end is not None:
+        return float(last[end])
+    return float(last.min())
+
+
+def brute_force(a, *, start=None, end=None, closed=False) -> float:
+    n = len(a)
+    best = np.inf
+    for p in itertools.permutations(range(n)):
+        if (start is not None and p[0] != start) or (end is not None and p[-1] != end):
+            continue
+        p = np.array(p)
+        nxt = np.roll(p, -1) if closed else p[1:]
+        cur = p if closed else p[:-1]
+        best = min(best, float(a[cur, nxt].sum()))
+    return best
+
+
+def reference_kwargs(kw):
+    return {
+        "start": None if kw.get("start") is None or kw.get("closed") else kw["start"] - 1,
+        "end": None if kw.get("end") is None else kw["end"] - 1,
+        "closed": kw.get("closed", False),
+    }
+
+
+def check_route(r, q, metric, kw):
+    """Invariants of a SolveResult, recomputed from the input quaternions."""
+    n = len(q)
+    assert sorted(r.labels) == list(range(1, n + 1))
+    if kw.get("start") is not None:
+        assert r.labels[0] == kw["start"]
+    if kw.get("end") is not None:
+        assert r.labels[-1] == kw["end"]
+    idx = np.array(r.labels) - 1
+    np.testing.assert_allclose(r.quaternions, q[idx])
+    a = angle_matrix(q, metric)
+    nxt = np.roll(idx, -1) if r.closed else idx[1:]
+    cur = idx if r.closed else idx[:-1]
+    np.testing.assert_allclose(r.step_angles, a[cur, nxt], atol=1e-12)
+    assert r.length == pytest.approx(float(a[cur, nxt].sum()), abs=1e-12)
+    assert r.lower_bound <= r.length + 1e-9
+    assert r.gap >= 0
+
+
+def random_quaternions(n, seed):
+    rng = np.random.default_rng(seed)
+    q = rng.normal(size=(n, 4))
+    return q / np.linalg.norm(q, axis=1)[:, None]
+
+
+# ---------------------------------------------------------------- optimality vs Held-Karp
+@pytest.mark.parametrize("metric", ["quotient", "paper"])
+@pytest.mark.parametrize("name", SMALL)
+def test_small_polytopes_match_held_karp(name, metric):
+    s = orientation_set(name)
+    a = angle_matrix(s.quaternions, metric)
+    for kw in VARIANTS:
+        r = shortest_route(s, metric, **kw)
+        assert r.status == "OPTIMAL", (kw, r.proof)
+        check_route(r, s.quaternions, metric, kw)
+        assert r.length == pytest.approx(held_karp(a, **reference_kwargs(kw)), abs=1e-9), kw
+
+
+def test_held_karp_agrees_with_brute_force():
+    a = angle_matrix(random_quaternions(6, 3), "paper")
+    for kw in VARIANTS:
+        ref = reference_kwargs(kw)
+        assert held_karp(a, **ref) == pytest.approx(brute_force(a, **ref), abs=1e-12)
+
+
+@settings(max_examples=40, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(
+    n=st.integers(3, 7),
+    seed=st.integers(0, 10**6),
+    metric=st.sampled_from(["quotient", "paper"]),
+    variant=st.sampled_from(VARIANTS),
+)
+def test_random_sets_match_brute_force(n, seed, metric, variant):
+    q = random_quaternions(n, seed)
+    kw = {k: v for k, v in variant.items() if not isinstance(v, int) or v <= n}
+    r = shortest_route(q, metric, time_limit=20, **kw)
+    assert r.status == "OPTIMAL", r.proof
+    check_route(r, q, metric, kw)
+    ref = brute_force(angle_matrix(q, metric), **reference_kwargs(kw))
+    assert r.length == pytest.approx(ref, abs=1e-9)
+
+
+@pytest.mark.parametrize("scale", [2, 7])
+def test_coarse_integer_costs_still_exact(monkeypatch, scale):
+    """With absurdly coarse integer costs rounding reorders routes; the exact check in real
+    arithmetic (level counts / window enumeration) must still return the true optimum."""
+    monkeypatch.setattr(solve_mod, "SCALE", scale)
+    proofs = []
+    for seed in range(12):
+        n = 4 + seed % 4
+        q = random_quaternions(n, 100 + seed)
+        metric = ("quotient", "paper")[seed % 2]
+        kw = VARIANTS[seed % len(VARIANTS)]
+        r = shortest_route(q, metric, time_limit=20, **kw)
+        ref = brute_force(angle_matrix(q, metric), **reference_kwargs(kw))
+        assert r.status == "OPTIMAL", r.proof
+        assert r.length == pytest.approx(ref, abs=1e-9)
+        proofs.append(r.proof)
+    assert any("enumerated" in p or "combinations of level counts" in p for p in proofs)
+
+
+def test_widening_after_infeasible_level_is_exact():
+    # Seed chosen so that a low distance level is proved INFEASIBLE by CP-SAT before widening.
+    found = False
+    for seed in range(40):
+        q = random_quaternions(7, seed)
+        r = shortest_route(q, "paper", closed=True, start=2)
+        if any("INFEASIBLE" in line for line in r.log):
+            found = True
+            ref = brute_force(angle_matrix(q, "paper"), closed=True)
+            assert r.status == "OPTIMAL" and r.length == pytest.approx(ref, abs=1e-9)
+            assert r.levels_used > 1
+            break
+    assert found
+
+
+# --------------------------------------------------------------------- the five polytopes
+@pytest.mark.parametrize("name", ["600-cell", "120-cell"])
+def test_large_polytopes_certificate(name):
+    s = orientation_set(name)
+    r = shortest_route(s, "quotient", start=1)
+    assert r.status == "OPTIMAL" and r.proof.startswith("certificate")
+    assert r.solve_time_s < 10
+    # independent minimum distance between orientations, straight from the vertices
+    v = polytope_vertices(name)
+    d = np.abs(v @ v.T)
+    v0 = float(np.arccos(d[d < 1 - 1e-9].max()))
+    np.testing.assert_allclose(r.step_angles, v0, atol=1e-9)
+    assert sorted(r.labels) == list(range(1, len(s) + 1)) and r.labels[0] == 1
+    assert r.lower_bound == pytest.approx((len(s) - 1) * v0)
+
+
+def test_paper_route_is_optimal_under_paper_metric():
+    r = route_from_labels(PAPER_ROUTE, "24-cell", "paper")
+    v = validate_route(r)
+    assert v["ok"], v["problems"]
+    np.testing.assert_allclose(r.step_angles, np.pi / 3, atol=1e-12)
+    a = angle_matrix(orientation_set("24-cell").quaternions, "paper")
+    opt = held_karp(a, start=0)
+    assert v["length"] == pytest.approx(opt, abs=1e-12)
+    best = shortest_route("24-cell", "paper", start=1)
+    assert best.status == "OPTIMAL" and best.length == pytest.approx(opt, abs=1e-12)
+
+
+def test_deterministic():
+    a = shortest_route("600-cell", "paper", start=5)
+    b = shortest_route("600-cell", "paper", start=5)
+    assert a.labels == b.labels
+
+
+def test_time_limit_gives_feasible_with_gap():
+    q = random_quaternions(60, 11)
+    r = shortest_route(q, "quotient", time_limit=0.5)
+    assert r.status == "FEASIBLE" and "not proved optimal" in r.proof
+    assert r.gap > 0 and r.lower_bound < r.length
+    assert r.solve_time_s < 5
+    check_route(r, q, "quotient", {})
+
+
+def test_tiny_sets():
+    r = shortest_route([[1, 0, 0, 0]])
+    assert r.labels == [1] and r.length == 0 and r.status == "OPTIMAL"
+    r = shortest_route([[1, 0, 0, 0], [0, 1, 0, 0]], start=2)
+    assert r.labels == [2, 1] and r.length == pytest.approx(np.pi / 2)
+    r = shortest_route([[1, 0, 0, 0], [0, 1, 0, 0]], closed=True)
+    assert r.length == pytest.approx(np.pi)
+
+
+# ------------------------------------------------------------------------------ baselines
+def test_baselines_agree_with_held_karp():
+    s = orientation_set("24-cell")
+    a = angle_matrix(s.quaternions, "paper")
+    opt = held_karp(a)
+    cp = solve_complete_cpsat(s, "paper", 10)
+    assert cp.proved and cp.length == pytest.approx(opt, abs=1e-9)
+    assert sorted(cp.labels) == list(range(1, 13))
+    rt = solve_routing_heuristic(s, "paper", 0.5, start=1)
+    assert not rt.proved and rt.status == "FEASIBLE" and rt.labels[0] == 1
+    assert sorted(rt.labels) == list(range(1, 13)) and rt.length >= opt - 1e-9
+
+
+# -------------------------------------------------------------------------------- errors
+@pytest.mark.parametrize(
+    "kwargs, exc, match",
+    [
+        ({"start": 13}, InvalidInputError, r"out of range; 24-cell has labels 1\.\.12"),
+        ({"start": 0}, InvalidInputError, "out of range"),
+        ({"end": "x"}, InvalidInputError, "not an integer"),
+        ({"start": 4, "end": 4}, InfeasibleRouteError, "start and end are both label 4"),
+        ({"closed": True, "end": 2}, InvalidInputError, "closed tour returns to its start"),
+        ({"metric": "euclid"}, InvalidInputError, "unknown metric 'euclid'"),
+        ({"time_limit": 0}, InvalidInputError, "time_limit must be a positive"),
+        ({"workers": 0}, InvalidInputError, "workers must be a positive integer"),
+        ({"max_step": 0.5}, InfeasibleRouteError, "below the shortest distance"),
+    ],
+)
+def test_bad_input_errors(kwargs, exc, match):
+    with pytest.raises(exc, match=match):
+        shortest_route("24-cell", **kwargs)
+
+
+def test_bad_quaternions_and_unknown_polytope():
+    with pytest.raises(InvalidInputError, match=r"shape \(n, 4\)"):
+        shortest_route([[1, 0, 0]])
+    with pytest.raises(InvalidInputError, match="same orientation"):
+        shortest_route([[1, 0, 0, 0], [-1, 0, 0, 0], [0, 1, 0, 0]])
+    with pytest.raises(InvalidInputError, match="unknown polytope 'dodecahedron'"):
+        shortest_route("dodecahedron")
+
+
+def test_infeasible_max_step_proved_by_cpsat():
+    # A star: the centre is near three leaves that are far apart; no route with short steps.
+    c = np.array([1.0, 0, 0, 0])
+    leaves = [np.array([np.cos(0.2), *(np.sin(0.2) * e)]) for e in np.eye(3)]
+    q = np.array([c, *leaves])
+    with pytest.raises(InfeasibleRouteError, match="no route through all 4 orientations"):
+        shortest_route(q, max_step=0.25)
+    # with longer steps allowed the same set has a route
+    assert shortest_route(q, max_step=1.0).status == "OPTIMAL"
+
+
+# ----------------------------------------------------------------------------------- CLI
+def test_cli_solve_json_and_validate(tmp_path, capsys):
+    out = tmp_path / "route.json"
+    argv = ["solve", "-p", "24-cell", "--metric", "paper", "--start", "1", "--json"]
+    assert main([*argv, "-o", str(out)]) == 0
+    d = json.loads(capsys.readouterr().out)
+    assert d["schema"] == "routesearch.route/1" and d["status"] == "OPTIMAL"
+    assert d["labels"][0] == 1 and d["proof"].startswith("certificate")
+    assert {s["symbol"] for s in d["steps"]} == {"π/3"}
+    assert load_route(out).labels == d["labels"]
+    # refuses to overwrite without --force, one line, exit 2
+    assert main([*argv, "-o", str(out)]) == 2
+    err = capsys.readouterr().err
+    assert len(err.strip().splitlines()) == 1 and "--force" in err
+    assert main([*argv, "-o", str(out), "--force"]) == 0
+    capsys.readouterr()
+    assert main(["validate", str(out)]) == 0
+    assert "valid 24-cell route" in capsys.readouterr().out
+
+
+def test_cli_solve_summary(capsys):
+    assert main(["solve", "-p", "tesseract", "--closed"]) == 0
+    out = capsys.readouterr().out
+    for word in ("route (8 orientations)", "8 × π/3", "status: OPTIMAL", "proof: certificate"):
+        assert word in out
+
+
+def test_cli_validate_invalid_and_unreadable(tmp_path, capsys):
+    r = shortest_route("tesseract").to_route()
+    r.labels, r.quaternions = r.labels[:-1], r.quaternions[:-1]  # skips an orientation
+    bad = save_route(r, tmp_path / "short.json")
+    assert main(["validate", str(bad)]) == 1
+    assert "skips 1 orientation" in capsys.readouterr().out
+    junk = tmp_path / "junk.json"
+    junk.write_text("{not json")
+    assert main(["validate", str(junk)]) == 2
+    assert "not valid JSON" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize(
+    "argv, match",
+    [
+        (["--start", "13"], "out of range"),
+        (["--start", "2", "--end", "2"], "start and end are both label 2"),
+        (["--closed", "--end", "2"], "closed tour"),
+        (["--polytope", "cube"], "unknown polytope"),
+        (["--max-step", "abc"], "cannot read angle"),
+        (["--time-limit", "-1"], "time_limit must be a positive"),
+    ],
+)
+def test_cli_errors_one_line_exit_2(argv, match, capsys):
+    with pytest.raises(SystemExit) as e:
+        code = main(["solve", *argv])
+        raise SystemExit(code)
+    assert e.value.code == 2
+    err = capsys.readouterr().err
+    assert len(err.strip().splitlines()) == 1 and match in err and "Traceback" not in err
+
+
+def test_route_file_round_trip(tmp_path):
+    r = shortest_route("600-cell", "paper", closed=True, start=7)
+    p = save_route(r.to_route(), tmp_path / "r.json")
+    back = load_route(p)
+    assert back.labels == r.labels and back.closed and back.status == "OPTIMAL"
+    v = validate_route(back)
+    assert v["ok"] and v["length"] == pytest.approx(r.length, abs=1e-12)
