@@ -25,6 +25,7 @@ from routesearch.graph import quotient_graph
 
 __all__ = [
     "cpsat_enumerate_paths",
+    "knuth_naive_estimate",
     "nx_hamiltonian_paths",
     "scipy_slerp_warped",
     "smallest_level_subgraph",
@@ -172,3 +173,53 @@ def scipy_slerp_warped(q: np.ndarray, times: np.ndarray, t: np.ndarray):
     warped = np.clip(times[k] + f * h, times[0], times[-1])
     r = slerp(warped)
     return r.as_quat(scalar_first=True), r.as_matrix()
+
+
+def knuth_naive_estimate(h: nx.Graph, *, probes: int, seed: int, batch: int = 20_000) -> dict:
+    """Knuth's random-probe estimate of the number of directed Hamiltonian paths of ``h``.
+
+    Each probe starts at a uniformly random node and steps to a uniformly random unvisited
+    neighbour until it completes a path or gets stuck; the product of the numbers of choices
+    (times n for the random start) is an unbiased estimate of the count. No pruning, no better
+    proposal: what a user would write first. Vectorised over probes in batches.
+
+    Returns the mean, the 95% normal half-width, the number of completed probes, and the time.
+    """
+    nodes = list(h)
+    n = len(nodes)
+    adj = nx.to_numpy_array(h, nodelist=nodes, dtype=bool)
+    rng = np.random.default_rng(seed)
+    t0 = time.perf_counter()
+    s1 = s2 = 0.0
+    hits = 0
+    done = 0
+    while done < probes:
+        m = min(batch, probes - done)
+        cur = rng.integers(0, n, size=m)
+        visited = np.zeros((m, n), dtype=bool)
+        visited[np.arange(m), cur] = True
+        weight = np.full(m, float(n))
+        alive = np.ones(m, dtype=bool)
+        for _ in range(n - 1):
+            cand = adj[cur] & ~visited
+            deg = cand.sum(axis=1)
+            alive &= deg > 0
+            weight *= np.where(alive, deg, 0)
+            # A uniform choice among the candidates: the largest of masked uniform keys.
+            keys = np.where(cand, rng.random((m, n)), -1.0)
+            cur = np.where(alive, keys.argmax(axis=1), cur)
+            visited[np.arange(m), cur] = True
+        w = np.where(alive, weight, 0.0)
+        s1 += float(w.sum())
+        s2 += float((w * w).sum())
+        hits += int(alive.sum())
+        done += m
+    mean = s1 / done
+    var = max(s2 / done - mean * mean, 0.0) * done / max(done - 1, 1)
+    return {
+        "estimate": mean,
+        "half_width": 1.96 * np.sqrt(var / done),
+        "probes": done,
+        "completed_probes": hits,
+        "seconds": time.perf_counter() - t0,
+    }
