@@ -191,7 +191,14 @@ def _sphere_wireframe(ax) -> None:
 
 
 def plot_axis_traces(
-    matrices, ax=None, *, node_matrices=None, title: str | None = None, linewidth: float = 1.2
+    matrices,
+    ax=None,
+    *,
+    node_matrices=None,
+    title: str | None = None,
+    linewidth: float = 1.2,
+    axes_shown: Sequence[int] = (0, 1, 2),
+    node_size: float = 12,
 ):
     """Traces of the body axes Ox1 (red), Ox2 (green), Ox3 (blue) on the unit sphere S².
 
@@ -204,6 +211,10 @@ def plot_axis_traces(
         Orientations at the route's nodes, marked with dots.
     title : str, optional
     linewidth : float
+    axes_shown : sequence of int
+        Which body axes to draw (0 = Ox1, 1 = Ox2, 2 = Ox3); one per panel helps on long routes.
+    node_size : float
+        Marker size of the node dots.
 
     Returns
     -------
@@ -224,12 +235,12 @@ def plot_axis_traces(
         fig = plt.figure(figsize=(6, 6))
         ax = fig.add_subplot(projection="3d")
     _sphere_wireframe(ax)
-    for k in range(3):
+    for k in axes_shown:
         ax.plot(*m[:, :, k].T, color=AXIS_COLOURS[k], linewidth=linewidth, label=f"Ox{k + 1}")
     if node_matrices is not None:
         nm = _check_matrices(node_matrices, "node_matrices")
-        for k in range(3):
-            ax.scatter(*nm[:, :, k].T, color=AXIS_COLOURS[k], s=12, depthshade=False)
+        for k in axes_shown:
+            ax.scatter(*nm[:, :, k].T, color=AXIS_COLOURS[k], s=node_size, depthshade=False)
     ax.set(xlim=(-1, 1), ylim=(-1, 1), zlim=(-1, 1), xlabel="X", ylabel="Y", zlabel="Z")
     ax.set_box_aspect((1, 1, 1))
     ax.view_init(elev=22, azim=40)

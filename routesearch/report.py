@@ -950,6 +950,13 @@ def _sec_interpolation(ctx: _Ctx) -> str:
         "max_speed": float(speed.max()),
         "max_acceleration": float(acc.max()),
     }
+    # The quintic law's peaks in closed form, as a check of the sampled ones: f' is largest at
+    # s = 1/2 (15/8), |f''| at s = 1/2 ± √3/6 (10/√3).
+    h = float(np.diff(motion.times).max())
+    big = float(motion.rotation_angles.max())
+    speed_cf = big * float(ip.time_law(0.5, 1)) / h
+    s_acc = 0.5 - np.sqrt(3.0) / 6.0
+    acc_cf = big * abs(float(ip.time_law(s_acc, 2))) / h**2
     rot = sorted({symbolic_angle(x) or _f(x) for x in motion.rotation_angles})
     arcs = sorted({symbolic_angle(x) or _f(x) for x in motion.arc_angles})
     parts = [
@@ -962,9 +969,10 @@ paper's choice; every step there has λ_k·λ_(k+1) > 0, so it is also the short
 routes under the quotient metric use `shortest=True` (each step the smaller rotation).
 
 On the paper's route every step is an S³ arc of {", ".join(arcs)}, i.e. the body turns by
-{", ".join(rot)} per step (twice the arc). Peak angular speed {_f(speed.max(), 4)} rad/s, peak
-angular acceleration {_f(acc.max(), 4)} rad/s² (sampled; the quintic law gives
-15/8 · 2θ/h and 10/√3 · 2θ/h² at the step midpoint and at s = ½ ± √3/6, respectively).
+{", ".join(rot)} per step (twice the arc). Peak angular speed {_f(speed.max(), 4)} rad/s on the
+samples, {_f(speed_cf, 4)} rad/s from the time law (2θ·f′(½)/h at mid-step); peak angular
+acceleration {_f(acc.max(), 4)} rad/s² on the samples, {_f(acc_cf, 4)} rad/s² from the time law
+(2θ·|f″|/h² at s = ½ − √3/6).
 
 ### Checks, computed on dense samples
 
@@ -1009,14 +1017,28 @@ Angle, angular speed and angular acceleration against time (grey lines: node tim
     else:
         steps = len(mo.times) - 1
         tt = np.linspace(0, mo.times[-1], 12 * steps + 1)
-        ax = plots.plot_axis_traces(
-            mo.matrices(tt),
-            node_matrices=mo.matrices(mo.times),
-            linewidth=0.5,
-            title=f"Traces of the body axes, optimal 120-cell route through all "
-            f"{len(mo.times)} orientations\n(Ox1 red, Ox2 green, Ox3 blue)",
+        # One panel per body axis, then all three: 300 orientations overplot in one panel.
+        fig = plt.figure(figsize=(11, 11))
+        mats, nodes_r = mo.matrices(tt), mo.matrices(mo.times)
+        for i, shown in enumerate([(0,), (1,), (2,), (0, 1, 2)]):
+            ax = fig.add_subplot(2, 2, i + 1, projection="3d")
+            which = " + ".join(f"Ox{k + 1}" for k in shown)
+            plots.plot_axis_traces(
+                mats,
+                ax,
+                node_matrices=nodes_r,
+                linewidth=0.5 if len(shown) == 1 else 0.35,
+                axes_shown=shown,
+                node_size=3,
+                title=which,
+            )
+        fig.suptitle(
+            f"Traces of the body axes on the unit sphere, optimal 120-cell route through all "
+            f"{len(mo.times)} orientations (Ox1 red, Ox2 green, Ox3 blue; dots: nodes)",
+            fontsize=11,
         )
-        ctx.writer.figure("figures/axis_traces_120cell.png", ax.figure)
+        fig.tight_layout()
+        ctx.writer.figure("figures/axis_traces_120cell.png", fig)
         parts.append(
             f"The same for the optimal 120-cell route (section 5) through all {len(mo.times)} "
             f"orientations, `shortest=True`, {_f(1.0, 0)} s per step:\n\n"
@@ -1031,7 +1053,7 @@ Angle, angular speed and angular acceleration against time (grey lines: node tim
     ctx.writer.gif(
         "figures/route_24cell.gif",
         lambda path: plots.save_body_animation(
-            mats, path, fps=8, dpi=60, titles=titles, suptitle="paper's 24-cell route"
+            mats, path, fps=8, dpi=80, titles=titles, suptitle="paper's 24-cell route"
         ),
     )
     parts.append(
@@ -1058,15 +1080,72 @@ def _sec_benchmarks(ctx: _Ctx) -> str:
     if not md.is_file() and not js.is_file():
         ctx.missing.append("benchmarks")
         return head + (
-            "> **Not yet computed.** `reports/benchmarks.md` is not present; run `make bench` "
-            "(the benchmark harness writes it), then `make reports` to quote it here.\n"
+            "> **Not yet computed.** `benchmarks.md` is not present in the report directory; "
+            "run `make bench` (the benchmark harness writes it), then `make reports` to quote "
+            "it here.\n"
         )
-    text = head + "Quoted from [`benchmarks.md`](benchmarks.md) (written by `make bench`).\n\n"
-    if md.is_file():
+    text = head + (
+        "Quoted from [`benchmarks.md`](benchmarks.md) and `benchmarks.json`, written by "
+        "`make bench` (not by this build: they are inputs here, so their numbers change only "
+        "when the benchmarks are re-run). Ratio = baseline median / routesearch median, both "
+        "measured in the same bench run; > 1 means routesearch is faster.\n\n"
+    )
+    data = None
+    if js.is_file():
+        try:
+            data = json.loads(js.read_text(encoding="utf-8"))
+        except ValueError:
+            data = None
+    if isinstance(data, dict) and isinstance(data.get("rows"), list):
+        text += _benchmark_table(data)
+    elif md.is_file():
         text += _quote_benchmarks(md.read_text(encoding="utf-8"))
     if (out / "figures" / "scaling.png").is_file():
         text += "\n![scaling](figures/scaling.png)\n"
     return text
+
+
+def _bench_side(sd: dict) -> str:
+    if not isinstance(sd, dict):
+        return ""
+    name = f"`{sd.get('name', '?')}`"
+    if not sd.get("ran") or sd.get("median_s") is None:
+        return f"{name}: {sd.get('note') or 'did not run'}"
+    t = _seconds(sd["median_s"])
+    extra = " (extrapolated)" if sd.get("extrapolated") else ""
+    proved = sd.get("proved_optimal")
+    if proved is None:
+        pr = ""
+    elif isinstance(proved, str):
+        pr = f"; proved optimal: {proved}"
+    else:
+        pr = f"; proved optimal: {'yes' if proved else 'no'}"
+    return f"{name}: {t}{extra}, {sd.get('runs')} run(s){pr}"
+
+
+def _seconds(x: float) -> str:
+    x = float(x)
+    if x >= 1:
+        return f"{x:.3g} s"
+    if x >= 1e-3:
+        return f"{x * 1e3:.3g} ms"
+    return f"{x * 1e6:.3g} µs"
+
+
+def _benchmark_table(data: dict) -> str:
+    rows = []
+    for r in data["rows"]:
+        ratio = r.get("ratio")
+        rows.append(
+            [
+                r.get("case", ""),
+                r.get("work", ""),
+                _bench_side(r.get("routesearch")),
+                _bench_side(r.get("baseline")),
+                "—" if ratio is None else f"{ratio:.3g}×",
+            ]
+        )
+    return _table(["case", "work", "routesearch", "baseline", "ratio"], rows) + "\n"
 
 
 def _quote_benchmarks(md: str) -> str:
