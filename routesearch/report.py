@@ -406,6 +406,7 @@ def _sec_table1(ctx: _Ctx) -> str:
             ]
         )
     vtable = _table(["label", "printed", "used here", ""], vrows)
+    ctx.notes.append(v.verdict().splitlines()[0])
     for f in v.vertex_findings:
         ctx.notes.append(f"Vertex list: {f.reason}.")
     ctx.data["table1"] = {
@@ -647,6 +648,7 @@ def _sec_routes(ctx: _Ctx) -> str:
                 _angle(res.length, max_denominator=600),
                 _angle(res.lower_bound, max_denominator=600),
                 ", ".join(f"{k}×{v}" for k, v in step.items()),
+                " → ".join(map(str, labels)) if len(labels) <= 12 else f"see routes/{key}.json",
                 f"**{res.status}**",
                 str(res.proof),
             ]
@@ -661,6 +663,7 @@ def _sec_routes(ctx: _Ctx) -> str:
                 "length",
                 "lower bound",
                 "steps (angle × count)",
+                "route",
                 "status",
                 "proof",
             ],
@@ -703,6 +706,10 @@ def _sec_enumeration(ctx: _Ctx) -> str:
         ctx.missing.append("enumeration")
     else:
         parts.append(_exact_counts(ctx, en))
+        if hasattr(en, "route_orbits"):
+            parts.append(_orbits(ctx, en))
+        if hasattr(en, "write_optimal_routes"):
+            parts.append(_listing(ctx, en))
     if est is None:
         parts.append(_not_yet("estimate", "The estimated counts (600-cell, 120-cell)"))
         ctx.missing.append("estimate")
@@ -742,6 +749,21 @@ def _exact_counts(ctx: _Ctx, en) -> str:
                         "exact (DP)" if res.exact else "not exact",
                     ]
                 )
+    claims = paper_claims()
+    by = {(c["polytope"], c["metric"], c["variant"]): c for c in ctx.data["counts"]}
+    pc = by[("24-cell", "paper", "start λ(1) / label 1")]
+    qc = by[("24-cell", "quotient", "start λ(1) / label 1")]
+    ctx.notes.append(
+        f'The paper selects "{claims["shortest_count"]["value"]}" shortest routes; computed '
+        f"here (24-cell, from λ(1)): {_int(pc['count'])} optimal routes of length "
+        f"{pc['optimal_length_symbol']} under the paper's own metric and {_int(qc['count'])} "
+        "under the quotient metric"
+        + (
+            f", every one with all steps {pc['smallest_step_symbol']}."
+            if pc["all_smallest"] and qc["all_smallest"]
+            else "."
+        )
+    )
     conventions = sorted({c["convention"] for c in ctx.data["counts"]})
     conv = "\n".join(f"- {c}" for c in conventions)
     return f"""### Exact counts (16-cell, tesseract, 24-cell)
@@ -766,6 +788,81 @@ that counts without listing. Counting conventions:
             rows,
         )
     }
+"""
+
+
+def _orbits(ctx: _Ctx, en) -> str:
+    cases = [("paper", {"start": 1}), ("paper", {})]
+    if not ctx.fast:
+        cases.append(("quotient", {"start": 1}))
+    s = orientation_set("24-cell")
+    rows = []
+    ctx.data["orbits_24cell"] = []
+    for metric, kw in cases:
+        o = en.route_orbits(s, metric, **kw)
+        o = {k: v for k, v in o.items() if k != "representatives"}
+        ctx.data["orbits_24cell"].append({"metric": metric, **kw, **o})
+        rows.append(
+            [
+                metric,
+                "λ(1)" if kw.get("start") else "free",
+                _int(o["automorphisms"]),
+                _int(o["group_order"]),
+                _int(o["total"]),
+                _int(o["orbits"]),
+                ", ".join(f"{_int(n)} of size {k}" for k, n in sorted(o["orbit_sizes"].items())),
+            ]
+        )
+    note = "" if not ctx.fast else "\n*Fast build: the quotient-metric case was skipped.*\n"
+    return f"""### Up to symmetry (24-cell)
+
+Optimal routes that are images of each other under a symmetry of the weighted graph (a label
+permutation preserving every distance level, with reversal where it maps the set of routes to
+itself) are one class (`routesearch.enumeration.route_orbits`):
+
+{
+        _table(
+            [
+                "metric",
+                "start",
+                "graph automorphisms",
+                "group acting on routes",
+                "routes",
+                "classes",
+                "class sizes",
+            ],
+            rows,
+        )
+    }
+{note}"""
+
+
+def _listing(ctx: _Ctx, en) -> str:
+    rel = "data/optimal_routes_24cell_paper_start1.csv"
+    path = ctx.writer._path(rel, "text")
+    res = en.write_optimal_routes(
+        orientation_set("24-cell"), "paper", path=path, start=1, fmt="csv", progress=False
+    )
+    ctx.timings["listing_24cell_paper_start1_s"] = float(getattr(res, "seconds", 0.0))
+    claims = paper_claims()
+    paper_route = ",".join(map(str, claims["route"]["labels"]))
+    lines = path.read_text(encoding="utf-8").splitlines()[1:]
+    position = lines.index(paper_route) + 1 if paper_route in lines else None
+    ctx.data["listing_24cell_paper_start1"] = {
+        "file": rel,
+        "written": int(res.written),
+        "paper_route_position": position,
+    }
+    where = (
+        f"it is route number {_int(position)} of {_int(len(lines))} in lexicographic order"
+        if position
+        else "it is NOT among them"
+    )
+    return f"""### Every optimal route from λ(1) under the paper's metric
+
+All {_int(res.written)} are listed in [`{rel}`]({rel}) (one route per line, labels in visiting
+order, lexicographic order; `routesearch.enumeration.write_optimal_routes`). The paper's route
+{" → ".join(map(str, claims["route"]["labels"]))}: {where}.
 """
 
 
