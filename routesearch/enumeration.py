@@ -232,7 +232,8 @@ class _Tables:
                 tv = masks[has_v]
                 rest = tv ^ (1 << v)
                 need = self.fe[tv, v]
-                ok = np.abs(w[v][None, :] + self.fe[rest] - need[:, None]) <= LENGTH_TOL
+                with np.errstate(invalid="ignore"):  # inf - inf where no completion exists
+                    ok = np.abs(w[v][None, :] + self.fe[rest] - need[:, None]) <= LENGTH_TOL
                 bits = (ok.astype(np.int64) << np.arange(n, dtype=np.int64)).sum(axis=1)
                 nxt[tv, v] = bits
             pop = np.zeros(size, dtype=np.int64)
@@ -472,14 +473,31 @@ def _completions(t: _Tables, pre: np.ndarray, vis: np.ndarray) -> np.ndarray:
     return t.ce[(full & ~vis) | (np.int64(1) << v), v]
 
 
-def _chunks(t: _Tables, *, limit: int | None = None, chunk: int = CHUNK) -> Iterator[np.ndarray]:
-    """Blocks (m, n) of 0-based optimal routes in lexicographic order, each m <= chunk."""
+def _chunks(
+    t: _Tables, *, limit: int | None = None, chunk: int = CHUNK, prefilter=None
+) -> Iterator[np.ndarray]:
+    """Blocks (m, n) of 0-based optimal routes in lexicographic order, each m <= chunk.
+
+    ``prefilter(pre) -> keep`` may drop partial routes that cannot lead to a wanted route
+    (used by the symmetry reduction); ``limit`` must then be None.
+    """
+
+    def step(pre, vis):
+        pre, vis = _one_step(t, pre, vis)
+        if prefilter is not None:
+            keep = prefilter(pre)
+            pre, vis = pre[keep], vis[keep]
+        return pre, vis
+
     if t.count == 0 or limit == 0:
         return
     n = t.p.n
     dtype = np.int16
     pre = t.starts.astype(dtype)[:, None]
     vis = np.int64(1) << t.starts.astype(np.int64)
+    if prefilter is not None:
+        keep = prefilter(pre)
+        pre, vis = pre[keep], vis[keep]
     left = [t.count if limit is None else min(limit, t.count)]
 
     def expand(pre, vis):
@@ -491,8 +509,8 @@ def _chunks(t: _Tables, *, limit: int | None = None, chunk: int = CHUNK) -> Iter
             if left[0] < int(comp.sum()):
                 keep = np.searchsorted(np.cumsum(comp), left[0]) + 1
                 pre, vis = pre[:keep], vis[:keep]
-            while pre.shape[1] < n:
-                pre, vis = _one_step(t, pre, vis)
+            while pre.shape[1] < n and len(pre):
+                pre, vis = step(pre, vis)
             out = pre[: left[0]]
             left[0] -= len(out)
             yield out
@@ -506,7 +524,7 @@ def _chunks(t: _Tables, *, limit: int | None = None, chunk: int = CHUNK) -> Iter
                 for a, b in zip(edges[:-1], edges[1:], strict=True):
                     yield from expand(pre[a:b], vis[a:b])
                 return
-        yield from expand(*_one_step(t, pre, vis))
+        yield from expand(*step(pre, vis))
 
     yield from expand(pre, vis)
 
@@ -552,7 +570,8 @@ def _iter_blocks(q, metric, start, end, closed, *, limit, unique, max_states, ch
         left = limit
         # With a reduction the raw stream is thinned, so the raw limit cannot be used.
         raw_limit = limit if unique is None else None
-        for block in _chunks(t, limit=raw_limit, chunk=chunk):
+        pf = None if group is None else group.prefix_filter
+        for block in _chunks(t, limit=raw_limit, chunk=chunk, prefilter=pf):
             reps, sizes = _reduce(t, block, unique, group)
             if left is not None:
                 reps = reps[:left]
@@ -1050,6 +1069,25 @@ class _RouteGroup:
             if not idx_by_key:
                 break
         return cur
+
+    def prefix_filter(self, pre: np.ndarray, *, depth: int = 4) -> np.ndarray:
+        """Keep partial routes whose last entry is minimal given the prefix before it.
+
+        A route can be the smallest of its orbit only if it is the smallest of its orbit under
+        ``H`` (the constraint-preserving automorphisms), and then every prefix is the smallest of
+        its ``H``-orbit: entry ``k`` must be the smallest point of its orbit under the stabiliser
+        of entries ``0..k-1``. Checked for the first ``depth`` entries only (few distinct
+        prefixes there); the full check runs on the complete routes.
+        """
+        k = pre.shape[1] - 1
+        if k >= depth or len(pre) == 0:
+            return np.ones(len(pre), dtype=bool)
+        if k == 0:
+            return pre[:, 0] == self._node(())[1][pre[:, 0]]
+        heads, inv = np.unique(pre[:, :k], axis=0, return_inverse=True)
+        inv = inv.ravel()
+        omins = np.stack([self._node(tuple(h))[1] for h in heads.tolist()])
+        return pre[:, k] == omins[inv, pre[:, k]]
 
     def canonical(self, routes: np.ndarray) -> np.ndarray:
         """Smallest route (lexicographic) in each route's orbit, shape as ``routes``."""
