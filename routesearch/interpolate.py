@@ -833,7 +833,8 @@ class RouteMotion:
 # ------------------------------------------------------------------ the paper's formula (1)
 def _algebraic_sign(x: np.ndarray) -> np.ndarray:
     """x/√(x²) as in the paper, with 0 at x = 0 and sign(x) where x² is not a normal number."""
-    x2 = x * x
+    with np.errstate(over="ignore", under="ignore"):
+        x2 = x * x
     normal = (x2 >= np.finfo(np.float64).tiny) & (x2 <= np.finfo(np.float64).max)
     safe = np.where(normal, x2, 1.0)
     return np.where(normal, x / np.sqrt(safe), np.sign(x))
