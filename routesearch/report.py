@@ -324,8 +324,9 @@ def _sec_polytopes(ctx: _Ctx) -> str:
                 r["polytope"],
                 r["vertices"],
                 r["orientations"],
-                f"{r['min_arc_symbol'] or ''} ({_f(r['min_arc_deg'], 4)}°)".strip(),
-                f"{r['min_rotation_symbol'] or ''} ({_f(r['min_rotation_deg'], 4)}°)".strip(),
+                f"{r['min_arc_symbol'] or _f(r['min_arc_rad'])} ({_f(r['min_arc_deg'], 4)}°)",
+                f"{r['min_rotation_symbol'] or _f(r['min_rotation_rad'])} "
+                f"({_f(r['min_rotation_deg'], 4)}°)",
                 r["nn_degree"],
                 r["distance_levels"],
             ]
@@ -465,8 +466,8 @@ Table 1 computed, ϑᵢⱼ = arccos(λ⁽ⁱ⁾·λ⁽ʲ⁾) (paper metric), low
 
 {verdict}
 
-Taking λ(3) exactly as printed would break {len(v.mismatches_as_printed)} cells
-({as_printed_cells or "none"}), outlined in red in the left heat map.
+In the heat map below (left), the cells that λ(3) as printed would break
+({as_printed_cells or "none"}) are outlined in red.
 
 ![Table 1 heat map](figures/table1_heatmap.png)
 
@@ -1301,6 +1302,34 @@ def _findings(ctx: _Ctx) -> str:
     return "\n".join(lines) + "\n"
 
 
+_FIXED_FILES = {
+    "README.md": "this report",
+    "index.html": "this report as one self-contained HTML page (figures embedded)",
+    "report.json": "every number of the report, machine-readable",
+    "manifest.json": "the files of this build, with SHA-256 of each reproducible text file",
+    "timings.json": "measured wall times (solver, counts, sections); NOT reproducible",
+}
+
+
+def _files_section(writer: _Writer) -> str:
+    rows = [[f"`{k}`", v] for k, v in _FIXED_FILES.items()]
+    for rel in sorted(writer.written):
+        if rel in _FIXED_FILES:
+            continue
+        kind = {
+            "figures": "figure",
+            "data": "data (CSV)",
+            "routes": "route file, schema routesearch.route/1",
+        }.get(rel.split("/")[0], "")
+        rows.append([f"[`{rel}`]({rel})", kind])
+    others = [n for n in ("benchmarks.md", "benchmarks.json") if (writer.out / n).is_file()]
+    if (writer.out / "figures" / "scaling.png").is_file():
+        others.append("figures/scaling.png")
+    for rel in others:
+        rows.append([f"[`{rel}`]({rel})", "written by `make bench`, not by this build"])
+    return "## Files in this directory\n\n" + _table(["file", "what"], rows) + "\n"
+
+
 _HTML = """<!DOCTYPE html>
 <html lang="en">
 <head>
@@ -1403,6 +1432,7 @@ def _build(out: Path, stage: Path, *, fast: bool, force: bool, own: set[str], pr
     bar.close()
     findings = _findings(ctx)
     texts.insert(1, findings)
+    texts.append(_files_section(writer))
     md_text = "\n".join(t.rstrip() + "\n" for t in texts if t)
     writer.text("README.md", md_text)
     writer.text("index.html", _render_html(md_text, stage))
