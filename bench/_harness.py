@@ -109,12 +109,14 @@ def side(
     proved_optimal: bool | str | None = None,
     extrapolated: bool = False,
     note: str = "",
+    short: str | None = None,
     **extra: Any,
 ) -> dict:
     """One side of a row: what ran (``name``: a command or a function call) and how long it took.
 
     ``proved_optimal`` is True/False where optimality is at stake, a short string where the notion
-    needs qualifying, None where it does not apply (e.g. interpolation).
+    needs qualifying, None where it does not apply (e.g. interpolation). ``short`` is the label
+    used in the summary table (default: ``name``).
     """
     if timing is not None:
         median_s = timing.median
@@ -122,6 +124,7 @@ def side(
         extra.setdefault("times_s", [round(t, 6) for t in timing.times])
     return {
         "name": name,
+        "short": short or name,
         "ran": median_s is not None,
         "median_s": median_s,
         "runs": runs,
@@ -132,9 +135,9 @@ def side(
     }
 
 
-def skipped_side(name: str, reason: str) -> dict:
+def skipped_side(name: str, reason: str, *, short: str | None = None) -> dict:
     """A side that could not run; ``reason`` says why (it is printed in the report)."""
-    return side(name, note=f"could not run: {reason}", reason=reason)
+    return side(name, note=f"could not run: {reason}", reason=reason, short=short)
 
 
 def row(case: str, work: str, ours: dict, baseline: dict, *, note: str = "") -> dict:

@@ -58,6 +58,7 @@ def run(ctx) -> list[dict]:
             ours = side(
                 _ours_name(metric, start),
                 t,
+                short="enumerate --count-only",
                 proved_optimal="exact count",
                 count=exact,
                 note=f"{exact:,} optimal routes",
@@ -82,6 +83,7 @@ def run(ctx) -> list[dict]:
             base = side(
                 name,
                 t,
+                short="networkx.all_simple_paths",
                 proved_optimal="exact count (complete listing)",
                 note=f"ran to completion: {found:,} paths ({t.result['explored']:,} simple paths "
                 "explored)",
@@ -98,6 +100,7 @@ def run(ctx) -> list[dict]:
             else:
                 base = side(
                     name,
+                    short="networkx.all_simple_paths",
                     median_s=exact / rate,
                     runs=1,
                     proved_optimal="would be exact; extrapolated",

@@ -51,7 +51,9 @@ def run(ctx) -> list[dict]:
         " → as_quat, as_matrix"
     )
     tb = measure(lambda: scipy_slerp_warped(q, times, t_main), runs=runs, warmup=1)
-    base = side(base_name, tb, proved_optimal=None, samples=n_main)
+    base = side(
+        base_name, tb, proved_optimal=None, samples=n_main, short="scipy Slerp + quintic warp"
+    )
     try:
         fn = _ours(q, times)
         fn(t_main[:10])
@@ -60,7 +62,7 @@ def run(ctx) -> list[dict]:
         fn = None
     else:
         to = measure(lambda: fn(t_main), runs=runs, warmup=1)
-        ours = side(OURS_NAME, to, proved_optimal=None, samples=n_main)
+        ours = side(OURS_NAME, to, proved_optimal=None, samples=n_main, short="interpolate")
         q_ours, r_ours = to.result
         q_sc, r_sc = tb.result
         diff = float(np.max(np.abs(np.asarray(r_ours) - r_sc)))

@@ -61,6 +61,7 @@ def run(ctx) -> list[dict]:
             'write_optimal_routes(orientation_set("24-cell"), "quotient", path=..., fmt="jsonl")'
             "  (routesearch enumerate --polytope 24-cell -o routes.jsonl)",
             t,
+            short="enumerate -o routes.jsonl",
             proved_optimal="exact (every optimal route, by the subset programme)",
             note=(
                 f"{res.written:,} routes, {size / 1e6:.0f} MB"
@@ -82,9 +83,10 @@ def run(ctx) -> list[dict]:
 
     rows = []
     h = smallest_level_subgraph("24-cell", "quotient")
-    for key, name, fn in (
+    for key, short, name, fn in (
         (
             "networkx",
+            "networkx.all_simple_paths",
             "networkx.all_simple_paths on the smallest-level subgraph, 12-node paths → .jsonl",
             lambda sink: nx_hamiltonian_paths(
                 h, deadline=time.perf_counter() + base_limit, sink=sink
@@ -92,6 +94,7 @@ def run(ctx) -> list[dict]:
         ),
         (
             "cpsat",
+            "CP-SAT enumerate_all_solutions",
             "CP-SAT add_circuit + enumerate_all_solutions (num_workers=1), each solution → .jsonl",
             lambda sink: cpsat_enumerate_paths(h, time_limit=base_limit, sink=sink),
         ),
@@ -108,6 +111,7 @@ def run(ctx) -> list[dict]:
         if r["completed"]:
             base = side(
                 name,
+                short=short,
                 median_s=r["seconds"],
                 runs=1,
                 proved_optimal="exact (complete)",
@@ -115,11 +119,14 @@ def run(ctx) -> list[dict]:
             )
         elif total is None:
             base = skipped_side(
-                name, f"no full count to extrapolate to ({r['found']:,} in {r['seconds']:.1f} s)"
+                name,
+                short=short,
+                reason=f"no full count to extrapolate to ({r['found']:,} in {r['seconds']:.1f} s)",
             )
         else:
             base = side(
                 name,
+                short=short,
                 median_s=target / rate,
                 runs=1,
                 proved_optimal="would be exact; extrapolated",

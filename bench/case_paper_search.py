@@ -95,6 +95,7 @@ def run(ctx) -> list[dict]:
     np_name = "numpy brute force over all 11! orderings (110 vectorised chunks of 9!)"
     np_side = side(
         np_name,
+        short="numpy brute force, all 11! orderings",
         median_s=t_np.median * scale,
         runs=t_np.runs,
         proved_optimal="yes (exhaustive)" if full else "n/a (partial run)",
@@ -114,6 +115,7 @@ def run(ctx) -> list[dict]:
     py_scale = N_ORDERINGS / limit
     py_side = side(
         "plain Python: for p in itertools.permutations(range(1, 12)) with list lookups",
+        short="plain-Python brute force (itertools)",
         median_s=t_py.median * py_scale,
         runs=t_py.runs,
         proved_optimal="would be exhaustive; extrapolated",
@@ -149,6 +151,7 @@ def run(ctx) -> list[dict]:
             'shortest_route("24-cell", metric="paper", start=1)  '
             "(routesearch solve --polytope 24-cell --metric paper --start 1)",
             t,
+            short="solve",
             proved_optimal=_proved(res),
             note=f"length {_length(res) / np.pi:.6g}π; proof: {_proof(res)}",
         )
@@ -174,6 +177,7 @@ def run(ctx) -> list[dict]:
             'count_optimal_routes(orientation_set("24-cell"), metric="paper", start=1)  '
             "(routesearch enumerate --polytope 24-cell --metric paper --start 1 --count-only)",
             t,
+            short="enumerate --count-only",
             proved_optimal="exact count",
             note=f"{cnt} optimal routes from λ(1)",
             count=cnt,

@@ -55,6 +55,7 @@ def run(ctx) -> list[dict]:
         "routesearch_s": [],
         "cpsat_complete_s": [],
         "routing_s": [],
+        "cpsat_proved": [],
     }
     shortest_route("16-cell")  # import OR-Tools once, outside any timing
     for p in polytopes:
@@ -65,6 +66,7 @@ def run(ctx) -> list[dict]:
         ours = side(
             f'shortest_route("{p}")  (routesearch solve --polytope {p})',
             t,
+            short="solve",
             proved_optimal=res.status == "OPTIMAL",
             note=f"{res.status}, length {res.length:.6f} rad; proof: {res.proof}",
             length=res.length,
@@ -80,6 +82,7 @@ def run(ctx) -> list[dict]:
         cp = side(
             f'solve_complete_cpsat("{p}", time_limit={limit}, workers=1)',
             tc,
+            short=f"CP-SAT complete graph ({limit} s limit)",
             proved_optimal=bool(b.proved),
             note=(
                 f"CP-SAT {b.status} within {limit} s; {_quality(b.length, res.length)}"
@@ -100,6 +103,7 @@ def run(ctx) -> list[dict]:
         rt = side(
             f'solve_routing_heuristic("{p}", time_limit={rlimit})',
             tr,
+            short=f"OR-Tools routing GLS ({rlimit} s limit)",
             proved_optimal=False,
             note=f"heuristic (guided local search runs to its {rlimit} s limit by design); "
             + _quality(br.length, res.length),
@@ -112,6 +116,7 @@ def run(ctx) -> list[dict]:
         sc["routesearch_s"].append(t.median)
         sc["cpsat_complete_s"].append(tc.median)
         sc["routing_s"].append(tr.median)
+        sc["cpsat_proved"].append(bool(b.proved))
         ctx.log(f"  solve {p}: ours {t.median:.3g} s, cp-sat {tc.median:.3g} s ({b.status})")
     ctx.scaling["solve"] = sc
     return rows

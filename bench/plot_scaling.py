@@ -21,6 +21,7 @@ def plot_scaling(scaling: dict, path: str | Path) -> Path:
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
+    import matplotlib.ticker
 
     from routesearch.outputs import atomic_output
 
@@ -34,8 +35,19 @@ def plot_scaling(scaling: dict, path: str | Path) -> Path:
         ax, x, s.get("cpsat_complete_s", []), "CP-SAT complete graph (time-limited)", linestyle="--"
     )
     drew |= _line(ax, x, s.get("routing_s", []), "OR-Tools routing (heuristic)", linestyle=":")
+    for xi, yi, ok in zip(
+        x, s.get("cpsat_complete_s", []), s.get("cpsat_proved", []), strict=False
+    ):
+        if not ok:
+            ax.annotate(
+                "time limit,\nno proof",
+                (xi, yi),
+                textcoords="offset points",
+                xytext=(-58, -22),
+                fontsize=8,
+            )
     ax.set_title("Shortest route, quotient metric, free ends")
-    ax.set_xlabel("orientations (16-cell … 120-cell)")
+    ax.set_xlabel("orientations (16-cell, tesseract, 24-cell, 600-cell, 120-cell)")
     ax.set_ylabel("wall time [s]")
 
     ax2 = axes[1]
@@ -47,8 +59,8 @@ def plot_scaling(scaling: dict, path: str | Path) -> Path:
         "routesearch write_optimal_routes (--limit N)",
     )
     for key, label, style in (
-        ("networkx", "networkx.all_simple_paths (rate, same file format)", "--"),
-        ("cpsat", "CP-SAT enumerate_all_solutions (rate)", ":"),
+        ("networkx", "networkx.all_simple_paths (checkpoints of its timed run)", "--"),
+        ("cpsat", "CP-SAT enumerate_all_solutions (checkpoints)", ":"),
     ):
         b = s2.get(key)
         if b:
@@ -86,6 +98,10 @@ def plot_scaling(scaling: dict, path: str | Path) -> Path:
                 transform=a.transAxes,
             )
         a.grid(True, which="both", alpha=0.3)
+    if drew and x:
+        # set after set_xscale, which would reset them: one tick per polytope
+        ax.set_xticks(x, [str(n) for n in x])
+        ax.xaxis.set_minor_locator(matplotlib.ticker.NullLocator())
     fig.suptitle("How the cost grows (medians on this machine; dashed lines are baselines)")
     with atomic_output(path, "wb", force=True) as fh:
         fig.savefig(fh, format="png", dpi=110)
