@@ -408,6 +408,81 @@ def _fmt(x: float) -> str:
     return f"{s} = {x:.9f}" if s else f"{x:.9f}"
 
 
+_DEGREE_WHY = (
+    "degree bound: an orientation inside a route has two steps and an end has one, so twice the "
+    "length is at least the sum over orientations of their shortest one or two steps"
+)
+
+
+def _two_smallest(a: np.ndarray):
+    d = a.astype(np.float64, copy=True)
+    np.fill_diagonal(d, np.inf)
+    idx = np.argsort(d, axis=1, kind="stable")[:, :2]
+    rows = np.arange(len(d))
+    return d[rows, idx[:, 0]], d[rows, idx[:, 1]], idx[:, 0]
+
+
+def _end_slots(s, e, closed) -> tuple[list[int], int]:
+    """Orientations that must be ends, and how many more ends the route has."""
+    if closed:
+        return [], 0
+    fixed = [x for x in (s, e) if x is not None]
+    return fixed, 2 - len(fixed)
+
+
+def _degree_bound(a: np.ndarray, s, e, closed) -> float:
+    """Lower bound on every route: half the sum of each orientation's one or two shortest steps.
+
+    Examples
+    --------
+    >>> a = np.array([[0, 1, 2], [1, 0, 1], [2, 1, 0]], dtype=float)
+    >>> float(_degree_bound(a, None, None, False)), float(_degree_bound(a, None, None, True))
+    (2.0, 4.0)
+    """
+    m1, m2, _ = _two_smallest(a)
+    total = float((m1 + m2).sum())
+    fixed, need = _end_slots(s, e, closed)
+    if not closed:
+        pool = np.ones(len(a), dtype=bool)
+        pool[fixed] = False
+        # an end keeps only its shortest step: it saves at most its second-shortest
+        total -= float(m2[fixed].sum() + np.sort(m2[pool])[::-1][:need].sum())
+    return 0.5 * total
+
+
+def _degree_edge_bounds(a: np.ndarray, s, e, closed) -> np.ndarray:
+    """``b[u, v]``: the degree bound for routes that take the step u - v (shape (n, n)).
+
+    The step counts at both of its orientations; each of them has at most one other step, of
+    at least its shortest step to any third orientation.
+    """
+    n = len(a)
+    m1, m2, arg1 = _two_smallest(a)
+    base = m1 + m2
+    idx = np.arange(n)
+    other = np.where(arg1[:, None] == idx[None, :], m2[:, None], m1[:, None])  # [u, v]: u's
+    other_t = other.T  # [u, v]: v's shortest step to an orientation other than u
+    g = base.sum() - base[:, None] - base[None, :] + 2.0 * a + other + other_t
+    fixed, need = _end_slots(s, e, closed)
+    if closed:
+        return 0.5 * g
+    u, v = idx[:, None], idx[None, :]
+    red = np.zeros((n, n))
+    for f in fixed:
+        red += np.where(u == f, other, np.where(v == f, other_t, m2[f]))
+    if need:
+        pool = np.ones(n, dtype=bool)
+        pool[fixed] = False
+        pidx = np.flatnonzero(pool)
+        top = pidx[np.argsort(-m2[pidx], kind="stable")][: need + 2]
+        cand = [np.where((u == i) | (v == i), -np.inf, m2[i]) for i in top]
+        cand.append(np.where(pool[:, None], other, -np.inf))
+        cand.append(np.where(pool[None, :], other_t, -np.inf))
+        c = np.sort(np.stack(np.broadcast_arrays(*cand), axis=-1), axis=-1)[..., ::-1]
+        red += c[..., :need].sum(axis=-1)
+    return 0.5 * (g - red)
+
+
 # ----------------------------------------------------------------------------- main solver
 def shortest_route(
     points,
@@ -492,7 +567,9 @@ def shortest_route(
         lev = level[cur, nxt] if n > 1 else np.empty(0, dtype=np.int64)
         lb = float(lb)
         if status == "OPTIMAL":
-            lb = length  # proved equal within LENGTH_TOL; report no float noise as a gap
+            lb = min(lb, length)
+            if length - lb < 1e-12:
+                lb = length  # equal up to float summation order; report no noise as a gap
         return SolveResult(
             labels=[int(i) + 1 for i in order],
             quaternions=q[o].copy(),
@@ -541,16 +618,30 @@ def shortest_route(
     v0 = float(values[0])
     cost_of_level = np.round(values * SCALE).astype(np.int64)
     cost = np.where(level >= 0, cost_of_level[np.maximum(level, 0)], 0)
+    off = ~np.eye(n, dtype=bool)
+    admissible = off & (level <= top)
+    # edge_lb[i, j]: proved lower bound on every route that takes the step i -> j.
+    edge_lb = np.maximum(_degree_edge_bounds(a, s, e, closed), (k - 1) * v0 + a)
+    edge_lb[~off] = np.inf
+    lb, lb_why = k * v0, [f"every route has {k} steps of at least the minimum distance {_fmt(v0)}"]
+    deg_lb = _degree_bound(a, s, e, closed)
+    if deg_lb > lb + LENGTH_TOL:
+        lb, lb_why = deg_lb, [_DEGREE_WHY + f": length >= {deg_lb:.9f}"]
 
-    def outside_lb(j: int) -> float:
-        """Lower bound on every route that uses a step of level > j."""
-        return math.inf if j >= top else (k - 1) * v0 + float(values[j + 1])
+    def arcs_upto(j: int) -> np.ndarray:
+        return off & (level <= j)
 
-    def cap_level(length: float) -> int:
-        """Highest level a route shorter than ``length`` can use (a step of level l forces
-        the length up to (k - 1) v0 + v_l)."""
-        j = int(np.searchsorted(values, length - (k - 1) * v0 - LENGTH_TOL, side="left")) - 1
-        return min(max(j, 0), top)
+    def outside(mask: np.ndarray) -> tuple[float, str]:
+        """Lower bound on every route that takes an admissible step outside ``mask``."""
+        rest = admissible & ~mask
+        if not rest.any():
+            return math.inf, ""
+        m = float(edge_lb[rest].min())
+        return m, (
+            f"every route with a step outside that subgraph has length >= {m:.9f} "
+            "(bound per step: the step plus each orientation's shortest other steps, "
+            "or (k-1)·v0 + the step)"
+        )
 
     deadline = t0 + tl
     best: list[int] | None = None
@@ -558,29 +649,25 @@ def shortest_route(
     if max_step is None:
         best = _greedy(a, s, e, closed)
         best_len = _route_len(best, a, closed)
-    lb = k * v0  # every route has k steps of at least v0
-    lb_why = [f"every route has {k} steps of at least the minimum distance {_fmt(v0)}"]
-    proof = None
 
-    # First level at which the subgraph can hold a route at all.
-    def arcs_upto(j: int) -> np.ndarray:
-        return (level >= 0) & (level <= j)
-
+    # Phase 1: the lowest distance levels that can hold a route at all.
     j = 0
     while j < top and not _plausible(arcs_upto(j), s, e, closed):
         j += 1
     if j > 0:
         log.append(f"levels 0..{j - 1} fail the degree/connectivity conditions")
-        lb_new = outside_lb(j - 1)
-        if lb_new > lb:
-            lb = lb_new
-            lb_why = [
-                f"the steps of levels 0..{j - 1} do not connect every orientation into a route "
-                f"(degree/connectivity), so every route has a step of at least "
-                f"{_fmt(float(values[j]))}: length >= (k-1)·v0 + v_{j} = {lb:.9f}"
-            ]
+        m, _ = outside(arcs_upto(j - 1))
+        if m > lb:
+            lb, lb_why = (
+                m,
+                [
+                    f"the steps of levels 0..{j - 1} (<= {_fmt(float(values[j - 1]))}) cannot "
+                    "form a route (degree/connectivity), so every route takes a longer step: "
+                    f"length >= {m:.9f}"
+                ],
+            )
+    phase = 1
     levels_used = j + 1
-    status = "FEASIBLE"
     stop_reason = "time limit"
     while True:
         if best is not None and best_len <= lb + LENGTH_TOL:
@@ -589,11 +676,21 @@ def shortest_route(
         if remaining <= 0:
             log.append("time limit reached")
             break
-        allowed = arcs_upto(j)
-        one_level = j == 0
+        if phase == 1:
+            mask = arcs_upto(j)
+            where = f"steps of levels 0..{j} (<= {_fmt(float(values[j]))})"
+        else:
+            # Phase 2: only steps that can lie on a route shorter than the incumbent.
+            mask = admissible & (edge_lb < best_len - LENGTH_TOL)
+            where = (
+                f"{int(mask.sum())} steps that can lie on a route shorter than "
+                f"{best_len:.9f} (all others have a per-step lower bound >= it)"
+            )
+        lv = np.unique(level[mask])
+        levels_used = int(lv.max()) + 1 if lv.size else 0
         sub = _solve_sub(
-            allowed,
-            None if one_level else cost,
+            mask,
+            None if lv.size <= 1 else cost,
             s,
             e,
             closed,
@@ -602,70 +699,79 @@ def shortest_route(
             seed=seed,
             workers=workers,
         )
-        levels_used = j + 1
-        log.append(f"levels 0..{j}: CP-SAT {sub.status}")
+        log.append(f"phase {phase}, {where}: CP-SAT {sub.status}")
         if sub.status == "INFEASIBLE":
-            lb_new = outside_lb(j)
-            if lb_new == math.inf:
+            m, _ = outside(mask)
+            if m == math.inf:
                 raise InfeasibleRouteError(
                     f"no {'closed tour' if closed else 'route'} through all {n} orientations "
                     f"meets the constraints with steps of at most {_fmt(float(values[top]))} "
                     "(CP-SAT proved it infeasible)"
                 )
-            if lb_new > lb:
-                lb = lb_new
-                lb_why = [
-                    f"CP-SAT proved that steps of levels 0..{j} (<= {_fmt(float(values[j]))}) "
-                    "admit no route (INFEASIBLE), so every route has a step of at least "
-                    f"{_fmt(float(values[j + 1]))}: length >= (k-1)·v0 + v_{j + 1} = {lb:.9f}"
-                ]
-            # Widen: at least one level, and at least half as many arcs again.
-            target = 1.5 * allowed.sum()
+            if m > lb:
+                lb, lb_why = (
+                    m,
+                    [
+                        f"CP-SAT proved that the {where} admit no route (INFEASIBLE), so every "
+                        f"route takes another step: length >= {m:.9f}"
+                    ],
+                )
+            if phase == 2:
+                break
+            # Widen: at least one level, and at least half as many steps again, but never past
+            # the steps that can still improve on the incumbent.
+            target = 1.5 * mask.sum()
             new_j = j + 1
             while new_j < top and np.count_nonzero(arcs_upto(new_j)) < target:
                 new_j += 1
             if best is not None:
-                # Steps above cap_level(best_len) cannot occur in a route beating the incumbent.
-                new_j = max(min(new_j, cap_level(best_len)), j + 1)
+                useful = admissible & (edge_lb < best_len - LENGTH_TOL)
+                if useful.any():
+                    new_j = max(min(new_j, int(level[useful].max())), j + 1)
             j = min(new_j, top)
             continue
         if sub.status == "UNKNOWN":
             log.append("time limit reached before CP-SAT found a route on the subgraph")
             break
         sub_len = _route_len(sub.order, a, closed)
-        if sub_len < best_len - LENGTH_TOL or best is None:
+        if best is None or sub_len < best_len - LENGTH_TOL:
             best, best_len = sub.order, sub_len
-        if one_level:
-            # All steps at level 0 in the subgraph: the certificate holds.
-            break
-        # Lower bound on routes inside the subgraph, in real arithmetic.
-        inside, inside_why = _inside_bound(
-            sub, allowed, cost, cost_of_level, values, j, k, s, e, closed, a, seed, deadline
-        )
-        if inside.order is not None:
-            ol = _route_len(inside.order, a, closed)
-            if ol < best_len - LENGTH_TOL:
-                best, best_len = inside.order, ol
-        out = outside_lb(j)
-        lb_new = min(inside.value, out)
-        if lb_new > lb:
-            lb = lb_new
-            lb_why = [inside_why]
-            if out < math.inf:
-                lb_why.append(
-                    f"every route with a step longer than {_fmt(float(values[j]))} has length "
-                    f">= (k-1)·v0 + v_{j + 1} = {out:.9f}"
-                )
+        if lv.size <= 1:
+            # One distance level: every route of the subgraph has the same length.
+            inside = _Inside(sub_len, True)
+            inside_why = f"every route on the {where} has all {k} steps equal"
+        else:
+            inside, inside_why = _inside_bound(
+                sub,
+                mask,
+                cost,
+                cost_of_level,
+                values,
+                lv,
+                k,
+                s,
+                e,
+                closed,
+                a,
+                seed,
+                workers,
+                deadline,
+                where,
+            )
+            if inside.order is not None:
+                ol = _route_len(inside.order, a, closed)
+                if ol < best_len - LENGTH_TOL:
+                    best, best_len = inside.order, ol
+        out, out_why = outside(mask)
+        if min(inside.value, out) > lb:
+            lb = min(inside.value, out)
+            lb_why = [inside_why] + ([out_why] if out < math.inf else [])
         if sub.status != "OPTIMAL" or not inside.exact:
             stop_reason = "time limit" if sub.status != "OPTIMAL" else inside_why
             break
-        if best_len <= lb + LENGTH_TOL:
+        if phase == 2:
             break
-        # A shorter route must use a step of level in (j, cap]: solve once more with them.
-        new_j = cap_level(best_len)
-        if new_j <= j:
-            break  # cannot happen with exact bounds; kept so the loop always ends
-        j = new_j
+        phase = 2
 
     if best is None:
         raise InfeasibleRouteError(
@@ -683,6 +789,7 @@ def shortest_route(
         else:
             proof = "; ".join(lb_why)
     else:
+        status = "FEASIBLE"
         proof = f"not proved optimal ({stop_reason}); lower bound: " + "; ".join(lb_why)
     order = best
     if closed and s is not None:
@@ -698,28 +805,44 @@ class _Inside:
     order: list[int] | None = None  # a shorter route found by the window enumeration
 
 
-def _inside_bound(sub, allowed, cost, cost_of_level, values, j, k, s, e, closed, a, seed, deadline):
-    """Exact real lower bound on the routes of the subgraph of levels 0..j."""
-    c_int = cost_of_level[: j + 1]
-    v = values[: j + 1]
+def _inside_bound(
+    sub,
+    allowed,
+    cost,
+    cost_of_level,
+    values,
+    lv,
+    k,
+    s,
+    e,
+    closed,
+    a,
+    seed,
+    workers,
+    deadline,
+    where,
+):
+    """Exact real lower bound on the routes of the subgraph ``allowed`` (levels ``lv``)."""
+    c_int = cost_of_level[lv]
+    v = values[lv]
     # Every route costs at least the proved integer bound; round up (costs are integers).
     c_lb = int(math.ceil(sub.bound - 1e-6)) if sub.bound is not None else 0
     err = float(np.max(np.abs(c_int - SCALE * v)))  # <= 0.5 per step
     rounding_lb = (c_lb - k * err) / SCALE
     sub_len = _route_len(sub.order, a, closed)
     scaled = (
-        f"CP-SAT {sub.status} on steps of levels 0..{j} (<= {_fmt(float(values[j]))}) with "
-        f"integer costs round({SCALE}·angle): objective {sub.objective}, bound {c_lb}"
+        f"CP-SAT {sub.status} on the {where}, with integer costs round({SCALE}·angle): "
+        f"objective {sub.objective}, bound {c_lb}"
     )
     if sub.status != "OPTIMAL":
         return _Inside(rounding_lb, False), f"{scaled}; real bound (bound - k/2)/S"
     best_lb, why = rounding_lb, f"{scaled}; real bound (bound - k/2)/S = {rounding_lb:.9f}"
-    nvec = comb(k + j, j)
+    nvec = comb(k + len(lv) - 1, len(lv) - 1)
     if nvec <= MAX_COUNT_VECTORS:
         # A route's length and integer cost depend only on how many steps it has at each level;
         # every route of the subgraph costs >= c_lb, so it is at least as long as the shortest
         # level-count vector of integer cost >= c_lb.
-        counts = _compositions(k, j + 1)
+        counts = _compositions(k, len(lv))
         ok = counts @ c_int >= c_lb
         m = float((counts[ok] @ v).min()) if ok.any() else math.inf
         why = (
@@ -729,23 +852,55 @@ def _inside_bound(sub, allowed, cost, cost_of_level, values, j, k, s, e, closed,
         if m >= sub_len - LENGTH_TOL:
             return _Inside(m, True), why
         best_lb = max(best_lb, m)
-    # Enumerate every route whose integer cost could hide a shorter real length.
+    # Enumerate every route whose integer cost could hide a shorter real length (exact), with
+    # a small share of the time: it is quick when the window holds few routes.
     cap = int(math.floor(SCALE * sub_len + k * err + 1e-6))
     remaining = deadline - time.perf_counter()
     orders = None
     if remaining > 0:
-        orders = _window_routes(allowed, cost, s, e, closed, cap, time_limit=remaining, seed=seed)
-    if orders is None:
-        return _Inside(best_lb, False), (
-            f"{why}; the rounding window (integer cost <= {cap}) held too many routes to "
-            "check in the time left"
+        orders = _window_routes(
+            allowed, cost, s, e, closed, cap, time_limit=min(0.25 * remaining, 5.0), seed=seed
         )
-    lens = [_route_len(o, a, closed) for o in orders]
-    i = int(np.argmin(lens))
-    return _Inside(lens[i], True, orders[i]), (
-        f"{scaled} (== objective); exact in real lengths because all {len(orders)} routes of "
-        f"integer cost <= {cap} (which includes every route shorter than {sub_len:.9f}) were "
-        f"enumerated and compared in real arithmetic, the shortest being {lens[i]:.9f}"
+    if orders is not None:
+        lens = [_route_len(o, a, closed) for o in orders]
+        i = int(np.argmin(lens))
+        return _Inside(lens[i], True, orders[i]), (
+            f"{scaled} (== objective); exact in real lengths because all {len(orders)} routes "
+            f"of integer cost <= {cap} (which includes every route shorter than {sub_len:.9f}) "
+            f"were enumerated and compared in real arithmetic, the shortest being {lens[i]:.9f}"
+        )
+    # Too many routes in the window: solve again with integer costs so fine that rounding moves
+    # a route's length by less than the tolerance at which route lengths are compared.
+    fine_scale = int(math.ceil(4 * k / LENGTH_TOL))
+    fine = np.round(a * fine_scale).astype(np.int64)
+    remaining = deadline - time.perf_counter()
+    if remaining > 0:
+        sub_f = _solve_sub(
+            allowed,
+            fine,
+            s,
+            e,
+            closed,
+            hint=sub.order,
+            time_limit=remaining,
+            seed=seed,
+            workers=workers,
+        )
+        if sub_f.status == "OPTIMAL":
+            err_f = float(np.max(np.abs(fine[allowed] - fine_scale * a[allowed])))
+            lb_f = (math.ceil(sub_f.bound - 1e-6) - k * err_f) / fine_scale
+            len_f = _route_len(sub_f.order, a, closed)
+            return _Inside(lb_f, len_f <= lb_f + LENGTH_TOL, sub_f.order), (
+                f"{scaled}; re-solved on the same steps with integer costs "
+                f"round({fine_scale}·angle): CP-SAT OPTIMAL, objective {sub_f.objective} == "
+                f"bound, so every route has length >= (bound - k/2)/S = {lb_f:.12f}, within "
+                f"{len_f - lb_f:.1e} rad of the route found (route lengths are compared to "
+                f"{LENGTH_TOL:g} rad)"
+            )
+        best_lb = max(best_lb, (sub_f.bound or 0.0) / fine_scale - k * 0.5 / fine_scale)
+    return _Inside(best_lb, False), (
+        f"{why}; the rounding window (integer cost <= {cap}) held too many routes to check, "
+        "and the finer re-solve did not finish in the time left"
     )
 
 

@@ -354,3 +354,66 @@ def test_route_file_round_trip(tmp_path):
     assert back.labels == r.labels and back.closed and back.status == "OPTIMAL"
     v = validate_route(back)
     assert v["ok"] and v["length"] == pytest.approx(r.length, abs=1e-12)
+
+
+def test_fine_rescale_fallback_is_exact(monkeypatch):
+    """No window enumeration allowed: the finer re-solve must still give the true optimum."""
+    monkeypatch.setattr(solve_mod, "SCALE", 7)
+    monkeypatch.setattr(solve_mod, "MAX_WINDOW_ROUTES", 0)
+    seen = False
+    for seed in range(6):
+        q = random_quaternions(6, 200 + seed)
+        r = shortest_route(q, "paper", time_limit=20)
+        assert r.status == "OPTIMAL", r.proof
+        assert r.length == pytest.approx(brute_force(angle_matrix(q, "paper")), abs=1e-9)
+        assert r.length - r.lower_bound <= solve_mod.LENGTH_TOL
+        seen |= "re-solved" in r.proof
+    assert seen
+
+
+@settings(max_examples=60, deadline=None)
+@given(
+    n=st.integers(3, 6),
+    seed=st.integers(0, 10**6),
+    closed=st.booleans(),
+    start=st.sampled_from([None, 0, 2]),
+    end=st.sampled_from([None, 1]),
+)
+def test_degree_bounds_are_lower_bounds(n, seed, closed, start, end):
+    """Per-step bounds never exceed the shortest route through that step (brute force)."""
+    if closed:
+        end = None
+    if start is not None and start == end:
+        end = None
+    a = angle_matrix(random_quaternions(n, seed), "paper")
+    per_step = solve_mod._degree_edge_bounds(a, start, end, closed)
+    best = np.full((n, n), np.inf)
+    shortest = np.inf
+    for p in itertools.permutations(range(n)):
+        if (start is not None and not closed and p[0] != start) or (
+            end is not None and p[-1] != end
+        ):
+            continue
+        arcs = list(zip(p, p[1:] + ((p[0],) if closed else ()), strict=False))
+        length = sum(a[x, y] for x, y in arcs)
+        shortest = min(shortest, length)
+        for x, y in arcs:
+            best[x, y] = best[y, x] = min(best[x, y], length)
+    off = ~np.eye(n, dtype=bool)
+    assert np.all(per_step[off] <= best[off] + 1e-12)
+    assert solve_mod._degree_bound(a, start, end, closed) <= shortest + 1e-12
+
+
+@pytest.mark.parametrize("metric", ["quotient", "paper"])
+def test_tesseract_every_start_end_pair(metric):
+    """The level-0 graph of the tesseract is bipartite: same-side ends need a longer step,
+    proved by CP-SAT INFEASIBLE on level 0; every pair agrees with Held-Karp."""
+    s = orientation_set("tesseract")
+    a = angle_matrix(s.quaternions, metric)
+    proofs = set()
+    for i, j in itertools.permutations(range(1, 9), 2):
+        r = shortest_route(s, metric, start=i, end=j)
+        assert r.status == "OPTIMAL"
+        assert r.length == pytest.approx(held_karp(a, start=i - 1, end=j - 1), abs=1e-9)
+        proofs.add(r.proof.split(" ")[0])
+    assert proofs == {"certificate:", "CP-SAT"}
