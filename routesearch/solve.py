@@ -186,6 +186,15 @@ def _as_orientation_set(points) -> OrientationSet:
     return OrientationSet("custom set", q, "user-supplied quaternions")
 
 
+def _builtin_name(oset: OrientationSet) -> str | None:
+    """The polytope name if ``oset`` is exactly a built-in set (not a file named like one)."""
+    if oset.name not in POLYTOPES:
+        return None
+    ref = orientation_set(oset.name).quaternions
+    same = ref.shape == oset.quaternions.shape and np.allclose(ref, oset.quaternions, atol=1e-12)
+    return oset.name if same else None
+
+
 def _check_options(time_limit, workers) -> tuple[float, int]:
     try:
         tl = float(time_limit)
@@ -355,7 +364,7 @@ def _route_len(order, a, closed) -> float:
 def _greedy(a, start, end, closed) -> list[int]:
     """Nearest-neighbour route (an upper bound and the fallback answer)."""
     n = a.shape[0]
-    node = 0 if start is None else start
+    node = start if start is not None else (1 if end == 0 else 0)
     free = np.ones(n, dtype=bool)
     free[node] = False
     if end is not None and n > 1:
@@ -554,11 +563,13 @@ def shortest_route(
     n = len(q)
     a = angle_matrix(q, metric)
     values, level = distance_levels(a)
-    polytope = oset.name if oset.name in POLYTOPES else None
+    polytope = _builtin_name(oset)
     k = n if closed else n - 1
     log: list[str] = []
 
     def result(order, status, lb, proof, levels_used) -> SolveResult:
+        # every answer visits each orientation exactly once (an internal invariant)
+        assert sorted(order) == list(range(n)), order
         length = _route_len(order, a, closed) if len(order) > 1 else 0.0
         o = np.asarray(order)
         nxt = np.roll(o, -1) if closed else o[1:]

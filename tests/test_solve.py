@@ -31,6 +31,7 @@ VARIANTS = [
     {"start": 1},
     {"start": 1, "end": 2},
     {"start": 2, "end": 1},
+    {"end": 1},
     {"closed": True},
     {"closed": True, "start": 3},
 ]
@@ -417,3 +418,14 @@ def test_tesseract_every_start_end_pair(metric):
         assert r.length == pytest.approx(held_karp(a, start=i - 1, end=j - 1), abs=1e-9)
         proofs.add(r.proof.split(" ")[0])
     assert proofs == {"certificate:", "CP-SAT"}
+
+
+def test_cli_solve_own_quaternions(tmp_path, capsys):
+    q = random_quaternions(6, 5)
+    f = tmp_path / "24-cell.csv"  # named like a polytope, but not one
+    f.write_text("w,x,y,z\n" + "\n".join(",".join(f"{c:.17g}" for c in row) for row in q))
+    assert main(["solve", "--quaternions", str(f), "--closed", "--json"]) == 0
+    d = json.loads(capsys.readouterr().out)
+    assert d["polytope"] is None and d["status"] == "OPTIMAL" and d["closed"]
+    a = angle_matrix(q, "quotient")
+    assert d["length"] == pytest.approx(brute_force(a, closed=True), abs=1e-9)
