@@ -867,8 +867,118 @@ order, lexicographic order; `routesearch.enumeration.write_optimal_routes`). The
 """
 
 
+#: Seed and sample budgets of the estimates (fixed, so the estimates are reproducible).
+ESTIMATE_SEED = 2024
+ESTIMATE_SAMPLES_CHECK = 20_000
+ESTIMATE_SAMPLES_LARGE = {"600-cell": 20_000, "120-cell": 2_000}
+ESTIMATE_SAMPLES_FAST = 2_000
+
+
 def _estimates(ctx: _Ctx, est) -> str:
-    return ""
+    ctx.data["estimates"] = []
+    ctx.timings["estimate_s"] = {}
+    exact = {
+        (c["polytope"], c["metric"], c.get("start"), c.get("closed", False)): c["count"]
+        for c in ctx.data.get("counts", [])
+    }
+
+    def one(p, metric, samples, **kw):
+        r = est.estimate_route_count(
+            orientation_set(p), metric, samples=samples, seed=ESTIMATE_SEED, **kw
+        )
+        d = r.to_dict()
+        variant = "start 1" if kw.get("start") else "free ends"
+        ctx.timings["estimate_s"][f"{p}/{metric}/{variant}"] = d.pop("seconds", None)
+        key = (p, metric, kw.get("start"), kw.get("closed", False))
+        d["exact_count"] = exact.get(key)
+        ctx.data["estimates"].append({"polytope": p, **d})
+        return r, d["exact_count"]
+
+    def fmt_row(p, metric, kw, r, ex):
+        # A zero-variance estimate (every probe the same weight) is exact up to rounding.
+        tol = 1e-9 * max(1.0, abs(r.estimate))
+        ok = ex is not None and r.ci_low - tol <= ex <= r.ci_high + tol
+        inside = "" if ex is None else ("yes" if ok else "**NO**")
+        return [
+            p,
+            metric,
+            "λ(1) / label 1" if kw.get("start") else "free ends",
+            _int(r.samples),
+            f"{_int(r.successes)} ({_f(100 * r.success_rate, 1)}%)",
+            _sci(r.estimate),
+            f"{_sci(r.ci_low)} .. {_sci(r.ci_high)}",
+            _f(r.ess, 0),
+            "" if ex is None else _int(ex),
+            inside,
+        ]
+
+    header = [
+        "polytope",
+        "metric",
+        "start",
+        "probes",
+        "completed",
+        "estimate",
+        f"{_f(100 * 0.95, 0)}% CI",
+        "effective sample size",
+        "exact count",
+        "exact inside CI?",
+    ]
+    check_rows = []
+    checks = [
+        ("tesseract", "quotient", {}),
+        ("24-cell", "quotient", {}),
+        ("24-cell", "quotient", {"start": 1}),
+        ("24-cell", "paper", {"start": 1}),
+    ]
+    for p, metric, kw in checks:
+        r, ex = one(p, metric, ESTIMATE_SAMPLES_CHECK, **kw)
+        check_rows.append(fmt_row(p, metric, kw, r, ex))
+    large_rows = []
+    summaries = []
+    large = [("600-cell", {}), ("600-cell", {"start": 1})]
+    if not ctx.fast:
+        large.append(("120-cell", {}))
+    for p, kw in large:
+        n = ESTIMATE_SAMPLES_FAST if ctx.fast else ESTIMATE_SAMPLES_LARGE[p]
+        r, ex = one(p, "quotient", n, **kw)
+        large_rows.append(fmt_row(p, "quotient", kw, r, ex))
+        summaries.append(f"- {r.summary()}")
+    solved = {e["polytope"]: e for e in ctx.data.get("routes", []) if e["metric"] == "quotient"}
+    exist = []
+    zero = {e["polytope"] for e in ctx.data["estimates"] if not e["exists"]}
+    for p in sorted(zero):
+        e = solved.get(p)
+        if e is not None and len(e["steps"]) == 1:
+            (sym,) = e["steps"]
+            exist.append(
+                f"The solver's {p} route (section 5) uses only smallest steps ({sym}), so routes "
+                f"with every step at the smallest distance exist for the {p}: an estimate of 0 "
+                "means only that the probes failed, not that there are none."
+            )
+    note = "" if not ctx.fast else "\n*Fast build: small sample budgets, no 120-cell.*\n"
+    return f"""### Estimates where counting cannot reach
+
+`routesearch.estimate.estimate_route_count`: sequential importance sampling (Knuth's estimator
+with dead-end pruning and a degree proposal), seed {ESTIMATE_SEED}. It estimates the number of
+directed routes whose every step has the smallest distance (the optimal routes whenever one
+exists). First checked against the exact counts above:
+
+{_table(header, check_rows)}
+
+Then on the polytopes too large for the dynamic programme:
+
+{_table(header, large_rows)}
+
+{chr(10).join(summaries)}
+
+{" ".join(exist)}
+{note}"""
+
+
+def _sci(x: float) -> str:
+    x = float(x)
+    return "0" if x == 0 else f"{x:.4g}"
 
 
 def _as_dict(res) -> dict:
