@@ -107,10 +107,14 @@ MAX_DURATION = 1e9
 MIN_STEP = 1e-9
 #: Peak working memory per sample of :meth:`RouteMotion.sample` plus writing (t, q, R, ω, the
 #: evaluation's temporaries, text conversion), measured with tracemalloc at 2e5 samples
-#: (233, 233, 516, 1064 bytes) and rounded up by about a third.
+#: (224, 224, 516, 1064 bytes) and rounded up by about a third.
 BYTES_PER_SAMPLE = {"array": 320, ".npz": 320, ".csv": 700, ".json": 1400}
 #: Refuse sample requests whose estimated working memory exceeds this fraction of physical RAM.
 MEMORY_FRACTION = 0.5
+
+#: Samples per block in the vectorised hot paths: large enough to amortise numpy's per-call
+#: overhead, small enough that a block's temporaries stay in cache (measured best at 2^12).
+BLOCK = 4096
 
 FRAMES = ("space", "body")
 
@@ -278,32 +282,31 @@ def matrix_from_quaternion(q) -> np.ndarray:
     """
     q = _as_quaternion_array(q)
     lead = q.shape[:-1]
-    # Contiguous component rows and reused temporaries: this is the hot path of R(t).
-    w, x, y, z = np.moveaxis(q, -1, 0).reshape(4, -1).copy()
-    out = np.empty((w.size, 3, 3), dtype=np.float64)
+    flat = q.reshape(-1, 4)
+    out = np.empty((len(flat), 3, 3), dtype=np.float64)
+    for lo in range(0, len(flat), BLOCK):
+        _matrix_block(flat[lo : lo + BLOCK], out[lo : lo + BLOCK])
+    return out.reshape(lead + (3, 3))
+
+
+def _matrix_block(q: np.ndarray, out: np.ndarray) -> None:
+    # One cache-sized block: the temporaries stay in L2 and the strided writes into out are
+    # cheap (about 3x faster than one pass over 10^6 rows).
+    w, x, y, z = q.T
     x2, y2, z2 = x + x, y + y, z + z
     xx, yy, zz = x * x2, y * y2, z * z2
-    tmp = yy + zz
-    np.subtract(1.0, tmp, out=out[:, 0, 0])
-    np.add(zz, xx, out=tmp)
-    np.subtract(1.0, tmp, out=out[:, 1, 1])
-    np.add(xx, yy, out=tmp)
-    np.subtract(1.0, tmp, out=out[:, 2, 2])
-    for (i, j), (p1, p2), (r1, r2) in (
-        ((0, 1), (x, y2), (w, z2)),  # R12 = 2(xy - wz), R21 = 2(xy + wz)
-        ((0, 2), (x, z2), (w, y2)),  # R13 = 2(xz + wy), R31 = 2(xz - wy)
-        ((1, 2), (y, z2), (w, x2)),  # R23 = 2(yz - wx), R32 = 2(yz + wx)
-    ):
-        a = np.multiply(p1, p2, out=xx)
-        b = np.multiply(r1, r2, out=yy)
-        if (i, j) == (0, 2):
-            np.add(a, b, out=out[:, i, j])
-            np.subtract(a, b, out=out[:, j, i])
-        else:
-            np.subtract(a, b, out=out[:, i, j])
-            np.add(a, b, out=out[:, j, i])
-    out = out.reshape(lead + (3, 3))
-    return out
+    out[:, 0, 0] = 1.0 - (yy + zz)
+    out[:, 1, 1] = 1.0 - (zz + xx)
+    out[:, 2, 2] = 1.0 - (xx + yy)
+    a, b = x * y2, w * z2
+    out[:, 0, 1] = a - b  # R12 = 2(λ1λ2 - λ0λ3)
+    out[:, 1, 0] = a + b  # R21 = 2(λ1λ2 + λ0λ3)
+    a, b = x * z2, w * y2
+    out[:, 0, 2] = a + b  # R13 = 2(λ1λ3 + λ0λ2)
+    out[:, 2, 0] = a - b  # R31 = 2(λ1λ3 - λ0λ2)
+    a, b = y * z2, w * x2
+    out[:, 1, 2] = a - b  # R23 = 2(λ2λ3 - λ0λ1)
+    out[:, 2, 1] = a + b  # R32 = 2(λ2λ3 + λ0λ1)
 
 
 def direction_cosines_from_quaternion(q) -> np.ndarray:
@@ -492,8 +495,8 @@ def _check_samples(samples, fmt: str = "array") -> int:
     need, budget = estimate_sample_bytes(n, fmt), _memory_budget()
     if need > budget:
         raise TooLargeError(
-            f"{n} samples need about {need / 1e9:.3g} GB of memory; the limit here is "
-            f"{budget / 1e9:.3g} GB ({MEMORY_FRACTION:g} of RAM); ask for fewer samples"
+            f"{n} samples need about {need / 1e9:.1f} GB of memory; the limit here is "
+            f"{budget / 1e9:.1f} GB ({MEMORY_FRACTION:g} of RAM); ask for fewer samples"
         )
     return n
 
@@ -712,10 +715,22 @@ class RouteMotion:
         idx = np.searchsorted(self._times, t, side="right") - 1
         return np.clip(idx, 0, len(self._step) - 1)
 
-    def _evaluate(self, t, order: int):
+    def _evaluate(self, t, order: int) -> list[np.ndarray]:
         t = _check_sample_times(t, self._times[0], self._times[-1])
         shape = t.shape
         t = t.ravel()
+        out = [np.empty((t.size, 4), dtype=np.float64) for _ in range(order + 1)]
+        for lo in range(0, t.size, BLOCK):
+            hi = min(lo + BLOCK, t.size)
+            self._evaluate_block(t[lo:hi], [x[lo:hi] for x in out])
+        # Interior nodes are hit exactly (s = 0: cos 0 = 1, sin 0 = 0); the final node is the end
+        # of the last arc, where cos θ a + sin θ u equals q_n only to rounding: pin it.
+        last = t == self._times[-1]
+        if last.any():
+            out[0][last] = self._nodes[-1]
+        return [x.reshape(shape + (4,)) for x in out]
+
+    def _evaluate_block(self, t: np.ndarray, out: list[np.ndarray]) -> None:
         idx = np.searchsorted(self._times, t, side="right")
         idx -= 1
         np.clip(idx, 0, len(self._step) - 1, out=idx)
@@ -728,23 +743,18 @@ class RouteMotion:
         c, sn = np.cos(phi), np.sin(phi)
         a = np.take(self._nodes, idx, axis=0)  # take is ~3x faster than fancy indexing here
         u = np.take(self._tangent, idx, axis=0)
-        q = c[:, None] * a
+        q = out[0]
+        np.multiply(c[:, None], a, out=q)
         q += sn[:, None] * u
-        # Interior nodes are hit exactly (s = 0: cos 0 = 1, sin 0 = 0); the final node is the end
-        # of the last arc, where cos θ a + sin θ u equals q_n only to rounding: pin it.
-        last = t == self._times[-1]
-        if last.any():
-            q[last] = self._nodes[-1]
-        out = [q]
-        if order >= 1:
-            v = c[:, None] * u
+        if len(out) > 1:
+            v = c[:, None] * u  # unit tangent of the arc at q(t): dq/dφ
             v -= sn[:, None] * a
             dphi = theta * time_law(s, 1) / step
-            out.append(dphi[:, None] * v)
-            if order >= 2:
+            np.multiply(dphi[:, None], v, out=out[1])
+            if len(out) > 2:
                 ddphi = theta * time_law(s, 2) / (step * step)
-                out.append(ddphi[:, None] * v - (dphi * dphi)[:, None] * q)
-        return [x.reshape(shape + (4,)) for x in out]
+                np.multiply(ddphi[:, None], v, out=out[2])
+                out[2] -= (dphi * dphi)[:, None] * q
 
     def quaternions(self, t) -> np.ndarray:
         """Unit quaternions ``(w, x, y, z)`` at times ``t`` (any shape), shape ``t.shape + (4,)``.
