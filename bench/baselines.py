@@ -183,7 +183,8 @@ def knuth_naive_estimate(h: nx.Graph, *, probes: int, seed: int, batch: int = 20
     (times n for the random start) is an unbiased estimate of the count. No pruning, no better
     proposal: what a user would write first. Vectorised over probes in batches.
 
-    Returns the mean, the 95% normal half-width, the number of completed probes, and the time.
+    Returns the mean, the 95% normal half-width, the effective sample size (Σw)²/Σw², the number
+    of completed probes, and the time.
     """
     nodes = list(h)
     n = len(nodes)
@@ -219,6 +220,7 @@ def knuth_naive_estimate(h: nx.Graph, *, probes: int, seed: int, batch: int = 20
     return {
         "estimate": mean,
         "half_width": 1.96 * np.sqrt(var / done),
+        "ess": s1 * s1 / s2 if s2 > 0 else 0.0,
         "probes": done,
         "completed_probes": hits,
         "seconds": time.perf_counter() - t0,
