@@ -62,7 +62,8 @@ def run(ctx) -> list[dict]:
             extrapolated=True,
             note=(
                 f"measured {tb.median:.3g} s for {probes:,} probes: estimate {nb['estimate']:.4g} "
-                f"± {rel_b:.1%} ({nb['completed_probes']:,} probes completed, ESS {nb['ess']:.0f}); "
+                f"± {rel_b:.1%} ({nb['completed_probes']:,} probes completed, "
+                f"ESS {nb['ess']:.0f}); "
                 f"h·√s = {rel_b * math.sqrt(tb.median):.3g}; median shown = projected time to "
                 f"±{TARGET:.0%} = s·(h/{TARGET:g})²"
             ),
