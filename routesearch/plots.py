@@ -270,7 +270,7 @@ def plot_motion_profile(
     t : array_like, shape (n,)
         Time samples.
     angle, speed, acceleration : array_like, shape (n,)
-        Angle (rad), |ω| (rad per time unit) and |ε| (rad per time unit²) at ``t``.
+        Angle (rad), |ω| (rad/s) and |ε| (rad/s²) at ``t`` (s).
     axes : sequence of 3 Axes, optional
     node_times : array_like, optional
         Times of the route's nodes, drawn as faint vertical lines.
@@ -289,7 +289,7 @@ def plot_motion_profile(
     >>> t = np.linspace(0, 1, 11)
     >>> axes = plot_motion_profile(t, t, np.ones(11), np.zeros(11))
     >>> axes[2].get_xlabel()
-    'time t'
+    'time t (s)'
     """
     plt = _pyplot()
     t = np.asarray(t, dtype=np.float64)
@@ -298,8 +298,8 @@ def plot_motion_profile(
     axes = np.asarray(axes, dtype=object)
     series = [
         (angle, angle_label, "tab:purple"),
-        (speed, "angular speed |ω| (rad/time)", "tab:orange"),
-        (acceleration, "angular acceleration |ε| (rad/time²)", "tab:cyan"),
+        (speed, "angular speed |ω| (rad/s)", "tab:orange"),
+        (acceleration, "angular acceleration |ε| (rad/s²)", "tab:cyan"),
     ]
     for ax, (y, label, colour) in zip(axes, series, strict=True):
         ax.plot(t, np.asarray(y, dtype=np.float64), color=colour, linewidth=1.3, label=label)
@@ -311,7 +311,7 @@ def plot_motion_profile(
     if extra_angle is not None:
         axes[0].plot(t, extra_angle, "--", color="tab:gray", linewidth=1.0, label=extra_angle_label)
         axes[0].legend(fontsize=7, loc="upper left")
-    axes[-1].set_xlabel("time t")
+    axes[-1].set_xlabel("time t (s)")
     if title is not None:
         axes[0].set_title(title, fontsize=10)
     return axes
