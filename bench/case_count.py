@@ -27,8 +27,8 @@ def _ours_name(metric: str, start) -> str:
     s = f", start={start}" if start else ""
     cli = f" --start {start}" if start else ""
     return (
-        f'count_optimal_routes(orientation_set("24-cell"), metric="{metric}"{s})  '
-        f"(routesearch enumerate --polytope 24-cell --metric {metric}{cli} --count-only)"
+        f'count_optimal_routes(orientation_set("24-cell"), metric="{metric}"{s}); '
+        f"CLI: routesearch enumerate --polytope 24-cell --metric {metric}{cli} --count-only"
     )
 
 

@@ -113,8 +113,8 @@ def run(ctx) -> list[dict]:
         rel = (r.ci_high - r.ci_low) / 2 / r.estimate
         ours = side(
             f'estimate_route_count(orientation_set("600-cell"), samples={samples:,}, '
-            f"seed={ctx.seed}{opt})  (routesearch estimate --polytope 600-cell --samples "
-            f"{samples}{cli})",
+            f"seed={ctx.seed}{opt}); CLI: routesearch estimate --polytope 600-cell --samples "
+            f"{samples}{cli}",
             short="estimate"
             + (" (default: degree proposal)" if not opt else " --proposal uniform"),
             median_s=_t_target(to.median, rel),

@@ -59,7 +59,7 @@ def run(ctx) -> list[dict]:
         clean()
         ours = side(
             'write_optimal_routes(orientation_set("24-cell"), "quotient", path=..., fmt="jsonl")'
-            "  (routesearch enumerate --polytope 24-cell -o routes.jsonl)",
+            "; CLI: routesearch enumerate --polytope 24-cell -o routes.jsonl",
             t,
             short="enumerate -o routes.jsonl",
             proved_optimal="exact (every optimal route, by the subset programme)",

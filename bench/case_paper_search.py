@@ -148,8 +148,8 @@ def run(ctx) -> list[dict]:
         )
         res = t.result
         ours = side(
-            'shortest_route("24-cell", metric="paper", start=1)  '
-            "(routesearch solve --polytope 24-cell --metric paper --start 1)",
+            'shortest_route("24-cell", metric="paper", start=1); '
+            "CLI: routesearch solve --polytope 24-cell --metric paper --start 1",
             t,
             short="solve",
             proved_optimal=_proved(res),
@@ -174,8 +174,8 @@ def run(ctx) -> list[dict]:
         )
         cnt = _count(t.result)
         ours_c = side(
-            'count_optimal_routes(orientation_set("24-cell"), metric="paper", start=1)  '
-            "(routesearch enumerate --polytope 24-cell --metric paper --start 1 --count-only)",
+            'count_optimal_routes(orientation_set("24-cell"), metric="paper", start=1); '
+            "CLI: routesearch enumerate --polytope 24-cell --metric paper --start 1 --count-only",
             t,
             short="enumerate --count-only",
             proved_optimal="exact count",

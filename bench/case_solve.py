@@ -64,7 +64,7 @@ def run(ctx) -> list[dict]:
         t = measure(lambda p=p: shortest_route(p, "quotient"), runs=5, max_seconds=30)
         res = t.result
         ours = side(
-            f'shortest_route("{p}")  (routesearch solve --polytope {p})',
+            f'shortest_route("{p}"); CLI: routesearch solve --polytope {p}',
             t,
             short="solve",
             proved_optimal=res.status == "OPTIMAL",
