@@ -91,6 +91,7 @@ def run(ctx) -> list[dict]:
             length=b.length,
             status=b.status,
             time_limit_s=limit,
+            timed_out=not b.proved,
         )
         rows.append(row("solve", work, ours, cp))
         rlimit = 0.2 if ctx.quick else ROUTING_LIMIT[p]

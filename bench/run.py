@@ -72,6 +72,9 @@ def _ratio_text(r: dict) -> str:
     ext = r["routesearch"]["extrapolated"] or r["baseline"]["extrapolated"]
     x = r["ratio"]
     text = f"×{x:,.0f}" if x >= 100 else f"×{x:.3g}"
+    if r["baseline"].get("timed_out"):
+        # the baseline stopped at its limit without finishing: the true ratio is at least this
+        text = "≥ " + text + " (baseline hit its time limit)"
     return text + (" (extrapolated)" if ext else "")
 
 
