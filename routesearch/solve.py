@@ -12,17 +12,21 @@ Method (:func:`shortest_route`)
 
     * a route whose every step is at level 0 is optimal by a certificate that needs no solver:
       every route has ``k`` steps (``k = n - 1`` open, ``n`` closed) of at least ``v0``;
-    * if the subgraph of levels ``0..J`` has no Hamiltonian route (CP-SAT INFEASIBLE, a proof),
-      every route uses a step of level ``> J``, so it is at least ``(k - 1) v0 + v_{J+1}`` long;
-    * once the subgraph has a best route of length ``L``, a route that uses any step longer than
-      ``L - (k - 1) v0`` cannot beat it, so one more solve on the subgraph of the steps up to that
-      length settles the question.
+    * if the subgraph of levels ``0..J`` has no Hamiltonian route (CP-SAT INFEASIBLE, a proof, or
+      a failed degree/connectivity condition), every route takes a step outside it;
+    * every step ``u - v`` has a proved lower bound on any route through it: the larger of
+      ``(k - 1) v0 + a_uv`` and a degree bound (each orientation inside a route has two steps,
+      an end one; with ``u - v`` forced). Once the subgraph has a best route of length ``L``,
+      one more solve on the steps whose bound is below ``L`` settles the question, and the
+      smallest bound outside the subgraph is the proved bound for the routes that leave it.
 
     CP-SAT needs integer costs: each level costs ``round(S * v_level)``. Rounding could in
-    principle reorder routes, so an integer optimum is called optimal only after an exact check
-    in real arithmetic: either over every combination of level counts (few levels) or by
-    enumerating every route inside the rounding window (many levels). When a time limit stops the
-    solver first, the answer is ``FEASIBLE`` with its proved lower bound and gap.
+    principle reorder routes, so an integer optimum is called optimal only after a check in
+    real arithmetic: over every combination of level counts (few levels: exact), else by
+    enumerating every route inside the rounding window (exact), else by solving again with
+    integer costs fine enough that rounding moves a route by less than :data:`LENGTH_TOL`. When a
+    time limit stops the solver first, the answer is ``FEASIBLE`` with its proved lower bound and
+    gap. The ``proof`` string of a result says which of these arguments holds.
 
 Baselines for benchmarks: :func:`solve_complete_cpsat` (CP-SAT on the complete graph) and
 :func:`solve_routing_heuristic` (the OR-Tools routing solver with guided local search).
@@ -217,7 +221,7 @@ def _check_ends(oset: OrientationSet, start, end, closed: bool) -> tuple[int | N
     if not closed and s is not None and s == e and len(oset) > 1:
         raise InfeasibleRouteError(
             f"start and end are both label {s + 1}; an open route through {len(oset)} "
-            "orientations visits each once, so its ends differ (use closed=True for a tour)"
+            "orientations visits each once, so its ends differ (for a tour: closed=True, --closed)"
         )
     return s, e
 
@@ -724,7 +728,7 @@ def shortest_route(
                     m,
                     [
                         f"CP-SAT proved that the {where} admit no route (INFEASIBLE), so every "
-                        f"route takes another step: length >= {m:.9f}"
+                        f"route takes a step outside them and has length >= {m:.9f}"
                     ],
                 )
             if phase == 2:

@@ -429,3 +429,13 @@ def test_cli_solve_own_quaternions(tmp_path, capsys):
     assert d["polytope"] is None and d["status"] == "OPTIMAL" and d["closed"]
     a = angle_matrix(q, "quotient")
     assert d["length"] == pytest.approx(brute_force(a, closed=True), abs=1e-9)
+
+
+def test_max_step_infeasible_on_polytope_and_cli(capsys):
+    # level 0 of the tesseract is bipartite and 1, 4 lie on the same side
+    with pytest.raises(InfeasibleRouteError, match="CP-SAT proved it infeasible"):
+        shortest_route("tesseract", start=1, end=4, max_step=np.pi / 3)
+    argv = ["solve", "-p", "tesseract", "--start", "1", "--end", "4", "--max-step", "π/3"]
+    assert main(argv) == 2
+    err = capsys.readouterr().err
+    assert len(err.strip().splitlines()) == 1 and "no route through all 8" in err
