@@ -101,7 +101,8 @@ def run(ctx) -> list[dict]:
         proved_optimal="yes (exhaustive)" if full else "n/a (partial run)",
         extrapolated=not full,
         note=(
-            f"ran in full: shortest {bf['length'] / np.pi:.6g}π, {bf['count']} shortest orderings"
+            f"ran in full: shortest {bf['length'] / np.pi:.6g}π, {bf['count']:,} shortest "
+            "orderings (the paper says twelve)"
             if full
             else f"{bf['orderings']:,} orderings timed, extrapolated ×{scale:.0f}"
         ),

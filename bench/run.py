@@ -165,6 +165,11 @@ def render_markdown(result: dict) -> str:
             )
         if r["note"]:
             lines.append(f"   - {r['note']}")
+    if result["method"]:
+        lines += ["", "## How each case is measured", ""]
+        for key, doc in result["method"].items():
+            # the case modules' docstrings, with reST literals turned into Markdown code
+            lines += [f"### {key}", "", doc.replace("``", "`"), ""]
     if result["errors"]:
         lines += ["", "## Cases that failed", ""]
         lines += [f"- `{k}`: {v}" for k, v in result["errors"].items()]
@@ -209,6 +214,7 @@ def main(argv: list[str] | None = None) -> int:
         "started_utc": time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime()),
         "rows": [],
         "errors": {},
+        "method": {},
     }
     with tempfile.TemporaryDirectory(prefix="routesearch-bench-") as tmp:
         ctx = Context(quick=args.quick, budget=budget, tmpdir=Path(tmp))
@@ -216,6 +222,7 @@ def main(argv: list[str] | None = None) -> int:
             ctx.log(f"case {key}")
             try:
                 mod = importlib.import_module(CASES[key])
+                result["method"][key] = (mod.__doc__ or "").strip()
                 result["rows"] += mod.run(ctx)
             except Exception as exc:  # a failed case is reported, the others still run
                 traceback.print_exc()
