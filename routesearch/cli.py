@@ -470,7 +470,11 @@ def build_parser() -> argparse.ArgumentParser:
         "(default: interpolate between the file's quaternions as given, as the paper does)",
     )
     p.add_argument(
-        "--output", "-o", required=True, metavar="FILE", help="output file: .csv, .npz or .json"
+        "--output",
+        "-o",
+        required=True,
+        metavar="FILE",
+        help="output file: .csv, .npz or .json (.npz is much faster for millions of samples)",
     )
     p.add_argument("--force", action="store_true", help="overwrite FILE if it exists")
     p.set_defaults(func=_cmd_interpolate)

@@ -47,10 +47,12 @@ column                     unit    meaning
 ``omega_x .. omega_z``     rad/s   angular velocity in the space (global) frame
 =========================  ======  ================================================================
 
-Numbers are written with Python's shortest round-trip ``repr``. ``.npz`` holds the same data as
-arrays ``t`` (N,), ``q`` (N, 4), ``R`` (N, 3, 3), ``omega`` (N, 3) plus ``node_times``,
-``nodes`` (the representatives actually interpolated), ``shortest`` and ``columns``; ``.json``
-holds an object of schema ``routesearch.samples/1`` with the same keys as lists.
+Numbers are written with Python's shortest round-trip ``repr`` (exact, but text is slow: about
+15 s and 340 MB for 10^6 rows; ``.npz`` takes under a second and 136 MB). ``.npz`` holds the
+same data as arrays ``t`` (N,), ``q`` (N, 4), ``R`` (N, 3, 3), ``omega`` (N, 3) plus
+``node_times``, ``nodes`` (the representatives actually interpolated), ``shortest`` and
+``columns``; ``.json`` holds an object of schema ``routesearch.samples/1`` with the same keys as
+lists.
 
 The paper's formula (1)
 -----------------------
@@ -60,7 +62,8 @@ independent second implementation. Formula (1) as printed has a wrong summation 
 valid only for π/3 steps, and is 0/0 at every node; what the code does about each is recorded in
 :data:`FORMULA_1_FINDINGS`.
 
-This module needs numpy only (no networkx, pandas, ortools, scipy at import or run time).
+The module itself imports only numpy and the standard library, at import and at run time (no
+networkx, pandas, ortools or scipy).
 """
 
 from __future__ import annotations
