@@ -326,6 +326,8 @@ def _time_list(text: str) -> list[float]:
 def _cmd_interpolate(args) -> int:
     from pathlib import Path
 
+    import numpy as np
+
     from .errors import InvalidInputError
     from .interpolate import BYTES_PER_SAMPLE, RouteMotion, write_samples
     from .outputs import check_output_path
@@ -348,6 +350,13 @@ def _cmd_interpolate(args) -> int:
     )
     samples = motion.sample(args.samples, fmt=fmt)
     write_samples(samples, args.output, motion=motion, force=args.force)
+    long_way = int(np.count_nonzero(motion.rotation_angles > np.pi))
+    if long_way:
+        # Not an error (the paper's convention), but rarely what a quotient-metric route means.
+        sys.stderr.write(
+            f"note: {long_way} of {len(motion) - 1} steps have q_k·q_(k+1) < 0 and turn the body "
+            "the long way (more than π); --shortest takes the smaller rotation\n"
+        )
     print(
         f"wrote {len(samples.t)} samples of the motion through {len(motion)} nodes, t in "
         f"[{motion.times[0]:g}, {motion.times[-1]:g}] s, shortest={motion.shortest}, to "

@@ -690,3 +690,15 @@ def test_cli_malformed_route_files(route_file, tmp_path, capsys, mutate, match):
     err = capsys.readouterr().err
     assert err.startswith("routesearch: error:") and match in err and err.count("\n") == 1
     assert not out.exists()
+
+
+def test_cli_notes_long_way_steps(tmp_path, capsys):
+    from routesearch.routefile import route_from_labels, save_route
+
+    # λ(1) -> λ(2) -> λ(9): the representatives λ(2)·λ(9) = -1/2, the long way without --shortest
+    path = save_route(route_from_labels([1, 2, 9], "24-cell", "quotient"), tmp_path / "r.json")
+    out = tmp_path / "s.npz"
+    assert run_cli("interpolate", path, "-T", 2, "-n", 5, "-o", out) == 0
+    assert "1 of 2 steps" in capsys.readouterr().err
+    assert run_cli("interpolate", path, "-T", 2, "-n", 5, "-o", out, "--force", "--shortest") == 0
+    assert capsys.readouterr().err == ""
