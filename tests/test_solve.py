@@ -439,3 +439,17 @@ def test_max_step_infeasible_on_polytope_and_cli(capsys):
     assert main(argv) == 2
     err = capsys.readouterr().err
     assert len(err.strip().splitlines()) == 1 and "no route through all 8" in err
+
+
+def test_cli_entry_point_error_is_one_line(tmp_path):
+    import subprocess
+    import sys
+
+    r = subprocess.run(
+        [sys.executable, "-m", "routesearch.cli", "solve", "-p", "24-cell", "--start", "0"],
+        capture_output=True,
+        text=True,
+        cwd=tmp_path,
+    )
+    assert r.returncode == 2 and r.stdout == ""
+    assert r.stderr.count("\n") == 1 and "label '0' out of range" in r.stderr
