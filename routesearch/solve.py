@@ -992,7 +992,7 @@ def solve_routing_heuristic(
 
     Examples
     --------
-    >>> b = solve_routing_heuristic("16-cell", "quotient", 1)
+    >>> b = solve_routing_heuristic("16-cell", "quotient", 0.2)
     >>> b.proved, len(b.labels), round(float(b.length / np.pi), 6)
     (False, 4, 1.5)
     """
