@@ -702,3 +702,25 @@ def test_cli_notes_long_way_steps(tmp_path, capsys):
     assert "1 of 2 steps" in capsys.readouterr().err
     assert run_cli("interpolate", path, "-T", 2, "-n", 5, "-o", out, "--force", "--shortest") == 0
     assert capsys.readouterr().err == ""
+
+
+def test_from_route_closed_and_with_times():
+    from routesearch.routefile import route_from_labels
+
+    r = route_from_labels(PAPER_ROUTE, "24-cell", "paper", closed=True)
+    m = RouteMotion.from_route(r, shortest=False, duration=12.0)
+    assert len(m) == 13
+    np.testing.assert_array_equal(m.quaternions(12.0), m.nodes[0])
+    np.testing.assert_allclose(m.arc_angles[-1], np.pi / 2)  # λ(4)·λ(1) = 0
+    r.times = np.arange(12.0) * 2
+    with pytest.raises(InvalidInputError, match="closing step"):
+        RouteMotion.from_route(r, shortest=False)
+    with pytest.raises(InvalidInputError, match="ends before"):
+        RouteMotion.from_route(r, shortest=False, duration=22.0)
+    m = RouteMotion.from_route(r, shortest=False, duration=24.0)
+    np.testing.assert_array_equal(m.times, np.arange(13.0) * 2)
+    r.closed = False
+    m = RouteMotion.from_route(r, shortest=True)
+    np.testing.assert_array_equal(m.times, np.arange(12.0) * 2)
+    with pytest.raises(InvalidInputError, match="disagrees"):
+        RouteMotion.from_route(r, shortest=True, duration=5.0)
