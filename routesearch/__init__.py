@@ -1,55 +1,89 @@
 """routesearch: shortest smooth routes through uniform lattices of orientations on SO(3).
 
 Quaternions are scalar-first ``(w, x, y, z)`` throughout, as in the paper.
+
+The public names below are imported lazily (PEP 562), so ``import routesearch.interpolate``
+needs numpy only, and ``import routesearch`` does not load OR-Tools until a solver is used.
+
+Examples
+--------
+>>> from routesearch import orientation_set, shortest_route
+>>> r = shortest_route(orientation_set("24-cell"), "paper", start=1)
+>>> r.status, r.labels[0], len(r.labels)
+('OPTIMAL', 1, 12)
 """
 
-from .errors import (
-    InfeasibleRouteError,
-    InvalidInputError,
-    OutputExistsError,
-    RouteFileError,
-    RouteSearchError,
-    TooLargeError,
-)
-from .graph import (
-    METRICS,
-    angle_matrix,
-    distance_levels,
-    quotient_graph,
-    rotation_angle_matrix,
-    symbolic_angle,
-)
-from .paper import paper_vertices, verify_table1
-from .polytopes import (
-    POLYTOPES,
-    OrientationSet,
-    antipode_quotient,
-    canonical_sign,
-    orientation_set,
-    polytope_vertices,
-)
+from __future__ import annotations
+
+import importlib
 
 __version__ = "0.1.0"
 
-__all__ = [
-    "METRICS",
-    "POLYTOPES",
-    "InfeasibleRouteError",
-    "InvalidInputError",
-    "OrientationSet",
-    "OutputExistsError",
-    "RouteFileError",
-    "RouteSearchError",
-    "TooLargeError",
-    "angle_matrix",
-    "antipode_quotient",
-    "canonical_sign",
-    "distance_levels",
-    "orientation_set",
-    "paper_vertices",
-    "polytope_vertices",
-    "quotient_graph",
-    "rotation_angle_matrix",
-    "symbolic_angle",
-    "verify_table1",
-]
+# public name -> defining module
+_EXPORTS = {
+    # errors
+    "RouteSearchError": "errors",
+    "InvalidInputError": "errors",
+    "InfeasibleRouteError": "errors",
+    "RouteFileError": "errors",
+    "OutputExistsError": "errors",
+    "TooLargeError": "errors",
+    # orientation sets
+    "POLYTOPES": "polytopes",
+    "OrientationSet": "polytopes",
+    "antipode_quotient": "polytopes",
+    "canonical_sign": "polytopes",
+    "orientation_set": "polytopes",
+    "polytope_vertices": "polytopes",
+    "load_orientation_set": "quatfile",
+    # metrics and graph
+    "METRICS": "graph",
+    "angle_matrix": "graph",
+    "distance_levels": "graph",
+    "quotient_graph": "graph",
+    "rotation_angle_matrix": "graph",
+    "symbolic_angle": "graph",
+    # the paper
+    "paper_vertices": "paper",
+    "verify_table1": "paper",
+    # solving
+    "SolveResult": "solve",
+    "BaselineResult": "solve",
+    "shortest_route": "solve",
+    "solve_complete_cpsat": "solve",
+    "solve_routing_heuristic": "solve",
+    # enumeration and estimation
+    "CountResult": "enumeration",
+    "count_optimal_routes": "enumeration",
+    "iter_optimal_routes": "enumeration",
+    "write_optimal_routes": "enumeration",
+    "estimate_route_count": "estimate",
+    "audit_claims": "audit",
+    # route files
+    "Route": "routefile",
+    "load_route": "routefile",
+    "save_route": "routefile",
+    "route_from_labels": "routefile",
+    "validate_route": "routefile",
+    # interpolation
+    "RouteMotion": "interpolate",
+    "matrix_from_quaternion": "interpolate",
+    "closed_form_quaternions": "interpolate",
+    "xyzw_from_wxyz": "interpolate",
+    "wxyz_from_xyzw": "interpolate",
+}
+
+__all__ = sorted(_EXPORTS)
+
+
+def __getattr__(name: str):
+    module = _EXPORTS.get(name)
+    if module is None:
+        raise AttributeError(f"module 'routesearch' has no attribute {name!r}")
+    value = getattr(importlib.import_module(f".{module}", __name__), name)
+    globals()[name] = value  # cache: later lookups skip __getattr__
+    return value
+
+
+def __dir__() -> list[str]:
+    return sorted(set(globals()) | set(__all__))

@@ -55,6 +55,10 @@ def atomic_output(
     """
     target = check_output_path(path, force=force)
     fd, tmp = tempfile.mkstemp(prefix=f".{target.name}.", suffix=".part", dir=target.parent or ".")
+    # mkstemp creates the file 0600; give it the permissions a plain open() would (umask).
+    umask = os.umask(0)
+    os.umask(umask)
+    os.chmod(tmp, 0o666 & ~umask)
     if "b" in mode:
         encoding = None
     try:

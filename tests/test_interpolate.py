@@ -109,10 +109,6 @@ print(sorted(x for x in added if x.split(".")[0] in {HEAVY!r}))
     assert out.stdout.strip() == "[]"
 
 
-@pytest.mark.xfail(
-    strict=False,
-    reason="routesearch/__init__.py imports routesearch.graph (networkx) eagerly; the lead owns it",
-)
 def test_importing_the_module_alone_needs_numpy_only():
     code = "import sys, routesearch.interpolate; print(sorted(m for m in {!r} if m in sys.modules))"
     out = subprocess.run(
