@@ -985,6 +985,9 @@ def automorphism_group(levels, *, max_order: int = MAX_GROUP) -> np.ndarray:
     return maps[order]
 
 
+_AUT_CACHE: dict[bytes, np.ndarray] = {}
+
+
 class _RouteGroup:
     """The symmetries that map the requested set of routes onto itself, with canonical forms.
 
@@ -1030,7 +1033,12 @@ class _RouteGroup:
 
     @classmethod
     def for_problem(cls, p: _Problem) -> _RouteGroup:
-        return cls(p, automorphism_group(p.levels))
+        key = p.levels.tobytes() + bytes([p.n % 256])
+        if key not in _AUT_CACHE:
+            if len(_AUT_CACHE) > 32:
+                _AUT_CACHE.clear()
+            _AUT_CACHE[key] = automorphism_group(p.levels)
+        return cls(p, _AUT_CACHE[key])
 
     # -- canonical forms under H by a stabiliser chain built lazily from the element list.
     def _node(self, key: tuple) -> tuple:
@@ -1042,9 +1050,7 @@ class _RouteGroup:
                 h = parent[parent[:, key[-1]] == key[-1]]
             n = self.p.n
             omin = h.min(axis=0) if len(h) else np.arange(n)
-            trans = np.zeros(n, dtype=np.int64)
-            for x in range(n):
-                trans[x] = int(np.flatnonzero(h[:, x] == omin[x])[0])
+            trans = np.argmax(h == omin[None, :], axis=0) if len(h) else np.zeros(n, np.int64)
             self._chain[key] = (h, omin, trans)
         return self._chain[key]
 
@@ -1052,6 +1058,17 @@ class _RouteGroup:
         """Lexicographically smallest image of each route under H."""
         cur = routes.astype(np.int64)
         n = cur.shape[1]
+        if len(self.H) * n <= 4096 and n <= 15 and len(cur):
+            # Small group: try every element; compare routes as base-n integers (n^n < 2^63).
+            weights = n ** np.arange(n - 1, -1, -1, dtype=np.int64)
+            best = cur.copy()
+            code = best @ weights
+            for h in self.H:
+                img = h[cur]
+                c = img @ weights
+                better = c < code
+                best[better], code[better] = img[better], c[better]
+            return best
         idx_by_key = {(): np.arange(len(cur))}
         for k in range(n):
             nxt: dict[tuple, list] = {}
@@ -1124,7 +1141,20 @@ class _RouteGroup:
         """Orbit size of each route: group order / stabiliser order."""
         out = np.empty(len(reps), dtype=np.int64)
         p = self.p
-        for k, r in enumerate(np.asarray(reps, dtype=np.int64)):
+        reps = np.asarray(reps, dtype=np.int64)
+        if not p.closed and len(self.H) * p.n <= 4096:
+            # Small group: count the stabiliser of every route at once.
+            stab = np.zeros(len(reps), dtype=np.int64)
+            images = [reps]
+            if self.reversal:
+                images.append(reps[:, ::-1])
+            if self.swap is not None:
+                images.append(self.swap[reps[:, ::-1]])
+            for h in self.H:
+                for img in images:
+                    stab += np.all(h[img] == reps, axis=1)
+            return self.order // stab
+        for k, r in enumerate(reps):
             if p.closed:
                 stab = 0
                 for seq in (r, np.roll(r[::-1], 1)):
