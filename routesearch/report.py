@@ -232,8 +232,12 @@ class _Ctx:
     data: dict = field(default_factory=dict)  # -> report.json
     timings: dict = field(default_factory=dict)  # -> timings.json
     missing: list[str] = field(default_factory=list)
-    notes: list[str] = field(default_factory=list)  # misprints and findings, for the summary
+    # Findings for the summary, keyed by the audit claim they correspond to (the audit's own
+    # verdict replaces the report's remark when the audit has run).
+    notes: dict[str, str] = field(default_factory=dict)
     routes: dict = field(default_factory=dict)  # key -> dict(labels, quaternions, metric, ...)
+    audit_notes: dict[str, str] = field(default_factory=dict)
+    audit_claim_ids: set[str] = field(default_factory=set)
     motion: dict = field(default_factory=dict)
 
 
@@ -334,7 +338,7 @@ def _sec_polytopes(ctx: _Ctx) -> str:
         ],
     )
     ctx.data["paper_vertex_counts_agree"] = ok
-    ctx.notes.append(
+    ctx.notes["vertex_counts"] = (
         "Section 1's polytope list names the 24-cell twice (\"двадцатичетырехчейник (24), "
         'двадцатичетырехчейник (600)"); the second, with 600 vertices, is the 120-cell.'
     )
@@ -407,9 +411,9 @@ def _sec_table1(ctx: _Ctx) -> str:
             ]
         )
     vtable = _table(["label", "printed", "used here", ""], vrows)
-    ctx.notes.append(v.verdict().splitlines()[0])
-    for f in v.vertex_findings:
-        ctx.notes.append(f"Vertex list: {f.reason}.")
+    ctx.notes["table1"] = v.verdict().splitlines()[0]
+    for k, f in enumerate(v.vertex_findings):
+        ctx.notes[f"vertex_list{'' if k == 0 else k}"] = f"Vertex list: {f.reason}."
     ctx.data["table1"] = {
         "ok": v.ok,
         "cells_compared": v.cells,
@@ -754,7 +758,7 @@ def _exact_counts(ctx: _Ctx, en) -> str:
     by = {(c["polytope"], c["metric"], c["variant"]): c for c in ctx.data["counts"]}
     pc = by[("24-cell", "paper", "start λ(1) / label 1")]
     qc = by[("24-cell", "quotient", "start λ(1) / label 1")]
-    ctx.notes.append(
+    ctx.notes["shortest_count"] = (
         f'The paper selects "{claims["shortest_count"]["value"]}" shortest routes; computed '
         f"here (24-cell, from λ(1)): {_int(pc['count'])} optimal routes of length "
         f"{pc['optimal_length_symbol']} under the paper's own metric and {_int(qc['count'])} "
@@ -994,16 +998,65 @@ def _as_dict(res) -> dict:
 
 
 # --- audit ----------------------------------------------------------------------------------
+def _short(value) -> str:
+    """A claim's paper/computed value in one table cell."""
+    if isinstance(value, (list, tuple)) and value and all(v == value[0] for v in value):
+        return f"{value[0]} (all {len(value)})" if len(value) > 1 else str(value[0])
+    if isinstance(value, float):
+        return _f(value)
+    if isinstance(value, int):
+        return _int(value)
+    text = str(value)
+    return text if len(text) <= 60 else "see below"
+
+
 def _sec_audit(ctx: _Ctx) -> str:
     au = _optional("audit", "audit_claims")
     head = "## 7. The paper's claims, one by one\n"
     if au is None:
         ctx.missing.append("audit")
         return head + "\n" + _not_yet("audit", "The claim-by-claim audit")
-    return head
+    if ctx.fast:
+        return head + "\n*Fast build: the audit was skipped (`--fast`); run the full build.*\n"
+    claims = au.audit_claims()
+    ctx.audit_claim_ids = {c.id for c in claims}
+    ctx.data["audit"] = [c.to_dict() for c in claims]
+    verdicts = getattr(au, "VERDICTS", sorted({c.verdict for c in claims}))
+    tally = ", ".join(f"{sum(c.verdict == v for c in claims)} {v}" for v in verdicts)
+    rows = [
+        [k, c.claim, _short(c.paper_value), _short(c.computed), f"**{c.verdict}**"]
+        for k, c in enumerate(claims, 1)
+    ]
+    blocks = []
+    for k, c in enumerate(claims, 1):
+        quote = c.quote.replace("\n", " ")
+        blocks.append(
+            f"**{k}. {c.claim}** — **{c.verdict}** (`{c.id}`)\n\n> {quote}\n\n{c.explanation}\n"
+        )
+        if c.verdict != "holds":
+            ctx.audit_notes[c.id] = f'Claim "{c.claim}": **{c.verdict}**. {c.explanation}'
+    readings = ""
+    if hasattr(au, "twelve_readings"):
+        rr = au.twelve_readings()
+        cols = list(rr[0].keys())
+        ctx.writer.csv("data/twelve_readings.csv", cols, [[r[c] for c in cols] for r in rr])
+        hits = [r for r in rr if 12 in (r["directed"], r["undirected"], r["orbits"])]
+        readings = (
+            f'\nEvery reading of "twelve shortest" that was tried ({len(rr)} combinations of '
+            "vertex list, metric and route variant, each counted directed, undirected and up to "
+            f"symmetry) is in [`data/twelve_readings.csv`](data/twelve_readings.csv); "
+            f"{len(hits)} of them give 12.\n"
+        )
+    return f"""{head}
+`routesearch.audit.audit_claims` recomputes every numeric claim the paper makes about the
+polytopes, the routes and the steps, under the paper's own conventions (its representatives, its
+Table 1 metric, routes from λ(1)), with the quotient metric alongside. Verdicts: {tally}.
+
+{_table(["#", "claim", "paper says", "computed", "verdict"], rows)}
+
+{chr(10).join(blocks)}{readings}"""
 
 
-# --- interpolation --------------------------------------------------------------------------
 #: Dense samples per step for the figures and the numerical checks.
 SAMPLES_PER_STEP = 200
 GIF_FRAMES = 61
@@ -1399,10 +1452,16 @@ excluded from the reproducibility check. `manifest.json` lists every file with i
 
 
 def _findings(ctx: _Ctx) -> str:
-    if not ctx.notes and not ctx.missing:
+    merged = dict(ctx.notes)
+    if ctx.audit_notes:
+        # The audit's verdicts supersede the report's own remarks on the same claims.
+        merged = {k: v for k, v in merged.items() if k not in ctx.audit_claim_ids}
+        merged.update(ctx.audit_notes)
+    notes = list(merged.values())
+    if not notes and not ctx.missing:
         return ""
     lines = ["## Summary of findings\n"]
-    lines += [f"- {n}" for n in ctx.notes]
+    lines += [f"- {n}" for n in notes]
     if ctx.missing:
         lines.append(
             "- Not yet computed in this build: "

@@ -242,3 +242,35 @@ def test_cli_bad_output_dir(tmp_path, capsys):
     assert main(["report", "--out", str(tmp_path / "no" / "such"), "--quiet"]) == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and "does not exist" in err[0]
+
+
+def test_audit_section_renders_every_claim(monkeypatch, tmp_path):
+    # A stand-in audit module: the section must show each claim with its verdict, and the
+    # summary must carry every claim that does not hold, replacing the report's own remark.
+    from types import SimpleNamespace
+
+    def claim(cid, verdict):
+        d = {
+            "id": cid,
+            "claim": f"claim {cid}",
+            "quote": "цитата",
+            "paper_value": 12,
+            "computed": 4848 if verdict != "holds" else 12,
+            "verdict": verdict,
+            "explanation": f"why {cid}",
+        }
+        return SimpleNamespace(**d, to_dict=lambda d=d: d)
+
+    fake = SimpleNamespace(
+        VERDICTS=("holds", "does not hold"),
+        audit_claims=lambda: [claim("a", "holds"), claim("shortest_count", "does not hold")],
+    )
+    monkeypatch.setattr(report, "_optional", lambda name, *attrs: fake if name == "audit" else None)
+    ctx = report._Ctx(fast=False, writer=report._Writer(tmp_path, tmp_path, force=False, own=set()))
+    ctx.notes["shortest_count"] = "report's own remark"
+    text = report._sec_audit(ctx)
+    assert "1 holds, 1 does not hold" in text
+    assert "| 2 | claim shortest_count | 12 | 4,848 | **does not hold** |" in text
+    assert "> цитата" in text and "why a" in text
+    summary = report._findings(ctx)
+    assert "why shortest_count" in summary and "report's own remark" not in summary
