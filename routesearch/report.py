@@ -47,7 +47,7 @@ from pathlib import Path
 import numpy as np
 
 from .errors import OutputExistsError, RouteSearchError
-from .graph import angle_matrix, quotient_graph, symbolic_angle
+from .graph import angle_matrix, quotient_graph, rotation_angle_matrix, symbolic_angle
 from .outputs import atomic_output
 from .paper import paper_claims, printed_vertices, verify_table1
 from .polytopes import POLYTOPES, canonical_sign, orientation_set
@@ -481,6 +481,10 @@ Data: [`data/table1_paper_metric.csv`](data/table1_paper_metric.csv) (symbols),
 """
 
 
+def _span(values: list[int]) -> str:
+    return str(values[0]) if len(values) == 1 else f"{min(values)} to {max(values)}"
+
+
 def _sec_quotient(ctx: _Ctx) -> str:
     from . import plots
 
@@ -504,6 +508,12 @@ def _sec_quotient(ctx: _Ctx) -> str:
             {sum(1 for _, _, e in g.edges(n, data=True) if e["level"] == 0) for n in g.nodes}
         )
     ctx.data["quotient_table"]["nn_degree"] = deg
+    rot = rotation_angle_matrix(v.vertices)
+    ap = angle_matrix(v.vertices, "paper")
+    pairs = [(d["row"] - 1, d["col"] - 1) for d in dis]
+    rot_dis = ", ".join(sorted({symbolic_angle(rot[i, j]) or _f(rot[i, j]) for i, j in pairs}))
+    third = np.isclose(ap, np.pi / 3) & np.isclose(aq, np.pi / 3)
+    rot_agree = ", ".join(sorted({symbolic_angle(x) or _f(x) for x in rot[third]}))
     # Graph drawing: the paper's route on the 24-cell quotient.
     claims = paper_claims()
     route = claims["route"]["labels"]
@@ -547,13 +557,16 @@ The two metrics disagree on {len(dis)} of the 66 pairs:
 {_table(["cell (i,j)", "λ(i)·λ(j)", "paper metric", "quotient metric"], drows)}
 
 **Why:** in every disagreeing cell λ(i)·λ(j) = {" / ".join(dots)}, so the paper metric gives
-arccos(−½) = 2π/3, the arc to the *representative* λ(j); but −λ(j) is the same orientation and lies
-at arccos(½) = π/3. The printed Table 1 is correct for the representatives it uses, yet its 2π/3
-entries are not distances between orientations: the relative rotation there is by
-2·π/3 = 2π/3 in SO(3), the same as for every π/3 cell. Consequence for route search: on the
-shortest level (π/3) every orientation has {deg["paper"]} neighbour(s) under the paper metric and
-{deg["quotient"]} under the quotient metric, so the quotient metric admits many more shortest
-routes (section 6).
+arccos(λ(i)·λ(j)) = {" / ".join(sorted({d["paper"] for d in dis}))}, the arc to the
+*representative* λ(j); but −λ(j) is the same orientation and lies at
+arccos|λ(i)·λ(j)| = {" / ".join(sorted({d["quotient"] for d in dis}))}. The printed Table 1 is
+correct for the representatives it uses, yet those entries are not distances between
+orientations: the SO(3) rotation between the two orientations is {rot_dis} in every disagreeing
+cell, the same as in every cell where both metrics give π/3 ({rot_agree}). Consequence for route
+search: on the shortest level (π/3) an orientation has {_span(deg["paper"])} neighbours under the
+paper metric (it depends on the orientation: the paper metric is not symmetric under the
+24-cell's rotations) and {_span(deg["quotient"])} under the quotient metric, so the quotient
+metric admits many more shortest routes (section 6).
 
 ![24-cell quotient graph](figures/quotient_graph_24cell.png)
 
@@ -1219,6 +1232,13 @@ def _sec_interpolation(ctx: _Ctx) -> str:
     s_acc = 0.5 - np.sqrt(3.0) / 6.0
     acc_cf = big * abs(float(ip.time_law(s_acc, 2))) / h**2
     rot = sorted({symbolic_angle(x) or _f(x) for x in motion.rotation_angles})
+    step_dots = np.einsum("ij,ij->i", q[:-1], q[1:])
+    dots_route = " / ".join(sorted({_f(d, 6) for d in step_dots}))
+    short_way = (
+        "positive, so it is also the short way"
+        if np.all(step_dots > 0)
+        else "NOT always positive: some steps take the long way round"
+    )
     arcs = sorted({symbolic_angle(x) or _f(x) for x in motion.arc_angles})
     parts = [
         head,
@@ -1226,7 +1246,7 @@ def _sec_interpolation(ctx: _Ctx) -> str:
 nodes with the paper's time law f(s) = 6s⁵ − 15s⁴ + 10s³, node times uniform,
 {_f(STEP_DURATION, 0)} s per step (T = {_f(motion.times[-1], 0)} s for the paper's route). Signs:
 the paper's route is interpolated between its representatives as given (`shortest=False`, the
-paper's choice; every step there has λ_k·λ_(k+1) > 0, so it is also the short way); the solver
+paper's choice; on that route λ_k·λ_(k+1) is {dots_route} at every step, {short_way}); the solver
 routes under the quotient metric use `shortest=True` (each step the smaller rotation).
 
 On the paper's route every step is an S³ arc of {", ".join(arcs)}, i.e. the body turns by
