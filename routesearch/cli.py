@@ -296,6 +296,262 @@ def _cmd_validate(args) -> int:
 
 
 # [enumerate functions]
+def _enum_nonneg_int(text: str) -> int:
+    try:
+        v = int(text)
+    except ValueError:
+        v = -1
+    if v < 0:
+        raise argparse.ArgumentTypeError(f"expected a non-negative integer, got {text!r}")
+    return v
+
+
+def _enum_pos_int(text: str) -> int:
+    try:
+        v = int(float(text)) if "e" in text.lower() else int(text)
+        if "e" in text.lower() and float(text) != v:
+            v = 0
+    except ValueError:
+        v = 0
+    if v < 1:
+        raise argparse.ArgumentTypeError(f"expected a positive integer, got {text!r}")
+    return v
+
+
+def _enum_confidence(text: str) -> float:
+    try:
+        v = float(text)
+    except ValueError:
+        v = float("nan")
+    if not 0 < v < 1:
+        raise argparse.ArgumentTypeError(f"confidence must be in (0, 1), e.g. 0.95; got {text!r}")
+    return v
+
+
+def _enum_variant(args) -> dict:
+    return {"start": args.start, "end": args.end, "closed": bool(args.closed)}
+
+
+def _enum_describe(kw: dict) -> str:
+    if kw["closed"]:
+        return f"closed tours from label {kw['start'] or 1}"
+    if kw["start"] and kw["end"]:
+        return f"from label {kw['start']} to label {kw['end']}"
+    if kw["start"]:
+        return f"from label {kw['start']}"
+    if kw["end"]:
+        return f"ending at label {kw['end']}"
+    return "free ends"
+
+
+def _enum_format(args) -> str:
+    from pathlib import Path
+
+    if args.format:
+        return args.format
+    if not args.output:
+        return "jsonl"
+    suffix = Path(args.output).suffix.lower()
+    fmt = {".jsonl": "jsonl", ".json": "jsonl", ".csv": "csv", ".npy": "npy"}.get(suffix)
+    if fmt is None:
+        raise RouteSearchError(
+            f"cannot tell the format of {args.output!r} from its suffix; use .jsonl, .csv or "
+            ".npy, or give --format jsonl|csv|npy"
+        )
+    return fmt
+
+
+def _cmd_enumerate(args) -> int:
+    import signal
+
+    from . import enumeration as en
+
+    s = _orientation_source(args)
+    kw = _enum_variant(args)
+    unique = None if args.unique == "none" else args.unique
+    if args.count_only:
+        if args.output:
+            raise RouteSearchError("--count-only writes no file; drop --output or --count-only")
+        r = en.count_optimal_routes(s, args.metric, **kw)
+        d = r.to_dict()
+        if unique == "symmetry":
+            o = en.route_orbits(s, args.metric, **kw)
+            d["orbits"] = {k: v for k, v in o.items() if k != "representatives"}
+        if args.json:
+            _print_json(d)
+            return 0
+        print(
+            f"{r.name} ({r.metric}), {_enum_describe(kw)}: {r.count:,} optimal routes "
+            f"(directed; {r.count_undirected:,} undirected), length "
+            f"{r.optimal_length_symbol or f'{r.optimal_length:.9g} rad'} over {r.steps} steps, "
+            f"exact ({r.method}, {r.seconds:.3g} s)"
+        )
+        print(f"  proof: {r.certificate}")
+        print(f"  counting: {r.convention}")
+        if "orbits" in d:
+            o = d["orbits"]
+            print(
+                f"  up to the {o['group_order']} symmetries ({o['automorphisms']} label "
+                f"permutations preserving every distance level): {o['orbits']:,} classes, "
+                f"sizes {o['orbit_sizes']}"
+            )
+        return 0
+    fmt = _enum_format(args)
+    if not args.output:
+        # Stream to stdout (for pipes); the library writes files, this only prints lines.
+        if fmt == "npy":
+            raise RouteSearchError("npy needs a file: give --output FILE.npy")
+        t, _, blocks = en._iter_blocks(
+            s,
+            args.metric,
+            kw["start"],
+            kw["end"],
+            kw["closed"],
+            limit=args.limit,
+            unique=unique,
+            max_states=en.MAX_DP_STATES,
+            chunk=en.CHUNK,
+        )
+        tables = en._token_table(t.p.n, fmt)
+        out = sys.stdout.buffer
+        if fmt == "csv":
+            cols = ",".join(f"v{k}" for k in range(1, t.p.n + 1))
+            out.write((cols + (",orbit_size" if unique == "symmetry" else "") + "\n").encode())
+        for _, reps, sizes in blocks:
+            out.write(en._text_block(reps + 1, tables, fmt, sizes))
+        out.flush()
+        return 0
+
+    def _term(signum, frame):  # SIGTERM ends the listing like Ctrl-C: finalise, exit 130
+        raise KeyboardInterrupt
+
+    try:
+        old = signal.signal(signal.SIGTERM, _term)
+    except ValueError:  # not the main thread
+        old = None
+    try:
+        res = en.write_optimal_routes(
+            s,
+            args.metric,
+            path=args.output,
+            fmt=fmt,
+            limit=args.limit,
+            unique=unique,
+            progress=not args.quiet,
+            force=args.force,
+            **kw,
+        )
+    except en.EnumerationInterrupted as exc:
+        sys.stderr.write(
+            f"routesearch: interrupted: {exc.written:,} complete routes written to {exc.path}\n"
+        )
+        return 130
+    finally:
+        if old is not None:
+            signal.signal(signal.SIGTERM, old)
+    if args.json:
+        _print_json(res.to_dict())
+    else:
+        extra = ""
+        if unique == "symmetry":
+            extra = (
+                f"; {res.written:,} classes under {res.group_order} symmetries, orbit sizes "
+                f"{res.orbit_sizes} (sum {res.orbit_size_sum:,})"
+            )
+        elif unique == "reversal":
+            extra = " (a route and its reverse once)"
+        print(
+            f"wrote {res.written:,} routes to {res.path} ({fmt}, {res.bytes:,} bytes, "
+            f"{res.seconds:.3g} s) of {res.total_directed:,} directed optimal routes{extra}"
+        )
+    return 0
+
+
+def _cmd_estimate(args) -> int:
+    from .estimate import estimate_route_count
+
+    s = _orientation_source(args)
+    kw = _enum_variant(args)
+    r = estimate_route_count(
+        s,
+        args.metric,
+        samples=args.samples,
+        seed=args.seed,
+        proposal=args.proposal,
+        beta=args.beta,
+        confidence=args.confidence,
+        **kw,
+    )
+    d = r.to_dict()
+    if args.compare_exact:
+        from .enumeration import count_optimal_routes
+
+        c = count_optimal_routes(s, args.metric, **kw)
+        d["exact_count"] = c.count
+        d["exact_all_smallest"] = c.all_smallest
+        d["exact_inside_ci"] = bool(r.ci_low <= c.count <= r.ci_high) if c.all_smallest else None
+    if args.json:
+        _print_json(d)
+        return 0
+    print(f"{_enum_describe(kw)}: {r.summary()}")
+    print(
+        f"  {r.samples:,} probes, seed {r.seed}, proposal {r.proposal} (beta {r.beta:g}), "
+        f"{r.seconds:.3g} s; counts {r.counts}"
+    )
+    if "exact_count" in d:
+        inside = d["exact_inside_ci"]
+        print(
+            f"  exact count {d['exact_count']:,}"
+            + ("" if inside is None else f" ({'inside' if inside else 'OUTSIDE'} the interval)")
+            + ("" if d["exact_all_smallest"] else " (optimum not all-smallest: estimator n/a)")
+        )
+    return 0
+
+
+def _cmd_audit(args) -> int:
+    from .audit import audit_claims, audit_text, twelve_readings
+
+    claims = audit_claims()
+    if args.json:
+        obj = {"claims": [c.to_dict() for c in claims]}
+        if args.readings:
+            obj["twelve_readings"] = twelve_readings()
+        _print_json(obj)
+        return 0
+    print(audit_text(claims))
+    if args.readings:
+        from .tables import markdown_table
+
+        rows = twelve_readings()
+        print()
+        print(
+            markdown_table(
+                [
+                    "vertices",
+                    "metric",
+                    "routes",
+                    "directed",
+                    "undirected",
+                    "classes",
+                    "symmetries",
+                    "length",
+                ],
+                [
+                    [
+                        r["vertices"],
+                        r["metric"],
+                        r["variant"],
+                        r["directed"],
+                        r["undirected"],
+                        r["orbits"],
+                        r["symmetries"],
+                        r["optimal_length"],
+                    ]
+                    for r in rows
+                ],
+            )
+        )
+    return 0
 
 
 # [interpolate functions]
@@ -376,7 +632,6 @@ def _cmd_report(args) -> int:
     return 0
 
 
-
 def build_parser() -> argparse.ArgumentParser:
     parser = _Parser(
         prog="routesearch",
@@ -443,6 +698,84 @@ def build_parser() -> argparse.ArgumentParser:
     p.set_defaults(func=_cmd_validate)
 
     # [enumerate parsers]
+    def _variant_args(p):
+        _add_source(p)
+        _add_metric(p)
+        p.add_argument("--start", metavar="LABEL", help="first orientation (1-based label)")
+        p.add_argument("--end", metavar="LABEL", help="last orientation (open routes only)")
+        p.add_argument(
+            "--closed", action="store_true", help="closed tours (listed from --start, default 1)"
+        )
+
+    p = sub.add_parser(
+        "enumerate",
+        help="count exactly, or list, every optimal route",
+        description="All optimal routes (minimum total length under the metric) through the "
+        "orientations. --count-only: exact count by a subset dynamic programme, with the proof "
+        "of the length. Otherwise the routes, in lexicographic order, to --output (jsonl: one "
+        "JSON array of labels per line; csv; npy) or to stdout. Directed: a route and its "
+        "reverse are two (--unique reversal: once). Closed tours are listed from the start "
+        "label, once per direction. Refuses up front what cannot fit (see `estimate`). "
+        "Ctrl-C or SIGTERM leaves only complete routes in the file and exits 130.",
+    )
+    _variant_args(p)
+    p.add_argument("--count-only", action="store_true", help="count exactly, list nothing")
+    p.add_argument("--output", "-o", metavar="FILE", help="output file (.jsonl, .csv, .npy)")
+    p.add_argument("--format", "-f", choices=("jsonl", "csv", "npy"), help="default: suffix")
+    p.add_argument("--limit", type=_enum_nonneg_int, metavar="N", help="at most N routes")
+    p.add_argument(
+        "--unique",
+        choices=("none", "reversal", "symmetry"),
+        default="none",
+        help="reversal: a route and its reverse once; symmetry: one route per orbit of the "
+        "symmetries of the weighted graph, with its orbit size (default: none)",
+    )
+    p.add_argument("--force", action="store_true", help="overwrite an existing --output")
+    p.add_argument("--quiet", action="store_true", help="no progress bar")
+    p.add_argument("--json", action="store_true", help="machine-readable summary on stdout")
+    p.set_defaults(func=_cmd_enumerate)
+
+    p = sub.add_parser(
+        "estimate",
+        help="estimate the number of optimal routes where counting cannot reach",
+        description="Unbiased estimate (sequential importance sampling with dead-end pruning "
+        "and a degree proposal) of the number of directed routes whose every step has the "
+        "smallest distance: the optimal routes whenever one exists (a completed probe proves "
+        "it). Normal confidence interval from the sample variance; the weights are "
+        "heavy-tailed, so read it with the effective sample size.",
+    )
+    _variant_args(p)
+    p.add_argument(
+        "--samples",
+        "-n",
+        type=_enum_pos_int,
+        default=10_000,
+        metavar="N",
+        help="probes (sample budget, default 10000)",
+    )
+    p.add_argument("--seed", type=int, default=0, help="random seed (default: 0)")
+    p.add_argument("--proposal", choices=("degree", "uniform"), default="degree")
+    p.add_argument("--beta", type=float, default=1.0, help="degree proposal exponent (default: 1)")
+    p.add_argument("--confidence", type=_enum_confidence, default=0.95, metavar="C")
+    p.add_argument(
+        "--compare-exact", action="store_true", help="also count exactly (small sets only)"
+    )
+    p.add_argument("--json", action="store_true", help="machine-readable output")
+    p.set_defaults(func=_cmd_estimate)
+
+    p = sub.add_parser(
+        "audit",
+        help="the paper's claims about routes and steps, each with a verdict",
+        description="Recompute every numeric claim the paper makes about routes, steps and "
+        "vertex counts; verdict holds / does not hold / misprint, with the numbers.",
+    )
+    p.add_argument("--json", action="store_true", help="machine-readable output")
+    p.add_argument(
+        "--readings",
+        action="store_true",
+        help="also every reading searched for the paper's 'twelve shortest'",
+    )
+    p.set_defaults(func=_cmd_audit)
 
     # [interpolate parsers]
     p = sub.add_parser(

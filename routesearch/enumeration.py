@@ -109,6 +109,7 @@ class _Problem:
     start: int | None  # 0-based
     end: int | None
     closed: bool
+    quaternions: np.ndarray | None = None
 
     @property
     def n(self) -> int:
@@ -150,18 +151,46 @@ def _problem(q, metric, start, end, closed) -> _Problem:
         )
     a = angle_matrix(s.quaternions, metric)
     values, level = distance_levels(a)
-    return _Problem(s.name, metric, a, level, values, i0, i1, bool(closed))
+    return _Problem(s.name, metric, a, level, values, i0, i1, bool(closed), s.quaternions)
 
 
 def _check_dp_size(p: _Problem, max_states: int) -> None:
     states = (1 << p.n) * p.n
     if states > max_states:
         raise TooLargeError(
-            f"{p.name}: {p.n} orientations; exact counting needs a subset table of 2^{p.n}*{p.n} "
-            f"= {float(states):.3g} states (limit {max_states:.3g}, n <= "
-            f"{_max_n(max_states)}); use `routesearch estimate` for an estimate with a "
-            "confidence interval"
+            f"{p.name}: {p.n} orientations; exact counting or listing needs a subset table of "
+            f"2^{p.n}*{p.n} = {float(states):.3g} states (limit {max_states:.3g}, n <= "
+            f"{_max_n(max_states)}); {_quick_estimate(p)}; run `routesearch estimate` for an "
+            "estimate with a confidence interval"
         )
+
+
+def _quick_estimate(p: _Problem) -> str:
+    """A few hundred probes, to put a size on a refusal (well under a second)."""
+    if p.quaternions is None:
+        return "no estimate available"
+    from .estimate import estimate_route_count
+
+    samples = 300
+    try:
+        r = estimate_route_count(
+            p.quaternions,
+            p.metric,
+            start=p.label(p.start),
+            end=p.label(p.end),
+            closed=p.closed,
+            samples=samples,
+            seed=0,
+        )
+    except Exception as exc:  # the refusal must not fail because of its own hint
+        return f"no estimate ({type(exc).__name__})"
+    if not r.exists:
+        return f"a quick estimate ({samples} probes) completed no route"
+    size = r.estimate * _bytes_per_route(p.n, "jsonl")
+    return (
+        f"a quick estimate ({samples} probes, seed 0) puts the number of optimal routes near "
+        f"{r.estimate:.2g} (about {size:.2g} bytes as jsonl)"
+    )
 
 
 def _max_n(max_states: int) -> int:
@@ -535,15 +564,15 @@ def _reduce(t: _Tables, block: np.ndarray, unique, group) -> tuple[np.ndarray, n
         return block, None
     p = t.p
     if unique == "reversal":
+        # Orbits of {route, reverse} have size 2 when the reverse is in the set; only the
+        # symmetry reduction reports sizes (they are all 1 or 2 here, see the convention).
         if p.n < 2:
-            return block, np.ones(len(block), dtype=np.int64)
+            return block, None
         if p.closed:
-            keep = block[:, 1] < block[:, -1]
-            return block[keep], np.full(int(keep.sum()), 2 if p.n > 2 else 1, dtype=np.int64)
+            return block[block[:, 1] < block[:, -1]], None
         if p.start is None and p.end is None:
-            keep = block[:, 0] < block[:, -1]
-            return block[keep], np.full(int(keep.sum()), 2, dtype=np.int64)
-        return block, np.ones(len(block), dtype=np.int64)
+            return block[block[:, 0] < block[:, -1]], None
+        return block, None
     canon = group.canonical(block)
     keep = np.all(canon == block, axis=1)
     reps = block[keep]
@@ -866,7 +895,8 @@ def write_optimal_routes(
     if progress and t.count > 200_000:
         from tqdm import tqdm
 
-        total = t.count if (unique or limit is None) else expected
+        # the symmetry reduction skips most routes unseen, so it has no meaningful total
+        total = None if unique == "symmetry" else (t.count if limit is None else expected)
         bar = tqdm(total=total, unit="route", unit_scale=True, desc="routes", leave=False)
     header_len = 0
     with atomic_output(target, "wb", force=force) as fh:
