@@ -107,10 +107,15 @@ def _not_yet(module: str, what: str) -> str:
 
 def _optional(module: str, *names: str):
     """``routesearch.<module>`` and the named attributes, or None if it has not landed."""
+    name = f"routesearch.{module}"
     try:
-        mod = importlib.import_module(f"routesearch.{module}")
-    except ImportError:
-        return None
+        mod = importlib.import_module(name)
+    except ImportError as exc:
+        # Only the module itself being absent means "not landed"; a broken import inside it
+        # is a bug to show, not a section to skip.
+        if exc.name == name:
+            return None
+        raise
     if not all(hasattr(mod, n) for n in names):
         return None
     return mod
@@ -140,6 +145,12 @@ def text_artifacts(out: str | os.PathLike) -> dict[str, bytes]:
     """The byte-reproducible text files of a built report, relative path -> bytes.
 
     Everything with a text suffix except :data:`NON_REPRODUCIBLE` (the measured timings).
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> text_artifacts(tempfile.mkdtemp())
+    {}
     """
     out = Path(out)
     res = {}
@@ -1585,6 +1596,12 @@ def build_report(
     ------
     OutputExistsError
         A file in the way was not written by a previous build and ``force`` is false.
+
+    Examples
+    --------
+    >>> b = build_report("reports", fast=True)  # doctest: +SKIP
+    >>> b.missing  # doctest: +SKIP
+    []
     """
 
     out = Path(out)
