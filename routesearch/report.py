@@ -156,6 +156,8 @@ def text_artifacts(out: str | os.PathLike) -> dict[str, bytes]:
     res = {}
     for p in sorted(out.rglob("*")):
         rel = p.relative_to(out).as_posix()
+        if any(part.startswith(".") for part in p.relative_to(out).parts):
+            continue  # a staging area left by a killed build, editor files, ...
         if p.is_file() and p.suffix in TEXT_SUFFIXES and rel not in NON_REPRODUCIBLE:
             res[rel] = p.read_bytes()
     return res
@@ -1611,6 +1613,9 @@ def build_report(
         raise RouteSearchError(f"parent directory of {out.as_posix()!r} does not exist")
     own = _previous_files(out)
     out.mkdir(exist_ok=True)
+    for old in out.glob(".report-staging-*"):
+        # Left behind by a build that was killed outright (SIGKILL); ours by name.
+        shutil.rmtree(old, ignore_errors=True)
     stage = Path(tempfile.mkdtemp(prefix=".report-staging-", dir=out))
     try:
         return _build(out, stage, fast=fast, force=force, own=own, progress=progress)
