@@ -362,8 +362,6 @@ def _enum_format(args) -> str:
 
 
 def _cmd_enumerate(args) -> int:
-    import signal
-
     from . import enumeration as en
 
     s = _orientation_source(args)
@@ -422,13 +420,8 @@ def _cmd_enumerate(args) -> int:
         out.flush()
         return 0
 
-    def _term(signum, frame):  # SIGTERM ends the listing like Ctrl-C: finalise, exit 130
-        raise KeyboardInterrupt
-
-    try:
-        old = signal.signal(signal.SIGTERM, _term)
-    except ValueError:  # not the main thread
-        old = None
+    # write_optimal_routes defers SIGINT/SIGTERM while it writes: it stops between blocks,
+    # finalises the file and raises EnumerationInterrupted.
     try:
         res = en.write_optimal_routes(
             s,
@@ -446,9 +439,6 @@ def _cmd_enumerate(args) -> int:
             f"routesearch: interrupted: {exc.written:,} complete routes written to {exc.path}\n"
         )
         return 130
-    finally:
-        if old is not None:
-            signal.signal(signal.SIGTERM, old)
     if args.json:
         _print_json(res.to_dict())
     else:

@@ -42,8 +42,11 @@ Examples
 
 from __future__ import annotations
 
+import contextlib
 import os
 import shutil
+import signal
+import threading
 import time
 from collections.abc import Iterator
 from dataclasses import asdict, dataclass, field
@@ -772,6 +775,27 @@ class WriteResult:
         return asdict(self)
 
 
+@contextlib.contextmanager
+def _deferred_signals(enabled: bool):
+    """Turn SIGINT/SIGTERM into a flag (a non-empty list) for the duration of the block."""
+    caught: list[int] = []
+    old = {}
+    if enabled and threading.current_thread() is threading.main_thread():
+
+        def handler(signum, frame):
+            caught.append(signum)
+
+        for sig in (signal.SIGINT, signal.SIGTERM):
+            if signal.getsignal(sig) in (signal.SIG_IGN, None):
+                continue  # respect a deliberately ignored signal (nohup, background jobs)
+            old[sig] = signal.signal(sig, handler)
+    try:
+        yield caught
+    finally:
+        for sig, h in old.items():
+            signal.signal(sig, h)
+
+
 def _npy_header(shape: tuple[int, int], dtype, width: int | None = None) -> bytes:
     """A version-1.0 .npy header padded to ``width`` bytes (so it can be rewritten in place)."""
     d = {
@@ -809,6 +833,7 @@ def write_optimal_routes(
     chunk: int = CHUNK,
     max_states: int = MAX_DP_STATES,
     max_bytes: int | None = None,
+    handle_signals: bool = True,
 ) -> WriteResult:
     """Stream every optimal route to ``path`` (jsonl, csv or npy), in chunks, atomically.
 
@@ -832,6 +857,10 @@ def write_optimal_routes(
         Overwrite an existing ``path``.
     max_bytes : int, optional
         Refuse up front if the output would be larger (default: the free disk space).
+    handle_signals : bool
+        While the file is written (main thread only), SIGINT and SIGTERM stop the listing
+        after the current block instead of killing it mid-write; the previous handlers are
+        restored afterwards. Ignored signals stay ignored.
 
     Returns
     -------
@@ -842,8 +871,8 @@ def write_optimal_routes(
     TooLargeError
         Before any work, if the subset table or the output cannot fit.
     EnumerationInterrupted
-        On Ctrl-C (or SIGTERM turned into KeyboardInterrupt by the caller): the file is
-        finalised first and holds only the complete routes written so far.
+        On Ctrl-C or SIGTERM: the file is finalised first (moved into place) and holds only
+        the complete routes written so far.
 
     Examples
     --------
@@ -899,7 +928,10 @@ def write_optimal_routes(
         total = None if unique == "symmetry" else (t.count if limit is None else expected)
         bar = tqdm(total=total, unit="route", unit_scale=True, desc="routes", leave=False)
     header_len = 0
-    with atomic_output(target, "wb", force=force) as fh:
+    with (
+        _deferred_signals(handle_signals) as caught,
+        atomic_output(target, "wb", force=force) as fh,
+    ):
         good = 0  # byte offset after the last complete block
         try:
             if fmt == "npy":
@@ -911,6 +943,8 @@ def write_optimal_routes(
                 fh.write((cols + (",orbit_size" if unique == "symmetry" else "") + "\n").encode())
             good = fh.tell()
             for block, reps, sizes in blocks:
+                if caught:
+                    break  # a signal arrived: stop between blocks, the file is consistent
                 labels = reps + 1
                 if fmt == "npy":
                     data = labels.astype(dtype).tobytes()
@@ -927,8 +961,9 @@ def write_optimal_routes(
                 if bar is not None:
                     bar.update(len(block))
         except KeyboardInterrupt:
+            # Only when signals are not deferred (another thread, handle_signals=False): a
+            # block may have been cut mid-write; drop it, keep only complete routes.
             interrupted = True
-            # A block may have been cut mid-write: drop it, keep only complete routes.
             fh.flush()
             fh.truncate(good)
             fh.seek(good)
@@ -940,6 +975,7 @@ def write_optimal_routes(
             fh.seek(0)
             fh.write(_npy_header((written, p.n), dtype, width=header_len))
             fh.seek(0, os.SEEK_END)
+    interrupted = interrupted or bool(caught)
     res = WriteResult(
         path=str(target),
         fmt=fmt,
