@@ -17,6 +17,8 @@ The scaling panel times routesearch with ``limit=N`` for growing N, and the base
 from __future__ import annotations
 
 import os
+import subprocess
+import sys
 import time
 
 from _harness import measure, row, side, skipped_side
@@ -25,6 +27,24 @@ from baselines import cpsat_enumerate_paths, nx_hamiltonian_paths, smallest_leve
 from routesearch import orientation_set
 
 __all__ = ["run"]
+
+
+def _cli_once(path, limit) -> str:
+    """Time the command itself once, end to end (Python start-up and imports included)."""
+    cmd = [sys.executable, "-m", "routesearch.cli", "enumerate", "--polytope", "24-cell"]
+    cmd += ["-o", str(path), "--quiet", "--force"]
+    if limit is not None:
+        cmd += ["--limit", str(limit)]
+    t0 = time.perf_counter()
+    proc = subprocess.run(cmd, capture_output=True, text=True)
+    dt = time.perf_counter() - t0
+    if path.exists():
+        os.unlink(path)
+    shown = " ".join(["routesearch"] + cmd[3:]).replace(str(path), path.name)
+    if proc.returncode != 0:
+        err = (proc.stderr.strip().splitlines() or ["no message"])[-1]
+        return f"the CLI `{shown}` failed (exit {proc.returncode}: {err})"
+    return f"the CLI `{shown}` took {dt:.2f} s end to end (one run, start-up included)"
 
 
 def run(ctx) -> list[dict]:
@@ -53,10 +73,11 @@ def run(ctx) -> list[dict]:
                 oset, "quotient", path=path, fmt="jsonl", limit=n, progress=False, force=True
             )
 
-        t = measure(listing, runs=3, max_seconds=40)  # ~15 s a run, 0.4 GB each
+        t = measure(listing, runs=3, max_seconds=40)  # a few seconds a run, 0.44 GB each
         res = t.result
         size = res.bytes
         clean()
+        cli_note = _cli_once(path, limit)
         ours = side(
             'write_optimal_routes(orientation_set("24-cell"), "quotient", path=..., fmt="jsonl")'
             "; CLI: routesearch enumerate --polytope 24-cell -o routes.jsonl",
@@ -66,6 +87,7 @@ def run(ctx) -> list[dict]:
             note=(
                 f"{res.written:,} routes, {size / 1e6:.0f} MB"
                 + ("" if limit is None else f" (QUICK: limit {limit:,})")
+                + f"; {cli_note}"
             ),
             routes=res.written,
             bytes=size,
