@@ -197,7 +197,12 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument(
         "--only", action="append", choices=list(CASES), help="run only these cases (repeatable)"
     )
-    p.add_argument("--budget", type=float, default=540.0, help="overall seconds (default 540)")
+    p.add_argument(
+        "--budget",
+        type=float,
+        default=480.0,
+        help="no case starts after this many seconds (default 480; a full run takes ~4 min)",
+    )
     args = p.parse_args(argv)
 
     out = Path(args.out)
@@ -219,6 +224,10 @@ def main(argv: list[str] | None = None) -> int:
     with tempfile.TemporaryDirectory(prefix="routesearch-bench-") as tmp:
         ctx = Context(quick=args.quick, budget=budget, tmpdir=Path(tmp))
         for key in args.only or CASES:
+            if budget.remaining() <= 0:
+                # keep `make bench` inside its limit even on a slow day; say what was skipped
+                result["errors"][key] = f"skipped: the {args.budget:g} s budget was used up"
+                continue
             ctx.log(f"case {key}")
             try:
                 mod = importlib.import_module(CASES[key])
