@@ -64,7 +64,8 @@ def run(ctx) -> list[dict]:
                 f"measured {tb.median:.3g} s for {probes:,} probes: estimate {nb['estimate']:.4g} "
                 f"± {rel_b:.1%} ({nb['completed_probes']:,} probes completed, "
                 f"ESS {nb['ess']:.0f}); "
-                f"h·√s = {rel_b * math.sqrt(tb.median):.3g}; median shown = projected time to "
+                "relative half-width after 1 s of sampling h·√s = "
+                f"{rel_b * math.sqrt(tb.median):.1%}; median shown = projected time to "
                 f"±{TARGET:.0%} = s·(h/{TARGET:g})²"
             ),
             measured_s=tb.median,
@@ -124,7 +125,8 @@ def run(ctx) -> list[dict]:
             note=(
                 f"measured {to.median:.3g} s for {samples:,} probes: estimate {r.estimate:.4g} "
                 f"± {rel:.1%} ({r.successes:,} probes completed, ESS {r.ess:.0f}, largest weight "
-                f"{r.max_weight_share:.1%} of the total); h·√s = {rel * math.sqrt(to.median):.3g}"
+                f"{r.max_weight_share:.1%} of the total); relative half-width after 1 s of "
+                f"sampling h·√s = {rel * math.sqrt(to.median):.1%}"
                 f"; median shown = projected time to ±{TARGET:.0%}"
                 + (
                     f". 24-cell check: exact {exact24:,}, estimate {v.estimate:.4g} in "
