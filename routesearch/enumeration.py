@@ -755,7 +755,25 @@ def _bytes_per_route(n: int, fmt: str) -> int:
 
 @dataclass
 class WriteResult:
-    """What :func:`write_optimal_routes` wrote."""
+    """What :func:`write_optimal_routes` wrote.
+
+    Attributes
+    ----------
+    written : int
+        Routes in the file (orbit representatives with ``unique="symmetry"``).
+    total_directed : int
+        All directed optimal routes of the request (the exact count).
+    examined : int
+        Complete routes generated before reduction (with ``unique="symmetry"`` most routes are
+        never generated: prefixes that cannot be the smallest of their orbit are cut early).
+    complete : bool
+        False if the listing was interrupted (the file then holds the first ``written``).
+    orbit_sizes : dict
+        ``{orbit size: number of orbits}`` with ``unique="symmetry"``; ``orbit_size_sum``
+        equals ``total_directed`` when complete.
+    group_order : int or None
+        Number of symmetries acting on the set (reversal included where it keeps the set).
+    """
 
     path: str
     fmt: str
