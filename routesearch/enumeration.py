@@ -627,7 +627,10 @@ def iter_optimal_routes(
     unique: str | None = None,
     max_states: int = MAX_DP_STATES,
 ) -> Iterator[tuple[int, ...]]:
-    """Yield every optimal route as a tuple of 1-based labels, in lexicographic order.
+    """Every optimal route as a tuple of 1-based labels, in lexicographic order (an iterator).
+
+    Bad arguments and sizes that cannot be counted are refused when this is called, not at the
+    first ``next()``.
 
     Parameters are those of :func:`count_optimal_routes`, plus ``limit`` (stop after that many)
     and ``unique`` (``None``: all directed routes; ``"reversal"``: a route and its reverse once;
@@ -651,6 +654,12 @@ def iter_optimal_routes(
         max_states=max_states,
         chunk=CHUNK,
     )
+    # Validation and the subset table happen above, when the function is called; only the
+    # unpacking below is lazy.
+    return _unpack(blocks)
+
+
+def _unpack(blocks) -> Iterator[tuple[int, ...]]:
     for _, reps, _ in blocks:
         for row in (reps + 1).tolist():
             yield tuple(row)
