@@ -1391,7 +1391,22 @@ def _sec_benchmarks(ctx: _Ctx) -> str:
         except ValueError:
             data = None
     if isinstance(data, dict) and isinstance(data.get("rows"), list):
+        m = data.get("machine") if isinstance(data.get("machine"), dict) else {}
+        if m:
+            text += (
+                f"Machine of that run: {m.get('cpu_model', '?')}, {m.get('usable_cores', '?')} "
+                f"usable core(s), Python {m.get('python', '?')}"
+                + (" (quick pass: `--quick`)" if data.get("quick") else "")
+                + ".\n\n"
+            )
         text += _benchmark_table(data)
+        errors = data.get("errors") or {}
+        if errors:
+            text += (
+                "\nCases that did not run: "
+                + "; ".join(f"`{k}`: {v}" for k, v in sorted(errors.items()))
+                + ".\n"
+            )
     elif md.is_file():
         text += _quote_benchmarks(md.read_text(encoding="utf-8"))
     if (out / "figures" / "scaling.png").is_file():
