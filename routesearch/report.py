@@ -1494,8 +1494,12 @@ quaternion interpolation along the route.
 below is computed by `routesearch` in the same run; nothing is copied in by hand. The text files
 (`README.md`, `index.html`, `*.csv`, `*.json`) are byte-for-byte reproducible, except
 `timings.json`, which holds the measured wall times (solver times included) and is therefore
-excluded from the reproducibility check. `manifest.json` lists every file with its SHA-256.
-`index.html` is this page with the figures embedded.
+excluded from the reproducibility check. `manifest.json` lists every file with the SHA-256 of
+each reproducible text file. `index.html` is this page with the figures embedded; the figures
+are PNGs without timestamps or software tags, so they (and hence `index.html`) repeat byte for
+byte with the same matplotlib and fonts. Sections 5 to 7 quote exact results (proved optima,
+exhaustive counts) and seeded estimates; section 9 quotes `benchmarks.md`, which `make bench`
+writes and which changes only when the benchmarks are re-run.
 """
 
 
