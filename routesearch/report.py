@@ -1399,7 +1399,10 @@ def _sec_benchmarks(ctx: _Ctx) -> str:
                 + (" (quick pass: `--quick`)" if data.get("quick") else "")
                 + ".\n\n"
             )
-        text += _benchmark_table(data)
+        results = _md_section(md.read_text(encoding="utf-8"), "Results") if md.is_file() else ""
+        # Their own summary table, verbatim, if it is there; else one built from the JSON.
+        text += results if results else _benchmark_table(data)
+        text += "\nEvery row in full (both commands, what ran, extrapolations): `benchmarks.md`.\n"
         errors = data.get("errors") or {}
         if errors:
             text += (
@@ -1414,10 +1417,16 @@ def _sec_benchmarks(ctx: _Ctx) -> str:
     return text
 
 
+def _md_section(md: str, title: str) -> str:
+    """The body of the ``## title`` section of a Markdown text ('' if absent)."""
+    m = re.search(rf"^## {re.escape(title)}\s*$(.*?)(?=^## |\Z)", md, flags=re.M | re.S)
+    return m.group(1).strip() + "\n" if m else ""
+
+
 def _bench_side(sd: dict) -> str:
     if not isinstance(sd, dict):
         return ""
-    name = f"`{sd.get('name', '?')}`"
+    name = f"`{sd.get('short') or sd.get('name', '?')}`"
     if not sd.get("ran") or sd.get("median_s") is None:
         return f"{name}: {sd.get('note') or 'did not run'}"
     t = _seconds(sd["median_s"])
