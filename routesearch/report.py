@@ -521,6 +521,12 @@ def _sec_quotient(ctx: _Ctx) -> str:
             {sum(1 for _, _, e in g.edges(n, data=True) if e["level"] == 0) for n in g.nodes}
         )
     ctx.data["quotient_table"]["nn_degree"] = deg
+    ctx.notes["metric"] = (
+        f"Metric: {len(dis)} of the 66 pairs of Table 1 differ between the paper's metric and the "
+        f"distance between orientations: the paper's {sorted({d['paper'] for d in dis})[0]} "
+        "there is the arc to the chosen representative, while the orientations are "
+        f"{sorted({d['quotient'] for d in dis})[0]} apart (section 4)."
+    )
     rot = rotation_angle_matrix(v.vertices)
     ap = angle_matrix(v.vertices, "paper")
     pairs = [(d["row"] - 1, d["col"] - 1) for d in dis]
@@ -654,6 +660,9 @@ def _sec_routes(ctx: _Ctx) -> str:
             "status": str(res.status),
             "proof": str(res.proof),
             "steps": step,
+            # Every step on distance level 0, the smallest distance of the set: the route's
+            # length is then (steps) x (smallest distance), a lower bound for any route.
+            "all_smallest": bool(np.all(np.asarray(getattr(res, "step_levels", [1])) == 0)),
         }
         ctx.data["routes"].append(entry)
         ctx.routes[key] = {"labels": labels, "quaternions": q, "metric": case["metric"]}
@@ -700,6 +709,15 @@ def _sec_routes(ctx: _Ctx) -> str:
             ],
             rows,
         )
+    )
+    proved = [e for e in ctx.data["routes"] if e["status"] == "OPTIMAL"]
+    smallest = [e for e in ctx.data["routes"] if e["all_smallest"]]
+    ctx.notes["routes"] = (
+        f"Optimal routes: {len(proved)} of {len(ctx.data['routes'])} solved cases are proved "
+        f"optimal, and in {len(smallest)} of them every step has the smallest distance of the "
+        "set ("
+        + "; ".join(f"{e['polytope']} {e['metric']}: {', '.join(e['steps'])}" for e in smallest)
+        + "), section 5."
     )
     skipped = (
         ""
@@ -1274,7 +1292,7 @@ acceleration {_f(acc.max(), 4)} rad/s² on the samples, {_f(acc_cf, 4)} rad/s² 
 
 ### Formula (1) as printed
 
-{_formula_findings(ip)}
+{_formula_findings(ip, ctx)}
 
 Evaluated with the printed constants 1/√3 and π/3 instead of 1/(2 sin ϑ_k) and ϑ_k:
 
@@ -1357,8 +1375,21 @@ Angle, angular speed and angular acceleration against time (grey lines: node tim
     return "\n".join(parts)
 
 
-def _formula_findings(ip) -> str:
+def _formula_findings(ip, ctx: _Ctx | None = None) -> str:
     findings = getattr(ip, "FORMULA_1_FINDINGS", None)
+    if findings and ctx is not None:
+        ctx.notes["formula_1"] = (
+            f"Formula (1) as printed: {len(findings)} problems ("
+            + ", ".join(f["id"] for f in findings)
+            + "); the corrected closed form agrees with the piecewise slerp to "
+            + _e(
+                max(
+                    c["max_closed_form_difference"]
+                    for c in ctx.data["interpolation"]["checks"].values()
+                )
+            )
+            + " on dense samples (section 8)."
+        )
     if not findings:
         return "No findings recorded by `routesearch.interpolate`."
     rows = [[f["id"], f["printed"], f["problem"], f["code"]] for f in findings]
