@@ -75,6 +75,9 @@ _EXPORTS = {
     "save_route": "routefile",
     "route_from_labels": "routefile",
     "validate_route": "routefile",
+    # the report (matplotlib is imported only when a report is built)
+    "build_report": "report",
+    "ReportBuild": "report",
     # interpolation
     "RouteMotion": "interpolate",
     "matrix_from_quaternion": "interpolate",

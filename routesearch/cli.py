@@ -823,7 +823,9 @@ def build_parser() -> argparse.ArgumentParser:
     )
     p.add_argument("--out", "-o", required=True, metavar="DIR", help="report directory")
     p.add_argument(
-        "--fast", action="store_true", help="skip the 600-cell/120-cell solves, 120-cell figure, GIF"
+        "--fast",
+        action="store_true",
+        help="skip the 600-cell/120-cell solves, the 120-cell figure and the GIF",
     )
     p.add_argument("--force", action="store_true", help="overwrite files not written by a build")
     p.add_argument("--quiet", action="store_true", help="no progress bar on stderr")
