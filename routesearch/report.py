@@ -16,7 +16,8 @@
     Every number of the text, machine-readable.
 ``timings.json``
     Measured wall times (solver and section times). They vary from run to run, so they are kept
-    out of every other file; it is the only text file excluded from the reproducibility check.
+    out of every other file; it is the only text file excluded from the reproducibility check,
+    and it is not committed (``.gitignore``).
 ``manifest.json``
     The files this build wrote, with SHA-256 of each byte-reproducible text file.
 
@@ -728,11 +729,56 @@ def _sec_routes(ctx: _Ctx) -> str:
         f"""{skipped}
 A route is called optimal only with solver status OPTIMAL and bound = length, or an explicit
 lower-bound certificate, as stated in the proof column. Route files (schema `routesearch.route/1`)
-are in [`routes/`](routes/); their `solve_time_s` is left null so that they are byte-reproducible:
-solve times are in `timings.json` (not reproducible by nature).
+are in [`routes/`](routes/); their `solve_time_s` is left null so that they are byte-reproducible.
 """
     )
+    parts.append(_bench_solve_times(ctx.writer.out))
     return "\n".join(parts)
+
+
+def _bench_solve_times(out: Path) -> str:
+    """Solve times quoted from benchmarks.json (written by make bench, an input of this build).
+
+    Wall times vary from run to run, so the byte-reproducible report quotes the benchmark's
+    medians instead of timing the solves again; this build's own times go to timings.json,
+    which is not committed.
+    """
+    path = out / "benchmarks.json"
+    rows = []
+    if path.is_file():
+        data = json.loads(path.read_text(encoding="utf-8"))
+        for row in data.get("rows", []):
+            ours = row.get("routesearch") or {}
+            if row.get("case") != "solve" or not ours.get("ran"):
+                continue
+            base = row.get("baseline") or {}
+            rows.append(
+                [
+                    row.get("work", ""),
+                    f"{ours['median_s'] * 1000:.1f} ms",
+                    ours.get("runs", ""),
+                    base.get("short", base.get("name", "")),
+                    "yes" if base.get("proved_optimal") else "no",
+                    # a baseline stopped by its time limit makes the ratio a lower bound
+                    (">= " if base.get("timed_out") else "") + f"{row['ratio']:.3g}"
+                    if row.get("ratio")
+                    else "n/a",
+                ]
+            )
+    if not rows:
+        return (
+            "Solve times: not yet measured (`make bench` writes them to `benchmarks.json`; "
+            "this build's own wall times are in the uncommitted `timings.json`).\n"
+        )
+    return (
+        "Solve times, quoted from `benchmarks.json` (median of the runs shown, measured by "
+        "`make bench` on the machine described in section 9; ratio = baseline median / "
+        "routesearch median):\n\n"
+        + _table(
+            ["work", "routesearch solve", "runs", "baseline", "baseline proved", "ratio"], rows
+        )
+        + "\n"
+    )
 
 
 def _step_symbols(q: np.ndarray, metric: str) -> dict[str, int]:
@@ -1533,8 +1579,9 @@ quaternion interpolation along the route.
 **Rebuild:** `make reports` (runs `routesearch report --out reports`). Every number and figure
 below is computed by `routesearch` in the same run; nothing is copied in by hand. The text files
 (`README.md`, `index.html`, `*.csv`, `*.json`) are byte-for-byte reproducible, except
-`timings.json`, which holds the measured wall times (solver times included) and is therefore
-excluded from the reproducibility check. `manifest.json` lists every file with the SHA-256 of
+`timings.json`, which holds this build's measured wall times; it is therefore excluded from the
+reproducibility check and not committed (solve times in section 5 are quoted from
+`make bench`). `manifest.json` lists every file with the SHA-256 of
 each reproducible text file. `index.html` is this page with the figures embedded; the figures
 are PNGs without timestamps or software tags, so they (and hence `index.html`) repeat byte for
 byte with the same matplotlib and fonts. Sections 5 to 7 quote exact results (proved optima,
@@ -1568,7 +1615,8 @@ _FIXED_FILES = {
     "index.html": "this report as one self-contained HTML page (figures embedded)",
     "report.json": "every number of the report, machine-readable",
     "manifest.json": "the files of this build, with SHA-256 of each reproducible text file",
-    "timings.json": "measured wall times (solver, counts, sections); NOT reproducible",
+    "timings.json": "this build's wall times (solver, counts, sections); not reproducible, "
+    "not committed",
 }
 
 
