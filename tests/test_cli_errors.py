@@ -75,7 +75,8 @@ CASES = [
     ["interpolate", "garbage.json", "--samples", "10", "-o", "s.csv"],
     ["interpolate", "route.json", "--samples", "0", "-o", "s.csv"],
     ["interpolate", "route.json", "--samples", "-1", "-o", "s.csv"],
-    ["interpolate", "route.json", "--samples", "1e12", "-o", "s.csv"],
+    ["interpolate", "route.json", "--samples", "1e12", "--duration", "11", "-o", "s.csv"],
+    ["interpolate", "route.json", "--samples", "10", "-o", "s.csv"],  # no duration or times
     ["interpolate", "route.json", "--samples", "10", "--duration", "-1", "-o", "s.csv"],
     ["interpolate", "route.json", "--samples", "10", "--duration", "nan", "-o", "s.csv"],
     ["interpolate", "route.json", "--samples", "10", "--times", "3,2,1", "-o", "s.csv"],
