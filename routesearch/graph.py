@@ -24,6 +24,7 @@ from .errors import InvalidInputError
 from .polytopes import TOL, check_quaternions
 
 __all__ = [
+    "LENGTH_TOL",
     "METRICS",
     "angle_matrix",
     "check_metric",
@@ -35,6 +36,10 @@ __all__ = [
 ]
 
 METRICS: tuple[str, ...] = ("quotient", "paper")
+
+#: Two route lengths (radians) closer than this are the same length, everywhere in routesearch:
+#: "optimal" means no route is shorter by more than this.
+LENGTH_TOL = 1e-9
 
 
 def check_metric(metric: str) -> str:
@@ -96,13 +101,16 @@ def rotation_angle_matrix(q) -> np.ndarray:
 def distance_levels(angles, *, tol: float = TOL) -> tuple[np.ndarray, np.ndarray]:
     """Distinct off-diagonal distances and each pair's rank among them.
 
-    The comparison is exact up to ``tol`` radians, independent of any integer scaling used by a
-    solver. Level 0 is the smallest distance between distinct orientations.
+    Levels are formed without chaining: a level starts at its smallest distance and holds every
+    distance at most ``tol`` above it, so no level is wider than ``tol`` however densely a user's
+    set fills an interval. The comparison is independent of any integer scaling a solver uses.
+    Level 0 is the smallest distance between distinct orientations.
 
     Returns
     -------
     values : ndarray, shape (L,)
-        Sorted distinct distances (the mean of each cluster of values within ``tol``).
+        The smallest distance of each level, increasing: a valid lower bound for every pair of
+        the level (each lies in ``[values[l], values[l] + tol]``).
     level : ndarray of int, shape (n, n)
         ``level[i, j]`` indexes ``values``; -1 on the diagonal.
 
@@ -115,14 +123,15 @@ def distance_levels(angles, *, tol: float = TOL) -> tuple[np.ndarray, np.ndarray
     a = np.asarray(angles, dtype=np.float64)
     n = a.shape[0]
     off = ~np.eye(n, dtype=bool)
-    flat = np.sort(a[off])
-    if flat.size == 0:
+    distinct = np.unique(a[off])
+    if distinct.size == 0:
         return np.empty(0), np.full((n, n), -1, dtype=np.int64)
-    breaks = np.flatnonzero(np.diff(flat) > tol) + 1
-    clusters = np.split(flat, breaks)
-    values = np.array([c.mean() for c in clusters])
-    uppers = np.array([c[-1] for c in clusters])
-    level = np.searchsorted(uppers, a - tol / 2, side="left")
+    starts = [distinct[0]]
+    for x in distinct[1:]:  # distinct values only: at most n(n-1)/2, usually a handful
+        if x - starts[-1] > tol:
+            starts.append(x)
+    values = np.array(starts)
+    level = np.searchsorted(values, a, side="right") - 1
     level = np.where(off, level, -1).astype(np.int64)
     return values, level
 

@@ -77,3 +77,18 @@ def test_symbol_round_trip(p, q):
 
 def test_irrational_angle_has_no_symbol():
     assert symbolic_angle(math.acos((1 + 3 * 5**0.5) / 8)) is None
+
+
+@given(st.lists(st.floats(0.5, 0.5 + 2e-8), min_size=3, max_size=12))
+def test_levels_do_not_chain(xs):
+    # a dense run of distances must not merge into one level wider than the tolerance
+    n = len(xs) + 1
+    a = np.zeros((n, n))
+    a[0, 1:] = a[1:, 0] = xs
+    a[np.triu_indices(n, 1)[0][n - 1 :], np.triu_indices(n, 1)[1][n - 1 :]] = 0.5
+    a = np.maximum(a, a.T)
+    values, level = distance_levels(a, tol=1e-9)
+    off = ~np.eye(n, dtype=bool)
+    lo = values[level[off]]
+    assert np.all(lo <= a[off]) and np.all(a[off] <= lo + 1e-9)
+    assert np.all(np.diff(values) > 1e-9)
