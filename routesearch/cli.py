@@ -252,46 +252,35 @@ def _cmd_solve(args) -> int:
 
 
 def _cmd_validate(args) -> int:
-    import numpy as np
-
-    from .graph import angle_matrix as _am
-    from .polytopes import orientation_set
     from .routefile import load_route, validate_route
 
     route = load_route(args.route)
-    v = validate_route(route)
-    # Independent check of the optimality certificate where it applies: every step at the
-    # smallest distance between two orientations of the polytope.
-    cert = None
-    if v["ok"]:
-        a = _am(orientation_set(route.polytope).quaternions, route.metric)
-        v0 = float(a[~np.eye(len(a), dtype=bool)].min())
-        cert = bool(np.all(np.abs(route.step_angles - v0) <= 1e-9))
+    ref = _orientation_source(args) if args.quaternions else None
+    v = validate_route(route, ref)
     if args.json:
-        _print_json(
-            {
-                **v,
-                "path": args.route,
-                "claimed_status": route.status,
-                "minimum_step_certificate": cert,
-            }
-        )
-    else:
-        state = "valid" if v["ok"] else "INVALID"
+        _print_json({**v, "path": args.route, "claimed_status": route.status})
+        return 0 if v["ok"] else 1
+    state = "valid" if v["ok"] else "INVALID"
+    name = route.polytope or (f"custom-set ({args.quaternions})" if ref else "custom-set")
+    of = f"of {v['orientations']} " if v["orientations"] is not None else ""
+    print(
+        f"{args.route}: {state} {name} route, metric {route.metric}, {v['visited']} {of}"
+        f"orientations, recomputed length {_solve_fmt_angle(v['length'])}"
+    )
+    for p in v["problems"]:
+        print(f"  problem: {p}")
+    if not v["coverage_checked"]:
         print(
-            f"{args.route}: {state} {route.polytope} route, metric {route.metric}, "
-            f"{v['visited']} of {v['orientations']} orientations, recomputed length "
-            f"{_solve_fmt_angle(v['length'])}"
+            "  coverage not checked: the file names no polytope; give the set with "
+            "--quaternions FILE"
         )
-        for p in v["problems"]:
-            print(f"  problem: {p}")
-        if cert:
-            print(
-                "  optimal: every step has the minimum distance between two orientations "
-                "(certificate checked independently)"
-            )
-        elif v["ok"]:
-            print(f"  claimed status {route.status}; optimality not independently checked here")
+    if v["minimum_step_certificate"]:
+        print(
+            "  optimal: every step has the minimum distance between two orientations "
+            "(certificate checked independently)"
+        )
+    elif v["ok"]:
+        print(f"  claimed status {route.status}; optimality not independently checked here")
     return 0 if v["ok"] else 1
 
 
@@ -679,11 +668,18 @@ def build_parser() -> argparse.ArgumentParser:
     p = sub.add_parser(
         "validate",
         help="check a route file independently",
-        description="Check a route file: schema, every orientation of its polytope exactly "
-        "once, length recomputed from the polytope's vertices. Exit 0 valid, 1 invalid, "
+        description="Check a route file: schema, every orientation of its polytope (or of "
+        "--quaternions FILE, for a custom set) exactly once, length recomputed from the set's "
+        "own vertices, and the minimum-step certificate. Exit 0 valid, 1 invalid, "
         "2 unreadable.",
     )
     p.add_argument("route", metavar="ROUTE.json")
+    p.add_argument(
+        "--quaternions",
+        "-q",
+        metavar="FILE",
+        help="the orientation set of a custom-set route (.csv, .npy or .json)",
+    )
     p.add_argument("--json", action="store_true", help="machine-readable output")
     p.set_defaults(func=_cmd_validate)
 

@@ -38,7 +38,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .errors import RouteFileError, RouteSearchError
+from .errors import RouteFileError
 from .graph import check_metric, symbolic_angle
 from .outputs import atomic_output
 from .polytopes import POLYTOPES, OrientationSet, orientation_set
@@ -327,57 +327,87 @@ def route_from_dict(data, *, name: str = "route") -> Route:
     return route
 
 
-def validate_route(route: Route | str | os.PathLike) -> dict:
-    """Independent check of a route against its polytope: each orientation once, length recomputed.
+def validate_route(route: Route | str | os.PathLike, orientations=None) -> dict:
+    """Independent check of a route: each orientation once, length recomputed, certificate.
 
-    Recomputes everything from :func:`routesearch.polytope_vertices` through the polytope's
-    labels, not from the file's own quaternions.
+    The reference set is ``orientations`` (an :class:`OrientationSet` or an (n, 4) array of
+    unit quaternions ``(w, x, y, z)``, labels 1..n) if given, else the route's polytope,
+    recomputed from :func:`routesearch.polytope_vertices` through its labels, not from the
+    file's own quaternions. A route of a custom set (``polytope: null``) without
+    ``orientations`` can only be checked against itself: its orientations must be distinct and
+    its length must match its quaternions; ``coverage_checked`` is then false.
 
     Returns
     -------
     dict
-        ``ok`` (bool), ``problems`` (list of str), ``length`` (recomputed), ``orientations``.
+        ``ok`` (bool), ``problems`` (list of str), ``length`` (recomputed), ``orientations``
+        (size of the reference set, or None), ``visited``, ``coverage_checked`` and
+        ``minimum_step_certificate`` (every step has the smallest distance between two
+        orientations of the set, so no route through the set is shorter; None if unchecked).
 
     Examples
     --------
     >>> r = route_from_labels([1, 12, 11, 3, 8, 10, 2, 7, 9, 6, 5, 4], "24-cell", "paper")
-    >>> validate_route(r)["ok"]
-    True
+    >>> v = validate_route(r)
+    >>> v["ok"], v["minimum_step_certificate"]
+    (True, True)
     """
+    from .graph import LENGTH_TOL, angle_matrix
+
     if not isinstance(route, Route):
         route = load_route(route)
-    problems: list[str] = []
-    if route.polytope is None:
-        raise RouteSearchError(
-            "validate_route needs a route of a built-in polytope (polytope: null)"
+    if orientations is not None:
+        ref = (
+            orientations
+            if isinstance(orientations, OrientationSet)
+            else OrientationSet("custom set", np.asarray(orientations, dtype=np.float64), "user")
         )
-    s = orientation_set(route.polytope)
-    want = set(s.labels)
+    elif route.polytope is not None:
+        ref = orientation_set(route.polytope)
+    else:
+        ref = None
+    problems: list[str] = []
     got = list(route.labels)
-    missing = sorted(want - set(got))
     repeated = sorted({x for x in got if got.count(x) > 1})
-    outside = sorted(set(got) - want)
-    if missing:
-        problems.append(f"skips {len(missing)} orientation(s): {missing[:10]}")
     if repeated:
         problems.append(f"repeats orientation(s): {repeated[:10]}")
-    if outside:
-        problems.append(f"labels outside 1..{len(s)}: {outside[:10]}")
+    if ref is None:
+        q = route.quaternions
+        outside: list[int] = []
+    else:
+        want = set(range(1, len(ref) + 1))
+        missing = sorted(want - set(got))
+        outside = sorted(set(got) - want)
+        if missing:
+            problems.append(f"skips {len(missing)} orientation(s): {missing[:10]}")
+        if outside:
+            problems.append(f"labels outside 1..{len(ref)}: {outside[:10]}")
+        q = ref.quaternions[np.clip(np.array(got) - 1, 0, len(ref) - 1)]
+        same = np.abs(np.einsum("ij,ij->i", q, route.quaternions))
+        if not outside and np.any(same < 1 - 1e-6):
+            k = int(np.argmax(same < 1 - 1e-6))
+            problems.append(f"quaternion {k} is not ± orientation {got[k]} of the reference set")
     length = float("nan")
+    certificate = None
     if not outside:
-        q = s.quaternions[np.array(got) - 1]
-        length = float(_step_angles(q, route.metric, route.closed)[0].sum())
-        if route.metric == "paper":
-            # the paper metric depends on the signs: the file must use the set's representatives
-            sign = np.einsum("ij,ij->i", q, route.quaternions)
-            if np.any(sign < 0):
-                problems.append("quaternions are not the set's representatives (paper metric)")
-        if abs(length - route.length) > 1e-9:
+        # the paper metric depends on the signs: the file must use the set's representatives
+        signs = np.einsum("ij,ij->i", q, route.quaternions)
+        if route.metric == "paper" and ref is not None and np.any(signs < 0):
+            problems.append("quaternions are not the set's representatives (paper metric)")
+        steps = _step_angles(q, route.metric, route.closed)[0]
+        length = float(steps.sum())
+        if abs(length - route.length) > LENGTH_TOL:
             problems.append(f"stated length {route.length:.12f} != recomputed {length:.12f}")
+        if ref is not None:
+            a = angle_matrix(ref.quaternions, route.metric)
+            smallest = float(a[~np.eye(len(a), dtype=bool)].min())
+            certificate = bool(np.all(steps <= smallest + LENGTH_TOL / max(1, len(steps))))
     return {
         "ok": not problems,
         "problems": problems,
         "length": length,
-        "orientations": len(s),
+        "orientations": None if ref is None else len(ref),
         "visited": len(set(got)),
+        "coverage_checked": ref is not None,
+        "minimum_step_certificate": certificate if not problems else None,
     }
