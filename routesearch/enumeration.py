@@ -53,6 +53,7 @@ from dataclasses import asdict, dataclass, field
 
 import numpy as np
 
+from .ends import check_route_ends
 from .errors import InvalidInputError, TooLargeError
 from .graph import angle_matrix, check_metric, distance_levels, symbolic_angle
 from .outputs import atomic_output, check_output_path
@@ -136,22 +137,9 @@ def _problem(q, metric, start, end, closed) -> _Problem:
     s = _as_set(q)
     check_metric(metric)
     n = len(s)
-    i0 = None if start is None else s.index(start)
-    i1 = None if end is None else s.index(end)
-    if closed:
-        if end is not None:
-            raise InvalidInputError(
-                "a closed tour has no separate end; give --start (where the listing begins) only"
-            )
-        if n < 3:
-            raise InvalidInputError(f"a closed tour needs at least 3 orientations, got {n}")
-        if i0 is None:
-            i0 = 0
-    elif i0 is not None and i0 == i1 and n > 1:
-        raise InvalidInputError(
-            f"start equals end ({start}); a route visits each orientation once "
-            "(use --closed for a tour that returns)"
-        )
+    i0, i1 = check_route_ends(n, start, end, closed, name=s.name)
+    if closed and i0 is None:
+        i0 = 0
     a = angle_matrix(s.quaternions, metric)
     values, level = distance_levels(a)
     return _Problem(s.name, metric, a, level, values, i0, i1, bool(closed), s.quaternions)

@@ -48,6 +48,7 @@ from dataclasses import asdict, dataclass
 
 import numpy as np
 
+from .ends import check_route_ends
 from .errors import InvalidInputError
 from .graph import angle_matrix, check_metric, distance_levels, symbolic_angle
 from .polytopes import OrientationSet, check_quaternions
@@ -303,16 +304,9 @@ def estimate_route_count(
     if not (math.isfinite(beta) and beta >= 0):
         raise InvalidInputError(f"beta must be a finite number >= 0, got {beta!r}")
     n = len(s)
-    i0 = None if start is None else s.index(start)
-    i1 = None if end is None else s.index(end)
+    i0, i1 = check_route_ends(n, start, end, closed, name=s.name)
     if closed:
-        if end is not None:
-            raise InvalidInputError("a closed tour has no separate end; give start only")
-        if n < 3:
-            raise InvalidInputError(f"a closed tour needs at least 3 orientations, got {n}")
         i0 = 0 if i0 is None else i0
-    elif i0 is not None and i0 == i1 and n > 1:
-        raise InvalidInputError(f"start equals end ({start}); a route visits each orientation once")
     shown = (None if i0 is None else i0 + 1, None if i1 is None else i1 + 1)
     if not closed and i0 is None and i1 is not None:
         # Routes ending at t are the reverses of routes starting at t: same number.
