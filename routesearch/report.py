@@ -1663,15 +1663,17 @@ code {{ background: #f5f5f5; padding: 0 0.2rem; }}
 """
 
 
-def _render_html(md_text: str, out: Path) -> str:
+def _render_html(md_text: str, *dirs: Path) -> str:
+    """Markdown to one self-contained page; figures are looked up in ``dirs`` in order."""
     import markdown
 
     body = markdown.markdown(md_text, extensions=["tables", "fenced_code"], output_format="html")
 
     def embed(m: re.Match) -> str:
         rel = m.group(1)
-        p = out / rel
-        if not p.is_file():
+        # figures of this build are in the staging dir; the benchmark's scaling.png is not
+        p = next((d / rel for d in dirs if (d / rel).is_file()), None)
+        if p is None:
             return m.group(0)
         mime = "image/gif" if rel.endswith(".gif") else "image/png"
         data = base64.b64encode(p.read_bytes()).decode("ascii")
@@ -1753,7 +1755,7 @@ def _build(out: Path, stage: Path, *, fast: bool, force: bool, own: set[str], pr
     texts.append(_files_section(writer))
     md_text = "\n".join(t.rstrip() + "\n" for t in texts if t)
     writer.text("README.md", md_text)
-    writer.text("index.html", _render_html(md_text, stage))
+    writer.text("index.html", _render_html(md_text, stage, out))
     ctx.data["missing"] = sorted(set(ctx.missing))
     ctx.data["fast"] = fast
     writer.json("report.json", ctx.data)

@@ -11,6 +11,7 @@ import itertools
 import json
 import re
 import sys
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -274,3 +275,20 @@ def test_audit_section_renders_every_claim(monkeypatch, tmp_path):
     assert "> цитата" in text and "why a" in text
     summary = report._findings(ctx)
     assert "why shortest_count" in summary and "report's own remark" not in summary
+
+
+def test_html_embeds_the_benchmark_figure_too(tmp_path):
+    import shutil
+
+    repo_reports = Path(__file__).resolve().parent.parent / "reports"
+    if not (repo_reports / "benchmarks.json").is_file():
+        pytest.skip("no committed benchmarks to quote")
+    out = tmp_path / "reports"
+    (out / "figures").mkdir(parents=True)
+    for rel in ("benchmarks.md", "benchmarks.json", "figures/scaling.png"):
+        shutil.copy(repo_reports / rel, out / rel)
+    report.build_report(out, fast=True, progress=False)
+    html = (out / "index.html").read_text(encoding="utf-8")
+    assert "Benchmarks" in html and 'src="figures/' not in html
+    # the benchmark's own files are inputs: left exactly as they were
+    assert (out / "benchmarks.json").read_bytes() == (repo_reports / "benchmarks.json").read_bytes()
