@@ -41,8 +41,9 @@ from math import comb
 
 import numpy as np
 
-from .errors import InfeasibleRouteError, InvalidInputError
-from .graph import angle_matrix, check_metric, distance_levels, symbolic_angle
+from .ends import check_route_ends
+from .errors import InfeasibleRouteError, InvalidInputError, RouteSearchError
+from .graph import LENGTH_TOL, angle_matrix, check_metric, distance_levels, symbolic_angle
 from .polytopes import POLYTOPES, OrientationSet, check_quaternions, orientation_set
 
 __all__ = [
@@ -53,9 +54,10 @@ __all__ = [
     "solve_routing_heuristic",
 ]
 
-#: Two route lengths closer than this (radians) are equal. Distances themselves are compared
-#: with :data:`routesearch.polytopes.TOL` (1e-9) per step; a route has at most a few hundred.
-LENGTH_TOL = 1e-7
+# LENGTH_TOL (imported from routesearch.graph, 1e-9 rad) is the one package-wide length
+# tolerance: "optimal" means no route is shorter by more than it, here and in the enumeration.
+#: Distances within this of ``max_step`` count as at most ``max_step`` (float noise).
+MAX_STEP_TOL = 1e-9
 #: Integer cost units per radian for CP-SAT. 300 steps of at most π cost < 1e9: far from int64
 #: limits, and a rounding window of k / SCALE radians that rarely holds a second route length.
 SCALE = 1_000_000
@@ -212,18 +214,7 @@ def _check_options(time_limit, workers) -> tuple[float, int]:
 
 
 def _check_ends(oset: OrientationSet, start, end, closed: bool) -> tuple[int | None, int | None]:
-    s = None if start is None else oset.index(start)
-    e = None if end is None else oset.index(end)
-    if closed and e is not None:
-        raise InvalidInputError(
-            "a closed tour returns to its start; give --start only, not --end, with --closed"
-        )
-    if not closed and s is not None and s == e and len(oset) > 1:
-        raise InfeasibleRouteError(
-            f"start and end are both label {s + 1}; an open route through {len(oset)} "
-            "orientations visits each once, so its ends differ (for a tour: closed=True, --closed)"
-        )
-    return s, e
+    return check_route_ends(len(oset), start, end, closed, name=oset.name)
 
 
 # ----------------------------------------------------------------------------- CP-SAT model
@@ -235,6 +226,22 @@ class _Sub:
     order: list[int] | None
     objective: int | None
     bound: float | None  # CP-SAT's proved lower bound on the integer objective
+
+
+def _arcs_cover(allowed, start, end, closed) -> bool:
+    """Whether every orientation has an arc in and an arc out (the depot counts if open).
+
+    CP-SAT's ``AddCircuit`` leaves out a node that has no arcs at all instead of failing, so a
+    model without this check could return a "route" that skips an orientation. A node without
+    an arc in (or out) cannot lie on any route: the subgraph is infeasible.
+    """
+    n = allowed.shape[0]
+    has_in = allowed.any(axis=0)
+    has_out = allowed.any(axis=1)
+    if not closed:
+        has_in = has_in | (np.arange(n) == start if start is not None else True)
+        has_out = has_out | (np.arange(n) == end if end is not None else True)
+    return bool(np.all(has_in) and np.all(has_out))
 
 
 def _build_model(allowed, cost, start, end, closed):
@@ -275,11 +282,19 @@ def _weighted(cost, lits, ii, jj):
 
 def _order_from(lits, values, n, closed, start) -> list[int]:
     succ = {i: j for (i, j), x in lits.items() if values(x)}
-    node = (start if start is not None else 0) if closed else succ[n]
+    node = (start if start is not None else 0) if closed else succ.get(n)
     order = []
     for _ in range(n):
+        if node is None or node == n:
+            break
         order.append(node)
-        node = succ[node]
+        node = succ.get(node)
+    if sorted(order) != list(range(n)):
+        # _arcs_cover rules this out; say so plainly rather than return a wrong route
+        raise RouteSearchError(
+            f"internal error: CP-SAT returned a circuit that is not a route through all {n} "
+            "orientations; please report this input"
+        )
     return order
 
 
@@ -312,6 +327,8 @@ def _solve_sub(allowed, cost, start, end, closed, *, hint, time_limit, seed, wor
     from ortools.sat.python import cp_model
 
     n = allowed.shape[0]
+    if not _arcs_cover(allowed, start, end, closed):
+        return _Sub("INFEASIBLE", None, None, None)
     model, lits = _build_model(allowed, cost, start, end, closed)
     _hint(model, lits, hint, closed)
     solver = _solver(time_limit, seed, workers)
@@ -332,6 +349,8 @@ def _window_routes(allowed, cost, start, end, closed, cap, *, time_limit, seed):
     from ortools.sat.python import cp_model
 
     n = allowed.shape[0]
+    if not _arcs_cover(allowed, start, end, closed):
+        return []
     model, lits = _build_model(allowed, None, start, end, closed)
     ii, jj = np.nonzero(allowed)
     model.add(_weighted(cost, lits, ii, jj) <= int(cap))
@@ -572,8 +591,13 @@ def shortest_route(
     log: list[str] = []
 
     def result(order, status, lb, proof, levels_used) -> SolveResult:
-        # every answer visits each orientation exactly once (an internal invariant)
-        assert sorted(order) == list(range(n)), order
+        # every answer visits each orientation exactly once (an internal invariant, checked
+        # without assert so that it also holds under python -O and never shows a traceback)
+        if sorted(order) != list(range(n)):
+            raise RouteSearchError(
+                f"internal error: the route found does not visit each of the {n} orientations "
+                "once; please report this input"
+            )
         length = _route_len(order, a, closed) if len(order) > 1 else 0.0
         o = np.asarray(order)
         nxt = np.roll(o, -1) if closed else o[1:]
@@ -607,12 +631,13 @@ def shortest_route(
         )
 
     if n <= 2:
+        # (closed tours need >= 3 orientations: refused by check_route_ends)
         order = list(range(n))
         if (s is not None and s != 0) or (e is not None and e == 0 and n == 2):
             order = order[::-1]
-        if n == 2 and max_step is not None and a[0, 1] > max_step + 1e-9:
+        if n == 2 and max_step is not None and a[0, 1] > float(max_step) + MAX_STEP_TOL:
             raise InfeasibleRouteError(
-                f"the only step is {a[0, 1]:.6f} rad > max_step {max_step:.6f}; no route"
+                f"the only step is {a[0, 1]:.6f} rad > max_step {float(max_step):.6f}; no route"
             )
         return result(
             order,
@@ -622,29 +647,33 @@ def shortest_route(
             len(values),
         )
 
-    top = len(values) - 1  # highest level a step may use
+    kind = "closed tour" if closed else "route"
+    off = ~np.eye(n, dtype=bool)
+    admissible = off.copy()  # the steps a route may take
     if max_step is not None:
-        top = int(np.searchsorted(values, float(max_step) + 1e-9, side="right")) - 1
-        if top < 0:
+        admissible &= a <= float(max_step) + MAX_STEP_TOL
+        if not admissible.any():
             raise InfeasibleRouteError(
                 f"max_step {float(max_step):.6f} rad is below the shortest distance "
                 f"{values[0]:.6f} rad between orientations; no route"
             )
+    top = int(level[admissible].max())  # highest level a step may use
+    # values[0] is the smallest distance of level 0, i.e. the true minimum pairwise distance
+    # (each level's value is its minimum, a valid lower bound for every pair in it).
     v0 = float(values[0])
-    cost_of_level = np.round(values * SCALE).astype(np.int64)
-    cost = np.where(level >= 0, cost_of_level[np.maximum(level, 0)], 0)
-    off = ~np.eye(n, dtype=bool)
-    admissible = off & (level <= top)
+    # Integer costs from each pair's real distance (not from its level): the rounding error of
+    # every step is then measured against the step itself.
+    cost = np.round(a * SCALE).astype(np.int64)
     # edge_lb[i, j]: proved lower bound on every route that takes the step i -> j.
     edge_lb = np.maximum(_degree_edge_bounds(a, s, e, closed), (k - 1) * v0 + a)
     edge_lb[~off] = np.inf
     lb, lb_why = k * v0, [f"every route has {k} steps of at least the minimum distance {_fmt(v0)}"]
     deg_lb = _degree_bound(a, s, e, closed)
-    if deg_lb > lb + LENGTH_TOL:
+    if deg_lb > lb:
         lb, lb_why = deg_lb, [_DEGREE_WHY + f": length >= {deg_lb:.9f}"]
 
     def arcs_upto(j: int) -> np.ndarray:
-        return off & (level <= j)
+        return admissible & (level <= j)
 
     def outside(mask: np.ndarray) -> tuple[float, str]:
         """Lower bound on every route that takes an admissible step outside ``mask``."""
@@ -665,10 +694,25 @@ def shortest_route(
         best = _greedy(a, s, e, closed)
         best_len = _route_len(best, a, closed)
 
+    def keep(order) -> None:
+        """Keep ``order`` if it is strictly shorter than the incumbent (never a longer one)."""
+        nonlocal best, best_len
+        length = _route_len(order, a, closed)
+        if best is None or length < best_len:
+            best, best_len = order, length
+
     # Phase 1: the lowest distance levels that can hold a route at all.
     j = 0
-    while j < top and not _plausible(arcs_upto(j), s, e, closed):
+    while j <= top and not _plausible(arcs_upto(j), s, e, closed):
         j += 1
+    if j > top:
+        # even every admissible step together fails a necessary condition (an orientation with
+        # too few steps, too many forced ends, or a disconnected graph): no route at all
+        raise InfeasibleRouteError(
+            f"no {kind} through all {n} orientations meets the constraints with steps of at "
+            f"most {_fmt(float(a[admissible].max()))}: some orientation has too few such steps "
+            "or they do not connect all orientations"
+        )
     if j > 0:
         log.append(f"levels 0..{j - 1} fail the degree/connectivity conditions")
         m, _ = outside(arcs_upto(j - 1))
@@ -683,13 +727,14 @@ def shortest_route(
             )
     phase = 1
     levels_used = j + 1
-    stop_reason = "time limit"
+    stop_reason: str | None = None
     while True:
         if best is not None and best_len <= lb + LENGTH_TOL:
             break
         remaining = deadline - time.perf_counter()
         if remaining <= 0:
             log.append("time limit reached")
+            stop_reason = f"the time limit of {tl:g} s was reached"
             break
         if phase == 1:
             mask = arcs_upto(j)
@@ -703,9 +748,13 @@ def shortest_route(
             )
         lv = np.unique(level[mask])
         levels_used = int(lv.max()) + 1 if lv.size else 0
+        # Without costs CP-SAT only finds some route of the subgraph; that is its optimum only
+        # when all its steps are equal to within LENGTH_TOL in total (one narrow level).
+        width = float(np.ptp(a[mask])) if mask.any() else 0.0
+        use_cost = lv.size > 1 or k * width >= LENGTH_TOL
         sub = _solve_sub(
             mask,
-            None if lv.size <= 1 else cost,
+            cost if use_cost else None,
             s,
             e,
             closed,
@@ -719,9 +768,9 @@ def shortest_route(
             m, _ = outside(mask)
             if m == math.inf:
                 raise InfeasibleRouteError(
-                    f"no {'closed tour' if closed else 'route'} through all {n} orientations "
-                    f"meets the constraints with steps of at most {_fmt(float(values[top]))} "
-                    "(CP-SAT proved it infeasible)"
+                    f"no {kind} through all {n} orientations meets the constraints with steps "
+                    f"of at most {_fmt(float(a[admissible].max()))} (CP-SAT proved it "
+                    "infeasible)"
                 )
             if m > lb:
                 lb, lb_why = (
@@ -747,42 +796,35 @@ def shortest_route(
             continue
         if sub.status == "UNKNOWN":
             log.append("time limit reached before CP-SAT found a route on the subgraph")
+            stop_reason = (
+                f"the time limit of {tl:g} s was reached before CP-SAT found a route on the {where}"
+            )
             break
-        sub_len = _route_len(sub.order, a, closed)
-        if best is None or sub_len < best_len - LENGTH_TOL:
-            best, best_len = sub.order, sub_len
-        if lv.size <= 1:
-            # One distance level: every route of the subgraph has the same length.
-            inside = _Inside(sub_len, True)
-            inside_why = f"every route on the {where} has all {k} steps equal"
+        keep(sub.order)
+        if not use_cost:
+            inside = _Inside(k * float(a[mask].min()), True)
+            inside_why = (
+                f"every route on the {where} has {k} steps that differ by at most {width:.1e} "
+                f"rad, so none is shorter than the route found by {LENGTH_TOL:g} rad or more"
+            )
         else:
             inside, inside_why = _inside_bound(
-                sub,
-                mask,
-                cost,
-                cost_of_level,
-                values,
-                lv,
-                k,
-                s,
-                e,
-                closed,
-                a,
-                seed,
-                workers,
-                deadline,
-                where,
+                sub, mask, cost, level, lv, k, s, e, closed, a, seed, workers, deadline, where
             )
             if inside.order is not None:
-                ol = _route_len(inside.order, a, closed)
-                if ol < best_len - LENGTH_TOL:
-                    best, best_len = inside.order, ol
+                keep(inside.order)
         out, out_why = outside(mask)
         if min(inside.value, out) > lb:
             lb = min(inside.value, out)
             lb_why = [inside_why] + ([out_why] if out < math.inf else [])
-        if sub.status != "OPTIMAL" or not inside.exact:
-            stop_reason = "time limit" if sub.status != "OPTIMAL" else inside_why
+        if sub.status != "OPTIMAL":
+            stop_reason = (
+                f"the time limit of {tl:g} s stopped CP-SAT before it proved the optimum on the "
+                f"{where}"
+            )
+            break
+        if not inside.exact:
+            stop_reason = inside_why
             break
         if phase == 2:
             break
@@ -795,17 +837,18 @@ def shortest_route(
         )
     if best_len <= lb + LENGTH_TOL:
         status = "OPTIMAL"
-        if abs(best_len - k * v0) <= LENGTH_TOL:
+        if best_len - k * v0 <= LENGTH_TOL:
             proof = (
-                f"certificate: all {k} steps have the minimum distance {_fmt(v0)} that occurs "
-                f"between any two orientations, so no {'closed tour' if closed else 'route'} "
-                "is shorter"
+                f"certificate: the {k} steps add up to within {LENGTH_TOL:g} rad of {k} × the "
+                f"minimum distance {_fmt(v0)} between any two orientations, and every "
+                f"{kind} has {k} steps of at least that distance, so no {kind} is shorter"
             )
         else:
             proof = "; ".join(lb_why)
     else:
         status = "FEASIBLE"
-        proof = f"not proved optimal ({stop_reason}); lower bound: " + "; ".join(lb_why)
+        reason = stop_reason or "the search ended with a gap"
+        proof = f"not proved optimal ({reason}); proved lower bound {lb:.9f}: " + "; ".join(lb_why)
     order = best
     if closed and s is not None:
         i = order.index(s)
@@ -816,33 +859,21 @@ def shortest_route(
 @dataclass
 class _Inside:
     value: float  # proved lower bound on every route of the subgraph (real radians)
-    exact: bool  # value equals the subgraph's real optimum
-    order: list[int] | None = None  # a shorter route found by the window enumeration
+    exact: bool  # value is within LENGTH_TOL of the subgraph's real optimum (route known)
+    order: list[int] | None = None  # a route found by the exactness check (maybe shorter)
 
 
 def _inside_bound(
-    sub,
-    allowed,
-    cost,
-    cost_of_level,
-    values,
-    lv,
-    k,
-    s,
-    e,
-    closed,
-    a,
-    seed,
-    workers,
-    deadline,
-    where,
+    sub, allowed, cost, level, lv, k, s, e, closed, a, seed, workers, deadline, where
 ):
-    """Exact real lower bound on the routes of the subgraph ``allowed`` (levels ``lv``)."""
-    c_int = cost_of_level[lv]
-    v = values[lv]
+    """Real lower bound on the routes of the subgraph ``allowed`` and whether it is exact.
+
+    ``cost`` holds each pair's ``round(SCALE * a_ij)``; the rounding error is measured against
+    the real distances of the subgraph, never against a level's representative value.
+    """
     # Every route costs at least the proved integer bound; round up (costs are integers).
     c_lb = int(math.ceil(sub.bound - 1e-6)) if sub.bound is not None else 0
-    err = float(np.max(np.abs(c_int - SCALE * v)))  # <= 0.5 per step
+    err = float(np.max(np.abs(cost[allowed] - SCALE * a[allowed])))  # <= 0.5 per step
     rounding_lb = (c_lb - k * err) / SCALE
     sub_len = _route_len(sub.order, a, closed)
     scaled = (
@@ -850,23 +881,31 @@ def _inside_bound(
         f"objective {sub.objective}, bound {c_lb}"
     )
     if sub.status != "OPTIMAL":
-        return _Inside(rounding_lb, False), f"{scaled}; real bound (bound - k/2)/S"
-    best_lb, why = rounding_lb, f"{scaled}; real bound (bound - k/2)/S = {rounding_lb:.9f}"
+        return _Inside(rounding_lb, False), (
+            f"{scaled}; stopped before its optimum, so only the rounded bound "
+            f"(bound - k·{err:.3f})/S = {rounding_lb:.9f} holds"
+        )
+    best_lb = rounding_lb
+    failed: list[str] = []
     nvec = comb(k + len(lv) - 1, len(lv) - 1)
     if nvec <= MAX_COUNT_VECTORS:
-        # A route's length and integer cost depend only on how many steps it has at each level;
-        # every route of the subgraph costs >= c_lb, so it is at least as long as the shortest
-        # level-count vector of integer cost >= c_lb.
+        # A route with c_l steps at level l costs at most sum c_l·(max cost at l) and is at
+        # least sum c_l·(min angle at l) long; every route of the subgraph costs >= c_lb.
+        vmin = np.array([a[allowed & (level == x)].min() for x in lv])
+        cmax = np.array([cost[allowed & (level == x)].max() for x in lv])
         counts = _compositions(k, len(lv))
-        ok = counts @ c_int >= c_lb
-        m = float((counts[ok] @ v).min()) if ok.any() else math.inf
-        why = (
-            f"{scaled} (== objective); exact in real lengths because none of the {nvec} "
-            f"combinations of level counts with integer cost >= {c_lb} is shorter than {m:.9f}"
-        )
+        ok = counts @ cmax >= c_lb
+        m = float((counts[ok] @ vmin).min()) if ok.any() else math.inf
         if m >= sub_len - LENGTH_TOL:
-            return _Inside(m, True), why
+            return _Inside(m, True), (
+                f"{scaled} (== objective); exact in real lengths: of the {nvec} combinations "
+                f"of level counts, those whose integer cost can reach {c_lb} are all at least "
+                f"{m:.9f} long (within {LENGTH_TOL:g} rad of the route found)"
+            )
         best_lb = max(best_lb, m)
+        failed.append(f"the level counts bound only to {m:.9f}")
+    else:
+        failed.append(f"{nvec} combinations of level counts are too many to compare")
     # Enumerate every route whose integer cost could hide a shorter real length (exact), with
     # a small share of the time: it is quick when the window holds few routes.
     cap = int(math.floor(SCALE * sub_len + k * err + 1e-6))
@@ -876,16 +915,19 @@ def _inside_bound(
         orders = _window_routes(
             allowed, cost, s, e, closed, cap, time_limit=min(0.25 * remaining, 5.0), seed=seed
         )
-    if orders is not None:
+    if orders:
         lens = [_route_len(o, a, closed) for o in orders]
         i = int(np.argmin(lens))
         return _Inside(lens[i], True, orders[i]), (
-            f"{scaled} (== objective); exact in real lengths because all {len(orders)} routes "
-            f"of integer cost <= {cap} (which includes every route shorter than {sub_len:.9f}) "
+            f"{scaled} (== objective); exact in real lengths: the {len(orders)} route(s) of "
+            f"integer cost <= {cap} (which include every route shorter than {sub_len:.9f}) "
             f"were enumerated and compared in real arithmetic, the shortest being {lens[i]:.9f}"
         )
-    # Too many routes in the window: solve again with integer costs so fine that rounding moves
-    # a route's length by less than the tolerance at which route lengths are compared.
+    failed.append(
+        f"the rounding window (integer cost <= {cap}) held too many routes to list in time"
+    )
+    # Solve again with integer costs so fine that rounding moves a route's length by less than
+    # the tolerance at which route lengths are compared.
     fine_scale = int(math.ceil(4 * k / LENGTH_TOL))
     fine = np.round(a * fine_scale).astype(np.int64)
     remaining = deadline - time.perf_counter()
@@ -901,21 +943,29 @@ def _inside_bound(
             seed=seed,
             workers=workers,
         )
-        if sub_f.status == "OPTIMAL":
+        if sub_f.bound is not None:
             err_f = float(np.max(np.abs(fine[allowed] - fine_scale * a[allowed])))
             lb_f = (math.ceil(sub_f.bound - 1e-6) - k * err_f) / fine_scale
             len_f = _route_len(sub_f.order, a, closed)
-            return _Inside(lb_f, len_f <= lb_f + LENGTH_TOL, sub_f.order), (
-                f"{scaled}; re-solved on the same steps with integer costs "
-                f"round({fine_scale}·angle): CP-SAT OPTIMAL, objective {sub_f.objective} == "
-                f"bound, so every route has length >= (bound - k/2)/S = {lb_f:.12f}, within "
-                f"{len_f - lb_f:.1e} rad of the route found (route lengths are compared to "
-                f"{LENGTH_TOL:g} rad)"
+            best_lb = max(best_lb, lb_f)
+            if sub_f.status == "OPTIMAL" and len_f <= lb_f + LENGTH_TOL:
+                return _Inside(lb_f, True, sub_f.order), (
+                    f"re-solved on the {where} with integer costs round({fine_scale}·angle), "
+                    f"fine enough for {LENGTH_TOL:g} rad: CP-SAT OPTIMAL (objective "
+                    f"{sub_f.objective} == bound), so every route there has length "
+                    f">= (bound - k·{err_f:.2f})/S = {lb_f:.12f}, within {len_f - lb_f:.1e} rad "
+                    f"of the route found"
+                )
+            return _Inside(best_lb, False, sub_f.order), (
+                f"{scaled}; " + "; ".join(failed) + f"; a re-solve with integer costs "
+                f"round({fine_scale}·angle) ended {sub_f.status} with a gap: proved bound "
+                f"{best_lb:.12f}"
             )
-        best_lb = max(best_lb, (sub_f.bound or 0.0) / fine_scale - k * 0.5 / fine_scale)
+        failed.append("a re-solve with finer integer costs found no route in the time left")
+    else:
+        failed.append("no time was left for a re-solve with finer integer costs")
     return _Inside(best_lb, False), (
-        f"{why}; the rounding window (integer cost <= {cap}) held too many routes to check, "
-        "and the finer re-solve did not finish in the time left"
+        f"{scaled}; no exact argument held: " + "; ".join(failed) + f"; proved bound {best_lb:.9f}"
     )
 
 

@@ -16,7 +16,7 @@ from routesearch import (
     polytope_vertices,
 )
 from routesearch.cli import main
-from routesearch.graph import angle_matrix
+from routesearch.graph import LENGTH_TOL, angle_matrix
 from routesearch.routefile import load_route, route_from_labels, save_route, validate_route
 from routesearch.solve import (
     shortest_route,
@@ -232,8 +232,10 @@ def test_tiny_sets():
     assert r.labels == [1] and r.length == 0 and r.status == "OPTIMAL"
     r = shortest_route([[1, 0, 0, 0], [0, 1, 0, 0]], start=2)
     assert r.labels == [2, 1] and r.length == pytest.approx(np.pi / 2)
-    r = shortest_route([[1, 0, 0, 0], [0, 1, 0, 0]], closed=True)
-    assert r.length == pytest.approx(np.pi)
+    # a closed "tour" through 2 orientations would join the same pair twice: refused, as by
+    # the enumeration and the estimator (one shared rule, routesearch.ends)
+    with pytest.raises(InvalidInputError, match="closed tour needs at least 3 orientations"):
+        shortest_route([[1, 0, 0, 0], [0, 1, 0, 0]], closed=True)
 
 
 # ------------------------------------------------------------------------------ baselines
@@ -256,7 +258,7 @@ def test_baselines_agree_with_held_karp():
         ({"start": 13}, InvalidInputError, r"out of range; 24-cell has labels 1\.\.12"),
         ({"start": 0}, InvalidInputError, "out of range"),
         ({"end": "x"}, InvalidInputError, "not an integer"),
-        ({"start": 4, "end": 4}, InfeasibleRouteError, "start and end are both label 4"),
+        ({"start": 4, "end": 4}, InvalidInputError, r"start equals end \(label 4\)"),
         ({"closed": True, "end": 2}, InvalidInputError, "closed tour returns to its start"),
         ({"metric": "euclid"}, InvalidInputError, "unknown metric 'euclid'"),
         ({"time_limit": 0}, InvalidInputError, "time_limit must be a positive"),
@@ -332,7 +334,7 @@ def test_cli_validate_invalid_and_unreadable(tmp_path, capsys):
     "argv, match",
     [
         (["--start", "13"], "out of range"),
-        (["--start", "2", "--end", "2"], "start and end are both label 2"),
+        (["--start", "2", "--end", "2"], "start equals end (label 2)"),
         (["--closed", "--end", "2"], "closed tour"),
         (["--polytope", "cube"], "unknown polytope"),
         (["--max-step", "abc"], "cannot read angle"),
@@ -453,3 +455,180 @@ def test_cli_entry_point_error_is_one_line(tmp_path):
     )
     assert r.returncode == 2 and r.stdout == ""
     assert r.stderr.count("\n") == 1 and "label '0' out of range" in r.stderr
+
+
+# ------------------------------------------------- review regressions (near-equal distances)
+def perturbed(name, idx, eps, seed):
+    """Rows ``idx`` of a polytope's orientations moved by Gaussian noise of size ``eps``."""
+    rng = np.random.default_rng(seed)
+    p = orientation_set(name).quaternions[np.asarray(idx)]
+    q = p + eps * rng.normal(size=p.shape)
+    return q / np.linalg.norm(q, axis=1)[:, None]
+
+
+def assert_sound(r, ref, kw):
+    """An answer never beats the true optimum, its bound never exceeds it, and OPTIMAL means
+    within LENGTH_TOL of it."""
+    assert r.length >= ref - 1e-12, kw
+    assert r.lower_bound <= ref + 1e-12, (kw, r.proof)
+    if r.optimal:
+        assert r.length <= ref + LENGTH_TOL, (kw, r.length - ref, r.proof)
+        assert not r.proof.startswith("not proved")
+    else:
+        assert r.proof.startswith("not proved optimal (")
+    # one statement of which proof holds, never "exact" next to "no exact argument held"
+    assert not ("exact in real lengths" in r.proof and "no exact argument" in r.proof), r.proof
+
+
+@pytest.mark.parametrize("metric", ["quotient", "paper"])
+def test_perturbed_24_cell_is_not_wrongly_certified(metric):
+    """Review finding 1: noise of 3e-9 splits the π/3 distances into near-equal levels; the
+    old solver called a route OPTIMAL by the minimum-distance certificate although another was
+    shorter. Checked against Held-Karp on the real distances."""
+    q = perturbed("24-cell", range(12), 3e-9, 1)
+    a = angle_matrix(q, metric)
+    for kw in ({}, {"start": 1}, {"closed": True}):
+        r = shortest_route(q, metric, time_limit=10, **kw)
+        check_route(r, q, metric, kw)
+        assert_sound(r, held_karp(a, **reference_kwargs(kw)), kw)
+
+
+def test_certificate_needs_the_true_minimum():
+    """Four orientations whose distances are π/3 up to ±4e-10: the level minimum (not a mean)
+    bounds every route, and the certificate holds only within LENGTH_TOL of k·min."""
+    q = perturbed("24-cell", [0, 1, 2, 4], 4e-10, 3)
+    a = angle_matrix(q, "quotient")
+    r = shortest_route(q)
+    assert_sound(r, brute_force(a), {})
+    assert r.optimal
+    off = ~np.eye(4, dtype=bool)
+    if r.proof.startswith("certificate"):
+        assert r.length - 3 * a[off].min() <= LENGTH_TOL
+
+
+Q4 = np.array(
+    [
+        [0.49999996485295867, 0.50000001544255857, 0.50000000315802662, 0.50000001654645443],
+        [0.49999998877593471, -0.49999999985869559, 0.49999999721305249, -0.50000001415231687],
+        [0.49999999006857093, 0.50000000662016564, -0.50000001226801172, 0.49999999104325138],
+        [0.49999996596295088, -0.50000004377521157, -0.49999997841437321, 0.50000001184746068],
+    ]
+)
+
+
+def test_strictly_shorter_route_is_kept_and_proved():
+    """Review finding 3: two routes 8e-8 rad apart; the longer was returned as FEASIBLE
+    "(time limit)" after 7 ms. Brute force over all routes gives the shortest."""
+    a = angle_matrix(Q4, "quotient")
+    r = shortest_route(Q4, start=1, end=2, time_limit=10)
+    ref = brute_force(a, start=0, end=1)
+    assert r.status == "OPTIMAL", r.proof
+    assert r.length == pytest.approx(ref, abs=1e-13)
+    assert r.labels == [1, 4, 3, 2]
+    assert "time limit" not in r.proof
+
+
+Q3 = np.array(
+    [
+        [0.3090169943749474, 0.5, 0.0, 0.8090169943749475],
+        [0.0, 0.0, 0.0, 1.0],
+        [0.8090169943749475, -0.3090169943749474, 0.0, -0.5],
+    ]
+)
+
+
+def test_closed_max_step_without_tour_is_infeasible(tmp_path, capsys):
+    """Review finding 2: CP-SAT's AddCircuit skipped an orientation without arcs and an
+    assertion reached the user. An independent check: some orientation has fewer than two
+    steps of at most 0.63, so no closed tour exists."""
+    a = angle_matrix(Q3, "quotient")
+    short = (a <= 0.63) & ~np.eye(3, dtype=bool)
+    assert short.sum(axis=1).min() < 2
+    with pytest.raises(InfeasibleRouteError, match="no closed tour through all 3"):
+        shortest_route(Q3, closed=True, max_step=0.63)
+    f = tmp_path / "q3.csv"
+    f.write_text("w,x,y,z\n" + "\n".join(",".join(f"{c:.17g}" for c in row) for row in Q3))
+    assert main(["solve", "--quaternions", str(f), "--closed", "--max-step", "0.63"]) == 2
+    err = capsys.readouterr().err
+    assert len(err.strip().splitlines()) == 1 and "no closed tour" in err
+
+
+def brute_force_capped(a, max_step, *, start=None, end=None, closed=False) -> float:
+    """Shortest route using only steps <= max_step (inf if none), by brute force."""
+    capped = np.where(a <= max_step + 1e-9, a, np.inf)
+    return brute_force(capped, start=start, end=end, closed=closed)
+
+
+@settings(max_examples=40, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(
+    n=st.integers(3, 6),
+    seed=st.integers(0, 10**6),
+    variant=st.sampled_from(VARIANTS),
+    pick=st.floats(0, 1),
+)
+def test_max_step_matches_brute_force(n, seed, variant, pick):
+    """With a step cap: InfeasibleRouteError exactly when brute force finds no route, else the
+    brute-force optimum; never an assertion or a skipped orientation."""
+    q = random_quaternions(n, seed)
+    kw = {k: v for k, v in variant.items() if not isinstance(v, int) or v <= n}
+    a = angle_matrix(q, "paper")
+    d = np.unique(a[~np.eye(n, dtype=bool)])
+    cap = float(d[int(pick * (len(d) - 1))])
+    ref = brute_force_capped(a, cap, **reference_kwargs(kw))
+    if not np.isfinite(ref):
+        with pytest.raises(InfeasibleRouteError):
+            shortest_route(q, "paper", max_step=cap, time_limit=20, **kw)
+        return
+    r = shortest_route(q, "paper", max_step=cap, time_limit=20, **kw)
+    check_route(r, q, "paper", kw)
+    assert r.step_angles.max() <= cap + 1e-9
+    assert r.status == "OPTIMAL", r.proof
+    assert r.length == pytest.approx(ref, abs=LENGTH_TOL)
+
+
+POOLS = ("tesseract", "24-cell", "600-cell")
+
+
+@settings(max_examples=40, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(
+    name=st.sampled_from(POOLS),
+    n=st.integers(4, 7),
+    seed=st.integers(0, 10**6),
+    log_eps=st.floats(-10, -6),
+    metric=st.sampled_from(["quotient", "paper"]),
+    variant=st.sampled_from(VARIANTS),
+)
+def test_perturbed_polytope_subsets_match_brute_force(name, n, seed, log_eps, metric, variant):
+    """The reviewer's sweep, bounded: subsets of polytopes moved by noise 1e-10..1e-6 make many
+    near-equal distances; no OPTIMAL answer may be longer than brute force by LENGTH_TOL."""
+    rng = np.random.default_rng(seed)
+    idx = rng.choice(len(orientation_set(name)), n, replace=False)
+    q = perturbed(name, idx, 10.0**log_eps, seed)
+    kw = {k: v for k, v in variant.items() if not isinstance(v, int) or v <= n}
+    r = shortest_route(q, metric, time_limit=10, **kw)
+    check_route(r, q, metric, kw)
+    assert_sound(r, brute_force(angle_matrix(q, metric), **reference_kwargs(kw)), kw)
+    assert r.optimal, r.proof  # n <= 7: the exact machinery always finishes
+
+
+@pytest.mark.parametrize(
+    "kw, match",
+    [
+        ({"start": 2, "end": 2}, r"start equals end \(label 2\)"),
+        ({"closed": True, "end": 2}, "closed tour returns to its start"),
+        ({"start": 9}, r"label 9 out of range; .* has labels 1\.\.4"),
+    ],
+)
+def test_route_ends_are_checked_alike_everywhere(kw, match):
+    """Review finding 4: solve, enumerate and estimate refuse the same requests alike."""
+    from routesearch.enumeration import count_optimal_routes
+    from routesearch.estimate import estimate_route_count
+
+    q = orientation_set("16-cell")
+    for fn in (shortest_route, count_optimal_routes, estimate_route_count):
+        with pytest.raises(InvalidInputError, match=match):
+            fn(q, **kw)
+    two = np.array([[1.0, 0, 0, 0], [0, 1.0, 0, 0]])
+    for fn in (shortest_route, count_optimal_routes, estimate_route_count):
+        with pytest.raises(InvalidInputError, match="closed tour needs at least 3"):
+            fn(two, closed=True)
