@@ -5,28 +5,36 @@ the total angle under a metric of :mod:`routesearch.graph` (open path, optionall
 start and end, or a closed tour). Quaternions are scalar-first ``(w, x, y, z)``.
 
 Method (:func:`shortest_route`)
-    Distances are grouped into exact *distance levels* (:func:`routesearch.distance_levels`,
-    level 0 = the shortest distance ``v0`` between any two orientations). CP-SAT's ``AddCircuit``
-    (a depot node closes an open path) first solves on the subgraph of the lowest levels only and
-    widens only when needed:
+    "Optimal" means that no route is shorter by more than :data:`routesearch.graph.LENGTH_TOL`
+    (1e-9 rad), the tolerance the enumeration uses too. Distances are grouped into *distance
+    levels* (:func:`routesearch.distance_levels`): each level is at most 1e-9 wide and its value
+    is its smallest distance, so ``v0 = values[0]`` is the true minimum distance between any two
+    orientations. Every bound below is computed from the real distances ``a_ij``, never from a
+    level's value standing in for them. CP-SAT's ``AddCircuit`` (a depot node closes an open
+    path) first solves on the subgraph of the lowest levels only and widens only when needed:
 
-    * a route whose every step is at level 0 is optimal by a certificate that needs no solver:
-      every route has ``k`` steps (``k = n - 1`` open, ``n`` closed) of at least ``v0``;
+    * a route whose length is within ``LENGTH_TOL`` of ``k · v0`` is optimal by a certificate
+      that needs no solver: every route has ``k`` steps (``k = n - 1`` open, ``n`` closed) of at
+      least ``v0``;
     * if the subgraph of levels ``0..J`` has no Hamiltonian route (CP-SAT INFEASIBLE, a proof, or
       a failed degree/connectivity condition), every route takes a step outside it;
     * every step ``u - v`` has a proved lower bound on any route through it: the larger of
       ``(k - 1) v0 + a_uv`` and a degree bound (each orientation inside a route has two steps,
       an end one; with ``u - v`` forced). Once the subgraph has a best route of length ``L``,
-      one more solve on the steps whose bound is below ``L`` settles the question, and the
-      smallest bound outside the subgraph is the proved bound for the routes that leave it.
+      one more solve on the steps whose bound is below ``L - LENGTH_TOL`` settles the question,
+      and the smallest bound outside the subgraph is the proved bound for the routes leaving it.
 
-    CP-SAT needs integer costs: each level costs ``round(S * v_level)``. Rounding could in
-    principle reorder routes, so an integer optimum is called optimal only after a check in
-    real arithmetic: over every combination of level counts (few levels: exact), else by
-    enumerating every route inside the rounding window (exact), else by solving again with
-    integer costs fine enough that rounding moves a route by less than :data:`LENGTH_TOL`. When a
-    time limit stops the solver first, the answer is ``FEASIBLE`` with its proved lower bound and
-    gap. The ``proof`` string of a result says which of these arguments holds.
+    A subgraph is solved without costs (any route is as good as any other) only when its steps
+    differ by so little that ``k`` times the spread is below ``LENGTH_TOL``. Otherwise CP-SAT
+    gets integer costs ``round(S · a_ij)`` per pair, and the rounding error is measured against
+    ``a_ij``. Rounding could reorder routes, so an integer optimum is called optimal only after a
+    check in real arithmetic: over every combination of level counts (each level bounded by its
+    real minimum distance and its largest integer cost), else by enumerating every route inside
+    the rounding window, else by solving again with integer costs fine enough that rounding
+    moves a route by less than ``LENGTH_TOL``. The shortest route seen is always kept. When a
+    time limit (or a check that cannot finish) stops the search first, the answer is
+    ``FEASIBLE`` with its proved lower bound, its gap and the reason. The ``proof`` string of a
+    result says which argument holds, or why none does.
 
 Baselines for benchmarks: :func:`solve_complete_cpsat` (CP-SAT on the complete graph) and
 :func:`solve_routing_heuristic` (the OR-Tools routing solver with guided local search).
@@ -543,7 +551,8 @@ def shortest_route(
     closed : bool
         Shortest closed tour (returns to its first orientation) instead of an open path.
     max_step : float, optional
-        Forbid steps longer than this angle (radians); the route may then not exist.
+        Forbid steps longer than this angle (radians; distances at most ``MAX_STEP_TOL`` =
+        1e-9 above it count as float noise and are allowed); the route may then not exist.
     time_limit : float
         Wall-clock seconds for the whole search. When it stops the solver before a proof, the
         result is ``FEASIBLE`` with its lower bound and gap.
@@ -560,10 +569,11 @@ def shortest_route(
     ------
     InvalidInputError
         Malformed quaternions, a repeated orientation, unknown metric, a label out of range,
-        ``end`` with ``closed``, a non-positive time limit.
+        ``start == end`` on an open route, ``end`` with ``closed``, ``closed`` with fewer than
+        3 orientations (:func:`routesearch.ends.check_route_ends`), a non-positive time limit.
     InfeasibleRouteError
-        No route meets the constraints (``start == end`` for an open route, or ``max_step`` too
-        small; the latter proved by CP-SAT).
+        No route meets the constraints: ``max_step`` too small (proved by a failed
+        degree/connectivity condition or by CP-SAT INFEASIBLE).
 
     Examples
     --------
@@ -582,6 +592,13 @@ def shortest_route(
     tl, workers = _check_options(time_limit, workers)
     oset = _as_orientation_set(points)
     s, e = _check_ends(oset, start, end, closed)
+    if max_step is not None:
+        try:
+            max_step = float(max_step)
+        except (TypeError, ValueError):
+            raise InvalidInputError(f"max_step {max_step!r} is not an angle in radians") from None
+        if math.isnan(max_step):
+            raise InvalidInputError("max_step is NaN; give an angle in radians")
     q = oset.quaternions
     n = len(q)
     a = angle_matrix(q, metric)
@@ -929,7 +946,12 @@ def _inside_bound(
     # Solve again with integer costs so fine that rounding moves a route's length by less than
     # the tolerance at which route lengths are compared.
     fine_scale = int(math.ceil(4 * k / LENGTH_TOL))
-    fine = np.round(a * fine_scale).astype(np.int64)
+    # Every route has exactly k steps, so costs may be offset by the subgraph's shortest step:
+    # small integers keep CP-SAT's LP relaxation precise (huge ones differing in their last
+    # digits do not), and the offset adds back exactly as k · base.
+    base = float(a[allowed].min())
+    shifted = (a - base) * fine_scale
+    fine = np.where(allowed, np.round(shifted), 0).astype(np.int64)
     remaining = deadline - time.perf_counter()
     if remaining > 0:
         sub_f = _solve_sub(
@@ -944,22 +966,23 @@ def _inside_bound(
             workers=workers,
         )
         if sub_f.bound is not None:
-            err_f = float(np.max(np.abs(fine[allowed] - fine_scale * a[allowed])))
-            lb_f = (math.ceil(sub_f.bound - 1e-6) - k * err_f) / fine_scale
+            err_f = float(np.max(np.abs(fine[allowed] - shifted[allowed])))
+            lb_f = (math.ceil(sub_f.bound - 1e-6) - k * err_f) / fine_scale + k * base
             len_f = _route_len(sub_f.order, a, closed)
             best_lb = max(best_lb, lb_f)
             if sub_f.status == "OPTIMAL" and len_f <= lb_f + LENGTH_TOL:
                 return _Inside(lb_f, True, sub_f.order), (
-                    f"re-solved on the {where} with integer costs round({fine_scale}·angle), "
-                    f"fine enough for {LENGTH_TOL:g} rad: CP-SAT OPTIMAL (objective "
-                    f"{sub_f.objective} == bound), so every route there has length "
-                    f">= (bound - k·{err_f:.2f})/S = {lb_f:.12f}, within {len_f - lb_f:.1e} rad "
-                    f"of the route found"
+                    f"re-solved on the {where} with integer costs "
+                    f"round({fine_scale}·(angle - {base:.12f})), fine enough for "
+                    f"{LENGTH_TOL:g} rad: CP-SAT OPTIMAL (objective {sub_f.objective} == "
+                    f"bound), so every route there has length >= (bound - k·{err_f:.2f})/S + "
+                    f"k·{base:.12f} = {lb_f:.12f}, within {len_f - lb_f:.1e} rad of the route "
+                    "found"
                 )
             return _Inside(best_lb, False, sub_f.order), (
-                f"{scaled}; " + "; ".join(failed) + f"; a re-solve with integer costs "
-                f"round({fine_scale}·angle) ended {sub_f.status} with a gap: proved bound "
-                f"{best_lb:.12f}"
+                f"{scaled}; " + "; ".join(failed) + "; a re-solve with integer costs "
+                f"round({fine_scale}·(angle - {base:.12f})) ended {sub_f.status} with a gap: "
+                f"proved bound {best_lb:.12f}"
             )
         failed.append("a re-solve with finer integer costs found no route in the time left")
     else:
