@@ -43,6 +43,8 @@ _EXPORTS = {
     "quotient_graph": "graph",
     "rotation_angle_matrix": "graph",
     "symbolic_angle": "graph",
+    "LENGTH_TOL": "graph",
+    "check_route_ends": "ends",
     # the paper
     "paper_vertices": "paper",
     "verify_table1": "paper",

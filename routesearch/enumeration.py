@@ -55,7 +55,7 @@ import numpy as np
 
 from .ends import check_route_ends
 from .errors import InvalidInputError, TooLargeError
-from .graph import angle_matrix, check_metric, distance_levels, symbolic_angle
+from .graph import LENGTH_TOL, angle_matrix, check_metric, distance_levels, symbolic_angle
 from .outputs import atomic_output, check_output_path
 from .polytopes import OrientationSet, check_quaternions
 
@@ -75,8 +75,6 @@ __all__ = [
     "write_optimal_routes",
 ]
 
-#: Two route lengths (radians) closer than this are the same length.
-LENGTH_TOL = 1e-9
 #: Largest subset-DP table (2^n * n entries) built without being asked; n <= 18.
 MAX_DP_STATES = 1 << 23
 #: Output formats of :func:`write_optimal_routes`.
