@@ -66,6 +66,15 @@ def _add_source(p: argparse.ArgumentParser, *, default: str | None = "24-cell") 
     )
 
 
+def _add_route_options(p: argparse.ArgumentParser, *, closed_help: str) -> None:
+    """The orientation set, the metric and the route variant: --start, --end, --closed."""
+    _add_source(p)
+    _add_metric(p)
+    p.add_argument("--start", metavar="LABEL", help="first orientation (1-based label)")
+    p.add_argument("--end", metavar="LABEL", help="last orientation (open routes only)")
+    p.add_argument("--closed", action="store_true", help=closed_help)
+
+
 def _orientation_source(args):
     """The OrientationSet chosen by --quaternions FILE, else by --polytope."""
     from .polytopes import orientation_set
@@ -647,11 +656,7 @@ def build_parser() -> argparse.ArgumentParser:
         "Prints the route, its steps, length, proved lower bound, status (OPTIMAL only with a "
         "proof) and the proof.",
     )
-    _add_source(p)
-    _add_metric(p)
-    p.add_argument("--start", metavar="LABEL", help="first orientation (1-based label)")
-    p.add_argument("--end", metavar="LABEL", help="last orientation (open routes only)")
-    p.add_argument("--closed", action="store_true", help="closed tour back to the start")
+    _add_route_options(p, closed_help="closed tour back to the start")
     p.add_argument(
         "--max-step", type=_solve_angle_arg, metavar="ANGLE", help="forbid longer steps, e.g. π/3"
     )
@@ -685,13 +690,7 @@ def build_parser() -> argparse.ArgumentParser:
 
     # [enumerate parsers]
     def _variant_args(p):
-        _add_source(p)
-        _add_metric(p)
-        p.add_argument("--start", metavar="LABEL", help="first orientation (1-based label)")
-        p.add_argument("--end", metavar="LABEL", help="last orientation (open routes only)")
-        p.add_argument(
-            "--closed", action="store_true", help="closed tours (listed from --start, default 1)"
-        )
+        _add_route_options(p, closed_help="closed tours (listed from --start, default 1)")
 
     p = sub.add_parser(
         "enumerate",
