@@ -16,7 +16,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from routesearch import report
+from routesearch import report, report_analysis
 from routesearch.cli import main
 from routesearch.errors import OutputExistsError
 from routesearch.paper import verify_table1
@@ -266,7 +266,9 @@ def test_audit_section_renders_every_claim(monkeypatch, tmp_path):
         VERDICTS=("holds", "does not hold"),
         audit_claims=lambda: [claim("a", "holds"), claim("shortest_count", "does not hold")],
     )
-    monkeypatch.setattr(report, "_optional", lambda name, *attrs: fake if name == "audit" else None)
+    monkeypatch.setattr(
+        report_analysis, "_optional", lambda name, *attrs: fake if name == "audit" else None
+    )
     ctx = report._Ctx(fast=False, writer=report._Writer(tmp_path, tmp_path, force=False, own=set()))
     ctx.notes["shortest_count"] = "report's own remark"
     text = report._sec_audit(ctx)
