@@ -105,12 +105,11 @@ def _sec_conventions(ctx: _Ctx) -> str:
   Labels are 1-based; for the 24-cell they are the paper's numbering λ(1)..λ(12), for the other
   polytopes the representatives in descending lexicographic order of (w, x, y, z).
 - **Two metrics** between orientations i, j:
-  - `paper`: ϑᵢⱼ = arccos(λ⁽ⁱ⁾·λ⁽ʲ⁾) on the chosen representatives, as in the paper's Table 1.
-    It depends on the representatives and can exceed π/2;
-  - `quotient`: arccos|λ⁽ⁱ⁾·λ⁽ʲ⁾|, the arc on S³ between the *orientations* (minimum over both
-    signs), i.e. half the SO(3) rotation angle of the relative rotation.
-
-  Example, computed: for λ(1) = (1, 0, 0, 0) and p = (−½, ½, ½, ½), arccos(λ(1)·p) =
+    - `paper`: ϑᵢⱼ = arccos(λ⁽ⁱ⁾·λ⁽ʲ⁾) on the chosen representatives, as in the paper's
+      Table 1. It depends on the representatives and can exceed π/2;
+    - `quotient`: arccos|λ⁽ⁱ⁾·λ⁽ʲ⁾|, the arc on S³ between the *orientations* (minimum over
+      both signs), i.e. half the SO(3) rotation angle of the relative rotation.
+- **Example**, computed: for λ(1) = (1, 0, 0, 0) and p = (−½, ½, ½, ½), arccos(λ(1)·p) =
   {_angle(a_paper)} but arccos|λ(1)·p| = {_angle(a_quot)}. The representative of p is
   −p = λ({rep_label}), and arccos(λ(1)·λ({rep_label})) = {_angle(a_rep)}: the paper metric
   changes with the choice of sign, the quotient metric does not.
