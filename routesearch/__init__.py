@@ -31,6 +31,7 @@ _EXPORTS = {
     # orientation sets
     "POLYTOPES": "polytopes",
     "OrientationSet": "polytopes",
+    "as_orientation_set": "polytopes",
     "antipode_quotient": "polytopes",
     "canonical_sign": "polytopes",
     "orientation_set": "polytopes",

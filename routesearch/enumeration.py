@@ -57,7 +57,7 @@ from .ends import check_route_ends
 from .errors import InvalidInputError, TooLargeError
 from .graph import LENGTH_TOL, angle_matrix, check_metric, distance_levels, symbolic_angle
 from .outputs import atomic_output, check_output_path
-from .polytopes import OrientationSet, check_quaternions
+from .polytopes import as_orientation_set
 
 __all__ = [
     "FORMATS",
@@ -125,14 +125,8 @@ class _Problem:
         return None if i is None else i + 1
 
 
-def _as_set(q) -> OrientationSet:
-    if isinstance(q, OrientationSet):
-        return q
-    return OrientationSet("custom", check_quaternions(q), "user-supplied quaternions (w, x, y, z)")
-
-
 def _problem(q, metric, start, end, closed) -> _Problem:
-    s = _as_set(q)
+    s = as_orientation_set(q)
     check_metric(metric)
     n = len(s)
     i0, i1 = check_route_ends(n, start, end, closed, name=s.name)

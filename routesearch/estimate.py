@@ -51,7 +51,7 @@ import numpy as np
 from .ends import check_route_ends
 from .errors import InvalidInputError
 from .graph import angle_matrix, check_metric, distance_levels, symbolic_angle
-from .polytopes import OrientationSet, check_quaternions
+from .polytopes import as_orientation_set
 
 __all__ = ["PROPOSALS", "EstimateResult", "estimate_route_count"]
 
@@ -144,12 +144,6 @@ class EstimateResult:
             f"completed ({100 * self.success_rate:.3g}%), effective sample size "
             f"{self.ess:.3g}, largest weight {100 * self.max_weight_share:.2g}% of the total."
         )
-
-
-def _as_set(q) -> OrientationSet:
-    if isinstance(q, OrientationSet):
-        return q
-    return OrientationSet("custom", check_quaternions(q), "user-supplied quaternions (w, x, y, z)")
 
 
 def _z(confidence: float) -> float:
@@ -291,7 +285,7 @@ def estimate_route_count(
     (True, True)
     """
     t0 = time.perf_counter()
-    s = _as_set(q)
+    s = as_orientation_set(q)
     check_metric(metric)
     if proposal not in PROPOSALS:
         raise InvalidInputError(f"unknown proposal {proposal!r}; accepted: {', '.join(PROPOSALS)}")

@@ -28,6 +28,7 @@ __all__ = [
     "OrientationSet",
     "polytope_name",
     "antipode_quotient",
+    "as_orientation_set",
     "canonical_sign",
     "check_quaternions",
     "orientation_set",
@@ -295,3 +296,37 @@ def orientation_set(name: str) -> OrientationSet:
     return OrientationSet(
         key, reps[order], "closed-form vertices; representatives sorted descending in (w, x, y, z)"
     )
+
+
+def as_orientation_set(points) -> OrientationSet:
+    """An :class:`OrientationSet` from a set, a polytope name or unit quaternions ``(w, x, y, z)``.
+
+    This is the one boundary check the solver, the enumerator and the estimator share: an array
+    is validated (shape, finite, unit norm) and must give each orientation once.
+
+    Raises
+    ------
+    InvalidInputError
+        Malformed quaternions, or two rows that are the same orientation (q and ±q).
+
+    Examples
+    --------
+    >>> len(as_orientation_set([[1, 0, 0, 0], [0, 1, 0, 0]]))
+    2
+    """
+    if isinstance(points, OrientationSet):
+        return points
+    if isinstance(points, str):
+        return orientation_set(points)
+    q = check_quaternions(points)
+    # q and -q are one orientation; a route visits each orientation once.
+    d = np.abs(q @ q.T)
+    np.fill_diagonal(d, 0.0)
+    same = np.argwhere(d > 1.0 - TOL)
+    if same.size:
+        i, j = (int(x) + 1 for x in same[0])
+        raise InvalidInputError(
+            f"quaternions {i} and {j} (1-based) are the same orientation (q and ±q); give each "
+            "orientation once (see routesearch.antipode_quotient)"
+        )
+    return OrientationSet("custom set", q, "user-supplied quaternions (w, x, y, z)")

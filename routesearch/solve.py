@@ -52,7 +52,12 @@ import numpy as np
 from .ends import check_route_ends
 from .errors import InfeasibleRouteError, InvalidInputError, RouteSearchError
 from .graph import LENGTH_TOL, angle_matrix, check_metric, distance_levels, symbolic_angle
-from .polytopes import POLYTOPES, OrientationSet, check_quaternions, orientation_set
+from .polytopes import (
+    POLYTOPES,
+    OrientationSet,
+    as_orientation_set,
+    orientation_set,
+)
 
 __all__ = [
     "BaselineResult",
@@ -181,25 +186,6 @@ class BaselineResult:
 
 
 # ------------------------------------------------------------------------------ input checks
-def _as_orientation_set(points) -> OrientationSet:
-    if isinstance(points, OrientationSet):
-        return points
-    if isinstance(points, str):
-        return orientation_set(points)
-    q = check_quaternions(points)
-    # q and -q are one orientation; a route (and a route file) visits each orientation once.
-    d = np.abs(q @ q.T)
-    np.fill_diagonal(d, 0.0)
-    same = np.argwhere(d > 1.0 - 1e-9)
-    if same.size:
-        i, j = (int(x) + 1 for x in same[0])
-        raise InvalidInputError(
-            f"quaternions {i} and {j} (1-based) are the same orientation (q and ±q); give each "
-            "orientation once (see routesearch.antipode_quotient)"
-        )
-    return OrientationSet("custom set", q, "user-supplied quaternions")
-
-
 def _builtin_name(oset: OrientationSet) -> str | None:
     """The polytope name if ``oset`` is exactly a built-in set (not a file named like one)."""
     if oset.name not in POLYTOPES:
@@ -590,7 +576,7 @@ def shortest_route(
     t0 = time.perf_counter()
     check_metric(metric)
     tl, workers = _check_options(time_limit, workers)
-    oset = _as_orientation_set(points)
+    oset = as_orientation_set(points)
     s, e = _check_ends(oset, start, end, closed)
     if max_step is not None:
         try:
@@ -996,7 +982,7 @@ def _inside_bound(
 def _baseline_setup(points, metric, time_limit):
     check_metric(metric)
     tl, _ = _check_options(time_limit, 1)
-    oset = _as_orientation_set(points)
+    oset = as_orientation_set(points)
     a = angle_matrix(oset.quaternions, metric)
     return oset, a, tl
 
