@@ -1,0 +1,1 @@
+"""Searching routes: the problem, solvers, counting, listing, ranking."""
