@@ -22,7 +22,7 @@ from importlib import metadata
 from pathlib import Path
 from typing import Any
 
-from routesearch.outputs import atomic_output
+from routesearch.io.outputs import atomic_output
 
 __all__ = [
     "Budget",

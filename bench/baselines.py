@@ -21,7 +21,7 @@ import networkx as nx
 import numpy as np
 
 from routesearch import orientation_set
-from routesearch.graph import quotient_graph
+from routesearch.core.graph import quotient_graph
 
 __all__ = [
     "cpsat_enumerate_paths",

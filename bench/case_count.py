@@ -34,10 +34,10 @@ def _ours_name(metric: str, start) -> str:
 
 def run(ctx) -> list[dict]:
     try:
-        from routesearch.enumeration import count_optimal_routes
+        from routesearch.search.counting import count_optimal_routes
     except ImportError as exc:
         count_optimal_routes = None
-        missing = f"routesearch.enumeration not importable ({exc})"
+        missing = f"routesearch.search.counting not importable ({exc})"
     nx_limit = 2.0 if ctx.quick else 10.0
     oset = orientation_set("24-cell")
     rows = []

@@ -75,13 +75,13 @@ def run(ctx) -> list[dict]:
         )
 
     try:
-        from routesearch.estimate import estimate_route_count
+        from routesearch.search.estimate import estimate_route_count
     except ImportError as exc:
         ours = skipped_side("estimate_route_count", f"not importable ({exc})", short="estimate")
         return [row("estimate", work, ours, base)]
 
     # Validation where the truth is known (24-cell quotient, free ends).
-    from routesearch.enumeration import count_optimal_routes
+    from routesearch.search.counting import count_optimal_routes
 
     s24 = orientation_set("24-cell")
     exact24 = count_optimal_routes(s24, "quotient").count

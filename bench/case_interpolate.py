@@ -15,7 +15,7 @@ from _harness import measure, row, side, skipped_side
 from baselines import scipy_slerp_warped
 
 from routesearch import orientation_set
-from routesearch.paper import paper_claims
+from routesearch.study.paper import paper_claims
 
 __all__ = ["paper_route_quaternions", "run"]
 
@@ -29,8 +29,9 @@ def paper_route_quaternions() -> tuple[list[int], np.ndarray]:
 
 
 def _ours(q: np.ndarray, times: np.ndarray):
-    """A callable t -> (q(t), R(t)) from routesearch.interpolate, or raise ImportError."""
-    from routesearch.interpolate import RouteMotion, matrix_from_quaternion
+    """A callable t -> (q(t), R(t)) from routesearch.motion.interpolate, or raise ImportError."""
+    from routesearch.core.quaternions import matrix_from_quaternion
+    from routesearch.motion.interpolate import RouteMotion
 
     def f(t):
         # Construction is inside the timing, as Slerp's is on the scipy side.
@@ -58,7 +59,7 @@ def run(ctx) -> list[dict]:
         fn = _ours(q, times)
         fn(t_main[:10])
     except (ImportError, AttributeError) as exc:
-        ours = skipped_side("routesearch.interpolate", f"not available ({exc})")
+        ours = skipped_side("routesearch.motion.interpolate", f"not available ({exc})")
         fn = None
     else:
         to = measure(lambda: fn(t_main), runs=runs, warmup=1)

@@ -59,7 +59,8 @@ def run(ctx) -> list[dict]:
             os.unlink(path)
 
     try:
-        from routesearch.enumeration import count_optimal_routes, write_optimal_routes
+        from routesearch.io.listing_files import write_optimal_routes
+        from routesearch.search.counting import count_optimal_routes
     except ImportError as exc:
         ours = skipped_side("write_optimal_routes", f"not importable ({exc})")
         total = None

@@ -24,7 +24,7 @@ import numpy as np
 from _harness import measure, row, side, skipped_side
 
 from routesearch import orientation_set
-from routesearch.graph import angle_matrix
+from routesearch.core.metrics import angle_matrix
 
 __all__ = ["brute_force_numpy", "brute_force_python", "run"]
 
@@ -138,9 +138,9 @@ def run(ctx) -> list[dict]:
 
     # --- routesearch -----------------------------------------------------------------------
     try:
-        from routesearch.solve import shortest_route
+        from routesearch.search.solve import shortest_route
     except ImportError as exc:
-        ours = skipped_side("routesearch.solve.shortest_route", f"not importable ({exc})")
+        ours = skipped_side("routesearch.search.solve.shortest_route", f"not importable ({exc})")
     else:
         t = measure(
             lambda: shortest_route("24-cell", metric="paper", start=1),
@@ -162,10 +162,10 @@ def run(ctx) -> list[dict]:
     rows.append(row("paper search", work + ": shortest length", ours, py_side))
 
     try:
-        from routesearch.enumeration import count_optimal_routes
+        from routesearch.search.counting import count_optimal_routes
     except ImportError as exc:
         ours_c = skipped_side(
-            "routesearch.enumeration.count_optimal_routes", f"not importable ({exc})"
+            "routesearch.search.counting.count_optimal_routes", f"not importable ({exc})"
         )
     else:
         t = measure(

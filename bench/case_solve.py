@@ -1,7 +1,7 @@
 """Shortest route through each polytope's orientations (quotient metric, free ends).
 
 routesearch's ``shortest_route`` (distance levels, certificate or CP-SAT proof) against two
-baselines a user would try first, both from :mod:`routesearch.solve` and both with one worker:
+baselines a user would try first, both from :mod:`routesearch.search.solve`, with one worker:
 
 * ``solve_complete_cpsat``: CP-SAT ``AddCircuit`` on the complete graph with integer costs, under a
   time limit (60 s for the 120-cell, 10 s elsewhere). ``proved`` = CP-SAT said OPTIMAL.
@@ -34,7 +34,11 @@ def _quality(length: float, best: float) -> str:
 
 def run(ctx) -> list[dict]:
     try:
-        from routesearch.solve import shortest_route, solve_complete_cpsat, solve_routing_heuristic
+        from routesearch.search.solve import (
+            shortest_route,
+            solve_complete_cpsat,
+            solve_routing_heuristic,
+        )
     except ImportError as exc:
         return [
             row(

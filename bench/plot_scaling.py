@@ -23,7 +23,7 @@ def plot_scaling(scaling: dict, path: str | Path) -> Path:
     import matplotlib.pyplot as plt
     import matplotlib.ticker
 
-    from routesearch.outputs import atomic_output
+    from routesearch.io.outputs import atomic_output
 
     fig, axes = plt.subplots(1, 3, figsize=(15, 4.6), constrained_layout=True)
 

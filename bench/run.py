@@ -98,7 +98,7 @@ def _median_cell(s: dict) -> str:
 
 def render_markdown(result: dict) -> str:
     """The report: how it was made, the machine, the table of rows, each row in full, the figure."""
-    from routesearch.tables import markdown_table
+    from routesearch.study.tables import markdown_table
 
     m = result["machine"]
     libs = ", ".join(f"{k} {v}" for k, v in m["libraries"].items() if v)

@@ -11,6 +11,7 @@ __all__ = [
     "RouteFileError",
     "OutputExistsError",
     "TooLargeError",
+    "EnumerationInterrupted",
 ]
 
 
@@ -36,3 +37,18 @@ class OutputExistsError(RouteSearchError):
 
 class TooLargeError(RouteSearchError):
     """The requested work or output cannot fit; refused before starting."""
+
+
+class EnumerationInterrupted(KeyboardInterrupt):
+    """Ctrl-C / SIGTERM while writing a listing; the file holds ``written`` complete routes.
+
+    Raised by :func:`routesearch.io.listing_files.write_optimal_routes`.
+
+    It is a :class:`KeyboardInterrupt`, so an interrupt still stops the caller; the output file
+    has been finalised first and contains only complete routes.
+    """
+
+    def __init__(self, written: int, path: str):
+        super().__init__(f"interrupted: {written} complete routes written to {path}")
+        self.written = written
+        self.path = path

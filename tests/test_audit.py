@@ -11,10 +11,10 @@ import pytest
 from scipy.spatial.transform import Rotation
 
 from routesearch import orientation_set
-from routesearch.audit import VERDICTS, audit_claims, step_rotations, twelve_readings
-from routesearch.cli import main
-from routesearch.graph import parse_angle_symbol
-from routesearch.paper import paper_claims, printed_table1
+from routesearch.cli.main import main
+from routesearch.core.angles import parse_angle_symbol
+from routesearch.study.audit import VERDICTS, audit_claims, step_rotations, twelve_readings
+from routesearch.study.paper import paper_claims, printed_table1
 
 ROUTE = [1, 12, 11, 3, 8, 10, 2, 7, 9, 6, 5, 4]
 

@@ -4,7 +4,7 @@ import sys
 
 import pytest
 
-from routesearch.cli import main
+from routesearch.cli.main import main
 
 
 def run(*args):

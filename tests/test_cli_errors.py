@@ -10,8 +10,8 @@ import time
 
 import pytest
 
-from routesearch.cli import main
-from routesearch.routefile import route_from_labels, save_route
+from routesearch.cli.main import main
+from routesearch.io.routefile import route_from_labels, save_route
 
 PAPER_ROUTE = [1, 12, 11, 3, 8, 10, 2, 7, 9, 6, 5, 4]
 

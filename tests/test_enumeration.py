@@ -19,10 +19,25 @@ import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from routesearch import enumeration as en
 from routesearch import orientation_set
-from routesearch.cli import main
-from routesearch.errors import InvalidInputError, OutputExistsError, TooLargeError
+from routesearch.cli.main import main
+from routesearch.errors import (
+    EnumerationInterrupted,
+    InvalidInputError,
+    OutputExistsError,
+    TooLargeError,
+)
+from routesearch.io import listing_files
+from routesearch.io.listing_files import write_optimal_routes
+from routesearch.search.counting import count_optimal_routes
+from routesearch.search.listing import (
+    iter_optimal_routes,
+    iter_route_blocks,
+    optimal_route_array,
+    route_orbits,
+)
+from routesearch.search.problem import RouteProblem
+from routesearch.search.symmetry import automorphism_group
 
 TOL = 1e-9
 
@@ -96,10 +111,10 @@ VARIANTS = [
 def test_count_and_listing_match_brute_force_polytopes(name, metric, kw):
     s = orientation_set(name)
     truth, best = brute_force(s.quaternions, metric, **kw)
-    r = en.count_optimal_routes(s, metric, **kw)
+    r = count_optimal_routes(s, metric, **kw)
     assert r.exact and r.count == len(truth)
     assert r.optimal_length == pytest.approx(best, abs=1e-9)
-    listed = [tuple(x) for x in en.optimal_route_array(s, metric, **kw).tolist()]
+    listed = [tuple(x) for x in optimal_route_array(s, metric, **kw).tolist()]
     assert len(listed) == len(set(listed)) == r.count  # no duplicates
     assert set(listed) == truth
     assert listed == sorted(listed)  # lexicographic order, as documented
@@ -117,10 +132,10 @@ def test_random_sets_match_brute_force(n, seed, metric, kw):
     if max(kw.get("start") or 0, kw.get("end") or 0) > n:
         return
     truth, best = brute_force(q, metric, **kw)
-    r = en.count_optimal_routes(q, metric, **kw)
+    r = count_optimal_routes(q, metric, **kw)
     assert r.count == len(truth)
     assert r.optimal_length == pytest.approx(best, abs=1e-9)
-    assert {tuple(x) for x in en.iter_optimal_routes(q, metric, **kw)} == truth
+    assert {tuple(x) for x in iter_optimal_routes(q, metric, **kw)} == truth
 
 
 def test_ties_between_different_step_mixes_are_counted():
@@ -134,16 +149,16 @@ def test_ties_between_different_step_mixes_are_counted():
         for r in truth
     }
     assert len(mixes) == 2  # the instance really has the tie
-    r = en.count_optimal_routes(q, "paper")
+    r = count_optimal_routes(q, "paper")
     assert r.count == len(truth) and not r.all_smallest
-    assert {tuple(x) for x in en.iter_optimal_routes(q, "paper")} == truth
+    assert {tuple(x) for x in iter_optimal_routes(q, "paper")} == truth
 
 
 @pytest.mark.parametrize("metric", ["quotient", "paper"])
 @pytest.mark.parametrize("kw", [{}, {"start": 1}, {"closed": True}])
 def test_24cell_counts_match_independent_recursion(metric, kw):
     s = orientation_set("24-cell")
-    r = en.count_optimal_routes(s, metric, **kw)
+    r = count_optimal_routes(s, metric, **kw)
     assert r.all_smallest  # so the optimal routes are the smallest-graph Hamiltonian paths
     assert r.count == ham_paths_smallest(s.quaternions, metric, **kw)
     assert r.optimal_length == pytest.approx(r.steps * math.pi / 3)
@@ -151,18 +166,18 @@ def test_24cell_counts_match_independent_recursion(metric, kw):
 
 def test_undirected_conventions():
     s = orientation_set("tesseract")
-    free = en.count_optimal_routes(s)
+    free = count_optimal_routes(s)
     assert free.count_undirected * 2 == free.count
-    fixed = en.count_optimal_routes(s, start=1)
+    fixed = count_optimal_routes(s, start=1)
     assert fixed.count_undirected == fixed.count
-    tour = en.count_optimal_routes(s, closed=True)
+    tour = count_optimal_routes(s, closed=True)
     assert tour.count_undirected * 2 == tour.count
 
 
 def test_paper_route_is_listed_under_the_paper_metric():
     s = orientation_set("24-cell")
     route = (1, 12, 11, 3, 8, 10, 2, 7, 9, 6, 5, 4)
-    listed = en.optimal_route_array(s, "paper", start=1)
+    listed = optimal_route_array(s, "paper", start=1)
     assert route in {tuple(r) for r in listed.tolist()}
     w = _dist(s.quaternions, "paper")
     steps = w[listed[:, :-1] - 1, listed[:, 1:] - 1]
@@ -171,31 +186,21 @@ def test_paper_route_is_listed_under_the_paper_metric():
 
 def test_limit_and_chunking_keep_order():
     s = orientation_set("24-cell")
-    full = en.optimal_route_array(s, "paper")
-    t, _, blocks = en._iter_blocks(
-        s,
-        "paper",
-        None,
-        None,
-        False,
-        limit=None,
-        unique=None,
-        max_states=en.MAX_DP_STATES,
-        chunk=1000,
-    )
+    full = optimal_route_array(s, "paper")
+    t, _, blocks = iter_route_blocks(RouteProblem.build(s, "paper"), chunk=1000)
     pieces = [reps for _, reps, _ in blocks]
     assert max(len(p) for p in pieces) <= 1000
     assert np.array_equal(np.concatenate(pieces) + 1, full)
-    assert np.array_equal(en.optimal_route_array(s, "paper", limit=777), full[:777])
+    assert np.array_equal(optimal_route_array(s, "paper", limit=777), full[:777])
 
 
 # ---------------------------------------------------------------------------- reductions
 @pytest.mark.parametrize("kw", [{}, {"start": 1}, {"closed": True}])
 def test_reversal_reduction(kw):
     s = orientation_set("tesseract")
-    allr = {tuple(r) for r in en.optimal_route_array(s, "paper", **kw).tolist()}
-    reps = [tuple(r) for r in en.optimal_route_array(s, "paper", unique="reversal", **kw).tolist()]
-    c = en.count_optimal_routes(s, "paper", **kw)
+    allr = {tuple(r) for r in optimal_route_array(s, "paper", **kw).tolist()}
+    reps = [tuple(r) for r in optimal_route_array(s, "paper", unique="reversal", **kw).tolist()]
+    c = count_optimal_routes(s, "paper", **kw)
     assert len(reps) == len(set(reps)) == c.count_undirected
 
     def rev(r):
@@ -234,16 +239,16 @@ def test_automorphisms_match_networkx(q, metric):
         g, g, edge_match=lambda a, b: a["level"] == b["level"]
     )
     ref = {tuple(m[i] for i in range(len(q))) for m in gm.isomorphisms_iter()}
-    p = en._problem(q, metric, None, None, False)
-    ours = {tuple(r) for r in en.automorphism_group(p.levels).tolist()}
+    p = RouteProblem.build(q, metric)
+    ours = {tuple(r) for r in automorphism_group(p.levels).tolist()}
     assert ours == ref
 
 
 def _orbits_brute(q, metric, kw):
     """Orbits of the optimal routes under automorphisms (x reversal where it keeps the set)."""
-    routes = {tuple(r) for r in en.optimal_route_array(q, metric, **kw).tolist()}
-    p = en._problem(q, metric, kw.get("start"), kw.get("end"), kw.get("closed", False))
-    aut = en.automorphism_group(p.levels) + 1
+    routes = {tuple(r) for r in optimal_route_array(q, metric, **kw).tolist()}
+    p = RouteProblem.build(q, metric, **kw)
+    aut = automorphism_group(p.levels) + 1
 
     def norm(r):
         if kw.get("closed"):
@@ -278,7 +283,7 @@ def _orbits_brute(q, metric, kw):
 def test_symmetry_orbits_match_brute_force(name, metric, kw):
     s = orientation_set(name)
     ref = _orbits_brute(s.quaternions, metric, kw)
-    o = en.route_orbits(s, metric, **kw)
+    o = route_orbits(s, metric, **kw)
     assert o["orbits"] == len(ref)
     sizes = {}
     for orb in ref:
@@ -293,8 +298,8 @@ def test_symmetry_orbits_match_brute_force(name, metric, kw):
 @pytest.mark.parametrize("kw", [{}, {"start": 1}, {"closed": True}])
 def test_24cell_orbit_sizes_sum_to_count(metric, kw):
     s = orientation_set("24-cell")
-    o = en.route_orbits(s, metric, **kw)
-    assert o["total"] == en.count_optimal_routes(s, metric, **kw).count
+    o = route_orbits(s, metric, **kw)
+    assert o["total"] == count_optimal_routes(s, metric, **kw).count
     assert all(o["group_order"] % k == 0 for k in o["orbit_sizes"])  # orbit-stabiliser
 
 
@@ -302,9 +307,9 @@ def test_24cell_orbit_sizes_sum_to_count(metric, kw):
 @pytest.mark.parametrize("fmt", ["jsonl", "csv", "npy"])
 def test_write_round_trip(tmp_path, fmt):
     s = orientation_set("24-cell")
-    ref = en.optimal_route_array(s, "paper", start=1)
+    ref = optimal_route_array(s, "paper", start=1)
     out = tmp_path / f"r.{fmt}"
-    res = en.write_optimal_routes(s, "paper", path=out, start=1, fmt=fmt, progress=False)
+    res = write_optimal_routes(s, "paper", path=out, start=1, fmt=fmt, progress=False)
     assert res.written == len(ref) and res.complete
     if fmt == "npy":
         got = np.load(out)
@@ -320,7 +325,7 @@ def test_write_round_trip(tmp_path, fmt):
 def test_write_symmetry_jsonl_orbit_sizes(tmp_path):
     s = orientation_set("24-cell")
     out = tmp_path / "sym.jsonl"
-    res = en.write_optimal_routes(s, path=out, unique="symmetry", progress=False)
+    res = write_optimal_routes(s, path=out, unique="symmetry", progress=False)
     rows = [json.loads(line) for line in out.read_text().splitlines()]
     assert sum(r["orbit_size"] for r in rows) == res.orbit_size_sum == res.total_directed
     assert len(rows) == res.written
@@ -331,22 +336,22 @@ def test_write_refuses_existing_and_too_large(tmp_path):
     out = tmp_path / "r.jsonl"
     out.write_text("keep")
     with pytest.raises(OutputExistsError):
-        en.write_optimal_routes(s, path=out)
+        write_optimal_routes(s, path=out)
     assert out.read_text() == "keep"
     with pytest.raises(TooLargeError, match="GB"):
-        en.write_optimal_routes(s, path=tmp_path / "b.jsonl", max_bytes=10)
+        write_optimal_routes(s, path=tmp_path / "b.jsonl", max_bytes=10)
     assert not (tmp_path / "b.jsonl").exists()
     with pytest.raises(TooLargeError, match="estimate"):
-        en.write_optimal_routes(orientation_set("600-cell"), path=tmp_path / "c.jsonl")
+        write_optimal_routes(orientation_set("600-cell"), path=tmp_path / "c.jsonl")
     assert not (tmp_path / "c.jsonl").exists()
     with pytest.raises(InvalidInputError, match="format"):
-        en.write_optimal_routes(s, path=tmp_path / "d.x", fmt="xml")
+        write_optimal_routes(s, path=tmp_path / "d.x", fmt="xml")
 
 
 def test_interrupt_leaves_complete_routes(tmp_path, monkeypatch):
     s = orientation_set("24-cell")
-    ref = en.optimal_route_array(s, "paper")
-    real = en._text_block
+    ref = optimal_route_array(s, "paper")
+    real = listing_files.text_block
     calls = {"n": 0}
 
     def interrupting(*a, **k):
@@ -355,10 +360,10 @@ def test_interrupt_leaves_complete_routes(tmp_path, monkeypatch):
             signal.raise_signal(signal.SIGINT)  # handled between blocks
         return real(*a, **k)
 
-    monkeypatch.setattr(en, "_text_block", interrupting)
+    monkeypatch.setattr(listing_files, "text_block", interrupting)
     out = tmp_path / "r.jsonl"
-    with pytest.raises(en.EnumerationInterrupted) as exc:
-        en.write_optimal_routes(s, "paper", path=out, chunk=1000, progress=False)
+    with pytest.raises(EnumerationInterrupted) as exc:
+        write_optimal_routes(s, "paper", path=out, chunk=1000, progress=False)
     got = np.array([json.loads(line) for line in out.read_text().splitlines()])
     assert exc.value.written == len(got) > 0
     assert np.array_equal(got, ref[: len(got)])
@@ -378,12 +383,12 @@ def test_interrupt_leaves_complete_routes(tmp_path, monkeypatch):
 )
 def test_bad_arguments(kw, match):
     with pytest.raises(InvalidInputError, match=match):
-        list(en.iter_optimal_routes(orientation_set("24-cell"), **kw))
+        list(iter_optimal_routes(orientation_set("24-cell"), **kw))
 
 
 def test_count_refuses_large_sets_with_a_size():
     with pytest.raises(TooLargeError, match="2\\^60"):
-        en.count_optimal_routes(orientation_set("600-cell"))
+        count_optimal_routes(orientation_set("600-cell"))
 
 
 # ------------------------------------------------------------------------------------- CLI

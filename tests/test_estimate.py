@@ -11,10 +11,10 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from routesearch import orientation_set
-from routesearch.cli import main
-from routesearch.enumeration import count_optimal_routes
+from routesearch.cli.main import main
 from routesearch.errors import InvalidInputError
-from routesearch.estimate import estimate_route_count
+from routesearch.search.counting import count_optimal_routes
+from routesearch.search.estimate import estimate_route_count
 
 # Cases whose optimum uses only smallest steps, so the exact count is what is estimated.
 CASES = [

@@ -15,7 +15,7 @@ from routesearch import (
     rotation_angle_matrix,
     symbolic_angle,
 )
-from routesearch.graph import parse_angle_symbol
+from routesearch.core.angles import parse_angle_symbol
 
 
 def test_24cell_graph_attributes():

@@ -1,4 +1,4 @@
-"""Tests of routesearch.interpolate against independent methods.
+"""Tests of routesearch.motion.interpolate against independent methods.
 
 Independent references: the paper's printed R and Q entries written out here term by term, scipy's
 ``Rotation``/``Slerp`` (with the same quintic warp), finite differences, the closed-form speed
@@ -19,19 +19,22 @@ from hypothesis import HealthCheck, assume, given, settings
 from hypothesis import strategies as st
 from scipy.spatial.transform import Rotation, Slerp
 
-from routesearch import interpolate as ip
-from routesearch.errors import InvalidInputError, OutputExistsError, TooLargeError
-from routesearch.interpolate import (
-    RouteMotion,
-    algebraic_heaviside,
-    closed_form_quaternions,
+from routesearch.core.quaternions import (
     direction_cosines_from_quaternion,
     matrix_from_quaternion,
-    time_law,
     wxyz_from_xyzw,
     xyzw_from_wxyz,
 )
-from routesearch.paper import paper_claims, paper_vertices
+from routesearch.errors import InvalidInputError, OutputExistsError, TooLargeError
+from routesearch.io.samples import write_samples
+from routesearch.motion import interpolate as ip
+from routesearch.motion.interpolate import (
+    RouteMotion,
+    algebraic_heaviside,
+    closed_form_quaternions,
+    time_law,
+)
+from routesearch.study.paper import paper_claims, paper_vertices
 
 PAPER_ROUTE = [1, 12, 11, 3, 8, 10, 2, 7, 9, 6, 5, 4]
 SETTINGS = settings(max_examples=40, deadline=None, suppress_health_check=[HealthCheck.too_slow])
@@ -90,7 +93,16 @@ def test_module_imports_only_numpy_and_stdlib():
             top += [a.name.split(".")[0] for a in node.names]
         elif isinstance(node, ast.ImportFrom):
             top.append(("." * node.level) + (node.module or ""))
-    allowed = {"__future__", "math", "os", "dataclasses", "pathlib", "numpy", ".errors"}
+    allowed = {
+        "__future__",
+        "math",
+        "os",
+        "dataclasses",
+        "pathlib",
+        "numpy",
+        "routesearch.errors",
+        "routesearch.core.quaternions",
+    }
     assert set(top) <= allowed, set(top) - allowed
 
 
@@ -99,7 +111,8 @@ def test_running_the_module_adds_no_heavy_imports(tmp_path):
     code = f"""
 import sys, routesearch
 before = set(sys.modules)
-from routesearch.interpolate import RouteMotion, write_samples
+from routesearch.motion.interpolate import RouteMotion
+from routesearch.io.samples import write_samples
 m = RouteMotion([[1, 0, 0, 0], [0, 1, 0, 0]], shortest=False)
 write_samples(m.sample(5), {str(tmp_path / "s.csv")!r}, motion=m)
 added = set(sys.modules) - before
@@ -110,7 +123,10 @@ print(sorted(x for x in added if x.split(".")[0] in {HEAVY!r}))
 
 
 def test_importing_the_module_alone_needs_numpy_only():
-    code = "import sys, routesearch.interpolate; print(sorted(m for m in {!r} if m in sys.modules))"
+    code = (
+        "import sys, routesearch.motion.interpolate; "
+        "print(sorted(m for m in {!r} if m in sys.modules))"
+    )
     out = subprocess.run(
         [sys.executable, "-c", code.format(HEAVY)], capture_output=True, text=True, check=True
     )
@@ -228,7 +244,7 @@ def test_closed_form_1_agrees_with_piecewise_on_paper_route():
 
 def test_printed_constants_fail_for_other_step_angles():
     # Three 600-cell orientations in a chain of nearest neighbours (arc π/5 each).
-    from routesearch.polytopes import orientation_set
+    from routesearch.core.orientations import orientation_set
 
     q = orientation_set("600-cell").quaternions
     d = np.abs(q @ q.T)
@@ -567,7 +583,7 @@ def test_write_samples_round_trip(tmp_path, suffix):
     m = paper_motion()
     s = m.sample(23)
     path = tmp_path / f"out{suffix}"
-    ip.write_samples(s, path, motion=m)
+    write_samples(s, path, motion=m)
     if suffix == ".csv":
         lines = path.read_text().splitlines()
         assert lines[0] == ",".join(ip.COLUMNS)
@@ -586,28 +602,28 @@ def test_write_samples_round_trip(tmp_path, suffix):
         np.testing.assert_array_equal(np.array(obj["q"]), s.quaternions)
         np.testing.assert_array_equal(np.array(obj["omega"]), s.angular_velocity)
     with pytest.raises(OutputExistsError):
-        ip.write_samples(s, path)
-    ip.write_samples(s, path, force=True)
+        write_samples(s, path)
+    write_samples(s, path, force=True)
 
 
 def test_write_samples_unknown_suffix(tmp_path):
     m = paper_motion()
     with pytest.raises(InvalidInputError, match=r"use \.csv, \.npz or \.json"):
-        ip.write_samples(m.sample(3), tmp_path / "x.txt")
+        write_samples(m.sample(3), tmp_path / "x.txt")
     assert not list(tmp_path.iterdir())
 
 
 # ----------------------------------------------------------------------------------- CLI
 @pytest.fixture
 def route_file(tmp_path):
-    from routesearch.routefile import route_from_labels, save_route
+    from routesearch.io.routefile import route_from_labels, save_route
 
     r = route_from_labels(PAPER_ROUTE, "24-cell", "paper")
     return save_route(r, tmp_path / "route.json")
 
 
 def run_cli(*args):
-    from routesearch.cli import main
+    from routesearch.cli.main import main
 
     try:
         return main([str(a) for a in args])
@@ -689,7 +705,7 @@ def test_cli_malformed_route_files(route_file, tmp_path, capsys, mutate, match):
 
 
 def test_cli_notes_long_way_steps(tmp_path, capsys):
-    from routesearch.routefile import route_from_labels, save_route
+    from routesearch.io.routefile import route_from_labels, save_route
 
     # λ(1) -> λ(2) -> λ(9): the representatives λ(2)·λ(9) = -1/2, the long way without --shortest
     path = save_route(route_from_labels([1, 2, 9], "24-cell", "quotient"), tmp_path / "r.json")
@@ -701,7 +717,7 @@ def test_cli_notes_long_way_steps(tmp_path, capsys):
 
 
 def test_from_route_closed_and_with_times():
-    from routesearch.routefile import route_from_labels
+    from routesearch.io.routefile import route_from_labels
 
     r = route_from_labels(PAPER_ROUTE, "24-cell", "paper", closed=True)
     m = RouteMotion.from_route(r, shortest=False, duration=12.0)

@@ -1,7 +1,7 @@
 import numpy as np
 
 from routesearch import orientation_set, polytope_vertices
-from routesearch.paper import (
+from routesearch.study.paper import (
     paper_vertices,
     printed_table1,
     printed_vertices,

@@ -16,10 +16,11 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from routesearch import report, report_analysis
-from routesearch.cli import main
+from routesearch.cli.main import main
 from routesearch.errors import OutputExistsError
-from routesearch.paper import verify_table1
+from routesearch.study.paper import verify_table1
+from routesearch.study.report import analysis as report_analysis
+from routesearch.study.report import build as report
 
 FIGURES = (
     "figures/table1_heatmap.png",
@@ -61,7 +62,7 @@ def test_figures_not_blank_and_coloured(built, rel):
     out, b = built
     needs_motion = rel not in FIGURES[:2]
     if needs_motion and "interpolate" in b.missing:
-        pytest.skip("routesearch.interpolate not available")
+        pytest.skip("routesearch.motion.interpolate not available")
     img = mpimg.imread(out / rel)
     assert img.ndim == 3 and img.shape[0] > 300 and img.shape[1] > 300
     rgb = img[..., :3]
@@ -80,7 +81,7 @@ def test_axis_trace_figure_has_red_green_blue(built):
 
     out, b = built
     if "interpolate" in b.missing:
-        pytest.skip("routesearch.interpolate not available")
+        pytest.skip("routesearch.motion.interpolate not available")
     rgb = mpimg.imread(out / "figures/fig2_axis_traces_24cell.png")[..., :3]
     r, g, bl = rgb[..., 0], rgb[..., 1], rgb[..., 2]
     # tab:red, tab:green, tab:blue each dominate some pixels (the three body axes, Fig. 2).
@@ -222,7 +223,7 @@ def test_html_self_contained(built):
 
 def test_missing_module_says_not_yet_computed(monkeypatch, tmp_path):
     # sys.modules[name] = None makes the import fail, as if the module had not landed.
-    monkeypatch.setitem(sys.modules, "routesearch.solve", None)
+    monkeypatch.setitem(sys.modules, "routesearch.search.solve", None)
     ctx = report._Ctx(fast=True, writer=report._Writer(tmp_path, tmp_path, force=False, own=set()))
     text = report._sec_routes(ctx)
     assert "Not yet computed" in text and "solve" in ctx.missing

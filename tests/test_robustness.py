@@ -7,7 +7,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from routesearch import RouteFileError
-from routesearch.routefile import load_route, route_from_json, route_from_labels
+from routesearch.io.routefile import load_route, route_from_json, route_from_labels
 
 VALID = route_from_labels([1, 12, 11, 3, 8, 10, 2, 7, 9, 6, 5, 4], "24-cell", "paper").to_dict()
 VALID_TEXT = json.dumps(VALID)
@@ -98,7 +98,7 @@ def test_deeply_nested():
     ],
 )
 def test_bad_orientation_files(tmp_path, name, content, match):
-    from routesearch.quatfile import load_orientation_set
+    from routesearch.io.orientation_files import load_orientation_set
 
     p = tmp_path / name
     p.write_text(content)
@@ -110,7 +110,7 @@ def test_orientation_file_npy_round_trip(tmp_path):
     import numpy as np
 
     from routesearch import orientation_set
-    from routesearch.quatfile import load_orientation_set
+    from routesearch.io.orientation_files import load_orientation_set
 
     q = orientation_set("600-cell").quaternions
     np.save(tmp_path / "q.npy", -q)  # signs flipped: the same orientations

@@ -6,7 +6,7 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from routesearch import RouteFileError, orientation_set
-from routesearch.routefile import (
+from routesearch.io.routefile import (
     load_route,
     route_from_json,
     route_from_labels,

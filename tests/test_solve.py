@@ -1,4 +1,4 @@
-"""Tests of routesearch.solve against independent methods: Held-Karp DP and brute force."""
+"""Tests of routesearch.search.solve against independent methods: Held-Karp DP and brute force."""
 
 import itertools
 import json
@@ -8,21 +8,17 @@ import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-import routesearch.solve as solve_mod
+import routesearch.search.solve as solve_mod
 from routesearch import (
     InfeasibleRouteError,
     InvalidInputError,
     orientation_set,
     polytope_vertices,
 )
-from routesearch.cli import main
-from routesearch.graph import LENGTH_TOL, angle_matrix
-from routesearch.routefile import load_route, route_from_labels, save_route, validate_route
-from routesearch.solve import (
-    shortest_route,
-    solve_complete_cpsat,
-    solve_routing_heuristic,
-)
+from routesearch.cli.main import main
+from routesearch.core.metrics import LENGTH_TOL, angle_matrix
+from routesearch.io.routefile import load_route, route_from_labels, save_route, validate_route
+from routesearch.search.solve import shortest_route, solve_complete_cpsat, solve_routing_heuristic
 
 SMALL = ("16-cell", "tesseract", "24-cell")
 PAPER_ROUTE = [1, 12, 11, 3, 8, 10, 2, 7, 9, 6, 5, 4]
@@ -233,7 +229,7 @@ def test_tiny_sets():
     r = shortest_route([[1, 0, 0, 0], [0, 1, 0, 0]], start=2)
     assert r.labels == [2, 1] and r.length == pytest.approx(np.pi / 2)
     # a closed "tour" through 2 orientations would join the same pair twice: refused, as by
-    # the enumeration and the estimator (one shared rule, routesearch.ends)
+    # the enumeration and the estimator (one shared rule, routesearch.search.problem)
     with pytest.raises(InvalidInputError, match="closed tour needs at least 3 orientations"):
         shortest_route([[1, 0, 0, 0], [0, 1, 0, 0]], closed=True)
 
@@ -621,8 +617,8 @@ def test_perturbed_polytope_subsets_match_brute_force(name, n, seed, log_eps, me
 )
 def test_route_ends_are_checked_alike_everywhere(kw, match):
     """Review finding 4: solve, enumerate and estimate refuse the same requests alike."""
-    from routesearch.enumeration import count_optimal_routes
-    from routesearch.estimate import estimate_route_count
+    from routesearch.search.counting import count_optimal_routes
+    from routesearch.search.estimate import estimate_route_count
 
     q = orientation_set("16-cell")
     for fn in (shortest_route, count_optimal_routes, estimate_route_count):

@@ -1,0 +1,63 @@
+"""Angles as symbols: multiples of π written exactly where they are, and read back."""
+
+from __future__ import annotations
+
+from fractions import Fraction
+
+import numpy as np
+
+from routesearch.errors import InvalidInputError
+
+__all__ = ["format_angle", "parse_angle_symbol", "symbolic_angle"]
+
+
+def symbolic_angle(theta: float, *, max_denominator: int = 12, tol: float = 1e-9) -> str | None:
+    """``"π/3"``, ``"2π/3"``, ``"0"`` ... if ``theta`` is a simple rational multiple of π.
+
+    Examples
+    --------
+    >>> symbolic_angle(np.pi / 3), symbolic_angle(2 * np.pi / 3), symbolic_angle(0.27)
+    ('π/3', '2π/3', None)
+    """
+    r = Fraction(float(theta) / np.pi).limit_denominator(max_denominator)
+    if abs(float(r) * np.pi - theta) > tol:
+        return None
+    if r == 0:
+        return "0"
+    num = "π" if r.numerator == 1 else f"{r.numerator}π"
+    return num if r.denominator == 1 else f"{num}/{r.denominator}"
+
+
+def parse_angle_symbol(symbol: str) -> float:
+    """Inverse of :func:`symbolic_angle`: ``"2π/3"`` -> 2.0943951...
+
+    Examples
+    --------
+    >>> round(parse_angle_symbol("2π/3"), 6), parse_angle_symbol("0")
+    (2.094395, 0.0)
+    """
+    s = str(symbol).strip().replace("pi", "π").replace(" ", "")
+    try:
+        if "π" not in s:
+            return float(Fraction(s)) * np.pi if s == "0" else float(s)
+        head, _, den = s.partition("/")
+        num = head.replace("π", "") or "1"
+        return float(Fraction(int(num), int(den) if den else 1)) * np.pi
+    except (ValueError, ZeroDivisionError):
+        raise InvalidInputError(
+            f"cannot read angle {symbol!r}; expected e.g. 0, π/3, 2π/3"
+        ) from None
+
+
+def format_angle(x: float) -> str:
+    """An angle in radians for people: its symbol where it has one, and its value.
+
+    Examples
+    --------
+    >>> format_angle(11 * np.pi / 3)
+    '11π/3 = 11.519173 rad'
+    >>> format_angle(0.25)
+    '0.250000 rad'
+    """
+    s = symbolic_angle(x, max_denominator=60)
+    return f"{s} = {x:.6f} rad" if s else f"{x:.6f} rad"

@@ -1,0 +1,64 @@
+"""The complete weighted quotient graph of an orientation set (networkx)."""
+
+from __future__ import annotations
+
+import networkx as nx
+
+from routesearch.core.angles import symbolic_angle
+from routesearch.core.metrics import angle_matrix, distance_levels, rotation_angle_matrix
+from routesearch.core.quaternions import check_quaternions
+from routesearch.errors import InvalidInputError
+
+__all__ = ["quotient_graph"]
+
+
+def quotient_graph(q, metric: str = "quotient", *, labels=None) -> nx.Graph:
+    """Complete weighted graph on a set of orientations.
+
+    Parameters
+    ----------
+    q : array_like, shape (n, 4)
+        One unit quaternion ``(w, x, y, z)`` per orientation (already one per antipodal pair; see
+        :func:`routesearch.antipode_quotient`).
+    metric : {"quotient", "paper"}
+    labels : sequence of hashable, optional
+        Node names; default ``1..n``.
+
+    Returns
+    -------
+    networkx.Graph
+        Nodes carry ``quaternion``; every edge carries ``angle`` (radians under ``metric``),
+        ``level`` (rank among distinct distances, 0 = shortest), ``symbol`` (e.g. ``"π/3"`` or
+        ``None``) and ``rotation_angle`` (SO(3) angle, radians). The graph attribute ``levels``
+        holds the distinct distances.
+
+    Examples
+    --------
+    >>> from routesearch import orientation_set
+    >>> g = quotient_graph(orientation_set("24-cell").quaternions)
+    >>> g.number_of_nodes(), g.number_of_edges(), g.edges[1, 2]["symbol"]
+    (12, 66, 'π/2')
+    """
+    q = check_quaternions(q)
+    n = len(q)
+    labels = list(range(1, n + 1)) if labels is None else list(labels)
+    if len(labels) != n or len(set(labels)) != n:
+        raise InvalidInputError(f"Expected {n} distinct labels, got {len(labels)}")
+    a = angle_matrix(q, metric)
+    rot = rotation_angle_matrix(q)
+    values, level = distance_levels(a)
+    g = nx.Graph(metric=metric, levels=values.tolist())
+    for i, lab in enumerate(labels):
+        g.add_node(lab, quaternion=q[i].copy())
+    symbols = [symbolic_angle(v) for v in values]
+    for i in range(n):
+        for j in range(i + 1, n):
+            g.add_edge(
+                labels[i],
+                labels[j],
+                angle=float(a[i, j]),
+                level=int(level[i, j]),
+                symbol=symbols[level[i, j]],
+                rotation_angle=float(rot[i, j]),
+            )
+    return g

@@ -1,0 +1,130 @@
+"""Angular metrics between orientations and their distance levels.
+
+Two metrics are offered, both on unit quaternions ``(w, x, y, z)``:
+
+``quotient`` (default)
+    ``arccos |q_i . q_j|``: the arc on S^3 between the *orientations*, minimised over the signs of
+    q and -q. This is the true distance on SO(3) = S^3 / {±1}, half the rotation angle.
+``paper``
+    ``arccos (q_i . q_j)`` on the chosen representatives, as in the paper's Table 1. It depends on
+    which of q, -q represents an orientation, and can exceed π/2.
+
+The SO(3) rotation angle of the relative rotation between two orientations is
+``2 arccos |q_i . q_j|`` under either metric.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from routesearch.core.quaternions import TOL, check_quaternions
+from routesearch.errors import InvalidInputError
+
+__all__ = [
+    "LENGTH_TOL",
+    "METRICS",
+    "angle_matrix",
+    "check_metric",
+    "distance_levels",
+    "rotation_angle_matrix",
+]
+
+METRICS: tuple[str, ...] = ("quotient", "paper")
+
+#: Two route lengths (radians) closer than this are the same length, everywhere in routesearch:
+#: "optimal" means no route is shorter by more than this.
+LENGTH_TOL = 1e-9
+
+
+def check_metric(metric: str) -> str:
+    """Return ``metric`` if it is one of :data:`METRICS`, else raise a clear error."""
+    if metric not in METRICS:
+        raise InvalidInputError(f"unknown metric {metric!r}; accepted: {', '.join(METRICS)}")
+    return metric
+
+
+def _dots(q: np.ndarray) -> np.ndarray:
+    return np.clip(q @ q.T, -1.0, 1.0)
+
+
+def angle_matrix(q, metric: str = "quotient") -> np.ndarray:
+    """Pairwise angular distances in radians.
+
+    Parameters
+    ----------
+    q : array_like, shape (n, 4)
+        Unit quaternions ``(w, x, y, z)``.
+    metric : {"quotient", "paper"}
+
+    Returns
+    -------
+    ndarray, shape (n, n)
+        Symmetric, zero diagonal.
+
+    Examples
+    --------
+    >>> a = angle_matrix([[1, 0, 0, 0], [-0.5, 0.5, 0.5, 0.5]], metric="paper")
+    >>> round(float(a[0, 1] / np.pi), 6)
+    0.666667
+    >>> round(float(angle_matrix([[1, 0, 0, 0], [-0.5, 0.5, 0.5, 0.5]])[0, 1] / np.pi), 6)
+    0.333333
+    """
+    check_metric(metric)
+    d = _dots(check_quaternions(q))
+    if metric == "quotient":
+        d = np.abs(d)
+    a = np.arccos(d)
+    # Snap near-coincident dot products to exact zero angle (arccos is ill-conditioned at 1).
+    a[np.abs(d - 1.0) < TOL] = 0.0
+    np.fill_diagonal(a, 0.0)
+    return a
+
+
+def rotation_angle_matrix(q) -> np.ndarray:
+    """SO(3) rotation angle (radians, in [0, π]) of the relative rotation between orientations.
+
+    Examples
+    --------
+    >>> r = rotation_angle_matrix([[1, 0, 0, 0], [0.5, 0.5, 0.5, 0.5]])
+    >>> round(float(r[0, 1] / np.pi), 6)
+    0.666667
+    """
+    return 2.0 * angle_matrix(q, "quotient")
+
+
+def distance_levels(angles, *, tol: float = TOL) -> tuple[np.ndarray, np.ndarray]:
+    """Distinct off-diagonal distances and each pair's rank among them.
+
+    Levels are formed without chaining: a level starts at its smallest distance and holds every
+    distance at most ``tol`` above it, so no level is wider than ``tol`` however densely a user's
+    set fills an interval. The comparison is independent of any integer scaling a solver uses.
+    Level 0 is the smallest distance between distinct orientations.
+
+    Returns
+    -------
+    values : ndarray, shape (L,)
+        The smallest distance of each level, increasing: a valid lower bound for every pair of
+        the level (each lies in ``[values[l], values[l] + tol]``).
+    level : ndarray of int, shape (n, n)
+        ``level[i, j]`` indexes ``values``; -1 on the diagonal.
+
+    Examples
+    --------
+    >>> v, lev = distance_levels(np.array([[0, 1, 2], [1, 0, 1], [2, 1, 0]], dtype=float))
+    >>> v.tolist(), lev[0].tolist()
+    ([1.0, 2.0], [-1, 0, 1])
+    """
+    a = np.asarray(angles, dtype=np.float64)
+    n = a.shape[0]
+    off = ~np.eye(n, dtype=bool)
+    distinct = np.unique(a[off])
+    if distinct.size == 0:
+        return np.empty(0), np.full((n, n), -1, dtype=np.int64)
+    starts = [distinct[0]]
+    for x in distinct[1:]:  # distinct values only: at most n(n-1)/2, usually a handful
+        if x - starts[-1] > tol:
+            starts.append(x)
+    values = np.array(starts)
+    level = np.searchsorted(values, a, side="right") - 1
+    level = np.where(off, level, -1).astype(np.int64)
+    return values, level

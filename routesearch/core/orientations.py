@@ -1,0 +1,184 @@
+"""Orientation sets: one unit quaternion ``(w, x, y, z)`` per orientation, labelled 1..n.
+
+q and -q are the same rotation, so each antipodal pair is one orientation. The
+*antipode-quotient* keeps one representative per pair: the one whose first non-zero coordinate is
+positive (the paper's choice for the 24-cell).
+
+Labels are 1-based. For the 24-cell they are the paper's own numbering λ(1)..λ(12), with the
+printed misprint corrected (:data:`PAPER_24CELL_NUMBERING`; :mod:`routesearch.study.paper`
+derives the same correction from the printed Table 1, and a test checks the two agree). For the
+other polytopes the representatives are sorted in descending lexicographic order of
+(w, x, y, z), so label 1 is the identity whenever it is a vertex. A user's set keeps the order of
+first appearance.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from routesearch.core.polytopes import polytope_name, polytope_vertices
+from routesearch.core.quaternions import TOL, canonical_sign, check_quaternions
+from routesearch.errors import InvalidInputError
+
+__all__ = [
+    "PAPER_24CELL_NUMBERING",
+    "OrientationSet",
+    "antipode_quotient",
+    "as_orientation_set",
+    "orientation_set",
+]
+
+_H = 0.5
+#: The paper's numbering λ(1)..λ(12) of the 24-cell's orientations (section 1), scalar-first,
+#: with the misprint corrected: λ(3) is printed (0, 0, 0, 1), a repeat of λ(4); the orientation
+#: missing from the list, (0, 0, 1, 0), is λ(3) as the printed Table 1 implies.
+PAPER_24CELL_NUMBERING = np.array(
+    [
+        [1, 0, 0, 0],
+        [0, 1, 0, 0],
+        [0, 0, 1, 0],
+        [0, 0, 0, 1],
+        [_H, _H, _H, _H],
+        [_H, -_H, _H, _H],
+        [_H, _H, -_H, _H],
+        [_H, _H, _H, -_H],
+        [_H, -_H, -_H, _H],
+        [_H, _H, -_H, -_H],
+        [_H, -_H, _H, -_H],
+        [_H, -_H, -_H, -_H],
+    ],
+    dtype=np.float64,
+)
+
+
+def antipode_quotient(q, *, tol: float = TOL) -> np.ndarray:
+    """One representative per orientation: drop repeats of q and of -q, keep first appearance.
+
+    Parameters
+    ----------
+    q : array_like, shape (n, 4)
+        Unit quaternions ``(w, x, y, z)``.
+
+    Returns
+    -------
+    ndarray, shape (m, 4)
+        Representatives with the first non-zero coordinate positive, in order of first
+        appearance in ``q``.
+
+    Examples
+    --------
+    >>> antipode_quotient([[1, 0, 0, 0], [-1, 0, 0, 0], [0, 0, 1, 0]]).tolist()
+    [[1.0, 0.0, 0.0, 0.0], [0.0, 0.0, 1.0, 0.0]]
+    """
+    reps = canonical_sign(check_quaternions(q))
+    keep: list[int] = []
+    for i in range(len(reps)):
+        # |q_i . q_j| = 1 means the same orientation (q or -q).
+        if keep and np.any(np.abs(np.abs(reps[keep] @ reps[i]) - 1.0) < tol):
+            continue
+        keep.append(i)
+    return reps[keep]
+
+
+@dataclass(frozen=True)
+class OrientationSet:
+    """A finite set of orientations: one unit quaternion ``(w, x, y, z)`` per 1-based label.
+
+    Attributes
+    ----------
+    name : str
+        Polytope name, or a user-chosen name for a custom set.
+    quaternions : ndarray, shape (m, 4)
+        Representative of label ``k`` in row ``k - 1``.
+    source : str
+        Where the set and its numbering come from.
+    """
+
+    name: str
+    quaternions: np.ndarray
+    source: str
+
+    @property
+    def labels(self) -> list[int]:
+        return list(range(1, len(self.quaternions) + 1))
+
+    def __len__(self) -> int:
+        return len(self.quaternions)
+
+    def quaternion(self, label: int) -> np.ndarray:
+        """The representative quaternion of ``label``, checking the label's range."""
+        return self.quaternions[self.index(label)]
+
+    def index(self, label) -> int:
+        """0-based row of a 1-based ``label``; raise a clear error when out of range."""
+        accepted = f"{self.name} has labels 1..{len(self)}"
+        try:
+            k = int(str(label).strip()) if isinstance(label, str) else int(label)
+        except (TypeError, ValueError):
+            raise InvalidInputError(f"label {label!r} is not an integer; {accepted}") from None
+        if isinstance(label, float) and label != k or isinstance(label, bool):
+            raise InvalidInputError(f"label {label!r} is not an integer; {accepted}")
+        if not 1 <= k <= len(self):
+            raise InvalidInputError(f"label {label!r} out of range; {accepted}")
+        return k - 1
+
+
+def orientation_set(name: str) -> OrientationSet:
+    """The antipode-quotient of a built-in polytope, with its documented labels.
+
+    Examples
+    --------
+    >>> s = orientation_set("24-cell")
+    >>> len(s), s.quaternion(1).tolist()
+    (12, [1.0, 0.0, 0.0, 0.0])
+    >>> len(orientation_set("120-cell"))
+    300
+    """
+    key = polytope_name(name)
+    if key == "24-cell":
+        return OrientationSet(
+            key,
+            PAPER_24CELL_NUMBERING.copy(),
+            "paper numbering λ(1)..λ(12), data/paper_24cell_vertices.csv, misprint λ(3) corrected",
+        )
+    reps = antipode_quotient(polytope_vertices(key))
+    order = np.lexsort(tuple(-np.round(reps[:, c], 9) for c in (3, 2, 1, 0)))
+    return OrientationSet(
+        key, reps[order], "closed-form vertices; representatives sorted descending in (w, x, y, z)"
+    )
+
+
+def as_orientation_set(points) -> OrientationSet:
+    """An :class:`OrientationSet` from a set, a polytope name or unit quaternions ``(w, x, y, z)``.
+
+    This is the one boundary check the solver, the enumerator and the estimator share: an array
+    is validated (shape, finite, unit norm) and must give each orientation once.
+
+    Raises
+    ------
+    InvalidInputError
+        Malformed quaternions, or two rows that are the same orientation (q and ±q).
+
+    Examples
+    --------
+    >>> len(as_orientation_set([[1, 0, 0, 0], [0, 1, 0, 0]]))
+    2
+    """
+    if isinstance(points, OrientationSet):
+        return points
+    if isinstance(points, str):
+        return orientation_set(points)
+    q = check_quaternions(points)
+    # q and -q are one orientation; a route visits each orientation once.
+    d = np.abs(q @ q.T)
+    np.fill_diagonal(d, 0.0)
+    same = np.argwhere(d > 1.0 - TOL)
+    if same.size:
+        i, j = (int(x) + 1 for x in same[0])
+        raise InvalidInputError(
+            f"quaternions {i} and {j} (1-based) are the same orientation (q and ±q); give each "
+            "orientation once (see routesearch.antipode_quotient)"
+        )
+    return OrientationSet("custom set", q, "user-supplied quaternions (w, x, y, z)")

@@ -1,0 +1,289 @@
+"""The route file: the versioned JSON interface other tools consume.
+
+Schema ``routesearch.route/1`` (JSON Schema: ``routesearch/io/schemas/route-1.schema.json``)::
+
+    {
+      "schema": "routesearch.route/1",
+      "polytope": "24-cell",            # or null for a custom quaternion set
+      "metric": "paper",                # "quotient" | "paper"
+      "closed": false,                  # true: a closing step back to the first node
+      "labels": [1, 12, 11, ...],       # 1-based, in route order
+      "quaternions": [[w, x, y, z], ...],   # scalar-first, the representatives in route order
+      "times": null,                    # optional node times (s), strictly increasing
+      "steps": [{"from": 1, "to": 12, "angle": 1.0472, "symbol": "π/3",
+                 "rotation_angle": 2.0944}, ...],
+      "length": 11.5192, "length_symbol": "11π/3",
+      "lower_bound": 11.5192, "gap": 0.0,
+      "status": "OPTIMAL",              # "OPTIMAL" | "FEASIBLE" | "GIVEN" (not solved here)
+      "proof": "...", "solve_time_s": 0.01,
+      "constraints": {"start": 1, "end": null},
+      "generator": "routesearch 0.1.0"
+    }
+
+Angles are radians: ``angle`` under the file's metric, ``rotation_angle`` the SO(3) angle of the
+step's relative rotation. :func:`load_route` validates a file against the schema and then checks
+the numbers (finite, unit norm within :data:`UNIT_TOL`, consistent lengths, distinct
+orientations, increasing times); :func:`validate_route` independently re-derives the route from
+the polytope's own vertices.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+from functools import lru_cache
+from importlib import resources
+from pathlib import Path
+
+import numpy as np
+
+from routesearch.core.orientations import OrientationSet, orientation_set
+from routesearch.core.quaternions import UNIT_TOL
+from routesearch.errors import RouteFileError
+from routesearch.io.outputs import atomic_output
+from routesearch.search.route import SCHEMA, Route, route_from_labels, step_angles
+
+__all__ = [
+    "SCHEMA",
+    "UNIT_TOL",
+    "Route",
+    "load_route",
+    "route_from_labels",
+    "route_schema",
+    "save_route",
+    "validate_route",
+]
+
+#: Route files larger than this are refused before parsing (a 120-cell route is ~100 kB).
+MAX_FILE_BYTES = 64 * 1024 * 1024
+
+
+@lru_cache(maxsize=1)
+def route_schema() -> dict:
+    """The JSON Schema of route files, as a dict."""
+    text = (
+        resources.files("routesearch.io").joinpath("schemas/route-1.schema.json").read_text("utf-8")
+    )
+    return json.loads(text)
+
+
+def save_route(route: Route, path: str | os.PathLike, *, force: bool = False) -> Path:
+    """Write ``route`` as JSON (atomically; an existing file only with ``force``)."""
+    with atomic_output(path, force=force) as fh:
+        json.dump(route.to_dict(), fh, indent=2, ensure_ascii=False)
+        fh.write("\n")
+    return Path(path)
+
+
+def _reject_constant(name: str):
+    raise RouteFileError(f"route file contains {name}; only finite numbers are accepted")
+
+
+def load_route(path: str | os.PathLike) -> Route:
+    """Read and validate a route file of schema :data:`SCHEMA`.
+
+    Raises
+    ------
+    RouteFileError
+        Unreadable, too large, not JSON, not following the schema, or numerically invalid; the
+        message names the problem.
+    """
+    p = Path(path)
+    try:
+        size = p.stat().st_size
+    except OSError as exc:
+        raise RouteFileError(f"cannot read route file {str(p)!r}: {exc.strerror}") from None
+    if p.is_dir():
+        raise RouteFileError(f"route file {str(p)!r} is a directory")
+    if size > MAX_FILE_BYTES:
+        raise RouteFileError(
+            f"route file {str(p)!r} is {size} bytes; route files over {MAX_FILE_BYTES} bytes "
+            "are refused"
+        )
+    try:
+        text = p.read_text(encoding="utf-8")
+    except (OSError, UnicodeDecodeError) as exc:
+        raise RouteFileError(f"cannot read route file {str(p)!r}: {exc}") from None
+    return route_from_json(text, name=str(p))
+
+
+def route_from_json(text: str, *, name: str = "route") -> Route:
+    """Parse and validate the JSON text of a route file (see :func:`load_route`)."""
+    try:
+        data = json.loads(text, parse_constant=_reject_constant)
+    except json.JSONDecodeError as exc:
+        raise RouteFileError(f"{name} is not valid JSON: {exc.msg} at line {exc.lineno}") from None
+    except RecursionError:
+        raise RouteFileError(f"{name} is nested too deeply to be a route file") from None
+    return route_from_dict(data, name=name)
+
+
+def route_from_dict(data, *, name: str = "route") -> Route:
+    """Validate a decoded route-file object and build the :class:`Route`."""
+    import jsonschema
+
+    if not isinstance(data, dict):
+        raise RouteFileError(f"{name}: expected a JSON object of schema {SCHEMA}")
+    if data.get("schema") != SCHEMA:
+        raise RouteFileError(
+            f"{name}: schema is {data.get('schema')!r}; this version reads {SCHEMA!r}"
+        )
+    try:
+        jsonschema.validate(data, route_schema())
+    except jsonschema.ValidationError as exc:
+        where = "/".join(str(x) for x in exc.absolute_path) or "(top level)"
+        raise RouteFileError(f"{name}: field {where}: {exc.message[:200]}") from None
+    q = np.asarray(data["quaternions"], dtype=np.float64)
+    labels = [int(x) for x in data["labels"]]
+    if len(labels) != len(q):
+        raise RouteFileError(
+            f"{name}: {len(labels)} labels but {len(q)} quaternions; one quaternion per label"
+        )
+    if not np.all(np.isfinite(q)):
+        raise RouteFileError(f"{name}: quaternions must be finite numbers")
+    with np.errstate(over="ignore", invalid="ignore"):  # huge entries: inf norm, caught below
+        norms = np.linalg.norm(q, axis=1)
+    bad = np.flatnonzero(np.abs(norms - 1) > UNIT_TOL)
+    if bad.size:
+        raise RouteFileError(
+            f"{name}: quaternion {int(bad[0])} has norm {norms[bad[0]]:.9g}; unit norm "
+            f"(within {UNIT_TOL:g}) is required"
+        )
+    q = q / norms[:, None]
+    if len(set(labels)) != len(labels):
+        dup = next(x for x in labels if labels.count(x) > 1)
+        raise RouteFileError(f"{name}: label {dup} appears twice; a route visits each once")
+    d = np.abs(q @ q.T)
+    np.fill_diagonal(d, 0)
+    if np.any(d > 1 - 1e-9):
+        i, j = map(int, np.argwhere(d > 1 - 1e-9)[0])
+        raise RouteFileError(
+            f"{name}: nodes {i} and {j} are the same orientation (q and ±q); each once"
+        )
+    times = data.get("times")
+    if times is not None:
+        times = np.asarray(times, dtype=np.float64)
+        if len(times) != len(q):
+            raise RouteFileError(f"{name}: {len(times)} times for {len(q)} nodes; one per node")
+        if not np.all(np.isfinite(times)) or np.any(np.diff(times) <= 0):
+            raise RouteFileError(f"{name}: times must be finite and strictly increasing")
+    polytope = data.get("polytope")
+    if polytope is not None:
+        s = orientation_set(polytope)
+        if max(labels) > len(s):
+            raise RouteFileError(
+                f"{name}: label {max(labels)} out of range; {polytope} has 1..{len(s)}"
+            )
+        same = np.abs(np.einsum("ij,ij->i", s.quaternions[np.array(labels) - 1], q))
+        off = np.flatnonzero(same < 1 - 1e-6)
+        if off.size:
+            k = int(off[0])
+            raise RouteFileError(
+                f"{name}: quaternion {k} is not ± the {polytope} orientation of label {labels[k]}"
+            )
+    cons = data.get("constraints") or {}
+    route = Route(
+        labels=labels,
+        quaternions=q,
+        metric=data["metric"],
+        closed=bool(data["closed"]),
+        polytope=polytope,
+        times=times,
+        lower_bound=data.get("lower_bound"),
+        gap=data.get("gap"),
+        status=data.get("status", "GIVEN"),
+        proof=data.get("proof"),
+        solve_time_s=data.get("solve_time_s"),
+        constraints={"start": cons.get("start"), "end": cons.get("end")},
+    )
+    if abs(route.length - float(data["length"])) > 1e-6:
+        raise RouteFileError(
+            f"{name}: stated length {data['length']!r} but the quaternions give {route.length:.9f}"
+        )
+    return route
+
+
+def validate_route(route: Route | str | os.PathLike, orientations=None) -> dict:
+    """Independent check of a route: each orientation once, length recomputed, certificate.
+
+    The reference set is ``orientations`` (an :class:`OrientationSet` or an (n, 4) array of
+    unit quaternions ``(w, x, y, z)``, labels 1..n) if given, else the route's polytope,
+    recomputed from :func:`routesearch.polytope_vertices` through its labels, not from the
+    file's own quaternions. A route of a custom set (``polytope: null``) without
+    ``orientations`` can only be checked against itself: its orientations must be distinct and
+    its length must match its quaternions; ``coverage_checked`` is then false.
+
+    Returns
+    -------
+    dict
+        ``ok`` (bool), ``problems`` (list of str), ``length`` (recomputed), ``orientations``
+        (size of the reference set, or None), ``visited``, ``coverage_checked`` and
+        ``minimum_step_certificate`` (every step has the smallest distance between two
+        orientations of the set, so no route through the set is shorter; None if unchecked).
+
+    Examples
+    --------
+    >>> r = route_from_labels([1, 12, 11, 3, 8, 10, 2, 7, 9, 6, 5, 4], "24-cell", "paper")
+    >>> v = validate_route(r)
+    >>> v["ok"], v["minimum_step_certificate"]
+    (True, True)
+    """
+    from routesearch.core.metrics import LENGTH_TOL, angle_matrix
+
+    if not isinstance(route, Route):
+        route = load_route(route)
+    if orientations is not None:
+        ref = (
+            orientations
+            if isinstance(orientations, OrientationSet)
+            else OrientationSet("custom set", np.asarray(orientations, dtype=np.float64), "user")
+        )
+    elif route.polytope is not None:
+        ref = orientation_set(route.polytope)
+    else:
+        ref = None
+    problems: list[str] = []
+    got = list(route.labels)
+    repeated = sorted({x for x in got if got.count(x) > 1})
+    if repeated:
+        problems.append(f"repeats orientation(s): {repeated[:10]}")
+    if ref is None:
+        q = route.quaternions
+        outside: list[int] = []
+    else:
+        want = set(range(1, len(ref) + 1))
+        missing = sorted(want - set(got))
+        outside = sorted(set(got) - want)
+        if missing:
+            problems.append(f"skips {len(missing)} orientation(s): {missing[:10]}")
+        if outside:
+            problems.append(f"labels outside 1..{len(ref)}: {outside[:10]}")
+        q = ref.quaternions[np.clip(np.array(got) - 1, 0, len(ref) - 1)]
+        same = np.abs(np.einsum("ij,ij->i", q, route.quaternions))
+        if not outside and np.any(same < 1 - 1e-6):
+            k = int(np.argmax(same < 1 - 1e-6))
+            problems.append(f"quaternion {k} is not ± orientation {got[k]} of the reference set")
+    length = float("nan")
+    certificate = None
+    if not outside:
+        # the paper metric depends on the signs: the file must use the set's representatives
+        signs = np.einsum("ij,ij->i", q, route.quaternions)
+        if route.metric == "paper" and ref is not None and np.any(signs < 0):
+            problems.append("quaternions are not the set's representatives (paper metric)")
+        steps = step_angles(q, route.metric, route.closed)[0]
+        length = float(steps.sum())
+        if abs(length - route.length) > LENGTH_TOL:
+            problems.append(f"stated length {route.length:.12f} != recomputed {length:.12f}")
+        if ref is not None:
+            a = angle_matrix(ref.quaternions, route.metric)
+            smallest = float(a[~np.eye(len(a), dtype=bool)].min())
+            certificate = bool(np.all(steps <= smallest + LENGTH_TOL / max(1, len(steps))))
+    return {
+        "ok": not problems,
+        "problems": problems,
+        "length": length,
+        "orientations": None if ref is None else len(ref),
+        "visited": len(set(got)),
+        "coverage_checked": ref is not None,
+        "minimum_step_certificate": certificate if not problems else None,
+    }

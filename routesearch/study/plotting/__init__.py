@@ -1,0 +1,1 @@
+"""Figures (matplotlib, imported inside each function so the rest of routesearch never needs it)."""
