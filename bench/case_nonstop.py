@@ -19,10 +19,10 @@ from __future__ import annotations
 import numpy as np
 from _harness import measure, row, side, skipped_side
 
-from routesearch.interpolate import angular_velocity_from_quaternion
+from routesearch.core.quaternions import angular_velocity_from_quaternion
 from routesearch.motion.nonstop import NonstopMotion
 from routesearch.motion.path import QuaternionSpline
-from routesearch.paper import paper_vertices
+from routesearch.study.paper import paper_vertices
 
 __all__ = ["run"]
 

@@ -5,8 +5,9 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
+from routesearch.core.quaternions import angular_velocity_from_quaternion, quaternion_multiply
 from routesearch.errors import InvalidInputError
-from routesearch.interpolate import RouteMotion, quaternion_multiply, time_law
+from routesearch.motion.interpolate import RouteMotion, time_law
 from routesearch.motion.limits import (
     QUINTIC_PEAK_ACCELERATION,
     QUINTIC_PEAK_RATE,
@@ -16,7 +17,7 @@ from routesearch.motion.limits import (
 from routesearch.motion.nonstop import NonstopMotion, nonstop_times
 from routesearch.motion.path import QuaternionSpline
 from routesearch.motion.signs import motion_quaternions, sign_alignment
-from routesearch.paper import paper_vertices
+from routesearch.study.paper import paper_vertices
 
 PAPER_ROUTE = [1, 12, 11, 3, 8, 10, 2, 7, 9, 6, 5, 4]
 LIMIT_TOL = 1e-6  # relative, the target
@@ -180,8 +181,6 @@ def test_motion_derivatives_against_finite_differences():
     h = 1e-6
     q = m.quaternions(t)
     dq = (m.quaternions(t + h) - m.quaternions(t - h)) / (2 * h)
-    from routesearch.interpolate import angular_velocity_from_quaternion
-
     assert np.abs(angular_velocity_from_quaternion(q, dq) - m.angular_velocity(t)).max() < 1e-6
     body = m.angular_velocity(t, frame="body")
     assert np.allclose(np.linalg.norm(body, axis=1), np.linalg.norm(m.angular_velocity(t), axis=1))

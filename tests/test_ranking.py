@@ -8,20 +8,20 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from routesearch import orientation_set
-from routesearch.enumeration import optimal_route_array
+from routesearch.core.metrics import LENGTH_TOL, angle_matrix
+from routesearch.core.quaternions import quaternion_conjugate, quaternion_multiply
 from routesearch.errors import InvalidInputError
-from routesearch.graph import LENGTH_TOL, angle_matrix
-from routesearch.interpolate import quaternion_conjugate, quaternion_multiply
+from routesearch.motion.criteria import motion_criterion
 from routesearch.motion.nonstop import NonstopMotion, nonstop_times
 from routesearch.motion.signs import motion_quaternions
-from routesearch.paper import paper_vertices
+from routesearch.search.listing import optimal_route_array
 from routesearch.search.ranking import (
-    TOLERANCES,
     rank_routes,
     route_turning,
     turning_angles,
     turning_table,
 )
+from routesearch.study.paper import paper_vertices
 
 PAPER_ROUTE = [1, 12, 11, 3, 8, 10, 2, 7, 9, 6, 5, 4]
 
@@ -189,21 +189,25 @@ def test_paper_route_ranked_by_turning_in_paper_numbering():
 def test_time_criterion_equals_the_motion_duration():
     q = paper_vertices()
     routes = optimal_route_array(q, "paper", start=1, limit=40)
-    res = rank_routes(
-        routes, q, criterion="time", shortest=False, omega_max=1.0, alpha_max=10.0, top=2
-    )
+    crit = motion_criterion("time", omega_max=1.0, alpha_max=10.0)
+    res = rank_routes(routes, q, criterion=crit, shortest=False, top=2)
     best = np.asarray(res.top_routes[0]) - 1
     m = NonstopMotion(q[best], shortest=False, omega_max=1.0, alpha_max=10.0, resolution=16)
     assert m.duration == pytest.approx(res.best_value, rel=1e-12)
     times = nonstop_times(q[routes - 1], shortest=False, omega_max=1.0, alpha_max=10.0)
-    assert res.best_count == int(np.sum(times <= times.min() * (1 + TOLERANCES["time"][1])))
+    assert res.best_count == int(np.sum(times <= times.min() * (1 + crit.tolerance)))
+    assert res.to_dict()["parameters"]["alpha_max"] == 10.0
 
 
 def test_peak_acceleration_scales_with_speed_squared():
     q = paper_vertices()
     routes = optimal_route_array(q, "paper", start=1, limit=20)
-    r1 = rank_routes(routes, q, criterion="peak-acceleration", shortest=False, speed=1.0)
-    r3 = rank_routes(routes, q, criterion="peak-acceleration", shortest=False, speed=3.0)
+    r1 = rank_routes(
+        routes, q, criterion=motion_criterion("peak-acceleration", speed=1.0), shortest=False
+    )
+    r3 = rank_routes(
+        routes, q, criterion=motion_criterion("peak-acceleration", speed=3.0), shortest=False
+    )
     assert r3.best_value == pytest.approx(9 * r1.best_value, rel=1e-12)
     assert np.array_equal(r1.top_routes, r3.top_routes)
 
@@ -211,11 +215,8 @@ def test_peak_acceleration_scales_with_speed_squared():
 @pytest.mark.parametrize(
     ("kwargs", "match"),
     [
-        ({"criterion": "length"}, "criterion 'length' is not one of"),
-        ({"criterion": "time", "omega_max": 1.0}, "needs alpha_max"),
-        ({"criterion": "peak-acceleration"}, "needs speed"),
-        ({"criterion": "time", "omega_max": 0.0, "alpha_max": 1.0}, "omega_max must be"),
-        ({"criterion": "time", "omega_max": 1.0, "alpha_max": float("nan")}, "alpha_max must be"),
+        ({"criterion": "length"}, "only 'turning' is built in"),
+        ({"criterion": 3}, "criterion must be 'turning' or a criterion object"),
         ({"top": -1}, "top must be"),
         ({"base": 2}, "base must be 0 or 1"),
     ],
@@ -224,6 +225,23 @@ def test_bad_options(kwargs, match):
     q = orientation_set("16-cell").quaternions
     with pytest.raises(InvalidInputError, match=match):
         rank_routes([[1, 2, 3, 4]], q, shortest=True, **kwargs)
+
+
+@pytest.mark.parametrize(
+    ("args", "kwargs", "match"),
+    [
+        (("length",), {}, "criterion 'length' is not one of turning, peak-acceleration, time"),
+        (("time",), {"omega_max": 1.0}, "needs omega_max and alpha_max"),
+        (("peak-acceleration",), {}, "needs a speed"),
+        (("time",), {"omega_max": 0.0, "alpha_max": 1.0}, "omega_max must be"),
+        (("time",), {"omega_max": 1.0, "alpha_max": float("nan")}, "alpha_max must be"),
+        (("time",), {"omega_max": 1.0, "alpha_max": -2}, "alpha_max must be"),
+        (("time",), {"omega_max": 1, "alpha_max": 1, "resolution": 0}, "resolution must be"),
+    ],
+)
+def test_bad_motion_criteria(args, kwargs, match):
+    with pytest.raises(InvalidInputError, match=match):
+        motion_criterion(*args, **kwargs)
 
 
 def test_bad_routes():

@@ -1,1 +1,4 @@
-"""Motion of a rigid body along a route: sign choice, limits, non-stop paths and their timing."""
+"""Motion along a route: time laws, rest-to-rest slerp, non-stop motion, samples of R(t), ω, α.
+
+Imports :mod:`routesearch.core` only; numpy is its one third-party dependency.
+"""

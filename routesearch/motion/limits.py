@@ -21,7 +21,7 @@ import math
 
 import numpy as np
 
-from ..errors import InvalidInputError
+from routesearch.errors import InvalidInputError
 
 __all__ = [
     "QUINTIC_PEAK_ACCELERATION",

@@ -18,19 +18,20 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..errors import InvalidInputError
-from ..interpolate import MotionSamples, angular_velocity_from_quaternion, matrix_from_quaternion
-from .limits import check_limit
-from .path import QuaternionSpline
-from .retiming import interval_times, limit_ratios, reachable_speeds
-from .signs import motion_quaternions
+from routesearch.core.quaternions import angular_velocity_from_quaternion, matrix_from_quaternion
+from routesearch.errors import InvalidInputError
+from routesearch.motion.interpolate import MotionSamples
+from routesearch.motion.limits import check_limit
+from routesearch.motion.path import QuaternionSpline
+from routesearch.motion.retiming import interval_times, limit_ratios, reachable_speeds
+from routesearch.motion.signs import motion_quaternions
 
 __all__ = ["CHECK_FRACTIONS", "NonstopMotion", "nonstop_peak_acceleration", "nonstop_times"]
 
 #: Grid intervals per route step of the retiming (the default ``resolution``).
 RESOLUTION = 64
 #: Where inside each grid interval the limits are re-checked (fractions of the interval).
-CHECK_FRACTIONS = np.linspace(0.0, 1.0, 9)
+CHECK_FRACTIONS = np.linspace(0.0, 1.0, 17)
 #: Rounds of tightening the limits where the interval check finds them exceeded.
 TIGHTEN_ROUNDS = 6
 
@@ -188,7 +189,7 @@ class NonstopMotion:
 
     Examples
     --------
-    >>> from routesearch.paper import paper_vertices
+    >>> from routesearch.study.paper import paper_vertices
     >>> q = paper_vertices()[[k - 1 for k in [1, 12, 11, 3, 8, 10, 2, 7, 9, 6, 5, 4]]]
     >>> m = NonstopMotion(q, shortest=False, omega_max=1.0, alpha_max=10.0)
     >>> bool(m.duration < 43.2 / 1.5)  # the quintic rest-to-rest law needs 43.2 s

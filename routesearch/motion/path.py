@@ -20,7 +20,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..errors import InvalidInputError
+from routesearch.errors import InvalidInputError
 
 __all__ = ["MIN_RADIUS", "QuaternionSpline"]
 

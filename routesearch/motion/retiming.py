@@ -99,16 +99,32 @@ def interval_times(x: np.ndarray, ds: np.ndarray) -> np.ndarray:
     return 2.0 * ds / (v[:, :-1] + v[:, 1:])
 
 
+def _peaks(y: np.ndarray) -> np.ndarray:
+    """Largest value along the last axis, refined between samples by parabolic interpolation.
+
+    Where a sample is a local maximum the parabola through it and its neighbours peaks at
+    y_k + (y_{k+1} - y_{k-1})² / (8 (2 y_k - y_{k-1} - y_{k+1})), which is closer to the true
+    peak between samples than y_k is (error third order in the sample spacing).
+    """
+    lo, mid, hi = y[..., :-2], y[..., 1:-1], y[..., 2:]
+    curv = 2.0 * mid - lo - hi
+    top = (mid >= lo) & (mid >= hi) & (curv > 0)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        refined = np.where(top, mid + (hi - lo) ** 2 / (8.0 * curv), mid)
+    return np.maximum(y.max(axis=-1), refined.max(axis=-1))
+
+
 def limit_ratios(j, dj, x_lo, x_hi, ds, fractions, omega_max, alpha_max):
     """|ω|/ω_max and |α|/α_max at their peaks inside each interval, two arrays (batch, N).
 
-    ``j``, ``dj`` have shape (batch, N, F, 3): J and J' at s_i + f Δ_i for the F ``fractions``
-    f (0 and 1 included: the ends of every interval); ``x_lo``, ``x_hi`` (batch, N) are x at the
-    two ends of each interval, with u constant in between.
+    ``j``, ``dj`` have shape (batch, N, F, 3): J and J' at s_i + f Δ_i for the F equally spaced
+    ``fractions`` f (0 and 1 included: the ends of every interval); ``x_lo``, ``x_hi`` (batch, N)
+    are x at the two ends of each interval, with u constant in between. Peaks between the
+    samples are estimated by parabolic interpolation.
     """
     u = (x_hi - x_lo) / (2.0 * ds)
     xs = np.maximum(x_lo[..., None] + 2.0 * u[..., None] * (ds[..., None] * fractions), 0.0)
     w = np.sqrt(np.einsum("...i,...i->...", j, j) * xs)
     acc = dj * xs[..., None] + j * u[..., None, None]
     a = np.sqrt(np.einsum("...i,...i->...", acc, acc))
-    return w.max(axis=-1) / omega_max, a.max(axis=-1) / alpha_max
+    return _peaks(w) / omega_max, _peaks(a) / alpha_max

@@ -15,8 +15,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..errors import InvalidInputError
-from ..polytopes import check_quaternions
+from routesearch.core.quaternions import check_quaternions
+from routesearch.errors import InvalidInputError
 
 __all__ = ["motion_quaternions", "sign_alignment"]
 

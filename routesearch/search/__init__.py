@@ -1,1 +1,4 @@
-"""Searching routes: the problem, solvers, counting, listing, ranking."""
+"""Search: the route problem, shortest routes, counting, listing, symmetry and estimation.
+
+Imports :mod:`routesearch.core` only (and :mod:`routesearch.errors`).
+"""

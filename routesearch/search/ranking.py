@@ -3,19 +3,20 @@
 Criteria (smaller is better), each on the quaternions the motion uses (sign-aligned for the
 quotient metric, ``shortest=True``; as given for the paper metric):
 
-``turning``
+``turning`` (built in)
     Sum over interior nodes (every node of a closed tour) of the angle on S³ between the
     outgoing great-circle arc and the continuation of the incoming one: 0 where the route goes
     straight on, π/2 at a right-angle corner. Radians. Vectorised through a table of all
     (previous, node, next) triples: n³ angles, then one gather per route block.
-``peak-acceleration``
-    Peak |α| (rad/s²) of the non-stop path (:mod:`routesearch.motion.nonstop`) traversed at the
-    constant angular speed ``speed``.
-``time``
-    Minimum traversal time (s) of the non-stop motion under ``omega_max`` and ``alpha_max``.
+any criterion object
+    with ``name``, ``unit``, ``tolerance``, ``tolerance_kind``, ``parameters`` and
+    ``values(quaternions, *, shortest, closed)`` mapping a (batch, n, 4) block of routes'
+    quaternions to (batch,) values. :func:`routesearch.motion.criteria.motion_criterion` builds
+    the two of the non-stop motion (peak acceleration at a speed, minimum time under limits);
+    this module does not import the motion layer.
 
-Ties are counted within a stated tolerance (:data:`TOLERANCES`): values within it of the best
-count as best. Ranks are best first; equal values keep the order of the listing.
+Ties are counted within the criterion's stated tolerance: values within it of the best count as
+best. Ranks are best first; equal values keep the order of the listing.
 """
 
 from __future__ import annotations
@@ -26,13 +27,11 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..errors import InvalidInputError
-from ..motion.nonstop import nonstop_peak_acceleration, nonstop_times
-from ..polytopes import check_quaternions
+from routesearch.core.quaternions import check_quaternions
+from routesearch.errors import InvalidInputError
 
 __all__ = [
-    "CRITERIA",
-    "TOLERANCES",
+    "TURNING_TOL",
     "RankResult",
     "rank_routes",
     "route_turning",
@@ -40,16 +39,9 @@ __all__ = [
     "turning_table",
 ]
 
-CRITERIA = ("turning", "peak-acceleration", "time")
-#: (kind, value) of the tie tolerance per criterion: absolute radians for turning (sums of
-#: exactly computed angles), relative for the two grid-computed motion criteria.
-TOLERANCES = {
-    "turning": ("absolute", 1e-9),
-    "peak-acceleration": ("relative", 1e-9),
-    "time": ("relative", 1e-7),
-}
-UNITS = {"turning": "rad", "peak-acceleration": "rad/s^2", "time": "s"}
-#: Routes per batch for the motion criteria (bounds the working memory).
+#: Tie tolerance of the turning criterion, radians (absolute): sums of exactly computed angles.
+TURNING_TOL = 1e-9
+#: Routes per batch handed to a criterion's ``values`` (bounds the working memory).
 MOTION_BATCH = 256
 #: Routes per block for the turning gather.
 TURNING_BLOCK = 1 << 18
@@ -230,18 +222,21 @@ class RankResult:
         )
 
 
-def _check_options(criterion, top, base, omega_max, alpha_max, speed):
-    if criterion not in CRITERIA:
-        raise InvalidInputError(f"criterion {criterion!r} is not one of {', '.join(CRITERIA)}")
+def _check_options(criterion, top, base):
+    if isinstance(criterion, str):
+        if criterion != "turning":
+            raise InvalidInputError(
+                f"criterion {criterion!r}: only 'turning' is built in; pass a criterion object "
+                "(routesearch.motion.criteria.motion_criterion) for the motion criteria"
+            )
+    elif not callable(getattr(criterion, "values", None)):
+        raise InvalidInputError(
+            f"criterion must be 'turning' or a criterion object, got {criterion!r}"
+        )
     if isinstance(top, bool) or not isinstance(top, (int, np.integer)) or top < 0:
         raise InvalidInputError(f"top must be a non-negative integer, got {top!r}")
     if base not in (0, 1):
         raise InvalidInputError(f"base must be 0 or 1 (the first label), got {base!r}")
-    need = {"time": ("omega_max", "alpha_max"), "peak-acceleration": ("speed",)}.get(criterion, ())
-    given = {"omega_max": omega_max, "alpha_max": alpha_max, "speed": speed}
-    missing = [k for k in need if given[k] is None]
-    if missing:
-        raise InvalidInputError(f"criterion {criterion!r} needs {' and '.join(missing)}")
 
 
 def _blocks(routes) -> Iterable[np.ndarray]:
@@ -277,15 +272,11 @@ def rank_routes(
     routes,
     quaternions,
     *,
-    criterion: str = "turning",
+    criterion="turning",
     shortest: bool,
     closed: bool = False,
     top: int = 10,
     base: int = 1,
-    omega_max: float | None = None,
-    alpha_max: float | None = None,
-    speed: float | None = None,
-    resolution: int = 16,
 ) -> RankResult:
     """Rank routes through ``quaternions`` by a secondary criterion (:data:`CRITERIA`).
 
@@ -293,25 +284,22 @@ def rank_routes(
     ----------
     routes : array_like of int, shape (m, n), or an iterable of such blocks
         Routes as labels into ``quaternions``, ``base``-based (1: labels 1..n, as in route
-        files and :func:`~routesearch.enumeration.optimal_route_array`; 0: row indices).
+        files and :func:`~routesearch.search.listing.optimal_route_array`; 0: row indices).
     quaternions : array_like, shape (n, 4)
         The orientations ``(w, x, y, z)``; label ``base`` is row 0.
-    criterion : str
-        ``"turning"`` (rad), ``"peak-acceleration"`` (needs ``speed``, rad/s) or ``"time"``
-        (needs ``omega_max`` and ``alpha_max``).
+    criterion : "turning" or a criterion object
+        See the module docstring; e.g. ``motion_criterion("time", omega_max=1, alpha_max=10)``.
     shortest : bool
         Use sign-aligned quaternions (the quotient metric's motion) or the given ones (paper).
     closed : bool
         Routes are closed tours (the closing step and the turning at the first node count).
     top : int
         How many of the best routes to return.
-    resolution : int
-        Grid intervals per step for the two motion criteria.
 
     Examples
     --------
     >>> from routesearch import orientation_set
-    >>> from routesearch.enumeration import optimal_route_array
+    >>> from routesearch.search.listing import optimal_route_array
     >>> s = orientation_set("16-cell")
     >>> r = rank_routes(optimal_route_array(s), s.quaternions, shortest=True, top=1)
     >>> r.count, r.best_count, round(r.best_value / np.pi, 9)
@@ -320,21 +308,20 @@ def rank_routes(
     import time
 
     t0 = time.perf_counter()
-    _check_options(criterion, top, base, omega_max, alpha_max, speed)
+    _check_options(criterion, top, base)
     q = check_quaternions(quaternions)
     n = len(q)
-    table = turning_table(q, shortest=shortest) if criterion == "turning" else None
+    turning = isinstance(criterion, str)
+    table = turning_table(q, shortest=shortest) if turning else None
     hist_v, hist_c, cand_v, cand_r, seen = [], [], [], [], 0
     for block in _blocks(routes):
         if block.size and (block.min() < base or block.max() >= n + base):
             raise InvalidInputError(f"route labels must lie in {base}..{n - 1 + base}")
-        if criterion == "turning":
+        if turning:
             v = route_turning(block, table, closed=closed, base=base)
         else:
             qr = q[block.astype(np.intp) - base]
-            v = _motion_values(
-                qr, criterion, shortest, closed, omega_max, alpha_max, speed, resolution
-            )
+            v = _criterion_values(criterion, qr, shortest, closed)
         if not np.all(np.isfinite(v)):
             raise InvalidInputError("a route repeats an orientation (no turning angle defined)")
         uv, uc = np.unique(v, return_counts=True)  # exact values: few per block
@@ -346,15 +333,19 @@ def rank_routes(
         seen += len(block)
     allv = np.concatenate(hist_v) if hist_v else np.empty(0)
     allc = np.concatenate(hist_c) if hist_c else np.empty(0, dtype=np.intp)
-    kind, tol = TOLERANCES[criterion]
+    if turning:
+        name, unit, kind, tol, params = "turning", "rad", "absolute", TURNING_TOL, {}
+    else:
+        name, unit = criterion.name, criterion.unit
+        kind, tol, params = criterion.tolerance_kind, criterion.tolerance, criterion.parameters
     best = float(allv.min()) if len(allv) else math.nan
     tol_abs = tol if kind == "absolute" else tol * abs(best)
     cv = np.concatenate(cand_v) if cand_v else np.empty(0)
     order = _top(cv, top)
     levels, level_counts = _levels(allv, allc, tol_abs)
     return RankResult(
-        criterion=criterion,
-        unit=UNITS[criterion],
+        criterion=name,
+        unit=unit,
         count=seen,
         best_value=best,
         best_count=int(allc[allv <= best + tol_abs].sum()),
@@ -367,10 +358,7 @@ def rank_routes(
         parameters={
             "signs": "sign-aligned (short way)" if shortest else "as given",
             "closed": bool(closed),
-            "omega_max": omega_max,
-            "alpha_max": alpha_max,
-            "speed": speed,
-            "resolution": resolution if criterion != "turning" else None,
+            **params,
         },
         seconds=time.perf_counter() - t0,
     )
@@ -387,25 +375,9 @@ def _levels(values: np.ndarray, counts: np.ndarray, tol: float):
     return v[start], np.bincount(group, weights=c).astype(np.int64)
 
 
-def _motion_values(qr, criterion, shortest, closed, omega_max, alpha_max, speed, resolution):
-    out = []
-    for lo in range(0, len(qr), MOTION_BATCH):
-        batch = qr[lo : lo + MOTION_BATCH]
-        if criterion == "time":
-            out.append(
-                nonstop_times(
-                    batch,
-                    shortest=shortest,
-                    closed=closed,
-                    omega_max=omega_max,
-                    alpha_max=alpha_max,
-                    resolution=resolution,
-                )
-            )
-        else:
-            out.append(
-                nonstop_peak_acceleration(
-                    batch, shortest=shortest, closed=closed, speed=speed, resolution=resolution
-                )
-            )
+def _criterion_values(criterion, qr, shortest, closed) -> np.ndarray:
+    out = [
+        np.asarray(criterion.values(qr[lo : lo + MOTION_BATCH], shortest=shortest, closed=closed))
+        for lo in range(0, len(qr), MOTION_BATCH)
+    ]
     return np.concatenate(out) if out else np.empty(0)
