@@ -87,25 +87,19 @@ def warped_times(m: RouteMotion, t: np.ndarray) -> np.ndarray:
 HEAVY = ("networkx", "ortools", "pandas", "scipy", "matplotlib", "jsonschema", "tqdm")
 
 
-def test_module_imports_only_numpy_and_stdlib():
-    tree = ast.parse(Path(ip.__file__).read_text(encoding="utf-8"))
+@pytest.mark.parametrize("path", sorted(Path(ip.__file__).parent.glob("*.py")), ids=str)
+def test_motion_modules_import_only_numpy_stdlib_and_lower_layers(path):
+    tree = ast.parse(path.read_text(encoding="utf-8"))
     top = []
     for node in tree.body:  # module level only; imports inside functions are lazy
         if isinstance(node, ast.Import):
             top += [a.name.split(".")[0] for a in node.names]
         elif isinstance(node, ast.ImportFrom):
             top.append(("." * node.level) + (node.module or ""))
-    allowed = {
-        "__future__",
-        "math",
-        "os",
-        "dataclasses",
-        "pathlib",
-        "numpy",
-        "routesearch.errors",
-        "routesearch.core.quaternions",
-    }
-    assert set(top) <= allowed, set(top) - allowed
+    allowed = {"__future__", "math", "os", "dataclasses", "pathlib", "numpy"}
+    ours = ("routesearch.errors", "routesearch.core.quaternions", "routesearch.motion.")
+    extra = {m for m in top if m not in allowed and not m.startswith(ours)}
+    assert not extra, extra
 
 
 def test_running_the_module_adds_no_heavy_imports(tmp_path):
@@ -597,12 +591,15 @@ def test_write_samples_round_trip(tmp_path, suffix):
             np.testing.assert_array_equal(z["R"], s.matrices)
             np.testing.assert_array_equal(z["omega"], s.angular_velocity)
             np.testing.assert_array_equal(z["nodes"], m.nodes)
-            assert list(z["columns"]) == list(ip.COLUMNS)
+            np.testing.assert_array_equal(z["omega_body"], s.body_angular_velocity)
+            np.testing.assert_array_equal(z["alpha"], s.angular_acceleration)
+            assert list(z["columns"]) == list(ip.COLUMNS) and str(z["mode"]) == "rest"
     else:
         obj = json.loads(path.read_text())
-        assert obj["schema"] == "routesearch.samples/1"
+        assert obj["schema"] == "routesearch.samples/2"
         np.testing.assert_array_equal(np.array(obj["q"]), s.quaternions)
         np.testing.assert_array_equal(np.array(obj["omega"]), s.angular_velocity)
+        np.testing.assert_array_equal(np.array(obj["alpha"]), s.angular_acceleration)
     with pytest.raises(OutputExistsError):
         write_samples(s, path)
     write_samples(s, path, force=True)

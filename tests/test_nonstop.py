@@ -237,4 +237,4 @@ def test_bad_sample_times_and_counts():
     with pytest.raises(InvalidInputError, match="samples must be an integer >= 2"):
         m.sample(1)
     s = m.sample(101)
-    assert s.table().shape == (101, 17)
+    assert s.table().shape == (101, 23)

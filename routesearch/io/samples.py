@@ -1,8 +1,17 @@
 """Sample files of a motion: ``.csv``, ``.npz`` or ``.json``, written atomically.
 
-Columns and units are :data:`routesearch.motion.interpolate.COLUMNS` and ``UNITS``: times in
-seconds, unit quaternions ``(w, x, y, z)``, rotation matrices R (active, body to space) and the
-angular velocity in the space frame (rad/s).
+Columns and units are :data:`routesearch.motion.sampling.COLUMNS` and ``UNITS``: times in
+seconds, unit quaternions ``(w, x, y, z)``, rotation matrices R (active, body to space), the
+angular velocity in the space and in the body frame (rad/s) and the angular acceleration in the
+space frame (rad/s²).
+
+``.csv``: one header line, then one row per sample, numbers in Python's shortest round-trip
+``repr`` (exact, but text is slow: about 20 s and 460 MB for 10⁶ rows; ``.npz`` takes about a
+second). ``.npz`` holds arrays ``t`` (N,), ``q`` (N, 4), ``R`` (N, 3, 3), ``omega``,
+``omega_body``, ``alpha`` (N, 3) and ``columns``, plus, given the motion, ``node_times``,
+``nodes`` (the quaternions the motion passes, with the signs it uses), ``shortest`` and ``mode``
+(``rest`` or ``nonstop``); ``.json`` holds an object of schema ``routesearch.samples/2`` with
+the same keys as lists.
 """
 
 from __future__ import annotations
@@ -14,18 +23,30 @@ import numpy as np
 
 from routesearch.errors import InvalidInputError
 from routesearch.io.outputs import atomic_output
-from routesearch.motion.interpolate import COLUMNS, MotionSamples, RouteMotion
+from routesearch.motion.sampling import COLUMNS, MotionSamples
 
-__all__ = ["write_samples"]
+__all__ = ["SAMPLES_SCHEMA", "write_samples"]
+
+SAMPLES_SCHEMA = "routesearch.samples/2"
 
 
-def write_samples(
-    samples: MotionSamples, path, *, motion: RouteMotion | None = None, force: bool = False
-) -> Path:
+def _meta(motion) -> dict:
+    if motion is None:
+        return {}
+    return {
+        "node_times": np.asarray(motion.times),
+        "nodes": np.asarray(motion.nodes),
+        "shortest": np.bool_(motion.shortest),
+        "mode": np.str_("nonstop" if hasattr(motion, "omega_max") else "rest"),
+    }
+
+
+def write_samples(samples: MotionSamples, path, *, motion=None, force: bool = False) -> Path:
     """Write samples to ``.csv``, ``.npz`` or ``.json`` (chosen by suffix), atomically.
 
-    Columns and units: :data:`COLUMNS`, :data:`UNITS` (module docstring). An existing file is
-    replaced only with ``force``.
+    ``motion`` (a :class:`~routesearch.motion.rest.RouteMotion` or
+    :class:`~routesearch.motion.nonstop.NonstopMotion`) adds its node times and nodes to
+    ``.npz`` and ``.json``. An existing file is replaced only with ``force``.
 
     Raises
     ------
@@ -40,13 +61,15 @@ def write_samples(
         raise InvalidInputError(
             f"output {str(p)!r}: unknown format {p.suffix!r}; use .csv, .npz or .json"
         )
-    meta = {}
-    if motion is not None:
-        meta = {
-            "node_times": motion.times,
-            "nodes": motion.nodes,
-            "shortest": np.bool_(motion.shortest),
-        }
+    meta = _meta(motion)
+    arrays = {
+        "t": samples.t,
+        "q": samples.quaternions,
+        "R": samples.matrices,
+        "omega": samples.angular_velocity,
+        "omega_body": samples.body_angular_velocity,
+        "alpha": samples.angular_acceleration,
+    }
     if fmt == ".csv":
         table = samples.table()
         row = ",".join(["%r"] * table.shape[1]) + "\n"
@@ -58,28 +81,23 @@ def write_samples(
                 fh.write((row * len(block)) % tuple(block.ravel().tolist()))
     elif fmt == ".npz":
         with atomic_output(p, "wb", force=force) as fh:
-            np.savez(
-                fh,
-                t=samples.t,
-                q=samples.quaternions,
-                R=samples.matrices,
-                omega=samples.angular_velocity,
-                columns=np.array(COLUMNS),
-                **meta,
-            )
+            np.savez(fh, **arrays, columns=np.array(COLUMNS), **meta)
     else:
         obj = {
-            "schema": "routesearch.samples/1",
+            "schema": SAMPLES_SCHEMA,
             "quaternion_order": "w, x, y, z",
-            "units": {"t": "s", "omega": "rad/s, space frame", "q": "1", "R": "1"},
+            "units": {
+                "t": "s",
+                "q": "1",
+                "R": "1",
+                "omega": "rad/s, space frame",
+                "omega_body": "rad/s, body frame",
+                "alpha": "rad/s^2, space frame",
+            },
             "columns": list(COLUMNS),
-            "t": samples.t.tolist(),
-            "q": samples.quaternions.tolist(),
-            "R": samples.matrices.tolist(),
-            "omega": samples.angular_velocity.tolist(),
+            **{k: v.tolist() for k, v in arrays.items()},
+            **{k: v.tolist() for k, v in meta.items()},
         }
-        for key, val in meta.items():
-            obj[key] = val.tolist()
         with atomic_output(p, "w", force=force) as fh:
             json.dump(obj, fh)
             fh.write("\n")

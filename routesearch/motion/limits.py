@@ -1,17 +1,10 @@
-"""Speed and acceleration limits, and the rest-to-rest quintic law's minimum step times.
+"""Speed and acceleration limits, and the rest-to-rest quintic law's minimum step times under them.
 
 The paper's law moves each step along a great arc with the body's rotation angle
-φ(t) = θ f(t / T), f(s) = 6s⁵ - 15s⁴ + 10s³, where θ is the step's rotation angle on SO(3) (twice
-its S³ arc) and T the step's duration. On a great arc the angular velocity keeps its axis, so
-|ω| = θ f'(s) / T and |α| = θ |f''(s)| / T².
-
-Peaks of the law (derived here, checked numerically in the tests):
-
-* f'(s) = 30 s²(1 - s)² is largest at s = 1/2: f'(1/2) = 30/16 = **15/8**;
-* f''(s) = 60 s(1 - s)(1 - 2s) has f'''(s) = 60(1 - 6s + 6s²) = 0 at s = (3 ∓ √3)/6, where
-  s(1 - s) = 1/6 and |1 - 2s| = 1/√3, so |f''| peaks at 60 · (1/6) · (1/√3) = **10/√3**.
-
-Hence a step of rotation angle θ obeys |ω| <= ω_max and |α| <= α_max exactly when
+φ(t) = θ f(t / T) (:mod:`routesearch.motion.timelaw`), where θ is the step's rotation angle on
+SO(3) (twice its S³ arc) and T the step's duration. On a great arc the angular velocity keeps its
+axis, so |ω| = θ f'(s) / T and |α| = θ |f''(s)| / T², with peaks 15/8 · θ/T and 10/√3 · θ/T².
+Hence a step obeys |ω| <= ω_max and |α| <= α_max exactly when
 T >= max(15θ / (8 ω_max), sqrt(10θ / (√3 α_max))): :func:`quintic_step_times`.
 """
 
@@ -22,18 +15,10 @@ import math
 import numpy as np
 
 from routesearch.errors import InvalidInputError
+from routesearch.motion.timelaw import QUINTIC_PEAK_ACCELERATION, QUINTIC_PEAK_RATE
 
-__all__ = [
-    "QUINTIC_PEAK_ACCELERATION",
-    "QUINTIC_PEAK_RATE",
-    "check_limit",
-    "quintic_step_times",
-]
+__all__ = ["MAX_LIMIT", "check_limit", "quintic_step_times"]
 
-#: max f'(s) of the quintic law on [0, 1] (at s = 1/2).
-QUINTIC_PEAK_RATE = 15.0 / 8.0
-#: max |f''(s)| of the quintic law on [0, 1] (at s = (3 ∓ √3)/6).
-QUINTIC_PEAK_ACCELERATION = 10.0 / math.sqrt(3.0)
 #: Largest accepted limit; above this a rate or acceleration is a units mistake.
 MAX_LIMIT = 1e12
 

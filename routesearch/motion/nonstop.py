@@ -18,12 +18,12 @@ from __future__ import annotations
 
 import numpy as np
 
-from routesearch.core.quaternions import angular_velocity_from_quaternion, matrix_from_quaternion
+from routesearch.core.quaternions import angular_velocity_from_quaternion
 from routesearch.errors import InvalidInputError
-from routesearch.motion.interpolate import MotionSamples
 from routesearch.motion.limits import check_limit
 from routesearch.motion.path import QuaternionSpline
 from routesearch.motion.retiming import interval_times, limit_ratios, reachable_speeds
+from routesearch.motion.sampling import MotionSamples, check_samples
 from routesearch.motion.signs import motion_quaternions
 
 __all__ = ["CHECK_FRACTIONS", "NonstopMotion", "nonstop_peak_acceleration", "nonstop_times"]
@@ -288,15 +288,12 @@ class NonstopMotion:
         q, _, qdd = self._state(t)
         return angular_velocity_from_quaternion(q, qdd, frame=frame)
 
-    def sample(self, samples: int) -> MotionSamples:
-        """q, R and the space-frame ω at ``samples`` equally spaced times from 0 to the end."""
-        if isinstance(samples, bool) or not isinstance(samples, (int, np.integer)) or samples < 2:
-            raise InvalidInputError(f"samples must be an integer >= 2, got {samples!r}")
-        t = np.linspace(0.0, self.duration, int(samples))
-        q, qd, _ = self._state(t)
-        return MotionSamples(
-            t=t,
-            quaternions=q,
-            matrices=matrix_from_quaternion(q),
-            angular_velocity=angular_velocity_from_quaternion(q, qd, frame="space"),
-        )
+    def sample(self, samples: int, *, fmt: str = "array") -> MotionSamples:
+        """q, R, ω (space and body frame) and α at ``samples`` equally spaced times 0..end.
+
+        ``fmt`` (``"array"``, ``".npz"``, ``".csv"``, ``".json"``) sizes the memory check.
+        """
+        n = check_samples(samples, fmt)
+        t = np.linspace(0.0, self.duration, n)
+        t[-1] = self.duration
+        return MotionSamples.from_state(t, *self._state(t))

@@ -1,0 +1,165 @@
+"""Samples of a motion on a time grid: what a sample file holds, and what it costs to make.
+
+Columns (:data:`COLUMNS`, units :data:`UNITS`), one row per sample:
+
+=============================  =======  ==========================================================
+column                         unit     meaning
+=============================  =======  ==========================================================
+``t``                          s        sample time, from the start to the end inclusive
+``q_w, q_x, q_y, q_z``         1        unit quaternion of the orientation, scalar-first
+``R11 .. R33``                 1        rotation matrix R(t), row-major (R12 is row 1, column 2)
+``omega_x .. omega_z``         rad/s    angular velocity in the space (global) frame
+``omega_body_x .. _z``         rad/s    angular velocity in the body frame (ω_b = Rᵀ ω)
+``alpha_x .. alpha_z``         rad/s²   angular acceleration in the space frame
+=============================  =======  ==========================================================
+
+Sample files themselves are written by :mod:`routesearch.io.samples`.
+"""
+
+from __future__ import annotations
+
+import os
+from dataclasses import dataclass
+
+import numpy as np
+
+from routesearch.core.quaternions import angular_velocity_from_quaternion, matrix_from_quaternion
+from routesearch.errors import InvalidInputError, TooLargeError
+
+__all__ = [
+    "BYTES_PER_SAMPLE",
+    "COLUMNS",
+    "UNITS",
+    "MotionSamples",
+    "check_samples",
+    "estimate_sample_bytes",
+]
+
+#: Peak working memory per sample of a motion's ``sample`` plus writing (t, q, R, ω, ω_b, α, the
+#: evaluation's temporaries, text conversion), measured with tracemalloc at 2e5 samples (array,
+#: .npz, .csv, .json: RouteMotion 304, 304, 698, 1432 bytes; NonstopMotion 456, 456, 698, 1432)
+#: and rounded up by about a third.
+BYTES_PER_SAMPLE = {"array": 600, ".npz": 600, ".csv": 950, ".json": 1900}
+#: Refuse sample requests whose estimated working memory exceeds this fraction of physical RAM.
+MEMORY_FRACTION = 0.5
+
+COLUMNS: tuple[str, ...] = (
+    "t",
+    "q_w",
+    "q_x",
+    "q_y",
+    "q_z",
+    *(f"R{i}{j}" for i in (1, 2, 3) for j in (1, 2, 3)),
+    "omega_x",
+    "omega_y",
+    "omega_z",
+    "omega_body_x",
+    "omega_body_y",
+    "omega_body_z",
+    "alpha_x",
+    "alpha_y",
+    "alpha_z",
+)
+UNITS: dict[str, str] = {
+    "t": "s",
+    **{c: "1" for c in COLUMNS[1:14]},
+    **{c: "rad/s (space frame)" for c in COLUMNS[14:17]},
+    **{c: "rad/s (body frame)" for c in COLUMNS[17:20]},
+    **{c: "rad/s^2 (space frame)" for c in COLUMNS[20:]},
+}
+
+
+def _memory_budget() -> int:
+    try:
+        phys = os.sysconf("SC_PAGE_SIZE") * os.sysconf("SC_PHYS_PAGES")
+    except (AttributeError, ValueError, OSError):  # not available on this platform
+        phys = 8 * 1024**3
+    return int(phys * MEMORY_FRACTION)
+
+
+def estimate_sample_bytes(samples: int, fmt: str = "array") -> int:
+    """Estimated peak working memory (bytes) to compute and write ``samples`` samples.
+
+    ``fmt`` is ``"array"`` (a motion's ``sample`` only), ``".npz"``, ``".csv"`` or
+    ``".json"``; text formats need more because numbers are converted in blocks or all at once.
+
+    Examples
+    --------
+    >>> estimate_sample_bytes(1000) // 1000
+    600
+    """
+    if fmt not in BYTES_PER_SAMPLE:
+        raise InvalidInputError(f"unknown format {fmt!r}; one of {', '.join(BYTES_PER_SAMPLE)}")
+    return int(samples) * BYTES_PER_SAMPLE[fmt]
+
+
+def check_samples(samples, fmt: str = "array") -> int:
+    if isinstance(samples, bool) or not isinstance(samples, (int, np.integer)):
+        if isinstance(samples, float) and samples.is_integer():
+            samples = int(samples)
+        else:
+            raise InvalidInputError(f"samples must be an integer >= 2, got {samples!r}")
+    n = int(samples)
+    if n < 2:
+        raise InvalidInputError(f"samples must be an integer >= 2 (both ends), got {n}")
+    need, budget = estimate_sample_bytes(n, fmt), _memory_budget()
+    if need > budget:
+        raise TooLargeError(
+            f"{n} samples need about {need / 1e9:.1f} GB of memory; the limit here is "
+            f"{budget / 1e9:.1f} GB ({MEMORY_FRACTION:g} of RAM); ask for fewer samples"
+        )
+    return n
+
+
+@dataclass(frozen=True)
+class MotionSamples:
+    """Samples of a motion on a time grid (arrays, read-only).
+
+    Attributes
+    ----------
+    t : ndarray, shape (N,)
+        Sample times (s).
+    quaternions : ndarray, shape (N, 4)
+        Unit quaternions ``(w, x, y, z)``.
+    matrices : ndarray, shape (N, 3, 3)
+        Rotation matrices R(t).
+    angular_velocity : ndarray, shape (N, 3)
+        Space-frame angular velocity (rad/s).
+    body_angular_velocity : ndarray, shape (N, 3)
+        Body-frame angular velocity (rad/s).
+    angular_acceleration : ndarray, shape (N, 3)
+        Space-frame angular acceleration (rad/s²).
+    """
+
+    t: np.ndarray
+    quaternions: np.ndarray
+    matrices: np.ndarray
+    angular_velocity: np.ndarray
+    body_angular_velocity: np.ndarray
+    angular_acceleration: np.ndarray
+
+    @classmethod
+    def from_state(cls, t, q, qdot, qddot) -> MotionSamples:
+        """Samples from q, q̇, q̈ at times t: ω = vec(2 q̇ q*), ω_b = vec(2 q* q̇), α = vec(2 q̈ q*)."""
+        return cls(
+            t=t,
+            quaternions=q,
+            matrices=matrix_from_quaternion(q),
+            angular_velocity=angular_velocity_from_quaternion(q, qdot, frame="space"),
+            body_angular_velocity=angular_velocity_from_quaternion(q, qdot, frame="body"),
+            angular_acceleration=angular_velocity_from_quaternion(q, qddot, frame="space"),
+        )
+
+    def table(self) -> np.ndarray:
+        """All samples as one (N, 23) array in the order of :data:`COLUMNS`."""
+        n = len(self.t)
+        return np.column_stack(
+            [
+                self.t,
+                self.quaternions,
+                self.matrices.reshape(n, 9),
+                self.angular_velocity,
+                self.body_angular_velocity,
+                self.angular_acceleration,
+            ]
+        )
