@@ -706,13 +706,20 @@ def test_cli_malformed_route_files(route_file, tmp_path, capsys, mutate, match):
 def test_cli_notes_long_way_steps(tmp_path, capsys):
     from routesearch.io.routefile import route_from_labels, save_route
 
-    # λ(1) -> λ(2) -> λ(9): the representatives λ(2)·λ(9) = -1/2, the long way without --shortest
+    # λ(1) -> λ(2) -> λ(9): the representatives λ(2)·λ(9) = -1/2, the long way as given
     path = save_route(route_from_labels([1, 2, 9], "24-cell", "quotient"), tmp_path / "r.json")
     out = tmp_path / "s.npz"
+    # a quotient-metric route moves the short way by default (issue 13)
     assert run_cli("interpolate", path, "-T", 2, "-n", 5, "-o", out) == 0
+    assert capsys.readouterr().err == ""
+    assert run_cli("interpolate", path, "-T", 2, "-n", 5, "-o", out, "--force", "--as-given") == 0
     assert "1 of 2 steps" in capsys.readouterr().err
     assert run_cli("interpolate", path, "-T", 2, "-n", 5, "-o", out, "--force", "--shortest") == 0
     assert capsys.readouterr().err == ""
+    # the same route under the paper metric uses its quaternions as given by default
+    paper = save_route(route_from_labels([1, 2, 9], "24-cell", "paper"), tmp_path / "p.json")
+    assert run_cli("interpolate", paper, "-T", 2, "-n", 5, "-o", out, "--force") == 0
+    assert "1 of 2 steps" in capsys.readouterr().err
 
 
 def test_from_route_closed_and_with_times():

@@ -1,0 +1,147 @@
+"""``routesearch interpolate`` with --mode, limits and signs; the short way by default."""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pytest
+
+from routesearch.cli.main import main
+from routesearch.io.routefile import route_from_labels, save_route
+from routesearch.motion.limits import quintic_step_times
+from routesearch.search.solve import shortest_route
+
+PAPER_ROUTE = [1, 12, 11, 3, 8, 10, 2, 7, 9, 6, 5, 4]
+
+
+def run_cli(*args) -> int:
+    return main([str(a) for a in args])
+
+
+@pytest.fixture(scope="module")
+def paper_route_file(tmp_path_factory):
+    path = tmp_path_factory.mktemp("routes") / "paper.json"
+    return save_route(route_from_labels(PAPER_ROUTE, "24-cell", "paper"), path)
+
+
+@pytest.fixture(scope="module")
+def solved(tmp_path_factory):
+    """One optimal quotient-metric route file per polytope (each solves in under a second)."""
+    folder = tmp_path_factory.mktemp("solved")
+    return {}, folder
+
+
+def _solved_route(solved, name):
+    cache, folder = solved
+    if name not in cache:
+        route = shortest_route(name, "quotient", time_limit=30).to_route()
+        cache[name] = save_route(route, folder / f"{name}.json")
+    return cache[name]
+
+
+def _load(path):
+    with np.load(path) as z:
+        return {k: z[k] for k in z.files}
+
+
+def test_quotient_route_moves_the_short_way_by_default(polytope, solved, tmp_path, capsys):
+    path = _solved_route(solved, polytope)
+    route = json.loads(path.read_text())
+    steps = len(route["labels"]) - 1
+    out = tmp_path / "s.npz"
+    assert (
+        run_cli("interpolate", path, "--duration", steps, "--samples", 40 * steps + 1, "-o", out)
+        == 0
+    )
+    assert capsys.readouterr().err == ""
+    z = _load(out)
+    nodes = z["nodes"]
+    assert np.all(np.einsum("ij,ij->i", nodes[:-1], nodes[1:]) >= 0) and bool(z["shortest"])
+    # peak |ω| is what the steps imply: 15/8 × (largest rotation angle) / (1 s per step)
+    rot = np.array([s["rotation_angle"] for s in route["steps"]])
+    peak = np.linalg.norm(z["omega"], axis=1).max()
+    assert peak == pytest.approx(15 / 8 * rot.max(), rel=1e-3)
+    assert peak <= 15 / 8 * rot.max() * (1 + 1e-9)
+
+
+def test_600_cell_peak_speed_is_that_of_its_72_degree_steps(solved, tmp_path):
+    path = _solved_route(solved, "600-cell")
+    out = tmp_path / "s.npz"
+    assert run_cli("interpolate", path, "--duration", 59, "--samples", 5901, "-o", out) == 0
+    z = _load(out)
+    assert np.linalg.norm(z["omega"], axis=1).max() == pytest.approx(15 / 8 * np.deg2rad(72))
+    assert (
+        run_cli("interpolate", path, "-T", 59, "-n", 5901, "-o", out, "--force", "--as-given") == 0
+    )
+    assert np.linalg.norm(_load(out)["omega"], axis=1).max() > 9.0  # 288° steps, as reported
+
+
+def test_rest_mode_with_limits_takes_the_quintic_minimum(paper_route_file, tmp_path, capsys):
+    out = tmp_path / "rest.npz"
+    args = ("--omega-max", 1, "--alpha-max", 10, "--samples", 20001, "-o", out)
+    assert run_cli("interpolate", paper_route_file, *args) == 0
+    z = _load(out)
+    want = quintic_step_times(np.full(11, 2 * np.pi / 3), 1.0, 10.0)
+    assert z["node_times"][-1] == pytest.approx(want.sum())
+    assert np.linalg.norm(z["omega"], axis=1).max() <= 1.0 * (1 + 1e-9)
+    assert np.linalg.norm(z["alpha"], axis=1).max() <= 10.0 * (1 + 1e-9)
+    assert "rest motion" in capsys.readouterr().out
+
+
+def test_nonstop_mode_is_faster_and_within_limits(paper_route_file, tmp_path):
+    out = tmp_path / "nonstop.npz"
+    args = ("--mode", "nonstop", "--omega-max", 1, "--alpha-max", 10, "-n", 20001, "-o", out)
+    assert run_cli("interpolate", paper_route_file, *args) == 0
+    z = _load(out)
+    assert str(z["mode"]) == "nonstop"
+    assert 43.19 / z["node_times"][-1] >= 1.5
+    assert np.linalg.norm(z["omega"], axis=1).max() <= 1.0 * (1 + 1e-6)
+    assert np.linalg.norm(z["alpha"], axis=1).max() <= 10.0 * (1 + 1e-6)
+    # body-frame ω = Rᵀ ω
+    body = np.einsum("nji,nj->ni", z["R"], z["omega"])
+    assert np.abs(body - z["omega_body"]).max() < 1e-12
+    csv = tmp_path / "nonstop.csv"
+    args = ("--mode", "nonstop", "--duration", 30, "-n", 11, "-o", csv)
+    assert run_cli("interpolate", paper_route_file, *args) == 0
+    header = csv.read_text().splitlines()[0].split(",")
+    assert header[-6:] == [
+        "omega_body_x", "omega_body_y", "omega_body_z", "alpha_x", "alpha_y", "alpha_z",
+    ]  # fmt: skip
+
+
+@pytest.mark.parametrize("flag", ["--omega-max", "--alpha-max"])
+@pytest.mark.parametrize("bad", ["0", "-1", "nan", "inf", "fast"])
+def test_bad_limits_are_refused_in_one_line(paper_route_file, tmp_path, capsys, flag, bad):
+    other = "--alpha-max" if flag == "--omega-max" else "--omega-max"
+    args = ("--mode", "nonstop", flag, bad, other, 1, "-n", 5, "-o", tmp_path / "s.npz")
+    with pytest.raises(SystemExit) as exc:
+        run_cli("interpolate", paper_route_file, *args)
+    assert exc.value.code == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "must be a positive finite number" in err
+    assert not (tmp_path / "s.npz").exists()
+
+
+@pytest.mark.parametrize(
+    ("extra", "match"),
+    [
+        (("--mode", "nonstop", "--omega-max", 1), "give both --omega-max and --alpha-max"),
+        (("--mode", "nonstop"), "give --omega-max W --alpha-max A"),
+        (("--mode", "nonstop", "--times", "0,1,2"), "--times applies to --mode rest"),
+        (("--omega-max", 1, "--alpha-max", 1, "--duration", 1), "shorter than"),
+        (("--mode", "nonstop", "--omega-max", 1, "--alpha-max", 1, "-T", 1), "shorter than"),
+    ],
+)
+def test_bad_motion_requests(paper_route_file, tmp_path, capsys, extra, match):
+    assert run_cli("interpolate", paper_route_file, *extra, "-n", 5, "-o", tmp_path / "s.npz") == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and match in err
+
+
+def test_shortest_and_as_given_exclude_each_other(paper_route_file, tmp_path, capsys):
+    with pytest.raises(SystemExit) as exc:
+        run_cli("interpolate", paper_route_file, "--shortest", "--as-given", "-T", 1, "-n", 5,
+                "-o", tmp_path / "s.npz")  # fmt: skip
+    assert exc.value.code == 2
+    assert capsys.readouterr().err.count("\n") == 1
