@@ -145,3 +145,31 @@ def test_shortest_and_as_given_exclude_each_other(paper_route_file, tmp_path, ca
                 "-o", tmp_path / "s.npz")  # fmt: skip
     assert exc.value.code == 2
     assert capsys.readouterr().err.count("\n") == 1
+
+
+# ------------------------------------------------------------------ route files record the signs
+def test_route_file_records_the_quaternions_the_motion_uses(tmp_path):
+    from routesearch.errors import RouteFileError
+    from routesearch.io.routefile import load_route
+
+    quotient = save_route(route_from_labels([1, 2, 9], "24-cell", "quotient"), tmp_path / "q.json")
+    d = json.loads(quotient.read_text())
+    given, moved = np.array(d["quaternions"]), np.array(d["motion"]["quaternions"])
+    assert d["motion"]["signs"] == "aligned"
+    assert np.allclose(np.abs(np.einsum("ij,ij->i", given, moved)), 1.0)  # same orientations
+    assert np.all(np.einsum("ij,ij->i", moved[:-1], moved[1:]) >= 0)  # each step the short way
+    assert np.any(np.einsum("ij,ij->i", given[:-1], given[1:]) < 0)  # which the file's are not
+    paper = save_route(route_from_labels([1, 2, 9], "24-cell", "paper"), tmp_path / "p.json")
+    dp = json.loads(paper.read_text())
+    assert dp["motion"]["signs"] == "as_given" and dp["motion"]["quaternions"] == dp["quaternions"]
+    # a file that states other signs than its metric means, or other quaternions, is refused
+    for bad in ({"signs": "as_given"}, {"quaternions": d["quaternions"]}):
+        tampered = dict(d, motion=dict(d["motion"], **bad))
+        path = tmp_path / "bad.json"
+        path.write_text(json.dumps(tampered))
+        with pytest.raises(RouteFileError, match="motion"):
+            load_route(path)
+    # older files without the field still load
+    old = {k: v for k, v in d.items() if k != "motion"}
+    path.write_text(json.dumps(old))
+    assert load_route(path).labels == [1, 2, 9]

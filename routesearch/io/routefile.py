@@ -17,8 +17,14 @@ Schema ``routesearch.route/1`` (JSON Schema: ``routesearch/io/schemas/route-1.sc
       "status": "OPTIMAL",              # "OPTIMAL" | "FEASIBLE" | "GIVEN" (not solved here)
       "proof": "...", "solve_time_s": 0.01,
       "constraints": {"start": 1, "end": null},
+      "motion": {"signs": "as_given",   # "aligned" for the quotient metric
+                 "quaternions": [[w, x, y, z], ...]},
       "generator": "routesearch 0.1.0"
     }
+
+``motion`` records the quaternions a motion along the route uses (optional when reading; always
+written): for the quotient metric the representatives sign-aligned along the route (each step
+the short rotation, q_k · q_(k+1) >= 0), for the paper metric the representatives as given.
 
 Angles are radians: ``angle`` under the file's metric, ``rotation_angle`` the SO(3) angle of the
 step's relative rotation. :func:`load_route` validates a file against the schema and then checks
@@ -41,6 +47,7 @@ from routesearch.core.orientations import OrientationSet, orientation_set
 from routesearch.core.quaternions import UNIT_TOL
 from routesearch.errors import RouteFileError
 from routesearch.io.outputs import atomic_output
+from routesearch.motion.signs import motion_quaternions
 from routesearch.search.route import SCHEMA, Route, route_from_labels, step_angles
 
 __all__ = [
@@ -48,6 +55,7 @@ __all__ = [
     "UNIT_TOL",
     "Route",
     "load_route",
+    "motion_record",
     "route_from_labels",
     "route_schema",
     "save_route",
@@ -67,10 +75,30 @@ def route_schema() -> dict:
     return json.loads(text)
 
 
+def motion_record(route: Route) -> dict:
+    """The file's ``motion`` field: which signs the motion uses, and those quaternions.
+
+    Examples
+    --------
+    >>> r = route_from_labels([1, 2, 9], "24-cell", "quotient")
+    >>> rec = motion_record(r)
+    >>> rec["signs"], rec["quaternions"][2] == [-x for x in r.to_dict()["quaternions"][2]]
+    ('aligned', True)
+    """
+    shortest = route.metric == "quotient"
+    q = motion_quaternions(route.quaternions, shortest=shortest)
+    return {
+        "signs": "aligned" if shortest else "as_given",
+        "quaternions": [[float(c) + 0.0 for c in row] for row in q],
+    }
+
+
 def save_route(route: Route, path: str | os.PathLike, *, force: bool = False) -> Path:
     """Write ``route`` as JSON (atomically; an existing file only with ``force``)."""
+    data = route.to_dict()
+    data["motion"] = motion_record(route)
     with atomic_output(path, force=force) as fh:
-        json.dump(route.to_dict(), fh, indent=2, ensure_ascii=False)
+        json.dump(data, fh, indent=2, ensure_ascii=False)
         fh.write("\n")
     return Path(path)
 
@@ -200,7 +228,26 @@ def route_from_dict(data, *, name: str = "route") -> Route:
         raise RouteFileError(
             f"{name}: stated length {data['length']!r} but the quaternions give {route.length:.9f}"
         )
+    if data.get("motion") is not None:
+        _check_motion(data["motion"], route, name)
     return route
+
+
+def _check_motion(stated: dict, route: Route, name: str) -> None:
+    want = motion_record(route)
+    if stated["signs"] != want["signs"]:
+        raise RouteFileError(
+            f"{name}: motion.signs is {stated['signs']!r}, but a {route.metric}-metric route "
+            f"moves with {want['signs']!r} quaternions"
+        )
+    got = np.asarray(stated["quaternions"], dtype=np.float64)
+    if got.shape != (len(route.labels), 4) or not np.allclose(
+        got, want["quaternions"], rtol=0, atol=1e-9
+    ):
+        raise RouteFileError(
+            f"{name}: motion.quaternions are not the route's quaternions with signs "
+            f"{want['signs']!r}; drop the field or correct it"
+        )
 
 
 def validate_route(route: Route | str | os.PathLike, orientations=None) -> dict:
