@@ -173,3 +173,59 @@ def test_route_file_records_the_quaternions_the_motion_uses(tmp_path):
     old = {k: v for k, v in d.items() if k != "motion"}
     path.write_text(json.dumps(old))
     assert load_route(path).labels == [1, 2, 9]
+
+
+# ------------------------------------------------------------------ enumerate --rank
+def test_enumerate_rank_count_only_json(capsys):
+    from routesearch import orientation_set
+    from routesearch.search.listing import optimal_route_array
+    from routesearch.search.ranking import rank_routes
+
+    assert (
+        run_cli("enumerate", "-p", "tesseract", "--count-only", "--rank", "turning", "--json") == 0
+    )
+    d = json.loads(capsys.readouterr().out)
+    s = orientation_set("tesseract")
+    want = rank_routes(optimal_route_array(s), s.quaternions, shortest=True)
+    assert d["count"] == d["optimal_routes"] == want.count
+    assert d["best_value"] == pytest.approx(want.best_value, abs=1e-12)
+    assert d["best_count"] == want.best_count
+    assert d["tolerance"] == 1e-9 and d["tolerance_kind"] == "absolute" and "top" not in d
+    assert sum(x["count"] for x in d["distribution"]) == d["count"]
+
+
+def test_enumerate_rank_lists_the_best_first(capsys):
+    args = ("enumerate", "-p", "24-cell", "--metric", "paper", "--start", 1)
+    assert run_cli(*args, "--rank", "turning", "--top", 3, "--json") == 0
+    d = json.loads(capsys.readouterr().out)
+    assert d["count"] == 4848 and len(d["top"]) == 3
+    assert [t["value"] for t in d["top"]] == sorted(t["value"] for t in d["top"])
+    assert d["top"][0]["value"] == d["best_value"] and d["top"][0]["route"][0] == 1
+    crit = ("--rank", "time", "--omega-max", 1, "--alpha-max", 10, "--limit", 20, "--top", 2)
+    assert run_cli(*args, *crit) == 0
+    out = capsys.readouterr().out
+    assert "ranked 20 routes by time (s" in out and "\n   2  " in out
+
+
+@pytest.mark.parametrize(
+    ("extra", "match"),
+    [
+        (("--rank", "time", "--omega-max", 1), "needs omega_max and alpha_max"),
+        (("--rank", "peak-acceleration"), "needs a speed"),
+        (("--rank", "turning", "-o", "x.jsonl"), "drop --output"),
+        (("--metric", "quotient", "--rank", "time", "--omega-max", 1, "--alpha-max", 1), "at most"),
+    ],
+)
+def test_enumerate_rank_bad_requests(capsys, tmp_path, extra, match, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    args = ("enumerate", "-p", "24-cell", "--metric", "paper", *extra)
+    assert run_cli(*args) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and match in err
+    assert not (tmp_path / "x.jsonl").exists()
+
+
+def test_enumerate_rank_bad_limit_is_refused_by_the_parser(capsys):
+    with pytest.raises(SystemExit) as exc:
+        run_cli("enumerate", "-p", "16-cell", "--rank", "time", "--omega-max", "nan")
+    assert exc.value.code == 2 and "omega_max must be" in capsys.readouterr().err

@@ -19,6 +19,7 @@ __all__ = [
     "add_variant_options",
     "confidence_level",
     "describe_variant",
+    "limit_arg",
     "nonneg_int",
     "orientation_source",
     "polytope_arg",
@@ -129,6 +130,26 @@ def confidence_level(text: str) -> float:
     if not 0 < v < 1:
         raise argparse.ArgumentTypeError(f"confidence must be in (0, 1), e.g. 0.95; got {text!r}")
     return v
+
+
+def limit_arg(name: str):
+    """An argparse type for a positive finite limit (``omega_max``, ``alpha_max``, ``speed``)."""
+
+    def parse(text: str) -> float:
+        from routesearch.errors import InvalidInputError
+        from routesearch.motion.limits import check_limit
+
+        try:
+            value = float(text)
+        except ValueError:
+            value = text
+        try:
+            return check_limit(value, name)
+        except InvalidInputError as exc:
+            raise argparse.ArgumentTypeError(str(exc)) from None
+
+    parse.__name__ = name
+    return parse
 
 
 def route_variant(args) -> dict:

@@ -8,6 +8,7 @@ import sys
 from routesearch.cli.common import (
     add_variant_options,
     describe_variant,
+    limit_arg,
     nonneg_int,
     orientation_source,
     print_json,
@@ -45,6 +46,8 @@ def run(args: argparse.Namespace) -> int:
     s = orientation_source(args)
     kw = route_variant(args)
     unique = None if args.unique == "none" else args.unique
+    if args.rank:
+        return _run_rank(args, s, kw, unique)
     if args.count_only:
         if args.output:
             raise RouteSearchError("--count-only writes no file; drop --output or --count-only")
@@ -118,6 +121,69 @@ def run(args: argparse.Namespace) -> int:
     return 0
 
 
+#: Most routes ranked by a motion criterion (a few milliseconds each): more is refused.
+MAX_MOTION_RANK = 20_000
+
+
+def _criterion(args):
+    from routesearch.motion.criteria import motion_criterion
+
+    if args.rank == "turning":
+        return "turning"
+    return motion_criterion(
+        args.rank, omega_max=args.omega_max, alpha_max=args.alpha_max, speed=args.speed
+    )
+
+
+def _run_rank(args, s, kw: dict, unique) -> int:
+    """``--rank``: the optimal routes ranked by a secondary criterion, best first."""
+    from routesearch.errors import TooLargeError
+    from routesearch.search.listing import iter_route_blocks
+    from routesearch.search.problem import RouteProblem
+    from routesearch.search.ranking import rank_routes
+
+    if args.output:
+        raise RouteSearchError("--rank prints the best routes (--top K); drop --output")
+    criterion = _criterion(args)
+    problem = RouteProblem.build(s, args.metric, **kw)
+    tables, _, blocks = iter_route_blocks(problem, limit=args.limit, unique=unique)
+    ranked = tables.count if args.limit is None else min(args.limit, tables.count)
+    if criterion != "turning" and ranked > MAX_MOTION_RANK:
+        raise TooLargeError(
+            f"ranking {ranked:,} routes by {args.rank} takes a few milliseconds each; at most "
+            f"{MAX_MOTION_RANK:,} (--limit N ranks the first N listed, or rank by turning)"
+        )
+    res = rank_routes(
+        (reps + 1 for _, reps, _ in blocks),
+        problem.quaternions,
+        criterion=criterion,
+        shortest=args.metric == "quotient",
+        closed=kw["closed"],
+        top=0 if args.count_only else args.top,
+    )
+    d = res.to_dict()
+    d.update(
+        optimal_routes=tables.count,
+        optimal_length=tables.optimum,
+        metric=args.metric,
+        name=problem.name,
+        variant=describe_variant(kw),
+        unique=unique,
+    )
+    if args.count_only:
+        d.pop("top")
+    if args.json:
+        print_json(d)
+        return 0
+    print(
+        f"{problem.name} ({args.metric}), {describe_variant(kw)}: {tables.count:,} optimal "
+        f"routes of length {tables.optimum:.9g} rad; the motion moves "
+        f"{'the short way (sign-aligned)' if args.metric == 'quotient' else 'as given'}"
+    )
+    print(res.summary())
+    return 0
+
+
 def register(sub) -> None:
     """Add the ``enumerate`` subcommand to the subparsers ``sub``."""
     p = sub.add_parser(
@@ -146,4 +212,18 @@ def register(sub) -> None:
     p.add_argument("--force", action="store_true", help="overwrite an existing --output")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
     p.add_argument("--json", action="store_true", help="machine-readable summary on stdout")
+    p.add_argument(
+        "--rank",
+        choices=("turning", "peak-acceleration", "time"),
+        help="rank the optimal routes by a secondary criterion, best first: turning (rad, the "
+        "sum of the angles between consecutive arcs on S^3), peak-acceleration (rad/s^2 of the "
+        "non-stop motion at constant speed --speed) or time (s, the non-stop motion's minimum "
+        "under --omega-max and --alpha-max); with --count-only only the counts",
+    )
+    p.add_argument("--top", type=nonneg_int, default=10, metavar="K", help="with --rank: K best")
+    p.add_argument("--omega-max", type=limit_arg("omega_max"), metavar="W", help="rad/s")
+    p.add_argument("--alpha-max", type=limit_arg("alpha_max"), metavar="A", help="rad/s^2")
+    p.add_argument(
+        "--speed", type=limit_arg("speed"), metavar="V", help="rad/s (default --omega-max)"
+    )
     p.set_defaults(func=run)

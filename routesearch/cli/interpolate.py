@@ -5,6 +5,8 @@ from __future__ import annotations
 import argparse
 import sys
 
+from routesearch.cli.common import limit_arg
+
 __all__ = ["register", "run"]
 
 
@@ -30,28 +32,6 @@ def _time_list(text: str) -> list[float]:
         raise argparse.ArgumentTypeError(
             f"--times must be comma-separated numbers of seconds (t0,t1,...), got {text!r}"
         ) from None
-
-
-def _limit_arg(name: str):
-    def parse(text: str) -> float:
-        from routesearch.errors import InvalidInputError
-        from routesearch.motion.limits import check_limit
-
-        try:
-            return check_limit(float(text) if _is_number(text) else text, name)
-        except InvalidInputError as exc:
-            raise argparse.ArgumentTypeError(str(exc)) from None
-
-    parse.__name__ = name
-    return parse
-
-
-def _is_number(text: str) -> bool:
-    try:
-        float(text)
-    except ValueError:
-        return False
-    return True
 
 
 def _shortest(args, route) -> bool:
@@ -207,10 +187,10 @@ def register(sub) -> None:
         help="rest: stop at every node (the paper's law); nonstop: fly through (default rest)",
     )
     p.add_argument(
-        "--omega-max", type=_limit_arg("omega_max"), metavar="W", help="|omega| limit, rad/s"
+        "--omega-max", type=limit_arg("omega_max"), metavar="W", help="|omega| limit, rad/s"
     )
     p.add_argument(
-        "--alpha-max", type=_limit_arg("alpha_max"), metavar="A", help="|alpha| limit, rad/s^2"
+        "--alpha-max", type=limit_arg("alpha_max"), metavar="A", help="|alpha| limit, rad/s^2"
     )
     signs = p.add_mutually_exclusive_group()
     signs.add_argument(

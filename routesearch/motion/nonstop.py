@@ -46,20 +46,26 @@ def _grid(spline: QuaternionSpline, m: int):
     return s, np.diff(s, axis=1), seg
 
 
-def _velocity_terms(spline: QuaternionSpline, s: np.ndarray, seg: np.ndarray):
-    """J = vec(2 q' q*) and J' = vec(2 q'' q*) (space frame) at parameters s (batch, ...)."""
-    seg = np.broadcast_to(seg, s.shape)
-    q, dq, ddq = spline.evaluate(s, segment=seg)
+def _velocity(q, dq, ddq):
+    """J = vec(2 q' q*) and J' = vec(2 q'' q*) (space frame)."""
     return (
         angular_velocity_from_quaternion(q, dq, frame="space"),
         angular_velocity_from_quaternion(q, ddq, frame="space"),
     )
 
 
-def _inner(spline, s, ds, seg):
-    """J, J' at CHECK_FRACTIONS inside each grid interval: (batch, N, F, 3) each."""
-    pts = s[:, :-1, None] + ds[..., None] * CHECK_FRACTIONS
-    return _velocity_terms(spline, pts, np.broadcast_to(seg[:, None], pts.shape[1:]))
+def _grid_terms(spline: QuaternionSpline, m: int):
+    """J, J' at the grid points (batch, n·m + 1, 3) and at CHECK_FRACTIONS inside each grid
+    interval (batch, n·m, F, 3), evaluated step by step as matrix products."""
+    nb, n = spline.knots.shape[0], spline.knots.shape[1] - 1
+    j, dj = _velocity(*spline.evaluate_fractions(np.arange(m + 1) / m))  # (batch, n, m + 1, 3)
+    grid = [
+        np.concatenate([a[:, :, :m].reshape(nb, n * m, 3), a[:, -1:, m]], axis=1) for a in (j, dj)
+    ]
+    inner = (np.arange(m)[:, None] + CHECK_FRACTIONS) / m  # (m, F)
+    ji, dji = _velocity(*spline.evaluate_fractions(inner.ravel()))
+    shape = (nb, n * m, len(CHECK_FRACTIONS), 3)
+    return grid[0], grid[1], ji.reshape(shape), dji.reshape(shape)
 
 
 def _optimal_x(j, dj, ji, dji, ds, omega_max, alpha_max):
@@ -96,8 +102,7 @@ def _timed(spline, m, omega_max, alpha_max):
     same time.
     """
     s, ds, seg = _grid(spline, m)
-    j, dj = _velocity_terms(spline, s, np.append(seg, seg[-1]))
-    ji, dji = _inner(spline, s, ds, seg)
+    j, dj, ji, dji = _grid_terms(spline, m)
     x, t = _optimal_x(j, dj, ji, dji, ds, omega_max, alpha_max)
     rev = (slice(None), slice(None, None, -1))
     xr, tr = _optimal_x(
@@ -154,8 +159,7 @@ def nonstop_peak_acceleration(
     """
     v = check_limit(speed, "speed")
     spline = QuaternionSpline(_batch_nodes(quaternions, shortest, closed), closed=closed)
-    s, ds, seg = _grid(spline, resolution)
-    j, dj = _velocity_terms(spline, s, np.append(seg, seg[-1]))
+    j, dj, _, _ = _grid_terms(spline, resolution)
     jn = np.linalg.norm(j, axis=-1)
     kappa = np.linalg.norm(np.cross(j, dj), axis=-1) / jn**3
     return v * v * kappa.max(axis=1)

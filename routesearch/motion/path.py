@@ -174,14 +174,39 @@ class QuaternionSpline:
         p = c0 + t * (c1 + t * (c2 + t * c3))
         dp = c1 + t * (2.0 * c2 + t * (3.0 * c3))
         ddp = 2.0 * c2 + (6.0 * t) * c3
-        r = np.sqrt(np.einsum("...i,...i->...", p, p))[..., None]
-        q = p / r
-        dr = np.einsum("...i,...i->...", q, dp)[..., None]
-        dq = (dp - q * dr) / r
-        ddr = (
-            np.einsum("...i,...i->...", dp, dp)[..., None]
-            + np.einsum("...i,...i->...", p, ddp)[..., None]
-            - dr * dr
-        ) / r
-        ddq = (ddp - ddr * q - 2.0 * dr * dq) / r
-        return q, dq, ddq
+        return _project(p, dp, ddp)
+
+    def evaluate_fractions(self, fractions):
+        """(q, q', q'') at s_k + f (s_{k+1} - s_k) for every route, step k and fraction f.
+
+        The same points in every step make this a matrix product (no gathers): shape
+        (batch, n, len(fractions), 4) each.
+        """
+        g = np.asarray(fractions, dtype=np.float64)
+        h = np.diff(self.knots, axis=1)[..., None, None]  # (batch, n, 1, 1)
+        i = np.arange(4.0)
+        scaled = self._c * h ** i[:, None]  # c_i h^i, (batch, n, 4, 4)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            v0 = g[:, None] ** i
+            v1 = np.where(i > 0, i * g[:, None] ** (i - 1), 0.0)
+            v2 = np.where(i > 1, i * (i - 1) * g[:, None] ** (i - 2), 0.0)
+        sw = np.swapaxes(scaled, -1, -2)  # (batch, n, component, coefficient)
+        p = np.swapaxes(sw @ v0.T, -1, -2)
+        dp = np.swapaxes(sw @ v1.T, -1, -2) / h
+        ddp = np.swapaxes(sw @ v2.T, -1, -2) / (h * h)
+        return _project(p, dp, ddp)
+
+
+def _project(p, dp, ddp):
+    """q = p/|p| and its first two derivatives from those of p (module docstring)."""
+    r = np.sqrt(np.einsum("...i,...i->...", p, p))[..., None]
+    q = p / r
+    dr = np.einsum("...i,...i->...", q, dp)[..., None]
+    dq = (dp - q * dr) / r
+    ddr = (
+        np.einsum("...i,...i->...", dp, dp)[..., None]
+        + np.einsum("...i,...i->...", p, ddp)[..., None]
+        - dr * dr
+    ) / r
+    ddq = (ddp - ddr * q - 2.0 * dr * dq) / r
+    return q, dq, ddq
