@@ -15,7 +15,16 @@ import pytest
 import routesearch
 
 PACKAGE = Path(routesearch.__file__).parent
-RANK = {"errors": 0, "core": 1, "search": 2, "motion": 2, "io": 3, "study": 4, "cli": 5}
+RANK = {
+    "errors": 0,
+    "results": 0,
+    "core": 1,
+    "search": 2,
+    "motion": 2,
+    "io": 3,
+    "study": 4,
+    "cli": 5,
+}
 
 
 def _modules() -> dict[str, Path]:

@@ -284,14 +284,14 @@ def test_symmetry_orbits_match_brute_force(name, metric, kw):
     s = orientation_set(name)
     ref = _orbits_brute(s.quaternions, metric, kw)
     o = route_orbits(s, metric, **kw)
-    assert o["orbits"] == len(ref)
+    assert o.orbits == len(ref)
     sizes = {}
     for orb in ref:
         sizes[len(orb)] = sizes.get(len(orb), 0) + 1
-    assert o["orbit_sizes"] == sizes
-    assert o["total"] == o["count"] == sum(len(x) for x in ref)
+    assert o.orbit_sizes == sizes
+    assert o.total == o.count == sum(len(x) for x in ref)
     # representatives: the lexicographically smallest member of each orbit
-    assert {tuple(r) for r in o["representatives"]} == {min(x) for x in ref}
+    assert {tuple(r) for r in o.representatives} == {min(x) for x in ref}
 
 
 @pytest.mark.parametrize("metric", ["quotient", "paper"])
@@ -299,8 +299,8 @@ def test_symmetry_orbits_match_brute_force(name, metric, kw):
 def test_24cell_orbit_sizes_sum_to_count(metric, kw):
     s = orientation_set("24-cell")
     o = route_orbits(s, metric, **kw)
-    assert o["total"] == count_optimal_routes(s, metric, **kw).count
-    assert all(o["group_order"] % k == 0 for k in o["orbit_sizes"])  # orbit-stabiliser
+    assert o.total == count_optimal_routes(s, metric, **kw).count
+    assert all(o.group_order % k == 0 for k in o.orbit_sizes)  # orbit-stabiliser
 
 
 # ---------------------------------------------------------------------------------- files

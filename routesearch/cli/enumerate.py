@@ -7,7 +7,6 @@ import sys
 
 from routesearch.cli.common import (
     add_variant_options,
-    describe_variant,
     nonneg_int,
     orientation_source,
     print_json,
@@ -49,28 +48,16 @@ def run(args: argparse.Namespace) -> int:
         if args.output:
             raise RouteSearchError("--count-only writes no file; drop --output or --count-only")
         r = count_optimal_routes(s, args.metric, **kw)
-        d = r.to_dict()
-        if unique == "symmetry":
-            o = route_orbits(s, args.metric, **kw)
-            d["orbits"] = {k: v for k, v in o.items() if k != "representatives"}
+        orbits = route_orbits(s, args.metric, **kw) if unique == "symmetry" else None
         if args.json:
+            d = r.to_dict()
+            if orbits is not None:
+                d["orbits"] = {k: v for k, v in orbits.to_dict().items() if k != "representatives"}
             print_json(d)
             return 0
-        print(
-            f"{r.name} ({r.metric}), {describe_variant(kw)}: {r.count:,} optimal routes "
-            f"(directed; {r.count_undirected:,} undirected), length "
-            f"{r.optimal_length_symbol or f'{r.optimal_length:.9g} rad'} over {r.steps} steps, "
-            f"exact ({r.method}, {r.seconds:.3g} s)"
-        )
-        print(f"  proof: {r.certificate}")
-        print(f"  counting: {r.convention}")
-        if "orbits" in d:
-            o = d["orbits"]
-            print(
-                f"  up to the {o['group_order']} symmetries ({o['automorphisms']} label "
-                f"permutations preserving every distance level): {o['orbits']:,} classes, "
-                f"sizes {o['orbit_sizes']}"
-            )
+        print(r.summary())
+        if orbits is not None:
+            print(orbits.summary())
         return 0
     fmt = _enum_format(args)
     if not args.output:
@@ -100,21 +87,7 @@ def run(args: argparse.Namespace) -> int:
             f"routesearch: interrupted: {exc.written:,} complete routes written to {exc.path}\n"
         )
         return 130
-    if args.json:
-        print_json(res.to_dict())
-    else:
-        extra = ""
-        if unique == "symmetry":
-            extra = (
-                f"; {res.written:,} classes under {res.group_order} symmetries, orbit sizes "
-                f"{res.orbit_sizes} (sum {res.orbit_size_sum:,})"
-            )
-        elif unique == "reversal":
-            extra = " (a route and its reverse once)"
-        print(
-            f"wrote {res.written:,} routes to {res.path} ({fmt}, {res.bytes:,} bytes, "
-            f"{res.seconds:.3g} s) of {res.total_directed:,} directed optimal routes{extra}"
-        )
+    print_json(res.to_dict()) if args.json else print(res.summary())
     return 0
 
 

@@ -19,6 +19,7 @@ import numpy as np
 
 from routesearch.errors import EnumerationInterrupted, InvalidInputError, TooLargeError
 from routesearch.io.outputs import atomic_output, check_output_path
+from routesearch.results import Result
 from routesearch.search.counting import MAX_DP_STATES, bytes_per_route, undirected_count
 from routesearch.search.listing import CHUNK, iter_route_blocks
 from routesearch.search.problem import RouteProblem
@@ -83,7 +84,7 @@ def text_block(labels: np.ndarray, tables, fmt: str, sizes=None) -> bytes:
 
 
 @dataclass
-class WriteResult:
+class WriteResult(Result):
     """What :func:`write_optimal_routes` wrote.
 
     Attributes
@@ -119,7 +120,23 @@ class WriteResult:
     group_order: int | None = None
 
     def to_dict(self) -> dict:
+        """JSON-ready dictionary of the fields."""
         return asdict(self)
+
+    def summary(self) -> str:
+        """One line, as ``routesearch enumerate -o FILE`` prints it."""
+        extra = ""
+        if self.unique == "symmetry":
+            extra = (
+                f"; {self.written:,} classes under {self.group_order} symmetries, orbit sizes "
+                f"{self.orbit_sizes} (sum {self.orbit_size_sum:,})"
+            )
+        elif self.unique == "reversal":
+            extra = " (a route and its reverse once)"
+        return (
+            f"wrote {self.written:,} routes to {self.path} ({self.fmt}, {self.bytes:,} bytes, "
+            f"{self.seconds:.3g} s) of {self.total_directed:,} directed optimal routes{extra}"
+        )
 
 
 @contextlib.contextmanager

@@ -42,6 +42,7 @@ import numpy as np
 from routesearch.core.angles import symbolic_angle
 from routesearch.core.metrics import LENGTH_TOL
 from routesearch.errors import TooLargeError
+from routesearch.results import Result
 from routesearch.search.problem import RouteProblem
 
 __all__ = [
@@ -50,6 +51,7 @@ __all__ = [
     "PathTables",
     "bytes_per_route",
     "count_optimal_routes",
+    "describe_ends",
     "first_optimal_route",
     "undirected_count",
     "path_tables",
@@ -207,7 +209,7 @@ def path_tables(p: RouteProblem, max_states: int = MAX_DP_STATES) -> PathTables:
 
 # ------------------------------------------------------------------------------------ counts
 @dataclass
-class CountResult:
+class CountResult(Result):
     """Exact number of optimal routes and the proof of their length.
 
     Attributes
@@ -262,6 +264,62 @@ class CountResult:
         """JSON-ready dictionary (``count`` first)."""
         d = asdict(self)
         return {"count": d.pop("count"), "exact": d.pop("exact"), **d}
+
+    @property
+    def variant(self) -> str:
+        """Which routes were counted: ``"free ends"``, ``"from label 1"``, ..."""
+        return describe_ends(self.start, self.end, self.closed)
+
+    def summary(self) -> str:
+        """The count, its proof and its convention, as ``routesearch enumerate`` prints them.
+
+        Examples
+        --------
+        >>> print(count_optimal_routes("16-cell").summary().splitlines()[0])
+        16-cell (quotient), free ends: 24 optimal routes (directed; 12 undirected), length 3π/2 ...
+        """
+        length = self.optimal_length_symbol or f"{self.optimal_length:.9g} rad"
+        return (
+            f"{self.name} ({self.metric}), {self.variant}: {self.count:,} optimal routes "
+            f"(directed; {self.count_undirected:,} undirected), length {length} over "
+            f"{self.steps} steps, exact ({self.method}, {self.seconds:.3g} s)\n"
+            f"  proof: {self.certificate}\n"
+            f"  counting: {self.convention}"
+        )
+
+    def rows(self) -> list[dict]:
+        """One row: the count and its length (for tables over several requests)."""
+        return [
+            {
+                "set": self.name,
+                "metric": self.metric,
+                "routes": self.variant,
+                "count": self.count,
+                "count_undirected": self.count_undirected,
+                "optimal_length": self.optimal_length,
+                "optimal_length_symbol": self.optimal_length_symbol,
+                "all_smallest": self.all_smallest,
+            }
+        ]
+
+
+def describe_ends(start: int | None, end: int | None, closed: bool) -> str:
+    """Words for a route variant given 1-based ends.
+
+    Examples
+    --------
+    >>> describe_ends(1, None, False), describe_ends(None, None, True)
+    ('from label 1', 'closed tours from label 1')
+    """
+    if closed:
+        return f"closed tours from label {start or 1}"
+    if start and end:
+        return f"from label {start} to label {end}"
+    if start:
+        return f"from label {start}"
+    if end:
+        return f"ending at label {end}"
+    return "free ends"
 
 
 def _convention(p: RouteProblem) -> str:

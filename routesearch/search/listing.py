@@ -19,10 +19,12 @@ Examples
 from __future__ import annotations
 
 from collections.abc import Iterator
+from dataclasses import dataclass, field
 
 import numpy as np
 
 from routesearch.errors import InvalidInputError, TooLargeError
+from routesearch.results import Result
 from routesearch.search.counting import MAX_DP_STATES, PathTables, path_tables
 from routesearch.search.problem import RouteProblem
 from routesearch.search.symmetry import RouteGroup
@@ -30,6 +32,7 @@ from routesearch.search.symmetry import RouteGroup
 __all__ = [
     "CHUNK",
     "UNIQUE",
+    "OrbitResult",
     "iter_optimal_routes",
     "iter_route_blocks",
     "optimal_route_array",
@@ -290,6 +293,51 @@ def optimal_route_array(
     return np.concatenate(parts) if parts else np.empty((0, t.p.n), dtype=np.int16)
 
 
+@dataclass
+class OrbitResult(Result):
+    """The optimal routes up to symmetry (:func:`route_orbits`).
+
+    Attributes
+    ----------
+    group_order : int
+        Symmetries acting on the set of routes (reversal included where it maps the set to
+        itself).
+    automorphisms : int
+        Label permutations preserving every distance level.
+    orbits : int
+        Number of orbits (classes of routes).
+    orbit_sizes : dict
+        ``{size: how many orbits}``.
+    total : int
+        Sum of the orbit sizes; equals ``count``, the directed count, when complete.
+    count : int
+        The exact directed count.
+    representatives : list of list of int
+        Up to 1000 orbit representatives, 1-based, each the lexicographically smallest of its
+        orbit.
+    """
+
+    group_order: int
+    automorphisms: int
+    orbits: int
+    orbit_sizes: dict
+    total: int
+    count: int
+    representatives: list = field(default_factory=list)
+
+    def summary(self) -> str:
+        """One line, as ``routesearch enumerate --count-only --unique symmetry`` prints it."""
+        return (
+            f"  up to the {self.group_order} symmetries ({self.automorphisms} label "
+            f"permutations preserving every distance level): {self.orbits:,} classes, "
+            f"sizes {self.orbit_sizes}"
+        )
+
+    def rows(self) -> list[dict]:
+        """One row per orbit size: ``size``, ``orbits`` of that size."""
+        return [{"size": k, "orbits": v} for k, v in self.orbit_sizes.items()]
+
+
 def route_orbits(
     q,
     metric: str = "quotient",
@@ -298,23 +346,18 @@ def route_orbits(
     end=None,
     closed: bool = False,
     max_states: int = MAX_DP_STATES,
-) -> dict:
+) -> OrbitResult:
     """Orbits of the optimal routes under the symmetries of the weighted graph.
 
     Returns
     -------
-    dict
-        ``group_order`` (symmetries acting on the set, reversal included where it maps the set
-        to itself), ``automorphisms`` (label permutations preserving every distance level),
-        ``orbits`` (number of orbits), ``orbit_sizes`` ({size: how many orbits}),
-        ``total`` (sum of the orbit sizes, equal to the directed count), ``representatives``
-        (up to 1000 of them, 1-based, lexicographically smallest in their orbit).
+    OrbitResult
 
     Examples
     --------
     >>> from routesearch import orientation_set
     >>> o = route_orbits(orientation_set("16-cell"))
-    >>> o["automorphisms"], o["orbits"], o["total"]
+    >>> o.automorphisms, o.orbits, o.total
     (24, 1, 24)
     """
     t, group, blocks = iter_route_blocks(
@@ -332,12 +375,13 @@ def route_orbits(
             hist[a] = hist.get(a, 0) + b
         if len(reps_out) < 1000:
             reps_out += (reps[: 1000 - len(reps_out)] + 1).tolist()
-    return {
-        "group_order": group.order,
-        "automorphisms": len(group.aut),
-        "orbits": int(sum(hist.values())),
-        "orbit_sizes": {int(k): int(v) for k, v in sorted(hist.items())},
-        "total": int(sum(k * v for k, v in hist.items())),
-        "count": t.count,
-        "representatives": reps_out,
-    }
+    assert group is not None  # unique="symmetry" always builds the group
+    return OrbitResult(
+        group_order=group.order,
+        automorphisms=len(group.aut),
+        orbits=int(sum(hist.values())),
+        orbit_sizes={int(k): int(v) for k, v in sorted(hist.items())},
+        total=int(sum(k * v for k, v in hist.items())),
+        count=t.count,
+        representatives=reps_out,
+    )

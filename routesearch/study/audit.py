@@ -211,8 +211,8 @@ def _twelve_readings() -> list[dict]:
                         "variant": label,
                         "directed": c.count,
                         "undirected": c.count_undirected,
-                        "orbits": o["orbits"],
-                        "symmetries": o["group_order"],
+                        "orbits": o.orbits,
+                        "symmetries": o.group_order,
                         "optimal_length": c.optimal_length_symbol or c.optimal_length,
                         "all_steps_smallest": c.all_smallest,
                     }
@@ -378,8 +378,8 @@ def _audit() -> tuple[Claim, ...]:
                 f"{c_paper.smallest_step_symbol}, the smallest distance, so nothing is shorter) "
                 f"and {c_paper.count:,} routes attain it, not 12 "
                 f"(the printed Table 1 read cell by cell gives the same {t_table.count:,}). "
-                f"Up to the {o_paper['group_order']} symmetries of that weighted graph they form "
-                f"{o_paper['orbits']} classes. Under the quotient metric {c_quot.count:,} routes "
+                f"Up to the {o_paper.group_order} symmetries of that weighted graph they form "
+                f"{o_paper.orbits} classes. Under the quotient metric {c_quot.count:,} routes "
                 f"from λ(1) are shortest. "
                 + (
                     f"No reading gives 12: across {len(rows)} readings (printed or corrected "
@@ -394,7 +394,7 @@ def _audit() -> tuple[Claim, ...]:
             ),
             numbers={
                 "paper_metric_from_1": c_paper.count,
-                "paper_metric_from_1_up_to_symmetry": o_paper["orbits"],
+                "paper_metric_from_1_up_to_symmetry": o_paper.orbits,
                 "printed_table1_from_1": t_table.count,
                 "quotient_metric_from_1": c_quot.count,
                 "readings_checked": len(rows),

@@ -140,11 +140,11 @@ def _orbits(ctx: _Ctx, en) -> str:
             [
                 metric,
                 "λ(1)" if kw.get("start") else "free",
-                _int(o["automorphisms"]),
-                _int(o["group_order"]),
-                _int(o["total"]),
-                _int(o["orbits"]),
-                ", ".join(f"{_int(n)} of size {k}" for k, n in sorted(o["orbit_sizes"].items())),
+                _int(o.automorphisms),
+                _int(o.group_order),
+                _int(o.total),
+                _int(o.orbits),
+                ", ".join(f"{_int(n)} of size {k}" for k, n in sorted(o.orbit_sizes.items())),
             ]
         )
     note = "" if not ctx.fast else "\n*Fast build: the quotient-metric case was skipped.*\n"
