@@ -237,12 +237,9 @@ def audit_claims() -> list[Claim]:
     return copy.deepcopy(list(_audit()))
 
 
-@lru_cache(maxsize=1)
-def _audit() -> tuple[Claim, ...]:
-    pc = paper_claims()
+def _claims_vertex_counts(pc: dict) -> list[Claim]:
+    """Claims: vertex counts of the five polytopes (section 1)."""
     claims: list[Claim] = []
-
-    # 1. vertex counts of the five polytopes (section 1)
     printed = [
         ("тессеракт", 16, "tesseract"),
         ("шестнадцатичейник", 8, "16-cell"),
@@ -293,8 +290,12 @@ def _audit() -> tuple[Claim, ...]:
             numbers={"rows": rows},
         )
     )
+    return claims
 
-    # 2. twelve orientations after discarding antipodes; the printed vertex list
+
+def _claims_vertex_list(pc: dict) -> list[Claim]:
+    """Claims: twelve orientations after discarding antipodes; the printed vertex list."""
+    claims: list[Claim] = []
     s24 = orientation_set("24-cell")
     findings = vertex_list_findings()
     claims.append(
@@ -325,8 +326,14 @@ def _audit() -> tuple[Claim, ...]:
                 ),
             )
         )
+    return claims
 
-    # 3. 39,916,800 routes
+
+def _claims_routes_total(pc: dict) -> list[Claim]:
+    """Claims: 39,916,800 routes."""
+    claims: list[Claim] = []
+    s24 = orientation_set("24-cell")
+    n = len(s24)
     n = len(s24)
     total = pc["routes_total"]["value"]
     readings = {
@@ -354,8 +361,13 @@ def _audit() -> tuple[Claim, ...]:
             numbers=readings,
         )
     )
+    return claims
 
-    # 4. twelve shortest
+
+def _claims_twelve_shortest(pc: dict) -> list[Claim]:
+    """Claims: twelve shortest."""
+    claims: list[Claim] = []
+    s24 = orientation_set("24-cell")
     c_paper = count_optimal_routes(s24, "paper", start=1)
     c_quot = count_optimal_routes(s24, "quotient", start=1)
     w_table = _printed_table_weights()
@@ -403,7 +415,15 @@ def _audit() -> tuple[Claim, ...]:
             },
         )
     )
-    # 5. the route: valid, every step π/3, optimal
+    return claims
+
+
+def _claims_paper_route(pc: dict) -> list[Claim]:
+    """Claims: the route: valid, every step π/3, optimal."""
+    claims: list[Claim] = []
+    s24 = orientation_set("24-cell")
+    n = len(s24)
+    c_paper = count_optimal_routes(s24, "paper", start=1)
     route = pc["route"]["labels"]
     q = s24.quaternions
     valid = sorted(route) == list(range(1, n + 1))
@@ -460,8 +480,15 @@ def _audit() -> tuple[Claim, ...]:
             ),
         )
     )
+    return claims
 
-    # 6. successive rotations by π/3 about equally inclined axes
+
+def _claims_step_rotations(pc: dict) -> list[Claim]:
+    """Claims: successive rotations by π/3 about equally inclined axes."""
+    claims: list[Claim] = []
+    s24 = orientation_set("24-cell")
+    route = pc["route"]["labels"]
+    q = s24.quaternions
     body = step_rotations(q, route, frame="body")
     space = step_rotations(q, route, frame="space")
     ang_deg = np.degrees(body["angle"])
@@ -512,8 +539,12 @@ def _audit() -> tuple[Claim, ...]:
             },
         )
     )
+    return claims
 
-    # 7. 120-cell: 300 orientations
+
+def _claims_hundred_twenty_cell(pc: dict) -> list[Claim]:
+    """Claims: 120-cell: 300 orientations."""
+    claims: list[Claim] = []
     s120 = orientation_set("120-cell")
     claims.append(
         Claim(
@@ -526,12 +557,18 @@ def _audit() -> tuple[Claim, ...]:
             if len(s120) == pc["orientations_120cell"]["value"]
             else "does not hold",
             explanation=(
-                f"The 120-cell has {true['120-cell']} vertices, {len(s120)} antipodal pairs."
+                f"The 120-cell has {len(polytope_vertices('120-cell'))} vertices, "
+                f"{len(s120)} antipodal pairs."
             ),
         )
     )
+    return claims
 
-    # 8. the renumbering 1↔0, 12↔1, ... used in formula (1) follows the route
+
+def _claims_renumbering(pc: dict) -> list[Claim]:
+    """Claims: the renumbering 1↔0, 12↔1, ... used in formula (1) follows the route."""
+    claims: list[Claim] = []
+    route = pc["route"]["labels"]
     renum = {1: 0, 12: 1, 11: 2, 3: 3, 8: 4, 10: 5, 2: 6, 7: 7, 9: 8, 6: 9, 5: 10, 4: 11}
     follows = all(renum[lab] == k for k, lab in enumerate(route))
     claims.append(
@@ -549,7 +586,26 @@ def _audit() -> tuple[Claim, ...]:
             else "The renumbering does not follow the route.",
         )
     )
-    return tuple(claims)
+    return claims
+
+
+# The claims in the order they appear in the paper, one function each.
+_CLAIM_SECTIONS = (
+    _claims_vertex_counts,
+    _claims_vertex_list,
+    _claims_routes_total,
+    _claims_twelve_shortest,
+    _claims_paper_route,
+    _claims_step_rotations,
+    _claims_hundred_twenty_cell,
+    _claims_renumbering,
+)
+
+
+@lru_cache(maxsize=1)
+def _audit() -> tuple[Claim, ...]:
+    pc = paper_claims()
+    return tuple(c for section in _CLAIM_SECTIONS for c in section(pc))
 
 
 def audit_text(claims: list[Claim] | None = None) -> str:
