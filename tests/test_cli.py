@@ -5,6 +5,7 @@ import sys
 import pytest
 
 from routesearch.cli.main import main
+from routesearch.errors import InvalidInputError
 
 
 def run(*args):
@@ -46,3 +47,19 @@ def test_bad_options_one_line_exit_2(args, accepted):
     assert r.returncode == 2
     assert len(r.stderr.strip().splitlines()) == 1
     assert accepted in r.stderr and "Traceback" not in r.stderr
+
+
+@pytest.mark.parametrize(
+    "argv", [["--debug", "solve", "--start", "0"], ["solve", "--start", "0", "--debug"]]
+)
+def test_debug_before_or_after_the_subcommand_shows_the_traceback(argv):
+    with pytest.raises(InvalidInputError, match="out of range"):
+        main(argv)
+
+
+def test_python_dash_m_routesearch_runs_the_cli():
+    out = subprocess.run(
+        [sys.executable, "-m", "routesearch", "polytopes", "--json"], capture_output=True, text=True
+    )
+    assert out.returncode == 0
+    assert [r["orientations"] for r in json.loads(out.stdout)] == [4, 8, 12, 60, 300]

@@ -45,6 +45,11 @@ def build_parser() -> argparse.ArgumentParser:
     sub.required = True
     for module in SUBCOMMANDS:
         module.register(sub)
+    for subparser in sub.choices.values():
+        # Accepted after the subcommand too; SUPPRESS keeps a --debug given before it.
+        subparser.add_argument(
+            "--debug", action="store_true", default=argparse.SUPPRESS, help="show tracebacks"
+        )
     return parser
 
 

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import numpy as np
 
 from routesearch.core.angles import symbolic_angle
@@ -9,7 +11,16 @@ from routesearch.core.metrics import angle_matrix, distance_levels
 from routesearch.core.orientations import orientation_set
 from routesearch.core.polytopes import POLYTOPES
 
-__all__ = ["markdown_table", "metric_disagreements", "polytope_summary", "table1_markdown"]
+if TYPE_CHECKING:  # pragma: no cover
+    import pandas as pd
+
+__all__ = [
+    "markdown",
+    "markdown_table",
+    "metric_disagreements",
+    "polytope_summary",
+    "table1_markdown",
+]
 
 
 def polytope_summary() -> list[dict]:
@@ -67,8 +78,33 @@ def metric_disagreements(vertices) -> list[dict]:
     return out
 
 
+def markdown(frame: pd.DataFrame) -> str:
+    """A GitHub-flavoured Markdown table of a DataFrame: its columns, then its rows as text.
+
+    Cells are ``str(value)``; None and NaN are empty. (pandas' own ``to_markdown`` needs the
+    ``tabulate`` package and pads columns; this keeps tables byte-stable and compact.)
+
+    Examples
+    --------
+    >>> import pandas as pd
+    >>> print(markdown(pd.DataFrame({"a": [1, None], "b": ["x", "y"]}, dtype=object)))
+    | a | b |
+    | --- | --- |
+    | 1 | x |
+    |  | y |
+    """
+
+    def cell(c) -> str:
+        return "" if c is None or (isinstance(c, float) and c != c) else str(c)
+
+    header = [str(c) for c in frame.columns]
+    lines = ["| " + " | ".join(header) + " |", "|" + " --- |" * len(header)]
+    lines += ["| " + " | ".join(cell(c) for c in row) + " |" for row in frame.itertuples(False)]
+    return "\n".join(lines)
+
+
 def markdown_table(header: list[str], rows: list[list]) -> str:
-    """A GitHub-flavoured Markdown table.
+    """:func:`markdown` of the DataFrame with columns ``header`` and rows ``rows``.
 
     Examples
     --------
@@ -77,9 +113,10 @@ def markdown_table(header: list[str], rows: list[list]) -> str:
     | --- | --- |
     | 1 | 2 |
     """
-    lines = ["| " + " | ".join(map(str, header)) + " |", "|" + " --- |" * len(header)]
-    lines += ["| " + " | ".join("" if c is None else str(c) for c in r) + " |" for r in rows]
-    return "\n".join(lines)
+    import pandas as pd
+
+    # dtype=object keeps every cell as given (no int -> float promotion where a cell is None).
+    return markdown(pd.DataFrame(rows, columns=header, dtype=object))
 
 
 def table1_markdown(symbols: list[list[str | None]], *, lower_only: bool = False) -> str:
