@@ -234,7 +234,7 @@ def test_refuses_foreign_file_then_force(tmp_path):
     out = tmp_path / "r"
     out.mkdir()
     (out / "README.md").write_text("mine\n")
-    with pytest.raises(OutputExistsError, match="--force"):
+    with pytest.raises(OutputExistsError, match="force=True"):
         report.build_report(out, fast=True, progress=False)
     assert (out / "README.md").read_text() == "mine\n"
     assert sorted(p.name for p in out.iterdir()) == ["README.md"]

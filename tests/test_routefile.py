@@ -84,7 +84,7 @@ def test_save_refuses_to_overwrite(tmp_path):
     before = (tmp_path / "a.json").read_bytes()
     from routesearch import OutputExistsError
 
-    with pytest.raises(OutputExistsError, match="--force"):
+    with pytest.raises(OutputExistsError, match="force=True"):
         save_route(route_from_labels([1, 2], "24-cell"), tmp_path / "a.json")
     assert (tmp_path / "a.json").read_bytes() == before
 

@@ -11,7 +11,9 @@ from routesearch.core.polytopes import POLYTOPES, polytope_name
 from routesearch.errors import RouteSearchError
 
 __all__ = [
+    "FLAGS",
     "Parser",
+    "in_flags",
     "add_metric",
     "add_polytope",
     "add_route_options",
@@ -150,3 +152,30 @@ def describe_variant(kw: dict) -> str:
 def add_variant_options(p: argparse.ArgumentParser) -> None:
     """The route options of enumerate and estimate (closed tours listed from --start)."""
     add_route_options(p, closed_help="closed tours (listed from --start, default 1)")
+
+
+#: Library parameters as the command line spells them: library errors speak of parameters
+#: (``start=``, ``force=True``), the CLI's one-line messages of flags.
+FLAGS = {
+    "force=True": "--force",
+    "closed=True": "--closed",
+    "start=": "--start",
+    "end=": "--end",
+    "limit=": "--limit",
+    "unique=": "--unique",
+    "time_limit=": "--time-limit",
+    "count them with count_optimal_routes()": "use --count-only",
+}
+
+
+def in_flags(message: str) -> str:
+    """``message`` with library parameter names replaced by the CLI's flags.
+
+    Examples
+    --------
+    >>> in_flags("give start= only, not end=, with closed=True")
+    'give --start only, not --end, with --closed'
+    """
+    for word, flag in FLAGS.items():
+        message = message.replace(word, flag)
+    return message

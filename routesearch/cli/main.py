@@ -23,7 +23,7 @@ from routesearch.cli import (
     table1,
     validate,
 )
-from routesearch.cli.common import Parser
+from routesearch.cli.common import Parser, in_flags
 from routesearch.errors import RouteSearchError
 
 __all__ = ["SUBCOMMANDS", "build_parser", "main"]
@@ -62,7 +62,7 @@ def main(argv: list[str] | None = None) -> int:
     except RouteSearchError as exc:
         if args.debug:
             raise
-        msg = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
+        msg = in_flags(str(exc).splitlines()[0]) if str(exc) else type(exc).__name__
         sys.stderr.write(f"routesearch: error: {msg}\n")
         return 2
     except KeyboardInterrupt:

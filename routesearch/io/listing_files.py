@@ -273,7 +273,7 @@ def write_optimal_routes(
         raise TooLargeError(
             f"{expected} routes need about {size / 1e9:.3g} GB in {fmt}, more than "
             f"{'the free disk space' if max_bytes is None else 'max_bytes'} ({cap / 1e9:.3g} GB); "
-            "use --limit, --unique, or --count-only"
+            "pass limit=, unique=, or count them with count_optimal_routes()"
         )
     table = token_table(p.n, fmt) if fmt != "npy" else None
     dtype = np.uint8 if p.n < 256 else np.uint16

@@ -31,7 +31,7 @@ def check_output_path(path: str | os.PathLike, *, force: bool = False) -> Path:
     if p.is_dir():
         raise RouteSearchError(f"output path {str(p)!r} is a directory; give a file name")
     if p.exists() and not force:
-        raise OutputExistsError(f"output file {str(p)!r} exists; pass --force to overwrite it")
+        raise OutputExistsError(f"output file {str(p)!r} exists; pass force=True to overwrite it")
     parent = p.parent if str(p.parent) else Path(".")
     if not parent.is_dir():
         raise RouteSearchError(f"directory {str(parent)!r} for output {str(p)!r} does not exist")

@@ -98,8 +98,8 @@ def check_route_ends(
     if closed:
         if e is not None:
             raise InvalidInputError(
-                "a closed tour returns to its start and has no separate end; give start "
-                "(--start) only, not end (--end), with closed (--closed)"
+                "a closed tour returns to its start and has no separate end; give start= only, "
+                "not end=, with closed=True"
             )
         if n < MIN_CLOSED:
             raise InvalidInputError(
@@ -109,7 +109,7 @@ def check_route_ends(
     elif s is not None and s == e and n > 1:
         raise InvalidInputError(
             f"start equals end (label {s + 1}); an open route through {n} orientations visits "
-            "each once, so its ends differ (for a tour that returns: closed=True, --closed)"
+            "each once, so its ends differ (for a tour that returns: closed=True)"
         )
     return s, e
 

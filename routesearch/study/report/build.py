@@ -148,7 +148,7 @@ class _Writer:
         if p.exists() and not self.force and rel not in self.own:
             raise OutputExistsError(
                 f"{p.as_posix()} exists and was not written by a previous report build; "
-                "pass --force to overwrite it"
+                "pass force=True to overwrite it"
             )
 
     def _path(self, rel: str, kind: str) -> Path:
