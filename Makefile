@@ -18,7 +18,7 @@ reports: $(STAMP)
 	$(PY) -m routesearch.cli report --out reports
 
 bench: $(STAMP)
-	$(PY) bench/run.py --out reports
+	$(PY) -m bench --out reports
 
 lint: $(STAMP)
 	$(VENV)/bin/ruff check .

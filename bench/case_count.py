@@ -11,10 +11,8 @@ from __future__ import annotations
 
 import time
 
-from _harness import measure, row, side, skipped_side
-from baselines import nx_hamiltonian_paths, smallest_level_subgraph
-from case_paper_search import _count
-
+from bench.baselines import nx_hamiltonian_paths, smallest_level_subgraph
+from bench.harness import measure, row, side, skipped_side
 from routesearch import orientation_set
 
 __all__ = ["VARIANTS", "run"]
@@ -54,7 +52,7 @@ def run(ctx) -> list[dict]:
                 runs=3 if ctx.quick else 5,
                 warmup=1,
             )
-            exact = _count(t.result)
+            exact = t.result.count
             ours = side(
                 _ours_name(metric, start),
                 t,

@@ -19,9 +19,8 @@ from __future__ import annotations
 
 import math
 
-from _harness import measure, row, side, skipped_side
-from baselines import knuth_naive_estimate, smallest_level_subgraph
-
+from bench.baselines import knuth_naive_estimate, smallest_level_subgraph
+from bench.harness import measure, row, side, skipped_side
 from routesearch import orientation_set
 
 __all__ = ["TARGET", "run"]

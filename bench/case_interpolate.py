@@ -11,9 +11,9 @@ notes the largest difference between the two sides' matrices.
 from __future__ import annotations
 
 import numpy as np
-from _harness import measure, row, side, skipped_side
-from baselines import scipy_slerp_warped
 
+from bench.baselines import scipy_slerp_warped
+from bench.harness import measure, row, side, skipped_side
 from routesearch import orientation_set
 from routesearch.study.paper import paper_claims
 

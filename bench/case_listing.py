@@ -21,9 +21,8 @@ import subprocess
 import sys
 import time
 
-from _harness import measure, row, side, skipped_side
-from baselines import cpsat_enumerate_paths, nx_hamiltonian_paths, smallest_level_subgraph
-
+from bench.baselines import cpsat_enumerate_paths, nx_hamiltonian_paths, smallest_level_subgraph
+from bench.harness import measure, row, side, skipped_side
 from routesearch import orientation_set
 
 __all__ = ["run"]

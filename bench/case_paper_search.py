@@ -21,8 +21,8 @@ import math
 import time
 
 import numpy as np
-from _harness import measure, row, side, skipped_side
 
+from bench.harness import measure, row, side, skipped_side
 from routesearch import orientation_set
 from routesearch.core.metrics import angle_matrix
 
@@ -153,10 +153,10 @@ def run(ctx) -> list[dict]:
             "CLI: routesearch solve --polytope 24-cell --metric paper --start 1",
             t,
             short="solve",
-            proved_optimal=_proved(res),
-            note=f"length {_length(res) / np.pi:.6g}π; proof: {_proof(res)}",
+            proved_optimal=res.status == "OPTIMAL",
+            note=f"length {res.length / np.pi:.6g}π; proof: {res.proof}",
         )
-        if full and abs(_length(res) - bf["length"]) > 1e-7:
+        if full and abs(res.length - bf["length"]) > 1e-7:
             ours["note"] += " — DISAGREES with brute force!"
     rows.append(row("paper search", work + ": shortest length", ours, np_side))
     rows.append(row("paper search", work + ": shortest length", ours, py_side))
@@ -173,7 +173,7 @@ def run(ctx) -> list[dict]:
             runs=3 if ctx.quick else 5,
             warmup=1,
         )
-        cnt = _count(t.result)
+        cnt = t.result.count
         ours_c = side(
             'count_optimal_routes(orientation_set("24-cell"), metric="paper", start=1); '
             "CLI: routesearch enumerate --polytope 24-cell --metric paper --start 1 --count-only",
@@ -188,38 +188,6 @@ def run(ctx) -> list[dict]:
     rows.append(row("paper search", work + ": number of shortest orderings", ours_c, np_side))
     rows.append(row("paper search", work + ": number of shortest orderings", ours_c, py_side))
     return rows
-
-
-# The solve/enumeration result types are read through these accessors so that one place adapts
-# to their attribute names.
-def _length(res) -> float:
-    for k in ("length", "total_length", "objective"):
-        if hasattr(res, k):
-            return float(getattr(res, k))
-        if isinstance(res, dict) and k in res:
-            return float(res[k])
-    raise AttributeError(f"no length on {type(res).__name__}")
-
-
-def _proved(res) -> bool:
-    status = getattr(res, "status", None) or (res.get("status") if isinstance(res, dict) else None)
-    return str(status).lower() == "optimal"
-
-
-def _proof(res) -> str:
-    p = getattr(res, "proof", None) or (res.get("proof") if isinstance(res, dict) else None)
-    return str(p)
-
-
-def _count(res) -> int:
-    if isinstance(res, int | np.integer):
-        return int(res)
-    for k in ("count", "directed"):
-        if hasattr(res, k):
-            return int(getattr(res, k))
-        if isinstance(res, dict) and k in res:
-            return int(res[k])
-    raise AttributeError(f"no count on {type(res).__name__}")
 
 
 if __name__ == "__main__":  # pragma: no cover - manual use

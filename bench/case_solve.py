@@ -13,7 +13,7 @@ from __future__ import annotations
 
 import math
 
-from _harness import measure, row, side, skipped_side
+from bench.harness import measure, row, side, skipped_side
 
 __all__ = ["CPSAT_LIMIT", "ROUTING_LIMIT", "run"]
 

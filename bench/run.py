@@ -7,9 +7,9 @@ on the same work in the same run; the ratio of their medians is computed row by 
 
 Usage::
 
-    .venv/bin/python bench/run.py --out reports          # full run (under ten minutes, 2 cores)
-    .venv/bin/python bench/run.py --quick --out /tmp/b   # one tiny pass of every case (seconds)
-    .venv/bin/python bench/run.py --only interpolate     # some cases only
+    .venv/bin/python -m bench --out reports          # full run (under ten minutes, 2 cores)
+    .venv/bin/python -m bench --quick --out /tmp/b   # one tiny pass of every case (seconds)
+    .venv/bin/python -m bench --only interpolate     # some cases only
 """
 
 from __future__ import annotations
@@ -25,10 +25,7 @@ import traceback
 from dataclasses import dataclass, field
 from pathlib import Path
 
-HERE = Path(__file__).resolve().parent
-sys.path.insert(0, str(HERE))
-
-from _harness import (  # noqa: E402  (needs the path above)
+from bench.harness import (
     Budget,
     fmt_seconds,
     machine_facts,
@@ -191,7 +188,7 @@ def render_markdown(result: dict) -> str:
 
 
 def main(argv: list[str] | None = None) -> int:
-    p = argparse.ArgumentParser(prog="bench/run.py", description=__doc__.splitlines()[0])
+    p = argparse.ArgumentParser(prog="python -m bench", description=__doc__.splitlines()[0])
     p.add_argument("--out", default="reports", help="output folder (default: reports)")
     p.add_argument("--quick", action="store_true", help="one tiny pass of every case")
     p.add_argument(
@@ -210,7 +207,7 @@ def main(argv: list[str] | None = None) -> int:
         p.error(f"output folder {str(out)!r} does not exist")
     (out / "figures").mkdir(exist_ok=True)
     budget = Budget(args.budget)
-    command = "bench/run.py " + " ".join(sys.argv[1:] if argv is None else argv)
+    command = "python -m bench " + " ".join(sys.argv[1:] if argv is None else argv)
     result: dict = {
         "schema": SCHEMA,
         "command": command.strip(),
@@ -230,7 +227,7 @@ def main(argv: list[str] | None = None) -> int:
                 continue
             ctx.log(f"case {key}")
             try:
-                mod = importlib.import_module(CASES[key])
+                mod = importlib.import_module(f"bench.{CASES[key]}")
                 result["method"][key] = (mod.__doc__ or "").strip()
                 result["rows"] += mod.run(ctx)
             except Exception as exc:  # a failed case is reported, the others still run
@@ -240,7 +237,7 @@ def main(argv: list[str] | None = None) -> int:
         result["scaling"] = ctx.scaling
         result["elapsed_s"] = budget.elapsed()
         try:
-            from plot_scaling import plot_scaling
+            from bench.plot_scaling import plot_scaling
 
             plot_scaling(ctx.scaling, out / "figures" / "scaling.png")
         except Exception as exc:
