@@ -92,3 +92,28 @@ def test_levels_do_not_chain(xs):
     lo = values[level[off]]
     assert np.all(lo <= a[off]) and np.all(a[off] <= lo + 1e-9)
     assert np.all(np.diff(values) > 1e-9)
+
+
+def test_names_sets_and_arrays_are_the_same_orientations():
+    from routesearch import angle_matrix, orientation_set, quotient_graph
+
+    s = orientation_set("600-cell")
+    a = angle_matrix(s.quaternions)
+    assert np.array_equal(angle_matrix(s), a)
+    assert np.array_equal(angle_matrix("600-cell"), a)
+    g = quotient_graph("tesseract")
+    assert g.number_of_nodes() == 8
+
+
+def test_networkx_algorithms_see_the_distances_as_weights():
+    import networkx as nx
+
+    from routesearch import quotient_graph
+
+    g = quotient_graph("24-cell", "paper")
+    assert all(d["weight"] == d["angle"] for _, _, d in g.edges(data=True))
+    # networkx's default weight key is "weight": its MST must be the MST of the angles,
+    # 11 edges of the smallest distance π/3 (the quotient graph's NN graph is connected).
+    mst = nx.minimum_spanning_tree(g)
+    total = sum(d["angle"] for _, _, d in mst.edges(data=True))
+    assert abs(total - 11 * np.pi / 3) < 1e-9

@@ -6,20 +6,20 @@ import networkx as nx
 
 from routesearch.core.angles import symbolic_angle
 from routesearch.core.metrics import angle_matrix, distance_levels, rotation_angle_matrix
-from routesearch.core.quaternions import check_quaternions
+from routesearch.core.orientations import orientation_quaternions
 from routesearch.errors import InvalidInputError
 
 __all__ = ["quotient_graph"]
 
 
-def quotient_graph(q, metric: str = "quotient", *, labels=None) -> nx.Graph:
+def quotient_graph(orientations, metric: str = "quotient", *, labels=None) -> nx.Graph:
     """Complete weighted graph on a set of orientations.
 
     Parameters
     ----------
-    q : array_like, shape (n, 4)
-        One unit quaternion ``(w, x, y, z)`` per orientation (already one per antipodal pair; see
-        :func:`routesearch.antipode_quotient`).
+    orientations : str, OrientationSet or array_like of shape (n, 4)
+        A polytope name, an orientation set, or one unit quaternion ``(w, x, y, z)`` per
+        orientation (already one per antipodal pair; see :func:`routesearch.antipode_quotient`).
     metric : {"quotient", "paper"}
     labels : sequence of hashable, optional
         Node names; default ``1..n``.
@@ -27,7 +27,9 @@ def quotient_graph(q, metric: str = "quotient", *, labels=None) -> nx.Graph:
     Returns
     -------
     networkx.Graph
-        Nodes carry ``quaternion``; every edge carries ``angle`` (radians under ``metric``),
+        Nodes carry ``quaternion``; every edge carries ``angle`` (radians under ``metric``, the
+        S^3 arc), the same value as ``weight`` (networkx's convention, so its algorithms such as
+        ``nx.approximation.traveling_salesman_problem`` use the distances),
         ``level`` (rank among distinct distances, 0 = shortest), ``symbol`` (e.g. ``"π/3"`` or
         ``None``) and ``rotation_angle`` (SO(3) angle, radians). The graph attribute ``levels``
         holds the distinct distances.
@@ -38,8 +40,10 @@ def quotient_graph(q, metric: str = "quotient", *, labels=None) -> nx.Graph:
     >>> g = quotient_graph(orientation_set("24-cell").quaternions)
     >>> g.number_of_nodes(), g.number_of_edges(), g.edges[1, 2]["symbol"]
     (12, 66, 'π/2')
+    >>> quotient_graph("24-cell").edges[1, 2]["weight"] == g.edges[1, 2]["angle"]
+    True
     """
-    q = check_quaternions(q)
+    q = orientation_quaternions(orientations)
     n = len(q)
     labels = list(range(1, n + 1)) if labels is None else list(labels)
     if len(labels) != n or len(set(labels)) != n:
@@ -57,6 +61,7 @@ def quotient_graph(q, metric: str = "quotient", *, labels=None) -> nx.Graph:
                 labels[i],
                 labels[j],
                 angle=float(a[i, j]),
+                weight=float(a[i, j]),
                 level=int(level[i, j]),
                 symbol=symbols[level[i, j]],
                 rotation_angle=float(rot[i, j]),

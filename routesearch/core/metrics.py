@@ -17,7 +17,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from routesearch.core.quaternions import TOL, check_quaternions
+from routesearch.core.orientations import orientation_quaternions
+from routesearch.core.quaternions import TOL
 from routesearch.errors import InvalidInputError
 
 __all__ = [
@@ -47,13 +48,13 @@ def _dots(q: np.ndarray) -> np.ndarray:
     return np.clip(q @ q.T, -1.0, 1.0)
 
 
-def angle_matrix(q, metric: str = "quotient") -> np.ndarray:
-    """Pairwise angular distances in radians.
+def angle_matrix(orientations, metric: str = "quotient") -> np.ndarray:
+    """Pairwise angular distances in radians (S^3 arcs; the rotation angle is twice the arc).
 
     Parameters
     ----------
-    q : array_like, shape (n, 4)
-        Unit quaternions ``(w, x, y, z)``.
+    orientations : str, OrientationSet or array_like of shape (n, 4)
+        A polytope name, an orientation set, or unit quaternions ``(w, x, y, z)``.
     metric : {"quotient", "paper"}
 
     Returns
@@ -70,7 +71,7 @@ def angle_matrix(q, metric: str = "quotient") -> np.ndarray:
     0.333333
     """
     check_metric(metric)
-    d = _dots(check_quaternions(q))
+    d = _dots(orientation_quaternions(orientations))
     if metric == "quotient":
         d = np.abs(d)
     a = np.arccos(d)
@@ -80,7 +81,7 @@ def angle_matrix(q, metric: str = "quotient") -> np.ndarray:
     return a
 
 
-def rotation_angle_matrix(q) -> np.ndarray:
+def rotation_angle_matrix(orientations) -> np.ndarray:
     """SO(3) rotation angle (radians, in [0, π]) of the relative rotation between orientations.
 
     Examples
@@ -89,7 +90,7 @@ def rotation_angle_matrix(q) -> np.ndarray:
     >>> round(float(r[0, 1] / np.pi), 6)
     0.666667
     """
-    return 2.0 * angle_matrix(q, "quotient")
+    return 2.0 * angle_matrix(orientations, "quotient")
 
 
 def distance_levels(angles, *, tol: float = TOL) -> tuple[np.ndarray, np.ndarray]:

@@ -27,6 +27,7 @@ __all__ = [
     "OrientationSet",
     "antipode_quotient",
     "as_orientation_set",
+    "orientation_quaternions",
     "orientation_set",
 ]
 
@@ -150,7 +151,7 @@ def orientation_set(name: str) -> OrientationSet:
     )
 
 
-def as_orientation_set(points) -> OrientationSet:
+def as_orientation_set(orientations) -> OrientationSet:
     """An :class:`OrientationSet` from a set, a polytope name or unit quaternions ``(w, x, y, z)``.
 
     This is the one boundary check the solver, the enumerator and the estimator share: an array
@@ -166,11 +167,11 @@ def as_orientation_set(points) -> OrientationSet:
     >>> len(as_orientation_set([[1, 0, 0, 0], [0, 1, 0, 0]]))
     2
     """
-    if isinstance(points, OrientationSet):
-        return points
-    if isinstance(points, str):
-        return orientation_set(points)
-    q = check_quaternions(points)
+    if isinstance(orientations, OrientationSet):
+        return orientations
+    if isinstance(orientations, str):
+        return orientation_set(orientations)
+    q = check_quaternions(orientations)
     # q and -q are one orientation; a route visits each orientation once.
     d = np.abs(q @ q.T)
     np.fill_diagonal(d, 0.0)
@@ -182,3 +183,22 @@ def as_orientation_set(points) -> OrientationSet:
             "orientation once (see routesearch.antipode_quotient)"
         )
     return OrientationSet("custom set", q, "user-supplied quaternions (w, x, y, z)")
+
+
+def orientation_quaternions(orientations) -> np.ndarray:
+    """The unit quaternions ``(w, x, y, z)`` of any orientation input, shape (n, 4).
+
+    ``orientations`` is a polytope name, an :class:`OrientationSet` or an array of unit
+    quaternions. Unlike :func:`as_orientation_set`, repeated orientations are allowed (the
+    paper's printed vertex list repeats one): this is for measuring, not for routing.
+
+    Examples
+    --------
+    >>> orientation_quaternions("16-cell").shape
+    (4, 4)
+    """
+    if isinstance(orientations, OrientationSet):
+        return orientations.quaternions
+    if isinstance(orientations, str):
+        return orientation_set(orientations).quaternions
+    return check_quaternions(orientations)

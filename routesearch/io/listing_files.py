@@ -182,7 +182,7 @@ def npy_header(shape: tuple[int, int], dtype, width: int | None = None) -> bytes
 
 
 def write_optimal_routes(
-    q,
+    orientations,
     metric: str = "quotient",
     *,
     path,
@@ -203,7 +203,7 @@ def write_optimal_routes(
 
     Parameters
     ----------
-    q, metric, start, end, closed
+    orientations, metric, start, end, closed
         As in :func:`count_optimal_routes`.
     path : str or path-like
         Output file; written to a temporary file beside it and moved into place at the end.
@@ -256,7 +256,7 @@ def write_optimal_routes(
         )
     target = check_output_path(path, force=force)
     t, group, blocks = iter_route_blocks(
-        RouteProblem.build(q, metric, start=start, end=end, closed=closed),
+        RouteProblem.build(orientations, metric, start=start, end=end, closed=closed),
         limit=limit,
         unique=unique,
         max_states=max_states,

@@ -347,7 +347,7 @@ def _symbol(x: float) -> str | None:
 
 
 def count_optimal_routes(
-    q,
+    orientations,
     metric: str = "quotient",
     *,
     start=None,
@@ -359,7 +359,7 @@ def count_optimal_routes(
 
     Parameters
     ----------
-    q : OrientationSet or array_like, shape (n, 4)
+    orientations : str, OrientationSet or array_like of shape (n, 4)
         Unit quaternions ``(w, x, y, z)``, label ``k`` in row ``k - 1``.
     metric : {"quotient", "paper"}
     start, end : int, optional
@@ -382,7 +382,7 @@ def count_optimal_routes(
     (4848, '11π/3', True)
     """
     t0 = time.perf_counter()
-    p = RouteProblem.build(q, metric, start=start, end=end, closed=closed)
+    p = RouteProblem.build(orientations, metric, start=start, end=end, closed=closed)
     t = path_tables(p, max_states)
     first = first_optimal_route(t)
     first_route = [] if first is None else [int(x) + 1 for x in first[0]]

@@ -209,7 +209,7 @@ def iter_route_blocks(
 
 
 def iter_optimal_routes(
-    q,
+    orientations,
     metric: str = "quotient",
     *,
     start=None,
@@ -236,7 +236,7 @@ def iter_optimal_routes(
     [(1, 2, 3, 4), (1, 2, 4, 3)]
     """
     _, _, blocks = iter_route_blocks(
-        RouteProblem.build(q, metric, start=start, end=end, closed=closed),
+        RouteProblem.build(orientations, metric, start=start, end=end, closed=closed),
         limit=limit,
         unique=unique,
         max_states=max_states,
@@ -254,7 +254,7 @@ def _unpack(blocks) -> Iterator[tuple[int, ...]]:
 
 
 def optimal_route_array(
-    q,
+    orientations,
     metric: str = "quotient",
     *,
     start=None,
@@ -277,7 +277,7 @@ def optimal_route_array(
     [[1, 2, 3, 4], [1, 3, 2, 4]]
     """
     t, _, blocks = iter_route_blocks(
-        RouteProblem.build(q, metric, start=start, end=end, closed=closed),
+        RouteProblem.build(orientations, metric, start=start, end=end, closed=closed),
         limit=limit,
         unique=unique,
         max_states=max_states,
@@ -339,7 +339,7 @@ class OrbitResult(Result):
 
 
 def route_orbits(
-    q,
+    orientations,
     metric: str = "quotient",
     *,
     start=None,
@@ -361,7 +361,7 @@ def route_orbits(
     (24, 1, 24)
     """
     t, group, blocks = iter_route_blocks(
-        RouteProblem.build(q, metric, start=start, end=end, closed=closed),
+        RouteProblem.build(orientations, metric, start=start, end=end, closed=closed),
         limit=None,
         unique="symmetry",
         max_states=max_states,
