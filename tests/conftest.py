@@ -1,4 +1,10 @@
 import pytest
+from hypothesis import settings
+
+# No per-example deadline: tests assert properties, never timings (a deadline fails a correct
+# test on a loaded machine). Derandomised so every run checks the same examples.
+settings.register_profile("routesearch", deadline=None, derandomize=True)
+settings.load_profile("routesearch")
 
 from routesearch import POLYTOPES
 

@@ -4,10 +4,10 @@ from __future__ import annotations
 
 import json
 import math
-from functools import cache
 
 import numpy as np
 import pytest
+from helpers import smallest_step_paths
 from scipy.spatial.transform import Rotation
 
 from routesearch import orientation_set
@@ -22,23 +22,6 @@ ROUTE = [1, 12, 11, 3, 8, 10, 2, 7, 9, 6, 5, 4]
 @pytest.fixture(scope="module")
 def claims():
     return {c.id: c for c in audit_claims()}
-
-
-def _ham_paths_from(w: np.ndarray, start: int) -> int:
-    """Hamiltonian paths from ``start`` (0-based) in the smallest-distance graph of ``w``."""
-    n = len(w)
-    off = w[~np.eye(n, dtype=bool)]
-    adj = np.abs(w - off.min()) < 1e-9
-    np.fill_diagonal(adj, False)
-    full = (1 << n) - 1
-
-    @cache
-    def count(mask, v):
-        if mask == full:
-            return 1
-        return sum(count(mask | 1 << u, u) for u in range(n) if not mask >> u & 1 and adj[v, u])
-
-    return count(1 << start, start)
 
 
 def test_every_claim_has_a_verdict(claims):
@@ -66,7 +49,7 @@ def test_twelve_shortest_against_the_printed_table(claims):
     # Table 1 exactly as printed, read symbol by symbol; routes from λ(1) with every step π/3.
     w = np.array([[parse_angle_symbol(c) for c in row] for row in printed_table1()])
     assert np.isclose(w[~np.eye(12, dtype=bool)].min(), math.pi / 3)
-    truth = _ham_paths_from(w, 0)
+    truth = smallest_step_paths(w, start=0)
     c = claims["shortest_count"]
     assert c.computed == truth != 12
     assert c.verdict == "does not hold"
@@ -86,7 +69,7 @@ def test_no_reading_gives_twelve():
         if (r["metric"], r["variant"]) == ("quotient", "start λ(1)")
         and "corrected" in r["vertices"]
     ]
-    assert row["directed"] == _ham_paths_from(w, 0)
+    assert row["directed"] == smallest_step_paths(w, start=0)
 
 
 def test_route_steps_and_optimality(claims):

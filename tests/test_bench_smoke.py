@@ -59,9 +59,9 @@ def test_every_row_names_both_sides_and_their_runs_or_why_not(quick_run):
 
 def test_brute_force_agrees_with_dynamic_programming_on_a_small_instance():
     """The numpy and Python brute forces against an independent Held-Karp count on 7 nodes."""
-    sys.path.insert(0, str(ROOT / "bench"))
     import numpy as np
-    from case_paper_search import brute_force_numpy, brute_force_python
+
+    from bench.case_paper_search import brute_force_numpy, brute_force_python
 
     rng = np.random.default_rng(5)
     a = rng.integers(1, 4, size=(7, 7)).astype(float)

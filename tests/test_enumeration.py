@@ -7,15 +7,19 @@ paths of the smallest-distance graph (the 24-cell, where brute force is out of r
 
 from __future__ import annotations
 
-import itertools
 import json
 import math
 import signal
-from functools import cache
 
 import networkx as nx
 import numpy as np
 import pytest
+from helpers import (
+    distances,
+    optimal_routes_brute_force,
+    random_quaternions,
+    smallest_step_paths,
+)
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
@@ -43,55 +47,6 @@ TOL = 1e-9
 
 
 # ------------------------------------------------------------------------ independent truth
-def _dist(q, metric):
-    d = np.clip(np.asarray(q) @ np.asarray(q).T, -1, 1)
-    return np.arccos(np.abs(d) if metric == "quotient" else d)
-
-
-def brute_force(q, metric, start=None, end=None, closed=False):
-    """All optimal routes (1-based tuples) and the optimum, by trying every permutation."""
-    w = _dist(q, metric)
-    n = len(w)
-    perms = np.array(list(itertools.permutations(range(n))), dtype=np.int64)
-    if closed:
-        s = 0 if start is None else start - 1
-        perms = perms[perms[:, 0] == s]
-    if start is not None:
-        perms = perms[perms[:, 0] == start - 1]
-    if end is not None:
-        perms = perms[perms[:, -1] == end - 1]
-    length = w[perms[:, :-1], perms[:, 1:]].sum(axis=1)
-    if closed:
-        length = length + w[perms[:, -1], perms[:, 0]]
-    best = length.min()
-    opt = perms[length <= best + TOL] + 1
-    return {tuple(r) for r in opt.tolist()}, float(best)
-
-
-def ham_paths_smallest(q, metric, start=None, closed=False):
-    """Directed Hamiltonian paths (or cycles from ``start``) of the smallest-distance graph."""
-    w = _dist(q, metric)
-    n = len(w)
-    off = w[~np.eye(n, dtype=bool)]
-    adj = np.abs(w - off.min()) < 1e-9
-    np.fill_diagonal(adj, False)
-    full = (1 << n) - 1
-    s0 = 0 if (closed and start is None) else (None if start is None else start - 1)
-
-    @cache
-    def count(mask, v):
-        if mask == full:
-            return 1 if not closed or adj[v, s0] else 0
-        return sum(count(mask | 1 << u, u) for u in range(n) if not mask >> u & 1 and adj[v, u])
-
-    starts = range(n) if s0 is None else [s0]
-    return sum(count(1 << s, s) for s in starts)
-
-
-def random_quaternions(n, seed):
-    rng = np.random.default_rng(seed)
-    q = rng.normal(size=(n, 4))
-    return q / np.linalg.norm(q, axis=1, keepdims=True)
 
 
 VARIANTS = [
@@ -110,7 +65,7 @@ VARIANTS = [
 @pytest.mark.parametrize("kw", VARIANTS)
 def test_count_and_listing_match_brute_force_polytopes(name, metric, kw):
     s = orientation_set(name)
-    truth, best = brute_force(s.quaternions, metric, **kw)
+    truth, best = optimal_routes_brute_force(s.quaternions, metric, **kw)
     r = count_optimal_routes(s, metric, **kw)
     assert r.exact and r.count == len(truth)
     assert r.optimal_length == pytest.approx(best, abs=1e-9)
@@ -131,7 +86,7 @@ def test_random_sets_match_brute_force(n, seed, metric, kw):
     q = random_quaternions(n, seed)
     if max(kw.get("start") or 0, kw.get("end") or 0) > n:
         return
-    truth, best = brute_force(q, metric, **kw)
+    truth, best = optimal_routes_brute_force(q, metric, **kw)
     r = count_optimal_routes(q, metric, **kw)
     assert r.count == len(truth)
     assert r.optimal_length == pytest.approx(best, abs=1e-9)
@@ -142,8 +97,8 @@ def test_ties_between_different_step_mixes_are_counted():
     # λ1, λ2, λ6, λ12 under the paper metric: optimal routes of length 4π/3 use either
     # π/3 + π/3 + 2π/3 or π/3 + π/2 + π/2, so counting by one level composition would miss some.
     q = orientation_set("24-cell").quaternions[[0, 1, 5, 11]]
-    truth, best = brute_force(q, "paper")
-    w = _dist(q, "paper")
+    truth, best = optimal_routes_brute_force(q, "paper")
+    w = distances(q, "paper")
     mixes = {
         tuple(sorted(np.round(6 * w[np.array(r[:-1]) - 1, np.array(r[1:]) - 1] / np.pi)))
         for r in truth
@@ -160,7 +115,9 @@ def test_24cell_counts_match_independent_recursion(metric, kw):
     s = orientation_set("24-cell")
     r = count_optimal_routes(s, metric, **kw)
     assert r.all_smallest  # so the optimal routes are the smallest-graph Hamiltonian paths
-    assert r.count == ham_paths_smallest(s.quaternions, metric, **kw)
+    start = None if kw.get("start") is None else kw["start"] - 1
+    w = distances(s.quaternions, metric)
+    assert r.count == smallest_step_paths(w, start=start, closed=kw.get("closed", False))
     assert r.optimal_length == pytest.approx(r.steps * math.pi / 3)
 
 
@@ -179,7 +136,7 @@ def test_paper_route_is_listed_under_the_paper_metric():
     route = (1, 12, 11, 3, 8, 10, 2, 7, 9, 6, 5, 4)
     listed = optimal_route_array(s, "paper", start=1)
     assert route in {tuple(r) for r in listed.tolist()}
-    w = _dist(s.quaternions, "paper")
+    w = distances(s.quaternions, "paper")
     steps = w[listed[:, :-1] - 1, listed[:, 1:] - 1]
     assert np.allclose(steps, math.pi / 3)  # every listed route: all steps π/3
 
@@ -213,7 +170,7 @@ def test_reversal_reduction(kw):
 
 
 def _weighted_graph(q, metric):
-    w = _dist(q, metric)
+    w = distances(q, metric)
     n = len(w)
     vals = np.unique(np.round(w[~np.eye(n, dtype=bool)], 9))
     g = nx.Graph()
@@ -402,9 +359,9 @@ def test_cli_count_only_json(capsys, name, metric):
     assert d["exact"] is True
     q = orientation_set(name).quaternions
     if len(q) <= 8:
-        assert d["count"] == len(brute_force(q, metric)[0])
+        assert d["count"] == len(optimal_routes_brute_force(q, metric)[0])
     else:
-        assert d["count"] == ham_paths_smallest(q, metric)
+        assert d["count"] == smallest_step_paths(distances(q, metric))
 
 
 def test_cli_lists_to_file_and_stdout(tmp_path, capsys):
@@ -412,7 +369,9 @@ def test_cli_lists_to_file_and_stdout(tmp_path, capsys):
     assert (
         main(["enumerate", "-p", "tesseract", "-m", "paper", "--start", "1", "-o", str(out)]) == 0
     )
-    truth, _ = brute_force(orientation_set("tesseract").quaternions, "paper", start=1)
+    truth, _ = optimal_routes_brute_force(
+        orientation_set("tesseract").quaternions, "paper", start=1
+    )
     rows = out.read_text().splitlines()[1:]
     assert {tuple(int(x) for x in r.split(",")) for r in rows} == truth
     capsys.readouterr()

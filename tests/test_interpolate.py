@@ -15,6 +15,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from helpers import random_unit
 from hypothesis import HealthCheck, assume, given, settings
 from hypothesis import strategies as st
 from scipy.spatial.transform import Rotation, Slerp
@@ -43,11 +44,6 @@ SETTINGS = settings(max_examples=40, deadline=None, suppress_health_check=[Healt
 def paper_motion(duration: float = 11.0, shortest: bool = False) -> RouteMotion:
     q = paper_vertices()[[k - 1 for k in PAPER_ROUTE]]
     return RouteMotion(q, shortest=shortest, duration=duration)
-
-
-def random_unit(rng, n):
-    q = rng.standard_normal((n, 4))
-    return q / np.linalg.norm(q, axis=1)[:, None]
 
 
 @st.composite

@@ -5,6 +5,7 @@ import json
 
 import numpy as np
 import pytest
+from helpers import held_karp, random_quaternions, shortest_length_brute_force
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
@@ -34,46 +35,6 @@ VARIANTS = [
 
 
 # ------------------------------------------------------------------ independent references
-def held_karp(a, *, start=None, end=None, closed=False) -> float:
-    """Shortest Hamiltonian path/tour length by dynamic programming over subsets (0-based)."""
-    n = len(a)
-    if closed:
-        start, end = 0, None  # a tour may be rotated to begin anywhere
-    full = (1 << n) - 1
-    dp = np.full((1 << n, n), np.inf)
-    for i in range(n):
-        if start is None or i == start:
-            dp[1 << i, i] = 0.0
-    bits = 1 << np.arange(n)
-    for mask in range(1, 1 << n):
-        row = dp[mask]
-        if not np.isfinite(row).any():
-            continue
-        # extend the best path ending at i by the step i -> j, for every j not yet visited
-        cand = (row[:, None] + a).min(axis=0)
-        for j in np.flatnonzero((mask & bits) == 0):
-            m2 = mask | (1 << int(j))
-            if cand[j] < dp[m2, j]:
-                dp[m2, j] = cand[j]
-    last = dp[full]
-    if closed:
-        return float((last + a[:, 0]).min())
-    if end is not None:
-        return float(last[end])
-    return float(last.min())
-
-
-def brute_force(a, *, start=None, end=None, closed=False) -> float:
-    n = len(a)
-    best = np.inf
-    for p in itertools.permutations(range(n)):
-        if (start is not None and p[0] != start) or (end is not None and p[-1] != end):
-            continue
-        p = np.array(p)
-        nxt = np.roll(p, -1) if closed else p[1:]
-        cur = p if closed else p[:-1]
-        best = min(best, float(a[cur, nxt].sum()))
-    return best
 
 
 def reference_kwargs(kw):
@@ -103,12 +64,6 @@ def check_route(r, q, metric, kw):
     assert r.gap >= 0
 
 
-def random_quaternions(n, seed):
-    rng = np.random.default_rng(seed)
-    q = rng.normal(size=(n, 4))
-    return q / np.linalg.norm(q, axis=1)[:, None]
-
-
 # ---------------------------------------------------------------- optimality vs Held-Karp
 @pytest.mark.parametrize("metric", ["quotient", "paper"])
 @pytest.mark.parametrize("name", SMALL)
@@ -126,7 +81,9 @@ def test_held_karp_agrees_with_brute_force():
     a = angle_matrix(random_quaternions(6, 3), "paper")
     for kw in VARIANTS:
         ref = reference_kwargs(kw)
-        assert held_karp(a, **ref) == pytest.approx(brute_force(a, **ref), abs=1e-12)
+        assert held_karp(a, **ref) == pytest.approx(
+            shortest_length_brute_force(a, **ref), abs=1e-12
+        )
 
 
 @settings(max_examples=40, deadline=None, suppress_health_check=[HealthCheck.too_slow])
@@ -142,7 +99,7 @@ def test_random_sets_match_brute_force(n, seed, metric, variant):
     r = shortest_route(q, metric, time_limit=20, **kw)
     assert r.status == "OPTIMAL", r.proof
     check_route(r, q, metric, kw)
-    ref = brute_force(angle_matrix(q, metric), **reference_kwargs(kw))
+    ref = shortest_length_brute_force(angle_matrix(q, metric), **reference_kwargs(kw))
     assert r.length == pytest.approx(ref, abs=1e-9)
 
 
@@ -158,7 +115,7 @@ def test_coarse_integer_costs_still_exact(monkeypatch, scale):
         metric = ("quotient", "paper")[seed % 2]
         kw = VARIANTS[seed % len(VARIANTS)]
         r = shortest_route(q, metric, time_limit=20, **kw)
-        ref = brute_force(angle_matrix(q, metric), **reference_kwargs(kw))
+        ref = shortest_length_brute_force(angle_matrix(q, metric), **reference_kwargs(kw))
         assert r.status == "OPTIMAL", r.proof
         assert r.length == pytest.approx(ref, abs=1e-9)
         proofs.append(r.proof)
@@ -173,7 +130,7 @@ def test_widening_after_infeasible_level_is_exact():
         r = shortest_route(q, "paper", closed=True, start=2)
         if any("INFEASIBLE" in line for line in r.log):
             found = True
-            ref = brute_force(angle_matrix(q, "paper"), closed=True)
+            ref = shortest_length_brute_force(angle_matrix(q, "paper"), closed=True)
             assert r.status == "OPTIMAL" and r.length == pytest.approx(ref, abs=1e-9)
             assert r.levels_used > 1
             break
@@ -364,7 +321,9 @@ def test_fine_rescale_fallback_is_exact(monkeypatch):
         q = random_quaternions(6, 200 + seed)
         r = shortest_route(q, "paper", time_limit=20)
         assert r.status == "OPTIMAL", r.proof
-        assert r.length == pytest.approx(brute_force(angle_matrix(q, "paper")), abs=1e-9)
+        assert r.length == pytest.approx(
+            shortest_length_brute_force(angle_matrix(q, "paper")), abs=1e-9
+        )
         assert r.length - r.lower_bound <= solve_mod.LENGTH_TOL
         seen |= "re-solved" in r.proof
     assert seen
@@ -426,7 +385,7 @@ def test_cli_solve_own_quaternions(tmp_path, capsys):
     d = json.loads(capsys.readouterr().out)
     assert d["polytope"] is None and d["status"] == "OPTIMAL" and d["closed"]
     a = angle_matrix(q, "quotient")
-    assert d["length"] == pytest.approx(brute_force(a, closed=True), abs=1e-9)
+    assert d["length"] == pytest.approx(shortest_length_brute_force(a, closed=True), abs=1e-9)
 
 
 def test_max_step_infeasible_on_polytope_and_cli(capsys):
@@ -495,7 +454,7 @@ def test_certificate_needs_the_true_minimum():
     q = perturbed("24-cell", [0, 1, 2, 4], 4e-10, 3)
     a = angle_matrix(q, "quotient")
     r = shortest_route(q)
-    assert_sound(r, brute_force(a), {})
+    assert_sound(r, shortest_length_brute_force(a), {})
     assert r.optimal
     off = ~np.eye(4, dtype=bool)
     if r.proof.startswith("certificate"):
@@ -517,7 +476,7 @@ def test_strictly_shorter_route_is_kept_and_proved():
     "(time limit)" after 7 ms. Brute force over all routes gives the shortest."""
     a = angle_matrix(Q4, "quotient")
     r = shortest_route(Q4, start=1, end=2, time_limit=10)
-    ref = brute_force(a, start=0, end=1)
+    ref = shortest_length_brute_force(a, start=0, end=1)
     assert r.status == "OPTIMAL", r.proof
     assert r.length == pytest.approx(ref, abs=1e-13)
     assert r.labels == [1, 4, 3, 2]
@@ -552,7 +511,7 @@ def test_closed_max_step_without_tour_is_infeasible(tmp_path, capsys):
 def brute_force_capped(a, max_step, *, start=None, end=None, closed=False) -> float:
     """Shortest route using only steps <= max_step (inf if none), by brute force."""
     capped = np.where(a <= max_step + 1e-9, a, np.inf)
-    return brute_force(capped, start=start, end=end, closed=closed)
+    return shortest_length_brute_force(capped, start=start, end=end, closed=closed)
 
 
 @settings(max_examples=40, deadline=None, suppress_health_check=[HealthCheck.too_slow])
@@ -603,7 +562,9 @@ def test_perturbed_polytope_subsets_match_brute_force(name, n, seed, log_eps, me
     kw = {k: v for k, v in variant.items() if not isinstance(v, int) or v <= n}
     r = shortest_route(q, metric, time_limit=10, **kw)
     check_route(r, q, metric, kw)
-    assert_sound(r, brute_force(angle_matrix(q, metric), **reference_kwargs(kw)), kw)
+    assert_sound(
+        r, shortest_length_brute_force(angle_matrix(q, metric), **reference_kwargs(kw)), kw
+    )
     assert r.optimal, r.proof  # n <= 7: the exact machinery always finishes
 
 

@@ -1,0 +1,119 @@
+"""Independent references shared by the tests: brute force, Held-Karp, path counters, random sets.
+
+None of these use routesearch's own search code: they are the ground truth the library is checked
+against. Distances are computed here from the quaternions (``arccos |q_i . q_j|`` for the quotient
+metric, ``arccos (q_i . q_j)`` for the paper metric).
+"""
+
+from __future__ import annotations
+
+import itertools
+from functools import cache
+
+import numpy as np
+
+#: Two route lengths closer than this are equal (the library's LENGTH_TOL, restated).
+TOL = 1e-9
+
+
+def random_quaternions(n: int, seed: int) -> np.ndarray:
+    """``n`` Haar-random unit quaternions ``(w, x, y, z)`` (normalised Gaussians), seeded."""
+    return random_unit(np.random.default_rng(seed), n)
+
+
+def random_unit(rng: np.random.Generator, n: int) -> np.ndarray:
+    """``n`` Haar-random unit quaternions from the generator ``rng``."""
+    q = rng.standard_normal((n, 4))
+    return q / np.linalg.norm(q, axis=1)[:, None]
+
+
+def distances(q, metric: str) -> np.ndarray:
+    """Pairwise arcs under ``metric``, from the quaternions alone."""
+    d = np.clip(np.asarray(q) @ np.asarray(q).T, -1, 1)
+    return np.arccos(np.abs(d) if metric == "quotient" else d)
+
+
+def optimal_routes_brute_force(q, metric, start=None, end=None, closed=False):
+    """All optimal routes (1-based tuples) and the optimum, by trying every permutation.
+
+    ``start``/``end`` are 1-based; a closed tour is listed from ``start`` (default label 1).
+    """
+    w = distances(q, metric)
+    n = len(w)
+    perms = np.array(list(itertools.permutations(range(n))), dtype=np.int64)
+    if closed:
+        s = 0 if start is None else start - 1
+        perms = perms[perms[:, 0] == s]
+    if start is not None:
+        perms = perms[perms[:, 0] == start - 1]
+    if end is not None:
+        perms = perms[perms[:, -1] == end - 1]
+    length = w[perms[:, :-1], perms[:, 1:]].sum(axis=1)
+    if closed:
+        length = length + w[perms[:, -1], perms[:, 0]]
+    best = length.min()
+    opt = perms[length <= best + TOL] + 1
+    return {tuple(r) for r in opt.tolist()}, float(best)
+
+
+def shortest_length_brute_force(a, *, start=None, end=None, closed=False) -> float:
+    """Shortest Hamiltonian path/tour length over every permutation (0-based ends)."""
+    n = len(a)
+    best = np.inf
+    for p in itertools.permutations(range(n)):
+        if (start is not None and p[0] != start) or (end is not None and p[-1] != end):
+            continue
+        p = np.array(p)
+        nxt = np.roll(p, -1) if closed else p[1:]
+        cur = p if closed else p[:-1]
+        best = min(best, float(a[cur, nxt].sum()))
+    return best
+
+
+def held_karp(a, *, start=None, end=None, closed=False) -> float:
+    """Shortest Hamiltonian path/tour length by dynamic programming over subsets (0-based)."""
+    n = len(a)
+    if closed:
+        start, end = 0, None  # a tour may be rotated to begin anywhere
+    full = (1 << n) - 1
+    dp = np.full((1 << n, n), np.inf)
+    for i in range(n):
+        if start is None or i == start:
+            dp[1 << i, i] = 0.0
+    bits = 1 << np.arange(n)
+    for mask in range(1, 1 << n):
+        row = dp[mask]
+        if not np.isfinite(row).any():
+            continue
+        # extend the best path ending at i by the step i -> j, for every j not yet visited
+        cand = (row[:, None] + a).min(axis=0)
+        for j in np.flatnonzero((mask & bits) == 0):
+            m2 = mask | (1 << int(j))
+            if cand[j] < dp[m2, j]:
+                dp[m2, j] = cand[j]
+    last = dp[full]
+    if closed:
+        return float((last + a[:, 0]).min())
+    if end is not None:
+        return float(last[end])
+    return float(last.min())
+
+
+def smallest_step_paths(w: np.ndarray, start=None, closed=False) -> int:
+    """Directed Hamiltonian paths (or cycles from ``start``) of the smallest-distance graph of
+    the distance matrix ``w``; ``start`` 0-based, a closed tour counted from 0 by default."""
+    n = len(w)
+    off = w[~np.eye(n, dtype=bool)]
+    adj = np.abs(w - off.min()) < 1e-9
+    np.fill_diagonal(adj, False)
+    full = (1 << n) - 1
+    s0 = 0 if (closed and start is None) else start
+
+    @cache
+    def count(mask, v):
+        if mask == full:
+            return 1 if not closed or adj[v, s0] else 0
+        return sum(count(mask | 1 << u, u) for u in range(n) if not mask >> u & 1 and adj[v, u])
+
+    starts = range(n) if s0 is None else [s0]
+    return sum(count(1 << s, s) for s in starts)
