@@ -61,7 +61,7 @@ def run(args: argparse.Namespace) -> int:
     elif args.format == "csv":
         print("," + ",".join(f"λ({j})" for j in range(1, 13)))
         for i, row in enumerate(symbols, 1):
-            print(f"λ({i})," + ",".join(row))
+            print(f"λ({i})," + ",".join(c or "" for c in row))
     else:
         print(table1_markdown(symbols))
     return 0

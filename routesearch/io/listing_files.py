@@ -53,7 +53,8 @@ def token_table(n: int, fmt: str) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
             b = form.format(k).encode()
             table[k, : len(b)] = np.frombuffer(b, dtype=np.uint8)
         out.append(table.view(np.uint32 if width == 4 else np.uint64).ravel())
-    return tuple(out)
+    first, middle, last = out
+    return first, middle, last
 
 
 def text_block(labels: np.ndarray, tables, fmt: str, sizes=None) -> bytes:

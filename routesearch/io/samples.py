@@ -40,7 +40,7 @@ def write_samples(
         raise InvalidInputError(
             f"output {str(p)!r}: unknown format {p.suffix!r}; use .csv, .npz or .json"
         )
-    meta = {}
+    meta: dict = {}
     if motion is not None:
         meta = {
             "node_times": motion.times,

@@ -325,7 +325,7 @@ def describe_ends(start: int | None, end: int | None, closed: bool) -> str:
 def _convention(p: RouteProblem) -> str:
     if p.closed:
         return (
-            f"closed tours listed from label {p.first + 1}, one per direction (rotations "
+            f"closed tours listed from label {(p.first or 0) + 1}, one per direction (rotations "
             "identified): count = directed Hamiltonian cycles; count_undirected = cycles up to "
             "rotation and reflection = count / 2"
         )

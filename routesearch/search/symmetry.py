@@ -228,7 +228,7 @@ class RouteGroup:
         reps = np.asarray(reps, dtype=np.int64)
         if not p.closed and len(self.H) * p.n <= 4096:
             # Small group: count the stabiliser of every route at once.
-            stab = np.zeros(len(reps), dtype=np.int64)
+            stabs = np.zeros(len(reps), dtype=np.int64)
             images = [reps]
             if self.reversal:
                 images.append(reps[:, ::-1])
@@ -236,8 +236,8 @@ class RouteGroup:
                 images.append(self.swap[reps[:, ::-1]])
             for h in self.H:
                 for img in images:
-                    stab += np.all(h[img] == reps, axis=1)
-            return self.order // stab
+                    stabs += np.all(h[img] == reps, axis=1)
+            return self.order // stabs
         for k, r in enumerate(reps):
             if p.closed:
                 stab = 0
