@@ -33,22 +33,14 @@ STEP_DURATION = 1.0
 # --- enumeration ----------------------------------------------------------------------------
 def _sec_enumeration(ctx: _Ctx) -> str:
     parts = ["## 6. How many optimal routes?\n"]
-    en = _optional("enumeration", "count_optimal_routes")
-    est = _optional("estimate", "estimate_route_count")
-    if en is None:
-        parts.append(_not_yet("enumeration", "The exact counts of optimal routes"))
-        ctx.missing.append("enumeration")
-    else:
-        parts.append(_exact_counts(ctx, en))
-        if hasattr(en, "route_orbits"):
-            parts.append(_orbits(ctx, en))
-        if hasattr(en, "write_optimal_routes"):
-            parts.append(_listing(ctx, en))
-    if est is None:
-        parts.append(_not_yet("estimate", "The estimated counts (600-cell, 120-cell)"))
-        ctx.missing.append("estimate")
-    else:
-        parts.append(_estimates(ctx, est))
+    from routesearch.io import listing_files
+    from routesearch.search import counting, listing
+    from routesearch.search import estimate as est
+
+    parts.append(_exact_counts(ctx, counting))
+    parts.append(_orbits(ctx, listing))
+    parts.append(_listing(ctx, listing_files))
+    parts.append(_estimates(ctx, est))
     return "\n".join(parts)
 
 
@@ -134,8 +126,8 @@ def _orbits(ctx: _Ctx, en) -> str:
     ctx.data["orbits_24cell"] = []
     for metric, kw in cases:
         o = en.route_orbits(s, metric, **kw)
-        o = {k: v for k, v in o.items() if k != "representatives"}
-        ctx.data["orbits_24cell"].append({"metric": metric, **kw, **o})
+        fields = {k: v for k, v in o.to_dict().items() if k != "representatives"}
+        ctx.data["orbits_24cell"].append({"metric": metric, **kw, **fields})
         rows.append(
             [
                 metric,
@@ -294,9 +286,8 @@ def _estimates(ctx: _Ctx, est) -> str:
 
 `routesearch.search.estimate.estimate_route_count`: sequential importance sampling (Knuth's
 estimator with dead-end pruning and a degree proposal), seed {ESTIMATE_SEED}. It estimates the
-number of
-directed routes whose every step has the smallest distance (the optimal routes whenever one
-exists). First checked against the exact counts above:
+number of directed routes whose every step has the smallest distance (the optimal routes
+whenever one exists). First checked against the exact counts above:
 
 {_table(header, check_rows)}
 
