@@ -17,8 +17,8 @@ same grid; the row notes both motion times.
 from __future__ import annotations
 
 import numpy as np
-from _harness import measure, row, side, skipped_side
 
+from bench.harness import measure, row, side, skipped_side
 from routesearch.core.quaternions import angular_velocity_from_quaternion
 from routesearch.motion.nonstop import NonstopMotion
 from routesearch.motion.path import QuaternionSpline

@@ -19,6 +19,7 @@ import numpy as np
 
 from routesearch.errors import EnumerationInterrupted, InvalidInputError, TooLargeError
 from routesearch.io.outputs import atomic_output, check_output_path
+from routesearch.results import Result
 from routesearch.search.counting import MAX_DP_STATES, bytes_per_route, undirected_count
 from routesearch.search.listing import CHUNK, iter_route_blocks
 from routesearch.search.problem import RouteProblem
@@ -52,7 +53,8 @@ def token_table(n: int, fmt: str) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
             b = form.format(k).encode()
             table[k, : len(b)] = np.frombuffer(b, dtype=np.uint8)
         out.append(table.view(np.uint32 if width == 4 else np.uint64).ravel())
-    return tuple(out)
+    first, middle, last = out
+    return first, middle, last
 
 
 def text_block(labels: np.ndarray, tables, fmt: str, sizes=None) -> bytes:
@@ -83,7 +85,7 @@ def text_block(labels: np.ndarray, tables, fmt: str, sizes=None) -> bytes:
 
 
 @dataclass
-class WriteResult:
+class WriteResult(Result):
     """What :func:`write_optimal_routes` wrote.
 
     Attributes
@@ -119,7 +121,23 @@ class WriteResult:
     group_order: int | None = None
 
     def to_dict(self) -> dict:
+        """JSON-ready dictionary of the fields."""
         return asdict(self)
+
+    def summary(self) -> str:
+        """One line, as ``routesearch enumerate -o FILE`` prints it."""
+        extra = ""
+        if self.unique == "symmetry":
+            extra = (
+                f"; {self.written:,} classes under {self.group_order} symmetries, orbit sizes "
+                f"{self.orbit_sizes} (sum {self.orbit_size_sum:,})"
+            )
+        elif self.unique == "reversal":
+            extra = " (a route and its reverse once)"
+        return (
+            f"wrote {self.written:,} routes to {self.path} ({self.fmt}, {self.bytes:,} bytes, "
+            f"{self.seconds:.3g} s) of {self.total_directed:,} directed optimal routes{extra}"
+        )
 
 
 @contextlib.contextmanager
@@ -165,7 +183,7 @@ def npy_header(shape: tuple[int, int], dtype, width: int | None = None) -> bytes
 
 
 def write_optimal_routes(
-    q,
+    orientations,
     metric: str = "quotient",
     *,
     path,
@@ -186,7 +204,7 @@ def write_optimal_routes(
 
     Parameters
     ----------
-    q, metric, start, end, closed
+    orientations, metric, start, end, closed
         As in :func:`count_optimal_routes`.
     path : str or path-like
         Output file; written to a temporary file beside it and moved into place at the end.
@@ -239,7 +257,7 @@ def write_optimal_routes(
         )
     target = check_output_path(path, force=force)
     t, group, blocks = iter_route_blocks(
-        RouteProblem.build(q, metric, start=start, end=end, closed=closed),
+        RouteProblem.build(orientations, metric, start=start, end=end, closed=closed),
         limit=limit,
         unique=unique,
         max_states=max_states,
@@ -256,7 +274,7 @@ def write_optimal_routes(
         raise TooLargeError(
             f"{expected} routes need about {size / 1e9:.3g} GB in {fmt}, more than "
             f"{'the free disk space' if max_bytes is None else 'max_bytes'} ({cap / 1e9:.3g} GB); "
-            "use --limit, --unique, or --count-only"
+            "pass limit=, unique=, or count them with count_optimal_routes()"
         )
     table = token_table(p.n, fmt) if fmt != "npy" else None
     dtype = np.uint8 if p.n < 256 else np.uint16
