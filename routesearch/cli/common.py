@@ -141,6 +141,7 @@ def limit_arg(name: str):
         from routesearch.errors import InvalidInputError
         from routesearch.motion.limits import check_limit
 
+        value: float | str
         try:
             value = float(text)
         except ValueError:

@@ -81,7 +81,7 @@ def write_samples(samples: MotionSamples, path, *, motion=None, force: bool = Fa
                 fh.write((row * len(block)) % tuple(block.ravel().tolist()))
     elif fmt == ".npz":
         with atomic_output(p, "wb", force=force) as fh:
-            np.savez(fh, **arrays, columns=np.array(COLUMNS), **meta)
+            np.savez(fh, columns=np.array(COLUMNS), **arrays, **meta)  # type: ignore[arg-type]
     else:
         obj = {
             "schema": SAMPLES_SCHEMA,

@@ -230,7 +230,8 @@ class NonstopMotion:
         a = check_limit(alpha_max, "alpha_max") if limited else 1.0
         self.nodes = motion_quaternions(quaternions, shortest=shortest, closed=closed)
         self.shortest, self.closed = bool(shortest), bool(closed)
-        self.omega_max, self.alpha_max = (w, a) if limited else (None, None)
+        self.omega_max: float | None = w if limited else None
+        self.alpha_max: float | None = a if limited else None
         self._spline = QuaternionSpline(self.nodes, closed=closed)
         s, ds, seg, x = _timed(self._spline, int(resolution), w, a)
         self.minimum_duration = float(interval_times(x, ds).sum()) if limited else None

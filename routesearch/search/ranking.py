@@ -317,7 +317,7 @@ def rank_routes(
     for block in _blocks(routes):
         if block.size and (block.min() < base or block.max() >= n + base):
             raise InvalidInputError(f"route labels must lie in {base}..{n - 1 + base}")
-        if turning:
+        if table is not None:
             v = route_turning(block, table, closed=closed, base=base)
         else:
             qr = q[block.astype(np.intp) - base]
