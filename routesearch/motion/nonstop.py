@@ -54,16 +54,18 @@ def _velocity(q, dq, ddq):
     )
 
 
-def _grid_terms(spline: QuaternionSpline, m: int):
-    """J, J' at the grid points (batch, n·m + 1, 3) and at CHECK_FRACTIONS inside each grid
-    interval (batch, n·m, F, 3), evaluated step by step as matrix products."""
+def _grid_terms(spline: QuaternionSpline, m: int, *, inner: bool = True):
+    """J, J' at the grid points (batch, n·m + 1, 3) and (``inner``) at CHECK_FRACTIONS inside
+    each grid interval (batch, n·m, F, 3), evaluated step by step as matrix products."""
     nb, n = spline.knots.shape[0], spline.knots.shape[1] - 1
     j, dj = _velocity(*spline.evaluate_fractions(np.arange(m + 1) / m))  # (batch, n, m + 1, 3)
     grid = [
         np.concatenate([a[:, :, :m].reshape(nb, n * m, 3), a[:, -1:, m]], axis=1) for a in (j, dj)
     ]
-    inner = (np.arange(m)[:, None] + CHECK_FRACTIONS) / m  # (m, F)
-    ji, dji = _velocity(*spline.evaluate_fractions(inner.ravel()))
+    if not inner:
+        return grid[0], grid[1], None, None
+    points = (np.arange(m)[:, None] + CHECK_FRACTIONS) / m  # (m, F)
+    ji, dji = _velocity(*spline.evaluate_fractions(points.ravel()))
     shape = (nb, n * m, len(CHECK_FRACTIONS), 3)
     return grid[0], grid[1], ji.reshape(shape), dji.reshape(shape)
 
@@ -159,7 +161,7 @@ def nonstop_peak_acceleration(
     """
     v = check_limit(speed, "speed")
     spline = QuaternionSpline(_batch_nodes(quaternions, shortest, closed), closed=closed)
-    j, dj, _, _ = _grid_terms(spline, resolution)
+    j, dj, _, _ = _grid_terms(spline, resolution, inner=False)
     jn = np.linalg.norm(j, axis=-1)
     kappa = np.linalg.norm(np.cross(j, dj), axis=-1) / jn**3
     return v * v * kappa.max(axis=1)

@@ -1,0 +1,233 @@
+"""Report section: the best of the equal-length optima, and non-stop against rest-to-rest motion.
+
+:func:`motion_ranking_section` takes the report's build context (``fast``, ``writer`` with
+``figure`` and ``csv``, ``data``) and returns its Markdown. It ranks the paper's 4,848 routes
+from λ(1) (paper metric, paper numbering) under each criterion of
+:mod:`routesearch.search.ranking` and the 24-cell quotient optima by turning, says how many are
+best and where the paper's route stands, draws the distributions, and compares the rest-to-rest
+quintic law with the non-stop motion on the paper's route and the 600-cell route at the same
+limits (time, peak |ω| and |α|, profiles).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from routesearch.core.orientations import orientation_set
+from routesearch.motion.criteria import motion_criterion
+from routesearch.motion.limits import quintic_step_times
+from routesearch.motion.nonstop import NonstopMotion
+from routesearch.motion.rest import RouteMotion
+from routesearch.motion.signs import motion_quaternions
+from routesearch.search.listing import iter_route_blocks, optimal_route_array
+from routesearch.search.problem import RouteProblem
+from routesearch.search.ranking import rank_routes
+from routesearch.search.solve import shortest_route
+from routesearch.study.paper import paper_claims, paper_vertices
+
+__all__ = ["ALPHA_MAX", "OMEGA_MAX", "motion_ranking_section"]
+
+OMEGA_MAX, ALPHA_MAX = 1.0, 10.0  # rad/s, rad/s^2: the issue's limits
+SAMPLES = 20_001
+
+
+def _standing(res, values_of_paper: float) -> dict:
+    tol = res.tolerance if res.tolerance_kind == "absolute" else res.tolerance * res.best_value
+    better = int(
+        sum(
+            c
+            for v, c in zip(res.levels, res.level_counts, strict=True)
+            if v < values_of_paper - tol
+        )
+    )
+    tied = int(
+        sum(
+            c
+            for v, c in zip(res.levels, res.level_counts, strict=True)
+            if abs(v - values_of_paper) <= tol
+        )
+    )
+    return {"value": values_of_paper, "better": better, "tied": tied, "rank": better + 1}
+
+
+def _paper_ranking(ctx) -> tuple[list[dict], list]:
+    q = paper_vertices()
+    route = [int(x) for x in paper_claims()["route"]["labels"]]
+    routes = optimal_route_array(q, "paper", start=1)
+    crits: list[tuple[str, object]] = [("turning", "turning")]
+    crits.append(("peak-acceleration", motion_criterion("peak-acceleration", speed=OMEGA_MAX)))
+    if not ctx.fast:
+        crits.append(("time", motion_criterion("time", omega_max=OMEGA_MAX, alpha_max=ALPHA_MAX)))
+    rows, results = [], []
+    for name, crit in crits:
+        res = rank_routes(routes, q, criterion=crit, shortest=False, top=1)
+        own = rank_routes([route], q, criterion=crit, shortest=False).best_value
+        st = _standing(res, own)
+        rows.append(
+            {
+                "criterion": name,
+                "unit": res.unit,
+                "count": res.count,
+                "best": res.best_value,
+                "best_count": res.best_count,
+                "best_route": [int(x) for x in res.top_routes[0]],
+                "levels": len(res.levels),
+                "paper": st,
+                "tolerance": f"{res.tolerance:g} {res.tolerance_kind}",
+            }
+        )
+        results.append(res)
+    return rows, results
+
+
+def _quotient_turning():
+    problem = RouteProblem.build(orientation_set("24-cell"), "quotient")
+    _, _, blocks = iter_route_blocks(problem)
+    return rank_routes((b + 1 for _, b, _ in blocks), problem.quaternions, shortest=True, top=3)
+
+
+def _compare(name: str, q: np.ndarray, shortest: bool) -> tuple[dict, dict]:
+    nodes = motion_quaternions(q, shortest=shortest)
+    theta = 2 * np.arccos(np.clip(np.einsum("ij,ij->i", nodes[:-1], nodes[1:]), -1, 1))
+    times = np.concatenate([[0.0], np.cumsum(quintic_step_times(theta, OMEGA_MAX, ALPHA_MAX))])
+    rest = RouteMotion(nodes, shortest=False, times=times)
+    fly = NonstopMotion(q, shortest=shortest, omega_max=OMEGA_MAX, alpha_max=ALPHA_MAX)
+    out: dict = {"route": name}
+    prof = {}
+    for key, m, t0, t1 in (("rest", rest, 0.0, rest.duration), ("nonstop", fly, 0.0, fly.duration)):
+        t = np.linspace(t0, t1, SAMPLES)
+        w = np.linalg.norm(m.angular_velocity(t), axis=-1)
+        a = np.linalg.norm(m.angular_acceleration(t), axis=-1)
+        out[key] = {"time_s": float(t1), "peak_omega": float(w.max()), "peak_alpha": float(a.max())}
+        prof[key] = (t, w, a)
+    out["speedup"] = out["rest"]["time_s"] / out["nonstop"]["time_s"]
+    out["node_error"] = float(np.abs(fly.quaternions(fly.times) - fly.nodes).max())
+    return out, prof
+
+
+def _figures(ctx, results, quotient, profiles) -> None:
+    import matplotlib.pyplot as plt
+
+    panels = [(f"paper's 4,848 routes from λ(1): {r.criterion} ({r.unit})", r) for r in results]
+    if quotient is not None:
+        panels.append(
+            (f"24-cell quotient optima: turning (rad), {quotient.count:,} routes", quotient)
+        )
+    fig, axes = plt.subplots(len(panels), 1, figsize=(8, 2.6 * len(panels)), squeeze=False)
+    for ax, (title, r) in zip(axes[:, 0], panels, strict=True):
+        ax.bar(r.levels, r.level_counts, width=(np.ptp(r.levels) or 1.0) / 80)
+        ax.set_title(title, fontsize=9)
+        ax.set_ylabel("routes")
+    fig.tight_layout()
+    ctx.writer.figure("figures/ranking_distributions.png", fig)
+    fig, axes = plt.subplots(len(profiles), 2, figsize=(10, 3 * len(profiles)), squeeze=False)
+    for row, (name, prof) in zip(axes, profiles.items(), strict=True):
+        for key, style in (("rest", "-"), ("nonstop", "-")):
+            t, w, a = prof[key]
+            row[0].plot(t, w, style, lw=0.8, label=key)
+            row[1].plot(t, a, style, lw=0.8, label=key)
+        row[0].set_title(f"{name}: |ω| (rad/s)", fontsize=9)
+        row[1].set_title(f"{name}: |α| (rad/s²)", fontsize=9)
+        for ax in row:
+            ax.set_xlabel("t (s)")
+            ax.legend(fontsize=8)
+    fig.tight_layout()
+    ctx.writer.figure("figures/nonstop_vs_rest.png", fig)
+    plt.close("all")
+
+
+def motion_ranking_section(ctx) -> str:
+    """Markdown of the section (and its two figures, one CSV) for the report's build context."""
+    rows, results = _paper_ranking(ctx)
+    quotient = None if ctx.fast else _quotient_turning()
+    paper_q = paper_vertices()[[int(x) - 1 for x in paper_claims()["route"]["labels"]]]
+    r600 = shortest_route("600-cell", "quotient", time_limit=60).to_route()
+    comps, profiles = [], {}
+    for name, q, shortest in (
+        ("paper's 24-cell route (paper metric)", paper_q, False),
+        ("600-cell route (quotient metric)", r600.quaternions, True),
+    ):
+        c, p = _compare(name, q, shortest)
+        comps.append(c)
+        profiles[name] = p
+    ctx.data["motion_ranking"] = {
+        "paper_routes": rows,
+        "comparison": comps,
+        "quotient_turning": None if quotient is None else quotient.to_dict(),
+    }
+    ctx.writer.csv(
+        "data/ranking_paper_routes.csv",
+        ["criterion", "unit", "best", "best_count", "paper_value", "paper_rank", "paper_tied"],
+        [
+            [
+                r["criterion"],
+                r["unit"],
+                f"{r['best']:.12g}",
+                r["best_count"],
+                f"{r['paper']['value']:.12g}",
+                r["paper"]["rank"],
+                r["paper"]["tied"],
+            ]
+            for r in rows
+        ],
+    )
+    _figures(ctx, results, quotient, profiles)
+    return _markdown(rows, quotient, comps, ctx.fast)
+
+
+def _markdown(rows, quotient, comps, fast: bool) -> str:
+    out = [
+        "## The best of the equal-length optima, and motion without stopping\n",
+        "Every optimal route has the same length; they differ in the motion they make. Each "
+        "criterion is computed on the quaternions the motion uses (the paper metric: its "
+        "representatives as given; the quotient metric: sign-aligned, each step the short "
+        "way). *Turning* sums, over the interior nodes, the angle on S³ between the outgoing "
+        "arc and the continuation of the incoming one. *Peak acceleration* is the largest "
+        f"|α| of the non-stop path flown at a constant {OMEGA_MAX:g} rad/s; *time* the "
+        f"shortest non-stop traversal under |ω| ≤ {OMEGA_MAX:g} rad/s and "
+        f"|α| ≤ {ALPHA_MAX:g} rad/s². Smaller is better.\n",
+        "| criterion | routes | best value | routes at best | tie tolerance | the paper's "
+        "route | its rank |",
+        "|---|---|---|---|---|---|---|",
+    ]
+    for r in rows:
+        p = r["paper"]
+        out.append(
+            f"| {r['criterion']} ({r['unit']}) | {r['count']:,} | {r['best']:.6f} | "
+            f"{r['best_count']} | {r['tolerance']} | {p['value']:.6f} | {p['rank']:,} "
+            f"(tied with {p['tied'] - 1:,} others) |"
+        )
+    if fast:
+        out.append(
+            "\n(Fast build: the time criterion and the 24-cell quotient ranking are "
+            "computed only in the full build.)"
+        )
+    if quotient is not None:
+        out.append(
+            f"\nAll {quotient.count:,} directed 24-cell quotient optima by turning: best "
+            f"{quotient.best_value:.6f} rad, attained by {quotient.best_count:,} routes "
+            f"(ties within {quotient.tolerance:g} rad), {len(quotient.levels)} distinct "
+            f"values up to {quotient.levels[-1]:.6f} rad; first best route "
+            f"{' → '.join(str(int(x)) for x in quotient.top_routes[0])}."
+        )
+    out.append("\n![distributions](figures/ranking_distributions.png)\n")
+    out += [
+        f"### Rest-to-rest against non-stop, |ω| ≤ {OMEGA_MAX:g} rad/s, "
+        f"|α| ≤ {ALPHA_MAX:g} rad/s²\n",
+        "The rest-to-rest law gives each step its own shortest quintic time, "
+        "max(15θ/(8ω_max), √(10θ/(√3 α_max))) for a step turning the body by θ; the "
+        "non-stop motion follows a C² path through every node, starting and ending at rest, "
+        "timed as fast as the limits allow (checked on dense samples).\n",
+        "| route | rest-to-rest time | non-stop time | speed-up | peak \\|ω\\| rest / non-stop "
+        "| peak \\|α\\| rest / non-stop | nodes passed within |",
+        "|---|---|---|---|---|---|---|",
+    ]
+    for c in comps:
+        r, n = c["rest"], c["nonstop"]
+        out.append(
+            f"| {c['route']} | {r['time_s']:.3f} s | {n['time_s']:.3f} s | "
+            f"×{c['speedup']:.2f} | {r['peak_omega']:.4f} / {n['peak_omega']:.4f} | "
+            f"{r['peak_alpha']:.4f} / {n['peak_alpha']:.4f} | {c['node_error']:.1e} |"
+        )
+    out.append("\n![profiles](figures/nonstop_vs_rest.png)\n")
+    return "\n".join(out) + "\n"
