@@ -37,7 +37,8 @@ def _route() -> np.ndarray:
 
 def _ours(q, t):
     m = NonstopMotion(q, shortest=False, omega_max=OMEGA_MAX, alpha_max=ALPHA_MAX)
-    return m.quaternions(t), m.angular_velocity(t)
+    qt, qd, _ = m.quaternion_derivatives(t)
+    return qt, angular_velocity_from_quaternion(qt, qd)
 
 
 def _scipy(q, node_times, t):
@@ -108,7 +109,13 @@ def _toppra_time(q, grid_per_step: int):
     inst = algo.TOPPRA([vel, acc], Path(), gridpoints=grid, parametrizer="ParametrizeConstAccel")
     traj = inst.compute_trajectory(0, 0)
     ta.setup_logging("WARNING")
-    return float(traj.duration)
+    # toppra enforces the constraints at its grid points only: measure them between
+    t = np.linspace(0.0, traj.duration, 20_001)
+    s, sd, sdd = (np.asarray(traj(t, k))[:, 0] for k in (0, 1, 2))
+    j, dj = jac(s)
+    w = np.linalg.norm(j, axis=1) * np.abs(sd)
+    a = np.linalg.norm(dj * (sd * sd)[:, None] + j * sdd[:, None], axis=1)
+    return float(traj.duration), float(w.max() / OMEGA_MAX), float(a.max() / ALPHA_MAX)
 
 
 def run(ctx) -> list[dict]:
@@ -165,11 +172,15 @@ def run(ctx) -> list[dict]:
             f"toppra TOPPRA, 1-dof path, {FACETS}-facet inner polyhedron of the α ball",
             tt,
             short="toppra",
-            motion_time_s=tt.result,
         )
-        base["note"] = f"motion time {tt.result:.4f} s vs ours {ct.result:.4f} s"
+        dur, rw, ra = tt.result
+        base["motion_time_s"] = dur
+        base["note"] = (
+            f"motion time {dur:.4f} s vs ours {ct.result:.4f} s; on 20,001 samples toppra's "
+            f"peak |ω|/ω_max = {rw:.6f}, |α|/α_max = {ra:.6f} (ours are <= 1 by construction)"
+        )
         ctx.facts["nonstop_time_ours_s"] = ct.result
-        ctx.facts["nonstop_time_toppra_s"] = tt.result
+        ctx.facts["nonstop_time_toppra_s"] = dur
     rows.append(
         row(
             "nonstop", f"time-optimal retiming, paper route, {grid} grid steps per step", ours, base

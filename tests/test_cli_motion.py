@@ -229,3 +229,16 @@ def test_enumerate_rank_bad_limit_is_refused_by_the_parser(capsys):
     with pytest.raises(SystemExit) as exc:
         run_cli("enumerate", "-p", "16-cell", "--rank", "time", "--omega-max", "nan")
     assert exc.value.code == 2 and "omega_max must be" in capsys.readouterr().err
+
+
+def test_enumerate_rank_turning_on_a_set_too_large_to_list(capsys):
+    assert (
+        run_cli("enumerate", "-p", "600-cell", "--rank", "turning", "--time-limit", 3, "--json")
+        == 0
+    )
+    d = json.loads(capsys.readouterr().out)
+    assert d["status"] in ("OPTIMAL", "FEASIBLE", "UNKNOWN")
+    assert d["lower_bound"] >= 0 and "CP-SAT" in d["method"]
+    if d["labels"]:
+        assert sorted(d["labels"]) == list(range(1, 61))
+        assert d["length"] == pytest.approx(59 * np.pi / 5)

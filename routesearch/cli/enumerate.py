@@ -99,6 +99,26 @@ def run(args: argparse.Namespace) -> int:
 MAX_MOTION_RANK = 20_000
 
 
+#: Above this many orientations the optima cannot be listed (the subset tables' limit): turning
+#: is then searched for directly (CP-SAT), with a proved bound.
+MAX_LISTED_N = 18
+
+
+def _run_least_turning(args, s, kw: dict) -> int:
+    from routesearch.search.lexicographic import least_turning_route
+
+    res = least_turning_route(s, args.metric, time_limit=args.time_limit, **kw)
+    if args.json:
+        print_json(res.to_dict())
+    else:
+        print(
+            f"too many orientations to list the optima; searched for the least turning among "
+            f"the shortest routes directly (time limit {args.time_limit:g} s)"
+        )
+        print(res.summary())
+    return 0
+
+
 def _criterion(args):
     from routesearch.motion.criteria import motion_criterion
 
@@ -120,6 +140,8 @@ def _run_rank(args, s, kw: dict, unique) -> int:
         raise RouteSearchError("--rank prints the best routes (--top K); drop --output")
     criterion = _criterion(args)
     problem = RouteProblem.build(s, args.metric, **kw)
+    if criterion == "turning" and problem.n > MAX_LISTED_N:
+        return _run_least_turning(args, s, kw)
     tables, _, blocks = iter_route_blocks(problem, limit=args.limit, unique=unique)
     ranked = tables.count if args.limit is None else min(args.limit, tables.count)
     if criterion != "turning" and ranked > MAX_MOTION_RANK:
@@ -195,6 +217,14 @@ def register(sub) -> None:
         "under --omega-max and --alpha-max); with --count-only only the counts",
     )
     p.add_argument("--top", type=nonneg_int, default=10, metavar="K", help="with --rank: K best")
+    p.add_argument(
+        "--time-limit",
+        type=limit_arg("time_limit"),
+        default=60.0,
+        metavar="S",
+        help="--rank turning on sets too large to list (over 18 orientations): seconds for the "
+        "direct search, which reports its proved bound (default: 60)",
+    )
     p.add_argument("--omega-max", type=limit_arg("omega_max"), metavar="W", help="rad/s")
     p.add_argument("--alpha-max", type=limit_arg("alpha_max"), metavar="A", help="rad/s^2")
     p.add_argument(

@@ -281,6 +281,10 @@ class NonstopMotion:
         shape = t.shape + (4,)
         return q.reshape(shape), qd.reshape(shape), qdd.reshape(shape)
 
+    def quaternion_derivatives(self, t) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """(q, q̇, q̈) at times ``t``, each of shape ``t.shape + (4,)``; q̇ in 1/s, q̈ in 1/s²."""
+        return self._state(t)
+
     def quaternions(self, t) -> np.ndarray:
         """Unit quaternions ``(w, x, y, z)`` at times ``t``, shape ``t.shape + (4,)``."""
         return self._state(t)[0]
