@@ -71,8 +71,8 @@ _EXPORTS = {
     "Claim": "study.audit",
     "audit_claims": "study.audit",
     "audit_text": "study.audit",
-    "step_rotations": "study.audit",
-    "twelve_readings": "study.audit",
+    "step_rotations": "core.rotations",
+    "twelve_readings": "study.readings",
     # route files
     "Route": "io.routefile",
     "load_route": "io.routefile",

@@ -13,8 +13,10 @@ from scipy.spatial.transform import Rotation
 from routesearch import orientation_set
 from routesearch.cli.main import main
 from routesearch.core.angles import parse_angle_symbol
-from routesearch.study.audit import VERDICTS, audit_claims, step_rotations, twelve_readings
+from routesearch.core.rotations import step_rotations
+from routesearch.study.audit import VERDICTS, audit_claims
 from routesearch.study.paper import paper_claims, printed_table1
+from routesearch.study.readings import twelve_readings
 
 ROUTE = [1, 12, 11, 3, 8, 10, 2, 7, 9, 6, 5, 4]
 
@@ -90,10 +92,10 @@ def test_step_rotations_against_scipy(frame):
         a, b = rot[k], rot[k + 1]
         rel = a.inv() * b if frame == "body" else b * a.inv()
         vec = rel.as_rotvec()
-        assert r["angle"][k] == pytest.approx(np.linalg.norm(vec), abs=1e-9)
-        assert np.allclose(r["axis"][k], vec / np.linalg.norm(vec), atol=1e-9)
-    assert np.allclose(r["angle"], 2 * math.pi / 3)
-    assert np.allclose(np.abs(r["axis"]), 1 / math.sqrt(3))
+        assert r.angle[k] == pytest.approx(np.linalg.norm(vec), abs=1e-9)
+        assert np.allclose(r.axis[k], vec / np.linalg.norm(vec), atol=1e-9)
+    assert np.allclose(r.angle, 2 * math.pi / 3)
+    assert np.allclose(np.abs(r.axis), 1 / math.sqrt(3))
 
 
 def test_rotation_verdicts(claims):

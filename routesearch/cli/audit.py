@@ -11,7 +11,8 @@ __all__ = ["register", "run"]
 
 def run(args: argparse.Namespace) -> int:
     """Run ``routesearch audit``; return the exit status."""
-    from routesearch.study.audit import audit_claims, audit_text, twelve_readings
+    from routesearch.study.audit import audit_claims, audit_text
+    from routesearch.study.readings import twelve_readings
 
     claims = audit_claims()
     if args.json:

@@ -33,27 +33,25 @@ from functools import lru_cache
 
 import numpy as np
 
-from routesearch.core.angles import parse_angle_symbol, symbolic_angle
+from routesearch.core.angles import symbolic_angle
 from routesearch.core.metrics import angle_matrix
-from routesearch.core.orientations import OrientationSet, orientation_set
+from routesearch.core.orientations import orientation_set
 from routesearch.core.polytopes import POLYTOPES, polytope_vertices
+from routesearch.core.rotations import step_rotations
 from routesearch.search.counting import count_optimal_routes, path_tables
 from routesearch.search.listing import iter_optimal_routes, route_orbits
-from routesearch.search.problem import RouteProblem
 from routesearch.study.paper import (
     paper_claims,
-    paper_vertices,
     printed_table1,
     vertex_list_findings,
 )
+from routesearch.study.readings import printed_table_angles, table_problem, twelve_readings
 
 __all__ = [
     "VERDICTS",
     "Claim",
     "audit_claims",
     "audit_text",
-    "step_rotations",
-    "twelve_readings",
 ]
 
 VERDICTS = ("holds", "does not hold", "misprint")
@@ -77,147 +75,8 @@ class Claim:
         return asdict(self)
 
 
-# ---------------------------------------------------------------------------------- helpers
-def _qmul(a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    """Hamilton product of quaternions ``(w, x, y, z)`` (broadcasting over leading axes)."""
-    aw, ax, ay, az = np.moveaxis(a, -1, 0)
-    bw, bx, by, bz = np.moveaxis(b, -1, 0)
-    return np.stack(
-        [
-            aw * bw - ax * bx - ay * by - az * bz,
-            aw * bx + ax * bw + ay * bz - az * by,
-            aw * by - ax * bz + ay * bw + az * bx,
-            aw * bz + ax * by - ay * bx + az * bw,
-        ],
-        axis=-1,
-    )
-
-
-def _conj(q: np.ndarray) -> np.ndarray:
-    return q * np.array([1.0, -1.0, -1.0, -1.0])
-
-
-def step_rotations(quaternions, route, *, frame: str = "body") -> dict:
-    """Rotation angle and axis of every step of a route.
-
-    Parameters
-    ----------
-    quaternions : array_like, shape (n, 4)
-        Unit quaternions ``(w, x, y, z)`` of labels 1..n.
-    route : sequence of int
-        1-based labels in visiting order.
-    frame : {"body", "space"}
-        ``body``: the relative rotation ``conj(q_i) q_j`` (about axes fixed in the body);
-        ``space``: ``q_j conj(q_i)`` (about axes fixed in space). Both have the same angle.
-
-    Returns
-    -------
-    dict
-        ``angle`` (radians, in [0, π], shape (steps,)), ``axis`` (unit vectors, (steps, 3)),
-        ``arc`` (S^3 arc ``arccos(q_i·q_j)`` on the given representatives),
-        ``axis_angles_deg`` (angles between each axis and the global x, y, z axes).
-
-    Examples
-    --------
-    >>> q = np.array([[1, 0, 0, 0], [0.5, 0.5, 0.5, 0.5]])
-    >>> r = step_rotations(q, [1, 2])
-    >>> round(float(np.degrees(r["angle"][0])), 6), r["axis"][0].round(6).tolist()
-    (120.0, [0.57735, 0.57735, 0.57735])
-    """
-    q = np.asarray(quaternions, dtype=np.float64)
-    idx = np.asarray(route, dtype=np.int64) - 1
-    a, b = q[idx[:-1]], q[idx[1:]]
-    if frame == "body":
-        rel = _qmul(_conj(a), b)
-    elif frame == "space":
-        rel = _qmul(b, _conj(a))
-    else:
-        raise ValueError(f"frame must be 'body' or 'space', got {frame!r}")
-    # q and -q are the same rotation: take w >= 0 so the angle lies in [0, π].
-    rel = rel * np.where(rel[:, :1] < 0, -1.0, 1.0)
-    angle = 2.0 * np.arccos(np.clip(rel[:, 0], -1.0, 1.0))
-    vec = rel[:, 1:]
-    norm = np.linalg.norm(vec, axis=1)
-    axis = np.divide(vec, norm[:, None], out=np.zeros_like(vec), where=norm[:, None] > 1e-12)
-    arc = np.arccos(np.clip(np.einsum("ij,ij->i", a, b), -1.0, 1.0))
-    return {
-        "angle": angle,
-        "axis": axis,
-        "arc": arc,
-        "axis_angles_deg": np.degrees(np.arccos(np.clip(axis, -1.0, 1.0))),
-    }
-
-
 def _sym(x: float) -> str:
     return symbolic_angle(float(x), max_denominator=60, tol=1e-8) or f"{float(x):.9g}"
-
-
-def _weights_problem(w: np.ndarray, name: str, start, end, closed) -> RouteProblem:
-    """A counting problem on an explicit distance matrix (the printed Table 1)."""
-    return RouteProblem.from_angles(w, name, "paper", start=start, end=end, closed=closed)
-
-
-def _printed_table_weights() -> np.ndarray:
-    grid = printed_table1()
-    return np.array([[parse_angle_symbol(c) for c in row] for row in grid])
-
-
-# ------------------------------------------------------------------------- the twelve count
-def twelve_readings() -> list[dict]:
-    """Every count of shortest 24-cell routes under the readings one might give the paper.
-
-    Vertex lists: the paper's representatives (corrected) and the list exactly as printed
-    (λ(3) = λ(4)); metrics: ``paper`` (Table 1) and ``quotient``; routes: free ends, fixed
-    start λ(s) for every s, start λ(1) with every end, closed tours; counted as directed
-    sequences, undirected (reverse once) and up to the symmetries of the weighted graph.
-
-    Returns
-    -------
-    list of dict
-        ``vertices``, ``metric``, ``variant``, ``directed``, ``undirected``, ``orbits``,
-        ``optimal_length``.
-
-    Examples
-    --------
-    >>> rows = twelve_readings()
-    >>> any(12 in (r["directed"], r["undirected"], r["orbits"]) for r in rows)
-    False
-    """
-    return copy.deepcopy(_twelve_readings())
-
-
-@lru_cache(maxsize=1)
-def _twelve_readings() -> list[dict]:
-    # about 6 s on this machine; cached because the audit, its CLI and its tests all need it
-    sets = {
-        "paper representatives (λ(3) corrected)": orientation_set("24-cell"),
-        "vertex list as printed (λ(3) = λ(4))": OrientationSet(
-            "24-cell (as printed)", paper_vertices(corrected=False), "printed list"
-        ),
-    }
-    variants: list[tuple[str, dict]] = [("free ends", {}), ("closed tours", {"closed": True})]
-    variants += [(f"start λ({s})", {"start": s}) for s in range(1, 13)]
-    variants += [(f"start λ(1), end λ({t})", {"start": 1, "end": t}) for t in range(2, 13)]
-    rows = []
-    for vname, s in sets.items():
-        for metric in ("paper", "quotient"):
-            for label, kw in variants:
-                c = count_optimal_routes(s, metric, **kw)
-                o = route_orbits(s, metric, **kw)
-                rows.append(
-                    {
-                        "vertices": vname,
-                        "metric": metric,
-                        "variant": label,
-                        "directed": c.count,
-                        "undirected": c.count_undirected,
-                        "orbits": o.orbits,
-                        "symmetries": o.group_order,
-                        "optimal_length": c.optimal_length_symbol or c.optimal_length,
-                        "all_steps_smallest": c.all_smallest,
-                    }
-                )
-    return rows
 
 
 # ------------------------------------------------------------------------------- the audit
@@ -370,9 +229,9 @@ def _claims_twelve_shortest(pc: dict) -> list[Claim]:
     s24 = orientation_set("24-cell")
     c_paper = count_optimal_routes(s24, "paper", start=1)
     c_quot = count_optimal_routes(s24, "quotient", start=1)
-    w_table = _printed_table_weights()
-    t_table = path_tables(_weights_problem(w_table, "24-cell (printed Table 1)", 1, None, False))
-    rows = _twelve_readings()
+    w_table = printed_table_angles()
+    t_table = path_tables(table_problem(w_table, "24-cell (printed Table 1)", 1, None, False))
+    rows = twelve_readings()
     values = sorted({v for r in rows for v in (r["directed"], r["undirected"], r["orbits"])})
     twelve = [r for r in rows if 12 in (r["directed"], r["undirected"], r["orbits"])]
     o_paper = route_orbits(s24, "paper", start=1)
@@ -491,28 +350,28 @@ def _claims_step_rotations(pc: dict) -> list[Claim]:
     q = s24.quaternions
     body = step_rotations(q, route, frame="body")
     space = step_rotations(q, route, frame="space")
-    ang_deg = np.degrees(body["angle"])
-    equal = all(np.allclose(np.abs(r["axis"]), 1 / math.sqrt(3), atol=1e-9) for r in (body, space))
+    ang_deg = np.degrees(body.angle)
+    equal = all(np.allclose(np.abs(r.axis), 1 / math.sqrt(3), atol=1e-9) for r in (body, space))
     claims.append(
         Claim(
             id="rotation_angle",
             claim="The motion is a sequence of rotations by π/3",
             quote=pc["rotation_angle"]["quote"],
             paper_value=pc["rotation_angle"]["value"],
-            computed=[_sym(x) for x in body["angle"]],
+            computed=[_sym(x) for x in body.angle],
             verdict=(
-                "holds" if np.allclose(body["angle"], math.pi / 3, atol=1e-9) else "does not hold"
+                "holds" if np.allclose(body.angle, math.pi / 3, atol=1e-9) else "does not hold"
             ),
             explanation=(
                 "Each step is an arc of π/3 on S^3 (λ(i)·λ(j) = 1/2), and a unit quaternion "
                 "cos(θ/2) + sin(θ/2) n rotates by θ = 2·arccos(1/2) = 2π/3: every step of the "
                 f"route turns the body by {', '.join(f'{d:.6g}°' for d in ang_deg[:3])}, ... "
-                f"(all {len(ang_deg)} steps {_sym(body['angle'][0])} = 120°), in the body and "
+                f"(all {len(ang_deg)} steps {_sym(body.angle[0])} = 120°), in the body and "
                 "the space frame alike. π/3 is the half-angle (the S^3 arc), not the rotation."
             ),
             numbers={
                 "rotation_angles_deg": ang_deg.tolist(),
-                "s3_arcs": [_sym(x) for x in body["arc"]],
+                "s3_arcs": [_sym(x) for x in body.arc],
             },
         )
     )
@@ -523,8 +382,8 @@ def _claims_step_rotations(pc: dict) -> list[Claim]:
             quote=pc["rotation_angle"]["quote"],
             paper_value="|cos| = 1/√3 with x, y and z",
             computed={
-                "body": body["axis"].round(12).tolist(),
-                "space": space["axis"].round(12).tolist(),
+                "body": body.axis.round(12).tolist(),
+                "space": space.axis.round(12).tolist(),
             },
             verdict="holds" if equal else "does not hold",
             explanation=(
@@ -534,8 +393,8 @@ def _claims_step_rotations(pc: dict) -> list[Claim]:
                 + ("All 22 axes check." if equal else "Some do not.")
             ),
             numbers={
-                "body_axis_angles_deg": body["axis_angles_deg"].round(4).tolist(),
-                "space_axis_angles_deg": space["axis_angles_deg"].round(4).tolist(),
+                "body_axis_angles_deg": body.axis_angles_deg.round(4).tolist(),
+                "space_axis_angles_deg": space.axis_angles_deg.round(4).tolist(),
             },
         )
     )

@@ -356,18 +356,18 @@ def _sec_audit(ctx: _Ctx) -> str:
         )
         if c.verdict != "holds":
             ctx.audit_notes[c.id] = f'Claim "{c.claim}": **{c.verdict}**. {c.explanation}'
-    readings = ""
-    if hasattr(au, "twelve_readings"):
-        rr = au.twelve_readings()
-        cols = list(rr[0].keys())
-        ctx.writer.csv("data/twelve_readings.csv", cols, [[r[c] for c in cols] for r in rr])
-        hits = [r for r in rr if 12 in (r["directed"], r["undirected"], r["orbits"])]
-        readings = (
-            f'\nEvery reading of "twelve shortest" that was tried ({len(rr)} combinations of '
-            "vertex list, metric and route variant, each counted directed, undirected and up to "
-            f"symmetry) is in [`data/twelve_readings.csv`](data/twelve_readings.csv); "
-            f"{len(hits)} of them give 12.\n"
-        )
+    from routesearch.study.readings import twelve_readings
+
+    rr = twelve_readings()
+    cols = list(rr[0].keys())
+    ctx.writer.csv("data/twelve_readings.csv", cols, [[r[c] for c in cols] for r in rr])
+    hits = [r for r in rr if 12 in (r["directed"], r["undirected"], r["orbits"])]
+    readings = (
+        f'\nEvery reading of "twelve shortest" that was tried ({len(rr)} combinations of '
+        "vertex list, metric and route variant, each counted directed, undirected and up to "
+        f"symmetry) is in [`data/twelve_readings.csv`](data/twelve_readings.csv); "
+        f"{len(hits)} of them give 12.\n"
+    )
     return f"""{head}
 `routesearch.study.audit.audit_claims` recomputes every numeric claim the paper makes about the
 polytopes, the routes and the steps, under the paper's own conventions (its representatives, its
