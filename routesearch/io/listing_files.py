@@ -20,9 +20,10 @@ import numpy as np
 from routesearch.errors import EnumerationInterrupted, InvalidInputError, TooLargeError
 from routesearch.io.outputs import atomic_output, check_output_path
 from routesearch.results import Result
-from routesearch.search.counting import MAX_DP_STATES, bytes_per_route, undirected_count
+from routesearch.search.counting import undirected_count
 from routesearch.search.listing import CHUNK, iter_route_blocks
 from routesearch.search.problem import RouteProblem
+from routesearch.search.tables import MAX_DP_STATES, bytes_per_route
 
 __all__ = [
     "FORMATS",

@@ -25,9 +25,9 @@ import numpy as np
 
 from routesearch.errors import InvalidInputError, TooLargeError
 from routesearch.results import Result
-from routesearch.search.counting import MAX_DP_STATES, PathTables, path_tables
 from routesearch.search.problem import RouteProblem
 from routesearch.search.symmetry import RouteGroup
+from routesearch.search.tables import MAX_DP_STATES, PathTables, path_tables
 
 __all__ = [
     "CHUNK",

@@ -38,8 +38,9 @@ from routesearch.core.metrics import angle_matrix
 from routesearch.core.orientations import orientation_set
 from routesearch.core.polytopes import POLYTOPES, polytope_vertices
 from routesearch.core.rotations import step_rotations
-from routesearch.search.counting import count_optimal_routes, path_tables
+from routesearch.search.counting import count_optimal_routes
 from routesearch.search.listing import iter_optimal_routes, route_orbits
+from routesearch.search.tables import path_tables
 from routesearch.study.paper import (
     paper_claims,
     printed_table1,

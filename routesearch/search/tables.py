@@ -1,0 +1,201 @@
+"""The subset tables behind exact counting and listing (Held-Karp with path counting).
+
+For every set ``T`` of orientations still to visit and every current orientation ``u``, the
+minimum length of a completion to an allowed end and the number of completions attaining it
+(within :data:`~routesearch.core.metrics.LENGTH_TOL`). Exhaustive, so the minimum is the true
+minimum, independent of any solver; 2^n * n states, refused above :data:`MAX_DP_STATES`.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from routesearch.core.metrics import LENGTH_TOL
+from routesearch.errors import TooLargeError
+from routesearch.search.problem import RouteProblem
+
+__all__ = ["MAX_DP_STATES", "PathTables", "bytes_per_route", "first_optimal_route", "path_tables"]
+
+
+#: Largest subset-DP table (2^n * n entries) built without being asked; n <= 18.
+MAX_DP_STATES = 1 << 23
+
+
+def _check_dp_size(p: RouteProblem, max_states: int) -> None:
+    states = (1 << p.n) * p.n
+    if states > max_states:
+        raise TooLargeError(
+            f"{p.name}: {p.n} orientations; exact counting or listing needs a subset table of "
+            f"2^{p.n}*{p.n} = {float(states):.3g} states (limit {max_states:.3g}, n <= "
+            f"{_max_n(max_states)}); {_quick_estimate(p)}; run `routesearch estimate` for an "
+            "estimate with a confidence interval"
+        )
+
+
+def _quick_estimate(p: RouteProblem) -> str:
+    """A few hundred probes, to put a size on a refusal (well under a second)."""
+    if p.quaternions is None:
+        return "no estimate available"
+    from routesearch.search.estimate import estimate_route_count
+
+    samples = 300
+    try:
+        r = estimate_route_count(
+            p.quaternions,
+            p.metric,
+            start=p.label(p.first),
+            end=p.label(p.end),
+            closed=p.closed,
+            samples=samples,
+            seed=0,
+        )
+    except Exception as exc:  # the refusal must not fail because of its own hint
+        return f"no estimate ({type(exc).__name__})"
+    if not r.exists:
+        return f"a quick estimate ({samples} probes) completed no route"
+    size = r.estimate * bytes_per_route(p.n, "jsonl")
+    return (
+        f"a quick estimate ({samples} probes, seed 0) puts the number of optimal routes near "
+        f"{r.estimate:.2g} (about {size:.2g} bytes as jsonl)"
+    )
+
+
+def _max_n(max_states: int) -> int:
+    n = 1
+    while (1 << (n + 1)) * (n + 1) <= max_states:
+        n += 1
+    return n
+
+
+# -------------------------------------------------------------------------------- subset DP
+def _subset_dp(w: np.ndarray, init: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Held-Karp with counting: ``f[S, v]`` min length of a path covering ``S`` ending at ``v``.
+
+    The path starts at some ``s`` with finite ``init[s]`` (its cost is added once). ``c[S, v]``
+    counts the paths attaining ``f[S, v]`` within :data:`LENGTH_TOL`. Vectorised over all subsets
+    of one size at a time (pull form), so the Python loop is only over sizes and end vertices.
+    """
+    n = len(w)
+    size = 1 << n
+    f = np.full((size, n), np.inf)
+    c = np.zeros((size, n), dtype=np.int64)
+    for s in np.flatnonzero(np.isfinite(init)):
+        f[1 << s, s] = init[s]
+        c[1 << s, s] = 1
+    masks = np.arange(size, dtype=np.int64)
+    pop = np.zeros(size, dtype=np.int64)
+    for b in range(n):
+        pop += (masks >> b) & 1
+    by_size = np.argsort(pop, kind="stable")
+    bounds = np.searchsorted(pop[by_size], np.arange(n + 2))
+    for k in range(2, n + 1):
+        layer = by_size[bounds[k] : bounds[k + 1]]
+        for u in range(n):
+            mu = layer[((layer >> u) & 1) == 1]
+            prev = mu ^ (1 << u)
+            cand = f[prev] + w[:, u]  # f[prev, v] is inf for v outside prev (incl. v == u)
+            best = cand.min(axis=1)
+            tie = cand <= best[:, None] + LENGTH_TOL
+            f[mu, u] = best
+            c[mu, u] = np.where(np.isfinite(best), (c[prev] * tie).sum(axis=1), 0)
+    return f, c
+
+
+@dataclass
+class PathTables:
+    """The reverse DP (from the allowed ends) plus the optimum; enough to count and to list."""
+
+    p: RouteProblem
+    fe: np.ndarray  # fe[T, u]: min length of a path from u covering T to an allowed end
+    ce: np.ndarray
+    starts: np.ndarray  # 0-based allowed first orientations that reach the optimum
+    optimum: float
+    count: int
+    _next: tuple | None = None
+
+    def next_steps(self) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """Listing tables, built once: ``nxt[T, v]`` bitmask of the optimal next orientations
+        from ``v`` with ``T`` (``v`` included) still to cover; set bits of every mask in CSR form
+        (``off``, ``val``, ``pop``)."""
+        if self._next is None:
+            n = self.p.n
+            size = 1 << n
+            masks = np.arange(size, dtype=np.int64)
+            nxt = np.zeros((size, n), dtype=np.int64)
+            w = self.p.angles
+            for v in range(n):
+                has_v = ((masks >> v) & 1) == 1
+                tv = masks[has_v]
+                rest = tv ^ (1 << v)
+                need = self.fe[tv, v]
+                with np.errstate(invalid="ignore"):  # inf - inf where no completion exists
+                    ok = np.abs(w[v][None, :] + self.fe[rest] - need[:, None]) <= LENGTH_TOL
+                bits = (ok.astype(np.int64) << np.arange(n, dtype=np.int64)).sum(axis=1)
+                nxt[tv, v] = bits
+            pop = np.zeros(size, dtype=np.int64)
+            for b in range(n):
+                pop += (masks >> b) & 1
+            off = np.concatenate([[0], np.cumsum(pop)])
+            bitmat = ((masks[:, None] >> np.arange(n)) & 1).astype(bool)
+            val = np.nonzero(bitmat)[1].astype(np.int16)  # row-major: ascending bits per mask
+            self._next = (nxt, off, val, pop)
+        return self._next
+
+
+def path_tables(p: RouteProblem, max_states: int = MAX_DP_STATES) -> PathTables:
+    _check_dp_size(p, max_states)
+    n = p.n
+    w = p.angles
+    if p.closed:
+        # A tour from s is a path s -> ... -> e plus the closing step e -> s: run the reverse DP
+        # from every e != s with the closing step as its initial cost.
+        init = w[:, p.first].copy()
+        init[p.first] = np.inf
+    else:
+        init = np.zeros(n) if p.end is None else np.full(n, np.inf)
+        if p.end is not None:
+            init[p.end] = 0.0
+    if n == 1:
+        init = np.zeros(1)
+    fe, ce = _subset_dp(w, init)
+    full = (1 << n) - 1
+    first = np.arange(n) if p.first is None else np.array([p.first])
+    lengths = fe[full, first]
+    optimum = float(lengths.min())
+    hit = first[lengths <= optimum + LENGTH_TOL]
+    count = int(ce[full, hit].sum()) if np.isfinite(optimum) else 0
+    return PathTables(p, fe, ce, hit, optimum, count)
+
+
+def bytes_per_route(n: int, fmt: str) -> int:
+    digits = sum(len(str(k)) for k in range(1, n + 1))
+    if fmt == "npy":
+        return n * (1 if n < 256 else 2)
+    return digits + n + (2 if fmt == "jsonl" else 0)
+
+
+def first_optimal_route(t: PathTables) -> np.ndarray | None:
+    """The lexicographically first optimal route (0-based), shape (1, n); None if there is none.
+
+    Walks the reverse table: from the smallest allowed start, always the smallest next
+    orientation that still leaves an optimal completion.
+    """
+    if t.count == 0 or len(t.starts) == 0:
+        return None
+    n, w = t.p.n, t.p.angles
+    v = int(t.starts.min())
+    rest = ((1 << n) - 1) ^ (1 << v)
+    route = [v]
+    while rest:
+        need = t.fe[rest | (1 << v), v]
+        for u in range(n):
+            if (rest >> u) & 1 and abs(w[v, u] + t.fe[rest, u] - need) <= LENGTH_TOL:
+                break
+        else:  # unreachable when the table is consistent
+            raise RuntimeError("subset table has no optimal continuation")
+        route.append(u)
+        rest ^= 1 << u
+        v = u
+    return np.array([route], dtype=np.int64)
