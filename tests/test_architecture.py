@@ -120,3 +120,33 @@ def test_no_private_name_crosses_a_module(module):
     for target, names in _imports(MODULES[module]):
         private = [n for n in names if n.startswith("_") and not n.startswith("__")]
         assert not private, f"{module} imports private {private} from {target}"
+
+
+def _module_aliases(tree: ast.AST) -> set[str]:
+    """Names bound to routesearch modules (``from routesearch.x import y`` where y is a module,
+    ``import routesearch.x as y``)."""
+    names = set()
+    for node in ast.walk(tree):
+        if isinstance(node, ast.ImportFrom) and node.module and node.level == 0:
+            for a in node.names:
+                if f"{node.module}.{a.name}" in MODULES:
+                    names.add(a.asname or a.name)
+        elif isinstance(node, ast.Import):
+            names |= {a.asname for a in node.names if a.asname and a.name in MODULES}
+    return names
+
+
+@pytest.mark.parametrize("module", sorted(MODULES))
+def test_no_private_attribute_of_another_module(module):
+    tree = ast.parse(MODULES[module].read_text(encoding="utf-8"))
+    aliases = _module_aliases(tree)
+    bad = [
+        f"{n.value.id}.{n.attr}"
+        for n in ast.walk(tree)
+        if isinstance(n, ast.Attribute)
+        and isinstance(n.value, ast.Name)
+        and n.value.id in aliases
+        and n.attr.startswith("_")
+        and not n.attr.startswith("__")
+    ]
+    assert not bad, f"{module} uses private names of other modules: {bad}"
