@@ -2,17 +2,24 @@
 
 from __future__ import annotations
 
+from collections.abc import Hashable, Sequence
+
 import networkx as nx
 
 from routesearch.core.angles import symbolic_angle
 from routesearch.core.metrics import angle_matrix, distance_levels, rotation_angle_matrix
-from routesearch.core.orientations import orientation_quaternions
+from routesearch.core.orientations import Orientations, orientation_quaternions
 from routesearch.errors import InvalidInputError
 
 __all__ = ["quotient_graph"]
 
 
-def quotient_graph(orientations, metric: str = "quotient", *, labels=None) -> nx.Graph:
+def quotient_graph(
+    orientations: Orientations,
+    metric: str = "quotient",
+    *,
+    labels: Sequence[Hashable] | None = None,
+) -> nx.Graph:
     """Complete weighted graph on a set of orientations.
 
     Parameters

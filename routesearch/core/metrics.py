@@ -16,8 +16,9 @@ The SO(3) rotation angle of the relative rotation between two orientations is
 from __future__ import annotations
 
 import numpy as np
+from numpy.typing import ArrayLike
 
-from routesearch.core.orientations import orientation_quaternions
+from routesearch.core.orientations import Orientations, orientation_quaternions
 from routesearch.core.quaternions import TOL
 from routesearch.errors import InvalidInputError
 
@@ -48,7 +49,7 @@ def _dots(q: np.ndarray) -> np.ndarray:
     return np.clip(q @ q.T, -1.0, 1.0)
 
 
-def angle_matrix(orientations, metric: str = "quotient") -> np.ndarray:
+def angle_matrix(orientations: Orientations, metric: str = "quotient") -> np.ndarray:
     """Pairwise angular distances in radians (S^3 arcs; the rotation angle is twice the arc).
 
     Parameters
@@ -81,7 +82,7 @@ def angle_matrix(orientations, metric: str = "quotient") -> np.ndarray:
     return a
 
 
-def rotation_angle_matrix(orientations) -> np.ndarray:
+def rotation_angle_matrix(orientations: Orientations) -> np.ndarray:
     """SO(3) rotation angle (radians, in [0, π]) of the relative rotation between orientations.
 
     Examples
@@ -93,7 +94,7 @@ def rotation_angle_matrix(orientations) -> np.ndarray:
     return 2.0 * angle_matrix(orientations, "quotient")
 
 
-def distance_levels(angles, *, tol: float = TOL) -> tuple[np.ndarray, np.ndarray]:
+def distance_levels(angles: ArrayLike, *, tol: float = TOL) -> tuple[np.ndarray, np.ndarray]:
     """Distinct off-diagonal distances and each pair's rank among them.
 
     Levels are formed without chaining: a level starts at its smallest distance and holds every

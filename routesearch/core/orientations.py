@@ -15,8 +15,10 @@ first appearance.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import TypeAlias
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from routesearch.core.polytopes import polytope_name, polytope_vertices
 from routesearch.core.quaternions import TOL, canonical_sign, check_quaternions
@@ -24,12 +26,17 @@ from routesearch.errors import InvalidInputError
 
 __all__ = [
     "PAPER_24CELL_NUMBERING",
+    "Label",
+    "Orientations",
     "OrientationSet",
     "antipode_quotient",
     "as_orientation_set",
     "orientation_quaternions",
     "orientation_set",
 ]
+
+#: A 1-based label: an integer, or a string holding one (as typed on a command line).
+Label: TypeAlias = "int | str"
 
 _H = 0.5
 #: The paper's numbering λ(1)..λ(12) of the 24-cell's orientations (section 1), scalar-first,
@@ -54,7 +61,7 @@ PAPER_24CELL_NUMBERING = np.array(
 )
 
 
-def antipode_quotient(q, *, tol: float = TOL) -> np.ndarray:
+def antipode_quotient(q: ArrayLike, *, tol: float = TOL) -> np.ndarray:
     """One representative per orientation: drop repeats of q and of -q, keep first appearance.
 
     Parameters
@@ -112,7 +119,7 @@ class OrientationSet:
         """The representative quaternion of ``label``, checking the label's range."""
         return self.quaternions[self.index(label)]
 
-    def index(self, label) -> int:
+    def index(self, label: Label) -> int:
         """0-based row of a 1-based ``label``; raise a clear error when out of range."""
         accepted = f"{self.name} has labels 1..{len(self)}"
         try:
@@ -151,7 +158,7 @@ def orientation_set(name: str) -> OrientationSet:
     )
 
 
-def as_orientation_set(orientations) -> OrientationSet:
+def as_orientation_set(orientations: Orientations) -> OrientationSet:
     """An :class:`OrientationSet` from a set, a polytope name or unit quaternions ``(w, x, y, z)``.
 
     This is the one boundary check the solver, the enumerator and the estimator share: an array
@@ -185,7 +192,7 @@ def as_orientation_set(orientations) -> OrientationSet:
     return OrientationSet("custom set", q, "user-supplied quaternions (w, x, y, z)")
 
 
-def orientation_quaternions(orientations) -> np.ndarray:
+def orientation_quaternions(orientations: Orientations) -> np.ndarray:
     """The unit quaternions ``(w, x, y, z)`` of any orientation input, shape (n, 4).
 
     ``orientations`` is a polytope name, an :class:`OrientationSet` or an array of unit
@@ -202,3 +209,8 @@ def orientation_quaternions(orientations) -> np.ndarray:
     if isinstance(orientations, str):
         return orientation_set(orientations).quaternions
     return check_quaternions(orientations)
+
+
+#: What every function taking an orientation set accepts: a polytope name, an
+#: :class:`OrientationSet`, or unit quaternions ``(w, x, y, z)`` of shape (n, 4).
+Orientations: TypeAlias = str | OrientationSet | ArrayLike

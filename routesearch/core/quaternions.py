@@ -11,6 +11,7 @@ This module imports numpy only.
 from __future__ import annotations
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from routesearch.errors import InvalidInputError
 
@@ -44,7 +45,9 @@ FRAMES = ("space", "body")
 BLOCK = 4096
 
 
-def check_quaternions(q, *, name: str = "quaternions", tol: float = UNIT_TOL) -> np.ndarray:
+def check_quaternions(
+    q: ArrayLike, *, name: str = "quaternions", tol: float = UNIT_TOL
+) -> np.ndarray:
     """Validate ``q`` as unit quaternions ``(w, x, y, z)`` and return a float64 ``(n, 4)`` array.
 
     Raises
@@ -77,7 +80,7 @@ def check_quaternions(q, *, name: str = "quaternions", tol: float = UNIT_TOL) ->
     return arr / norms[:, None]
 
 
-def canonical_sign(q) -> np.ndarray:
+def canonical_sign(q: ArrayLike) -> np.ndarray:
     """Flip each quaternion so that its first non-zero coordinate is positive.
 
     q and -q are the same rotation; this picks the paper's representative of the pair.
@@ -105,7 +108,7 @@ def _as_quaternion_array(q, name: str = "q") -> np.ndarray:
     return arr
 
 
-def xyzw_from_wxyz(q) -> np.ndarray:
+def xyzw_from_wxyz(q: ArrayLike) -> np.ndarray:
     """Scalar-last quaternions ``(x, y, z, w)`` (scipy's default) from scalar-first ones.
 
     Examples
@@ -116,7 +119,7 @@ def xyzw_from_wxyz(q) -> np.ndarray:
     return np.roll(_as_quaternion_array(q), -1, axis=-1)
 
 
-def wxyz_from_xyzw(q) -> np.ndarray:
+def wxyz_from_xyzw(q: ArrayLike) -> np.ndarray:
     """Scalar-first quaternions ``(w, x, y, z)`` (the paper's order) from scalar-last ones.
 
     Examples
@@ -127,14 +130,14 @@ def wxyz_from_xyzw(q) -> np.ndarray:
     return np.roll(_as_quaternion_array(q), 1, axis=-1)
 
 
-def quaternion_conjugate(q) -> np.ndarray:
+def quaternion_conjugate(q: ArrayLike) -> np.ndarray:
     """q* = (w, -x, -y, -z) for quaternions ``(w, x, y, z)`` of shape (..., 4)."""
     out = np.array(_as_quaternion_array(q), dtype=np.float64, copy=True)
     out[..., 1:] *= -1.0
     return out
 
 
-def quaternion_multiply(p, q) -> np.ndarray:
+def quaternion_multiply(p: ArrayLike, q: ArrayLike) -> np.ndarray:
     """Hamilton product p q of scalar-first quaternions, broadcasting over leading axes.
 
     Examples
@@ -156,7 +159,7 @@ def quaternion_multiply(p, q) -> np.ndarray:
     return out
 
 
-def matrix_from_quaternion(q) -> np.ndarray:
+def matrix_from_quaternion(q: ArrayLike) -> np.ndarray:
     """The paper's rotation matrix R of unit quaternions ``(w, x, y, z)``, shape (..., 3, 3).
 
     R11 = 1 - 2(λ2² + λ3²), R12 = 2(λ1λ2 - λ0λ3), ... exactly as printed in section 2; it is the
@@ -198,7 +201,7 @@ def _matrix_block(q: np.ndarray, out: np.ndarray) -> None:
     out[:, 2, 1] = a + b  # R32 = 2(λ2λ3 + λ0λ1)
 
 
-def direction_cosines_from_quaternion(q) -> np.ndarray:
+def direction_cosines_from_quaternion(q: ArrayLike) -> np.ndarray:
     """The paper's direction-cosine matrix Q = Rᵀ of quaternions ``(w, x, y, z)``, (..., 3, 3).
 
     Row i of Q holds the space coordinates of body axis i, the points the paper's figure 2 traces
@@ -214,7 +217,9 @@ def direction_cosines_from_quaternion(q) -> np.ndarray:
     return np.ascontiguousarray(np.swapaxes(matrix_from_quaternion(q), -1, -2))
 
 
-def angular_velocity_from_quaternion(q, qdot, *, frame: str = "space") -> np.ndarray:
+def angular_velocity_from_quaternion(
+    q: ArrayLike, qdot: ArrayLike, *, frame: str = "space"
+) -> np.ndarray:
     """Angular velocity from a unit quaternion and its time derivative, shape (..., 3).
 
     ``frame="space"``: ω = vec(2 q̇ q*); ``frame="body"``: vec(2 q* q̇). Passing q̈ as ``qdot``

@@ -7,9 +7,11 @@ S^3 arc between the orientations.
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from routesearch.core.quaternions import quaternion_conjugate, quaternion_multiply
 from routesearch.errors import InvalidInputError
@@ -63,7 +65,9 @@ class StepRotations(Result):
         ]
 
 
-def step_rotations(quaternions, route, *, frame: str = "body") -> StepRotations:
+def step_rotations(
+    quaternions: ArrayLike, route: Sequence[int], *, frame: str = "body"
+) -> StepRotations:
     """Rotation angle and axis of every step of a route.
 
     Parameters

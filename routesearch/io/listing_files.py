@@ -17,6 +17,7 @@ from dataclasses import asdict, dataclass, field
 
 import numpy as np
 
+from routesearch.core.orientations import Label, Orientations
 from routesearch.errors import EnumerationInterrupted, InvalidInputError, TooLargeError
 from routesearch.io.outputs import atomic_output, check_output_path
 from routesearch.results import Result
@@ -184,12 +185,12 @@ def npy_header(shape: tuple[int, int], dtype, width: int | None = None) -> bytes
 
 
 def write_optimal_routes(
-    orientations,
+    orientations: Orientations,
     metric: str = "quotient",
     *,
-    path,
-    start=None,
-    end=None,
+    path: str | os.PathLike,
+    start: Label | None = None,
+    end: Label | None = None,
     closed: bool = False,
     fmt: str = "jsonl",
     limit: int | None = None,

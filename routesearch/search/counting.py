@@ -39,6 +39,7 @@ from dataclasses import asdict, dataclass, field
 
 from routesearch.core.angles import symbolic_angle
 from routesearch.core.metrics import LENGTH_TOL
+from routesearch.core.orientations import Label, Orientations
 from routesearch.results import Result
 from routesearch.search.problem import RouteProblem
 from routesearch.search.tables import MAX_DP_STATES, first_optimal_route, path_tables
@@ -186,11 +187,11 @@ def _symbol(x: float) -> str | None:
 
 
 def count_optimal_routes(
-    orientations,
+    orientations: Orientations,
     metric: str = "quotient",
     *,
-    start=None,
-    end=None,
+    start: Label | None = None,
+    end: Label | None = None,
     closed: bool = False,
     max_states: int = MAX_DP_STATES,
 ) -> CountResult:

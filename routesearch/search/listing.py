@@ -23,6 +23,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from routesearch.core.orientations import Label, Orientations
 from routesearch.errors import InvalidInputError, TooLargeError
 from routesearch.results import Result
 from routesearch.search.problem import RouteProblem
@@ -209,11 +210,11 @@ def iter_route_blocks(
 
 
 def iter_optimal_routes(
-    orientations,
+    orientations: Orientations,
     metric: str = "quotient",
     *,
-    start=None,
-    end=None,
+    start: Label | None = None,
+    end: Label | None = None,
     closed: bool = False,
     limit: int | None = None,
     unique: str | None = None,
@@ -254,11 +255,11 @@ def _unpack(blocks) -> Iterator[tuple[int, ...]]:
 
 
 def optimal_route_array(
-    orientations,
+    orientations: Orientations,
     metric: str = "quotient",
     *,
-    start=None,
-    end=None,
+    start: Label | None = None,
+    end: Label | None = None,
     closed: bool = False,
     limit: int | None = None,
     unique: str | None = None,
@@ -339,11 +340,11 @@ class OrbitResult(Result):
 
 
 def route_orbits(
-    orientations,
+    orientations: Orientations,
     metric: str = "quotient",
     *,
-    start=None,
-    end=None,
+    start: Label | None = None,
+    end: Label | None = None,
     closed: bool = False,
     max_states: int = MAX_DP_STATES,
 ) -> OrbitResult:

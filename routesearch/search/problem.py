@@ -27,9 +27,10 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from routesearch.core.metrics import angle_matrix, check_metric, distance_levels
-from routesearch.core.orientations import as_orientation_set
+from routesearch.core.orientations import Label, Orientations, as_orientation_set
 from routesearch.errors import InvalidInputError
 
 __all__ = ["MIN_CLOSED", "RouteProblem", "check_route_ends"]
@@ -52,7 +53,7 @@ def _label_index(label, n: int, name: str) -> int:
 
 
 def check_route_ends(
-    n: int, start, end, closed: bool, *, name: str = "the set"
+    n: int, start: Label | None, end: Label | None, closed: bool, *, name: str = "the set"
 ) -> tuple[int | None, int | None]:
     """Check ``start``, ``end`` and ``closed`` for a set of ``n`` orientations.
 
@@ -157,7 +158,13 @@ class RouteProblem:
 
     @classmethod
     def build(
-        cls, orientations, metric: str = "quotient", *, start=None, end=None, closed: bool = False
+        cls,
+        orientations: Orientations,
+        metric: str = "quotient",
+        *,
+        start: Label | None = None,
+        end: Label | None = None,
+        closed: bool = False,
     ) -> RouteProblem:
         """Validate ``orientations`` (any accepted form), ``metric`` and the 1-based ends."""
         s = as_orientation_set(orientations)
@@ -169,7 +176,14 @@ class RouteProblem:
 
     @classmethod
     def from_angles(
-        cls, angles, name: str, metric: str = "paper", *, start=None, end=None, closed=False
+        cls,
+        angles: ArrayLike,
+        name: str,
+        metric: str = "paper",
+        *,
+        start: Label | None = None,
+        end: Label | None = None,
+        closed: bool = False,
     ) -> RouteProblem:
         """A problem on an explicit symmetric distance matrix (radians), 1-based ends."""
         a = np.asarray(angles, dtype=np.float64)
