@@ -1,0 +1,59 @@
+"""The result protocol: summary() is what the CLI prints, to_dict() is JSON, to_frame() a table."""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pytest
+
+from routesearch.cli.main import main
+from routesearch.core.rotations import step_rotations
+from routesearch.results import jsonable
+from routesearch.search.counting import count_optimal_routes
+from routesearch.search.listing import route_orbits
+
+
+def test_jsonable_survives_a_json_round_trip():
+    obj = {"a": np.arange(3), "b": np.float32(0.5), "c": (np.int64(1), 2), 4: np.bool_(True)}
+    assert json.loads(json.dumps(jsonable(obj))) == {
+        "a": [0, 1, 2],
+        "b": 0.5,
+        "c": [1, 2],
+        "4": True,
+    }
+
+
+def test_count_summary_is_what_enumerate_prints(capsys):
+    assert main(["enumerate", "-p", "tesseract", "-m", "paper", "--count-only"]) == 0
+    printed = capsys.readouterr().out
+    r = count_optimal_routes("tesseract", "paper")
+    # the same text up to the measured time
+    strip = [line.split(", exact (")[0] for line in printed.splitlines()]
+    assert strip == [line.split(", exact (")[0] for line in r.summary().splitlines()]
+    frame = r.to_frame()
+    assert frame.loc[0, "count"] == r.count == 144
+
+
+def test_count_json_is_to_dict(capsys):
+    assert main(["enumerate", "-p", "16-cell", "--count-only", "--json"]) == 0
+    d = json.loads(capsys.readouterr().out)
+    ref = count_optimal_routes("16-cell").to_dict()
+    assert {k: v for k, v in d.items() if k != "seconds"} == {
+        k: v for k, v in ref.items() if k != "seconds"
+    }
+
+
+def test_orbits_tabulate_their_sizes():
+    o = route_orbits("16-cell")
+    frame = o.to_frame()
+    assert (frame["size"] * frame["orbits"]).sum() == o.total == o.count == 24
+
+
+def test_step_rotations_tabulate_per_step():
+    q = np.array([[1.0, 0, 0, 0], [0.5, 0.5, 0.5, 0.5], [0, 1.0, 0, 0]])
+    r = step_rotations(q, [1, 2, 3])
+    frame = r.to_frame()
+    assert list(frame["step"]) == [1, 2]
+    assert frame["rotation_angle"].iloc[0] == pytest.approx(2 * np.pi / 3)
+    assert "120.0000°" in r.summary().splitlines()[0]
