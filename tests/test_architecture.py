@@ -69,11 +69,6 @@ def test_imports_go_down_the_layers(module):
                 pytest.fail(f"{module} imports its sibling layer {target}")
 
 
-# The report package is being split into one module per section (issue 14); until then its three
-# modules import each other and pass private names. Strict: fixing it must flip these.
-REPORT_SPLIT_PENDING = pytest.mark.xfail(strict=True, reason="report split into sections pending")
-
-
 def _cycles() -> list[list[str]]:
     g = nx.DiGraph()
     for module, path in MODULES.items():
@@ -88,25 +83,11 @@ def _cycles() -> list[list[str]]:
 
 
 def test_no_import_cycles():
-    cycles = [c for c in _cycles() if not all(m.startswith("routesearch.study.report") for m in c)]
+    cycles = _cycles()
     assert not cycles, cycles[:5]
 
 
-@REPORT_SPLIT_PENDING
-def test_no_import_cycles_in_the_report():
-    assert not _cycles()
-
-
-@pytest.mark.parametrize(
-    "module",
-    [
-        pytest.param(m, marks=REPORT_SPLIT_PENDING)
-        if m in ("routesearch.study.report.build", "routesearch.study.report.analysis")
-        or m == "routesearch.study.report.sections"
-        else m
-        for m in sorted(MODULES)
-    ],
-)
+@pytest.mark.parametrize("module", sorted(MODULES))
 def test_no_private_name_crosses_a_module(module):
     for target, names in _imports(MODULES[module]):
         private = [n for n in names if n.startswith("_") and not n.startswith("__")]

@@ -45,11 +45,16 @@ def test_no_dates_or_software_tags():
 
 
 def test_png_resolution_follows_dpi():
-    plt = pyplot()
-    fig = plt.figure(figsize=(4, 3))
-    buf = io.BytesIO()
-    save_figure(fig, buf, fmt="png", dpi=200)
-    assert Image.open(buf).size == (800, 600)
+    sizes = {}
+    for dpi in (100, 200):
+        fig, ax = pyplot().subplots(figsize=(4, 3))
+        ax.plot([0, 1], [0, 1])
+        buf = io.BytesIO()
+        save_figure(fig, buf, fmt="png", dpi=dpi)
+        sizes[dpi] = np.array(Image.open(buf).size)
+    # Twice the dpi, twice the pixels (the tight bounding box scales with it).
+    np.testing.assert_allclose(sizes[200] / sizes[100], 2.0, atol=0.01)
+    assert sizes[200][0] > 700
 
 
 @pytest.mark.parametrize("name", ["a.txt", "a", "a.png.bak"])

@@ -10,7 +10,6 @@ from __future__ import annotations
 import itertools
 import json
 import re
-import sys
 from pathlib import Path
 
 import numpy as np
@@ -19,15 +18,17 @@ import pytest
 from routesearch.cli.main import main
 from routesearch.errors import OutputExistsError
 from routesearch.study.paper import verify_table1
-from routesearch.study.report import analysis as report_analysis
 from routesearch.study.report import build as report
+from routesearch.study.report import claims as claims_section
+from routesearch.study.report import findings
+from routesearch.study.report.context import BuildContext, ReportWriter
 
 FIGURES = (
-    "figures/table1_heatmap.png",
-    "figures/quotient_graph_24cell.png",
-    "figures/fig1_body_orientations.png",
-    "figures/fig2_axis_traces_24cell.png",
-    "figures/motion_profile_24cell.png",
+    "figures/table1_heatmap.svg",
+    "figures/quotient_graph_24cell.svg",
+    "figures/fig1_body_orientations.svg",
+    "figures/fig2_axis_traces_24cell.svg",
+    "figures/motion_profile_24cell.svg",
 )
 
 
@@ -55,48 +56,58 @@ def test_files_listed_exist(built):
     assert not [p for p in out.iterdir() if p.name.startswith(".")]
 
 
-@pytest.mark.parametrize("rel", FIGURES)
-def test_figures_not_blank_and_coloured(built, rel):
-    import matplotlib.image as mpimg
+def _svg_colours(svg: str) -> set[str]:
+    return {c.lower() for c in re.findall(r"(?:stroke|fill)[:=]\s*\"?(#[0-9a-fA-F]{6})", svg)}
 
-    out, b = built
-    needs_motion = rel not in FIGURES[:2]
-    if needs_motion and "interpolate" in b.missing:
-        pytest.skip("routesearch.motion.interpolate not available")
-    img = mpimg.imread(out / rel)
-    assert img.ndim == 3 and img.shape[0] > 300 and img.shape[1] > 300
-    rgb = img[..., :3]
-    assert rgb.std() > 0.05, "figure looks blank"
-    # Distinct colours after quantising to 4 bits per channel: a plot with several hues.
-    q = (rgb * 15).round().astype(int).reshape(-1, 3)
-    assert len(np.unique(q @ np.array([256, 16, 1]))) >= 20
-    # Saturated pixels (max - min channel) of at least two different dominant hues.
-    sat = rgb.max(axis=-1) - rgb.min(axis=-1) > 0.35
-    hues = set(np.argmax(rgb[sat], axis=-1).tolist())
-    assert len(hues) >= 2
+
+@pytest.mark.parametrize("rel", FIGURES)
+def test_figures_are_drawn_svg_of_several_colours(built, rel):
+    out, _ = built
+    svg = (out / rel).read_text(encoding="utf-8")
+    assert svg.lstrip().startswith("<?xml") and "<svg" in svg
+    width = float(re.search(r'<svg[^>]* width="([\d.]+)pt"', svg).group(1))
+    assert width >= 360  # points: at least 5 inches wide
+    assert svg.count("<path") > 20  # something is drawn
+    assert len(_svg_colours(svg) - {"#ffffff", "#000000"}) >= 2
 
 
 def test_axis_trace_figure_has_red_green_blue(built):
-    import matplotlib.image as mpimg
-
-    out, b = built
-    if "interpolate" in b.missing:
-        pytest.skip("routesearch.motion.interpolate not available")
-    rgb = mpimg.imread(out / "figures/fig2_axis_traces_24cell.png")[..., :3]
-    r, g, bl = rgb[..., 0], rgb[..., 1], rgb[..., 2]
-    # tab:red, tab:green, tab:blue each dominate some pixels (the three body axes, Fig. 2).
-    assert ((r > 0.6) & (g < 0.3) & (bl < 0.3)).sum() > 100
-    assert ((g > 0.45) & (r < 0.3) & (bl < 0.3)).sum() > 100
-    assert ((bl > 0.55) & (r < 0.3) & (g < 0.6)).sum() > 100
+    out, _ = built
+    svg = (out / "figures/fig2_axis_traces_24cell.svg").read_text(encoding="utf-8")
+    # tab:red, tab:green, tab:blue: the three body axes (Fig. 2), each a drawn line.
+    assert {"#d62728", "#2ca02c", "#1f77b4"} <= _svg_colours(svg)
 
 
-def test_png_metadata_stripped(built):
+def test_figures_carry_no_date_or_software_tag(built):
     out, _ = built
     for rel in FIGURES:
-        p = out / rel
-        if p.exists():
-            data = p.read_bytes()
-            assert b"matplotlib" not in data and b"Software" not in data
+        svg = (out / rel).read_text(encoding="utf-8")
+        assert "<dc:date>" not in svg and "Matplotlib v" not in svg, rel
+
+
+def test_figures_numbered_in_order_and_every_reference_resolves(built):
+    out, _ = built
+    md = (out / "README.md").read_text(encoding="utf-8")
+    captions = [int(n) for n in re.findall(r"^\*\*Figure (\d+)\.\*\*", md, flags=re.M)]
+    assert captions == list(range(1, len(captions) + 1)) and len(captions) >= 5
+    anchors = set(re.findall(r'<a id="(figure-\d+)"></a>', md))
+    refs = set(re.findall(r"\]\(#(figure-\d+)\)", md))
+    assert refs and refs <= anchors
+    # Every figure is referenced from the text, not only shown.
+    assert anchors <= refs
+
+
+def test_html_toc_and_links_resolve_to_ids(built):
+    out, _ = built
+    html = (out / "index.html").read_text(encoding="utf-8")
+    assert '<meta name="viewport" content="width=device-width, initial-scale=1">' in html
+    ids = set(re.findall(r'id="([^"]+)"', html))
+    links = set(re.findall(r'href="#([^"]+)"', html))
+    assert len(links) > 15
+    assert links <= ids, sorted(links - ids)[:5]
+    # Every table in its own scrolling box; every figure with a numbered caption.
+    assert html.count("<table>") == html.count('<div class="table-scroll"><table>') > 10
+    assert html.count("<figcaption><strong>Figure ") == html.count("<figure ") >= 5
 
 
 def _independent_table1() -> np.ndarray:
@@ -200,6 +211,8 @@ def test_no_absolute_paths_or_timestamps(built):
     for rel, data in report.text_artifacts(out).items():
         text = data.decode("utf-8")
         assert str(out) not in text and str(out.parent) not in text, rel
+        if rel.endswith("viewer_24cell.html"):  # plotly's bundle has its own example dates
+            text = re.sub(r"<script>.*?</script>", "", text, count=1, flags=re.S)
         assert not re.search(r"20\d\d-\d\d-\d\d[T ]\d\d:\d\d", text), rel
 
 
@@ -217,17 +230,12 @@ def test_manifest_hashes_match(built):
 def test_html_self_contained(built):
     out, _ = built
     html = (out / "index.html").read_text(encoding="utf-8")
-    assert "<table>" in html and "data:image/png;base64," in html
+    assert "<table>" in html and "data:image/svg+xml;base64," in html
     assert 'src="figures/' not in html
-
-
-def test_missing_module_says_not_yet_computed(monkeypatch, tmp_path):
-    # sys.modules[name] = None makes the import fail, as if the module had not landed.
-    monkeypatch.setitem(sys.modules, "routesearch.search.solve", None)
-    ctx = report._Ctx(fast=True, writer=report._Writer(tmp_path, tmp_path, force=False, own=set()))
-    text = report._sec_routes(ctx)
-    assert "Not yet computed" in text and "solve" in ctx.missing
-    assert "OPTIMAL" not in text
+    # The interactive view is its own page (plotly inside), shown in an iframe.
+    assert '<iframe class="viewer" src="viewer_24cell.html"' in html
+    viewer = (out / "viewer_24cell.html").read_text(encoding="utf-8")
+    assert "routesearchViewer" in viewer and "<script src=" not in viewer
 
 
 def test_refuses_foreign_file_then_force(tmp_path):
@@ -263,20 +271,28 @@ def test_audit_section_renders_every_claim(monkeypatch, tmp_path):
         }
         return SimpleNamespace(**d, to_dict=lambda d=d: d)
 
-    fake = SimpleNamespace(
-        VERDICTS=("holds", "does not hold"),
-        audit_claims=lambda: [claim("a", "holds"), claim("shortest_count", "does not hold")],
-    )
+    readings = [
+        {"reading": "exactly twelve", "verdict": "does not hold", "why": "4,848 tie"},
+        {"reading": "twelve can be picked", "verdict": "holds", "why": "trivially"},
+    ]
+    fakes = [claim("a", "holds"), claim("shortest_count", "does not hold")]
+    fakes[1].numbers = {"sentence_readings": readings}
+    monkeypatch.setattr(claims_section, "audit_claims", lambda: fakes)
     monkeypatch.setattr(
-        report_analysis, "_optional", lambda name, *attrs: fake if name == "audit" else None
+        claims_section,
+        "twelve_readings",
+        lambda: [{"vertices": "v", "metric": "m", "directed": 1, "undirected": 1, "orbits": 1}],
     )
-    ctx = report._Ctx(fast=False, writer=report._Writer(tmp_path, tmp_path, force=False, own=set()))
+    ctx = BuildContext(fast=False, writer=ReportWriter(tmp_path, tmp_path, force=False, own=set()))
     ctx.notes["shortest_count"] = "report's own remark"
-    text = report._sec_audit(ctx)
-    assert "1 holds, 1 does not hold" in text
+    text = claims_section.build(ctx)
+    assert "1 holds, 1 does not hold, 0 misprint" in text
     assert "| 2 | claim shortest_count | 12 | 4,848 | **does not hold** |" in text
     assert "> цитата" in text and "why a" in text
-    summary = report._findings(ctx)
+    # Both readings of the sentence, each with its own verdict.
+    assert "| (a) | exactly twelve | **does not hold** | 4,848 tie |" in text
+    assert "| (b) | twelve can be picked | **holds** | trivially |" in text
+    summary = findings.build(ctx)
     assert "why shortest_count" in summary and "report's own remark" not in summary
 
 

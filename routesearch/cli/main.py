@@ -13,10 +13,12 @@ import sys
 
 from routesearch import __version__
 from routesearch.cli import (
+    animate,
     audit,
     enumerate,
     estimate,
     interpolate,
+    plot,
     polytopes,
     report,
     solve,
@@ -29,7 +31,19 @@ from routesearch.errors import RouteSearchError
 __all__ = ["SUBCOMMANDS", "build_parser", "main"]
 
 #: The subcommand modules, in the order ``--help`` lists them.
-SUBCOMMANDS = (polytopes, table1, solve, validate, enumerate, estimate, audit, interpolate, report)
+SUBCOMMANDS = (
+    polytopes,
+    table1,
+    solve,
+    validate,
+    enumerate,
+    estimate,
+    audit,
+    interpolate,
+    plot,
+    animate,
+    report,
+)
 
 
 def build_parser() -> argparse.ArgumentParser:

@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import argparse
 
+from routesearch.cli.common import positive_int
+
 __all__ = ["register", "run"]
 
 
@@ -11,10 +13,15 @@ def run(args: argparse.Namespace) -> int:
     """Run ``routesearch report``; return the exit status."""
     from routesearch.study.report.build import build_report
 
-    b = build_report(args.out, fast=args.fast, force=args.force, progress=not args.quiet)
-    print(f"report: {len(b.files)} files in {b.out.as_posix()}/ (README.md, index.html, figures/)")
-    if b.missing:
-        print("not yet computed (module missing): " + ", ".join(b.missing))
+    b = build_report(
+        args.out,
+        fast=args.fast,
+        force=args.force,
+        progress=not args.quiet,
+        figure_format=args.figure_format,
+        dpi=args.dpi,
+    )
+    print(b.summary())
     return 0
 
 
@@ -34,6 +41,18 @@ def register(sub) -> None:
         "--fast",
         action="store_true",
         help="skip the 600-cell/120-cell solves, the 120-cell figure and the GIF",
+    )
+    p.add_argument(
+        "--figure-format",
+        choices=("svg", "png"),
+        default="svg",
+        help="format of the still figures (default: svg, sharp at any zoom)",
+    )
+    p.add_argument(
+        "--dpi",
+        type=positive_int,
+        default=200,
+        help="resolution of PNG figures (default: 200, twice the usual 100)",
     )
     p.add_argument("--force", action="store_true", help="overwrite files not written by a build")
     p.add_argument("--quiet", action="store_true", help="no progress bar on stderr")

@@ -364,33 +364,54 @@ def _audit() -> tuple[Claim, ...]:
     values = sorted({v for r in rows for v in (r["directed"], r["undirected"], r["orbits"])})
     twelve = [r for r in rows if 12 in (r["directed"], r["undirected"], r["orbits"])]
     o_paper = route_orbits(s24, "paper", start=1)
+    # The sentence has two readings; each gets its own verdict (issue 14).
+    sentence = f"{pc['routes_total']['quote']}, {pc['shortest_count']['quote']}."
+    no_twelve = (
+        f"across {len(rows)} readings of the count (printed or corrected vertex list; paper or "
+        "quotient metric; free ends, every fixed start, start λ(1) with every fixed end, closed "
+        "tours; each counted directed, undirected and up to symmetry) the counts take "
+        f"{len(values)} distinct values from {values[0]:,} to {values[-1]:,}, none of them 12"
+        if not twelve
+        else "readings giving 12: "
+        + "; ".join(f"{r['vertices']}, {r['metric']}, {r['variant']}" for r in twelve)
+    )
+    readings = [
+        {
+            "reading": "the shortest routes are twelve (exactly twelve attain the minimum)",
+            "verdict": "does not hold" if c_paper.count != 12 else "holds",
+            "why": f"{c_paper.count:,} routes from λ(1) attain the minimum under the paper's "
+            f"conventions ({c_quot.count:,} under the quotient metric); {no_twelve}",
+        },
+        {
+            "reading": "twelve of the shortest routes can be picked out",
+            "verdict": "holds" if c_paper.count >= 12 else "does not hold",
+            "why": f"trivially: any 12 of the {c_paper.count:,} shortest routes; the sentence "
+            "does not say which twelve or by what criterion",
+        },
+    ]
     claims.append(
         Claim(
             id="shortest_count",
-            claim="Of these routes twelve are the shortest",
-            quote=pc["shortest_count"]["quote"],
+            claim="Twelve shortest routes, read as: exactly twelve routes are shortest",
+            quote=sentence,
             paper_value=pc["shortest_count"]["value"],
             computed=c_paper.count,
-            verdict="does not hold" if c_paper.count != 12 else "holds",
+            verdict=readings[0]["verdict"],
             explanation=(
-                f"Under the paper's conventions (its representatives, Table 1 metric, start at "
-                f"λ(1)) the minimum length is {c_paper.optimal_length_symbol} (all 11 steps "
-                f"{c_paper.smallest_step_symbol}, the smallest distance, so nothing is shorter) "
-                f"and {c_paper.count:,} routes attain it, not 12 "
-                f"(the printed Table 1 read cell by cell gives the same {t_table.count:,}). "
-                f"Up to the {o_paper['group_order']} symmetries of that weighted graph they form "
-                f"{o_paper['orbits']} classes. Under the quotient metric {c_quot.count:,} routes "
-                f"from λ(1) are shortest. "
-                + (
-                    f"No reading gives 12: across {len(rows)} readings (printed or corrected "
-                    "vertex list; paper or quotient metric; free ends, every fixed start, start "
-                    "λ(1) with every fixed end, closed tours; each counted directed, undirected "
-                    f"and up to symmetry) the counts take {len(values)} distinct values from "
-                    f"{values[0]:,} to {values[-1]:,}, none of them 12."
-                    if not twelve
-                    else "Readings giving 12: "
-                    + "; ".join(f"{r['vertices']}, {r['metric']}, {r['variant']}" for r in twelve)
-                )
+                "The sentence has two readings. (a) "
+                f'"{readings[0]["reading"]}": {readings[0]["verdict"]}. (b) '
+                f'"{readings[1]["reading"]}": {readings[1]["verdict"]}, {readings[1]["why"]}. '
+                f"The verdict above is for (a). Under the paper's conventions (its "
+                f"representatives, Table 1 metric, start at λ(1)) the minimum length is "
+                f"{c_paper.optimal_length_symbol} (all 11 steps {c_paper.smallest_step_symbol}, "
+                f"the smallest distance, so nothing is shorter) and {c_paper.count:,} routes "
+                f"attain it (the printed Table 1 read cell by cell gives the same "
+                f"{t_table.count:,}). Up to the {o_paper['group_order']} symmetries of that "
+                f"weighted graph they form {o_paper['orbits']} classes. Under the quotient metric "
+                f"{c_quot.count:,} routes from λ(1) are shortest. No reading gives 12: "
+                f"{no_twelve}."
+                if not twelve
+                else f"Readings giving 12: {no_twelve}."
             ),
             numbers={
                 "paper_metric_from_1": c_paper.count,
@@ -400,6 +421,7 @@ def _audit() -> tuple[Claim, ...]:
                 "readings_checked": len(rows),
                 "readings_giving_12": twelve,
                 "distinct_values": values[:50],
+                "sentence_readings": readings,
             },
         )
     )

@@ -52,7 +52,56 @@ def test_every_figure_renders(report_html, open_page):
         assert im["colours"] > 8, f"figure {im['alt']!r} is (nearly) one colour: {im}"
 
 
-@pytest.mark.xfail(strict=True, reason="issue 14: the report has no viewport tag yet (phase B)")
 def test_nothing_overflows_on_a_phone(report_html, open_page):
     page, _ = open_page(report_html, "phone")
     assert page.evaluate("document.documentElement.scrollWidth") <= 420
+    # No single element pokes out of the page either (a table is allowed to be wide only
+    # inside its scrolling box, which itself fits).
+    wide = page.evaluate(
+        """() => Array.from(document.body.querySelectorAll('*'))
+             .filter(e => !e.closest('.table-scroll') || e.classList.contains('table-scroll'))
+             .filter(e => e.getBoundingClientRect().right > 420 + 0.5)
+             .map(e => e.tagName + '.' + e.className).slice(0, 5)"""
+    )
+    assert wide == []
+
+
+def test_wide_tables_scroll_inside_their_own_box(report_html, open_page):
+    page, _ = open_page(report_html, "phone")
+    boxes = page.evaluate(
+        """() => Array.from(document.querySelectorAll('.table-scroll')).map(b => ({
+             box: b.clientWidth, table: b.querySelector('table').scrollWidth,
+             overflow: getComputedStyle(b).overflowX}))"""
+    )
+    assert len(boxes) > 10
+    assert all(b["overflow"] == "auto" and b["box"] <= 420 for b in boxes)
+    wide = [b for b in boxes if b["table"] > b["box"]]
+    assert wide, "no table is wider than a phone: the test would not notice a regression"
+    # Scrolling one box moves its table and not the page.
+    page.evaluate(
+        "() => { const b = Array.from(document.querySelectorAll('.table-scroll'))"
+        ".find(b => b.scrollWidth > b.clientWidth); b.scrollLeft = 200; window.box = b; }"
+    )
+    assert page.evaluate("window.box.scrollLeft") > 0
+    assert page.evaluate("window.scrollX") == 0
+
+
+def test_toc_links_jump_to_their_sections(report_html, open_page):
+    page, _ = open_page(report_html, "desktop")
+    hrefs = page.evaluate(
+        "() => Array.from(document.querySelectorAll('ul a[href^=\"#\"]')).map(a => a.hash)"
+    )
+    assert len(hrefs) >= 11
+    for h in hrefs:
+        assert page.evaluate(f"() => document.getElementById({h[1:]!r}) !== null"), h
+
+
+def test_embedded_viewer_loads_in_its_frame(report_html, open_page):
+    page, log = open_page(report_html, "desktop")
+    page.locator("iframe.viewer").scroll_into_view_if_needed()
+    frame = page.frame_locator("iframe.viewer")
+    frame.locator("#slider").wait_for(timeout=20_000)
+    inner = next(f for f in page.frames if f.url.endswith("viewer_24cell.html"))
+    inner.wait_for_function("window.routesearchViewer !== undefined", timeout=20_000)
+    assert inner.evaluate("window.routesearchViewer.frameCount") > 100
+    assert log.console_errors == [] and log.page_errors == []

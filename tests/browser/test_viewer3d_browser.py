@@ -24,7 +24,6 @@ def _motion() -> tuple[np.ndarray, np.ndarray]:
 
 @pytest.fixture(scope="module")
 def viewer_page(tmp_path_factory):
-    pytest.importorskip("plotly", reason="the 3-D view embeds plotly's bundle: pip install plotly")
     q, t = _motion()
     path = tmp_path_factory.mktemp("viewer") / "view.html"
     path.write_text(

@@ -123,5 +123,12 @@ def save_figure(fig, target: str | os.PathLike | IO[bytes], *, fmt: str, dpi: in
     if fmt not in FIGURE_FORMATS:
         raise InvalidInputError(f"fmt: expected one of {', '.join(FIGURE_FORMATS)}, got {fmt!r}")
     with matplotlib.rc_context({"svg.hashsalt": SVG_HASHSALT, "svg.fonttype": "path"}):
-        fig.savefig(target, format=fmt, dpi=dpi, metadata=_METADATA[fmt])
+        fig.savefig(
+            target,
+            format=fmt,
+            dpi=dpi,
+            metadata=_METADATA[fmt],
+            bbox_inches="tight",  # no empty margins (deterministic, like the drawing)
+            pad_inches=0.06,
+        )
     plt.close(fig)

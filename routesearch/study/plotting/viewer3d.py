@@ -3,8 +3,8 @@
 The page shows the body (a box with unequal sides, faces coloured by the body axis they are
 normal to) at the current time, the three body axes Ox1 (red), Ox2 (green), Ox3 (blue) as arrows
 from the centre to the unit sphere, and the traces those axes draw on the sphere over the whole
-motion (the paper's Fig. 2). A time slider and a play button move the body; the camera can be
-turned with the mouse or a finger.
+motion (the paper's Fig. 2; widest first, so traces on a shared arc all show). A time slider
+and a play button move the body; the camera can be turned with the mouse or a finger.
 
 The page needs no network: plotly's JavaScript bundle (from the installed ``plotly`` package) is
 written into the page itself, and the motion is sent as plain numbers. The same inputs give the
@@ -24,6 +24,7 @@ import json
 import numpy as np
 import numpy.typing as npt
 
+from routesearch.core.quaternions import matrix_from_quaternion
 from routesearch.errors import InvalidInputError
 
 __all__ = ["MAX_FRAMES", "MAX_TRACE_POINTS", "body_frames", "viewer_html"]
@@ -61,19 +62,6 @@ def _check_samples(quaternions, times) -> tuple[np.ndarray, np.ndarray]:
             f"quaternions must be unit quaternions (|‖q‖ − 1| up to {worst:.3g})"
         )
     return q / norms[:, None], t
-
-
-def _matrices(q: np.ndarray) -> np.ndarray:
-    """Rotation matrices R (body to space, r = R r0) of unit quaternions (w, x, y, z)."""
-    w, x, y, z = q.T
-    return np.stack(
-        [
-            np.stack([1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)], -1),
-            np.stack([2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)], -1),
-            np.stack([2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)], -1),
-        ],
-        axis=-2,
-    )
 
 
 def _thin(n: int, most: int) -> np.ndarray:
@@ -117,7 +105,7 @@ def body_frames(
     if max_frames < 2:
         raise InvalidInputError(f"max_frames: expected an integer >= 2, got {max_frames}")
     k = _thin(len(t), max_frames)
-    return t[k], _matrices(q[k])
+    return t[k], matrix_from_quaternion(q[k])
 
 
 def _sphere_lines() -> dict[str, list]:
@@ -160,7 +148,7 @@ def _payload(
     max_frames: int,
 ) -> dict:
     k_trace = _thin(len(t), MAX_TRACE_POINTS)
-    traces = _matrices(q[k_trace])
+    traces = matrix_from_quaternion(q[k_trace])
     ft, fm = body_frames(q, t, max_frames=max_frames)
     nodes = None
     if node_times is not None:
@@ -168,7 +156,7 @@ def _payload(
         idx = np.clip(np.searchsorted(t, node_times), 0, len(t) - 1)
         prev = np.clip(idx - 1, 0, len(t) - 1)
         idx = np.where(np.abs(t[prev] - node_times) < np.abs(t[idx] - node_times), prev, idx)
-        nodes = _matrices(q[idx])
+        nodes = matrix_from_quaternion(q[idx])
     return {
         "times": _r(ft, 6),
         # R row-major per frame, 9 numbers each
@@ -230,8 +218,10 @@ def viewer_html(
     --------
     >>> t = np.linspace(0.0, 2.0, 41)
     >>> q = np.stack([np.cos(t / 2), np.zeros(41), np.zeros(41), np.sin(t / 2)], axis=1)
-    >>> page = viewer_html(q, t, node_times=[0.0, 2.0], node_labels=["a", "b"])  # doctest: +SKIP
-    >>> page.startswith("<!DOCTYPE html>") and "routesearchViewer" in page  # doctest: +SKIP
+    >>> page = viewer_html(q, t, node_times=[0.0, 2.0], node_labels=["a", "b"])
+    >>> page.startswith("<!DOCTYPE html>") and "routesearchViewer" in page
+    True
+    >>> page == viewer_html(q, t, node_times=[0.0, 2.0], node_labels=["a", "b"])  # same bytes
     True
     """
     q, t = _check_samples(quaternions, times)
@@ -333,7 +323,8 @@ _SCRIPT = r"""
   for (var a = 0; a < 3; a++) {
     traces.push({type: 'scatter3d', mode: 'lines', name: 'Ox' + (a + 1) + ' trace',
                  x: D.traces[a].x, y: D.traces[a].y, z: D.traces[a].z,
-                 line: {color: D.colours[a], width: 3}, opacity: 0.75, hoverinfo: 'skip'});
+                 line: {color: D.colours[a], width: [6, 4, 2][a]}, opacity: 0.8,
+                 hoverinfo: 'skip'});
   }
   if (D.nodes) {
     for (var b = 0; b < 3; b++) {

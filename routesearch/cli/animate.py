@@ -1,0 +1,114 @@
+"""``routesearch animate``: the body moving along any route, as GIF, MP4 or an interactive page."""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+
+from routesearch.cli.common import positive_int
+from routesearch.cli.route_motion import add_motion_options, positive_float, route_drawing
+
+__all__ = ["FORMATS", "register", "run"]
+
+#: Suffix -> what is written.
+FORMATS = {".gif": "animated GIF", ".mp4": "MP4 video", ".html": "interactive 3-D page"}
+
+
+def run(args: argparse.Namespace) -> int:
+    """Run ``routesearch animate``; return the exit status."""
+    import numpy as np
+
+    from routesearch.errors import InvalidInputError
+    from routesearch.io.outputs import atomic_output, check_output_path
+
+    suffix = Path(args.output).suffix.lower()
+    if suffix not in FORMATS:
+        raise InvalidInputError(
+            f"output {args.output!r}: unknown format {Path(args.output).suffix!r}; "
+            "use .gif, .mp4 or .html"
+        )
+    if suffix == ".mp4":
+        from routesearch.study.plotting.animation import mp4_encoder
+
+        if mp4_encoder() is None:
+            raise InvalidInputError(
+                "no MP4 encoder on this machine (pip install imageio-ffmpeg, or install ffmpeg); "
+                "write .gif or .html instead"
+            )
+    check_output_path(args.output, force=args.force)  # before any work
+    d = route_drawing(args)
+    mo = d.motion
+    steps = len(mo) - 1
+    t = np.linspace(mo.times[0], mo.times[-1], args.frames_per_step * steps + 1)
+    if suffix == ".html":
+        from routesearch.study.plotting.viewer3d import viewer_html
+
+        dense = np.union1d(np.linspace(mo.times[0], mo.times[-1], 60 * steps + 1), t)
+        page = viewer_html(
+            mo.quaternions(dense),
+            dense,
+            title=d.title,
+            node_times=mo.times,
+            node_labels=d.labels,
+            max_frames=len(t),
+            seconds_per_unit=1.0 / args.speed,
+        )
+        with atomic_output(args.output, force=args.force) as fh:
+            fh.write(page)
+        frames = min(len(t), len(dense))
+    else:
+        from routesearch.study.plotting.animation import save_body_animation
+
+        seg = mo.segment_index(t)
+        titles = [
+            f"t = {x:.2f} s: {d.labels[k]} → {d.labels[k + 1]}" for x, k in zip(t, seg, strict=True)
+        ]
+        span = float(mo.times[-1] - mo.times[0])
+        fps = max(1, round(args.frames_per_step * args.speed * steps / span))
+        with atomic_output(args.output, "wb", force=args.force) as fh:
+            frames = save_body_animation(
+                mo.matrices(t),
+                fh,
+                fmt=suffix[1:],
+                fps=fps,
+                size_px=args.size,
+                titles=titles,
+                suptitle=d.title,
+            )
+    print(f"wrote {args.output}: {FORMATS[suffix]}, {frames} frames over {steps} steps")
+    return 0
+
+
+def register(sub) -> None:
+    """Add the ``animate`` subcommand to the subparsers ``sub``."""
+    p = sub.add_parser(
+        "animate",
+        help="animate the body along a route: .gif, .mp4 or an interactive 3-D .html page",
+        description="The rigid body (a box with its axes Ox1 red, Ox2 green, Ox3 blue) moving "
+        "along a route file with the paper's time law. FILE's suffix picks the format: .gif, "
+        ".mp4 (needs "
+        "an ffmpeg encoder: the imageio-ffmpeg package or ffmpeg on the PATH), or .html: a "
+        "self-contained page (works offline) with the body, the axis traces on the sphere, a time "
+        "slider and a play button.",
+    )
+    add_motion_options(p)
+    p.add_argument(
+        "--output", "-o", required=True, metavar="FILE", help="animation: .gif, .mp4 or .html"
+    )
+    p.add_argument(
+        "--frames-per-step",
+        type=positive_int,
+        default=16,
+        metavar="N",
+        help="frames per step of the route (default: 16)",
+    )
+    p.add_argument(
+        "--size", type=positive_int, default=520, metavar="PX", help="GIF/MP4 width in pixels"
+    )
+    p.add_argument(
+        "--speed",
+        type=positive_float,
+        default=1.0,
+        help="playback speed: motion seconds per real second (default: 1)",
+    )
+    p.set_defaults(func=run)

@@ -1,0 +1,76 @@
+"""What ``plot`` and ``animate`` share: reading a route file into a motion, and its options."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from dataclasses import dataclass
+
+import numpy as np
+
+__all__ = ["RouteDrawing", "add_motion_options", "positive_float", "route_drawing"]
+
+
+def positive_float(text: str) -> float:
+    """A float > 0 (argparse type)."""
+    try:
+        x = float(text)
+    except ValueError:
+        x = float("nan")
+    if not x > 0 or x == float("inf"):
+        raise argparse.ArgumentTypeError(f"expected a number > 0, got {text!r}")
+    return x
+
+
+def add_motion_options(p: argparse.ArgumentParser) -> None:
+    """ROUTE.json, --duration, --shortest, --output, --force."""
+    p.add_argument("route", metavar="ROUTE.json", help="route file (schema routesearch.route/1)")
+    p.add_argument(
+        "--duration",
+        "-T",
+        type=positive_float,
+        metavar="T",
+        help="total time in seconds, nodes equally spaced (default: the route file's node times, "
+        "else 1 s per step)",
+    )
+    p.add_argument(
+        "--shortest",
+        action="store_true",
+        help="flip quaternion signs so each step is the smaller rotation between q and -q "
+        "(default: the file's quaternions as given, as the paper does; see `interpolate`)",
+    )
+    p.add_argument("--force", action="store_true", help="overwrite FILE if it exists")
+
+
+@dataclass
+class RouteDrawing:
+    """A route file read into a motion, with the names of its nodes."""
+
+    motion: object  # routesearch.RouteMotion
+    labels: list[str]
+    title: str
+
+
+def route_drawing(args: argparse.Namespace) -> RouteDrawing:
+    """Load ``args.route`` and build its motion; a note on stderr for long-way steps."""
+    from routesearch import RouteMotion, load_route
+
+    route = load_route(args.route)
+    duration = args.duration
+    if duration is None and getattr(route, "times", None) is None:
+        steps = len(route.quaternions) - (0 if getattr(route, "closed", False) else 1)
+        duration = float(max(1, steps))
+    motion = RouteMotion.from_route(route, shortest=args.shortest, duration=duration)
+    labels = [str(x) for x in route.labels]
+    if getattr(route, "closed", False):
+        labels.append(labels[0])
+    long_way = int(np.count_nonzero(motion.rotation_angles > np.pi))
+    if long_way:
+        sys.stderr.write(
+            f"note: {long_way} of {len(motion) - 1} steps have q_k·q_(k+1) < 0 and turn the body "
+            "the long way (more than π); --shortest takes the smaller rotation\n"
+        )
+    source = getattr(route, "source", None) or getattr(route, "polytope", None) or "route"
+    metric = getattr(route, "metric", None)
+    title = f"{source}" + (f", {metric} metric" if metric else "") + f": {len(labels)} nodes"
+    return RouteDrawing(motion=motion, labels=labels, title=title)
