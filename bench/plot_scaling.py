@@ -25,7 +25,7 @@ def plot_scaling(scaling: dict, path: str | Path) -> Path:
 
     from routesearch.io.outputs import atomic_output
 
-    fig, axes = plt.subplots(1, 3, figsize=(15, 4.6), constrained_layout=True)
+    fig, axes = plt.subplots(1, 3, figsize=(15, 5.6), constrained_layout=True)
 
     ax = axes[0]
     s = scaling.get("solve", {})
@@ -87,7 +87,8 @@ def plot_scaling(scaling: dict, path: str | Path) -> Path:
         if d:
             a.set_xscale("log")
             a.set_yscale("log")
-            a.legend(fontsize=8)
+            # Below the panel, so it never covers a line.
+            a.legend(fontsize=8, loc="upper center", bbox_to_anchor=(0.5, -0.2), frameon=False)
         else:
             a.text(
                 0.5,
@@ -102,8 +103,11 @@ def plot_scaling(scaling: dict, path: str | Path) -> Path:
         # set after set_xscale, which would reset them: one tick per polytope
         ax.set_xticks(x, [str(n) for n in x])
         ax.xaxis.set_minor_locator(matplotlib.ticker.NullLocator())
-    fig.suptitle("How the cost grows (medians on this machine; dashed lines are baselines)")
+    fig.suptitle(
+        "How the cost grows (medians on this machine; solid: routesearch, dashed and dotted: "
+        "baselines)"
+    )
     with atomic_output(path, "wb", force=True) as fh:
-        fig.savefig(fh, format="png", dpi=110)
+        fig.savefig(fh, format="png", dpi=200, metadata={"Software": None})
     plt.close(fig)
     return Path(path)
