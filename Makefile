@@ -27,11 +27,12 @@ reports: $(STAMP)
 	$(PY) -m routesearch.cli report --out reports
 
 bench: $(STAMP)
-	$(PY) bench/run.py --out reports
+	$(PY) -m bench --out reports
 
 lint: $(STAMP)
 	$(VENV)/bin/ruff check .
 	$(VENV)/bin/ruff format --check .
+	$(VENV)/bin/mypy
 
 format: $(STAMP)
 	$(VENV)/bin/ruff check --fix .

@@ -25,7 +25,7 @@ from routesearch.cli import (
     table1,
     validate,
 )
-from routesearch.cli.common import Parser
+from routesearch.cli.common import Parser, in_flags
 from routesearch.errors import RouteSearchError
 
 __all__ = ["SUBCOMMANDS", "build_parser", "main"]
@@ -59,6 +59,11 @@ def build_parser() -> argparse.ArgumentParser:
     sub.required = True
     for module in SUBCOMMANDS:
         module.register(sub)
+    for subparser in sub.choices.values():
+        # Accepted after the subcommand too; SUPPRESS keeps a --debug given before it.
+        subparser.add_argument(
+            "--debug", action="store_true", default=argparse.SUPPRESS, help="show tracebacks"
+        )
     return parser
 
 
@@ -71,7 +76,7 @@ def main(argv: list[str] | None = None) -> int:
     except RouteSearchError as exc:
         if args.debug:
             raise
-        msg = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
+        msg = in_flags(str(exc).splitlines()[0]) if str(exc) else type(exc).__name__
         sys.stderr.write(f"routesearch: error: {msg}\n")
         return 2
     except KeyboardInterrupt:

@@ -92,17 +92,17 @@ def _orbits(ctx: BuildContext) -> str:
     ctx.data["orbits_24cell"] = []
     for metric, kw in cases:
         o = route_orbits(s, metric, **kw)
-        o = {k: v for k, v in o.items() if k != "representatives"}
-        ctx.data["orbits_24cell"].append({"metric": metric, **kw, **o})
+        fields = {k: v for k, v in o.to_dict().items() if k != "representatives"}
+        ctx.data["orbits_24cell"].append({"metric": metric, **kw, **fields})
         rows.append(
             [
                 metric,
                 "λ(1)" if kw.get("start") else "free",
-                fmt_int(o["automorphisms"]),
-                fmt_int(o["group_order"]),
-                fmt_int(o["total"]),
-                fmt_int(o["orbits"]),
-                ", ".join(f"{fmt_int(n)} of size {k}" for k, n in sorted(o["orbit_sizes"].items())),
+                fmt_int(o.automorphisms),
+                fmt_int(o.group_order),
+                fmt_int(o.total),
+                fmt_int(o.orbits),
+                ", ".join(f"{fmt_int(n)} of size {k}" for k, n in sorted(o.orbit_sizes.items())),
             ]
         )
     note = "" if not ctx.fast else "\n*Fast build: the quotient-metric case was skipped.*\n"
