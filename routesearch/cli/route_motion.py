@@ -5,8 +5,12 @@ from __future__ import annotations
 import argparse
 import sys
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
+
+if TYPE_CHECKING:
+    from routesearch.motion.interpolate import RouteMotion
 
 __all__ = ["RouteDrawing", "add_motion_options", "positive_float", "route_drawing"]
 
@@ -46,7 +50,7 @@ def add_motion_options(p: argparse.ArgumentParser) -> None:
 class RouteDrawing:
     """A route file read into a motion, with the names of its nodes."""
 
-    motion: object  # routesearch.RouteMotion
+    motion: RouteMotion
     labels: list[str]
     title: str
 

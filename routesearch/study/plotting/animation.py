@@ -114,7 +114,7 @@ def save_body_animation(
             duration=round(1000 / fps),
             loop=0,
         )
-    else:
+    elif exe is not None:
         _write_mp4(frames, target, exe=exe, fps=fps)
     return len(frames)
 

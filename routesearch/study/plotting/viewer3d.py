@@ -129,7 +129,7 @@ def _sphere_lines() -> dict[str, list]:
 
 def _r(values, digits: int = 5) -> list:
     """Numbers rounded for the page (fixed digits, no -0.0), None kept as a gap."""
-    out = []
+    out: list[int | float | None] = []
     for v in values:
         if v is None:
             out.append(None)

@@ -56,14 +56,14 @@ route variant, each counted directed, undirected and up to symmetry) is in
 [`data/twelve_readings.csv`](data/twelve_readings.csv); {len(hits)} of them give 12.
 
 **Which twelve?** Reading (b) needs a criterion that prefers some of the {fmt_int(n)} equal-length
-routes to others. The motion offers three (issue 13): total turning at the nodes, peak angular
+routes to others. The motion suggests three: total turning at the nodes, peak angular
 acceleration of the non-stop motion, and its minimum time.
 <!-- RANKING (issue 13): for each criterion of routesearch.search.ranking (turning,
 peak-acceleration, time), the number of best routes among the {n} from λ(1) and whether the
 paper's route is among them; wire rank_routes here once it is on main. -->
 *Not computed in this build:* the ranking of the {fmt_int(n)} routes by those criteria (how many
-are best under each, and whether the paper's route is among them) comes from the ranking module
-of the motion work, which this build does not have yet.
+are best under each, and whether the paper's route is among them) needs the ranking of
+equal-length routes, which this version of routesearch does not have yet.
 """
 
 

@@ -13,7 +13,7 @@ from routesearch.study.report.markup import fmt_angle, fmt_int, frame_markdown
 __all__ = ["COUNT_VARIANTS", "LISTING", "TITLE", "build"]
 
 TITLE = "How many optimal routes?"
-COUNT_VARIANTS = (
+COUNT_VARIANTS: tuple[tuple[str, dict], ...] = (
     ("free ends", {}),
     ("start λ(1) / label 1", {"start": 1}),
     ("closed tour", {"closed": True}),

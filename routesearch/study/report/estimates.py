@@ -10,6 +10,7 @@ import pandas as pd
 
 from routesearch import estimate_route_count
 from routesearch.core.orientations import orientation_set
+from routesearch.search.estimate import EstimateResult
 from routesearch.study.report.context import BuildContext
 from routesearch.study.report.markup import fmt_fixed, fmt_int, frame_markdown
 
@@ -52,7 +53,9 @@ def _sci(x: float) -> str:
     return "0" if x == 0 else f"{x:.4g}"
 
 
-def _one(ctx: BuildContext, exact: dict, p: str, metric: str, samples: int, kw: dict) -> list:
+def _one(
+    ctx: BuildContext, exact: dict, p: str, metric: str, samples: int, kw: dict
+) -> tuple[list, EstimateResult]:
     r = estimate_route_count(orientation_set(p), metric, samples=samples, seed=ESTIMATE_SEED, **kw)
     d = r.to_dict()
     variant = "start 1" if kw.get("start") else "free ends"

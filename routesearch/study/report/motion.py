@@ -105,17 +105,16 @@ def _formula_findings(ctx: BuildContext) -> str:
     ]
     order = {k: i for i, k in enumerate(dict.fromkeys(FINDING_KINDS.values()))}
     rows.sort(key=lambda r: order.get(r[0], len(order)))
-    kinds = pd.Series([r[0] for r in rows]).value_counts(sort=False)
+    counts: dict[str, int] = {}
+    for r in rows:
+        counts[r[0]] = counts.get(r[0], 0) + 1
     worst = max(
         c["max_closed_form_difference"] for c in ctx.data["interpolation"]["checks"].values()
     )
     ctx.notes["formula_1"] = (
-        f"Formula (1) as printed: {len(rows)} findings, "
-        + ", ".join(
-            f"{n} {k}{'s' if n > 1 and k.endswith(('error', 'hazard')) else ''}"
-            for k, n in kinds.items()
-        )
-        + f"; the corrected closed form agrees with the piecewise slerp to {fmt_sci(worst)} on "
+        f"Formula (1) as printed: {len(rows)} findings ("
+        + "; ".join(f"{kind}: {n}" for kind, n in counts.items())
+        + f"); the corrected closed form agrees with the piecewise slerp to {fmt_sci(worst)} on "
         f"dense samples ({ctx.section_ref('motion')})."
     )
     return frame_markdown(

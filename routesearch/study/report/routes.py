@@ -23,7 +23,7 @@ TITLE = "Optimal route of each polytope"
 
 def solve_cases(fast: bool) -> list[dict]:
     """The solved cases: every polytope under the quotient metric, the 24-cell's paper case."""
-    cases = [{"polytope": p, "metric": "quotient", "start": None} for p in POLYTOPES]
+    cases: list[dict] = [{"polytope": p, "metric": "quotient", "start": None} for p in POLYTOPES]
     cases.insert(3, {"polytope": "24-cell", "metric": "paper", "start": 1})
     if fast:
         cases = [c for c in cases if c["polytope"] not in ("600-cell", "120-cell")]
