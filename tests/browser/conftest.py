@@ -61,6 +61,11 @@ def browser() -> Iterator[object]:
             "(make test installs it with the dev extras)"
         )
     exe = chromium_path()
+    if exe is None and os.environ.get("ROUTESEARCH_CHROMIUM"):
+        pytest.skip(
+            "browser tests skipped: ROUTESEARCH_CHROMIUM="
+            f"{os.environ['ROUTESEARCH_CHROMIUM']} is not an executable"
+        )
     if exe is None:
         pytest.skip(
             "browser tests skipped: no Chromium found at "
