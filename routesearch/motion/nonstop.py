@@ -30,6 +30,8 @@ __all__ = ["CHECK_FRACTIONS", "NonstopMotion", "nonstop_peak_acceleration", "non
 
 #: Grid intervals per route step of the retiming (the default ``resolution``).
 RESOLUTION = 64
+#: Samples per block when evaluating the motion (temporaries stay in cache).
+BLOCK = 8192
 #: Where inside each grid interval the limits are re-checked (fractions of the interval).
 CHECK_FRACTIONS = np.linspace(0.0, 1.0, 17)
 #: Rounds of tightening the limits where the interval check finds them exceeded.
@@ -270,16 +272,24 @@ class NonstopMotion:
                 f"sample times must be finite and lie in [0, {self._t[-1]!r}] s"
             )
         flat = t.ravel()
-        i = np.clip(np.searchsorted(self._t, flat, side="right") - 1, 0, len(self._ds) - 1)
-        tau = flat - self._t[i]
+        out = [np.empty((flat.size, 4)) for _ in range(3)]
+        for lo in range(0, flat.size, BLOCK):  # cache-sized blocks: about 2x faster
+            self._state_block(flat[lo : lo + BLOCK], [x[lo : lo + BLOCK] for x in out])
+        q, qd, qdd = out
+        shape = t.shape + (4,)
+        return q.reshape(shape), qd.reshape(shape), qdd.reshape(shape)
+
+    def _state_block(self, t: np.ndarray, out: list[np.ndarray]) -> None:
+        i = np.clip(np.searchsorted(self._t, t, side="right") - 1, 0, len(self._ds) - 1)
+        tau = t - self._t[i]
         v, u = self._v[i], self._u[i]
         s = np.clip(self._s[i] + tau * (v + 0.5 * u * tau), self._s[i], self._s[i + 1])
         sd = np.maximum(v + u * tau, 0.0)[:, None]
         q, dq, ddq = self._spline.evaluate(s, route=0, segment=self._seg[i])
-        qd = dq * sd
-        qdd = ddq * (sd * sd) + dq * u[:, None]
-        shape = t.shape + (4,)
-        return q.reshape(shape), qd.reshape(shape), qdd.reshape(shape)
+        out[0][:] = q
+        np.multiply(dq, sd, out=out[1])
+        np.multiply(ddq, sd * sd, out=out[2])
+        out[2] += dq * u[:, None]
 
     def quaternion_derivatives(self, t) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """(q, q̇, q̈) at times ``t``, each of shape ``t.shape + (4,)``; q̇ in 1/s, q̈ in 1/s²."""
