@@ -121,7 +121,7 @@ def _toppra_time(q, grid_per_step: int):
 def run(ctx) -> list[dict]:
     q = _route()
     n = 20_000 if ctx.quick else 1_000_000
-    runs = 2 if ctx.quick else 5
+    runs = 2 if ctx.quick else 3
     m = NonstopMotion(q, shortest=False, omega_max=OMEGA_MAX, alpha_max=ALPHA_MAX)
     t = np.linspace(0.0, m.duration, n)
     to = measure(lambda: _ours(q, t), runs=runs, warmup=1)

@@ -4,8 +4,11 @@ The body follows :class:`~routesearch.motion.path.QuaternionSpline` through the 
 (with the signs the metric means, :mod:`routesearch.motion.signs`), starts from rest, passes every
 node without stopping and comes to rest at the last node (for a closed tour: back at the first,
 on a periodic path). The timing s(t) is time-optimal on a fine grid under |ω| <= ω_max and
-|α| <= α_max (:mod:`routesearch.motion.retiming`), then checked inside every grid interval and
-slowed uniformly by any excess found, so the limits hold on the check grid by construction.
+|α| <= α_max (:mod:`routesearch.motion.retiming`, the better of the path's two directions), then
+checked at :data:`CHECK_FRACTIONS` inside every grid interval (peaks between them refined
+parabolically); where a limit is exceeded it is tightened locally and the timing solved again,
+and any excess left is removed by slowing down uniformly, so the limits hold on the check points
+by construction (the tests check them on independent dense samples to 1e-6).
 
 The timed motion has continuous ω; α is bounded but, as in every time-optimal (bang-bang)
 timing, jumps where the active limit changes. The path itself is C² in its parameter.
