@@ -14,7 +14,11 @@ import numpy as np
 
 from routesearch.errors import InvalidInputError
 from routesearch.motion.limits import check_limit
-from routesearch.motion.nonstop import nonstop_peak_acceleration, nonstop_times
+from routesearch.motion.nonstop import (
+    check_resolution,
+    nonstop_peak_acceleration,
+    nonstop_times,
+)
 
 __all__ = ["MOTION_CRITERIA", "MotionCriterion", "motion_criterion"]
 
@@ -70,12 +74,7 @@ def motion_criterion(
     >>> motion_criterion("time", omega_max=1, alpha_max=10).parameters["alpha_max"]
     10.0
     """
-    if (
-        isinstance(resolution, bool)
-        or not isinstance(resolution, (int, np.integer))
-        or not (1 <= resolution <= 10_000)
-    ):
-        raise InvalidInputError(f"resolution must be an integer in 1..10000, got {resolution!r}")
+    resolution = check_resolution(resolution)
     if name == "time":
         if omega_max is None or alpha_max is None:
             raise InvalidInputError("criterion 'time' needs omega_max and alpha_max")

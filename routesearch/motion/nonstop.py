@@ -29,16 +29,37 @@ from routesearch.motion.retiming import interval_times, limit_ratios, reachable_
 from routesearch.motion.sampling import MotionSamples, check_samples
 from routesearch.motion.signs import motion_quaternions
 
-__all__ = ["CHECK_FRACTIONS", "NonstopMotion", "nonstop_peak_acceleration", "nonstop_times"]
+__all__ = [
+    "CHECK_FRACTIONS",
+    "NonstopMotion",
+    "check_resolution",
+    "nonstop_peak_acceleration",
+    "nonstop_times",
+]
 
 #: Grid intervals per route step of the retiming (the default ``resolution``).
 RESOLUTION = 64
+#: Largest accepted ``resolution``.
+MAX_RESOLUTION = 100_000
 #: Samples per block when evaluating the motion (temporaries stay in cache).
 BLOCK = 8192
 #: Where inside each grid interval the limits are re-checked (fractions of the interval).
 CHECK_FRACTIONS = np.linspace(0.0, 1.0, 17)
 #: Rounds of tightening the limits where the interval check finds them exceeded.
 TIGHTEN_ROUNDS = 6
+
+
+def check_resolution(resolution) -> int:
+    """Grid intervals per step as an int in 2..:data:`MAX_RESOLUTION`, or InvalidInputError."""
+    if (
+        isinstance(resolution, bool)
+        or not isinstance(resolution, (int, np.integer))
+        or not (2 <= resolution <= MAX_RESOLUTION)
+    ):
+        raise InvalidInputError(
+            f"resolution must be an integer in 2..{MAX_RESOLUTION}, got {resolution!r}"
+        )
+    return int(resolution)
 
 
 def _grid(spline: QuaternionSpline, m: int):
@@ -150,6 +171,7 @@ def nonstop_times(
     2.0
     """
     w, a = check_limit(omega_max, "omega_max"), check_limit(alpha_max, "alpha_max")
+    resolution = check_resolution(resolution)
     spline = QuaternionSpline(_batch_nodes(quaternions, shortest, closed), closed=closed)
     s, ds, seg, x = _timed(spline, resolution, w, a)
     return interval_times(x, ds).sum(axis=1)
@@ -165,6 +187,7 @@ def nonstop_peak_acceleration(
     real motion must change speed, excluded). Shape (batch,).
     """
     v = check_limit(speed, "speed")
+    resolution = check_resolution(resolution)
     spline = QuaternionSpline(_batch_nodes(quaternions, shortest, closed), closed=closed)
     j, dj, _, _ = _grid_terms(spline, resolution, inner=False)
     jn = np.linalg.norm(j, axis=-1)
@@ -224,14 +247,7 @@ class NonstopMotion:
             raise InvalidInputError("give both omega_max and alpha_max, or neither")
         if omega_max is None and duration is None:
             raise InvalidInputError("give omega_max and alpha_max, or a duration")
-        if (
-            isinstance(resolution, bool)
-            or not isinstance(resolution, (int, np.integer))
-            or not (1 <= resolution <= 100_000)
-        ):
-            raise InvalidInputError(
-                f"resolution must be an integer in 1..100000, got {resolution!r}"
-            )
+        resolution = check_resolution(resolution)
         limited = omega_max is not None
         w = check_limit(omega_max, "omega_max") if limited else 1.0
         a = check_limit(alpha_max, "alpha_max") if limited else 1.0
