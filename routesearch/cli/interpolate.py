@@ -168,8 +168,9 @@ def register(sub) -> None:
         "-T",
         type=float,
         metavar="T",
-        help="total time in seconds, nodes equally spaced from 0 (required unless --times is "
-        "given or the route file has times; with --times it must equal t_n - t_0)",
+        help="total time in seconds (rest: nodes equally spaced from 0). Needed unless "
+        "--times, the route file's times or --omega-max/--alpha-max give the timing; with "
+        "--times it must equal t_n - t_0; with the limits it stretches the fastest timing",
     )
     p.add_argument(
         "--times",
