@@ -144,7 +144,13 @@ def test_long_way_steps_are_noted(tmp_path, capsys):
 
     q = orientation_set("24-cell").quaternions[[0, 4, 1, 5, 2]]
     dots = np.einsum("ij,ij->i", q[:-1], q[1:])
+    # a quotient-metric route moves the short way by default; --as-given keeps the signs
     code, _, err = _run(capsys, "plot", path, "-o", tmp_path / "f.png", "--samples-per-step", 5)
+    assert code == 0 and err == ""
+    code, _, err = _run(
+        capsys, "plot", path, "-o", tmp_path / "f.png", "--samples-per-step", 5, "--as-given",
+        "--force",
+    )  # fmt: skip
     assert code == 0
     if np.any(dots < 0):
         assert f"{int(np.sum(dots < 0))} of 4 steps" in err and "--shortest" in err

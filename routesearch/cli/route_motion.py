@@ -27,7 +27,7 @@ def positive_float(text: str) -> float:
 
 
 def add_motion_options(p: argparse.ArgumentParser) -> None:
-    """ROUTE.json, --duration, --shortest, --output, --force."""
+    """ROUTE.json, --duration, --shortest / --as-given, --force."""
     p.add_argument("route", metavar="ROUTE.json", help="route file (schema routesearch.route/1)")
     p.add_argument(
         "--duration",
@@ -37,11 +37,17 @@ def add_motion_options(p: argparse.ArgumentParser) -> None:
         help="total time in seconds, nodes equally spaced (default: the route file's node times, "
         "else 1 s per step)",
     )
-    p.add_argument(
+    signs = p.add_mutually_exclusive_group()
+    signs.add_argument(
         "--shortest",
         action="store_true",
-        help="flip quaternion signs so each step is the smaller rotation between q and -q "
-        "(default: the file's quaternions as given, as the paper does; see `interpolate`)",
+        help="sign-align the quaternions so each step is the smaller rotation (default for a "
+        "quotient-metric route; see `interpolate`)",
+    )
+    signs.add_argument(
+        "--as-given",
+        action="store_true",
+        help="use the file's quaternions as given (default for a paper-metric route)",
     )
     p.add_argument("--force", action="store_true", help="overwrite FILE if it exists")
 
@@ -64,7 +70,11 @@ def route_drawing(args: argparse.Namespace) -> RouteDrawing:
     if duration is None and getattr(route, "times", None) is None:
         steps = len(route.quaternions) - (0 if getattr(route, "closed", False) else 1)
         duration = float(max(1, steps))
-    motion = RouteMotion.from_route(route, shortest=args.shortest, duration=duration)
+    # the signs follow the route's metric unless --shortest / --as-given say otherwise
+    shortest = bool(args.shortest) or (
+        not getattr(args, "as_given", False) and getattr(route, "metric", None) == "quotient"
+    )
+    motion = RouteMotion.from_route(route, shortest=shortest, duration=duration)
     labels = [str(x) for x in route.labels]
     if getattr(route, "closed", False):
         labels.append(labels[0])
