@@ -1,7 +1,7 @@
 """Report section: the best of the equal-length optima, and non-stop against rest-to-rest motion.
 
-:func:`motion_ranking_section` takes the report's build context (``fast``, ``writer`` with
-``figure`` and ``csv``, ``data``) and returns its Markdown. It ranks the paper's 4,848 routes
+A section module of the report: ``TITLE`` and ``build(ctx)`` with the report's
+:class:`~routesearch.study.report.context.BuildContext`. It ranks the paper's 4,848 routes
 from λ(1) (paper metric, paper numbering) under each criterion of
 :mod:`routesearch.search.ranking` and the 24-cell quotient optima by turning, says how many are
 best and where the paper's route stands, draws the distributions, and compares the rest-to-rest
@@ -25,7 +25,9 @@ from routesearch.search.ranking import rank_routes
 from routesearch.search.solve import shortest_route
 from routesearch.study.paper import paper_claims, paper_vertices
 
-__all__ = ["ALPHA_MAX", "OMEGA_MAX", "motion_ranking_section"]
+__all__ = ["ALPHA_MAX", "OMEGA_MAX", "TITLE", "build"]
+
+TITLE = "The best of the equal-length optima, and motion without stopping"
 
 OMEGA_MAX, ALPHA_MAX = 1.0, 10.0  # rad/s, rad/s^2: the issue's limits
 SAMPLES = 20_001
@@ -105,7 +107,7 @@ def _compare(name: str, q: np.ndarray, shortest: bool) -> tuple[dict, dict]:
     return out, prof
 
 
-def _figures(ctx, results, quotient, profiles) -> None:
+def _figures(ctx, results, quotient, profiles):
     import matplotlib.pyplot as plt
 
     panels = [(f"paper's 4,848 routes from λ(1): {r.criterion} ({r.unit})", r) for r in results]
@@ -119,7 +121,11 @@ def _figures(ctx, results, quotient, profiles) -> None:
         ax.set_title(title, fontsize=9)
         ax.set_ylabel("routes")
     fig.tight_layout()
-    ctx.writer.figure("figures/ranking_distributions.png", fig)
+    dist = ctx.add_figure(
+        "ranking_distributions",
+        fig,
+        "How many equal-length routes have each value of each criterion (smaller is better).",
+    )
     fig, axes = plt.subplots(len(profiles), 2, figsize=(10, 3 * len(profiles)), squeeze=False)
     for row, (name, prof) in zip(axes, profiles.items(), strict=True):
         for key, style in (("rest", "-"), ("nonstop", "-")):
@@ -132,12 +138,20 @@ def _figures(ctx, results, quotient, profiles) -> None:
             ax.set_xlabel("t (s)")
             ax.legend(fontsize=8)
     fig.tight_layout()
-    ctx.writer.figure("figures/nonstop_vs_rest.png", fig)
+    prof = ctx.add_figure(
+        "nonstop_vs_rest",
+        fig,
+        f"|ω| and |α| of the rest-to-rest quintic law and of the non-stop motion under "
+        f"|ω| ≤ {OMEGA_MAX:g} rad/s, |α| ≤ {ALPHA_MAX:g} rad/s².",
+    )
     plt.close("all")
+    return dist, prof
 
 
-def motion_ranking_section(ctx) -> str:
+def build(ctx) -> str:
     """Markdown of the section (and its two figures, one CSV) for the report's build context."""
+    import pandas as pd
+
     rows, results = _paper_ranking(ctx)
     quotient = None if ctx.fast else _quotient_turning()
     paper_q = paper_vertices()[[int(x) - 1 for x in paper_claims()["route"]["labels"]]]
@@ -155,29 +169,24 @@ def motion_ranking_section(ctx) -> str:
         "comparison": comps,
         "quotient_turning": None if quotient is None else quotient.to_dict(),
     }
-    ctx.writer.csv(
-        "data/ranking_paper_routes.csv",
-        ["criterion", "unit", "best", "best_count", "paper_value", "paper_rank", "paper_tied"],
-        [
-            [
-                r["criterion"],
-                r["unit"],
-                f"{r['best']:.12g}",
-                r["best_count"],
-                f"{r['paper']['value']:.12g}",
-                r["paper"]["rank"],
-                r["paper"]["tied"],
-            ]
-            for r in rows
-        ],
+    frame = pd.DataFrame(
+        {
+            "criterion": [r["criterion"] for r in rows],
+            "unit": [r["unit"] for r in rows],
+            "best": [f"{r['best']:.12g}" for r in rows],
+            "best_count": [r["best_count"] for r in rows],
+            "paper_value": [f"{r['paper']['value']:.12g}" for r in rows],
+            "paper_rank": [r["paper"]["rank"] for r in rows],
+            "paper_tied": [r["paper"]["tied"] for r in rows],
+        }
     )
-    _figures(ctx, results, quotient, profiles)
-    return _markdown(rows, quotient, comps, ctx.fast)
+    ctx.writer.csv("data/ranking_paper_routes.csv", frame)
+    dist, prof = _figures(ctx, results, quotient, profiles)
+    return _markdown(rows, quotient, comps, ctx.fast, dist, prof)
 
 
-def _markdown(rows, quotient, comps, fast: bool) -> str:
+def _markdown(rows, quotient, comps, fast: bool, dist, prof) -> str:
     out = [
-        "## The best of the equal-length optima, and motion without stopping\n",
         "Every optimal route has the same length; they differ in the motion they make. Each "
         "criterion is computed on the quaternions the motion uses (the paper metric: its "
         "representatives as given; the quotient metric: sign-aligned, each step the short "
@@ -210,7 +219,7 @@ def _markdown(rows, quotient, comps, fast: bool) -> str:
             f"values up to {quotient.levels[-1]:.6f} rad; first best route "
             f"{' → '.join(str(int(x)) for x in quotient.top_routes[0])}."
         )
-    out.append("\n![distributions](figures/ranking_distributions.png)\n")
+    out.append(f"\nThe distributions are in {dist.ref}.\n\n" + dist.markdown())
     out += [
         f"### Rest-to-rest against non-stop, |ω| ≤ {OMEGA_MAX:g} rad/s, "
         f"|α| ≤ {ALPHA_MAX:g} rad/s²\n",
@@ -229,5 +238,5 @@ def _markdown(rows, quotient, comps, fast: bool) -> str:
             f"×{c['speedup']:.2f} | {r['peak_omega']:.4f} / {n['peak_omega']:.4f} | "
             f"{r['peak_alpha']:.4f} / {n['peak_alpha']:.4f} | {c['node_error']:.1e} |"
         )
-    out.append("\n![profiles](figures/nonstop_vs_rest.png)\n")
+    out.append(f"\nThe profiles are in {prof.ref}.\n\n" + prof.markdown())
     return "\n".join(out) + "\n"
