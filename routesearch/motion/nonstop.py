@@ -4,8 +4,11 @@ The body follows :class:`~routesearch.motion.path.QuaternionSpline` through the 
 (with the signs the metric means, :mod:`routesearch.motion.signs`), starts from rest, passes every
 node without stopping and comes to rest at the last node (for a closed tour: back at the first,
 on a periodic path). The timing s(t) is time-optimal on a fine grid under |ω| <= ω_max and
-|α| <= α_max (:mod:`routesearch.motion.retiming`), then checked inside every grid interval and
-slowed uniformly by any excess found, so the limits hold on the check grid by construction.
+|α| <= α_max (:mod:`routesearch.motion.retiming`, the better of the path's two directions), then
+checked at :data:`CHECK_FRACTIONS` inside every grid interval (peaks between them refined
+parabolically); where a limit is exceeded it is tightened locally and the timing solved again,
+and any excess left is removed by slowing down uniformly, so the limits hold on the check points
+by construction (the tests check them on independent dense samples to 1e-6).
 
 The timed motion has continuous ω; α is bounded but, as in every time-optimal (bang-bang)
 timing, jumps where the active limit changes. The path itself is C² in its parameter.
@@ -26,14 +29,37 @@ from routesearch.motion.retiming import interval_times, limit_ratios, reachable_
 from routesearch.motion.sampling import MotionSamples, check_samples
 from routesearch.motion.signs import motion_quaternions
 
-__all__ = ["CHECK_FRACTIONS", "NonstopMotion", "nonstop_peak_acceleration", "nonstop_times"]
+__all__ = [
+    "CHECK_FRACTIONS",
+    "NonstopMotion",
+    "check_resolution",
+    "nonstop_peak_acceleration",
+    "nonstop_times",
+]
 
 #: Grid intervals per route step of the retiming (the default ``resolution``).
 RESOLUTION = 64
+#: Largest accepted ``resolution``.
+MAX_RESOLUTION = 100_000
+#: Samples per block when evaluating the motion (temporaries stay in cache).
+BLOCK = 8192
 #: Where inside each grid interval the limits are re-checked (fractions of the interval).
 CHECK_FRACTIONS = np.linspace(0.0, 1.0, 17)
 #: Rounds of tightening the limits where the interval check finds them exceeded.
 TIGHTEN_ROUNDS = 6
+
+
+def check_resolution(resolution) -> int:
+    """Grid intervals per step as an int in 2..:data:`MAX_RESOLUTION`, or InvalidInputError."""
+    if (
+        isinstance(resolution, bool)
+        or not isinstance(resolution, (int, np.integer))
+        or not (2 <= resolution <= MAX_RESOLUTION)
+    ):
+        raise InvalidInputError(
+            f"resolution must be an integer in 2..{MAX_RESOLUTION}, got {resolution!r}"
+        )
+    return int(resolution)
 
 
 def _grid(spline: QuaternionSpline, m: int):
@@ -145,6 +171,7 @@ def nonstop_times(
     2.0
     """
     w, a = check_limit(omega_max, "omega_max"), check_limit(alpha_max, "alpha_max")
+    resolution = check_resolution(resolution)
     spline = QuaternionSpline(_batch_nodes(quaternions, shortest, closed), closed=closed)
     s, ds, seg, x = _timed(spline, resolution, w, a)
     return interval_times(x, ds).sum(axis=1)
@@ -160,6 +187,7 @@ def nonstop_peak_acceleration(
     real motion must change speed, excluded). Shape (batch,).
     """
     v = check_limit(speed, "speed")
+    resolution = check_resolution(resolution)
     spline = QuaternionSpline(_batch_nodes(quaternions, shortest, closed), closed=closed)
     j, dj, _, _ = _grid_terms(spline, resolution, inner=False)
     jn = np.linalg.norm(j, axis=-1)
@@ -219,14 +247,7 @@ class NonstopMotion:
             raise InvalidInputError("give both omega_max and alpha_max, or neither")
         if omega_max is None and duration is None:
             raise InvalidInputError("give omega_max and alpha_max, or a duration")
-        if (
-            isinstance(resolution, bool)
-            or not isinstance(resolution, (int, np.integer))
-            or not (1 <= resolution <= 100_000)
-        ):
-            raise InvalidInputError(
-                f"resolution must be an integer in 1..100000, got {resolution!r}"
-            )
+        resolution = check_resolution(resolution)
         limited = omega_max is not None
         w = check_limit(omega_max, "omega_max") if limited else 1.0
         a = check_limit(alpha_max, "alpha_max") if limited else 1.0
@@ -270,16 +291,24 @@ class NonstopMotion:
                 f"sample times must be finite and lie in [0, {self._t[-1]!r}] s"
             )
         flat = t.ravel()
-        i = np.clip(np.searchsorted(self._t, flat, side="right") - 1, 0, len(self._ds) - 1)
-        tau = flat - self._t[i]
+        out = [np.empty((flat.size, 4)) for _ in range(3)]
+        for lo in range(0, flat.size, BLOCK):  # cache-sized blocks: about 2x faster
+            self._state_block(flat[lo : lo + BLOCK], [x[lo : lo + BLOCK] for x in out])
+        q, qd, qdd = out
+        shape = t.shape + (4,)
+        return q.reshape(shape), qd.reshape(shape), qdd.reshape(shape)
+
+    def _state_block(self, t: np.ndarray, out: list[np.ndarray]) -> None:
+        i = np.clip(np.searchsorted(self._t, t, side="right") - 1, 0, len(self._ds) - 1)
+        tau = t - self._t[i]
         v, u = self._v[i], self._u[i]
         s = np.clip(self._s[i] + tau * (v + 0.5 * u * tau), self._s[i], self._s[i + 1])
         sd = np.maximum(v + u * tau, 0.0)[:, None]
         q, dq, ddq = self._spline.evaluate(s, route=0, segment=self._seg[i])
-        qd = dq * sd
-        qdd = ddq * (sd * sd) + dq * u[:, None]
-        shape = t.shape + (4,)
-        return q.reshape(shape), qd.reshape(shape), qdd.reshape(shape)
+        out[0][:] = q
+        np.multiply(dq, sd, out=out[1])
+        np.multiply(ddq, sd * sd, out=out[2])
+        out[2] += dq * u[:, None]
 
     def quaternion_derivatives(self, t) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """(q, q̇, q̈) at times ``t``, each of shape ``t.shape + (4,)``; q̇ in 1/s, q̈ in 1/s²."""
