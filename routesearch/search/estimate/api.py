@@ -1,0 +1,303 @@
+"""Estimate the number of optimal routes where exact counting cannot reach (the public entry).
+
+:func:`estimate_route_count` takes orientations like the rest of routesearch;
+:func:`estimate_path_count` takes the graph itself (a boolean adjacency matrix). Both count
+directed Hamiltonian paths (or cycles) of the graph of smallest steps, with the conventions of
+the exact counter, by sequential Monte Carlo (:mod:`.smc`) over independent batches
+(:mod:`.parallel`), and return an :class:`~.result.SMCEstimateResult`.
+"""
+
+from __future__ import annotations
+
+import math
+import sys
+import time
+
+import numpy as np
+
+from ...errors import InvalidInputError
+from .parallel import BatchPlan, iter_batches
+from .result import SMCEstimateResult
+from .stats import summarise_batches
+from .target import hamilton_target
+
+__all__ = ["DEFAULT_SAMPLES", "METHODS", "estimate_path_count", "estimate_route_count"]
+
+#: Estimators accepted by ``method=``.
+METHODS = ("smc", "sis")
+#: Particles in all batches together when neither ``samples`` nor ``time_limit`` is given.
+DEFAULT_SAMPLES = 20_000
+#: Largest sample request.
+MAX_SAMPLES = 10**10
+#: Most particles per batch chosen automatically.
+MAX_POPULATION = 1000
+#: Batches run at most under a time limit alone.
+MAX_BATCHES = 10**7
+
+
+def _check_budget(samples, time_limit, population, workers, confidence) -> None:
+    def positive_int(name, v):
+        if isinstance(v, bool) or not isinstance(v, (int, np.integer)) or v < 1:
+            raise InvalidInputError(f"{name} must be a positive integer, got {v!r}")
+
+    if samples is not None:
+        positive_int("samples", samples)
+        if samples > MAX_SAMPLES:
+            raise InvalidInputError(f"samples must be at most {MAX_SAMPLES:.0e}, got {samples}")
+    if time_limit is not None and (
+        isinstance(time_limit, bool)
+        or not isinstance(time_limit, (int, float, np.number))
+        or not math.isfinite(time_limit)
+        or time_limit <= 0
+    ):
+        raise InvalidInputError(
+            f"time_limit must be a positive number of seconds, got {time_limit!r}"
+        )
+    if population is not None:
+        positive_int("population", population)
+    positive_int("workers", workers)
+    if not 0 < confidence < 1:
+        raise InvalidInputError(f"confidence must be in (0, 1), got {confidence!r}")
+
+
+def _plan_size(samples, time_limit, population) -> tuple[int, int]:
+    """(population, batches): at least 20 batches when the sample budget allows it."""
+    if samples is None:
+        return population or MAX_POPULATION, MAX_BATCHES
+    p = population or min(MAX_POPULATION, max(1, samples // 20))
+    return p, max(2, math.ceil(samples / p))
+
+
+def estimate_path_count(
+    adjacency,
+    *,
+    start: int | None = None,
+    end: int | None = None,
+    closed: bool = False,
+    samples: int | None = None,
+    time_limit: float | None = None,
+    population: int | None = None,
+    seed: int | None = 0,
+    beta: float = 1.0,
+    threshold: float = 0.5,
+    alpha: float = 0.0,
+    lookahead: bool = False,
+    confidence: float = 0.95,
+    workers: int = 1,
+    scheduler: str | None = None,
+    dask: bool = False,
+    progress: bool = False,
+    name: str = "graph",
+    metric: str = "",
+) -> SMCEstimateResult:
+    """Estimate the number of directed Hamiltonian paths (or cycles) of a graph.
+
+    Parameters
+    ----------
+    adjacency : array_like of bool, shape (n, n)
+        Symmetric, False on the diagonal.
+    start, end : int, optional
+        0-based first / last vertex.
+    closed : bool
+        Directed Hamiltonian cycles listed from ``start`` (vertex 0 by default).
+    samples : int, optional
+        Particles over all batches (default 20000 unless ``time_limit`` is given). Batches of
+        ``population`` particles: ``ceil(samples / population)`` of them, at least 2.
+    time_limit : float, optional
+        Wall-clock seconds; sampling stops then (with ``samples`` too: whichever comes first).
+    population : int, optional
+        Particles per batch (default ``min(1000, samples // 20)``, 1000 under a time limit).
+    seed : int or None
+        Root of the per-batch seeds; None draws fresh entropy (reported as ``entropy``).
+    beta, threshold, alpha, lookahead
+        Proposal exponent, resampling threshold and selection exponent, lookahead
+        (:func:`~.smc.run_population`).
+    confidence : float
+        Level of the t interval.
+    workers : int
+        Processes (``concurrent.futures``, spawn context), or Dask workers of a local cluster.
+    scheduler : str, optional
+        Address of a running Dask scheduler (implies ``dask``); "local" starts a local cluster.
+    dask : bool
+        Use ``dask.distributed`` (a local cluster of ``workers`` processes unless ``scheduler``).
+    progress : bool
+        A tqdm bar on stderr with the running estimate (only if stderr is a terminal).
+    name, metric : str
+        Shown in the result.
+
+    Returns
+    -------
+    SMCEstimateResult
+
+    Examples
+    --------
+    >>> k5 = np.ones((5, 5), dtype=bool) & ~np.eye(5, dtype=bool)
+    >>> r = estimate_path_count(k5, samples=200, seed=1)
+    >>> round(r.estimate), r.batches  # 5! = 120 directed paths, every weight exact
+    (120, 20)
+    """
+    t0 = time.perf_counter()
+    _check_budget(samples, time_limit, population, workers, confidence)
+    if not (math.isfinite(beta) and beta >= 0):
+        raise InvalidInputError(f"beta must be a finite number >= 0, got {beta!r}")
+    if not (0 <= threshold <= 1 and 0 <= alpha <= 1):
+        raise InvalidInputError("threshold and alpha must be in [0, 1]")
+    if samples is None and time_limit is None:
+        samples = DEFAULT_SAMPLES
+    target = hamilton_target(adjacency, start=start, end=end, closed=closed)
+    pop, count = _plan_size(samples, time_limit, population)
+    ss = np.random.SeedSequence(seed)
+    plan = BatchPlan(target, pop, int(ss.entropy), float(beta), threshold, alpha, lookahead)
+    use_dask = dask or scheduler is not None
+    found: dict[int, object] = {}
+    bar = _bar(progress, None if samples is None else count, time_limit)
+    try:
+        stream = iter_batches(
+            plan, count, time_limit=time_limit, workers=workers, scheduler=scheduler,
+            use_dask=use_dask,
+        )  # fmt: skip
+        for b, res in stream:
+            found[b] = res
+            if bar is not None:
+                _tick(bar, found, confidence)
+    finally:
+        if bar is not None:
+            bar.close()
+    done = 0
+    while done in found and found[done] is not None:
+        done += 1
+    pops = [found[b] for b in range(done)]
+    if done < 2:
+        raise InvalidInputError(
+            f"only {done} batch(es) of {pop} particles finished within time_limit={time_limit} "
+            "s; an interval needs 2: give more time or a smaller population"
+        )
+    s = summarise_batches([p.log_estimate for p in pops], confidence)
+    seconds = time.perf_counter() - t0
+    positive = sum(p.log_estimate > -math.inf for p in pops)
+    return SMCEstimateResult(
+        name=name,
+        metric=metric,
+        n=int(len(np.asarray(adjacency))),
+        start=start,
+        end=end,
+        closed=bool(closed),
+        estimate=s.estimate,
+        ci_low=s.ci_low,
+        ci_high=s.ci_high,
+        confidence=confidence,
+        std_error=s.std_error,
+        relative_half_width=s.relative_half_width,
+        log10_estimate=s.log10_estimate,
+        batches=done,
+        population=pop,
+        samples=done * pop,
+        ess=s.ess,
+        mean_min_ess_fraction=float(np.mean([p.min_ess_fraction for p in pops])),
+        batches_positive=int(positive),
+        exists=positive > 0,
+        proved_zero=not target.connected,
+        seed=seed,
+        entropy=int(ss.entropy),
+        workers=workers,
+        scheduler=("local" if scheduler is None else scheduler) if use_dask else None,
+        seconds=seconds,
+        samples_per_second=done * pop / seconds,
+        time_limit=time_limit,
+        time_limited=samples is None or done < count,
+        beta=float(beta),
+        threshold=float(threshold),
+        alpha=float(alpha),
+        batch_log10=[
+            None if p.log_estimate == -math.inf else p.log_estimate / math.log(10) for p in pops
+        ],
+    )
+
+
+def _bar(progress: bool, total: int | None, time_limit: float | None):
+    if not progress or not sys.stderr.isatty():
+        return None
+    from tqdm import tqdm
+
+    return tqdm(total=total, unit="batch", desc="estimate", file=sys.stderr, leave=False)
+
+
+def _tick(bar, found: dict, confidence: float) -> None:
+    logs = [r.log_estimate for r in found.values() if r is not None]
+    bar.update(1)
+    if len(logs) >= 2:
+        s = summarise_batches(logs, confidence)
+        if s.log10_estimate is not None:
+            bar.set_postfix_str(f"≈1e{s.log10_estimate:.3f} ±{100 * s.relative_half_width:.2g}%")
+
+
+def estimate_route_count(
+    q,
+    metric: str = "quotient",
+    *,
+    start=None,
+    end=None,
+    closed: bool = False,
+    method: str = "smc",
+    samples: int | None = None,
+    seed: int | None = 0,
+    confidence: float = 0.95,
+    **options,
+):
+    """Estimate the number of optimal (all-smallest-step) routes through orientations.
+
+    Parameters
+    ----------
+    q : OrientationSet or array_like, shape (n, 4)
+        Unit quaternions ``(w, x, y, z)``, labels ``1..n``.
+    metric : {"quotient", "paper"}
+    start, end : int, optional
+        1-based labels of the first / last orientation.
+    closed : bool
+        Closed tours, counted from ``start`` (label 1 by default) once per direction.
+    method : {"smc", "sis"}
+        ``"smc"`` (default): :func:`estimate_path_count`; ``"sis"``: the earlier sequential
+        importance sampling (independent probes, normal interval; ``samples`` probes).
+    samples, seed, confidence
+        As in :func:`estimate_path_count`.
+    **options
+        Further keywords of :func:`estimate_path_count` (``time_limit``, ``workers``,
+        ``scheduler``, ``population``, ...) or, for ``"sis"``, of the earlier estimator.
+
+    Returns
+    -------
+    SMCEstimateResult (or the earlier EstimateResult for ``"sis"``)
+
+    Examples
+    --------
+    >>> from routesearch import orientation_set
+    >>> r = estimate_route_count(orientation_set("24-cell"), "paper", start=1, samples=4000)
+    >>> r.ci_low <= 4848 <= r.ci_high  # the exact count (enumerate --count-only)
+    True
+    """
+    from ...ends import check_route_ends
+    from ...graph import angle_matrix, check_metric, distance_levels, symbolic_angle
+    from ...polytopes import as_orientation_set
+
+    if method not in METHODS:
+        raise InvalidInputError(f"unknown method {method!r}; accepted: {', '.join(METHODS)}")
+    if method == "sis":
+        from ...estimate import estimate_route_count as sis
+
+        kw = {"samples": 10_000 if samples is None else samples}
+        return sis(q, metric, start=start, end=end, closed=closed, seed=seed,
+                   confidence=confidence, **kw, **options)  # fmt: skip
+    s = as_orientation_set(q)
+    check_metric(metric)
+    i0, i1 = check_route_ends(len(s), start, end, closed, name=s.name)
+    values, level = distance_levels(angle_matrix(s.quaternions, metric))
+    adj = level == 0
+    r = estimate_path_count(
+        adj, start=i0, end=i1, closed=closed, samples=samples, seed=seed,
+        confidence=confidence, name=s.name, metric=metric, **options,
+    )  # fmt: skip
+    r.start, r.end = start if start is None else i0 + 1, end if end is None else i1 + 1
+    r.smallest_step = float(values[0]) if len(values) else 0.0
+    r.smallest_step_symbol = symbolic_angle(r.smallest_step)
+    r.neighbours_per_orientation = sorted(set(adj.sum(axis=1).tolist()))
+    return r

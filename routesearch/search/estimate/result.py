@@ -1,0 +1,130 @@
+"""The result of a population Monte Carlo count: estimate, interval, diagnostics, per batch."""
+
+from __future__ import annotations
+
+from dataclasses import asdict, dataclass, field
+
+__all__ = ["SMC_METHOD", "SMCEstimateResult"]
+
+#: How the estimate is made, stated in every result.
+SMC_METHOD = (
+    "sequential Monte Carlo with adaptive resampling (a population of partial routes, "
+    "Warnsdorff-degree proposal, pruning by degree and block-cut-tree conditions); unbiased "
+    "per batch; Student t interval over independent batches"
+)
+
+
+@dataclass
+class SMCEstimateResult:
+    """An unbiased estimate of the number of all-smallest-step routes with its interval.
+
+    Attributes
+    ----------
+    estimate : float
+        Mean of the batch estimates: unbiased for the number of directed routes.
+    ci_low, ci_high : float
+        Student t interval at ``confidence`` over the batches (low clipped at 0).
+    std_error : float
+        Standard deviation of the batch estimates over ``sqrt(batches)``.
+    relative_half_width : float or None
+        ``(ci_high - ci_low) / 2 / estimate``.
+    batches, population, samples : int
+        Independent populations, particles in each, and their product.
+    ess : float
+        Effective number of batches ``(ΣZ)² / ΣZ²`` (close to ``batches`` means the batch
+        estimates agree; far below it, trust the interval less).
+    mean_min_ess_fraction : float
+        Mean over batches of the smallest within-population effective sample size / P.
+    batches_positive : int
+        Batches that completed at least one route (each proves such routes exist).
+    exists : bool
+        Some batch completed a route: routes with every step at the smallest distance exist,
+        so they are the optimal routes.
+    proved_zero : bool
+        The smallest-step graph is disconnected, so no such route exists (a proof).
+    time_limited : bool
+        The run stopped at ``time_limit``; ``batches`` says how many finished.
+    batch_log10 : list of float
+        log10 of every batch estimate, in batch order (None for 0).
+    """
+
+    name: str
+    metric: str
+    n: int
+    start: int | None
+    end: int | None
+    closed: bool
+    estimate: float
+    ci_low: float
+    ci_high: float
+    confidence: float
+    std_error: float
+    relative_half_width: float | None
+    log10_estimate: float | None
+    batches: int
+    population: int
+    samples: int
+    ess: float
+    mean_min_ess_fraction: float
+    batches_positive: int
+    exists: bool
+    proved_zero: bool
+    seed: int | None
+    entropy: int
+    workers: int
+    scheduler: str | None
+    seconds: float
+    samples_per_second: float
+    time_limit: float | None
+    time_limited: bool
+    beta: float
+    threshold: float
+    alpha: float
+    smallest_step: float = 0.0
+    smallest_step_symbol: str | None = None
+    neighbours_per_orientation: list[int] = field(default_factory=list)
+    batch_log10: list = field(default_factory=list)
+    exact: bool = False
+    method: str = SMC_METHOD
+    counts: str = (
+        "directed routes whose every step has the smallest distance (the optimal routes, if "
+        "any exists); same conventions as enumerate --count-only"
+    )
+
+    def to_dict(self) -> dict:
+        """JSON-ready dictionary."""
+        return asdict(self)
+
+    def to_frame(self):
+        """One row per batch: index, log10 estimate (NaN for 0)."""
+        import pandas as pd
+
+        return pd.DataFrame(
+            {
+                "batch": range(len(self.batch_log10)),
+                "log10_estimate": [float("nan") if x is None else x for x in self.batch_log10],
+            }
+        )
+
+    def summary(self) -> str:
+        """One paragraph in plain words."""
+        step = self.smallest_step_symbol or f"{self.smallest_step:.6g}"
+        if self.proved_zero:
+            return (
+                f"{self.name} ({self.metric}): the graph of smallest steps ({step}) is "
+                "disconnected, so no route has every step at the smallest distance (proved)."
+            )
+        if not self.exists:
+            return (
+                f"{self.name} ({self.metric}): none of {self.batches} populations of "
+                f"{self.population} completed a route with every step {step}; the estimate is 0, "
+                "which does NOT show that no such route exists."
+            )
+        pct = int(round(100 * self.confidence))
+        limited = " (stopped at the time limit)" if self.time_limited else ""
+        return (
+            f"{self.name} ({self.metric}): about {self.estimate:.4g} routes ({pct}% CI "
+            f"{self.ci_low:.4g} .. {self.ci_high:.4g}, ±{100 * self.relative_half_width:.2g}%); "
+            f"{self.batches} batches of {self.population} particles{limited}, "
+            f"{self.batches_positive} completed routes, batch ESS {self.ess:.3g}."
+        )
