@@ -11,10 +11,8 @@ from __future__ import annotations
 
 import time
 
-from _harness import measure, row, side, skipped_side
-from baselines import nx_hamiltonian_paths, smallest_level_subgraph
-from case_paper_search import _count
-
+from bench.baselines import nx_hamiltonian_paths, smallest_level_subgraph
+from bench.harness import measure, row, side, skipped_side
 from routesearch import orientation_set
 
 __all__ = ["VARIANTS", "run"]
@@ -34,10 +32,10 @@ def _ours_name(metric: str, start) -> str:
 
 def run(ctx) -> list[dict]:
     try:
-        from routesearch.enumeration import count_optimal_routes
+        from routesearch.search.counting import count_optimal_routes
     except ImportError as exc:
         count_optimal_routes = None
-        missing = f"routesearch.enumeration not importable ({exc})"
+        missing = f"routesearch.search.counting not importable ({exc})"
     nx_limit = 2.0 if ctx.quick else 10.0
     oset = orientation_set("24-cell")
     rows = []
@@ -54,7 +52,7 @@ def run(ctx) -> list[dict]:
                 runs=3 if ctx.quick else 5,
                 warmup=1,
             )
-            exact = _count(t.result)
+            exact = t.result.count
             ours = side(
                 _ours_name(metric, start),
                 t,

@@ -19,9 +19,8 @@ from __future__ import annotations
 
 import math
 
-from _harness import measure, row, side, skipped_side
-from baselines import knuth_naive_estimate, smallest_level_subgraph
-
+from bench.baselines import knuth_naive_estimate, smallest_level_subgraph
+from bench.harness import measure, row, side, skipped_side
 from routesearch import orientation_set
 
 __all__ = ["TARGET", "run"]
@@ -75,13 +74,13 @@ def run(ctx) -> list[dict]:
         )
 
     try:
-        from routesearch.estimate import estimate_route_count
+        from routesearch.search.estimate import estimate_route_count
     except ImportError as exc:
         ours = skipped_side("estimate_route_count", f"not importable ({exc})", short="estimate")
         return [row("estimate", work, ours, base)]
 
     # Validation where the truth is known (24-cell quotient, free ends).
-    from routesearch.enumeration import count_optimal_routes
+    from routesearch.search.counting import count_optimal_routes
 
     s24 = orientation_set("24-cell")
     exact24 = count_optimal_routes(s24, "quotient").count

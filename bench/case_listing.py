@@ -21,9 +21,8 @@ import subprocess
 import sys
 import time
 
-from _harness import measure, row, side, skipped_side
-from baselines import cpsat_enumerate_paths, nx_hamiltonian_paths, smallest_level_subgraph
-
+from bench.baselines import cpsat_enumerate_paths, nx_hamiltonian_paths, smallest_level_subgraph
+from bench.harness import measure, row, side, skipped_side
 from routesearch import orientation_set
 
 __all__ = ["run"]
@@ -59,7 +58,8 @@ def run(ctx) -> list[dict]:
             os.unlink(path)
 
     try:
-        from routesearch.enumeration import count_optimal_routes, write_optimal_routes
+        from routesearch.io.listing_files import write_optimal_routes
+        from routesearch.search.counting import count_optimal_routes
     except ImportError as exc:
         ours = skipped_side("write_optimal_routes", f"not importable ({exc})")
         total = None

@@ -6,7 +6,7 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from routesearch import RouteFileError, orientation_set
-from routesearch.routefile import (
+from routesearch.io.routefile import (
     load_route,
     route_from_json,
     route_from_labels,
@@ -84,7 +84,7 @@ def test_save_refuses_to_overwrite(tmp_path):
     before = (tmp_path / "a.json").read_bytes()
     from routesearch import OutputExistsError
 
-    with pytest.raises(OutputExistsError, match="--force"):
+    with pytest.raises(OutputExistsError, match="force=True"):
         save_route(route_from_labels([1, 2], "24-cell"), tmp_path / "a.json")
     assert (tmp_path / "a.json").read_bytes() == before
 
