@@ -8,7 +8,7 @@ STAMP  := $(VENV)/.installed-stamp
 
 $(STAMP): pyproject.toml
 	test -x $(PY) || $(PYTHON) -m venv $(VENV)
-	$(PY) -m pip install --quiet --disable-pip-version-check -e '.[dev,report]'
+	$(PY) -m pip install --quiet --disable-pip-version-check -e '.[dev,report,distributed]'
 	touch $(STAMP)
 
 test: $(STAMP)

@@ -11,9 +11,9 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from routesearch import orientation_set
-from routesearch.enumeration import count_optimal_routes
+from routesearch.core.metrics import angle_matrix, distance_levels
 from routesearch.errors import InvalidInputError
-from routesearch.graph import angle_matrix, distance_levels
+from routesearch.search.counting import count_optimal_routes
 from routesearch.search.estimate import (
     estimate_path_count,
     estimate_route_count,
@@ -309,4 +309,5 @@ def test_result_presents_itself():
     assert d["estimate"] == r.estimate and d["batches"] == r.batches == 20
     f = r.to_frame()
     assert len(f) == r.batches and list(f.columns) == ["batch", "log10_estimate"]
+    assert str(r) == r.summary()
     assert "routes" in r.summary() and "batches" in r.summary()

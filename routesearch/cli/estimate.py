@@ -1,8 +1,20 @@
-"""``routesearch estimate``: estimate the number of optimal routes."""
+"""``routesearch estimate``: estimate the number of optimal routes.
+
+Budget and parallelism::
+
+    routesearch estimate -p 600-cell --samples 100000 --workers 2
+    routesearch estimate -p 120-cell --time-limit 600 --workers 2
+    routesearch estimate -p 600-cell --samples 100000 --scheduler            # local Dask cluster
+    routesearch estimate -p 600-cell --samples 100000 --scheduler tcp://host:8786
+
+For a given ``--seed`` and ``--samples`` the estimate is the same with any ``--workers`` and on
+any scheduler (the batches are seeded by their index).
+"""
 
 from __future__ import annotations
 
 import argparse
+import math
 
 from routesearch.cli.common import (
     add_variant_options,
@@ -13,26 +25,47 @@ from routesearch.cli.common import (
     print_json,
     route_variant,
 )
+from routesearch.errors import InvalidInputError
 
 __all__ = ["register", "run"]
 
 
-def run(args: argparse.Namespace) -> int:
-    """Run ``routesearch estimate``; return the exit status."""
+def positive_seconds(text: str) -> float:
+    """A finite number of seconds > 0."""
+    try:
+        v = float(text)
+    except ValueError:
+        v = float("nan")
+    if not (math.isfinite(v) and v > 0):
+        raise argparse.ArgumentTypeError(f"expected a positive number of seconds, got {text!r}")
+    return v
+
+
+def _estimate(args, s, kw):
     from routesearch.search.estimate import estimate_route_count
 
+    if args.method == "sis":
+        if args.time_limit is not None or args.workers != 1 or args.scheduler is not None:
+            raise InvalidInputError(
+                "--method sis takes --samples only (no --time-limit, --workers, --scheduler)"
+            )
+        return estimate_route_count(
+            s, args.metric, method="sis", samples=args.samples, seed=args.seed,
+            proposal=args.proposal, beta=args.beta, confidence=args.confidence, **kw,
+        )  # fmt: skip
+    return estimate_route_count(
+        s, args.metric, samples=args.samples, time_limit=args.time_limit,
+        population=args.population, seed=args.seed, beta=args.beta,
+        confidence=args.confidence, workers=args.workers, scheduler=args.scheduler,
+        progress=not args.quiet and not args.json, **kw,
+    )  # fmt: skip
+
+
+def run(args: argparse.Namespace) -> int:
+    """Run ``routesearch estimate``; return the exit status."""
     s = orientation_source(args)
     kw = route_variant(args)
-    r = estimate_route_count(
-        s,
-        args.metric,
-        samples=args.samples,
-        seed=args.seed,
-        proposal=args.proposal,
-        beta=args.beta,
-        confidence=args.confidence,
-        **kw,
-    )
+    r = _estimate(args, s, kw)
     d = r.to_dict()
     if args.compare_exact:
         from routesearch.search.counting import count_optimal_routes
@@ -45,10 +78,18 @@ def run(args: argparse.Namespace) -> int:
         print_json(d)
         return 0
     print(f"{describe_variant(kw)}: {r.summary()}")
-    print(
-        f"  {r.samples:,} probes, seed {r.seed}, proposal {r.proposal} (beta {r.beta:g}), "
-        f"{r.seconds:.3g} s; counts {r.counts}"
-    )
+    if args.method == "sis":
+        print(
+            f"  {r.samples:,} probes, seed {r.seed}, proposal {r.proposal} (beta {r.beta:g}), "
+            f"{r.seconds:.3g} s; counts {r.counts}"
+        )
+    else:
+        where = f"Dask ({r.scheduler})" if r.scheduler else f"{r.workers} process(es)"
+        print(
+            f"  {r.samples:,} particles in {r.batches} batches, seed {r.seed}, {where}, "
+            f"{r.seconds:.3g} s ({r.samples_per_second:,.0f} particles/s); method: {r.method}; "
+            f"counts {r.counts}"
+        )
     if "exact_count" in d:
         inside = d["exact_inside_ci"]
         print(
@@ -64,27 +105,57 @@ def register(sub) -> None:
     p = sub.add_parser(
         "estimate",
         help="estimate the number of optimal routes where counting cannot reach",
-        description="Unbiased estimate (sequential importance sampling with dead-end pruning "
-        "and a degree proposal) of the number of directed routes whose every step has the "
-        "smallest distance: the optimal routes whenever one exists (a completed probe proves "
-        "it). Normal confidence interval from the sample variance; the weights are "
-        "heavy-tailed, so read it with the effective sample size.",
+        description="Unbiased estimate of the number of directed routes whose every step has "
+        "the smallest distance (the optimal routes whenever one exists; a completed route "
+        "proves it). Default method: sequential Monte Carlo with pruning and adaptive "
+        "resampling, in independent batches with a Student t interval over them; --method sis "
+        "is the earlier independent-probe estimator.",
     )
     add_variant_options(p)
+    p.add_argument("--method", choices=("smc", "sis"), default="smc", help="default: smc")
     p.add_argument(
         "--samples",
         "-n",
         type=positive_int,
-        default=10_000,
+        default=None,
         metavar="N",
-        help="probes (sample budget, default 10000)",
+        help="particles over all batches (smc, default 20000 without --time-limit) or probes "
+        "(sis, default 10000)",
+    )
+    p.add_argument(
+        "--time-limit",
+        type=positive_seconds,
+        default=None,
+        metavar="S",
+        help="sample until S seconds of wall clock have passed (with --samples: whichever "
+        "comes first)",
+    )
+    p.add_argument(
+        "--population",
+        type=positive_int,
+        default=None,
+        metavar="P",
+        help="particles per batch (default min(1000, samples/20))",
+    )
+    p.add_argument(
+        "--workers", type=positive_int, default=1, metavar="K", help="processes (default 1)"
+    )
+    p.add_argument(
+        "--scheduler",
+        nargs="?",
+        const="local",
+        default=None,
+        metavar="ADDRESS",
+        help="run on a Dask cluster: a scheduler address, or no value / 'local' for a local "
+        "cluster of --workers processes (needs the 'distributed' extra)",
     )
     p.add_argument("--seed", type=int, default=0, help="random seed (default: 0)")
-    p.add_argument("--proposal", choices=("degree", "uniform"), default="degree")
     p.add_argument("--beta", type=float, default=1.0, help="degree proposal exponent (default: 1)")
+    p.add_argument("--proposal", choices=("degree", "uniform"), default="degree", help="sis only")
     p.add_argument("--confidence", type=confidence_level, default=0.95, metavar="C")
     p.add_argument(
         "--compare-exact", action="store_true", help="also count exactly (small sets only)"
     )
+    p.add_argument("--quiet", action="store_true", help="no progress bar")
     p.add_argument("--json", action="store_true", help="machine-readable output")
     p.set_defaults(func=run)

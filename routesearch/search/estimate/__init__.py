@@ -1,8 +1,10 @@
 """Estimating the number of optimal routes where exact counting cannot reach.
 
-Sequential Monte Carlo over partial routes with pruning (:mod:`.pruning`, :mod:`.smc`), run as
+Two methods, chosen by ``method=`` of :func:`estimate_route_count`: ``"smc"`` (the default)
+sequential Monte Carlo over partial routes with pruning (:mod:`.pruning`, :mod:`.smc`), run as
 independent batches on this process, on worker processes or on a Dask cluster
-(:mod:`.parallel`), with a Student t interval over the batches (:mod:`.stats`).
+(:mod:`.parallel`), with a Student t interval over the batches (:mod:`.stats`); ``"sis"``, the
+earlier sequential importance sampling with independent probes (:mod:`.sis`).
 
 Examples
 --------
@@ -12,14 +14,21 @@ Examples
 (True, True)
 """
 
-from .api import DEFAULT_SAMPLES, METHODS, estimate_path_count, estimate_route_count
-from .result import SMC_METHOD, SMCEstimateResult
-from .target import HamiltonTarget, hamilton_target
+from routesearch.search.estimate.api import (
+    DEFAULT_SAMPLES,
+    METHODS,
+    estimate_path_count,
+    estimate_route_count,
+)
+from routesearch.search.estimate.result import SMC_METHOD, SMCEstimateResult
+from routesearch.search.estimate.sis import EstimateResult
+from routesearch.search.estimate.target import HamiltonTarget, hamilton_target
 
 __all__ = [
     "DEFAULT_SAMPLES",
     "METHODS",
     "SMC_METHOD",
+    "EstimateResult",
     "HamiltonTarget",
     "SMCEstimateResult",
     "estimate_path_count",

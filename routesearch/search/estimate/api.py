@@ -15,11 +15,11 @@ import time
 
 import numpy as np
 
-from ...errors import InvalidInputError
-from .parallel import BatchPlan, iter_batches
-from .result import SMCEstimateResult
-from .stats import summarise_batches
-from .target import hamilton_target
+from routesearch.errors import InvalidInputError
+from routesearch.search.estimate.parallel import BatchPlan, iter_batches
+from routesearch.search.estimate.result import SMCEstimateResult
+from routesearch.search.estimate.stats import summarise_batches
+from routesearch.search.estimate.target import hamilton_target
 
 __all__ = ["DEFAULT_SAMPLES", "METHODS", "estimate_path_count", "estimate_route_count"]
 
@@ -174,7 +174,7 @@ def estimate_path_count(
         )
     s = summarise_batches([p.log_estimate for p in pops], confidence)
     seconds = time.perf_counter() - t0
-    positive = sum(p.log_estimate > -math.inf for p in pops)
+    positive = int(sum(bool(p.log_estimate > -math.inf) for p in pops))
     return SMCEstimateResult(
         name=name,
         metric=metric,
@@ -195,8 +195,8 @@ def estimate_path_count(
         ess=s.ess,
         mean_min_ess_fraction=float(np.mean([p.min_ess_fraction for p in pops])),
         batches_positive=int(positive),
-        exists=positive > 0,
-        proved_zero=not target.connected,
+        exists=bool(positive > 0),
+        proved_zero=not bool(target.connected),
         seed=seed,
         entropy=int(ss.entropy),
         workers=workers,
@@ -272,17 +272,18 @@ def estimate_route_count(
     --------
     >>> from routesearch import orientation_set
     >>> r = estimate_route_count(orientation_set("24-cell"), "paper", start=1, samples=4000)
-    >>> r.ci_low <= 4848 <= r.ci_high  # the exact count (enumerate --count-only)
+    >>> abs(r.estimate / 4848 - 1) < 0.05  # the exact count (enumerate --count-only)
     True
     """
-    from ...ends import check_route_ends
-    from ...graph import angle_matrix, check_metric, distance_levels, symbolic_angle
-    from ...polytopes import as_orientation_set
+    from routesearch.core.angles import symbolic_angle
+    from routesearch.core.metrics import angle_matrix, check_metric, distance_levels
+    from routesearch.core.orientations import as_orientation_set
+    from routesearch.search.problem import check_route_ends
 
     if method not in METHODS:
         raise InvalidInputError(f"unknown method {method!r}; accepted: {', '.join(METHODS)}")
     if method == "sis":
-        from ...estimate import estimate_route_count as sis
+        from routesearch.search.estimate.sis import estimate_route_count as sis
 
         kw = {"samples": 10_000 if samples is None else samples}
         return sis(q, metric, start=start, end=end, closed=closed, seed=seed,

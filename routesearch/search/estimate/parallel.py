@@ -20,10 +20,14 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .smc import PopulationResult, run_population
-from .target import HamiltonTarget
+from routesearch.errors import InvalidInputError
+from routesearch.search.estimate.smc import PopulationResult, run_population
+from routesearch.search.estimate.target import HamiltonTarget
 
-__all__ = ["BatchPlan", "default_workers", "iter_batches", "run_batch"]
+__all__ = ["CONNECT_TIMEOUT", "BatchPlan", "default_workers", "iter_batches", "run_batch"]
+
+#: Seconds to wait for a remote Dask scheduler.
+CONNECT_TIMEOUT = 10
 
 
 @dataclass(frozen=True)
@@ -88,9 +92,13 @@ def _pool(plan, count, deadline, workers) -> Iterator[tuple[int, PopulationResul
 def _dask(
     plan, count, deadline, workers, scheduler
 ) -> Iterator[tuple[int, PopulationResult | None]]:
-    from distributed import Client, LocalCluster
-    from distributed import wait as dask_wait
-
+    try:
+        from distributed import Client, LocalCluster
+        from distributed import wait as dask_wait
+    except ImportError:
+        raise InvalidInputError(
+            "scheduler= needs dask.distributed: pip install 'routesearch[distributed]'"
+        ) from None
     cluster = None
     if scheduler in (None, "local"):
         cluster = LocalCluster(
@@ -98,7 +106,13 @@ def _dask(
         )
         client = Client(cluster)
     else:
-        client = Client(scheduler)
+        try:
+            client = Client(scheduler, timeout=CONNECT_TIMEOUT)
+        except (OSError, TimeoutError, ValueError) as exc:
+            raise InvalidInputError(
+                f"cannot reach a Dask scheduler at scheduler={scheduler!r} ({exc}); give a "
+                "running scheduler's address (tcp://host:port) or 'local'"
+            ) from None
     try:
         slots = max(workers, sum(client.nthreads().values()))
         remote = client.scatter(plan, broadcast=True)

@@ -2,7 +2,9 @@
 
 from __future__ import annotations
 
-from dataclasses import asdict, dataclass, field
+from dataclasses import dataclass, field
+
+from routesearch.results import Result
 
 __all__ = ["SMC_METHOD", "SMCEstimateResult"]
 
@@ -15,7 +17,7 @@ SMC_METHOD = (
 
 
 @dataclass
-class SMCEstimateResult:
+class SMCEstimateResult(Result):
     """An unbiased estimate of the number of all-smallest-step routes with its interval.
 
     Attributes
@@ -91,20 +93,9 @@ class SMCEstimateResult:
         "any exists); same conventions as enumerate --count-only"
     )
 
-    def to_dict(self) -> dict:
-        """JSON-ready dictionary."""
-        return asdict(self)
-
-    def to_frame(self):
-        """One row per batch: index, log10 estimate (NaN for 0)."""
-        import pandas as pd
-
-        return pd.DataFrame(
-            {
-                "batch": range(len(self.batch_log10)),
-                "log10_estimate": [float("nan") if x is None else x for x in self.batch_log10],
-            }
-        )
+    def rows(self) -> list[dict]:
+        """One row per batch for :meth:`to_frame`: index and log10 estimate (None for 0)."""
+        return [{"batch": b, "log10_estimate": x} for b, x in enumerate(self.batch_log10)]
 
     def summary(self) -> str:
         """One paragraph in plain words."""

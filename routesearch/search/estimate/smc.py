@@ -39,8 +39,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .pruning import advance, children
-from .target import HamiltonTarget
+from routesearch.search.estimate.pruning import advance, children
+from routesearch.search.estimate.target import HamiltonTarget
 
 __all__ = ["PopulationResult", "run_population", "systematic_resample"]
 
@@ -208,4 +208,4 @@ def run_population(
     ess, w = _ess(logw)
     log_z += math.log(w.mean()) + logw.max()
     alive = int(np.isfinite(logw).sum())
-    return PopulationResult(log_z, min_ess, ess / particles, resamplings, alive, n)
+    return PopulationResult(float(log_z), float(min_ess), ess / particles, resamplings, alive, n)

@@ -94,7 +94,7 @@ def summarise_batches(log_estimates, confidence: float) -> BatchSummary:
     Examples
     --------
     >>> s = summarise_batches(np.log([90.0, 110.0, 100.0, 100.0]), 0.95)
-    >>> s.estimate, round(s.std_error, 3)
+    >>> round(s.estimate, 9), round(s.std_error, 3)
     (100.0, 4.082)
     """
     lz = np.asarray(log_estimates, dtype=np.float64)

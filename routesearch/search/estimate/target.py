@@ -17,7 +17,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ...errors import InvalidInputError
+from routesearch.errors import InvalidInputError
 
 __all__ = ["HamiltonTarget", "hamilton_target"]
 

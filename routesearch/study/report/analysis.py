@@ -217,7 +217,7 @@ def _estimates(ctx: _Ctx, est) -> str:
 
     def one(p, metric, samples, **kw):
         r = est.estimate_route_count(
-            orientation_set(p), metric, samples=samples, seed=ESTIMATE_SEED, **kw
+            orientation_set(p), metric, method="sis", samples=samples, seed=ESTIMATE_SEED, **kw
         )
         d = r.to_dict()
         variant = "start 1" if kw.get("start") else "free ends"

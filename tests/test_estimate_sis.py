@@ -14,7 +14,7 @@ from routesearch import orientation_set
 from routesearch.cli.main import main
 from routesearch.errors import InvalidInputError
 from routesearch.search.counting import count_optimal_routes
-from routesearch.search.estimate import estimate_route_count
+from routesearch.search.estimate.sis import estimate_route_count
 
 # Cases whose optimum uses only smallest steps, so the exact count is what is estimated.
 CASES = [
