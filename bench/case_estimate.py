@@ -1,161 +1,171 @@
 """Estimating the number of optimal routes of the 600-cell quotient (free ends, directed).
 
 Exact counting cannot reach 60 orientations (a 2^60-state subset table), so the work is an
-estimate with a confidence interval, and the figure of merit is how narrow the interval gets per
-second of sampling. For a Monte Carlo mean the relative 95% half-width h shrinks as 1/sqrt(time),
-so ``h * sqrt(seconds)`` is a constant of each method, and the time needed for a ±10% interval is
-``seconds * (h / 0.10)**2``. Both sides are reported that way (a projection from the measured run,
-flagged as extrapolated), next to the measured seconds and half-width.
+estimate with a confidence interval, and the figure of merit is the time to a ±1 % interval
+(95 %). For a Monte Carlo mean the relative half-width h shrinks as 1/sqrt(time), so the time to
+±1 % is ``seconds * (h / 0.01)**2``: a projection from a measured run, flagged as extrapolated,
+next to the measured seconds and half-width.
 
-* routesearch: ``estimate_route_count`` (sequential importance sampling with dead-end pruning),
-  with its default degree proposal and with ``proposal="uniform"``;
-* baseline: Knuth's naive random probes (uniform choice among unvisited nearest neighbours, no
-  pruning), vectorised in numpy (:func:`baselines.knuth_naive_estimate`).
+Rows:
 
-Both are first checked on the 24-cell quotient, where the exact count is known.
+* routesearch default (sequential Monte Carlo, ``method="smc"``) against today's estimator
+  before this change (``method="sis"``, sequential importance sampling with dead-end pruning);
+* the same against naive Knuth probes (uniform, no pruning;
+  :func:`bench.baselines.knuth_naive_estimate`);
+* ``workers=2`` against ``workers=1`` on the same seed and samples: the estimate is identical,
+  the ratio is the speed-up (the machine is shared with other jobs: read it as a lower bound).
 """
 
 from __future__ import annotations
 
-import math
-
 from bench.baselines import knuth_naive_estimate, smallest_level_subgraph
 from bench.harness import measure, row, side, skipped_side
 from routesearch import orientation_set
+from routesearch.search.estimate import estimate_route_count
 
 __all__ = ["TARGET", "run"]
 
 #: Relative half-width the projections aim at.
-TARGET = 0.10
+TARGET = 0.01
 
 
 def _t_target(seconds: float, rel: float) -> float:
     return seconds * (rel / TARGET) ** 2
 
 
-def run(ctx) -> list[dict]:
-    work = "estimate the number of optimal routes, 600-cell quotient, free ends (95% CI)"
-    s600 = orientation_set("600-cell")
-    probes = 10_000 if ctx.quick else 100_000
-    samples = 2_000 if ctx.quick else 20_000
-    runs = 1 if ctx.quick else 3
+def _ours(ctx, s600, samples, runs, workers=1):
+    t = measure(
+        lambda: estimate_route_count(s600, samples=samples, seed=ctx.seed, workers=workers),
+        runs=runs,
+    )
+    r = t.result
+    rel = r.relative_half_width
+    return (
+        t,
+        r,
+        side(
+            f'estimate_route_count(orientation_set("600-cell"), samples={samples:,}, '
+            f"seed={ctx.seed}, workers={workers}); CLI: routesearch estimate -p 600-cell "
+            f"--samples {samples} --workers {workers}",
+            short=f"estimate (smc, {workers} worker{'s' if workers > 1 else ''})",
+            median_s=_t_target(t.median, rel),
+            runs=t.runs,
+            proved_optimal="estimate (no proof)",
+            extrapolated=True,
+            note=(
+                f"measured {t.median:.3g} s for {r.samples:,} particles ({r.batches} batches): "
+                f"estimate {r.estimate:.4g} ± {rel:.2%}, batch ESS {r.ess:.1f}; "
+                f"{r.samples_per_second:,.0f} particles/s; median shown = projected time to "
+                f"±{TARGET:.0%} = s·(h/{TARGET:g})²"
+            ),
+            measured_s=t.median,
+            relative_half_width=rel,
+            estimate=r.estimate,
+            ci=[r.ci_low, r.ci_high],
+            samples_per_second=r.samples_per_second,
+        ),
+    )
 
+
+def _sis(ctx, s600, probes, runs):
+    t = measure(
+        lambda: estimate_route_count(s600, method="sis", samples=probes, seed=ctx.seed),
+        runs=runs,
+    )
+    r = t.result
+    rel = (r.ci_high - r.ci_low) / 2 / r.estimate
+    return side(
+        f'estimate_route_count(orientation_set("600-cell"), method="sis", samples={probes:,})'
+        f"; CLI: routesearch estimate -p 600-cell --method sis --samples {probes}",
+        short="today's estimator (sis)",
+        median_s=_t_target(t.median, rel),
+        runs=t.runs,
+        proved_optimal="estimate (no proof)",
+        extrapolated=True,
+        note=(
+            f"measured {t.median:.3g} s for {probes:,} probes: estimate {r.estimate:.4g} "
+            f"± {rel:.2%} (ESS {r.ess:.0f}); median shown = projected time to ±{TARGET:.0%}"
+        ),
+        measured_s=t.median,
+        relative_half_width=rel,
+        estimate=r.estimate,
+    )
+
+
+def _naive(ctx, probes, runs):
     h = smallest_level_subgraph("600-cell", "quotient")
-    tb = measure(lambda: knuth_naive_estimate(h, probes=probes, seed=ctx.seed), runs=runs)
-    nb = tb.result
+    t = measure(lambda: knuth_naive_estimate(h, probes=probes, seed=ctx.seed), runs=runs)
+    nb = t.result
     if nb["completed_probes"] == 0:
-        base = skipped_side(
+        return skipped_side(
             "knuth_naive_estimate",
             f"none of {probes:,} naive probes completed a route; no interval",
             short="naive Knuth probes (numpy)",
         )
-    else:
-        rel_b = nb["half_width"] / nb["estimate"]
-        base = side(
-            f"naive Knuth random probes, uniform, no pruning (bench/baselines.py), "
-            f"probes={probes:,}",
-            short="naive Knuth probes (numpy)",
-            median_s=_t_target(tb.median, rel_b),
-            runs=tb.runs,
-            proved_optimal="estimate (no proof)",
-            extrapolated=True,
-            note=(
-                f"measured {tb.median:.3g} s for {probes:,} probes: estimate {nb['estimate']:.4g} "
-                f"± {rel_b:.1%} ({nb['completed_probes']:,} probes completed, "
-                f"ESS {nb['ess']:.0f}); "
-                "relative half-width after 1 s of sampling h·√s = "
-                f"{rel_b * math.sqrt(tb.median):.1%}; median shown = projected time to "
-                f"±{TARGET:.0%} = s·(h/{TARGET:g})²"
-            ),
-            measured_s=tb.median,
-            relative_half_width=rel_b,
-            estimate=nb["estimate"],
-            ess=nb["ess"],
+    rel = nb["half_width"] / nb["estimate"]
+    return side(
+        f"naive Knuth random probes, uniform, no pruning (bench/baselines.py), probes={probes:,}",
+        short="naive Knuth probes (numpy)",
+        median_s=_t_target(t.median, rel),
+        runs=t.runs,
+        proved_optimal="estimate (no proof)",
+        extrapolated=True,
+        note=(
+            f"measured {t.median:.3g} s for {probes:,} probes: estimate {nb['estimate']:.4g} "
+            f"± {rel:.1%} ({nb['completed_probes']:,} completed, ESS {nb['ess']:.0f}); median "
+            f"shown = projected time to ±{TARGET:.0%}"
+        ),
+        measured_s=t.median,
+        relative_half_width=rel,
+        estimate=nb["estimate"],
+    )
+
+
+def run(ctx) -> list[dict]:
+    work = f"estimate the optimal routes of the 600-cell quotient, free ends: time to ±{TARGET:.0%}"
+    s600 = orientation_set("600-cell")
+    samples = 4_000 if ctx.quick else 60_000
+    probes = 2_000 if ctx.quick else 20_000
+    runs = 1 if ctx.quick else 2
+    estimate_route_count(s600, samples=40, seed=0)  # compile / load the kernels first
+    t1, r1, ours = _ours(ctx, s600, samples, runs)
+    rows = [
+        row("estimate", work + " vs today's estimator", ours, _sis(ctx, s600, probes, runs)),
+        row("estimate", work + " vs naive Knuth probes", ours, _naive(ctx, 10 * probes, 1)),
+    ]
+    t2, r2, _ = _ours(ctx, s600, samples, runs, workers=2)
+    same = r1.estimate == r2.estimate and r1.ci_high == r2.ci_high
+    two = side(
+        f"estimate_route_count(..., samples={samples:,}, workers=2)",
+        t2,
+        short="estimate, 2 workers",
+        proved_optimal="estimate (no proof)",
+        note=f"estimate identical to 1 worker: {same}; {r2.samples_per_second:,.0f} particles/s",
+    )
+    one = side(
+        f"estimate_route_count(..., samples={samples:,}, workers=1)",
+        t1,
+        short="estimate, 1 worker",
+        proved_optimal="estimate (no proof)",
+        note=f"{r1.samples_per_second:,.0f} particles/s",
+    )
+    rows.append(
+        row(
+            "estimate",
+            f"600-cell estimate, {samples:,} particles: 2 worker processes vs 1 (speed-up; "
+            "shared machine)",
+            two,
+            one,
         )
-
-    try:
-        from routesearch.search.estimate import estimate_route_count
-    except ImportError as exc:
-        ours = skipped_side("estimate_route_count", f"not importable ({exc})", short="estimate")
-        return [row("estimate", work, ours, base)]
-
-    # Validation where the truth is known (24-cell quotient, free ends).
-    from routesearch.search.counting import count_optimal_routes
-
-    s24 = orientation_set("24-cell")
-    exact24 = count_optimal_routes(s24, "quotient").count
-    v = estimate_route_count(s24, "quotient", samples=samples, seed=ctx.seed)
-    h24 = smallest_level_subgraph("24-cell", "quotient")
-    vb = knuth_naive_estimate(h24, probes=probes, seed=ctx.seed)
-    ctx.facts["estimate_validation_24cell_quotient_free_ends"] = {
-        "exact": exact24,
-        "routesearch": [v.estimate, v.ci_low, v.ci_high],
-        "routesearch_inside_ci": bool(v.ci_low <= exact24 <= v.ci_high),
-        "naive": [
-            vb["estimate"],
-            vb["estimate"] - vb["half_width"],
-            vb["estimate"] + vb["half_width"],
-        ],
-        "naive_inside_ci": bool(abs(vb["estimate"] - exact24) <= vb["half_width"]),
+    )
+    ctx.facts["estimate_600cell_workers_identical"] = same
+    ctx.facts["estimate_600cell_speedup_2_workers"] = t1.median / t2.median
+    ctx.facts["estimate_600cell"] = {
+        "estimate": r1.estimate,
+        "ci": [r1.ci_low, r1.ci_high],
+        "relative_half_width": r1.relative_half_width,
+        "log10": r1.log10_estimate,
+        "seconds_1_worker": t1.median,
+        "seconds_2_workers": t2.median,
     }
-
-    rows = []
-    for proposal in ("degree", "uniform"):
-        opt = "" if proposal == "degree" else ', proposal="uniform"'
-        cli = "" if proposal == "degree" else " --proposal uniform"
-        to = measure(
-            lambda p=proposal: estimate_route_count(
-                s600, "quotient", samples=samples, seed=ctx.seed, proposal=p
-            ),
-            runs=runs,
-        )
-        r = to.result
-        rel = (r.ci_high - r.ci_low) / 2 / r.estimate
-        ours = side(
-            f'estimate_route_count(orientation_set("600-cell"), samples={samples:,}, '
-            f"seed={ctx.seed}{opt}); CLI: routesearch estimate --polytope 600-cell --samples "
-            f"{samples}{cli}",
-            short="estimate"
-            + (" (default: degree proposal)" if not opt else " --proposal uniform"),
-            median_s=_t_target(to.median, rel),
-            runs=to.runs,
-            proved_optimal="estimate (no proof)",
-            extrapolated=True,
-            note=(
-                f"measured {to.median:.3g} s for {samples:,} probes: estimate {r.estimate:.4g} "
-                f"± {rel:.1%} ({r.successes:,} probes completed, ESS {r.ess:.0f}, largest weight "
-                f"{r.max_weight_share:.1%} of the total); relative half-width after 1 s of "
-                f"sampling h·√s = {rel * math.sqrt(to.median):.1%}"
-                f"; median shown = projected time to ±{TARGET:.0%}"
-                + (
-                    f". 24-cell check: exact {exact24:,}, estimate {v.estimate:.4g} in "
-                    f"[{v.ci_low:.4g}, {v.ci_high:.4g}]"
-                    if proposal == "degree"
-                    else ""
-                )
-            ),
-            measured_s=to.median,
-            relative_half_width=rel,
-            estimate=r.estimate,
-            ci=[r.ci_low, r.ci_high],
-            ess=r.ess,
-        )
-        rows.append(row("estimate", work + f", time to ±{TARGET:.0%}", ours, base))
-
-    # Half-width against sampling time (one run each; the seed fixes the result).
-    budgets = [500, 2_000] if ctx.quick else [2_000, 8_000, 32_000]
-    sweep = []
-    for n in budgets:
-        t = measure(lambda n=n: estimate_route_count(s600, samples=n, seed=ctx.seed), runs=1)
-        e = t.result
-        sweep.append(
-            {
-                "samples": n,
-                "seconds": t.median,
-                "estimate": e.estimate,
-                "relative_half_width": (e.ci_high - e.ci_low) / 2 / e.estimate,
-                "ess": e.ess,
-            }
-        )
-    ctx.facts["estimate_600cell_sweep_default_proposal"] = sweep
     return rows

@@ -1,0 +1,70 @@
+"""``routesearch estimate``: budgets, workers and schedulers from the command line."""
+
+from __future__ import annotations
+
+import json
+
+import pytest
+
+from routesearch.cli.main import main
+
+BAD = [
+    ["--time-limit", "0"],
+    ["--time-limit", "-2"],
+    ["--time-limit", "nan"],
+    ["--time-limit", "inf"],
+    ["--time-limit", "soon"],
+    ["--samples", "0"],
+    ["--samples", "2.5"],
+    ["--samples", "1e30"],
+    ["--population", "0"],
+    ["--workers", "0"],
+    ["--workers", "two"],
+    ["--method", "magic"],
+    ["--method", "sis", "--time-limit", "5"],
+    ["--method", "sis", "--workers", "2"],
+    ["--scheduler", "tcp://127.0.0.1:1", "--samples", "100"],
+]
+
+
+@pytest.mark.parametrize("bad", BAD, ids=[" ".join(b) for b in BAD])
+def test_bad_budgets_refused_in_one_line(capsys, bad):
+    try:
+        code = main(["estimate", "-p", "16-cell", *bad])
+    except SystemExit as exc:
+        code = exc.code
+    err = capsys.readouterr().err.strip()
+    assert code == 2, err
+    assert len(err.splitlines()) == 1 and "Traceback" not in err
+    flag = bad[0].lstrip("-").split("-")[0]
+    assert flag in err or "scheduler" in err or "sis" in err
+
+
+def test_json_carries_method_batches_and_exact_check(capsys):
+    argv = ["estimate", "-p", "24-cell", "-m", "paper", "--start", "1", "--samples", "2000",
+            "--compare-exact", "--json"]  # fmt: skip
+    assert main(argv) == 0
+    d = json.loads(capsys.readouterr().out)
+    assert d["method"].startswith("sequential Monte Carlo") and d["batches"] == 20
+    assert d["exact_count"] == 4848 and d["exact"] is False
+    assert d["population"] * d["batches"] == d["samples"] == 2000
+
+
+def test_text_output_names_the_method_and_workers(capsys):
+    assert main(["estimate", "-p", "tesseract", "-m", "paper", "--samples", "400",
+                 "--workers", "2"]) == 0  # fmt: skip
+    out = capsys.readouterr().out
+    assert "400 particles in 20 batches" in out and "2 process(es)" in out
+    assert "sequential Monte Carlo" in out
+
+
+def test_sis_method_still_runs(capsys):
+    assert main(["estimate", "-p", "24-cell", "--method", "sis", "--samples", "500"]) == 0
+    assert "probes" in capsys.readouterr().out
+
+
+def test_time_limit_alone(capsys):
+    assert main(["estimate", "-p", "24-cell", "--time-limit", "1", "--population", "50",
+                 "--json"]) == 0  # fmt: skip
+    d = json.loads(capsys.readouterr().out)
+    assert d["time_limited"] and d["batches"] >= 2 and d["seconds"] < 2.0
