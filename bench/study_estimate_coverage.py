@@ -171,9 +171,10 @@ def render(rows: list[dict], meta: dict) -> str:
         f"{pct(r['relative_bias'], '+.2f')} | {r['z']:+.2f} | {pct(r['relative_sd'], '.2f')} |\n"
         for r in rows
     )
-    cov = [r["coverage"] for r in rows if r["exact"]]
+    cov = [r["coverage"] for r in rows if (r["relative_sd"] or 0) >= 1e-12]
     tail = (
-        f"\nPooled coverage over {len(cov)} cases: {100 * np.mean(cov):.1f}% (nominal 95%). "
+        f"\nPooled coverage over the {len(cov)} cases whose estimates vary: "
+        f"{100 * np.mean(cov):.1f}% (nominal 95%). "
         f"Command: `{meta['command']}`; {meta['seconds']:.0f} s on {meta['workers']} processes "
         "(shared 2-core machine).\n"
     )

@@ -23,7 +23,6 @@ BAD = [
     ["--method", "magic"],
     ["--method", "sis", "--time-limit", "5"],
     ["--method", "sis", "--workers", "2"],
-    ["--scheduler", "tcp://127.0.0.1:1", "--samples", "100"],
 ]
 
 
@@ -38,6 +37,15 @@ def test_bad_budgets_refused_in_one_line(capsys, bad):
     assert len(err.splitlines()) == 1 and "Traceback" not in err
     flag = bad[0].lstrip("-").split("-")[0]
     assert flag in err or "scheduler" in err or "sis" in err
+
+
+def test_unreachable_scheduler_refused_in_one_line(capsys, monkeypatch):
+    from routesearch.search.estimate import parallel
+
+    monkeypatch.setattr(parallel, "CONNECT_TIMEOUT", 1)
+    code = main(["estimate", "-p", "16-cell", "--scheduler", "tcp://127.0.0.1:1"])
+    err = capsys.readouterr().err.strip()
+    assert code == 2 and len(err.splitlines()) == 1 and "--scheduler" in err, err
 
 
 def test_json_carries_method_batches_and_exact_check(capsys):

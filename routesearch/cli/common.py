@@ -164,6 +164,7 @@ FLAGS = {
     "limit=": "--limit",
     "unique=": "--unique",
     "time_limit=": "--time-limit",
+    "scheduler=": "--scheduler",
     "count them with count_optimal_routes()": "use --count-only",
 }
 

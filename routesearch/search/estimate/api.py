@@ -51,7 +51,7 @@ def _check_budget(samples, time_limit, population, workers, confidence) -> None:
         or time_limit <= 0
     ):
         raise InvalidInputError(
-            f"time_limit must be a positive number of seconds, got {time_limit!r}"
+            f"time_limit= must be a positive number of seconds, got {time_limit!r}"
         )
     if population is not None:
         positive_int("population", population)
@@ -169,8 +169,8 @@ def estimate_path_count(
     pops = [found[b] for b in range(done)]
     if done < 2:
         raise InvalidInputError(
-            f"only {done} batch(es) of {pop} particles finished within time_limit={time_limit} "
-            "s; an interval needs 2: give more time or a smaller population"
+            f"only {done} batch(es) of {pop} particles finished within time_limit= {time_limit} "
+            "s; an interval needs 2: give more time or a smaller population="
         )
     s = summarise_batches([p.log_estimate for p in pops], confidence)
     seconds = time.perf_counter() - t0

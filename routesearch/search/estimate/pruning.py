@@ -1,26 +1,34 @@
-"""Which one-step extensions of a partial route can still be completed (compiled with numba).
+r"""Which one-step extensions of a partial route can still be completed (compiled with numba).
 
 A partial route is a path ``x_0 .. x_t`` (its *head* ``x_t``) in the graph of smallest steps;
-``R`` is the set of unvisited vertices, and ``rdeg[w] = |N(w) ∩ R|`` for every vertex. Moving
-to an unvisited neighbour ``u`` of the head leaves ``R' = R \\ {u}``, which the rest of the route
-must cover as one path that starts at a neighbour of ``u`` (and ends at ``end`` if it is fixed).
-A move is kept only if these necessary conditions hold (``m = |R'|``):
+``R`` is the set of unvisited vertices, and ``rdeg[w] = |N(w) ∩ R|`` for every vertex. Moving to
+an unvisited neighbour ``u`` of the head means that the rest of the route is a Hamiltonian path
+of ``R`` starting at ``u`` (ending at ``end`` if it is fixed). A move is kept only if these
+necessary conditions hold (``m = |R| - 1`` vertices are left after it):
 
 * ``m = 0``: ``u`` is the required end (or no end is required);
 * ``u`` is not the required end while ``m > 0``, and ``u`` has an unvisited neighbour;
-* no vertex of ``R'`` is left without a neighbour in ``R'`` (when ``m >= 2``);
-* the vertices of degree 1 in ``R'`` are ends of the remaining path: with a fixed end, every
-  one of them other than the end must be adjacent to ``u`` (the first vertex), at most one; with
-  a free end, at most two, and at most one of them not adjacent to ``u``;
-* ``R'`` is connected. Since ``R`` was connected (an invariant of every kept state), this holds
-  iff a breadth-first search in ``R'`` from one neighbour of ``u`` reaches all of them; the search
-  stops as soon as it has, so it is usually short.
+* no vertex of ``R`` has ``rdeg = 0`` (it could only be the very last one), and no neighbour
+  of ``u`` is left without a neighbour in ``R \ {u}`` (when ``m >= 2``);
+* the vertices of degree 1 in ``R \ {u}`` are ends of the remaining path: with a fixed end,
+  every one other than the end must be adjacent to ``u`` (the first vertex), at most one; with a
+  free end, at most two, and at most one of them not adjacent to ``u``;
+* the block-cut tree of ``R`` (its biconnected components, Tarjan's algorithm) is a path, and
+  if ``R`` has more than one block, ``u`` is a non-cut vertex of an end block and ``end`` a
+  non-cut vertex of the other one. This implies that ``R \ {u}`` is connected, and it is the
+  same test for every move of a state, so it costs one depth-first search per particle and
+  stage. It runs when some unvisited vertex has at most :data:`BLOCK_DEGREE` unvisited
+  neighbours or at most :data:`BLOCK_SIZE` vertices are left (a dense remainder is rarely cut;
+  skipping a necessary test only keeps more moves, so it never biases).
 
-Every route that can be completed passes these tests, so pruning never removes a route: the
-estimator stays unbiased; it only stops probes earlier that would have died later.
+Every route that can be completed passes these tests (``tests/test_estimate_smc.py`` checks it
+against brute force), so pruning never removes a route: the estimator stays unbiased; it only
+stops probes earlier that would have died later.
 
 The proposal score of a kept move is ``rdeg[u] ** -beta`` (Warnsdorff's rule made random: a
-vertex with few unvisited neighbours left is visited before it is cut off).
+vertex with few unvisited neighbours left is visited before it is cut off); with
+``lookahead`` it is multiplied by the number of kept moves after ``u`` (and ``u`` is dropped if
+there is none).
 """
 
 from __future__ import annotations

@@ -1,0 +1,110 @@
+"""The 600-cell and 120-cell route counts with their intervals (a long study the report quotes).
+
+Usage::
+
+    .venv/bin/python -m bench.study_estimate_large --workers 2 \\
+        --out routesearch/study/data/estimate_large.json
+
+Runs, each with seed 2024 (the commands are recorded in the output):
+
+* 600-cell quotient, free ends: ``--samples-600`` particles (default 200,000);
+* 600-cell quotient, start at label 1: the same budget;
+* 120-cell quotient, free ends: ``--time-limit-120`` seconds (default 600) with populations of
+  ``--population-120`` particles.
+
+Timings depend on the machine and its load (this one is shared by several jobs), the estimates
+for a fixed seed and sample count do not.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+import time
+from pathlib import Path
+
+from routesearch import orientation_set
+from routesearch.search.estimate import estimate_route_count
+
+__all__ = ["main"]
+
+SEED = 2024
+
+
+def _row(label: str, command: str, r) -> dict:
+    d = r.to_dict()
+    keep = [
+        "name",
+        "estimate",
+        "ci_low",
+        "ci_high",
+        "confidence",
+        "std_error",
+        "relative_half_width",
+        "log10_estimate",
+        "batches",
+        "population",
+        "samples",
+        "ess",
+        "batches_positive",
+        "exists",
+        "seconds",
+        "samples_per_second",
+        "workers",
+        "time_limited",
+        "seed",
+        "method",
+    ]
+    return {"case": label, "command": command, **{k: d[k] for k in keep}}
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--workers", type=int, default=2)
+    ap.add_argument("--samples-600", type=int, default=200_000)
+    ap.add_argument("--time-limit-120", type=float, default=600.0)
+    ap.add_argument("--population-120", type=int, default=1000)
+    ap.add_argument("--skip-120", action="store_true")
+    ap.add_argument("--out", type=Path, default=None)
+    args = ap.parse_args(argv)
+    rows = []
+    s600 = orientation_set("600-cell")
+    for label, kw in (("600-cell quotient, free ends", {}), ("600-cell quotient, start 1",
+                                                               {"start": 1})):  # fmt: skip
+        r = estimate_route_count(
+            s600, samples=args.samples_600, seed=SEED, workers=args.workers, **kw
+        )
+        extra = " --start 1" if kw else ""
+        cmd = (
+            f"routesearch estimate -p 600-cell --samples {args.samples_600} --seed {SEED} "
+            f"--workers {args.workers}{extra}"
+        )
+        rows.append(_row(label, cmd, r))
+        print(json.dumps(rows[-1]), file=sys.stderr, flush=True)
+    if not args.skip_120:
+        r = estimate_route_count(
+            orientation_set("120-cell"),
+            time_limit=args.time_limit_120,
+            population=args.population_120,
+            seed=SEED,
+            workers=args.workers,
+        )
+        cmd = (
+            f"routesearch estimate -p 120-cell --time-limit {args.time_limit_120:g} "
+            f"--population {args.population_120} --seed {SEED} --workers {args.workers}"
+        )
+        rows.append(_row("120-cell quotient, free ends", cmd, r))
+        rows[-1]["batch_log10"] = r.batch_log10
+        print(json.dumps(rows[-1]), file=sys.stderr, flush=True)
+    out = {"generated": time.strftime("%Y-%m-%d"), "rows": rows}
+    text = json.dumps(out, indent=2) + "\n"
+    if args.out is not None:
+        args.out.write_text(text)
+    else:
+        print(text)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

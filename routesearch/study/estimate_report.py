@@ -1,0 +1,108 @@
+"""Report section: the route counts estimated by sequential Monte Carlo, with their validation.
+
+:func:`estimate_section` renders Markdown from
+
+* one live estimate on a case with an exact count (fixed seed and samples: reproducible);
+* the stored results of the long studies, shipped in ``routesearch/study/data``:
+  ``estimate_large.json`` (600-cell and 120-cell, ``python -m bench.study_estimate_large``)
+  and ``estimate_coverage.json`` (coverage and bias, ``python -m bench.study_estimate_coverage``).
+
+It takes the report's context object (anything with ``fast`` and a ``data`` dict) and records
+what it shows under ``data["estimates_smc"]``; the text is byte-reproducible.
+"""
+
+from __future__ import annotations
+
+import json
+from importlib import resources
+
+from routesearch.core.orientations import orientation_set
+from routesearch.search.counting import count_optimal_routes
+from routesearch.search.estimate import SMC_METHOD, estimate_route_count
+
+__all__ = ["LIVE_SAMPLES", "LIVE_SEED", "estimate_section", "stored_study"]
+
+#: The live check: 24-cell, paper metric, start at label 1.
+LIVE_SEED = 2024
+LIVE_SAMPLES = 20_000
+
+
+def stored_study(name: str) -> dict | None:
+    """A stored study result from ``routesearch/study/data`` (None if absent)."""
+    try:
+        text = resources.files("routesearch.study.data").joinpath(name).read_text()
+    except (FileNotFoundError, ModuleNotFoundError):
+        return None
+    return json.loads(text)
+
+
+def _sci(x: float) -> str:
+    return f"{x:.4g}"
+
+
+def _large_table(rows: list[dict]) -> str:
+    out = [
+        "| case | estimate | 95% CI | ± | batches × particles | seconds | command |",
+        "|---|---:|---:|---:|---:|---:|---|",
+    ]
+    for r in rows:
+        rel = r["relative_half_width"]
+        out.append(
+            f"| {r['case']} | {_sci(r['estimate'])} | {_sci(r['ci_low'])} .. "
+            f"{_sci(r['ci_high'])} | {'' if rel is None else f'{100 * rel:.2g}%'} | "
+            f"{r['batches']} × {r['population']:,} | {r['seconds']:.0f} | `{r['command']}` |"
+        )
+    return "\n".join(out)
+
+
+def _coverage_table(study: dict) -> str:
+    out = [
+        "| case | exact | runs × samples | coverage of the 95% CI | relative bias | z |",
+        "|---|---:|---:|---:|---:|---:|",
+    ]
+    for r in study["rows"]:
+        bias = r["relative_bias"]
+        z = 0.0 if (r["relative_sd"] or 0) < 1e-12 else r["z"]
+        out.append(
+            f"| {r['case']} | {r['exact']:,} | {r['runs']} × {r['samples']:,} | "
+            f"{100 * r['coverage']:.1f}% ± {100 * r['coverage_se']:.1f} | "
+            f"{'' if bias is None else f'{100 * bias:+.2f}%'} | {z:+.2f} |"
+        )
+    varied = [r["coverage"] for r in study["rows"] if (r["relative_sd"] or 0) >= 1e-12]
+    out.append("")
+    out.append(
+        f"Pooled over the {len(varied)} cases whose estimates vary (the others are exact in "
+        f"every run: all weights equal): {100 * sum(varied) / len(varied):.1f}% coverage "
+        f"(nominal 95%). Command: `{study['meta']['command']}`."
+    )
+    return "\n".join(out)
+
+
+def estimate_section(ctx) -> str:
+    """The Markdown of the section (see the module docstring)."""
+    s = orientation_set("24-cell")
+    samples = 4_000 if getattr(ctx, "fast", False) else LIVE_SAMPLES
+    r = estimate_route_count(s, "paper", start=1, samples=samples, seed=LIVE_SEED)
+    exact = count_optimal_routes(s, "paper", start=1).count
+    inside = r.ci_low <= exact <= r.ci_high
+    large = stored_study("estimate_large.json")
+    coverage = stored_study("estimate_coverage.json")
+    ctx.data["estimates_smc"] = {
+        "live": {"estimate": r.estimate, "ci": [r.ci_low, r.ci_high], "exact": exact},
+        "large": None if large is None else large["rows"],
+        "coverage": None if coverage is None else coverage["rows"],
+    }
+    parts = [
+        "### Estimates by sequential Monte Carlo (the default of `routesearch estimate`)\n",
+        f"Method: {SMC_METHOD}.\n",
+        f"Live check, 24-cell (paper metric), start at label 1, {samples:,} particles, seed "
+        f"{LIVE_SEED}: {_sci(r.estimate)} (95% CI {_sci(r.ci_low)} .. {_sci(r.ci_high)}); the "
+        f"exact count {exact:,} is {'inside' if inside else 'OUTSIDE'} the interval.\n",
+    ]
+    if large is not None:
+        parts += ["Large polytopes (stored study, a shared 2-core machine):\n",
+                  _large_table(large["rows"]), ""]  # fmt: skip
+    if coverage is not None:
+        parts += ["Coverage and bias over seeds on every case with an exact count:\n",
+                  _coverage_table(coverage), ""]  # fmt: skip
+    return "\n".join(parts) + "\n"

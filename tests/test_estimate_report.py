@@ -1,0 +1,27 @@
+"""The estimate section of the report renders from a live check and the stored studies."""
+
+from __future__ import annotations
+
+from types import SimpleNamespace
+
+from routesearch.study.estimate_report import estimate_section, stored_study
+
+
+def test_section_renders_and_records_its_data():
+    ctx = SimpleNamespace(fast=True, data={})
+    text = estimate_section(ctx)
+    assert "### Estimates by sequential Monte Carlo" in text
+    live = ctx.data["estimates_smc"]["live"]
+    assert live["exact"] == 4848 and "the exact count 4,848 is inside" in text
+    assert estimate_section(SimpleNamespace(fast=True, data={})) == text  # reproducible
+
+
+def test_stored_studies_have_the_fields_the_section_reads():
+    for name, keys in (
+        ("estimate_large.json", {"case", "estimate", "ci_low", "ci_high", "command"}),
+        ("estimate_coverage.json", {"case", "exact", "coverage", "z", "relative_bias"}),
+    ):
+        study = stored_study(name)
+        if study is not None:
+            assert all(keys <= set(r) for r in study["rows"])
+    assert stored_study("no-such-study.json") is None
