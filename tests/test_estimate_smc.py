@@ -311,3 +311,10 @@ def test_result_presents_itself():
     assert len(f) == r.batches and list(f.columns) == ["batch", "log10_estimate"]
     assert str(r) == r.summary()
     assert "routes" in r.summary() and "batches" in r.summary()
+
+
+def test_summary_warns_about_heavy_tails():
+    r = estimate_route_count(orientation_set("24-cell"), samples=400, seed=0)
+    assert "WARNING" not in r.summary()
+    r.ess = 0.1 * r.batches
+    assert "heavy-tailed" in r.summary()

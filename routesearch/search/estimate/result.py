@@ -6,7 +6,10 @@ from dataclasses import dataclass, field
 
 from routesearch.results import Result
 
-__all__ = ["SMC_METHOD", "SMCEstimateResult"]
+__all__ = ["HEAVY_TAIL", "SMC_METHOD", "SMCEstimateResult"]
+
+#: The summary warns when the batch ESS is below this fraction of the batches.
+HEAVY_TAIL = 0.5
 
 #: How the estimate is made, stated in every result.
 SMC_METHOD = (
@@ -113,9 +116,16 @@ class SMCEstimateResult(Result):
             )
         pct = int(round(100 * self.confidence))
         limited = " (stopped at the time limit)" if self.time_limited else ""
-        return (
+        text = (
             f"{self.name} ({self.metric}): about {self.estimate:.4g} routes ({pct}% CI "
             f"{self.ci_low:.4g} .. {self.ci_high:.4g}, ±{100 * self.relative_half_width:.2g}%); "
             f"{self.batches} batches of {self.population} particles{limited}, "
             f"{self.batches_positive} completed routes, batch ESS {self.ess:.3g}."
         )
+        if self.ess < HEAVY_TAIL * self.batches:
+            text += (
+                " WARNING: the batch estimates are heavy-tailed (a few batches carry most of the "
+                "sum), so the interval is unreliable and the estimate is more likely too low "
+                "than too high; run longer or with larger populations."
+            )
+        return text
