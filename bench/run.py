@@ -42,6 +42,8 @@ CASES = {
     "count": "case_count",
     "listing": "case_listing",
     "interpolate": "case_interpolate",
+    "nonstop": "case_nonstop",
+    "ranking": "case_ranking",
     "estimate": "case_estimate",
 }
 

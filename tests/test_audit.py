@@ -4,17 +4,19 @@ from __future__ import annotations
 
 import json
 import math
-from functools import cache
 
 import numpy as np
 import pytest
+from helpers import smallest_step_paths
 from scipy.spatial.transform import Rotation
 
 from routesearch import orientation_set
 from routesearch.cli.main import main
 from routesearch.core.angles import parse_angle_symbol
-from routesearch.study.audit import VERDICTS, audit_claims, step_rotations, twelve_readings
+from routesearch.core.rotations import step_rotations
+from routesearch.study.audit import VERDICTS, audit_claims
 from routesearch.study.paper import paper_claims, printed_table1
+from routesearch.study.readings import twelve_readings
 
 ROUTE = [1, 12, 11, 3, 8, 10, 2, 7, 9, 6, 5, 4]
 
@@ -22,23 +24,6 @@ ROUTE = [1, 12, 11, 3, 8, 10, 2, 7, 9, 6, 5, 4]
 @pytest.fixture(scope="module")
 def claims():
     return {c.id: c for c in audit_claims()}
-
-
-def _ham_paths_from(w: np.ndarray, start: int) -> int:
-    """Hamiltonian paths from ``start`` (0-based) in the smallest-distance graph of ``w``."""
-    n = len(w)
-    off = w[~np.eye(n, dtype=bool)]
-    adj = np.abs(w - off.min()) < 1e-9
-    np.fill_diagonal(adj, False)
-    full = (1 << n) - 1
-
-    @cache
-    def count(mask, v):
-        if mask == full:
-            return 1
-        return sum(count(mask | 1 << u, u) for u in range(n) if not mask >> u & 1 and adj[v, u])
-
-    return count(1 << start, start)
 
 
 def test_every_claim_has_a_verdict(claims):
@@ -66,7 +51,7 @@ def test_twelve_shortest_against_the_printed_table(claims):
     # Table 1 exactly as printed, read symbol by symbol; routes from λ(1) with every step π/3.
     w = np.array([[parse_angle_symbol(c) for c in row] for row in printed_table1()])
     assert np.isclose(w[~np.eye(12, dtype=bool)].min(), math.pi / 3)
-    truth = _ham_paths_from(w, 0)
+    truth = smallest_step_paths(w, start=0)
     c = claims["shortest_count"]
     assert c.computed == truth != 12
     assert c.verdict == "does not hold"
@@ -86,7 +71,7 @@ def test_no_reading_gives_twelve():
         if (r["metric"], r["variant"]) == ("quotient", "start λ(1)")
         and "corrected" in r["vertices"]
     ]
-    assert row["directed"] == _ham_paths_from(w, 0)
+    assert row["directed"] == smallest_step_paths(w, start=0)
 
 
 def test_route_steps_and_optimality(claims):
@@ -107,10 +92,10 @@ def test_step_rotations_against_scipy(frame):
         a, b = rot[k], rot[k + 1]
         rel = a.inv() * b if frame == "body" else b * a.inv()
         vec = rel.as_rotvec()
-        assert r["angle"][k] == pytest.approx(np.linalg.norm(vec), abs=1e-9)
-        assert np.allclose(r["axis"][k], vec / np.linalg.norm(vec), atol=1e-9)
-    assert np.allclose(r["angle"], 2 * math.pi / 3)
-    assert np.allclose(np.abs(r["axis"]), 1 / math.sqrt(3))
+        assert r.angle[k] == pytest.approx(np.linalg.norm(vec), abs=1e-9)
+        assert np.allclose(r.axis[k], vec / np.linalg.norm(vec), atol=1e-9)
+    assert np.allclose(r.angle, 2 * math.pi / 3)
+    assert np.allclose(np.abs(r.axis), 1 / math.sqrt(3))
 
 
 def test_rotation_verdicts(claims):
