@@ -1,0 +1,104 @@
+"""Finding repeated orientations in O(n log n): q and -q, or two rows closer than a tolerance.
+
+A KD-tree (:class:`scipy.spatial.cKDTree`) over the 2n points ±q_i answers, for every row, which
+other row is nearest on S^3 under either sign. No dense n x n matrix is built, so 100,000
+orientations are checked in well under a second.
+
+Examples
+--------
+>>> import numpy as np
+>>> q = np.array([[1, 0, 0, 0], [0, 1, 0, 0], [-1, 0, 0, 0]], dtype=float)
+>>> find_duplicate_orientations(q)
+(0, 2, 0.0)
+>>> find_duplicate_orientations(q[:2]) is None
+True
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+__all__ = ["DUPLICATE_ARC_TOL", "find_duplicate_orientations", "first_appearances"]
+
+#: Two orientations whose S^3 arc (minimised over q and -q) is at most this (radians) are the
+#: same orientation: 1e-6 rad is 0.2 arc seconds, far below any meaningful orientation grid.
+DUPLICATE_ARC_TOL = 1e-6
+
+
+def _nearest_other(q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """For every row i: the nearest row j != i under either sign, and the chord to it."""
+    from scipy.spatial import cKDTree
+
+    n = len(q)
+    tree = cKDTree(np.vstack([q, -q]))
+    dist, idx = tree.query(q, k=3)
+    rows = np.arange(n)[:, None]
+    # skip the row itself (an exact duplicate may come first among equal distances) and its
+    # own antipode
+    ok = (idx % n) != rows
+    first = np.argmax(ok, axis=1)
+    pick = np.arange(n)
+    return idx[pick, first] % n, dist[pick, first]
+
+
+def find_duplicate_orientations(
+    q: np.ndarray, *, tol: float = DUPLICATE_ARC_TOL
+) -> tuple[int, int, float] | None:
+    """The first pair of rows that are the same orientation, or None.
+
+    Parameters
+    ----------
+    q : ndarray, shape (n, 4)
+        Unit quaternions ``(w, x, y, z)``.
+    tol : float
+        Largest S^3 arc (radians, minimised over q and -q) between two rows that counts as the
+        same orientation.
+
+    Returns
+    -------
+    (i, j, arc) or None
+        0-based rows ``i < j`` (the smallest ``i`` that has a duplicate, and its nearest such
+        ``j``) and the arc between them.
+    """
+    q = np.asarray(q, dtype=np.float64)
+    if len(q) < 2:
+        return None
+    other, chord = _nearest_other(q)
+    chord_tol = 2.0 * np.sin(tol / 2.0)
+    hits = np.flatnonzero(chord <= chord_tol * (1 + 1e-12) + 1e-15)
+    if not hits.size:
+        return None
+    i = int(hits[0])
+    j = int(other[i])
+    a, b = min(i, j), max(i, j)
+    arc = float(2.0 * np.arcsin(min(1.0, chord[i] / 2.0)))
+    return a, b, arc
+
+
+def first_appearances(q: np.ndarray, *, tol: float = DUPLICATE_ARC_TOL) -> np.ndarray:
+    """Indices of the rows kept when repeats (q, -q, or within ``tol``) keep their first row.
+
+    O(n log n): pairs within ``tol`` come from the KD-tree; a row is dropped when an earlier
+    row is within ``tol`` of it.
+
+    Examples
+    --------
+    >>> first_appearances(np.array([[1.0, 0, 0, 0], [-1, 0, 0, 0], [0, 0, 1, 0]])).tolist()
+    [0, 2]
+    """
+    from scipy.spatial import cKDTree
+
+    q = np.asarray(q, dtype=np.float64)
+    n = len(q)
+    if n < 2:
+        return np.arange(n)
+    tree = cKDTree(np.vstack([q, -q]))
+    chord_tol = 2.0 * np.sin(tol / 2.0) * (1 + 1e-12) + 1e-15
+    pairs = tree.query_ball_point(q, r=chord_tol, return_sorted=False)
+    keep = np.ones(n, dtype=bool)
+    for i, near in enumerate(pairs):
+        if keep[i]:
+            for j in near:
+                if j % n > i:
+                    keep[j % n] = False
+    return np.flatnonzero(keep)

@@ -1,0 +1,231 @@
+"""Reading input files with bounded work: regular files only, size caps, checks before allocation.
+
+Every file routesearch reads goes through these functions, so no input can hang it (a FIFO, a
+terminal, ``/dev/zero``), exhaust its memory (an ``.npy`` header claiming 10^12 rows, a 5 GB
+file) or crash the parser (JSON nested 100,000 deep, numbers of 400 digits). Each refusal is a
+:class:`~routesearch.errors.RouteFileError` whose message names the file, what was wrong and the
+limit.
+
+Examples
+--------
+>>> import tempfile, pathlib
+>>> p = pathlib.Path(tempfile.mkdtemp()) / "a.json"
+>>> _ = p.write_text('{"labels": [1, 2]}')
+>>> load_json_file(p, what="route file")
+{'labels': [1, 2]}
+>>> load_json_text("[" * 200 + "]" * 200, what="x")  # doctest: +IGNORE_EXCEPTION_DETAIL
+Traceback (most recent call last):
+RouteFileError: x is nested 200 deep; at most 64 levels are accepted
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import re
+import stat
+
+import numpy as np
+
+from routesearch.errors import RouteFileError
+
+__all__ = [
+    "MAX_INPUT_BYTES",
+    "MAX_JSON_DEPTH",
+    "MAX_NUMBER_CHARS",
+    "load_json_file",
+    "load_json_text",
+    "load_npy",
+    "read_bytes",
+    "read_text",
+]
+
+#: Largest input file read (bytes). A 120-cell route is ~100 kB; 100,000 orientations ~5 MB.
+MAX_INPUT_BYTES = 64 * 1024 * 1024
+#: Deepest JSON nesting accepted (a route file needs 3).
+MAX_JSON_DEPTH = 64
+#: Longest number literal accepted in JSON (float64 has 17 significant digits).
+MAX_NUMBER_CHARS = 40
+#: Real numeric dtype kinds accepted in .npy files: signed/unsigned integers and floats.
+REAL_KINDS = "iuf"
+
+_KINDS = {
+    stat.S_ISDIR: "a directory",
+    stat.S_ISFIFO: "a FIFO",
+    stat.S_ISCHR: "a character device",
+    stat.S_ISBLK: "a block device",
+    stat.S_ISSOCK: "a socket",
+}
+
+
+def _open_regular(path: str | os.PathLike, what: str, max_bytes: int) -> tuple[int, int]:
+    """Open ``path`` without blocking, check it is a regular file within ``max_bytes``."""
+    name = os.fspath(path)
+    try:
+        fd = os.open(name, os.O_RDONLY | os.O_NONBLOCK | getattr(os, "O_CLOEXEC", 0))
+    except OSError as exc:
+        raise RouteFileError(f"cannot read {what} {name!r}: {exc.strerror}") from None
+    st = os.fstat(fd)
+    if not stat.S_ISREG(st.st_mode):
+        os.close(fd)
+        kind = next((k for test, k in _KINDS.items() if test(st.st_mode)), "not a regular file")
+        raise RouteFileError(f"{what} {name!r} is {kind}; only regular files are read")
+    if st.st_size > max_bytes:
+        os.close(fd)
+        raise RouteFileError(
+            f"{what} {name!r} is {st.st_size:,} bytes; at most {max_bytes:,} bytes are accepted"
+        )
+    return fd, st.st_size
+
+
+def read_bytes(path: str | os.PathLike, *, what: str, max_bytes: int = MAX_INPUT_BYTES) -> bytes:
+    """The contents of a regular file of at most ``max_bytes`` (also if it grows meanwhile)."""
+    fd, _ = _open_regular(path, what, max_bytes)
+    try:
+        with os.fdopen(fd, "rb") as fh:
+            data = fh.read(max_bytes + 1)
+    except OSError as exc:
+        raise RouteFileError(f"cannot read {what} {os.fspath(path)!r}: {exc.strerror}") from None
+    if len(data) > max_bytes:
+        raise RouteFileError(f"{what} {os.fspath(path)!r} is over {max_bytes:,} bytes; refused")
+    return data
+
+
+def read_text(path: str | os.PathLike, *, what: str, max_bytes: int = MAX_INPUT_BYTES) -> str:
+    """UTF-8 text of a regular file; a byte-order mark (Excel's "CSV UTF-8") is dropped."""
+    data = read_bytes(path, what=what, max_bytes=max_bytes)
+    try:
+        return data.decode("utf-8-sig")
+    except UnicodeDecodeError as exc:
+        raise RouteFileError(
+            f"{what} {os.fspath(path)!r} is not UTF-8 text (byte {exc.start}); save it as UTF-8"
+        ) from None
+
+
+_STRING = re.compile(rb'"(?:[^"\\]|\\.)*"', re.DOTALL)
+_NUMBER = re.compile(rb"-?\d[\d.eE+-]*")
+
+
+def _json_shape_check(text: str, what: str, max_depth: int, max_number: int) -> None:
+    """Nesting depth and number lengths, in C-speed passes (no recursion, no big ints)."""
+    raw = _STRING.sub(b'""', text.encode("utf-8", "surrogatepass"))
+    codes = np.frombuffer(raw, dtype=np.uint8)
+    depth, level = 0, 0
+    for lo in range(0, len(codes), 1 << 20):  # chunks: bounded temporary memory
+        c = codes[lo : lo + (1 << 20)]
+        step = (c == ord("[")).astype(np.int32) + (c == ord("{"))
+        step -= (c == ord("]")).astype(np.int32) + (c == ord("}"))
+        run = level + np.cumsum(step)
+        if len(run):
+            depth, level = max(depth, int(run.max())), int(run[-1])
+    if depth > max_depth:
+        raise RouteFileError(
+            f"{what} is nested {depth} deep; at most {max_depth} levels are accepted"
+        )
+    longest = max((len(m) for m in _NUMBER.findall(raw)), default=0)
+    if longest > max_number:
+        raise RouteFileError(
+            f"{what} has a number of {longest} characters; at most {max_number} are accepted "
+            "(float64 holds 17 significant digits)"
+        )
+
+
+def _reject_constant(name: str):
+    raise ValueError(f"{name} is not a finite number")
+
+
+def load_json_text(
+    text: str,
+    *,
+    what: str,
+    max_depth: int = MAX_JSON_DEPTH,
+    max_number: int = MAX_NUMBER_CHARS,
+):
+    """Parse JSON with bounded depth and number sizes; NaN, Infinity and overflows refused."""
+    _json_shape_check(text, what, max_depth, max_number)
+
+    def parse_float(s: str) -> float:
+        x = float(s)
+        if not np.isfinite(x):
+            raise ValueError(f"{s[:20]} overflows float64")
+        return x
+
+    try:
+        return json.loads(text, parse_constant=_reject_constant, parse_float=parse_float)
+    except json.JSONDecodeError as exc:
+        raise RouteFileError(f"{what} is not valid JSON: {exc.msg} at line {exc.lineno}") from None
+    except ValueError as exc:
+        raise RouteFileError(f"{what}: {exc}; only finite numbers are accepted") from None
+    except RecursionError:  # pragma: no cover - the depth check comes first
+        raise RouteFileError(f"{what} is nested too deeply") from None
+
+
+def load_json_file(path: str | os.PathLike, *, what: str, max_bytes: int = MAX_INPUT_BYTES):
+    """:func:`load_json_text` of a regular file read with :func:`read_text`."""
+    text = read_text(path, what=what, max_bytes=max_bytes)
+    return load_json_text(text, what=f"{what} {os.fspath(path)!r}")
+
+
+def load_npy(
+    path: str | os.PathLike,
+    *,
+    what: str,
+    shapes: tuple[tuple[int | None, ...], ...],
+    max_rows: int,
+    max_bytes: int = MAX_INPUT_BYTES,
+) -> np.ndarray:
+    """Load a real-numeric ``.npy`` array as float64, checking its header before allocating.
+
+    Parameters
+    ----------
+    shapes : tuple of shape patterns
+        Accepted shapes, ``None`` for the free row count, e.g. ``((None, 4),)``.
+    max_rows : int
+        Largest accepted first dimension.
+
+    Raises
+    ------
+    RouteFileError
+        Not a regular file, too large, not an ``.npy`` file, a dtype that is not a real number
+        (complex, datetime, object, string, structured, bool), a shape not in ``shapes``, more
+        than ``max_rows`` rows, or a header that claims more data than the file holds.
+    """
+    name = os.fspath(path)
+    fd, size = _open_regular(path, what, max_bytes)
+    fmt = np.lib.format
+    with os.fdopen(fd, "rb") as fh:
+        try:
+            version = fmt.read_magic(fh)
+            reader = fmt.read_array_header_1_0 if version == (1, 0) else fmt.read_array_header_2_0
+            shape, fortran, dtype = reader(fh)
+        except (ValueError, OSError, SyntaxError, TypeError) as exc:
+            raise RouteFileError(f"{what} {name!r} is not a valid .npy file: {exc}") from None
+        if dtype.kind not in REAL_KINDS or dtype.hasobject or dtype.fields:
+            raise RouteFileError(
+                f"{what} {name!r} has dtype {dtype}; only real numbers (integer or float) are "
+                "accepted"
+            )
+        if not any(_shape_matches(shape, s) for s in shapes):
+            want = " or ".join(
+                "(" + ", ".join("n" if d is None else str(d) for d in s) + ")" for s in shapes
+            )
+            raise RouteFileError(f"{what} {name!r} has shape {shape}; expected {want}")
+        if shape[0] > max_rows:
+            raise RouteFileError(
+                f"{what} {name!r} has {shape[0]:,} rows; at most {max_rows:,} are accepted"
+            )
+        need = int(np.prod(shape, dtype=np.int64)) * dtype.itemsize
+        if need > size - fh.tell():
+            raise RouteFileError(
+                f"{what} {name!r}: its header claims shape {shape} ({need:,} bytes) but the file "
+                f"holds {size - fh.tell():,}"
+            )
+        data = np.frombuffer(fh.read(need), dtype=dtype)
+    arr = data.reshape(shape, order="F" if fortran else "C")
+    return np.asarray(arr, dtype=np.float64)
+
+
+def _shape_matches(shape: tuple, pattern: tuple) -> bool:
+    return len(shape) == len(pattern) and all(
+        p is None or p == s for s, p in zip(shape, pattern, strict=True)
+    )

@@ -1,0 +1,218 @@
+"""Issue 16 campaign, inputs: hostile orientation files and route files against every reader.
+
+Each case runs the real command in a forked child (see ``hostile_harness``) and asserts the
+contract: a refused input exits 2 with exactly one stderr line and no traceback, within a time
+and memory bound, and leaves the directory as it was; an accepted form (issue 12 item 3) exits
+0; a route file whose claims are false is a verdict (exit 1), not a crash.
+
+Cases that fail today are marked ``xfail(strict=True)`` with the item of issue 16 (or issue 12
+item 3) that fixes them, so the fix flips them.
+"""
+
+from __future__ import annotations
+
+import re
+
+import pytest
+from hostile_harness import assert_contract, case, run_forked, snapshot
+from hostile_inputs import BUILDERS, make
+
+SPECIAL = re.compile(r"^x_(fifo|devzero|devnull|dir|loop|missing)\.")
+
+# ----------------------------------------------------------------------- orientation files
+#: accepted forms: all hold the same five orientations (tests/hostile_inputs.py FIVE)
+ACCEPTED = [
+    ("q_good.csv", ["-q", "{f}"]),
+    ("q_headerless.csv", ["-q", "{f}"]),
+    ("q_comments.csv", ["-q", "{f}"]),
+    ("q_sign.csv", ["-q", "{f}"]),
+    ("q_good.npy", ["-q", "{f}"]),
+    ("q_good.json", ["-q", "{f}"]),
+    ("q_bom.csv", ["-q", "{f}"]),
+    ("q_xyzw.csv", ["-q", "{f}"]),
+    ("q_zwyx.csv", ["-q", "{f}"]),
+    ("q_samplecols.csv", ["-q", "{f}"]),
+    ("q_scalarlast.csv", ["-q", "{f}", "--scalar-last"]),
+    ("q_scalarlast.npy", ["-q", "{f}", "--scalar-last"]),
+    ("q_nonunit.csv", ["-q", "{f}", "--normalize"]),
+    ("m_good.npy", ["--matrices", "{f}"]),
+    ("m_good9.npy", ["--matrices", "{f}"]),
+    ("m_good.csv", ["--matrices", "{f}"]),
+    ("m_header.csv", ["--matrices", "{f}"]),
+    ("e_zyz_deg.csv", ["--euler", "ZYZ", "{f}", "--degrees"]),
+    ("e_xyz.npy", ["--euler", "xyz", "{f}"]),
+]
+
+REFUSED = [
+    ("q_nonunit.csv", ["-q", "{f}"]),
+    ("q_antipodal.csv", ["-q", "{f}"]),
+    ("q_exactdup.csv", ["-q", "{f}"]),
+    ("q_near.csv", ["-q", "{f}"]),
+    ("q_one.csv", ["-q", "{f}"]),
+    ("q_zero.csv", ["-q", "{f}", "--normalize"]),
+    ("q_nan.csv", ["-q", "{f}"]),
+    ("q_inf.csv", ["-q", "{f}"]),
+    ("q_text.csv", ["-q", "{f}"]),
+    ("q_words.csv", ["-q", "{f}"]),
+    ("q_3col.csv", ["-q", "{f}"]),
+    ("q_ragged.csv", ["-q", "{f}"]),
+    ("q_empty.csv", ["-q", "{f}"]),
+    ("q_onlycomments.csv", ["-q", "{f}"]),
+    ("q_binary.csv", ["-q", "{f}"]),
+    ("q_latin1.csv", ["-q", "{f}"]),
+    ("q_bigint.csv", ["-q", "{f}"]),
+    ("q_deep.json", ["-q", "{f}"]),
+    ("q_bigint.json", ["-q", "{f}"]),
+    ("q_bigfloat.json", ["-q", "{f}"]),
+    ("q_nan.json", ["-q", "{f}"]),
+    ("q_string.json", ["-q", "{f}"]),
+    ("q_bool.json", ["-q", "{f}"]),
+    ("q_huge.npy", ["-q", "{f}"]),
+    ("q_truncated.npy", ["-q", "{f}"]),
+    ("q_complex.npy", ["-q", "{f}"]),
+    ("q_datetime.npy", ["-q", "{f}"]),
+    ("q_object.npy", ["-q", "{f}"]),
+    ("q_bool.npy", ["-q", "{f}"]),
+    ("q_str.npy", ["-q", "{f}"]),
+    ("q_shape3.npy", ["-q", "{f}"]),
+    ("q_shape3d.npy", ["-q", "{f}"]),
+    ("q_garbage.npy", ["-q", "{f}"]),
+    ("q_sparse.csv", ["-q", "{f}"]),
+    ("q_unknown.xyz", ["-q", "{f}"]),
+    ("q_good.csv", ["-q", "{f}", "--scalar-last"]),  # a header names the columns
+    ("x_fifo.csv", ["-q", "{f}"]),
+    ("x_devzero.csv", ["-q", "{f}"]),
+    ("x_devnull.csv", ["-q", "{f}"]),
+    ("x_dir.csv", ["-q", "{f}"]),
+    ("x_loop.csv", ["-q", "{f}"]),
+    ("x_missing.csv", ["-q", "{f}"]),
+    ("x_fifo.npy", ["-q", "{f}"]),
+    ("x_devzero.npy", ["-q", "{f}"]),
+    ("m_notrot.npy", ["--matrices", "{f}"]),
+    ("m_reflect.npy", ["--matrices", "{f}"]),
+    ("m_8col.csv", ["--matrices", "{f}"]),
+    ("q_good.npy", ["--matrices", "{f}"]),
+    ("e_zyz_deg.csv", ["--euler", "ZYQ", "{f}"]),
+    ("e_zyz_deg.csv", ["--euler", "ZYZX", "{f}"]),
+    ("e_zyz_deg.csv", ["--euler", "zYz", "{f}"]),
+    ("x_fifo.csv", ["--matrices", "{f}"]),
+    ("x_devzero.csv", ["--euler", "xyz", "{f}"]),
+]
+
+COMMANDS = {
+    "solve": (["solve"], ["--time-limit", "20"]),
+    "enumerate": (["enumerate"], ["--count-only"]),
+    "estimate": (["estimate"], ["-n", "50"]),
+    "validate": (["validate", "r5.json"], []),
+}
+
+
+def _key(fixture: str, opts: list[str]) -> str:
+    return " ".join([fixture, *(o for o in opts if o not in ("-q", "{f}"))])
+
+
+def _needs(argv: list[str]) -> list[str]:
+    return [a for a in argv if a in BUILDERS or SPECIAL.match(a)]
+
+
+def _orientation_cases():
+    out = []
+    for expect, table in (("ok", ACCEPTED), ("refuse", REFUSED)):
+        for fixture, opts in table:
+            for cmd, (head, tail) in COMMANDS.items():
+                if fixture.startswith("x_fifo") and cmd in ("enumerate", "estimate"):
+                    continue  # the same reader as solve; a hanging FIFO costs its timeout
+                argv = head + [fixture if o == "{f}" else o for o in opts] + tail
+                out.append(case(argv, expect, f"{cmd}:{expect}:{_key(fixture, opts)}"))
+    return out
+
+
+def run_case(tmp_path, argv, expect, *, timeout=15.0):
+    d = tmp_path / "case"
+    d.mkdir()
+    for name in _needs(argv):
+        make(d, name)
+    slow_special = any(SPECIAL.match(a) for a in argv)
+    before = snapshot(d)
+    o = run_forked(argv, d, timeout=3.0 if slow_special else timeout)
+    if expect == "refuse":
+        assert_contract(o, 2)
+        assert snapshot(d) == before, "a file appeared or changed"
+    elif expect == "invalid":
+        assert_contract(o, 1, lines=0)
+        assert b"INVALID" in o.out, o.describe()
+        assert snapshot(d) == before
+    else:
+        assert_contract(o, 0, lines=None)
+        assert not [k for k in snapshot(d) if k.endswith(".part")]
+    return o
+
+
+@pytest.mark.parametrize("argv, expect", _orientation_cases())
+def test_orientation_file(tmp_path, argv, expect):
+    run_case(tmp_path, argv, expect)
+
+
+# ------------------------------------------------------------------------------ route files
+ROUTES_REFUSED = [
+    "r_empty.json",
+    "r_garbage.json",
+    "r_binary.json",
+    "r_latin1.json",
+    "r_array.json",
+    "r_deep.json",
+    "r_deepobj.json",
+    "r_nan.json",
+    "r_schema.json",
+    "r_metric.json",
+    "r_bigq.json",
+    "r_biglen.json",
+    "r_bigtimes.json",
+    "r_label30.json",
+    "r_labelneg.json",
+    "r_label30custom.json",
+    "r_polytope.json",
+    "r_lenmismatch.json",
+    "r_times_dec.json",
+    "r_times_short.json",
+    "r_labels_short.json",
+    "r_dup_label.json",
+    "r_sparse.json",
+    "r_dup_late.json",
+    "c_status.json",
+    "x_fifo.json",
+    "x_devzero.json",
+    "x_devnull.json",
+    "x_dir.json",
+    "x_loop.json",
+    "x_missing.json",
+]
+CLAIMS_FALSE = [
+    "c_optimal_longer.json",
+    "c_steps.json",
+    "c_lb_above.json",
+    "c_gap.json",
+    "c_optimal_no_bound.json",
+]
+
+
+def _route_cases():
+    out = []
+    for cmd, head, tail in (
+        ("validate", ["validate"], []),
+        ("interpolate", ["interpolate"], ["-n", "10", "-T", "5", "-o", "s.csv"]),
+    ):
+        for fixture in ROUTES_REFUSED:
+            out.append(case(head + [fixture] + tail, "refuse", f"{cmd}:{fixture}"))
+        out.append(case(head + ["r_big.json"] + tail, "ok", f"{cmd}:ok:r_big.json"))
+    for fixture in CLAIMS_FALSE:
+        out.append(case(["validate", fixture], "invalid", f"validate:invalid:{fixture}"))
+    for fixture in ("route.json", "r5.json"):
+        out.append(case(["validate", fixture], "ok", f"validate:ok:{fixture}"))
+    out.append(case(["validate", "r5.json", "-q", "q_good.csv"], "ok", "validate:ok:r5 -q"))
+    return out
+
+
+@pytest.mark.parametrize("argv, expect", _route_cases())
+def test_route_file(tmp_path, argv, expect):
+    run_case(tmp_path, argv, expect)
