@@ -12,6 +12,8 @@ __all__ = [
     "OutputExistsError",
     "TooLargeError",
     "EnumerationInterrupted",
+    "SolveInterrupted",
+    "Terminated",
 ]
 
 
@@ -44,11 +46,39 @@ class EnumerationInterrupted(KeyboardInterrupt):
 
     Raised by :func:`routesearch.io.listing_files.write_optimal_routes`.
 
-    It is a :class:`KeyboardInterrupt`, so an interrupt still stops the caller; the output file
-    has been finalised first and contains only complete routes.
+    It is a :class:`KeyboardInterrupt`, so an interrupt still stops the caller; the complete
+    routes have been finalised first under a name that says they are partial (``path``);
+    ``signum`` is the signal (2 SIGINT, 15 SIGTERM).
     """
 
-    def __init__(self, written: int, path: str):
+    def __init__(self, written: int, path: str, signum: int = 2):
         super().__init__(f"interrupted: {written} complete routes written to {path}")
         self.written = written
         self.path = path
+        self.signum = signum
+
+
+class Terminated(BaseException):  # noqa: N818 - a signal, like KeyboardInterrupt
+    """SIGTERM, raised in the main thread once the command line asks for it.
+
+    A ``BaseException`` like ``KeyboardInterrupt``, so ``except Exception`` does not swallow it
+    and every ``finally`` (temporary files, staging directories) runs on the way out.
+    """
+
+    def __init__(self, signum: int = 15):
+        super().__init__(signum)
+        self.signum = signum
+
+
+class SolveInterrupted(KeyboardInterrupt):
+    """SIGINT or SIGTERM during ``shortest_route``: the search stopped, ``result`` is its best.
+
+    ``result`` is a complete :class:`~routesearch.search.solve.SolveResult` (status FEASIBLE
+    unless the bound already met the route; its proof says it was interrupted); ``cause`` is the
+    KeyboardInterrupt or :class:`Terminated` that stopped it.
+    """
+
+    def __init__(self, result, cause: BaseException):
+        super().__init__(f"interrupted after {result.solve_time_s:.1f} s")
+        self.result = result
+        self.cause = cause

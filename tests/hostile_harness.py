@@ -24,6 +24,7 @@ import hashlib
 import json
 import multiprocessing
 import os
+import re
 import resource
 import signal
 import subprocess
@@ -37,13 +38,32 @@ MEMORY_LIMIT = 1536 * 1024 * 1024
 CLI = "import sys; from routesearch.cli import main; sys.exit(main())"
 
 _CTX = None
+#: Imported once by the fork server, so that no case pays for them (the commands import them
+#: lazily; ortools and pandas alone take seconds on a loaded machine).
+PRELOAD = [
+    "numpy",
+    "scipy.spatial",
+    "scipy.sparse.csgraph",
+    "scipy.spatial.transform",
+    "jsonschema",
+    "pandas",
+    "ortools.sat.python.cp_model",
+    "routesearch.cli",
+    "routesearch.search.solve",
+    "routesearch.search.counting",
+    "routesearch.search.estimate",
+    "routesearch.io.routefile",
+    "routesearch.io.listing_files",
+    "routesearch.motion.interpolate",
+    "hostile_harness",
+]
 
 
 def _context():
     global _CTX
     if _CTX is None:
         ctx = multiprocessing.get_context("forkserver")
-        ctx.set_forkserver_preload(["numpy", "routesearch.cli", "hostile_harness"])
+        ctx.set_forkserver_preload(PRELOAD)
         _CTX = ctx
     return _CTX
 
@@ -223,6 +243,8 @@ def snapshot(*dirs) -> dict:
                 key = os.path.relpath(p, d)
                 if os.path.islink(p):
                     out[key] = ("link", os.readlink(p))
+                elif os.path.isfile(p) and st.st_size > 8 << 20:  # big (sparse) inputs
+                    out[key] = ("file", st.st_size, st.st_mtime_ns)
                 elif os.path.isfile(p):
                     h = hashlib.blake2b(Path(p).read_bytes(), digest_size=16).hexdigest()
                     out[key] = ("file", st.st_size, h)
@@ -251,15 +273,16 @@ def _known() -> dict:
 KNOWN_FAILURES = _known()
 
 
-def case(argv, expect, case_id: str):
-    """A ``pytest.param``; a case listed in ``hostile_known.json`` (failing today) is xfail strict.
-
-    ``HOSTILE_RECORD=1`` drops the marks, to find out which cases fail now.
+def case(*values_and_id):
+    """``pytest.param(*values, id=case_id)``; a case listed in ``hostile_known.json`` (failing
+    today) is xfail strict. ``HOSTILE_RECORD=1`` drops the marks, to find out which fail now.
     """
     import pytest
 
+    *values, case_id = values_and_id
+    case_id = re.sub(r"\d{25,}", lambda m: f"<{len(m.group())} digits>", case_id)
     reason = KNOWN_FAILURES.get(case_id)
     marks = []
     if reason and not os.environ.get("HOSTILE_RECORD"):
         marks = [pytest.mark.xfail(strict=True, reason=reason)]
-    return pytest.param(argv, expect, id=case_id, marks=marks)
+    return pytest.param(*values, id=case_id, marks=marks)

@@ -13,7 +13,7 @@ from pathlib import Path
 
 import numpy as np
 
-from routesearch.routefile import route_from_labels, save_route
+from routesearch.io.routefile import route_from_labels, save_route
 
 PAPER_ROUTE = [1, 12, 11, 3, 8, 10, 2, 7, 9, 6, 5, 4]
 
@@ -258,12 +258,34 @@ def _special(d: Path, name: str) -> bool:
     return True
 
 
+_CACHE: dict[str, Path] = {}
+
+
 def make(d: Path, name: str) -> Path:
-    """Create fixture ``name`` in ``d`` (special kinds: ``*_fifo.*``, ``*_devzero.*``, ...)."""
+    """Create fixture ``name`` in ``d`` (special kinds: ``*_fifo.*``, ``*_devzero.*``, ...).
+
+    Regular fixtures are built once per session and copied (the 20,000-node routes take
+    seconds to build); sparse ones are built in place (a copy would fill them).
+    """
+    import shutil
+    import tempfile
+
     d = Path(d)
     p = d / name
     if p.exists() or p.is_symlink():
         return p
-    if not _special(d, name):
+    if _special(d, name):
+        return p
+    if "sparse" in name:
         BUILDERS[name](p)
+        return p
+    if name not in _CACHE:
+        if "" not in _CACHE:
+            import atexit
+
+            _CACHE[""] = Path(tempfile.mkdtemp(prefix="hostile-fixtures-"))
+            atexit.register(shutil.rmtree, _CACHE[""], ignore_errors=True)
+        BUILDERS[name](_CACHE[""] / name)
+        _CACHE[name] = _CACHE[""] / name
+    shutil.copyfile(_CACHE[name], p)
     return p

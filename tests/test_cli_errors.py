@@ -131,8 +131,8 @@ def test_interrupted_enumeration_leaves_only_complete_routes(tmp_path, sig):
     )
     # wait until writing has started (the temporary file exists), then interrupt
     deadline = time.monotonic() + 60
-    while time.monotonic() < deadline and not any(
-        p.name.endswith(".part") for p in tmp_path.iterdir()
+    while time.monotonic() < deadline and not any(  # a first block written (not just opened)
+        p.name.endswith(".part") and p.stat().st_size > 0 for p in tmp_path.iterdir()
     ):
         if proc.poll() is not None:
             break
@@ -142,9 +142,10 @@ def test_interrupted_enumeration_leaves_only_complete_routes(tmp_path, sig):
     _, err = proc.communicate(timeout=60)
     if proc.returncode == 0:
         pytest.skip("enumeration finished before the signal arrived")
-    assert proc.returncode == 130, err
+    assert proc.returncode == 128 + sig, err
     assert "written" in err and "Traceback" not in err
-    lines = out.read_text().splitlines()
+    assert not out.exists()  # issue 16: a partial listing says so in its name
+    lines = (tmp_path / "routes.partial.jsonl").read_text().splitlines()
     assert 0 < len(lines) < 15_095_808
     for line in lines[:: max(1, len(lines) // 1000)] + lines[-1:]:
         route = json.loads(line)

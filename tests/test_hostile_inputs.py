@@ -172,7 +172,6 @@ ROUTES_REFUSED = [
     "r_labelneg.json",
     "r_label30custom.json",
     "r_polytope.json",
-    "r_lenmismatch.json",
     "r_times_dec.json",
     "r_times_short.json",
     "r_labels_short.json",
@@ -188,6 +187,7 @@ ROUTES_REFUSED = [
     "x_missing.json",
 ]
 CLAIMS_FALSE = [
+    "r_lenmismatch.json",
     "c_optimal_longer.json",
     "c_steps.json",
     "c_lb_above.json",
@@ -202,7 +202,7 @@ def _route_cases():
         ("validate", ["validate"], []),
         ("interpolate", ["interpolate"], ["-n", "10", "-T", "5", "-o", "s.csv"]),
     ):
-        for fixture in ROUTES_REFUSED:
+        for fixture in ROUTES_REFUSED + (["r_lenmismatch.json"] if cmd == "interpolate" else []):
             out.append(case(head + [fixture] + tail, "refuse", f"{cmd}:{fixture}"))
         out.append(case(head + ["r_big.json"] + tail, "ok", f"{cmd}:ok:r_big.json"))
     for fixture in CLAIMS_FALSE:

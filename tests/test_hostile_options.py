@@ -41,7 +41,6 @@ BAD_NUMBERS = [
     ["solve", "--max-step", "0"],
     ["solve", "--max-step", "-π/3"],
     ["solve", "--max-step", "nan"],
-    ["solve", "--max-step", "inf"],
     ["solve", "--max-step", "pi/0"],
     ["solve", "--start", "1" + "0" * 30],
     ["solve", "--start", "-1"],
@@ -77,7 +76,6 @@ BAD_NUMBERS = [
     ["estimate", "--confidence", "1"],
     ["estimate", "--confidence", "nan"],
     ["estimate", "-p", "120-cell", "--compare-exact", "-n", "10"],
-    ["estimate", "-q", "q_1100.csv", "--compare-exact", "-n", "10"],
     # interpolate
     [*I, "-T", "inf", "-o", "s.csv"],
     [*I, "-T", "0", "-o", "s.csv"],

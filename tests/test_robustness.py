@@ -89,11 +89,12 @@ def test_deeply_nested():
 @pytest.mark.parametrize(
     "name, content, match",
     [
-        ("a.csv", "w,x,y,z\n1,0,0\n", "shape"),
-        ("a.csv", "1,0,0,0\nfoo,0,0,0\n", "not four numbers"),
+        ("a.csv", "w,x,y,z\n1,0,0\n", "line 2: '1,0,0' is not 4 numbers"),
+        ("a.csv", "1,0,0,0\nfoo,0,0,0\n", "line 2: 'foo,0,0,0' is not 4 numbers"),
         ("a.csv", "2,0,0,0\n0,1,0,0\n", "norm"),
-        ("a.csv", "1,0,0,0\n-1,0,0,0\n", "fewer than two"),
-        ("a.json", "{", "cannot read"),
+        ("a.csv", "1,0,0,0\n-1,0,0,0\n", "line 1 and line 2 are the same orientation"),
+        ("a.csv", "1,0,0,0\n", "fewer than two"),
+        ("a.json", "{", "not valid JSON"),
         ("a.xyz", "1,0,0,0", "accepted: .csv, .npy, .json"),
     ],
 )

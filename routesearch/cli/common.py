@@ -8,11 +8,12 @@ import sys
 
 from routesearch.core.metrics import METRICS
 from routesearch.core.polytopes import POLYTOPES, polytope_name
-from routesearch.errors import RouteSearchError
+from routesearch.errors import InvalidInputError, RouteSearchError
 
 __all__ = [
     "Parser",
     "add_metric",
+    "add_orientation_files",
     "add_polytope",
     "add_route_options",
     "add_source",
@@ -20,9 +21,12 @@ __all__ = [
     "confidence_level",
     "describe_variant",
     "nonneg_int",
+    "orientation_file_given",
     "orientation_source",
     "polytope_arg",
     "positive_int",
+    "seed_arg",
+    "workers_arg",
     "print_json",
     "route_variant",
 ]
@@ -64,15 +68,42 @@ def add_metric(p: argparse.ArgumentParser, default: str = "quotient") -> None:
     )
 
 
-def add_source(p: argparse.ArgumentParser, *, default: str | None = "24-cell") -> None:
-    """--polytope NAME, or --quaternions FILE for a user's own orientation set."""
-    add_polytope(p, default=default)
-    p.add_argument(
+def add_orientation_files(p: argparse.ArgumentParser) -> None:
+    """Your own orientations in the forms users hold them (issue 12 item 3)."""
+    g = p.add_argument_group("your own orientations (instead of --polytope)")
+    g.add_argument(
         "--quaternions",
         "-q",
         metavar="FILE",
-        help="your own orientations instead of a polytope: .csv (w,x,y,z), .npy (n, 4) or .json",
+        help="unit quaternions: .csv with columns named w,x,y,z or x,y,z,w (any order; "
+        "q_w,q_x,q_y,q_z; other columns ignored) or headerless w,x,y,z; .npy (n, 4); .json",
     )
+    g.add_argument(
+        "--matrices",
+        metavar="FILE",
+        help="rotation matrices: .npy (n, 3, 3) or (n, 9), or .csv of 9 row-major columns",
+    )
+    g.add_argument(
+        "--euler",
+        nargs=2,
+        metavar=("SEQ", "FILE"),
+        help="Euler angles, scipy sequence SEQ (ZYZ intrinsic, xyz extrinsic, ...): .csv or .npy",
+    )
+    g.add_argument("--scalar-last", action="store_true", help="headerless quaternions are x,y,z,w")
+    g.add_argument("--degrees", action="store_true", help="--euler angles are in degrees")
+    g.add_argument(
+        "--normalize",
+        action="store_true",
+        help="accept quaternions off unit norm by more than 1e-6 (or matrices off orthonormal) "
+        "and normalise them, reporting the worst deviation",
+    )
+
+
+def add_source(p: argparse.ArgumentParser, *, default: str | None = "24-cell") -> None:
+    """--polytope NAME, or your own orientations (--quaternions, --matrices, --euler)."""
+    add_polytope(p, default=None)
+    p.set_defaults(default_polytope=default)
+    add_orientation_files(p)
 
 
 def add_route_options(p: argparse.ArgumentParser, *, closed_help: str) -> None:
@@ -84,29 +115,109 @@ def add_route_options(p: argparse.ArgumentParser, *, closed_help: str) -> None:
     p.add_argument("--closed", action="store_true", help=closed_help)
 
 
+def _orientation_file(args) -> tuple[str, str | None, str] | None:
+    """(form, Euler sequence, path) of the orientation file option given, if any."""
+    given = [
+        (form, value)
+        for form, value in (
+            ("quaternions", getattr(args, "quaternions", None)),
+            ("matrices", getattr(args, "matrices", None)),
+            ("euler", getattr(args, "euler", None)),
+        )
+        if value is not None
+    ]
+    if len(given) > 1:
+        raise InvalidInputError("give one of --quaternions, --matrices and --euler, not several")
+    if not given:
+        for flag in ("scalar_last", "degrees", "normalize"):
+            if getattr(args, flag, False):
+                raise InvalidInputError(
+                    f"--{flag.replace('_', '-')} applies to an orientation file "
+                    "(--quaternions, --matrices or --euler); none was given"
+                )
+        return None
+    form, value = given[0]
+    seq, path = (value[0], value[1]) if form == "euler" else (None, value)
+    wrong = {"scalar_last": form != "quaternions", "degrees": form != "euler"}
+    wrong["normalize"] = form == "euler"
+    for flag, bad in wrong.items():
+        if bad and getattr(args, flag, False):
+            raise InvalidInputError(f"--{flag.replace('_', '-')} does not apply to --{form}")
+    return form, seq, path
+
+
 def orientation_source(args):
-    """The OrientationSet chosen by --quaternions FILE, else by --polytope."""
+    """The OrientationSet of the orientation file given, else of --polytope (or its default)."""
     from routesearch.core.orientations import orientation_set
 
-    if getattr(args, "quaternions", None):
-        from routesearch.io.orientation_files import load_orientation_set
+    chosen = _orientation_file(args)
+    if chosen is None:
+        name = getattr(args, "polytope", None) or getattr(args, "default_polytope", "24-cell")
+        return orientation_set(name)
+    if getattr(args, "polytope", None):
+        raise InvalidInputError(
+            "--polytope and an orientation file both given; choose one (the file's orientations "
+            "replace the polytope)"
+        )
+    from routesearch.io.orientation_files import load_orientation_set
 
-        return load_orientation_set(args.quaternions)
-    return orientation_set(args.polytope)
+    form, seq, path = chosen
+    s = load_orientation_set(
+        path,
+        form=form,
+        seq=seq,
+        degrees=args.degrees,
+        scalar_last=args.scalar_last,
+        normalize=args.normalize,
+    )
+    if args.normalize:
+        sys.stderr.write(f"routesearch: note: {s.source}\n")
+    return s
+
+
+def orientation_file_given(args) -> str | None:
+    """The path of the orientation file option given (for messages), else None."""
+    chosen = _orientation_file(args)
+    return None if chosen is None else chosen[2]
 
 
 def print_json(obj) -> None:
     sys.stdout.write(json.dumps(obj, indent=2, ensure_ascii=False) + "\n")
 
 
-def nonneg_int(text: str) -> int:
+#: Largest integer any count option accepts (a 64-bit count).
+MAX_COUNT = 2**63 - 1
+#: Largest random seed (CP-SAT and numpy both take 32-bit seeds).
+MAX_SEED = 2**31 - 1
+#: Most CP-SAT workers accepted.
+MAX_WORKERS = 256
+
+
+def _bounded_int(text: str, lo: int, hi: int, what: str) -> int:
     try:
-        v = int(text)
+        v = int(text) if len(text) <= 30 else None
     except ValueError:
-        v = -1
-    if v < 0:
-        raise argparse.ArgumentTypeError(f"expected a non-negative integer, got {text!r}")
+        v = None
+    if v is None or not lo <= v <= hi:
+        raise argparse.ArgumentTypeError(
+            f"{what} must be an integer in {lo}..{hi:,}, got {text[:30]!r}"
+        )
     return v
+
+
+def nonneg_int(text: str) -> int:
+    """An integer in 0..2^63-1 (``--limit``)."""
+    return _bounded_int(text, 0, MAX_COUNT, "expected a non-negative integer:")
+
+
+def seed_arg(text: str) -> int:
+    """A random seed in 0..2^31-1."""
+    return _bounded_int(text, 0, MAX_SEED, "the seed")
+
+
+def workers_arg(text: str) -> int:
+    """A number of solver workers in 1..256."""
+    return _bounded_int(text, 1, MAX_WORKERS, "workers")
 
 
 def positive_int(text: str) -> int:

@@ -23,7 +23,7 @@ def _enum_format(args) -> str:
 
     if args.format:
         return args.format
-    if not args.output:
+    if args.output is None:
         return "jsonl"
     suffix = Path(args.output).suffix.lower()
     fmt = {".jsonl": "jsonl", ".json": "jsonl", ".csv": "csv", ".npy": "npy"}.get(suffix)
@@ -46,8 +46,21 @@ def run(args: argparse.Namespace) -> int:
     kw = route_variant(args)
     unique = None if args.unique == "none" else args.unique
     if args.count_only:
-        if args.output:
-            raise RouteSearchError("--count-only writes no file; drop --output or --count-only")
+        ignored = [
+            flag
+            for flag, given in (
+                ("--output", args.output is not None),
+                ("--limit", args.limit is not None),
+                ("--format", args.format is not None),
+                ("--force", args.force),
+            )
+            if given
+        ]
+        if ignored:
+            raise RouteSearchError(
+                f"--count-only lists nothing, so {', '.join(ignored)} would be ignored; drop "
+                "them or --count-only"
+            )
         r = count_optimal_routes(s, args.metric, **kw)
         d = r.to_dict()
         if unique == "symmetry":
@@ -73,10 +86,12 @@ def run(args: argparse.Namespace) -> int:
             )
         return 0
     fmt = _enum_format(args)
-    if not args.output:
+    if args.output is None:
         # Stream to stdout (for pipes); the library writes files, this only prints lines.
         if fmt == "npy":
             raise RouteSearchError("npy needs a file: give --output FILE.npy")
+        if args.force:
+            raise RouteSearchError("--force applies to --output FILE; none was given")
         problem = RouteProblem.build(s, args.metric, **kw)
         stream_route_lines(sys.stdout.buffer, problem, fmt=fmt, limit=args.limit, unique=unique)
         return 0
@@ -97,9 +112,10 @@ def run(args: argparse.Namespace) -> int:
         )
     except EnumerationInterrupted as exc:
         sys.stderr.write(
-            f"routesearch: interrupted: {exc.written:,} complete routes written to {exc.path}\n"
+            f"routesearch: interrupted: {exc.written:,} complete routes written to {exc.path} "
+            f"(partial; {args.output} not written)\n"
         )
-        return 130
+        return 128 + exc.signum
     if args.json:
         print_json(res.to_dict())
     else:
@@ -129,7 +145,8 @@ def register(sub) -> None:
         "JSON array of labels per line; csv; npy) or to stdout. Directed: a route and its "
         "reverse are two (--unique reversal: once). Closed tours are listed from the start "
         "label, once per direction. Refuses up front what cannot fit (see `estimate`). "
-        "Ctrl-C or SIGTERM leaves only complete routes in the file and exits 130.",
+        "Ctrl-C or SIGTERM keeps the complete routes written so far in FILE.partial.EXT "
+        "(never under FILE's name) and exits 130 or 143.",
     )
     add_variant_options(p)
     p.add_argument("--count-only", action="store_true", help="count exactly, list nothing")

@@ -12,6 +12,7 @@ from routesearch.cli.common import (
     positive_int,
     print_json,
     route_variant,
+    seed_arg,
 )
 
 __all__ = ["register", "run"]
@@ -79,7 +80,7 @@ def register(sub) -> None:
         metavar="N",
         help="probes (sample budget, default 10000)",
     )
-    p.add_argument("--seed", type=int, default=0, help="random seed (default: 0)")
+    p.add_argument("--seed", type=seed_arg, default=0, help="random seed (default: 0)")
     p.add_argument("--proposal", choices=("degree", "uniform"), default="degree")
     p.add_argument("--beta", type=float, default=1.0, help="degree proposal exponent (default: 1)")
     p.add_argument("--confidence", type=confidence_level, default=0.95, metavar="C")

@@ -10,6 +10,8 @@ __all__ = ["register", "run"]
 
 def _sample_count(text: str) -> int:
     """An integer sample count; also accepts integral scientific notation such as 1e6."""
+    if len(text) > 30:
+        raise argparse.ArgumentTypeError(f"samples must be an integer >= 2, got {text[:30]!r}...")
     try:
         return int(text)
     except ValueError:

@@ -1,14 +1,17 @@
 """Command line: a thin layer over the Python API, one module per subcommand.
 
 Each subcommand module has ``register(sub)`` (its options) and ``run(args)`` (the work, printing
-what the library's results say). Every :class:`~routesearch.errors.RouteSearchError` becomes one
-line on stderr and exit status 2; ``--debug`` (before or after the subcommand) shows the
+what the library's results say). :func:`main` is the one top-level guard: every failure becomes
+one line on stderr and an exit status of :data:`~routesearch.cli.guard.EXIT` (bad input 2,
+internal error 3, operating-system error 4, interrupted 130/143); ``--debug`` shows the
 traceback instead.
 """
 
 from __future__ import annotations
 
 import argparse
+import contextlib
+import signal
 import sys
 
 from routesearch import __version__
@@ -24,9 +27,10 @@ from routesearch.cli import (
     validate,
 )
 from routesearch.cli.common import Parser
-from routesearch.errors import RouteSearchError
+from routesearch.cli.guard import EXIT, describe_failure, prepare_streams, silence_stdout
+from routesearch.io.outputs import terminate_as_exception
 
-__all__ = ["SUBCOMMANDS", "build_parser", "main"]
+__all__ = ["EXIT", "SUBCOMMANDS", "build_parser", "main"]
 
 #: The subcommand modules, in the order ``--help`` lists them.
 SUBCOMMANDS = (polytopes, table1, solve, validate, enumerate, estimate, audit, interpolate, report)
@@ -49,24 +53,41 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def main(argv: list[str] | None = None) -> int:
-    """Entry point of the ``routesearch`` command; returns the exit status."""
-    parser = build_parser()
-    args = parser.parse_args(argv)
+    """Entry point of the ``routesearch`` command; returns the exit status (see :data:`EXIT`).
+
+    The one top-level guard: whatever happens below, the command ends with one line on stderr
+    and a documented exit status, never a traceback (``--debug`` shows it) and never status 1
+    for a crash (1 is the verdict "invalid" of ``validate`` and ``table1 --verify``).
+    """
+    problem = prepare_streams()
+    if problem:
+        sys.stderr.write(f"routesearch: error: {problem}\n")
+        return EXIT["os"]
+    previous = terminate_as_exception()
+    debug = "--debug" in (sys.argv[1:] if argv is None else argv)
     try:
-        return int(args.func(args) or 0)
-    except RouteSearchError as exc:
-        if args.debug:
+        args = build_parser().parse_args(argv)
+        rc = int(args.func(args) or 0)
+        sys.stdout.flush()
+        return rc
+    except SystemExit as exc:  # argparse: usage errors (2) and --help/--version (0)
+        sys.stdout.flush()
+        return exc.code if isinstance(exc.code, int) else EXIT["usage"]
+    except BaseException as exc:
+        if debug and not isinstance(exc, BrokenPipeError):
             raise
-        msg = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
-        sys.stderr.write(f"routesearch: error: {msg}\n")
-        return 2
-    except KeyboardInterrupt:
-        if args.debug:
-            raise
-        sys.stderr.write("routesearch: interrupted\n")
-        return 130
-    except BrokenPipeError:
-        return 0
+        status, message = describe_failure(exc)
+        if not isinstance(exc, OSError):
+            with contextlib.suppress(BaseException):
+                sys.stdout.flush()  # what was printed before an interrupt still goes out
+        if argv is None:  # the program itself (not a call from Python): nothing may fail at exit
+            silence_stdout()
+        if message:  # a broken pipe (the reader stopped early) has none
+            sys.stderr.write(f"routesearch: {message}\n")
+        return status
+    finally:
+        if previous is not None:
+            signal.signal(signal.SIGTERM, previous)
 
 
 if __name__ == "__main__":  # pragma: no cover

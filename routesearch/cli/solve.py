@@ -4,9 +4,15 @@ from __future__ import annotations
 
 import argparse
 
-from routesearch.cli.common import add_route_options, orientation_source, print_json
+from routesearch.cli.common import (
+    add_route_options,
+    orientation_source,
+    print_json,
+    seed_arg,
+    workers_arg,
+)
 from routesearch.core.angles import format_angle
-from routesearch.errors import RouteSearchError
+from routesearch.errors import RouteSearchError, SolveInterrupted
 
 __all__ = ["register", "run"]
 
@@ -25,27 +31,45 @@ def _solve_angle_arg(value: str) -> float:
 
 def run(args: argparse.Namespace) -> int:
     """Run ``routesearch solve``; return the exit status."""
-    from collections import Counter
-
     from routesearch.io.outputs import check_output_path
     from routesearch.io.routefile import save_route
     from routesearch.search.solve import shortest_route
 
-    if args.output:
+    if args.output is not None:
         check_output_path(args.output, force=args.force)  # refuse before a long solve
-    r = shortest_route(
-        orientation_source(args),
-        args.metric,
-        start=args.start,
-        end=args.end,
-        closed=args.closed,
-        max_step=args.max_step,
-        time_limit=args.time_limit,
-        seed=args.seed,
-        workers=args.workers,
-    )
-    if args.output:
+    elif args.force:
+        raise RouteSearchError("--force applies to --output FILE; none was given")
+    interrupted = None
+    try:
+        r = shortest_route(
+            orientation_source(args),
+            args.metric,
+            start=args.start,
+            end=args.end,
+            closed=args.closed,
+            max_step=args.max_step,
+            time_limit=args.time_limit,
+            seed=args.seed,
+            workers=args.workers,
+        )
+    except SolveInterrupted as exc:  # the best route so far, said to be interrupted
+        r, interrupted = exc.result, exc.cause
+    if args.output is not None:
         save_route(r.to_route(), args.output, force=args.force)
+    if interrupted is not None:
+        _print(args, r)
+        if isinstance(interrupted, KeyboardInterrupt):  # the guard: one line, exit 130 / 143
+            raise KeyboardInterrupt(
+                f"interrupted (SIGINT) after {r.solve_time_s:.1f} s: the best route found is "
+                f"printed{' and written' if args.output is not None else ''}, {r.status}"
+            )
+        raise interrupted
+    return _print(args, r)
+
+
+def _print(args, r) -> int:
+    from collections import Counter
+
     if args.json:
         d = r.to_dict()
         d["output"] = args.output
@@ -99,8 +123,8 @@ def register(sub) -> None:
     p.add_argument(
         "--time-limit", type=float, default=60.0, metavar="S", help="seconds (default: 60)"
     )
-    p.add_argument("--workers", type=int, default=1, help="CP-SAT workers (default: 1)")
-    p.add_argument("--seed", type=int, default=0, help="CP-SAT random seed (default: 0)")
+    p.add_argument("--workers", type=workers_arg, default=1, help="CP-SAT workers (default: 1)")
+    p.add_argument("--seed", type=seed_arg, default=0, help="CP-SAT random seed (default: 0)")
     p.add_argument("--json", action="store_true", help="the route file as JSON on stdout")
     p.add_argument("--output", "-o", metavar="FILE", help="write the route file (JSON)")
     p.add_argument("--force", action="store_true", help="overwrite an existing --output")

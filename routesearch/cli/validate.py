@@ -4,7 +4,12 @@ from __future__ import annotations
 
 import argparse
 
-from routesearch.cli.common import orientation_source, print_json
+from routesearch.cli.common import (
+    add_orientation_files,
+    orientation_file_given,
+    orientation_source,
+    print_json,
+)
 from routesearch.core.angles import format_angle
 
 __all__ = ["register", "run"]
@@ -12,16 +17,17 @@ __all__ = ["register", "run"]
 
 def run(args: argparse.Namespace) -> int:
     """Run ``routesearch validate``; return the exit status."""
-    from routesearch.io.routefile import load_route, validate_route
+    from routesearch.io.routefile import read_route_file, validate_route
 
-    route = load_route(args.route)
-    ref = orientation_source(args) if args.quaternions else None
-    v = validate_route(route, ref)
+    route, claims = read_route_file(args.route)
+    given = orientation_file_given(args)
+    ref = orientation_source(args) if given else None
+    v = validate_route(route, ref, claims=claims)
     if args.json:
         print_json({**v, "path": args.route, "claimed_status": route.status})
         return 0 if v["ok"] else 1
     state = "valid" if v["ok"] else "INVALID"
-    name = route.polytope or (f"custom-set ({args.quaternions})" if ref else "custom-set")
+    name = route.polytope or (f"custom-set ({given})" if ref else "custom-set")
     of = f"of {v['orientations']} " if v["orientations"] is not None else ""
     print(
         f"{args.route}: {state} {name} route, metric {route.metric}, {v['visited']} {of}"
@@ -55,11 +61,6 @@ def register(sub) -> None:
         "2 unreadable.",
     )
     p.add_argument("route", metavar="ROUTE.json")
-    p.add_argument(
-        "--quaternions",
-        "-q",
-        metavar="FILE",
-        help="the orientation set of a custom-set route (.csv, .npy or .json)",
-    )
+    add_orientation_files(p)  # the orientation set of a custom-set route
     p.add_argument("--json", action="store_true", help="machine-readable output")
     p.set_defaults(func=run)

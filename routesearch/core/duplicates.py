@@ -18,18 +18,40 @@ from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["DUPLICATE_ARC_TOL", "find_duplicate_orientations", "first_appearances"]
+__all__ = [
+    "DUPLICATE_ARC_TOL",
+    "find_duplicate_orientations",
+    "first_appearances",
+    "smallest_distance",
+]
 
 #: Two orientations whose S^3 arc (minimised over q and -q) is at most this (radians) are the
 #: same orientation: 1e-6 rad is 0.2 arc seconds, far below any meaningful orientation grid.
 DUPLICATE_ARC_TOL = 1e-6
 
 
-def _nearest_other(q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """For every row i: the nearest row j != i under either sign, and the chord to it."""
+#: Up to this many rows a dense n x n product is faster than building a KD-tree.
+DENSE_MAX = 1024
+
+
+def _nearest_other(q: np.ndarray, signed: bool = False) -> tuple[np.ndarray, np.ndarray]:
+    """For every row i: the nearest row j != i (under either sign unless ``signed``), chord."""
+    n = len(q)
+    if n <= DENSE_MAX:
+        d = q @ q.T
+        if not signed:
+            d = np.abs(d)
+        np.fill_diagonal(d, -np.inf)
+        other = np.argmax(d, axis=1)
+        dot = np.clip(d[np.arange(n), other], -1.0, 1.0)
+        return other, np.sqrt(np.maximum(2.0 - 2.0 * dot, 0.0))
     from scipy.spatial import cKDTree
 
-    n = len(q)
+    if signed:
+        dist, idx = cKDTree(q).query(q, k=2)
+        first = np.argmax(idx != np.arange(n)[:, None], axis=1)
+        pick = np.arange(n)
+        return idx[pick, first], dist[pick, first]
     tree = cKDTree(np.vstack([q, -q]))
     dist, idx = tree.query(q, k=3)
     rows = np.arange(n)[:, None]
@@ -86,12 +108,19 @@ def first_appearances(q: np.ndarray, *, tol: float = DUPLICATE_ARC_TOL) -> np.nd
     >>> first_appearances(np.array([[1.0, 0, 0, 0], [-1, 0, 0, 0], [0, 0, 1, 0]])).tolist()
     [0, 2]
     """
-    from scipy.spatial import cKDTree
-
     q = np.asarray(q, dtype=np.float64)
     n = len(q)
     if n < 2:
         return np.arange(n)
+    if n <= DENSE_MAX:
+        close = np.abs(q @ q.T) >= np.cos(tol) - 1e-15
+        earlier = np.tril(close, k=-1).any(axis=1)  # some earlier row is the same orientation
+        keep = np.ones(n, dtype=bool)
+        for i in np.flatnonzero(earlier):  # keep first appearances (chains resolved in order)
+            keep[i] = not np.any(close[i, :i] & keep[:i])
+        return np.flatnonzero(keep)
+    from scipy.spatial import cKDTree
+
     tree = cKDTree(np.vstack([q, -q]))
     chord_tol = 2.0 * np.sin(tol / 2.0) * (1 + 1e-12) + 1e-15
     pairs = tree.query_ball_point(q, r=chord_tol, return_sorted=False)
@@ -102,3 +131,24 @@ def first_appearances(q: np.ndarray, *, tol: float = DUPLICATE_ARC_TOL) -> np.nd
                 if j % n > i:
                     keep[j % n] = False
     return np.flatnonzero(keep)
+
+
+def smallest_distance(q: np.ndarray, metric: str) -> float:
+    """The smallest distance between two different rows of ``q`` under ``metric``, O(n log n).
+
+    ``quotient``: arccos|q_i·q_j| (either sign); ``paper``: arccos(q_i·q_j) as given. The
+    nearest neighbours come from a KD-tree; the angle is then computed from the dot product, as
+    the step angles of a route are.
+
+    Examples
+    --------
+    >>> q = np.array([[1.0, 0, 0, 0], [0, 1, 0, 0], [-0.6, 0.8, 0, 0]])
+    >>> round(smallest_distance(q, "quotient"), 6), round(smallest_distance(q, "paper"), 6)
+    (0.643501, 0.643501)
+    """
+    q = np.asarray(q, dtype=np.float64)
+    other, _ = _nearest_other(q, signed=metric != "quotient")
+    dot = np.einsum("ij,ij->i", q, q[other])
+    if metric == "quotient":
+        dot = np.abs(dot)
+    return float(np.arccos(np.clip(dot, -1.0, 1.0)).min())

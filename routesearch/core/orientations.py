@@ -18,6 +18,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from routesearch.core.duplicates import find_duplicate_orientations, first_appearances
 from routesearch.core.polytopes import polytope_name, polytope_vertices
 from routesearch.core.quaternions import TOL, canonical_sign, check_quaternions
 from routesearch.errors import InvalidInputError
@@ -73,13 +74,8 @@ def antipode_quotient(q, *, tol: float = TOL) -> np.ndarray:
     [[1.0, 0.0, 0.0, 0.0], [0.0, 0.0, 1.0, 0.0]]
     """
     reps = canonical_sign(check_quaternions(q))
-    keep: list[int] = []
-    for i in range(len(reps)):
-        # |q_i . q_j| = 1 means the same orientation (q or -q).
-        if keep and np.any(np.abs(np.abs(reps[keep] @ reps[i]) - 1.0) < tol):
-            continue
-        keep.append(i)
-    return reps[keep]
+    # |q_i . q_j| > 1 - tol means the same orientation (q or -q); O(n log n) (issue 16)
+    return reps[first_appearances(reps, tol=float(np.arccos(1.0 - tol)))]
 
 
 @dataclass(frozen=True)
@@ -154,7 +150,9 @@ def as_orientation_set(points) -> OrientationSet:
     """An :class:`OrientationSet` from a set, a polytope name or unit quaternions ``(w, x, y, z)``.
 
     This is the one boundary check the solver, the enumerator and the estimator share: an array
-    is validated (shape, finite, unit norm) and must give each orientation once.
+    is validated (shape, finite, unit norm) and must give each orientation once (within
+    :data:`~routesearch.core.duplicates.DUPLICATE_ARC_TOL`, found in O(n log n)). A
+    :class:`scipy.spatial.transform.Rotation` is accepted wherever quaternions are.
 
     Raises
     ------
@@ -170,13 +168,14 @@ def as_orientation_set(points) -> OrientationSet:
         return points
     if isinstance(points, str):
         return orientation_set(points)
+    if hasattr(points, "as_quat") and hasattr(points, "as_matrix"):  # a scipy Rotation
+        xyzw = np.atleast_2d(np.asarray(points.as_quat(), dtype=np.float64))
+        points = xyzw[:, [3, 0, 1, 2]]  # scipy is scalar-last; routesearch scalar-first
     q = check_quaternions(points)
-    # q and -q are one orientation; a route visits each orientation once.
-    d = np.abs(q @ q.T)
-    np.fill_diagonal(d, 0.0)
-    same = np.argwhere(d > 1.0 - TOL)
-    if same.size:
-        i, j = (int(x) + 1 for x in same[0])
+    # q and -q are one orientation; a route visits each orientation once (O(n log n), issue 16)
+    same = find_duplicate_orientations(q)
+    if same is not None:
+        i, j = same[0] + 1, same[1] + 1
         raise InvalidInputError(
             f"quaternions {i} and {j} (1-based) are the same orientation (q and ±q); give each "
             "orientation once (see routesearch.antipode_quotient)"

@@ -196,6 +196,13 @@ def load_npy(
     with os.fdopen(fd, "rb") as fh:
         try:
             version = fmt.read_magic(fh)
+            if version not in ((1, 0), (2, 0), (3, 0)):
+                raise ValueError(f"unknown .npy version {version}")
+            width = 2 if version == (1, 0) else 4
+            header_len = int.from_bytes(fh.read(width), "little")
+            if header_len > min(size, 1 << 16):  # checked before numpy reads (and allocates) it
+                raise ValueError(f"header of {header_len:,} bytes")
+            fh.seek(-width, os.SEEK_CUR)
             reader = fmt.read_array_header_1_0 if version == (1, 0) else fmt.read_array_header_2_0
             shape, fortran, dtype = reader(fh)
         except (ValueError, OSError, SyntaxError, TypeError) as exc:

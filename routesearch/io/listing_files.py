@@ -1,8 +1,9 @@
 """Route listings as files: ``.jsonl`` (one JSON list per line), ``.csv`` or ``.npy``.
 
 :func:`write_optimal_routes` streams every optimal route (:mod:`routesearch.search.listing`) into
-a file, atomically, in blocks rendered by numpy; an interrupt finalises the file with only
-complete routes and raises :class:`~routesearch.errors.EnumerationInterrupted`.
+a file, atomically, in blocks rendered by numpy; an interrupt finalises the complete routes
+written so far under a name that says so (``routes.partial.jsonl``, never the target's, so an
+earlier file stays as it was) and raises :class:`~routesearch.errors.EnumerationInterrupted`.
 """
 
 from __future__ import annotations
@@ -17,8 +18,13 @@ from dataclasses import asdict, dataclass, field
 
 import numpy as np
 
-from routesearch.errors import EnumerationInterrupted, InvalidInputError, TooLargeError
-from routesearch.io.outputs import atomic_output, check_output_path
+from routesearch.errors import (
+    EnumerationInterrupted,
+    InvalidInputError,
+    Terminated,
+    TooLargeError,
+)
+from routesearch.io.outputs import atomic_output, check_output_path, partial_name
 from routesearch.search.counting import MAX_DP_STATES, bytes_per_route, undirected_count
 from routesearch.search.listing import CHUNK, iter_route_blocks
 from routesearch.search.problem import RouteProblem
@@ -218,8 +224,8 @@ def write_optimal_routes(
     TooLargeError
         Before any work, if the subset table or the output cannot fit.
     EnumerationInterrupted
-        On Ctrl-C or SIGTERM: the file is finalised first (moved into place) and holds only
-        the complete routes written so far.
+        On Ctrl-C or SIGTERM: the complete routes written so far are finalised under
+        :func:`~routesearch.io.outputs.partial_name` of ``path``; ``path`` is not touched.
 
     Examples
     --------
@@ -271,10 +277,8 @@ def write_optimal_routes(
         total = None if unique == "symmetry" else (t.count if limit is None else expected)
         bar = tqdm(total=total, unit="route", unit_scale=True, desc="routes", leave=False)
     header_len = 0
-    with (
-        deferred_signals(handle_signals) as caught,
-        atomic_output(target, "wb", force=force) as fh,
-    ):
+    out = atomic_output(target, "wb", force=force)
+    with deferred_signals(handle_signals) as caught, out as fh:
         good = 0  # byte offset after the last complete block
         try:
             if fmt == "npy":
@@ -293,7 +297,7 @@ def write_optimal_routes(
                     data = labels.astype(dtype).tobytes()
                 else:
                     data = text_block(labels, table, fmt, sizes)
-                fh.write(data)
+                _write_all(fh, data)
                 good += len(data)
                 written += len(reps)
                 examined += len(block)
@@ -318,7 +322,10 @@ def write_optimal_routes(
             fh.seek(0)
             fh.write(npy_header((written, p.n), dtype, width=header_len))
             fh.seek(0, os.SEEK_END)
-    interrupted = interrupted or bool(caught)
+        interrupted = interrupted or bool(caught)
+        if interrupted:  # never under the target's name: an earlier file stays as it was
+            out.commit_to = partial_name(target)
+    target = out.commit_to
     res = WriteResult(
         path=str(target),
         fmt=fmt,
@@ -337,11 +344,21 @@ def write_optimal_routes(
         group_order=None if group is None else group.order,
     )
     if interrupted:
-        raise EnumerationInterrupted(written, str(target))
+        signum = caught[0] if caught else signal.SIGINT
+        raise EnumerationInterrupted(written, str(target), signum=int(signum))
     return res
 
 
 # ------------------------------------------------------------------------------- symmetries
+
+
+def _write_all(stream, data: bytes) -> None:
+    """``stream.write(data)`` to the last byte: a signal handled during a large write to a
+    pipe makes ``BufferedWriter.write`` return a short count (the rest would be lost)."""
+    view = memoryview(data)
+    while view:
+        n = stream.write(view)
+        view = view[n if n is not None else 0 :]
 
 
 def stream_route_lines(stream, problem, *, fmt: str = "jsonl", limit=None, unique=None) -> int:
@@ -358,8 +375,15 @@ def stream_route_lines(stream, problem, *, fmt: str = "jsonl", limit=None, uniqu
         cols = ",".join(f"v{k}" for k in range(1, problem.n + 1))
         stream.write((cols + (",orbit_size" if unique == "symmetry" else "") + "\n").encode())
     written = 0
-    for _, reps, sizes in blocks:
-        stream.write(text_block(reps + 1, tables, fmt, sizes))
-        written += len(reps)
-    stream.flush()
+    with deferred_signals(True) as caught:
+        for _, reps, sizes in blocks:
+            if caught:
+                break  # between blocks: every line written is a complete route
+            _write_all(stream, text_block(reps + 1, tables, fmt, sizes))
+            written += len(reps)
+        stream.flush()
+    if caught:
+        if caught[0] == signal.SIGTERM:
+            raise Terminated(signal.SIGTERM)
+        raise KeyboardInterrupt(f"interrupted (SIGINT): {written:,} complete routes written")
     return written

@@ -37,9 +37,11 @@ from pathlib import Path
 
 import numpy as np
 
+from routesearch.core.duplicates import find_duplicate_orientations
 from routesearch.core.orientations import OrientationSet, orientation_set
 from routesearch.core.quaternions import UNIT_TOL
 from routesearch.errors import RouteFileError
+from routesearch.io.bounded_read import load_json_text, read_text
 from routesearch.io.outputs import atomic_output
 from routesearch.search.route import SCHEMA, Route, route_from_labels, step_angles
 
@@ -47,7 +49,9 @@ __all__ = [
     "SCHEMA",
     "UNIT_TOL",
     "Route",
+    "check_stated_length",
     "load_route",
+    "read_route_file",
     "route_from_labels",
     "route_schema",
     "save_route",
@@ -56,6 +60,8 @@ __all__ = [
 
 #: Route files larger than this are refused before parsing (a 120-cell route is ~100 kB).
 MAX_FILE_BYTES = 64 * 1024 * 1024
+#: Largest label accepted in a route file.
+MAX_LABEL = 10**9
 
 
 @lru_cache(maxsize=1)
@@ -75,70 +81,60 @@ def save_route(route: Route, path: str | os.PathLike, *, force: bool = False) ->
     return Path(path)
 
 
-def _reject_constant(name: str):
-    raise RouteFileError(f"route file contains {name}; only finite numbers are accepted")
-
-
 def load_route(path: str | os.PathLike) -> Route:
     """Read and validate a route file of schema :data:`SCHEMA`.
 
     Raises
     ------
     RouteFileError
-        Unreadable, too large, not JSON, not following the schema, or numerically invalid; the
-        message names the problem.
+        Unreadable (not a regular file, too large), not JSON, nested too deep, numbers too long,
+        not following the schema, numerically invalid, or a stated length the quaternions
+        contradict; the message names the problem.
     """
-    p = Path(path)
-    try:
-        size = p.stat().st_size
-    except OSError as exc:
-        raise RouteFileError(f"cannot read route file {str(p)!r}: {exc.strerror}") from None
-    if p.is_dir():
-        raise RouteFileError(f"route file {str(p)!r} is a directory")
-    if size > MAX_FILE_BYTES:
+    route, data = read_route_file(path)
+    check_stated_length(route, data, name=str(path))
+    return route
+
+
+def read_route_file(path: str | os.PathLike) -> tuple[Route, dict]:
+    """The :class:`Route` of a file and the file's decoded object (its claims, for validate).
+
+    Only the structure is checked here (what :func:`load_route` checks except the stated
+    length); :func:`routesearch.io.route_claims.check_claims` checks the claims.
+    """
+    text = read_text(path, what="route file", max_bytes=MAX_FILE_BYTES)
+    data = load_json_text(text, what=f"route file {str(path)!r}")
+    return route_from_dict(data, name=str(path)), data
+
+
+def check_stated_length(route: Route, data: dict, *, name: str) -> None:
+    """Refuse a file whose stated length the quaternions contradict (beyond 1e-6 rad)."""
+    if abs(route.length - float(data["length"])) > 1e-6:
         raise RouteFileError(
-            f"route file {str(p)!r} is {size} bytes; route files over {MAX_FILE_BYTES} bytes "
-            "are refused"
+            f"{name}: stated length {data['length']!r} but the quaternions give {route.length:.9f}"
         )
-    try:
-        text = p.read_text(encoding="utf-8")
-    except (OSError, UnicodeDecodeError) as exc:
-        raise RouteFileError(f"cannot read route file {str(p)!r}: {exc}") from None
-    return route_from_json(text, name=str(p))
 
 
 def route_from_json(text: str, *, name: str = "route") -> Route:
     """Parse and validate the JSON text of a route file (see :func:`load_route`)."""
-    try:
-        data = json.loads(text, parse_constant=_reject_constant)
-    except json.JSONDecodeError as exc:
-        raise RouteFileError(f"{name} is not valid JSON: {exc.msg} at line {exc.lineno}") from None
-    except RecursionError:
-        raise RouteFileError(f"{name} is nested too deeply to be a route file") from None
-    return route_from_dict(data, name=name)
+    data = load_json_text(text, what=name)
+    route = route_from_dict(data, name=name)
+    check_stated_length(route, data, name=name)
+    return route
 
 
-def route_from_dict(data, *, name: str = "route") -> Route:
-    """Validate a decoded route-file object and build the :class:`Route`."""
-    import jsonschema
+def _check_labels(labels: list[int], name: str) -> None:
+    big = next((x for x in labels if x > MAX_LABEL), None)
+    if big is not None:
+        raise RouteFileError(f"{name}: label {str(big)[:20]} is out of range (1..{MAX_LABEL:,})")
+    arr = np.asarray(labels, dtype=np.int64)
+    uniq, first, counts = np.unique(arr, return_index=True, return_counts=True)
+    if np.any(counts > 1):
+        dup = int(uniq[np.argmax(counts > 1)])
+        raise RouteFileError(f"{name}: label {dup} appears twice; a route visits each once")
 
-    if not isinstance(data, dict):
-        raise RouteFileError(f"{name}: expected a JSON object of schema {SCHEMA}")
-    if data.get("schema") != SCHEMA:
-        raise RouteFileError(
-            f"{name}: schema is {data.get('schema')!r}; this version reads {SCHEMA!r}"
-        )
-    try:
-        jsonschema.validate(data, route_schema())
-    except jsonschema.ValidationError as exc:
-        where = "/".join(str(x) for x in exc.absolute_path) or "(top level)"
-        raise RouteFileError(f"{name}: field {where}: {exc.message[:200]}") from None
-    q = np.asarray(data["quaternions"], dtype=np.float64)
-    labels = [int(x) for x in data["labels"]]
-    if len(labels) != len(q):
-        raise RouteFileError(
-            f"{name}: {len(labels)} labels but {len(q)} quaternions; one quaternion per label"
-        )
+
+def _check_quaternions(q: np.ndarray, name: str) -> np.ndarray:
     if not np.all(np.isfinite(q)):
         raise RouteFileError(f"{name}: quaternions must be finite numbers")
     with np.errstate(over="ignore", invalid="ignore"):  # huge entries: inf norm, caught below
@@ -150,39 +146,71 @@ def route_from_dict(data, *, name: str = "route") -> Route:
             f"(within {UNIT_TOL:g}) is required"
         )
     q = q / norms[:, None]
-    if len(set(labels)) != len(labels):
-        dup = next(x for x in labels if labels.count(x) > 1)
-        raise RouteFileError(f"{name}: label {dup} appears twice; a route visits each once")
-    d = np.abs(q @ q.T)
-    np.fill_diagonal(d, 0)
-    if np.any(d > 1 - 1e-9):
-        i, j = map(int, np.argwhere(d > 1 - 1e-9)[0])
+    dup = find_duplicate_orientations(q)
+    if dup is not None:
+        i, j, _ = dup
         raise RouteFileError(
             f"{name}: nodes {i} and {j} are the same orientation (q and ±q); each once"
         )
-    times = data.get("times")
-    if times is not None:
-        times = np.asarray(times, dtype=np.float64)
-        if len(times) != len(q):
-            raise RouteFileError(f"{name}: {len(times)} times for {len(q)} nodes; one per node")
-        if not np.all(np.isfinite(times)) or np.any(np.diff(times) <= 0):
-            raise RouteFileError(f"{name}: times must be finite and strictly increasing")
+    return q
+
+
+def _check_times(times, n: int, name: str):
+    if times is None:
+        return None
+    times = np.asarray(times, dtype=np.float64)
+    if len(times) != n:
+        raise RouteFileError(f"{name}: {len(times)} times for {n} nodes; one per node")
+    if not np.all(np.isfinite(times)) or np.any(np.diff(times) <= 0):
+        raise RouteFileError(f"{name}: times must be finite and strictly increasing")
+    return times
+
+
+def _check_polytope(polytope, labels, q, name: str) -> None:
+    if polytope is None:
+        return
+    s = orientation_set(polytope)
+    if max(labels) > len(s):
+        raise RouteFileError(
+            f"{name}: label {max(labels)} out of range; {polytope} has 1..{len(s)}"
+        )
+    same = np.abs(np.einsum("ij,ij->i", s.quaternions[np.array(labels) - 1], q))
+    off = np.flatnonzero(same < 1 - 1e-6)
+    if off.size:
+        k = int(off[0])
+        raise RouteFileError(
+            f"{name}: quaternion {k} is not ± the {polytope} orientation of label {labels[k]}"
+        )
+
+
+def route_from_dict(data, *, name: str = "route") -> Route:
+    """Validate a decoded route-file object's structure and build the :class:`Route`."""
+    import jsonschema
+
+    if not isinstance(data, dict):
+        raise RouteFileError(f"{name}: expected a JSON object of schema {SCHEMA}")
+    if data.get("schema") != SCHEMA:
+        raise RouteFileError(
+            f"{name}: schema is {str(data.get('schema'))[:40]!r}; this version reads {SCHEMA!r}"
+        )
+    try:
+        jsonschema.validate(data, route_schema())
+    except jsonschema.ValidationError as exc:
+        where = "/".join(str(x) for x in exc.absolute_path) or "(top level)"
+        raise RouteFileError(f"{name}: field {where}: {exc.message[:200]}") from None
+    labels = [int(x) for x in data["labels"]]
+    _check_labels(labels, name)
+    q = np.asarray(data["quaternions"], dtype=np.float64)
+    if len(labels) != len(q):
+        raise RouteFileError(
+            f"{name}: {len(labels)} labels but {len(q)} quaternions; one quaternion per label"
+        )
+    q = _check_quaternions(q, name)
+    times = _check_times(data.get("times"), len(q), name)
     polytope = data.get("polytope")
-    if polytope is not None:
-        s = orientation_set(polytope)
-        if max(labels) > len(s):
-            raise RouteFileError(
-                f"{name}: label {max(labels)} out of range; {polytope} has 1..{len(s)}"
-            )
-        same = np.abs(np.einsum("ij,ij->i", s.quaternions[np.array(labels) - 1], q))
-        off = np.flatnonzero(same < 1 - 1e-6)
-        if off.size:
-            k = int(off[0])
-            raise RouteFileError(
-                f"{name}: quaternion {k} is not ± the {polytope} orientation of label {labels[k]}"
-            )
+    _check_polytope(polytope, labels, q, name)
     cons = data.get("constraints") or {}
-    route = Route(
+    return Route(
         labels=labels,
         quaternions=q,
         metric=data["metric"],
@@ -196,14 +224,11 @@ def route_from_dict(data, *, name: str = "route") -> Route:
         solve_time_s=data.get("solve_time_s"),
         constraints={"start": cons.get("start"), "end": cons.get("end")},
     )
-    if abs(route.length - float(data["length"])) > 1e-6:
-        raise RouteFileError(
-            f"{name}: stated length {data['length']!r} but the quaternions give {route.length:.9f}"
-        )
-    return route
 
 
-def validate_route(route: Route | str | os.PathLike, orientations=None) -> dict:
+def validate_route(
+    route: Route | str | os.PathLike, orientations=None, *, claims: dict | None = None
+) -> dict:
     """Independent check of a route: each orientation once, length recomputed, certificate.
 
     The reference set is ``orientations`` (an :class:`OrientationSet` or an (n, 4) array of
@@ -212,6 +237,12 @@ def validate_route(route: Route | str | os.PathLike, orientations=None) -> dict:
     file's own quaternions. A route of a custom set (``polytope: null``) without
     ``orientations`` can only be checked against itself: its orientations must be distinct and
     its length must match its quaternions; ``coverage_checked`` is then false.
+
+    Every claim is checked too (:func:`routesearch.io.route_claims.check_claims`): the stated
+    steps and length (``claims``, the decoded file, when a path is given or passed), the lower
+    bound, the gap, the status and its proof, the constraints; an OPTIMAL claim is also tested
+    against a route found cheaply. Work is O(n log n) in the size of the set (KD-tree), plus a
+    dense matrix for the cheap route on sets of at most 2,000.
 
     Returns
     -------
@@ -228,10 +259,14 @@ def validate_route(route: Route | str | os.PathLike, orientations=None) -> dict:
     >>> v["ok"], v["minimum_step_certificate"]
     (True, True)
     """
-    from routesearch.core.metrics import LENGTH_TOL, angle_matrix
+    from collections import Counter
+
+    from routesearch.core.duplicates import smallest_distance
+    from routesearch.core.metrics import LENGTH_TOL
+    from routesearch.io.route_claims import check_claims
 
     if not isinstance(route, Route):
-        route = load_route(route)
+        route, claims = read_route_file(route)
     if orientations is not None:
         ref = (
             orientations
@@ -244,7 +279,7 @@ def validate_route(route: Route | str | os.PathLike, orientations=None) -> dict:
         ref = None
     problems: list[str] = []
     got = list(route.labels)
-    repeated = sorted({x for x in got if got.count(x) > 1})
+    repeated = sorted(x for x, c in Counter(got).items() if c > 1)
     if repeated:
         problems.append(f"repeats orientation(s): {repeated[:10]}")
     if ref is None:
@@ -274,9 +309,10 @@ def validate_route(route: Route | str | os.PathLike, orientations=None) -> dict:
         length = float(steps.sum())
         if abs(length - route.length) > LENGTH_TOL:
             problems.append(f"stated length {route.length:.12f} != recomputed {length:.12f}")
+        if not problems:
+            problems += check_claims(route, claims, steps, None if ref is None else ref.quaternions)
         if ref is not None:
-            a = angle_matrix(ref.quaternions, route.metric)
-            smallest = float(a[~np.eye(len(a), dtype=bool)].min())
+            smallest = smallest_distance(ref.quaternions, route.metric)
             certificate = bool(np.all(steps <= smallest + LENGTH_TOL / max(1, len(steps))))
     return {
         "ok": not problems,

@@ -64,10 +64,15 @@ def _check_dp_size(p: RouteProblem, max_states: int) -> None:
     if states > max_states:
         raise TooLargeError(
             f"{p.name}: {p.n} orientations; exact counting or listing needs a subset table of "
-            f"2^{p.n}*{p.n} = {float(states):.3g} states (limit {max_states:.3g}, n <= "
+            f"2^{p.n}*{p.n} = {_big(states)} states (limit {max_states:.3g}, n <= "
             f"{_max_n(max_states)}); {_quick_estimate(p)}; run `routesearch estimate` for an "
             "estimate with a confidence interval"
         )
+
+
+def _big(x: int) -> str:
+    """``x`` in 3 significant digits, also past the range of a float (2^1100 * 1100)."""
+    return f"{float(x):.3g}" if x.bit_length() < 1000 else f"about 10^{len(str(x)) - 1}"
 
 
 def _quick_estimate(p: RouteProblem) -> str:

@@ -54,7 +54,13 @@ from routesearch.core.angles import symbolic_angle
 from routesearch.core.metrics import LENGTH_TOL, angle_matrix, check_metric, distance_levels
 from routesearch.core.orientations import OrientationSet, as_orientation_set, orientation_set
 from routesearch.core.polytopes import POLYTOPES
-from routesearch.errors import InfeasibleRouteError, InvalidInputError, RouteSearchError
+from routesearch.errors import (
+    InfeasibleRouteError,
+    InvalidInputError,
+    RouteSearchError,
+    SolveInterrupted,
+    Terminated,
+)
 from routesearch.search.problem import check_route_ends
 from routesearch.search.route import Route
 
@@ -304,10 +310,84 @@ def _hint(model, lits, order, closed):
         model.add_hint(x, a in used)
 
 
+#: Why the current search stopped early (issue 16): the KeyboardInterrupt/SIGTERM caught while
+#: CP-SAT ran, reset by each shortest_route call. CP-SAT runs in a worker thread so that the main
+#: thread can take the signal and stop the search (CP-SAT's own SIGINT handler swallowed it).
+_INTERRUPT: dict = {"cause": None}
+
+
+def _run(solver, model, callback=None):
+    """``solver.solve(model, callback)`` that a signal stops: the best so far is kept."""
+    import threading
+
+    out: dict = {}
+    if _INTERRUPT["cause"] is not None:  # already interrupted: no new search
+        solver.parameters.max_time_in_seconds = 0.001
+
+    done = threading.Event()
+
+    def work():
+        try:
+            out["status"] = solver.solve(model, callback) if callback else solver.solve(model)
+        except BaseException as exc:  # noqa: BLE001 - re-raised in the main thread
+            out["error"] = exc
+        finally:
+            done.set()
+
+    threading.Thread(target=work, name="cp-sat", daemon=True).start()
+    # Event.wait, not Thread.join: an interrupted join can mark a live thread as finished
+    while not done.is_set():
+        try:
+            done.wait(0.05)
+        except BaseException as exc:  # KeyboardInterrupt, Terminated: stop, keep the best
+            _INTERRUPT["cause"] = exc
+        if _INTERRUPT["cause"] is not None:
+            solver.stop_search()
+    if "error" in out:
+        raise out["error"]
+    return out["status"]
+
+
+def _stops_on_signal(fn):
+    """Run ``fn`` with SIGINT/SIGTERM noted in :data:`_INTERRUPT` instead of raised.
+
+    The search then stops at its next check (CP-SAT within 0.05 s, see :func:`_run`) and
+    ``shortest_route`` raises :class:`~routesearch.errors.SolveInterrupted` with its best
+    route. Only in the main thread, and an ignored signal stays ignored.
+    """
+    import functools
+    import signal
+    import threading
+
+    @functools.wraps(fn)
+    def wrapper(*args, **kwargs):
+        _INTERRUPT["cause"] = None
+        if threading.current_thread() is not threading.main_thread():
+            return fn(*args, **kwargs)
+
+        def note(signum, frame):
+            _INTERRUPT["cause"] = (
+                KeyboardInterrupt() if signum == signal.SIGINT else Terminated(signum)
+            )
+
+        old = {}
+        for sig in (signal.SIGINT, signal.SIGTERM):
+            if signal.getsignal(sig) not in (signal.SIG_IGN, None):
+                old[sig] = signal.signal(sig, note)
+        try:
+            return fn(*args, **kwargs)
+        finally:
+            for sig, handler in old.items():
+                signal.signal(sig, handler)
+
+    return wrapper
+
+
 def _solver(time_limit, seed, workers):
     from ortools.sat.python import cp_model
 
     solver = cp_model.CpSolver()
+    solver.parameters.catch_sigint_signal = False  # the main thread takes it (see _run)
     solver.parameters.max_time_in_seconds = max(float(time_limit), 0.01)
     solver.parameters.random_seed = int(seed)
     solver.parameters.num_workers = int(workers)
@@ -323,7 +403,7 @@ def _solve_sub(allowed, cost, start, end, closed, *, hint, time_limit, seed, wor
     model, lits = _build_model(allowed, cost, start, end, closed)
     _hint(model, lits, hint, closed)
     solver = _solver(time_limit, seed, workers)
-    st = solver.solve(model)
+    st = _run(solver, model)
     name = solver.status_name(st)
     if st in (cp_model.OPTIMAL, cp_model.FEASIBLE):
         order = _order_from(lits, solver.boolean_value, n, closed, start)
@@ -361,7 +441,7 @@ def _window_routes(allowed, cost, start, end, closed, cap, *, time_limit, seed):
     solver = _solver(time_limit, seed, 1)  # enumeration needs a single worker
     solver.parameters.enumerate_all_solutions = True
     cb = _Collect()
-    st = solver.solve(model, cb)
+    st = _run(solver, model, cb)
     if cb.overflow or st != cp_model.OPTIMAL:
         return None
     return cb.orders
@@ -409,8 +489,6 @@ def _compositions(total: int, parts: int) -> np.ndarray:
 
 def _plausible(allowed, start, end, closed) -> bool:
     """Cheap necessary conditions for a Hamiltonian route on the arcs ``allowed``."""
-    import networkx as nx
-
     deg = allowed.sum(axis=1)
     if closed:
         if np.any(deg < 2):
@@ -422,8 +500,11 @@ def _plausible(allowed, start, end, closed) -> bool:
         fixed = {x for x in (start, end) if x is not None}
         if len(ends - fixed) > 2 - len(fixed):
             return False
-    g = nx.from_numpy_array(allowed.astype(np.int8))
-    return nx.is_connected(g)
+    # scipy's C connected components (issue 16: networkx took seconds on dense n = 1000 masks)
+    from scipy.sparse import csr_matrix
+    from scipy.sparse.csgraph import connected_components
+
+    return connected_components(csr_matrix(allowed), directed=False)[0] == 1
 
 
 def _fmt(x: float) -> str:
@@ -507,6 +588,7 @@ def _degree_edge_bounds(a: np.ndarray, s, e, closed) -> np.ndarray:
 
 
 # ----------------------------------------------------------------------------- main solver
+@_stops_on_signal
 def shortest_route(
     points,
     metric: str = "quotient",
@@ -702,10 +784,17 @@ def shortest_route(
         if best is None or length < best_len:
             best, best_len = order, length
 
-    # Phase 1: the lowest distance levels that can hold a route at all.
-    j = 0
-    while j <= top and not _plausible(arcs_upto(j), s, e, closed):
-        j += 1
+    # Phase 1: the lowest distance levels that can hold a route at all. _plausible is monotone
+    # in the levels admitted (more steps only help degrees and connectivity), so a binary
+    # search finds the same j (issue 16: the linear scan took 15 s at n = 1000, past the
+    # time limit).
+    j, hi_j = 0, top + 1
+    while j < hi_j:
+        mid = (j + hi_j) // 2
+        if _plausible(arcs_upto(mid), s, e, closed):
+            hi_j = mid
+        else:
+            j = mid + 1
     if j > top:
         # even every admissible step together fails a necessary condition (an orientation with
         # too few steps, too many forced ends, or a disconnected graph): no route at all
@@ -733,6 +822,8 @@ def shortest_route(
         if best is not None and best_len <= lb + LENGTH_TOL:
             break
         remaining = deadline - time.perf_counter()
+        if _INTERRUPT["cause"] is not None:
+            break
         if remaining <= 0:
             log.append("time limit reached")
             stop_reason = f"the time limit of {tl:g} s was reached"
@@ -831,6 +922,8 @@ def shortest_route(
             break
         phase = 2
 
+    if best is None and _INTERRUPT["cause"] is not None:
+        raise _INTERRUPT["cause"]
     if best is None:
         raise InfeasibleRouteError(
             f"no route found within the time limit of {tl:g} s (max_step leaves no heuristic "
@@ -849,12 +942,19 @@ def shortest_route(
     else:
         status = "FEASIBLE"
         reason = stop_reason or "the search ended with a gap"
+        cause = _INTERRUPT["cause"]
+        if cause is not None:
+            what = "SIGINT" if isinstance(cause, KeyboardInterrupt) else "SIGTERM"
+            reason = f"interrupted by {what} after {time.perf_counter() - t0:.1f} s"
         proof = f"not proved optimal ({reason}); proved lower bound {lb:.9f}: " + "; ".join(lb_why)
     order = best
     if closed and s is not None:
         i = order.index(s)
         order = order[i:] + order[:i]
-    return result(order, status, lb, proof, levels_used)
+    res = result(order, status, lb, proof, levels_used)
+    if _INTERRUPT["cause"] is not None:
+        raise SolveInterrupted(res, _INTERRUPT["cause"])
+    return res
 
 
 @dataclass

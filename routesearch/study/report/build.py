@@ -36,6 +36,7 @@ staging writer, the manifest, the HTML rendering and the order of the sections.
 from __future__ import annotations
 
 import base64
+import contextlib
 import csv
 import hashlib
 import io
@@ -333,6 +334,7 @@ def build_report(
     if not out.parent.is_dir():
         raise RouteSearchError(f"parent directory of {out.as_posix()!r} does not exist")
     own = _previous_files(out)
+    created = not out.exists()
     out.mkdir(exist_ok=True)
     for old in out.glob(".report-staging-*"):
         # Left behind by a build that was killed outright (SIGKILL); ours by name.
@@ -340,6 +342,12 @@ def build_report(
     stage = Path(tempfile.mkdtemp(prefix=".report-staging-", dir=out))
     try:
         return _build(out, stage, fast=fast, force=force, own=own, progress=progress)
+    except BaseException:
+        shutil.rmtree(stage, ignore_errors=True)
+        if created:  # a failed or interrupted build leaves no empty directory behind
+            with contextlib.suppress(OSError):
+                out.rmdir()
+        raise
     finally:
         shutil.rmtree(stage, ignore_errors=True)
 
