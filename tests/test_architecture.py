@@ -15,7 +15,16 @@ import pytest
 import routesearch
 
 PACKAGE = Path(routesearch.__file__).parent
-RANK = {"errors": 0, "core": 1, "search": 2, "motion": 2, "io": 3, "study": 4, "cli": 5}
+RANK = {
+    "errors": 0,
+    "results": 0,
+    "core": 1,
+    "search": 2,
+    "motion": 2,
+    "io": 3,
+    "study": 4,
+    "cli": 5,
+}
 
 
 def _modules() -> dict[str, Path]:
@@ -69,11 +78,6 @@ def test_imports_go_down_the_layers(module):
                 pytest.fail(f"{module} imports its sibling layer {target}")
 
 
-# The report package is being split into one module per section (issue 14); until then its three
-# modules import each other and pass private names. Strict: fixing it must flip these.
-REPORT_SPLIT_PENDING = pytest.mark.xfail(strict=True, reason="report split into sections pending")
-
-
 def _cycles() -> list[list[str]]:
     g = nx.DiGraph()
     for module, path in MODULES.items():
@@ -88,26 +92,42 @@ def _cycles() -> list[list[str]]:
 
 
 def test_no_import_cycles():
-    cycles = [c for c in _cycles() if not all(m.startswith("routesearch.study.report") for m in c)]
+    cycles = _cycles()
     assert not cycles, cycles[:5]
 
 
-@REPORT_SPLIT_PENDING
-def test_no_import_cycles_in_the_report():
-    assert not _cycles()
-
-
-@pytest.mark.parametrize(
-    "module",
-    [
-        pytest.param(m, marks=REPORT_SPLIT_PENDING)
-        if m in ("routesearch.study.report.build", "routesearch.study.report.analysis")
-        or m == "routesearch.study.report.sections"
-        else m
-        for m in sorted(MODULES)
-    ],
-)
+@pytest.mark.parametrize("module", sorted(MODULES))
 def test_no_private_name_crosses_a_module(module):
     for target, names in _imports(MODULES[module]):
         private = [n for n in names if n.startswith("_") and not n.startswith("__")]
         assert not private, f"{module} imports private {private} from {target}"
+
+
+def _module_aliases(tree: ast.AST) -> set[str]:
+    """Names bound to routesearch modules (``from routesearch.x import y`` where y is a module,
+    ``import routesearch.x as y``)."""
+    names = set()
+    for node in ast.walk(tree):
+        if isinstance(node, ast.ImportFrom) and node.module and node.level == 0:
+            for a in node.names:
+                if f"{node.module}.{a.name}" in MODULES:
+                    names.add(a.asname or a.name)
+        elif isinstance(node, ast.Import):
+            names |= {a.asname for a in node.names if a.asname and a.name in MODULES}
+    return names
+
+
+@pytest.mark.parametrize("module", sorted(MODULES))
+def test_no_private_attribute_of_another_module(module):
+    tree = ast.parse(MODULES[module].read_text(encoding="utf-8"))
+    aliases = _module_aliases(tree)
+    bad = [
+        f"{n.value.id}.{n.attr}"
+        for n in ast.walk(tree)
+        if isinstance(n, ast.Attribute)
+        and isinstance(n.value, ast.Name)
+        and n.value.id in aliases
+        and n.attr.startswith("_")
+        and not n.attr.startswith("__")
+    ]
+    assert not bad, f"{module} uses private names of other modules: {bad}"

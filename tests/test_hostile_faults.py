@@ -452,3 +452,20 @@ def test_time_limit_is_wall_clock(tmp_path, n, limit, expect):
     solve_time = float(re.search(rb"time: ([\d.]+) s", o.out).group(1))
     assert solve_time < limit + 0.5, f"--time-limit {limit}: the solve took {solve_time:.1f} s"
     assert o.seconds < limit + 8.0, f"--time-limit {limit} took {o.seconds:.1f} s in all"
+
+
+@pytest.mark.parametrize(
+    "cmd, expect",
+    [
+        case(["solve", "--time-limit", "3"], "bounded", "huge-set:solve 100,000 orientations"),
+        case(["enumerate", "--count-only"], "bounded", "huge-set:enumerate 100,000 orientations"),
+    ],
+)
+def test_huge_orientation_set_is_bounded(tmp_path, cmd, expect):
+    """100,000 orientations: read and checked in O(n log n), then served or refused in one
+    line (a refusal naming the limit, or out of memory), never a crash or a hang."""
+    d = _case_dir(tmp_path)
+    qf = _random_set(d, 100_000, 11)
+    o = run_forked([cmd[0], "-q", qf, *cmd[1:]], d, timeout=60)
+    assert_contract(o, (0, 2, OS_ERROR), lines=None)
+    assert len(o.err_lines) <= 1, o.describe()

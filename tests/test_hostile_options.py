@@ -92,6 +92,23 @@ BAD_NUMBERS = [
     ["interpolate", "route.json", "-n", "1e9", "-T", "5", "-o", "s.npz"],
     ["interpolate", "route.json", "-n", "10", "-T", "5", "-o", "s.CSV.gz"],
     ["interpolate", "route.json", "-n", "10", "-T", "5"],
+    # plot / animate (issue 14): hostile route files and numbers
+    ["plot", "x_fifo.json", "-o", "f.png"],
+    ["plot", "r_deep.json", "-o", "f.png"],
+    ["plot", "r_bigq.json", "-o", "f.svg"],
+    ["plot", "route.json", "-o", "f.xyz"],
+    ["plot", "route.json", "-o", "f.png", "--dpi", "1" + "0" * 400],
+    ["plot", "route.json", "-o", "f.png", "--samples-per-step", "1e30"],
+    ["plot", "route.json", "-o", "f.png", "-T", "nan"],
+    ["animate", "x_devzero.json", "-o", "a.html"],
+    ["animate", "r_label30.json", "-o", "a.html"],
+    ["animate", "route.json", "-o", "a.html", "--speed", "inf"],
+    ["animate", "route.json", "-o", "a.html", "--frames-per-step", "-1"],
+    ["animate", "route.json", "-o", "a.xyz"],
+    # enumerate --rank (issue 13)
+    ["enumerate", "-p", "16-cell", "--rank", "turning", "-o", "x.jsonl"],
+    ["enumerate", "-p", "16-cell", "--rank", "bogus"],
+    ["enumerate", "-p", "16-cell", "--rank", "turning", "--top", "1" + "0" * 400],
     # report
     ["report"],
     ["report", "--out"],
@@ -138,6 +155,8 @@ WRITERS = {
     "solve": (["solve", "-p", "16-cell", "-o"], ".json"),
     "enumerate": (["enumerate", "-p", "16-cell", "--quiet", "-o"], ".jsonl"),
     "interpolate": (["interpolate", "route.json", "-n", "10", "-T", "5", "-o"], ".csv"),
+    "plot": (["plot", "route.json", "-o"], ".svg"),
+    "animate": (["animate", "route.json", "--frames-per-step", "2", "-o"], ".html"),
 }
 
 

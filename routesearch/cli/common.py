@@ -11,7 +11,9 @@ from routesearch.core.polytopes import POLYTOPES, polytope_name
 from routesearch.errors import InvalidInputError, RouteSearchError
 
 __all__ = [
+    "FLAGS",
     "Parser",
+    "in_flags",
     "add_metric",
     "add_orientation_files",
     "add_polytope",
@@ -20,6 +22,7 @@ __all__ = [
     "add_variant_options",
     "confidence_level",
     "describe_variant",
+    "limit_arg",
     "nonneg_int",
     "orientation_file_given",
     "orientation_source",
@@ -221,14 +224,17 @@ def workers_arg(text: str) -> int:
 
 
 def positive_int(text: str) -> int:
+    """An integer in 1..2^63-1; integral scientific notation (1e6) is accepted."""
     try:
-        v = int(float(text)) if "e" in text.lower() else int(text)
+        v = int(float(text)) if "e" in text.lower() else int(text[:40])
         if "e" in text.lower() and float(text) != v:
             v = 0
-    except ValueError:
+    except (ValueError, OverflowError):
         v = 0
-    if v < 1:
-        raise argparse.ArgumentTypeError(f"expected a positive integer, got {text!r}")
+    if not 1 <= v <= MAX_COUNT or len(text) > 40:
+        raise argparse.ArgumentTypeError(
+            f"expected a positive integer (at most {MAX_COUNT:,}), got {text[:40]!r}"
+        )
     return v
 
 
@@ -240,6 +246,27 @@ def confidence_level(text: str) -> float:
     if not 0 < v < 1:
         raise argparse.ArgumentTypeError(f"confidence must be in (0, 1), e.g. 0.95; got {text!r}")
     return v
+
+
+def limit_arg(name: str):
+    """An argparse type for a positive finite limit (``omega_max``, ``alpha_max``, ``speed``)."""
+
+    def parse(text: str) -> float:
+        from routesearch.errors import InvalidInputError
+        from routesearch.motion.limits import check_limit
+
+        value: float | str
+        try:
+            value = float(text)
+        except ValueError:
+            value = text
+        try:
+            return check_limit(value, name)
+        except InvalidInputError as exc:
+            raise argparse.ArgumentTypeError(str(exc)) from None
+
+    parse.__name__ = name
+    return parse
 
 
 def route_variant(args) -> dict:
@@ -261,3 +288,32 @@ def describe_variant(kw: dict) -> str:
 def add_variant_options(p: argparse.ArgumentParser) -> None:
     """The route options of enumerate and estimate (closed tours listed from --start)."""
     add_route_options(p, closed_help="closed tours (listed from --start, default 1)")
+
+
+#: Library parameters as the command line spells them: library errors speak of parameters
+#: (``start=``, ``force=True``), the CLI's one-line messages of flags.
+FLAGS = {
+    "force=True": "--force",
+    "normalize=True": "--normalize",
+    "scalar_last=True": "--scalar-last",
+    "closed=True": "--closed",
+    "start=": "--start",
+    "end=": "--end",
+    "limit=": "--limit",
+    "unique=": "--unique",
+    "time_limit=": "--time-limit",
+    "count them with count_optimal_routes()": "use --count-only",
+}
+
+
+def in_flags(message: str) -> str:
+    """``message`` with library parameter names replaced by the CLI's flags.
+
+    Examples
+    --------
+    >>> in_flags("give start= only, not end=, with closed=True")
+    'give --start only, not --end, with --closed'
+    """
+    for word, flag in FLAGS.items():
+        message = message.replace(word, flag)
+    return message

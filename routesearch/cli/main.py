@@ -16,24 +16,39 @@ import sys
 
 from routesearch import __version__
 from routesearch.cli import (
+    animate,
     audit,
     enumerate,
     estimate,
     interpolate,
+    plot,
     polytopes,
     report,
     solve,
     table1,
     validate,
 )
-from routesearch.cli.common import Parser
+from routesearch.cli.common import Parser, in_flags
 from routesearch.cli.guard import EXIT, describe_failure, prepare_streams, silence_stdout
+from routesearch.errors import RouteSearchError
 from routesearch.io.outputs import terminate_as_exception
 
 __all__ = ["EXIT", "SUBCOMMANDS", "build_parser", "main"]
 
 #: The subcommand modules, in the order ``--help`` lists them.
-SUBCOMMANDS = (polytopes, table1, solve, validate, enumerate, estimate, audit, interpolate, report)
+SUBCOMMANDS = (
+    polytopes,
+    table1,
+    solve,
+    validate,
+    enumerate,
+    estimate,
+    audit,
+    interpolate,
+    plot,
+    animate,
+    report,
+)
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -49,6 +64,11 @@ def build_parser() -> argparse.ArgumentParser:
     sub.required = True
     for module in SUBCOMMANDS:
         module.register(sub)
+    for subparser in sub.choices.values():
+        # Accepted after the subcommand too; SUPPRESS keeps a --debug given before it.
+        subparser.add_argument(
+            "--debug", action="store_true", default=argparse.SUPPRESS, help="show tracebacks"
+        )
     return parser
 
 
@@ -70,13 +90,14 @@ def main(argv: list[str] | None = None) -> int:
         rc = int(args.func(args) or 0)
         sys.stdout.flush()
         return rc
-    except SystemExit as exc:  # argparse: usage errors (2) and --help/--version (0)
-        sys.stdout.flush()
-        return exc.code if isinstance(exc.code, int) else EXIT["usage"]
+    except SystemExit:  # argparse: usage errors (2, one line) and --help/--version (0)
+        raise
     except BaseException as exc:
         if debug and not isinstance(exc, BrokenPipeError):
             raise
         status, message = describe_failure(exc)
+        if isinstance(exc, RouteSearchError) and str(exc).strip():
+            message = "error: " + in_flags(str(exc).strip().splitlines()[0])
         if not isinstance(exc, OSError):
             with contextlib.suppress(BaseException):
                 sys.stdout.flush()  # what was printed before an interrupt still goes out

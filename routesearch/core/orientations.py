@@ -15,8 +15,10 @@ first appearance.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import TypeAlias
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from routesearch.core.duplicates import find_duplicate_orientations, first_appearances
 from routesearch.core.polytopes import polytope_name, polytope_vertices
@@ -25,11 +27,17 @@ from routesearch.errors import InvalidInputError
 
 __all__ = [
     "PAPER_24CELL_NUMBERING",
+    "Label",
+    "Orientations",
     "OrientationSet",
     "antipode_quotient",
     "as_orientation_set",
+    "orientation_quaternions",
     "orientation_set",
 ]
+
+#: A 1-based label: an integer, or a string holding one (as typed on a command line).
+Label: TypeAlias = "int | str"
 
 _H = 0.5
 #: The paper's numbering λ(1)..λ(12) of the 24-cell's orientations (section 1), scalar-first,
@@ -54,7 +62,7 @@ PAPER_24CELL_NUMBERING = np.array(
 )
 
 
-def antipode_quotient(q, *, tol: float = TOL) -> np.ndarray:
+def antipode_quotient(q: ArrayLike, *, tol: float = TOL) -> np.ndarray:
     """One representative per orientation: drop repeats of q and of -q, keep first appearance.
 
     Parameters
@@ -107,7 +115,7 @@ class OrientationSet:
         """The representative quaternion of ``label``, checking the label's range."""
         return self.quaternions[self.index(label)]
 
-    def index(self, label) -> int:
+    def index(self, label: Label) -> int:
         """0-based row of a 1-based ``label``; raise a clear error when out of range."""
         accepted = f"{self.name} has labels 1..{len(self)}"
         try:
@@ -146,7 +154,7 @@ def orientation_set(name: str) -> OrientationSet:
     )
 
 
-def as_orientation_set(points) -> OrientationSet:
+def as_orientation_set(orientations: Orientations) -> OrientationSet:
     """An :class:`OrientationSet` from a set, a polytope name or unit quaternions ``(w, x, y, z)``.
 
     This is the one boundary check the solver, the enumerator and the estimator share: an array
@@ -164,14 +172,11 @@ def as_orientation_set(points) -> OrientationSet:
     >>> len(as_orientation_set([[1, 0, 0, 0], [0, 1, 0, 0]]))
     2
     """
-    if isinstance(points, OrientationSet):
-        return points
-    if isinstance(points, str):
-        return orientation_set(points)
-    if hasattr(points, "as_quat") and hasattr(points, "as_matrix"):  # a scipy Rotation
-        xyzw = np.atleast_2d(np.asarray(points.as_quat(), dtype=np.float64))
-        points = xyzw[:, [3, 0, 1, 2]]  # scipy is scalar-last; routesearch scalar-first
-    q = check_quaternions(points)
+    if isinstance(orientations, OrientationSet):
+        return orientations
+    if isinstance(orientations, str):
+        return orientation_set(orientations)
+    q = check_quaternions(_from_rotation(orientations))
     # q and -q are one orientation; a route visits each orientation once (O(n log n), issue 16)
     same = find_duplicate_orientations(q)
     if same is not None:
@@ -181,3 +186,35 @@ def as_orientation_set(points) -> OrientationSet:
             "orientation once (see routesearch.antipode_quotient)"
         )
     return OrientationSet("custom set", q, "user-supplied quaternions (w, x, y, z)")
+
+
+def orientation_quaternions(orientations: Orientations) -> np.ndarray:
+    """The unit quaternions ``(w, x, y, z)`` of any orientation input, shape (n, 4).
+
+    ``orientations`` is a polytope name, an :class:`OrientationSet` or an array of unit
+    quaternions. Unlike :func:`as_orientation_set`, repeated orientations are allowed (the
+    paper's printed vertex list repeats one): this is for measuring, not for routing.
+
+    Examples
+    --------
+    >>> orientation_quaternions("16-cell").shape
+    (4, 4)
+    """
+    if isinstance(orientations, OrientationSet):
+        return orientations.quaternions
+    if isinstance(orientations, str):
+        return orientation_set(orientations).quaternions
+    return check_quaternions(_from_rotation(orientations))
+
+
+def _from_rotation(x):
+    """A scipy ``Rotation`` as quaternions ``(w, x, y, z)`` (scipy is scalar-last); else ``x``."""
+    if hasattr(x, "as_quat") and hasattr(x, "as_matrix"):
+        xyzw = np.atleast_2d(np.asarray(x.as_quat(), dtype=np.float64))
+        return xyzw[:, [3, 0, 1, 2]]
+    return x
+
+
+#: What every function taking an orientation set accepts: a polytope name, an
+#: :class:`OrientationSet`, or unit quaternions ``(w, x, y, z)`` of shape (n, 4).
+Orientations: TypeAlias = str | OrientationSet | ArrayLike

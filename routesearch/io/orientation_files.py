@@ -148,7 +148,7 @@ def _quaternion_csv(text: str, name: str, scalar_last: bool) -> tuple[np.ndarray
     if header is not None:
         if scalar_last:
             raise RouteFileError(
-                f"{name} has a header naming its columns; --scalar-last is only for headerless "
+                f"{name} has a header naming its columns; scalar_last=True is only for headerless "
                 "files"
             )
         cols = next((c for h in _QUAT_HEADERS if (c := _columns(header, h))), None)
@@ -162,8 +162,8 @@ def _quaternion_csv(text: str, name: str, scalar_last: bool) -> tuple[np.ndarray
         if width != {4}:
             bad = next(k for k, r in zip(numbers, rows, strict=True) if len(r) != 4)
             raise RouteFileError(
-                f"{name} line {bad}: expected 4 columns (w,x,y,z, or x,y,z,w with --scalar-last) "
-                "or a header naming them"
+                f"{name} line {bad}: expected 4 columns (w,x,y,z, or x,y,z,w with "
+                "scalar_last=True) or a header naming them"
             )
         cols = [3, 0, 1, 2] if scalar_last else [0, 1, 2, 3]
     return _numbers(rows, cols, numbers, name), [f"line {k}" for k in numbers]
@@ -205,7 +205,7 @@ def _read_quaternions(path, suffix, name, scalar_last) -> tuple[np.ndarray, list
         return (arr[:, [3, 0, 1, 2]] if scalar_last else arr), where
     if suffix == ".json":
         if scalar_last:
-            raise RouteFileError("--scalar-last applies to headerless .csv and .npy files only")
+            raise RouteFileError("scalar_last=True applies to headerless .csv and .npy files only")
         q = _quaternion_json(text, name)
         return q, [f"quaternion {k}" for k in range(1, len(q) + 1)]
     return _quaternion_csv(text, name, scalar_last)
@@ -243,7 +243,7 @@ def _read_matrices(path, suffix, name, normalize) -> tuple[np.ndarray, list[str]
         if not normalize:
             raise RouteFileError(
                 f"{name} {where[worst]}: not a rotation matrix (|R R^T - I| = {off[worst]:.3g} > "
-                f"{UNIT_TOL:g}); fix it or pass --normalize for the nearest rotation"
+                f"{UNIT_TOL:g}); fix it or pass normalize=True for the nearest rotation"
             )
         note = f"projected onto rotations, worst |R R^T - I| {off[worst]:.3g} ({where[worst]})"
     return quaternions_from_rotation(Rotation.from_matrix(m)), where, note
@@ -287,7 +287,7 @@ def _unit(q: np.ndarray, where: list[str], name: str, normalize: bool) -> tuple[
     if not normalize:
         raise RouteFileError(
             f"{name} {where[worst]}: norm {norms[worst]:.9g} is {off[worst]:.3g} off unit (more "
-            f"than {UNIT_TOL:g}); give unit quaternions or pass --normalize"
+            f"than {UNIT_TOL:g}); give unit quaternions or pass normalize=True"
         )
     return q / norms[:, None], f"normalised, worst deviation {off[worst]:.3g} ({where[worst]})"
 

@@ -31,7 +31,7 @@ Examples
 >>> with atomic_output(d / "a.txt") as fh:  # doctest: +IGNORE_EXCEPTION_DETAIL
 ...     _ = fh.write("again")
 Traceback (most recent call last):
-OutputExistsError: output file '.../a.txt' exists; pass --force to replace it
+OutputExistsError: output file '.../a.txt' exists; pass force=True to replace it
 """
 
 from __future__ import annotations
@@ -196,10 +196,10 @@ def check_output_target(path: str | os.PathLike, *, force: bool = False) -> Path
         elif not stat.S_ISREG(st.st_mode):
             raise RouteSearchError(
                 f"output {text!r} is {_kind(st.st_mode)}; only regular files are written"
-                + (" (--force does not change that)" if force else "")
+                + (" (force=True does not change that)" if force else "")
             )
         if not force:
-            raise OutputExistsError(f"output file {text!r} exists; pass --force to replace it")
+            raise OutputExistsError(f"output file {text!r} exists; pass force=True to replace it")
     parent = p.parent
     if not parent.is_dir():
         raise RouteSearchError(f"directory {str(parent)!r} for output {text!r} does not exist")
@@ -236,7 +236,7 @@ def commit_exclusive(tmp: str | os.PathLike, target: str | os.PathLike) -> None:
     except FileExistsError:
         raise OutputExistsError(
             f"output file {target!r} was created by another process while this run wrote it; "
-            "that file is left as it is (pass --force to replace it)"
+            "that file is left as it is (pass force=True to replace it)"
         ) from None
     except OSError as exc:
         if exc.errno not in (errno.EPERM, errno.ENOTSUP, errno.EOPNOTSUPP, errno.EMLINK):
@@ -246,7 +246,7 @@ def commit_exclusive(tmp: str | os.PathLike, target: str | os.PathLike) -> None:
         except FileExistsError:
             raise OutputExistsError(
                 f"output file {target!r} was created by another process while this run wrote "
-                "it; that file is left as it is (pass --force to replace it)"
+                "it; that file is left as it is (pass force=True to replace it)"
             ) from None
         return
     os.unlink(tmp)
