@@ -153,8 +153,9 @@ def _child(argv, cwd, out_path, err_path, memory, fsize):  # pragma: no cover - 
 def start_forked(argv, cwd, *, memory=MEMORY_LIMIT, fsize=None, tag="case"):
     """Start a forked case; returns (process, out_path, err_path, t0)."""
     ctx = _context()
-    out_path = Path(cwd).parent / f".{Path(cwd).name}.{tag}.out"
-    err_path = Path(cwd).parent / f".{Path(cwd).name}.{tag}.err"
+    cwd = Path(cwd).resolve()
+    out_path = cwd.parent / f".{cwd.name}.{tag}.out"
+    err_path = cwd.parent / f".{cwd.name}.{tag}.err"
     p = ctx.Process(
         target=_child, args=(list(argv), str(cwd), str(out_path), str(err_path), memory, fsize)
     )

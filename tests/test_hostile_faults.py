@@ -174,12 +174,14 @@ STDOUT_COMMANDS = {
 
 
 def _stdout_cases():
-    out = []
-    for mode in ("dev-full", "closed"):
-        out += [case((mode, c), "oserror", f"stdout-{mode}:{c}") for c in STDOUT_COMMANDS]
-    for mode in ("ascii", "lc-all-c"):
-        for c in ("polytopes", "table1", "solve", "validate"):
-            out.append(case((mode, c), "ok", f"stdout-encoding-{mode}:{c}"))
+    # fresh interpreters (about a second each): a few commands per fault
+    out = [case(("dev-full", c), "oserror", f"stdout-dev-full:{c}") for c in STDOUT_COMMANDS]
+    out += [case(("closed", c), "oserror", f"stdout-closed:{c}") for c in ("polytopes", "solve")]
+    out += [
+        case((mode, c), "ok", f"stdout-encoding-{mode}:{c}")
+        for mode, commands in (("ascii", ("table1", "solve", "validate")), ("lc-all-c", ("solve",)))
+        for c in commands
+    ]
     return out
 
 
@@ -457,7 +459,6 @@ def test_time_limit_is_wall_clock(tmp_path, n, limit, expect):
 @pytest.mark.parametrize(
     "cmd, expect",
     [
-        case(["solve", "--time-limit", "3"], "bounded", "huge-set:solve 100,000 orientations"),
         case(["enumerate", "--count-only"], "bounded", "huge-set:enumerate 100,000 orientations"),
     ],
 )

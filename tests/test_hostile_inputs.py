@@ -115,13 +115,22 @@ def _needs(argv: list[str]) -> list[str]:
     return [a for a in argv if a in BUILDERS or SPECIAL.match(a)]
 
 
+#: Every kind runs against solve and validate; enumerate and estimate share their reader
+#: (cli.common.orientation_source), so they run a representative subset (keeps the suite fast).
+SUBSET = {
+    "q_good.csv", "q_bom.csv", "q_xyzw.csv", "q_good.npy", "m_good.npy", "e_zyz_deg.csv",
+    "q_nonunit.csv", "q_antipodal.csv", "q_near.csv", "q_deep.json", "q_bigint.json",
+    "q_huge.npy", "q_complex.npy", "q_sparse.csv", "x_devzero.csv", "x_dir.csv",
+}  # fmt: skip
+
+
 def _orientation_cases():
     out = []
     for expect, table in (("ok", ACCEPTED), ("refuse", REFUSED)):
         for fixture, opts in table:
             for cmd, (head, tail) in COMMANDS.items():
-                if fixture.startswith("x_fifo") and cmd in ("enumerate", "estimate"):
-                    continue  # the same reader as solve; a hanging FIFO costs its timeout
+                if cmd in ("enumerate", "estimate") and fixture not in SUBSET:
+                    continue
                 argv = head + [fixture if o == "{f}" else o for o in opts] + tail
                 out.append(case(argv, expect, f"{cmd}:{expect}:{_key(fixture, opts)}"))
     return out
