@@ -211,12 +211,19 @@ def _read_quaternions(path, suffix, name, scalar_last) -> tuple[np.ndarray, list
     return _quaternion_csv(text, name, scalar_last)
 
 
+def _array_or_columns(path, suffix, name, shapes, columns) -> tuple[np.ndarray, list[str]]:
+    """An ``.npy`` array of one of ``shapes``, or the CSV columns ``columns(header, rows)``."""
+    arr, text = _load(path, suffix, name, shapes)
+    if arr is not None:
+        return arr, [f"row {k}" for k in range(1, len(arr) + 1)]
+    header, rows, numbers = _csv_table(text, name)
+    return _numbers(rows, columns(header, rows), numbers, name), [f"line {k}" for k in numbers]
+
+
 def _read_matrices(path, suffix, name, normalize) -> tuple[np.ndarray, list[str], str]:
     from scipy.spatial.transform import Rotation
 
-    arr, text = _load(path, suffix, name, ((None, 3, 3), (None, 9)))
-    if arr is None:
-        header, rows, numbers = _csv_table(text, name)
+    def columns(header, rows):
         cols = list(range(9)) if header is None else _columns(header, _MATRIX_HEADER)
         if cols is None:
             raise RouteFileError(
@@ -225,10 +232,9 @@ def _read_matrices(path, suffix, name, normalize) -> tuple[np.ndarray, list[str]
             )
         if header is None and {len(r) for r in rows} != {9}:
             raise RouteFileError(f"{name}: expected 9 columns per row (R11..R33, row-major)")
-        arr = _numbers(rows, cols, numbers, name)
-        where = [f"line {k}" for k in numbers]
-    else:
-        where = [f"row {k}" for k in range(1, len(arr) + 1)]
+        return cols
+
+    arr, where = _array_or_columns(path, suffix, name, ((None, 3, 3), (None, 9)), columns)
     m = arr.reshape(-1, 3, 3)
     if not np.all(np.isfinite(m)):
         raise RouteFileError(f"{name}: matrices must be finite numbers")
@@ -259,15 +265,13 @@ def _read_euler(path, suffix, name, seq, degrees) -> tuple[np.ndarray, list[str]
             f"Euler sequence {seq!r} not understood; give up to 3 axes, all intrinsic (e.g. "
             "ZYZ, XYZ) or all extrinsic (zyz, xyz)"
         ) from None
-    arr, text = _load(path, suffix, name, ((None, len(seq)),))
-    if arr is None:
-        header, rows, numbers = _csv_table(text, name)
+
+    def columns(header, rows):
         if {len(r) for r in rows} != {len(seq)}:
             raise RouteFileError(f"{name}: expected {len(seq)} angle columns for sequence {seq!r}")
-        arr = _numbers(rows, list(range(len(seq))), numbers, name)
-        where = [f"line {k}" for k in numbers]
-    else:
-        where = [f"row {k}" for k in range(1, len(arr) + 1)]
+        return list(range(len(seq)))
+
+    arr, where = _array_or_columns(path, suffix, name, ((None, len(seq)),), columns)
     if not np.all(np.isfinite(arr)):
         raise RouteFileError(f"{name}: Euler angles must be finite numbers")
     r = Rotation.from_euler(seq, arr.reshape(-1, len(seq)), degrees=degrees)
