@@ -85,6 +85,9 @@ _EXPORTS = {
     # interpolation
     "write_samples": "io.samples",
     "RouteMotion": "motion.interpolate",
+    "NonstopMotion": "motion.nonstop",
+    "rank_routes": "search.ranking",
+    "least_turning_route": "search.lexicographic",
     "matrix_from_quaternion": "core.quaternions",
     "closed_form_quaternions": "motion.interpolate",
     "xyzw_from_wxyz": "core.quaternions",

@@ -51,6 +51,7 @@ from routesearch.study.report import (
     findings,
     intro,
     motion,
+    motion_ranking,
     polytopes,
     quotient,
     routes,
@@ -85,6 +86,7 @@ SECTIONS = [
     ("quotient", quotient),
     ("routes", routes),
     ("counting", counting),
+    ("ranking", motion_ranking),  # before the claims: the audit quotes its ranking
     ("claims", claims),
     ("motion", motion),
     ("benchmarks", benchmarks),
