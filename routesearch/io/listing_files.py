@@ -290,7 +290,8 @@ def write_optimal_routes(
     orbit_hist: dict[int, int] = {}
     interrupted = False
     bar = None
-    if progress and t.count > 200_000:
+    # a bar only on a terminal: tqdm's \r updates would litter a log file (issue 16)
+    if progress and t.count > 200_000 and _stderr_is_terminal():
         from tqdm import tqdm
 
         # the symmetry reduction skips most routes unseen, so it has no meaningful total
@@ -370,6 +371,15 @@ def write_optimal_routes(
 
 
 # ------------------------------------------------------------------------------- symmetries
+
+
+def _stderr_is_terminal() -> bool:
+    import sys
+
+    try:
+        return sys.stderr.isatty()
+    except (AttributeError, ValueError):
+        return False
 
 
 def _write_all(stream, data: bytes) -> None:
