@@ -24,6 +24,7 @@ from routesearch.cli.common import (
     positive_int,
     print_json,
     route_variant,
+    seed_arg,
 )
 from routesearch.errors import InvalidInputError
 
@@ -149,7 +150,7 @@ def register(sub) -> None:
         help="run on a Dask cluster: a scheduler address, or no value / 'local' for a local "
         "cluster of --workers processes (needs the 'distributed' extra)",
     )
-    p.add_argument("--seed", type=int, default=0, help="random seed (default: 0)")
+    p.add_argument("--seed", type=seed_arg, default=0, help="random seed (default: 0)")
     p.add_argument("--beta", type=float, default=1.0, help="degree proposal exponent (default: 1)")
     p.add_argument("--proposal", choices=("degree", "uniform"), default="degree", help="sis only")
     p.add_argument("--confidence", type=confidence_level, default=0.95, metavar="C")

@@ -30,6 +30,7 @@ way stops the build before anything is written.
 
 from __future__ import annotations
 
+import contextlib
 import hashlib
 import json
 import os
@@ -195,6 +196,7 @@ def build_report(
     if not out.parent.is_dir():
         raise RouteSearchError(f"parent directory of {out.as_posix()!r} does not exist")
     own = _previous_files(out)
+    created = not out.exists()
     out.mkdir(exist_ok=True)
     for old in out.glob(".report-staging-*"):
         # Left behind by a build that was killed outright (SIGKILL); ours by name.
@@ -206,6 +208,12 @@ def build_report(
             fast=fast, writer=writer, dpi=int(dpi), figure_suffix=f".{figure_format}"
         )
         return _build(ctx, progress=progress)
+    except BaseException:
+        shutil.rmtree(stage, ignore_errors=True)
+        if created:  # a failed or interrupted build leaves no empty directory behind
+            with contextlib.suppress(OSError):
+                out.rmdir()
+        raise
     finally:
         shutil.rmtree(stage, ignore_errors=True)
 
