@@ -74,32 +74,28 @@ def warped_times(m: RouteMotion, t: np.ndarray) -> np.ndarray:
     k = np.clip(np.searchsorted(m.times, t, side="right") - 1, 0, len(m.times) - 2)
     dt = m.times[k + 1] - m.times[k]
     s = (t - m.times[k]) / dt
-    return m.times[k] + (6 * s**5 - 15 * s**4 + 10 * s**3) * dt
+    tau = m.times[k] + (6 * s**5 - 15 * s**4 + 10 * s**3) * dt
+    # t_k + 1·(t_{k+1} - t_k) can round past t_n, which scipy's Slerp refuses
+    return np.clip(tau, m.times[0], m.times[-1])
 
 
 # ---------------------------------------------------------------------------- import hygiene
 HEAVY = ("networkx", "ortools", "pandas", "scipy", "matplotlib", "jsonschema", "tqdm")
 
 
-def test_module_imports_only_numpy_and_stdlib():
-    tree = ast.parse(Path(ip.__file__).read_text(encoding="utf-8"))
+@pytest.mark.parametrize("path", sorted(Path(ip.__file__).parent.glob("*.py")), ids=str)
+def test_motion_modules_import_only_numpy_stdlib_and_lower_layers(path):
+    tree = ast.parse(path.read_text(encoding="utf-8"))
     top = []
     for node in tree.body:  # module level only; imports inside functions are lazy
         if isinstance(node, ast.Import):
             top += [a.name.split(".")[0] for a in node.names]
         elif isinstance(node, ast.ImportFrom):
             top.append(("." * node.level) + (node.module or ""))
-    allowed = {
-        "__future__",
-        "math",
-        "os",
-        "dataclasses",
-        "pathlib",
-        "numpy",
-        "routesearch.errors",
-        "routesearch.core.quaternions",
-    }
-    assert set(top) <= allowed, set(top) - allowed
+    allowed = {"__future__", "math", "os", "dataclasses", "pathlib", "numpy"}
+    ours = ("routesearch.errors", "routesearch.core.quaternions", "routesearch.motion.")
+    extra = {m for m in top if m not in allowed and not m.startswith(ours)}
+    assert not extra, extra
 
 
 def test_running_the_module_adds_no_heavy_imports(tmp_path):
@@ -591,12 +587,15 @@ def test_write_samples_round_trip(tmp_path, suffix):
             np.testing.assert_array_equal(z["R"], s.matrices)
             np.testing.assert_array_equal(z["omega"], s.angular_velocity)
             np.testing.assert_array_equal(z["nodes"], m.nodes)
-            assert list(z["columns"]) == list(ip.COLUMNS)
+            np.testing.assert_array_equal(z["omega_body"], s.body_angular_velocity)
+            np.testing.assert_array_equal(z["alpha"], s.angular_acceleration)
+            assert list(z["columns"]) == list(ip.COLUMNS) and str(z["mode"]) == "rest"
     else:
         obj = json.loads(path.read_text())
-        assert obj["schema"] == "routesearch.samples/1"
+        assert obj["schema"] == "routesearch.samples/2"
         np.testing.assert_array_equal(np.array(obj["q"]), s.quaternions)
         np.testing.assert_array_equal(np.array(obj["omega"]), s.angular_velocity)
+        np.testing.assert_array_equal(np.array(obj["alpha"]), s.angular_acceleration)
     with pytest.raises(OutputExistsError):
         write_samples(s, path)
     write_samples(s, path, force=True)
@@ -703,13 +702,20 @@ def test_cli_malformed_route_files(route_file, tmp_path, capsys, mutate, match):
 def test_cli_notes_long_way_steps(tmp_path, capsys):
     from routesearch.io.routefile import route_from_labels, save_route
 
-    # λ(1) -> λ(2) -> λ(9): the representatives λ(2)·λ(9) = -1/2, the long way without --shortest
+    # λ(1) -> λ(2) -> λ(9): the representatives λ(2)·λ(9) = -1/2, the long way as given
     path = save_route(route_from_labels([1, 2, 9], "24-cell", "quotient"), tmp_path / "r.json")
     out = tmp_path / "s.npz"
+    # a quotient-metric route moves the short way by default (issue 13)
     assert run_cli("interpolate", path, "-T", 2, "-n", 5, "-o", out) == 0
+    assert capsys.readouterr().err == ""
+    assert run_cli("interpolate", path, "-T", 2, "-n", 5, "-o", out, "--force", "--as-given") == 0
     assert "1 of 2 steps" in capsys.readouterr().err
     assert run_cli("interpolate", path, "-T", 2, "-n", 5, "-o", out, "--force", "--shortest") == 0
     assert capsys.readouterr().err == ""
+    # the same route under the paper metric uses its quaternions as given by default
+    paper = save_route(route_from_labels([1, 2, 9], "24-cell", "paper"), tmp_path / "p.json")
+    assert run_cli("interpolate", paper, "-T", 2, "-n", 5, "-o", out, "--force") == 0
+    assert "1 of 2 steps" in capsys.readouterr().err
 
 
 def test_from_route_closed_and_with_times():
