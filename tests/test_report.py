@@ -167,8 +167,8 @@ def test_markdown_has_verdicts(built):
         assert line in md
     assert "λ(3)" in md and "Verdict" in md
     # Sections in the order of the study.
-    heads = re.findall(r"^## (\d)\. (.*)$", md, flags=re.M)
-    assert [int(n) for n, _ in heads] == list(range(1, 10))
+    heads = re.findall(r"^## (\d+)\. (.*)$", md, flags=re.M)
+    assert [int(n) for n, _ in heads] == list(range(1, 11))
     words = [
         "Conventions",
         "polytopes",
@@ -176,6 +176,7 @@ def test_markdown_has_verdicts(built):
         "quotient metric",
         "Optimal route",
         "optimal routes",
+        "optima",
         "claims",
         "motion",
         "Benchmarks",

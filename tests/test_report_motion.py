@@ -2,36 +2,17 @@
 
 from __future__ import annotations
 
-import types
-from pathlib import Path
-
 import pytest
 
-from routesearch.study.report.motion_ranking import motion_ranking_section
-
-
-class _Writer:
-    def __init__(self, root: Path):
-        self.root = root
-        self.files: dict[str, object] = {}
-
-    def figure(self, rel, fig):
-        import matplotlib.pyplot as plt
-
-        path = self.root / rel
-        path.parent.mkdir(parents=True, exist_ok=True)
-        fig.savefig(path)
-        plt.close(fig)
-        self.files[rel] = path
-
-    def csv(self, rel, header, rows):
-        self.files[rel] = (header, rows)
+from routesearch.study.report import motion_ranking
+from routesearch.study.report.context import BuildContext, ReportWriter
 
 
 @pytest.mark.slow
 def test_section_ranks_the_paper_routes_and_compares_the_motions(tmp_path):
-    ctx = types.SimpleNamespace(fast=True, writer=_Writer(tmp_path), data={})
-    md = motion_ranking_section(ctx)
+    ctx = BuildContext(fast=True, writer=ReportWriter(tmp_path, tmp_path, force=False, own=set()))
+    ctx.sections = {"ranking": (7, motion_ranking.TITLE)}
+    md = motion_ranking.build(ctx)
     rows = {r["criterion"]: r for r in ctx.data["motion_ranking"]["paper_routes"]}
     assert rows["turning"]["count"] == 4848
     assert rows["turning"]["best"] <= rows["turning"]["paper"]["value"]
@@ -41,9 +22,12 @@ def test_section_ranks_the_paper_routes_and_compares_the_motions(tmp_path):
         assert c["nonstop"]["peak_omega"] <= 1.0 + 1e-6 and c["nonstop"]["peak_alpha"] <= 10 + 1e-5
         assert c["node_error"] < 1e-9
     assert "| turning (rad) | 4,848 |" in md and "×1.8" in md
-    assert set(ctx.writer.files) == {
-        "figures/ranking_distributions.png",
-        "figures/nonstop_vs_rest.png",
+    assert set(ctx.writer.written) == {
+        "figures/ranking_distributions.svg",
+        "figures/nonstop_vs_rest.svg",
         "data/ranking_paper_routes.csv",
     }
-    assert (tmp_path / "figures/nonstop_vs_rest.png").read_bytes()[:4] == b"\x89PNG"
+    assert "<svg" in (tmp_path / "figures/nonstop_vs_rest.svg").read_text(encoding="utf-8")
+    # Both figures numbered and referenced from the text.
+    assert [f.number for f in ctx.figures] == [1, 2]
+    assert "[Figure 1](#figure-1)" in md and "[Figure 2](#figure-2)" in md

@@ -26,6 +26,39 @@ def _short(value) -> str:
     return text if len(text) <= 60 else "see below"
 
 
+def _ranking(ctx: BuildContext) -> str:
+    """How many routes from λ(1) are best under each ranking criterion, and the paper's place."""
+    rows = ctx.data.get("motion_ranking", {}).get("paper_routes")
+    if not rows:
+        return "The ranking of the optima was not computed in this build."
+    table = pd.DataFrame(
+        [
+            [
+                f"{r['criterion']} ({r['unit']})",
+                fmt_int(r["best_count"]),
+                "yes" if r["paper"]["rank"] == 1 else f"no (rank {fmt_int(r['paper']['rank'])})",
+            ]
+            for r in rows
+        ],
+        columns=[
+            "criterion",
+            "routes from λ(1) at the best value",
+            "the paper's route among them?",
+        ],
+    )
+    twelve = [r["criterion"] for r in rows if r["best_count"] == 12]
+    return (
+        f"Ranked by the criteria of {ctx.section_ref('ranking')} (smaller is better):\n\n"
+        + frame_markdown(table)
+        + "\n\n"
+        + (
+            f"Exactly twelve are best under: {', '.join(twelve)}."
+            if twelve
+            else "No criterion singles out exactly twelve."
+        )
+    )
+
+
 def _twelve(ctx: BuildContext, claim) -> str:
     """The sentence about "twelve shortest", its two readings, and the ranking's place."""
     readings = claim.numbers.get("sentence_readings", [])
@@ -56,14 +89,7 @@ route variant, each counted directed, undirected and up to symmetry) is in
 [`data/twelve_readings.csv`](data/twelve_readings.csv); {len(hits)} of them give 12.
 
 **Which twelve?** Reading (b) needs a criterion that prefers some of the {fmt_int(n)} equal-length
-routes to others. The motion suggests three: total turning at the nodes, peak angular
-acceleration of the non-stop motion, and its minimum time.
-<!-- RANKING (issue 13): for each criterion of routesearch.search.ranking (turning,
-peak-acceleration, time), the number of best routes among the {n} from λ(1) and whether the
-paper's route is among them; wire rank_routes here once it is on main. -->
-*Not computed in this build:* the ranking of the {fmt_int(n)} routes by those criteria (how many
-are best under each, and whether the paper's route is among them) needs the ranking of
-equal-length routes, which this version of routesearch does not have yet.
+routes to others. {_ranking(ctx)}
 """
 
 

@@ -1,8 +1,8 @@
 """Report section: the best of the equal-length optima, and non-stop against rest-to-rest motion.
 
-:func:`motion_ranking_section` takes the report's build context (``fast``, ``writer`` with
-``figure`` and ``csv``, ``data``) and returns its Markdown. It ranks the paper's 4,848 routes
-from λ(1) (paper metric, paper numbering) under each criterion of
+:func:`build` takes the report's :class:`~routesearch.study.report.context.BuildContext` and
+returns its Markdown (figures numbered through ``ctx.add_figure``). It ranks the paper's 4,848
+routes from λ(1) (paper metric, paper numbering) under each criterion of
 :mod:`routesearch.search.ranking` and the 24-cell quotient optima by turning, says how many are
 best and where the paper's route stands, draws the distributions, and compares the rest-to-rest
 quintic law with the non-stop motion on the paper's route and the 600-cell route at the same
@@ -12,6 +12,7 @@ limits (time, peak |ω| and |α|, profiles).
 from __future__ import annotations
 
 import numpy as np
+import pandas as pd
 
 from routesearch.core.orientations import orientation_set
 from routesearch.motion.criteria import motion_criterion
@@ -24,8 +25,11 @@ from routesearch.search.problem import RouteProblem
 from routesearch.search.ranking import rank_routes
 from routesearch.search.solve import shortest_route
 from routesearch.study.paper import paper_claims, paper_vertices
+from routesearch.study.report.context import BuildContext, FigureRef
 
-__all__ = ["ALPHA_MAX", "OMEGA_MAX", "motion_ranking_section"]
+__all__ = ["ALPHA_MAX", "OMEGA_MAX", "TITLE", "build"]
+
+TITLE = "The best of the equal-length optima, and motion without stopping"
 
 OMEGA_MAX, ALPHA_MAX = 1.0, 10.0  # rad/s, rad/s^2: the issue's limits
 SAMPLES = 20_001
@@ -105,8 +109,10 @@ def _compare(name: str, q: np.ndarray, shortest: bool) -> tuple[dict, dict]:
     return out, prof
 
 
-def _figures(ctx, results, quotient, profiles) -> None:
-    import matplotlib.pyplot as plt
+def _figures(ctx: BuildContext, results, quotient, profiles) -> tuple[FigureRef, FigureRef]:
+    from routesearch.study.plotting.style import pyplot
+
+    plt = pyplot()
 
     panels = [(f"paper's 4,848 routes from λ(1): {r.criterion} ({r.unit})", r) for r in results]
     if quotient is not None:
@@ -119,7 +125,14 @@ def _figures(ctx, results, quotient, profiles) -> None:
         ax.set_title(title, fontsize=9)
         ax.set_ylabel("routes")
     fig.tight_layout()
-    ctx.writer.figure("figures/ranking_distributions.png", fig)
+    dist = ctx.add_figure(
+        "ranking_distributions",
+        fig,
+        "How the equal-length optima spread under each criterion: number of routes at each "
+        "value (the paper's 4,848 routes from λ(1)"
+        + ("; the 24-cell quotient optima by turning" if quotient is not None else "")
+        + ").",
+    )
     fig, axes = plt.subplots(len(profiles), 2, figsize=(10, 3 * len(profiles)), squeeze=False)
     for row, (name, prof) in zip(axes, profiles.items(), strict=True):
         for key, style in (("rest", "-"), ("nonstop", "-")):
@@ -132,12 +145,18 @@ def _figures(ctx, results, quotient, profiles) -> None:
             ax.set_xlabel("t (s)")
             ax.legend(fontsize=8)
     fig.tight_layout()
-    ctx.writer.figure("figures/nonstop_vs_rest.png", fig)
+    prof = ctx.add_figure(
+        "nonstop_vs_rest",
+        fig,
+        f"Angular speed |ω| and acceleration |α| against time, rest-to-rest against non-stop, "
+        f"under |ω| ≤ {OMEGA_MAX:g} rad/s and |α| ≤ {ALPHA_MAX:g} rad/s².",
+    )
     plt.close("all")
+    return dist, prof
 
 
-def motion_ranking_section(ctx) -> str:
-    """Markdown of the section (and its two figures, one CSV) for the report's build context."""
+def build(ctx: BuildContext) -> str:
+    """Markdown of the section (and its two figures, one CSV)."""
     rows, results = _paper_ranking(ctx)
     quotient = None if ctx.fast else _quotient_turning()
     paper_q = paper_vertices()[[int(x) - 1 for x in paper_claims()["route"]["labels"]]]
@@ -157,27 +176,37 @@ def motion_ranking_section(ctx) -> str:
     }
     ctx.writer.csv(
         "data/ranking_paper_routes.csv",
-        ["criterion", "unit", "best", "best_count", "paper_value", "paper_rank", "paper_tied"],
-        [
+        pd.DataFrame(
             [
-                r["criterion"],
-                r["unit"],
-                f"{r['best']:.12g}",
-                r["best_count"],
-                f"{r['paper']['value']:.12g}",
-                r["paper"]["rank"],
-                r["paper"]["tied"],
-            ]
-            for r in rows
-        ],
+                [
+                    r["criterion"],
+                    r["unit"],
+                    f"{r['best']:.12g}",
+                    r["best_count"],
+                    f"{r['paper']['value']:.12g}",
+                    r["paper"]["rank"],
+                    r["paper"]["tied"],
+                ]
+                for r in rows
+            ],
+            columns=[
+                "criterion",
+                "unit",
+                "best",
+                "best_count",
+                "paper_value",
+                "paper_rank",
+                "paper_tied",
+            ],
+        ),
     )
-    _figures(ctx, results, quotient, profiles)
-    return _markdown(rows, quotient, comps, ctx.fast)
+    figs = _figures(ctx, results, quotient, profiles)
+    return _markdown(rows, quotient, comps, ctx.fast, figs)
 
 
-def _markdown(rows, quotient, comps, fast: bool) -> str:
+def _markdown(rows, quotient, comps, fast: bool, figs: tuple[FigureRef, FigureRef]) -> str:
+    dist, prof = figs
     out = [
-        "## The best of the equal-length optima, and motion without stopping\n",
         "Every optimal route has the same length; they differ in the motion they make. Each "
         "criterion is computed on the quaternions the motion uses (the paper metric: its "
         "representatives as given; the quotient metric: sign-aligned, each step the short "
@@ -210,7 +239,7 @@ def _markdown(rows, quotient, comps, fast: bool) -> str:
             f"values up to {quotient.levels[-1]:.6f} rad; first best route "
             f"{' → '.join(str(int(x)) for x in quotient.top_routes[0])}."
         )
-    out.append("\n![distributions](figures/ranking_distributions.png)\n")
+    out.append(f"\n{dist.Ref} shows the distributions.\n\n{dist.markdown()}")
     out += [
         f"### Rest-to-rest against non-stop, |ω| ≤ {OMEGA_MAX:g} rad/s, "
         f"|α| ≤ {ALPHA_MAX:g} rad/s²\n",
@@ -229,5 +258,5 @@ def _markdown(rows, quotient, comps, fast: bool) -> str:
             f"×{c['speedup']:.2f} | {r['peak_omega']:.4f} / {n['peak_omega']:.4f} | "
             f"{r['peak_alpha']:.4f} / {n['peak_alpha']:.4f} | {c['node_error']:.1e} |"
         )
-    out.append("\n![profiles](figures/nonstop_vs_rest.png)\n")
+    out.append(f"\n{prof.Ref} compares the profiles.\n\n{prof.markdown()}")
     return "\n".join(out) + "\n"
