@@ -286,7 +286,19 @@ def test_audit_section_renders_every_claim(monkeypatch, tmp_path):
     )
     ctx = BuildContext(fast=False, writer=ReportWriter(tmp_path, tmp_path, force=False, own=set()))
     ctx.notes["shortest_count"] = "report's own remark"
+    ctx.sections = {"ranking": (7, "Ranking"), "claims": (8, "Claims")}
+
+    def crit(name, best, rank):
+        return {"criterion": name, "unit": "u", "count": 4848, "best_count": best,
+                "paper": {"rank": rank}}  # fmt: skip
+
+    ctx.data["motion_ranking"] = {"paper_routes": [crit("turning", 12, 643), crit("time", 6, 1)]}
     text = claims_section.build(ctx)
+    # Per criterion: how many are best, and whether the paper's route is among them.
+    assert "| turning (u) | 12 | no (rank 643) |" in text and "| time (u) | 6 | yes |" in text
+    assert "Exactly twelve are best under: turning." in text
+    assert "exactly 12 of the 4,848 shortest routes" in ctx.notes["twelve_by_criterion"]
+    assert "not among them (rank 643)" in ctx.notes["twelve_by_criterion"]
     assert "1 holds, 1 does not hold, 0 misprint" in text
     assert "| 2 | claim shortest_count | 12 | 4,848 | **does not hold** |" in text
     assert "> цитата" in text and "why a" in text

@@ -47,6 +47,21 @@ def _ranking(ctx: BuildContext) -> str:
         ],
     )
     twelve = [r["criterion"] for r in rows if r["best_count"] == 12]
+    if twelve:
+        ranks = {r["criterion"]: r["paper"]["rank"] for r in rows}
+        among = [c for c in twelve if ranks[c] == 1]
+        where = (
+            "the paper's route is among them"
+            if among
+            else "the paper's route is not among them (rank "
+            + ", ".join(fmt_int(ranks[c]) for c in twelve)
+            + ")"
+        )
+        ctx.notes["twelve_by_criterion"] = (
+            f'"Twelve shortest", read as "twelve can be picked out": ranked by '
+            f"{', '.join(twelve)}, exactly 12 of the {fmt_int(rows[0]['count'])} shortest routes "
+            f"from λ(1) are best; {where} ({ctx.section_ref('claims')})."
+        )
     return (
         f"Ranked by the criteria of {ctx.section_ref('ranking')} (smaller is better):\n\n"
         + frame_markdown(table)
