@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import json
+
 import pytest
 
 from routesearch.study.report import motion_ranking
@@ -13,6 +15,8 @@ def test_section_ranks_the_paper_routes_and_compares_the_motions(tmp_path):
     ctx = BuildContext(fast=True, writer=ReportWriter(tmp_path, tmp_path, force=False, own=set()))
     ctx.sections = {"ranking": (7, motion_ranking.TITLE)}
     md = motion_ranking.build(ctx)
+    # No measured time in the data that goes to the reproducible report.json.
+    assert '"seconds"' not in json.dumps(ctx.data, default=str)
     rows = {r["criterion"]: r for r in ctx.data["motion_ranking"]["paper_routes"]}
     assert rows["turning"]["count"] == 4848
     assert rows["turning"]["best"] <= rows["turning"]["paper"]["value"]

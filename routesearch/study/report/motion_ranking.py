@@ -174,6 +174,9 @@ def build(ctx: BuildContext) -> str:
         "comparison": comps,
         "quotient_turning": None if quotient is None else quotient.to_dict(),
     }
+    qt = ctx.data["motion_ranking"]["quotient_turning"]
+    if qt is not None:  # a measured wall time: timings.json, not the reproducible report.json
+        ctx.timings["ranking_quotient_turning_s"] = qt.pop("seconds", None)
     ctx.writer.csv(
         "data/ranking_paper_routes.csv",
         pd.DataFrame(
