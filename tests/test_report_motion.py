@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import json
+
 import pytest
 
 from routesearch.study.report import motion_ranking
@@ -11,7 +13,10 @@ from routesearch.study.report.context import BuildContext, ReportWriter
 @pytest.mark.slow
 def test_section_ranks_the_paper_routes_and_compares_the_motions(tmp_path):
     ctx = BuildContext(fast=True, writer=ReportWriter(tmp_path, tmp_path, force=False, own=set()))
+    ctx.sections = {"ranking": (7, motion_ranking.TITLE)}
     md = motion_ranking.build(ctx)
+    # No measured time in the data that goes to the reproducible report.json.
+    assert '"seconds"' not in json.dumps(ctx.data, default=str)
     rows = {r["criterion"]: r for r in ctx.data["motion_ranking"]["paper_routes"]}
     assert rows["turning"]["count"] == 4848
     assert rows["turning"]["best"] <= rows["turning"]["paper"]["value"]
@@ -21,16 +26,12 @@ def test_section_ranks_the_paper_routes_and_compares_the_motions(tmp_path):
         assert c["nonstop"]["peak_omega"] <= 1.0 + 1e-6 and c["nonstop"]["peak_alpha"] <= 10 + 1e-5
         assert c["node_error"] < 1e-9
     assert "| turning (rad) | 4,848 |" in md and "×1.8" in md
-    assert [f.rel for f in ctx.figures] == [
-        "figures/ranking_distributions.svg",
-        "figures/nonstop_vs_rest.svg",
-    ]
-    assert "**Figure 1.**" in md and "**Figure 2.**" in md
     assert set(ctx.writer.written) == {
         "figures/ranking_distributions.svg",
         "figures/nonstop_vs_rest.svg",
         "data/ranking_paper_routes.csv",
     }
-    csv = (tmp_path / "data/ranking_paper_routes.csv").read_text().splitlines()
-    assert csv[0].startswith("criterion,unit,best,best_count") and len(csv) == 3
-    assert motion_ranking.TITLE
+    assert "<svg" in (tmp_path / "figures/nonstop_vs_rest.svg").read_text(encoding="utf-8")
+    # Both figures numbered and referenced from the text.
+    assert [f.number for f in ctx.figures] == [1, 2]
+    assert "[Figure 1](#figure-1)" in md and "[Figure 2](#figure-2)" in md

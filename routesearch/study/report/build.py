@@ -86,7 +86,7 @@ SECTIONS = [
     ("quotient", quotient),
     ("routes", routes),
     ("counting", counting),
-    ("ranking", motion_ranking),  # before the claims: the audit quotes its ranking
+    ("ranking", motion_ranking),
     ("claims", claims),
     ("motion", motion),
     ("benchmarks", benchmarks),

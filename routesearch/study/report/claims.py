@@ -27,29 +27,51 @@ def _short(value) -> str:
 
 
 def _ranking(ctx: BuildContext) -> str:
-    """How many routes from λ(1) are best under each criterion, and where the paper's stands.
-
-    Read from the ranking section (:mod:`routesearch.study.report.motion_ranking`), which the
-    build runs before this one.
-    """
-    rows = ctx.data.get("motion_ranking", {}).get("paper_routes", [])
+    """How many routes from λ(1) are best under each ranking criterion, and the paper's place."""
+    rows = ctx.data.get("motion_ranking", {}).get("paper_routes")
     if not rows:
-        return "*The ranking section did not run in this build, so the criteria are not ranked.*"
-    lines = []
-    for r in rows:
-        p = r["paper"]
-        among = "is among them" if p["rank"] == 1 else f"is not (it ranks {fmt_int(p['rank'])})"
-        lines.append(
-            f"- *{r['criterion']}*: {fmt_int(r['best_count'])} of the {fmt_int(r['count'])} "
-            f"routes are best ({r['best']:.6g} {r['unit']}); the paper's route {among}."
-        )
-    verdict = (
-        "Under none of them is the paper's route among the best, and no criterion picks out "
-        "exactly twelve."
-        if all(r["paper"]["rank"] != 1 for r in rows) and all(r["best_count"] != 12 for r in rows)
-        else "See the ranking section for the routes each criterion prefers."
+        return "The ranking of the optima was not computed in this build."
+    table = pd.DataFrame(
+        [
+            [
+                f"{r['criterion']} ({r['unit']})",
+                fmt_int(r["best_count"]),
+                "yes" if r["paper"]["rank"] == 1 else f"no (rank {fmt_int(r['paper']['rank'])})",
+            ]
+            for r in rows
+        ],
+        columns=[
+            "criterion",
+            "routes from λ(1) at the best value",
+            "the paper's route among them?",
+        ],
     )
-    return "\n".join(lines) + "\n\n" + verdict
+    twelve = [r["criterion"] for r in rows if r["best_count"] == 12]
+    if twelve:
+        ranks = {r["criterion"]: r["paper"]["rank"] for r in rows}
+        among = [c for c in twelve if ranks[c] == 1]
+        where = (
+            "the paper's route is among them"
+            if among
+            else "the paper's route is not among them (rank "
+            + ", ".join(fmt_int(ranks[c]) for c in twelve)
+            + ")"
+        )
+        ctx.notes["twelve_by_criterion"] = (
+            f'"Twelve shortest", read as "twelve can be picked out": ranked by '
+            f"{', '.join(twelve)}, exactly 12 of the {fmt_int(rows[0]['count'])} shortest routes "
+            f"from λ(1) are best; {where} ({ctx.section_ref('claims')})."
+        )
+    return (
+        f"Ranked by the criteria of {ctx.section_ref('ranking')} (smaller is better):\n\n"
+        + frame_markdown(table)
+        + "\n\n"
+        + (
+            f"Exactly twelve are best under: {', '.join(twelve)}."
+            if twelve
+            else "No criterion singles out exactly twelve."
+        )
+    )
 
 
 def _twelve(ctx: BuildContext, claim) -> str:
@@ -82,9 +104,7 @@ route variant, each counted directed, undirected and up to symmetry) is in
 [`data/twelve_readings.csv`](data/twelve_readings.csv); {len(hits)} of them give 12.
 
 **Which twelve?** Reading (b) needs a criterion that prefers some of the {fmt_int(n)} equal-length
-routes to others. The motion suggests three: total turning at the nodes, peak angular
-acceleration of the non-stop motion, and its minimum time.
-{_ranking(ctx)}
+routes to others. {_ranking(ctx)}
 """
 
 

@@ -1,8 +1,8 @@
 """Report section: the best of the equal-length optima, and non-stop against rest-to-rest motion.
 
-A section module of the report: ``TITLE`` and ``build(ctx)`` with the report's
-:class:`~routesearch.study.report.context.BuildContext`. It ranks the paper's 4,848 routes
-from λ(1) (paper metric, paper numbering) under each criterion of
+:func:`build` takes the report's :class:`~routesearch.study.report.context.BuildContext` and
+returns its Markdown (figures numbered through ``ctx.add_figure``). It ranks the paper's 4,848
+routes from λ(1) (paper metric, paper numbering) under each criterion of
 :mod:`routesearch.search.ranking` and the 24-cell quotient optima by turning, says how many are
 best and where the paper's route stands, draws the distributions, and compares the rest-to-rest
 quintic law with the non-stop motion on the paper's route and the 600-cell route at the same
@@ -12,6 +12,7 @@ limits (time, peak |ω| and |α|, profiles).
 from __future__ import annotations
 
 import numpy as np
+import pandas as pd
 
 from routesearch.core.orientations import orientation_set
 from routesearch.motion.criteria import motion_criterion
@@ -24,6 +25,7 @@ from routesearch.search.problem import RouteProblem
 from routesearch.search.ranking import rank_routes
 from routesearch.search.solve import shortest_route
 from routesearch.study.paper import paper_claims, paper_vertices
+from routesearch.study.report.context import BuildContext, FigureRef
 
 __all__ = ["ALPHA_MAX", "OMEGA_MAX", "TITLE", "build"]
 
@@ -107,8 +109,10 @@ def _compare(name: str, q: np.ndarray, shortest: bool) -> tuple[dict, dict]:
     return out, prof
 
 
-def _figures(ctx, results, quotient, profiles):
-    import matplotlib.pyplot as plt
+def _figures(ctx: BuildContext, results, quotient, profiles) -> tuple[FigureRef, FigureRef]:
+    from routesearch.study.plotting.style import pyplot
+
+    plt = pyplot()
 
     panels = [(f"paper's 4,848 routes from λ(1): {r.criterion} ({r.unit})", r) for r in results]
     if quotient is not None:
@@ -124,7 +128,10 @@ def _figures(ctx, results, quotient, profiles):
     dist = ctx.add_figure(
         "ranking_distributions",
         fig,
-        "How many equal-length routes have each value of each criterion (smaller is better).",
+        "How the equal-length optima spread under each criterion: number of routes at each "
+        "value (the paper's 4,848 routes from λ(1)"
+        + ("; the 24-cell quotient optima by turning" if quotient is not None else "")
+        + ").",
     )
     fig, axes = plt.subplots(len(profiles), 2, figsize=(10, 3 * len(profiles)), squeeze=False)
     for row, (name, prof) in zip(axes, profiles.items(), strict=True):
@@ -141,17 +148,15 @@ def _figures(ctx, results, quotient, profiles):
     prof = ctx.add_figure(
         "nonstop_vs_rest",
         fig,
-        f"|ω| and |α| of the rest-to-rest quintic law and of the non-stop motion under "
-        f"|ω| ≤ {OMEGA_MAX:g} rad/s, |α| ≤ {ALPHA_MAX:g} rad/s².",
+        f"Angular speed |ω| and acceleration |α| against time, rest-to-rest against non-stop, "
+        f"under |ω| ≤ {OMEGA_MAX:g} rad/s and |α| ≤ {ALPHA_MAX:g} rad/s².",
     )
     plt.close("all")
     return dist, prof
 
 
-def build(ctx) -> str:
-    """Markdown of the section (and its two figures, one CSV) for the report's build context."""
-    import pandas as pd
-
+def build(ctx: BuildContext) -> str:
+    """Markdown of the section (and its two figures, one CSV)."""
     rows, results = _paper_ranking(ctx)
     quotient = None if ctx.fast else _quotient_turning()
     paper_q = paper_vertices()[[int(x) - 1 for x in paper_claims()["route"]["labels"]]]
@@ -169,23 +174,41 @@ def build(ctx) -> str:
         "comparison": comps,
         "quotient_turning": None if quotient is None else quotient.to_dict(),
     }
-    frame = pd.DataFrame(
-        {
-            "criterion": [r["criterion"] for r in rows],
-            "unit": [r["unit"] for r in rows],
-            "best": [f"{r['best']:.12g}" for r in rows],
-            "best_count": [r["best_count"] for r in rows],
-            "paper_value": [f"{r['paper']['value']:.12g}" for r in rows],
-            "paper_rank": [r["paper"]["rank"] for r in rows],
-            "paper_tied": [r["paper"]["tied"] for r in rows],
-        }
+    qt = ctx.data["motion_ranking"]["quotient_turning"]
+    if qt is not None:  # a measured wall time: timings.json, not the reproducible report.json
+        ctx.timings["ranking_quotient_turning_s"] = qt.pop("seconds", None)
+    ctx.writer.csv(
+        "data/ranking_paper_routes.csv",
+        pd.DataFrame(
+            [
+                [
+                    r["criterion"],
+                    r["unit"],
+                    f"{r['best']:.12g}",
+                    r["best_count"],
+                    f"{r['paper']['value']:.12g}",
+                    r["paper"]["rank"],
+                    r["paper"]["tied"],
+                ]
+                for r in rows
+            ],
+            columns=[
+                "criterion",
+                "unit",
+                "best",
+                "best_count",
+                "paper_value",
+                "paper_rank",
+                "paper_tied",
+            ],
+        ),
     )
-    ctx.writer.csv("data/ranking_paper_routes.csv", frame)
-    dist, prof = _figures(ctx, results, quotient, profiles)
-    return _markdown(rows, quotient, comps, ctx.fast, dist, prof)
+    figs = _figures(ctx, results, quotient, profiles)
+    return _markdown(rows, quotient, comps, ctx.fast, figs)
 
 
-def _markdown(rows, quotient, comps, fast: bool, dist, prof) -> str:
+def _markdown(rows, quotient, comps, fast: bool, figs: tuple[FigureRef, FigureRef]) -> str:
+    dist, prof = figs
     out = [
         "Every optimal route has the same length; they differ in the motion they make. Each "
         "criterion is computed on the quaternions the motion uses (the paper metric: its "
@@ -219,7 +242,7 @@ def _markdown(rows, quotient, comps, fast: bool, dist, prof) -> str:
             f"values up to {quotient.levels[-1]:.6f} rad; first best route "
             f"{' → '.join(str(int(x)) for x in quotient.top_routes[0])}."
         )
-    out.append(f"\nThe distributions are in {dist.ref}.\n\n" + dist.markdown())
+    out.append(f"\n{dist.Ref} shows the distributions.\n\n{dist.markdown()}")
     out += [
         f"### Rest-to-rest against non-stop, |ω| ≤ {OMEGA_MAX:g} rad/s, "
         f"|α| ≤ {ALPHA_MAX:g} rad/s²\n",
@@ -238,5 +261,5 @@ def _markdown(rows, quotient, comps, fast: bool, dist, prof) -> str:
             f"×{c['speedup']:.2f} | {r['peak_omega']:.4f} / {n['peak_omega']:.4f} | "
             f"{r['peak_alpha']:.4f} / {n['peak_alpha']:.4f} | {c['node_error']:.1e} |"
         )
-    out.append(f"\nThe profiles are in {prof.ref}.\n\n" + prof.markdown())
+    out.append(f"\n{prof.Ref} compares the profiles.\n\n{prof.markdown()}")
     return "\n".join(out) + "\n"
