@@ -8,7 +8,7 @@ import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-import routesearch.search.solve as solve_mod
+import routesearch.search.solve.levels as solve_mod
 from routesearch import (
     InfeasibleRouteError,
     InvalidInputError,
@@ -157,7 +157,7 @@ def test_coarse_integer_costs_still_exact(monkeypatch, scale):
         q = random_quaternions(n, 100 + seed)
         metric = ("quotient", "paper")[seed % 2]
         kw = VARIANTS[seed % len(VARIANTS)]
-        r = shortest_route(q, metric, time_limit=20, **kw)
+        r = solve_mod.shortest_route(q, metric, time_limit=20, **kw)  # the level method
         ref = brute_force(angle_matrix(q, metric), **reference_kwargs(kw))
         assert r.status == "OPTIMAL", r.proof
         assert r.length == pytest.approx(ref, abs=1e-9)
@@ -170,7 +170,7 @@ def test_widening_after_infeasible_level_is_exact():
     found = False
     for seed in range(40):
         q = random_quaternions(7, seed)
-        r = shortest_route(q, "paper", closed=True, start=2)
+        r = solve_mod.shortest_route(q, "paper", closed=True, start=2)  # the level method
         if any("INFEASIBLE" in line for line in r.log):
             found = True
             ref = brute_force(angle_matrix(q, "paper"), closed=True)
@@ -215,8 +215,9 @@ def test_deterministic():
 
 
 def test_time_limit_gives_feasible_with_gap():
+    # The level method (the exact solver proves this set within the limit: test_exact_solver)
     q = random_quaternions(60, 11)
-    r = shortest_route(q, "quotient", time_limit=0.5)
+    r = solve_mod.shortest_route(q, "quotient", time_limit=0.5)
     assert r.status == "FEASIBLE" and "not proved optimal" in r.proof
     assert r.gap > 0 and r.lower_bound < r.length
     assert r.solve_time_s < 5
@@ -362,7 +363,7 @@ def test_fine_rescale_fallback_is_exact(monkeypatch):
     seen = False
     for seed in range(6):
         q = random_quaternions(6, 200 + seed)
-        r = shortest_route(q, "paper", time_limit=20)
+        r = solve_mod.shortest_route(q, "paper", time_limit=20)  # the level method
         assert r.status == "OPTIMAL", r.proof
         assert r.length == pytest.approx(brute_force(angle_matrix(q, "paper")), abs=1e-9)
         assert r.length - r.lower_bound <= solve_mod.LENGTH_TOL

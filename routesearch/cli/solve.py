@@ -3,10 +3,11 @@
 from __future__ import annotations
 
 import argparse
+import sys
 
 from routesearch.cli.common import add_route_options, orientation_source, print_json
 from routesearch.core.angles import format_angle
-from routesearch.errors import RouteSearchError
+from routesearch.errors import InvalidInputError, RouteSearchError
 
 __all__ = ["register", "run"]
 
@@ -23,6 +24,35 @@ def _solve_angle_arg(value: str) -> float:
     return x
 
 
+class _Progress:
+    """The progress line on stderr for long solves: at most one every few seconds."""
+
+    def __init__(self, every: float = 5.0):
+        self.every = every
+        self.last = 0.0
+
+    def __call__(self, best: float, bound: float, elapsed: float) -> None:
+        if elapsed - self.last < self.every:
+            return
+        self.last = elapsed
+        gap = (best - bound) / best if best > 0 else 0.0
+        print(
+            f"solve: best {best:.9f} rad, bound {bound:.9f} rad, gap {gap:.3%}, {elapsed:.1f} s",
+            file=sys.stderr,
+            flush=True,
+        )
+
+
+def _source(args):
+    if args.grid is None:
+        return orientation_source(args)
+    if args.quaternions:
+        raise InvalidInputError("give --grid or --quaternions, not both")
+    from routesearch.core.grids import grid_set
+
+    return grid_set(args.grid)
+
+
 def run(args: argparse.Namespace) -> int:
     """Run ``routesearch solve``; return the exit status."""
     from collections import Counter
@@ -34,7 +64,7 @@ def run(args: argparse.Namespace) -> int:
     if args.output:
         check_output_path(args.output, force=args.force)  # refuse before a long solve
     r = shortest_route(
-        orientation_source(args),
+        _source(args),
         args.metric,
         start=args.start,
         end=args.end,
@@ -43,6 +73,8 @@ def run(args: argparse.Namespace) -> int:
         time_limit=args.time_limit,
         seed=args.seed,
         workers=args.workers,
+        gap=args.gap,
+        progress=None if args.quiet else _Progress(),
     )
     if args.output:
         save_route(r.to_route(), args.output, force=args.force)
@@ -51,7 +83,7 @@ def run(args: argparse.Namespace) -> int:
         d["output"] = args.output
         print_json(d)
         return 0
-    name = r.polytope or "custom set"
+    name = r.polytope or (args.grid or "custom set")
     ends = ", ".join(
         x
         for x in (
@@ -88,7 +120,9 @@ def register(sub) -> None:
         "solve",
         help="the shortest route through every orientation, proved optimal",
         description="Shortest Hamiltonian route through the orientations of a polytope (or "
-        "--quaternions FILE) under a metric, solved exactly with CP-SAT on the distance levels. "
+        "--quaternions FILE, or --grid SPEC) under a metric, solved exactly: polytopes by a "
+        "certificate on the distance levels, other sets by branch-and-cut from an LKH-3 or 2-opt "
+        "route with bounds proved in real arithmetic. "
         "Prints the route, its steps, length, proved lower bound, status (OPTIMAL only with a "
         "proof) and the proof.",
     )
@@ -101,6 +135,23 @@ def register(sub) -> None:
     )
     p.add_argument("--workers", type=int, default=1, help="CP-SAT workers (default: 1)")
     p.add_argument("--seed", type=int, default=0, help="CP-SAT random seed (default: 0)")
+    p.add_argument(
+        "--grid",
+        metavar="SPEC",
+        help="a built-in grid instead of a polytope: hopf:R (Yershova et al.'s Hopf-fibration "
+        "grid, 72*8^R orientations), random:N:SEED (Haar-random) or group:T|O|I",
+    )
+    p.add_argument(
+        "--gap",
+        type=float,
+        default=0.0,
+        metavar="G",
+        help="stop once the route is proved within relative gap G, e.g. 0.01 (default: 0, "
+        "prove optimality)",
+    )
+    p.add_argument(
+        "--quiet", action="store_true", help="no progress line on stderr during long solves"
+    )
     p.add_argument("--json", action="store_true", help="the route file as JSON on stdout")
     p.add_argument("--output", "-o", metavar="FILE", help="write the route file (JSON)")
     p.add_argument("--force", action="store_true", help="overwrite an existing --output")

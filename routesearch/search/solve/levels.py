@@ -1,4 +1,8 @@
-"""Exact shortest Hamiltonian routes through a set of orientations, proved optimal.
+"""The level method: shortest routes on the distance levels with CP-SAT, proved optimal.
+
+The fast path of :func:`routesearch.search.solve.shortest_route` for the polytopes (whose
+optimal routes take the smallest distance at every step, settled by a certificate) and for
+``max_step``; general sets go to :mod:`routesearch.search.solve.exact`.
 
 The problem: visit every orientation of a set exactly once along great-circle steps, minimising
 the total angle under a metric of :mod:`routesearch.core.metrics` (open path, optionally with a
@@ -61,6 +65,8 @@ from routesearch.search.route import Route
 __all__ = [
     "BaselineResult",
     "SolveResult",
+    "builtin_polytope",
+    "check_solve_options",
     "shortest_route",
     "solve_complete_cpsat",
     "solve_routing_heuristic",
@@ -183,7 +189,7 @@ class BaselineResult:
 
 
 # ------------------------------------------------------------------------------ input checks
-def _builtin_name(oset: OrientationSet) -> str | None:
+def builtin_polytope(oset: OrientationSet) -> str | None:
     """The polytope name if ``oset`` is exactly a built-in set (not a file named like one)."""
     if oset.name not in POLYTOPES:
         return None
@@ -192,7 +198,7 @@ def _builtin_name(oset: OrientationSet) -> str | None:
     return oset.name if same else None
 
 
-def _check_options(time_limit, workers) -> tuple[float, int]:
+def check_solve_options(time_limit, workers) -> tuple[float, int]:
     try:
         tl = float(time_limit)
     except (TypeError, ValueError):
@@ -573,7 +579,7 @@ def shortest_route(
 
     t0 = time.perf_counter()
     check_metric(metric)
-    tl, workers = _check_options(time_limit, workers)
+    tl, workers = check_solve_options(time_limit, workers)
     oset = as_orientation_set(points)
     s, e = _check_ends(oset, start, end, closed)
     if max_step is not None:
@@ -587,7 +593,7 @@ def shortest_route(
     n = len(q)
     a = angle_matrix(q, metric)
     values, level = distance_levels(a)
-    polytope = _builtin_name(oset)
+    polytope = builtin_polytope(oset)
     k = n if closed else n - 1
     log: list[str] = []
 
@@ -979,7 +985,7 @@ def _inside_bound(
 # -------------------------------------------------------------------------------- baselines
 def _baseline_setup(points, metric, time_limit):
     check_metric(metric)
-    tl, _ = _check_options(time_limit, 1)
+    tl, _ = check_solve_options(time_limit, 1)
     oset = as_orientation_set(points)
     a = angle_matrix(oset.quaternions, metric)
     return oset, a, tl

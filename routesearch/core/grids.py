@@ -1,0 +1,265 @@
+"""Built-in orientation grids beside the polytopes: Hopf-fibration, Haar-random and rotation groups.
+
+All functions return unit quaternions scalar-first ``(w, x, y, z)``, one orientation per row,
+with the sign chosen so that the first non-zero component is positive (``q`` and ``-q`` are one
+orientation).
+
+* :func:`hopf_grid` -- Yershova, Jain, LaValle & Mitchell (2010), "Generating uniform incremental
+  grids on SO(3) using the Hopf fibration": the HEALPix grid on S^2 at ``Nside = 2**r``
+  (``12 * 4**r`` pixel centres) times a uniform grid of ``6 * 2**r`` points on the fibre S^1,
+  ``72 * 8**r`` orientations in all. Points are listed HEALPix pixel by pixel in the RING scheme
+  (Gorski et al. 2005), the fibre angle varying fastest.
+* :func:`random_orientations` -- Haar-random (uniform) rotations: normalised standard normal
+  4-vectors from ``numpy.random.default_rng(seed)``.
+* :func:`group_orientations` -- the rotation groups of the tetrahedron (12), octahedron (24) and
+  icosahedron (60), from :meth:`scipy.spatial.transform.Rotation.create_group` (scalar-last there,
+  converted explicitly).
+* :func:`grid_orientations` -- the same sources by name: ``"hopf:R"``, ``"random:N:SEED"``,
+  ``"group:T"``, ``"group:O"``, ``"group:I"``.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from routesearch.errors import InvalidInputError
+
+__all__ = [
+    "GRID_FORMS",
+    "MAX_HOPF_RESOLUTION",
+    "MAX_RANDOM_SIZE",
+    "grid_orientations",
+    "grid_set",
+    "group_orientations",
+    "healpix_centres",
+    "hopf_grid",
+    "random_orientations",
+]
+
+#: The accepted grid names, for messages.
+GRID_FORMS = "hopf:R (R = 0..4), random:N:SEED (N >= 1, SEED >= 0) or group:T|O|I"
+#: hopf:5 would hold 2.4 million orientations, beyond what any solver here can route.
+MAX_HOPF_RESOLUTION = 4
+#: Largest random set accepted by name (a route through more is beyond the solvers here).
+MAX_RANDOM_SIZE = 1_000_000
+
+GROUP_SIZES = {"T": 12, "O": 24, "I": 60}
+
+
+def _signed(q: np.ndarray) -> np.ndarray:
+    """Flip rows so that the first component beyond 1e-12 in magnitude is positive."""
+    q = np.asarray(q, dtype=float)
+    lead = np.argmax(np.abs(q) > 1e-12, axis=1)
+    sign = np.sign(q[np.arange(len(q)), lead])
+    sign[sign == 0] = 1.0
+    return q * sign[:, None]
+
+
+def healpix_centres(nside: int) -> tuple[np.ndarray, np.ndarray]:
+    """Colatitude and longitude of the ``12 * nside**2`` HEALPix pixel centres, RING order.
+
+    Closed forms of Gorski et al. (2005), as in HEALPix's ``pix2ang_ring``.
+
+    Parameters
+    ----------
+    nside : int
+        HEALPix resolution parameter (a power of two for the Hopf grid; any positive int here).
+
+    Returns
+    -------
+    theta, phi : ndarray, shape (12 * nside**2,)
+        Colatitude in [0, pi] and longitude in [0, 2 pi), radians.
+
+    Examples
+    --------
+    >>> theta, phi = healpix_centres(1)
+    >>> len(theta), round(float(np.cos(theta[0])), 6)
+    (12, 0.666667)
+    """
+    nside = int(nside)
+    npix = 12 * nside * nside
+    ncap = 2 * nside * (nside - 1)
+    p = np.arange(npix, dtype=np.int64)
+    z = np.empty(npix)
+    phi = np.empty(npix)
+    north = p < ncap
+    south = p >= npix - ncap
+    equator = ~(north | south)
+    # polar caps: ring i holds 4 i pixels
+    pn = p[north]
+    i = (1 + np.floor(np.sqrt(1 + 2 * pn)).astype(np.int64)) >> 1
+    j = pn + 1 - 2 * i * (i - 1)
+    z[north] = 1.0 - i * i / (3.0 * nside * nside)
+    phi[north] = (j - 0.5) * (math.pi / 2) / i
+    ps = npix - p[south]
+    i = (1 + np.floor(np.sqrt(2 * ps - 1)).astype(np.int64)) >> 1
+    j = 4 * i + 1 - (ps - 2 * i * (i - 1))
+    z[south] = -1.0 + i * i / (3.0 * nside * nside)
+    phi[south] = (j - 0.5) * (math.pi / 2) / i
+    # equatorial belt: rings of 4 nside pixels, alternate rings shifted by half a pixel
+    pe = p[equator] - ncap
+    ring = pe // (4 * nside) + nside
+    j = pe - 4 * nside * (ring - nside) + 1
+    shift = np.where((ring + nside) % 2 == 1, 1.0, 0.5)
+    z[equator] = (2 * nside - ring) * 2.0 / (3.0 * nside)
+    phi[equator] = (j - shift) * math.pi / (2 * nside)
+    return np.arccos(np.clip(z, -1.0, 1.0)), phi
+
+
+def hopf_grid(resolution: int) -> np.ndarray:
+    """Yershova et al.'s Hopf-fibration grid on SO(3) at ``resolution`` r: ``72 * 8**r`` rows.
+
+    Hopf coordinates ``(theta, phi)`` on S^2 (HEALPix centres at ``Nside = 2**r``) and ``psi``
+    on S^1 (``m = 6 * 2**r`` points ``(k + 1/2) 2 pi / m``) give the quaternion
+    ``(cos(theta/2) cos(psi/2), cos(theta/2) sin(psi/2), sin(theta/2) cos(phi + psi/2),
+    sin(theta/2) sin(phi + psi/2))``; ``psi`` over [0, 2 pi) covers each fibre of SO(3) once.
+
+    Parameters
+    ----------
+    resolution : int
+        r in 0..:data:`MAX_HOPF_RESOLUTION`.
+
+    Returns
+    -------
+    ndarray, shape (72 * 8**r, 4)
+        Unit quaternions ``(w, x, y, z)``.
+
+    Examples
+    --------
+    >>> hopf_grid(0).shape, hopf_grid(1).shape
+    ((72, 4), (576, 4))
+    """
+    r = _small_int(resolution, "resolution", 0, MAX_HOPF_RESOLUTION)
+    theta, phi = healpix_centres(2**r)
+    m = 6 * 2**r
+    psi = (np.arange(m) + 0.5) * (2 * math.pi / m)
+    t = np.repeat(theta, m)[:, None]
+    f = np.repeat(phi, m)[:, None]
+    s = np.tile(psi, len(theta))[:, None]
+    q = np.hstack(
+        [
+            np.cos(t / 2) * np.cos(s / 2),
+            np.cos(t / 2) * np.sin(s / 2),
+            np.sin(t / 2) * np.cos(f + s / 2),
+            np.sin(t / 2) * np.sin(f + s / 2),
+        ]
+    )
+    return _signed(q)
+
+
+def random_orientations(n: int, seed: int | None = None) -> np.ndarray:
+    """``n`` Haar-random (uniformly distributed) orientations.
+
+    Normalised standard normal 4-vectors are uniform on S^3, hence Haar-distributed on SO(3).
+
+    Parameters
+    ----------
+    n : int
+        Number of orientations (>= 1).
+    seed : int or None
+        Seed of ``numpy.random.default_rng``; the same seed gives the same set.
+
+    Returns
+    -------
+    ndarray, shape (n, 4)
+        Unit quaternions ``(w, x, y, z)``.
+
+    Examples
+    --------
+    >>> q = random_orientations(5, seed=1)
+    >>> q.shape, bool(np.allclose(np.linalg.norm(q, axis=1), 1))
+    ((5, 4), True)
+    """
+    n = _small_int(n, "n", 1, MAX_RANDOM_SIZE)
+    rng = np.random.default_rng(seed)
+    g = rng.standard_normal((n, 4))
+    return _signed(g / np.linalg.norm(g, axis=1, keepdims=True))
+
+
+def group_orientations(group: str) -> np.ndarray:
+    """The rotations of the tetrahedral ``"T"`` (12), octahedral ``"O"`` (24) or icosahedral
+    ``"I"`` (60) group, from scipy's ``Rotation.create_group``.
+
+    Returns
+    -------
+    ndarray, shape (12 | 24 | 60, 4)
+        Unit quaternions ``(w, x, y, z)`` (scipy's scalar-last output converted explicitly).
+
+    Examples
+    --------
+    >>> group_orientations("O").shape
+    (24, 4)
+    """
+    from scipy.spatial.transform import Rotation
+
+    g = str(group).strip().upper()
+    if g not in GROUP_SIZES:
+        raise InvalidInputError(f"group {group!r} is not known; accepted: T, O or I")
+    xyzw = Rotation.create_group(g).as_quat()
+    return _signed(np.column_stack([xyzw[:, 3], xyzw[:, :3]]))
+
+
+def grid_orientations(spec: str) -> np.ndarray:
+    """Orientations of a built-in grid named ``"hopf:R"``, ``"random:N:SEED"`` or ``"group:G"``.
+
+    Raises
+    ------
+    InvalidInputError
+        The name does not follow one of the accepted forms (:data:`GRID_FORMS`).
+
+    Examples
+    --------
+    >>> grid_orientations("hopf:0").shape, grid_orientations("random:10:3").shape
+    ((72, 4), (10, 4))
+    >>> grid_orientations("group:I").shape
+    (60, 4)
+    """
+    text = str(spec).strip()
+    kind, _, rest = text.partition(":")
+    kind = kind.lower()
+    parts = rest.split(":") if rest else []
+    bad = f"grid {spec!r} is not known; accepted: {GRID_FORMS}"
+    if kind == "hopf" and len(parts) == 1:
+        return hopf_grid(_parse_int(parts[0], bad))
+    if kind == "random" and len(parts) == 2:
+        seed = _parse_int(parts[1], bad)
+        if seed < 0:
+            raise InvalidInputError(f"grid {spec!r}: SEED must be >= 0; accepted: {GRID_FORMS}")
+        return random_orientations(_parse_int(parts[0], bad), seed)
+    if kind == "group" and len(parts) == 1:
+        return group_orientations(parts[0])
+    raise InvalidInputError(bad)
+
+
+def _parse_int(text: str, message: str) -> int:
+    try:
+        return int(text.strip())
+    except ValueError:
+        raise InvalidInputError(message) from None
+
+
+def _small_int(value, name: str, low: int, high: int) -> int:
+    if isinstance(value, bool) or not isinstance(value, (int, np.integer)):
+        raise InvalidInputError(f"{name} must be an integer in {low}..{high}, got {value!r}")
+    if not low <= int(value) <= high:
+        raise InvalidInputError(f"{name} must be an integer in {low}..{high}, got {value!r}")
+    return int(value)
+
+
+def grid_set(spec: str):
+    """The :class:`~routesearch.core.orientations.OrientationSet` of a grid name (see
+    :func:`grid_orientations`), named by its spec.
+
+    Examples
+    --------
+    >>> s = grid_set("hopf:0")
+    >>> s.name, len(s)
+    ('hopf:0', 72)
+    """
+    from routesearch.core.orientations import OrientationSet
+
+    q = grid_orientations(spec)
+    name = str(spec).strip().lower()
+    return OrientationSet(name, q, f"built-in grid {name} (routesearch.core.grids)")

@@ -1,0 +1,25 @@
+"""Shortest routes: one entry point (:func:`shortest_route`) over the solvers of this package.
+
+* :mod:`~routesearch.search.solve.dispatch` -- :func:`shortest_route`, which picks the solver;
+* :mod:`~routesearch.search.solve.levels` -- the level method (certificate + CP-SAT on the
+  distance levels) and the benchmark baselines;
+* :mod:`~routesearch.search.solve.exact` -- the exact solver for general sets (Held-Karp bound,
+  alpha-nearness elimination, branch-and-cut with real-arithmetic bounds).
+"""
+
+from routesearch.search.solve.dispatch import METHODS, shortest_route
+from routesearch.search.solve.levels import (
+    BaselineResult,
+    SolveResult,
+    solve_complete_cpsat,
+    solve_routing_heuristic,
+)
+
+__all__ = [
+    "METHODS",
+    "BaselineResult",
+    "SolveResult",
+    "shortest_route",
+    "solve_complete_cpsat",
+    "solve_routing_heuristic",
+]

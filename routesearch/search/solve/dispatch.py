@@ -1,0 +1,187 @@
+"""``shortest_route``: one entry point, the solver chosen by what the problem allows.
+
+* the built-in polytopes and any ``max_step`` go to the level method
+  (:mod:`routesearch.search.solve.levels`): its certificate proves their optima at once;
+* every other set goes to the exact solver (:mod:`routesearch.search.solve.exact`): LKH-3 or
+  2-opt first, the Held-Karp bound, alpha-nearness elimination and branch-and-cut, with bounds
+  proved in real arithmetic.
+
+Both return a :class:`~routesearch.search.solve.levels.SolveResult`; ``OPTIMAL`` only with a
+proof, otherwise ``FEASIBLE`` with the proved lower bound and the gap.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+
+import numpy as np
+
+from routesearch.core.metrics import LENGTH_TOL
+from routesearch.core.orientations import as_orientation_set
+from routesearch.errors import InvalidInputError
+from routesearch.search.problem import RouteProblem
+from routesearch.search.solve.exact import solve_exact
+from routesearch.search.solve.levels import (
+    SolveResult,
+    builtin_polytope,
+    check_solve_options,
+)
+from routesearch.search.solve.levels import shortest_route as level_route
+
+__all__ = ["METHODS", "shortest_route"]
+
+#: ``method=`` values: choose by the problem, or force one solver.
+METHODS = ("auto", "levels", "exact")
+
+
+def _check_gap(gap) -> float:
+    try:
+        g = float(gap)
+    except (TypeError, ValueError):
+        raise InvalidInputError(
+            f"gap {gap!r} is not a number (a relative gap, e.g. 0.01)"
+        ) from None
+    if not (math.isfinite(g) and 0.0 <= g < 1.0):
+        raise InvalidInputError(f"gap must be a relative gap in [0, 1), got {gap!r}")
+    return g
+
+
+def shortest_route(
+    orientations,
+    metric: str = "quotient",
+    *,
+    start=None,
+    end=None,
+    closed: bool = False,
+    max_step: float | None = None,
+    time_limit: float = 60.0,
+    seed: int = 0,
+    workers: int = 1,
+    gap: float = 0.0,
+    progress=None,
+    method: str = "auto",
+) -> SolveResult:
+    """The shortest route through every orientation of a set, with a proof of optimality.
+
+    Parameters
+    ----------
+    orientations : OrientationSet, str or array_like of shape (n, 4)
+        An orientation set, a polytope name, or unit quaternions ``(w, x, y, z)`` (labels
+        1..n in row order).
+    metric : {"quotient", "paper"}
+        ``arccos|q_i.q_j|`` (the distance between orientations) or ``arccos(q_i.q_j)``.
+    start, end : int, optional
+        1-based labels of the first and last orientation (``end`` only for open routes).
+    closed : bool
+        Closed tour instead of an open route.
+    max_step : float, optional
+        Forbid longer steps (radians); level method only.
+    time_limit : float
+        Wall-clock seconds for the whole call; on expiry the result is ``FEASIBLE`` with its
+        proved lower bound and gap.
+    seed, workers : int
+        Heuristic seed; CP-SAT workers of the level method.
+    gap : float
+        Stop once ``(length - bound) / length <= gap`` (0: prove optimality).
+    progress : callable, optional
+        ``progress(best, bound, elapsed)`` during long exact searches.
+    method : {"auto", "levels", "exact"}
+        Force a solver; ``auto`` chooses as the module says.
+
+    Returns
+    -------
+    SolveResult
+
+    Examples
+    --------
+    >>> r = shortest_route("24-cell", "paper", start=1)
+    >>> r.status, r.proof.startswith("certificate")
+    ('OPTIMAL', True)
+    >>> from routesearch.core.grids import random_orientations
+    >>> r = shortest_route(random_orientations(30, seed=1), time_limit=30)
+    >>> r.status, len(r.labels)
+    ('OPTIMAL', 30)
+    """
+    t0 = time.perf_counter()
+    tl, workers = check_solve_options(time_limit, workers)
+    g = _check_gap(gap)
+    if method not in METHODS:
+        raise InvalidInputError(f"method {method!r} is not known; accepted: {', '.join(METHODS)}")
+    oset = as_orientation_set(orientations)
+    polytope = builtin_polytope(oset)
+    if method == "levels" or (method == "auto" and (max_step is not None or polytope)):
+        return level_route(
+            oset,
+            metric,
+            start=start,
+            end=end,
+            closed=closed,
+            max_step=max_step,
+            time_limit=tl,
+            seed=seed,
+            workers=workers,
+        )
+    if max_step is not None:
+        raise InvalidInputError("max_step is supported by method='levels' (or 'auto') only")
+    p = RouteProblem.build(oset, metric, start=start, end=end, closed=closed)
+    return _exact(p, oset, polytope, t0, tl, g, seed, progress)
+
+
+def _exact(p: RouteProblem, oset, polytope, t0, tl, gap, seed, progress) -> SolveResult:
+    n = p.n
+    if n == 1:
+        return _result(p, oset, polytope, [0], 0.0, "OPTIMAL", "a single orientation", t0, [])
+    left = tl - (time.perf_counter() - t0)
+    out = solve_exact(
+        p.quaternions,
+        angles=p.angles,
+        metric=p.metric,
+        start=p.start,
+        end=p.end,
+        closed=p.closed,
+        time_limit=max(left, 0.05),
+        gap=gap,
+        seed=seed,
+        progress=progress,
+    )
+    return _result(p, oset, polytope, out.order, out.lower_bound, None, out.proof, t0, out.log)
+
+
+def _result(p, oset, polytope, order, lb, status, proof, t0, log) -> SolveResult:
+    order = list(order)
+    if p.closed and p.start is not None:
+        i = order.index(p.start)
+        order = order[i:] + order[:i]
+    steps = list(zip(order[:-1], order[1:], strict=True))
+    if p.closed and len(order) > 1:
+        steps.append((order[-1], order[0]))
+    ii = np.array([s[0] for s in steps], dtype=np.int64)
+    jj = np.array([s[1] for s in steps], dtype=np.int64)
+    angles = p.angles[ii, jj] if steps else np.zeros(0)
+    length = math.fsum(angles.tolist())
+    lb = min(float(lb), length)
+    if status is None:
+        status = "OPTIMAL" if length <= lb + LENGTH_TOL else "FEASIBLE"
+    if status != "OPTIMAL" and not proof.startswith("not proved"):
+        proof = f"not proved optimal; proved lower bound {lb:.9f}: {proof}"
+    return SolveResult(
+        labels=[i + 1 for i in order],
+        quaternions=p.quaternions[order].copy(),
+        step_angles=angles,
+        step_levels=p.levels[ii, jj] if steps else np.zeros(0, dtype=int),
+        length=length,
+        lower_bound=lb,
+        status=status,
+        proof=proof,
+        gap=0.0 if status == "OPTIMAL" else max(length - lb, 0.0),
+        solve_time_s=time.perf_counter() - t0,
+        levels_used=len(p.level_values),
+        level_values=p.level_values,
+        metric=p.metric,
+        closed=p.closed,
+        start=p.label(p.start),
+        end=p.label(p.end),
+        polytope=polytope,
+        log=list(log),
+    )

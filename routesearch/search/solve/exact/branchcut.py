@@ -1,0 +1,363 @@
+"""Branch-and-cut on the surviving sparse graph: HiGHS LPs, subtour cuts, safe dual bounds.
+
+The LP is the subtour relaxation of the symmetric tour problem: ``x(delta(v)) = 2`` at every
+node, ``x(delta(S)) >= 2`` for the node sets ``S`` separated on fractional points (connected
+components of the support graph, then a Stoer-Wagner minimum cut), ``0 <= x_e <= 1``. Every
+row has a slack column (cost :data:`SLACK_FACTOR` times the incumbent, above any route) so
+that every LP is feasible and every node's bound comes from duals.
+
+Bounds in real arithmetic (Neumaier & Shcherbina 2004): for *any* row multipliers ``y`` (those
+of cut rows clipped to ``>= 0``), every ``x`` in a node's box satisfies
+``c.x >= b.y + sum_e min(l_e r_e, u_e r_e)`` with ``r = c - A^T y``. The reduced costs are
+computed in floating point and widened by a rigorous bound on their rounding error before the
+minimum is taken, and the sums are correctly rounded, so a node is pruned only when this
+*real* bound reaches the best route minus the prune tolerance. HiGHS's own tolerances affect
+only how good the bound is, never whether it holds.
+"""
+
+from __future__ import annotations
+
+import heapq
+import math
+import time
+from dataclasses import dataclass, field
+
+import numpy as np
+
+__all__ = ["BranchCutOutcome", "branch_and_cut"]
+
+UNIT_ROUNDOFF = 2.0**-53
+#: Slack cost per unit is this times the incumbent's length (plus 10 rad): dear enough never to
+#: pay at a node that can hold a better tour, small enough to keep the duals (and so the
+#: rounding margin of the reduced costs) small.
+SLACK_FACTOR = 2.0
+#: Separation rounds per B&B node.
+MAX_ROUNDS = 30
+
+
+@dataclass
+class BranchCutOutcome:
+    """What the branch-and-cut established on the sparse graph."""
+
+    status: str  # "OPTIMAL" (tree closed), "STOPPED" (time or gap limit), "NONE"
+    tour_edges: list[tuple[int, int]] | None  # best tour found by the LP (or None)
+    tour_length: float
+    bound: float  # proved real lower bound on every tour of the sparse graph
+    nodes: int
+    cuts: int
+    log: list[str] = field(default_factory=list)
+
+
+class _LP:
+    """The LP with its cut pool; columns: edges, then one or two slacks per row."""
+
+    def __init__(self, n_nodes, ei, ej, cost, lower, upper, slack_cost):
+        import highspy
+
+        self.h = highspy.Highs()
+        self.h.setOptionValue("output_flag", False)
+        self.h.setOptionValue("threads", 1)
+        # tight tolerances: the real bound from the duals is then within ~1e-10 of the LP value
+        self.h.setOptionValue("dual_feasibility_tolerance", 1e-10)
+        self.h.setOptionValue("primal_feasibility_tolerance", 1e-10)
+        self.n, self.ei, self.ej = n_nodes, ei, ej
+        self.m = len(ei)
+        self.cost = cost
+        self.slack_cost = float(slack_cost)
+        self.rows: list[tuple[np.ndarray, float, float]] = []  # (edge columns, lower, upper)
+        self.cut_sets: set[bytes] = set()
+        inf = highspy.kHighsInf
+        self.inf = inf
+        self.h.addCols(self.m, cost, lower, upper, 0, [], [], [])
+        for v in range(n_nodes):
+            cols = np.nonzero((ei == v) | (ej == v))[0]
+            self._add_row(cols, 2.0, 2.0, two_slacks=True)
+
+    def _add_row(self, cols, lo, hi, *, two_slacks=False):
+        cols = np.asarray(cols, dtype=np.int32)
+        h_lo = lo if lo > -math.inf else -self.inf
+        h_hi = hi if hi < math.inf else self.inf
+        self.h.addRow(h_lo, h_hi, len(cols), cols, np.ones(len(cols)))
+        r = len(self.rows)
+        self.rows.append((cols, lo, hi))
+        # a slack that relaxes the row: +1 for >= rows, -1 for <= rows, both for equalities
+        signs = (1.0, -1.0) if two_slacks else ((1.0,) if hi == math.inf else (-1.0,))
+        for sign in signs:
+            self.h.addCol(
+                self.slack_cost, 0.0, 2.0, 1, np.array([r], dtype=np.int32), np.array([sign])
+            )
+
+    def add_cut(self, mask: np.ndarray) -> bool:
+        """Subtour constraint x(delta(S)) >= 2 for the node set ``mask``."""
+        key = b"S" + np.packbits(mask if mask[0] else ~mask).tobytes()
+        if key in self.cut_sets:
+            return False
+        self.cut_sets.add(key)
+        cols = np.nonzero(mask[self.ei] != mask[self.ej])[0]
+        self._add_row(cols, 2.0, math.inf)
+        return True
+
+    def add_blossom(self, handle: np.ndarray, teeth: np.ndarray) -> bool:
+        """2-matching constraint x(E(H)) + x(T) <= |H| + (|T| - 1) / 2 (|T| odd)."""
+        key = b"B" + np.packbits(handle).tobytes() + np.sort(teeth).tobytes()
+        if key in self.cut_sets:
+            return False
+        self.cut_sets.add(key)
+        inside = np.nonzero(handle[self.ei] & handle[self.ej])[0]
+        cols = np.union1d(inside, teeth)
+        self._add_row(cols, -math.inf, float(handle.sum() + (len(teeth) - 1) // 2))
+        return True
+
+    def set_bounds(self, lower, upper):
+        idx = np.arange(self.m, dtype=np.int32)
+        self.h.changeColsBounds(self.m, idx, lower, upper)
+
+    def solve(self, deadline=None):
+        if deadline is not None:
+            self.h.setOptionValue("time_limit", max(0.01, deadline - time.perf_counter()))
+        self.h.run()  # any multipliers give a valid bound, so a stopped LP is still sound
+        sol = self.h.getSolution()
+        x = np.asarray(sol.col_value)[: self.m]
+        y = np.asarray(sol.row_dual)
+        return x, y
+
+    def safe_bound(self, y, lower, upper) -> tuple[float, np.ndarray]:
+        """Real lower bound on c.x over the box [lower, upper] from multipliers ``y``, and the
+        reduced costs rounded down (for fixing)."""
+        y = y.copy()
+        lo_rows = np.array([r[1] for r in self.rows])
+        hi_rows = np.array([r[2] for r in self.rows])
+        y[hi_rows == math.inf] = np.maximum(y[hi_rows == math.inf], 0.0)  # >= rows: y >= 0
+        y[lo_rows == -math.inf] = np.minimum(y[lo_rows == -math.inf], 0.0)  # <= rows: y <= 0
+        r = self.cost.copy()
+        mag = np.abs(self.cost).copy()
+        count = np.ones(self.m)
+        ay = np.abs(y)
+        for k, (cols, _, _) in enumerate(self.rows):
+            r[cols] -= y[k]
+            mag[cols] += ay[k]
+            count[cols] += 1
+        r_lo = r - 2.0 * (count + 1) * UNIT_ROUNDOFF * mag
+        terms = np.minimum(lower * r_lo, upper * r_lo)
+        # Slack columns: cost P, bounds [0, 2], coefficient +-1, so reduced cost >= P - |y_k|
+        # and each contributes min(0, 2 (P - |y_k|)) at worst (two per equality row).
+        p_lo = self.slack_cost * (1 - 4 * UNIT_ROUNDOFF) - ay * (1 + 4 * UNIT_ROUNDOFF)
+        slack = (np.minimum(0.0, 2.0 * p_lo) * 2.0).tolist()
+        b = np.where(hi_rows == math.inf, lo_rows, hi_rows)
+        rhs = (b * y).tolist()
+        total = math.fsum(rhs + terms.tolist() + slack)
+        err = 4.0 * UNIT_ROUNDOFF * math.fsum(np.abs(rhs).tolist() + np.abs(terms).tolist())
+        return total - err - 4.0 * UNIT_ROUNDOFF * abs(total), r_lo
+
+
+def _blossoms(n, ei, ej, x, eps=1e-6):
+    """Heuristic 2-matching blossoms (Padberg & Hong): handles are the components of the
+    fractional edges; teeth the edges at 1 leaving a handle."""
+    from scipy.sparse import coo_matrix
+    from scipy.sparse.csgraph import connected_components
+
+    frac = (x > eps) & (x < 1 - eps)
+    if not frac.any():
+        return []
+    g = coo_matrix((np.ones(frac.sum()), (ei[frac], ej[frac])), shape=(n, n))
+    k, label = connected_components(g, directed=False)
+    ones = np.nonzero(x >= 1 - eps)[0]
+    out = []
+    touched = np.zeros(n, dtype=bool)
+    touched[ei[frac]] = touched[ej[frac]] = True
+    for c in np.unique(label[touched]):
+        handle = label == c
+        leaving = ones[handle[ei[ones]] != handle[ej[ones]]]
+        if len(leaving) < 3 or len(leaving) % 2 == 0:
+            continue
+        ends = np.concatenate([ei[leaving], ej[leaving]])
+        if len(np.unique(ends)) != 2 * len(leaving):
+            continue  # teeth must be disjoint
+        inside = handle[ei] & handle[ej]
+        lhs = float(x[inside].sum() + x[leaving].sum())
+        if lhs > handle.sum() + (len(leaving) - 1) // 2 + eps:
+            out.append((handle, leaving))
+    return out
+
+
+def _separate(n, ei, ej, x, *, min_cut: bool, eps=1e-6) -> list[np.ndarray]:
+    """Node sets whose subtour constraint ``x`` violates by more than ``eps``.
+
+    Connected components of the support graph first; if it is connected and ``min_cut``, the
+    minimum cut between node 0 and every other node (Gusfield's n - 1 maximum flows, in
+    scipy's C code on capacities scaled to integers); every cut found is checked against ``x``
+    itself, and any node set gives a valid constraint, so the scaling costs nothing in rigour.
+    """
+    from scipy.sparse import coo_matrix, csr_matrix
+    from scipy.sparse.csgraph import breadth_first_order, connected_components, maximum_flow
+
+    sup = x > 1e-9
+    a, b, w = ei[sup], ej[sup], x[sup]
+    g = coo_matrix((w, (a, b)), shape=(n, n))
+    k, label = connected_components(g, directed=False)
+    if k > 1:
+        return [label == c for c in range(k)]
+    if not min_cut:
+        return []
+    cap = np.floor(w * 1e6).astype(np.int32)
+    graph = csr_matrix(
+        (np.concatenate([cap, cap]), (np.concatenate([a, b]), np.concatenate([b, a]))), shape=(n, n)
+    )
+    graph.sum_duplicates()
+    found, seen = [], set()
+    sink_side_done = np.zeros(n, dtype=bool)
+    for t in range(1, n):
+        if sink_side_done[t]:
+            continue
+        res = maximum_flow(graph, 0, t)
+        if res.flow_value >= (2.0 - eps) * 1e6:
+            continue
+        resid = graph - res.flow
+        resid.data = (resid.data > 0).astype(np.int8)
+        resid.eliminate_zeros()
+        side = np.zeros(n, dtype=bool)
+        side[breadth_first_order(resid, 0, directed=True, return_predecessors=False)] = True
+        cut = float(x[side[ei] != side[ej]].sum())
+        sink_side_done |= ~side
+        key = side.tobytes()
+        if cut < 2.0 - eps and key not in seen:
+            seen.add(key)
+            found.append(side)
+    return found
+
+
+def _is_tour(n, ei, ej, x) -> list[tuple[int, int]] | None:
+    """The tour if x is integral and forms one Hamiltonian cycle."""
+    if np.any(np.minimum(x, 1.0 - x) > 1e-6):
+        return None
+    chosen = np.nonzero(x > 0.5)[0]
+    if len(chosen) != n:
+        return None
+    deg = np.bincount(ei[chosen], minlength=n) + np.bincount(ej[chosen], minlength=n)
+    if np.any(deg != 2):
+        return None
+    from scipy.sparse import coo_matrix
+    from scipy.sparse.csgraph import connected_components
+
+    g = coo_matrix((np.ones(len(chosen)), (ei[chosen], ej[chosen])), shape=(n, n))
+    if connected_components(g, directed=False)[0] != 1:
+        return None
+    return list(zip(ei[chosen].tolist(), ej[chosen].tolist(), strict=True))
+
+
+def _node_lp(lp, lower, upper, deadline, *, min_cut=True):
+    """Solve a node's LP with cut rounds; returns (x, safe bound)."""
+    lp.set_bounds(lower, upper)
+    x, y = lp.solve(deadline)
+    for _ in range(MAX_ROUNDS):
+        if time.perf_counter() > deadline:
+            break
+        added = [lp.add_cut(s) for s in _separate(lp.n, lp.ei, lp.ej, x, min_cut=min_cut)]
+        if not any(added):
+            added = [lp.add_blossom(h, t) for h, t in _blossoms(lp.n, lp.ei, lp.ej, x)]
+        if not any(added):
+            break
+        x, y = lp.solve(deadline)
+    bound, r_lo = lp.safe_bound(y, lower, upper)
+    return x, bound, r_lo
+
+
+def _fix_by_reduced_cost(lo, hi, bound, r_lo, target):
+    """Fix edges whose other value would lift the real bound to ``target``: x_e = 1 (with
+    r_e > 0) raises it by r_e; x_e = 0 (with r_e < 0) by -r_e. Returns new (lo, hi)."""
+    lo, hi = lo.copy(), hi.copy()
+    free = lo < hi
+    hi[free & (bound + np.maximum(r_lo, 0.0) >= target)] = 0.0
+    # r_hi >= r_lo: forcing x_e = 0 lifts the bound by -min(0, r_lo) at least when r_hi < 0;
+    # use the rounded-down reduced cost only where it is clearly negative (a safe direction).
+    lo[free & (r_lo < 0) & (bound - r_lo * 0.999999 >= target) & (hi > 0)] = 1.0
+    return lo, hi
+
+
+def _strong_branch(lp, x, lo, hi, candidates=8):
+    """The fractional edge whose two children raise the LP value most (product rule)."""
+    free = np.nonzero((lo < hi) & (x > 1e-6) & (x < 1 - 1e-6))[0]
+    if len(free) == 0:
+        free = np.nonzero(lo < hi)[0]
+        return int(free[0])
+    order = free[np.argsort(np.abs(x[free] - 0.5), kind="stable")][:candidates]
+    if len(order) == 1:
+        return int(order[0])
+    base = float(lp.h.getInfo().objective_function_value)
+    best_e, best_score = int(order[0]), -1.0
+    for e in order.tolist():
+        gains = []
+        for val in (0.0, 1.0):
+            clo, chi = lo.copy(), hi.copy()
+            clo[e] = chi[e] = val
+            lp.set_bounds(clo, chi)
+            lp.h.run()
+            gains.append(max(float(lp.h.getInfo().objective_function_value) - base, 1e-9))
+        score = gains[0] * gains[1]
+        if score > best_score:
+            best_e, best_score = e, score
+    return best_e
+
+
+def branch_and_cut(
+    n_nodes: int,
+    ei: np.ndarray,
+    ej: np.ndarray,
+    cost: np.ndarray,
+    *,
+    fixed_one: np.ndarray,
+    upper: float,
+    prune_tol: float,
+    deadline: float,
+    stop_gap: float = 0.0,
+    on_progress=None,
+) -> BranchCutOutcome:
+    """Shortest tour on the edges ``(ei, ej)`` with real costs ``cost``.
+
+    ``upper`` is the length of a known tour (which need not use only these edges); nodes whose
+    real bound reaches ``upper - prune_tol`` are pruned. ``fixed_one`` marks edges every tour
+    must use. Stops at ``deadline`` or once ``best - bound <= stop_gap``.
+    """
+    lower = fixed_one.astype(float)
+    upper_b = np.ones(len(ei))
+    lp = _LP(n_nodes, ei, ej, cost, lower, upper_b, SLACK_FACTOR * upper + 10.0)
+    best, best_edges = upper, None
+    x, root, r_lo = _node_lp(lp, lower, upper_b, deadline)
+    log = [f"root LP with {len(lp.cut_sets)} cuts: real bound {root:.9f}"]
+    heap = [(root, 0, lower, upper_b, x, r_lo)]
+    counter, nodes = 1, 0
+    closed_bound = math.inf  # smallest bound among leaves closed (pruned or a tour)
+    while heap:
+        bound = min(heap[0][0], closed_bound)
+        if on_progress is not None:
+            on_progress(best, bound)
+        if time.perf_counter() > deadline or (stop_gap > 0 and best - bound <= stop_gap):
+            break
+        node_bound, _, lo, hi, x, r_lo = heapq.heappop(heap)
+        nodes += 1
+        if node_bound >= best - prune_tol:
+            closed_bound = min(closed_bound, node_bound)
+            continue
+        tour = _is_tour(n_nodes, ei, ej, x)
+        if tour is not None:
+            length = math.fsum(cost[np.nonzero(x > 0.5)[0]].tolist())
+            if length < best:
+                best, best_edges = length, tour
+            closed_bound = min(closed_bound, node_bound)
+            continue
+        lo, hi = _fix_by_reduced_cost(lo, hi, node_bound, r_lo, best - prune_tol)
+        e = _strong_branch(lp, x, lo, hi)
+        for val in (1.0, 0.0):
+            clo, chi = lo.copy(), hi.copy()
+            clo[e] = chi[e] = val
+            cx, cb, cr = _node_lp(lp, clo, chi, deadline, min_cut=False)
+            if cb >= best - prune_tol:
+                closed_bound = min(closed_bound, cb)
+                continue
+            heapq.heappush(heap, (cb, counter, clo, chi, cx, cr))
+            counter += 1
+    open_bound = heap[0][0] if heap else math.inf
+    bound = min(open_bound, closed_bound, best)
+    status = "OPTIMAL" if not heap else "STOPPED"
+    log.append(f"branch-and-cut: {nodes} nodes, {len(lp.cut_sets)} cuts, {status.lower()}")
+    return BranchCutOutcome(status, best_edges, best, bound, nodes, len(lp.cut_sets), log)

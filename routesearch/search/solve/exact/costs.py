@@ -1,0 +1,198 @@
+"""The symmetric TSP behind a route problem: node costs, the dummy node of open routes, candidates.
+
+A route problem on ``n`` orientations becomes a symmetric travelling-salesman tour on ``N``
+nodes, the last of which is the *special node* of the 1-tree bound:
+
+* closed tour: ``N = n``; node ``n - 1`` is special;
+* open route: ``N = n + 1``; node ``n`` is a dummy whose two tour edges are the route's ends.
+  It has cost 0 to each orientation allowed as an end (all of them, or the fixed ``start`` /
+  ``end``) and no edge to the others.
+
+Costs between orientations are the metric's arcs ``a_ij`` (radians), made exactly symmetric by
+taking ``min(a_ij, a_ji)`` (a smaller cost only lowers a lower bound). For large sets the arcs
+are computed row by row and never stored as an ``n x n`` matrix.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+__all__ = ["TourCosts", "arc_rows", "candidate_edges", "tour_costs"]
+
+#: Above this many orientations the arcs are computed row by row (memory O(n) per row).
+DENSE_LIMIT = 2500
+
+
+def arc_rows(q: np.ndarray, rows: np.ndarray, metric: str) -> np.ndarray:
+    """Arcs from orientations ``rows`` to all orientations, one fixed formula per pair.
+
+    The dot product is summed component by component in a fixed order (no BLAS), so that the
+    arc of ``(i, j)`` and of ``(j, i)`` are the same floating-point number.
+
+    Examples
+    --------
+    >>> q = np.array([[1.0, 0, 0, 0], [0, 1.0, 0, 0]])
+    >>> [round(float(x), 6) for x in arc_rows(q, np.array([0]), "quotient")[0]]
+    [0.0, 1.570796]
+    """
+    a = q[rows]
+    dot = a[:, None, 0] * q[None, :, 0]
+    for c in (1, 2, 3):
+        dot = dot + a[:, None, c] * q[None, :, c]
+    if metric == "quotient":
+        dot = np.abs(dot)
+    return np.arccos(np.clip(dot, -1.0, 1.0))
+
+
+@dataclass
+class TourCosts:
+    """Costs of the tour problem on ``N`` nodes; node ``N - 1`` is the special node.
+
+    Attributes
+    ----------
+    n : int
+        Number of orientations.
+    closed : bool
+        Closed tour (special node = orientation ``n - 1``) or open route (special = dummy).
+    special : ndarray, shape (N - 1,)
+        Cost from the special node to each other node (``inf``: no edge).
+    dense : ndarray or None, shape (N - 1, N - 1)
+        Costs among the other nodes when stored; None for large sets (rows on the fly).
+    forced : tuple of int
+        Neighbours of the special node that every tour must use (the fixed ends of an open
+        route).
+    """
+
+    n: int
+    closed: bool
+    special: np.ndarray
+    dense: np.ndarray | None
+    q: np.ndarray | None
+    metric: str
+    max_arc: float
+    forced: tuple[int, ...] = ()
+    start: int | None = None
+    end: int | None = None
+
+    @property
+    def size(self) -> int:
+        """Number of tour nodes ``N``."""
+        return len(self.special) + 1
+
+    @property
+    def steps(self) -> int:
+        """Steps of a route between orientations: ``n`` closed, ``n - 1`` open."""
+        return self.n if self.closed else self.n - 1
+
+    def rows(self, idx) -> np.ndarray:
+        """Costs from the non-special nodes ``idx`` to all ``N - 1`` non-special nodes."""
+        idx = np.atleast_1d(np.asarray(idx, dtype=np.int64))
+        if self.dense is not None:
+            return self.dense[idx]
+        m = self.size - 1
+        return arc_rows(self.q[:m], idx, self.metric)
+
+    def edge_cost(self, i: np.ndarray, j: np.ndarray) -> np.ndarray:
+        """Costs of tour edges ``(i[k], j[k])`` (either may be the special node)."""
+        i = np.asarray(i, dtype=np.int64)
+        j = np.asarray(j, dtype=np.int64)
+        sp = self.size - 1
+        out = np.empty(len(i))
+        on_sp = (i == sp) | (j == sp)
+        other = np.where(i == sp, j, i)
+        out[on_sp] = self.special[other[on_sp]]
+        rest = ~on_sp
+        if self.dense is not None:
+            out[rest] = self.dense[i[rest], j[rest]]
+        else:
+            a = self.q[i[rest]]
+            b = self.q[j[rest]]
+            dot = a[:, 0] * b[:, 0]
+            for c in (1, 2, 3):
+                dot = dot + a[:, c] * b[:, c]
+            if self.metric == "quotient":
+                dot = np.abs(dot)
+            out[rest] = np.arccos(np.clip(dot, -1.0, 1.0))
+        return out
+
+    def tour_length(self, tour) -> float:
+        """Length of a tour through all ``N`` nodes (correctly rounded sum)."""
+        t = np.asarray(tour, dtype=np.int64)
+        return math.fsum(self.edge_cost(t, np.roll(t, -1)).tolist())
+
+
+def tour_costs(
+    *,
+    n: int,
+    closed: bool,
+    start: int | None,
+    end: int | None,
+    angles: np.ndarray | None = None,
+    q: np.ndarray | None = None,
+    metric: str = "quotient",
+) -> TourCosts:
+    """Build the tour problem from a dense arc matrix ``angles`` or from quaternions ``q``."""
+    if angles is not None:
+        a = np.asarray(angles, dtype=float)
+        a = np.minimum(a, a.T)
+        np.fill_diagonal(a, 0.0)
+    elif n <= DENSE_LIMIT:
+        a = arc_rows(q, np.arange(n), metric)
+        np.fill_diagonal(a, 0.0)
+    else:
+        a = None
+    forced: tuple[int, ...] = ()
+    if closed:
+        if a is not None:
+            special, dense = a[n - 1, : n - 1].copy(), a[: n - 1, : n - 1].copy()
+        else:
+            special, dense = arc_rows(q, np.array([n - 1]), metric)[0, : n - 1], None
+    else:
+        # The dummy's two tour edges are the route's ends: cost 0 to every orientation allowed
+        # as an end; a fixed end is an edge every tour must use.
+        ends = tuple(x for x in (start, end) if x is not None)
+        special = np.zeros(n)
+        if len(ends) == 2:
+            special[:] = math.inf
+            special[list(ends)] = 0.0
+        forced, dense = ends, a
+    max_arc = float(np.max(a)) if a is not None else math.pi
+    return TourCosts(n, closed, special, dense, q, metric, max_arc, forced, start, end)
+
+
+def candidate_edges(
+    costs: TourCosts, k: int, extra=()
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The ``k`` nearest neighbours of each non-special node (both signs of each quaternion
+    for the quotient metric), plus the edges ``extra``, as arrays ``(i, j, cost)``, ``i < j``."""
+    m = costs.size - 1
+    k = min(k, m - 1)
+    if costs.dense is not None:
+        d = costs.dense.copy()
+        np.fill_diagonal(d, math.inf)
+        nbr = np.argpartition(d, k - 1, axis=1)[:, :k]
+    else:
+        from scipy.spatial import cKDTree
+
+        q = costs.q[:m]
+        pts = np.vstack([q, -q]) if costs.metric == "quotient" else q
+        _, idx = cKDTree(pts).query(q, k=2 * k + 2 if costs.metric == "quotient" else k + 1)
+        idx = idx % m
+        nbr = np.empty((m, k), dtype=np.int64)
+        for r in range(m):  # first k distinct neighbours other than r itself
+            seen = list(dict.fromkeys(x for x in idx[r].tolist() if x != r))[:k]
+            nbr[r, : len(seen)] = seen
+            nbr[r, len(seen) :] = seen[-1]
+    i = np.repeat(np.arange(m), k)
+    j = nbr.ravel()
+    ex = [(a, b) for a, b in extra if a < m and b < m]
+    if ex:
+        e = np.array(ex, dtype=np.int64)
+        i, j = np.concatenate([i, e[:, 0]]), np.concatenate([j, e[:, 1]])
+    lo, hi = np.minimum(i, j), np.maximum(i, j)
+    pairs = np.unique(np.stack([lo, hi], axis=1)[lo != hi], axis=0)
+    c = costs.edge_cost(pairs[:, 0], pairs[:, 1])
+    return pairs[:, 0], pairs[:, 1], c

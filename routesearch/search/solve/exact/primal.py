@@ -1,0 +1,162 @@
+"""A strong first tour: LKH-3 through ``elkai`` when installed, else 2-opt from nearest neighbour.
+
+LKH-3 (Keld Helsgaun) is free for academic and non-commercial use only; ``elkai`` (which
+bundles it) carries the same restriction. It is therefore an *optional* dependency: without it
+the solver starts from its own 2-opt tour and still proves the same optimum, only later. LKH
+runs in a child process that is killed at its time budget, so time limits hold even though
+``elkai`` keeps the GIL and LKH's preprocessing ignores its own ``TIME_LIMIT``.
+"""
+
+from __future__ import annotations
+
+import math
+import multiprocessing
+import time
+
+import numpy as np
+
+from routesearch.search.solve.exact.costs import TourCosts
+
+__all__ = ["first_tour", "lkh_available", "lkh_tour", "two_opt_tour"]
+
+#: Integer units per radian in the matrix handed to LKH (heuristic only: lengths are
+#: re-evaluated in real arithmetic). LKH multiplies by its PRECISION (100) in 32-bit ints.
+LKH_SCALE = 1_000_000
+
+
+def lkh_available() -> bool:
+    """Whether ``elkai`` (LKH-3) can be imported."""
+    try:
+        import elkai  # noqa: F401
+    except ImportError:
+        return False
+    return True
+
+
+def _lkh_matrix(costs: TourCosts) -> str:
+    """The TSPLIB problem text for LKH (FULL_MATRIX: the only format elkai's LKH reads)."""
+    m = costs.size - 1
+    special = np.where(np.isfinite(costs.special), costs.special, 0.0)
+    sp = np.round(special * LKH_SCALE).astype(np.int64)  # the dummy's edges cost 0
+    if costs.forced:
+        # A fixed end as a price: moving any orientation to an end of a route costs at most one
+        # arc (triangle inequality), so a surcharge of 4 max arcs on every other end edge makes
+        # the fixed ends LKH's cheapest choice. (elkai's LKH crashes on FIXED_EDGES_SECTION.)
+        surcharge = int(4 * costs.max_arc * LKH_SCALE) + 1
+        other = np.ones(m, dtype=bool)
+        other[list(costs.forced)] = False
+        sp[other] = surcharge
+    lines = []
+    for i0 in range(0, m, 256):
+        block = np.round(costs.rows(np.arange(i0, min(m, i0 + 256))) * LKH_SCALE)
+        block = np.hstack([block.astype(np.int64), sp[i0 : i0 + len(block), None]])
+        block[np.arange(len(block)), np.arange(i0, i0 + len(block))] = 0
+        lines += [" ".join(map(str, r)) for r in block.tolist()]
+    lines.append(" ".join(map(str, sp.tolist())) + " 0")
+    head = (
+        f"TYPE : TSP\nDIMENSION : {costs.size}\nEDGE_WEIGHT_TYPE : EXPLICIT\n"
+        "EDGE_WEIGHT_FORMAT : FULL_MATRIX\nEDGE_WEIGHT_SECTION\n"
+    )
+    return head + "\n".join(lines) + "\nEOF\n"
+
+
+def _lkh_child(problem: str, params: str, conn) -> None:
+    import elkai
+
+    try:
+        conn.send([x - 1 for x in elkai._elkai.solve_problem(params, problem)])
+    except Exception as exc:  # reported to the parent, never raised in the child
+        conn.send(repr(exc))
+    conn.close()
+
+
+def lkh_tour(costs: TourCosts, *, budget: float, seed: int = 0, runs: int = 3) -> list[int] | None:
+    """An LKH-3 tour over the ``N`` nodes, or None if LKH is missing or out of time."""
+    if not lkh_available() or costs.size < 5 or budget <= 0.05:
+        return None
+    t_end = time.perf_counter() + budget
+    problem = _lkh_matrix(costs)
+    left = t_end - time.perf_counter()
+    if left <= 0.05:
+        return None
+    params = (
+        f"PROBLEM_FILE = :stdin:\nRUNS = {runs}\nSEED = {seed + 1}\n"
+        f"TIME_LIMIT = {max(0.1, 0.8 * left):.3f}\nTRACE_LEVEL = 0\n"
+    )
+    ctx = multiprocessing.get_context("fork")
+    parent, child = ctx.Pipe(duplex=False)
+    proc = ctx.Process(target=_lkh_child, args=(problem, params, child), daemon=True)
+    proc.start()
+    child.close()
+    tour = None
+    if parent.poll(max(0.0, t_end - time.perf_counter())):
+        try:
+            got = parent.recv()
+            tour = got if isinstance(got, list) else None
+        except EOFError:
+            tour = None
+    if proc.is_alive():
+        proc.kill()
+    proc.join()
+    parent.close()
+    if tour is None or sorted(tour) != list(range(costs.size)):
+        return None
+    sp = costs.size - 1
+    i = tour.index(sp)
+    if any(j not in (tour[i - 1], tour[(i + 1) % len(tour)]) for j in costs.forced):
+        return None  # LKH ignored a fixed end: use the fallback
+    return tour
+
+
+def two_opt_tour(costs: TourCosts, *, deadline: float) -> list[int]:
+    """Nearest-neighbour tour improved by 2-opt (first improvement, vectorised by row).
+
+    The special node is placed between the forced ends when there are any.
+    """
+    m = costs.size - 1
+    sp = m
+    start = costs.forced[0] if costs.forced else 0
+    order = [start]
+    free = np.ones(m, dtype=bool)
+    free[start] = False
+    for _ in range(m - 1):
+        row = costs.rows(order[-1])[0]
+        if len(costs.forced) == 2 and free.sum() > 1:
+            row = np.where(np.arange(m) == costs.forced[1], math.inf, row)
+        nxt = int(np.argmin(np.where(free, row, math.inf)))
+        order.append(nxt)
+        free[nxt] = False
+    tour = np.array([sp, *order], dtype=np.int64)
+    fixed = set(costs.forced)
+    improved = True
+    while improved and time.perf_counter() < deadline:
+        improved = False
+        for i in range(1, len(tour) - 2):
+            if time.perf_counter() > deadline:
+                break
+            a, b = tour[i], tour[i + 1]
+            cs = tour[i + 2 :]
+            ds = np.append(tour[i + 3 :], tour[0])
+            d_ab = costs.edge_cost(np.array([a]), np.array([b]))[0]
+            gain = (
+                d_ab
+                + costs.edge_cost(cs, ds)
+                - costs.edge_cost(np.full(len(cs), a), cs)
+                - costs.edge_cost(np.full(len(cs), b), ds)
+            )
+            if len(fixed) == 2:  # both ends fixed: the step back to the dummy stays
+                gain = np.where(ds == sp, -math.inf, gain)
+            k = int(np.argmax(gain))
+            if gain[k] > 1e-12:
+                tour[i + 1 : i + 3 + k] = tour[i + 1 : i + 3 + k][::-1]
+                improved = True
+    return tour.tolist()
+
+
+def first_tour(costs: TourCosts, *, budget: float, seed: int = 0) -> tuple[list[int], str]:
+    """The best available first tour and what produced it."""
+    deadline = time.perf_counter() + budget
+    tour = lkh_tour(costs, budget=budget, seed=seed)
+    if tour is not None:
+        return tour, "LKH-3 (elkai)"
+    return two_opt_tour(costs, deadline=deadline), "nearest neighbour + 2-opt"

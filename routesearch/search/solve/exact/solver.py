@@ -1,0 +1,284 @@
+"""Exact shortest routes through any orientation set: LKH first, Held-Karp bound, branch-and-cut.
+
+:func:`solve_exact` takes plain inputs (quaternions or an arc matrix, metric, ends) and returns
+an :class:`ExactOutcome`. Steps, each bounded by the one wall-clock deadline:
+
+1. up to :data:`ENUMERATE_MAX` orientations: every route is enumerated (exact by itself);
+2. a first tour: LKH-3 (``elkai``, optional) or nearest neighbour + 2-opt;
+3. the Held-Karp 1-tree bound with subgradient penalties, proved in real arithmetic;
+4. alpha-nearness elimination: an edge whose every 1-tree exceeds the best route (less half of
+   ``LENGTH_TOL``) is in no shorter route; on the surviving graph,
+5. branch-and-cut with subtour and 2-matching cuts and real (safe) dual bounds.
+
+``OPTIMAL`` only when the proved bound meets the route within ``LENGTH_TOL``; otherwise the
+best route, the proved bound and the gap, and the reason.
+"""
+
+from __future__ import annotations
+
+import itertools
+import math
+import time
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from routesearch.core.metrics import LENGTH_TOL
+from routesearch.search.solve.exact.branchcut import branch_and_cut
+from routesearch.search.solve.exact.costs import TourCosts, candidate_edges, tour_costs
+from routesearch.search.solve.exact.onetree import edge_lower_bounds, held_karp
+from routesearch.search.solve.exact.primal import first_tour
+
+__all__ = ["ENUMERATE_MAX", "LENGTH_TOL", "ExactOutcome", "solve_exact"]
+
+#: Up to this many orientations every route is enumerated.
+ENUMERATE_MAX = 8
+#: Nearest neighbours per node in the candidate graph of the subgradient ascent.
+CANDIDATES = 10
+
+
+@dataclass
+class ExactOutcome:
+    """Best route, proved lower bound and what proves it.
+
+    ``order`` lists 0-based orientation indices in route order (a closed tour lists each once).
+    ``lower_bound`` holds in real arithmetic for every route meeting the constraints.
+    """
+
+    order: list[int]
+    length: float
+    lower_bound: float
+    status: str  # "OPTIMAL" or "FEASIBLE"
+    proof: str
+    solve_time_s: float
+    stats: dict = field(default_factory=dict)
+    log: list[str] = field(default_factory=list)
+
+    @property
+    def gap(self) -> float:
+        """``length - lower_bound`` (radians, 0 when optimal)."""
+        return 0.0 if self.status == "OPTIMAL" else max(self.length - self.lower_bound, 0.0)
+
+    @property
+    def relative_gap(self) -> float:
+        return self.gap / self.length if self.length > 0 else 0.0
+
+    def summary(self) -> str:
+        """One paragraph: status, length, bound, gap, time."""
+        return (
+            f"{self.status}: length {self.length:.9f} rad, proved bound {self.lower_bound:.9f} "
+            f"(gap {self.relative_gap:.3%}), {self.solve_time_s:.2f} s\n{self.proof}"
+        )
+
+    def to_dict(self) -> dict:
+        return {
+            "order": [int(i) for i in self.order],
+            "length": float(self.length),
+            "lower_bound": float(self.lower_bound),
+            "gap": float(self.gap),
+            "status": self.status,
+            "proof": self.proof,
+            "solve_time_s": float(self.solve_time_s),
+            "stats": dict(self.stats),
+        }
+
+
+def _route_from_tour(costs: TourCosts, tour: list[int]) -> list[int]:
+    """Orientation order from a tour over the N nodes."""
+    sp = costs.size - 1
+    i = tour.index(sp)
+    t = tour[i:] + tour[:i]
+    if costs.closed:
+        return t  # the special node is orientation n - 1
+    order = t[1:]
+    s, e = costs.start, costs.end
+    if (s is not None and order[0] != s) or (s is None and e is not None and order[-1] != e):
+        order = order[::-1]
+    return order
+
+
+def _tour_from_edges(size: int, edges: list[tuple[int, int]]) -> list[int]:
+    nbr: dict[int, list[int]] = {v: [] for v in range(size)}
+    for a, b in edges:
+        nbr[a].append(b)
+        nbr[b].append(a)
+    tour, prev, node = [size - 1], None, size - 1
+    for _ in range(size - 1):
+        nxt = nbr[node][0] if nbr[node][0] != prev else nbr[node][1]
+        tour.append(nxt)
+        prev, node = node, nxt
+    return tour
+
+
+def _valid_tour(costs: TourCosts, tour) -> bool:
+    if tour is None or sorted(tour) != list(range(costs.size)):
+        return False
+    t = np.asarray(tour)
+    return bool(np.all(np.isfinite(costs.edge_cost(t, np.roll(t, -1))))) and all(
+        _adjacent(tour, costs.size - 1, f) for f in costs.forced
+    )
+
+
+def _adjacent(tour, a, b) -> bool:
+    i = tour.index(a)
+    return b in (tour[i - 1], tour[(i + 1) % len(tour)])
+
+
+def _enumerate(costs: TourCosts) -> tuple[list[int], float]:
+    """Shortest tour by listing every one (small N only)."""
+    sp = costs.size - 1
+    best, best_t = math.inf, None
+    for perm in itertools.permutations(range(sp)):
+        if perm and perm[0] > perm[-1]:
+            continue  # each undirected tour once
+        t = [sp, *perm]
+        if not _valid_tour(costs, t):
+            continue
+        length = costs.tour_length(t)
+        if length < best:
+            best, best_t = length, t
+    return best_t, best
+
+
+def solve_exact(
+    q: np.ndarray | None = None,
+    *,
+    angles: np.ndarray | None = None,
+    metric: str = "quotient",
+    start: int | None = None,
+    end: int | None = None,
+    closed: bool = False,
+    time_limit: float = 60.0,
+    gap: float = 0.0,
+    seed: int = 0,
+    progress=None,
+) -> ExactOutcome:
+    """Shortest route through every orientation, proved optimal or with a proved gap.
+
+    Parameters
+    ----------
+    q : ndarray, shape (n, 4), optional
+        Unit quaternions ``(w, x, y, z)`` (validated by the caller); or give ``angles``.
+    angles : ndarray, shape (n, n), optional
+        Arc matrix (radians) under ``metric``; used as the real distances when given.
+    metric : {"quotient", "paper"}
+        ``arccos|q_i . q_j|`` or ``arccos(q_i . q_j)``.
+    start, end : int or None
+        0-based fixed ends of an open route.
+    closed : bool
+        Closed tour instead of an open route.
+    time_limit : float
+        Wall-clock seconds for the whole call.
+    gap : float
+        Stop once ``(length - bound) / length <= gap`` (0: prove optimality).
+    seed : int
+        Seed of the heuristics (same inputs and seed, same route).
+    progress : callable or None
+        Called as ``progress(best, bound, elapsed)`` during long searches.
+
+    Examples
+    --------
+    >>> from routesearch.core.grids import hopf_grid
+    >>> out = solve_exact(hopf_grid(0), time_limit=30)
+    >>> out.status, len(out.order), bool(out.length - out.lower_bound <= 1e-9)
+    ('OPTIMAL', 72, True)
+    """
+    t0 = time.perf_counter()
+    deadline = t0 + float(time_limit)
+    n = len(angles) if angles is not None else len(q)
+    costs = tour_costs(n=n, closed=closed, start=start, end=end, angles=angles, q=q, metric=metric)
+    steps: list[str] = []
+
+    def done(tour, lb, why, stats):
+        order = _route_from_tour(costs, tour)
+        length = costs.tour_length(tour)
+        lb = min(lb, length)
+        status = "OPTIMAL" if length <= lb + LENGTH_TOL else "FEASIBLE"
+        return ExactOutcome(order, length, lb, status, why, time.perf_counter() - t0, stats, steps)
+
+    if costs.size - 1 <= ENUMERATE_MAX:
+        tour, length = _enumerate(costs)
+        why = f"every route through the {n} orientations was enumerated and compared"
+        return done(tour, length, why, {"method": "enumeration"})
+    tour, source = first_tour(costs, budget=0.3 * (deadline - time.perf_counter()), seed=seed)
+    upper = costs.tour_length(tour)
+    steps.append(f"first route by {source}: {upper:.9f} rad")
+    edges = list(zip(tour, tour[1:] + tour[:1], strict=True))
+    cand = candidate_edges(costs, CANDIDATES, edges)
+    hk_deadline = time.perf_counter() + 0.3 * (deadline - time.perf_counter())
+    hk = held_karp(costs, upper, deadline=hk_deadline, candidates=cand)
+    stats = {"first_route": source, "held_karp": hk.bound, "hk_iterations": hk.iterations}
+    hk_why = (
+        f"Held-Karp 1-tree bound {hk.bound:.9f} ({hk.iterations} subgradient steps; the "
+        "minimum 1-tree of the complete graph for the final penalties, less a rounding margin)"
+    )
+    steps.append(hk_why)
+    if progress is not None:
+        progress(upper, hk.bound, time.perf_counter() - t0)
+    if hk.is_tour:  # the 1-tree is itself a route: take it if shorter
+        t = _tour_from_edges(costs.size, hk.tree.edges())
+        if _valid_tour(costs, t) and costs.tour_length(t) < upper:
+            tour, upper = t, costs.tour_length(t)
+    if upper - hk.bound <= LENGTH_TOL or costs.dense is None:
+        why = (
+            hk_why
+            if upper - hk.bound <= LENGTH_TOL
+            else (
+                hk_why + f"; {n} orientations are beyond the dense limit of the exact search, so "
+                "this is the bound"
+            )
+        )
+        return done(tour, hk.bound, why, stats)
+    if gap > 0 and (upper - hk.bound) <= gap * upper:
+        return done(tour, hk.bound, hk_why + f"; within the requested gap {gap:g}", stats)
+    return _branch_and_cut_phase(
+        costs, tour, upper, hk, deadline, gap, progress, t0, stats, hk_why, done
+    )
+
+
+def _branch_and_cut_phase(costs, tour, upper, hk, deadline, gap, progress, t0, stats, hk_why, done):
+    inner, special = edge_lower_bounds(costs, hk)
+    threshold = upper - LENGTH_TOL / 2
+    m = costs.size - 1
+    iu, ju = np.nonzero(np.triu(inner < threshold, 1))
+    sj = np.nonzero(special < threshold)[0]
+    out_inner = inner[np.triu(inner >= threshold, 1)]
+    out_special = special[(special >= threshold) & np.isfinite(costs.special)]
+    excluded = float(min(out_inner.min(initial=math.inf), out_special.min(initial=math.inf)))
+    ei = np.concatenate([iu, np.full(len(sj), m)]).astype(np.int64)
+    ej = np.concatenate([ju, sj]).astype(np.int64)
+    stats["edges_kept"] = int(len(ei))
+    stats["edges_total"] = int(m * (m - 1) // 2 + np.isfinite(costs.special).sum())
+    fixed = np.isin(ej, list(costs.forced)) & (ei == m)
+    cost = costs.edge_cost(ei, ej)
+
+    def report(best, bound):
+        if progress is not None:
+            progress(best, max(min(bound, excluded), hk.bound), time.perf_counter() - t0)
+
+    bc = branch_and_cut(
+        costs.size,
+        ei,
+        ej,
+        cost,
+        fixed_one=fixed,
+        upper=upper,
+        prune_tol=LENGTH_TOL / 2,
+        deadline=deadline,
+        stop_gap=gap * upper,
+        on_progress=report,
+    )
+    stats.update(nodes=bc.nodes, cuts=bc.cuts)
+    if bc.tour_edges is not None and bc.tour_length < upper:
+        tour = _tour_from_edges(costs.size, bc.tour_edges)
+        upper = costs.tour_length(tour)
+    lb = max(hk.bound, min(bc.bound, excluded))
+    why = (
+        f"{hk_why}; alpha-nearness kept {len(ei)} of {stats['edges_total']} edges (every route "
+        f"through an eliminated edge is >= {excluded:.9f}); branch-and-cut on them "
+        f"({bc.nodes} nodes, {bc.cuts} subtour and 2-matching cuts, bounds from HiGHS duals "
+        f"checked in real arithmetic): {bc.status.lower()}, bound {bc.bound:.9f}"
+    )
+    if bc.status != "OPTIMAL":
+        why += " (stopped by the time limit or the requested gap)"
+    return done(tour, lb, why, stats)

@@ -1,0 +1,217 @@
+"""The exact solver for general orientation sets (routesearch.search.solve.exact).
+
+Ground truth from independent methods: Held-Karp dynamic programming on small sets, CP-SAT on the
+complete graph (another formulation) on sets of ~40, and properties of every answer (a
+permutation, the stated length, ends respected, bound <= length).
+"""
+
+import itertools
+import math
+
+import numpy as np
+import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+from scipy.spatial.transform import Rotation
+
+from routesearch.core.grids import group_orientations, hopf_grid, random_orientations
+from routesearch.search.solve.exact import LENGTH_TOL, solve_exact
+from routesearch.search.solve.exact.branchcut import branch_and_cut
+from routesearch.search.solve.exact.costs import tour_costs
+from routesearch.search.solve.exact.onetree import held_karp, one_tree
+
+
+def arcs(q, metric="quotient"):
+    d = np.clip(q @ q.T, -1, 1)
+    if metric == "quotient":
+        d = np.abs(d)
+    a = np.arccos(np.clip(d, -1, 1))
+    np.fill_diagonal(a, 0.0)
+    return a
+
+
+def route_length(order, a, closed):
+    steps = list(zip(order[:-1], order[1:], strict=True))
+    if closed:
+        steps.append((order[-1], order[0]))
+    return math.fsum(a[i, j] for i, j in steps)
+
+
+def dp_optimum(a, *, closed, start=None, end=None):
+    """Held-Karp dynamic programming over subsets (independent of the solver)."""
+    n = len(a)
+    firsts = [0] if closed else ([start] if start is not None else range(n))
+    best = math.inf
+    for f in firsts:
+        dp = {(1 << f, f): 0.0}
+        for size in range(1, n):
+            nxt = {}
+            for (mask, last), val in dp.items():
+                if bin(mask).count("1") != size:
+                    continue
+                for j in range(n):
+                    if mask >> j & 1:
+                        continue
+                    key = (mask | 1 << j, j)
+                    v = val + a[last, j]
+                    if v < nxt.get(key, math.inf):
+                        nxt[key] = v
+            dp.update(nxt)
+        full = (1 << n) - 1
+        for last in range(n):
+            if (full, last) not in dp or (end is not None and last != end):
+                continue
+            best = min(best, dp[full, last] + (a[last, f] if closed else 0.0))
+    return best
+
+
+def check_answer(out, a, *, closed, start=None, end=None):
+    n = len(a)
+    assert sorted(out.order) == list(range(n))
+    assert out.length == pytest.approx(route_length(out.order, a, closed), abs=1e-12)
+    assert out.lower_bound <= out.length + 1e-12
+    if start is not None:
+        assert out.order[0] == start
+    if end is not None:
+        assert out.order[-1] == end
+
+
+@pytest.mark.parametrize("n", [3, 6, 9, 10])
+@pytest.mark.parametrize(
+    ("closed", "start", "end"),
+    [(False, None, None), (True, None, None), (False, 1, None), (False, None, 2), (False, 0, 2)],
+)
+def test_matches_dynamic_programming(n, closed, start, end):
+    q = random_orientations(n, seed=100 + n)
+    a = arcs(q)
+    out = solve_exact(q, closed=closed, start=start, end=end, time_limit=20)
+    check_answer(out, a, closed=closed, start=start, end=end)
+    assert out.status == "OPTIMAL"
+    assert abs(out.length - dp_optimum(a, closed=closed, start=start, end=end)) <= LENGTH_TOL
+
+
+def test_paper_metric_matches_dynamic_programming():
+    q = random_orientations(9, seed=3)
+    a = arcs(q, "paper")
+    out = solve_exact(q, metric="paper", time_limit=20)
+    assert out.status == "OPTIMAL"
+    assert abs(out.length - dp_optimum(a, closed=False)) <= LENGTH_TOL
+
+
+def complete_graph_cpsat(a, closed, scale=10**6):
+    """CP-SAT AddCircuit on the complete graph with costs round(scale * arc): another model."""
+    from ortools.sat.python import cp_model
+
+    n = len(a)
+    model = cp_model.CpModel()
+    arcs_, cost = [], []
+    for i, j in itertools.permutations(range(n), 2):
+        x = model.new_bool_var("")
+        arcs_.append((i, j, x))
+        cost.append(int(round(scale * a[i, j])) * x)
+    if not closed:
+        for i in range(n):
+            arcs_ += [(n, i, model.new_bool_var("")), (i, n, model.new_bool_var(""))]
+    model.add_circuit(arcs_)
+    model.minimize(sum(cost))
+    solver = cp_model.CpSolver()
+    solver.parameters.max_time_in_seconds = 60
+    solver.parameters.num_workers = 1
+    solver.parameters.linearization_level = 2
+    assert solver.solve(model) == cp_model.OPTIMAL
+    k = n if closed else n - 1
+    return (solver.objective_value - 0.5 * k) / scale  # rounding moves a route by <= k/2 units
+
+
+@pytest.mark.parametrize("closed", [False, True])
+def test_agrees_with_complete_graph_cpsat(closed):
+    q = random_orientations(40, seed=8)
+    a = arcs(q)
+    out = solve_exact(q, closed=closed, time_limit=30)
+    check_answer(out, a, closed=closed)
+    assert out.status == "OPTIMAL"
+    # the CP-SAT optimum bounds every route from below (after its rounding): ours is within it
+    cp_bound = complete_graph_cpsat(a, closed)
+    assert cp_bound - 1e-9 <= out.length <= cp_bound + 40 * 1e-6 + 1e-9
+
+
+def jittered(q, scale, seed):
+    rng = np.random.default_rng(seed)
+    kick = Rotation.from_rotvec(rng.normal(size=(len(q), 3)) * scale)
+    r = kick * Rotation.from_quat(q[:, [1, 2, 3, 0]])
+    return r.as_quat()[:, [3, 0, 1, 2]]
+
+
+@settings(max_examples=6, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(
+    group=st.sampled_from(["T", "O"]),
+    scale=st.floats(1e-6, 1e-4),
+    seed=st.integers(0, 2**16),
+    closed=st.booleans(),
+)
+def test_near_ties_proved_against_an_exact_subset_dp(group, scale, seed, closed):
+    # A rotation group jittered by 1e-6..1e-4 rad: many routes within the jitter of each
+    # other, where integer scalings and certificates break. The answer must equal the DP
+    # optimum (T: 12 orientations) or be no longer than CP-SAT's (O: 24).
+    q = jittered(group_orientations(group), scale, seed)
+    a = arcs(q)
+    out = solve_exact(q, closed=closed, time_limit=30)
+    check_answer(out, a, closed=closed)
+    assert out.status == "OPTIMAL"
+    if group == "T":
+        assert abs(out.length - dp_optimum(a, closed=closed)) <= LENGTH_TOL
+    else:
+        assert out.length <= complete_graph_cpsat(a, closed, scale=10**9) + len(q) * 1e-9
+
+
+def test_hopf_r0_proved():
+    q = hopf_grid(0)
+    out = solve_exact(q, time_limit=60)
+    check_answer(out, arcs(q), closed=False)
+    assert out.status == "OPTIMAL" and out.length - out.lower_bound <= LENGTH_TOL
+
+
+def test_one_tree_bound_never_exceeds_the_optimum():
+    # For arbitrary penalties the 1-tree value is a lower bound on every tour (DP optimum).
+    q = random_orientations(9, seed=21)
+    a = arcs(q)
+    c = tour_costs(n=9, closed=True, start=None, end=None, angles=a)
+    rng = np.random.default_rng(1)
+    opt = dp_optimum(a, closed=True)
+    for _ in range(20):
+        pi = rng.normal(scale=0.3, size=c.size - 1)
+        t = one_tree(c, pi)
+        assert t.value <= opt + 1e-12
+
+
+def test_branch_and_cut_bound_is_a_lower_bound():
+    q = random_orientations(30, seed=4)
+    a = arcs(q)
+    c = tour_costs(n=30, closed=True, start=None, end=None, angles=a)
+    iu, ju = np.triu_indices(c.size, 1)
+    cost = c.edge_cost(iu, ju)
+    out = branch_and_cut(
+        c.size,
+        iu,
+        ju,
+        cost,
+        fixed_one=np.zeros(len(iu), bool),
+        upper=1e3,
+        prune_tol=0.0,
+        deadline=math.inf,
+    )
+    ref = solve_exact(q, closed=True, time_limit=30)
+    assert out.status == "OPTIMAL"
+    assert out.bound <= ref.length + 1e-12
+    assert abs(out.tour_length - ref.length) <= LENGTH_TOL
+
+
+def test_time_limit_gives_a_feasible_route_with_a_proved_gap():
+    q = random_orientations(300, seed=2)
+    out = solve_exact(q, time_limit=1.0)
+    check_answer(out, arcs(q), closed=False)
+    assert out.status in ("OPTIMAL", "FEASIBLE")
+    hk = held_karp(
+        tour_costs(n=300, closed=False, start=None, end=None, q=q), out.length, deadline=0
+    )
+    assert out.lower_bound >= hk.bound - 1e-9  # at least the zero-penalty 1-tree bound
