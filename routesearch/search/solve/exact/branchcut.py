@@ -121,23 +121,31 @@ class _LP:
         y = np.asarray(sol.row_dual)
         return x, y
 
+    def matrix(self):
+        """The rows as a sparse matrix over the edge columns (cached until a row is added)."""
+        from scipy.sparse import csr_matrix
+
+        if getattr(self, "_cache", (None, -1))[1] != len(self.rows):
+            cols = np.concatenate([r[0] for r in self.rows])
+            rows = np.repeat(np.arange(len(self.rows)), [len(r[0]) for r in self.rows])
+            a = csr_matrix((np.ones(len(cols)), (rows, cols)), shape=(len(self.rows), self.m))
+            lo = np.array([r[1] for r in self.rows])
+            hi = np.array([r[2] for r in self.rows])
+            self._cache = ((a.T.tocsr(), lo, hi, np.diff(a.tocsc().indptr)), len(self.rows))
+        return self._cache[0]
+
     def safe_bound(self, y, lower, upper) -> tuple[float, np.ndarray]:
         """Real lower bound on c.x over the box [lower, upper] from multipliers ``y``, and the
         reduced costs rounded down (for fixing)."""
+        at, lo_rows, hi_rows, count = self.matrix()
         y = y.copy()
-        lo_rows = np.array([r[1] for r in self.rows])
-        hi_rows = np.array([r[2] for r in self.rows])
         y[hi_rows == math.inf] = np.maximum(y[hi_rows == math.inf], 0.0)  # >= rows: y >= 0
         y[lo_rows == -math.inf] = np.minimum(y[lo_rows == -math.inf], 0.0)  # <= rows: y <= 0
-        r = self.cost.copy()
-        mag = np.abs(self.cost).copy()
-        count = np.ones(self.m)
         ay = np.abs(y)
-        for k, (cols, _, _) in enumerate(self.rows):
-            r[cols] -= y[k]
-            mag[cols] += ay[k]
-            count[cols] += 1
-        r_lo = r - 2.0 * (count + 1) * UNIT_ROUNDOFF * mag
+        r = self.cost - at @ y
+        mag = np.abs(self.cost) + at @ ay
+        # each reduced cost is a sum of count + 1 terms: error <= (count + 1) u mag, doubled
+        r_lo = r - 2.0 * (count + 2) * UNIT_ROUNDOFF * mag
         terms = np.minimum(lower * r_lo, upper * r_lo)
         # Slack columns: cost P, bounds [0, 2], coefficient +-1, so reduced cost >= P - |y_k|
         # and each contributes min(0, 2 (P - |y_k|)) at worst (two per equality row).
@@ -274,7 +282,7 @@ def _fix_by_reduced_cost(lo, hi, bound, r_lo, target):
     return lo, hi
 
 
-def _strong_branch(lp, x, lo, hi, candidates=8):
+def _strong_branch(lp, x, lo, hi, candidates=5, iterations=60):
     """The fractional edge whose two children raise the LP value most (product rule)."""
     free = np.nonzero((lo < hi) & (x > 1e-6) & (x < 1 - 1e-6))[0]
     if len(free) == 0:
@@ -285,6 +293,8 @@ def _strong_branch(lp, x, lo, hi, candidates=8):
         return int(order[0])
     base = float(lp.h.getInfo().objective_function_value)
     best_e, best_score = int(order[0]), -1.0
+    # a few dual simplex iterations per child are enough to rank the candidates
+    lp.h.setOptionValue("simplex_iteration_limit", iterations)
     for e in order.tolist():
         gains = []
         for val in (0.0, 1.0):
@@ -296,6 +306,7 @@ def _strong_branch(lp, x, lo, hi, candidates=8):
         score = gains[0] * gains[1]
         if score > best_score:
             best_e, best_score = e, score
+    lp.h.setOptionValue("simplex_iteration_limit", 2**31 - 1)
     return best_e
 
 

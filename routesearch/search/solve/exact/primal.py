@@ -70,7 +70,7 @@ def _lkh_child(problem: str, params: str, conn) -> None:
     conn.close()
 
 
-def lkh_tour(costs: TourCosts, *, budget: float, seed: int = 0, runs: int = 3) -> list[int] | None:
+def lkh_tour(costs: TourCosts, *, budget: float, seed: int = 0, runs: int = 1) -> list[int] | None:
     """An LKH-3 tour over the ``N`` nodes, or None if LKH is missing or out of time."""
     if not lkh_available() or costs.size < 5 or budget <= 0.05:
         return None
