@@ -215,3 +215,75 @@ def test_time_limit_gives_a_feasible_route_with_a_proved_gap():
         tour_costs(n=300, closed=False, start=None, end=None, q=q), out.length, deadline=0
     )
     assert out.lower_bound >= hk.bound - 1e-9  # at least the zero-penalty 1-tree bound
+
+
+# ------------------------------------------------------------------------ entry point and CLI
+def test_shortest_route_sends_general_sets_to_the_exact_solver():
+    from routesearch.search.solve import shortest_route
+
+    q = random_orientations(40, seed=8)
+    r = shortest_route(q, closed=True, start=5, time_limit=30)
+    ref = solve_exact(q, closed=True, time_limit=30)
+    assert r.status == "OPTIMAL" and "Held-Karp" in r.proof
+    assert r.labels[0] == 5 and sorted(r.labels) == list(range(1, 41))
+    assert abs(r.length - ref.length) <= LENGTH_TOL
+    assert r.length == pytest.approx(float(np.sum(r.step_angles)), abs=1e-12)
+
+
+def test_polytopes_keep_the_certificate():
+    from routesearch.search.solve import shortest_route
+
+    r = shortest_route("600-cell", "quotient")
+    assert r.status == "OPTIMAL" and r.proof.startswith("certificate")
+
+
+@pytest.mark.parametrize(
+    ("kwargs", "match"),
+    [
+        ({"gap": -0.1}, "gap must be"),
+        ({"gap": "x"}, "not a number"),
+        ({"method": "simplex"}, "method"),
+        ({"method": "exact", "max_step": 1.0}, "max_step"),
+        ({"time_limit": 0}, "time_limit"),
+    ],
+)
+def test_shortest_route_refuses_bad_options(kwargs, match):
+    from routesearch.errors import InvalidInputError
+    from routesearch.search.solve import shortest_route
+
+    with pytest.raises(InvalidInputError, match=match):
+        shortest_route(random_orientations(12, seed=1), **kwargs)
+
+
+def test_gap_stops_early_with_a_proved_bound():
+    from routesearch.search.solve import shortest_route
+
+    q = random_orientations(150, seed=9)
+    r = shortest_route(q, gap=0.05, time_limit=30)
+    assert r.lower_bound <= r.length
+    assert r.status == "OPTIMAL" or (r.length - r.lower_bound) <= 0.05 * r.length
+
+
+def test_cli_solve_grid(capsys):
+    from routesearch.cli.main import main
+
+    assert main(["solve", "--grid", "group:T", "--closed", "--quiet"]) == 0
+    out = capsys.readouterr().out
+    assert "group:T" in out and "status: OPTIMAL" in out and "route (12 orientations)" in out
+
+
+@pytest.mark.parametrize(
+    "argv",
+    [
+        ["solve", "--grid", "hopf:9"],
+        ["solve", "--grid", "cube"],
+        ["solve", "--grid", "hopf:0", "--gap", "2"],
+        ["solve", "--grid", "hopf:0", "--quaternions", "x.csv"],
+    ],
+)
+def test_cli_bad_grid_one_line_exit_2(capsys, argv):
+    from routesearch.cli.main import main
+
+    assert main(argv) == 2
+    err = capsys.readouterr().err
+    assert len(err.strip().splitlines()) == 1 and "error" in err

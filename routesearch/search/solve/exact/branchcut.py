@@ -260,9 +260,12 @@ def _node_lp(lp, lower, upper, deadline, *, min_cut=True):
     for _ in range(MAX_ROUNDS):
         if time.perf_counter() > deadline:
             break
-        added = [lp.add_cut(s) for s in _separate(lp.n, lp.ei, lp.ej, x, min_cut=min_cut)]
+        # cheap separators first; the n - 1 max flows only when they find nothing
+        added = [lp.add_cut(s) for s in _separate(lp.n, lp.ei, lp.ej, x, min_cut=False)]
         if not any(added):
             added = [lp.add_blossom(h, t) for h, t in _blossoms(lp.n, lp.ei, lp.ej, x)]
+        if not any(added) and min_cut:
+            added = [lp.add_cut(s) for s in _separate(lp.n, lp.ei, lp.ej, x, min_cut=True)]
         if not any(added):
             break
         x, y = lp.solve(deadline)

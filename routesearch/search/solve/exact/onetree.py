@@ -193,7 +193,7 @@ def held_karp(
     """
     m = costs.size - 1
     pi = np.zeros(m) if pi0 is None else pi0.copy()
-    max_iter = max_iter or max(200, min(1500, 8 * m))
+    max_iter = max_iter or max(200, min(1000, 2 * m))
 
     def dense(p):
         t = one_tree(costs, p)

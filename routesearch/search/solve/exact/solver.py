@@ -35,6 +35,9 @@ __all__ = ["ENUMERATE_MAX", "LENGTH_TOL", "ExactOutcome", "solve_exact"]
 ENUMERATE_MAX = 8
 #: Nearest neighbours per node in the candidate graph of the subgradient ascent.
 CANDIDATES = 10
+#: Above this many orientations no branch-and-cut is tried: the answer is the best route and
+#: the Held-Karp bound (an LP of that size does not close in minutes in this implementation).
+BRANCH_CUT_MAX = 2000
 
 
 @dataclass
@@ -200,12 +203,15 @@ def solve_exact(
         tour, length = _enumerate(costs)
         why = f"every route through the {n} orientations was enumerated and compared"
         return done(tour, length, why, {"method": "enumeration"})
-    tour, source = first_tour(costs, budget=0.3 * (deadline - time.perf_counter()), seed=seed)
+    large = costs.size - 1 > BRANCH_CUT_MAX
+    share = 0.5 if large else 0.3
+    tour, source = first_tour(costs, budget=share * (deadline - time.perf_counter()), seed=seed)
     upper = costs.tour_length(tour)
     steps.append(f"first route by {source}: {upper:.9f} rad")
     edges = list(zip(tour, tour[1:] + tour[:1], strict=True))
     cand = candidate_edges(costs, CANDIDATES, edges)
-    hk_deadline = time.perf_counter() + 0.3 * (deadline - time.perf_counter())
+    hk_share = 0.9 if large else 0.3
+    hk_deadline = time.perf_counter() + hk_share * (deadline - time.perf_counter())
     hk = held_karp(costs, upper, deadline=hk_deadline, candidates=cand)
     stats = {"first_route": source, "held_karp": hk.bound, "hk_iterations": hk.iterations}
     hk_why = (
@@ -219,13 +225,13 @@ def solve_exact(
         t = _tour_from_edges(costs.size, hk.tree.edges())
         if _valid_tour(costs, t) and costs.tour_length(t) < upper:
             tour, upper = t, costs.tour_length(t)
-    if upper - hk.bound <= LENGTH_TOL or costs.dense is None:
+    if upper - hk.bound <= LENGTH_TOL or costs.dense is None or large:
         why = (
             hk_why
             if upper - hk.bound <= LENGTH_TOL
             else (
-                hk_why + f"; {n} orientations are beyond the dense limit of the exact search, so "
-                "this is the bound"
+                hk_why + f"; {n} orientations are more than the {BRANCH_CUT_MAX} of the "
+                "branch-and-cut, so this is the bound"
             )
         )
         return done(tour, hk.bound, why, stats)
