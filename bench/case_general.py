@@ -41,12 +41,14 @@ DEFAULT_SETS = [
 LONG_SETS = [
     ("random:200:1", True),
     ("random:500:1", False),
-    ("random:500:1", True),
     ("hopf:1", False),
-    ("hopf:1", True),
     ("random:1000:1", False),
     ("hopf:2", False),
 ]
+
+
+class _Skip(Exception):
+    """A side not run on this set (the reason is the message)."""
 
 
 def _limits(n: int, quick: bool) -> dict:
@@ -54,7 +56,9 @@ def _limits(n: int, quick: bool) -> dict:
         return {"ours": 5, "dfj": 2, "cpsat": 1, "gls": 0.5, "levels": 2}
     if n <= 200:
         return {"ours": 60, "dfj": 30, "cpsat": 10, "gls": 2, "levels": 10}
-    return {"ours": 300, "dfj": 300, "cpsat": 0, "gls": 30, "levels": 60}
+    if n <= 1000:
+        return {"ours": 300, "dfj": 120, "cpsat": 0, "gls": 30, "levels": 60}
+    return {"ours": 300, "dfj": 0, "cpsat": 0, "gls": 0, "levels": 0}
 
 
 def _timed(fn):
@@ -91,12 +95,16 @@ def compare(spec: str, closed: bool, *, quick: bool = False) -> dict:
     a = angle_matrix(q, "quotient")
     if lkh_available():
         costs = tour_costs(n=n, closed=closed, start=None, end=None, angles=a)
-        t, s = _timed(lambda: lkh_tour(costs, budget=3 * lim["ours"], runs=10))
+        # the same wall-clock budget as routesearch's time limit
+        t, s = _timed(lambda: lkh_tour(costs, budget=lim["ours"], runs=10))
         length = costs.tour_length(t) if t is not None else math.nan
-        out["lkh"] = {"length": length, "seconds": s, "proved": False, "note": "10 runs"}
+        note = f"10 runs within {lim['ours']} s" + ("" if t is not None else ": no tour in time")
+        out["lkh"] = {"length": length, "seconds": s, "proved": False, "note": note}
     try:
         from bench.dfj_scip import solve_dfj_scip
 
+        if not lim["dfj"]:
+            raise _Skip(f"the complete-graph model of {n} orientations is too large")
         d, s = _timed(lambda: solve_dfj_scip(a, closed=closed, time_limit=lim["dfj"]))
         out["dfj_scip"] = {
             "length": d["length"],
@@ -106,22 +114,30 @@ def compare(spec: str, closed: bool, *, quick: bool = False) -> dict:
         }
     except ImportError as exc:
         out["dfj_scip"] = {"skipped": f"pyscipopt not importable ({exc})"}
+    except _Skip as exc:
+        out["dfj_scip"] = {"skipped": str(exc)}
     if lim["cpsat"]:
         b, s = _timed(lambda: solve_complete_cpsat(oset, "quotient", lim["cpsat"], closed=closed))
         out["cpsat"] = {"length": b.length, "seconds": s, "proved": b.proved, "note": b.status}
     else:
         out["cpsat"] = {"skipped": f"the complete-graph model of {n} orientations is too large"}
-    b, s = _timed(lambda: solve_routing_heuristic(oset, "quotient", lim["gls"], closed=closed))
-    out["gls"] = {"length": b.length, "seconds": s, "proved": False, "note": f"{lim['gls']} s"}
-    b, s = _timed(
-        lambda: shortest_route(oset, closed=closed, time_limit=lim["levels"], method="levels")
-    )
-    out["levels"] = {
-        "length": b.length,
-        "seconds": s,
-        "proved": b.status == "OPTIMAL",
-        "note": f"{b.status}, limit {lim['levels']} s",
-    }
+    if lim["gls"]:
+        b, s = _timed(lambda: solve_routing_heuristic(oset, "quotient", lim["gls"], closed=closed))
+        out["gls"] = {"length": b.length, "seconds": s, "proved": False, "note": f"{lim['gls']} s"}
+    else:
+        out["gls"] = {"skipped": f"a dense cost callback of {n} orientations"}
+    if lim["levels"]:
+        b, s = _timed(
+            lambda: shortest_route(oset, closed=closed, time_limit=lim["levels"], method="levels")
+        )
+        out["levels"] = {
+            "length": b.length,
+            "seconds": s,
+            "proved": b.status == "OPTIMAL",
+            "note": f"{b.status}, limit {lim['levels']} s",
+        }
+    else:
+        out["levels"] = {"skipped": f"the level method's dense model of {n} orientations"}
     best = min(v["length"] for v in out.values() if math.isfinite(v.get("length", math.nan)))
     for v in out.values():
         if "length" in v:

@@ -188,7 +188,7 @@ def _blossoms(n, ei, ej, x, eps=1e-6):
     return out
 
 
-def _separate(n, ei, ej, x, *, min_cut: bool, eps=1e-6) -> list[np.ndarray]:
+def _separate(n, ei, ej, x, *, min_cut: bool, eps=1e-6, deadline=math.inf) -> list[np.ndarray]:
     """Node sets whose subtour constraint ``x`` violates by more than ``eps``.
 
     Connected components of the support graph first; if it is connected and ``min_cut``, the
@@ -217,6 +217,8 @@ def _separate(n, ei, ej, x, *, min_cut: bool, eps=1e-6) -> list[np.ndarray]:
     for t in range(1, n):
         if sink_side_done[t]:
             continue
+        if time.perf_counter() > deadline:
+            break
         res = maximum_flow(graph, 0, t)
         if res.flow_value >= (2.0 - eps) * 1e6:
             continue
@@ -265,7 +267,8 @@ def _node_lp(lp, lower, upper, deadline, *, min_cut=True):
         if not any(added):
             added = [lp.add_blossom(h, t) for h, t in _blossoms(lp.n, lp.ei, lp.ej, x)]
         if not any(added) and min_cut:
-            added = [lp.add_cut(s) for s in _separate(lp.n, lp.ei, lp.ej, x, min_cut=True)]
+            cuts = _separate(lp.n, lp.ei, lp.ej, x, min_cut=True, deadline=deadline)
+            added = [lp.add_cut(s) for s in cuts]
         if not any(added):
             break
         x, y = lp.solve(deadline)
@@ -371,7 +374,9 @@ def branch_and_cut(
             heapq.heappush(heap, (cb, counter, clo, chi, cx, cr))
             counter += 1
     open_bound = heap[0][0] if heap else math.inf
-    bound = min(open_bound, closed_bound, best)
+    # Reduced-cost fixing keeps only what can beat best - prune_tol, so leaf bounds speak for
+    # those tours alone: the bound proved is at most best - prune_tol.
+    bound = min(open_bound, closed_bound, best - prune_tol)
     status = "OPTIMAL" if not heap else "STOPPED"
     log.append(f"branch-and-cut: {nodes} nodes, {len(lp.cut_sets)} cuts, {status.lower()}")
     return BranchCutOutcome(status, best_edges, best, bound, nodes, len(lp.cut_sets), log)

@@ -212,7 +212,10 @@ def solve_exact(
     cand = candidate_edges(costs, CANDIDATES, edges)
     hk_share = 0.9 if large else 0.3
     hk_deadline = time.perf_counter() + hk_share * (deadline - time.perf_counter())
-    hk = held_karp(costs, upper, deadline=hk_deadline, candidates=cand)
+    # large sets get no branch-and-cut: let the ascent use the time it is given
+    hk = held_karp(
+        costs, upper, deadline=hk_deadline, candidates=cand, max_iter=20_000 if large else None
+    )
     stats = {"first_route": source, "held_karp": hk.bound, "hk_iterations": hk.iterations}
     hk_why = (
         f"Held-Karp 1-tree bound {hk.bound:.9f} ({hk.iterations} subgradient steps; the "
