@@ -140,9 +140,14 @@ def sparse_one_tree(costs: TourCosts, pi: np.ndarray, cand: tuple) -> tuple[floa
     return value - 2.0 * float(pi.sum()), degree
 
 
-def _ascent(costs, tree_fn, pi, upper, deadline, max_iter):
-    """Polyak-step subgradient ascent; returns (best value, best pi, iterations)."""
+def _ascent(costs, tree_fn, pi, upper, deadline, max_iter, on_progress=None, every=10.0):
+    """Polyak-step subgradient ascent; returns (best value, best pi, iterations).
+
+    ``on_progress(bound)`` gets, every ``every`` seconds, the bound proved on the complete
+    graph for the best penalties so far (the ascent's own values may come from candidates).
+    """
     m = costs.size - 1
+    last = time.perf_counter()
     best, best_pi = -math.inf, pi.copy()
     lam, stall, g_prev = 1.0, 0, np.zeros(m)
     patience = max(20, min(50, m // 4))
@@ -160,6 +165,10 @@ def _ascent(costs, tree_fn, pi, upper, deadline, max_iter):
             lam, stall = lam / 2.0, 0
         if lam < 1e-4 or upper - best <= 1e-10 or time.perf_counter() > deadline:
             break
+        if on_progress is not None and time.perf_counter() - last > every:
+            tree = one_tree(costs, best_pi)
+            on_progress(tree.value - bound_margin(costs, best_pi, tree.value))
+            last = time.perf_counter()
         direction = 0.7 * g + 0.3 * g_prev
         step = lam * max(upper - value, 1e-9) / max(float(direction @ direction), 1e-12)
         pi = pi + step * direction
@@ -175,6 +184,7 @@ def held_karp(
     candidates: tuple | None = None,
     max_iter: int | None = None,
     pi0: np.ndarray | None = None,
+    on_progress=None,
 ) -> HeldKarp:
     """Subgradient ascent on ``w(pi)`` (Held & Karp 1971, Polyak steps towards ``upper``).
 
@@ -202,7 +212,8 @@ def held_karp(
     def sparse(p):
         return sparse_one_tree(costs, p, candidates)
 
-    _, pi, it = _ascent(costs, sparse if candidates else dense, pi, upper, deadline, max_iter)
+    fn = sparse if candidates else dense
+    _, pi, it = _ascent(costs, fn, pi, upper, deadline, max_iter, on_progress)
     tree = one_tree(costs, pi)
     proved = tree.value - bound_margin(costs, pi, tree.value)
     return HeldKarp(proved, pi, tree, it, bool(np.all(tree.degree == 2)))

@@ -214,7 +214,14 @@ def solve_exact(
     hk_deadline = time.perf_counter() + hk_share * (deadline - time.perf_counter())
     # large sets get no branch-and-cut: let the ascent use the time it is given
     hk = held_karp(
-        costs, upper, deadline=hk_deadline, candidates=cand, max_iter=20_000 if large else None
+        costs,
+        upper,
+        deadline=hk_deadline,
+        candidates=cand,
+        max_iter=20_000 if large else None,
+        on_progress=None
+        if progress is None
+        else (lambda b: progress(upper, b, time.perf_counter() - t0)),
     )
     stats = {"first_route": source, "held_karp": hk.bound, "hk_iterations": hk.iterations}
     hk_why = (
