@@ -204,6 +204,31 @@ def solve_exact(
         why = f"every route through the {n} orientations was enumerated and compared"
         return done(tour, length, why, {"method": "enumeration"})
     large = costs.size - 1 > BRANCH_CUT_MAX
+    tour, upper, hk, stats, hk_why = _route_and_bound(costs, deadline, seed, progress, t0, steps)
+    if hk.is_tour:  # the 1-tree is itself a route: take it if shorter
+        t = _tour_from_edges(costs.size, hk.tree.edges())
+        if _valid_tour(costs, t) and costs.tour_length(t) < upper:
+            tour, upper = t, costs.tour_length(t)
+    if upper - hk.bound <= LENGTH_TOL or costs.dense is None or large:
+        why = (
+            hk_why
+            if upper - hk.bound <= LENGTH_TOL
+            else (
+                hk_why + f"; {n} orientations are more than the {BRANCH_CUT_MAX} of the "
+                "branch-and-cut, so this is the bound"
+            )
+        )
+        return done(tour, hk.bound, why, stats)
+    if gap > 0 and (upper - hk.bound) <= gap * upper:
+        return done(tour, hk.bound, hk_why + f"; within the requested gap {gap:g}", stats)
+    return _branch_and_cut_phase(
+        costs, tour, upper, hk, deadline, gap, progress, t0, stats, hk_why, done
+    )
+
+
+def _route_and_bound(costs, deadline, seed, progress, t0, steps):
+    """The first route (LKH-3 or 2-opt) and the Held-Karp bound, within shares of the time."""
+    large = costs.size - 1 > BRANCH_CUT_MAX
     share = 0.5 if large else 0.3
     tour, source = first_tour(costs, budget=share * (deadline - time.perf_counter()), seed=seed)
     upper = costs.tour_length(tour)
@@ -231,25 +256,7 @@ def solve_exact(
     steps.append(hk_why)
     if progress is not None:
         progress(upper, hk.bound, time.perf_counter() - t0)
-    if hk.is_tour:  # the 1-tree is itself a route: take it if shorter
-        t = _tour_from_edges(costs.size, hk.tree.edges())
-        if _valid_tour(costs, t) and costs.tour_length(t) < upper:
-            tour, upper = t, costs.tour_length(t)
-    if upper - hk.bound <= LENGTH_TOL or costs.dense is None or large:
-        why = (
-            hk_why
-            if upper - hk.bound <= LENGTH_TOL
-            else (
-                hk_why + f"; {n} orientations are more than the {BRANCH_CUT_MAX} of the "
-                "branch-and-cut, so this is the bound"
-            )
-        )
-        return done(tour, hk.bound, why, stats)
-    if gap > 0 and (upper - hk.bound) <= gap * upper:
-        return done(tour, hk.bound, hk_why + f"; within the requested gap {gap:g}", stats)
-    return _branch_and_cut_phase(
-        costs, tour, upper, hk, deadline, gap, progress, t0, stats, hk_why, done
-    )
+    return tour, upper, hk, stats, hk_why
 
 
 def _branch_and_cut_phase(costs, tour, upper, hk, deadline, gap, progress, t0, stats, hk_why, done):
