@@ -287,3 +287,21 @@ def test_cli_bad_grid_one_line_exit_2(capsys, argv):
     assert main(argv) == 2
     err = capsys.readouterr().err
     assert len(err.strip().splitlines()) == 1 and "error" in err
+
+
+def test_cli_json_is_clean_json_in_a_fresh_process(tmp_path):
+    # HiGHS prints a banner on stdout at its first instance; --json must stay parseable.
+    import json
+    import subprocess
+    import sys
+
+    out = subprocess.run(
+        [sys.executable, "-m", "routesearch", "solve", "--grid", "random:60:3", "--json"],
+        capture_output=True,
+        text=True,
+        cwd=tmp_path,
+        timeout=120,
+    )
+    assert out.returncode == 0, out.stderr
+    d = json.loads(out.stdout)
+    assert d["status"] == "OPTIMAL" and len(d["labels"]) == 60

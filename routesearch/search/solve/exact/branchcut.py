@@ -19,6 +19,7 @@ from __future__ import annotations
 
 import heapq
 import math
+import sys
 import time
 from dataclasses import dataclass, field
 
@@ -48,13 +49,39 @@ class BranchCutOutcome:
     log: list[str] = field(default_factory=list)
 
 
+def _new_highs():
+    """A silent HiGHS instance. HiGHS prints its banner on the process's first instance,
+    straight to file descriptor 1, before any option can be set: it would corrupt output such
+    as ``routesearch solve --json``, so that one construction writes to /dev/null."""
+    import ctypes
+    import os
+
+    import highspy
+
+    sys.stdout.flush()
+    try:
+        saved, null = os.dup(1), os.open(os.devnull, os.O_WRONLY)
+    except OSError:  # no file descriptor 1 to protect
+        return highspy.Highs()
+    try:
+        os.dup2(null, 1)
+        h = highspy.Highs()
+        ctypes.CDLL(None).fflush(None)
+    finally:
+        os.dup2(saved, 1)
+        os.close(saved)
+        os.close(null)
+    h.setOptionValue("output_flag", False)
+    return h
+
+
 class _LP:
     """The LP with its cut pool; columns: edges, then one or two slacks per row."""
 
     def __init__(self, n_nodes, ei, ej, cost, lower, upper, slack_cost):
         import highspy
 
-        self.h = highspy.Highs()
+        self.h = _new_highs()
         self.h.setOptionValue("output_flag", False)
         self.h.setOptionValue("threads", 1)
         # tight tolerances: the real bound from the duals is then within ~1e-10 of the LP value
