@@ -1,6 +1,7 @@
 """The exact solver for general orientation sets (routesearch.search.solve.exact).
 
-Ground truth from independent methods: Held-Karp dynamic programming on small sets, CP-SAT on the
+Ground truth from independent methods: Held-Karp dynamic programming on small sets (the shared
+reference in tests/helpers.py), CP-SAT on the
 complete graph (another formulation) on sets of ~40, and properties of every answer (a
 permutation, the stated length, ends respected, bound <= length).
 """
@@ -10,6 +11,8 @@ import math
 
 import numpy as np
 import pytest
+from helpers import distances
+from helpers import held_karp as held_karp_dp
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 from scipy.spatial.transform import Rotation
@@ -22,12 +25,7 @@ from routesearch.search.solve.exact.onetree import held_karp, one_tree
 
 
 def arcs(q, metric="quotient"):
-    d = np.clip(q @ q.T, -1, 1)
-    if metric == "quotient":
-        d = np.abs(d)
-    a = np.arccos(np.clip(d, -1, 1))
-    np.fill_diagonal(a, 0.0)
-    return a
+    return distances(q, metric)
 
 
 def route_length(order, a, closed):
@@ -35,34 +33,6 @@ def route_length(order, a, closed):
     if closed:
         steps.append((order[-1], order[0]))
     return math.fsum(a[i, j] for i, j in steps)
-
-
-def dp_optimum(a, *, closed, start=None, end=None):
-    """Held-Karp dynamic programming over subsets (independent of the solver)."""
-    n = len(a)
-    firsts = [0] if closed else ([start] if start is not None else range(n))
-    best = math.inf
-    for f in firsts:
-        dp = {(1 << f, f): 0.0}
-        for size in range(1, n):
-            nxt = {}
-            for (mask, last), val in dp.items():
-                if bin(mask).count("1") != size:
-                    continue
-                for j in range(n):
-                    if mask >> j & 1:
-                        continue
-                    key = (mask | 1 << j, j)
-                    v = val + a[last, j]
-                    if v < nxt.get(key, math.inf):
-                        nxt[key] = v
-            dp.update(nxt)
-        full = (1 << n) - 1
-        for last in range(n):
-            if (full, last) not in dp or (end is not None and last != end):
-                continue
-            best = min(best, dp[full, last] + (a[last, f] if closed else 0.0))
-    return best
 
 
 def check_answer(out, a, *, closed, start=None, end=None):
@@ -87,7 +57,7 @@ def test_matches_dynamic_programming(n, closed, start, end):
     out = solve_exact(q, closed=closed, start=start, end=end, time_limit=20)
     check_answer(out, a, closed=closed, start=start, end=end)
     assert out.status == "OPTIMAL"
-    assert abs(out.length - dp_optimum(a, closed=closed, start=start, end=end)) <= LENGTH_TOL
+    assert abs(out.length - held_karp_dp(a, closed=closed, start=start, end=end)) <= LENGTH_TOL
 
 
 def test_paper_metric_matches_dynamic_programming():
@@ -95,7 +65,7 @@ def test_paper_metric_matches_dynamic_programming():
     a = arcs(q, "paper")
     out = solve_exact(q, metric="paper", time_limit=20)
     assert out.status == "OPTIMAL"
-    assert abs(out.length - dp_optimum(a, closed=False)) <= LENGTH_TOL
+    assert abs(out.length - held_karp_dp(a, closed=False)) <= LENGTH_TOL
 
 
 def complete_graph_cpsat(a, closed, scale=10**6):
@@ -159,7 +129,7 @@ def test_near_ties_proved_against_an_exact_subset_dp(group, scale, seed, closed)
     check_answer(out, a, closed=closed)
     assert out.status == "OPTIMAL"
     if group == "T":
-        assert abs(out.length - dp_optimum(a, closed=closed)) <= LENGTH_TOL
+        assert abs(out.length - held_karp_dp(a, closed=closed)) <= LENGTH_TOL
     else:
         assert out.length <= complete_graph_cpsat(a, closed, scale=10**9) + len(q) * 1e-9
 
@@ -177,7 +147,7 @@ def test_one_tree_bound_never_exceeds_the_optimum():
     a = arcs(q)
     c = tour_costs(n=9, closed=True, start=None, end=None, angles=a)
     rng = np.random.default_rng(1)
-    opt = dp_optimum(a, closed=True)
+    opt = held_karp_dp(a, closed=True)
     for _ in range(20):
         pi = rng.normal(scale=0.3, size=c.size - 1)
         t = one_tree(c, pi)

@@ -1032,7 +1032,7 @@ def solve_complete_cpsat(
         "cpsat-complete",
         [i + 1 for i in sub.order],
         length,
-        max((sub.bound - k * 0.5) / SCALE, 0.0),
+        max(((sub.bound or 0.0) - k * 0.5) / SCALE, 0.0),
         sub.status,
         sub.status == "OPTIMAL",
         time.perf_counter() - t0,

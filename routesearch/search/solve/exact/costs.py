@@ -87,13 +87,19 @@ class TourCosts:
         """Steps of a route between orientations: ``n`` closed, ``n - 1`` open."""
         return self.n if self.closed else self.n - 1
 
+    def quaternions(self) -> np.ndarray:
+        """The quaternions the arcs come from (costs built from an arc matrix have none)."""
+        if self.q is None:
+            raise ValueError("these costs were built from an arc matrix, without quaternions")
+        return self.q
+
     def rows(self, idx) -> np.ndarray:
         """Costs from the non-special nodes ``idx`` to all ``N - 1`` non-special nodes."""
         idx = np.atleast_1d(np.asarray(idx, dtype=np.int64))
         if self.dense is not None:
             return self.dense[idx]
         m = self.size - 1
-        return arc_rows(self.q[:m], idx, self.metric)
+        return arc_rows(self.quaternions()[:m], idx, self.metric)
 
     def edge_cost(self, i: np.ndarray, j: np.ndarray) -> np.ndarray:
         """Costs of tour edges ``(i[k], j[k])`` (either may be the special node)."""
@@ -108,8 +114,8 @@ class TourCosts:
         if self.dense is not None:
             out[rest] = self.dense[i[rest], j[rest]]
         else:
-            a = self.q[i[rest]]
-            b = self.q[j[rest]]
+            q = self.quaternions()
+            a, b = q[i[rest]], q[j[rest]]
             dot = a[:, 0] * b[:, 0]
             for c in (1, 2, 3):
                 dot = dot + a[:, c] * b[:, c]
@@ -135,12 +141,14 @@ def tour_costs(
     metric: str = "quotient",
 ) -> TourCosts:
     """Build the tour problem from a dense arc matrix ``angles`` or from quaternions ``q``."""
+    if angles is None and q is None:
+        raise ValueError("give angles= or q=")
     if angles is not None:
         a = np.asarray(angles, dtype=float)
         a = np.minimum(a, a.T)
         np.fill_diagonal(a, 0.0)
     elif n <= DENSE_LIMIT:
-        a = arc_rows(q, np.arange(n), metric)
+        a = arc_rows(np.asarray(q), np.arange(n), metric)
         np.fill_diagonal(a, 0.0)
     else:
         a = None
@@ -149,7 +157,8 @@ def tour_costs(
         if a is not None:
             special, dense = a[n - 1, : n - 1].copy(), a[: n - 1, : n - 1].copy()
         else:
-            special, dense = arc_rows(q, np.array([n - 1]), metric)[0, : n - 1], None
+            special = arc_rows(np.asarray(q), np.array([n - 1]), metric)[0, : n - 1]
+            dense = None
     else:
         # The dummy's two tour edges are the route's ends: cost 0 to every orientation allowed
         # as an end; a fixed end is an edge every tour must use.
@@ -177,7 +186,7 @@ def candidate_edges(
     else:
         from scipy.spatial import cKDTree
 
-        q = costs.q[:m]
+        q = costs.quaternions()[:m]
         pts = np.vstack([q, -q]) if costs.metric == "quotient" else q
         _, idx = cKDTree(pts).query(q, k=2 * k + 2 if costs.metric == "quotient" else k + 1)
         idx = idx % m

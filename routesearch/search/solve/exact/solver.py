@@ -32,7 +32,7 @@ from routesearch.search.solve.exact.primal import first_tour
 __all__ = ["ENUMERATE_MAX", "LENGTH_TOL", "ExactOutcome", "solve_exact"]
 
 #: Up to this many orientations every route is enumerated.
-ENUMERATE_MAX = 8
+ENUMERATE_MAX = 7
 #: Nearest neighbours per node in the candidate graph of the subgradient ascent.
 CANDIDATES = 10
 #: Above this many orientations no branch-and-cut is tried: the answer is the best route and
@@ -140,6 +140,8 @@ def _enumerate(costs: TourCosts) -> tuple[list[int], float]:
         length = costs.tour_length(t)
         if length < best:
             best, best_t = length, t
+    if best_t is None:
+        raise ValueError("no tour meets the fixed ends")  # cannot happen: ends are validated
     return best_t, best
 
 
@@ -188,7 +190,7 @@ def solve_exact(
     """
     t0 = time.perf_counter()
     deadline = t0 + float(time_limit)
-    n = len(angles) if angles is not None else len(q)
+    n = len(angles) if angles is not None else len(np.asarray(q))
     costs = tour_costs(n=n, closed=closed, start=start, end=end, angles=angles, q=q, metric=metric)
     steps: list[str] = []
 
