@@ -72,6 +72,9 @@ def _new_highs():
         os.close(saved)
         os.close(null)
     h.setOptionValue("output_flag", False)
+    # Every LP after the first is a small change of the last: warm-started dual simplex, no
+    # presolve (which would discard the basis on each bound change)
+    h.setOptionValue("presolve", "off")
     return h
 
 
@@ -96,6 +99,7 @@ class _LP:
         inf = highspy.kHighsInf
         self.inf = inf
         self.h.addCols(self.m, cost, lower, upper, 0, [], [], [])
+        self.bounds = (np.asarray(lower, dtype=float).copy(), np.asarray(upper, dtype=float).copy())
         for v in range(n_nodes):
             cols = np.nonzero((ei == v) | (ej == v))[0]
             self._add_row(cols, 2.0, 2.0, two_slacks=True)
@@ -136,8 +140,12 @@ class _LP:
         return True
 
     def set_bounds(self, lower, upper):
-        idx = np.arange(self.m, dtype=np.int32)
-        self.h.changeColsBounds(self.m, idx, lower, upper)
+        """Set the edge bounds, passing HiGHS only the columns that change."""
+        cur_lo, cur_hi = self.bounds
+        idx = np.nonzero((cur_lo != lower) | (cur_hi != upper))[0].astype(np.int32)
+        if len(idx):
+            self.h.changeColsBounds(len(idx), idx, lower[idx], upper[idx])
+            self.bounds = (lower.copy(), upper.copy())
 
     def solve(self, deadline=None):
         if deadline is not None:
@@ -315,7 +323,7 @@ def _fix_by_reduced_cost(lo, hi, bound, r_lo, target):
     return lo, hi
 
 
-def _strong_branch(lp, x, lo, hi, candidates=5, iterations=60):
+def _strong_branch(lp, x, lo, hi, candidates=8, iterations=200):
     """The fractional edge whose two children raise the LP value most (product rule)."""
     free = np.nonzero((lo < hi) & (x > 1e-6) & (x < 1 - 1e-6))[0]
     if len(free) == 0:
