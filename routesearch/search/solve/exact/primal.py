@@ -79,9 +79,12 @@ def lkh_tour(costs: TourCosts, *, budget: float, seed: int = 0, runs: int = 1) -
     left = t_end - time.perf_counter()
     if left <= 0.05:
         return None
+    # LKH's TIME_LIMIT counts CPU seconds and leaves out its preprocessing: on a shared
+    # machine a wall-clock budget holds only with a wide margin (the kill below enforces it).
+    period = "INITIAL_PERIOD = 100\n" if costs.size > 300 else ""
     params = (
-        f"PROBLEM_FILE = :stdin:\nRUNS = {runs}\nSEED = {seed + 1}\n"
-        f"TIME_LIMIT = {max(0.1, 0.8 * left):.3f}\nTRACE_LEVEL = 0\n"
+        f"PROBLEM_FILE = :stdin:\nRUNS = {runs}\nSEED = {seed + 1}\n{period}"
+        f"TIME_LIMIT = {max(0.1, 0.25 * left):.3f}\nTRACE_LEVEL = 0\n"
     )
     ctx = multiprocessing.get_context("fork")
     parent, child = ctx.Pipe(duplex=False)
@@ -156,7 +159,7 @@ def two_opt_tour(costs: TourCosts, *, deadline: float) -> list[int]:
 def first_tour(costs: TourCosts, *, budget: float, seed: int = 0) -> tuple[list[int], str]:
     """The best available first tour and what produced it."""
     deadline = time.perf_counter() + budget
-    tour = lkh_tour(costs, budget=budget, seed=seed)
+    tour = lkh_tour(costs, budget=0.8 * budget, seed=seed)  # the rest for 2-opt if it fails
     if tour is not None:
         return tour, "LKH-3 (elkai)"
     return two_opt_tour(costs, deadline=deadline), "nearest neighbour + 2-opt"

@@ -38,6 +38,8 @@ CANDIDATES = 10
 #: Above this many orientations no branch-and-cut is tried: the answer is the best route and
 #: the Held-Karp bound (an LP of that size does not close in minutes in this implementation).
 BRANCH_CUT_MAX = 2000
+#: Branch-and-cut only when elimination leaves at most this many edges per orientation.
+MAX_EDGES_PER_NODE = 40
 
 
 @dataclass
@@ -276,6 +278,13 @@ def _branch_and_cut_phase(costs, tour, upper, hk, deadline, gap, progress, t0, s
     stats["edges_total"] = int(m * (m - 1) // 2 + np.isfinite(costs.special).sum())
     fixed = np.isin(ej, list(costs.forced)) & (ei == m)
     cost = costs.edge_cost(ei, ej)
+    if len(ei) > MAX_EDGES_PER_NODE * costs.size or time.perf_counter() > deadline:
+        # the route is too far from the bound (or no time is left) for the LP to pay
+        why = (
+            f"{hk_why}; alpha-nearness kept {len(ei)} of {stats['edges_total']} edges, too many "
+            "for branch-and-cut in the time left, so this is the bound"
+        )
+        return done(tour, hk.bound, why, stats)
 
     def report(best, bound):
         if progress is not None:
