@@ -184,7 +184,12 @@ def run(ctx) -> list[dict]:
                     runs=1,
                     short=name,
                     proved_optimal=b["proved"],
-                    note=f"{b['note']}; {100 * b['above_best']:.3f}% above the best route found",
+                    note=f"{b['note']}; "
+                    + (
+                        f"{100 * b['above_best']:.3f}% above the best route found"
+                        if math.isfinite(b["length"])
+                        else "no route"
+                    ),
                     length=b["length"],
                 )
             rows.append(row("general", work, ours, base))
@@ -209,6 +214,9 @@ def _table(results) -> str:
                 continue
             proof = "proved" if v["proved"] else "not proved"
             extra = f", gap {100 * v['gap']:.3f}%" if c == "routesearch" and not v["proved"] else ""
+            if not math.isfinite(v["length"]):
+                cells.append(f"{v['seconds']:.2f} s, no route")
+                continue
             cells.append(f"{v['seconds']:.2f} s, +{100 * v['above_best']:.3f}%, {proof}{extra}")
         kind = "closed" if closed else "open"
         lines.append(f"| {spec} | {n} | {kind} | " + " | ".join(cells) + " |")
