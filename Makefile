@@ -27,6 +27,7 @@ reports: $(STAMP)
 	$(PY) -m routesearch.cli report --out reports
 
 bench: $(STAMP)
+	$(PY) -m pip install --quiet --disable-pip-version-check -e '.[dev,report,bench]'
 	$(PY) -m bench --out reports
 
 lint: $(STAMP)

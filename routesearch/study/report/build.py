@@ -50,6 +50,7 @@ from routesearch.study.report import (
     findings,
     intro,
     motion,
+    motion_ranking,
     polytopes,
     quotient,
     routes,
@@ -84,6 +85,7 @@ SECTIONS = [
     ("quotient", quotient),
     ("routes", routes),
     ("counting", counting),
+    ("ranking", motion_ranking),  # before the claims: the audit quotes its ranking
     ("claims", claims),
     ("motion", motion),
     ("benchmarks", benchmarks),

@@ -26,6 +26,32 @@ def _short(value) -> str:
     return text if len(text) <= 60 else "see below"
 
 
+def _ranking(ctx: BuildContext) -> str:
+    """How many routes from λ(1) are best under each criterion, and where the paper's stands.
+
+    Read from the ranking section (:mod:`routesearch.study.report.motion_ranking`), which the
+    build runs before this one.
+    """
+    rows = ctx.data.get("motion_ranking", {}).get("paper_routes", [])
+    if not rows:
+        return "*The ranking section did not run in this build, so the criteria are not ranked.*"
+    lines = []
+    for r in rows:
+        p = r["paper"]
+        among = "is among them" if p["rank"] == 1 else f"is not (it ranks {fmt_int(p['rank'])})"
+        lines.append(
+            f"- *{r['criterion']}*: {fmt_int(r['best_count'])} of the {fmt_int(r['count'])} "
+            f"routes are best ({r['best']:.6g} {r['unit']}); the paper's route {among}."
+        )
+    verdict = (
+        "Under none of them is the paper's route among the best, and no criterion picks out "
+        "exactly twelve."
+        if all(r["paper"]["rank"] != 1 for r in rows) and all(r["best_count"] != 12 for r in rows)
+        else "See the ranking section for the routes each criterion prefers."
+    )
+    return "\n".join(lines) + "\n\n" + verdict
+
+
 def _twelve(ctx: BuildContext, claim) -> str:
     """The sentence about "twelve shortest", its two readings, and the ranking's place."""
     readings = claim.numbers.get("sentence_readings", [])
@@ -58,12 +84,7 @@ route variant, each counted directed, undirected and up to symmetry) is in
 **Which twelve?** Reading (b) needs a criterion that prefers some of the {fmt_int(n)} equal-length
 routes to others. The motion suggests three: total turning at the nodes, peak angular
 acceleration of the non-stop motion, and its minimum time.
-<!-- RANKING (issue 13): for each criterion of routesearch.search.ranking (turning,
-peak-acceleration, time), the number of best routes among the {n} from λ(1) and whether the
-paper's route is among them; wire rank_routes here once it is on main. -->
-*Not computed in this build:* the ranking of the {fmt_int(n)} routes by those criteria (how many
-are best under each, and whether the paper's route is among them) needs the ranking of
-equal-length routes, which this version of routesearch does not have yet.
+{_ranking(ctx)}
 """
 
 
