@@ -56,7 +56,9 @@ def _sci(x: float) -> str:
 def _one(
     ctx: BuildContext, exact: dict, p: str, metric: str, samples: int, kw: dict
 ) -> tuple[list, EstimateResult]:
-    r = estimate_route_count(orientation_set(p), metric, samples=samples, seed=ESTIMATE_SEED, **kw)
+    r = estimate_route_count(
+        orientation_set(p), metric, method="sis", samples=samples, seed=ESTIMATE_SEED, **kw
+    )
     d = r.to_dict()
     variant = "start 1" if kw.get("start") else "free ends"
     ctx.timings["estimate_s"][f"{p}/{metric}/{variant}"] = d.pop("seconds", None)

@@ -1,0 +1,37 @@
+"""Estimating the number of optimal routes where exact counting cannot reach.
+
+Two methods, chosen by ``method=`` of :func:`estimate_route_count`: ``"smc"`` (the default)
+sequential Monte Carlo over partial routes with pruning (:mod:`.pruning`, :mod:`.smc`), run as
+independent batches on this process, on worker processes or on a Dask cluster
+(:mod:`.parallel`), with a Student t interval over the batches (:mod:`.stats`); ``"sis"``, the
+earlier sequential importance sampling with independent probes (:mod:`.sis`).
+
+Examples
+--------
+>>> from routesearch import orientation_set
+>>> r = estimate_route_count(orientation_set("tesseract"), "paper", samples=400)
+>>> r.ci_low <= 144 <= r.ci_high, r.exists
+(True, True)
+"""
+
+from routesearch.search.estimate.api import (
+    DEFAULT_SAMPLES,
+    METHODS,
+    estimate_path_count,
+    estimate_route_count,
+)
+from routesearch.search.estimate.result import SMC_METHOD, SMCEstimateResult
+from routesearch.search.estimate.sis import EstimateResult
+from routesearch.search.estimate.target import HamiltonTarget, hamilton_target
+
+__all__ = [
+    "DEFAULT_SAMPLES",
+    "METHODS",
+    "SMC_METHOD",
+    "EstimateResult",
+    "HamiltonTarget",
+    "SMCEstimateResult",
+    "estimate_path_count",
+    "estimate_route_count",
+    "hamilton_target",
+]
