@@ -45,6 +45,7 @@ CASES = {
     "nonstop": "case_nonstop",
     "ranking": "case_ranking",
     "estimate": "case_estimate",
+    "general": "case_general",
 }
 
 SCHEMA = "routesearch.benchmarks/1"

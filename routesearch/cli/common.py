@@ -103,9 +103,16 @@ def add_orientation_files(p: argparse.ArgumentParser) -> None:
 
 
 def add_source(p: argparse.ArgumentParser, *, default: str | None = "24-cell") -> None:
-    """--polytope NAME, or your own orientations (--quaternions, --matrices, --euler)."""
+    """--polytope NAME, --grid SPEC, or your own orientations (--quaternions, --matrices,
+    --euler)."""
     add_polytope(p, default=None)
     p.set_defaults(default_polytope=default)
+    p.add_argument(
+        "--grid",
+        metavar="SPEC",
+        help="a built-in orientation set instead of a polytope: hopf:R (Yershova et al.'s "
+        "Hopf-fibration grid, 72*8^R orientations), random:N:SEED (Haar-random) or group:T|O|I",
+    )
     add_orientation_files(p)
 
 
@@ -154,6 +161,15 @@ def orientation_source(args):
     from routesearch.core.orientations import orientation_set
 
     chosen = _orientation_file(args)
+    grid = getattr(args, "grid", None)
+    if grid is not None:
+        if chosen is not None or getattr(args, "polytope", None):
+            raise InvalidInputError(
+                "--grid and --polytope or an orientation file both given; choose one"
+            )
+        from routesearch.core.grids import grid_set
+
+        return grid_set(grid)
     if chosen is None:
         name = getattr(args, "polytope", None) or getattr(args, "default_polytope", "24-cell")
         return orientation_set(name)
