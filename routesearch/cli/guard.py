@@ -75,7 +75,8 @@ _ASCII = {
 }
 
 
-def _transliterate(exc: UnicodeEncodeError):
+def _transliterate(exc: UnicodeError) -> tuple[str, int]:
+    assert isinstance(exc, UnicodeEncodeError)  # registered for encoding only
     text = exc.object[exc.start : exc.end]
     return "".join(_ASCII.get(ch, "?") for ch in text), exc.end
 

@@ -125,10 +125,10 @@ def first_appearances(q: np.ndarray, *, tol: float = DUPLICATE_ARC_TOL) -> np.nd
     chord_tol = 2.0 * np.sin(tol / 2.0) * (1 + 1e-12) + 1e-15
     pairs = tree.query_ball_point(q, r=chord_tol, return_sorted=False)
     keep = np.ones(n, dtype=bool)
-    for i, near in enumerate(pairs):
-        if keep[i]:
+    for row, near in enumerate(pairs):
+        if keep[row]:
             for j in near:
-                if j % n > i:
+                if j % n > row:
                     keep[j % n] = False
     return np.flatnonzero(keep)
 

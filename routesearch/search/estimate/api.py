@@ -12,6 +12,7 @@ from __future__ import annotations
 import math
 import sys
 import time
+from typing import Any
 
 import numpy as np
 
@@ -147,9 +148,9 @@ def estimate_path_count(
     target = hamilton_target(adjacency, start=start, end=end, closed=closed)
     pop, count = _plan_size(samples, time_limit, population)
     ss = np.random.SeedSequence(seed)
-    plan = BatchPlan(target, pop, int(ss.entropy), float(beta), threshold, alpha, lookahead)
+    plan = BatchPlan(target, pop, int(ss.entropy), float(beta), threshold, alpha, lookahead)  # type: ignore[arg-type]
     use_dask = dask or scheduler is not None
-    found: dict[int, object] = {}
+    found: dict[int, Any] = {}
     bar = _bar(progress, None if samples is None else count, time_limit)
     try:
         stream = iter_batches(
@@ -198,7 +199,7 @@ def estimate_path_count(
         exists=bool(positive > 0),
         proved_zero=not bool(target.connected),
         seed=seed,
-        entropy=int(ss.entropy),
+        entropy=int(ss.entropy),  # type: ignore[arg-type]
         workers=workers,
         scheduler=("local" if scheduler is None else scheduler) if use_dask else None,
         seconds=seconds,
@@ -228,7 +229,7 @@ def _tick(bar, found: dict, confidence: float) -> None:
     if len(logs) >= 2:
         s = summarise_batches(logs, confidence)
         if s.log10_estimate is not None:
-            bar.set_postfix_str(f"≈1e{s.log10_estimate:.3f} ±{100 * s.relative_half_width:.2g}%")
+            bar.set_postfix_str(f"≈1e{s.log10_estimate:.3f} ±{100 * s.relative_half_width:.2g}%")  # type: ignore[operator]
 
 
 def estimate_route_count(
@@ -285,9 +286,9 @@ def estimate_route_count(
     if method == "sis":
         from routesearch.search.estimate.sis import estimate_route_count as sis
 
-        kw = {"samples": 10_000 if samples is None else samples}
+        budget = 10_000 if samples is None else samples
         return sis(q, metric, start=start, end=end, closed=closed, seed=seed,
-                   confidence=confidence, **kw, **options)  # fmt: skip
+                   confidence=confidence, samples=budget, **options)  # fmt: skip
     s = as_orientation_set(q)
     check_metric(metric)
     i0, i1 = check_route_ends(len(s), start, end, closed, name=s.name)
@@ -297,7 +298,7 @@ def estimate_route_count(
         adj, start=i0, end=i1, closed=closed, samples=samples, seed=seed,
         confidence=confidence, name=s.name, metric=metric, **options,
     )  # fmt: skip
-    r.start, r.end = start if start is None else i0 + 1, end if end is None else i1 + 1
+    r.start, r.end = start if start is None else i0 + 1, end if end is None else i1 + 1  # type: ignore[operator]
     r.smallest_step = float(values[0]) if len(values) else 0.0
     r.smallest_step_symbol = symbolic_angle(r.smallest_step)
     r.neighbours_per_orientation = sorted(set(adj.sum(axis=1).tolist()))

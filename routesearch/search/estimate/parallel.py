@@ -129,7 +129,7 @@ def _dask(
 
 def _drive(submit: Callable, waiter: Callable, count: int, deadline, slots: int):
     """Keep ``2 * slots`` batches in flight, in index order; yield them as they finish."""
-    pending = {}
+    pending: dict = {}
     nxt = 0
     while nxt < count or pending:
         while nxt < count and len(pending) < 2 * slots:

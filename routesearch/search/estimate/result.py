@@ -118,7 +118,7 @@ class SMCEstimateResult(Result):
         limited = " (stopped at the time limit)" if self.time_limited else ""
         text = (
             f"{self.name} ({self.metric}): about {self.estimate:.4g} routes ({pct}% CI "
-            f"{self.ci_low:.4g} .. {self.ci_high:.4g}, ±{100 * self.relative_half_width:.2g}%); "
+            f"{self.ci_low:.4g} .. {self.ci_high:.4g}, ±{100 * self.relative_half_width:.2g}%); "  # type: ignore[operator]
             f"{self.batches} batches of {self.population} particles{limited}, "
             f"{self.batches_positive} completed routes, batch ESS {self.ess:.3g}."
         )

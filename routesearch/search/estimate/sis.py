@@ -326,7 +326,7 @@ def estimate_route_count(
             depth.append(st_b)
         done += m
     lw = np.concatenate(logs)
-    depth = np.concatenate(depth)
+    depths = np.concatenate(depth)
     ok = np.isfinite(lw)
     successes = int(ok.sum())
     if successes:
@@ -376,6 +376,6 @@ def estimate_route_count(
         seed=seed,
         seconds=time.perf_counter() - t0,
         steps_needed=n - 1,
-        mean_steps_reached=float(depth.mean()),
-        max_steps_reached=int(depth.max()),
+        mean_steps_reached=float(depths.mean()),
+        max_steps_reached=int(depths.max()),
     )

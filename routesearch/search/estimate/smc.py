@@ -207,5 +207,7 @@ def run_population(
     logw = logw - np.log(gprev)
     ess, w = _ess(logw)
     log_z += math.log(w.mean()) + logw.max()
-    alive = int(np.isfinite(logw).sum())
-    return PopulationResult(float(log_z), float(min_ess), ess / particles, resamplings, alive, n)
+    survivors = int(np.isfinite(logw).sum())
+    return PopulationResult(
+        float(log_z), float(min_ess), ess / particles, resamplings, survivors, n
+    )
