@@ -117,3 +117,21 @@ def test_networkx_algorithms_see_the_distances_as_weights():
     mst = nx.minimum_spanning_tree(g)
     total = sum(d["angle"] for _, _, d in mst.edges(data=True))
     assert abs(total - 11 * np.pi / 3) < 1e-9
+
+
+@given(
+    st.lists(
+        st.tuples(st.integers(0, 4), st.sampled_from([0.0, 1e-10, 4e-10, 9e-10, 1e-9, 1.5e-9])),
+        min_size=1,
+        max_size=40,
+    )
+)
+def testlevel_starts_equal_the_sequential_greedy_sweep(pairs):
+    from routesearch.core.metrics import level_starts
+
+    distinct = np.unique([a * 0.01 + b for a, b in pairs])
+    starts = [distinct[0]]
+    for x in distinct[1:]:  # the definition: a new level more than tol above the last start
+        if x - starts[-1] > 1e-9:
+            starts.append(x)
+    assert level_starts(distinct, 1e-9).tolist() == starts

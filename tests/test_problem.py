@@ -64,3 +64,14 @@ def test_from_angles_takes_an_explicit_distance_matrix():
     assert p.level_values.tolist() == [1.0, 2.0]
     with pytest.raises(InvalidInputError, match="square"):
         RouteProblem.from_angles(np.ones((2, 3)), "bad")
+
+
+def test_sets_beyond_the_dense_table_limit_are_refused_before_any_work():
+    from helpers import random_quaternions
+
+    from routesearch.errors import TooLargeError
+    from routesearch.search.problem import MAX_ORIENTATIONS
+
+    q = random_quaternions(MAX_ORIENTATIONS + 1, 5)
+    with pytest.raises(TooLargeError, match="at most 10,000 orientations"):
+        RouteProblem.build(q)

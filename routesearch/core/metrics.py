@@ -28,6 +28,7 @@ __all__ = [
     "angle_matrix",
     "check_metric",
     "distance_levels",
+    "level_starts",
     "rotation_angle_matrix",
 ]
 
@@ -122,11 +123,32 @@ def distance_levels(angles: ArrayLike, *, tol: float = TOL) -> tuple[np.ndarray,
     distinct = np.unique(a[off])
     if distinct.size == 0:
         return np.empty(0), np.full((n, n), -1, dtype=np.int64)
-    starts = [distinct[0]]
-    for x in distinct[1:]:  # distinct values only: at most n(n-1)/2, usually a handful
-        if x - starts[-1] > tol:
-            starts.append(x)
-    values = np.array(starts)
+    values = level_starts(distinct, tol)
     level = np.searchsorted(values, a, side="right") - 1
     level = np.where(off, level, -1).astype(np.int64)
     return values, level
+
+
+def level_starts(distinct: np.ndarray, tol: float) -> np.ndarray:
+    """The greedy level starts of sorted distinct values: each start is the first value more
+    than ``tol`` above the previous start.
+
+    A gap wider than ``tol`` always starts a level, so only the runs of values closer than that
+    (rare, and short) need the sequential sweep; a random set's n(n-1)/2 distinct distances are
+    handled in a few vectorised passes instead of a Python loop over all of them.
+    """
+    gap = np.diff(distinct) > tol
+    # runs of consecutive values joined by gaps <= tol; each run starts a level at its head
+    heads = np.concatenate([[0], np.flatnonzero(gap) + 1])
+    tails = np.concatenate([heads[1:], [len(distinct)]])
+    starts = [distinct[heads]]
+    for h, t in zip(heads[tails - heads > 1], tails[tails - heads > 1], strict=True):
+        run = distinct[h:t]
+        s0 = run[0]
+        extra = []
+        for x in run[1:]:  # inside one tight run: the greedy sweep, no chaining
+            if x - s0 > tol:
+                extra.append(x)
+                s0 = x
+        starts.append(np.array(extra))
+    return np.unique(np.concatenate(starts))

@@ -31,12 +31,16 @@ from numpy.typing import ArrayLike
 
 from routesearch.core.metrics import angle_matrix, check_metric, distance_levels
 from routesearch.core.orientations import Label, Orientations, as_orientation_set
-from routesearch.errors import InvalidInputError
+from routesearch.errors import InvalidInputError, TooLargeError
 
-__all__ = ["MIN_CLOSED", "RouteProblem", "check_route_ends"]
+__all__ = ["MAX_ORIENTATIONS", "MIN_CLOSED", "RouteProblem", "check_route_ends"]
 
 #: Fewest orientations a closed tour may have (see the module rules).
 MIN_CLOSED = 3
+
+#: Most orientations a route problem accepts: it holds dense n x n distance and level tables
+#: (16 bytes a pair: 1.6 GB at this size, with temporaries about three times that).
+MAX_ORIENTATIONS = 10_000
 
 
 def _label_index(label, n: int, name: str) -> int:
@@ -169,6 +173,12 @@ class RouteProblem:
         """Validate ``orientations`` (any accepted form), ``metric`` and the 1-based ends."""
         s = as_orientation_set(orientations)
         check_metric(metric)
+        if len(s) > MAX_ORIENTATIONS:
+            raise TooLargeError(
+                f"{s.name}: {len(s):,} orientations; a route search holds dense n x n distance "
+                f"tables ({16 * len(s) ** 2 / 1e9:.3g} GB), so at most {MAX_ORIENTATIONS:,} "
+                "orientations are accepted"
+            )
         i0, i1 = check_route_ends(len(s), start, end, closed, name=s.name)
         a = angle_matrix(s.quaternions, metric)
         values, level = distance_levels(a)

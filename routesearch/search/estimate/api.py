@@ -277,9 +277,7 @@ def estimate_route_count(
     True
     """
     from routesearch.core.angles import symbolic_angle
-    from routesearch.core.metrics import angle_matrix, check_metric, distance_levels
-    from routesearch.core.orientations import as_orientation_set
-    from routesearch.search.problem import check_route_ends
+    from routesearch.search.problem import RouteProblem
 
     if method not in METHODS:
         raise InvalidInputError(f"unknown method {method!r}; accepted: {', '.join(METHODS)}")
@@ -289,14 +287,12 @@ def estimate_route_count(
         budget = 10_000 if samples is None else samples
         return sis(q, metric, start=start, end=end, closed=closed, seed=seed,
                    confidence=confidence, samples=budget, **options)  # fmt: skip
-    s = as_orientation_set(q)
-    check_metric(metric)
-    i0, i1 = check_route_ends(len(s), start, end, closed, name=s.name)
-    values, level = distance_levels(angle_matrix(s.quaternions, metric))
-    adj = level == 0
+    p = RouteProblem.build(q, metric, start=start, end=end, closed=closed)
+    i0, i1, values = p.start, p.end, p.level_values
+    adj = p.levels == 0
     r = estimate_path_count(
         adj, start=i0, end=i1, closed=closed, samples=samples, seed=seed,
-        confidence=confidence, name=s.name, metric=metric, **options,
+        confidence=confidence, name=p.name, metric=metric, **options,
     )  # fmt: skip
     r.start, r.end = start if start is None else i0 + 1, end if end is None else i1 + 1  # type: ignore[operator]
     r.smallest_step = float(values[0]) if len(values) else 0.0

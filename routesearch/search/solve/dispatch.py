@@ -20,7 +20,7 @@ import numpy as np
 from routesearch.core.metrics import LENGTH_TOL
 from routesearch.core.orientations import as_orientation_set
 from routesearch.errors import InvalidInputError
-from routesearch.search.problem import RouteProblem
+from routesearch.search.problem import MAX_ORIENTATIONS, RouteProblem
 from routesearch.search.solve.exact import solve_exact
 from routesearch.search.solve.levels import (
     SolveResult,
@@ -109,6 +109,8 @@ def shortest_route(
     if method not in METHODS:
         raise InvalidInputError(f"method {method!r} is not known; accepted: {', '.join(METHODS)}")
     oset = as_orientation_set(orientations)
+    if len(oset) > MAX_ORIENTATIONS:  # refuse before any dense n x n table is built
+        RouteProblem.build(oset, metric)
     polytope = builtin_polytope(oset)
     if method == "levels" or (method == "auto" and (max_step is not None or polytope)):
         return level_route(
