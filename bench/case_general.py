@@ -20,6 +20,7 @@ Hopf r = 1 and 2) run with ``python -m bench.case_general --long``.
 from __future__ import annotations
 
 import argparse
+import importlib.util
 import math
 import sys
 import time
@@ -27,6 +28,14 @@ import time
 from bench.harness import row, side, skipped_side
 
 __all__ = ["DEFAULT_SETS", "LONG_SETS", "compare", "main", "run"]
+
+# Which primal heuristic routesearch itself used: LKH-3 when the optional elkai is installed
+# (make bench installs it for the LKH baseline), else its own local search.
+_FIRST_ROUTE = (
+    "LKH-3 (elkai installed)"
+    if importlib.util.find_spec("elkai") is not None
+    else "the built-in local search (elkai not installed)"
+)
 
 #: (grid spec, closed) of the default rows.
 DEFAULT_SETS = [
@@ -90,7 +99,7 @@ def compare(spec: str, closed: bool, *, quick: bool = False) -> dict:
         "seconds": s,
         "proved": r.status == "OPTIMAL",
         "gap": r.gap / r.length if r.length else 0.0,
-        "note": f"{r.status}, time limit {lim['ours']} s",
+        "note": f"{r.status}, time limit {lim['ours']} s, first route from {_FIRST_ROUTE}",
     }
     a = angle_matrix(q, "quotient")
     if lkh_available():
