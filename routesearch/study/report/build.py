@@ -42,6 +42,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from routesearch.errors import InvalidInputError, RouteSearchError
+from routesearch.io.listing_files import deferred_signals
 from routesearch.study.report import (
     benchmarks,
     claims,
@@ -207,7 +208,9 @@ def build_report(
         ctx = BuildContext(
             fast=fast, writer=writer, dpi=int(dpi), figure_suffix=f".{figure_format}"
         )
-        return _build(ctx, progress=progress)
+        with deferred_signals(True) as caught:
+            ctx.signals = caught  # the handlers append to this very list
+            return _build(ctx, progress=progress)
     except BaseException:
         shutil.rmtree(stage, ignore_errors=True)
         if created:  # a failed or interrupted build leaves no empty directory behind
@@ -225,6 +228,7 @@ def _sections(ctx: BuildContext, progress: bool) -> list[str]:
     texts = []
     bar = tqdm(SECTIONS, desc="report", unit="section", file=sys.stderr, disable=not progress)
     for key, mod in bar:
+        ctx.stop_if_signalled()
         bar.set_postfix_str(key)
         t0 = time.perf_counter()
         number, title = ctx.sections[key]
@@ -255,6 +259,7 @@ def _build(ctx: BuildContext, *, progress: bool) -> ReportBuild:
     ctx.timings["_note"] = "measured wall times; they vary between runs and are not reproducible"
     writer.json("timings.json", _round_timings(ctx.timings), kind="timings")
     _write_manifest(writer, ctx.fast)
+    ctx.stop_if_signalled()  # last chance before anything appears under the final names
     writer.commit()
     _remove_stale(writer.out, writer.own, set(writer.written))
     return ReportBuild(

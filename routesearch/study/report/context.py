@@ -16,6 +16,7 @@ import csv
 import io
 import json
 import os
+import signal
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -23,7 +24,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from routesearch.errors import OutputExistsError
+from routesearch.errors import OutputExistsError, Terminated
 from routesearch.io.outputs import atomic_output
 
 __all__ = ["BuildContext", "FigureRef", "ReportWriter", "jsonable"]
@@ -221,6 +222,19 @@ class BuildContext:
     motion: dict = field(default_factory=dict)
     figures: list[FigureRef] = field(default_factory=list)
     sections: dict[str, tuple[int, str]] = field(default_factory=dict)
+    signals: list[int] = field(default_factory=list)
+
+    def stop_if_signalled(self) -> None:
+        """Raise the SIGINT/SIGTERM the build deferred into :attr:`signals`, at a safe point.
+
+        A signal arriving while matplotlib or numpy run finalisers would be swallowed there
+        ("Exception ignored in ..."), so the build takes it as a flag and stops between
+        sections and figures instead.
+        """
+        if self.signals:
+            if self.signals[0] == signal.SIGTERM:
+                raise Terminated(signal.SIGTERM)
+            raise KeyboardInterrupt
 
     def section_ref(self, key: str) -> str:
         """A Markdown link to a section by its key, e.g. ``[section 4](#4-the-quotient-...)``."""
@@ -231,6 +245,7 @@ class BuildContext:
 
     def add_figure(self, name: str, fig, caption: str) -> FigureRef:
         """Save a matplotlib figure as ``figures/<name><suffix>`` and give it the next number."""
+        self.stop_if_signalled()
         rel = f"figures/{name}{self.figure_suffix}"
         self.writer.figure(rel, fig, dpi=self.dpi)
         return self._register(rel, caption)
