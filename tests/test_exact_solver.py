@@ -8,6 +8,7 @@ permutation, the stated length, ends respected, bound <= length).
 
 import itertools
 import math
+import time
 
 import numpy as np
 import pytest
@@ -21,7 +22,9 @@ from routesearch.core.grids import group_orientations, hopf_grid, random_orienta
 from routesearch.search.solve.exact import LENGTH_TOL, solve_exact
 from routesearch.search.solve.exact.branchcut import branch_and_cut
 from routesearch.search.solve.exact.costs import tour_costs
+from routesearch.search.solve.exact.ils import ils_tour
 from routesearch.search.solve.exact.onetree import held_karp, one_tree
+from routesearch.search.solve.exact.primal import lkh_available, two_opt_tour
 
 
 def arcs(q, metric="quotient"):
@@ -275,3 +278,59 @@ def test_cli_json_is_clean_json_in_a_fresh_process(tmp_path):
     assert out.returncode == 0, out.stderr
     d = json.loads(out.stdout)
     assert d["status"] == "OPTIMAL" and len(d["labels"]) == 60
+
+
+# --- the first route without LKH (issue 12b): iterated 2-opt/Or-opt ---------------------------
+
+
+def _ils_case(n, closed, start, end, seed):
+    q = random_orientations(n, seed=seed)
+    return q, tour_costs(n=n, closed=closed, start=start, end=end, q=q)
+
+
+@settings(max_examples=25, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(
+    n=st.integers(8, 60),
+    ends=st.sampled_from(
+        [(False, None, None), (True, None, None), (False, 0, None), (False, 1, 3)]
+    ),
+    seed=st.integers(0, 10_000),
+)
+def test_ils_tour_is_a_valid_route_never_longer_than_two_opt(n, ends, seed):
+    closed, start, end = ends
+    _, c = _ils_case(n, closed, start, end, seed)
+    nn = two_opt_tour(c, deadline=time.perf_counter())  # nearest neighbour only
+    two = two_opt_tour(c, deadline=time.perf_counter() + 60)
+    t, done = ils_tour(c, nn, kicks=30 * c.size, deadline=time.perf_counter() + 60, seed=seed)
+    assert done == 30 * c.size
+    assert sorted(t) == list(range(c.size))
+    sp = c.size - 1
+    i = t.index(sp)
+    for f in c.forced:  # a fixed end stays next to the dummy node
+        assert f in (t[i - 1], t[(i + 1) % len(t)])
+    assert c.tour_length(t) <= c.tour_length(two) + 1e-12
+    if n <= 12:  # and never below the optimum of the subset dynamic programme
+        a = arcs(random_orientations(n, seed=seed))
+        opt = held_karp_dp(a, closed=closed, start=start, end=end)
+        assert c.tour_length(t) >= opt - 1e-9
+
+
+def test_ils_tour_same_seed_same_tour():
+    _, c = _ils_case(120, False, None, None, 7)
+    nn = two_opt_tour(c, deadline=time.perf_counter())
+    far = time.perf_counter() + 60
+    assert ils_tour(c, nn, kicks=2000, deadline=far, seed=3) == ils_tour(
+        c, nn, kicks=2000, deadline=far, seed=3
+    )
+
+
+def test_first_route_without_lkh_is_the_iterated_search():
+    if lkh_available():
+        pytest.skip("elkai installed: the first route comes from LKH-3")
+    q = random_orientations(13, seed=5)
+    a = arcs(q)
+    out = solve_exact(q, closed=True, time_limit=20)
+    assert out.stats["first_route"].startswith("iterated 2-opt/Or-opt")
+    check_answer(out, a, closed=True)
+    assert out.status == "OPTIMAL"
+    assert abs(out.length - held_karp_dp(a, closed=True)) <= LENGTH_TOL

@@ -1,10 +1,11 @@
-"""A strong first tour: LKH-3 through ``elkai`` when installed, else 2-opt from nearest neighbour.
+"""A strong first tour: LKH-3 through ``elkai`` when installed, else iterated local search.
 
 LKH-3 (Keld Helsgaun) is free for academic and non-commercial use only; ``elkai`` (which
-bundles it) carries the same restriction. It is therefore an *optional* dependency: without it
-the solver starts from its own 2-opt tour and still proves the same optimum, only later. LKH
-runs in a child process that is killed at its time budget, so time limits hold even though
-``elkai`` keeps the GIL and LKH's preprocessing ignores its own ``TIME_LIMIT``.
+bundles it) carries the same restriction. It is therefore an *optional* dependency: without
+it the solver starts from its own iterated 2-opt/Or-opt tour (:mod:`.ils`) and still proves the
+same optimum, only later. LKH runs in a child process that is killed at its time budget, so
+time limits hold even though ``elkai`` keeps the GIL and LKH's preprocessing ignores its own
+``TIME_LIMIT``.
 """
 
 from __future__ import annotations
@@ -15,7 +16,8 @@ import time
 
 import numpy as np
 
-from routesearch.search.solve.exact.costs import TourCosts
+from routesearch.search.solve.exact.costs import DENSE_LIMIT, TourCosts
+from routesearch.search.solve.exact.ils import ils_tour
 
 __all__ = ["first_tour", "lkh_available", "lkh_tour", "two_opt_tour"]
 
@@ -156,10 +158,24 @@ def two_opt_tour(costs: TourCosts, *, deadline: float) -> list[int]:
     return tour.tolist()
 
 
+#: Double-bridge kicks of the first iterated local search, per node (fixed: deterministic).
+KICKS_PER_NODE = 100
+
+
 def first_tour(costs: TourCosts, *, budget: float, seed: int = 0) -> tuple[list[int], str]:
-    """The best available first tour and what produced it."""
+    """The best available first tour and what produced it.
+
+    LKH-3 when installed; else iterated 2-opt/Or-opt (:func:`ils_tour`) from nearest neighbour
+    when the dense costs fit (``N <= DENSE_LIMIT``); else nearest neighbour + 2-opt.
+    """
     deadline = time.perf_counter() + budget
     tour = lkh_tour(costs, budget=0.8 * budget, seed=seed)  # the rest for 2-opt if it fails
     if tour is not None:
         return tour, "LKH-3 (elkai)"
+    if costs.size <= DENSE_LIMIT:
+        nn = two_opt_tour(costs, deadline=time.perf_counter())  # nearest neighbour only
+        tour, done = ils_tour(
+            costs, nn, kicks=KICKS_PER_NODE * costs.size, deadline=deadline, seed=seed
+        )
+        return tour, f"iterated 2-opt/Or-opt ({done} double-bridge kicks)"
     return two_opt_tour(costs, deadline=deadline), "nearest neighbour + 2-opt"
