@@ -19,9 +19,9 @@ import numpy as np
 
 from routesearch.core.metrics import LENGTH_TOL
 from routesearch.core.orientations import as_orientation_set
-from routesearch.errors import InvalidInputError
+from routesearch.errors import InvalidInputError, SolveInterrupted
 from routesearch.search.problem import RouteProblem
-from routesearch.search.solve.exact import solve_exact
+from routesearch.search.solve.exact import ExactInterrupted, solve_exact
 from routesearch.search.solve.levels import (
     SolveResult,
     builtin_polytope,
@@ -133,18 +133,23 @@ def _exact(p: RouteProblem, oset, polytope, t0, tl, gap, seed, progress) -> Solv
     if n == 1:
         return _result(p, oset, polytope, [0], 0.0, "OPTIMAL", "a single orientation", t0, [])
     left = tl - (time.perf_counter() - t0)
-    out = solve_exact(
-        p.quaternions,
-        angles=p.angles,
-        metric=p.metric,
-        start=p.start,
-        end=p.end,
-        closed=p.closed,
-        time_limit=max(left, 0.05),
-        gap=gap,
-        seed=seed,
-        progress=progress,
-    )
+    try:
+        out = solve_exact(
+            p.quaternions,
+            angles=p.angles,
+            metric=p.metric,
+            start=p.start,
+            end=p.end,
+            closed=p.closed,
+            time_limit=max(left, 0.05),
+            gap=gap,
+            seed=seed,
+            progress=progress,
+        )
+    except ExactInterrupted as exc:  # a signal: the best route so far, said to be interrupted
+        o = exc.outcome
+        res = _result(p, oset, polytope, o.order, o.lower_bound, None, o.proof, t0, o.log)
+        raise SolveInterrupted(res, exc.cause) from None
     return _result(p, oset, polytope, out.order, out.lower_bound, None, out.proof, t0, out.log)
 
 

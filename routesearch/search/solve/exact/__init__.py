@@ -1,11 +1,13 @@
 """Exact solver for general orientation sets (issue 12): Held-Karp bound, alpha-nearness
-elimination, branch-and-cut with real-arithmetic dual bounds, LKH-3 or 2-opt first routes."""
+elimination, branch-and-cut with real-arithmetic dual bounds, LKH-3 or iterated 2-opt/Or-opt
+first routes."""
 
 from routesearch.search.solve.exact.solver import (
     ENUMERATE_MAX,
     LENGTH_TOL,
+    ExactInterrupted,
     ExactOutcome,
     solve_exact,
 )
 
-__all__ = ["ENUMERATE_MAX", "LENGTH_TOL", "ExactOutcome", "solve_exact"]
+__all__ = ["ENUMERATE_MAX", "LENGTH_TOL", "ExactInterrupted", "ExactOutcome", "solve_exact"]

@@ -12,7 +12,7 @@ from __future__ import annotations
 import time
 
 import numpy as np
-from numba import njit, objmode
+from numba import njit
 
 from routesearch.search.solve.exact.costs import TourCosts
 
@@ -174,25 +174,25 @@ def _length(d, tour):
 
 
 @njit(cache=True)
-def _ils(d, nbr, tour, kicks, seed, deadline, eps):
-    """Local search, then ``kicks`` double-bridge kicks; returns the best tour found."""
+def _seed(seed):
     np.random.seed(seed)  # noqa: NPY002 - numba's own generator, seeded: deterministic
+
+
+@njit(cache=True)
+def _descend(d, nbr, tour, pos, buf, queue, inq, head_tail, eps):
+    """Local search from ``tour`` with every node queued."""
     n = len(tour)
-    pos = np.empty(n, np.int64)
     for i in range(n):
         pos[tour[i]] = i
-    buf = np.empty(n, np.int64)
-    queue = np.empty(n, np.int64)
-    inq = np.zeros(n, np.bool_)
-    head_tail = np.zeros(2, np.int64)
     for v in range(n):
         _push(queue, inq, head_tail, v)
     _local_search(d, nbr, tour, pos, buf, queue, inq, head_tail, eps)
-    best = tour.copy()
-    best_len = _length(d, tour)
-    done = 0
-    if n < 8:
-        return best, done
+
+
+@njit(cache=True)
+def _kicks(d, nbr, tour, best, pos, buf, queue, inq, head_tail, kicks, best_len, eps):
+    """``kicks`` double-bridge kicks from ``best`` (== ``tour``); returns the best length."""
+    n = len(tour)
     span = min(KICK_SPAN, n - 2)
     for _ in range(kicks):
         # rotate by a random offset, then cut at 0 < i < j < k <= span: A B C D -> A C B D
@@ -203,25 +203,16 @@ def _ils(d, nbr, tour, kicks, seed, deadline, eps):
         for t in range(n):
             buf[t] = tour[(off + t) % n]
         w = 0
-        for t in range(i):
-            tour[w] = buf[t]
-            w += 1
-        for t in range(j, k):
-            tour[w] = buf[t]
-            w += 1
-        for t in range(i, j):
-            tour[w] = buf[t]
-            w += 1
-        for t in range(k, n):
-            tour[w] = buf[t]
-            w += 1
+        for a, b in ((0, i), (j, k), (i, j), (k, n)):
+            for t in range(a, b):
+                tour[w] = buf[t]
+                w += 1
         for t in range(n):
             pos[tour[t]] = t
         for t in (0, i - 1, i, j - 1, j, k - 1, k % n, n - 1):
             _push(queue, inq, head_tail, buf[t])
         _local_search(d, nbr, tour, pos, buf, queue, inq, head_tail, eps)
         length = _length(d, tour)
-        done += 1
         if length < best_len - eps:
             best_len = length
             best[:] = tour
@@ -229,12 +220,11 @@ def _ils(d, nbr, tour, kicks, seed, deadline, eps):
             tour[:] = best
             for t in range(n):
                 pos[tour[t]] = t
-        if done % 256 == 0:
-            with objmode(now="float64"):
-                now = time.perf_counter()
-            if now > deadline:
-                break
-    return best, done
+    return best_len
+
+
+#: Kicks between two looks at the clock (and chances for a signal to stop the search).
+CHUNK = 256
 
 
 def ils_tour(
@@ -244,12 +234,14 @@ def ils_tour(
     kicks: int,
     deadline: float,
     seed: int = 0,
-    d: np.ndarray | None = None,
+    keep: dict | None = None,
 ) -> tuple[list[int], int]:
     """Improve ``start`` (a tour over the ``N`` nodes) by iterated 2-opt/Or-opt.
 
     Returns the best tour and the number of kicks made (``kicks`` unless the deadline came
     first). Needs the dense costs (``costs.dense`` or the quaternions of a set that fits).
+    ``keep["tour"]``, when given, is the best tour so far at every moment (a live array), so
+    that a caller stopped by a signal still has it.
 
     Examples
     --------
@@ -260,11 +252,25 @@ def ils_tour(
     >>> sorted(t) == list(range(30)), c.tour_length(t) < c.tour_length(list(range(30)))
     (True, True)
     """
-    if d is None:
-        d = node_matrix(costs)
+    d = node_matrix(costs)
     n = len(d)
-    k = min(NEIGHBOURS, n - 1)
-    nbr = np.argsort(d + np.diag(np.full(n, np.inf)), axis=1, kind="stable")[:, :k]
+    nbr = np.argsort(d + np.diag(np.full(n, np.inf)), axis=1, kind="stable")[
+        :, : min(NEIGHBOURS, n - 1)
+    ]
+    nbr = np.ascontiguousarray(nbr, dtype=np.int64)
     tour = np.asarray(start, dtype=np.int64).copy()
-    best, done = _ils(d, nbr.astype(np.int64), tour, int(kicks), int(seed), float(deadline), 1e-12)
+    pos, buf, queue = (np.empty(n, np.int64) for _ in range(3))
+    inq, head_tail = np.zeros(n, np.bool_), np.zeros(2, np.int64)
+    _descend(d, nbr, tour, pos, buf, queue, inq, head_tail, 1e-12)
+    best = tour.copy()
+    if keep is not None:
+        keep["tour"] = best
+    best_len, done = _length(d, tour), 0
+    _seed(int(seed))
+    while n >= 8 and done < kicks and time.perf_counter() < deadline:
+        step = min(CHUNK, kicks - done)
+        best_len = _kicks(
+            d, nbr, tour, best, pos, buf, queue, inq, head_tail, step, best_len, 1e-12
+        )
+        done += step
     return best.tolist(), int(done)

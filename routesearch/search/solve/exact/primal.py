@@ -162,11 +162,14 @@ def two_opt_tour(costs: TourCosts, *, deadline: float) -> list[int]:
 KICKS_PER_NODE = 100
 
 
-def first_tour(costs: TourCosts, *, budget: float, seed: int = 0) -> tuple[list[int], str]:
+def first_tour(
+    costs: TourCosts, *, budget: float, seed: int = 0, keep: dict | None = None
+) -> tuple[list[int], str]:
     """The best available first tour and what produced it.
 
     LKH-3 when installed; else iterated 2-opt/Or-opt (:func:`ils_tour`) from nearest neighbour
     when the dense costs fit (``N <= DENSE_LIMIT``); else nearest neighbour + 2-opt.
+    ``keep["tour"]`` holds the best tour so far while the search runs (see :func:`ils_tour`).
     """
     deadline = time.perf_counter() + budget
     tour = lkh_tour(costs, budget=0.8 * budget, seed=seed)  # the rest for 2-opt if it fails
@@ -174,8 +177,9 @@ def first_tour(costs: TourCosts, *, budget: float, seed: int = 0) -> tuple[list[
         return tour, "LKH-3 (elkai)"
     if costs.size <= DENSE_LIMIT:
         nn = two_opt_tour(costs, deadline=time.perf_counter())  # nearest neighbour only
-        tour, done = ils_tour(
-            costs, nn, kicks=KICKS_PER_NODE * costs.size, deadline=deadline, seed=seed
-        )
+        if keep is not None:
+            keep["tour"] = nn
+        kicks = KICKS_PER_NODE * costs.size
+        tour, done = ils_tour(costs, nn, kicks=kicks, deadline=deadline, seed=seed, keep=keep)
         return tour, f"iterated 2-opt/Or-opt ({done} double-bridge kicks)"
     return two_opt_tour(costs, deadline=deadline), "nearest neighbour + 2-opt"

@@ -24,12 +24,19 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from routesearch.core.metrics import LENGTH_TOL
+from routesearch.errors import Terminated
 from routesearch.search.solve.exact.branchcut import branch_and_cut
-from routesearch.search.solve.exact.costs import TourCosts, candidate_edges, tour_costs
+from routesearch.search.solve.exact.costs import (
+    DENSE_LIMIT,
+    TourCosts,
+    candidate_edges,
+    tour_costs,
+)
+from routesearch.search.solve.exact.ils import ils_tour
 from routesearch.search.solve.exact.onetree import edge_lower_bounds, held_karp
-from routesearch.search.solve.exact.primal import first_tour
+from routesearch.search.solve.exact.primal import KICKS_PER_NODE, first_tour, two_opt_tour
 
-__all__ = ["ENUMERATE_MAX", "LENGTH_TOL", "ExactOutcome", "solve_exact"]
+__all__ = ["ENUMERATE_MAX", "LENGTH_TOL", "ExactInterrupted", "ExactOutcome", "solve_exact"]
 
 #: Up to this many orientations every route is enumerated.
 ENUMERATE_MAX = 7
@@ -86,6 +93,16 @@ class ExactOutcome:
             "solve_time_s": float(self.solve_time_s),
             "stats": dict(self.stats),
         }
+
+
+class ExactInterrupted(KeyboardInterrupt):
+    """SIGINT or SIGTERM during :func:`solve_exact`: ``outcome`` is the best route so far (its
+    proof says it was interrupted), ``cause`` the KeyboardInterrupt or Terminated."""
+
+    def __init__(self, outcome: ExactOutcome, cause: BaseException):
+        super().__init__(f"interrupted after {outcome.solve_time_s:.1f} s")
+        self.outcome = outcome
+        self.cause = cause
 
 
 def _route_from_tour(costs: TourCosts, tour: list[int]) -> list[int]:
@@ -191,10 +208,42 @@ def solve_exact(
     ('OPTIMAL', 72, True)
     """
     t0 = time.perf_counter()
-    deadline = t0 + float(time_limit)
     n = len(angles) if angles is not None else len(np.asarray(q))
     costs = tour_costs(n=n, closed=closed, start=start, end=end, angles=angles, q=q, metric=metric)
-    steps: list[str] = []
+    # the best route and proved bound so far, for a signal that stops the search
+    keep: dict = {"tour": None, "bound": 0.0, "why": "no bound proved yet", "steps": []}
+    try:
+        return _solve(costs, t0, float(time_limit), gap, seed, progress, keep)
+    except (KeyboardInterrupt, Terminated) as exc:
+        raise ExactInterrupted(_interrupted(costs, keep, exc, t0), exc) from None
+
+
+def _interrupted(costs: TourCosts, keep: dict, cause: BaseException, t0: float) -> ExactOutcome:
+    """The outcome of a search stopped by ``cause``: the best route kept, the bound proved."""
+    tour = None if keep["tour"] is None else np.asarray(keep["tour"]).tolist()
+    if not _valid_tour(costs, tour):
+        tour = two_opt_tour(costs, deadline=time.perf_counter())  # nearest neighbour
+    what = "SIGINT" if isinstance(cause, KeyboardInterrupt) else "SIGTERM"
+    length = costs.tour_length(tour)
+    lb = min(keep["bound"], length)
+    status = "OPTIMAL" if length <= lb + LENGTH_TOL else "FEASIBLE"
+    elapsed = time.perf_counter() - t0
+    why = keep["why"]
+    if status != "OPTIMAL":
+        why = (
+            f"not proved optimal (interrupted by {what} after {elapsed:.1f} s); "
+            f"proved lower bound {lb:.9f}: {why}"
+        )
+    order = _route_from_tour(costs, tour)
+    return ExactOutcome(
+        order, length, lb, status, why, elapsed, {"interrupted": what}, keep["steps"]
+    )
+
+
+def _solve(costs, t0, time_limit, gap, seed, progress, keep) -> ExactOutcome:
+    deadline = t0 + time_limit
+    n = costs.n
+    steps: list[str] = keep["steps"]
 
     def done(tour, lb, why, stats):
         order = _route_from_tour(costs, tour)
@@ -208,7 +257,7 @@ def solve_exact(
         why = f"every route through the {n} orientations was enumerated and compared"
         return done(tour, length, why, {"method": "enumeration"})
     large = costs.size - 1 > BRANCH_CUT_MAX
-    tour, upper, hk, stats, hk_why = _route_and_bound(costs, deadline, seed, progress, t0, steps)
+    tour, upper, hk, stats, hk_why = _route_and_bound(costs, deadline, seed, progress, t0, keep)
     if hk.is_tour:  # the 1-tree is itself a route: take it if shorter
         t = _tour_from_edges(costs.size, hk.tree.edges())
         if _valid_tour(costs, t) and costs.tour_length(t) < upper:
@@ -226,15 +275,18 @@ def solve_exact(
     if gap > 0 and (upper - hk.bound) <= gap * upper:
         return done(tour, hk.bound, hk_why + f"; within the requested gap {gap:g}", stats)
     return _branch_and_cut_phase(
-        costs, tour, upper, hk, deadline, gap, progress, t0, stats, hk_why, done
+        costs, tour, upper, hk, deadline, gap, progress, t0, stats, hk_why, done, keep, seed
     )
 
 
-def _route_and_bound(costs, deadline, seed, progress, t0, steps):
-    """The first route (LKH-3 or 2-opt) and the Held-Karp bound, within shares of the time."""
+def _route_and_bound(costs, deadline, seed, progress, t0, keep):
+    """The first route (LKH-3 or ILS) and the Held-Karp bound, within shares of the time."""
+    steps = keep["steps"]
     large = costs.size - 1 > BRANCH_CUT_MAX
     share = 0.5 if large else 0.3
-    tour, source = first_tour(costs, budget=share * (deadline - time.perf_counter()), seed=seed)
+    budget = share * (deadline - time.perf_counter())
+    tour, source = first_tour(costs, budget=budget, seed=seed, keep=keep)
+    keep["tour"] = tour
     upper = costs.tour_length(tour)
     steps.append(f"first route by {source}: {upper:.9f} rad")
     edges = list(zip(tour, tour[1:] + tour[:1], strict=True))
@@ -258,13 +310,14 @@ def _route_and_bound(costs, deadline, seed, progress, t0, steps):
         "minimum 1-tree of the complete graph for the final penalties, less a rounding margin)"
     )
     steps.append(hk_why)
+    keep["bound"], keep["why"] = hk.bound, hk_why
     if progress is not None:
         progress(upper, hk.bound, time.perf_counter() - t0)
     return tour, upper, hk, stats, hk_why
 
 
-def _branch_and_cut_phase(costs, tour, upper, hk, deadline, gap, progress, t0, stats, hk_why, done):
-    inner, special = edge_lower_bounds(costs, hk)
+def _eliminate(costs, inner, special, upper):
+    """Edges alpha-nearness keeps below ``upper``, and the bound on every route through the rest."""
     threshold = upper - LENGTH_TOL / 2
     m = costs.size - 1
     iu, ju = np.nonzero(np.triu(inner < threshold, 1))
@@ -274,6 +327,44 @@ def _branch_and_cut_phase(costs, tour, upper, hk, deadline, gap, progress, t0, s
     excluded = float(min(out_inner.min(initial=math.inf), out_special.min(initial=math.inf)))
     ei = np.concatenate([iu, np.full(len(sj), m)]).astype(np.int64)
     ej = np.concatenate([ju, sj]).astype(np.int64)
+    return ei, ej, excluded
+
+
+def _improve_until_sparse(costs, tour, upper, inner, special, deadline, seed, keep, stats):
+    """More iterated local search while elimination keeps too many edges for branch-and-cut.
+
+    Each round doubles the kicks from the best tour (a new seed) and eliminates again with the
+    shorter route; it stops when the kept graph is sparse enough, a round finds nothing, or
+    half the time left is used (the rest is for branch-and-cut). Only ever an upper bound.
+    """
+    t_end = time.perf_counter() + 0.5 * (deadline - time.perf_counter())
+    ei, ej, excluded = _eliminate(costs, inner, special, upper)
+    rounds, kicks = 0, KICKS_PER_NODE * costs.size
+    while (
+        len(ei) > MAX_EDGES_PER_NODE * costs.size
+        and costs.size <= DENSE_LIMIT
+        and time.perf_counter() < t_end
+    ):
+        rounds, kicks = rounds + 1, 2 * kicks
+        t, _ = ils_tour(costs, tour, kicks=kicks, deadline=t_end, seed=seed + rounds, keep=keep)
+        length = costs.tour_length(t)
+        if not (_valid_tour(costs, t) and length < upper):
+            break
+        tour, upper = t, length
+        keep["tour"] = tour
+        ei, ej, excluded = _eliminate(costs, inner, special, upper)
+    stats["ils_rounds"] = rounds
+    return tour, upper, ei, ej, excluded
+
+
+def _branch_and_cut_phase(
+    costs, tour, upper, hk, deadline, gap, progress, t0, stats, hk_why, done, keep, seed
+):
+    inner, special = edge_lower_bounds(costs, hk)
+    m = costs.size - 1
+    tour, upper, ei, ej, excluded = _improve_until_sparse(
+        costs, tour, upper, inner, special, deadline, seed, keep, stats
+    )
     stats["edges_kept"] = int(len(ei))
     stats["edges_total"] = int(m * (m - 1) // 2 + np.isfinite(costs.special).sum())
     fixed = np.isin(ej, list(costs.forced)) & (ei == m)
@@ -287,8 +378,16 @@ def _branch_and_cut_phase(costs, tour, upper, hk, deadline, gap, progress, t0, s
         return done(tour, hk.bound, why, stats)
 
     def report(best, bound):
+        proved = max(min(bound, excluded), hk.bound)
+        if proved > keep["bound"]:  # for a signal: the bound branch-and-cut has proved so far
+            keep["bound"] = proved
+            keep["why"] = (
+                f"{hk_why}; alpha-nearness kept {len(ei)} edges (every route through an "
+                f"eliminated edge is >= {excluded:.9f}); branch-and-cut on them had proved "
+                f"{proved:.9f} when stopped"
+            )
         if progress is not None:
-            progress(best, max(min(bound, excluded), hk.bound), time.perf_counter() - t0)
+            progress(best, proved, time.perf_counter() - t0)
 
     bc = branch_and_cut(
         costs.size,
