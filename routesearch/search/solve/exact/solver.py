@@ -4,14 +4,17 @@
 an :class:`ExactOutcome`. Steps, each bounded by the one wall-clock deadline:
 
 1. up to :data:`ENUMERATE_MAX` orientations: every route is enumerated (exact by itself);
-2. a first tour: LKH-3 (``elkai``, optional) or nearest neighbour + 2-opt;
+2. a first tour: LKH-3 (``elkai``, optional) or iterated 2-opt/Or-opt (:mod:`.ils`);
 3. the Held-Karp 1-tree bound with subgradient penalties, proved in real arithmetic;
 4. alpha-nearness elimination: an edge whose every 1-tree exceeds the best route (less half of
-   ``LENGTH_TOL``) is in no shorter route; on the surviving graph,
+   ``LENGTH_TOL``) is in no shorter route; while it keeps too many edges, more iterated local
+   search (up to half the time left) shortens the route and elimination runs again;
+   on the surviving graph,
 5. branch-and-cut with subtour and 2-matching cuts and real (safe) dual bounds.
 
 ``OPTIMAL`` only when the proved bound meets the route within ``LENGTH_TOL``; otherwise the
-best route, the proved bound and the gap, and the reason.
+best route, the proved bound and the gap, and the reason. SIGINT/SIGTERM stop the search:
+:class:`ExactInterrupted` carries the best route so far and the bound proved so far.
 """
 
 from __future__ import annotations
