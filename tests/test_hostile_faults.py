@@ -291,11 +291,11 @@ SIGNALS = [("SIGINT", signal.SIGINT, 130), ("SIGTERM", signal.SIGTERM, 143)]
 def test_signal_solve(tmp_path, sig, expect):
     d = _case_dir(tmp_path)
     # 500 random orientations: the exact solver is still searching (first route, Held-Karp
-    # bound or branch-and-cut) when the signal comes 2 s in (60 were proved in 0.25 s); --quiet:
-    # no progress line on stderr beside the one the signal leaves
+    # bound or branch-and-cut) when the signal comes 4 s in (60 were proved in 0.25 s), and the
+    # interpreter has started even on a loaded machine; --quiet: no progress line on stderr
     qf = _random_set(d, 500, 1)
-    argv = ["solve", "-q", qf, "--quiet", "--time-limit", "20", "-o", "r.json"]
-    rc, out, err, after, _ = _signal_run(d, argv, sig, ready=None, delay=2.0)
+    argv = ["solve", "-q", qf, "--quiet", "--time-limit", "30", "-o", "r.json"]
+    rc, out, err, after, _ = _signal_run(d, argv, sig, ready=None, delay=4.0)
     assert "Traceback" not in err, err
     assert rc == expect, (rc, out, err)
     assert after < 5, f"took {after:.1f} s to stop after the signal"
