@@ -223,9 +223,9 @@ def solve_exact(
 
 def _interrupted(costs: TourCosts, keep: dict, cause: BaseException, t0: float) -> ExactOutcome:
     """The outcome of a search stopped by ``cause``: the best route kept, the bound proved."""
-    tour = None if keep["tour"] is None else np.asarray(keep["tour"]).tolist()
-    if not _valid_tour(costs, tour):
-        tour = two_opt_tour(costs, deadline=time.perf_counter())  # nearest neighbour
+    tour: list[int] | None = None if keep["tour"] is None else np.asarray(keep["tour"]).tolist()
+    if tour is None or not _valid_tour(costs, tour):
+        tour = list(two_opt_tour(costs, deadline=time.perf_counter()))  # nearest neighbour
     what = "SIGINT" if isinstance(cause, KeyboardInterrupt) else "SIGTERM"
     length = costs.tour_length(tour)
     lb = min(keep["bound"], length)
