@@ -353,3 +353,86 @@ def test_more_local_search_when_elimination_keeps_too_many_edges(monkeypatch):
     cp = complete_graph_cpsat(a, closed=True)
     assert cp - 1e-9 <= out.length
     assert out.lower_bound <= cp + 40 * 1e-6 + 1e-9
+
+
+# --- large sets without an n x n table (issue 12c): neighbour lists, costs on the fly --------
+
+
+def _without_matrix(c):
+    """The same tour problem with its costs computed from the quaternions on the fly (as for
+    sets above DENSE_LIMIT)."""
+    import dataclasses
+
+    return dataclasses.replace(c, dense=None)
+
+
+@pytest.mark.parametrize("stored", [True, False])
+@pytest.mark.parametrize("ends", [(False, None, None), (True, None, None), (False, 2, 5)])
+def test_neighbour_lists_are_the_nearest_by_brute_force(stored, ends):
+    from routesearch.search.solve.exact.ils import neighbour_lists
+
+    closed, start, end = ends
+    q, c = _ils_case(40, closed, start, end, 4)
+    c = c if stored else _without_matrix(c)
+    k = 6
+    nbr = neighbour_lists(c, k)
+    full = np.full((c.size, c.size), np.inf)  # every cost, from the quaternions (helpers)
+    m = c.size - 1
+    full[:m, :m] = arcs(q)[:m, :m]
+    sp = np.where(np.isfinite(c.special), c.special, np.inf)
+    if c.forced:  # only the fixed ends count as neighbours of the dummy
+        sp = np.where(np.isin(np.arange(m), c.forced), 0.0, np.inf)
+    full[m, :m] = full[:m, m] = sp
+    np.fill_diagonal(full, np.inf)
+    for v in range(m):
+        row = [x for x in nbr[v].tolist() if x >= 0]
+        costs = full[v, row]
+        assert np.all(np.diff(costs) >= -1e-12)  # nearest first
+        kth = np.sort(full[v, :m])[k - 1]  # the k nearest orientations are all there
+        assert set(np.nonzero(full[v, :m] < kth - 1e-12)[0]) <= set(row)
+        if full[v, m] <= kth - 1e-12:  # and the special node when it is nearer
+            assert m in row
+
+
+@settings(max_examples=15, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(
+    n=st.integers(8, 40),
+    ends=st.sampled_from([(False, None, None), (True, None, None), (False, 1, 3)]),
+    seed=st.integers(0, 10_000),
+)
+def test_ils_without_a_matrix_is_a_valid_route_at_least_the_optimum(n, ends, seed):
+    closed, start, end = ends
+    q, c = _ils_case(n, closed, start, end, seed)
+    c = _without_matrix(c)
+    nn = two_opt_tour(c, deadline=time.perf_counter())
+    t, done = ils_tour(c, nn, kicks=30 * c.size, deadline=time.perf_counter() + 60, seed=seed)
+    assert done == 30 * c.size and sorted(t) == list(range(c.size))
+    i = t.index(c.size - 1)
+    for f in c.forced:
+        assert f in (t[i - 1], t[(i + 1) % len(t)])
+    assert c.tour_length(t) <= c.tour_length(nn) + 1e-12
+    if n <= 12:
+        opt = held_karp_dp(arcs(q), closed=closed, start=start, end=end)
+        assert c.tour_length(t) >= opt - 1e-9
+
+
+def test_large_set_runs_without_an_n_by_n_table(monkeypatch):
+    # DENSE_LIMIT lowered so that a small set takes the large-set path: no stored matrix,
+    # no branch-and-cut, extra local-search rounds, the Held-Karp bound
+    import routesearch.search.solve.exact.costs as costs_mod
+    import routesearch.search.solve.exact.solver as solver
+
+    monkeypatch.setattr(costs_mod, "DENSE_LIMIT", 30)
+    monkeypatch.setattr(solver, "DENSE_LIMIT", 30)
+    monkeypatch.setattr(solver, "BRANCH_CUT_MAX", 30)
+    q = random_orientations(60, seed=2)
+    a = arcs(q)
+    seen = []
+    real = solver.tour_costs
+    monkeypatch.setattr(solver, "tour_costs", lambda **kw: seen.append(real(**kw)) or seen[-1])
+    out = solve_exact(q, angles=a, time_limit=10)
+    assert seen[0].dense is None
+    check_answer(out, a, closed=False)
+    cp = complete_graph_cpsat(a, closed=False)  # a second model: its optimum
+    assert cp - 1e-9 <= out.length and out.lower_bound <= cp + 60 * 1e-6 + 1e-9
+    assert out.stats["first_route"].startswith(("iterated", "LKH"))

@@ -20,7 +20,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-__all__ = ["TourCosts", "arc_rows", "candidate_edges", "tour_costs"]
+__all__ = ["TourCosts", "arc_rows", "candidate_edges", "nearest_neighbours", "tour_costs"]
 
 #: Above this many orientations the arcs are computed row by row (memory O(n) per row).
 DENSE_LIMIT = 2500
@@ -172,11 +172,10 @@ def tour_costs(
     return TourCosts(n, closed, special, dense, q, metric, max_arc, forced, start, end)
 
 
-def candidate_edges(
-    costs: TourCosts, k: int, extra=()
-) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """The ``k`` nearest neighbours of each non-special node (both signs of each quaternion
-    for the quotient metric), plus the edges ``extra``, as arrays ``(i, j, cost)``, ``i < j``."""
+def nearest_neighbours(costs: TourCosts, k: int) -> np.ndarray:
+    """``(N - 1, k)`` indices of each non-special node's ``k`` nearest non-special nodes,
+    nearest first (both signs of each quaternion for the quotient metric; a k-d tree when the
+    costs are not stored, so memory stays O(N k))."""
     m = costs.size - 1
     k = min(k, m - 1)
     if costs.dense is not None:
@@ -195,7 +194,19 @@ def candidate_edges(
             seen = list(dict.fromkeys(x for x in idx[r].tolist() if x != r))[:k]
             nbr[r, : len(seen)] = seen
             nbr[r, len(seen) :] = seen[-1]
-    i = np.repeat(np.arange(m), k)
+    c = costs.edge_cost(np.repeat(np.arange(m), k), nbr.ravel()).reshape(m, k)
+    order = np.lexsort((nbr, c), axis=1)  # by cost, ties by index: deterministic
+    return np.take_along_axis(nbr, order, axis=1).astype(np.int64)
+
+
+def candidate_edges(
+    costs: TourCosts, k: int, extra=()
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The ``k`` nearest neighbours of each non-special node (:func:`nearest_neighbours`),
+    plus the edges ``extra``, as arrays ``(i, j, cost)``, ``i < j``."""
+    m = costs.size - 1
+    nbr = nearest_neighbours(costs, k)
+    i = np.repeat(np.arange(m), nbr.shape[1])
     j = nbr.ravel()
     ex = [(a, b) for a, b in extra if a < m and b < m]
     if ex:

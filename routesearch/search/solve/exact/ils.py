@@ -1,10 +1,16 @@
 """Iterated local search for the first tour when LKH-3 is not installed (own code, MIT-clean).
 
-2-opt and Or-opt (segments of 1-3 nodes, either way round) over ``K`` nearest-neighbour lists
-with don't-look bits, restarted from local double-bridge kicks; a kicked tour is kept only when
-it is shorter. The number of kicks is fixed by the caller, so the same seed gives the same
-tour; the deadline is only a safety stop on a slow machine. Lengths inside are float64 sums
-of the real arcs; the caller re-evaluates the final tour with a correctly rounded sum.
+2-opt and Or-opt (segments of 1-3 nodes, either way round) over nearest-neighbour lists with a
+queue of nodes to look at (don't-look bits), restarted from local double-bridge kicks (two
+adjacent segments within :data:`KICK_SPAN` positions swap places); a kicked tour is kept only
+when it is shorter. Memory is O(N K): the costs come from the stored matrix when the set is
+small enough to keep one, else from the quaternions on the fly, and the neighbour lists from a
+k-d tree, so sets of thousands of orientations need no ``N x N`` table. Moves and kicks are local
+(a segment moves by shifting the shorter side; a reversal takes the shorter side).
+
+The number of kicks is fixed by the caller, so the same seed gives the same tour; the deadline
+is only a safety stop. Lengths inside are float64 sums of the real arcs, tracked by the gains of
+the moves; the caller re-evaluates the final tour with a correctly rounded sum.
 """
 
 from __future__ import annotations
@@ -14,31 +20,99 @@ import time
 import numpy as np
 from numba import njit
 
-from routesearch.search.solve.exact.costs import TourCosts
+from routesearch.search.solve.exact.costs import TourCosts, nearest_neighbours
 
-__all__ = ["ils_tour", "node_matrix"]
+__all__ = ["ils_tour", "neighbour_lists"]
 
 #: Neighbours per node in the move lists.
 NEIGHBOURS = 10
-#: Largest position span of the three cuts of a double-bridge kick.
+#: Largest position span of the two segments of a kick.
 KICK_SPAN = 50
 
 
-def node_matrix(costs: TourCosts) -> np.ndarray:
-    """Dense ``N x N`` costs with the special node last; a missing or non-forced end edge of a
-    route with fixed ends costs a surcharge larger than any route (kept out by the search)."""
-    m = costs.size - 1
-    d = np.empty((costs.size, costs.size))
-    d[:m, :m] = costs.rows(np.arange(m))
-    sp = costs.special.copy()
+def _special_costs(costs: TourCosts) -> np.ndarray:
+    """The special node's costs, a surcharge larger than any route on a missing or non-forced
+    end edge (so that the search keeps fixed ends)."""
+    sp = np.where(np.isfinite(costs.special), costs.special, 0.0)
     if costs.forced:
-        other = np.ones(m, dtype=bool)
+        other = np.ones(len(sp), dtype=bool)
         other[list(costs.forced)] = False
         sp[other] = 4.0 * costs.max_arc * costs.size + 1.0
-    d[m, :m] = sp
-    d[:m, m] = sp
-    np.fill_diagonal(d, 0.0)
-    return d
+    return sp
+
+
+def _cost_arrays(costs: TourCosts) -> tuple:
+    """``(dense, q, special, quotient)`` for the compiled cost: the ``N x N`` node matrix when
+    the costs are stored (else an empty one), the quaternions (else an empty array), the special
+    node's costs (:func:`_special_costs`)."""
+    m = costs.size - 1
+    sp = _special_costs(costs)
+    if costs.dense is not None:
+        dense = np.empty((m + 1, m + 1))
+        dense[:m, :m] = costs.dense
+        dense[m, :m] = dense[:m, m] = sp
+        dense[m, m] = 0.0
+        q = np.zeros((0, 4))
+    else:
+        dense, q = np.zeros((0, 0)), np.ascontiguousarray(costs.quaternions()[:m], dtype=float)
+    return dense, q, sp, costs.metric == "quotient"
+
+
+def neighbour_lists(costs: TourCosts, k: int = NEIGHBOURS) -> np.ndarray:
+    """``(N, k + 1)`` neighbour lists of the tour nodes, nearest first, ``-1`` padded.
+
+    Orientations get their ``k`` nearest orientations with the special node merged in at its
+    cost (the dummy of a route costs 0 to any allowed end, so it comes first); the special node
+    gets its ``k`` cheapest edges.
+    """
+    sp = _special_costs(costs)
+    m = costs.size - 1
+    k = max(1, min(k, m - 1))
+    near = nearest_neighbours(costs, k)  # (m, k), by cost
+    near_cost = costs.edge_cost(np.repeat(np.arange(m), k), near.ravel()).reshape(m, k)
+    out = np.full((m + 1, k + 1), -1, dtype=np.int64)
+    at = (near_cost <= sp[:, None]).sum(axis=1)  # where the special node goes in each list
+    for v in range(m):
+        a = int(at[v])
+        out[v, :a] = near[v, :a]
+        if a < k or sp[v] <= near_cost[v, -1]:
+            out[v, a] = m
+            out[v, a + 1 :] = near[v, a:]
+        else:
+            out[v, a:k] = near[v, a:]
+    out[m, :k] = np.argsort(sp, kind="stable")[:k]
+    return out
+
+
+@njit(cache=True, inline="always")
+def _c(cm, a, b):
+    """Cost of the edge ``(a, b)`` between tour nodes (the special node is the last)."""
+    dense, q, sp, quot = cm
+    if dense.shape[0] > 0:  # first and alone: a branchy lookup here costs ten times more
+        return dense[a, b]
+    m = sp.shape[0]
+    if a == b:
+        return 0.0
+    if a == m or b == m:
+        return sp[a + b - m]
+    dot = q[a, 0] * q[b, 0]
+    dot = dot + q[a, 1] * q[b, 1]
+    dot = dot + q[a, 2] * q[b, 2]
+    dot = dot + q[a, 3] * q[b, 3]
+    if quot:
+        dot = abs(dot)
+    if dot > 1.0:
+        dot = 1.0
+    elif dot < -1.0:
+        dot = -1.0
+    return np.arccos(dot)
+
+
+@njit(cache=True, inline="always")
+def _set(tour, pos, p, node):
+    """``tour[p] = node`` and its position."""
+    tour[p] = node
+    pos[node] = p
 
 
 @njit(cache=True)
@@ -51,69 +125,76 @@ def _reverse(tour, pos, i, j):
         length = n - length
     for _ in range(length // 2):
         a, b = tour[i], tour[j]
-        tour[i], tour[j] = b, a
-        pos[b], pos[a] = i, j
+        _set(tour, pos, i, b)
+        _set(tour, pos, j, a)
         i = (i + 1) % n
         j = (j - 1) % n
 
 
 @njit(cache=True)
-def _move_segment(tour, pos, buf, s1, length, c, rev):
-    """Move the segment of ``length`` nodes from ``s1`` to between ``c`` and its successor."""
+def _move_segment(tour, pos, buf, s1, length, x, rev):
+    """Move the segment of ``length`` nodes from ``s1`` to between ``x`` and its successor,
+    shifting whichever side between them is shorter."""
     n = len(tour)
-    p0 = pos[s1]
-    k = 0
-    q = (p0 + length) % n
-    for _ in range(n - length):  # the rest, from the node after the segment to its predecessor
-        node = tour[q]
-        buf[k] = node
-        k += 1
-        if node == c:
-            for t in range(length):
-                idx = p0 + (length - 1 - t if rev else t)
-                buf[k] = tour[idx % n]
-                k += 1
-        q = (q + 1) % n
-    for t in range(n):
-        tour[t] = buf[t]
-        pos[buf[t]] = t
+    ps = pos[s1]
+    for t in range(length):
+        buf[t] = tour[(ps + (length - 1 - t if rev else t)) % n]
+    px = pos[x]
+    forward = (px - (ps + length - 1)) % n  # nodes after the segment up to x
+    backward = (ps - px - 1) % n  # nodes after x up to the segment
+    if forward <= backward:
+        for t in range(forward):  # they move back by ``length``
+            p = (ps + length + t) % n
+            _set(tour, pos, (p - length) % n, tour[p])
+        start = (px - length + 1) % n
+    else:
+        for t in range(backward):  # they move on by ``length``
+            p = (ps - 1 - t) % n
+            _set(tour, pos, (p + length) % n, tour[p])
+        start = (px + 1) % n
+    for t in range(length):
+        _set(tour, pos, (start + t) % n, buf[t])
 
 
-@njit(cache=True)
-def _push(queue, inq, head_tail, v):
+@njit(cache=True, inline="always")
+def _push(queue, inq, state, v):
     if not inq[v]:
         n = len(queue)
-        queue[head_tail[1] % n] = v
-        head_tail[1] += 1
+        queue[state[1] % n] = v
+        state[1] += 1
         inq[v] = True
 
 
 @njit(cache=True)
-def _two_opt_at(d, nbr, tour, pos, a, eps):
-    """An improving 2-opt move at ``a``; returns the four end nodes (or -1)."""
+def _two_opt_at(cm, nbr, tour, pos, ends, a, eps):
+    """An improving 2-opt move at ``a``; its gain (0: none) and its four nodes in ``ends``."""
     n = len(tour)
     for direction in (1, -1):
         b = tour[(pos[a] + direction) % n]
-        dab = d[a, b]
+        dab = _c(cm, a, b)
         for c in nbr[a]:
-            g1 = dab - d[a, c]
+            if c < 0:
+                break
+            g1 = dab - _c(cm, a, c)
             if g1 <= eps:
                 break
             e = tour[(pos[c] + direction) % n]
             if c == b or e == a:
                 continue
-            if g1 + d[c, e] - d[b, e] > eps:
+            gain = g1 + _c(cm, c, e) - _c(cm, b, e)
+            if gain > eps:
                 if direction == 1:
                     _reverse(tour, pos, pos[b], pos[c])
                 else:
                     _reverse(tour, pos, pos[a], pos[e])
-                return a, b, c, e
-    return -1, -1, -1, -1
+                ends[0], ends[1], ends[2], ends[3] = a, b, c, e
+                return gain
+    return 0.0
 
 
 @njit(cache=True)
-def _or_opt_at(d, nbr, tour, pos, buf, a, eps):
-    """An improving Or-opt move of a segment starting or ending at ``a``."""
+def _or_opt_at(cm, nbr, tour, pos, buf, ends, a, eps):
+    """An improving Or-opt move of a segment starting or ending at ``a``; its gain (0: none)."""
     n = len(tour)
     for length in range(1, 4):
         if length + 3 > n:
@@ -123,10 +204,10 @@ def _or_opt_at(d, nbr, tour, pos, buf, a, eps):
             s2 = tour[(pos[s1] + length - 1) % n]
             p = tour[(pos[s1] - 1) % n]
             nx = tour[(pos[s2] + 1) % n]
-            removed = d[p, s1] + d[s2, nx] - d[p, nx]
+            removed = _c(cm, p, s1) + _c(cm, s2, nx) - _c(cm, p, nx)
             for end in (s1, s2):
                 for c in nbr[end]:
-                    if d[end, c] >= removed - eps:
+                    if c < 0 or _c(cm, end, c) >= removed - eps:
                         break
                     if (pos[c] - pos[s1]) % n < length:
                         continue  # c inside the segment
@@ -138,38 +219,35 @@ def _or_opt_at(d, nbr, tour, pos, buf, a, eps):
                         # orientation: ``end`` next to c
                         rev = (end == s1) != (side == 0)
                         first, last = (s2, s1) if rev else (s1, s2)
-                        gain = removed + d[x, y] - d[x, first] - d[last, y]
+                        gain = removed + _c(cm, x, y) - _c(cm, x, first) - _c(cm, last, y)
                         if gain > eps:
                             _move_segment(tour, pos, buf, s1, length, x, rev)
-                            return p, nx, x, y, s1, s2
-    return -1, -1, -1, -1, -1, -1
+                            ends[0], ends[1], ends[2], ends[3] = p, nx, x, y
+                            ends[4], ends[5] = s1, s2
+                            return gain
+    return 0.0
 
 
 @njit(cache=True)
-def _local_search(d, nbr, tour, pos, buf, queue, inq, head_tail, eps):
-    """2-opt + Or-opt until no queued node improves."""
+def _local_search(cm, nbr, tour, pos, buf, queue, inq, state, ends, eps):
+    """2-opt + Or-opt until no queued node improves; returns the total gain."""
     n = len(tour)
-    while head_tail[0] < head_tail[1]:
-        a = queue[head_tail[0] % n]
-        head_tail[0] += 1
-        inq[a] = False
-        r = _two_opt_at(d, nbr, tour, pos, a, eps)
-        if r[0] >= 0:
-            for v in r:
-                _push(queue, inq, head_tail, v)
-            continue
-        s = _or_opt_at(d, nbr, tour, pos, buf, a, eps)
-        if s[0] >= 0:
-            for v in s:
-                _push(queue, inq, head_tail, v)
-
-
-@njit(cache=True)
-def _length(d, tour):
     total = 0.0
-    n = len(tour)
-    for i in range(n):
-        total += d[tour[i], tour[(i + 1) % n]]
+    while state[0] < state[1]:
+        a = queue[state[0] % n]
+        state[0] += 1
+        inq[a] = False
+        g = _two_opt_at(cm, nbr, tour, pos, ends, a, eps)
+        if g > 0.0:
+            total += g
+            for t in range(4):
+                _push(queue, inq, state, ends[t])
+            continue
+        g = _or_opt_at(cm, nbr, tour, pos, buf, ends, a, eps)
+        if g > 0.0:
+            total += g
+            for t in range(6):
+                _push(queue, inq, state, ends[t])
     return total
 
 
@@ -179,52 +257,64 @@ def _seed(seed):
 
 
 @njit(cache=True)
-def _descend(d, nbr, tour, pos, buf, queue, inq, head_tail, eps):
+def _descend(cm, nbr, tour, pos, buf, queue, inq, state, ends, eps):
     """Local search from ``tour`` with every node queued."""
     n = len(tour)
     for i in range(n):
         pos[tour[i]] = i
     for v in range(n):
-        _push(queue, inq, head_tail, v)
-    _local_search(d, nbr, tour, pos, buf, queue, inq, head_tail, eps)
+        _push(queue, inq, state, v)
+    _local_search(cm, nbr, tour, pos, buf, queue, inq, state, ends, eps)
 
 
 @njit(cache=True)
-def _kicks(d, nbr, tour, best, pos, buf, queue, inq, head_tail, kicks, best_len, eps):
-    """``kicks`` double-bridge kicks from ``best`` (== ``tour``); returns the best length."""
+def _kick(cm, tour, pos, buf, queue, inq, state, span):
+    """Swap two adjacent segments within ``span`` positions; returns the length added."""
+    n = len(tour)
+    off = np.random.randint(n)  # noqa: NPY002
+    i = 1 + np.random.randint(span - 2)  # noqa: NPY002
+    j = i + 1 + np.random.randint(span - i - 1)  # noqa: NPY002
+    k = j + 1 + np.random.randint(span - j)  # noqa: NPY002
+    # A = ..off+i-1 | B = off+i..off+j-1 | C = off+j..off+k-1 | D = off+k..  ->  A C B D
+    a0, b0, b1 = tour[(off + i - 1) % n], tour[(off + i) % n], tour[(off + j - 1) % n]
+    c0, c1, d0 = tour[(off + j) % n], tour[(off + k - 1) % n], tour[(off + k) % n]
+    added = _c(cm, a0, c0) + _c(cm, c1, b0) + _c(cm, b1, d0)
+    added -= _c(cm, a0, b0) + _c(cm, b1, c0) + _c(cm, c1, d0)
+    for t in range(k - i):
+        buf[t] = tour[(off + i + t) % n]
+    w = 0
+    for t in range(j - i, k - i):
+        _set(tour, pos, (off + i + w) % n, buf[t])
+        w += 1
+    for t in range(j - i):
+        _set(tour, pos, (off + i + w) % n, buf[t])
+        w += 1
+    for v in (a0, b0, b1, c0, c1, d0):
+        _push(queue, inq, state, v)
+    return added
+
+
+@njit(cache=True)
+def _kicks(cm, nbr, tour, best, pos, buf, queue, inq, state, ends, kicks, eps):
+    """``kicks`` kicks from ``best`` (== ``tour``); returns the total shortening."""
     n = len(tour)
     span = min(KICK_SPAN, n - 2)
+    gained = 0.0
     for _ in range(kicks):
-        # rotate by a random offset, then cut at 0 < i < j < k <= span: A B C D -> A C B D
-        off = np.random.randint(n)  # noqa: NPY002
-        i = 1 + np.random.randint(span - 2)  # noqa: NPY002
-        j = i + 1 + np.random.randint(span - i - 1)  # noqa: NPY002
-        k = j + 1 + np.random.randint(span - j)  # noqa: NPY002
-        for t in range(n):
-            buf[t] = tour[(off + t) % n]
-        w = 0
-        for a, b in ((0, i), (j, k), (i, j), (k, n)):
-            for t in range(a, b):
-                tour[w] = buf[t]
-                w += 1
-        for t in range(n):
-            pos[tour[t]] = t
-        for t in (0, i - 1, i, j - 1, j, k - 1, k % n, n - 1):
-            _push(queue, inq, head_tail, buf[t])
-        _local_search(d, nbr, tour, pos, buf, queue, inq, head_tail, eps)
-        length = _length(d, tour)
-        if length < best_len - eps:
-            best_len = length
+        added = _kick(cm, tour, pos, buf, queue, inq, state, span)
+        g = _local_search(cm, nbr, tour, pos, buf, queue, inq, state, ends, eps)
+        if g - added > eps:
+            gained += g - added
             best[:] = tour
-        else:
+        else:  # a copy is cheaper than a record of the changes (measured at N = 200 and 4608)
             tour[:] = best
-            for t in range(n):
-                pos[tour[t]] = t
-    return best_len
+            for p in range(n):
+                pos[tour[p]] = p
+    return gained
 
 
 #: Kicks between two looks at the clock (and chances for a signal to stop the search).
-CHUNK = 256
+CHUNK = 1024
 
 
 def ils_tour(
@@ -235,13 +325,14 @@ def ils_tour(
     deadline: float,
     seed: int = 0,
     keep: dict | None = None,
+    nbr: np.ndarray | None = None,
 ) -> tuple[list[int], int]:
     """Improve ``start`` (a tour over the ``N`` nodes) by iterated 2-opt/Or-opt.
 
     Returns the best tour and the number of kicks made (``kicks`` unless the deadline came
-    first). Needs the dense costs (``costs.dense`` or the quaternions of a set that fits).
+    first). Works on the stored costs or, for large sets, on the quaternions (memory O(N)).
     ``keep["tour"]``, when given, is the best tour so far at every moment (a live array), so
-    that a caller stopped by a signal still has it.
+    that a caller stopped by a signal still has it. ``nbr`` reuses :func:`neighbour_lists`.
 
     Examples
     --------
@@ -252,25 +343,20 @@ def ils_tour(
     >>> sorted(t) == list(range(30)), c.tour_length(t) < c.tour_length(list(range(30)))
     (True, True)
     """
-    d = node_matrix(costs)
-    n = len(d)
-    nbr = np.argsort(d + np.diag(np.full(n, np.inf)), axis=1, kind="stable")[
-        :, : min(NEIGHBOURS, n - 1)
-    ]
-    nbr = np.ascontiguousarray(nbr, dtype=np.int64)
+    cm = _cost_arrays(costs)
+    n = costs.size
+    nbr = neighbour_lists(costs) if nbr is None else nbr
     tour = np.asarray(start, dtype=np.int64).copy()
     pos, buf, queue = (np.empty(n, np.int64) for _ in range(3))
-    inq, head_tail = np.zeros(n, np.bool_), np.zeros(2, np.int64)
-    _descend(d, nbr, tour, pos, buf, queue, inq, head_tail, 1e-12)
+    inq, state, ends = np.zeros(n, np.bool_), np.zeros(2, np.int64), np.zeros(6, np.int64)
+    _descend(cm, nbr, tour, pos, buf, queue, inq, state, ends, 1e-12)
     best = tour.copy()
     if keep is not None:
         keep["tour"] = best
-    best_len, done = _length(d, tour), 0
+    done = 0
     _seed(int(seed))
     while n >= 8 and done < kicks and time.perf_counter() < deadline:
         step = min(CHUNK, kicks - done)
-        best_len = _kicks(
-            d, nbr, tour, best, pos, buf, queue, inq, head_tail, step, best_len, 1e-12
-        )
+        _kicks(cm, nbr, tour, best, pos, buf, queue, inq, state, ends, step, 1e-12)
         done += step
     return best.tolist(), int(done)

@@ -16,7 +16,7 @@ import time
 
 import numpy as np
 
-from routesearch.search.solve.exact.costs import DENSE_LIMIT, TourCosts
+from routesearch.search.solve.exact.costs import TourCosts
 from routesearch.search.solve.exact.ils import ils_tour
 
 __all__ = ["first_tour", "lkh_available", "lkh_tour", "two_opt_tour"]
@@ -163,23 +163,26 @@ KICKS_PER_NODE = 100
 
 
 def first_tour(
-    costs: TourCosts, *, budget: float, seed: int = 0, keep: dict | None = None
+    costs: TourCosts,
+    *,
+    budget: float,
+    seed: int = 0,
+    keep: dict | None = None,
+    nbr: np.ndarray | None = None,
 ) -> tuple[list[int], str]:
     """The best available first tour and what produced it.
 
-    LKH-3 when installed; else iterated 2-opt/Or-opt (:func:`ils_tour`) from nearest neighbour
-    when the dense costs fit (``N <= DENSE_LIMIT``); else nearest neighbour + 2-opt.
+    LKH-3 when installed; else iterated 2-opt/Or-opt (:func:`ils_tour`, on neighbour lists
+    ``nbr`` when given) from nearest neighbour, for any size (memory O(N) beyond the costs).
     ``keep["tour"]`` holds the best tour so far while the search runs (see :func:`ils_tour`).
     """
     deadline = time.perf_counter() + budget
     tour = lkh_tour(costs, budget=0.8 * budget, seed=seed)  # the rest for 2-opt if it fails
     if tour is not None:
         return tour, "LKH-3 (elkai)"
-    if costs.size <= DENSE_LIMIT:
-        nn = two_opt_tour(costs, deadline=time.perf_counter())  # nearest neighbour only
-        if keep is not None:
-            keep["tour"] = nn
-        kicks = KICKS_PER_NODE * costs.size
-        tour, done = ils_tour(costs, nn, kicks=kicks, deadline=deadline, seed=seed, keep=keep)
-        return tour, f"iterated 2-opt/Or-opt ({done} double-bridge kicks)"
-    return two_opt_tour(costs, deadline=deadline), "nearest neighbour + 2-opt"
+    nn = two_opt_tour(costs, deadline=time.perf_counter())  # nearest neighbour only
+    if keep is not None:
+        keep["tour"] = nn
+    kicks = KICKS_PER_NODE * costs.size
+    tour, done = ils_tour(costs, nn, kicks=kicks, deadline=deadline, seed=seed, keep=keep, nbr=nbr)
+    return tour, f"iterated 2-opt/Or-opt ({done} double-bridge kicks)"

@@ -35,7 +35,7 @@ from routesearch.search.solve.exact.costs import (
     candidate_edges,
     tour_costs,
 )
-from routesearch.search.solve.exact.ils import ils_tour
+from routesearch.search.solve.exact.ils import ils_tour, neighbour_lists
 from routesearch.search.solve.exact.onetree import edge_lower_bounds, held_karp
 from routesearch.search.solve.exact.primal import KICKS_PER_NODE, first_tour, two_opt_tour
 
@@ -48,6 +48,10 @@ CANDIDATES = 10
 #: Above this many orientations no branch-and-cut is tried: the answer is the best route and
 #: the Held-Karp bound (an LP of that size does not close in minutes in this implementation).
 BRANCH_CUT_MAX = 2000
+#: Time per edge of the complete graph that alpha-nearness elimination needs (O(N^2) arrays;
+#: twice what it took at N = 2000 on the shared 2-core machine): with less time left than that
+#: the Held-Karp bound is the answer, so that the time limit holds.
+SECONDS_PER_EDGE = 2.5e-7
 #: Branch-and-cut only when elimination leaves at most this many edges per orientation.
 MAX_EDGES_PER_NODE = 40
 
@@ -212,6 +216,8 @@ def solve_exact(
     """
     t0 = time.perf_counter()
     n = len(angles) if angles is not None else len(np.asarray(q))
+    if q is not None and n > DENSE_LIMIT:
+        angles = None  # arcs row by row from the quaternions: memory O(n), not n x n
     costs = tour_costs(n=n, closed=closed, start=start, end=end, angles=angles, q=q, metric=metric)
     # the best route and proved bound so far, for a signal that stops the search
     keep: dict = {"tour": None, "bound": 0.0, "why": "no bound proved yet", "steps": []}
@@ -261,6 +267,11 @@ def _solve(costs, t0, time_limit, gap, seed, progress, keep) -> ExactOutcome:
         return done(tour, length, why, {"method": "enumeration"})
     large = costs.size - 1 > BRANCH_CUT_MAX
     tour, upper, hk, stats, hk_why = _route_and_bound(costs, deadline, seed, progress, t0, keep)
+    if large and upper - hk.bound > max(LENGTH_TOL, gap * upper):
+        tour, upper = _improve_large(costs, tour, upper, hk.bound, deadline, gap, seed, keep)
+        stats["ils_rounds"] = keep.get("rounds", 0)
+        if progress is not None:
+            progress(upper, hk.bound, time.perf_counter() - t0)
     if hk.is_tour:  # the 1-tree is itself a route: take it if shorter
         t = _tour_from_edges(costs.size, hk.tree.edges())
         if _valid_tour(costs, t) and costs.tour_length(t) < upper:
@@ -277,6 +288,9 @@ def _solve(costs, t0, time_limit, gap, seed, progress, keep) -> ExactOutcome:
         return done(tour, hk.bound, why, stats)
     if gap > 0 and (upper - hk.bound) <= gap * upper:
         return done(tour, hk.bound, hk_why + f"; within the requested gap {gap:g}", stats)
+    if deadline - time.perf_counter() < SECONDS_PER_EDGE * costs.size**2:
+        why = hk_why + "; no time left for alpha-nearness and branch-and-cut, so this is the bound"
+        return done(tour, hk.bound, why, stats)
     return _branch_and_cut_phase(
         costs, tour, upper, hk, deadline, gap, progress, t0, stats, hk_why, done, keep, seed
     )
@@ -288,13 +302,14 @@ def _route_and_bound(costs, deadline, seed, progress, t0, keep):
     large = costs.size - 1 > BRANCH_CUT_MAX
     share = 0.5 if large else 0.3
     budget = share * (deadline - time.perf_counter())
-    tour, source = first_tour(costs, budget=budget, seed=seed, keep=keep)
+    keep["nbr"] = neighbour_lists(costs)
+    tour, source = first_tour(costs, budget=budget, seed=seed, keep=keep, nbr=keep["nbr"])
     keep["tour"] = tour
     upper = costs.tour_length(tour)
     steps.append(f"first route by {source}: {upper:.9f} rad")
     edges = list(zip(tour, tour[1:] + tour[:1], strict=True))
     cand = candidate_edges(costs, CANDIDATES, edges)
-    hk_share = 0.9 if large else 0.3
+    hk_share = 0.7 if large else 0.3  # large: the rest for more local search
     hk_deadline = time.perf_counter() + hk_share * (deadline - time.perf_counter())
     # large sets get no branch-and-cut: let the ascent use the time it is given
     hk = held_karp(
@@ -343,13 +358,11 @@ def _improve_until_sparse(costs, tour, upper, inner, special, deadline, seed, ke
     t_end = time.perf_counter() + 0.5 * (deadline - time.perf_counter())
     ei, ej, excluded = _eliminate(costs, inner, special, upper)
     rounds, kicks = 0, KICKS_PER_NODE * costs.size
-    while (
-        len(ei) > MAX_EDGES_PER_NODE * costs.size
-        and costs.size <= DENSE_LIMIT
-        and time.perf_counter() < t_end
-    ):
+    while len(ei) > MAX_EDGES_PER_NODE * costs.size and time.perf_counter() < t_end:
         rounds, kicks = rounds + 1, 2 * kicks
-        t, _ = ils_tour(costs, tour, kicks=kicks, deadline=t_end, seed=seed + rounds, keep=keep)
+        t, _ = ils_tour(
+            costs, tour, kicks=kicks, deadline=t_end, seed=seed + rounds, keep=keep, nbr=keep["nbr"]
+        )
         length = costs.tour_length(t)
         if not (_valid_tour(costs, t) and length < upper):
             break
@@ -358,6 +371,28 @@ def _improve_until_sparse(costs, tour, upper, inner, special, deadline, seed, ke
         ei, ej, excluded = _eliminate(costs, inner, special, upper)
     stats["ils_rounds"] = rounds
     return tour, upper, ei, ej, excluded
+
+
+def _improve_large(costs, tour, upper, bound, deadline, gap, seed, keep):
+    """More iterated local search on a set too large for branch-and-cut, until the time is
+    used (a small reserve kept), the gap is within ``gap`` or a round finds nothing.
+
+    Each round doubles the kicks from the best tour with a new seed (only ever an upper bound).
+    """
+    t_end = deadline - 0.02 * max(deadline - time.perf_counter(), 0.0) - 0.05
+    rounds, kicks = 0, KICKS_PER_NODE * costs.size
+    while time.perf_counter() < t_end and upper - bound > max(LENGTH_TOL, gap * upper):
+        rounds, kicks = rounds + 1, 2 * kicks
+        t, _ = ils_tour(
+            costs, tour, kicks=kicks, deadline=t_end, seed=seed + rounds, keep=keep, nbr=keep["nbr"]
+        )
+        length = costs.tour_length(t)
+        if not (_valid_tour(costs, t) and length < upper):
+            break
+        tour, upper = t, length
+        keep["tour"] = tour
+    keep["rounds"] = rounds
+    return tour, upper
 
 
 def _branch_and_cut_phase(
