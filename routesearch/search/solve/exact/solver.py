@@ -356,9 +356,24 @@ def _improve_until_sparse(costs, tour, upper, inner, special, deadline, seed, ke
     half the time left is used (the rest is for branch-and-cut). Only ever an upper bound.
     """
     t_end = time.perf_counter() + 0.5 * (deadline - time.perf_counter())
-    ei, ej, excluded = _eliminate(costs, inner, special, upper)
+    kept: dict = {}
+
+    def too_many(u):
+        kept["u"], kept["e"] = u, _eliminate(costs, inner, special, u)
+        return len(kept["e"][0]) > MAX_EDGES_PER_NODE * costs.size
+
+    tour, upper, stats["ils_rounds"] = _ils_rounds(costs, tour, upper, t_end, seed, keep, too_many)
+    fresh = kept.get("u") == upper  # else the last round ended on time: eliminate again
+    ei, ej, excluded = kept["e"] if fresh else _eliminate(costs, inner, special, upper)
+    return tour, upper, ei, ej, excluded
+
+
+def _ils_rounds(costs, tour, upper, t_end, seed, keep, wanted):
+    """Rounds of iterated local search while ``wanted(upper)`` and before ``t_end``: each
+    doubles the kicks from the best tour (a new seed); a round that finds nothing ends them.
+    Returns the tour, its length and the rounds run (only ever an upper bound)."""
     rounds, kicks = 0, KICKS_PER_NODE * costs.size
-    while len(ei) > MAX_EDGES_PER_NODE * costs.size and time.perf_counter() < t_end:
+    while time.perf_counter() < t_end and wanted(upper):
         rounds, kicks = rounds + 1, 2 * kicks
         t, _ = ils_tour(
             costs, tour, kicks=kicks, deadline=t_end, seed=seed + rounds, keep=keep, nbr=keep["nbr"]
@@ -368,30 +383,16 @@ def _improve_until_sparse(costs, tour, upper, inner, special, deadline, seed, ke
             break
         tour, upper = t, length
         keep["tour"] = tour
-        ei, ej, excluded = _eliminate(costs, inner, special, upper)
-    stats["ils_rounds"] = rounds
-    return tour, upper, ei, ej, excluded
+    return tour, upper, rounds
 
 
 def _improve_large(costs, tour, upper, bound, deadline, gap, seed, keep):
     """More iterated local search on a set too large for branch-and-cut, until the time is
-    used (a small reserve kept), the gap is within ``gap`` or a round finds nothing.
-
-    Each round doubles the kicks from the best tour with a new seed (only ever an upper bound).
-    """
+    used (a small reserve kept), the gap is within ``gap`` or a round finds nothing."""
     t_end = deadline - 0.02 * max(deadline - time.perf_counter(), 0.0) - 0.05
-    rounds, kicks = 0, KICKS_PER_NODE * costs.size
-    while time.perf_counter() < t_end and upper - bound > max(LENGTH_TOL, gap * upper):
-        rounds, kicks = rounds + 1, 2 * kicks
-        t, _ = ils_tour(
-            costs, tour, kicks=kicks, deadline=t_end, seed=seed + rounds, keep=keep, nbr=keep["nbr"]
-        )
-        length = costs.tour_length(t)
-        if not (_valid_tour(costs, t) and length < upper):
-            break
-        tour, upper = t, length
-        keep["tour"] = tour
-    keep["rounds"] = rounds
+    tour, upper, keep["rounds"] = _ils_rounds(
+        costs, tour, upper, t_end, seed, keep, lambda u: u - bound > max(LENGTH_TOL, gap * u)
+    )
     return tour, upper
 
 
