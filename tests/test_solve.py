@@ -590,3 +590,36 @@ def test_route_ends_are_checked_alike_everywhere(kw, match):
     for fn in (shortest_route, count_optimal_routes, estimate_route_count):
         with pytest.raises(InvalidInputError, match="closed tour needs at least 3"):
             fn(two, closed=True)
+
+
+# --- the steps line for sets without repeated distances (issue 12c) ---------------------------
+
+
+@pytest.mark.parametrize("metric", ["quotient", "paper"])
+def test_cli_steps_summary_for_a_general_set(capsys, metric):
+    import re
+
+    from scipy.spatial.transform import Rotation
+
+    from routesearch.core.grids import grid_set
+
+    assert main(["solve", "--grid", "random:20:3", "--metric", metric, "--quiet"]) == 0
+    out = capsys.readouterr().out
+    line = next(x for x in out.splitlines() if x.startswith("steps"))
+    route = [int(x) for x in re.search(r"route \(20 orientations\): (.*)", out)[1].split(" → ")]
+    q = grid_set("random:20:3").quaternions[[i - 1 for i in route]]
+    # the steps from the quaternions alone: arcs by the metric, rotation angles by scipy
+    dots = np.einsum("ij,ij->i", q[:-1], q[1:])
+    arc = np.arccos(np.clip(np.abs(dots) if metric == "quotient" else dots, -1, 1))
+    r = Rotation.from_quat(q[:, [1, 2, 3, 0]])  # scipy is scalar-last
+    deg = np.degrees((r[:-1].inv() * r[1:]).magnitude())
+    pick = [int(np.argmin(arc)), int(np.argsort(arc)[len(arc) // 2]), int(np.argmax(arc))]
+    nums = [float(x) for x in re.findall(r"(\d+\.\d+)", line)]
+    assert line.startswith("steps (19, all of different lengths): arc on S³ shortest")
+    assert nums[:3] == pytest.approx(arc[pick], abs=1e-6)  # 19 steps: the median is a step
+    assert nums[3:] == pytest.approx(deg[pick], abs=1e-4)
+
+
+def test_cli_steps_by_level_for_a_polytope(capsys):
+    assert main(["solve", "--polytope", "24-cell", "--metric", "paper", "--quiet"]) == 0
+    assert "steps (11): 11 × π/3 (level 0)" in capsys.readouterr().out.splitlines()

@@ -50,6 +50,36 @@ class _Progress:
         )
 
 
+#: Up to this many distinct step distances the steps are listed by level; beyond, summarised.
+MAX_STEP_GROUPS = 8
+
+
+def step_summary(arcs, metric: str) -> str:
+    """One line on steps of many distinct lengths: count, shortest, median, longest, as the
+    metric's arc on S³ (radians) and as the SO(3) rotation angle between the orientations
+    (degrees; ``2 * arc``, for the paper metric ``2 * min(arc, pi - arc)``).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> step_summary(np.array([0.1, 0.2, 0.4]), "quotient")  # doctest: +NORMALIZE_WHITESPACE
+    'steps (3, all of different lengths): arc on S³ shortest 0.100000, median 0.200000,
+    longest 0.400000 rad; rotation angle 11.4592°, 22.9183°, 45.8366°'
+    """
+    import numpy as np
+
+    a = np.asarray(arcs, dtype=float)
+    picks = np.array([a.min(), np.median(a), a.max()])
+    rot = 2.0 * (np.minimum(picks, np.pi - picks) if metric == "paper" else picks)
+    distinct = len(np.unique(np.round(a, 9)))
+    what = "all of different lengths" if distinct == len(a) else f"{distinct} distinct lengths"
+    return (
+        f"steps ({len(a)}, {what}): arc on S³ shortest {picks[0]:.6f}, median {picks[1]:.6f}, "
+        f"longest {picks[2]:.6f} rad; rotation angle "
+        + ", ".join(f"{np.degrees(x):.4f}°" for x in rot)
+    )
+
+
 def _process_age() -> float:
     """Seconds since this process started (Linux ``/proc``; 0 where unknown), so that
     ``--time-limit`` also covers start-up, imports and reading the input."""
@@ -139,10 +169,13 @@ def _print(args, r) -> int:
         (int(lv), sym or f"{x:.6f}")
         for lv, sym, x in zip(r.step_levels, r.step_symbols, r.step_angles, strict=True)
     )
-    print(
-        f"steps ({len(r.step_angles)}): "
-        + ", ".join(f"{c} × {sym} (level {lv})" for (lv, sym), c in sorted(groups.items()))
-    )
+    if len(groups) <= MAX_STEP_GROUPS:
+        print(
+            f"steps ({len(r.step_angles)}): "
+            + ", ".join(f"{c} × {sym} (level {lv})" for (lv, sym), c in sorted(groups.items()))
+        )
+    else:
+        print(step_summary(r.step_angles, r.metric))
     print(f"length: {format_angle(r.length)}")
     print(f"lower bound: {format_angle(r.lower_bound)}  (gap {r.gap:.3g} rad)")
     print(f"status: {r.status}")
