@@ -436,3 +436,51 @@ def test_large_set_runs_without_an_n_by_n_table(monkeypatch):
     cp = complete_graph_cpsat(a, closed=False)  # a second model: its optimum
     assert cp - 1e-9 <= out.length and out.lower_bound <= cp + 60 * 1e-6 + 1e-9
     assert out.stats["first_route"].startswith(("iterated", "LKH"))
+
+
+# --- branching (issue 12c): reliability branching changes the search, never the answer -------
+
+
+@pytest.mark.parametrize("strong", [0, 3])
+@pytest.mark.parametrize(("n", "seed"), [(15, 3), (20, 4)])  # sets whose root LP is fractional
+def test_branch_and_cut_from_no_route_finds_the_optimum(monkeypatch, strong, n, seed):
+    # no incumbent (upper 1e3), the complete graph: the tour must come from the LP search
+    import routesearch.search.solve.exact.branching as branching
+
+    monkeypatch.setattr(branching, "STRONG_CANDIDATES", strong)
+    a = arcs(random_orientations(n, seed=seed))
+    c = tour_costs(n=n, closed=False, start=None, end=None, angles=a)
+    iu, ju = np.triu_indices(c.size, 1)
+    out = branch_and_cut(
+        c.size,
+        iu,
+        ju,
+        c.edge_cost(iu, ju),
+        fixed_one=np.zeros(len(iu), bool),
+        upper=1e3,
+        prune_tol=0.0,
+        deadline=math.inf,
+    )
+    assert out.status == "OPTIMAL" and out.nodes > 1  # it branched
+    if n <= 15:  # the subset dynamic programme, else CP-SAT (costs rounded to 1e-6 per step)
+        opt, tol = held_karp_dp(a, closed=False), LENGTH_TOL
+    else:
+        opt, tol = complete_graph_cpsat(a, closed=False), n * 1e-6
+    assert abs(out.tour_length - opt) <= tol and out.bound <= opt + tol
+
+
+def test_choose_edge_picks_a_free_fractional_edge():
+    from routesearch.search.solve.exact.branching import Pseudocosts, choose_edge
+
+    class NoLP:  # strong branching must not run when every candidate is reliable
+        h = None
+
+    pc = Pseudocosts(5)
+    pc.count[:] = 1
+    pc.total[:] = [[1, 2, 3, 4, 5], [5, 4, 3, 2, 1]]
+    x = np.array([0.5, 1.0, 0.3, 0.5, 0.0])
+    lo, hi = np.zeros(5), np.ones(5)
+    lo[0] = hi[0] = 0.5  # edge 0 is fixed: never chosen
+    e = choose_edge(NoLP(), x, lo, hi, pc, 0.0)
+    # scores (down x, up 1 - x): edge 2: 3*0.3 * 3*0.7 = 1.89; edge 3: 4*0.5 * 2*0.5 = 2.0
+    assert e == 3

@@ -25,6 +25,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from routesearch.search.solve.exact.branching import Pseudocosts, choose_edge
+
 __all__ = ["BranchCutOutcome", "branch_and_cut"]
 
 UNIT_ROUNDOFF = 2.0**-53
@@ -323,34 +325,6 @@ def _fix_by_reduced_cost(lo, hi, bound, r_lo, target):
     return lo, hi
 
 
-def _strong_branch(lp, x, lo, hi, candidates=8, iterations=200):
-    """The fractional edge whose two children raise the LP value most (product rule)."""
-    free = np.nonzero((lo < hi) & (x > 1e-6) & (x < 1 - 1e-6))[0]
-    if len(free) == 0:
-        free = np.nonzero(lo < hi)[0]
-        return int(free[0])
-    order = free[np.argsort(np.abs(x[free] - 0.5), kind="stable")][:candidates]
-    if len(order) == 1:
-        return int(order[0])
-    base = float(lp.h.getInfo().objective_function_value)
-    best_e, best_score = int(order[0]), -1.0
-    # a few dual simplex iterations per child are enough to rank the candidates
-    lp.h.setOptionValue("simplex_iteration_limit", iterations)
-    for e in order.tolist():
-        gains = []
-        for val in (0.0, 1.0):
-            clo, chi = lo.copy(), hi.copy()
-            clo[e] = chi[e] = val
-            lp.set_bounds(clo, chi)
-            lp.h.run()
-            gains.append(max(float(lp.h.getInfo().objective_function_value) - base, 1e-9))
-        score = gains[0] * gains[1]
-        if score > best_score:
-            best_e, best_score = e, score
-    lp.h.setOptionValue("simplex_iteration_limit", 2**31 - 1)
-    return best_e
-
-
 def branch_and_cut(
     n_nodes: int,
     ei: np.ndarray,
@@ -377,6 +351,7 @@ def branch_and_cut(
     x, root, r_lo = _node_lp(lp, lower, upper_b, deadline)
     log = [f"root LP with {len(lp.cut_sets)} cuts: real bound {root:.9f}"]
     heap = [(root, 0, lower, upper_b, x, r_lo)]
+    pc = Pseudocosts(len(ei))
     counter, nodes = 1, 0
     closed_bound = math.inf  # smallest bound among leaves closed (pruned or a tour)
     while heap:
@@ -398,11 +373,12 @@ def branch_and_cut(
             closed_bound = min(closed_bound, node_bound)
             continue
         lo, hi = _fix_by_reduced_cost(lo, hi, node_bound, r_lo, best - prune_tol)
-        e = _strong_branch(lp, x, lo, hi)
+        e = choose_edge(lp, x, lo, hi, pc, node_bound)
         for val in (1.0, 0.0):
             clo, chi = lo.copy(), hi.copy()
             clo[e] = chi[e] = val
             cx, cb, cr = _node_lp(lp, clo, chi, deadline, min_cut=False)
+            pc.record(e, val, float(x[e]), cb - node_bound)
             if cb >= best - prune_tol:
                 closed_bound = min(closed_bound, cb)
                 continue
