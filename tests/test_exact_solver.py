@@ -339,15 +339,16 @@ def test_first_route_without_lkh_is_the_iterated_search():
 def test_more_local_search_when_elimination_keeps_too_many_edges(monkeypatch):
     # a first route by local search alone and a tiny edge allowance force the extra rounds
     import routesearch.search.solve.exact.primal as primal
-    import routesearch.search.solve.exact.solver as solver
+    import routesearch.search.solve.exact.refine as refine
 
     monkeypatch.setattr(primal, "KICKS_PER_NODE", 0)
-    monkeypatch.setattr(solver, "MAX_EDGES_PER_NODE", 1)
+    monkeypatch.setattr(refine, "MAX_EDGES_PER_NODE", 1)
     q = random_orientations(40, seed=1)
     a = arcs(q)
     out = solve_exact(q, closed=True, time_limit=20)
     check_answer(out, a, closed=True)
     assert out.stats["ils_rounds"] >= 1
+    assert out.stats["hk_passes"] >= 1  # the Held-Karp ascent was resumed from its penalties
     # against a second model (CP-SAT on the complete graph, costs rounded to 1e-6 per step):
     # the route is no shorter than its optimum, the proved bound no higher
     cp = complete_graph_cpsat(a, closed=True)

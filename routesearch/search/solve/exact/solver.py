@@ -35,9 +35,15 @@ from routesearch.search.solve.exact.costs import (
     candidate_edges,
     tour_costs,
 )
-from routesearch.search.solve.exact.ils import ils_tour, neighbour_lists
-from routesearch.search.solve.exact.onetree import edge_lower_bounds, held_karp
-from routesearch.search.solve.exact.primal import KICKS_PER_NODE, first_tour, two_opt_tour
+from routesearch.search.solve.exact.ils import neighbour_lists
+from routesearch.search.solve.exact.onetree import held_karp
+from routesearch.search.solve.exact.primal import first_tour, two_opt_tour
+from routesearch.search.solve.exact.refine import (
+    MAX_EDGES_PER_NODE,
+    improve_large,
+    tighten,
+    valid_tour,
+)
 
 __all__ = ["ENUMERATE_MAX", "LENGTH_TOL", "ExactInterrupted", "ExactOutcome", "solve_exact"]
 
@@ -52,8 +58,6 @@ BRANCH_CUT_MAX = 2000
 #: twice what it took at N = 2000 on the shared 2-core machine): with less time left than that
 #: the Held-Karp bound is the answer, so that the time limit holds.
 SECONDS_PER_EDGE = 2.5e-7
-#: Branch-and-cut only when elimination leaves at most this many edges per orientation.
-MAX_EDGES_PER_NODE = 40
 
 
 @dataclass
@@ -139,20 +143,6 @@ def _tour_from_edges(size: int, edges: list[tuple[int, int]]) -> list[int]:
     return tour
 
 
-def _valid_tour(costs: TourCosts, tour) -> bool:
-    if tour is None or sorted(tour) != list(range(costs.size)):
-        return False
-    t = np.asarray(tour)
-    return bool(np.all(np.isfinite(costs.edge_cost(t, np.roll(t, -1))))) and all(
-        _adjacent(tour, costs.size - 1, f) for f in costs.forced
-    )
-
-
-def _adjacent(tour, a, b) -> bool:
-    i = tour.index(a)
-    return b in (tour[i - 1], tour[(i + 1) % len(tour)])
-
-
 def _enumerate(costs: TourCosts) -> tuple[list[int], float]:
     """Shortest tour by listing every one (small N only)."""
     sp = costs.size - 1
@@ -161,7 +151,7 @@ def _enumerate(costs: TourCosts) -> tuple[list[int], float]:
         if perm and perm[0] > perm[-1]:
             continue  # each undirected tour once
         t = [sp, *perm]
-        if not _valid_tour(costs, t):
+        if not valid_tour(costs, t):
             continue
         length = costs.tour_length(t)
         if length < best:
@@ -230,7 +220,7 @@ def solve_exact(
 def _interrupted(costs: TourCosts, keep: dict, cause: BaseException, t0: float) -> ExactOutcome:
     """The outcome of a search stopped by ``cause``: the best route kept, the bound proved."""
     tour: list[int] | None = None if keep["tour"] is None else np.asarray(keep["tour"]).tolist()
-    if tour is None or not _valid_tour(costs, tour):
+    if tour is None or not valid_tour(costs, tour):
         tour = list(two_opt_tour(costs, deadline=time.perf_counter()))  # nearest neighbour
     what = "SIGINT" if isinstance(cause, KeyboardInterrupt) else "SIGTERM"
     length = costs.tour_length(tour)
@@ -268,13 +258,13 @@ def _solve(costs, t0, time_limit, gap, seed, progress, keep) -> ExactOutcome:
     large = costs.size - 1 > BRANCH_CUT_MAX
     tour, upper, hk, stats, hk_why = _route_and_bound(costs, deadline, seed, progress, t0, keep)
     if large and upper - hk.bound > max(LENGTH_TOL, gap * upper):
-        tour, upper = _improve_large(costs, tour, upper, hk.bound, deadline, gap, seed, keep)
+        tour, upper = improve_large(costs, tour, upper, hk.bound, deadline, gap, seed, keep)
         stats["ils_rounds"] = keep.get("rounds", 0)
         if progress is not None:
             progress(upper, hk.bound, time.perf_counter() - t0)
     if hk.is_tour:  # the 1-tree is itself a route: take it if shorter
         t = _tour_from_edges(costs.size, hk.tree.edges())
-        if _valid_tour(costs, t) and costs.tour_length(t) < upper:
+        if valid_tour(costs, t) and costs.tour_length(t) < upper:
             tour, upper = t, costs.tour_length(t)
     if upper - hk.bound <= LENGTH_TOL or costs.dense is None or large:
         why = (
@@ -308,7 +298,7 @@ def _route_and_bound(costs, deadline, seed, progress, t0, keep):
     upper = costs.tour_length(tour)
     steps.append(f"first route by {source}: {upper:.9f} rad")
     edges = list(zip(tour, tour[1:] + tour[:1], strict=True))
-    cand = candidate_edges(costs, CANDIDATES, edges)
+    cand = keep["cand"] = candidate_edges(costs, CANDIDATES, edges)
     hk_share = 0.7 if large else 0.3  # large: the rest for more local search
     hk_deadline = time.perf_counter() + hk_share * (deadline - time.perf_counter())
     # large sets get no branch-and-cut: let the ascent use the time it is given
@@ -323,10 +313,7 @@ def _route_and_bound(costs, deadline, seed, progress, t0, keep):
         else (lambda b: progress(upper, b, time.perf_counter() - t0)),
     )
     stats = {"first_route": source, "held_karp": hk.bound, "hk_iterations": hk.iterations}
-    hk_why = (
-        f"Held-Karp 1-tree bound {hk.bound:.9f} ({hk.iterations} subgradient steps; the "
-        "minimum 1-tree of the complete graph for the final penalties, less a rounding margin)"
-    )
+    hk_why = _hk_why(hk)
     steps.append(hk_why)
     keep["bound"], keep["why"] = hk.bound, hk_why
     if progress is not None:
@@ -334,76 +321,34 @@ def _route_and_bound(costs, deadline, seed, progress, t0, keep):
     return tour, upper, hk, stats, hk_why
 
 
-def _eliminate(costs, inner, special, upper):
-    """Edges alpha-nearness keeps below ``upper``, and the bound on every route through the rest."""
-    threshold = upper - LENGTH_TOL / 2
-    m = costs.size - 1
-    iu, ju = np.nonzero(np.triu(inner < threshold, 1))
-    sj = np.nonzero(special < threshold)[0]
-    out_inner = inner[np.triu(inner >= threshold, 1)]
-    out_special = special[(special >= threshold) & np.isfinite(costs.special)]
-    excluded = float(min(out_inner.min(initial=math.inf), out_special.min(initial=math.inf)))
-    ei = np.concatenate([iu, np.full(len(sj), m)]).astype(np.int64)
-    ej = np.concatenate([ju, sj]).astype(np.int64)
-    return ei, ej, excluded
-
-
-def _improve_until_sparse(costs, tour, upper, inner, special, deadline, seed, keep, stats):
-    """More iterated local search while elimination keeps too many edges for branch-and-cut.
-
-    Each round doubles the kicks from the best tour (a new seed) and eliminates again with the
-    shorter route; it stops when the kept graph is sparse enough, a round finds nothing, or
-    half the time left is used (the rest is for branch-and-cut). Only ever an upper bound.
-    """
-    t_end = time.perf_counter() + 0.5 * (deadline - time.perf_counter())
-    kept: dict = {}
-
-    def too_many(u):
-        kept["u"], kept["e"] = u, _eliminate(costs, inner, special, u)
-        return len(kept["e"][0]) > MAX_EDGES_PER_NODE * costs.size
-
-    tour, upper, stats["ils_rounds"] = _ils_rounds(costs, tour, upper, t_end, seed, keep, too_many)
-    fresh = kept.get("u") == upper  # else the last round ended on time: eliminate again
-    ei, ej, excluded = kept["e"] if fresh else _eliminate(costs, inner, special, upper)
-    return tour, upper, ei, ej, excluded
-
-
-def _ils_rounds(costs, tour, upper, t_end, seed, keep, wanted):
-    """Rounds of iterated local search while ``wanted(upper)`` and before ``t_end``: each
-    doubles the kicks from the best tour (a new seed); a round that finds nothing ends them.
-    Returns the tour, its length and the rounds run (only ever an upper bound)."""
-    rounds, kicks = 0, KICKS_PER_NODE * costs.size
-    while time.perf_counter() < t_end and wanted(upper):
-        rounds, kicks = rounds + 1, 2 * kicks
-        t, _ = ils_tour(
-            costs, tour, kicks=kicks, deadline=t_end, seed=seed + rounds, keep=keep, nbr=keep["nbr"]
-        )
-        length = costs.tour_length(t)
-        if not (_valid_tour(costs, t) and length < upper):
-            break
-        tour, upper = t, length
-        keep["tour"] = tour
-    return tour, upper, rounds
-
-
-def _improve_large(costs, tour, upper, bound, deadline, gap, seed, keep):
-    """More iterated local search on a set too large for branch-and-cut, until the time is
-    used (a small reserve kept), the gap is within ``gap`` or a round finds nothing."""
-    t_end = deadline - 0.02 * max(deadline - time.perf_counter(), 0.0) - 0.05
-    tour, upper, keep["rounds"] = _ils_rounds(
-        costs, tour, upper, t_end, seed, keep, lambda u: u - bound > max(LENGTH_TOL, gap * u)
+def _hk_why(hk) -> str:
+    return (
+        f"Held-Karp 1-tree bound {hk.bound:.9f} ({hk.iterations} subgradient steps; the "
+        "minimum 1-tree of the complete graph for the final penalties, less a rounding margin)"
     )
-    return tour, upper
 
 
 def _branch_and_cut_phase(
     costs, tour, upper, hk, deadline, gap, progress, t0, stats, hk_why, done, keep, seed
 ):
-    inner, special = edge_lower_bounds(costs, hk)
     m = costs.size - 1
-    tour, upper, ei, ej, excluded = _improve_until_sparse(
-        costs, tour, upper, inner, special, deadline, seed, keep, stats
+    resumed = hk
+    tour, upper, hk, (ei, ej, excluded) = tighten(
+        costs,
+        tour,
+        upper,
+        hk,
+        deadline,
+        seed,
+        keep,
+        stats,
+        min_left=4 * SECONDS_PER_EDGE * costs.size**2,
     )
+    if hk is not resumed:  # the resumed ascent proved more
+        hk_why = _hk_why(hk) + f" (resumed {stats['hk_passes']} times)"
+        stats["held_karp"] = hk.bound
+        keep["bound"], keep["why"] = hk.bound, hk_why
+        keep["steps"].append(hk_why)
     stats["edges_kept"] = int(len(ei))
     stats["edges_total"] = int(m * (m - 1) // 2 + np.isfinite(costs.special).sum())
     fixed = np.isin(ej, list(costs.forced)) & (ei == m)
