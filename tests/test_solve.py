@@ -9,6 +9,7 @@ from helpers import held_karp, random_quaternions, shortest_length_brute_force
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
+import routesearch.search.solve.cpsat as cpsat_mod
 import routesearch.search.solve.levels as solve_mod
 from routesearch import (
     InfeasibleRouteError,
@@ -20,6 +21,7 @@ from routesearch.cli.main import main
 from routesearch.core.metrics import LENGTH_TOL, angle_matrix
 from routesearch.io.routefile import load_route, route_from_labels, save_route, validate_route
 from routesearch.search.solve import shortest_route, solve_complete_cpsat, solve_routing_heuristic
+from routesearch.search.solve.bounds import degree_bound, degree_edge_bounds
 
 SMALL = ("16-cell", "tesseract", "24-cell")
 PAPER_ROUTE = [1, 12, 11, 3, 8, 10, 2, 7, 9, 6, 5, 4]
@@ -316,7 +318,7 @@ def test_route_file_round_trip(tmp_path):
 def test_fine_rescale_fallback_is_exact(monkeypatch):
     """No window enumeration allowed: the finer re-solve must still give the true optimum."""
     monkeypatch.setattr(solve_mod, "SCALE", 7)
-    monkeypatch.setattr(solve_mod, "MAX_WINDOW_ROUTES", 0)
+    monkeypatch.setattr(cpsat_mod, "MAX_WINDOW_ROUTES", 0)
     seen = False
     for seed in range(6):
         q = random_quaternions(6, 200 + seed)
@@ -345,7 +347,7 @@ def test_degree_bounds_are_lower_bounds(n, seed, closed, start, end):
     if start is not None and start == end:
         end = None
     a = angle_matrix(random_quaternions(n, seed), "paper")
-    per_step = solve_mod._degree_edge_bounds(a, start, end, closed)
+    per_step = degree_edge_bounds(a, start, end, closed)
     best = np.full((n, n), np.inf)
     shortest = np.inf
     for p in itertools.permutations(range(n)):
@@ -360,7 +362,7 @@ def test_degree_bounds_are_lower_bounds(n, seed, closed, start, end):
             best[x, y] = best[y, x] = min(best[x, y], length)
     off = ~np.eye(n, dtype=bool)
     assert np.all(per_step[off] <= best[off] + 1e-12)
-    assert solve_mod._degree_bound(a, start, end, closed) <= shortest + 1e-12
+    assert degree_bound(a, start, end, closed) <= shortest + 1e-12
 
 
 @pytest.mark.parametrize("metric", ["quotient", "paper"])

@@ -2,18 +2,17 @@
 
 * :mod:`~routesearch.search.solve.dispatch` -- :func:`shortest_route`, which picks the solver;
 * :mod:`~routesearch.search.solve.levels` -- the level method (certificate + CP-SAT on the
-  distance levels) and the benchmark baselines;
+  distance levels), with its parts :mod:`~routesearch.search.solve.cpsat`,
+  :mod:`~routesearch.search.solve.bounds` and :mod:`~routesearch.search.solve.rounding`;
+* :mod:`~routesearch.search.solve.result` -- :class:`SolveResult`, what every solver returns;
+* :mod:`~routesearch.search.solve.baselines` -- what a user would otherwise run (benchmarks);
 * :mod:`~routesearch.search.solve.exact` -- the exact solver for general sets (Held-Karp bound,
   alpha-nearness elimination, branch-and-cut with real-arithmetic bounds).
 """
 
+from routesearch.search.solve.baselines import solve_complete_cpsat, solve_routing_heuristic
 from routesearch.search.solve.dispatch import METHODS, shortest_route
-from routesearch.search.solve.levels import (
-    BaselineResult,
-    SolveResult,
-    solve_complete_cpsat,
-    solve_routing_heuristic,
-)
+from routesearch.search.solve.result import BaselineResult, SolveResult
 
 __all__ = [
     "METHODS",

@@ -6,7 +6,7 @@
   2-opt first, the Held-Karp bound, alpha-nearness elimination and branch-and-cut, with bounds
   proved in real arithmetic.
 
-Both return a :class:`~routesearch.search.solve.levels.SolveResult`; ``OPTIMAL`` only with a
+Both return a :class:`~routesearch.search.solve.result.SolveResult`; ``OPTIMAL`` only with a
 proof, otherwise ``FEASIBLE`` with the proved lower bound and the gap.
 """
 
@@ -22,12 +22,9 @@ from routesearch.core.orientations import as_orientation_set
 from routesearch.errors import InvalidInputError, SolveInterrupted
 from routesearch.search.problem import MAX_ORIENTATIONS, RouteProblem
 from routesearch.search.solve.exact import ExactInterrupted, solve_exact
-from routesearch.search.solve.levels import (
-    SolveResult,
-    builtin_polytope,
-    check_solve_options,
-)
 from routesearch.search.solve.levels import shortest_route as level_route
+from routesearch.search.solve.options import builtin_polytope, check_solve_options
+from routesearch.search.solve.result import SolveResult
 
 __all__ = ["METHODS", "shortest_route"]
 
