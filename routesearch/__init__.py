@@ -37,6 +37,10 @@ _EXPORTS = {
     "orientation_set": "core.orientations",
     "polytope_vertices": "core.polytopes",
     "load_orientation_set": "io.orientation_files",
+    "grid_orientations": "core.grids",
+    "group_orientations": "core.grids",
+    "hopf_grid": "core.grids",
+    "random_orientations": "core.grids",
     # metrics and graph
     "METRICS": "core.metrics",
     "angle_matrix": "core.metrics",
