@@ -42,7 +42,7 @@ def test_round_trip(tmp_path, polytope, metric, closed, data):
     assert back.labels == r.labels and back.metric == metric and back.closed == closed
     np.testing.assert_array_equal(back.quaternions, r.quaternions)
     assert back.length == pytest.approx(r.length, abs=1e-12)
-    assert validate_route(back)["ok"] == (k == n)
+    assert validate_route(back).ok == (k == n)
 
 
 def _paper_dict():
@@ -92,7 +92,7 @@ def test_save_refuses_to_overwrite(tmp_path):
 def test_validate_catches_skips():
     r = route_from_labels(PAPER_ROUTE[:-1], "24-cell", "paper")
     rep = validate_route(r)
-    assert not rep["ok"] and "skips 1" in rep["problems"][0]
+    assert not rep.ok and "skips 1" in rep.problems[0]
 
 
 def test_validate_custom_set_against_its_orientations():
@@ -101,21 +101,21 @@ def test_validate_custom_set_against_its_orientations():
     q = orientation_set("600-cell").quaternions[:6]
     full = route_from_labels([3, 1, 2, 6, 5, 4], q, "quotient")
     alone = validate_route(full)
-    assert alone["ok"] and not alone["coverage_checked"] and alone["orientations"] is None
+    assert alone.ok and not alone.coverage_checked and alone.orientations is None
     rep = validate_route(full, q)
-    assert rep["ok"] and rep["coverage_checked"] and rep["visited"] == 6
+    assert rep.ok and rep.coverage_checked and rep.visited == 6
     # the certificate matches an independent check: every step equal to the set's minimum
     d = np.abs(q @ q.T)
     np.fill_diagonal(d, -1)
     smallest = np.arccos(d.max())
-    assert rep["minimum_step_certificate"] == bool(np.allclose(full.step_angles, smallest))
+    assert rep.minimum_step_certificate == bool(np.allclose(full.step_angles, smallest))
     short = route_from_labels([3, 1, 2], q, "quotient")
     rep = validate_route(short, q)
-    assert not rep["ok"] and "skips 3" in rep["problems"][0]
+    assert not rep.ok and "skips 3" in rep.problems[0]
 
 
 def test_certificate_false_when_a_step_is_longer():
     r = route_from_labels([1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12], "24-cell", "quotient")
     rep = validate_route(r)
     # 1-2 is π/2 (orthogonal), not the minimum π/3
-    assert rep["ok"] and rep["minimum_step_certificate"] is False
+    assert rep.ok and rep.minimum_step_certificate is False

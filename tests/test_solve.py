@@ -158,11 +158,11 @@ def test_large_polytopes_certificate(name):
 def test_paper_route_is_optimal_under_paper_metric():
     r = route_from_labels(PAPER_ROUTE, "24-cell", "paper")
     v = validate_route(r)
-    assert v["ok"], v["problems"]
+    assert v.ok, v.problems
     np.testing.assert_allclose(r.step_angles, np.pi / 3, atol=1e-12)
     a = angle_matrix(orientation_set("24-cell").quaternions, "paper")
     opt = held_karp(a, start=0)
-    assert v["length"] == pytest.approx(opt, abs=1e-12)
+    assert v.length == pytest.approx(opt, abs=1e-12)
     best = shortest_route("24-cell", "paper", start=1)
     assert best.status == "OPTIMAL" and best.length == pytest.approx(opt, abs=1e-12)
 
@@ -312,7 +312,7 @@ def test_route_file_round_trip(tmp_path):
     back = load_route(p)
     assert back.labels == r.labels and back.closed and back.status == "OPTIMAL"
     v = validate_route(back)
-    assert v["ok"] and v["length"] == pytest.approx(r.length, abs=1e-12)
+    assert v.ok and v.length == pytest.approx(r.length, abs=1e-12)
 
 
 def test_fine_rescale_fallback_is_exact(monkeypatch):

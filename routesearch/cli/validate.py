@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import dataclasses
 
 from routesearch.cli.common import (
     add_orientation_files,
@@ -10,7 +11,6 @@ from routesearch.cli.common import (
     orientation_source,
     print_json,
 )
-from routesearch.core.angles import format_angle
 
 __all__ = ["register", "run"]
 
@@ -23,31 +23,12 @@ def run(args: argparse.Namespace) -> int:
     given = orientation_file_given(args)
     ref = orientation_source(args) if given else None
     v = validate_route(route, ref, claims=claims)
+    v = dataclasses.replace(v, path=args.route, reference=given if ref is not None else None)
     if args.json:
-        print_json({**v, "path": args.route, "claimed_status": route.status})
-        return 0 if v["ok"] else 1
-    state = "valid" if v["ok"] else "INVALID"
-    name = route.polytope or (f"custom-set ({given})" if ref else "custom-set")
-    of = f"of {v['orientations']} " if v["orientations"] is not None else ""
-    print(
-        f"{args.route}: {state} {name} route, metric {route.metric}, {v['visited']} {of}"
-        f"orientations, recomputed length {format_angle(v['length'])}"
-    )
-    for p in v["problems"]:
-        print(f"  problem: {p}")
-    if not v["coverage_checked"]:
-        print(
-            "  coverage not checked: the file names no polytope; give the set with "
-            "--quaternions FILE"
-        )
-    if v["minimum_step_certificate"]:
-        print(
-            "  optimal: every step has the minimum distance between two orientations "
-            "(certificate checked independently)"
-        )
-    elif v["ok"]:
-        print(f"  claimed status {route.status}; optimality not independently checked here")
-    return 0 if v["ok"] else 1
+        print_json(v.to_dict())
+    else:
+        print(v.summary())
+    return 0 if v.ok else 1
 
 
 def register(sub) -> None:

@@ -37,6 +37,7 @@ from __future__ import annotations
 
 import json
 import os
+from dataclasses import dataclass
 from functools import lru_cache
 from importlib import resources
 from pathlib import Path
@@ -50,12 +51,14 @@ from routesearch.errors import RouteFileError
 from routesearch.io.bounded_read import load_json_text, read_text
 from routesearch.io.outputs import atomic_output
 from routesearch.motion.signs import motion_quaternions
+from routesearch.results import Result
 from routesearch.search.route import SCHEMA, Route, route_from_labels, step_angles
 
 __all__ = [
     "SCHEMA",
     "UNIT_TOL",
     "Route",
+    "RouteCheck",
     "check_stated_length",
     "load_route",
     "motion_record",
@@ -274,9 +277,84 @@ def _check_motion(stated: dict, route: Route, name: str) -> None:
         )
 
 
+@dataclass
+class RouteCheck(Result):
+    """The outcome of :func:`validate_route`: an independent check of a route.
+
+    Attributes
+    ----------
+    ok : bool
+        No problem found.
+    problems : list of str
+        What is wrong, one sentence each.
+    length : float
+        The length recomputed from the reference set (radians, S³ arcs under ``metric``; NaN
+        when labels fall outside the set).
+    orientations : int or None
+        Size of the reference set (None: a custom-set route checked against itself).
+    visited : int
+        Distinct labels on the route.
+    coverage_checked : bool
+        Whether "every orientation exactly once" was checked against a reference set.
+    minimum_step_certificate : bool or None
+        Every step has the smallest distance between two orientations of the set, so no route
+        is shorter (None when unchecked or the route has problems).
+    polytope, metric, claimed_status : str or None
+        From the route file.
+    reference : str or None
+        Name of the reference set given for a custom-set route.
+    path : str or None
+        The route file checked, when a path was given.
+    """
+
+    ok: bool
+    problems: list[str]
+    length: float
+    orientations: int | None
+    visited: int
+    coverage_checked: bool
+    minimum_step_certificate: bool | None
+    polytope: str | None = None
+    metric: str = "quotient"
+    claimed_status: str | None = None
+    reference: str | None = None
+    path: str | None = None
+
+    def summary(self) -> str:
+        """The text ``routesearch validate`` prints."""
+        from routesearch.core.angles import format_angle
+
+        state = "valid" if self.ok else "INVALID"
+        if self.polytope is not None:
+            name = self.polytope
+        else:
+            name = f"custom-set ({self.reference})" if self.reference else "custom-set"
+        of = f"of {self.orientations} " if self.orientations is not None else ""
+        lines = [
+            f"{self.path or 'route'}: {state} {name} route, metric {self.metric}, "
+            f"{self.visited} {of}orientations, recomputed length {format_angle(self.length)}"
+        ]
+        lines += [f"  problem: {p}" for p in self.problems]
+        if not self.coverage_checked:
+            lines.append(
+                "  coverage not checked: the file names no polytope; give the set with "
+                "--quaternions FILE"
+            )
+        if self.minimum_step_certificate:
+            lines.append(
+                "  optimal: every step has the minimum distance between two orientations "
+                "(certificate checked independently)"
+            )
+        elif self.ok:
+            lines.append(
+                f"  claimed status {self.claimed_status}; optimality not independently checked here"
+            )
+        return "\n".join(lines)
+
+
 def validate_route(
     route: Route | str | os.PathLike, orientations=None, *, claims: dict | None = None
-) -> dict:
+) -> RouteCheck:
     """Independent check of a route: each orientation once, length recomputed, certificate.
 
     The reference set is ``orientations`` (an :class:`OrientationSet` or an (n, 4) array of
@@ -294,18 +372,19 @@ def validate_route(
 
     Returns
     -------
-    dict
-        ``ok`` (bool), ``problems`` (list of str), ``length`` (recomputed), ``orientations``
-        (size of the reference set, or None), ``visited``, ``coverage_checked`` and
-        ``minimum_step_certificate`` (every step has the smallest distance between two
-        orientations of the set, so no route through the set is shorter; None if unchecked).
+    RouteCheck
+        ``ok``, the ``problems``, the recomputed ``length`` and the certificate; it prints
+        itself (``summary()``, what ``routesearch validate`` shows) and serialises
+        (``to_dict()``, what ``--json`` shows).
 
     Examples
     --------
     >>> r = route_from_labels([1, 12, 11, 3, 8, 10, 2, 7, 9, 6, 5, 4], "24-cell", "paper")
     >>> v = validate_route(r)
-    >>> v["ok"], v["minimum_step_certificate"]
+    >>> v.ok, v.minimum_step_certificate
     (True, True)
+    >>> v.summary().startswith("route: valid 24-cell route, metric paper, 12 of 12 orientations")
+    True
     """
     from collections import Counter
 
@@ -313,7 +392,9 @@ def validate_route(
     from routesearch.core.metrics import LENGTH_TOL
     from routesearch.io.route_claims import check_claims
 
+    path = None
     if not isinstance(route, Route):
+        path = os.fspath(route)
         route, claims = read_route_file(route)
     if orientations is not None:
         ref = (
@@ -362,12 +443,17 @@ def validate_route(
         if ref is not None:
             smallest = smallest_distance(ref.quaternions, route.metric)
             certificate = bool(np.all(steps <= smallest + LENGTH_TOL / max(1, len(steps))))
-    return {
-        "ok": not problems,
-        "problems": problems,
-        "length": length,
-        "orientations": None if ref is None else len(ref),
-        "visited": len(set(got)),
-        "coverage_checked": ref is not None,
-        "minimum_step_certificate": certificate if not problems else None,
-    }
+    return RouteCheck(
+        ok=not problems,
+        problems=problems,
+        length=length,
+        orientations=None if ref is None else len(ref),
+        visited=len(set(got)),
+        coverage_checked=ref is not None,
+        minimum_step_certificate=certificate if not problems else None,
+        polytope=route.polytope,
+        metric=route.metric,
+        claimed_status=route.status,
+        reference=None if ref is None or route.polytope is not None else ref.name,
+        path=path,
+    )

@@ -51,11 +51,9 @@ def _paper_route(ctx: BuildContext) -> str:
         "labels": pr.labels,
         "length": pr.length,
         "steps": steps,
-        "valid": val["ok"],
+        "valid": val.ok,
     }
-    verdict = (
-        "visits every orientation once" if val["ok"] else "INVALID: " + "; ".join(val["problems"])
-    )
+    verdict = "visits every orientation once" if val.ok else "INVALID: " + "; ".join(val.problems)
     return (
         f"The paper's route {' → '.join(map(str, pr.labels))} under its own (paper) metric: "
         f"{verdict}, {len(pr.labels) - 1} steps, each a rotation by {', '.join(rot)} (S³ arc "
