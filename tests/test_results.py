@@ -57,3 +57,25 @@ def test_step_rotations_tabulate_per_step():
     assert list(frame["step"]) == [1, 2]
     assert frame["rotation_angle"].iloc[0] == pytest.approx(2 * np.pi / 3)
     assert "120.0000°" in r.summary().splitlines()[0]
+
+
+def test_solve_summary_many_step_lengths_compact():
+    """A set without repeated distances prints shortest/median/longest, not one group per step;
+    the figures match the route's steps recomputed from the distance matrix."""
+    import re
+
+    from routesearch.core.grids import random_orientations
+    from routesearch.core.metrics import angle_matrix
+    from routesearch.search.solve import shortest_route
+
+    q = random_orientations(40, seed=3)
+    r = shortest_route(q, time_limit=30)
+    a = angle_matrix(q, "quotient")
+    idx = np.array(r.labels) - 1
+    steps = a[idx[:-1], idx[1:]]
+    line = r.summary(name="random:40:3").splitlines()[2]
+    assert line.startswith("steps (39): 39 distinct lengths")
+    got = [float(x) for x in re.findall(r"(\d+\.\d+) rad", line)]
+    assert got == pytest.approx([steps.min(), np.median(steps), steps.max()], abs=1e-6)
+    turns = [float(x) for x in re.findall(r"\((\d+\.\d+)° rotation\)", line)]
+    assert turns == pytest.approx(np.degrees(2 * np.array(got)), abs=0.01)

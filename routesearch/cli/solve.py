@@ -12,7 +12,6 @@ from routesearch.cli.common import (
     seed_arg,
     workers_arg,
 )
-from routesearch.core.angles import format_angle
 from routesearch.errors import RouteSearchError, SolveInterrupted
 
 __all__ = ["register", "run"]
@@ -90,39 +89,12 @@ def run(args: argparse.Namespace) -> int:
 
 
 def _print(args, r) -> int:
-    from collections import Counter
-
     if args.json:
         d = r.to_dict()
         d["output"] = args.output
         print_json(d)
         return 0
-    name = r.polytope or (getattr(args, "grid", None) or "custom set")
-    ends = ", ".join(
-        x
-        for x in (
-            f"start {r.start}" if r.start is not None else "",
-            f"end {r.end}" if r.end is not None else "",
-        )
-        if x
-    )
-    kind = "closed tour" if r.closed else "open route"
-    print(f"{name}, metric {r.metric}, {kind}" + (f", {ends}" if ends else ""))
-    arrow = " → ".join(str(x) for x in r.labels) + (f" → {r.labels[0]}" if r.closed else "")
-    print(f"route ({len(r.labels)} orientations): {arrow}")
-    groups = Counter(
-        (int(lv), sym or f"{x:.6f}")
-        for lv, sym, x in zip(r.step_levels, r.step_symbols, r.step_angles, strict=True)
-    )
-    print(
-        f"steps ({len(r.step_angles)}): "
-        + ", ".join(f"{c} × {sym} (level {lv})" for (lv, sym), c in sorted(groups.items()))
-    )
-    print(f"length: {format_angle(r.length)}")
-    print(f"lower bound: {format_angle(r.lower_bound)}  (gap {r.gap:.3g} rad)")
-    print(f"status: {r.status}")
-    print(f"proof: {r.proof}")
-    print(f"time: {r.solve_time_s:.3f} s")
+    print(r.summary(name=getattr(args, "grid", None)))
     if args.output:
         print(f"route file: {args.output}")
     return 0

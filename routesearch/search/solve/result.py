@@ -15,18 +15,25 @@ Examples
 
 from __future__ import annotations
 
+import math
+from collections import Counter
 from dataclasses import dataclass, field
 
 import numpy as np
 
-from routesearch.core.angles import symbolic_angle
+from routesearch.core.angles import format_angle, symbolic_angle
+from routesearch.results import Result
 from routesearch.search.route import Route
 
-__all__ = ["BaselineResult", "SolveResult"]
+__all__ = ["MAX_STEP_GROUPS", "BaselineResult", "SolveResult"]
+
+#: Steps are listed by distance level when they take at most this many levels (the polytopes
+#: take one or two); beyond it, as shortest / median / longest.
+MAX_STEP_GROUPS = 12
 
 
 @dataclass
-class SolveResult:
+class SolveResult(Result):
     """A shortest route (or the best found within the time limit) and why it is optimal.
 
     Attributes
@@ -101,6 +108,86 @@ class SolveResult:
             solve_time_s=float(self.solve_time_s),
             constraints={"start": self.start, "end": self.end},
         )
+
+    def summary(self, name: str | None = None) -> str:
+        """The text ``routesearch solve`` prints; ``name`` names a set that is no polytope.
+
+        Examples
+        --------
+        >>> from routesearch.search.solve import shortest_route
+        >>> print(shortest_route("16-cell").summary().splitlines()[2])
+        steps (3): 3 × π/2 (level 0)
+        """
+        ends = ", ".join(
+            x
+            for x in (
+                f"start {self.start}" if self.start is not None else "",
+                f"end {self.end}" if self.end is not None else "",
+            )
+            if x
+        )
+        kind = "closed tour" if self.closed else "open route"
+        title = self.polytope or name or "custom set"
+        arrow = " → ".join(str(x) for x in self.labels)
+        if self.closed:
+            arrow += f" → {self.labels[0]}"
+        return "\n".join(
+            [
+                f"{title}, metric {self.metric}, {kind}" + (f", {ends}" if ends else ""),
+                f"route ({len(self.labels)} orientations): {arrow}",
+                f"steps ({len(self.step_angles)}): {self.steps_text()}",
+                f"length: {format_angle(self.length)}",
+                f"lower bound: {format_angle(self.lower_bound)}  (gap {self.gap:.3g} rad)",
+                f"status: {self.status}",
+                f"proof: {self.proof}",
+                f"time: {self.solve_time_s:.3f} s",
+            ]
+        )
+
+    def steps_text(self) -> str:
+        """The steps by distance level, or as shortest / median / longest when they are many.
+
+        The angles are S³ arcs under the result's metric; the compact form also gives the
+        rotation angle of each (2·arc for the quotient metric; 2·min(arc, π - arc) in general).
+        """
+        if len(self.step_angles) == 0:
+            return "none"
+        steps = zip(self.step_levels, self.step_symbols, self.step_angles, strict=True)
+        groups = Counter((int(lv), sym or f"{x:.6f}") for lv, sym, x in steps)
+        if len(groups) <= MAX_STEP_GROUPS:
+            return ", ".join(f"{c} × {sym} (level {lv})" for (lv, sym), c in sorted(groups.items()))
+        arcs = np.sort(np.asarray(self.step_angles, dtype=np.float64))
+        picks = {"shortest": arcs[0], "median": float(np.median(arcs)), "longest": arcs[-1]}
+        parts = []
+        for label, arc in picks.items():
+            turn = math.degrees(2.0 * min(arc, math.pi - arc))
+            parts.append(f"{label} {arc:.6f} rad ({turn:.2f}° rotation)")
+        return f"{len(groups)} distinct lengths (S³ arcs): " + ", ".join(parts)
+
+    def rows(self) -> list[dict]:
+        """One row per step (:meth:`to_frame`): from, to, S³ arc, rotation angle, level.
+
+        Examples
+        --------
+        >>> from routesearch.search.solve import shortest_route
+        >>> f = shortest_route("16-cell", closed=True).to_frame()
+        >>> f.columns.tolist(), len(f)
+        (['step', 'from', 'to', 'arc', 'rotation_angle', 'level'], 4)
+        """
+        nxt = self.labels[1:] + (self.labels[:1] if self.closed else [])
+        return [
+            {
+                "step": i + 1,
+                "from": int(a),
+                "to": int(b),
+                "arc": float(x),
+                "rotation_angle": 2.0 * min(float(x), math.pi - float(x)),
+                "level": int(lv),
+            }
+            for i, (a, b, x, lv) in enumerate(
+                zip(self.labels, nxt, self.step_angles, self.step_levels, strict=False)
+            )
+        ]
 
     def to_dict(self) -> dict:
         """The route-file dict (:meth:`to_route`) plus ``levels_used`` and the level values."""
