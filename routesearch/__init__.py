@@ -1,4 +1,4 @@
-"""routesearch: shortest smooth routes through uniform lattices of orientations on SO(3).
+"""routesearch: shortest smooth routes through sets of orientations on SO(3).
 
 Quaternions are scalar-first ``(w, x, y, z)`` throughout, as in the paper.
 

@@ -55,7 +55,8 @@ def build_parser() -> argparse.ArgumentParser:
     """The ``routesearch`` parser with every subcommand registered."""
     parser = Parser(
         prog="routesearch",
-        description="Shortest smooth routes through uniform lattices of orientations on SO(3). "
+        description="Shortest smooth routes through sets of orientations on SO(3): the five "
+        "polytopes, built-in grids (--grid) or your own (--quaternions, --matrices, --euler). "
         "Quaternions are scalar-first (w, x, y, z).",
     )
     parser.add_argument("--version", action="version", version=f"routesearch {__version__}")
