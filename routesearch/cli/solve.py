@@ -13,7 +13,6 @@ from routesearch.cli.common import (
     seed_arg,
     workers_arg,
 )
-from routesearch.core.angles import format_angle
 from routesearch.errors import RouteSearchError, SolveInterrupted
 
 __all__ = ["register", "run"]
@@ -48,36 +47,6 @@ class _Progress:
             file=sys.stderr,
             flush=True,
         )
-
-
-#: Up to this many distinct step distances the steps are listed by level; beyond, summarised.
-MAX_STEP_GROUPS = 8
-
-
-def step_summary(arcs, metric: str) -> str:
-    """One line on steps of many distinct lengths: count, shortest, median, longest, as the
-    metric's arc on S³ (radians) and as the SO(3) rotation angle between the orientations
-    (degrees; ``2 * arc``, for the paper metric ``2 * min(arc, pi - arc)``).
-
-    Examples
-    --------
-    >>> import numpy as np
-    >>> step_summary(np.array([0.1, 0.2, 0.4]), "quotient")  # doctest: +NORMALIZE_WHITESPACE
-    'steps (3, all of different lengths): arc on S³ shortest 0.100000, median 0.200000,
-    longest 0.400000 rad; rotation angle 11.4592°, 22.9183°, 45.8366°'
-    """
-    import numpy as np
-
-    a = np.asarray(arcs, dtype=float)
-    picks = np.array([a.min(), np.median(a), a.max()])
-    rot = 2.0 * (np.minimum(picks, np.pi - picks) if metric == "paper" else picks)
-    distinct = len(np.unique(np.round(a, 9)))
-    what = "all of different lengths" if distinct == len(a) else f"{distinct} distinct lengths"
-    return (
-        f"steps ({len(a)}, {what}): arc on S³ shortest {picks[0]:.6f}, median {picks[1]:.6f}, "
-        f"longest {picks[2]:.6f} rad; rotation angle "
-        + ", ".join(f"{np.degrees(x):.4f}°" for x in rot)
-    )
 
 
 def _process_age() -> float:
@@ -145,42 +114,12 @@ def run(args: argparse.Namespace) -> int:
 
 
 def _print(args, r) -> int:
-    from collections import Counter
-
     if args.json:
         d = r.to_dict()
         d["output"] = args.output
         print_json(d)
         return 0
-    name = r.polytope or (getattr(args, "grid", None) or "custom set")
-    ends = ", ".join(
-        x
-        for x in (
-            f"start {r.start}" if r.start is not None else "",
-            f"end {r.end}" if r.end is not None else "",
-        )
-        if x
-    )
-    kind = "closed tour" if r.closed else "open route"
-    print(f"{name}, metric {r.metric}, {kind}" + (f", {ends}" if ends else ""))
-    arrow = " → ".join(str(x) for x in r.labels) + (f" → {r.labels[0]}" if r.closed else "")
-    print(f"route ({len(r.labels)} orientations): {arrow}")
-    groups = Counter(
-        (int(lv), sym or f"{x:.6f}")
-        for lv, sym, x in zip(r.step_levels, r.step_symbols, r.step_angles, strict=True)
-    )
-    if len(groups) <= MAX_STEP_GROUPS:
-        print(
-            f"steps ({len(r.step_angles)}): "
-            + ", ".join(f"{c} × {sym} (level {lv})" for (lv, sym), c in sorted(groups.items()))
-        )
-    else:
-        print(step_summary(r.step_angles, r.metric))
-    print(f"length: {format_angle(r.length)}")
-    print(f"lower bound: {format_angle(r.lower_bound)}  (gap {r.gap:.3g} rad)")
-    print(f"status: {r.status}")
-    print(f"proof: {r.proof}")
-    print(f"time: {r.solve_time_s:.3f} s")
+    print(r.summary(name=getattr(args, "grid", None)))
     if args.output:
         print(f"route file: {args.output}")
     return 0
