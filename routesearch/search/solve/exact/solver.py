@@ -4,13 +4,17 @@
 an :class:`ExactOutcome`. Steps, each bounded by the one wall-clock deadline:
 
 1. up to :data:`ENUMERATE_MAX` orientations: every route is enumerated (exact by itself);
-2. a first tour: LKH-3 (``elkai``, optional) or iterated 2-opt/Or-opt (:mod:`.ils`);
+2. a first tour: LKH-3 (``elkai``, optional) or iterated 2-opt/Or-opt (:mod:`.ils`, on
+   neighbour lists; above ``DENSE_LIMIT`` orientations the arcs come from the quaternions on
+   the fly, so no ``n x n`` table is held);
 3. the Held-Karp 1-tree bound with subgradient penalties, proved in real arithmetic;
-4. alpha-nearness elimination: an edge whose every 1-tree exceeds the best route (less half of
-   ``LENGTH_TOL``) is in no shorter route; while it keeps too many edges, more iterated local
-   search (up to half the time left) shortens the route and elimination runs again;
-   on the surviving graph,
-5. branch-and-cut with subtour and 2-matching cuts and real (safe) dual bounds.
+4. sets above :data:`BRANCH_CUT_MAX`: more rounds of local search in the time left, and the
+   Held-Karp bound is the answer; otherwise
+5. alpha-nearness elimination: an edge whose every 1-tree exceeds the best route (less half of
+   ``LENGTH_TOL``) is in no shorter route; while it keeps too many edges, more local search and
+   a resumed Held-Karp ascent (:mod:`.refine`), then on the surviving graph
+6. branch-and-cut with subtour and 2-matching cuts, reliability branching (:mod:`.branching`)
+   and real (safe) dual bounds.
 
 ``OPTIMAL`` only when the proved bound meets the route within ``LENGTH_TOL``; otherwise the
 best route, the proved bound and the gap, and the reason. SIGINT/SIGTERM stop the search:
