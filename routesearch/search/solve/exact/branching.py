@@ -22,6 +22,8 @@ __all__ = ["Pseudocosts", "STRONG_CANDIDATES", "choose_edge"]
 STRONG_CANDIDATES = 3
 #: Dual simplex iterations per strong-branching child (enough to rank, not to solve).
 STRONG_ITERATIONS = 30
+#: Observations in each direction after which an edge's pseudocosts are trusted.
+RELIABLE = 1
 #: Fractional candidates scored per node (the most fractional).
 SCORED = 20
 
@@ -73,7 +75,7 @@ def choose_edge(lp, x, lo, hi, pc: Pseudocosts, base: float) -> int:
         return int(np.nonzero(lo < hi)[0][0])
     cand = free[np.argsort(np.abs(x[free] - 0.5), kind="stable")][:SCORED]
     est = pc.estimate(cand, x)
-    unreliable = [k for k, e in enumerate(cand.tolist()) if pc.count[:, e].min() == 0]
+    unreliable = [k for k, e in enumerate(cand.tolist()) if pc.count[:, e].min() < RELIABLE]
     if unreliable and len(cand) > 1:
         lp.h.setOptionValue("simplex_iteration_limit", STRONG_ITERATIONS)
         for k in unreliable[:STRONG_CANDIDATES]:
