@@ -31,8 +31,10 @@ __all__ = [
     "valid_tour",
 ]
 
-#: Branch-and-cut only when elimination leaves at most this many edges per orientation.
-MAX_EDGES_PER_NODE = 40
+#: Branch-and-cut only when elimination leaves at most this many edges per orientation (60: on
+#: random:1000:1 without LKH, 50 per node were kept and branch-and-cut on them lifted the proved
+#: bound from 0.29 % to 0.17 % below the route in 150 s).
+MAX_EDGES_PER_NODE = 60
 
 
 def valid_tour(costs: TourCosts, tour) -> bool:
