@@ -325,6 +325,23 @@ def _fix_by_reduced_cost(lo, hi, bound, r_lo, target):
     return lo, hi
 
 
+def _pack(lo, hi, x, base):
+    """An open node: the edges whose bounds differ from ``base`` and the support of ``x``."""
+    idx = np.nonzero((lo != base[0]) | (hi != base[1]))[0].astype(np.int32)
+    sup = np.nonzero(x)[0].astype(np.int32)
+    return idx, lo[idx].astype(np.int8), hi[idx].astype(np.int8), sup, x[sup].copy()
+
+
+def _unpack(packed, base):
+    """``(lo, hi, x)`` of a node packed by :func:`_pack` (exactly as they were)."""
+    idx, lo8, hi8, sup, xs = packed
+    lo, hi = base[0].copy(), base[1].copy()
+    lo[idx], hi[idx] = lo8, hi8
+    x = np.zeros(len(lo))
+    x[sup] = xs
+    return lo, hi, x
+
+
 def branch_and_cut(
     n_nodes: int,
     ei: np.ndarray,
@@ -350,7 +367,12 @@ def branch_and_cut(
     best, best_edges = upper, None
     x, root, r_lo = _node_lp(lp, lower, upper_b, deadline)
     log = [f"root LP with {len(lp.cut_sets)} cuts: real bound {root:.9f}"]
-    heap = [(root, 0, lower, upper_b, x, r_lo)]
+    base = (lower, upper_b)
+    # open nodes hold only their bound changes and the LP solution's support (memory: a few
+    # kB a node, not 4 arrays over every edge); reduced-cost fixing is applied when a node is
+    # made, against the best route then
+    lo0, hi0 = _fix_by_reduced_cost(lower, upper_b, root, r_lo, best - prune_tol)
+    heap = [(root, 0, _pack(lo0, hi0, x, base))]
     pc = Pseudocosts(len(ei))
     counter, nodes = 1, 0
     closed_bound = math.inf  # smallest bound among leaves closed (pruned or a tour)
@@ -360,11 +382,12 @@ def branch_and_cut(
             on_progress(best, bound)
         if time.perf_counter() > deadline or (stop_gap > 0 and best - bound <= stop_gap):
             break
-        node_bound, _, lo, hi, x, r_lo = heapq.heappop(heap)
+        node_bound, _, packed = heapq.heappop(heap)
         nodes += 1
         if node_bound >= best - prune_tol:
             closed_bound = min(closed_bound, node_bound)
             continue
+        lo, hi, x = _unpack(packed, base)
         tour = _is_tour(n_nodes, ei, ej, x)
         if tour is not None:
             length = math.fsum(cost[np.nonzero(x > 0.5)[0]].tolist())
@@ -372,7 +395,6 @@ def branch_and_cut(
                 best, best_edges = length, tour
             closed_bound = min(closed_bound, node_bound)
             continue
-        lo, hi = _fix_by_reduced_cost(lo, hi, node_bound, r_lo, best - prune_tol)
         e = choose_edge(lp, x, lo, hi, pc, node_bound)
         for val in (1.0, 0.0):
             clo, chi = lo.copy(), hi.copy()
@@ -382,7 +404,8 @@ def branch_and_cut(
             if cb >= best - prune_tol:
                 closed_bound = min(closed_bound, cb)
                 continue
-            heapq.heappush(heap, (cb, counter, clo, chi, cx, cr))
+            clo, chi = _fix_by_reduced_cost(clo, chi, cb, cr, best - prune_tol)
+            heapq.heappush(heap, (cb, counter, _pack(clo, chi, cx, base)))
             counter += 1
     open_bound = heap[0][0] if heap else math.inf
     # Reduced-cost fixing keeps only what can beat best - prune_tol, so leaf bounds speak for
