@@ -12,6 +12,13 @@ __all__ = ["FORMATS", "register", "run"]
 
 #: Suffix -> what is written.
 FORMATS = {".gif": "animated GIF", ".mp4": "MP4 video", ".html": "interactive 3-D page"}
+#: GIF/MP4 width (pixels) when --size is not given.
+DEFAULT_SIZE = 520
+#: A GIF or MP4 is drawn frame by frame into memory (size x 1.05 size RGB pictures): at most
+#: this many bytes of frames (the default 520 px, 177 frames is about 150 MB).
+MAX_FRAME_BYTES = 1 << 30
+#: Most frames of an .html page (each one a time the slider can show).
+MAX_PAGE_FRAMES = 100_000
 
 
 def run(args: argparse.Namespace) -> int:
@@ -35,10 +42,13 @@ def run(args: argparse.Namespace) -> int:
                 "no MP4 encoder on this machine (pip install imageio-ffmpeg, or install ffmpeg); "
                 "write .gif or .html instead"
             )
+    if suffix == ".html" and args.size is not None:
+        raise InvalidInputError("--size applies to .gif and .mp4; an .html page fits its window")
     check_output_path(args.output, force=args.force)  # before any work
     d = route_drawing(args)
     mo = d.motion
     steps = len(mo) - 1
+    _check_frames(args.frames_per_step * steps + 1, suffix, args.size or DEFAULT_SIZE)
     t = np.linspace(mo.times[0], mo.times[-1], args.frames_per_step * steps + 1)
     if suffix == ".html":
         from routesearch.study.plotting.viewer3d import viewer_html
@@ -71,12 +81,31 @@ def run(args: argparse.Namespace) -> int:
                 fh,
                 fmt=suffix[1:],
                 fps=fps,
-                size_px=args.size,
+                size_px=args.size or DEFAULT_SIZE,
                 titles=titles,
                 suptitle=d.title,
             )
     print(f"wrote {args.output}: {FORMATS[suffix]}, {frames} frames over {steps} steps")
     return 0
+
+
+def _check_frames(frames: int, suffix: str, size: int) -> None:
+    """Refuse, before drawing anything, an animation that cannot fit (TooLargeError)."""
+    from routesearch.errors import TooLargeError
+
+    if suffix == ".html":
+        if frames > MAX_PAGE_FRAMES:
+            raise TooLargeError(
+                f"{frames:,} frames (--frames-per-step x steps + 1); an .html page takes at "
+                f"most {MAX_PAGE_FRAMES:,}"
+            )
+        return
+    need = frames * size * round(1.05 * size) * 3
+    if need > MAX_FRAME_BYTES:
+        raise TooLargeError(
+            f"{frames:,} frames of {size} px need about {need / 1e9:.3g} GB of memory; at most "
+            f"{MAX_FRAME_BYTES / 1e9:.3g} GB: lower --frames-per-step or --size"
+        )
 
 
 def register(sub) -> None:
@@ -103,7 +132,10 @@ def register(sub) -> None:
         help="frames per step of the route (default: 16)",
     )
     p.add_argument(
-        "--size", type=positive_int, default=520, metavar="PX", help="GIF/MP4 width in pixels"
+        "--size",
+        type=positive_int,
+        metavar="PX",
+        help=f"GIF/MP4 width in pixels (default: {DEFAULT_SIZE})",
     )
     p.add_argument(
         "--speed",

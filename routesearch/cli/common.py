@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import re
 import sys
 
 from routesearch.core.metrics import METRICS
@@ -21,6 +22,7 @@ __all__ = [
     "add_source",
     "add_variant_options",
     "confidence_level",
+    "dpi_arg",
     "describe_variant",
     "limit_arg",
     "nonneg_int",
@@ -169,7 +171,12 @@ def orientation_source(args):
             )
         from routesearch.core.grids import grid_set
 
-        return grid_set(grid)
+        try:
+            return grid_set(grid)
+        except InvalidInputError as exc:
+            if repr(grid) in str(exc):  # the message names the spec already
+                raise
+            raise InvalidInputError(f"--grid {grid}: {exc}") from exc
     if chosen is None:
         name = getattr(args, "polytope", None) or getattr(args, "default_polytope", "24-cell")
         return orientation_set(name)
@@ -237,6 +244,16 @@ def seed_arg(text: str) -> int:
 def workers_arg(text: str) -> int:
     """A number of solver workers in 1..256."""
     return _bounded_int(text, 1, MAX_WORKERS, "workers")
+
+
+#: Highest figure resolution accepted: a 13-inch figure at 600 dpi is 7,800 pixels wide and
+#: takes about 350 MB to draw (at 1,000 dpi about 800 MB, and 100,000 dpi runs out of memory).
+MAX_DPI = 600
+
+
+def dpi_arg(text: str) -> int:
+    """A figure resolution in 1..600 dots per inch."""
+    return _bounded_int(text, 1, MAX_DPI, "the resolution (dots per inch)")
 
 
 def positive_int(text: str) -> int:
@@ -322,15 +339,34 @@ FLAGS = {
     "count them with count_optimal_routes()": "use --count-only",
 }
 
+#: ``name=`` or ``name='value'`` of a parameter in :data:`FLAGS`, not inside a longer name.
+_PARAMETER = re.compile(
+    r"(?<![\w-])("
+    + "|".join(re.escape(k[:-1]) for k in FLAGS if k.endswith("="))
+    + r")=(?:'([^']*)'|\"([^\"]*)\"|([^\s'\",;)]+))?"
+)
+
+
+def _flag(match: re.Match) -> str:
+    value = next((g for g in match.groups()[1:] if g is not None), None)
+    flag = FLAGS[match.group(1) + "="]
+    return flag if value is None else f"{flag} {value}"
+
 
 def in_flags(message: str) -> str:
     """``message`` with library parameter names replaced by the CLI's flags.
+
+    A parameter with a value (``unique='symmetry'``) becomes the flag and the value as typed on
+    the command line (``--unique symmetry``).
 
     Examples
     --------
     >>> in_flags("give start= only, not end=, with closed=True")
     'give --start only, not --end, with --closed'
+    >>> in_flags("use jsonl or csv with unique='symmetry'; append= stays")
+    'use jsonl or csv with --unique symmetry; append= stays'
     """
     for word, flag in FLAGS.items():
-        message = message.replace(word, flag)
-    return message
+        if not word.endswith("="):
+            message = message.replace(word, flag)
+    return _PARAMETER.sub(_flag, message)

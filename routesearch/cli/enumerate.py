@@ -43,6 +43,7 @@ def run(args: argparse.Namespace) -> int:
     from routesearch.search.listing import route_orbits
     from routesearch.search.problem import RouteProblem
 
+    _refuse_unused_rank_options(args)
     s = orientation_source(args)
     kw = route_variant(args)
     unique = None if args.unique == "none" else args.unique
@@ -111,6 +112,34 @@ def run(args: argparse.Namespace) -> int:
     return 0
 
 
+#: The options of ``--rank`` and the criteria that use each (``None``: any criterion).
+RANK_OPTIONS = {
+    "--top": ("top", None),
+    "--time-limit": ("time_limit", ("turning",)),
+    "--omega-max": ("omega_max", ("time", "peak-acceleration")),
+    "--alpha-max": ("alpha_max", ("time",)),
+    "--speed": ("speed", ("peak-acceleration",)),
+}
+#: ``--top`` and ``--time-limit`` when not given.
+DEFAULT_TOP, DEFAULT_TIME_LIMIT = 10, 60.0
+
+
+def _refuse_unused_rank_options(args) -> None:
+    """A ranking option the command would ignore is refused (it was given for a reason)."""
+    for flag, (dest, criteria) in RANK_OPTIONS.items():
+        if getattr(args, dest) is None:
+            continue
+        if not args.rank:
+            raise RouteSearchError(f"{flag} applies to --rank only; drop it or give --rank")
+        if criteria is not None and args.rank not in criteria:
+            raise RouteSearchError(
+                f"--rank {args.rank} does not use {flag} (it applies to --rank "
+                f"{' or '.join(criteria)}); drop it"
+            )
+    if args.rank and args.count_only and args.top is not None:
+        raise RouteSearchError("--count-only prints only the counts, so --top would be ignored")
+
+
 #: Most routes ranked by a motion criterion (a few milliseconds each): more is refused.
 MAX_MOTION_RANK = 20_000
 
@@ -123,13 +152,14 @@ MAX_LISTED_N = 18
 def _run_least_turning(args, s, kw: dict) -> int:
     from routesearch.search.lexicographic import least_turning_route
 
-    res = least_turning_route(s, args.metric, time_limit=args.time_limit, **kw)
+    limit = DEFAULT_TIME_LIMIT if args.time_limit is None else args.time_limit
+    res = least_turning_route(s, args.metric, time_limit=limit, **kw)
     if args.json:
         print_json(res.to_dict())
     else:
         print(
             f"too many orientations to list the optima; searched for the least turning among "
-            f"the shortest routes directly (time limit {args.time_limit:g} s)"
+            f"the shortest routes directly (time limit {limit:g} s)"
         )
         print(res.summary())
     return 0
@@ -171,7 +201,7 @@ def _run_rank(args, s, kw: dict, unique) -> int:
         criterion=criterion,
         shortest=args.metric == "quotient",
         closed=kw["closed"],
-        top=0 if args.count_only else args.top,
+        top=0 if args.count_only else DEFAULT_TOP if args.top is None else args.top,
     )
     d = res.to_dict()
     d.update(
@@ -233,11 +263,12 @@ def register(sub) -> None:
         "non-stop motion at constant speed --speed) or time (s, the non-stop motion's minimum "
         "under --omega-max and --alpha-max); with --count-only only the counts",
     )
-    p.add_argument("--top", type=nonneg_int, default=10, metavar="K", help="with --rank: K best")
+    p.add_argument(
+        "--top", type=nonneg_int, metavar="K", help=f"with --rank: K best (default {DEFAULT_TOP})"
+    )
     p.add_argument(
         "--time-limit",
         type=limit_arg("time_limit"),
-        default=60.0,
         metavar="S",
         help="--rank turning on sets too large to list (over 18 orientations): seconds for the "
         "direct search, which reports its proved bound (default: 60)",

@@ -4,15 +4,18 @@ from __future__ import annotations
 
 import argparse
 
-from routesearch.cli.common import positive_int
+from routesearch.cli.common import dpi_arg
 
 __all__ = ["register", "run"]
 
 
 def run(args: argparse.Namespace) -> int:
     """Run ``routesearch report``; return the exit status."""
+    from routesearch.errors import InvalidInputError
     from routesearch.study.report.build import build_report
 
+    if not args.out.strip():  # "" would build into the working directory
+        raise InvalidInputError(f"--out needs a directory name, got {args.out!r}")
     b = build_report(
         args.out,
         fast=args.fast,
@@ -50,9 +53,9 @@ def register(sub) -> None:
     )
     p.add_argument(
         "--dpi",
-        type=positive_int,
+        type=dpi_arg,
         default=200,
-        help="resolution of PNG figures (default: 200, twice the usual 100)",
+        help="resolution of PNG figures, at most 600 (default: 200, twice the usual 100)",
     )
     p.add_argument("--force", action="store_true", help="overwrite files not written by a build")
     p.add_argument("--quiet", action="store_true", help="no progress bar on stderr")

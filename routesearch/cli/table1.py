@@ -7,6 +7,7 @@ import argparse
 from routesearch.cli.common import add_metric, print_json
 from routesearch.core.angles import symbolic_angle
 from routesearch.core.metrics import angle_matrix
+from routesearch.errors import InvalidInputError
 
 __all__ = ["register", "run"]
 
@@ -17,6 +18,12 @@ def run(args: argparse.Namespace) -> int:
     from routesearch.study.tables import metric_disagreements, table1_markdown
 
     vertices = paper_vertices(corrected=True)
+    if args.verify and (args.metric is not None or args.format == "csv"):
+        given = "--metric" if args.metric is not None else "--format csv"
+        raise InvalidInputError(
+            f"--verify compares the printed table (paper metric) and reports the quotient "
+            f"metric's disagreements, as text (md) or json; {given} does not apply, drop it"
+        )
     if args.verify:
         v = verify_table1()
         if args.format == "json":
@@ -46,12 +53,13 @@ def run(args: argparse.Namespace) -> int:
                 "at π/3: " + ", ".join(f"({d['row']},{d['col']})" for d in dis) + "."
             )
         return 0 if v.ok else 1
-    a = angle_matrix(vertices, args.metric)
+    metric = args.metric or "paper"
+    a = angle_matrix(vertices, metric)
     symbols = [[symbolic_angle(x) for x in row] for row in a]
     if args.format == "json":
         print_json(
             {
-                "metric": args.metric,
+                "metric": metric,
                 "labels": list(range(1, 13)),
                 "vertices": vertices.tolist(),
                 "angles": a.tolist(),
@@ -79,4 +87,4 @@ def register(sub) -> None:
     p.add_argument("--format", "-f", choices=("md", "csv", "json"), default="md")
     p.add_argument("--verify", action="store_true", help="compare with the printed Table 1")
     add_metric(p, default="paper")
-    p.set_defaults(func=run)
+    p.set_defaults(func=run, metric=None)  # None: not given (--verify refuses it); paper

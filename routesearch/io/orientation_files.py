@@ -123,8 +123,17 @@ def _csv_table(text: str, name: str) -> tuple[list[str] | None, list[list[str]],
     return header, rows, numbers
 
 
-def _columns(header: list[str], wanted: tuple[str, ...]) -> list[int] | None:
-    return [header.index(c) for c in wanted] if all(c in header for c in wanted) else None
+def _columns(header: list[str], wanted: tuple[str, ...], name: str) -> list[int] | None:
+    """Where the columns ``wanted`` are, or None; a wanted name given twice is refused."""
+    if not all(c in header for c in wanted):
+        return None
+    twice = [c for c in wanted if header.count(c) > 1]
+    if twice:
+        raise RouteFileError(
+            f"{name}: header {','.join(header)[:60]!r} names the column {twice[0]!r} more than "
+            "once; each column may be named once"
+        )
+    return [header.index(c) for c in wanted]
 
 
 def _numbers(rows: list[list[str]], cols: list[int], numbers: list[int], name: str) -> np.ndarray:
@@ -151,7 +160,7 @@ def _quaternion_csv(text: str, name: str, scalar_last: bool) -> tuple[np.ndarray
                 f"{name} has a header naming its columns; scalar_last=True is only for headerless "
                 "files"
             )
-        cols = next((c for h in _QUAT_HEADERS if (c := _columns(header, h))), None)
+        cols = next((c for h in _QUAT_HEADERS if (c := _columns(header, h, name))), None)
         if cols is None:
             raise RouteFileError(
                 f"{name}: header {','.join(header)[:60]!r} names no quaternion columns; accepted "
@@ -190,11 +199,12 @@ def _real(x) -> bool:
 def _load(path, suffix: str, name: str, shapes) -> tuple[np.ndarray, str] | tuple[None, str]:
     if suffix == ".npy":
         return load_npy(path, what="orientation file", shapes=shapes, max_rows=MAX_ORIENTATIONS), ""
-    if suffix in (".csv", ".txt", ".json"):
+    quaternions = shapes == ((None, 4),)
+    if suffix in (".csv", ".txt") or (suffix == ".json" and quaternions):
         return None, read_text(path, what="orientation file")
     raise RouteFileError(
         f"orientation file {name}: unknown format {suffix!r}; accepted: .csv, .npy"
-        + (", .json" if shapes == ((None, 4),) else "")
+        + (", .json" if quaternions else "")
     )
 
 
@@ -224,7 +234,7 @@ def _read_matrices(path, suffix, name, normalize) -> tuple[np.ndarray, list[str]
     from scipy.spatial.transform import Rotation
 
     def columns(header, rows):
-        cols = list(range(9)) if header is None else _columns(header, _MATRIX_HEADER)
+        cols = list(range(9)) if header is None else _columns(header, _MATRIX_HEADER, name)
         if cols is None:
             raise RouteFileError(
                 f"{name}: header {','.join(header)[:60]!r} does not name R11..R33; give 9 "
