@@ -347,6 +347,25 @@ _PARAMETER = re.compile(
 )
 
 
+#: Parameters that open a library message (``time_limit must be ...``) and their flags.
+LEADING_FLAGS = {
+    name: "--" + name.replace("_", "-")
+    # not time_limit yet: tests/test_solve.py (issue 12's) matches "time_limit must be"
+    for name in (
+        "max_step",
+        "gap",
+        "beta",
+        "samples",
+        "population",
+        "duration",
+        "omega_max",
+        "alpha_max",
+        "speed",
+    )
+}
+_LEADING = re.compile(r"^(" + "|".join(LEADING_FLAGS) + r")(?= must | [-+.\d])")
+
+
 def _flag(match: re.Match) -> str:
     value = next((g for g in match.groups()[1:] if g is not None), None)
     flag = FLAGS[match.group(1) + "="]
@@ -365,8 +384,11 @@ def in_flags(message: str) -> str:
     'give --start only, not --end, with --closed'
     >>> in_flags("use jsonl or csv with unique='symmetry'; append= stays")
     'use jsonl or csv with --unique symmetry; append= stays'
+    >>> in_flags("duration must be a positive finite number of seconds, got nan")
+    '--duration must be a positive finite number of seconds, got nan'
     """
     for word, flag in FLAGS.items():
         if not word.endswith("="):
             message = message.replace(word, flag)
+    message = _LEADING.sub(lambda m: LEADING_FLAGS[m.group(1)], message)
     return _PARAMETER.sub(_flag, message)

@@ -1,0 +1,118 @@
+"""Review round 3: hostile cases the issue-16 campaign missed, and what the one line must say.
+
+The campaign (``test_hostile_*.py``) checks status, line count and the directory; these cases
+also check that the line names the option at fault and what is accepted. Each was found failing
+by hand (the command in ``/work/coord/review.md``): an option silently ignored, a size that ran
+out of memory (exit 4) or past a minute instead of a refusal, a message naming a parameter
+mangled (``--unique'symmetry'``). Cases still failing (in another helper's files) are listed in
+``hostile_known.json`` and so are strict xfails: the fix flips them.
+"""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pytest
+from hostile_harness import assert_contract, case, run_forked, snapshot
+from hostile_inputs import FIVE, make
+
+R = ["route.json"]
+
+
+def _matrices() -> np.ndarray:
+    from scipy.spatial.transform import Rotation
+
+    return Rotation.from_quat(FIVE[:, [1, 2, 3, 0]]).as_matrix()
+
+
+def _csv(header: str, rows) -> str:
+    return header + "\n" + "\n".join(",".join(repr(float(x)) for x in r) for r in rows) + "\n"
+
+
+#: files a case needs besides ``route.json``, written into its directory
+FILES = {
+    "dup_w.csv": lambda: _csv("w,x,y,z,w", np.c_[FIVE, np.zeros(5)]),
+    "m.json": lambda: json.dumps(_matrices().tolist()),
+    "e.json": lambda: json.dumps(np.zeros((5, 3)).tolist()),
+}
+
+#: (argv, words the one stderr line must contain)
+REFUSED = [
+    # enumerate: ranking options without --rank, or that the criterion does not use
+    (["enumerate", "-p", "16-cell", "--top", "3"], ["--top", "--rank"]),
+    (["enumerate", "-p", "16-cell", "--speed", "1"], ["--speed", "--rank"]),
+    (["enumerate", "-p", "16-cell", "--count-only", "--time-limit", "5"], ["--time-limit"]),
+    (
+        [
+            "enumerate",
+            "-p",
+            "16-cell",
+            "--rank",
+            "time",
+            "--omega-max",
+            "1",
+            "--alpha-max",
+            "1",
+            "--speed",
+            "3",
+        ],
+        ["--speed", "peak-acceleration"],
+    ),  # fmt: skip
+    (["enumerate", "-p", "16-cell", "--rank", "turning", "--omega-max", "1"], ["--omega-max"]),
+    (["enumerate", "-p", "16-cell", "--rank", "turning", "--count-only", "--top", "3"], ["--top"]),
+    # library parameters read as flags with their values
+    (["enumerate", "-p", "16-cell", "-o", "x.npy", "--unique", "symmetry"], ["--unique symmetry"]),
+    (["solve", "-p", "600-cell", "--max-step", "0.1"], ["--max-step", "0.628319"]),
+    (["estimate", "-p", "16-cell", "--beta", "nan"], ["--beta", ">= 0"]),
+    (["solve", "--grid", "hopf:-1"], ["--grid hopf:-1", "0..4"]),
+    (["solve", "--grid", "random:0:1"], ["--grid random:0:1", "1..1000000"]),
+    # sizes that ran out of memory or past a minute
+    ([*["plot", *R], "-o", "f.png", "--dpi", "100000"], ["--dpi", "1..600"]),
+    ([*["plot", *R], "-o", "f.png", "--samples-per-step", "100000000"], ["200,000"]),
+    ([*["animate", *R], "-o", "a.gif", "--size", "100000"], ["--size", "GB"]),
+    ([*["animate", *R], "-o", "a.html", "--frames-per-step", "100000000"], ["100,000"]),
+    (["report", "--out", "rep", "--dpi", "100000"], ["--dpi", "1..600"]),
+    # options a format or mode ignores
+    ([*["plot", *R], "-o", "f.svg", "--dpi", "50"], ["--dpi", ".png"]),
+    ([*["animate", *R], "-o", "a.html", "--size", "100"], ["--size", ".gif"]),
+    (["table1", "--verify", "--metric", "quotient"], ["--metric", "--verify"]),
+    (["table1", "--verify", "--format", "csv"], ["--format csv", "json"]),
+    # an empty directory name built the report into the working directory
+    (["report", "--out", "", "--fast"], ["--out"]),
+    # orientation files
+    (["solve", "-q", "dup_w.csv"], ["'w'", "more than once"]),
+    (["solve", "--matrices", "m.json"], ["'.json'", ".csv, .npy"]),
+    (["solve", "--euler", "ZYZ", "e.json"], ["'.json'", ".csv, .npy"]),
+    # estimate (cli/estimate.py, issue 15): a silly population runs out of memory (exit 4);
+    # options the method ignores are accepted silently
+    (["estimate", "-p", "24-cell", "--population", "1e12"], ["--population"]),
+    (["estimate", "-p", "24-cell", "--proposal", "uniform", "-n", "100"], ["--proposal", "sis"]),
+    (
+        ["estimate", "-p", "24-cell", "--method", "sis", "--population", "10", "-n", "100"],
+        ["--population", "smc"],
+    ),  # fmt: skip
+]
+
+
+def _cases():
+    return [
+        case(argv, words, "review:" + " ".join(a or "''" for a in argv)) for argv, words in REFUSED
+    ]
+
+
+@pytest.mark.parametrize("argv, words", _cases())
+def test_refused_in_one_line_naming_the_option(tmp_path, argv, words):
+    d = tmp_path / "case"
+    d.mkdir()
+    make(d, "route.json")
+    for name, text in FILES.items():
+        if name in argv:
+            (d / name).write_text(text())
+    before = snapshot(d)
+    o = run_forked(argv, d, timeout=30)
+    assert_contract(o, 2)
+    assert snapshot(d) == before, "a file appeared or changed"
+    line = o.err_lines[0]
+    missing = [w for w in words if w not in line]
+    assert not missing, f"{missing} not in: {line}"
