@@ -152,10 +152,8 @@ def test_long_way_steps_are_noted(tmp_path, capsys):
         "--force",
     )  # fmt: skip
     assert code == 0
-    if np.any(dots < 0):
-        assert f"{int(np.sum(dots < 0))} of 4 steps" in err and "--shortest" in err
-    else:
-        assert err == ""
+    assert np.sum(dots < 0) == 1  # the route really has a long-way step (λ2·λ6 = -1/2)
+    assert "1 of 4 steps" in err and "--shortest" in err
     code, _, err = _run(
         capsys, "plot", path, "-o", tmp_path / "g.png", "--samples-per-step", 5, "--shortest"
     )

@@ -65,14 +65,23 @@ def test_unknown_metric():
         angle_matrix([[1, 0, 0, 0]], "euclid")
 
 
-@given(st.integers(0, 12), st.integers(1, 12))
+def _written(f: Fraction) -> str:
+    """How a multiple of π is written, in lowest terms (independent of the library)."""
+    if f == 0:
+        return "0"
+    top = "π" if f.numerator == 1 else f"{f.numerator}π"
+    return top if f.denominator == 1 else f"{top}/{f.denominator}"
+
+
+@given(st.integers(0, 36), st.integers(1, 12))
 def test_symbol_round_trip(p, q):
-    if p > q:
-        return
-    theta = float(Fraction(p, q)) * math.pi
+    f = Fraction(p, q)  # lowest terms: 2π/4 is written π/2
+    theta = float(f) * math.pi
     s = symbolic_angle(theta)
-    assert s is not None
+    assert s == _written(f)
     assert parse_angle_symbol(s) == pytest.approx(theta, abs=1e-12)
+    # a nudge far beyond rounding is no longer that multiple of π
+    assert symbolic_angle(theta + 1e-6) != s
 
 
 def test_irrational_angle_has_no_symbol():

@@ -170,3 +170,64 @@ def test_two_writers_one_target_exactly_one_wins(tmp_path):
     assert target.read_text() == "first\n"
     assert sorted(p.name for p in tmp_path.iterdir()) == ["out.txt"]
     assert stale_temporaries(tmp_path) == []
+
+
+def _arc(a, b) -> float:
+    """S^3 arc between two orientations, minimised over the sign, accurate for tiny arcs."""
+    chord = min(np.linalg.norm(a - b), np.linalg.norm(a + b))
+    return float(2 * np.arcsin(min(1.0, chord / 2)))
+
+
+def _nudged(q, arc, rng):
+    """q moved by ``arc`` along a random direction of S^3 (tangent at q)."""
+    v = rng.standard_normal(4)
+    v -= (v @ q) * q
+    v /= np.linalg.norm(v)
+    return np.cos(arc) * q + np.sin(arc) * v
+
+
+@settings(max_examples=40, deadline=None)
+@given(
+    seed=SEEDS,
+    n=st.integers(3, 30),
+    plants=st.lists(
+        st.tuples(st.sampled_from([0.0, 0.5, 0.99, 1.01, 3.0]), st.booleans()),
+        min_size=1,
+        max_size=4,
+    ),
+    dense=st.booleans(),
+)
+def test_near_duplicates_at_the_tolerance_match_brute_force(seed, n, plants, dense):
+    # rows planted at 0.5x, 0.99x (the same orientation) and 1.01x, 3x the tolerance (two
+    # orientations), under either sign: the boundary the plain random sets never reach
+    import routesearch.core.duplicates as dup
+
+    rng = np.random.default_rng(seed)
+    tol = 1e-6
+    q = _wxyz(_rotations(n, seed))
+    rows = [q]
+    for factor, flip in plants:
+        src = q[rng.integers(n)]
+        rows.append(((-1) ** flip * _nudged(src, factor * tol, rng))[None])
+    q = np.vstack(rows)
+    m = len(q)
+    close = np.array([[i != j and _arc(q[i], q[j]) <= tol for j in range(m)] for i in range(m)])
+    keep = []
+    for i in range(m):  # brute force: a row goes when an earlier kept row is within tol
+        if not any(close[i, j] for j in keep):
+            keep.append(i)
+    pairs = {(i, j) for i in range(m) for j in range(i + 1, m) if close[i, j]}
+    old, dup.DENSE_MAX = dup.DENSE_MAX, (10**6 if dense else 0)
+    try:
+        got = find_duplicate_orientations(q, tol=tol)
+        kept = first_appearances(q, tol=tol).tolist()
+    finally:
+        dup.DENSE_MAX = old
+    assert kept == keep
+    assert (got is None) == (not pairs)
+    if pairs:
+        i, j, arc = got
+        assert (i, j) in pairs and i == min(a for a, _ in pairs)
+        # (the dense path takes the arc from sqrt(2 - 2 q.q'): up to ~2e-8 rad for an exact
+        # repeat, ~1e-3 relative at 1e-6 rad; the chord |q -+ q'| is exact to ~1e-16)
+        assert arc == pytest.approx(_arc(q[i], q[j]), rel=5e-3, abs=5e-8)

@@ -683,7 +683,10 @@ def test_cli_bad_arguments(route_file, tmp_path, capsys, extra, match):
     [
         (lambda d: d.pop("quaternions"), "quaternions"),
         (lambda d: d["quaternions"][3].__setitem__(0, 0.9), "norm"),
-        (lambda d: d.update(labels=d["labels"][:1], quaternions=d["quaternions"][:1]), ""),
+        (
+            lambda d: d.update(labels=d["labels"][:1], quaternions=d["quaternions"][:1]),
+            "accepted: at least 2 items",
+        ),
         (lambda d: d.update(times=[float(x) for x in range(12)][::-1]), "times"),
     ],
 )

@@ -2,6 +2,7 @@ import json
 
 import numpy as np
 import pytest
+from helpers import distances
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
@@ -41,7 +42,11 @@ def test_round_trip(tmp_path, polytope, metric, closed, data):
     back = load_route(path)
     assert back.labels == r.labels and back.metric == metric and back.closed == closed
     np.testing.assert_array_equal(back.quaternions, r.quaternions)
-    assert back.length == pytest.approx(r.length, abs=1e-12)
+    # the length recomputed here from the polytope's own quaternions and the labels
+    w = distances(orientation_set(polytope).quaternions, metric)
+    idx = np.array(labels[:k]) - 1
+    want = w[idx[:-1], idx[1:]].sum() + (w[idx[-1], idx[0]] if closed else 0.0)
+    assert back.length == pytest.approx(want, abs=1e-9)
     assert validate_route(back)["ok"] == (k == n)
 
 
@@ -104,14 +109,33 @@ def test_validate_custom_set_against_its_orientations():
     assert alone["ok"] and not alone["coverage_checked"] and alone["orientations"] is None
     rep = validate_route(full, q)
     assert rep["ok"] and rep["coverage_checked"] and rep["visited"] == 6
-    # the certificate matches an independent check: every step equal to the set's minimum
-    d = np.abs(q @ q.T)
-    np.fill_diagonal(d, -1)
-    smallest = np.arccos(d.max())
-    assert rep["minimum_step_certificate"] == bool(np.allclose(full.step_angles, smallest))
+    # the certificate matches an independent check: every step equal to the set's minimum,
+    # both computed here from the quaternions and the labels
+    w = distances(q, "quotient")
+    smallest = w[~np.eye(6, dtype=bool)].min()
+    idx = np.array([3, 1, 2, 6, 5, 4]) - 1
+    steps = w[idx[:-1], idx[1:]]
+    assert rep["minimum_step_certificate"] == bool(np.allclose(steps, smallest, atol=1e-9))
+    # and a route made of smallest steps only does carry it
+    chain = _smallest_step_chain(w)
+    assert chain is not None  # these six have one (found by brute force)
+    rep = validate_route(route_from_labels([i + 1 for i in chain], q, "quotient"), q)
+    assert rep["ok"] and rep["minimum_step_certificate"] is True
     short = route_from_labels([3, 1, 2], q, "quotient")
     rep = validate_route(short, q)
     assert not rep["ok"] and "skips 3" in rep["problems"][0]
+
+
+def _smallest_step_chain(w):
+    """A Hamiltonian path of smallest steps by brute force, or None."""
+    import itertools
+
+    n = len(w)
+    low = w[~np.eye(n, dtype=bool)].min()
+    for p in itertools.permutations(range(n)):
+        if np.allclose(w[p[:-1], p[1:]], low, atol=1e-9):
+            return list(p)
+    return None
 
 
 def test_certificate_false_when_a_step_is_longer():

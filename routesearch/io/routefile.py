@@ -211,6 +211,27 @@ def _check_polytope(polytope, labels, q, name: str) -> None:
         )
 
 
+#: What a bound of the schema accepts, as a reader would say it.
+_BOUNDS = {
+    "minItems": "at least {} items",
+    "maxItems": "at most {} items",
+    "minimum": ">= {}",
+    "maximum": "<= {}",
+    "exclusiveMinimum": "> {}",
+    "exclusiveMaximum": "< {}",
+    "minLength": "at least {} characters",
+    "maxLength": "at most {} characters",
+}
+
+
+def _schema_message(exc) -> str:
+    """jsonschema's message, its middle cut when long (the end says what is wrong), and the
+    bound that is accepted (``[[0, 1, 0, 0]] is too short; accepted: at least 2 items``)."""
+    msg = exc.message if len(exc.message) <= 200 else f"{exc.message[:90]} ... {exc.message[-90:]}"
+    bound = _BOUNDS.get(exc.validator)
+    return msg if bound is None else f"{msg}; accepted: {bound.format(exc.validator_value)}"
+
+
 def route_from_dict(data, *, name: str = "route") -> Route:
     """Validate a decoded route-file object's structure and build the :class:`Route`."""
     import jsonschema
@@ -225,7 +246,7 @@ def route_from_dict(data, *, name: str = "route") -> Route:
         jsonschema.validate(data, route_schema())
     except jsonschema.ValidationError as exc:
         where = "/".join(str(x) for x in exc.absolute_path) or "(top level)"
-        raise RouteFileError(f"{name}: field {where}: {exc.message[:200]}") from None
+        raise RouteFileError(f"{name}: field {where}: {_schema_message(exc)}") from None
     labels = [int(x) for x in data["labels"]]
     _check_labels(labels, name)
     q = np.asarray(data["quaternions"], dtype=np.float64)
