@@ -61,6 +61,10 @@ REFUSED = [
     ),  # fmt: skip
     (["enumerate", "-p", "16-cell", "--rank", "turning", "--omega-max", "1"], ["--omega-max"]),
     (["enumerate", "-p", "16-cell", "--rank", "turning", "--count-only", "--top", "3"], ["--top"]),
+    # --rank turning on large sets built an n^3 table first: out of memory (exit 4), or 30 s and
+    # 6 GB for a search that cannot succeed (the smallest step joins too few pairs)
+    (["enumerate", "--grid", "hopf:1", "--rank", "turning"], ["--rank turning", "96 pairs"]),
+    (["enumerate", "--grid", "random:40:1", "--rank", "turning"], ["1 pairs", "18"]),
     # library parameters read as flags with their values
     (["enumerate", "-p", "16-cell", "-o", "x.npy", "--unique", "symmetry"], ["--unique symmetry"]),
     (["solve", "-p", "600-cell", "--max-step", "0.1"], ["--max-step", "0.628319"]),
@@ -116,3 +120,14 @@ def test_refused_in_one_line_naming_the_option(tmp_path, argv, words):
     line = o.err_lines[0]
     missing = [w for w in words if w not in line]
     assert not missing, f"{missing} not in: {line}"
+
+
+def test_rank_turning_refuses_a_table_that_cannot_fit(monkeypatch, capsys):
+    # the 600-cell's 60^3 table, at a cost per triple no machine has: refused before any work
+    from routesearch.cli import enumerate as cli_enumerate
+    from routesearch.cli.main import main
+
+    monkeypatch.setattr(cli_enumerate, "TURNING_BYTES_PER_TRIPLE", 10**12)
+    assert main(["enumerate", "-p", "600-cell", "--rank", "turning"]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "60^3 turning angles" in err and "of RAM" in err

@@ -149,6 +149,47 @@ MAX_MOTION_RANK = 20_000
 MAX_LISTED_N = 18
 
 
+#: Peak memory per (i, j, k) triple of the direct least-turning search's turning table
+#: (measured: 2.4 GB for the 120-cell's 300 orientations, 27 million triples).
+TURNING_BYTES_PER_TRIPLE = 85
+
+
+def _check_least_turning_fits(problem, closed: bool) -> None:
+    """Refuse, before the n^3 turning table is built, a search that cannot succeed or fit."""
+    import os
+
+    import numpy as np
+    from scipy.sparse import csr_matrix
+    from scipy.sparse.csgraph import connected_components
+
+    from routesearch.errors import InvalidInputError, TooLargeError
+    from routesearch.motion.sampling import MEMORY_FRACTION
+
+    n = problem.n
+    smallest = problem.levels == 0
+    np.fill_diagonal(smallest, False)
+    pairs = int(smallest.sum()) // 2
+    parts = connected_components(csr_matrix(smallest), directed=False)[0]
+    if pairs < n - (0 if closed else 1) or parts > 1:
+        raise InvalidInputError(
+            f"--rank turning on {n} orientations searches the routes made of smallest steps "
+            f"only, but the smallest distance joins {pairs:,} pairs here ({parts:,} connected "
+            "part(s)): no route uses only it, so the shortest routes are not ranked this way "
+            f"(--rank works on sets of up to {MAX_LISTED_N} orientations, or on the polytopes)"
+        )
+    try:
+        ram = os.sysconf("SC_PAGE_SIZE") * os.sysconf("SC_PHYS_PAGES")
+    except (AttributeError, ValueError, OSError):  # not available on this platform
+        ram = 8 * 1024**3
+    need, budget = n**3 * TURNING_BYTES_PER_TRIPLE, ram * MEMORY_FRACTION
+    if need > budget:
+        raise TooLargeError(
+            f"--rank turning on {n} orientations builds a table of {n}^3 turning angles, about "
+            f"{need / 1e9:.3g} GB; the limit here is {budget / 1e9:.3g} GB ({MEMORY_FRACTION:g} "
+            "of RAM)"
+        )
+
+
 def _run_least_turning(args, s, kw: dict) -> int:
     from routesearch.search.lexicographic import least_turning_route
 
@@ -187,6 +228,7 @@ def _run_rank(args, s, kw: dict, unique) -> int:
     criterion = _criterion(args)
     problem = RouteProblem.build(s, args.metric, **kw)
     if criterion == "turning" and problem.n > MAX_LISTED_N:
+        _check_least_turning_fits(problem, kw["closed"])
         return _run_least_turning(args, s, kw)
     tables, _, blocks = iter_route_blocks(problem, limit=args.limit, unique=unique)
     ranked = tables.count if args.limit is None else min(args.limit, tables.count)
