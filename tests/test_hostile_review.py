@@ -30,11 +30,20 @@ def _csv(header: str, rows) -> str:
     return header + "\n" + "\n".join(",".join(repr(float(x)) for x in r) for r in rows) + "\n"
 
 
+def _long_way_route(path) -> None:
+    # λ1 -> λ2 -> λ9 as given (paper metric): λ2·λ9 = -1/2, one step the long way round
+    from routesearch.io.routefile import route_from_labels, save_route
+
+    save_route(route_from_labels([1, 2, 9], "24-cell", "paper"), path)
+
+
 #: files a case needs besides ``route.json``, written into its directory
 FILES = {
-    "dup_w.csv": lambda: _csv("w,x,y,z,w", np.c_[FIVE, np.zeros(5)]),
-    "m.json": lambda: json.dumps(_matrices().tolist()),
-    "e.json": lambda: json.dumps(np.zeros((5, 3)).tolist()),
+    "dup_w.csv": lambda p: p.write_text(_csv("w,x,y,z,w", np.c_[FIVE, np.zeros(5)])),
+    "m.json": lambda p: p.write_text(json.dumps(_matrices().tolist())),
+    "e.json": lambda p: p.write_text(json.dumps(np.zeros((5, 3)).tolist())),
+    "off_unit.csv": lambda p: p.write_text(_csv("w,x,y,z", 1.1 * FIVE)),
+    "long_way.json": _long_way_route,
 }
 
 #: (argv, words the one stderr line must contain)
@@ -82,6 +91,9 @@ REFUSED = [
     ([*["animate", *R], "-o", "a.html", "--size", "100"], ["--size", ".gif"]),
     (["table1", "--verify", "--metric", "quotient"], ["--metric", "--verify"]),
     (["table1", "--verify", "--format", "csv"], ["--format csv", "json"]),
+    # a note (--normalize's deviation, long-way steps) printed before a later refusal: 2 lines
+    (["solve", "-q", "off_unit.csv", "--normalize", "--start", "99"], ["'99'", "1..5"]),
+    (["plot", "long_way.json", "-o", "f.png", "--samples-per-step", "1000000"], ["200,000"]),
     # an empty directory name built the report into the working directory
     (["report", "--out", "", "--fast"], ["--out"]),
     # orientation files
@@ -110,9 +122,9 @@ def test_refused_in_one_line_naming_the_option(tmp_path, argv, words):
     d = tmp_path / "case"
     d.mkdir()
     make(d, "route.json")
-    for name, text in FILES.items():
+    for name, build in FILES.items():
         if name in argv:
-            (d / name).write_text(text())
+            build(d / name)
     before = snapshot(d)
     o = run_forked(argv, d, timeout=30)
     assert_contract(o, 2)

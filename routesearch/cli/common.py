@@ -25,6 +25,8 @@ __all__ = [
     "dpi_arg",
     "describe_variant",
     "limit_arg",
+    "NOTES",
+    "note",
     "nonneg_int",
     "orientation_file_given",
     "orientation_source",
@@ -158,6 +160,16 @@ def _orientation_file(args) -> tuple[str, str | None, str] | None:
     return form, seq, path
 
 
+#: Notes for stderr (``--normalize``'s worst deviation, long-way steps), printed by ``main``
+#: once the command has done its work: a failure after them prints its one line only.
+NOTES: list[str] = []
+
+
+def note(text: str) -> None:
+    """Say ``text`` on stderr when the command succeeds (see :data:`NOTES`)."""
+    NOTES.append(text)
+
+
 def orientation_source(args):
     """The OrientationSet of the orientation file given, else of --polytope (or its default)."""
     from routesearch.core.orientations import orientation_set
@@ -197,7 +209,7 @@ def orientation_source(args):
         normalize=args.normalize,
     )
     if args.normalize:
-        sys.stderr.write(f"routesearch: note: {s.source}\n")
+        note(f"routesearch: note: {s.source}")
     return s
 
 

@@ -28,7 +28,7 @@ from routesearch.cli import (
     table1,
     validate,
 )
-from routesearch.cli.common import Parser, in_flags
+from routesearch.cli.common import NOTES, Parser, in_flags
 from routesearch.cli.guard import EXIT, describe_failure, prepare_streams, silence_stdout
 from routesearch.errors import RouteSearchError
 from routesearch.io.outputs import terminate_as_exception
@@ -86,9 +86,12 @@ def main(argv: list[str] | None = None) -> int:
         return EXIT["os"]
     previous = terminate_as_exception()
     debug = "--debug" in (sys.argv[1:] if argv is None else argv)
+    NOTES.clear()
     try:
         args = build_parser().parse_args(argv)
         rc = int(args.func(args) or 0)
+        if rc in (0, 1):  # done (1: a verdict); an interrupted run said its one line already
+            sys.stderr.write("".join(f"{line}\n" for line in NOTES))
         sys.stdout.flush()
         return rc
     except SystemExit:  # argparse: usage errors (2, one line) and --help/--version (0)

@@ -3,11 +3,12 @@
 from __future__ import annotations
 
 import argparse
-import sys
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
 import numpy as np
+
+from routesearch.cli.common import note
 
 if TYPE_CHECKING:
     from routesearch.motion.interpolate import RouteMotion
@@ -80,9 +81,9 @@ def route_drawing(args: argparse.Namespace) -> RouteDrawing:
         labels.append(labels[0])
     long_way = int(np.count_nonzero(motion.rotation_angles > np.pi))
     if long_way:
-        sys.stderr.write(
+        note(
             f"note: {long_way} of {len(motion) - 1} steps have q_k·q_(k+1) < 0 and turn the body "
-            "the long way (more than π); --shortest takes the smaller rotation\n"
+            "the long way (more than π); --shortest takes the smaller rotation"
         )
     source = getattr(route, "source", None) or getattr(route, "polytope", None) or "route"
     metric = getattr(route, "metric", None)
