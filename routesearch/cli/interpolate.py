@@ -119,9 +119,10 @@ def run(args: argparse.Namespace) -> int:
 
     fmt = Path(args.output).suffix.lower()
     if fmt not in BYTES_PER_SAMPLE or fmt == "array":
+        suffix = Path(args.output).suffix
+        what = f"unknown format {suffix!r}" if suffix else "no suffix to tell the format"
         raise InvalidInputError(
-            f"output {args.output!r}: unknown format {Path(args.output).suffix!r}; "
-            "use .csv, .npz or .json"
+            f"output {args.output!r}: {what}; use a name ending in .csv, .npz or .json"
         )
     check_output_path(args.output, force=args.force)  # before any work
     route = load_route(args.route)
