@@ -143,3 +143,25 @@ def test_rank_turning_refuses_a_table_that_cannot_fit(monkeypatch, capsys):
     assert main(["enumerate", "-p", "600-cell", "--rank", "turning"]) == 2
     err = capsys.readouterr().err
     assert err.count("\n") == 1 and "60^3 turning angles" in err and "of RAM" in err
+
+
+def _strict_loads(text: str):
+    def refuse(constant):
+        raise ValueError(f"{constant} is not JSON")
+
+    return json.loads(text, parse_constant=refuse)
+
+
+def test_validate_against_a_smaller_set_is_a_verdict_not_a_crash(tmp_path):
+    # a 24-cell route (labels 1..12) checked against five orientations: exit 3 "internal error:
+    # cannot convert NaN to integer ratio" before (its length cannot be recomputed); and
+    # --json printed "length": NaN, which is not JSON
+    make(tmp_path, "route.json")
+    (tmp_path / "five.csv").write_text(_csv("w,x,y,z", FIVE))
+    o = run_forked(["validate", "route.json", "-q", "five.csv"], tmp_path, timeout=30)
+    assert_contract(o, 1, lines=0)
+    assert b"INVALID" in o.out and b"labels outside 1..5" in o.out
+    o = run_forked(["validate", "route.json", "-q", "five.csv", "--json"], tmp_path, timeout=30)
+    assert_contract(o, 1, lines=0)
+    d = _strict_loads(o.out.decode())
+    assert d["ok"] is False and d["length"] is None

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import math
 import re
 import sys
 
@@ -219,8 +220,33 @@ def orientation_file_given(args) -> str | None:
     return None if chosen is None else chosen[2]
 
 
+def _strict_json(obj):
+    """``obj`` with NaN and infinities as null: they are not JSON (RFC 8259), jq refuses them."""
+    if isinstance(obj, float):
+        return obj if math.isfinite(obj) else None
+    if isinstance(obj, dict):
+        return {k: _strict_json(v) for k, v in obj.items()}
+    if isinstance(obj, (list, tuple)):
+        return [_strict_json(v) for v in obj]
+    return obj
+
+
 def print_json(obj) -> None:
-    sys.stdout.write(json.dumps(obj, indent=2, ensure_ascii=False) + "\n")
+    """``obj`` as strict JSON on stdout (a value that is not a number, NaN or inf, is null).
+
+    Examples
+    --------
+    >>> print_json({"length": float("nan"), "gap": [0.5, float("inf")]})
+    {
+      "length": null,
+      "gap": [
+        0.5,
+        null
+      ]
+    }
+    """
+    text = json.dumps(_strict_json(obj), indent=2, ensure_ascii=False, allow_nan=False)
+    sys.stdout.write(text + "\n")
 
 
 #: Largest integer any count option accepts (a 64-bit count).

@@ -351,9 +351,14 @@ class RouteCheck(Result):
         else:
             name = f"custom-set ({self.reference})" if self.reference else "custom-set"
         of = f"of {self.orientations} " if self.orientations is not None else ""
+        length = (
+            f"recomputed length {format_angle(self.length)}"
+            if np.isfinite(self.length)
+            else "length not recomputed (labels outside the set)"
+        )
         lines = [
             f"{self.path or 'route'}: {state} {name} route, metric {self.metric}, "
-            f"{self.visited} {of}orientations, recomputed length {format_angle(self.length)}"
+            f"{self.visited} {of}orientations, {length}"
         ]
         lines += [f"  problem: {p}" for p in self.problems]
         if not self.coverage_checked:
