@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import argparse
 import json
+import math
+import re
 import sys
 
 from routesearch.core.metrics import METRICS
@@ -21,8 +23,11 @@ __all__ = [
     "add_source",
     "add_variant_options",
     "confidence_level",
+    "dpi_arg",
     "describe_variant",
     "limit_arg",
+    "NOTES",
+    "note",
     "nonneg_int",
     "orientation_file_given",
     "orientation_source",
@@ -156,6 +161,16 @@ def _orientation_file(args) -> tuple[str, str | None, str] | None:
     return form, seq, path
 
 
+#: Notes for stderr (``--normalize``'s worst deviation, long-way steps), printed by ``main``
+#: once the command has done its work: a failure after them prints its one line only.
+NOTES: list[str] = []
+
+
+def note(text: str) -> None:
+    """Say ``text`` on stderr when the command succeeds (see :data:`NOTES`)."""
+    NOTES.append(text)
+
+
 def orientation_source(args):
     """The OrientationSet of the orientation file given, else of --polytope (or its default)."""
     from routesearch.core.orientations import orientation_set
@@ -169,7 +184,12 @@ def orientation_source(args):
             )
         from routesearch.core.grids import grid_set
 
-        return grid_set(grid)
+        try:
+            return grid_set(grid)
+        except InvalidInputError as exc:
+            if repr(grid) in str(exc):  # the message names the spec already
+                raise
+            raise InvalidInputError(f"--grid {grid}: {exc}") from exc
     if chosen is None:
         name = getattr(args, "polytope", None) or getattr(args, "default_polytope", "24-cell")
         return orientation_set(name)
@@ -190,7 +210,7 @@ def orientation_source(args):
         normalize=args.normalize,
     )
     if args.normalize:
-        sys.stderr.write(f"routesearch: note: {s.source}\n")
+        note(f"routesearch: note: {s.source}")
     return s
 
 
@@ -200,8 +220,33 @@ def orientation_file_given(args) -> str | None:
     return None if chosen is None else chosen[2]
 
 
+def _strict_json(obj):
+    """``obj`` with NaN and infinities as null: they are not JSON (RFC 8259), jq refuses them."""
+    if isinstance(obj, float):
+        return obj if math.isfinite(obj) else None
+    if isinstance(obj, dict):
+        return {k: _strict_json(v) for k, v in obj.items()}
+    if isinstance(obj, (list, tuple)):
+        return [_strict_json(v) for v in obj]
+    return obj
+
+
 def print_json(obj) -> None:
-    sys.stdout.write(json.dumps(obj, indent=2, ensure_ascii=False) + "\n")
+    """``obj`` as strict JSON on stdout (a value that is not a number, NaN or inf, is null).
+
+    Examples
+    --------
+    >>> print_json({"length": float("nan"), "gap": [0.5, float("inf")]})
+    {
+      "length": null,
+      "gap": [
+        0.5,
+        null
+      ]
+    }
+    """
+    text = json.dumps(_strict_json(obj), indent=2, ensure_ascii=False, allow_nan=False)
+    sys.stdout.write(text + "\n")
 
 
 #: Largest integer any count option accepts (a 64-bit count).
@@ -237,6 +282,16 @@ def seed_arg(text: str) -> int:
 def workers_arg(text: str) -> int:
     """A number of solver workers in 1..256."""
     return _bounded_int(text, 1, MAX_WORKERS, "workers")
+
+
+#: Highest figure resolution accepted: a 13-inch figure at 600 dpi is 7,800 pixels wide and
+#: takes about 350 MB to draw (at 1,000 dpi about 800 MB, and 100,000 dpi runs out of memory).
+MAX_DPI = 600
+
+
+def dpi_arg(text: str) -> int:
+    """A figure resolution in 1..600 dots per inch."""
+    return _bounded_int(text, 1, MAX_DPI, "the resolution (dots per inch)")
 
 
 def positive_int(text: str) -> int:
@@ -322,15 +377,56 @@ FLAGS = {
     "count them with count_optimal_routes()": "use --count-only",
 }
 
+#: ``name=`` or ``name='value'`` of a parameter in :data:`FLAGS`, not inside a longer name.
+_PARAMETER = re.compile(
+    r"(?<![\w-])("
+    + "|".join(re.escape(k[:-1]) for k in FLAGS if k.endswith("="))
+    + r")=(?:'([^']*)'|\"([^\"]*)\"|([^\s'\",;)]+))?"
+)
+
+
+#: Parameters that open a library message (``time_limit must be ...``) and their flags.
+LEADING_FLAGS = {
+    name: "--" + name.replace("_", "-")
+    # not time_limit yet: tests/test_solve.py (issue 12's) matches "time_limit must be"
+    for name in (
+        "max_step",
+        "gap",
+        "beta",
+        "samples",
+        "population",
+        "duration",
+        "omega_max",
+        "alpha_max",
+        "speed",
+    )
+}
+_LEADING = re.compile(r"^(" + "|".join(LEADING_FLAGS) + r")(?= must | [-+.\d])")
+
+
+def _flag(match: re.Match) -> str:
+    value = next((g for g in match.groups()[1:] if g is not None), None)
+    flag = FLAGS[match.group(1) + "="]
+    return flag if value is None else f"{flag} {value}"
+
 
 def in_flags(message: str) -> str:
     """``message`` with library parameter names replaced by the CLI's flags.
+
+    A parameter with a value (``unique='symmetry'``) becomes the flag and the value as typed on
+    the command line (``--unique symmetry``).
 
     Examples
     --------
     >>> in_flags("give start= only, not end=, with closed=True")
     'give --start only, not --end, with --closed'
+    >>> in_flags("use jsonl or csv with unique='symmetry'; append= stays")
+    'use jsonl or csv with --unique symmetry; append= stays'
+    >>> in_flags("duration must be a positive finite number of seconds, got nan")
+    '--duration must be a positive finite number of seconds, got nan'
     """
     for word, flag in FLAGS.items():
-        message = message.replace(word, flag)
-    return message
+        if not word.endswith("="):
+            message = message.replace(word, flag)
+    message = _LEADING.sub(lambda m: LEADING_FLAGS[m.group(1)], message)
+    return _PARAMETER.sub(_flag, message)
