@@ -58,6 +58,8 @@ CANDIDATES = 10
 #: Above this many orientations no branch-and-cut is tried: the answer is the best route and
 #: the Held-Karp bound (an LP of that size does not close in minutes in this implementation).
 BRANCH_CUT_MAX = 2000
+#: Share of the time limit kept back after the search's deadline.
+DEADLINE_RESERVE = 0.005
 #: Time per edge of the complete graph that alpha-nearness elimination needs (O(N^2) arrays;
 #: twice what it took at N = 2000 on the shared 2-core machine): with less time left than that
 #: the Held-Karp bound is the answer, so that the time limit holds.
@@ -244,7 +246,10 @@ def _interrupted(costs: TourCosts, keep: dict, cause: BaseException, t0: float) 
 
 
 def _solve(costs, t0, time_limit, gap, seed, progress, keep) -> ExactOutcome:
-    deadline = t0 + time_limit
+    # 0.5 % of the time kept back: the last LP of branch-and-cut, the result and the exit run
+    # after the deadline (random:1000:1 with --time-limit 300 ended 0.57 s late on a loaded
+    # machine without it)
+    deadline = t0 + (1.0 - DEADLINE_RESERVE) * time_limit
     n = costs.n
     steps: list[str] = keep["steps"]
 
