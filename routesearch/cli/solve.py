@@ -5,6 +5,7 @@ from __future__ import annotations
 import argparse
 import math
 import sys
+import time
 
 from routesearch.cli.common import (
     add_route_options,
@@ -49,28 +50,18 @@ class _Progress:
         )
 
 
-def _process_age() -> float:
-    """Seconds since this process started (Linux ``/proc``; 0 where unknown), so that
-    ``--time-limit`` also covers start-up, imports and reading the input."""
-    import os
-
-    try:
-        with open("/proc/self/stat", encoding="ascii") as f:
-            start_ticks = float(f.read().rsplit(")", 1)[1].split()[19])
-        with open("/proc/uptime", encoding="ascii") as f:
-            up = float(f.read().split()[0])
-        return max(0.0, up - start_ticks / os.sysconf("SC_CLK_TCK"))
-    except (OSError, ValueError, IndexError):
-        return 0.0
-
-
 #: Seconds of ``--time-limit`` kept back for printing the route and leaving the process
 #: (the interpreter's teardown alone took 0.2 s after a 2,000-orientation solve).
 EXIT_RESERVE = 0.3
 
 
 def run(args: argparse.Namespace) -> int:
-    """Run ``routesearch solve``; return the exit status."""
+    """Run ``routesearch solve``; return the exit status.
+
+    ``--time-limit`` counts from here: reading the input and building the distance tables are
+    inside it, and :data:`EXIT_RESERVE` is kept for printing and leaving.
+    """
+    t_run = time.perf_counter()
     from routesearch.io.outputs import check_output_path
     from routesearch.io.routefile import save_route
     from routesearch.search.solve import shortest_route
@@ -84,7 +75,7 @@ def run(args: argparse.Namespace) -> int:
         source = orientation_source(args)
         tl = args.time_limit
         if math.isfinite(tl) and tl > 0:  # else refused as given, by shortest_route
-            tl = max(tl - _process_age() - EXIT_RESERVE, min(tl, 0.05))
+            tl = max(tl - (time.perf_counter() - t_run) - EXIT_RESERVE, min(tl, 0.05))
         r = shortest_route(
             source,
             args.metric,
