@@ -485,3 +485,14 @@ def test_choose_edge_picks_a_free_fractional_edge():
     e = choose_edge(NoLP(), x, lo, hi, pc, 0.0)
     # scores (down x, up 1 - x): edge 2: 3*0.3 * 3*0.7 = 1.89; edge 3: 4*0.5 * 2*0.5 = 2.0
     assert e == 3
+
+
+@pytest.mark.parametrize("closed", [False, True])
+def test_no_time_left_gives_a_route_and_a_proved_bound(closed):
+    # a limit spent before the search: nearest-neighbour route, 1-tree bound without penalties
+    q = random_orientations(12, seed=8)
+    a = arcs(q)
+    out = solve_exact(q, closed=closed, time_limit=1e-9)
+    assert out.stats["first_route"] == "nearest neighbour"
+    check_answer(out, a, closed=closed)
+    assert out.lower_bound <= held_karp_dp(a, closed=closed) + 1e-12

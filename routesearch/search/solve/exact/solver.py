@@ -40,7 +40,7 @@ from routesearch.search.solve.exact.costs import (
     tour_costs,
 )
 from routesearch.search.solve.exact.ils import neighbour_lists
-from routesearch.search.solve.exact.onetree import held_karp
+from routesearch.search.solve.exact.onetree import bound_margin, held_karp, one_tree
 from routesearch.search.solve.exact.primal import first_tour, two_opt_tour
 from routesearch.search.solve.exact.refine import (
     MAX_EDGES_PER_NODE,
@@ -264,6 +264,8 @@ def _solve(costs, t0, time_limit, gap, seed, progress, keep) -> ExactOutcome:
         tour, length = _enumerate(costs)
         why = f"every route through the {n} orientations was enumerated and compared"
         return done(tour, length, why, {"method": "enumeration"})
+    if deadline - time.perf_counter() < SECONDS_PER_EDGE * costs.size**2:
+        return _no_time(costs, done)
     large = costs.size - 1 > BRANCH_CUT_MAX
     tour, upper, hk, stats, hk_why = _route_and_bound(costs, deadline, seed, progress, t0, keep)
     if large and upper - hk.bound > max(LENGTH_TOL, gap * upper):
@@ -293,6 +295,20 @@ def _solve(costs, t0, time_limit, gap, seed, progress, keep) -> ExactOutcome:
     return _branch_and_cut_phase(
         costs, tour, upper, hk, deadline, gap, progress, t0, stats, hk_why, done, keep, seed
     )
+
+
+def _no_time(costs, done) -> ExactOutcome:
+    """The answer when the time limit is (nearly) spent before the search: the nearest-neighbour
+    route and the minimum 1-tree without penalties (proved as in :mod:`.onetree`)."""
+    tour = two_opt_tour(costs, deadline=time.perf_counter())  # nearest neighbour only
+    pi = np.zeros(costs.size - 1)
+    tree = one_tree(costs, pi)
+    bound = tree.value - bound_margin(costs, pi, tree.value)
+    why = (
+        f"1-tree bound {bound:.9f} (no penalties: the time limit was spent before the search "
+        "began; the route is the nearest-neighbour route)"
+    )
+    return done(tour, bound, why, {"first_route": "nearest neighbour", "held_karp": bound})
 
 
 def _route_and_bound(costs, deadline, seed, progress, t0, keep):
