@@ -25,6 +25,7 @@ from routesearch.cli.common import (
     print_json,
     route_variant,
     seed_arg,
+    workers_arg,
 )
 from routesearch.errors import InvalidInputError
 
@@ -139,7 +140,7 @@ def register(sub) -> None:
         help="particles per batch (default min(1000, samples/20))",
     )
     p.add_argument(
-        "--workers", type=positive_int, default=1, metavar="K", help="processes (default 1)"
+        "--workers", type=workers_arg, default=1, metavar="K", help="processes, 1..256 (default 1)"
     )
     p.add_argument(
         "--scheduler",
