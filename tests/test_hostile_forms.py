@@ -186,12 +186,12 @@ def _nudged(q, arc, rng):
     return np.cos(arc) * q + np.sin(arc) * v
 
 
-@settings(max_examples=40, deadline=None)
+@settings(max_examples=80, deadline=None)
 @given(
     seed=SEEDS,
     n=st.integers(3, 30),
     plants=st.lists(
-        st.tuples(st.sampled_from([0.0, 0.5, 0.99, 1.01, 3.0]), st.booleans()),
+        st.tuples(st.sampled_from([0.0, 0.5, 0.99, 0.999, 1.001, 1.01, 3.0]), st.booleans()),
         min_size=1,
         max_size=4,
     ),
@@ -228,6 +228,5 @@ def test_near_duplicates_at_the_tolerance_match_brute_force(seed, n, plants, den
     if pairs:
         i, j, arc = got
         assert (i, j) in pairs and i == min(a for a, _ in pairs)
-        # (the dense path takes the arc from sqrt(2 - 2 q.q'): up to ~2e-8 rad for an exact
-        # repeat, ~1e-3 relative at 1e-6 rad; the chord |q -+ q'| is exact to ~1e-16)
-        assert arc == pytest.approx(_arc(q[i], q[j]), rel=5e-3, abs=5e-8)
+        # both paths take the arc from the chord |q -+ q'|, exact to ~1e-16
+        assert arc == pytest.approx(_arc(q[i], q[j]), rel=1e-6, abs=1e-12)

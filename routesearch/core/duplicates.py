@@ -34,6 +34,11 @@ DUPLICATE_ARC_TOL = 1e-6
 DENSE_MAX = 1024
 
 
+def _chord_tol(tol: float) -> float:
+    """The chord |q_i - q_j| of an arc of ``tol`` radians, with room for float rounding only."""
+    return 2.0 * np.sin(tol / 2.0) * (1 + 1e-12) + 1e-15
+
+
 def _nearest_other(q: np.ndarray, signed: bool = False) -> tuple[np.ndarray, np.ndarray]:
     """For every row i: the nearest row j != i (under either sign unless ``signed``), chord."""
     n = len(q)
@@ -43,8 +48,11 @@ def _nearest_other(q: np.ndarray, signed: bool = False) -> tuple[np.ndarray, np.
             d = np.abs(d)
         np.fill_diagonal(d, -np.inf)
         other = np.argmax(d, axis=1)
-        dot = np.clip(d[np.arange(n), other], -1.0, 1.0)
-        return other, np.sqrt(np.maximum(2.0 - 2.0 * dot, 0.0))
+        # the chord from the coordinates, not sqrt(2 - 2 dot): that loses half the digits
+        # (2e-8 rad for an exact repeat) and would disagree with the KD-tree path
+        sign = 1.0 if signed else np.sign(np.einsum("ij,ij->i", q, q[other]))[:, None]
+        sign = np.where(sign == 0, 1.0, sign)
+        return other, np.linalg.norm(q - sign * q[other], axis=1)
     from scipy.spatial import cKDTree
 
     if signed:
@@ -86,8 +94,7 @@ def find_duplicate_orientations(
     if len(q) < 2:
         return None
     other, chord = _nearest_other(q)
-    chord_tol = 2.0 * np.sin(tol / 2.0)
-    hits = np.flatnonzero(chord <= chord_tol * (1 + 1e-12) + 1e-15)
+    hits = np.flatnonzero(chord <= _chord_tol(tol))
     if not hits.size:
         return None
     i = int(hits[0])
@@ -113,7 +120,11 @@ def first_appearances(q: np.ndarray, *, tol: float = DUPLICATE_ARC_TOL) -> np.nd
     if n < 2:
         return np.arange(n)
     if n <= DENSE_MAX:
-        close = np.abs(q @ q.T) >= np.cos(tol) - 1e-15
+        # the same chord test as the KD-tree path below, on either sign
+        diff = q[:, None, :] - q[None, :, :]
+        summ = q[:, None, :] + q[None, :, :]
+        chord = np.minimum(np.linalg.norm(diff, axis=2), np.linalg.norm(summ, axis=2))
+        close = chord <= _chord_tol(tol)
         earlier = np.tril(close, k=-1).any(axis=1)  # some earlier row is the same orientation
         keep = np.ones(n, dtype=bool)
         for i in np.flatnonzero(earlier):  # keep first appearances (chains resolved in order)
@@ -122,8 +133,7 @@ def first_appearances(q: np.ndarray, *, tol: float = DUPLICATE_ARC_TOL) -> np.nd
     from scipy.spatial import cKDTree
 
     tree = cKDTree(np.vstack([q, -q]))
-    chord_tol = 2.0 * np.sin(tol / 2.0) * (1 + 1e-12) + 1e-15
-    pairs = tree.query_ball_point(q, r=chord_tol, return_sorted=False)
+    pairs = tree.query_ball_point(q, r=_chord_tol(tol), return_sorted=False)
     keep = np.ones(n, dtype=bool)
     for row, near in enumerate(pairs):
         if keep[row]:
