@@ -18,7 +18,11 @@ def symbolic_angle(theta: float, *, max_denominator: int = 12, tol: float = 1e-9
     --------
     >>> symbolic_angle(np.pi / 3), symbolic_angle(2 * np.pi / 3), symbolic_angle(0.27)
     ('π/3', '2π/3', None)
+    >>> symbolic_angle(float("nan")) is None  # no symbol for what is not a number
+    True
     """
+    if not np.isfinite(theta):
+        return None
     r = Fraction(float(theta) / np.pi).limit_denominator(max_denominator)
     if abs(float(r) * np.pi - theta) > tol:
         return None

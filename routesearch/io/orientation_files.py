@@ -38,6 +38,7 @@ from __future__ import annotations
 
 import csv
 import io
+import math
 import os
 from dataclasses import dataclass
 
@@ -63,6 +64,8 @@ __all__ = [
 UNIT_TOL = 1e-6
 #: Most orientations read from one file.
 MAX_ORIENTATIONS = 100_000
+#: Largest Euler angle accepted, in degrees (a million turns; 1e300 rad used to pass silently).
+MAX_EULER_ANGLE_DEG = 360e6
 FORMS = ("quaternions", "matrices", "euler")
 
 _QUAT_HEADERS = (("w", "x", "y", "z"), ("q_w", "q_x", "q_y", "q_z"), ("qw", "qx", "qy", "qz"))
@@ -284,6 +287,16 @@ def _read_euler(path, suffix, name, seq, degrees) -> tuple[np.ndarray, list[str]
     arr, where = _array_or_columns(path, suffix, name, ((None, len(seq)),), columns)
     if not np.all(np.isfinite(arr)):
         raise RouteFileError(f"{name}: Euler angles must be finite numbers")
+    # beyond ~1e15 rad a float angle has no digits left below a turn: refuse what has no meaning
+    limit = MAX_EULER_ANGLE_DEG if degrees else math.radians(MAX_EULER_ANGLE_DEG)
+    big = np.abs(arr) > limit
+    if np.any(big):
+        k = int(np.argmax(big.reshape(len(arr), -1).any(axis=1)))
+        unit = "degrees" if degrees else "rad"
+        raise RouteFileError(
+            f"{name} {where[k]}: Euler angle beyond {limit:.3g} {unit}; give angles of at most "
+            "a few turns (a float that large has no precision left within one turn)"
+        )
     r = Rotation.from_euler(seq, arr.reshape(-1, len(seq)), degrees=degrees)
     return quaternions_from_rotation(r), where
 
@@ -369,6 +382,15 @@ def load_orientation_set(
     ------
     RouteFileError
         See :func:`read_orientation_rows`; also fewer than two orientations.
+
+    Examples
+    --------
+    >>> import tempfile, pathlib
+    >>> d = pathlib.Path(tempfile.mkdtemp())
+    >>> _ = (d / "plan.csv").write_text("x,y,z,w,label\\n0,0,0,1,home\\n1,0,0,0,flip\\n")
+    >>> s = load_orientation_set(d / "plan.csv")  # columns found by name, scalar-last here
+    >>> s.name, s.quaternions.tolist()
+    ('plan', [[1.0, 0.0, 0.0, 0.0], [0.0, 1.0, 0.0, 0.0]])
     """
     rows = read_orientation_rows(
         path, form=form, seq=seq, degrees=degrees, scalar_last=scalar_last, normalize=normalize

@@ -103,7 +103,22 @@ def motion_record(route: Route) -> dict:
 
 
 def save_route(route: Route, path: str | os.PathLike, *, force: bool = False) -> Path:
-    """Write ``route`` as JSON (atomically; an existing file only with ``force``)."""
+    """Write ``route`` as JSON (atomically; an existing file only with ``force``).
+
+    Examples
+    --------
+    >>> import tempfile, pathlib
+    >>> path = pathlib.Path(tempfile.mkdtemp()) / "r.json"
+    >>> r = route_from_labels([1, 12, 11, 3, 8, 10, 2, 7, 9, 6, 5, 4], "24-cell", "paper")
+    >>> save_route(r, path).name
+    'r.json'
+    >>> load_route(path).labels == r.labels
+    True
+    >>> save_route(r, path)  # never replaced without force
+    Traceback (most recent call last):
+    ...
+    routesearch.errors.OutputExistsError: ...
+    """
     data = route.to_dict()
     data["motion"] = motion_record(route)
     with atomic_output(path, force=force) as fh:
@@ -113,7 +128,7 @@ def save_route(route: Route, path: str | os.PathLike, *, force: bool = False) ->
 
 
 def load_route(path: str | os.PathLike) -> Route:
-    """Read and validate a route file of schema :data:`SCHEMA`.
+    """Read and validate a route file of schema :data:`SCHEMA` (example: :func:`save_route`).
 
     Raises
     ------

@@ -54,6 +54,15 @@ def write_samples(samples: MotionSamples, path, *, motion=None, force: bool = Fa
         Unknown suffix.
     OutputExistsError
         ``path`` exists and ``force`` is false.
+
+    Examples
+    --------
+    >>> import tempfile, pathlib
+    >>> from routesearch.motion.rest import RouteMotion
+    >>> m = RouteMotion(np.eye(4)[:3], duration=2.0, shortest=True)
+    >>> path = write_samples(m.sample(5), pathlib.Path(tempfile.mkdtemp()) / "s.csv", motion=m)
+    >>> path.read_text().splitlines()[0].split(",")[:5]
+    ['t', 'q_w', 'q_x', 'q_y', 'q_z']
     """
     p = Path(path)
     fmt = p.suffix.lower()

@@ -226,7 +226,7 @@ class RouteMotion:
                 span = t[-1] - t[0]
                 if abs(span - d) > 1e-9 * max(1.0, d):
                     raise InvalidInputError(
-                        f"duration {d!r} s disagrees with the node times, which span {span!r} s"
+                        f"duration {d:g} s disagrees with the node times, which span {span:g} s"
                     )
         dots = np.einsum("ij,ij->i", q[:-1], q[1:])
         if shortest:

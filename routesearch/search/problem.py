@@ -43,16 +43,22 @@ MIN_CLOSED = 3
 MAX_ORIENTATIONS = 10_000
 
 
+def _shown(label) -> str:
+    """``label`` as an error message shows it: its repr, cut to 30 characters."""
+    text = repr(label)
+    return text if len(text) <= 30 else text[:27] + "..."
+
+
 def _label_index(label, n: int, name: str) -> int:
     accepted = f"{name} has labels 1..{n}"
     try:
         k = int(str(label).strip()) if isinstance(label, str) else int(label)
-    except (TypeError, ValueError):
-        raise InvalidInputError(f"label {label!r} is not an integer; {accepted}") from None
+    except (TypeError, ValueError, OverflowError):
+        raise InvalidInputError(f"label {_shown(label)} is not an integer; {accepted}") from None
     if isinstance(label, bool) or (isinstance(label, float) and label != k):
-        raise InvalidInputError(f"label {label!r} is not an integer; {accepted}")
+        raise InvalidInputError(f"label {_shown(label)} is not an integer; {accepted}")
     if not 1 <= k <= n:
-        raise InvalidInputError(f"label {label!r} out of range; {accepted}")
+        raise InvalidInputError(f"label {_shown(label)} out of range; {accepted}")
     return k - 1
 
 
