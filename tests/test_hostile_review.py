@@ -134,15 +134,18 @@ def test_refused_in_one_line_naming_the_option(tmp_path, argv, words):
     assert not missing, f"{missing} not in: {line}"
 
 
-def test_rank_turning_refuses_a_table_that_cannot_fit(monkeypatch, capsys):
-    # the 600-cell's 60^3 table, at a cost per triple no machine has: refused before any work
-    from routesearch.cli import enumerate as cli_enumerate
-    from routesearch.cli.main import main
+def test_least_turning_never_builds_the_cubic_table(monkeypatch):
+    # the search needs the turns along the smallest-step graph only (a few per node): the
+    # n^3 table (2.4 GB and 11 s on the 120-cell) must not be built
+    import routesearch.search.ranking as ranking
+    from routesearch.search.lexicographic import least_turning_route
 
-    monkeypatch.setattr(cli_enumerate, "TURNING_BYTES_PER_TRIPLE", 10**12)
-    assert main(["enumerate", "-p", "600-cell", "--rank", "turning"]) == 2
-    err = capsys.readouterr().err
-    assert err.count("\n") == 1 and "60^3 turning angles" in err and "of RAM" in err
+    def refuse(*args, **kwargs):
+        raise AssertionError("turning_table was built")
+
+    monkeypatch.setattr(ranking, "turning_table", refuse)
+    r = least_turning_route("600-cell", time_limit=1.0)
+    assert r.status in ("OPTIMAL", "FEASIBLE", "UNKNOWN")
 
 
 def _strict_loads(text: str):

@@ -4,6 +4,7 @@ import itertools
 
 import numpy as np
 import pytest
+from helpers import random_quaternions
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
@@ -260,3 +261,17 @@ def test_summary_dict_and_frame():
     assert d["tolerance"] == 1e-9 and d["tolerance_kind"] == "absolute"
     assert "ranked 24 routes by turning" in res.summary()
     assert res.to_frame().shape == (3, 3)
+
+
+@settings(max_examples=25, deadline=None)
+@given(seed=st.integers(0, 10_000), n=st.integers(3, 9), shortest=st.booleans())
+def test_turning_triples_agree_with_the_full_table(seed, n, shortest):
+    """The sparse turns the least-turning search uses equal the n^3 table's entries."""
+    from routesearch.search.ranking import turning_table, turning_triples
+
+    q = random_quaternions(n, seed)
+    table = turning_table(q, shortest=shortest)
+    ijk = np.array([(i, j, k) for i in range(n) for j in range(n) for k in range(n)
+                    if len({i, j, k}) == 3])  # fmt: skip
+    got = turning_triples(q, ijk, shortest=shortest)
+    assert np.allclose(got, table[ijk[:, 0], ijk[:, 1], ijk[:, 2]], atol=1e-12, equal_nan=True)

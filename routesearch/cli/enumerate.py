@@ -149,21 +149,13 @@ MAX_MOTION_RANK = 20_000
 MAX_LISTED_N = 18
 
 
-#: Peak memory per (i, j, k) triple of the direct least-turning search's turning table
-#: (measured: 2.4 GB for the 120-cell's 300 orientations, 27 million triples).
-TURNING_BYTES_PER_TRIPLE = 85
-
-
 def _check_least_turning_fits(problem, closed: bool) -> None:
-    """Refuse, before the n^3 turning table is built, a search that cannot succeed or fit."""
-    import os
-
+    """Refuse, before any model is built, a search that cannot succeed (named in flags)."""
     import numpy as np
     from scipy.sparse import csr_matrix
     from scipy.sparse.csgraph import connected_components
 
-    from routesearch.errors import InvalidInputError, TooLargeError
-    from routesearch.motion.sampling import MEMORY_FRACTION
+    from routesearch.errors import InvalidInputError
 
     n = problem.n
     smallest = problem.levels == 0
@@ -176,17 +168,6 @@ def _check_least_turning_fits(problem, closed: bool) -> None:
             f"only, but the smallest distance joins {pairs:,} pairs here ({parts:,} connected "
             "part(s)): no route uses only it, so the shortest routes are not ranked this way "
             f"(--rank works on sets of up to {MAX_LISTED_N} orientations, or on the polytopes)"
-        )
-    try:
-        ram = os.sysconf("SC_PAGE_SIZE") * os.sysconf("SC_PHYS_PAGES")
-    except (AttributeError, ValueError, OSError):  # not available on this platform
-        ram = 8 * 1024**3
-    need, budget = n**3 * TURNING_BYTES_PER_TRIPLE, ram * MEMORY_FRACTION
-    if need > budget:
-        raise TooLargeError(
-            f"--rank turning on {n} orientations builds a table of {n}^3 turning angles, about "
-            f"{need / 1e9:.3g} GB; the limit here is {budget / 1e9:.3g} GB ({MEMORY_FRACTION:g} "
-            "of RAM)"
         )
 
 

@@ -5,8 +5,9 @@ distance between orientations (the polytopes' case: the length certificate of
 :mod:`routesearch.search.solve`), the shortest routes are exactly the Hamiltonian paths (tours)
 of the smallest-step graph, so the second stage is a CP-SAT model on that graph alone: a circuit
 over its arcs (a depot node closes an open path) and, for every two consecutive arcs i→j→k, a
-literal y_ijk >= x_ij + x_jk - 1 weighted by the turning at j (:func:`turning_table`, on the
-quaternions the motion uses). Minimising forces y_ijk = x_ij ∧ x_jk.
+literal y_ijk >= x_ij + x_jk - 1 weighted by the turning at j
+(:func:`~routesearch.search.ranking.turning_triples`, on the quaternions the motion uses).
+Minimising forces y_ijk = x_ij ∧ x_jk.
 
 Rows Σ_k y_ijk <= x_ij, Σ_i y_ijk <= x_jk and Σ_ik y_ijk = 1 at every node but the two ends of
 an open path (the quadratic-TSP linearisation) make the relaxation's bound useful.
@@ -21,6 +22,7 @@ only when the gap is within :data:`routesearch.search.ranking.TURNING_TOL`; othe
 
 from __future__ import annotations
 
+import math
 import time
 from dataclasses import dataclass
 
@@ -28,7 +30,9 @@ import numpy as np
 
 from routesearch.errors import InvalidInputError
 from routesearch.search.problem import RouteProblem
-from routesearch.search.ranking import TURNING_TOL, route_turning, turning_table
+from routesearch.search.ranking import TURNING_TOL, turning_triples
+from routesearch.search.solve.bounds import admits_route
+from routesearch.search.solve.options import check_solve_options
 
 __all__ = ["TurningSearchResult", "least_turning_route"]
 
@@ -59,6 +63,12 @@ class TurningSearchResult:
     def to_dict(self) -> dict:
         """JSON-ready dictionary."""
         return dict(self.__dict__)
+
+
+_NO_SMALLEST_STEP_ROUTE = (
+    "no route uses only the smallest step here, so the shortest routes are not the "
+    "smallest-step graph's Hamiltonian paths; rank a listing instead (enumerate --rank)"
+)
 
 
 def _model(allowed, weights, start, end, closed):
@@ -92,7 +102,7 @@ def _model(allowed, weights, start, end, closed):
             out[j, k].append(y)
             at[j].append(y)
             terms.append(y)
-            coefs.append(int(weights[i, j, k]))
+            coefs.append(weights[i, j, k])
     # the quadratic-TSP linking rows: they make the LP bound useful
     for a, ys in into.items():
         model.add(sum(ys) <= x[a])
@@ -172,28 +182,37 @@ def least_turning_route(
     from ortools.sat.python import cp_model
 
     t0 = time.perf_counter()
+    limit, workers = check_solve_options(time_limit, workers)
+    deadline = t0 + limit
     p = RouteProblem.build(orientations, metric, start=start, end=end, closed=closed)
     if p.quaternions is None:
         raise InvalidInputError("least_turning_route needs the orientations, not distances alone")
     allowed = p.levels == 0
-    table = turning_table(p.quaternions, shortest=metric == "quotient")
+    if not admits_route(allowed, p.start, p.end, closed):  # before any model is built
+        raise InvalidInputError(_NO_SMALLEST_STEP_ROUTE)
+    # only the turns along the smallest-step graph enter the model (a few per node, not n³)
+    ii, jj = np.nonzero(allowed)
+    triples = [(i, j, k) for i, j in zip(ii.tolist(), jj.tolist(), strict=True)
+               for k in np.flatnonzero(allowed[j]).tolist() if k != i]  # fmt: skip
+    shortest = metric == "quotient"
+    turns = turning_triples(p.quaternions, triples, shortest=shortest)
     m = p.n if closed else p.n - 2  # nodes that turn
     scale = 2.0 * max(m, 1) / TURNING_TOL
-    weights = np.rint(np.nan_to_num(table) * scale).astype(np.int64)
+    weights = dict(zip(triples, np.rint(turns * scale).astype(np.int64).tolist(), strict=True))
     model, _, arcs = _model(allowed, weights, p.start, p.end, closed)
-    hint = _solver_route(orientations, metric, start, end, closed, time_limit / 4, allowed)
+    left = deadline - time.perf_counter()
+    hint = None
+    if left > 0:
+        hint = _solver_route(orientations, metric, start, end, closed, max(left / 4, 0.01), allowed)
     if hint is not None:
         _hint(model, arcs, hint, p.n, closed)
     solver = cp_model.CpSolver()
-    solver.parameters.max_time_in_seconds = float(time_limit)
+    solver.parameters.max_time_in_seconds = max(deadline - time.perf_counter(), 0.01)
     solver.parameters.num_workers = int(workers)
     solver.parameters.random_seed = int(seed)
     st = solver.solve(model)
     if st == cp_model.INFEASIBLE:
-        raise InvalidInputError(
-            "no route uses only the smallest step here, so the shortest routes are not the "
-            "smallest-step graph's Hamiltonian paths; rank a listing instead (enumerate --rank)"
-        )
+        raise InvalidInputError(_NO_SMALLEST_STEP_ROUTE)
     secs = time.perf_counter() - t0
     if st not in (cp_model.OPTIMAL, cp_model.FEASIBLE):
         bound = max(0.0, (solver.best_objective_bound - m / 2) / scale)
@@ -201,7 +220,9 @@ def least_turning_route(
             "UNKNOWN", [], float("nan"), float("nan"), bound, float("inf"), secs
         )
     order = _order(arcs, solver.boolean_value, p.n, closed, p.start)
-    real = float(route_turning(np.array([order]), table, closed=closed)[0])
+    ext = ([order[-1]] + order + [order[0]]) if closed else order
+    route_triples = list(zip(ext[:-2], ext[1:-1], ext[2:], strict=True))
+    real = math.fsum(turning_triples(p.quaternions, route_triples, shortest=shortest).tolist())
     bound = max(0.0, (solver.best_objective_bound - m / 2) / scale)
     idx = np.array(order + ([order[0]] if closed else []))
     length = float(p.angles[idx[:-1], idx[1:]].sum())

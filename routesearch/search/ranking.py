@@ -37,6 +37,7 @@ __all__ = [
     "route_turning",
     "turning_angles",
     "turning_table",
+    "turning_triples",
 ]
 
 #: Tie tolerance of the turning criterion, radians (absolute): sums of exactly computed angles.
@@ -97,6 +98,29 @@ def turning_table(quaternions, *, shortest: bool) -> np.ndarray:
     i, j, k = np.ogrid[:n, :n, :n]
     t[(i == j) | (j == k) | (i == k)] = np.nan
     return t
+
+
+def turning_triples(quaternions, triples, *, shortest: bool) -> np.ndarray:
+    """The turning of :func:`turning_table` for the triples ``(i, j, k)`` only, shape (m,).
+
+    For a search that needs the turns along the smallest-step graph (a few per node) rather
+    than all n³ of them: the same signs and the same formula, O(m) memory.
+
+    Examples
+    --------
+    >>> q = np.array([[np.cos(t), np.sin(t), 0, 0] for t in (0.0, 0.4, 0.8, 1.2)])
+    >>> t = turning_triples(q, [(0, 1, 2), (3, 1, 0)], shortest=True)
+    >>> bool(np.allclose(t, turning_table(q, shortest=True)[[0, 3], 1, [2, 0]]))
+    True
+    """
+    q = check_quaternions(quaternions)
+    ijk = np.asarray(triples, dtype=np.int64).reshape(-1, 3)
+    a, b, c = q[ijk[:, 0]], q[ijk[:, 1]], q[ijk[:, 2]]
+    if shortest:  # each neighbour takes the sign nearer to the middle orientation
+        a = a * np.where(np.einsum("ij,ij->i", a, b) < 0, -1.0, 1.0)[:, None]
+        c = c * np.where(np.einsum("ij,ij->i", c, b) < 0, -1.0, 1.0)[:, None]
+    with np.errstate(invalid="ignore"):
+        return turning_angles(a, b, c)
 
 
 def route_turning(routes, table: np.ndarray, *, closed: bool = False, base: int = 0) -> np.ndarray:
