@@ -105,7 +105,8 @@ def check_samples(samples, fmt: str = "array") -> int:
     need, budget = estimate_sample_bytes(n, fmt), _memory_budget()
     if need > budget:
         raise TooLargeError(
-            f"{n:.3g} samples need about {need / 1e9:.3g} GB of memory; the limit here is "
+            f"{n if n < 10**15 else f'{n:.3g}'} samples need about {need / 1e9:.3g} GB of memory; "
+            "the limit here is "
             f"{budget / 1e9:.1f} GB ({MEMORY_FRACTION:g} of RAM); ask for fewer samples"
         )
     return n
