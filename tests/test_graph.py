@@ -144,3 +144,31 @@ def testlevel_starts_equal_the_sequential_greedy_sweep(pairs):
         if x - starts[-1] > 1e-9:
             starts.append(x)
     assert level_starts(distinct, 1e-9).tolist() == starts
+
+
+@given(
+    n=st.integers(2, 12),
+    seed=st.integers(0, 10_000),
+    symmetric=st.booleans(),
+    grain=st.sampled_from([0.0, 1e-10, 5e-10, 2e-9]),
+)
+def test_distance_levels_match_a_plain_greedy_sweep(n, seed, symmetric, grain):
+    """Levels against a plain Python sweep over every off-diagonal cell: ties, near-ties
+    within and beyond the tolerance, symmetric tables (the fast path) and asymmetric ones."""
+    rng = np.random.default_rng(seed)
+    base = rng.choice([0.5, 0.5 + 1e-9, 0.7, 1.1], size=(n, n))  # many exact and near ties
+    a = base + grain * rng.integers(0, 3, size=(n, n))
+    if symmetric:
+        a = np.triu(a, 1) + np.triu(a, 1).T
+    np.fill_diagonal(a, 0.0)
+    values, level = distance_levels(a, tol=1e-9)
+    cells = sorted({float(a[i, j]) for i in range(n) for j in range(n) if i != j})
+    starts = []
+    for x in cells:  # a level starts at the first value more than tol above the last start
+        if not starts or x - starts[-1] > 1e-9:
+            starts.append(x)
+    assert values.tolist() == starts
+    for i in range(n):
+        for j in range(n):
+            want = -1 if i == j else max(k for k, s in enumerate(starts) if s <= a[i, j])
+            assert level[i, j] == want

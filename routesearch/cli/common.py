@@ -231,6 +231,24 @@ def _strict_json(obj):
     return obj
 
 
+def process_age() -> float:
+    """Seconds since this process started (interpreter start-up and imports included), or 0.
+
+    Read from ``/proc`` (Linux, 10 ms resolution); 0 where that is not available. The command
+    line counts ``--time-limit`` from here, because that is when the user's clock started.
+    """
+    import os
+
+    try:
+        with open("/proc/self/stat", encoding="ascii") as fh:
+            fields = fh.read().rsplit(")", 1)[1].split()
+        with open("/proc/uptime", encoding="ascii") as fh:
+            uptime = float(fh.read().split()[0])
+        return max(uptime - int(fields[19]) / os.sysconf("SC_CLK_TCK"), 0.0)
+    except (OSError, ValueError, IndexError, AttributeError):
+        return 0.0
+
+
 def print_json(obj) -> None:
     """``obj`` as strict JSON on stdout (a value that is not a number, NaN or inf, is null).
 

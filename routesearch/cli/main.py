@@ -13,6 +13,7 @@ import argparse
 import contextlib
 import signal
 import sys
+import time
 
 from routesearch import __version__
 from routesearch.cli import (
@@ -28,7 +29,7 @@ from routesearch.cli import (
     table1,
     validate,
 )
-from routesearch.cli.common import NOTES, Parser, in_flags
+from routesearch.cli.common import NOTES, Parser, in_flags, process_age
 from routesearch.cli.guard import EXIT, describe_failure, prepare_streams, silence_stdout
 from routesearch.errors import RouteSearchError
 from routesearch.io.outputs import terminate_as_exception
@@ -80,6 +81,7 @@ def main(argv: list[str] | None = None) -> int:
     and a documented exit status, never a traceback (``--debug`` shows it) and never status 1
     for a crash (1 is the verdict "invalid" of ``validate`` and ``table1 --verify``).
     """
+    called = time.perf_counter()
     problem = prepare_streams()
     if problem:
         sys.stderr.write(f"routesearch: error: {problem}\n")
@@ -88,7 +90,10 @@ def main(argv: list[str] | None = None) -> int:
     debug = "--debug" in (sys.argv[1:] if argv is None else argv)
     NOTES.clear()
     try:
+        # when the user's clock started: the process's start for a real command line (so
+        # --time-limit covers start-up and imports), this call's start when called in-process
         args = build_parser().parse_args(argv)
+        args.started = called - (process_age() if argv is None else 0.0)
         rc = int(args.func(args) or 0)
         if rc in (0, 1):  # done (1: a verdict); an interrupted run said its one line already
             sys.stderr.write("".join(f"{line}\n" for line in NOTES))

@@ -58,10 +58,12 @@ EXIT_RESERVE = 0.3
 def run(args: argparse.Namespace) -> int:
     """Run ``routesearch solve``; return the exit status.
 
-    ``--time-limit`` counts from here: reading the input and building the distance tables are
-    inside it, and :data:`EXIT_RESERVE` is kept for printing and leaving.
+    ``--time-limit`` counts from the start of the process (``args.started``, set by
+    :func:`routesearch.cli.main.main`; from here when run without it): start-up, reading the
+    input and building the distance tables are inside it, and :data:`EXIT_RESERVE` is kept for
+    printing and leaving.
     """
-    t_run = time.perf_counter()
+    t_run = getattr(args, "started", time.perf_counter())
     from routesearch.io.outputs import check_output_path
     from routesearch.io.routefile import save_route
     from routesearch.search.solve import shortest_route
