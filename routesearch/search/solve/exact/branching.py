@@ -18,8 +18,11 @@ import numpy as np
 
 __all__ = ["Pseudocosts", "STRONG_CANDIDATES", "choose_edge"]
 
-#: Unreliable candidates tried by strong branching per node.
-STRONG_CANDIDATES = 3
+#: Unreliable candidates tried by strong branching per node. 8, not 3: on symmetric sets many
+#: edges look alike and 3 probes pick badly (Hopf r=0 closed: 430 nodes, 1.9-2.3 s; with 8:
+#: 108 nodes, 0.6 s), while random sets of 100-200 stay within noise (measured 2026-12-13,
+#: 13 sets, total 5.2 s -> 3.7 s).
+STRONG_CANDIDATES = 8
 #: Dual simplex iterations per strong-branching child (enough to rank, not to solve).
 STRONG_ITERATIONS = 30
 #: Observations in each direction after which an edge's pseudocosts are trusted.
