@@ -19,6 +19,7 @@ from routesearch.search.estimate import (
     estimate_route_count,
     hamilton_target,
 )
+from routesearch.search.estimate.proofs import completable
 from routesearch.search.estimate.pruning import children
 from routesearch.search.estimate.smc import systematic_resample
 from routesearch.search.estimate.stats import summarise_batches, t_quantile
@@ -170,8 +171,9 @@ def test_pruning_keeps_every_move_that_can_be_completed(g, ends, seed):
         k = np.zeros(1, dtype=np.int64)
         tot = np.zeros(1)
         m = t.n - stage - 1
+        no_feats = np.zeros((0, 1, 1), np.int16)
         children(t.indptr, t.indices, vis, rdeg, heads, t.roots, m, t.end, 1.0, False,
-                 cand, score, k, tot)  # fmt: skip
+                 np.zeros(0), cand, score, k, tot, np.zeros(1), no_feats)  # fmt: skip
         kept = set(cand[0, : k[0]].tolist())
         options = t.roots.tolist() if not path else np.flatnonzero(big[path[-1]]).tolist()
         for u in options:
@@ -182,6 +184,80 @@ def test_pruning_keeps_every_move_that_can_be_completed(g, ends, seed):
         if not kept:
             break
         path.append(int(rng.choice(sorted(kept))))
+
+
+sparse_graphs = st.integers(7, 10).flatmap(
+    lambda n: st.tuples(
+        st.just(n),
+        st.lists(st.tuples(st.integers(0, n - 1), st.integers(0, n - 1)), min_size=n,
+                 max_size=2 * n),
+    )
+)  # fmt: skip
+
+
+@settings(max_examples=150, deadline=None)
+@given(g=sparse_graphs, ends=st.sampled_from(["free", "start", "both"]), seed=st.integers(0, 99))
+def test_forcing_and_overload_tests_keep_every_completable_move(g, ends, seed):
+    # sparse graphs (a Hamiltonian cycle plus a few chords: degrees 2..4) are where vertices
+    # with two edges left, forced edges and overloaded vertices occur
+    n, chords = g
+    adj = np.zeros((n, n), dtype=bool)
+    for v in range(n):
+        adj[v, (v + 1) % n] = adj[(v + 1) % n, v] = True
+    for a, b in chords[: n // 2]:
+        if a != b:
+            adj[a, b] = adj[b, a] = True
+    perm = np.random.default_rng(seed).permutation(n)
+    adj = adj[np.ix_(perm, perm)]
+    start = None if ends == "free" else 0
+    end = n - 1 if ends == "both" else None
+    t = hamilton_target(adj, start=start, end=end)
+    rng = np.random.default_rng(seed)
+    path: list[int] = []
+    for stage in range(n):
+        vis = np.zeros((1, n), dtype=bool)
+        vis[0, path] = True
+        rdeg = (adj & ~vis[0][None, :]).sum(axis=1).astype(np.int32)[None, :]
+        heads = np.array([path[-1] if path else -1], dtype=np.int64)
+        cand = np.zeros((1, n), dtype=np.int64)
+        k = np.zeros(1, dtype=np.int64)
+        children(t.indptr, t.indices, vis, rdeg, heads, t.roots, n - stage - 1, t.end, 1.0,
+                 False, np.zeros(0), cand, np.zeros((1, n)), k, np.zeros(1), np.zeros(1),
+                 np.zeros((0, 1, 1), np.int16))  # fmt: skip
+        kept = set(cand[0, : k[0]].tolist())
+        options = t.roots.tolist() if not path else np.flatnonzero(adj[path[-1]]).tolist()
+        good = [u for u in options if u not in path and _completable_dfs(adj, [*path, u], t.end)]
+        assert set(good) <= kept, (path, good, kept)
+        if not kept:
+            break
+        path.append(int(rng.choice(sorted(good or kept))))
+
+
+def _completable_dfs(adj, path, end) -> bool:
+    n = len(adj)
+    if len(path) == n:
+        return end < 0 or path[-1] == end
+    seen = set(path)
+    return any(
+        _completable_dfs(adj, [*path, int(w)], end)
+        for w in np.flatnonzero(adj[path[-1]])
+        if int(w) not in seen
+    )
+
+
+def test_completable_proves_dead_ends_and_finds_completions():
+    # the path 0-1-2-3-4 with the chord 1-3: from 0 the path itself, from 2 nothing
+    adj = np.zeros((5, 5), dtype=bool)
+    for a, b in [(0, 1), (1, 2), (2, 3), (3, 4), (1, 3)]:
+        adj[a, b] = adj[b, a] = True
+    t = hamilton_target(adj)
+    for head, expected in [(0, 1), (2, 0)]:
+        vis = np.arange(5) == head
+        rd = (adj & ~vis[None, :]).sum(axis=1).astype(np.int32)
+        got = completable(head, vis, rd, t.roots, 4, -1, t.indptr, t.indices, 1000)
+        assert got == expected == int(_completable_dfs(adj, [head], -1))
+        assert (vis == (np.arange(5) == head)).all()  # restored
+        assert (rd == (adj & ~vis[None, :]).sum(axis=1)).all()
 
 
 def _completable(adj, path, end) -> bool:

@@ -20,6 +20,19 @@ necessary conditions hold (``m = |R| - 1`` vertices are left after it):
   stage. It runs when some unvisited vertex has at most :data:`BLOCK_DEGREE` unvisited
   neighbours or at most :data:`BLOCK_SIZE` vertices are left (a dense remainder is rarely cut;
   skipping a necessary test only keeps more moves, so it never biases).
+* *overload*: after the move, a vertex ``v`` of ``R' = R \\ {u}`` with ``rdeg[v] = 2`` (counted
+  before the move: its edges into ``R'`` plus one to ``u`` if adjacent) uses both its edges unless
+  it is the last vertex, so no vertex may have three such neighbours other than the end: with a
+  fixed end, none (the end itself excepted); with a free end, none with four, at most one with
+  three, and then no vertex of ``R'`` may be left with a single edge (it would be a second end).
+* *forced edges* (:mod:`.forcing`): when the end is known, the propagation of forced and
+  removed edges finds no contradiction.
+
+The last two are void unless some unvisited vertex has at most 2 unvisited neighbours, and they
+run only then. Every test is necessary, so any of them may be skipped without bias; together
+they are what lets populations on sparse graphs such as the 120-cell (degree 4) finish: without
+them, at 120 vertices left, the depth-first search of :func:`completable` proves nearly every
+route of a population doomed within a few hundred nodes.
 
 Every route that can be completed passes these tests (``tests/test_estimate_smc.py`` checks it
 against brute force), so pruning never removes a route: the estimator stays unbiased; it only
@@ -36,7 +49,23 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-__all__ = ["BLOCK_DEGREE", "BLOCK_SIZE", "advance", "children"]
+from routesearch.search.estimate.forcing import (
+    FORCING_ROWS,
+    edge_workspace,
+    forcing_ok,
+    not_overloaded,
+    overload_counts,
+)
+
+__all__ = [
+    "BLOCK_DEGREE",
+    "BLOCK_SIZE",
+    "advance",
+    "children",
+    "kept_moves",
+    "new_workspaces",
+    "visit",
+]
 
 #: The block test runs when some unvisited vertex has at most this many unvisited neighbours ...
 BLOCK_DEGREE = 3
@@ -189,12 +218,25 @@ def _feasible(u, m, end, indptr, indices, vis, rdeg, old1, n_old1, nb, end_block
             return False
     elif o > 1 or o + new > 2:
         return False
-    return True
+    return not_overloaded(u, end, o, indptr, indices, vis, rdeg, ws)
 
 
 @njit(cache=True)
-def _moves(h, vis, rd, roots, m, end, indptr, indices, ws, old1, out):
-    """Kept moves of one state (head ``h``, -1 for the empty route) into ``out``; their number."""
+def new_workspaces(indptr, indices):
+    """Scratch arrays ``(ws, es, fw)`` for :func:`kept_moves` on this graph."""
+    n = indptr.size - 1
+    ws = np.zeros((12, n), dtype=np.int64)
+    es = edge_workspace(indptr, indices)
+    fw = np.zeros((FORCING_ROWS, n + 1), dtype=np.int64)
+    return ws, es, fw
+
+
+@njit(cache=True)
+def kept_moves(h, vis, rd, roots, m, end, indptr, indices, ws, old1, out, es, fw):
+    """Kept moves of one state (head ``h``, -1 for the empty route) into ``out``; their number.
+
+    ``m``: unvisited vertices left after the move; ``ws, es, fw`` from :func:`new_workspaces`,
+    ``old1`` and ``out`` int64 scratch of size ``n``."""
     n = vis.size
     n_old1 = 0
     zeros = 0
@@ -220,6 +262,13 @@ def _moves(h, vis, rd, roots, m, end, indptr, indices, ws, old1, out):
         ok = ok and end_block != -2
     if not ok:
         return 0
+    # both tests below are void unless some unvisited vertex has at most 2 unvisited neighbours
+    sparse = low <= 2
+    if sparse and h >= 0 and m >= 2 and not forcing_ok(h, end, vis, rd, indptr, indices, es, fw):
+        return 0
+    ws[11, n - 1] = 0
+    if sparse:
+        overload_counts(vis, rd, indptr, indices, ws)
     kk = 0
     n_opts = roots.size if h < 0 else indptr[h + 1] - indptr[h]
     for j in range(n_opts):
@@ -233,7 +282,7 @@ def _moves(h, vis, rd, roots, m, end, indptr, indices, ws, old1, out):
 
 
 @njit(cache=True)
-def _move(u, vis, rd, indptr, indices, step):
+def visit(u, vis, rd, indptr, indices, step):
     """Visit ``u`` (``step = -1``) or undo that visit (``step = +1``)."""
     vis[u] = step < 0
     for p in range(indptr[u], indptr[u + 1]):
@@ -241,8 +290,40 @@ def _move(u, vis, rd, indptr, indices, step):
 
 
 @njit(cache=True)
+def _child_features(u, vis, rd, indptr, indices, hist, out):
+    """Features of the route extended by ``u`` (see :func:`children`) into ``out``."""
+    d1 = hist.size
+    for d in range(d1):
+        out[d] = hist[d]
+        out[d1 + d] = 0
+    out[rd[u]] -= 1
+    for p in range(indptr[u], indptr[u + 1]):
+        w = indices[p]
+        if not vis[w]:
+            out[rd[w]] -= 1
+            out[rd[w] - 1] += 1
+    out[d1 + rd[u]] = 1
+
+
+@njit(cache=True)
 def children(
-    indptr, indices, visited, rdeg, heads, roots, m, end, beta, lookahead, cand, score, k, total
+    indptr,
+    indices,
+    visited,
+    rdeg,
+    heads,
+    roots,
+    m,
+    end,
+    beta,
+    lookahead,
+    coef,
+    cand,
+    score,
+    k,
+    total,
+    shift,
+    feats,
 ):
     """Kept moves and their proposal scores for every particle.
 
@@ -259,39 +340,80 @@ def children(
     end : int
         Required last vertex, or -1.
     beta : float
-        Exponent of the degree score.
+        Exponent of the degree score (when ``coef`` is empty).
     lookahead : bool
-        Also list the kept moves after each move: a move with none is dropped, and the score is
-        multiplied by their number.
-    cand, score : (P, w) arrays, filled; k, total : (P,) arrays, filled
-        Kept moves, their scores, their number and the sum of their scores.
+        Also list the kept moves after each move: a move with none is dropped, and (without
+        ``coef``) the score is multiplied by their number.
+    coef : float array (F,)
+        Empty: the degree score ``rdeg[u] ** -beta``. Otherwise the score of a move is
+        ``exp(coef @ phi)``, where ``phi`` (``F = 2 (D + 1)``, ``D`` the largest degree) holds
+        the number of unvisited vertices with ``d = 0 .. D`` unvisited neighbours after the
+        move, then a one-hot of the new head's ``rdeg`` (:mod:`.twist`).
+    cand, score : (P, w) arrays, filled; k, total, shift : (P,) arrays, filled
+        Kept moves, their scores divided by ``exp(shift)``, their number and the sum of the
+        scaled scores (``shift``: the largest log-score, so nothing overflows; 0 without
+        ``coef``).
+    feats : int16 (P, w, F) array, filled if it has rows
+        ``phi`` of every kept move (for fitting :mod:`.twist`).
     """
     n_part, n = visited.shape
-    ws = np.zeros((10, n), dtype=np.int64)
+    ws, es, fw = new_workspaces(indptr, indices)
     old1 = np.zeros(n, dtype=np.int64)
     first = np.zeros(n, dtype=np.int64)
     second = np.zeros(n, dtype=np.int64)
+    nf = coef.size
+    record = feats.shape[0] > 0
+    nfe = feats.shape[2] if record else nf
+    hist = np.zeros(max(nfe // 2, 1), dtype=np.int64)
+    phi = np.zeros(max(nfe, 1), dtype=np.int64)
     for i in range(n_part):
         vis = visited[i]
         rd = rdeg[i]
-        kk = _moves(heads[i], vis, rd, roots, m, end, indptr, indices, ws, old1, first)
+        kk = kept_moves(heads[i], vis, rd, roots, m, end, indptr, indices, ws, old1, first, es, fw)
+        if (nf > 0 or record) and kk > 0:
+            hist[:] = 0
+            for w in range(n):
+                if not vis[w]:
+                    hist[rd[w]] += 1
         kept = 0
-        tot = 0.0
+        top = -np.inf
         for j in range(kk):
             u = first[j]
             s = 1.0 if beta == 0.0 else max(rd[u], 1) ** -beta
+            if nf > 0 or record:
+                _child_features(u, vis, rd, indptr, indices, hist, phi)
+                if nf > 0:
+                    s = 0.0
+                    for f in range(nf):
+                        s += coef[f] * phi[f]
+                if record:
+                    for f in range(nfe):
+                        feats[i, kept, f] = phi[f]
             if lookahead and m >= 1:
-                _move(u, vis, rd, indptr, indices, -1)
-                k2 = _moves(u, vis, rd, roots, m - 1, end, indptr, indices, ws, old1, second)
-                _move(u, vis, rd, indptr, indices, 1)
+                visit(u, vis, rd, indptr, indices, -1)
+                k2 = kept_moves(
+                    u, vis, rd, roots, m - 1, end, indptr, indices, ws, old1, second, es, fw
+                )
+                visit(u, vis, rd, indptr, indices, 1)
                 if k2 == 0:
                     continue
-                s *= k2
+                if nf == 0:
+                    s *= k2
             cand[i, kept] = u
             score[i, kept] = s
+            top = max(top, s)
             kept += 1
-            tot += s
         k[i] = kept
+        tot = 0.0
+        if nf > 0 and kept > 0:
+            for j in range(kept):
+                score[i, j] = np.exp(score[i, j] - top)
+                tot += score[i, j]
+            shift[i] = top
+        else:
+            for j in range(kept):
+                tot += score[i, j]
+            shift[i] = 0.0
         total[i] = tot
 
 
@@ -314,4 +436,4 @@ def advance(indptr, indices, visited, rdeg, heads, cand, score, k, total, unifor
         u = cand[i, j]
         gprev[i] = score[i, j]
         heads[i] = u
-        _move(u, visited[i], rdeg[i], indptr, indices, -1)
+        visit(u, visited[i], rdeg[i], indptr, indices, -1)

@@ -35,6 +35,7 @@ from __future__ import annotations
 
 import math
 import time
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
@@ -109,6 +110,8 @@ def run_population(
     threshold: float = 0.5,
     alpha: float = 0.0,
     lookahead: bool = False,
+    coef: np.ndarray | None = None,
+    recorder: Callable | None = None,
     deadline: float | None = None,
 ) -> PopulationResult | None:
     """Run one population of ``particles`` through all the stages.
@@ -130,6 +133,12 @@ def run_population(
     lookahead : bool
         Drop moves after which no move is kept, and score moves by their number of onward
         moves (two-step lookahead; slower, rarely worth it on the polytopes).
+    coef : ndarray, shape (n + 1, F), optional
+        Twisted proposal (:mod:`.twist`): a move to a route of ``t`` vertices scores
+        ``exp(coef[t] @ phi)`` instead of the degree score.
+    recorder : callable, optional
+        Called at every stage after resampling as ``recorder(stage, visited, rdeg, heads,
+        feats, k)`` with the features of every kept move (for fitting :mod:`.twist`).
     deadline : float, optional
         ``time.time()`` after which the population stops and returns None.
 
@@ -155,7 +164,10 @@ def run_population(
     visited = np.zeros((1, n), dtype=bool)
     rdeg = t.degrees[None, :].copy()
     heads = np.full(1, -1, dtype=np.int64)
-    gprev = np.ones(1)
+    lgprev = np.zeros(1)
+    nf = 0 if coef is None else coef.shape[1]
+    nfe = 2 * (int(t.degrees.max()) + 1) if recorder is not None else nf
+    no_coef = np.zeros(0)
     logw = np.zeros(1)
     log_z = 0.0
     min_ess = 1.0
@@ -168,12 +180,15 @@ def run_population(
         score = np.zeros((p_now, width))
         k = np.zeros(p_now, dtype=np.int64)
         total = np.zeros(p_now)
+        shift = np.zeros(p_now)
+        feats = np.zeros((p_now if recorder else 0, width, nfe), dtype=np.int16)
+        c = no_coef if coef is None else coef[stage + 1]
         children(
             t.indptr, t.indices, visited, rdeg, heads, t.roots, n - stage - 1, t.end, beta,
-            lookahead, cand, score, k, total,
+            lookahead, c, cand, score, k, total, shift, feats,
         )  # fmt: skip
         with np.errstate(divide="ignore"):
-            logw = logw + np.log(total / gprev)
+            logw = logw + np.log(total) + shift - lgprev
         ess, w = _ess(logw)
         if ess == 0.0:
             return PopulationResult(-math.inf, 0.0, 0.0, resamplings, 0, stage + 1)
@@ -198,13 +213,18 @@ def run_population(
             idx = None
         if idx is not None:
             visited, rdeg, heads = visited[idx], rdeg[idx], heads[idx]
-            cand, score, k, total = cand[idx], score[idx], k[idx], total[idx]
+            cand, score, k, total, shift = cand[idx], score[idx], k[idx], total[idx], shift[idx]
+            if recorder is not None:
+                feats = feats[idx]
             if stage == 0:
                 logw = logw[idx]
+        if recorder is not None:
+            recorder(stage, visited, rdeg, heads, feats, k)
         gprev = np.ones(particles)
         uniforms = rng.random(particles)
         advance(t.indptr, t.indices, visited, rdeg, heads, cand, score, k, total, uniforms, gprev)
-    logw = logw - np.log(gprev)
+        lgprev = np.log(gprev) + shift
+    logw = logw - lgprev
     ess, w = _ess(logw)
     log_z += math.log(w.mean()) + logw.max()
     survivors = int(np.isfinite(logw).sum())
