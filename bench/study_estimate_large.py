@@ -20,6 +20,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 import sys
 import time
 from pathlib import Path
@@ -66,12 +67,16 @@ def main(argv=None) -> int:
     ap.add_argument("--time-limit-120", type=float, default=600.0)
     ap.add_argument("--population-120", type=int, default=1000)
     ap.add_argument("--skip-120", action="store_true")
+    ap.add_argument("--skip-600", action="store_true")
+    ap.add_argument("--method", default="smc", help="estimator of the 120-cell row")
     ap.add_argument("--out", type=Path, default=None)
     args = ap.parse_args(argv)
+    load0 = os.getloadavg()[0]
     rows = []
     s600 = orientation_set("600-cell")
-    for label, kw in (("600-cell quotient, free ends", {}), ("600-cell quotient, start 1",
-                                                               {"start": 1})):  # fmt: skip
+    cases = [] if args.skip_600 else [("600-cell quotient, free ends", {}),
+                                      ("600-cell quotient, start 1", {"start": 1})]  # fmt: skip
+    for label, kw in cases:
         r = estimate_route_count(
             s600, samples=args.samples_600, seed=SEED, workers=args.workers, **kw
         )
@@ -81,6 +86,7 @@ def main(argv=None) -> int:
             f"--workers {args.workers}{extra}"
         )
         rows.append(_row(label, cmd, r))
+        rows[-1]["load_average_after"] = os.getloadavg()[0]
         print(json.dumps(rows[-1]), file=sys.stderr, flush=True)
     if not args.skip_120:
         r = estimate_route_count(
@@ -89,15 +95,18 @@ def main(argv=None) -> int:
             population=args.population_120,
             seed=SEED,
             workers=args.workers,
+            method=args.method,
         )
         cmd = (
             f"routesearch estimate -p 120-cell --time-limit {args.time_limit_120:g} "
-            f"--population {args.population_120} --seed {SEED} --workers {args.workers}"
+            f"--population {args.population_120} --seed {SEED} --workers {args.workers} "
+            f"--method {args.method}"
         )
         rows.append(_row("120-cell quotient, free ends", cmd, r))
         rows[-1]["batch_log10"] = r.batch_log10
+        rows[-1]["load_average_after"] = os.getloadavg()[0]
         print(json.dumps(rows[-1]), file=sys.stderr, flush=True)
-    out = {"generated": time.strftime("%Y-%m-%d"), "rows": rows}
+    out = {"generated": time.strftime("%Y-%m-%d"), "load_average_before": load0, "rows": rows}
     text = json.dumps(out, indent=2) + "\n"
     if args.out is not None:
         args.out.write_text(text)

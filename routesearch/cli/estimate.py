@@ -55,7 +55,7 @@ def _estimate(args, s, kw):
             proposal=args.proposal, beta=args.beta, confidence=args.confidence, **kw,
         )  # fmt: skip
     return estimate_route_count(
-        s, args.metric, samples=args.samples, time_limit=args.time_limit,
+        s, args.metric, method=args.method, samples=args.samples, time_limit=args.time_limit,
         population=args.population, seed=args.seed, beta=args.beta,
         confidence=args.confidence, workers=args.workers, scheduler=args.scheduler,
         progress=not args.quiet and not args.json, **kw,
@@ -109,11 +109,18 @@ def register(sub) -> None:
         description="Unbiased estimate of the number of directed routes whose every step has "
         "the smallest distance (the optimal routes whenever one exists; a completed route "
         "proves it). Default method: sequential Monte Carlo with pruning and adaptive "
-        "resampling, in independent batches with a Student t interval over them; --method sis "
-        "is the earlier independent-probe estimator.",
+        "resampling, in independent batches with a Student t interval over them; --method "
+        "twisted scores moves by a guess of their number of completions fitted on pilot "
+        "populations; --method sis is the earlier independent-probe estimator.",
     )
     add_variant_options(p)
-    p.add_argument("--method", choices=("smc", "sis"), default="smc", help="default: smc")
+    p.add_argument(
+        "--method",
+        choices=("smc", "twisted", "sis"),
+        default="smc",
+        help="smc (default), twisted (moves scored by a fitted guess of their completions, "
+        "fitted on a pilot first) or sis",
+    )
     p.add_argument(
         "--samples",
         "-n",

@@ -1,10 +1,12 @@
 """Estimating the number of optimal routes where exact counting cannot reach.
 
-Two methods, chosen by ``method=`` of :func:`estimate_route_count`: ``"smc"`` (the default)
-sequential Monte Carlo over partial routes with pruning (:mod:`.pruning`, :mod:`.smc`), run as
-independent batches on this process, on worker processes or on a Dask cluster
-(:mod:`.parallel`), with a Student t interval over the batches (:mod:`.stats`); ``"sis"``, the
-earlier sequential importance sampling with independent probes (:mod:`.sis`).
+Three methods, chosen by ``method=`` of :func:`estimate_route_count`: ``"smc"`` (the default)
+sequential Monte Carlo over partial routes with pruning (:mod:`.pruning`, :mod:`.forcing`,
+:mod:`.smc`), run as independent batches on this process, on worker processes or on a Dask
+cluster (:mod:`.parallel`), with a Student t interval over the batches (:mod:`.stats`);
+``"twisted"``, the same with moves scored by a fitted guess of their number of completions
+(:mod:`.twist`); ``"sis"``, the earlier sequential importance sampling with independent probes
+(:mod:`.sis`).
 
 Examples
 --------
@@ -20,7 +22,7 @@ from routesearch.search.estimate.api import (
     estimate_path_count,
     estimate_route_count,
 )
-from routesearch.search.estimate.result import SMC_METHOD, SMCEstimateResult
+from routesearch.search.estimate.result import SMC_METHOD, TWISTED_METHOD, SMCEstimateResult
 from routesearch.search.estimate.sis import EstimateResult
 from routesearch.search.estimate.target import HamiltonTarget, hamilton_target
 
@@ -31,6 +33,7 @@ __all__ = [
     "EstimateResult",
     "HamiltonTarget",
     "SMCEstimateResult",
+    "TWISTED_METHOD",
     "estimate_path_count",
     "estimate_route_count",
     "hamilton_target",

@@ -18,14 +18,17 @@ import numpy as np
 
 from routesearch.errors import InvalidInputError
 from routesearch.search.estimate.parallel import BatchPlan, iter_batches
-from routesearch.search.estimate.result import SMCEstimateResult
+from routesearch.search.estimate.result import SMC_METHOD, TWISTED_METHOD, SMCEstimateResult
 from routesearch.search.estimate.stats import summarise_batches
 from routesearch.search.estimate.target import hamilton_target
+from routesearch.search.estimate.twist import PILOT_POPULATION, fit_twist
 
 __all__ = ["DEFAULT_SAMPLES", "METHODS", "estimate_path_count", "estimate_route_count"]
 
 #: Estimators accepted by ``method=``.
-METHODS = ("smc", "sis")
+METHODS = ("smc", "twisted", "sis")
+#: Spawn key of the twisted method's pilot (batches use keys below :data:`MAX_BATCHES`).
+PILOT_KEY = 10**7
 #: Particles in all batches together when neither ``samples`` nor ``time_limit`` is given.
 DEFAULT_SAMPLES = 20_000
 #: Largest sample request.
@@ -83,6 +86,7 @@ def estimate_path_count(
     threshold: float = 0.5,
     alpha: float = 0.0,
     lookahead: bool = False,
+    method: str = "smc",
     confidence: float = 0.95,
     workers: int = 1,
     scheduler: str | None = None,
@@ -113,6 +117,10 @@ def estimate_path_count(
     beta, threshold, alpha, lookahead
         Proposal exponent, resampling threshold and selection exponent, lookahead
         (:func:`~.smc.run_population`).
+    method : {"smc", "twisted"}
+        ``"smc"``: moves scored by the degree rule; ``"twisted"``: by a guess of their number
+        of completions fitted on pilot populations first (:mod:`.twist`; the pilot's time
+        counts against ``time_limit``).
     confidence : float
         Level of the t interval.
     workers : int
@@ -145,16 +153,32 @@ def estimate_path_count(
         raise InvalidInputError("threshold and alpha must be in [0, 1]")
     if samples is None and time_limit is None:
         samples = DEFAULT_SAMPLES
+    if method not in ("smc", "twisted"):
+        raise InvalidInputError(f"unknown method {method!r}; accepted: smc, twisted")
     target = hamilton_target(adjacency, start=start, end=end, closed=closed)
     pop, count = _plan_size(samples, time_limit, population)
     ss = np.random.SeedSequence(seed)
-    plan = BatchPlan(target, pop, int(ss.entropy), float(beta), threshold, alpha, lookahead)  # type: ignore[arg-type]
+    coef = None
+    if method == "twisted" and target.connected:
+        pilot = np.random.SeedSequence(ss.entropy, spawn_key=(PILOT_KEY,))
+        deadline = None if time_limit is None else time.time() + time_limit
+        coef = fit_twist(
+            target, pilot, particles=min(PILOT_POPULATION, max(pop, 100)), lookahead=lookahead,
+            deadline=deadline,
+        )  # fmt: skip
+        if coef is None:
+            raise InvalidInputError(
+                f"the twisted method's pilot did not finish within time_limit= {time_limit} s; "
+                "give more time or use method smc"
+            )
+    left = None if time_limit is None else time_limit - (time.perf_counter() - t0)
+    plan = BatchPlan(target, pop, int(ss.entropy), float(beta), threshold, alpha, lookahead, coef)  # type: ignore[arg-type]
     use_dask = dask or scheduler is not None
     found: dict[int, Any] = {}
     bar = _bar(progress, None if samples is None else count, time_limit)
     try:
         stream = iter_batches(
-            plan, count, time_limit=time_limit, workers=workers, scheduler=scheduler,
+            plan, count, time_limit=left, workers=workers, scheduler=scheduler,
             use_dask=use_dask,
         )  # fmt: skip
         for b, res in stream:
@@ -209,6 +233,8 @@ def estimate_path_count(
         beta=float(beta),
         threshold=float(threshold),
         alpha=float(alpha),
+        estimator=method,
+        method=TWISTED_METHOD if method == "twisted" else SMC_METHOD,
         batch_log10=[
             None if p.log_estimate == -math.inf else p.log_estimate / math.log(10) for p in pops
         ],
@@ -256,9 +282,10 @@ def estimate_route_count(
         1-based labels of the first / last orientation.
     closed : bool
         Closed tours, counted from ``start`` (label 1 by default) once per direction.
-    method : {"smc", "sis"}
-        ``"smc"`` (default): :func:`estimate_path_count`; ``"sis"``: the earlier sequential
-        importance sampling (independent probes, normal interval; ``samples`` probes).
+    method : {"smc", "twisted", "sis"}
+        ``"smc"`` (default) and ``"twisted"``: :func:`estimate_path_count` with that
+        ``method``; ``"sis"``: the earlier sequential importance sampling (independent probes,
+        normal interval; ``samples`` probes).
     samples, seed, confidence
         As in :func:`estimate_path_count`.
     **options
@@ -291,7 +318,7 @@ def estimate_route_count(
     i0, i1, values = p.start, p.end, p.level_values
     adj = p.levels == 0
     r = estimate_path_count(
-        adj, start=i0, end=i1, closed=closed, samples=samples, seed=seed,
+        adj, start=i0, end=i1, closed=closed, samples=samples, seed=seed, method=method,
         confidence=confidence, name=p.name, metric=metric, **options,
     )  # fmt: skip
     r.start, r.end = start if start is None else i0 + 1, end if end is None else i1 + 1  # type: ignore[operator]

@@ -41,6 +41,7 @@ class BatchPlan:
     threshold: float
     alpha: float
     lookahead: bool
+    coef: np.ndarray | None = None
 
 
 def run_batch(plan: BatchPlan, index: int, deadline: float | None) -> PopulationResult | None:
@@ -54,6 +55,7 @@ def run_batch(plan: BatchPlan, index: int, deadline: float | None) -> Population
         threshold=plan.threshold,
         alpha=plan.alpha,
         lookahead=plan.lookahead,
+        coef=plan.coef,
         deadline=deadline,
     )
 
@@ -80,7 +82,7 @@ def _context():
 def _warm(plan: BatchPlan) -> None:
     """Compile (or load) the kernels here once, before workers are forked."""
     rng = np.random.default_rng(0)
-    run_population(plan.target, 2, rng, beta=plan.beta, lookahead=plan.lookahead)
+    run_population(plan.target, 2, rng, beta=plan.beta, lookahead=plan.lookahead, coef=plan.coef)
 
 
 def _pool(plan, count, deadline, workers) -> Iterator[tuple[int, PopulationResult | None]]:
@@ -170,7 +172,7 @@ def iter_batches(
     use_dask : bool
         Run on Dask instead of a process pool.
     """
-    deadline = None if time_limit is None else time.time() + time_limit
+    deadline = None if time_limit is None else time.time() + max(time_limit, 0.0)
     if use_dask:
         return _dask(plan, count, deadline, workers, scheduler)
     if workers <= 1:

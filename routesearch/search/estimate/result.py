@@ -6,7 +6,7 @@ from dataclasses import dataclass, field
 
 from routesearch.results import Result
 
-__all__ = ["HEAVY_TAIL", "SMC_METHOD", "SMCEstimateResult"]
+__all__ = ["HEAVY_TAIL", "SMC_METHOD", "SMCEstimateResult", "TWISTED_METHOD"]
 
 #: The summary warns when the batch ESS is below this fraction of the batches.
 HEAVY_TAIL = 0.5
@@ -14,8 +14,15 @@ HEAVY_TAIL = 0.5
 #: How the estimate is made, stated in every result.
 SMC_METHOD = (
     "sequential Monte Carlo with adaptive resampling (a population of partial routes, "
-    "Warnsdorff-degree proposal, pruning by degree and block-cut-tree conditions); unbiased "
-    "per batch; Student t interval over independent batches"
+    "Warnsdorff-degree proposal, pruning by degree, block-cut-tree, overload and forced-edge "
+    "conditions); unbiased per batch; Student t interval over independent batches"
+)
+#: The twisted variant (``--method twisted``).
+TWISTED_METHOD = (
+    "twisted sequential Monte Carlo (moves scored by a guess of their number of completions, "
+    "log-linear in the unvisited vertices' degrees, fitted on pilot populations of their own "
+    "seed; pruning as smc); unbiased per batch given the fit; Student t interval over "
+    "independent batches"
 )
 
 
@@ -51,6 +58,8 @@ class SMCEstimateResult(Result):
         The run stopped at ``time_limit``; ``batches`` says how many finished.
     batch_log10 : list of float
         log10 of every batch estimate, in batch order (None for 0).
+    estimator : str
+        ``"smc"`` or ``"twisted"`` (``method`` describes it in words).
     """
 
     name: str
@@ -90,6 +99,7 @@ class SMCEstimateResult(Result):
     neighbours_per_orientation: list[int] = field(default_factory=list)
     batch_log10: list = field(default_factory=list)
     exact: bool = False
+    estimator: str = "smc"
     method: str = SMC_METHOD
     counts: str = (
         "directed routes whose every step has the smallest distance (the optimal routes, if "
