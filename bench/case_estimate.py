@@ -13,10 +13,16 @@ Rows:
 * the same against naive Knuth probes (uniform, no pruning;
   :func:`bench.baselines.knuth_naive_estimate`);
 * ``workers=2`` against ``workers=1`` on the same seed and samples: the estimate is identical,
-  the ratio is the speed-up (the machine is shared with other jobs: read it as a lower bound).
+  the ratio is the speed-up (the machine is shared with other jobs: read it as a lower bound);
+* the 600-cell under ``--time-limit 10`` with 2 workers against 1 (the half-width each reached:
+  the ±1 % in 10 s target), and the 120-cell under a time limit, ``--method twisted`` against
+  ``smc`` (projected time to ±10 %; heavy-tailed there, see the notes). The load average is
+  recorded beside them.
 """
 
 from __future__ import annotations
+
+import os
 
 from bench.baselines import knuth_naive_estimate, smallest_level_subgraph
 from bench.harness import measure, row, side, skipped_side
@@ -121,6 +127,63 @@ def _naive(ctx, probes, runs):
     )
 
 
+def _limited(s, seconds, target, *, seed, workers=1, method="smc", label=""):
+    r = estimate_route_count(
+        s, time_limit=seconds, seed=seed, workers=workers, method=method, population=1000
+    )
+    rel = r.relative_half_width or float("inf")
+    return side(
+        f'estimate_route_count(orientation_set("{r.name}"), time_limit={seconds:g}, '
+        f'workers={workers}, method="{method}", population=1000); CLI: routesearch estimate '
+        f"-p {r.name} --time-limit {seconds:g} --workers {workers} --method {method}",
+        short=label or f"{method}, {workers} worker(s)",
+        median_s=seconds * (rel / target) ** 2,
+        runs=1,
+        proved_optimal="estimate (no proof)",
+        extrapolated=True,
+        note=(
+            f"measured {r.seconds:.3g} s: estimate {r.estimate:.4g}, 95% CI {r.ci_low:.4g} .. "
+            f"{r.ci_high:.4g} (±{rel:.2%}), {r.batches} batches, batch ESS {r.ess:.3g}; load "
+            f"average {os.getloadavg()[0]:.2f}; median shown = projected time to ±{target:.0%}"
+        ),
+        measured_s=r.seconds,
+        relative_half_width=rel,
+        estimate=r.estimate,
+        ci=[r.ci_low, r.ci_high],
+        batch_ess=r.ess,
+        batches=r.batches,
+    )
+
+
+def _time_limited_rows(ctx, s600) -> list[dict]:
+    secs = 2 if ctx.quick else 10
+    two = _limited(s600, secs, TARGET, seed=ctx.seed, workers=2)
+    one = _limited(s600, secs, TARGET, seed=ctx.seed, workers=1)
+    rows = [
+        row(
+            "estimate",
+            f"600-cell estimate under --time-limit {secs}: 2 workers vs 1 "
+            f"(projected time to ±{TARGET:.0%})",
+            two,
+            one,
+        )  # fmt: skip
+    ]
+    s120 = orientation_set("120-cell")
+    secs = 20 if ctx.quick else 60
+    tw = _limited(s120, secs, 0.1, seed=ctx.seed, workers=2, method="twisted")
+    sm = _limited(s120, secs, 0.1, seed=ctx.seed, workers=2, method="smc")
+    rows.append(
+        row(
+            "estimate",
+            f"120-cell estimate under --time-limit {secs}, 2 workers: twisted vs "
+            "smc (projected time to ±10%; heavy-tailed batches, the projection is optimistic)",
+            tw,
+            sm,
+        )  # fmt: skip
+    )
+    return rows
+
+
 def run(ctx) -> list[dict]:
     work = f"estimate the optimal routes of the 600-cell quotient, free ends: time to ±{TARGET:.0%}"
     s600 = orientation_set("600-cell")
@@ -158,6 +221,7 @@ def run(ctx) -> list[dict]:
             one,
         )
     )
+    rows += _time_limited_rows(ctx, s600)
     ctx.facts["estimate_600cell_workers_identical"] = same
     ctx.facts["estimate_600cell_speedup_2_workers"] = t1.median / t2.median
     ctx.facts["estimate_600cell"] = {

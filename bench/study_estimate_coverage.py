@@ -12,8 +12,10 @@ Usage::
 
     .venv/bin/python -m bench.study_estimate_coverage --runs 200 --out reports/data
     .venv/bin/python -m bench.study_estimate_coverage --runs 20 --quick   # a smoke run
+    .venv/bin/python -m bench.study_estimate_coverage --method twisted --out reports/data
 
-Writes ``estimate_coverage.json`` and ``estimate_coverage.md`` (the report quotes them).
+Writes ``estimate_coverage.json`` and ``estimate_coverage.md`` (``_twisted`` appended to the
+names for ``--method twisted``; the report quotes them).
 """
 
 from __future__ import annotations
@@ -21,6 +23,7 @@ from __future__ import annotations
 import argparse
 import json
 import math
+import os
 import sys
 import time
 from concurrent.futures import ProcessPoolExecutor
@@ -102,18 +105,22 @@ def exact_paths(adj: np.ndarray, start=None, closed=False) -> int:
 
 
 def _one(job):
-    kind, spec, samples, seed = job
+    kind, spec, samples, seed, method = job
     if kind == "polytope":
         name, metric, kw = spec
-        r = estimate_route_count(orientation_set(name), metric, samples=samples, seed=seed, **kw)
+        r = estimate_route_count(
+            orientation_set(name), metric, samples=samples, seed=seed, method=method, **kw
+        )
     else:
         name, size, gseed, kw = spec
-        r = estimate_path_count(induced(name, size, gseed), samples=samples, seed=seed, **kw)
+        r = estimate_path_count(
+            induced(name, size, gseed), samples=samples, seed=seed, method=method, **kw
+        )
     return r.estimate, r.ci_low, r.ci_high, r.seconds
 
 
-def run_case(kind, spec, truth, runs, samples, pool) -> dict:
-    jobs = [(kind, spec, samples, 1000 + i) for i in range(runs)]
+def run_case(kind, spec, truth, runs, samples, pool, method="smc") -> dict:
+    jobs = [(kind, spec, samples, 1000 + i, method) for i in range(runs)]
     out = list(pool.map(_one, jobs, chunksize=4))
     est = np.array([o[0] for o in out])
     covered = float(np.mean([o[1] <= truth <= o[2] for o in out]))
@@ -187,6 +194,7 @@ def main(argv=None) -> int:
     ap.add_argument("--samples", type=int, default=2000)
     ap.add_argument("--workers", type=int, default=2)
     ap.add_argument("--quick", action="store_true", help="first three cases only")
+    ap.add_argument("--method", choices=("smc", "twisted"), default="smc")
     ap.add_argument("--out", type=Path, default=None)
     args = ap.parse_args(argv)
     t0 = time.time()
@@ -196,22 +204,26 @@ def main(argv=None) -> int:
     rows = []
     with ProcessPoolExecutor(args.workers) as pool:
         for kind, spec in todo:
-            row = run_case(kind, spec, _truth(kind, spec), args.runs, args.samples, pool)
+            truth = _truth(kind, spec)
+            row = run_case(kind, spec, truth, args.runs, args.samples, pool, args.method)
             rows.append(row)
             print(json.dumps(row), file=sys.stderr, flush=True)
     meta = {
         "command": "python -m bench.study_estimate_coverage " + " ".join(argv or sys.argv[1:]),
         "seconds": time.time() - t0,
         "workers": args.workers,
+        "method": args.method,
+        "load_average_after": os.getloadavg()[0],
     }
     text = render(rows, meta)
     print(text)
     if args.out is not None:
         args.out.mkdir(parents=True, exist_ok=True)
-        (args.out / "estimate_coverage.json").write_text(
+        stem = "estimate_coverage" + ("" if args.method == "smc" else f"_{args.method}")
+        (args.out / f"{stem}.json").write_text(
             json.dumps({"meta": meta, "rows": rows}, indent=2) + "\n"
         )
-        (args.out / "estimate_coverage.md").write_text(text)
+        (args.out / f"{stem}.md").write_text(text)
     return 0
 
 

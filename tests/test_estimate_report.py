@@ -21,8 +21,19 @@ def test_stored_studies_have_the_fields_the_section_reads():
     for name, keys in (
         ("estimate_large.json", {"case", "estimate", "ci_low", "ci_high", "command"}),
         ("estimate_coverage.json", {"case", "exact", "coverage", "z", "relative_bias"}),
+        ("estimate_coverage_twisted.json", {"case", "exact", "coverage", "z", "relative_bias"}),
     ):
         study = stored_study(name)
         if study is not None:
             assert all(keys <= set(r) for r in study["rows"])
     assert stored_study("no-such-study.json") is None
+
+
+def testtail_note_is_computed_from_the_batches():
+    from routesearch.study.report.estimates_smc import tail_note
+
+    row = {"case": "x", "ess": 1.5, "batch_log10": [10.0, 10.0, 11.0, None]}
+    note = tail_note(row)
+    # 10^11 / (10^10 + 10^10 + 10^11) = 83 %
+    assert "span 1e10.00 .. 1e11.00" in note and "carries 83%" in note
+    assert tail_note({"case": "y", "ess": 1.0, "batch_log10": [3.0]}) == ""

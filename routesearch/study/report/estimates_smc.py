@@ -5,7 +5,8 @@
 * one live estimate on a case with an exact count (fixed seed and samples: reproducible);
 * the stored results of the long studies, shipped in ``routesearch/study/data``:
   ``estimate_large.json`` (600-cell and 120-cell, ``python -m bench.study_estimate_large``)
-  and ``estimate_coverage.json`` (coverage and bias, ``python -m bench.study_estimate_coverage``).
+  and ``estimate_coverage.json`` / ``estimate_coverage_twisted.json`` (coverage and bias of
+  ``--method smc`` / ``twisted``, ``python -m bench.study_estimate_coverage [--method twisted]``).
 
 It takes the report's context object (anything with ``fast`` and a ``data`` dict) and records
 what it shows under ``data["estimates_smc"]``; the text is byte-reproducible.
@@ -20,7 +21,7 @@ from routesearch.core.orientations import orientation_set
 from routesearch.search.counting import count_optimal_routes
 from routesearch.search.estimate import SMC_METHOD, estimate_route_count
 
-__all__ = ["LIVE_SAMPLES", "LIVE_SEED", "stored_study"]
+__all__ = ["LIVE_SAMPLES", "LIVE_SEED", "stored_study", "tail_note"]
 
 #: The live check: 24-cell, paper metric, start at label 1.
 LIVE_SEED = 2024
@@ -78,6 +79,26 @@ def _coverage_table(study: dict) -> str:
     return "\n".join(out)
 
 
+def tail_note(row: dict) -> str:
+    """What the batch estimates of a heavy-tailed row look like (computed from them)."""
+    logs = [x for x in row.get("batch_log10") or [] if x is not None]
+    if len(logs) < 2:
+        return ""
+    top = max(logs)
+    share = 1.0 / sum(10 ** (x - top) for x in logs)
+    mean = sum(logs) / len(logs)
+    sd = (sum((x - mean) ** 2 for x in logs) / (len(logs) - 1)) ** 0.5
+    return (
+        f"{row['case']}: the {len(logs)} batch estimates span 1e{min(logs):.2f} .. 1e{top:.2f} "
+        f"(standard deviation of log10 {sd:.2f}); the largest carries {100 * share:.0f}% of "
+        f"their sum and the batch ESS is {row['ess']:.3g}, so the Student t interval is not "
+        "trustworthy there (its coverage cannot be measured on a set this size). With forced-edge "
+        "and overload pruning every population completes routes; what is left is the spread of "
+        "the completions a partial route has, which the degree-based proposals (smc, twisted) "
+        "predict only to about 0.05-0.09 in log per stage, summed over 300 stages."
+    )
+
+
 def build(ctx) -> str:
     """The Markdown of the section (see the module docstring)."""
     s = orientation_set("24-cell")
@@ -87,10 +108,12 @@ def build(ctx) -> str:
     inside = r.ci_low <= exact <= r.ci_high
     large = stored_study("estimate_large.json")
     coverage = stored_study("estimate_coverage.json")
+    twisted = stored_study("estimate_coverage_twisted.json")
     ctx.data["estimates_smc"] = {
         "live": {"estimate": r.estimate, "ci": [r.ci_low, r.ci_high], "exact": exact},
         "large": None if large is None else large["rows"],
         "coverage": None if coverage is None else coverage["rows"],
+        "coverage_twisted": None if twisted is None else twisted["rows"],
     }
     parts = [
         "### Estimates by sequential Monte Carlo (the default of `routesearch estimate`)\n",
@@ -102,7 +125,11 @@ def build(ctx) -> str:
     if large is not None:
         parts += ["Large polytopes (stored study, a shared 2-core machine):\n",
                   _large_table(large["rows"]), ""]  # fmt: skip
+        notes = [tail_note(r) for r in large["rows"] if r.get("ess", 1e9) < 0.5 * r["batches"]]
+        parts += [n + "\n" for n in notes if n]
     if coverage is not None:
-        parts += ["Coverage and bias over seeds on every case with an exact count:\n",
+        parts += ["Coverage and bias over seeds on every case with an exact count (smc):\n",
                   _coverage_table(coverage), ""]  # fmt: skip
+    if twisted is not None:
+        parts += ["The same for `--method twisted`:\n", _coverage_table(twisted), ""]
     return "\n".join(parts) + "\n"
