@@ -43,6 +43,7 @@ def run(args: argparse.Namespace) -> int:
     from routesearch.search.listing import route_orbits
     from routesearch.search.problem import RouteProblem
 
+    _refuse_unused_rank_options(args)
     s = orientation_source(args)
     kw = route_variant(args)
     unique = None if args.unique == "none" else args.unique
@@ -111,6 +112,34 @@ def run(args: argparse.Namespace) -> int:
     return 0
 
 
+#: The options of ``--rank`` and the criteria that use each (``None``: any criterion).
+RANK_OPTIONS = {
+    "--top": ("top", None),
+    "--time-limit": ("time_limit", ("turning",)),
+    "--omega-max": ("omega_max", ("time", "peak-acceleration")),
+    "--alpha-max": ("alpha_max", ("time",)),
+    "--speed": ("speed", ("peak-acceleration",)),
+}
+#: ``--top`` and ``--time-limit`` when not given.
+DEFAULT_TOP, DEFAULT_TIME_LIMIT = 10, 60.0
+
+
+def _refuse_unused_rank_options(args) -> None:
+    """A ranking option the command would ignore is refused (it was given for a reason)."""
+    for flag, (dest, criteria) in RANK_OPTIONS.items():
+        if getattr(args, dest) is None:
+            continue
+        if not args.rank:
+            raise RouteSearchError(f"{flag} applies to --rank only; drop it or give --rank")
+        if criteria is not None and args.rank not in criteria:
+            raise RouteSearchError(
+                f"--rank {args.rank} does not use {flag} (it applies to --rank "
+                f"{' or '.join(criteria)}); drop it"
+            )
+    if args.rank and args.count_only and args.top is not None:
+        raise RouteSearchError("--count-only prints only the counts, so --top would be ignored")
+
+
 #: Most routes ranked by a motion criterion (a few milliseconds each): more is refused.
 MAX_MOTION_RANK = 20_000
 
@@ -120,16 +149,58 @@ MAX_MOTION_RANK = 20_000
 MAX_LISTED_N = 18
 
 
+#: Peak memory per (i, j, k) triple of the direct least-turning search's turning table
+#: (measured: 2.4 GB for the 120-cell's 300 orientations, 27 million triples).
+TURNING_BYTES_PER_TRIPLE = 85
+
+
+def _check_least_turning_fits(problem, closed: bool) -> None:
+    """Refuse, before the n^3 turning table is built, a search that cannot succeed or fit."""
+    import os
+
+    import numpy as np
+    from scipy.sparse import csr_matrix
+    from scipy.sparse.csgraph import connected_components
+
+    from routesearch.errors import InvalidInputError, TooLargeError
+    from routesearch.motion.sampling import MEMORY_FRACTION
+
+    n = problem.n
+    smallest = problem.levels == 0
+    np.fill_diagonal(smallest, False)
+    pairs = int(smallest.sum()) // 2
+    parts = connected_components(csr_matrix(smallest), directed=False)[0]
+    if pairs < n - (0 if closed else 1) or parts > 1:
+        raise InvalidInputError(
+            f"--rank turning on {n} orientations searches the routes made of smallest steps "
+            f"only, but the smallest distance joins {pairs:,} pairs here ({parts:,} connected "
+            "part(s)): no route uses only it, so the shortest routes are not ranked this way "
+            f"(--rank works on sets of up to {MAX_LISTED_N} orientations, or on the polytopes)"
+        )
+    try:
+        ram = os.sysconf("SC_PAGE_SIZE") * os.sysconf("SC_PHYS_PAGES")
+    except (AttributeError, ValueError, OSError):  # not available on this platform
+        ram = 8 * 1024**3
+    need, budget = n**3 * TURNING_BYTES_PER_TRIPLE, ram * MEMORY_FRACTION
+    if need > budget:
+        raise TooLargeError(
+            f"--rank turning on {n} orientations builds a table of {n}^3 turning angles, about "
+            f"{need / 1e9:.3g} GB; the limit here is {budget / 1e9:.3g} GB ({MEMORY_FRACTION:g} "
+            "of RAM)"
+        )
+
+
 def _run_least_turning(args, s, kw: dict) -> int:
     from routesearch.search.lexicographic import least_turning_route
 
-    res = least_turning_route(s, args.metric, time_limit=args.time_limit, **kw)
+    limit = DEFAULT_TIME_LIMIT if args.time_limit is None else args.time_limit
+    res = least_turning_route(s, args.metric, time_limit=limit, **kw)
     if args.json:
         print_json(res.to_dict())
     else:
         print(
             f"too many orientations to list the optima; searched for the least turning among "
-            f"the shortest routes directly (time limit {args.time_limit:g} s)"
+            f"the shortest routes directly (time limit {limit:g} s)"
         )
         print(res.summary())
     return 0
@@ -157,6 +228,7 @@ def _run_rank(args, s, kw: dict, unique) -> int:
     criterion = _criterion(args)
     problem = RouteProblem.build(s, args.metric, **kw)
     if criterion == "turning" and problem.n > MAX_LISTED_N:
+        _check_least_turning_fits(problem, kw["closed"])
         return _run_least_turning(args, s, kw)
     tables, _, blocks = iter_route_blocks(problem, limit=args.limit, unique=unique)
     ranked = tables.count if args.limit is None else min(args.limit, tables.count)
@@ -171,7 +243,7 @@ def _run_rank(args, s, kw: dict, unique) -> int:
         criterion=criterion,
         shortest=args.metric == "quotient",
         closed=kw["closed"],
-        top=0 if args.count_only else args.top,
+        top=0 if args.count_only else DEFAULT_TOP if args.top is None else args.top,
     )
     d = res.to_dict()
     d.update(
@@ -233,11 +305,12 @@ def register(sub) -> None:
         "non-stop motion at constant speed --speed) or time (s, the non-stop motion's minimum "
         "under --omega-max and --alpha-max); with --count-only only the counts",
     )
-    p.add_argument("--top", type=nonneg_int, default=10, metavar="K", help="with --rank: K best")
+    p.add_argument(
+        "--top", type=nonneg_int, metavar="K", help=f"with --rank: K best (default {DEFAULT_TOP})"
+    )
     p.add_argument(
         "--time-limit",
         type=limit_arg("time_limit"),
-        default=60.0,
         metavar="S",
         help="--rank turning on sets too large to list (over 18 orientations): seconds for the "
         "direct search, which reports its proved bound (default: 60)",

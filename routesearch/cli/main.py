@@ -28,7 +28,7 @@ from routesearch.cli import (
     table1,
     validate,
 )
-from routesearch.cli.common import Parser, in_flags
+from routesearch.cli.common import NOTES, Parser, in_flags
 from routesearch.cli.guard import EXIT, describe_failure, prepare_streams, silence_stdout
 from routesearch.errors import RouteSearchError
 from routesearch.io.outputs import terminate_as_exception
@@ -55,7 +55,8 @@ def build_parser() -> argparse.ArgumentParser:
     """The ``routesearch`` parser with every subcommand registered."""
     parser = Parser(
         prog="routesearch",
-        description="Shortest smooth routes through uniform lattices of orientations on SO(3). "
+        description="Shortest smooth routes through sets of orientations on SO(3): the five "
+        "polytopes, built-in grids (--grid) or your own (--quaternions, --matrices, --euler). "
         "Quaternions are scalar-first (w, x, y, z).",
     )
     parser.add_argument("--version", action="version", version=f"routesearch {__version__}")
@@ -85,9 +86,12 @@ def main(argv: list[str] | None = None) -> int:
         return EXIT["os"]
     previous = terminate_as_exception()
     debug = "--debug" in (sys.argv[1:] if argv is None else argv)
+    NOTES.clear()
     try:
         args = build_parser().parse_args(argv)
         rc = int(args.func(args) or 0)
+        if rc in (0, 1):  # done (1: a verdict); an interrupted run said its one line already
+            sys.stderr.write("".join(f"{line}\n" for line in NOTES))
         sys.stdout.flush()
         return rc
     except SystemExit:  # argparse: usage errors (2, one line) and --help/--version (0)
