@@ -49,7 +49,7 @@ def completable(h, vis, rd, roots, m, end, indptr, indices, budget):
     while True:
         # list and order the kept moves of the current node (fewest unvisited neighbours first)
         kk = kept_moves(
-            head, vis, rd, roots, m - depth - 1, end, indptr, indices, ws, old1, buf, es, fw
+            head, vis, rd, roots, m - depth - 1, end, indptr, indices, ws, old1, buf, es, fw, True
         )
         for a in range(kk):
             best = a

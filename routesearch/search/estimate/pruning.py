@@ -60,6 +60,7 @@ from routesearch.search.estimate.forcing import (
 __all__ = [
     "BLOCK_DEGREE",
     "BLOCK_SIZE",
+    "SPARSE_DEGREE",
     "advance",
     "children",
     "kept_moves",
@@ -71,6 +72,10 @@ __all__ = [
 BLOCK_DEGREE = 3
 #: ... or when at most this many vertices are left (dense graphs are rarely cut before that).
 BLOCK_SIZE = 24
+#: The overload and forced-edge tests run on graphs of at most this degree: on the 120-cell
+#: (degree 4) they are what lets populations finish; on the 600-cell (degree 12) they pruned
+#: nothing that changed the spread and cost 30 % of the time (measured).
+SPARSE_DEGREE = 6
 
 
 @njit(cache=True)
@@ -232,11 +237,12 @@ def new_workspaces(indptr, indices):
 
 
 @njit(cache=True)
-def kept_moves(h, vis, rd, roots, m, end, indptr, indices, ws, old1, out, es, fw):
+def kept_moves(h, vis, rd, roots, m, end, indptr, indices, ws, old1, out, es, fw, sparse_tests):
     """Kept moves of one state (head ``h``, -1 for the empty route) into ``out``; their number.
 
     ``m``: unvisited vertices left after the move; ``ws, es, fw`` from :func:`new_workspaces`,
-    ``old1`` and ``out`` int64 scratch of size ``n``."""
+    ``old1`` and ``out`` int64 scratch of size ``n``; ``sparse_tests``: run the overload and
+    forced-edge tests (see :data:`SPARSE_DEGREE`)."""
     n = vis.size
     n_old1 = 0
     zeros = 0
@@ -263,7 +269,7 @@ def kept_moves(h, vis, rd, roots, m, end, indptr, indices, ws, old1, out, es, fw
     if not ok:
         return 0
     # both tests below are void unless some unvisited vertex has at most 2 unvisited neighbours
-    sparse = low <= 2
+    sparse = sparse_tests and low <= 2
     if sparse and h >= 0 and m >= 2 and not forcing_ok(h, end, vis, rd, indptr, indices, es, fw):
         return 0
     ws[11, n - 1] = 0
@@ -324,6 +330,7 @@ def children(
     total,
     shift,
     feats,
+    sparse_tests=True,
 ):
     """Kept moves and their proposal scores for every particle.
 
@@ -355,6 +362,8 @@ def children(
         ``coef``).
     feats : int16 (P, w, F) array, filled if it has rows
         ``phi`` of every kept move (for fitting :mod:`.twist`).
+    sparse_tests : bool
+        Run the overload and forced-edge tests (:data:`SPARSE_DEGREE`).
     """
     n_part, n = visited.shape
     ws, es, fw = new_workspaces(indptr, indices)
@@ -369,7 +378,9 @@ def children(
     for i in range(n_part):
         vis = visited[i]
         rd = rdeg[i]
-        kk = kept_moves(heads[i], vis, rd, roots, m, end, indptr, indices, ws, old1, first, es, fw)
+        kk = kept_moves(
+            heads[i], vis, rd, roots, m, end, indptr, indices, ws, old1, first, es, fw, sparse_tests
+        )
         if (nf > 0 or record) and kk > 0:
             hist[:] = 0
             for w in range(n):
@@ -392,7 +403,20 @@ def children(
             if lookahead and m >= 1:
                 visit(u, vis, rd, indptr, indices, -1)
                 k2 = kept_moves(
-                    u, vis, rd, roots, m - 1, end, indptr, indices, ws, old1, second, es, fw
+                    u,
+                    vis,
+                    rd,
+                    roots,
+                    m - 1,
+                    end,
+                    indptr,
+                    indices,
+                    ws,
+                    old1,
+                    second,
+                    es,
+                    fw,
+                    sparse_tests,
                 )
                 visit(u, vis, rd, indptr, indices, 1)
                 if k2 == 0:

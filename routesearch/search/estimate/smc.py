@@ -40,7 +40,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from routesearch.search.estimate.pruning import advance, children
+from routesearch.search.estimate.pruning import SPARSE_DEGREE, advance, children
 from routesearch.search.estimate.target import HamiltonTarget
 
 __all__ = ["PopulationResult", "run_population", "systematic_resample"]
@@ -168,6 +168,7 @@ def run_population(
     nf = 0 if coef is None else coef.shape[1]
     nfe = 2 * (int(t.degrees.max()) + 1) if recorder is not None else nf
     no_coef = np.zeros(0)
+    sparse = int(t.degrees.max()) <= SPARSE_DEGREE
     logw = np.zeros(1)
     log_z = 0.0
     min_ess = 1.0
@@ -185,7 +186,7 @@ def run_population(
         c = no_coef if coef is None else coef[stage + 1]
         children(
             t.indptr, t.indices, visited, rdeg, heads, t.roots, n - stage - 1, t.end, beta,
-            lookahead, c, cand, score, k, total, shift, feats,
+            lookahead, c, cand, score, k, total, shift, feats, sparse,
         )  # fmt: skip
         with np.errstate(divide="ignore"):
             logw = logw + np.log(total) + shift - lgprev
