@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+import time
 
 import numpy as np
 import pytest
@@ -91,3 +92,17 @@ def test_fit_is_deterministic_and_zero_at_the_end():
     b = fit_twist(t, np.random.SeedSequence(7), particles=50)
     assert a is not None and b is not None and (a == b).all()
     assert (a[t.n] == 0).all()
+
+
+def test_twisted_keeps_the_time_limit_pilot_included():
+    from routesearch.errors import InvalidInputError
+
+    s = orientation_set("600-cell")
+    t0 = time.perf_counter()
+    try:
+        r = estimate_route_count(s, method="twisted", time_limit=1.5, population=50, seed=1)
+    except InvalidInputError as exc:  # the pilot or the batches did not fit: one message
+        assert "time_limit" in str(exc)
+    else:
+        assert r.time_limited and r.batches >= 2 and r.estimator == "twisted"
+    assert time.perf_counter() - t0 <= 1.5 + 1.0

@@ -95,7 +95,7 @@ def tail_note(row: dict) -> str:
         "trustworthy there (its coverage cannot be measured on a set this size). With forced-edge "
         "and overload pruning every population completes routes; what is left is the spread of "
         "the completions a partial route has, which the degree-based proposals (smc, twisted) "
-        "predict only to about 0.05-0.09 in log per stage, summed over 300 stages."
+        "predict only in part; what they miss accumulates over the stages."
     )
 
 
