@@ -27,6 +27,7 @@ import os
 from bench.baselines import knuth_naive_estimate, smallest_level_subgraph
 from bench.harness import measure, row, side, skipped_side
 from routesearch import orientation_set
+from routesearch.errors import InvalidInputError
 from routesearch.search.estimate import estimate_route_count
 
 __all__ = ["TARGET", "run"]
@@ -127,15 +128,19 @@ def _naive(ctx, probes, runs):
     )
 
 
-def _limited(s, seconds, target, *, seed, workers=1, method="smc", label=""):
-    r = estimate_route_count(
-        s, time_limit=seconds, seed=seed, workers=workers, method=method, population=1000
-    )
+def _limited(s, seconds, target, *, seed, workers=1, method="smc", label="", population=1000):
+    try:
+        r = estimate_route_count(
+            s, time_limit=seconds, seed=seed, workers=workers, method=method, population=population
+        )
+    except InvalidInputError as exc:  # e.g. the twisted pilot did not fit into the time limit
+        return skipped_side(f"estimate (--method {method})", str(exc), short=label or method)
     rel = r.relative_half_width or float("inf")
     return side(
         f'estimate_route_count(orientation_set("{r.name}"), time_limit={seconds:g}, '
-        f'workers={workers}, method="{method}", population=1000); CLI: routesearch estimate '
-        f"-p {r.name} --time-limit {seconds:g} --workers {workers} --method {method}",
+        f'workers={workers}, method="{method}", population={population}); CLI: routesearch '
+        f"estimate -p {r.name} --time-limit {seconds:g} --workers {workers} --method {method} "
+        f"--population {population}",
         short=label or f"{method}, {workers} worker(s)",
         median_s=seconds * (rel / target) ** 2,
         runs=1,
@@ -157,8 +162,9 @@ def _limited(s, seconds, target, *, seed, workers=1, method="smc", label=""):
 
 def _time_limited_rows(ctx, s600) -> list[dict]:
     secs = 2 if ctx.quick else 10
-    two = _limited(s600, secs, TARGET, seed=ctx.seed, workers=2)
-    one = _limited(s600, secs, TARGET, seed=ctx.seed, workers=1)
+    pop = 100 if ctx.quick else 1000
+    two = _limited(s600, secs, TARGET, seed=ctx.seed, workers=2, population=pop)
+    one = _limited(s600, secs, TARGET, seed=ctx.seed, workers=1, population=pop)
     rows = [
         row(
             "estimate",
@@ -169,9 +175,9 @@ def _time_limited_rows(ctx, s600) -> list[dict]:
         )  # fmt: skip
     ]
     s120 = orientation_set("120-cell")
-    secs = 20 if ctx.quick else 60
-    tw = _limited(s120, secs, 0.1, seed=ctx.seed, workers=2, method="twisted")
-    sm = _limited(s120, secs, 0.1, seed=ctx.seed, workers=2, method="smc")
+    secs = 20 if ctx.quick else 90
+    tw = _limited(s120, secs, 0.1, seed=ctx.seed, workers=2, method="twisted", population=pop)
+    sm = _limited(s120, secs, 0.1, seed=ctx.seed, workers=2, method="smc", population=pop)
     rows.append(
         row(
             "estimate",
