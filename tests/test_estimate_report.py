@@ -32,8 +32,9 @@ def test_stored_studies_have_the_fields_the_section_reads():
 def testtail_note_is_computed_from_the_batches():
     from routesearch.study.report.estimates_smc import tail_note
 
-    row = {"case": "x", "ess": 1.5, "batch_log10": [10.0, 10.0, 11.0, None]}
+    row = {"case": "x", "ess": 1.5, "batch_log10": [10.0, 10.0, 11.0, None], "batches": 4,
+           "batches_positive": 3}  # fmt: skip
     note = tail_note(row)
     # 10^11 / (10^10 + 10^10 + 10^11) = 83 %
-    assert "span 1e10.00 .. 1e11.00" in note and "carries 83%" in note
+    assert "span 1e10.00 .. 1e11.00" in note and "carries 83%" in note and "3 of the 4" in note
     assert tail_note({"case": "y", "ess": 1.0, "batch_log10": [3.0]}) == ""

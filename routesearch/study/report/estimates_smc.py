@@ -93,7 +93,8 @@ def tail_note(row: dict) -> str:
         f"(standard deviation of log10 {sd:.2f}); the largest carries {100 * share:.0f}% of "
         f"their sum and the batch ESS is {row['ess']:.3g}, so the Student t interval is not "
         "trustworthy there (its coverage cannot be measured on a set this size). With forced-edge "
-        "and overload pruning every population completes routes; what is left is the spread of "
+        f"and overload pruning {row['batches_positive']} of the {row['batches']} populations "
+        "completed routes; what is left is the spread of "
         "the completions a partial route has, which the degree-based proposals (smc, twisted) "
         "predict only in part; what they miss accumulates over the stages."
     )
