@@ -24,12 +24,12 @@ def test_stored_studies_have_the_fields_the_section_reads():
         ("estimate_coverage_twisted.json", {"case", "exact", "coverage", "z", "relative_bias"}),
     ):
         study = stored_study(name)
-        if study is not None:
-            assert all(keys <= set(r) for r in study["rows"])
+        assert study is not None, f"{name} is missing from routesearch/study/data"
+        assert study["rows"] and all(keys <= set(r) for r in study["rows"])
     assert stored_study("no-such-study.json") is None
 
 
-def testtail_note_is_computed_from_the_batches():
+def test_tail_note_is_computed_from_the_batches():
     from routesearch.study.report.estimates_smc import tail_note
 
     row = {"case": "x", "ess": 1.5, "batch_log10": [10.0, 10.0, 11.0, None], "batches": 4,

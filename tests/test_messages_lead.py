@@ -50,3 +50,19 @@ def test_duration_disagreeing_with_times_is_said_in_plain_numbers():
     with pytest.raises(InvalidInputError) as exc:
         RouteMotion(q, times=[0.0, 1.0, 11.0], duration=5.0, shortest=True)
     assert "span 11 s" in str(exc.value) and "np." not in str(exc.value)
+
+
+@pytest.mark.parametrize(
+    "kw, words",
+    [
+        ({"population": 10**12}, "at most 1,000,000"),
+        ({"samples": 1}, "at least 2"),
+        ({"samples": 100, "population": 1000}, "twice the population"),
+        ({"samples": 100, "workers": 100_000}, "at most 256"),
+    ],
+)
+def test_estimate_budgets_that_cannot_run_are_refused(kw, words):
+    from routesearch.search.estimate import estimate_route_count
+
+    with pytest.raises(InvalidInputError, match=words):
+        estimate_route_count("24-cell", "paper", **kw)

@@ -47,14 +47,25 @@ def _estimate(args, s, kw):
     from routesearch.search.estimate import estimate_route_count
 
     if args.method == "sis":
-        if args.time_limit is not None or args.workers != 1 or args.scheduler is not None:
+        if (
+            args.time_limit is not None
+            or args.workers != 1
+            or args.scheduler is not None
+            or args.population is not None
+        ):
             raise InvalidInputError(
-                "--method sis takes --samples only (no --time-limit, --workers, --scheduler)"
+                "--method sis takes --samples only (no --time-limit, --workers, --scheduler, "
+                "--population: those are for --method smc or twisted)"
             )
         return estimate_route_count(
             s, args.metric, method="sis", samples=args.samples, seed=args.seed,
-            proposal=args.proposal, beta=args.beta, confidence=args.confidence, **kw,
+            proposal=args.proposal or "degree", beta=args.beta, confidence=args.confidence, **kw,
         )  # fmt: skip
+    if args.proposal is not None:
+        raise InvalidInputError(
+            f"--proposal applies to --method sis only; --method {args.method} scores moves by "
+            "degree (--beta)"
+        )
     return estimate_route_count(
         s, args.metric, method=args.method, samples=args.samples, time_limit=args.time_limit,
         population=args.population, seed=args.seed, beta=args.beta,
@@ -160,7 +171,9 @@ def register(sub) -> None:
     )
     p.add_argument("--seed", type=seed_arg, default=0, help="random seed (default: 0)")
     p.add_argument("--beta", type=float, default=1.0, help="degree proposal exponent (default: 1)")
-    p.add_argument("--proposal", choices=("degree", "uniform"), default="degree", help="sis only")
+    p.add_argument(
+        "--proposal", choices=("degree", "uniform"), default=None, help="sis only (default degree)"
+    )
     p.add_argument("--confidence", type=confidence_level, default=0.95, metavar="C")
     p.add_argument(
         "--compare-exact", action="store_true", help="also count exactly (small sets only)"

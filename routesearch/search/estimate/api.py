@@ -37,6 +37,11 @@ MAX_SAMPLES = 10**10
 MAX_POPULATION = 1000
 #: Batches run at most under a time limit alone.
 MAX_BATCHES = 10**7
+#: Most particles per batch that may be asked for (each holds its route: ~1e6 fit in memory
+#: on the 120-cell; 1e12 ran out of memory).
+MAX_GIVEN_POPULATION = 1_000_000
+#: Most worker processes (as for the solver).
+MAX_WORKERS = 256
 
 
 def _check_budget(samples, time_limit, population, workers, confidence) -> None:
@@ -59,7 +64,23 @@ def _check_budget(samples, time_limit, population, workers, confidence) -> None:
         )
     if population is not None:
         positive_int("population", population)
+        if population > MAX_GIVEN_POPULATION:
+            raise InvalidInputError(
+                f"population must be at most {MAX_GIVEN_POPULATION:,} particles per batch, "
+                f"got {population:,}"
+            )
+        if samples is not None and samples < 2 * population:
+            raise InvalidInputError(
+                "samples must be at least twice the population (two batches give the "
+                f"interval): got samples {samples:,}, population {population:,}"
+            )
+    if samples is not None and samples < 2:
+        raise InvalidInputError(
+            f"samples must be at least 2 (two batches give the interval), got {samples}"
+        )
     positive_int("workers", workers)
+    if workers > MAX_WORKERS:
+        raise InvalidInputError(f"workers must be at most {MAX_WORKERS}, got {workers:,}")
     if not 0 < confidence < 1:
         raise InvalidInputError(f"confidence must be in (0, 1), got {confidence!r}")
 
