@@ -137,7 +137,13 @@ def register(sub) -> None:
     p.add_argument(
         "--time-limit", type=float, default=60.0, metavar="S", help="seconds (default: 60)"
     )
-    p.add_argument("--workers", type=workers_arg, default=1, help="CP-SAT workers (default: 1)")
+    p.add_argument(
+        "--workers",
+        type=workers_arg,
+        default=1,
+        help="CP-SAT workers of the level method (the polytopes, --max-step); the exact solver "
+        "for other sets runs on one core and does not use it (default: 1)",
+    )
     p.add_argument("--seed", type=seed_arg, default=0, help="CP-SAT random seed (default: 0)")
     p.add_argument(
         "--gap",
