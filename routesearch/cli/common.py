@@ -231,6 +231,21 @@ def _strict_json(obj):
     return obj
 
 
+#: Seconds of a ``--time-limit`` kept back for printing the result and leaving the process (the
+#: interpreter's teardown alone took 0.2 s after a 2,000-orientation solve).
+EXIT_RESERVE = 0.3
+
+
+def time_left(args, limit: float) -> float:
+    """What is left of ``limit`` seconds counted from ``args.started`` (the process's start,
+    set by :func:`routesearch.cli.main.main`), less :data:`EXIT_RESERVE`; at least a sliver."""
+    import time
+
+    started = getattr(args, "started", None)
+    spent = 0.0 if started is None else time.perf_counter() - started
+    return max(limit - spent - EXIT_RESERVE, min(limit, 0.05))
+
+
 def process_age() -> float:
     """Seconds since this process started (interpreter start-up and imports included), or 0.
 

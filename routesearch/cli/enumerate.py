@@ -13,6 +13,7 @@ from routesearch.cli.common import (
     orientation_source,
     print_json,
     route_variant,
+    time_left,
 )
 from routesearch.errors import EnumerationInterrupted, RouteSearchError
 
@@ -175,7 +176,8 @@ def _run_least_turning(args, s, kw: dict) -> int:
     from routesearch.search.lexicographic import least_turning_route
 
     limit = DEFAULT_TIME_LIMIT if args.time_limit is None else args.time_limit
-    res = least_turning_route(s, args.metric, time_limit=limit, **kw)
+    # the limit counts from the process's start, as for solve (imports and set-up inside it)
+    res = least_turning_route(s, args.metric, time_limit=time_left(args, limit), **kw)
     if args.json:
         print_json(res.to_dict())
     else:

@@ -12,6 +12,7 @@ from routesearch.cli.common import (
     orientation_source,
     print_json,
     seed_arg,
+    time_left,
     workers_arg,
 )
 from routesearch.errors import RouteSearchError, SolveInterrupted
@@ -50,20 +51,16 @@ class _Progress:
         )
 
 
-#: Seconds of ``--time-limit`` kept back for printing the route and leaving the process
-#: (the interpreter's teardown alone took 0.2 s after a 2,000-orientation solve).
-EXIT_RESERVE = 0.3
-
-
 def run(args: argparse.Namespace) -> int:
     """Run ``routesearch solve``; return the exit status.
 
     ``--time-limit`` counts from the start of the process (``args.started``, set by
     :func:`routesearch.cli.main.main`; from here when run without it): start-up, reading the
-    input and building the distance tables are inside it, and :data:`EXIT_RESERVE` is kept for
-    printing and leaving.
+    input and building the distance tables are inside it, and
+    :data:`~routesearch.cli.common.EXIT_RESERVE` is kept for printing and leaving.
     """
-    t_run = getattr(args, "started", time.perf_counter())
+    if not hasattr(args, "started"):
+        args.started = time.perf_counter()
     from routesearch.io.outputs import check_output_path
     from routesearch.io.routefile import save_route
     from routesearch.search.solve import shortest_route
@@ -77,7 +74,7 @@ def run(args: argparse.Namespace) -> int:
         source = orientation_source(args)
         tl = args.time_limit
         if math.isfinite(tl) and tl > 0:  # else refused as given, by shortest_route
-            tl = max(tl - (time.perf_counter() - t_run) - EXIT_RESERVE, min(tl, 0.05))
+            tl = time_left(args, tl)
         r = shortest_route(
             source,
             args.metric,
