@@ -25,6 +25,7 @@ from routesearch.cli.common import (
     print_json,
     route_variant,
     seed_arg,
+    time_left,
     workers_arg,
 )
 from routesearch.errors import InvalidInputError
@@ -66,8 +67,10 @@ def _estimate(args, s, kw):
             f"--proposal applies to --method sis only; --method {args.method} scores moves by "
             "degree (--beta)"
         )
+    # the limit counts from the process's start, as for solve (start-up and set-up inside it)
+    limit = None if args.time_limit is None else time_left(args, args.time_limit)
     return estimate_route_count(
-        s, args.metric, method=args.method, samples=args.samples, time_limit=args.time_limit,
+        s, args.metric, method=args.method, samples=args.samples, time_limit=limit,
         population=args.population, seed=args.seed, beta=args.beta,
         confidence=args.confidence, workers=args.workers, scheduler=args.scheduler,
         progress=not args.quiet and not args.json, **kw,

@@ -223,6 +223,8 @@ def _feasible(u, m, end, indptr, indices, vis, rdeg, old1, n_old1, nb, end_block
             return False
     elif o > 1 or o + new > 2:
         return False
+    if ws[11, ws.shape[1] - 1] == 0:  # no overloaded vertex (always so off sparse graphs):
+        return True  # skip the call, which costs ~15 % of the sampling time on the 600-cell
     return not_overloaded(u, end, o, indptr, indices, vis, rdeg, ws)
 
 
