@@ -3,7 +3,8 @@
 * :mod:`~routesearch.search.solve.dispatch` -- :func:`shortest_route`, which picks the solver;
 * :mod:`~routesearch.search.solve.levels` -- the level method (certificate + CP-SAT on the
   distance levels), with its parts :mod:`~routesearch.search.solve.cpsat`,
-  :mod:`~routesearch.search.solve.bounds` and :mod:`~routesearch.search.solve.rounding`;
+  :mod:`~routesearch.search.solve.bounds`, :mod:`~routesearch.search.solve.rounding` and
+  :mod:`~routesearch.search.solve.context`;
 * :mod:`~routesearch.search.solve.result` -- :class:`SolveResult`, what every solver returns;
 * :mod:`~routesearch.search.solve.baselines` -- what a user would otherwise run (benchmarks);
 * :mod:`~routesearch.search.solve.exact` -- the exact solver for general sets (Held-Karp bound,

@@ -50,13 +50,13 @@ from __future__ import annotations
 
 import math
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import numpy as np
 
 from routesearch.core.metrics import LENGTH_TOL, angle_matrix, check_metric, distance_levels
 from routesearch.core.orientations import as_orientation_set
-from routesearch.errors import InfeasibleRouteError, RouteSearchError, SolveInterrupted
+from routesearch.errors import InfeasibleRouteError, SolveInterrupted
 from routesearch.search.problem import check_route_ends
 from routesearch.search.solve.bounds import (
     DEGREE_WHY,
@@ -67,6 +67,7 @@ from routesearch.search.solve.bounds import (
     greedy_route,
     route_length,
 )
+from routesearch.search.solve.context import LevelContext, trivial_route
 from routesearch.search.solve.cpsat import (
     SCALE,
     interrupt_cause,
@@ -159,9 +160,9 @@ def shortest_route(
     q = oset.quaternions
     a = angle_matrix(q, metric)
     values, level = distance_levels(a)
-    ctx = _Context(q, a, level, values, metric, closed, s, e, builtin_polytope(oset), t0)
+    ctx = LevelContext(q, a, level, values, metric, closed, s, e, builtin_polytope(oset), t0)
     if ctx.n <= 2:
-        return _trivial(ctx, step_cap)
+        return trivial_route(ctx, step_cap)
     search = _Search.begin(ctx, step_cap)
     j = search.first_levels()
     stop_reason, levels_used = search.run(j, tl, t0 + tl, seed, workers)
@@ -173,100 +174,10 @@ def shortest_route(
 
 
 @dataclass
-class _Context:
-    """What every answer of one call shares: the set, its distances and the constraints."""
-
-    q: np.ndarray
-    a: np.ndarray
-    level: np.ndarray
-    values: np.ndarray
-    metric: str
-    closed: bool
-    s: int | None
-    e: int | None
-    polytope: str | None
-    t0: float
-    log: list[str] = field(default_factory=list)
-
-    @property
-    def n(self) -> int:
-        return len(self.q)
-
-    @property
-    def k(self) -> int:
-        """Steps of every route: ``n - 1`` open, ``n`` closed."""
-        return self.n if self.closed else self.n - 1
-
-    @property
-    def kind(self) -> str:
-        return "closed tour" if self.closed else "route"
-
-    def result(self, order, status, lb, proof, levels_used) -> SolveResult:
-        n, a, closed = self.n, self.a, self.closed
-        # every answer visits each orientation exactly once (an internal invariant, checked
-        # without assert so that it also holds under python -O and never shows a traceback)
-        if sorted(order) != list(range(n)):
-            raise RouteSearchError(
-                f"internal error: the route found does not visit each of the {n} orientations "
-                "once; please report this input"
-            )
-        length = route_length(order, a, closed) if len(order) > 1 else 0.0
-        o = np.asarray(order)
-        nxt = np.roll(o, -1) if closed else o[1:]
-        cur = o if closed else o[:-1]
-        steps = a[cur, nxt] if n > 1 else np.empty(0)
-        lev = self.level[cur, nxt] if n > 1 else np.empty(0, dtype=np.int64)
-        lb = float(lb)
-        if status == "OPTIMAL":
-            lb = min(lb, length)
-            if length - lb < 1e-12:
-                lb = length  # equal up to float summation order; report no noise as a gap
-        return SolveResult(
-            labels=[int(i) + 1 for i in order],
-            quaternions=self.q[o].copy(),
-            step_angles=np.asarray(steps, dtype=np.float64),
-            step_levels=np.asarray(lev, dtype=np.int64),
-            length=length,
-            lower_bound=lb,
-            status=status,
-            proof=proof,
-            gap=max(length - lb, 0.0),
-            solve_time_s=time.perf_counter() - self.t0,
-            levels_used=int(levels_used),
-            level_values=self.values,
-            metric=self.metric,
-            closed=closed,
-            start=None if self.s is None else self.s + 1,
-            end=None if self.e is None else self.e + 1,
-            polytope=self.polytope,
-            log=self.log,
-        )
-
-
-def _trivial(ctx: _Context, step_cap: float | None) -> SolveResult:
-    """One or two orientations: the only route (closed tours need >= 3, refused earlier)."""
-    n, a, s, e = ctx.n, ctx.a, ctx.s, ctx.e
-    order = list(range(n))
-    if (s is not None and s != 0) or (e is not None and e == 0 and n == 2):
-        order = order[::-1]
-    if n == 2 and step_cap is not None and a[0, 1] > step_cap + MAX_STEP_TOL:
-        raise InfeasibleRouteError(
-            f"the only step is {a[0, 1]:.6f} rad > max_step {step_cap:.6f}; no route"
-        )
-    return ctx.result(
-        order,
-        "OPTIMAL",
-        route_length(order, a, ctx.closed) if n == 2 else 0.0,
-        f"trivial: {n} orientation(s), the only possible route",
-        len(ctx.values),
-    )
-
-
-@dataclass
 class _Search:
     """One level-method search: the admissible steps, the bounds and the best route so far."""
 
-    ctx: _Context
+    ctx: LevelContext
     admissible: np.ndarray  # the steps a route may take
     edge_lb: np.ndarray  # [i, j]: proved lower bound on every route that takes the step i -> j
     top: int  # highest level a step may use
@@ -278,7 +189,7 @@ class _Search:
     best_len: float = math.inf
 
     @classmethod
-    def begin(cls, ctx: _Context, step_cap: float | None) -> _Search:
+    def begin(cls, ctx: LevelContext, step_cap: float | None) -> _Search:
         n, a, level, values, k = ctx.n, ctx.a, ctx.level, ctx.values, ctx.k
         s, e, closed = ctx.s, ctx.e, ctx.closed
         off = ~np.eye(n, dtype=bool)

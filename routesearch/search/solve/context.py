@@ -1,0 +1,111 @@
+"""What every answer of one level-method call shares, and the trivial routes.
+
+:class:`LevelContext` holds the set, its distances and the constraints, and turns a route (an
+order of 0-based indices) into a :class:`~routesearch.search.solve.result.SolveResult`;
+:func:`trivial_route` answers sets of one or two orientations. Used by
+:mod:`routesearch.search.solve.levels`.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from routesearch.errors import InfeasibleRouteError, RouteSearchError
+from routesearch.search.solve.bounds import route_length
+from routesearch.search.solve.options import MAX_STEP_TOL
+from routesearch.search.solve.result import SolveResult
+
+__all__ = ["LevelContext", "trivial_route"]
+
+
+@dataclass
+class LevelContext:
+    """What every answer of one call shares: the set, its distances and the constraints."""
+
+    q: np.ndarray
+    a: np.ndarray
+    level: np.ndarray
+    values: np.ndarray
+    metric: str
+    closed: bool
+    s: int | None
+    e: int | None
+    polytope: str | None
+    t0: float
+    log: list[str] = field(default_factory=list)
+
+    @property
+    def n(self) -> int:
+        return len(self.q)
+
+    @property
+    def k(self) -> int:
+        """Steps of every route: ``n - 1`` open, ``n`` closed."""
+        return self.n if self.closed else self.n - 1
+
+    @property
+    def kind(self) -> str:
+        return "closed tour" if self.closed else "route"
+
+    def result(self, order, status, lb, proof, levels_used) -> SolveResult:
+        n, a, closed = self.n, self.a, self.closed
+        # every answer visits each orientation exactly once (an internal invariant, checked
+        # without assert so that it also holds under python -O and never shows a traceback)
+        if sorted(order) != list(range(n)):
+            raise RouteSearchError(
+                f"internal error: the route found does not visit each of the {n} orientations "
+                "once; please report this input"
+            )
+        length = route_length(order, a, closed) if len(order) > 1 else 0.0
+        o = np.asarray(order)
+        nxt = np.roll(o, -1) if closed else o[1:]
+        cur = o if closed else o[:-1]
+        steps = a[cur, nxt] if n > 1 else np.empty(0)
+        lev = self.level[cur, nxt] if n > 1 else np.empty(0, dtype=np.int64)
+        lb = float(lb)
+        if status == "OPTIMAL":
+            lb = min(lb, length)
+            if length - lb < 1e-12:
+                lb = length  # equal up to float summation order; report no noise as a gap
+        return SolveResult(
+            labels=[int(i) + 1 for i in order],
+            quaternions=self.q[o].copy(),
+            step_angles=np.asarray(steps, dtype=np.float64),
+            step_levels=np.asarray(lev, dtype=np.int64),
+            length=length,
+            lower_bound=lb,
+            status=status,
+            proof=proof,
+            gap=max(length - lb, 0.0),
+            solve_time_s=time.perf_counter() - self.t0,
+            levels_used=int(levels_used),
+            level_values=self.values,
+            metric=self.metric,
+            closed=closed,
+            start=None if self.s is None else self.s + 1,
+            end=None if self.e is None else self.e + 1,
+            polytope=self.polytope,
+            log=self.log,
+        )
+
+
+def trivial_route(ctx: LevelContext, step_cap: float | None) -> SolveResult:
+    """One or two orientations: the only route (closed tours need >= 3, refused earlier)."""
+    n, a, s, e = ctx.n, ctx.a, ctx.s, ctx.e
+    order = list(range(n))
+    if (s is not None and s != 0) or (e is not None and e == 0 and n == 2):
+        order = order[::-1]
+    if n == 2 and step_cap is not None and a[0, 1] > step_cap + MAX_STEP_TOL:
+        raise InfeasibleRouteError(
+            f"the only step is {a[0, 1]:.6f} rad > max_step {step_cap:.6f}; no route"
+        )
+    return ctx.result(
+        order,
+        "OPTIMAL",
+        route_length(order, a, ctx.closed) if n == 2 else 0.0,
+        f"trivial: {n} orientation(s), the only possible route",
+        len(ctx.values),
+    )
