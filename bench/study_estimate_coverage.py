@@ -13,9 +13,12 @@ Usage::
     .venv/bin/python -m bench.study_estimate_coverage --runs 200 --out reports/data
     .venv/bin/python -m bench.study_estimate_coverage --runs 20 --quick   # a smoke run
     .venv/bin/python -m bench.study_estimate_coverage --method twisted --out reports/data
+    .venv/bin/python -m bench.study_estimate_coverage --method frontier --population 8 \
+        --samples 160 --out reports/data
 
-Writes ``estimate_coverage.json`` and ``estimate_coverage.md`` (``_twisted`` appended to the
-names for ``--method twisted``; the report quotes them).
+Writes ``estimate_coverage.json`` and ``estimate_coverage.md`` (``_twisted`` or ``_frontier``
+appended to the names for those methods; the report quotes them). The frontier method counts
+these small cases exactly unless its budget binds, hence ``--population 8`` states per step.
 """
 
 from __future__ import annotations
@@ -105,22 +108,24 @@ def exact_paths(adj: np.ndarray, start=None, closed=False) -> int:
 
 
 def _one(job):
-    kind, spec, samples, seed, method = job
+    kind, spec, samples, seed, method, population = job
     if kind == "polytope":
         name, metric, kw = spec
         r = estimate_route_count(
-            orientation_set(name), metric, samples=samples, seed=seed, method=method, **kw
-        )
+            orientation_set(name), metric, samples=samples, seed=seed, method=method,
+            population=population, **kw,
+        )  # fmt: skip
     else:
         name, size, gseed, kw = spec
         r = estimate_path_count(
-            induced(name, size, gseed), samples=samples, seed=seed, method=method, **kw
-        )
+            induced(name, size, gseed), samples=samples, seed=seed, method=method,
+            population=population, **kw,
+        )  # fmt: skip
     return r.estimate, r.ci_low, r.ci_high, r.seconds
 
 
-def run_case(kind, spec, truth, runs, samples, pool, method="smc") -> dict:
-    jobs = [(kind, spec, samples, 1000 + i, method) for i in range(runs)]
+def run_case(kind, spec, truth, runs, samples, pool, method="smc", population=None) -> dict:
+    jobs = [(kind, spec, samples, 1000 + i, method, population) for i in range(runs)]
     out = list(pool.map(_one, jobs, chunksize=4))
     est = np.array([o[0] for o in out])
     covered = float(np.mean([o[1] <= truth <= o[2] for o in out]))
@@ -194,7 +199,8 @@ def main(argv=None) -> int:
     ap.add_argument("--samples", type=int, default=2000)
     ap.add_argument("--workers", type=int, default=2)
     ap.add_argument("--quick", action="store_true", help="first three cases only")
-    ap.add_argument("--method", choices=("smc", "twisted"), default="smc")
+    ap.add_argument("--method", choices=("smc", "twisted", "frontier"), default="smc")
+    ap.add_argument("--population", type=int, default=None, help="per batch (frontier: states)")
     ap.add_argument("--out", type=Path, default=None)
     args = ap.parse_args(argv)
     t0 = time.time()
@@ -205,7 +211,9 @@ def main(argv=None) -> int:
     with ProcessPoolExecutor(args.workers) as pool:
         for kind, spec in todo:
             truth = _truth(kind, spec)
-            row = run_case(kind, spec, truth, args.runs, args.samples, pool, args.method)
+            row = run_case(
+                kind, spec, truth, args.runs, args.samples, pool, args.method, args.population
+            )
             rows.append(row)
             print(json.dumps(row), file=sys.stderr, flush=True)
     meta = {

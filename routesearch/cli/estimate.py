@@ -131,7 +131,7 @@ def register(sub) -> None:
     add_variant_options(p)
     p.add_argument(
         "--method",
-        choices=("smc", "twisted", "sis"),
+        choices=("smc", "twisted", "frontier", "sis"),
         default="smc",
         help="smc (default), twisted (moves scored by a fitted guess of their completions, "
         "fitted on a pilot first) or sis",

@@ -17,16 +17,28 @@ from typing import Any
 import numpy as np
 
 from routesearch.errors import InvalidInputError
+from routesearch.search.estimate.frontier import frontier_plan
+from routesearch.search.estimate.frontier_guide import PILOT_BUDGET, fit_guide
 from routesearch.search.estimate.parallel import BatchPlan, iter_batches
-from routesearch.search.estimate.result import SMC_METHOD, TWISTED_METHOD, SMCEstimateResult
-from routesearch.search.estimate.stats import summarise_batches
+from routesearch.search.estimate.result import (
+    FRONTIER_METHOD,
+    SMC_METHOD,
+    TWISTED_METHOD,
+    SMCEstimateResult,
+)
+from routesearch.search.estimate.stats import BatchSummary, summarise_batches
 from routesearch.search.estimate.target import hamilton_target
 from routesearch.search.estimate.twist import PILOT_POPULATION, fit_twist
 
 __all__ = ["DEFAULT_SAMPLES", "METHODS", "estimate_path_count", "estimate_route_count"]
 
 #: Estimators accepted by ``method=``.
-METHODS = ("smc", "twisted", "sis")
+METHODS = ("smc", "twisted", "frontier", "sis")
+#: States kept per step by each frontier batch unless ``population`` says otherwise.
+FRONTIER_BUDGET = 2000
+#: Largest frontier (slots) the frontier method takes: each state holds one code per slot.
+MAX_FRONTIER_SLOTS = 2000
+_METHOD_TEXT = {"smc": SMC_METHOD, "twisted": TWISTED_METHOD, "frontier": FRONTIER_METHOD}
 #: Spawn key of the twisted method's pilot (batches use keys below :data:`MAX_BATCHES`).
 PILOT_KEY = 10**7
 #: Particles in all batches together when neither ``samples`` nor ``time_limit`` is given.
@@ -85,11 +97,11 @@ def _check_budget(samples, time_limit, population, workers, confidence) -> None:
         raise InvalidInputError(f"confidence must be in (0, 1), got {confidence!r}")
 
 
-def _plan_size(samples, time_limit, population) -> tuple[int, int]:
+def _plan_size(samples, time_limit, population, largest=MAX_POPULATION) -> tuple[int, int]:
     """(population, batches): at least 20 batches when the sample budget allows it."""
     if samples is None:
-        return population or MAX_POPULATION, MAX_BATCHES
-    p = population or min(MAX_POPULATION, max(1, samples // 20))
+        return population or largest, MAX_BATCHES
+    p = population or min(largest, max(1, samples // 20))
     return p, max(2, math.ceil(samples / p))
 
 
@@ -138,10 +150,13 @@ def estimate_path_count(
     beta, threshold, alpha, lookahead
         Proposal exponent, resampling threshold and selection exponent, lookahead
         (:func:`~.smc.run_population`).
-    method : {"smc", "twisted"}
+    method : {"smc", "twisted", "frontier"}
         ``"smc"``: moves scored by the degree rule; ``"twisted"``: by a guess of their number
         of completions fitted on pilot populations first (:mod:`.twist`; the pilot's time
-        counts against ``time_limit``).
+        counts against ``time_limit``); ``"frontier"``: frontier dynamic programming thinned
+        to ``population`` states per step (default :data:`FRONTIER_BUDGET`), guided by a fit
+        on pilot runs (:mod:`.frontier`, :mod:`.frontier_guide`); ``samples`` then counts
+        batches times states.
     confidence : float
         Level of the t interval.
     workers : int
@@ -174,12 +189,29 @@ def estimate_path_count(
         raise InvalidInputError("threshold and alpha must be in [0, 1]")
     if samples is None and time_limit is None:
         samples = DEFAULT_SAMPLES
-    if method not in ("smc", "twisted"):
-        raise InvalidInputError(f"unknown method {method!r}; accepted: smc, twisted")
+    if method not in _METHOD_TEXT:
+        raise InvalidInputError(f"unknown method {method!r}; accepted: {', '.join(_METHOD_TEXT)}")
     target = hamilton_target(adjacency, start=start, end=end, closed=closed)
-    pop, count = _plan_size(samples, time_limit, population)
+    largest = FRONTIER_BUDGET if method == "frontier" else MAX_POPULATION
+    pop, count = _plan_size(samples, time_limit, population, largest)
     ss = np.random.SeedSequence(seed)
     coef = None
+    frontier, guide = None, None
+    if method == "frontier" and target.connected:
+        frontier = frontier_plan(target)
+        if frontier.slots > MAX_FRONTIER_SLOTS:
+            raise InvalidInputError(
+                f"the frontier method needs {frontier.slots} frontier slots here (at most "
+                f"{MAX_FRONTIER_SLOTS}); use method smc"
+            )
+        pilot = np.random.SeedSequence(ss.entropy, spawn_key=(PILOT_KEY,))
+        deadline = None if time_limit is None else time.time() + time_limit
+        guide = fit_guide(target, frontier, pilot, budget=min(PILOT_BUDGET, pop), deadline=deadline)
+        if guide is None:
+            raise InvalidInputError(
+                f"the frontier method's pilot did not finish within time_limit= {time_limit} s; "
+                "give more time or use method smc"
+            )
     if method == "twisted" and target.connected:
         pilot = np.random.SeedSequence(ss.entropy, spawn_key=(PILOT_KEY,))
         deadline = None if time_limit is None else time.time() + time_limit
@@ -193,7 +225,10 @@ def estimate_path_count(
                 "give more time or use method smc"
             )
     left = None if time_limit is None else time_limit - (time.perf_counter() - t0)
-    plan = BatchPlan(target, pop, int(ss.entropy), float(beta), threshold, alpha, lookahead, coef)  # type: ignore[arg-type]
+    plan = BatchPlan(
+        target, pop, int(ss.entropy), float(beta), threshold, alpha, lookahead, coef,  # type: ignore[arg-type]
+        frontier, guide,
+    )  # fmt: skip
     use_dask = dask or scheduler is not None
     found: dict[int, Any] = {}
     bar = _bar(progress, None if samples is None else count, time_limit)
@@ -219,6 +254,11 @@ def estimate_path_count(
             "s; an interval needs 2: give more time or a smaller population="
         )
     s = summarise_batches([p.log_estimate for p in pops], confidence)
+    exact = all(p.exact_count is not None for p in pops)
+    if exact:  # every batch is the exact count: no frontier state was thinned
+        count = float(pops[0].exact_count)  # type: ignore[arg-type]
+        s = BatchSummary(count, 0.0, count, count, math.log10(count) if count else None,
+                         0.0 if count else None, float(len(pops)))  # fmt: skip
     seconds = time.perf_counter() - t0
     positive = int(sum(bool(p.log_estimate > -math.inf) for p in pops))
     return SMCEstimateResult(
@@ -243,6 +283,7 @@ def estimate_path_count(
         batches_positive=int(positive),
         exists=bool(positive > 0),
         proved_zero=not bool(target.connected),
+        exact=exact,
         seed=seed,
         entropy=int(ss.entropy),  # type: ignore[arg-type]
         workers=workers,
@@ -255,7 +296,7 @@ def estimate_path_count(
         threshold=float(threshold),
         alpha=float(alpha),
         estimator=method,
-        method=TWISTED_METHOD if method == "twisted" else SMC_METHOD,
+        method=_METHOD_TEXT[method],
         batch_log10=[
             None if p.log_estimate == -math.inf else p.log_estimate / math.log(10) for p in pops
         ],

@@ -21,6 +21,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from routesearch.errors import InvalidInputError
+from routesearch.search.estimate.frontier import FrontierPlan, run_frontier
 from routesearch.search.estimate.smc import PopulationResult, run_population
 from routesearch.search.estimate.target import HamiltonTarget
 
@@ -42,11 +43,18 @@ class BatchPlan:
     alpha: float
     lookahead: bool
     coef: np.ndarray | None = None
+    #: Set for the frontier method: its plan and fitted guide (``population`` is its budget).
+    frontier: FrontierPlan | None = None
+    guide: list | None = None
 
 
 def run_batch(plan: BatchPlan, index: int, deadline: float | None) -> PopulationResult | None:
     """Run batch ``index`` of ``plan``; None if the wall clock passed ``deadline`` first."""
     rng = np.random.default_rng(np.random.SeedSequence(plan.entropy, spawn_key=(index,)))
+    if plan.frontier is not None:
+        return run_frontier(
+            plan.target, plan.frontier, plan.population, rng, guide=plan.guide, deadline=deadline
+        )
     return run_population(
         plan.target,
         plan.population,
@@ -82,6 +90,9 @@ def _context():
 def _warm(plan: BatchPlan) -> None:
     """Compile (or load) the kernels here once, before workers are forked."""
     rng = np.random.default_rng(0)
+    if plan.frontier is not None:
+        run_frontier(plan.target, plan.frontier, 2, rng, guide=plan.guide)
+        return
     run_population(plan.target, 2, rng, beta=plan.beta, lookahead=plan.lookahead, coef=plan.coef)
 
 

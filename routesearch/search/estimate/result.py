@@ -6,7 +6,7 @@ from dataclasses import dataclass, field
 
 from routesearch.results import Result
 
-__all__ = ["HEAVY_TAIL", "SMC_METHOD", "SMCEstimateResult", "TWISTED_METHOD"]
+__all__ = ["FRONTIER_METHOD", "HEAVY_TAIL", "SMC_METHOD", "SMCEstimateResult", "TWISTED_METHOD"]
 
 #: The summary warns when the batch ESS is below this fraction of the batches.
 HEAVY_TAIL = 0.5
@@ -16,6 +16,13 @@ SMC_METHOD = (
     "sequential Monte Carlo with adaptive resampling (a population of partial routes, "
     "Warnsdorff-degree proposal, pruning by degree, block-cut-tree, overload and forced-edge "
     "conditions); unbiased per batch; Student t interval over independent batches"
+)
+#: The frontier method (``--method frontier``).
+FRONTIER_METHOD = (
+    "frontier dynamic programming over a greedy vertex order (partial routes merged into "
+    "frontier states), thinned to the budget by unbiased Fearnhead-Clifford resampling guided "
+    "by a fitted guess of each state's completions; unbiased per batch; Student t interval "
+    "over independent batches"
 )
 #: The twisted variant (``--method twisted``).
 TWISTED_METHOD = (
@@ -59,7 +66,7 @@ class SMCEstimateResult(Result):
     batch_log10 : list of float
         log10 of every batch estimate, in batch order (None for 0).
     estimator : str
-        ``"smc"`` or ``"twisted"`` (``method`` describes it in words).
+        ``"smc"``, ``"twisted"`` or ``"frontier"`` (``method`` describes it in words).
     """
 
     name: str
@@ -106,6 +113,11 @@ class SMCEstimateResult(Result):
         "any exists); same conventions as enumerate --count-only"
     )
 
+    @property
+    def unit(self) -> str:
+        """What ``population`` counts: particles, or frontier states kept per step."""
+        return "states" if self.estimator == "frontier" else "particles"
+
     def rows(self) -> list[dict]:
         """One row per batch for :meth:`to_frame`: index and log10 estimate (None for 0)."""
         return [{"batch": b, "log10_estimate": x} for b, x in enumerate(self.batch_log10)]
@@ -124,12 +136,18 @@ class SMCEstimateResult(Result):
                 f"{self.population} completed a route with every step {step}; the estimate is 0, "
                 "which does NOT show that no such route exists."
             )
+        if self.exact:
+            return (
+                f"{self.name} ({self.metric}): exactly {round(self.estimate):,} routes with every "
+                f"step {step} (frontier dynamic programming: no state was thinned in any of "
+                f"{self.batches} batches of {self.population} states, so this is the exact count)."
+            )
         pct = int(round(100 * self.confidence))
         limited = " (stopped at the time limit)" if self.time_limited else ""
         text = (
             f"{self.name} ({self.metric}): about {self.estimate:.4g} routes ({pct}% CI "
             f"{self.ci_low:.4g} .. {self.ci_high:.4g}, ±{100 * self.relative_half_width:.2g}%); "  # type: ignore[operator]
-            f"{self.batches} batches of {self.population} particles{limited}, "
+            f"{self.batches} batches of {self.population} {self.unit}{limited}, "
             f"{self.batches_positive} completed routes, batch ESS {self.ess:.3g}."
         )
         if self.ess < HEAVY_TAIL * self.batches:

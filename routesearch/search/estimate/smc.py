@@ -64,6 +64,9 @@ class PopulationResult:
         Particles that completed a route (positive final weight).
     stages : int
         Stages run (one per vertex; fewer if the population died).
+    exact_count : int or None
+        The exact count, when the run is one (the frontier method when no state was thinned
+        and every weight stayed an integer below 2**52); else None.
     """
 
     log_estimate: float
@@ -72,6 +75,7 @@ class PopulationResult:
     resamplings: int
     completed: int
     stages: int
+    exact_count: int | None = None
 
     @property
     def estimate(self) -> float:
