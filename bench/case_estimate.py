@@ -15,9 +15,9 @@ Rows:
 * ``workers=2`` against ``workers=1`` on the same seed and samples: the estimate is identical,
   the ratio is the speed-up (the machine is shared with other jobs: read it as a lower bound);
 * the 600-cell under ``--time-limit 10`` with 2 workers against 1 (the half-width each reached:
-  the ±1 % in 10 s target), and the 120-cell under a time limit, ``--method twisted`` against
-  ``smc`` (projected time to ±10 %; heavy-tailed there, see the notes). The load average is
-  recorded beside them.
+  the ±1 % in 10 s target), and the 120-cell under a time limit, ``--method frontier`` (the
+  default there) against ``smc`` (projected time to ±10 %; heavy-tailed there, see the notes).
+  The load average is recorded beside them.
 """
 
 from __future__ import annotations
@@ -176,14 +176,18 @@ def _time_limited_rows(ctx, s600) -> list[dict]:
     ]
     s120 = orientation_set("120-cell")
     secs = 20 if ctx.quick else 90
-    tw = _limited(s120, secs, 0.1, seed=ctx.seed, workers=2, method="twisted", population=pop)
+    fr = _limited(
+        s120, secs, 0.1, seed=ctx.seed, workers=2, method="frontier", population=2 * pop
+    )
     sm = _limited(s120, secs, 0.1, seed=ctx.seed, workers=2, method="smc", population=pop)
     rows.append(
         row(
             "estimate",
-            f"120-cell estimate under --time-limit {secs}, 2 workers: twisted vs "
-            "smc (projected time to ±10%; heavy-tailed batches, the projection is optimistic)",
-            tw,
+            f"120-cell estimate under --time-limit {secs}, 2 workers: frontier (the default "
+            "there) vs smc (projected time to ±10%; both heavy-tailed, the projections are "
+            "optimistic, and the smc estimate is far below the frontier one: read the "
+            "estimates in the notes)",
+            fr,
             sm,
         )  # fmt: skip
     )

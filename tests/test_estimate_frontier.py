@@ -183,3 +183,14 @@ def test_a_disconnected_graph_is_proved_zero():
 def test_an_unknown_method_is_refused_naming_the_accepted_ones():
     with pytest.raises(InvalidInputError, match="frontier"):
         estimate_path_count(np.ones((3, 3), dtype=bool) & ~np.eye(3, dtype=bool), method="x")
+
+
+def test_auto_takes_the_frontier_method_on_sparse_graphs_and_smc_on_dense_ones():
+    sparse = induced("120-cell", 30, 3)  # degree <= 4
+    dense = np.ones((7, 7), dtype=bool) & ~np.eye(7, dtype=bool)  # degree 6 ... and 8 below
+    denser = np.ones((9, 9), dtype=bool) & ~np.eye(9, dtype=bool)
+    assert estimate_path_count(sparse, samples=200, seed=1).estimator == "frontier"
+    assert estimate_path_count(dense, samples=200, seed=1).estimator == "frontier"
+    r = estimate_path_count(denser, samples=200, seed=1)
+    assert r.estimator == "smc" and r.estimate == pytest.approx(math.factorial(9))
+    assert estimate_path_count(sparse, method="smc", samples=200).estimator == "smc"

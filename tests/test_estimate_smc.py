@@ -92,7 +92,10 @@ def exact(name, metric, kw) -> int:
 def test_exact_count_inside_ci_for_most_seeds(name, metric, kw):
     truth = exact(name, metric, kw)
     s = orientation_set(name)
-    runs = [estimate_route_count(s, metric, samples=600, seed=seed, **kw) for seed in range(10)]
+    runs = [
+        estimate_route_count(s, metric, method="smc", samples=600, seed=seed, **kw)
+        for seed in range(10)
+    ]
     if truth == 0:
         assert all(r.estimate == 0 and not r.exists for r in runs)
         return
@@ -126,7 +129,7 @@ def test_unbiased_on_induced_subgraphs(name, size, seed):
     adj = induced(name, size, seed)
     truth = hamilton_paths_dp(adj)
     assert truth > 0
-    r = estimate_path_count(adj, samples=4000, seed=seed)
+    r = estimate_path_count(adj, method="smc", samples=4000, seed=seed)
     assert abs(r.estimate - truth) <= 4 * r.std_error + 1e-9 * truth
 
 
@@ -279,7 +282,7 @@ def test_a_positive_estimate_means_a_route_exists_and_zero_paths_give_zero(g, se
     a = np.array(bits).reshape(n, n)
     adj = (a | a.T) & ~np.eye(n, dtype=bool)
     truth = hamilton_paths_brute(adj)
-    r = estimate_path_count(adj, samples=100, seed=seed)
+    r = estimate_path_count(adj, method="smc", samples=100, seed=seed)
     assert (r.estimate > 0) <= (truth > 0)
     if truth == 0:
         assert r.estimate == 0 and not r.exists
@@ -288,7 +291,7 @@ def test_a_positive_estimate_means_a_route_exists_and_zero_paths_give_zero(g, se
 def test_closed_tours_match_brute_force():
     adj = induced("600-cell", 8, 0)
     truth = hamilton_paths_brute(adj, start=0, closed=True)
-    r = estimate_path_count(adj, closed=True, samples=3000, seed=0)
+    r = estimate_path_count(adj, method="smc", closed=True, samples=3000, seed=0)
     assert truth > 0
     assert abs(r.estimate - truth) <= 4 * r.std_error + 1e-9 * truth
 
@@ -296,16 +299,16 @@ def test_closed_tours_match_brute_force():
 def test_disconnected_graph_is_a_proof_of_zero():
     adj = np.zeros((4, 4), dtype=bool)
     adj[0, 1] = adj[1, 0] = adj[2, 3] = adj[3, 2] = True
-    r = estimate_path_count(adj, samples=50)
+    r = estimate_path_count(adj, method="smc", samples=50)
     assert r.proved_zero and r.estimate == 0 and "proved" in r.summary()
 
 
 def test_same_estimate_for_any_number_of_workers():
     s = orientation_set("24-cell")
-    one = estimate_route_count(s, "paper", start=1, samples=2000, seed=5)
-    two = estimate_route_count(s, "paper", start=1, samples=2000, seed=5, workers=2)
+    one = estimate_route_count(s, "paper", start=1, method="smc", samples=2000, seed=5)
+    two = estimate_route_count(s, "paper", start=1, method="smc", samples=2000, seed=5, workers=2)
     assert one.estimate == two.estimate and one.ci_high == two.ci_high
-    other = estimate_route_count(s, "paper", start=1, samples=2000, seed=6)
+    other = estimate_route_count(s, "paper", start=1, method="smc", samples=2000, seed=6)
     assert other.estimate != one.estimate
 
 
@@ -313,14 +316,14 @@ def test_same_estimate_for_any_number_of_workers():
 def test_dask_local_cluster_gives_the_same_estimate():
     pytest.importorskip("distributed")
     s = orientation_set("24-cell")
-    one = estimate_route_count(s, samples=1000, seed=2)
-    d = estimate_route_count(s, samples=1000, seed=2, workers=2, scheduler="local")
+    one = estimate_route_count(s, method="smc", samples=1000, seed=2)
+    d = estimate_route_count(s, method="smc", samples=1000, seed=2, workers=2, scheduler="local")
     assert d.estimate == one.estimate and d.scheduler == "local"
 
 
 def test_time_limit_is_kept():
     s = orientation_set("600-cell")
-    r = estimate_route_count(s, time_limit=1.5, population=50, seed=1)
+    r = estimate_route_count(s, method="smc", time_limit=1.5, population=50, seed=1)
     assert r.time_limited and r.batches >= 2
     assert r.seconds <= 1.5 + 0.5
 
@@ -380,7 +383,7 @@ def test_systematic_resampling_draws_in_proportion():
 
 
 def test_result_presents_itself():
-    r = estimate_route_count(orientation_set("24-cell"), samples=400, seed=0)
+    r = estimate_route_count(orientation_set("24-cell"), method="smc", samples=400, seed=0)
     d = r.to_dict()
     assert d["estimate"] == r.estimate and d["batches"] == r.batches == 20
     f = r.to_frame()
@@ -390,7 +393,7 @@ def test_result_presents_itself():
 
 
 def test_summary_warns_about_heavy_tails():
-    r = estimate_route_count(orientation_set("24-cell"), samples=400, seed=0)
+    r = estimate_route_count(orientation_set("24-cell"), method="smc", samples=400, seed=0)
     assert "WARNING" not in r.summary()
     r.ess = 0.1 * r.batches
     assert "heavy-tailed" in r.summary()

@@ -56,7 +56,7 @@ def _estimate(args, s, kw):
         ):
             raise InvalidInputError(
                 "--method sis takes --samples only (no --time-limit, --workers, --scheduler, "
-                "--population: those are for --method smc or twisted)"
+                "--population: those are for the other methods)"
             )
         return estimate_route_count(
             s, args.metric, method="sis", samples=args.samples, seed=args.seed,
@@ -102,8 +102,8 @@ def run(args: argparse.Namespace) -> int:
     else:
         where = f"Dask ({r.scheduler})" if r.scheduler else f"{r.workers} process(es)"
         print(
-            f"  {r.samples:,} particles in {r.batches} batches, seed {r.seed}, {where}, "
-            f"{r.seconds:.3g} s ({r.samples_per_second:,.0f} particles/s); method: {r.method}; "
+            f"  {r.samples:,} {r.unit} in {r.batches} batches, seed {r.seed}, {where}, "
+            f"{r.seconds:.3g} s ({r.samples_per_second:,.0f} {r.unit}/s); method: {r.method}; "
             f"counts {r.counts}"
         )
     if "exact_count" in d:
@@ -123,18 +123,21 @@ def register(sub) -> None:
         help="estimate the number of optimal routes where counting cannot reach",
         description="Unbiased estimate of the number of directed routes whose every step has "
         "the smallest distance (the optimal routes whenever one exists; a completed route "
-        "proves it). Default method: sequential Monte Carlo with pruning and adaptive "
-        "resampling, in independent batches with a Student t interval over them; --method "
-        "twisted scores moves by a guess of their number of completions fitted on pilot "
-        "populations; --method sis is the earlier independent-probe estimator.",
+        "proves it), in independent batches with a Student t interval over them. Methods: "
+        "frontier (frontier dynamic programming thinned to --population states per step; "
+        "exact, and said so, when nothing had to be thinned), smc (sequential Monte Carlo "
+        "over growing routes with pruning and adaptive resampling), twisted (smc with moves "
+        "scored by a fitted guess of their completions), sis (the earlier independent "
+        "probes). Default auto: frontier on graphs of smallest steps with at most 6 "
+        "neighbours per orientation (the 120-cell), smc on denser ones (the 600-cell).",
     )
     add_variant_options(p)
     p.add_argument(
         "--method",
-        choices=("smc", "twisted", "frontier", "sis"),
-        default="smc",
-        help="smc (default), twisted (moves scored by a fitted guess of their completions, "
-        "fitted on a pilot first) or sis",
+        choices=("auto", "smc", "twisted", "frontier", "sis"),
+        default="auto",
+        help="auto (default: frontier up to 6 neighbours per orientation, else smc), "
+        "frontier, smc, twisted or sis",
     )
     p.add_argument(
         "--samples",
@@ -142,8 +145,8 @@ def register(sub) -> None:
         type=positive_int,
         default=None,
         metavar="N",
-        help="particles over all batches (smc, default 20000 without --time-limit) or probes "
-        "(sis, default 10000)",
+        help="particles over all batches (default 20000 without --time-limit; frontier: "
+        "batches x states) or probes (sis, default 10000)",
     )
     p.add_argument(
         "--time-limit",
@@ -158,7 +161,8 @@ def register(sub) -> None:
         type=positive_int,
         default=None,
         metavar="P",
-        help="particles per batch (default min(1000, samples/20))",
+        help="particles per batch (default min(1000, samples/20)); frontier: states kept per "
+        "step (default min(2000, samples/20))",
     )
     p.add_argument(
         "--workers", type=workers_arg, default=1, metavar="K", help="processes, 1..256 (default 1)"

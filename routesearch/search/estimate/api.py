@@ -33,7 +33,11 @@ from routesearch.search.estimate.twist import PILOT_POPULATION, fit_twist
 __all__ = ["DEFAULT_SAMPLES", "METHODS", "estimate_path_count", "estimate_route_count"]
 
 #: Estimators accepted by ``method=``.
-METHODS = ("smc", "twisted", "frontier", "sis")
+METHODS = ("auto", "smc", "twisted", "frontier", "sis")
+#: ``method="auto"`` takes the frontier method on graphs of at most this degree (the 120-cell's
+#: is 4: there growing routes die and the smc estimate is far too low), smc above (the
+#: 600-cell's is 12: smc reaches ±1 % in 10 s, the frontier method ±10 %).
+AUTO_FRONTIER_DEGREE = 6
 #: States kept per step by each frontier batch unless ``population`` says otherwise.
 FRONTIER_BUDGET = 2000
 #: Largest frontier (slots) the frontier method takes: each state holds one code per slot.
@@ -119,7 +123,7 @@ def estimate_path_count(
     threshold: float = 0.5,
     alpha: float = 0.0,
     lookahead: bool = False,
-    method: str = "smc",
+    method: str = "auto",
     confidence: float = 0.95,
     workers: int = 1,
     scheduler: str | None = None,
@@ -150,8 +154,10 @@ def estimate_path_count(
     beta, threshold, alpha, lookahead
         Proposal exponent, resampling threshold and selection exponent, lookahead
         (:func:`~.smc.run_population`).
-    method : {"smc", "twisted", "frontier"}
-        ``"smc"``: moves scored by the degree rule; ``"twisted"``: by a guess of their number
+    method : {"auto", "smc", "twisted", "frontier"}
+        ``"auto"`` (default): ``"frontier"`` on graphs of degree at most
+        :data:`AUTO_FRONTIER_DEGREE`, else ``"smc"`` (and ``"smc"`` when the frontier pilot
+        does not fit into half of ``time_limit``; the result's ``note`` says so). ``"smc"``: moves scored by the degree rule; ``"twisted"``: by a guess of their number
         of completions fitted on pilot populations first (:mod:`.twist`; the pilot's time
         counts against ``time_limit``); ``"frontier"``: frontier dynamic programming thinned
         to ``population`` states per step (default :data:`FRONTIER_BUDGET`), guided by a fit
@@ -189,29 +195,33 @@ def estimate_path_count(
         raise InvalidInputError("threshold and alpha must be in [0, 1]")
     if samples is None and time_limit is None:
         samples = DEFAULT_SAMPLES
-    if method not in _METHOD_TEXT:
-        raise InvalidInputError(f"unknown method {method!r}; accepted: {', '.join(_METHOD_TEXT)}")
+    if method not in ("auto", *_METHOD_TEXT):
+        accepted = ", ".join(("auto", *_METHOD_TEXT))
+        raise InvalidInputError(f"unknown method {method!r}; accepted: {accepted}")
     target = hamilton_target(adjacency, start=start, end=end, closed=closed)
-    largest = FRONTIER_BUDGET if method == "frontier" else MAX_POPULATION
-    pop, count = _plan_size(samples, time_limit, population, largest)
+    chosen = method
+    if method == "auto":
+        sparse = target.n > 0 and int(target.degrees.max()) <= AUTO_FRONTIER_DEGREE
+        chosen = "frontier" if sparse and target.connected else "smc"
     ss = np.random.SeedSequence(seed)
-    coef = None
+    note = ""
     frontier, guide = None, None
-    if method == "frontier" and target.connected:
+    if chosen == "frontier" and target.connected:
         frontier = frontier_plan(target)
-        if frontier.slots > MAX_FRONTIER_SLOTS:
+        if frontier.slots > MAX_FRONTIER_SLOTS and method == "frontier":
             raise InvalidInputError(
                 f"the frontier method needs {frontier.slots} frontier slots here (at most "
                 f"{MAX_FRONTIER_SLOTS}); use method smc"
             )
-        pilot = np.random.SeedSequence(ss.entropy, spawn_key=(PILOT_KEY,))
-        deadline = None if time_limit is None else time.time() + time_limit
-        guide = fit_guide(target, frontier, pilot, budget=min(PILOT_BUDGET, pop), deadline=deadline)
-        if guide is None:
-            raise InvalidInputError(
-                f"the frontier method's pilot did not finish within time_limit= {time_limit} s; "
-                "give more time or use method smc"
-            )
+        if frontier.slots <= MAX_FRONTIER_SLOTS:
+            guide = _pilot(target, frontier, ss, population, time_limit, method == "auto")
+        if guide is None:  # auto only: the pilot did not fit (or the frontier is too wide)
+            frontier, chosen = None, "smc"
+            note = "auto chose smc: the frontier method's pilot did not fit in half the time limit"
+    method = chosen
+    largest = FRONTIER_BUDGET if method == "frontier" else MAX_POPULATION
+    pop, count = _plan_size(samples, time_limit, population, largest)
+    coef = None
     if method == "twisted" and target.connected:
         pilot = np.random.SeedSequence(ss.entropy, spawn_key=(PILOT_KEY,))
         deadline = None if time_limit is None else time.time() + time_limit
@@ -296,11 +306,27 @@ def estimate_path_count(
         threshold=float(threshold),
         alpha=float(alpha),
         estimator=method,
+        note=note,
         method=_METHOD_TEXT[method],
         batch_log10=[
             None if p.log_estimate == -math.inf else p.log_estimate / math.log(10) for p in pops
         ],
     )
+
+
+def _pilot(target, frontier, ss, population, time_limit, fallback: bool):
+    """The frontier guide, fitted on pilot runs of the pilot's own seed stream (or None)."""
+    pilot = np.random.SeedSequence(ss.entropy, spawn_key=(PILOT_KEY,))
+    share = 0.5 if fallback else 1.0  # auto keeps half the time for smc if the pilot fails
+    deadline = None if time_limit is None else time.time() + share * time_limit
+    budget = min(PILOT_BUDGET, population or FRONTIER_BUDGET)
+    guide = fit_guide(target, frontier, pilot, budget=budget, deadline=deadline)
+    if guide is None and not fallback:
+        raise InvalidInputError(
+            f"the frontier method's pilot did not finish within time_limit= {time_limit} s; "
+            "give more time or use method smc"
+        )
+    return guide
 
 
 def _bar(progress: bool, total: int | None, time_limit: float | None):
@@ -327,7 +353,7 @@ def estimate_route_count(
     start=None,
     end=None,
     closed: bool = False,
-    method: str = "smc",
+    method: str = "auto",
     samples: int | None = None,
     seed: int | None = 0,
     confidence: float = 0.95,
@@ -344,9 +370,9 @@ def estimate_route_count(
         1-based labels of the first / last orientation.
     closed : bool
         Closed tours, counted from ``start`` (label 1 by default) once per direction.
-    method : {"smc", "twisted", "sis"}
-        ``"smc"`` (default) and ``"twisted"``: :func:`estimate_path_count` with that
-        ``method``; ``"sis"``: the earlier sequential importance sampling (independent probes,
+    method : {"auto", "smc", "twisted", "frontier", "sis"}
+        ``"auto"`` (default), ``"smc"``, ``"twisted"`` and ``"frontier"``:
+        :func:`estimate_path_count` with that ``method``; ``"sis"``: the earlier sequential importance sampling (independent probes,
         normal interval; ``samples`` probes).
     samples, seed, confidence
         As in :func:`estimate_path_count`.

@@ -22,6 +22,7 @@ import time
 
 import numpy as np
 from numba import njit
+from threadpoolctl import threadpool_limits
 
 from routesearch.search.estimate.frontier import (
     CATEGORIES,
@@ -36,7 +37,7 @@ from routesearch.search.estimate.frontier import (
 )
 from routesearch.search.estimate.target import HamiltonTarget
 
-__all__ = ["PILOT_BUDGET", "features", "fit_guide"]
+__all__ = ["PILOT_BUDGET", "features", "fit_guide", "occupants"]
 
 #: States kept per step by each pilot run.
 PILOT_BUDGET = 2000
@@ -75,11 +76,24 @@ def _features(codes, ends, buckets):
     return x
 
 
-def _fit(record: list, n: int, width: int, ridge: float) -> list:
+def occupants(plan: FrontierPlan) -> np.ndarray:
+    """The vertex in every slot after every step (-1: a free slot), shape (n, slots)."""
+    n = plan.order.size
+    out = np.full((n, plan.slots), -1, dtype=np.int64)
+    now = np.full(plan.slots, -1, dtype=np.int64)
+    for i, v in enumerate(plan.order):
+        now[plan.slot[v]] = v
+        now[plan.slot[plan.leaving[i]]] = -1
+        out[i] = now
+    return out
+
+
+def _fit(record: list, plan: FrontierPlan, ridge: float) -> list:
+    n, width = plan.order.size, plan.slots
     zero = (np.zeros((width, CATEGORIES)), np.zeros(3), np.zeros(PAIR_BUCKETS))
     guide = [zero] * n
     base = width * CATEGORIES + 3
-    nf = base + PAIR_BUCKETS
+    occupant = occupants(plan)
     for i in range(min(len(record), n) - 2, -1, -1):
         kept_codes, kept_ends, buckets = record[i][0], record[i][1], record[i][7]
         parent, where, states, ends, done_by, next_buckets = record[i + 1][2:8]
@@ -95,10 +109,27 @@ def _fit(record: list, n: int, width: int, ridge: float) -> list:
             continue
         y = np.log(total[ok]) + top
         x = features(kept_codes[ok], kept_ends[ok], buckets)
-        xc = x - x.mean(axis=0)
-        beta = np.linalg.solve(xc.T @ xc + ridge * len(y) * np.eye(nf), xc.T @ (y - y.mean()))
-        table = beta[: width * CATEGORIES].reshape(width, CATEGORIES)
-        guide[i] = (table, beta[width * CATEGORIES : base], beta[base:])
+        # shrink towards the next step's coefficients (a slot's, if it holds the same vertex
+        # then), not towards 0: shrinking to 0 at every step would make an effect decay
+        # geometrically over the steps, so that the guide forgets what the far future costs
+        table, by_ends, by_pair = guide[i + 1]
+        same = occupant[i] == occupant[i + 1]
+        prior = np.concatenate([(table * same[:, None]).ravel(), by_ends, by_pair])
+        # only the columns that vary take part (free slots and unseen categories keep the
+        # prior): the system is then a third of the size on the 120-cell
+        mx, my = x.mean(axis=0), y.mean()
+        active = np.flatnonzero(x.std(axis=0) > 0)
+        xc = x[:, active] - mx[active]
+        lam = ridge * len(y)
+        beta = prior.copy()
+        beta[active] = np.linalg.solve(
+            xc.T @ xc + lam * np.eye(active.size), xc.T @ (y - my) + lam * prior[active]
+        )
+        guide[i] = (
+            beta[: width * CATEGORIES].reshape(width, CATEGORIES),
+            beta[width * CATEGORIES : base],
+            beta[base:],
+        )
     return guide
 
 
@@ -132,7 +163,9 @@ def fit_guide(
         )  # fmt: skip
         if res is None:
             return None
-        guide = _fit(record, target.n, plan.slots, ridge)
+        # small dense solves: OpenBLAS's spinning threads only slow them on shared cores
+        with threadpool_limits(1, user_api="blas"):
+            guide = _fit(record, plan, ridge)
     if deadline is not None and time.time() >= deadline:
         return None
     return guide

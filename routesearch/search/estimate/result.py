@@ -66,7 +66,10 @@ class SMCEstimateResult(Result):
     batch_log10 : list of float
         log10 of every batch estimate, in batch order (None for 0).
     estimator : str
-        ``"smc"``, ``"twisted"`` or ``"frontier"`` (``method`` describes it in words).
+        ``"smc"``, ``"twisted"`` or ``"frontier"`` (``method`` describes it in words); what
+        ``method="auto"`` chose.
+    note : str
+        Why ``"auto"`` chose as it did, when that is not the rule by degree (else empty).
     """
 
     name: str
@@ -108,6 +111,7 @@ class SMCEstimateResult(Result):
     exact: bool = False
     estimator: str = "smc"
     method: str = SMC_METHOD
+    note: str = ""
     counts: str = (
         "directed routes whose every step has the smallest distance (the optimal routes, if "
         "any exists); same conventions as enumerate --count-only"
@@ -156,4 +160,6 @@ class SMCEstimateResult(Result):
                 "sum), so the interval is unreliable and the estimate is more likely too low "
                 "than too high; run longer or with larger populations."
             )
+        if self.note:
+            text += f" Note: {self.note}."
         return text

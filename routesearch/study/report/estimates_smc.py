@@ -21,7 +21,14 @@ from routesearch.core.orientations import orientation_set
 from routesearch.search.counting import count_optimal_routes
 from routesearch.search.estimate import SMC_METHOD, estimate_route_count
 
-__all__ = ["LIVE_SAMPLES", "LIVE_SEED", "stored_study", "tail_note"]
+__all__ = [
+    "LIVE_SAMPLES",
+    "LIVE_SEED",
+    "coverage_table",
+    "large_table",
+    "stored_study",
+    "tail_note",
+]
 
 #: The live check: 24-cell, paper metric, start at label 1.
 LIVE_SEED = 2024
@@ -41,9 +48,10 @@ def _sci(x: float) -> str:
     return f"{x:.4g}"
 
 
-def _large_table(rows: list[dict]) -> str:
+def large_table(rows: list[dict], unit: str = "particles") -> str:
+    """Markdown table of stored large-set estimates (``unit``: what a batch's size counts)."""
     out = [
-        "| case | estimate | 95% CI | ± | batches × particles | seconds | command |",
+        f"| case | estimate | 95% CI | ± | batches × {unit} | seconds | command |",
         "|---|---:|---:|---:|---:|---:|---|",
     ]
     for r in rows:
@@ -56,7 +64,8 @@ def _large_table(rows: list[dict]) -> str:
     return "\n".join(out)
 
 
-def _coverage_table(study: dict) -> str:
+def coverage_table(study: dict) -> str:
+    """Markdown table of a stored coverage study, with the pooled coverage under it."""
     out = [
         "| case | exact | runs × samples | coverage of the 95% CI | relative bias | z |",
         "|---|---:|---:|---:|---:|---:|",
@@ -104,7 +113,7 @@ def build(ctx) -> str:
     """The Markdown of the section (see the module docstring)."""
     s = orientation_set("24-cell")
     samples = 4_000 if getattr(ctx, "fast", False) else LIVE_SAMPLES
-    r = estimate_route_count(s, "paper", start=1, samples=samples, seed=LIVE_SEED)
+    r = estimate_route_count(s, "paper", start=1, method="smc", samples=samples, seed=LIVE_SEED)
     exact = count_optimal_routes(s, "paper", start=1).count
     inside = r.ci_low <= exact <= r.ci_high
     large = stored_study("estimate_large.json")
@@ -117,7 +126,8 @@ def build(ctx) -> str:
         "coverage_twisted": None if twisted is None else twisted["rows"],
     }
     parts = [
-        "### Estimates by sequential Monte Carlo (the default of `routesearch estimate`)\n",
+        "### Estimates by sequential Monte Carlo (`--method smc`, the default on dense graphs "
+        "such as the 600-cell)\n",
         f"Method: {SMC_METHOD}.\n",
         f"Live check, 24-cell (paper metric), start at label 1, {samples:,} particles, seed "
         f"{LIVE_SEED}: {_sci(r.estimate)} (95% CI {_sci(r.ci_low)} .. {_sci(r.ci_high)}); the "
@@ -125,12 +135,12 @@ def build(ctx) -> str:
     ]
     if large is not None:
         parts += ["Large polytopes (stored study, a shared 2-core machine):\n",
-                  _large_table(large["rows"]), ""]  # fmt: skip
+                  large_table(large["rows"]), ""]  # fmt: skip
         notes = [tail_note(r) for r in large["rows"] if r.get("ess", 1e9) < 0.5 * r["batches"]]
         parts += [n + "\n" for n in notes if n]
     if coverage is not None:
         parts += ["Coverage and bias over seeds on every case with an exact count (smc):\n",
-                  _coverage_table(coverage), ""]  # fmt: skip
+                  coverage_table(coverage), ""]  # fmt: skip
     if twisted is not None:
-        parts += ["The same for `--method twisted`:\n", _coverage_table(twisted), ""]
+        parts += ["The same for `--method twisted`:\n", coverage_table(twisted), ""]
     return "\n".join(parts) + "\n"
