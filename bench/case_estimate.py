@@ -176,9 +176,7 @@ def _time_limited_rows(ctx, s600) -> list[dict]:
     ]
     s120 = orientation_set("120-cell")
     secs = 20 if ctx.quick else 90
-    fr = _limited(
-        s120, secs, 0.1, seed=ctx.seed, workers=2, method="frontier", population=2 * pop
-    )
+    fr = _limited(s120, secs, 0.1, seed=ctx.seed, workers=2, method="frontier", population=2 * pop)
     sm = _limited(s120, secs, 0.1, seed=ctx.seed, workers=2, method="smc", population=pop)
     rows.append(
         row(

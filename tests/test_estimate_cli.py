@@ -59,8 +59,8 @@ def test_json_carries_method_batches_and_exact_check(capsys):
 
 
 def test_text_output_names_the_method_and_workers(capsys):
-    assert main(["estimate", "-p", "tesseract", "-m", "paper", "--samples", "400", "--method", "smc",
-                 "--workers", "2"]) == 0  # fmt: skip
+    assert main(["estimate", "-p", "tesseract", "-m", "paper", "--samples", "400",
+                 "--method", "smc", "--workers", "2"]) == 0  # fmt: skip
     out = capsys.readouterr().out
     assert "400 particles in 20 batches" in out and "2 process(es)" in out
     assert "sequential Monte Carlo" in out

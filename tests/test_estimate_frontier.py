@@ -90,7 +90,9 @@ def test_thinned_mean_is_the_exact_count_within_its_error(name, size, seed, guid
     truth = hamilton_paths_dp(adj)
     t = hamilton_target(adj)
     plan = frontier_plan(t)
-    guide = fit_guide(t, plan, np.random.SeedSequence(7), budget=3) if guided else None
+    guide = fit_guide(t, plan, np.random.SeedSequence(7), budget=40) if guided else None
+    if guided:  # a real fit (a pilot under 5 states per step would leave it all zero)
+        assert any(np.abs(table).max() > 0 for table, _, _ in guide)
     runs = np.array([
         run_frontier(t, plan, 3, np.random.default_rng(s), guide=guide).estimate
         for s in range(600)

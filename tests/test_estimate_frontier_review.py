@@ -3,8 +3,10 @@
 Everything is checked against references written here: a depth-first listing of directed
 Hamiltonian paths (free ends, fixed start, fixed end, both), of directed Hamiltonian cycles
 listed from a start (one per direction), and closed-form counts (``n!`` on ``K_n``; a chain
-of cliques sharing cut vertices, whose count is a product). Tests marked ``xfail(strict=True)``
-expose bugs described in ``/work/coord/frontier_review.md``.
+of cliques sharing cut vertices, whose count is a product). Five tests here were strict
+xfails exposing bugs (start == end accepted, closed tours on n < 3, an underflowing guide losing
+states, an exact 0 summarised as unproved, n = 1 not exact); they pass since the fixes
+(``tests/test_estimate_frontier_review.md`` has the findings).
 """
 
 from __future__ import annotations
@@ -253,33 +255,17 @@ def test_one_vertex_counts_one_route():
         assert r.estimate == pytest.approx(1.0)
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="n = 1: run_frontier returns exact_count=None, so the (trivially exact) count 1 is "
-    "reported as an estimate with exact=False and a 1e-9-wide interval",
-)
 def test_one_vertex_is_reported_exact():
     r = estimate_path_count(complete(1), method="frontier", samples=100)
     assert r.exact and r.estimate == r.ci_low == r.ci_high == 1
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="start == end is accepted by estimate_path_count / hamilton_target; the frontier "
-    "method then counts the paths from start (K4: 6, called exact) instead of refusing",
-)
 @pytest.mark.parametrize("adj", [complete(2), complete(4), path(3)], ids=["K2", "K4", "P3"])
 def test_start_equal_to_end_is_refused(adj):
     with pytest.raises(InvalidInputError):
         estimate_path_count(adj, method="frontier", start=0, end=0, samples=100)
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="closed=True on fewer than 3 vertices is accepted by estimate_path_count (K2: 1 "
-    "'tour' using the one edge twice, called exact; K1: 0, 'proved'); RouteProblem refuses "
-    "n < 3",
-)
 @pytest.mark.parametrize("n", [1, 2])
 def test_closed_tour_on_fewer_than_three_vertices_is_refused(n):
     with pytest.raises(InvalidInputError):
@@ -292,12 +278,6 @@ def test_an_exact_zero_is_reported_exact():
     assert r.exact and r.estimate == r.ci_high == 0 and not r.exists and not r.proved_zero
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="SMCEstimateResult.summary() tests `not exists` before `exact`: an exact frontier "
-    "count of 0 (star K1,3) is described as 'the estimate is 0, which does NOT show that no "
-    "such route exists', contradicting exact=True",
-)
 def test_the_summary_of_an_exact_zero_says_it_is_exact():
     r = estimate_path_count(star(4), method="frontier", samples=100)
     assert r.exact
@@ -434,12 +414,6 @@ def test_a_mild_hand_made_guide_keeps_the_estimate_unbiased():
     assert se > 0 and abs(mean - 720) <= 4.5 * se
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="run_frontier computes g = exp(lg - lg.max()): a steep but positive guide underflows "
-    "to 0 for some states, which then have keep-probability 0 in thin(), so their routes are "
-    "lost: K6 at budget 2 gives 48 every time instead of 720",
-)
 def test_a_steep_positive_guide_keeps_the_estimate_unbiased():
     assert INNER == -3 and CATEGORIES == 4
     t = hamilton_target(complete(6))

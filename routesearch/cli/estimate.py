@@ -56,7 +56,7 @@ def _estimate(args, s, kw):
         ):
             raise InvalidInputError(
                 "--method sis takes --samples only (no --time-limit, --workers, --scheduler, "
-                "--population: those are for the other methods)"
+                "--population: those are for --method auto, frontier, smc or twisted)"
             )
         return estimate_route_count(
             s, args.metric, method="sis", samples=args.samples, seed=args.seed,

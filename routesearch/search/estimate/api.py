@@ -17,7 +17,7 @@ from typing import Any
 import numpy as np
 
 from routesearch.errors import InvalidInputError
-from routesearch.search.estimate.frontier import frontier_plan
+from routesearch.search.estimate.frontier import frontier_plan, run_frontier
 from routesearch.search.estimate.frontier_guide import PILOT_BUDGET, fit_guide
 from routesearch.search.estimate.parallel import BatchPlan, iter_batches
 from routesearch.search.estimate.result import (
@@ -40,6 +40,8 @@ METHODS = ("auto", "smc", "twisted", "frontier", "sis")
 AUTO_FRONTIER_DEGREE = 6
 #: States kept per step by each frontier batch unless ``population`` says otherwise.
 FRONTIER_BUDGET = 2000
+#: Fewest states per step of the frontier method's pilot runs.
+PILOT_MIN = 50
 #: Largest frontier (slots) the frontier method takes: each state holds one code per slot.
 MAX_FRONTIER_SLOTS = 2000
 _METHOD_TEXT = {"smc": SMC_METHOD, "twisted": TWISTED_METHOD, "frontier": FRONTIER_METHOD}
@@ -157,7 +159,8 @@ def estimate_path_count(
     method : {"auto", "smc", "twisted", "frontier"}
         ``"auto"`` (default): ``"frontier"`` on graphs of degree at most
         :data:`AUTO_FRONTIER_DEGREE`, else ``"smc"`` (and ``"smc"`` when the frontier pilot
-        does not fit into half of ``time_limit``; the result's ``note`` says so). ``"smc"``: moves scored by the degree rule; ``"twisted"``: by a guess of their number
+        does not fit into half of ``time_limit``; the result's ``note`` says so). ``"smc"``:
+        moves scored by the degree rule; ``"twisted"``: by a guess of their number
         of completions fitted on pilot populations first (:mod:`.twist`; the pilot's time
         counts against ``time_limit``); ``"frontier"``: frontier dynamic programming thinned
         to ``population`` states per step (default :data:`FRONTIER_BUDGET`), guided by a fit
@@ -206,6 +209,7 @@ def estimate_path_count(
     ss = np.random.SeedSequence(seed)
     note = ""
     frontier, guide = None, None
+    exact_pops: list = []
     if chosen == "frontier" and target.connected:
         frontier = frontier_plan(target)
         if frontier.slots > MAX_FRONTIER_SLOTS and method == "frontier":
@@ -213,9 +217,14 @@ def estimate_path_count(
                 f"the frontier method needs {frontier.slots} frontier slots here (at most "
                 f"{MAX_FRONTIER_SLOTS}); use method smc"
             )
-        if frontier.slots <= MAX_FRONTIER_SLOTS:
+        budget = _plan_size(samples, time_limit, population, FRONTIER_BUDGET)[0]
+        # nothing to thin at this budget: the one run is the exact count (every batch would be)
+        probe = run_frontier(target, frontier, budget, np.random.default_rng(0), exact_only=True)
+        if probe is not None:
+            exact_pops = [probe]
+        elif frontier.slots <= MAX_FRONTIER_SLOTS:
             guide = _pilot(target, frontier, ss, population, time_limit, method == "auto")
-        if guide is None:  # auto only: the pilot did not fit (or the frontier is too wide)
+        if guide is None and not exact_pops:  # auto: the pilot did not fit, or too wide
             frontier, chosen = None, "smc"
             note = "auto chose smc: the frontier method's pilot did not fit in half the time limit"
     method = chosen
@@ -240,17 +249,18 @@ def estimate_path_count(
         frontier, guide,
     )  # fmt: skip
     use_dask = dask or scheduler is not None
-    found: dict[int, Any] = {}
-    bar = _bar(progress, None if samples is None else count, time_limit)
+    found: dict[int, Any] = dict(enumerate(exact_pops))
+    bar = None if exact_pops else _bar(progress, None if samples is None else count, time_limit)
     try:
-        stream = iter_batches(
-            plan, count, time_limit=left, workers=workers, scheduler=scheduler,
-            use_dask=use_dask,
-        )  # fmt: skip
-        for b, res in stream:
-            found[b] = res
-            if bar is not None:
-                _tick(bar, found, confidence)
+        if not exact_pops:
+            stream = iter_batches(
+                plan, count, time_limit=left, workers=workers, scheduler=scheduler,
+                use_dask=use_dask,
+            )  # fmt: skip
+            for b, res in stream:
+                found[b] = res
+                if bar is not None:
+                    _tick(bar, found, confidence)
     finally:
         if bar is not None:
             bar.close()
@@ -258,7 +268,7 @@ def estimate_path_count(
     while done in found and found[done] is not None:
         done += 1
     pops = [found[b] for b in range(done)]
-    if done < 2:
+    if done < 2 and not exact_pops:
         raise InvalidInputError(
             f"only {done} batch(es) of {pop} particles finished within time_limit= {time_limit} "
             "s; an interval needs 2: give more time or a smaller population="
@@ -266,9 +276,12 @@ def estimate_path_count(
     s = summarise_batches([p.log_estimate for p in pops], confidence)
     exact = all(p.exact_count is not None for p in pops)
     if exact:  # every batch is the exact count: no frontier state was thinned
-        count = float(pops[0].exact_count)  # type: ignore[arg-type]
-        s = BatchSummary(count, 0.0, count, count, math.log10(count) if count else None,
-                         0.0 if count else None, float(len(pops)))  # fmt: skip
+        exact_total = float(pops[0].exact_count)
+        s = BatchSummary(
+            exact_total, 0.0, exact_total, exact_total,
+            math.log10(exact_total) if exact_total else None, 0.0 if exact_total else None,
+            float(len(pops)),
+        )  # fmt: skip
     seconds = time.perf_counter() - t0
     positive = int(sum(bool(p.log_estimate > -math.inf) for p in pops))
     return SMCEstimateResult(
@@ -301,7 +314,7 @@ def estimate_path_count(
         seconds=seconds,
         samples_per_second=done * pop / seconds,
         time_limit=time_limit,
-        time_limited=samples is None or done < count,
+        time_limited=not exact_pops and (samples is None or done < count),
         beta=float(beta),
         threshold=float(threshold),
         alpha=float(alpha),
@@ -319,7 +332,8 @@ def _pilot(target, frontier, ss, population, time_limit, fallback: bool):
     pilot = np.random.SeedSequence(ss.entropy, spawn_key=(PILOT_KEY,))
     share = 0.5 if fallback else 1.0  # auto keeps half the time for smc if the pilot fails
     deadline = None if time_limit is None else time.time() + share * time_limit
-    budget = min(PILOT_BUDGET, population or FRONTIER_BUDGET)
+    # at least PILOT_MIN states even for tiny populations: a fit needs rows
+    budget = max(PILOT_MIN, min(PILOT_BUDGET, population or FRONTIER_BUDGET))
     guide = fit_guide(target, frontier, pilot, budget=budget, deadline=deadline)
     if guide is None and not fallback:
         raise InvalidInputError(
@@ -372,8 +386,8 @@ def estimate_route_count(
         Closed tours, counted from ``start`` (label 1 by default) once per direction.
     method : {"auto", "smc", "twisted", "frontier", "sis"}
         ``"auto"`` (default), ``"smc"``, ``"twisted"`` and ``"frontier"``:
-        :func:`estimate_path_count` with that ``method``; ``"sis"``: the earlier sequential importance sampling (independent probes,
-        normal interval; ``samples`` probes).
+        :func:`estimate_path_count` with that ``method``; ``"sis"``: the earlier sequential
+        importance sampling (independent probes, normal interval; ``samples`` probes).
     samples, seed, confidence
         As in :func:`estimate_path_count`.
     **options

@@ -37,7 +37,7 @@ from numba import njit
 from routesearch.search.estimate.smc import PopulationResult
 from routesearch.search.estimate.target import HamiltonTarget
 
-__all__ = ["FrontierPlan", "frontier_plan", "run_frontier", "thin"]
+__all__ = ["FrontierPlan", "defensive", "frontier_plan", "run_frontier", "thin"]
 
 #: Slot codes (values >= 0 are the slot of the fragment's other end).
 UNUSED, DEG0, INNER, OUT = -1, -2, -3, -4
@@ -47,6 +47,8 @@ CATEGORIES = 4
 #: Graph distances between the two frontier ends of a fragment, bucketed 1, 2, .., PAIR_BUCKETS
 #: (and more) for the guide: how far apart the ends are that must not be joined directly.
 PAIR_BUCKETS = 6
+#: Share of the unguided keep probabilities in the guided ones (:func:`defensive`).
+DEFENSIVE = 0.05
 #: Weights stay unscaled integers (so that an unthinned run is an exact count) below this.
 INTEGER_WEIGHTS = 2.0**52
 #: Above this many vertices the guide does without the distance buckets (an n x n table).
@@ -413,6 +415,22 @@ def log_guide(codes, ends, table, by_ends, by_pair, buckets):
     return out
 
 
+def defensive(g: np.ndarray, w: np.ndarray) -> np.ndarray:
+    """The guide mixed with a share :data:`DEFENSIVE` of no guide (a defensive mixture).
+
+    A state the guide undervalues is still kept at least ``DEFENSIVE`` times as often as without
+    a guide, so a poor fit cannot make a state's weight, or the spread, explode (and no guide
+    value underflows to a keep probability of 0). Any positive guide keeps the estimate unbiased.
+
+    Examples
+    --------
+    >>> defensive(np.array([1.0, 0.0]), np.array([1.0, 1.0])).round(3).tolist()
+    [1.95, 0.05]
+    """
+    mean = float(w @ g) / float(w.sum())
+    return (1 - DEFENSIVE) * g / mean + DEFENSIVE
+
+
 def thin(w: np.ndarray, budget: int, rng: np.random.Generator, g: np.ndarray | None = None):
     """Keep about ``budget`` states, each weight kept in expectation (Fearnhead-Clifford).
 
@@ -471,6 +489,7 @@ def run_frontier(
     recorder=None,
     deadline: float | None = None,
     initial: tuple | None = None,
+    exact_only: bool = False,
 ) -> PopulationResult | None:
     """One unbiased estimate of the number of directed Hamiltonian paths of ``target``.
 
@@ -489,6 +508,9 @@ def run_frontier(
         buckets)`` for fitting the guide.
     deadline : float, optional
         ``time.time()`` after which the run stops and returns None.
+    exact_only : bool
+        Return None as soon as a step would have to thin (a cheap test of whether the budget
+        gives the exact count).
     initial : (step, codes, ends), optional
         Start from these states (weight 1 each) as they are after ``step`` instead of from
         the empty route: the estimate is then of their completions (for studying the guide).
@@ -509,10 +531,12 @@ def run_frontier(
     120
     """
     n = target.n
+    if budget < 1:
+        raise ValueError(f"budget must be at least 1 state, got {budget}")
     if not target.connected:
         return PopulationResult(-math.inf, 0.0, 0.0, 0, 0, 0)
     if n == 1:
-        return PopulationResult(0.0, 1.0, 1.0, 0, 1, 1)
+        return PopulationResult(0.0, 1.0, 1.0, 0, 1, 1, 1)
     width = plan.slots
     codes = np.full((1, width), UNUSED, dtype=np.int16)
     ends = np.zeros(1, dtype=np.int8)
@@ -580,12 +604,15 @@ def run_frontier(
         codes, ends, w, where = merge(codes, ends, w, h, np.argsort(h, kind="stable"))
         g = None
         states = len(w)
+        if exact_only and states > budget:
+            return None
         buckets = None
         if recorder is not None or (guide is not None and states > budget):
             buckets = plan.pair_buckets(slot_vertex)
         if guide is not None and states > budget:
-            lg = log_guide(codes, ends, *guide[i], buckets)
-            g = np.exp(lg - lg.max())
+            table, by_ends, by_pair = guide[i]
+            lg = log_guide(codes, ends, table, by_ends, by_pair, buckets)
+            g = defensive(np.exp(np.maximum(lg - lg.max(), -700.0)), w)
         idx, w = thin(w, budget, rng, g)
         if recorder is not None:
             recorder.append((codes[idx], ends[idx], src, where, codes, ends, done_by, buckets))

@@ -134,17 +134,19 @@ class SMCEstimateResult(Result):
                 f"{self.name} ({self.metric}): the graph of smallest steps ({step}) is "
                 "disconnected, so no route has every step at the smallest distance (proved)."
             )
+        if self.exact:
+            return (
+                f"{self.name} ({self.metric}): exactly {round(self.estimate):,} routes with every "
+                f"step {step} (frontier dynamic programming: no state had to be thinned with "
+                f"{self.population} states per step, so this is the exact count"
+                + (", and none exists (proved)" if self.estimate == 0 else "")
+                + ")."
+            )
         if not self.exists:
             return (
                 f"{self.name} ({self.metric}): none of {self.batches} populations of "
                 f"{self.population} completed a route with every step {step}; the estimate is 0, "
                 "which does NOT show that no such route exists."
-            )
-        if self.exact:
-            return (
-                f"{self.name} ({self.metric}): exactly {round(self.estimate):,} routes with every "
-                f"step {step} (frontier dynamic programming: no state was thinned in any of "
-                f"{self.batches} batches of {self.population} states, so this is the exact count)."
             )
         pct = int(round(100 * self.confidence))
         limited = " (stopped at the time limit)" if self.time_limited else ""

@@ -103,9 +103,16 @@ def hamilton_target(
     for name, v in (("start", start), ("end", end)):
         if v is not None and not 0 <= v < n:
             raise InvalidInputError(f"{name} must be a vertex 0..{n - 1}, got {v}")
+    if start is not None and end is not None and start == end and n > 1:
+        raise InvalidInputError(
+            f"start and end are the same vertex ({start}); give different ones, or closed=True "
+            "for tours"
+        )
     if closed:
         if end is not None:
             raise InvalidInputError("a closed tour has no separate end; give start only")
+        if n < 3:
+            raise InvalidInputError(f"a closed tour needs at least 3 vertices, got {n}")
         s = 0 if start is None else int(start)
         big = np.zeros((n + 1, n + 1), dtype=bool)
         big[:n, :n] = a
