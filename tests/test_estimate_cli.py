@@ -43,7 +43,10 @@ def test_unreachable_scheduler_refused_in_one_line(capsys, monkeypatch):
     from routesearch.search.estimate import parallel
 
     monkeypatch.setattr(parallel, "CONNECT_TIMEOUT", 1)
-    code = main(["estimate", "-p", "16-cell", "--scheduler", "tcp://127.0.0.1:1"])
+    # smc: an exact frontier count (auto's choice here) runs in this process, needing no cluster
+    code = main(
+        ["estimate", "-p", "16-cell", "--method", "smc", "--scheduler", "tcp://127.0.0.1:1"]
+    )
     err = capsys.readouterr().err.strip()
     assert code == 2 and len(err.splitlines()) == 1 and "--scheduler" in err, err
 

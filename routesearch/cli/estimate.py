@@ -99,6 +99,9 @@ def run(args: argparse.Namespace) -> int:
             f"  {r.samples:,} probes, seed {r.seed}, proposal {r.proposal} (beta {r.beta:g}), "
             f"{r.seconds:.3g} s; counts {r.counts}"
         )
+    elif r.exact:
+        print(f"  one frontier run in this process, nothing thinned, {r.seconds:.3g} s; counts "
+              f"{r.counts}")  # fmt: skip
     else:
         where = f"Dask ({r.scheduler})" if r.scheduler else f"{r.workers} process(es)"
         print(

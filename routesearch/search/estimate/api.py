@@ -186,8 +186,11 @@ def estimate_path_count(
     Examples
     --------
     >>> k5 = np.ones((5, 5), dtype=bool) & ~np.eye(5, dtype=bool)
-    >>> r = estimate_path_count(k5, samples=200, seed=1)
-    >>> round(r.estimate), r.batches  # 5! = 120 directed paths, every weight exact
+    >>> r = estimate_path_count(k5, seed=1)  # auto: the frontier method, nothing to thin
+    >>> r.estimator, r.exact, r.estimate  # 5! = 120 directed paths
+    ('frontier', True, 120.0)
+    >>> r = estimate_path_count(k5, method="smc", samples=200, seed=1)
+    >>> round(r.estimate), r.batches  # every weight exact here too
     (120, 20)
     """
     t0 = time.perf_counter()
@@ -309,8 +312,10 @@ def estimate_path_count(
         exact=exact,
         seed=seed,
         entropy=int(ss.entropy),  # type: ignore[arg-type]
-        workers=workers,
-        scheduler=("local" if scheduler is None else scheduler) if use_dask else None,
+        workers=1 if exact_pops else workers,  # an exact count is one run in this process
+        scheduler=("local" if scheduler is None else scheduler)
+        if use_dask and not exact_pops
+        else None,
         seconds=seconds,
         samples_per_second=done * pop / seconds,
         time_limit=time_limit,

@@ -452,7 +452,7 @@ def thin(w: np.ndarray, budget: int, rng: np.random.Generator, g: np.ndarray | N
     --------
     >>> w = np.array([5.0, 1.0, 1.0, 1.0])
     >>> idx, nw = thin(w, 2, np.random.default_rng(0))
-    >>> idx[0], nw.tolist()  # the heavy state is kept as is; one of the rest carries 3
+    >>> int(idx[0]), nw.tolist()  # the heavy state is kept as is; one of the rest carries 3
     (0, [5.0, 3.0])
     """
     n = w.size
