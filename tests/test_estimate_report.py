@@ -38,3 +38,39 @@ def test_tail_note_is_computed_from_the_batches():
     # 10^11 / (10^10 + 10^10 + 10^11) = 83 %
     assert "span 1e10.00 .. 1e11.00" in note and "carries 83%" in note and "3 of the 4" in note
     assert tail_note({"case": "y", "ess": 1.0, "batch_log10": [3.0]}) == ""
+
+
+def test_frontier_section_renders_records_and_compares():
+    from routesearch.study.report.estimates_frontier import build
+
+    ctx = SimpleNamespace(fast=True, data={})
+    text = build(ctx)
+    assert "### Estimates by frontier dynamic programming" in text
+    d = ctx.data["estimates_frontier"]
+    assert d["live_exact"]["exact"] and d["live_exact"]["count"] == d["live_exact"]["truth"]
+    assert "the exact count inside the interval" in text or "OUTSIDE" in text
+    assert build(SimpleNamespace(fast=True, data={})) == text  # reproducible
+    for name in ("estimate_large_frontier.json", "estimate_coverage_frontier.json"):
+        study = stored_study(name)
+        assert study is not None and study["rows"], name
+
+
+def test_comparison_says_plainly_when_two_estimates_disagree():
+    from routesearch.study.report.estimates_frontier import compare_rows
+
+    smc = {"estimate": 2e54, "ci_low": 6e53, "ci_high": 3.4e54, "command": "routesearch x"}
+    frontier = {"estimate": 4e55, "ci_low": 3.4e55, "ci_high": 4.7e55}
+    text = compare_rows(smc, frontier)
+    assert "disagree" in text and "20 times as many" in text and "do not overlap" in text
+    close = {"estimate": 3e54, "ci_low": 2e54, "ci_high": 4e54}
+    assert "agrees" in compare_rows(smc, close)
+
+
+def test_spread_note_is_computed_from_the_batches():
+    from routesearch.study.report.estimates_frontier import spread_note
+
+    row = {"case": "x", "ess": 1.2, "batches": 3, "batch_log10": [10.0, 10.0, 12.0]}
+    note = spread_note(row)
+    # 10^12 / (2 * 10^10 + 10^12) = 98.0 %, median 1e10.00
+    assert "span 1e10.00 .. 1e12.00" in note and "median 1e10.00" in note
+    assert "carries 98.0%" in note and "right-skewed" in note

@@ -70,7 +70,8 @@ def compare_rows(smc: dict, frontier: dict) -> str:
         f"{_sci(smc['ci_low'])} .. {_sci(smc['ci_high'])}, `{smc['command']}`); the frontier "
         f"method gives {_sci(frontier['estimate'])} (95% CI {_sci(frontier['ci_low'])} .. "
         f"{_sci(frontier['ci_high'])}), {ratio:.3g} times as many, and the intervals do not "
-        "overlap. Both estimators are unbiased (each is checked against exact counts below), so "
+        "overlap. Both estimators are unbiased (each is checked against exact counts in these "
+        "sections), so "
         "an interval is what failed: smc's batches rarely sample the partial routes that carry "
         "most completions, its batch estimates are heavy-tailed, and its mean and interval "
         "over a few dozen batches sit far below the truth. The smc figure for the 120-cell is "
@@ -114,7 +115,7 @@ def build(ctx) -> str:
         f"{'inside' if inside else 'OUTSIDE'} the interval.\n",
     ]
     if large is not None:
-        parts += ["The 120-cell (stored study, a shared 2-core machine):\n",
+        parts += ["The 120-cell (stored study, this 2-core machine, load average about 2):\n",
                   large_table(large["rows"], unit="states"), ""]  # fmt: skip
         parts += [spread_note(r) + "\n" for r in large["rows"] if spread_note(r)]
         smc_rows = [] if smc_large is None else [
