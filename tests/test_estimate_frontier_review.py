@@ -23,12 +23,11 @@ from routesearch.search.estimate import estimate_path_count, hamilton_target
 from routesearch.search.estimate.frontier import (
     CATEGORIES,
     INNER,
-    PAIR_BUCKETS,
-    frontier_plan,
     run_frontier,
     thin,
 )
 from routesearch.search.estimate.frontier_guide import fit_guide
+from routesearch.search.estimate.frontier_plan import PAIR_BUCKETS, frontier_plan
 
 # ---------------------------------------------------------------------------------------------
 # references

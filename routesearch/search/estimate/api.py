@@ -17,8 +17,9 @@ from typing import Any
 import numpy as np
 
 from routesearch.errors import InvalidInputError
-from routesearch.search.estimate.frontier import frontier_plan, run_frontier
+from routesearch.search.estimate.frontier import run_frontier
 from routesearch.search.estimate.frontier_guide import PILOT_BUDGET, fit_guide
+from routesearch.search.estimate.frontier_plan import frontier_plan
 from routesearch.search.estimate.parallel import BatchPlan, iter_batches
 from routesearch.search.estimate.result import (
     FRONTIER_METHOD,

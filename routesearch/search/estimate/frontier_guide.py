@@ -29,12 +29,11 @@ from routesearch.search.estimate.frontier import (
     DEG0,
     INNER,
     OUT,
-    PAIR_BUCKETS,
     UNUSED,
-    FrontierPlan,
     log_guide,
     run_frontier,
 )
+from routesearch.search.estimate.frontier_plan import PAIR_BUCKETS, FrontierPlan
 from routesearch.search.estimate.target import HamiltonTarget
 
 __all__ = ["PILOT_BUDGET", "features", "fit_guide", "occupants"]
@@ -147,7 +146,7 @@ def fit_guide(
 
     Examples
     --------
-    >>> from routesearch.search.estimate.frontier import frontier_plan
+    >>> from routesearch.search.estimate.frontier_plan import frontier_plan
     >>> from routesearch.search.estimate.target import hamilton_target
     >>> k5 = np.ones((5, 5), dtype=bool) & ~np.eye(5, dtype=bool)
     >>> t = hamilton_target(k5)

@@ -21,7 +21,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from routesearch.errors import InvalidInputError
-from routesearch.search.estimate.frontier import FrontierPlan, run_frontier
+from routesearch.search.estimate.frontier import run_frontier
+from routesearch.search.estimate.frontier_plan import FrontierPlan
 from routesearch.search.estimate.smc import PopulationResult, run_population
 from routesearch.search.estimate.target import HamiltonTarget
 

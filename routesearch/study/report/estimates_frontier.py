@@ -19,7 +19,12 @@ import math
 from routesearch.core.orientations import orientation_set
 from routesearch.search.counting import count_optimal_routes
 from routesearch.search.estimate import FRONTIER_METHOD, estimate_route_count
-from routesearch.study.report.estimates_smc import coverage_table, large_table, stored_study
+from routesearch.study.report.estimates_smc import (
+    batch_spread,
+    coverage_table,
+    large_table,
+    stored_study,
+)
 
 __all__ = ["LIVE_BUDGET", "build", "compare_rows", "spread_note"]
 
@@ -34,13 +39,10 @@ def _sci(x: float) -> str:
 
 def spread_note(row: dict) -> str:
     """How the batch estimates of a stored row spread (computed from them)."""
-    logs = [x for x in row.get("batch_log10") or [] if x is not None]
-    if len(logs) < 2:
+    spread = batch_spread(row)
+    if spread is None:
         return ""
-    top = max(logs)
-    share = 1.0 / sum(10 ** (x - top) for x in logs)
-    mean = sum(logs) / len(logs)
-    sd = (sum((x - mean) ** 2 for x in logs) / (len(logs) - 1)) ** 0.5
+    logs, top, share, sd = spread
     median = sorted(logs)[len(logs) // 2]
     return (
         f"{row['case']} ({row['batches']} batches): the batch estimates span "

@@ -24,6 +24,7 @@ from routesearch.search.estimate import SMC_METHOD, estimate_route_count
 __all__ = [
     "LIVE_SAMPLES",
     "LIVE_SEED",
+    "batch_spread",
     "coverage_table",
     "large_table",
     "stored_study",
@@ -88,15 +89,25 @@ def coverage_table(study: dict) -> str:
     return "\n".join(out)
 
 
-def tail_note(row: dict) -> str:
-    """What the batch estimates of a heavy-tailed row look like (computed from them)."""
+def batch_spread(row: dict) -> tuple[list, float, float, float] | None:
+    """``(log10 estimates, largest, its share of the sum, sd of log10)`` of a stored row's
+    batches (None with fewer than two positive batches)."""
     logs = [x for x in row.get("batch_log10") or [] if x is not None]
     if len(logs) < 2:
-        return ""
+        return None
     top = max(logs)
     share = 1.0 / sum(10 ** (x - top) for x in logs)
     mean = sum(logs) / len(logs)
     sd = (sum((x - mean) ** 2 for x in logs) / (len(logs) - 1)) ** 0.5
+    return logs, top, share, sd
+
+
+def tail_note(row: dict) -> str:
+    """What the batch estimates of a heavy-tailed row look like (computed from them)."""
+    spread = batch_spread(row)
+    if spread is None:
+        return ""
+    logs, top, share, sd = spread
     return (
         f"{row['case']}: the {len(logs)} batch estimates span 1e{min(logs):.2f} .. 1e{top:.2f} "
         f"(standard deviation of log10 {sd:.2f}); the largest carries {100 * share:.0f}% of "
