@@ -274,8 +274,10 @@ def estimate_path_count(
     pops = [found[b] for b in range(done)]
     if done < 2 and not exact_pops:
         raise InvalidInputError(
-            f"only {done} batch(es) of {pop} particles finished within time_limit= {time_limit} "
-            "s; an interval needs 2: give more time or a smaller population="
+            f"only {done} batch(es) of {pop} {'states' if method == 'frontier' else 'particles'} "
+            f"finished within time_limit= {time_limit:.3g} s (method {method}"
+            + (f"; {note}" if note else "")
+            + "); an interval needs 2: give more time or a smaller population="
         )
     s = summarise_batches([p.log_estimate for p in pops], confidence)
     exact = all(p.exact_count is not None for p in pops)
