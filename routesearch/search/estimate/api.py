@@ -216,21 +216,27 @@ def estimate_path_count(
     exact_pops: list = []
     if chosen == "frontier" and target.connected:
         frontier = frontier_plan(target)
-        if frontier.slots > MAX_FRONTIER_SLOTS and method == "frontier":
-            raise InvalidInputError(
-                f"the frontier method needs {frontier.slots} frontier slots here (at most "
-                f"{MAX_FRONTIER_SLOTS}); use method smc"
-            )
+        if frontier.slots > MAX_FRONTIER_SLOTS:
+            if method == "frontier":
+                raise InvalidInputError(
+                    f"the frontier method needs {frontier.slots} frontier slots here (at most "
+                    f"{MAX_FRONTIER_SLOTS}); use method smc"
+                )
+            frontier, chosen = None, "smc"
+            note = f"auto chose smc: the frontier would need more than {MAX_FRONTIER_SLOTS} slots"
+    if frontier is not None:
         budget = _plan_size(samples, time_limit, population, FRONTIER_BUDGET)[0]
         # nothing to thin at this budget: the one run is the exact count (every batch would be)
         probe = run_frontier(target, frontier, budget, np.random.default_rng(0), exact_only=True)
         if probe is not None:
             exact_pops = [probe]
-        elif frontier.slots <= MAX_FRONTIER_SLOTS:
+        else:
             guide = _pilot(target, frontier, ss, population, time_limit, method == "auto")
-        if guide is None and not exact_pops:  # auto: the pilot did not fit, or too wide
-            frontier, chosen = None, "smc"
-            note = "auto chose smc: the frontier method's pilot did not fit in half the time limit"
+            if guide is None:  # auto only (frontier raises): the pilot did not fit
+                frontier, chosen = None, "smc"
+                note = (
+                    "auto chose smc: the frontier method's pilot did not fit in half the time limit"
+                )
     method = chosen
     largest = FRONTIER_BUDGET if method == "frontier" else MAX_POPULATION
     pop, count = _plan_size(samples, time_limit, population, largest)
@@ -273,9 +279,10 @@ def estimate_path_count(
         done += 1
     pops = [found[b] for b in range(done)]
     if done < 2 and not exact_pops:
+        limit = time_limit if time_limit is None else f"{time_limit:.3g}"
         raise InvalidInputError(
             f"only {done} batch(es) of {pop} {'states' if method == 'frontier' else 'particles'} "
-            f"finished within time_limit= {time_limit:.3g} s (method {method}"
+            f"finished within time_limit= {limit} s (method {method}"
             + (f"; {note}" if note else "")
             + "); an interval needs 2: give more time or a smaller population="
         )

@@ -383,11 +383,7 @@ def run_frontier(
         first = initial[0] + 1
         codes, ends = initial[1].copy(), initial[2].copy()
         w = np.ones(len(codes))
-        on = np.zeros(n, dtype=bool)
-        for i in range(first):
-            on[plan.order[i]] = True
-            on[plan.leaving[i]] = False
-        slot_vertex[plan.slot[on]] = np.flatnonzero(on)
+        slot_vertex = plan.occupant[initial[0]].copy()
         required_later -= int(required[plan.order[:first]].sum())
     for i in range(first, n):
         v = plan.order[i]

@@ -36,7 +36,7 @@ from routesearch.search.estimate.frontier import (
 from routesearch.search.estimate.frontier_plan import PAIR_BUCKETS, FrontierPlan
 from routesearch.search.estimate.target import HamiltonTarget
 
-__all__ = ["PILOT_BUDGET", "features", "fit_guide", "occupants"]
+__all__ = ["PILOT_BUDGET", "features", "fit_guide"]
 
 #: States kept per step by each pilot run.
 PILOT_BUDGET = 2000
@@ -75,24 +75,12 @@ def _features(codes, ends, buckets):
     return x
 
 
-def occupants(plan: FrontierPlan) -> np.ndarray:
-    """The vertex in every slot after every step (-1: a free slot), shape (n, slots)."""
-    n = plan.order.size
-    out = np.full((n, plan.slots), -1, dtype=np.int64)
-    now = np.full(plan.slots, -1, dtype=np.int64)
-    for i, v in enumerate(plan.order):
-        now[plan.slot[v]] = v
-        now[plan.slot[plan.leaving[i]]] = -1
-        out[i] = now
-    return out
-
-
 def _fit(record: list, plan: FrontierPlan, ridge: float) -> list:
     n, width = plan.order.size, plan.slots
     zero = (np.zeros((width, CATEGORIES)), np.zeros(3), np.zeros(PAIR_BUCKETS))
     guide = [zero] * n
     base = width * CATEGORIES + 3
-    occupant = occupants(plan)
+    occupant = plan.occupant
     for i in range(min(len(record), n) - 2, -1, -1):
         kept_codes, kept_ends, buckets = record[i][0], record[i][1], record[i][7]
         parent, where, states, ends, done_by, next_buckets = record[i + 1][2:8]

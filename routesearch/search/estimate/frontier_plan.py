@@ -42,6 +42,8 @@ class FrontierPlan:
         Per step, the vertices leaving the frontier (all their edges decided).
     remaining : ndarray, shape (n, slots)
         Undecided edges of the vertex in each slot after each step (for pruning).
+    occupant : ndarray, shape (n, slots)
+        The vertex in each slot after each step (-1: a free slot).
     required : ndarray of bool
         Vertices that must be route ends (a fixed start or end).
     free_ends : bool
@@ -57,6 +59,7 @@ class FrontierPlan:
     back: tuple
     leaving: tuple
     remaining: np.ndarray
+    occupant: np.ndarray
     required: np.ndarray
     free_ends: bool
     distance: np.ndarray
@@ -153,7 +156,8 @@ def frontier_plan(target: HamiltonTarget) -> FrontierPlan:
     slot = np.full(n, -1, dtype=np.int64)
     back, leaving = [], []
     undecided = np.diff(indptr).astype(np.int64)
-    remaining_rows = []
+    live: set[int] = set()
+    rows = []  # per step: the frontier vertices and their undecided edges
     for i, v in enumerate(order):
         if free:
             s = free.pop()
@@ -167,17 +171,18 @@ def frontier_plan(target: HamiltonTarget) -> FrontierPlan:
         undecided[v] -= earlier.size
         out = np.array(sorted(leaving_at[i], key=lambda x: pos[x]), dtype=np.int64)
         leaving.append(out)
-        remaining_rows.append((i, undecided.copy()))
+        live.add(int(v))
+        live.difference_update(out.tolist())
+        on = np.array(sorted(live), dtype=np.int64)
+        rows.append((on, undecided[on]))
         free.extend(int(slot[x]) for x in out)
         free.sort(reverse=True)  # reuse the smallest free slot first (deterministic)
-    remaining = np.zeros((n, max(slots, 1)), dtype=np.int64)
-    on = np.zeros(n, dtype=bool)
-    for i, und in remaining_rows:
-        on[order[i]] = True
-        for x in leaving[i]:
-            on[x] = False
-        live = np.flatnonzero(on)
-        remaining[i, slot[live]] = und[live]
+    width = max(slots, 1)
+    occupant = np.full((n, width), -1, dtype=np.int64)
+    remaining = np.zeros((n, width), dtype=np.int64)
+    for i, (on, und) in enumerate(rows):
+        occupant[i, slot[on]] = on
+        remaining[i, slot[on]] = und
     required = np.zeros(n, dtype=bool)
     free_ends = target.roots.size == n and target.end < 0
     if not free_ends:
@@ -185,6 +190,6 @@ def frontier_plan(target: HamiltonTarget) -> FrontierPlan:
         if target.end >= 0:
             required[target.end] = True
     return FrontierPlan(
-        order, max(slots, 1), slot, tuple(back), tuple(leaving), remaining, required, free_ends,
-        _capped_distances(target),
+        order, width, slot, tuple(back), tuple(leaving), remaining, occupant, required,
+        free_ends, _capped_distances(target),
     )  # fmt: skip
