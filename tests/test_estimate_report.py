@@ -74,3 +74,50 @@ def test_spread_note_is_computed_from_the_batches():
     # 10^12 / (2 * 10^10 + 10^12) = 98.0 %, median 1e10.00
     assert "span 1e10.00 .. 1e12.00" in note and "median 1e10.00" in note
     assert "carries 98.0%" in note and "right-skewed" in note
+
+
+def test_smc_rows_the_frontier_estimate_contradicts_are_marked_withdrawn():
+    smc = stored_study("estimate_large.json")
+    frontier = stored_study("estimate_large_frontier.json")
+    assert smc is not None and frontier is not None
+    (check,) = [r for r in frontier["rows"] if r["case"] == "120-cell quotient, free ends"]
+    (row,) = [r for r in smc["rows"] if r["case"] == check["case"]]
+    ctx = SimpleNamespace(fast=True, data={})
+    text = estimate_section(ctx)
+
+    def fig(r: dict) -> str:
+        return f"{r['estimate']:.4g} (95% CI {r['ci_low']:.4g} .. {r['ci_high']:.4g})"
+
+    # Next to the row in the table, and in words under it, with both figures from the files.
+    (line,) = [t for t in text.splitlines() if t.startswith(f"| {row['case']} — ")]
+    assert f"**withdrawn**: contradicted by the frontier estimate {fig(check)}" in line
+    assert f"| {row['estimate']:.4g} | {row['ci_low']:.4g} .. {row['ci_high']:.4g} |" in line
+    ratio = check["estimate"] / row["estimate"]
+    assert (
+        f"**Withdrawn:** {row['case']}: this figure, {fig(row)}, is contradicted by the frontier "
+        f"estimate of the same count, {fig(check)} from `{check['command']}`, {ratio:.3g} times"
+    ) in text
+    assert ctx.data["estimates_smc"]["withdrawn"][row["case"]]["estimate"] == check["estimate"]
+    # The 600-cell rows, which no frontier row checks, are not marked.
+    assert all(not r["case"].startswith("600-cell") for r in smc["rows"]
+               if r["case"] in ctx.data["estimates_smc"]["withdrawn"])  # fmt: skip
+
+
+def test_withdrawn_needs_the_same_case_and_disjoint_intervals():
+    from routesearch.study.report.estimates_smc import large_table, withdrawn
+
+    check = {"case": "c", "estimate": 40.0, "ci_low": 30.0, "ci_high": 50.0}
+    rows = [
+        {"case": "c", "estimate": 2.0, "ci_low": 1.0, "ci_high": 3.0},
+        {"case": "c (--method twisted)", "estimate": 2.0, "ci_low": 1.0, "ci_high": 3.0},
+        {"case": "c", "estimate": 20.0, "ci_low": 10.0, "ci_high": 31.0},  # overlaps
+        {"case": "cd", "estimate": 2.0, "ci_low": 1.0, "ci_high": 3.0},  # another case
+    ]
+    marks = withdrawn(rows, [check])
+    assert set(marks) == {"c", "c (--method twisted)"} and marks["c"] is check
+    assert withdrawn(rows[2:3], [check]) == {}
+    row = {**rows[3], "case": "c", "relative_half_width": 0.5, "batches": 2, "population": 3,
+           "seconds": 1.0, "command": "x"}  # fmt: skip
+    assert "| c — **withdrawn**: contradicted by the frontier estimate 40 (95% CI 30 .. 50) |" in (
+        large_table([row], marks=marks)
+    )

@@ -22,6 +22,8 @@ from routesearch.search.estimate import FRONTIER_METHOD, estimate_route_count
 from routesearch.study.report.estimates_smc import (
     batch_spread,
     coverage_table,
+    figure,
+    intervals_overlap,
     large_table,
     stored_study,
 )
@@ -61,17 +63,12 @@ def spread_note(row: dict) -> str:
 def compare_rows(smc: dict, frontier: dict) -> str:
     """Plain words on whether two estimates of the same count agree, with the numbers."""
     ratio = frontier["estimate"] / smc["estimate"] if smc["estimate"] else math.inf
-    overlap = smc["ci_high"] >= frontier["ci_low"] and frontier["ci_high"] >= smc["ci_low"]
-    if overlap:
-        return (
-            f"The smc estimate of the same count, {_sci(smc['estimate'])} (95% CI "
-            f"{_sci(smc['ci_low'])} .. {_sci(smc['ci_high'])}), agrees: the intervals overlap."
-        )
+    if intervals_overlap(smc, frontier):
+        return f"The smc estimate of the same count, {figure(smc)}, agrees: the intervals overlap."
     return (
         f"**The two estimators disagree.** smc gave {_sci(smc['estimate'])} (95% CI "
         f"{_sci(smc['ci_low'])} .. {_sci(smc['ci_high'])}, `{smc['command']}`); the frontier "
-        f"method gives {_sci(frontier['estimate'])} (95% CI {_sci(frontier['ci_low'])} .. "
-        f"{_sci(frontier['ci_high'])}), {ratio:.3g} times as many, and the intervals do not "
+        f"method gives {figure(frontier)}, {ratio:.3g} times as many, and the intervals do not "
         "overlap. Both estimators are unbiased (each is checked against exact counts in these "
         "sections), so "
         "an interval is what failed: smc's batches rarely sample the partial routes that carry "

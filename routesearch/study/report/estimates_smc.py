@@ -4,7 +4,9 @@
 
 * one live estimate on a case with an exact count (fixed seed and samples: reproducible);
 * the stored results of the long studies, shipped in ``routesearch/study/data``:
-  ``estimate_large.json`` (600-cell and 120-cell, ``python -m bench.study_estimate_large``)
+  ``estimate_large.json`` (600-cell and 120-cell, ``python -m bench.study_estimate_large``),
+  checked against ``estimate_large_frontier.json`` (a row whose interval the frontier
+  estimate of the same count does not overlap is marked withdrawn, with both figures),
   and ``estimate_coverage.json`` / ``estimate_coverage_twisted.json`` (coverage and bias of
   ``--method smc`` / ``twisted``, ``python -m bench.study_estimate_coverage [--method twisted]``).
 
@@ -15,6 +17,7 @@ what it shows under ``data["estimates_smc"]``; the text is byte-reproducible.
 from __future__ import annotations
 
 import json
+import math
 from importlib import resources
 
 from routesearch.core.orientations import orientation_set
@@ -26,9 +29,13 @@ __all__ = [
     "LIVE_SEED",
     "batch_spread",
     "coverage_table",
+    "figure",
+    "intervals_overlap",
     "large_table",
     "stored_study",
     "tail_note",
+    "withdrawn",
+    "withdrawn_note",
 ]
 
 #: The live check: 24-cell, paper metric, start at label 1.
@@ -49,16 +56,59 @@ def _sci(x: float) -> str:
     return f"{x:.4g}"
 
 
-def large_table(rows: list[dict], unit: str = "particles") -> str:
-    """Markdown table of stored large-set estimates (``unit``: what a batch's size counts)."""
+def figure(row: dict) -> str:
+    """A stored row's estimate and 95% interval, as the sections quote them."""
+    return f"{_sci(row['estimate'])} (95% CI {_sci(row['ci_low'])} .. {_sci(row['ci_high'])})"
+
+
+def intervals_overlap(a: dict, b: dict) -> bool:
+    """Whether the confidence intervals of two stored rows overlap."""
+    return a["ci_high"] >= b["ci_low"] and b["ci_high"] >= a["ci_low"]
+
+
+def withdrawn(rows: list[dict], checks: list[dict]) -> dict[str, dict]:
+    """The rows of ``rows`` that a row of ``checks`` contradicts: the same case (or that case
+    with a qualifier in parentheses after it) and intervals that do not overlap. Maps each such
+    row's case to the contradicting row of ``checks``."""
+    out = {}
+    for r in rows:
+        for c in checks:
+            same = r["case"] == c["case"] or r["case"].startswith(c["case"] + " (")
+            if same and not intervals_overlap(r, c):
+                out[r["case"]] = c
+                break
+    return out
+
+
+def withdrawn_note(row: dict, check: dict) -> str:
+    """Plain words that ``check`` (a frontier row) contradicts ``row``, with both figures."""
+    ratio = check["estimate"] / row["estimate"] if row["estimate"] else math.inf
+    return (
+        f"**Withdrawn:** {row['case']}: this figure, {figure(row)}, is contradicted by the "
+        f"frontier estimate of the same count, {figure(check)} from `{check['command']}`, "
+        f"{ratio:.3g} times as large; the intervals do not overlap (see the frontier section "
+        "below)."
+    )
+
+
+def large_table(
+    rows: list[dict], unit: str = "particles", marks: dict[str, dict] | None = None
+) -> str:
+    """Markdown table of stored large-set estimates (``unit``: what a batch's size counts). A
+    row whose case ``marks`` holds (as :func:`withdrawn` returns) says next to its case that the
+    marked row contradicts it."""
+    marks = marks or {}
     out = [
         f"| case | estimate | 95% CI | ± | batches × {unit} | seconds | command |",
         "|---|---:|---:|---:|---:|---:|---|",
     ]
     for r in rows:
         rel = r["relative_half_width"]
+        case = r["case"]
+        if case in marks:
+            case += f" — **withdrawn**: contradicted by the frontier estimate {figure(marks[case])}"
         out.append(
-            f"| {r['case']} | {_sci(r['estimate'])} | {_sci(r['ci_low'])} .. "
+            f"| {case} | {_sci(r['estimate'])} | {_sci(r['ci_low'])} .. "
             f"{_sci(r['ci_high'])} | {'' if rel is None else f'{100 * rel:.2g}%'} | "
             f"{r['batches']} × {r['population']:,} | {r['seconds']:.0f} | `{r['command']}` |"
         )
@@ -130,11 +180,17 @@ def build(ctx) -> str:
     large = stored_study("estimate_large.json")
     coverage = stored_study("estimate_coverage.json")
     twisted = stored_study("estimate_coverage_twisted.json")
+    frontier = stored_study("estimate_large_frontier.json")
+    marks = {} if large is None or frontier is None else withdrawn(large["rows"], frontier["rows"])
     ctx.data["estimates_smc"] = {
         "live": {"estimate": r.estimate, "ci": [r.ci_low, r.ci_high], "exact": exact},
         "large": None if large is None else large["rows"],
         "coverage": None if coverage is None else coverage["rows"],
         "coverage_twisted": None if twisted is None else twisted["rows"],
+        "withdrawn": {
+            case: {"by": c["command"], "estimate": c["estimate"], "ci": [c["ci_low"], c["ci_high"]]}
+            for case, c in marks.items()
+        },
     }
     parts = [
         "### Estimates by sequential Monte Carlo (`--method smc`, the default on dense graphs "
@@ -146,7 +202,9 @@ def build(ctx) -> str:
     ]
     if large is not None:
         parts += ["Large polytopes (stored study, a shared 2-core machine):\n",
-                  large_table(large["rows"]), ""]  # fmt: skip
+                  large_table(large["rows"], marks=marks), ""]  # fmt: skip
+        parts += [withdrawn_note(r, marks[r["case"]]) + "\n" for r in large["rows"]
+                  if r["case"] in marks]  # fmt: skip
         notes = [tail_note(r) for r in large["rows"] if r.get("ess", 1e9) < 0.5 * r["batches"]]
         parts += [n + "\n" for n in notes if n]
     if coverage is not None:
