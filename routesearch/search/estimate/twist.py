@@ -30,6 +30,7 @@ import math
 import time
 
 import numpy as np
+from threadpoolctl import threadpool_limits
 
 from routesearch.search.estimate.smc import run_population
 from routesearch.search.estimate.target import HamiltonTarget
@@ -163,7 +164,9 @@ def fit_twist(
             return None
         if res.log_estimate == -math.inf and coef is not None:
             break  # keep the previous fit when a pilot dies out
-        coef = _fit_backwards(rec, target.n, nf, ridge)
+        # small dense solves: OpenBLAS's spinning threads only slow them on shared cores
+        with threadpool_limits(1, user_api="blas"):
+            coef = _fit_backwards(rec, target.n, nf, ridge)
     if deadline is not None and time.time() >= deadline:
         return None
     return coef
