@@ -8,7 +8,6 @@ order of 0-based indices) into a :class:`~routesearch.search.solve.result.SolveR
 
 from __future__ import annotations
 
-import time
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -51,7 +50,7 @@ class LevelContext:
         return "closed tour" if self.closed else "route"
 
     def result(self, order, status, lb, proof, levels_used) -> SolveResult:
-        n, a, closed = self.n, self.a, self.closed
+        n = self.n
         # every answer visits each orientation exactly once (an internal invariant, checked
         # without assert so that it also holds under python -O and never shows a traceback)
         if sorted(order) != list(range(n)):
@@ -59,34 +58,29 @@ class LevelContext:
                 f"internal error: the route found does not visit each of the {n} orientations "
                 "once; please report this input"
             )
-        length = route_length(order, a, closed) if len(order) > 1 else 0.0
-        o = np.asarray(order)
-        nxt = np.roll(o, -1) if closed else o[1:]
-        cur = o if closed else o[:-1]
-        steps = a[cur, nxt] if n > 1 else np.empty(0)
-        lev = self.level[cur, nxt] if n > 1 else np.empty(0, dtype=np.int64)
-        lb = float(lb)
-        if status == "OPTIMAL":
-            lb = min(lb, length)
-            if length - lb < 1e-12:
-                lb = length  # equal up to float summation order; report no noise as a gap
-        return SolveResult(
-            labels=[int(i) + 1 for i in order],
-            quaternions=self.q[o].copy(),
-            step_angles=np.asarray(steps, dtype=np.float64),
-            step_levels=np.asarray(lev, dtype=np.int64),
-            length=length,
-            lower_bound=lb,
-            status=status,
-            proof=proof,
-            gap=max(length - lb, 0.0),
-            solve_time_s=time.perf_counter() - self.t0,
-            levels_used=int(levels_used),
+
+        def settle(steps: np.ndarray) -> tuple[float, float, str, str, float]:
+            length = float(steps.sum()) if len(order) > 1 else 0.0  # route_length's sum
+            bound = float(lb)
+            if status == "OPTIMAL":
+                bound = min(bound, length)
+                if length - bound < 1e-12:
+                    bound = length  # equal up to float summation order; report no noise as a gap
+            return length, bound, status, proof, max(length - bound, 0.0)
+
+        return SolveResult.from_order(
+            order,
+            quaternions=self.q,
+            angles=self.a,
+            levels=self.level,
             level_values=self.values,
+            levels_used=levels_used,
+            closed=self.closed,
+            settle=settle,
+            t0=self.t0,
             metric=self.metric,
-            closed=closed,
-            start=None if self.s is None else self.s + 1,
-            end=None if self.e is None else self.e + 1,
+            start=self.s,
+            end=self.e,
             polytope=self.polytope,
             log=self.log,
         )

@@ -157,35 +157,31 @@ def _result(p, oset, polytope, order, lb, status, proof, t0, log) -> SolveResult
     if p.closed and p.start is not None:
         i = order.index(p.start)
         order = order[i:] + order[:i]
-    steps = list(zip(order[:-1], order[1:], strict=True))
-    if p.closed and len(order) > 1:
-        steps.append((order[-1], order[0]))
-    ii = np.array([s[0] for s in steps], dtype=np.int64)
-    jj = np.array([s[1] for s in steps], dtype=np.int64)
-    angles = p.angles[ii, jj] if steps else np.zeros(0)
-    length = math.fsum(angles.tolist())
-    lb = min(float(lb), length)
-    if status is None:
-        status = "OPTIMAL" if length <= lb + LENGTH_TOL else "FEASIBLE"
-    if status != "OPTIMAL" and not proof.startswith("not proved"):
-        proof = f"not proved optimal; proved lower bound {lb:.9f}: {proof}"
-    return SolveResult(
-        labels=[i + 1 for i in order],
-        quaternions=p.quaternions[order].copy(),
-        step_angles=angles,
-        step_levels=p.levels[ii, jj] if steps else np.zeros(0, dtype=int),
-        length=length,
-        lower_bound=lb,
-        status=status,
-        proof=proof,
-        gap=0.0 if status == "OPTIMAL" else max(length - lb, 0.0),
-        solve_time_s=time.perf_counter() - t0,
-        levels_used=len(p.level_values),
+
+    def settle(steps: np.ndarray) -> tuple[float, float, str, str, float]:
+        length = math.fsum(steps.tolist())
+        bound = min(float(lb), length)
+        st = status
+        if st is None:
+            st = "OPTIMAL" if length <= bound + LENGTH_TOL else "FEASIBLE"
+        why = proof
+        if st != "OPTIMAL" and not why.startswith("not proved"):
+            why = f"not proved optimal; proved lower bound {bound:.9f}: {why}"
+        return length, bound, st, why, 0.0 if st == "OPTIMAL" else max(length - bound, 0.0)
+
+    return SolveResult.from_order(
+        order,
+        quaternions=p.quaternions,
+        angles=p.angles,
+        levels=p.levels,
         level_values=p.level_values,
-        metric=p.metric,
+        levels_used=len(p.level_values),
         closed=p.closed,
-        start=p.label(p.start),
-        end=p.label(p.end),
+        settle=settle,
+        t0=t0,
+        metric=p.metric,
+        start=p.start,
+        end=p.end,
         polytope=polytope,
         log=list(log),
     )

@@ -16,7 +16,9 @@ Examples
 from __future__ import annotations
 
 import math
+import time
 from collections import Counter
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -25,11 +27,15 @@ from routesearch.core.angles import format_angle, symbolic_angle
 from routesearch.results import Result
 from routesearch.search.route import Route
 
-__all__ = ["MAX_STEP_GROUPS", "BaselineResult", "SolveResult"]
+__all__ = ["MAX_STEP_GROUPS", "BaselineResult", "Settle", "SolveResult"]
 
 #: Steps are listed by distance level when they take at most this many levels (the polytopes
 #: take one or two); beyond it, as shortest / median / longest.
 MAX_STEP_GROUPS = 12
+
+#: What a solver decides once the steps of its route are known (:meth:`SolveResult.from_order`):
+#: from the step distances, ``(length, lower_bound, status, proof, gap)``.
+Settle = Callable[[np.ndarray], tuple[float, float, str, str, float]]
 
 
 @dataclass
@@ -83,6 +89,76 @@ class SolveResult(Result):
     end: int | None = None
     polytope: str | None = None
     log: list[str] = field(default_factory=list)
+
+    @classmethod
+    def from_order(
+        cls,
+        order: Sequence[int],
+        *,
+        quaternions: np.ndarray,
+        angles: np.ndarray,
+        levels: np.ndarray,
+        level_values: np.ndarray,
+        levels_used: int,
+        closed: bool,
+        settle: Settle,
+        t0: float,
+        metric: str,
+        start: int | None,
+        end: int | None,
+        polytope: str | None,
+        log: list[str],
+    ) -> SolveResult:
+        """The result of the route ``order`` (0-based indices of the set, in route order).
+
+        ``quaternions``, ``angles`` and ``levels`` are the set's, in index order; the steps are
+        read off them (the closing step too when ``closed``; none with one orientation).
+        ``settle`` takes the step distances and returns ``(length, lower_bound, status, proof,
+        gap)``: how the length is summed and which bound, status and proof go with it are the
+        calling solver's. ``start`` and ``end`` are 0-based (None: free); ``t0`` is the
+        ``time.perf_counter()`` at the start of the call; ``log`` is kept as given (not copied).
+
+        Examples
+        --------
+        >>> a = np.array([[0.0, 1.0, 2.0], [1.0, 0.0, 1.0], [2.0, 1.0, 0.0]])
+        >>> def settle(steps):
+        ...     return float(steps.sum()), 2.0, "OPTIMAL", "by hand", 0.0
+        >>> r = SolveResult.from_order(
+        ...     [2, 1, 0], quaternions=np.eye(3, 4), angles=a, levels=(a > 1).astype(int),
+        ...     level_values=np.array([1.0, 2.0]), levels_used=1, closed=False, settle=settle,
+        ...     t0=time.perf_counter(), metric="quotient", start=2, end=None, polytope=None,
+        ...     log=[])
+        >>> r.labels, r.step_angles.tolist(), r.length, r.start
+        ([3, 2, 1], [1.0, 1.0], 2.0, 3)
+        """
+        o = np.asarray(order, dtype=np.int64)
+        if len(o) > 1:
+            cur, nxt = (o, np.roll(o, -1)) if closed else (o[:-1], o[1:])
+            steps = np.asarray(angles[cur, nxt], dtype=np.float64)
+            step_levels = np.asarray(levels[cur, nxt], dtype=np.int64)
+        else:
+            steps, step_levels = np.empty(0), np.empty(0, dtype=np.int64)
+        length, lower_bound, status, proof, gap = settle(steps)
+        return cls(
+            labels=[int(i) + 1 for i in order],
+            quaternions=quaternions[o].copy(),
+            step_angles=steps,
+            step_levels=step_levels,
+            length=length,
+            lower_bound=lower_bound,
+            status=status,
+            proof=proof,
+            gap=gap,
+            solve_time_s=time.perf_counter() - t0,
+            levels_used=int(levels_used),
+            level_values=level_values,
+            metric=metric,
+            closed=closed,
+            start=None if start is None else start + 1,
+            end=None if end is None else end + 1,
+            polytope=polytope,
+            log=log,
+        )
 
     @property
     def optimal(self) -> bool:
