@@ -12,6 +12,7 @@ from __future__ import annotations
 import math
 import sys
 import time
+from dataclasses import replace
 from typing import Any
 
 import numpy as np
@@ -28,6 +29,7 @@ from routesearch.search.estimate.result import (
     SMCEstimateResult,
 )
 from routesearch.search.estimate.stats import BatchSummary, summarise_batches
+from routesearch.search.estimate.symmetry import reduce_free_start
 from routesearch.search.estimate.target import hamilton_target
 from routesearch.search.estimate.twist import PILOT_POPULATION, fit_twist
 
@@ -213,6 +215,14 @@ def estimate_path_count(
     ss = np.random.SeedSequence(seed)
     note = ""
     frontier, guide = None, None
+    factor, symmetry = 1, ""
+    if chosen == "frontier":
+        # with the start fixed, frontier states no longer carry where the first end lies
+        # (smc already draws every particle's start uniformly, so it gains nothing here)
+        share = None if time_limit is None else time.time() + 0.1 * time_limit
+        reduced = reduce_free_start(adjacency, target, deadline=share)
+        if reduced is not None:
+            target, factor, symmetry = reduced.target, reduced.factor, reduced.text()
     exact_pops: list = []
     if chosen == "frontier" and target.connected:
         frontier = frontier_plan(target)
@@ -270,14 +280,14 @@ def estimate_path_count(
             for b, res in stream:
                 found[b] = res
                 if bar is not None:
-                    _tick(bar, found, confidence)
+                    _tick(bar, found, confidence, factor)
     finally:
         if bar is not None:
             bar.close()
     done = 0
     while done in found and found[done] is not None:
         done += 1
-    pops = [found[b] for b in range(done)]
+    pops = [_scaled(found[b], factor) for b in range(done)]
     if done < 2 and not exact_pops:
         limit = time_limit if time_limit is None else f"{time_limit:.3g}"
         raise InvalidInputError(
@@ -335,6 +345,7 @@ def estimate_path_count(
         alpha=float(alpha),
         estimator=method,
         note=note,
+        symmetry=symmetry,
         method=_METHOD_TEXT[method],
         batch_log10=[
             None if p.log_estimate == -math.inf else p.log_estimate / math.log(10) for p in pops
@@ -366,8 +377,16 @@ def _bar(progress: bool, total: int | None, time_limit: float | None):
     return tqdm(total=total, unit="batch", desc="estimate", file=sys.stderr, leave=False)
 
 
-def _tick(bar, found: dict, confidence: float) -> None:
-    logs = [r.log_estimate for r in found.values() if r is not None]
+def _scaled(result, factor: int):
+    """A batch result counting ``factor`` times as many routes (a symmetry reduction)."""
+    if factor == 1:
+        return result
+    exact = None if result.exact_count is None else result.exact_count * factor
+    return replace(result, log_estimate=result.log_estimate + math.log(factor), exact_count=exact)
+
+
+def _tick(bar, found: dict, confidence: float, factor: int) -> None:
+    logs = [r.log_estimate + math.log(factor) for r in found.values() if r is not None]
     bar.update(1)
     if len(logs) >= 2:
         s = summarise_batches(logs, confidence)

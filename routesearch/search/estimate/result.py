@@ -70,6 +70,9 @@ class SMCEstimateResult(Result):
         ``method="auto"`` chose.
     note : str
         Why ``"auto"`` chose as it did, when that is not the rule by degree (else empty).
+    symmetry : str
+        The symmetry reduction used, and its proof, in words (else empty): free ends on a
+        vertex-transitive graph counted as ``n`` times the routes from the first vertex.
     """
 
     name: str
@@ -112,6 +115,7 @@ class SMCEstimateResult(Result):
     estimator: str = "smc"
     method: str = SMC_METHOD
     note: str = ""
+    symmetry: str = ""
     counts: str = (
         "directed routes whose every step has the smallest distance (the optimal routes, if "
         "any exists); same conventions as enumerate --count-only"
@@ -141,6 +145,7 @@ class SMCEstimateResult(Result):
                 f"{self.population} states per step, so this is the exact count"
                 + (", and none exists (proved)" if self.estimate == 0 else "")
                 + ")."
+                + (f" Symmetry: {self.symmetry}." if self.symmetry else "")
             )
         if not self.exists:
             return (
@@ -164,4 +169,6 @@ class SMCEstimateResult(Result):
             )
         if self.note:
             text += f" Note: {self.note}."
+        if self.symmetry:
+            text += f" Symmetry: {self.symmetry}."
         return text

@@ -1,0 +1,172 @@
+"""Vertex-transitivity shown by checked automorphisms, and the estimator's start reduction.
+
+Independent references: transitivity by brute force over all permutations (n <= 7), dense
+adjacency checks of every returned permutation, networkx's named vertex-transitive and
+asymmetric graphs, and exact path counts by the subset recursion of ``tests/test_estimate_smc.py``.
+"""
+
+from __future__ import annotations
+
+import itertools
+import math
+
+import networkx as nx
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from routesearch import orientation_set
+from routesearch.search.estimate import estimate_path_count, estimate_route_count, hamilton_target
+from routesearch.search.estimate.symmetry import (
+    is_automorphism,
+    orbit,
+    reduce_free_start,
+    transitive_automorphisms,
+)
+from tests.test_estimate_frontier import graphs
+from tests.test_estimate_smc import hamilton_paths_dp
+
+
+def csr(adj):
+    t = hamilton_target(adj)
+    return t.indptr, t.indices
+
+
+def dense_automorphism(adj, perm) -> bool:
+    return bool(np.array_equal(adj[np.ix_(perm, perm)], adj))
+
+
+def brute_force_transitive(adj) -> bool:
+    """Every vertex is the image of vertex 0 under some automorphism (all n! permutations)."""
+    n = len(adj)
+    images = set()
+    for perm in itertools.permutations(range(n)):
+        p = np.array(perm)
+        if dense_automorphism(adj, p):
+            images.add(int(p[0]))
+    return len(images) == n
+
+
+def circulant(n, jumps):
+    a = np.zeros((n, n), dtype=bool)
+    for v in range(n):
+        for j in jumps:
+            a[v, (v + j) % n] = a[(v + j) % n, v] = True
+    np.fill_diagonal(a, False)
+    return a
+
+
+def from_networkx(g):
+    return nx.to_numpy_array(g, nodelist=sorted(g.nodes)).astype(bool)
+
+
+@settings(max_examples=120, deadline=None)
+@given(graphs(max_n=7), st.randoms(use_true_random=False))
+def test_is_automorphism_agrees_with_the_dense_check(adj, rnd):
+    n = len(adj)
+    perm = np.array(rnd.sample(range(n), n))
+    ip, ix = csr(adj)
+    assert is_automorphism(ip, ix, perm) == dense_automorphism(adj, perm)
+    assert is_automorphism(ip, ix, np.arange(n))
+    assert not is_automorphism(ip, ix, np.zeros(n, dtype=np.int64) if n > 1 else np.array([1]))
+
+
+@settings(max_examples=150, deadline=None)
+@given(graphs(max_n=7))
+def test_transitivity_is_shown_exactly_when_brute_force_finds_it(adj):
+    # the cheap invariants are necessary conditions and VF2++ is a complete search, so without
+    # a deadline the answer is None exactly for the graphs that are not vertex-transitive
+    n = len(adj)
+    ip, ix = csr(adj)
+    gens = transitive_automorphisms(ip, ix)
+    connected = nx.is_connected(nx.from_numpy_array(adj.astype(int)))
+    assert (gens is not None) == (connected and brute_force_transitive(adj))
+    if gens is not None:
+        assert all(dense_automorphism(adj, g) for g in gens)
+        assert orbit(n, gens).size == n
+
+
+@settings(max_examples=60, deadline=None)
+@given(st.integers(3, 40), st.sets(st.integers(1, 20), min_size=1, max_size=4))
+def test_circulant_graphs_are_shown_transitive(n, jumps):
+    adj = circulant(n, [j for j in jumps if j % n])
+    ip, ix = csr(adj)
+    gens = transitive_automorphisms(ip, ix)
+    connected = adj.any() and nx.is_connected(nx.from_numpy_array(adj.astype(int)))
+    assert (gens is not None) == bool(connected)
+    if gens is not None:
+        assert all(dense_automorphism(adj, g) for g in gens) and orbit(n, gens).size == n
+
+
+@pytest.mark.parametrize(
+    "graph,transitive",
+    [
+        (nx.petersen_graph(), True),
+        (nx.dodecahedral_graph(), True),
+        (nx.hypercube_graph(4), True),
+        (nx.moebius_kantor_graph(), True),
+        (nx.frucht_graph(), False),  # 3-regular with no automorphism but the identity
+        (nx.random_regular_graph(3, 16, seed=1), False),
+        (nx.path_graph(5), False),
+    ],
+)
+def test_named_graphs(graph, transitive):
+    g = nx.convert_node_labels_to_integers(graph, ordering="sorted")
+    adj = from_networkx(g)
+    gens = transitive_automorphisms(*csr(adj))
+    assert (gens is not None) == transitive
+    if transitive:
+        assert nx.is_isomorphic(g, g)  # sanity of the fixture
+        assert all(dense_automorphism(adj, p) for p in gens)
+
+
+def test_the_polytopes_quotient_graphs_are_transitive_and_the_paper_metric_breaks_it():
+    from routesearch.search.problem import RouteProblem
+
+    for name in ("16-cell", "tesseract", "24-cell", "600-cell", "120-cell"):
+        p = RouteProblem.build(orientation_set(name), "quotient")
+        adj = p.levels == 0
+        r = reduce_free_start(adj, hamilton_target(adj))
+        assert r is not None and r.factor == len(adj)
+        assert r.target.roots.tolist() == [0] and r.target.end == -1
+    # the paper's representatives: arccos(q_i . q_j) tells q from -q, and 24-cell vertices differ
+    p = RouteProblem.build(orientation_set("24-cell"), "paper")
+    assert reduce_free_start(p.levels == 0, hamilton_target(p.levels == 0)) is None
+
+
+def test_only_free_ends_are_reduced():
+    adj = circulant(8, [1, 3])
+    assert reduce_free_start(adj, hamilton_target(adj, start=2)) is None
+    assert reduce_free_start(adj, hamilton_target(adj, start=1, end=4)) is None
+    assert reduce_free_start(adj, hamilton_target(adj, closed=True)) is None
+
+
+@settings(max_examples=40, deadline=None)
+@given(st.integers(3, 10), st.sets(st.integers(1, 5), min_size=1, max_size=3))
+def test_the_reduced_count_is_the_exact_count(n, jumps):
+    adj = circulant(n, [j for j in jumps if j % n])
+    r = estimate_path_count(adj, method="frontier")
+    if r.proved_zero:  # disconnected: nothing to reduce
+        assert r.estimate == 0 == hamilton_paths_dp(adj) and not r.symmetry
+        return
+    assert r.exact and r.estimate == hamilton_paths_dp(adj)
+    if r.estimate and n >= 2:
+        assert "automorphisms" in r.symmetry and "Symmetry:" in r.summary()
+
+
+@pytest.mark.parametrize("graph", [nx.hypercube_graph(4), nx.moebius_kantor_graph()])
+def test_the_reduced_thinned_estimate_is_unbiased(graph):
+    # population 3 thins at nearly every step: the batch mean must still be the exact count
+    adj = from_networkx(nx.convert_node_labels_to_integers(graph, ordering="sorted"))
+    truth = hamilton_paths_dp(adj)
+    r = estimate_path_count(adj, method="frontier", population=3, samples=3 * 800, seed=5)
+    assert not r.exact and r.symmetry and r.std_error > 0
+    assert abs(r.estimate - truth) <= 4 * r.std_error
+    assert r.to_dict()["symmetry"] == r.symmetry
+
+
+def test_the_route_count_of_a_polytope_says_how_it_used_the_symmetry():
+    r = estimate_route_count(orientation_set("tesseract"), "quotient", method="frontier")
+    assert r.exact and r.symmetry.startswith("free ends counted exactly as 8 x")
+    assert math.isfinite(r.estimate)
