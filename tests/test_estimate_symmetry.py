@@ -18,13 +18,16 @@ from hypothesis import strategies as st
 
 from routesearch import orientation_set
 from routesearch.search.estimate import estimate_path_count, estimate_route_count, hamilton_target
+from routesearch.search.estimate.frontier_plan import frontier_plan
+from routesearch.search.estimate.frontier_setup import run_frontier_batch, setup_frontier
 from routesearch.search.estimate.symmetry import (
+    end_candidates,
     is_automorphism,
     orbit,
     reduce_free_start,
     transitive_automorphisms,
 )
-from tests.test_estimate_frontier import graphs
+from tests.test_estimate_frontier import frontier_count, graphs, paths_between
 from tests.test_estimate_smc import hamilton_paths_dp
 
 
@@ -146,27 +149,68 @@ def test_only_free_ends_are_reduced():
 @given(st.integers(3, 10), st.sets(st.integers(1, 5), min_size=1, max_size=3))
 def test_the_reduced_count_is_the_exact_count(n, jumps):
     adj = circulant(n, [j for j in jumps if j % n])
-    r = estimate_path_count(adj, method="frontier")
-    if r.proved_zero:  # disconnected: nothing to reduce
-        assert r.estimate == 0 == hamilton_paths_dp(adj) and not r.symmetry
+    r = reduce_free_start(adj, hamilton_target(adj))
+    if r is None:  # disconnected (a circulant is vertex-transitive otherwise)
+        assert not nx.is_connected(nx.from_numpy_array(adj.astype(int)))
         return
-    assert r.exact and r.estimate == hamilton_paths_dp(adj)
-    if r.estimate and n >= 2:
-        assert "automorphisms" in r.symmetry and "Symmetry:" in r.summary()
+    assert r.factor * frontier_count(adj, start=0) == pytest.approx(hamilton_paths_dp(adj))
+    assert "automorphisms" in r.text()
+
+
+@settings(max_examples=120, deadline=None)
+@given(graphs(max_n=8))
+def test_the_possible_last_vertices_carry_every_route(adj):
+    # parity leaves out only last vertices no Hamiltonian path from 0 can end at
+    t = hamilton_target(adj, start=0)
+    ends = end_candidates(t)
+    assert 0 not in ends.tolist() and len(set(ends.tolist())) == ends.size
+    assert sum(paths_between(adj, 0, int(e)) for e in ends) == paths_between(adj, 0)
+
+
+def test_the_drawn_last_vertex_is_uniform_and_weighted_by_the_number_of_candidates():
+    adj = from_networkx(
+        nx.convert_node_labels_to_integers(nx.hypercube_graph(3), ordering="sorted")
+    )
+    t = hamilton_target(adj, start=0)
+    plan = frontier_plan(t)
+    ends = end_candidates(t)
+    assert ends.tolist() == [1, 2, 4, 7]  # the odd-weight corners of the cube
+    runs = [run_frontier_batch(t, plan, 10**6, np.random.default_rng(s), end_candidates=ends)
+            for s in range(400)]  # fmt: skip
+    drawn = [round(r.estimate / ends.size) for r in runs]
+    exact = {int(e): paths_between(adj, 0, int(e)) for e in ends}
+    assert set(drawn) <= set(exact.values())
+    assert np.mean([r.estimate for r in runs]) == pytest.approx(paths_between(adj, 0), rel=0.15)
 
 
 @pytest.mark.parametrize("graph", [nx.hypercube_graph(4), nx.moebius_kantor_graph()])
-def test_the_reduced_thinned_estimate_is_unbiased(graph):
+def test_the_estimate_is_unbiased_whichever_way_the_race_goes(graph):
     # population 3 thins at nearly every step: the batch mean must still be the exact count
     adj = from_networkx(nx.convert_node_labels_to_integers(graph, ordering="sorted"))
     truth = hamilton_paths_dp(adj)
     r = estimate_path_count(adj, method="frontier", population=3, samples=3 * 800, seed=5)
-    assert not r.exact and r.symmetry and r.std_error > 0
+    assert not r.exact and r.std_error > 0 and "race of 8 batches" in r.symmetry
     assert abs(r.estimate - truth) <= 4 * r.std_error
     assert r.to_dict()["symmetry"] == r.symmetry
+    off = estimate_path_count(adj, method="frontier", population=3, samples=3 * 800, seed=5,
+                              use_symmetry=False)  # fmt: skip
+    assert off.symmetry == "" and abs(off.estimate - truth) <= 4 * off.std_error
 
 
-def test_the_route_count_of_a_polytope_says_how_it_used_the_symmetry():
+def test_the_race_picks_the_fixed_ends_on_the_120_cell():
+    from routesearch.search.problem import RouteProblem
+
+    p = RouteProblem.build(orientation_set("120-cell"), "quotient")
+    adj = p.levels == 0
+    t = hamilton_target(adj)
+    s = setup_frontier(
+        adj, t, frontier_plan(t), budget=300, pilot_budget=300,
+        pilot_ss=np.random.SeedSequence(1), race_ss=np.random.SeedSequence(2),
+    )  # fmt: skip
+    assert s.factor == 300 and s.end_candidates.size == 299 and s.guide is not None
+    assert s.symmetry.startswith("free ends counted exactly as 300 x")
+
+
+def test_an_exact_count_needs_no_symmetry():
     r = estimate_route_count(orientation_set("tesseract"), "quotient", method="frontier")
-    assert r.exact and r.symmetry.startswith("free ends counted exactly as 8 x")
-    assert math.isfinite(r.estimate)
+    assert r.exact and r.symmetry == "" and math.isfinite(r.estimate)

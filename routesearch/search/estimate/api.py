@@ -18,9 +18,9 @@ from typing import Any
 import numpy as np
 
 from routesearch.errors import InvalidInputError
-from routesearch.search.estimate.frontier import run_frontier
-from routesearch.search.estimate.frontier_guide import PILOT_BUDGET, fit_guide
+from routesearch.search.estimate.frontier_guide import PILOT_BUDGET
 from routesearch.search.estimate.frontier_plan import frontier_plan
+from routesearch.search.estimate.frontier_setup import setup_frontier
 from routesearch.search.estimate.parallel import BatchPlan, iter_batches
 from routesearch.search.estimate.result import (
     FRONTIER_METHOD,
@@ -29,7 +29,6 @@ from routesearch.search.estimate.result import (
     SMCEstimateResult,
 )
 from routesearch.search.estimate.stats import BatchSummary, summarise_batches
-from routesearch.search.estimate.symmetry import reduce_free_start
 from routesearch.search.estimate.target import hamilton_target
 from routesearch.search.estimate.twist import PILOT_POPULATION, fit_twist
 
@@ -48,8 +47,10 @@ PILOT_MIN = 50
 #: Largest frontier (slots) the frontier method takes: each state holds one code per slot.
 MAX_FRONTIER_SLOTS = 2000
 _METHOD_TEXT = {"smc": SMC_METHOD, "twisted": TWISTED_METHOD, "frontier": FRONTIER_METHOD}
-#: Spawn key of the twisted method's pilot (batches use keys below :data:`MAX_BATCHES`).
+#: Spawn keys of the pilots and of the frontier method's symmetry race (batches use keys
+#: below :data:`MAX_BATCHES`).
 PILOT_KEY = 10**7
+RACE_KEY = PILOT_KEY + 1
 #: Particles in all batches together when neither ``samples`` nor ``time_limit`` is given.
 DEFAULT_SAMPLES = 20_000
 #: Largest sample request.
@@ -134,6 +135,7 @@ def estimate_path_count(
     scheduler: str | None = None,
     dask: bool = False,
     progress: bool = False,
+    use_symmetry: bool = True,
     name: str = "graph",
     metric: str = "",
 ) -> SMCEstimateResult:
@@ -179,6 +181,10 @@ def estimate_path_count(
         Use ``dask.distributed`` (a local cluster of ``workers`` processes unless ``scheduler``).
     progress : bool
         A tqdm bar on stderr with the running estimate (only if stderr is a terminal).
+    use_symmetry : bool
+        The frontier method with free ends on a graph shown vertex-transitive
+        (:mod:`.symmetry`): count ``n`` times the routes from vertex 0, each batch to a
+        uniformly drawn last vertex (default True; the result's ``symmetry`` says so).
     name, metric : str
         Shown in the result.
 
@@ -215,14 +221,7 @@ def estimate_path_count(
     ss = np.random.SeedSequence(seed)
     note = ""
     frontier, guide = None, None
-    factor, symmetry = 1, ""
-    if chosen == "frontier":
-        # with the start fixed, frontier states no longer carry where the first end lies
-        # (smc already draws every particle's start uniformly, so it gains nothing here)
-        share = None if time_limit is None else time.time() + 0.1 * time_limit
-        reduced = reduce_free_start(adjacency, target, deadline=share)
-        if reduced is not None:
-            target, factor, symmetry = reduced.target, reduced.factor, reduced.text()
+    factor, symmetry, ends = 1, "", None
     exact_pops: list = []
     if chosen == "frontier" and target.connected:
         frontier = frontier_plan(target)
@@ -235,18 +234,30 @@ def estimate_path_count(
             frontier, chosen = None, "smc"
             note = f"auto chose smc: the frontier would need more than {MAX_FRONTIER_SLOTS} slots"
     if frontier is not None:
-        budget = _plan_size(samples, time_limit, population, FRONTIER_BUDGET)[0]
-        # nothing to thin at this budget: the one run is the exact count (every batch would be)
-        probe = run_frontier(target, frontier, budget, np.random.default_rng(0), exact_only=True)
-        if probe is not None:
-            exact_pops = [probe]
-        else:
-            guide = _pilot(target, frontier, ss, population, time_limit, method == "auto")
-            if guide is None:  # auto only (frontier raises): the pilot did not fit
-                frontier, chosen = None, "smc"
-                note = (
-                    "auto chose smc: the frontier method's pilot did not fit in half the time limit"
+        fallback = method == "auto"
+        share = 0.5 if fallback else 1.0  # auto keeps half the time for smc if the pilot fails
+        setup = setup_frontier(
+            adjacency, target, frontier,
+            budget=_plan_size(samples, time_limit, population, FRONTIER_BUDGET)[0],
+            # at least PILOT_MIN states even for tiny populations: a fit needs rows
+            pilot_budget=max(PILOT_MIN, min(PILOT_BUDGET, population or FRONTIER_BUDGET)),
+            pilot_ss=np.random.SeedSequence(ss.entropy, spawn_key=(PILOT_KEY,)),
+            race_ss=np.random.SeedSequence(ss.entropy, spawn_key=(RACE_KEY,)),
+            deadline=None if time_limit is None else time.time() + share * time_limit,
+            use_symmetry=use_symmetry,
+        )  # fmt: skip
+        if setup is None:
+            if not fallback:
+                raise InvalidInputError(
+                    f"the frontier method's pilot did not finish within time_limit= "
+                    f"{time_limit} s; give more time or use method smc"
                 )
+            frontier, chosen = None, "smc"
+            note = "auto chose smc: the frontier method's pilot did not fit in half the time limit"
+        else:
+            target, frontier, guide = setup.target, setup.plan, setup.guide
+            factor, ends, symmetry = setup.factor, setup.end_candidates, setup.symmetry
+            exact_pops = [] if setup.exact is None else [setup.exact]
     method = chosen
     largest = FRONTIER_BUDGET if method == "frontier" else MAX_POPULATION
     pop, count = _plan_size(samples, time_limit, population, largest)
@@ -266,7 +277,7 @@ def estimate_path_count(
     left = None if time_limit is None else time_limit - (time.perf_counter() - t0)
     plan = BatchPlan(
         target, pop, int(ss.entropy), float(beta), threshold, alpha, lookahead, coef,  # type: ignore[arg-type]
-        frontier, guide,
+        frontier, guide, ends,
     )  # fmt: skip
     use_dask = dask or scheduler is not None
     found: dict[int, Any] = dict(enumerate(exact_pops))
@@ -351,22 +362,6 @@ def estimate_path_count(
             None if p.log_estimate == -math.inf else p.log_estimate / math.log(10) for p in pops
         ],
     )
-
-
-def _pilot(target, frontier, ss, population, time_limit, fallback: bool):
-    """The frontier guide, fitted on pilot runs of the pilot's own seed stream (or None)."""
-    pilot = np.random.SeedSequence(ss.entropy, spawn_key=(PILOT_KEY,))
-    share = 0.5 if fallback else 1.0  # auto keeps half the time for smc if the pilot fails
-    deadline = None if time_limit is None else time.time() + share * time_limit
-    # at least PILOT_MIN states even for tiny populations: a fit needs rows
-    budget = max(PILOT_MIN, min(PILOT_BUDGET, population or FRONTIER_BUDGET))
-    guide = fit_guide(target, frontier, pilot, budget=budget, deadline=deadline)
-    if guide is None and not fallback:
-        raise InvalidInputError(
-            f"the frontier method's pilot did not finish within time_limit= {time_limit} s; "
-            "give more time or use method smc"
-        )
-    return guide
 
 
 def _bar(progress: bool, total: int | None, time_limit: float | None):

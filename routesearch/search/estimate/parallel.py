@@ -23,6 +23,7 @@ import numpy as np
 from routesearch.errors import InvalidInputError
 from routesearch.search.estimate.frontier import run_frontier
 from routesearch.search.estimate.frontier_plan import FrontierPlan
+from routesearch.search.estimate.frontier_setup import run_frontier_batch
 from routesearch.search.estimate.smc import PopulationResult, run_population
 from routesearch.search.estimate.target import HamiltonTarget
 
@@ -47,15 +48,19 @@ class BatchPlan:
     #: Set for the frontier method: its plan and fitted guide (``population`` is its budget).
     frontier: FrontierPlan | None = None
     guide: list | None = None
+    #: Frontier method on routes from vertex 0: each batch draws the last vertex from these
+    #: (:func:`.symmetry.draw_end`).
+    end_candidates: np.ndarray | None = None
 
 
 def run_batch(plan: BatchPlan, index: int, deadline: float | None) -> PopulationResult | None:
     """Run batch ``index`` of ``plan``; None if the wall clock passed ``deadline`` first."""
     rng = np.random.default_rng(np.random.SeedSequence(plan.entropy, spawn_key=(index,)))
     if plan.frontier is not None:
-        return run_frontier(
-            plan.target, plan.frontier, plan.population, rng, guide=plan.guide, deadline=deadline
-        )
+        return run_frontier_batch(
+            plan.target, plan.frontier, plan.population, rng, guide=plan.guide,
+            end_candidates=plan.end_candidates, deadline=deadline,
+        )  # fmt: skip
     return run_population(
         plan.target,
         plan.population,

@@ -15,16 +15,20 @@ graphs without any search.
 
 from __future__ import annotations
 
+import math
 import time
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
+from routesearch.search.estimate.frontier_plan import FrontierPlan
 from routesearch.search.estimate.target import HamiltonTarget, hamilton_target
 
 __all__ = [
     "MAX_SYMMETRY_VERTICES",
     "StartReduction",
+    "draw_end",
+    "end_candidates",
     "is_automorphism",
     "orbit",
     "reduce_free_start",
@@ -227,3 +231,59 @@ def reduce_free_start(
     if generators is None:
         return None
     return StartReduction(hamilton_target(adjacency, start=0), target.n, len(generators))
+
+
+def end_candidates(target: HamiltonTarget) -> np.ndarray:
+    """Vertices other than 0 that can end a Hamiltonian path from vertex 0 by parity.
+
+    On a bipartite graph a Hamiltonian path alternates sides: with ``n`` even it ends on the
+    side opposite vertex 0, with ``n`` odd on vertex 0's side. Elsewhere every ``t != 0``.
+    Leaving out ends that provably have no route keeps :func:`draw_end` from wasting batches.
+
+    Examples
+    --------
+    >>> c6 = np.roll(np.eye(6, dtype=bool), 1, axis=1); c6 = c6 | c6.T  # the 6-cycle
+    >>> end_candidates(hamilton_target(c6, start=0)).tolist()
+    [1, 3, 5]
+    """
+    from scipy.sparse import csr_matrix
+    from scipy.sparse.csgraph import breadth_first_order
+
+    n = target.n
+    a = csr_matrix((np.ones(target.indices.size), target.indices, target.indptr), shape=(n, n))
+    order, pred = breadth_first_order(a, 0, directed=False)
+    side = np.zeros(n, dtype=np.int64)
+    for v in order[1:]:  # BFS order: a vertex's predecessor is coloured before it
+        side[v] = 1 - side[pred[v]]
+    rows = np.repeat(np.arange(n), np.diff(target.indptr))
+    others = np.arange(1, n)
+    if order.size < n or np.any(side[rows] == side[target.indices]):  # not bipartite
+        return others
+    return others[side[others] == (0 if n % 2 else 1)]
+
+
+def draw_end(
+    plan: FrontierPlan, candidates: np.ndarray, rng: np.random.Generator
+) -> tuple[FrontierPlan, float]:
+    """The plan of the routes from vertex 0 to a uniformly drawn last vertex, and its log weight.
+
+    ``plan`` is that of the routes from vertex 0 (free last vertex). Those are the sum over
+    the possible last vertices ``t`` (``candidates``, :func:`end_candidates`) of the routes
+    from 0 to ``t``, so ``len(candidates)`` times the count to a uniform ``t`` estimates them
+    without bias. Fixing both ends takes the last end out of the frontier states; where the
+    counts to different ``t`` differ little (the polytopes), a batch's spread drops. The
+    vertex order does not depend on the ends, so only ``required`` changes.
+
+    Examples
+    --------
+    >>> from routesearch.search.estimate.frontier_plan import frontier_plan
+    >>> c5 = np.roll(np.eye(5, dtype=bool), 1, axis=1); c5 = c5 | c5.T  # the 5-cycle
+    >>> t = hamilton_target(c5, start=0)
+    >>> p, log_weight = draw_end(frontier_plan(t), end_candidates(t), np.random.default_rng(1))
+    >>> int(p.required.sum()), round(float(np.exp(log_weight)))
+    (2, 4)
+    """
+    last = int(candidates[rng.integers(candidates.size)])
+    required = plan.required.copy()
+    required[last] = True
+    return replace(plan, required=required), math.log(candidates.size)

@@ -1,0 +1,177 @@
+"""Setting the frontier method up: the exact-count probe, the guide's pilot, the symmetry race.
+
+:func:`setup_frontier` runs what happens once per estimate before the batches:
+
+1. one run with the batches' budget that stops as soon as a step would have to thin; if it
+   never does, that run *is* the exact count (on the routes from vertex 0 too, when symmetry
+   proves those are ``1/n`` of them, :mod:`.symmetry`);
+2. otherwise the guide's pilot (:mod:`.frontier_guide`);
+3. on a graph shown vertex-transitive, a second pilot for the routes from vertex 0 to a drawn
+   last vertex (:func:`.symmetry.draw_end`), and a race of :data:`RACE_BATCHES` batches of each
+   way on their own seeds: the one whose log estimates spread less is used. Neither way wins
+   everywhere (measured in ``bench/study_frontier_symmetry.py``): fixing the ends took the
+   120-cell's batch spread from a log10 sd of 0.45 to 0.25, and widened the dodecahedron's at
+   a budget of 30 states. The race's batches are not reused, so the choice does not bias the
+   estimate.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, replace
+
+import numpy as np
+
+from routesearch.search.estimate.frontier import run_frontier
+from routesearch.search.estimate.frontier_guide import fit_guide
+from routesearch.search.estimate.frontier_plan import FrontierPlan, frontier_plan
+from routesearch.search.estimate.smc import PopulationResult
+from routesearch.search.estimate.symmetry import draw_end, end_candidates, reduce_free_start
+from routesearch.search.estimate.target import HamiltonTarget
+
+__all__ = ["RACE_BATCHES", "FrontierSetup", "run_frontier_batch", "setup_frontier"]
+
+#: Batches of each way the symmetry race runs.
+RACE_BATCHES = 8
+
+
+@dataclass(frozen=True)
+class FrontierSetup:
+    """What the batches of the frontier method run, decided once.
+
+    Attributes
+    ----------
+    target, plan, guide
+        The counting target, its frontier plan and fitted guide (None for an exact count).
+    factor : int
+        Routes of the request per route counted (``n`` with the start fixed by symmetry).
+    end_candidates : ndarray or None
+        Last vertices each batch draws from (:func:`.symmetry.draw_end`), or None.
+    exact : PopulationResult or None
+        The run that is the exact count, when nothing had to be thinned.
+    symmetry : str
+        How symmetry was used, or why not, in words ("" when the graph was not shown
+        vertex-transitive).
+    """
+
+    target: HamiltonTarget
+    plan: FrontierPlan
+    guide: list | None
+    factor: int = 1
+    end_candidates: np.ndarray | None = None
+    exact: PopulationResult | None = None
+    symmetry: str = ""
+
+
+def run_frontier_batch(
+    target: HamiltonTarget,
+    plan: FrontierPlan,
+    budget: int,
+    rng: np.random.Generator,
+    *,
+    guide=None,
+    end_candidates: np.ndarray | None = None,
+    deadline: float | None = None,
+) -> PopulationResult | None:
+    """One frontier batch: to a last vertex drawn from ``end_candidates`` if given."""
+    if end_candidates is None:
+        return run_frontier(target, plan, budget, rng, guide=guide, deadline=deadline)
+    drawn, log_weight = draw_end(plan, end_candidates, rng)
+    res = run_frontier(target, drawn, budget, rng, guide=guide, deadline=deadline)
+    if res is None:
+        return None
+    return replace(res, log_estimate=res.log_estimate + log_weight, exact_count=None)
+
+
+def _spread(logs: list[float]) -> float:
+    """Standard deviation of the log estimates (infinite if a batch found nothing)."""
+    a = np.array(logs)
+    return float(a.std(ddof=1)) if np.all(np.isfinite(a)) else math.inf
+
+
+def _race(ways, budget, race_ss, deadline) -> list[float] | None:
+    spreads = []
+    for k, (target, plan, guide, ends) in enumerate(ways):
+        logs = []
+        for b in range(RACE_BATCHES):
+            key = (*race_ss.spawn_key, k, b)
+            rng = np.random.default_rng(np.random.SeedSequence(race_ss.entropy, spawn_key=key))
+            res = run_frontier_batch(
+                target, plan, budget, rng, guide=guide, end_candidates=ends, deadline=deadline
+            )
+            if res is None:
+                return None
+            logs.append(res.log_estimate)
+        spreads.append(_spread(logs))
+    return spreads
+
+
+def setup_frontier(
+    adjacency,
+    target: HamiltonTarget,
+    plan: FrontierPlan,
+    *,
+    budget: int,
+    pilot_budget: int,
+    pilot_ss: np.random.SeedSequence,
+    race_ss: np.random.SeedSequence,
+    deadline: float | None = None,
+    use_symmetry: bool = True,
+) -> FrontierSetup | None:
+    """Probe, pilot and (on a vertex-transitive graph) race; None if ``deadline`` came first.
+
+    Examples
+    --------
+    >>> from routesearch.search.estimate.target import hamilton_target
+    >>> k5 = np.ones((5, 5), dtype=bool) & ~np.eye(5, dtype=bool)
+    >>> t = hamilton_target(k5)
+    >>> s = setup_frontier(k5, t, frontier_plan(t), budget=100, pilot_budget=50,
+    ...                    pilot_ss=np.random.SeedSequence(1), race_ss=np.random.SeedSequence(2))
+    >>> s.exact.exact_count, s.factor  # nothing to thin: the probe is the exact count
+    (120, 1)
+    """
+    probe = run_frontier(target, plan, budget, np.random.default_rng(0), exact_only=True)
+    if probe is not None:
+        return FrontierSetup(target, plan, None, exact=probe)
+    reduced = reduce_free_start(adjacency, target, deadline=deadline) if use_symmetry else None
+    if reduced is not None:
+        start_plan = frontier_plan(reduced.target)
+        probe = run_frontier(
+            reduced.target, start_plan, budget, np.random.default_rng(0), exact_only=True
+        )
+        if probe is not None:  # the routes from vertex 0 are few enough to count exactly
+            return FrontierSetup(
+                reduced.target, start_plan, None, reduced.factor, exact=probe,
+                symmetry=reduced.text(),
+            )  # fmt: skip
+    free_ss, start_ss = pilot_ss.spawn(2)
+    guide = fit_guide(target, plan, free_ss, budget=pilot_budget, deadline=deadline)
+    if guide is None:
+        return None
+    if reduced is None:
+        return FrontierSetup(target, plan, guide)
+    free = FrontierSetup(target, plan, guide)
+    start_guide = fit_guide(
+        reduced.target, start_plan, start_ss, budget=pilot_budget, deadline=deadline
+    )
+    if start_guide is None:
+        return replace(free, symmetry="vertex-transitive, but no time was left to try it")
+    ends = end_candidates(reduced.target)
+    ways = [(target, plan, guide, None), (reduced.target, start_plan, start_guide, ends)]
+    spreads = _race(ways, budget, race_ss, deadline)
+    if spreads is None:
+        return replace(free, symmetry="vertex-transitive, but no time was left to race it")
+    race = (
+        f"a race of {RACE_BATCHES} batches each gave a log10 spread of "
+        f"{spreads[1] / math.log(10):.3g} with both ends fixed against "
+        f"{spreads[0] / math.log(10):.3g} with free ends"
+    )
+    if not spreads[1] < spreads[0]:
+        return replace(free, symmetry=f"vertex-transitive, but free ends kept: {race}")
+    text = (
+        f"{reduced.text()}; each batch counts the routes from it to a last vertex drawn "
+        f"uniformly from {ends.size} possible ones, times {ends.size} ({race})"
+    )
+    return FrontierSetup(
+        reduced.target, start_plan, start_guide, reduced.factor, ends, symmetry=text
+    )
