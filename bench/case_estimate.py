@@ -16,7 +16,9 @@ Rows:
   the ratio is the speed-up (the machine is shared with other jobs: read it as a lower bound);
 * the 600-cell under ``--time-limit 10`` with 2 workers against 1 (the half-width each reached:
   the ±1 % in 10 s target), and the 120-cell under a time limit, ``--method frontier`` (the
-  default there) against ``smc`` (projected time to ±10 %; heavy-tailed there, see the notes).
+  default there, ends fixed by symmetry when its race says so) against the same with free ends
+  (``use_symmetry=False``, the default before) and against ``smc`` (projected time to ±10 %;
+  heavy-tailed there, see the notes).
   The load average is recorded beside them.
 """
 
@@ -128,19 +130,24 @@ def _naive(ctx, probes, runs):
     )
 
 
-def _limited(s, seconds, target, *, seed, workers=1, method="smc", label="", population=1000):
+def _limited(
+    s, seconds, target, *, seed, workers=1, method="smc", label="", population=1000,
+    use_symmetry=True,
+):  # fmt: skip
     try:
         r = estimate_route_count(
-            s, time_limit=seconds, seed=seed, workers=workers, method=method, population=population
-        )
+            s, time_limit=seconds, seed=seed, workers=workers, method=method,
+            population=population, use_symmetry=use_symmetry,
+        )  # fmt: skip
     except InvalidInputError as exc:  # e.g. the twisted pilot did not fit into the time limit
         return skipped_side(f"estimate (--method {method})", str(exc), short=label or method)
     rel = r.relative_half_width or float("inf")
+    off = "" if use_symmetry else ", use_symmetry=False"
     return side(
         f'estimate_route_count(orientation_set("{r.name}"), time_limit={seconds:g}, '
-        f'workers={workers}, method="{method}", population={population}); CLI: routesearch '
+        f'workers={workers}, method="{method}", population={population}{off}); CLI: routesearch '
         f"estimate -p {r.name} --time-limit {seconds:g} --workers {workers} --method {method} "
-        f"--population {population}",
+        f"--population {population}" + ("" if use_symmetry else " --no-symmetry"),
         short=label or f"{method}, {workers} worker(s)",
         median_s=seconds * (rel / target) ** 2,
         runs=1,
@@ -150,6 +157,7 @@ def _limited(s, seconds, target, *, seed, workers=1, method="smc", label="", pop
             f"measured {r.seconds:.3g} s: estimate {r.estimate:.4g}, 95% CI {r.ci_low:.4g} .. "
             f"{r.ci_high:.4g} (±{rel:.2%}), {r.batches} batches, batch ESS {r.ess:.3g}; load "
             f"average {os.getloadavg()[0]:.2f}; median shown = projected time to ±{target:.0%}"
+            + (f"; symmetry: {r.symmetry}" if getattr(r, "symmetry", "") else "")
         ),
         measured_s=r.seconds,
         relative_half_width=rel,
@@ -175,16 +183,19 @@ def _time_limited_rows(ctx, s600) -> list[dict]:
         )  # fmt: skip
     ]
     s120 = orientation_set("120-cell")
-    secs = 20 if ctx.quick else 90
-    fr = _limited(s120, secs, 0.1, seed=ctx.seed, workers=2, method="frontier", population=2 * pop)
+    secs = 20 if ctx.quick else 60
+    kw = {"seed": ctx.seed, "workers": 2, "method": "frontier", "population": 2 * pop}
+    fr = _limited(s120, secs, 0.1, label="frontier, ends fixed by symmetry (default)", **kw)
+    free = _limited(s120, secs, 0.1, label="frontier, free ends", use_symmetry=False, **kw)
     sm = _limited(s120, secs, 0.1, seed=ctx.seed, workers=2, method="smc", population=pop)
+    head = f"120-cell estimate under --time-limit {secs}, 2 workers: frontier (the default there)"
+    tail = " (projected time to ±10%; heavy-tailed, the projections are optimistic)"
+    rows.append(row("estimate", head + " vs the same with free ends" + tail, fr, free))
     rows.append(
         row(
             "estimate",
-            f"120-cell estimate under --time-limit {secs}, 2 workers: frontier (the default "
-            "there) vs smc (projected time to ±10%; both heavy-tailed, the projections are "
-            "optimistic, and the smc estimate is far below the frontier one: read the "
-            "estimates in the notes)",
+            head + " vs smc" + tail + "; the smc estimate is far below the frontier one: read "
+            "the estimates in the notes",
             fr,
             sm,
         )  # fmt: skip

@@ -10,7 +10,8 @@ Runs, each with seed 2024 (the commands are recorded in the output):
 * 600-cell quotient, free ends: ``--samples-600`` particles (default 200,000);
 * 600-cell quotient, start at label 1: the same budget;
 * 120-cell quotient, free ends: ``--time-limit-120`` seconds (default 600) with populations of
-  ``--population-120`` particles.
+  ``--population-120`` particles (or, with ``--store-120 JSON COMMAND``, the row of a
+  ``routesearch estimate ... --json`` run stored with its command).
 
 Timings depend on the machine and its load (this one is shared by several jobs), the estimates
 for a fixed seed and sample count do not.
@@ -24,6 +25,7 @@ import os
 import sys
 import time
 from pathlib import Path
+from types import SimpleNamespace
 
 from routesearch import orientation_set
 from routesearch.search.estimate import estimate_route_count
@@ -56,6 +58,7 @@ def _row(label: str, command: str, r) -> dict:
         "time_limited",
         "seed",
         "method",
+        "symmetry",
     ]
     return {"case": label, "command": command, **{k: d[k] for k in keep}}
 
@@ -69,6 +72,15 @@ def main(argv=None) -> int:
     ap.add_argument("--skip-120", action="store_true")
     ap.add_argument("--skip-600", action="store_true")
     ap.add_argument("--method", default="smc", help="estimator of the 120-cell row")
+    ap.add_argument("--no-symmetry", action="store_true", help="frontier: free ends only")
+    ap.add_argument(
+        "--store-120",
+        nargs=2,
+        metavar=("JSON", "COMMAND"),
+        default=None,
+        help="take the 120-cell row from the --json output of COMMAND (a routesearch "
+        "estimate run) instead of running it",
+    )
     ap.add_argument("--out", type=Path, default=None)
     args = ap.parse_args(argv)
     load0 = os.getloadavg()[0]
@@ -88,7 +100,12 @@ def main(argv=None) -> int:
         rows.append(_row(label, cmd, r))
         rows[-1]["load_average_after"] = os.getloadavg()[0]
         print(json.dumps(rows[-1]), file=sys.stderr, flush=True)
-    if not args.skip_120:
+    if args.store_120 is not None:
+        path, cmd = args.store_120
+        d = json.loads(Path(path).read_text())
+        rows.append(_row("120-cell quotient, free ends", cmd, SimpleNamespace(to_dict=lambda: d)))
+        rows[-1]["batch_log10"] = d["batch_log10"]
+    elif not args.skip_120:
         r = estimate_route_count(
             orientation_set("120-cell"),
             time_limit=args.time_limit_120,
@@ -96,11 +113,12 @@ def main(argv=None) -> int:
             seed=SEED,
             workers=args.workers,
             method=args.method,
+            use_symmetry=not args.no_symmetry,
         )
         cmd = (
             f"routesearch estimate -p 120-cell --time-limit {args.time_limit_120:g} "
             f"--population {args.population_120} --seed {SEED} --workers {args.workers} "
-            f"--method {args.method}"
+            f"--method {args.method}" + (" --no-symmetry" if args.no_symmetry else "")
         )
         rows.append(_row("120-cell quotient, free ends", cmd, r))
         rows[-1]["batch_log10"] = r.batch_log10

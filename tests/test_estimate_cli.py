@@ -23,6 +23,7 @@ BAD = [
     ["--method", "magic"],
     ["--method", "sis", "--time-limit", "5"],
     ["--method", "sis", "--workers", "2"],
+    ["--method", "sis", "--no-symmetry"],
 ]
 
 
@@ -79,3 +80,17 @@ def test_time_limit_alone(capsys):
                  "--json"]) == 0  # fmt: skip
     d = json.loads(capsys.readouterr().out)
     assert d["time_limited"] and d["batches"] >= 2 and d["seconds"] < 2.0
+
+
+def test_the_symmetry_race_is_reported_and_can_be_turned_off(capsys):
+    # 24-cell quotient: vertex-transitive, 40 states per step thins, so the race runs
+    args = ["estimate", "-p", "24-cell", "--method", "frontier", "--population", "40",
+            "--samples", "2000", "--json"]  # fmt: skip
+    assert main(args) == 0
+    on = json.loads(capsys.readouterr().out)
+    assert "race of 10 batches" in on["symmetry"]
+    assert main([*args, "--no-symmetry"]) == 0
+    off = json.loads(capsys.readouterr().out)
+    assert off["symmetry"] == "" and off["batches"] == on["batches"] == 50
+    assert main(args[:-1]) == 0
+    assert "Symmetry: " in capsys.readouterr().out

@@ -121,3 +121,35 @@ def test_withdrawn_needs_the_same_case_and_disjoint_intervals():
     assert "| c — **withdrawn**: contradicted by the frontier estimate 40 (95% CI 30 .. 50) |" in (
         large_table([row], marks=marks)
     )
+
+
+def test_symmetry_section_renders_records_and_quotes_its_studies():
+    from routesearch.study.report.estimates_symmetry import build
+
+    ctx = SimpleNamespace(fast=True, data={})
+    text = build(ctx)
+    assert "### Fixing the ends by symmetry" in text
+    live = ctx.data["estimates_symmetry"]["live"]
+    assert live["truth"] == 15095808  # the enumerating counter's 24-cell (quotient) count
+    inside = live["ci"][0] <= live["truth"] <= live["ci"][1]
+    assert ("15,095,808, inside the interval" in text) == inside
+    assert f"Symmetry: {live['symmetry'] or 'not used'}." in text
+    assert build(SimpleNamespace(fast=True, data={})) == text  # reproducible
+    for name in ("estimate_large_symmetry.json", "frontier_symmetry.json"):
+        study = stored_study(name)
+        assert study is not None and study["rows"], name
+    large = stored_study("estimate_large_symmetry.json")["rows"][0]
+    assert f"Symmetry: {large['symmetry']}." in text
+
+
+def test_the_spread_table_marks_the_lowest_variance_of_each_graph():
+    from routesearch.study.report.estimates_symmetry import spread_table
+
+    rows = [
+        {"case": "g", "n": 5, "budget": 3, "runs": 9, "way": w, "log10_mean": 1.0,
+         "relative_variance": v, "sd_log10": 0.1}
+        for w, v in (("free ends", 0.5), ("start fixed", 0.25), ("both ends fixed", 0.75))
+    ]  # fmt: skip
+    lines = spread_table({"rows": rows}).splitlines()
+    assert "| g | 5 | 3 | 9 | start fixed | 1.000 | **0.25** | 0.100 |" in lines
+    assert "| g | 5 | 3 | 9 | free ends | 1.000 | 0.5 | 0.100 |" in lines

@@ -53,10 +53,12 @@ def _estimate(args, s, kw):
             or args.workers != 1
             or args.scheduler is not None
             or args.population is not None
+            or args.no_symmetry
         ):
             raise InvalidInputError(
                 "--method sis takes --samples only (no --time-limit, --workers, --scheduler, "
-                "--population: those are for --method auto, frontier, smc or twisted)"
+                "--population, --no-symmetry: those are for --method auto, frontier, smc or "
+                "twisted)"
             )
         return estimate_route_count(
             s, args.metric, method="sis", samples=args.samples, seed=args.seed,
@@ -73,7 +75,7 @@ def _estimate(args, s, kw):
         s, args.metric, method=args.method, samples=args.samples, time_limit=limit,
         population=args.population, seed=args.seed, beta=args.beta,
         confidence=args.confidence, workers=args.workers, scheduler=args.scheduler,
-        progress=not args.quiet and not args.json, **kw,
+        progress=not args.quiet and not args.json, use_symmetry=not args.no_symmetry, **kw,
     )  # fmt: skip
 
 
@@ -178,6 +180,12 @@ def register(sub) -> None:
         metavar="ADDRESS",
         help="run on a Dask cluster: a scheduler address, or no value / 'local' for a local "
         "cluster of --workers processes (needs the 'distributed' extra)",
+    )
+    p.add_argument(
+        "--no-symmetry",
+        action="store_true",
+        help="frontier: do not try fixing the ends on a graph shown vertex-transitive (by "
+        "default both ways race briefly and the steadier one runs; the output says which)",
     )
     p.add_argument("--seed", type=seed_arg, default=0, help="random seed (default: 0)")
     p.add_argument("--beta", type=float, default=1.0, help="degree proposal exponent (default: 1)")

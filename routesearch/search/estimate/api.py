@@ -183,7 +183,7 @@ def estimate_path_count(
         A tqdm bar on stderr with the running estimate (only if stderr is a terminal).
     use_symmetry : bool
         The frontier method with free ends on a graph shown vertex-transitive
-        (:mod:`.symmetry`): count ``n`` times the routes from vertex 0, each batch to a
+        (:mod:`.transitivity`): count ``n`` times the routes from vertex 0, each batch to a
         uniformly drawn last vertex (default True; the result's ``symmetry`` says so).
     name, metric : str
         Shown in the result.

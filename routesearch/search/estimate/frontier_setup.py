@@ -4,15 +4,15 @@
 
 1. one run with the batches' budget that stops as soon as a step would have to thin; if it
    never does, that run *is* the exact count (on the routes from vertex 0 too, when symmetry
-   proves those are ``1/n`` of them, :mod:`.symmetry`);
+   proves those are ``1/n`` of them, :mod:`.transitivity`);
 2. otherwise the guide's pilot (:mod:`.frontier_guide`);
 3. on a graph shown vertex-transitive, a second pilot for the routes from vertex 0 to a drawn
-   last vertex (:func:`.symmetry.draw_end`), and a race of :data:`RACE_BATCHES` batches of each
-   way on their own seeds: the one whose log estimates spread less is used. Neither way wins
-   everywhere (measured in ``bench/study_frontier_symmetry.py``): fixing the ends took the
-   120-cell's batch spread from a log10 sd of 0.45 to 0.25, and widened the dodecahedron's at
-   a budget of 30 states. The race's batches are not reused, so the choice does not bias the
-   estimate.
+   last vertex (:func:`.transitivity.draw_end`), and a race of :data:`RACE_BATCHES` batches
+   of each way on their own seeds: free ends are kept only if their log estimates spread
+   clearly less (:data:`RACE_MARGIN`). Neither way wins everywhere
+   (``bench/study_frontier_symmetry.py``): fixing the ends narrows the 120-cell's batch spread
+   and widens the dodecahedron's at a budget of 30 states. The race's batches are not reused,
+   so the choice does not bias the estimate.
 """
 
 from __future__ import annotations
@@ -26,13 +26,26 @@ from routesearch.search.estimate.frontier import run_frontier
 from routesearch.search.estimate.frontier_guide import fit_guide
 from routesearch.search.estimate.frontier_plan import FrontierPlan, frontier_plan
 from routesearch.search.estimate.smc import PopulationResult
-from routesearch.search.estimate.symmetry import draw_end, end_candidates, reduce_free_start
 from routesearch.search.estimate.target import HamiltonTarget
+from routesearch.search.estimate.transitivity import draw_end, end_candidates, reduce_free_start
 
-__all__ = ["RACE_BATCHES", "FrontierSetup", "run_frontier_batch", "setup_frontier"]
+__all__ = [
+    "RACE_BATCHES",
+    "RACE_MARGIN",
+    "FrontierSetup",
+    "run_frontier_batch",
+    "setup_frontier",
+]
 
 #: Batches of each way the symmetry race runs.
-RACE_BATCHES = 8
+RACE_BATCHES = 10
+#: Free ends are kept only if their log estimates spread less than this share of the fixed
+#: ends' spread: where fixing the ends helps, it lightens a heavy right tail that a short race
+#: sees too little of (120-cell, pilot seeds 11..14, 40 runs each: log10 sd 0.24 .. 0.41 with
+#: the ends fixed, 0.37 .. 0.43 free, and free ends' means 0.1 .. 0.3 lower), and where it
+#: hurts it hurts by far more than this margin (the dodecahedron at 30 states: 0.61 against
+#: 0.026 relative variance).
+RACE_MARGIN = 0.75
 
 
 @dataclass(frozen=True)
@@ -46,7 +59,7 @@ class FrontierSetup:
     factor : int
         Routes of the request per route counted (``n`` with the start fixed by symmetry).
     end_candidates : ndarray or None
-        Last vertices each batch draws from (:func:`.symmetry.draw_end`), or None.
+        Last vertices each batch draws from (:func:`.transitivity.draw_end`), or None.
     exact : PopulationResult or None
         The run that is the exact count, when nothing had to be thinned.
     symmetry : str
@@ -164,9 +177,10 @@ def setup_frontier(
     race = (
         f"a race of {RACE_BATCHES} batches each gave a log10 spread of "
         f"{spreads[1] / math.log(10):.3g} with both ends fixed against "
-        f"{spreads[0] / math.log(10):.3g} with free ends"
+        f"{spreads[0] / math.log(10):.3g} with free ends (free ends are kept below "
+        f"{RACE_MARGIN:g} times the other)"
     )
-    if not spreads[1] < spreads[0]:
+    if spreads[0] < RACE_MARGIN * spreads[1]:
         return replace(free, symmetry=f"vertex-transitive, but free ends kept: {race}")
     text = (
         f"{reduced.text()}; each batch counts the routes from it to a last vertex drawn "

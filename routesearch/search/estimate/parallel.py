@@ -49,7 +49,7 @@ class BatchPlan:
     frontier: FrontierPlan | None = None
     guide: list | None = None
     #: Frontier method on routes from vertex 0: each batch draws the last vertex from these
-    #: (:func:`.symmetry.draw_end`).
+    #: (:func:`.transitivity.draw_end`).
     end_candidates: np.ndarray | None = None
 
 

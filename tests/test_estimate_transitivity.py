@@ -20,7 +20,7 @@ from routesearch import orientation_set
 from routesearch.search.estimate import estimate_path_count, estimate_route_count, hamilton_target
 from routesearch.search.estimate.frontier_plan import frontier_plan
 from routesearch.search.estimate.frontier_setup import run_frontier_batch, setup_frontier
-from routesearch.search.estimate.symmetry import (
+from routesearch.search.estimate.transitivity import (
     end_candidates,
     is_automorphism,
     orbit,
@@ -189,7 +189,7 @@ def test_the_estimate_is_unbiased_whichever_way_the_race_goes(graph):
     adj = from_networkx(nx.convert_node_labels_to_integers(graph, ordering="sorted"))
     truth = hamilton_paths_dp(adj)
     r = estimate_path_count(adj, method="frontier", population=3, samples=3 * 800, seed=5)
-    assert not r.exact and r.std_error > 0 and "race of 8 batches" in r.symmetry
+    assert not r.exact and r.std_error > 0 and "race of 10 batches" in r.symmetry
     assert abs(r.estimate - truth) <= 4 * r.std_error
     assert r.to_dict()["symmetry"] == r.symmetry
     off = estimate_path_count(adj, method="frontier", population=3, samples=3 * 800, seed=5,

@@ -10,7 +10,9 @@ to every vertex*; each is checked in integer arithmetic to map every edge to an 
 factor ``n`` is proved, not assumed. It finds them with networkx's VF2++ matcher (one search
 per generator, vertex 0 labelled to match a chosen vertex), after cheap necessary conditions
 (connected, regular, equal multisets of 2-step path counts at every vertex) that rule out most
-graphs without any search.
+graphs without any search. (``routesearch.search.symmetry`` lists a whole automorphism group,
+up to 2e6 elements, to classify routes; a proof of transitivity needs only generators, which
+stay few on groups far larger than that.)
 """
 
 from __future__ import annotations
