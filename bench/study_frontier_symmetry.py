@@ -10,8 +10,9 @@ On vertex-transitive graphs the free-ends count is ``n`` times the routes from v
 uniformly drawn one of ``k`` possible last vertices. Per graph and budget this runs the three
 ways, each with its own pilot-fitted guide (the drawn-end way shares the start-fixed guide, as
 the estimator does), on seeds ``0 .. runs-1``, and reports per way the mean (log10), the
-relative variance of one run's estimate and the standard deviation of its log10: the lower,
-the fewer batches an interval of a given width needs. ``setup_frontier`` races the free and the
+relative variance of one run's estimate and the standard deviation of its log10 (over the runs
+that found a route; the others are counted): the lower, the fewer batches an interval of a
+given width needs. ``setup_frontier`` races the free and the
 drawn-end ways on 8 batches each; this study shows why neither can be the fixed rule.
 
 The relative variance is heavy-tailed: over a few dozen runs it understates the long-run value
@@ -82,11 +83,13 @@ def measure(adj: np.ndarray, budget: int, runs: int, way: str) -> dict:
         logs.append(res.log_estimate + scale)
     e = np.array(logs)
     z = np.exp(e - e.max())
+    finite = e[np.isfinite(e)]  # a run that found no route estimates 0 (log -inf)
     return {
         "way": way,
         "log10_mean": float((e.max() + math.log(z.mean())) / math.log(10)),
         "relative_variance": float(z.var(ddof=1) / z.mean() ** 2),
-        "sd_log10": float(e.std(ddof=1) / math.log(10)),
+        "sd_log10": float(finite.std(ddof=1) / math.log(10)),
+        "zero_runs": int(e.size - finite.size),
         "pilot_seconds": t1 - t0,
         "seconds_per_run": (time.perf_counter() - t1) / runs,
     }

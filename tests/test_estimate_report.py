@@ -147,9 +147,9 @@ def test_the_spread_table_marks_the_lowest_variance_of_each_graph():
 
     rows = [
         {"case": "g", "n": 5, "budget": 3, "runs": 9, "way": w, "log10_mean": 1.0,
-         "relative_variance": v, "sd_log10": 0.1}
+         "relative_variance": v, "sd_log10": 0.1, "zero_runs": 0}
         for w, v in (("free ends", 0.5), ("start fixed", 0.25), ("both ends fixed", 0.75))
     ]  # fmt: skip
     lines = spread_table({"rows": rows}).splitlines()
-    assert "| g | 5 | 3 | 9 | start fixed | 1.000 | **0.25** | 0.100 |" in lines
-    assert "| g | 5 | 3 | 9 | free ends | 1.000 | 0.5 | 0.100 |" in lines
+    assert "| g | 5 | 3 | 9 | start fixed | 1.000 | **0.25** | 0.100 | 0 |" in lines
+    assert "| g | 5 | 3 | 9 | free ends | 1.000 | 0.5 | 0.100 | 0 |" in lines

@@ -83,6 +83,11 @@ def run(args: argparse.Namespace) -> int:
     """Run ``routesearch estimate``; return the exit status."""
     s = orientation_source(args)
     kw = route_variant(args)
+    if args.compare_exact:  # refuse a set too large to count before estimating, not after
+        from routesearch.search.problem import RouteProblem
+        from routesearch.search.tables import check_countable
+
+        check_countable(RouteProblem.build(s, args.metric, **kw))
     r = _estimate(args, s, kw)
     d = r.to_dict()
     if args.compare_exact:

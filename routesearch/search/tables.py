@@ -16,7 +16,14 @@ from routesearch.core.metrics import LENGTH_TOL
 from routesearch.errors import TooLargeError
 from routesearch.search.problem import RouteProblem
 
-__all__ = ["MAX_DP_STATES", "PathTables", "bytes_per_route", "first_optimal_route", "path_tables"]
+__all__ = [
+    "MAX_DP_STATES",
+    "PathTables",
+    "bytes_per_route",
+    "check_countable",
+    "first_optimal_route",
+    "path_tables",
+]
 
 
 #: Largest subset-DP table (2^n * n entries) built without being asked; n <= 18.
@@ -28,7 +35,15 @@ def _big(x: int) -> str:
     return f"{float(x):.3g}" if x.bit_length() < 1000 else f"about 10^{len(str(x)) - 1}"
 
 
-def _check_dp_size(p: RouteProblem, max_states: int) -> None:
+def check_countable(p: RouteProblem, max_states: int = MAX_DP_STATES) -> None:
+    """Refuse (:class:`~routesearch.errors.TooLargeError`) a set too large for the subset table,
+    saying how large it is and roughly how many optimal routes it has.
+
+    Examples
+    --------
+    >>> from routesearch import orientation_set
+    >>> check_countable(RouteProblem.build(orientation_set("24-cell"), "paper"))  # 12: fine
+    """
     states = (1 << p.n) * p.n
     if states > max_states:
         raise TooLargeError(
@@ -40,7 +55,12 @@ def _check_dp_size(p: RouteProblem, max_states: int) -> None:
 
 
 def _quick_estimate(p: RouteProblem) -> str:
-    """A few hundred probes, to put a size on a refusal (well under a second)."""
+    """A few hundred smc particles, to put a size on a refusal (well under a second).
+
+    smc, not the default frontier method: its pilot alone takes seconds on the 120-cell. On
+    graphs that sparse smc can fall far low (its stored 600-s run on the 120-cell gave 2.0e54,
+    the frontier method 5.1e55), so the hint says it is rough.
+    """
     if p.quaternions is None:
         return "no estimate available"
     from routesearch.search.estimate import estimate_route_count
@@ -55,15 +75,17 @@ def _quick_estimate(p: RouteProblem) -> str:
             closed=p.closed,
             samples=samples,
             seed=0,
+            method="smc",
         )
     except Exception as exc:  # the refusal must not fail because of its own hint
         return f"no estimate ({type(exc).__name__})"
     if not r.exists:
-        return f"a quick estimate ({samples} probes) completed no route"
+        return f"a quick estimate ({samples} smc particles) completed no route"
     size = r.estimate * bytes_per_route(p.n, "jsonl")
     return (
-        f"a quick estimate ({samples} probes, seed 0) puts the number of optimal routes near "
-        f"{r.estimate:.2g} (about {size:.2g} bytes as jsonl)"
+        f"a rough quick estimate ({samples} smc particles, seed 0; it can fall far low on "
+        f"sparse graphs) puts the number of optimal routes near {r.estimate:.2g} (about "
+        f"{size:.2g} bytes as jsonl)"
     )
 
 
@@ -150,7 +172,7 @@ class PathTables:
 
 
 def path_tables(p: RouteProblem, max_states: int = MAX_DP_STATES) -> PathTables:
-    _check_dp_size(p, max_states)
+    check_countable(p, max_states)
     n = p.n
     w = p.angles
     if p.closed:

@@ -177,8 +177,8 @@ def setup_frontier(
     race = (
         f"a race of {RACE_BATCHES} batches each gave a log10 spread of "
         f"{spreads[1] / math.log(10):.3g} with both ends fixed against "
-        f"{spreads[0] / math.log(10):.3g} with free ends (free ends are kept below "
-        f"{RACE_MARGIN:g} times the other)"
+        f"{spreads[0] / math.log(10):.3g} with free ends, kept only below {RACE_MARGIN:g} "
+        "times the other"
     )
     if spreads[0] < RACE_MARGIN * spreads[1]:
         return replace(free, symmetry=f"vertex-transitive, but free ends kept: {race}")

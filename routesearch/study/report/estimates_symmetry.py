@@ -20,6 +20,7 @@ from __future__ import annotations
 from routesearch.core.orientations import orientation_set
 from routesearch.search.counting import count_optimal_routes
 from routesearch.search.estimate import estimate_route_count
+from routesearch.search.estimate.frontier_setup import RACE_BATCHES, RACE_MARGIN
 from routesearch.study.report.estimates_smc import (
     figure,
     intervals_overlap,
@@ -39,8 +40,8 @@ def spread_table(study: dict) -> str:
     """Markdown table of the stored study of the three ways (one row per case and way)."""
     out = [
         "| graph | n | states per step | runs | way | mean (log10) | relative variance of a "
-        "run | sd of log10 |",
-        "|---|---:|---:|---:|---|---:|---:|---:|",
+        "run | sd of log10 | runs estimating 0 |",
+        "|---|---:|---:|---:|---|---:|---:|---:|---:|",
     ]
     best: dict[str, float] = {}
     for r in study["rows"]:
@@ -51,7 +52,7 @@ def spread_table(study: dict) -> str:
             var = f"**{var}**"
         out.append(
             f"| {r['case']} | {r['n']} | {r['budget']:,} | {r['runs']} | {r['way']} | "
-            f"{r['log10_mean']:.3f} | {var} | {r['sd_log10']:.3f} |"
+            f"{r['log10_mean']:.3f} | {var} | {r['sd_log10']:.3f} | {r['zero_runs']} |"
         )
     return "\n".join(out)
 
@@ -114,7 +115,9 @@ def build(ctx) -> str:
         "from vertex 1 to a last vertex drawn uniformly from the k that parity allows. The "
         "transitivity is proved by automorphisms found with networkx's VF2++ and checked edge "
         "by edge. Whether fixing the ends narrows the interval depends on the graph, so the "
-        "estimator races both ways for 8 batches on their own seeds and keeps the steadier.\n",
+        f"estimator races both ways for {RACE_BATCHES} batches each on their own seeds and "
+        f"keeps free ends only if their log estimates spread less than {RACE_MARGIN:g} times "
+        "as much.\n",
         f"Live check, 24-cell (quotient), free ends, seed {LIVE_SEED}, {LIVE_BUDGET} states "
         f"per step, {live.batches} batches: {figure(live.to_dict())}; the enumerating counter "
         f"gives {exact:,}, {'inside' if inside else 'OUTSIDE'} the interval. "
