@@ -24,6 +24,7 @@ BAD = [
     ["--method", "sis", "--time-limit", "5"],
     ["--method", "sis", "--workers", "2"],
     ["--method", "sis", "--no-symmetry"],
+    ["--method", "smc", "--no-symmetry"],
 ]
 
 

@@ -214,3 +214,15 @@ def test_the_race_picks_the_fixed_ends_on_the_120_cell():
 def test_an_exact_count_needs_no_symmetry():
     r = estimate_route_count(orientation_set("tesseract"), "quotient", method="frontier")
     assert r.exact and r.symmetry == "" and math.isfinite(r.estimate)
+
+
+def test_the_race_is_skipped_when_too_few_batches_are_asked_for():
+    adj = from_networkx(
+        nx.convert_node_labels_to_integers(nx.moebius_kantor_graph(), ordering="sorted")
+    )
+    few = estimate_path_count(adj, method="frontier", population=3, samples=3 * 30, seed=1)
+    assert few.symmetry.startswith("vertex-transitive, but 30 batches are too few")
+    assert few.symmetry_factor == 1
+    many = estimate_path_count(adj, method="frontier", population=3, samples=3 * 40, seed=1)
+    assert "race of 10 batches" in many.symmetry
+    assert many.symmetry_factor == (16 if many.symmetry.startswith("free ends counted") else 1)

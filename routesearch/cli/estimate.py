@@ -57,13 +57,18 @@ def _estimate(args, s, kw):
         ):
             raise InvalidInputError(
                 "--method sis takes --samples only (no --time-limit, --workers, --scheduler, "
-                "--population, --no-symmetry: those are for --method auto, frontier, smc or "
-                "twisted)"
+                "--population, --no-symmetry: those are for --method auto or frontier, and "
+                "all but --no-symmetry for smc and twisted)"
             )
         return estimate_route_count(
             s, args.metric, method="sis", samples=args.samples, seed=args.seed,
             proposal=args.proposal or "degree", beta=args.beta, confidence=args.confidence, **kw,
         )  # fmt: skip
+    if args.no_symmetry and args.method in ("smc", "twisted"):
+        raise InvalidInputError(
+            f"--no-symmetry applies to --method auto or frontier; --method {args.method} "
+            "does not use symmetry"
+        )
     if args.proposal is not None:
         raise InvalidInputError(
             f"--proposal applies to --method sis only; --method {args.method} scores moves by "

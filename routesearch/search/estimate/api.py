@@ -202,7 +202,7 @@ def estimate_path_count(
     >>> round(r.estimate), r.batches  # every weight exact here too
     (120, 20)
     """
-    t0 = time.perf_counter()
+    t0, t_wall = time.perf_counter(), time.time()
     _check_budget(samples, time_limit, population, workers, confidence)
     if not (math.isfinite(beta) and beta >= 0):
         raise InvalidInputError(f"beta must be a finite number >= 0, got {beta!r}")
@@ -244,6 +244,9 @@ def estimate_path_count(
             pilot_ss=np.random.SeedSequence(ss.entropy, spawn_key=(PILOT_KEY,)),
             race_ss=np.random.SeedSequence(ss.entropy, spawn_key=(RACE_KEY,)),
             deadline=None if time_limit is None else time.time() + share * time_limit,
+            ends_at=None if time_limit is None else t_wall + time_limit,
+            batches=None if samples is None else _plan_size(samples, None, population,
+                                                            FRONTIER_BUDGET)[1],
             use_symmetry=use_symmetry,
         )  # fmt: skip
         if setup is None:
@@ -357,6 +360,7 @@ def estimate_path_count(
         estimator=method,
         note=note,
         symmetry=symmetry,
+        symmetry_factor=factor,
         method=_METHOD_TEXT[method],
         batch_log10=[
             None if p.log_estimate == -math.inf else p.log_estimate / math.log(10) for p in pops

@@ -18,6 +18,7 @@
 from __future__ import annotations
 
 import math
+import time
 from dataclasses import dataclass, replace
 
 import numpy as np
@@ -32,6 +33,7 @@ from routesearch.search.estimate.transitivity import draw_end, end_candidates, r
 __all__ = [
     "RACE_BATCHES",
     "RACE_MARGIN",
+    "SYMMETRY_SHARE",
     "FrontierSetup",
     "run_frontier_batch",
     "setup_frontier",
@@ -46,6 +48,11 @@ RACE_BATCHES = 10
 #: hurts it hurts by far more than this margin (the dodecahedron at 30 states: 0.61 against
 #: 0.026 relative variance).
 RACE_MARGIN = 0.75
+#: Largest share of the time left (and of the batches asked for) the second pilot and the
+#: race may take; they are not tried when a guess of their cost does not fit.
+SYMMETRY_SHARE = 0.5
+#: Child key of the start-fixed pilot's seed.
+START_PILOT = 1
 
 
 @dataclass(frozen=True)
@@ -64,7 +71,7 @@ class FrontierSetup:
         The run that is the exact count, when nothing had to be thinned.
     symmetry : str
         How symmetry was used, or why not, in words ("" when the graph was not shown
-        vertex-transitive).
+        vertex-transitive); ``factor > 1`` says whether it was used.
     """
 
     target: HamiltonTarget
@@ -89,6 +96,8 @@ def run_frontier_batch(
     """One frontier batch: to a last vertex drawn from ``end_candidates`` if given."""
     if end_candidates is None:
         return run_frontier(target, plan, budget, rng, guide=guide, deadline=deadline)
+    if end_candidates.size == 0:  # parity leaves no last vertex: no route at all
+        return PopulationResult(-math.inf, 0.0, 0.0, 0, 0, 0)
     drawn, log_weight = draw_end(plan, end_candidates, rng)
     res = run_frontier(target, drawn, budget, rng, guide=guide, deadline=deadline)
     if res is None:
@@ -103,10 +112,12 @@ def _spread(logs: list[float]) -> float:
 
 
 def _race(ways, budget, race_ss, deadline) -> list[float] | None:
-    spreads = []
-    for k, (target, plan, guide, ends) in enumerate(ways):
-        logs = []
-        for b in range(RACE_BATCHES):
+    """Spread of each way's log estimates over :data:`RACE_BATCHES` batches; None if the
+    projected end of the race (measured after each pair of batches) passes ``deadline``."""
+    logs: list[list[float]] = [[] for _ in ways]
+    t0 = time.time()
+    for b in range(RACE_BATCHES):
+        for k, (target, plan, guide, ends) in enumerate(ways):
             key = (*race_ss.spawn_key, k, b)
             rng = np.random.default_rng(np.random.SeedSequence(race_ss.entropy, spawn_key=key))
             res = run_frontier_batch(
@@ -114,9 +125,41 @@ def _race(ways, budget, race_ss, deadline) -> list[float] | None:
             )
             if res is None:
                 return None
-            logs.append(res.log_estimate)
-        spreads.append(_spread(logs))
-    return spreads
+            logs[k].append(res.log_estimate)
+        pair = (time.time() - t0) / (b + 1)
+        if deadline is not None and time.time() + pair * (RACE_BATCHES - b - 1) > deadline:
+            return None
+    return [_spread(x) for x in logs]
+
+
+def _log10_spread(x: float) -> str:
+    return f"{x / math.log(10):.3g}" if math.isfinite(x) else "infinite (a batch found no route)"
+
+
+def _seed(ss: np.random.SeedSequence, *key: int) -> np.random.SeedSequence:
+    """A fresh copy (or child) of ``ss``: spawning from it leaves the caller's untouched."""
+    return np.random.SeedSequence(ss.entropy, spawn_key=(*ss.spawn_key, *key))
+
+
+def _symmetry_deadline(t_pilot, budget, pilot_budget, ends_at, batches, deadline):
+    """When the second pilot and the race must be done by, or why they are not tried.
+
+    They may take :data:`SYMMETRY_SHARE` of the time left (a batch guessed from the pilot:
+    half of it per round, scaled by the budget) and of the batches asked for.
+    """
+    if batches is not None and SYMMETRY_SHARE * batches < 2 * RACE_BATCHES:
+        return None, (
+            f"vertex-transitive, but {batches} batches are too few to race "
+            f"{RACE_BATCHES} of each way first (ask for more samples or a time limit)"
+        )
+    end = deadline
+    if ends_at is not None:
+        end = time.time() + SYMMETRY_SHARE * max(ends_at - time.time(), 0.0)
+        end = end if deadline is None else min(end, deadline)
+    batch = 0.5 * t_pilot * max(1.0, budget / pilot_budget)
+    if end is not None and time.time() + t_pilot + 2 * batch > end:
+        return None, "vertex-transitive, but the time limit leaves no room to race it"
+    return end, ""
 
 
 def setup_frontier(
@@ -129,9 +172,15 @@ def setup_frontier(
     pilot_ss: np.random.SeedSequence,
     race_ss: np.random.SeedSequence,
     deadline: float | None = None,
+    ends_at: float | None = None,
+    batches: int | None = None,
     use_symmetry: bool = True,
 ) -> FrontierSetup | None:
     """Probe, pilot and (on a vertex-transitive graph) race; None if ``deadline`` came first.
+
+    ``deadline`` bounds the pilots; ``ends_at`` (when the whole estimate must end) and
+    ``batches`` (how many were asked for, if a number was) bound the symmetry race to
+    :data:`SYMMETRY_SHARE` of what is left, so that it never takes the batches' time.
 
     Examples
     --------
@@ -157,27 +206,35 @@ def setup_frontier(
                 reduced.target, start_plan, None, reduced.factor, exact=probe,
                 symmetry=reduced.text(),
             )  # fmt: skip
-    free_ss, start_ss = pilot_ss.spawn(2)
-    guide = fit_guide(target, plan, free_ss, budget=pilot_budget, deadline=deadline)
+    t_pilot = time.time()
+    # the free-ends pilot draws from pilot_ss exactly as without symmetry (use_symmetry=False
+    # gives the estimates of the method before symmetry); the start-fixed one from a child
+    guide = fit_guide(target, plan, _seed(pilot_ss), budget=pilot_budget, deadline=deadline)
     if guide is None:
         return None
     if reduced is None:
         return FrontierSetup(target, plan, guide)
     free = FrontierSetup(target, plan, guide)
-    start_guide = fit_guide(
-        reduced.target, start_plan, start_ss, budget=pilot_budget, deadline=deadline
+    end, why = _symmetry_deadline(
+        time.time() - t_pilot, budget, pilot_budget, ends_at, batches, deadline
     )
+    if why:
+        return replace(free, symmetry=why)
+    start_guide = fit_guide(
+        reduced.target, start_plan, _seed(pilot_ss, START_PILOT), budget=pilot_budget,
+        deadline=end,
+    )  # fmt: skip
     if start_guide is None:
         return replace(free, symmetry="vertex-transitive, but no time was left to try it")
     ends = end_candidates(reduced.target)
     ways = [(target, plan, guide, None), (reduced.target, start_plan, start_guide, ends)]
-    spreads = _race(ways, budget, race_ss, deadline)
+    spreads = _race(ways, budget, race_ss, end)
     if spreads is None:
         return replace(free, symmetry="vertex-transitive, but no time was left to race it")
     race = (
         f"a race of {RACE_BATCHES} batches each gave a log10 spread of "
-        f"{spreads[1] / math.log(10):.3g} with both ends fixed against "
-        f"{spreads[0] / math.log(10):.3g} with free ends, kept only below {RACE_MARGIN:g} "
+        f"{_log10_spread(spreads[1])} with both ends fixed against "
+        f"{_log10_spread(spreads[0])} with free ends, kept only below {RACE_MARGIN:g} "
         "times the other"
     )
     if spreads[0] < RACE_MARGIN * spreads[1]:

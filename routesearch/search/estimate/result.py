@@ -71,8 +71,11 @@ class SMCEstimateResult(Result):
     note : str
         Why ``"auto"`` chose as it did, when that is not the rule by degree (else empty).
     symmetry : str
-        The symmetry reduction used, and its proof, in words (else empty): free ends on a
-        vertex-transitive graph counted as ``n`` times the routes from the first vertex.
+        In words: the symmetry reduction used and its proof (free ends on a vertex-transitive
+        graph counted as ``n`` times the routes from the first vertex, each batch to a drawn
+        last vertex), or why it was not used on a graph shown vertex-transitive; else empty.
+    symmetry_factor : int
+        Routes counted per route the batches count: ``n`` when the reduction was used, else 1.
     """
 
     name: str
@@ -116,6 +119,7 @@ class SMCEstimateResult(Result):
     method: str = SMC_METHOD
     note: str = ""
     symmetry: str = ""
+    symmetry_factor: int = 1
     counts: str = (
         "directed routes whose every step has the smallest distance (the optimal routes, if "
         "any exists); same conventions as enumerate --count-only"
