@@ -50,7 +50,7 @@ RACE_BATCHES = 10
 RACE_MARGIN = 0.75
 #: Largest share of the time left (and of the batches asked for) the second pilot and the
 #: race may take; they are not tried when a guess of their cost does not fit.
-SYMMETRY_SHARE = 0.5
+SYMMETRY_SHARE = 0.6
 #: Child key of the start-fixed pilot's seed.
 START_PILOT = 1
 
