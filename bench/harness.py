@@ -34,6 +34,7 @@ __all__ = [
     "side",
     "skipped_side",
     "write_json",
+    "write_study",
     "write_text",
 ]
 
@@ -229,3 +230,12 @@ def write_text(path: str | os.PathLike, text: str) -> Path:
 def write_json(path: str | os.PathLike, obj: Any) -> Path:
     """Write ``obj`` as indented JSON atomically (overwriting the previous run's file)."""
     return write_text(path, json.dumps(obj, indent=2, ensure_ascii=False) + "\n")
+
+
+def write_study(path: str | os.PathLike | None, obj: Any) -> None:
+    """A study's result as indented JSON: written atomically to ``path``, or printed."""
+    text = json.dumps(obj, indent=2) + "\n"
+    if path is None:
+        print(text)
+    else:
+        write_text(path, text)

@@ -27,6 +27,7 @@ import time
 from pathlib import Path
 from types import SimpleNamespace
 
+from bench.harness import write_study
 from routesearch import orientation_set
 from routesearch.search.estimate import estimate_route_count
 
@@ -125,11 +126,7 @@ def main(argv=None) -> int:
         rows[-1]["load_average_after"] = os.getloadavg()[0]
         print(json.dumps(rows[-1]), file=sys.stderr, flush=True)
     out = {"generated": time.strftime("%Y-%m-%d"), "load_average_before": load0, "rows": rows}
-    text = json.dumps(out, indent=2) + "\n"
-    if args.out is not None:
-        args.out.write_text(text)
-    else:
-        print(text)
+    write_study(args.out, out)
     return 0
 
 

@@ -31,6 +31,7 @@ from pathlib import Path
 
 import numpy as np
 
+from bench.harness import write_study
 from routesearch.search.estimate import hamilton_target
 from routesearch.search.estimate.frontier_guide import fit_guide
 from routesearch.search.estimate.frontier_plan import frontier_plan
@@ -113,11 +114,7 @@ def main(argv=None) -> int:
     command = "python -m bench.study_frontier_symmetry" + (" --quick" if args.quick else "")
     out = {"generated": time.strftime("%Y-%m-%d"), "command": command,
            "load_average_before": load0, "rows": rows}  # fmt: skip
-    text = json.dumps(out, indent=2) + "\n"
-    if args.out is not None:
-        args.out.write_text(text)
-    else:
-        print(text)
+    write_study(args.out, out)
     return 0
 
 

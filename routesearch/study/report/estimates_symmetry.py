@@ -43,12 +43,10 @@ def spread_table(study: dict) -> str:
         "run | sd of log10 | runs estimating 0 |",
         "|---|---:|---:|---:|---|---:|---:|---:|---:|",
     ]
-    best: dict[str, float] = {}
-    for r in study["rows"]:
-        best[r["case"]] = min(best.get(r["case"], float("inf")), r["relative_variance"])
+    best = _best_by_case(study)
     for r in study["rows"]:
         var = f"{r['relative_variance']:.3g}"
-        if r["relative_variance"] == best[r["case"]]:
+        if r is best[r["case"]]:
             var = f"**{var}**"
         out.append(
             f"| {r['case']} | {r['n']} | {r['budget']:,} | {r['runs']} | {r['way']} | "
@@ -57,14 +55,19 @@ def spread_table(study: dict) -> str:
     return "\n".join(out)
 
 
-def _winners(study: dict) -> str:
-    """Which way had the lowest relative variance on which graphs (computed from the rows)."""
+def _best_by_case(study: dict) -> dict[str, dict]:
+    """Per graph, the row (way) with the lowest relative variance (the first of equals)."""
     best: dict[str, dict] = {}
     for r in study["rows"]:
         if r["case"] not in best or r["relative_variance"] < best[r["case"]]["relative_variance"]:
             best[r["case"]] = r
+    return best
+
+
+def _winners(study: dict) -> str:
+    """Which way had the lowest relative variance on which graphs (computed from the rows)."""
     by_way: dict[str, list[str]] = {}
-    for case, r in best.items():
+    for case, r in _best_by_case(study).items():
         by_way.setdefault(r["way"], []).append(case)
     return (
         "Lowest relative variance: "
