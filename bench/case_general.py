@@ -1,4 +1,4 @@
-"""Shortest routes through general orientation sets (issue 12): Haar-random sets and Hopf grids.
+"""Shortest routes through general orientation sets: Haar-random sets and Hopf grids.
 
 For each set, open and closed, routesearch's ``shortest_route`` against what a user would
 otherwise run, each on the same arcs in the same process:

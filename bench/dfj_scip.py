@@ -1,4 +1,4 @@
-"""Baseline: the textbook DFJ branch-and-cut in SCIP (PySCIPOpt), as issue 12 measured it.
+"""Baseline: the textbook DFJ branch-and-cut in SCIP (PySCIPOpt).
 
 Binary edge variables on the complete graph, degree constraints, subtour-elimination
 constraints added lazily by a SCIP constraint handler: on integral points by connected

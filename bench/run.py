@@ -8,7 +8,7 @@ on the same work in the same run; the ratio of their medians is computed row by 
 Usage::
 
     .venv/bin/python -m bench --out reports          # full run (under ten minutes, 2 cores)
-    .venv/bin/python -m bench --quick --out /tmp/b   # one tiny pass of every case (seconds)
+    .venv/bin/python -m bench --quick --out b        # one tiny pass of every case (seconds)
     .venv/bin/python -m bench --only interpolate     # some cases only
 """
 

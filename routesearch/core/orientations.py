@@ -82,7 +82,7 @@ def antipode_quotient(q: ArrayLike, *, tol: float = TOL) -> np.ndarray:
     [[1.0, 0.0, 0.0, 0.0], [0.0, 0.0, 1.0, 0.0]]
     """
     reps = canonical_sign(check_quaternions(q))
-    # |q_i . q_j| > 1 - tol means the same orientation (q or -q); O(n log n) (issue 16)
+    # |q_i . q_j| > 1 - tol means the same orientation (q or -q); O(n log n)
     return reps[first_appearances(reps, tol=float(np.arccos(1.0 - tol)))]
 
 
@@ -177,7 +177,7 @@ def as_orientation_set(orientations: Orientations) -> OrientationSet:
     if isinstance(orientations, str):
         return orientation_set(orientations)
     q = check_quaternions(_from_rotation(orientations))
-    # q and -q are one orientation; a route visits each orientation once (O(n log n), issue 16)
+    # q and -q are one orientation; a route visits each orientation once (O(n log n))
     same = find_duplicate_orientations(q)
     if same is not None:
         i, j = same[0] + 1, same[1] + 1

@@ -290,7 +290,7 @@ def write_optimal_routes(
     orbit_hist: dict[int, int] = {}
     interrupted = False
     bar = None
-    # a bar only on a terminal: tqdm's \r updates would litter a log file (issue 16)
+    # a bar only on a terminal: tqdm's \r updates would litter a log file
     if progress and t.count > 200_000 and _stderr_is_terminal():
         from tqdm import tqdm
 

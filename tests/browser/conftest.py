@@ -138,7 +138,7 @@ def open_page(browser):
 def shots():
     """``shots(page, name)``: a full-page PNG in $ROUTESEARCH_SCREENSHOTS, if that is set.
 
-    For looking at the pages by eye: ``ROUTESEARCH_SCREENSHOTS=/tmp/shots pytest tests/browser``.
+    For looking at the pages by eye: ``ROUTESEARCH_SCREENSHOTS=shots pytest tests/browser``.
     """
     folder = os.environ.get("ROUTESEARCH_SCREENSHOTS")
 

@@ -34,9 +34,9 @@ they are what lets populations on sparse graphs such as the 120-cell (degree 4) 
 them, at 120 vertices left, the depth-first search of :func:`completable` proves nearly every
 route of a population doomed within a few hundred nodes.
 
-Every route that can be completed passes these tests (``tests/test_estimate_smc.py`` checks it
-against brute force), so pruning never removes a route: the estimator stays unbiased; it only
-stops probes earlier that would have died later.
+Every route that can be completed passes these tests (``tests/search/estimate/test_smc.py``
+checks it against brute force), so pruning never removes a route: the estimator stays unbiased;
+it only stops probes earlier that would have died later.
 
 The proposal score of a kept move is ``rdeg[u] ** -beta`` (Warnsdorff's rule made random: a
 vertex with few unvisited neighbours left is visited before it is cut off); with

@@ -71,7 +71,7 @@ def admits_route(allowed, start, end, closed) -> bool:
         fixed = {x for x in (start, end) if x is not None}
         if len(ends - fixed) > 2 - len(fixed):
             return False
-    # scipy's C connected components (issue 16: networkx took seconds on dense n = 1000 masks)
+    # scipy's C connected components (networkx took seconds on dense n = 1000 masks)
     from scipy.sparse import csr_matrix
     from scipy.sparse.csgraph import connected_components
 

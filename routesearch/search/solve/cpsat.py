@@ -144,7 +144,7 @@ def _hint(model, lits, order, closed):
         model.add_hint(x, a in used)
 
 
-#: Why the current search stopped early (issue 16): the KeyboardInterrupt/SIGTERM caught while
+#: Why the current search stopped early: the KeyboardInterrupt/SIGTERM caught while
 #: CP-SAT ran, reset by each call wrapped in :func:`stops_on_signal`.
 _INTERRUPT: dict = {"cause": None}
 

@@ -259,7 +259,7 @@ class _Search:
         """Phase 1: the lowest distance levels ``0..j`` that can hold a route at all.
 
         admits_route is monotone in the levels admitted (more steps only help degrees and
-        connectivity), so a binary search finds the same j (issue 16: the linear scan took
+        connectivity), so a binary search finds the same j (a linear scan took
         15 s at n = 1000, past the time limit).
         """
         ctx = self.ctx

@@ -31,7 +31,7 @@ def twelve_shortest_claims(pc: dict) -> list[Claim]:
     values = sorted({v for r in rows for v in (r["directed"], r["undirected"], r["orbits"])})
     twelve = [r for r in rows if 12 in (r["directed"], r["undirected"], r["orbits"])]
     o_paper = route_orbits(s24, "paper", start=1)
-    # The sentence has two readings; each gets its own verdict (issue 14).
+    # The sentence has two readings; each gets its own verdict.
     sentence = f"{pc['routes_total']['quote']}, {pc['shortest_count']['quote']}."
     no_twelve = (
         f"across {len(rows)} readings of the count (printed or corrected vertex list; paper or "

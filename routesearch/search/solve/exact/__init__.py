@@ -1,4 +1,4 @@
-"""Exact solver for general orientation sets (issue 12): Held-Karp bound, alpha-nearness
+"""Exact solver for general orientation sets: Held-Karp bound, alpha-nearness
 elimination, branch-and-cut with real-arithmetic dual bounds, LKH-3 or iterated 2-opt/Or-opt
 first routes."""
 

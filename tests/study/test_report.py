@@ -312,7 +312,7 @@ def test_audit_section_renders_every_claim(monkeypatch, tmp_path):
 def test_html_embeds_the_benchmark_figure_too(tmp_path):
     import shutil
 
-    repo_reports = Path(__file__).resolve().parent.parent / "reports"
+    repo_reports = Path(__file__).resolve().parents[2] / "reports"
     if not (repo_reports / "benchmarks.json").is_file():
         pytest.skip("no committed benchmarks to quote")
     out = tmp_path / "reports"

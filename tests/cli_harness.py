@@ -1,4 +1,4 @@
-"""Harness of the hostile-input campaign (issue 16): run the CLI as a process, check the contract.
+"""Run the command line as a process and check the contract on what it left behind.
 
 Two runners:
 
@@ -21,7 +21,6 @@ from __future__ import annotations
 
 import contextlib
 import hashlib
-import json
 import multiprocessing
 import os
 import re
@@ -55,7 +54,7 @@ PRELOAD = [
     "routesearch.io.routefile",
     "routesearch.io.listing_files",
     "routesearch.motion.interpolate",
-    "hostile_harness",
+    "cli_harness",
 ]
 
 
@@ -266,24 +265,11 @@ def assert_contract(o: Outcome, rc: int | tuple[int, ...], *, lines: int | None 
             assert o.err_lines[0].startswith("routesearch"), o.describe()
 
 
-def _known() -> dict:
-    path = Path(__file__).with_name("hostile_known.json")
-    return json.loads(path.read_text()) if path.exists() else {}
-
-
-KNOWN_FAILURES = _known()
-
-
 def case(*values_and_id):
-    """``pytest.param(*values, id=case_id)``; a case listed in ``hostile_known.json`` (failing
-    today) is xfail strict. ``HOSTILE_RECORD=1`` drops the marks, to find out which fail now.
-    """
+    """``pytest.param(*values, id=case_id)``, with runs of 25 or more digits in the id shortened
+    (a case of a 400-digit number keeps a readable id)."""
     import pytest
 
     *values, case_id = values_and_id
     case_id = re.sub(r"\d{25,}", lambda m: f"<{len(m.group())} digits>", case_id)
-    reason = KNOWN_FAILURES.get(case_id)
-    marks = []
-    if reason and not os.environ.get("HOSTILE_RECORD"):
-        marks = [pytest.mark.xfail(strict=True, reason=reason)]
-    return pytest.param(*values, id=case_id, marks=marks)
+    return pytest.param(*values, id=case_id)

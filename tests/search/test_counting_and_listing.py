@@ -321,7 +321,7 @@ def test_interrupt_leaves_complete_routes(tmp_path, monkeypatch):
     out = tmp_path / "r.jsonl"
     with pytest.raises(EnumerationInterrupted) as exc:
         write_optimal_routes(s, "paper", path=out, chunk=1000, progress=False)
-    partial = tmp_path / "r.partial.jsonl"  # issue 16: never under the target's name
+    partial = tmp_path / "r.partial.jsonl"  # never under the target's name
     assert not out.exists() and exc.value.path == str(partial)
     got = np.array([json.loads(line) for line in partial.read_text().splitlines()])
     assert exc.value.written == len(got) > 0

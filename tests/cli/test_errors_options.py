@@ -1,6 +1,6 @@
-"""Issue 16 campaign, options and output targets: every command, hostile values and places.
+"""Options and output targets: every command, bad values and places.
 
-Same contract as ``test_hostile_inputs``: refused -> exit 2, one stderr line, no traceback, the
+Same contract as ``test_errors_inputs``: refused -> exit 2, one stderr line, no traceback, the
 directory as it was (a FIFO, a device node, a symbolic link or an existing file is never
 replaced without ``--force``, and a non-regular one never); accepted -> exit 0.
 """
@@ -10,9 +10,8 @@ from __future__ import annotations
 import os
 
 import pytest
-from hostile_harness import assert_contract, case, run_forked, snapshot
-from hostile_inputs import make
-from test_hostile_inputs import _needs
+from bad_inputs import make, needs
+from cli_harness import assert_contract, case, run_forked, snapshot
 
 I = ["interpolate", "route.json", "-n", "10"]  # noqa: E741 - reads as the command
 BAD_NUMBERS = [
@@ -92,7 +91,7 @@ BAD_NUMBERS = [
     ["interpolate", "route.json", "-n", "1e9", "-T", "5", "-o", "s.npz"],
     ["interpolate", "route.json", "-n", "10", "-T", "5", "-o", "s.CSV.gz"],
     ["interpolate", "route.json", "-n", "10", "-T", "5"],
-    # plot / animate (issue 14): hostile route files and numbers
+    # plot / animate: bad route files and numbers
     ["plot", "x_fifo.json", "-o", "f.png"],
     ["plot", "r_deep.json", "-o", "f.png"],
     ["plot", "r_bigq.json", "-o", "f.svg"],
@@ -105,7 +104,7 @@ BAD_NUMBERS = [
     ["animate", "route.json", "-o", "a.html", "--speed", "inf"],
     ["animate", "route.json", "-o", "a.html", "--frames-per-step", "-1"],
     ["animate", "route.json", "-o", "a.xyz"],
-    # enumerate --rank (issue 13)
+    # enumerate --rank
     ["enumerate", "-p", "16-cell", "--rank", "turning", "-o", "x.jsonl"],
     ["enumerate", "-p", "16-cell", "--rank", "bogus"],
     ["enumerate", "-p", "16-cell", "--rank", "turning", "--top", "1" + "0" * 400],
@@ -194,7 +193,7 @@ def _make_target(d, kind: str, suffix: str) -> str:
 def _prepare(tmp_path, argv):
     d = tmp_path / "case"
     d.mkdir()
-    for name in _needs(argv) + ["route.json", "r5.json", "q_good.csv"]:
+    for name in needs(argv) + ["route.json", "r5.json", "q_good.csv"]:
         make(d, name)
     (d / "existing.json").write_text("keep me\n")
     return d

@@ -1,11 +1,9 @@
-"""Review round 3: hostile cases the issue-16 campaign missed, and what the one line must say.
+"""Refusals that must name the option at fault and what is accepted.
 
-The campaign (``test_hostile_*.py``) checks status, line count and the directory; these cases
-also check that the line names the option at fault and what is accepted. Each was found failing
-by hand (the command in ``/work/coord/review.md``): an option silently ignored, a size that ran
-out of memory (exit 4) or past a minute instead of a refusal, a message naming a parameter
-mangled (``--unique'symmetry'``). Cases still failing (in another helper's files) are listed in
-``hostile_known.json`` and so are strict xfails: the fix flips them.
+The other ``test_errors_*`` files check status, line count and the directory; these cases also
+check the words of the line: an option silently ignored, a size that would run out of memory
+(exit 4) or past a minute instead of a refusal, a message naming a parameter mangled
+(``--unique'symmetry'``).
 """
 
 from __future__ import annotations
@@ -14,8 +12,8 @@ import json
 
 import numpy as np
 import pytest
-from hostile_harness import assert_contract, case, run_forked, snapshot
-from hostile_inputs import FIVE, make
+from bad_inputs import FIVE, make
+from cli_harness import assert_contract, case, run_forked, snapshot
 
 R = ["route.json"]
 
@@ -113,7 +111,7 @@ REFUSED = [
 
 def _cases():
     return [
-        case(argv, words, "review:" + " ".join(a or "''" for a in argv)) for argv, words in REFUSED
+        case(argv, words, "named:" + " ".join(a or "''" for a in argv)) for argv, words in REFUSED
     ]
 
 

@@ -1,12 +1,10 @@
-"""Independent review of the frontier estimator (``method="frontier"``).
+"""The frontier estimator (``method="frontier"``) against brute force and closed forms.
 
 Everything is checked against references written here: a depth-first listing of directed
 Hamiltonian paths (free ends, fixed start, fixed end, both), of directed Hamiltonian cycles
 listed from a start (one per direction), and closed-form counts (``n!`` on ``K_n``; a chain
-of cliques sharing cut vertices, whose count is a product). Five tests here were strict
-xfails exposing bugs (start == end accepted, closed tours on n < 3, an underflowing guide losing
-states, an exact 0 summarised as unproved, n = 1 not exact); they pass since the fixes
-(``tests/test_estimate_frontier_review.md`` has the findings).
+of cliques sharing cut vertices, whose count is a product). Edge cases covered: start == end,
+closed tours on n < 3, a guide that underflows, an exact 0, n = 1.
 """
 
 from __future__ import annotations

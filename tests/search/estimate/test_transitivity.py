@@ -2,7 +2,7 @@
 
 Independent references: transitivity by brute force over all permutations (n <= 7), dense
 adjacency checks of every returned permutation, networkx's named vertex-transitive and
-asymmetric graphs, and exact path counts by the subset recursion of ``tests/test_estimate_smc.py``.
+asymmetric graphs, and exact path counts by the subset recursion of ``test_smc.py``.
 """
 
 from __future__ import annotations
@@ -27,8 +27,8 @@ from routesearch.search.estimate.transitivity import (
     reduce_free_start,
     transitive_automorphisms,
 )
-from tests.test_estimate_frontier import frontier_count, graphs, paths_between
-from tests.test_estimate_smc import hamilton_paths_dp
+from tests.search.estimate.test_frontier import frontier_count, graphs, paths_between
+from tests.search.estimate.test_smc import hamilton_paths_dp
 
 
 def csr(adj):

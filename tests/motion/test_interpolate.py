@@ -708,7 +708,7 @@ def test_cli_notes_long_way_steps(tmp_path, capsys):
     # λ(1) -> λ(2) -> λ(9): the representatives λ(2)·λ(9) = -1/2, the long way as given
     path = save_route(route_from_labels([1, 2, 9], "24-cell", "quotient"), tmp_path / "r.json")
     out = tmp_path / "s.npz"
-    # a quotient-metric route moves the short way by default (issue 13)
+    # a quotient-metric route moves the short way by default
     assert run_cli("interpolate", path, "-T", 2, "-n", 5, "-o", out) == 0
     assert capsys.readouterr().err == ""
     assert run_cli("interpolate", path, "-T", 2, "-n", 5, "-o", out, "--force", "--as-given") == 0

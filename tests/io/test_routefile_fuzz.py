@@ -1,4 +1,4 @@
-"""Hostile and malformed inputs: the loader either loads a valid route or raises its own error."""
+"""Malformed route files: the loader either loads a valid route or raises its own error."""
 
 import json
 

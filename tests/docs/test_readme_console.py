@@ -23,13 +23,13 @@ import pytest
 
 from routesearch.cli.main import main
 
-README = Path(__file__).resolve().parent.parent / "README.md"
+README = Path(__file__).resolve().parents[2] / "README.md"
 
 #: Commands shown but not run here, and why (a prefix of the command line is enough).
 NOT_RUN = {
     "routesearch enumerate --polytope 24-cell -o routes.jsonl": "writes 437 MB",
-    "routesearch report": "builds the whole report (minutes); tests/test_report.py covers it",
-    "routesearch audit": "the README shows no output for it; tests/test_audit.py covers it",
+    "routesearch report": "builds the whole report (minutes); tests/study/test_report.py covers it",
+    "routesearch audit": "the README shows no output for it; tests/study/test_audit.py covers it",
     "routesearch estimate --polytope 600-cell": "20,000 probes of the 600-cell (slow here)",
 }
 

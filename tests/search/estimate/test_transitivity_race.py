@@ -1,12 +1,11 @@
-"""Independent review of the estimator's use of symmetry (``estimate/transitivity.py``,
+"""The estimator's use of symmetry (``estimate/transitivity.py``,
 ``estimate/frontier_setup.py`` and their use in ``estimate/api.py``, ``parallel.py`` and the CLI).
 
-References written here, sharing nothing with the code under review or the other test files:
+References written here, sharing nothing with the code under test or the other test files:
 Hamiltonian path counts by a subset recursion over (visited set, last vertex), vertex
 transitivity by enumerating all n! permutations (n <= 7, every graph of networkx's atlas),
 networkx's named graphs with shuffled labels, hand-built Cayley graphs, and semi-symmetric /
-generalized Petersen graphs whose transitivity is known. Findings are in
-``tests/test_estimate_transitivity_review.md``; tests marked ``xfail(strict=True)`` show a defect.
+generalized Petersen graphs whose transitivity is known.
 """
 
 from __future__ import annotations

@@ -1,4 +1,4 @@
-"""Hostile (and a few well-formed) input files for the campaign, generated on demand.
+"""Bad (and a few well-formed) input files for the command-line tests, generated on demand.
 
 ``make(d, name)`` creates the fixture ``name`` in directory ``d``; nothing is committed. The
 accepted orientation files all hold the same five orientations :data:`FIVE`, in different forms,
@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import json
 import os
+import re
 from pathlib import Path
 
 import numpy as np
@@ -283,9 +284,18 @@ def make(d: Path, name: str) -> Path:
         if "" not in _CACHE:
             import atexit
 
-            _CACHE[""] = Path(tempfile.mkdtemp(prefix="hostile-fixtures-"))
+            _CACHE[""] = Path(tempfile.mkdtemp(prefix="bad-inputs-"))
             atexit.register(shutil.rmtree, _CACHE[""], ignore_errors=True)
         BUILDERS[name](_CACHE[""] / name)
         _CACHE[name] = _CACHE[""] / name
     shutil.copyfile(_CACHE[name], p)
     return p
+
+
+#: Special files (FIFOs, devices, directories, loops, missing paths) made by :func:`make`.
+SPECIAL = re.compile(r"^x_(fifo|devzero|devnull|dir|loop|missing)\.")
+
+
+def needs(argv: list[str]) -> list[str]:
+    """The fixtures of :func:`make` that ``argv`` names."""
+    return [a for a in argv if a in BUILDERS or SPECIAL.match(a)]

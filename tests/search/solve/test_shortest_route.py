@@ -415,7 +415,7 @@ def test_cli_entry_point_error_is_one_line(tmp_path):
     assert r.stderr.count("\n") == 1 and "label '0' out of range" in r.stderr
 
 
-# ------------------------------------------------- review regressions (near-equal distances)
+# ------------------------------------------------------------------ near-equal distances
 def perturbed(name, idx, eps, seed):
     """Rows ``idx`` of a polytope's orientations moved by Gaussian noise of size ``eps``."""
     rng = np.random.default_rng(seed)
@@ -440,7 +440,7 @@ def assert_sound(r, ref, kw):
 
 @pytest.mark.parametrize("metric", ["quotient", "paper"])
 def test_perturbed_24_cell_is_not_wrongly_certified(metric):
-    """Review finding 1: noise of 3e-9 splits the π/3 distances into near-equal levels; the
+    """Noise of 3e-9 splits the π/3 distances into near-equal levels; the
     old solver called a route OPTIMAL by the minimum-distance certificate although another was
     shorter. Checked against Held-Karp on the real distances."""
     q = perturbed("24-cell", range(12), 3e-9, 1)
@@ -475,7 +475,7 @@ Q4 = np.array(
 
 
 def test_strictly_shorter_route_is_kept_and_proved():
-    """Review finding 3: two routes 8e-8 rad apart; the longer was returned as FEASIBLE
+    """Two routes 8e-8 rad apart; the longer was returned as FEASIBLE
     "(time limit)" after 7 ms. Brute force over all routes gives the shortest."""
     a = angle_matrix(Q4, "quotient")
     r = shortest_route(Q4, start=1, end=2, time_limit=10)
@@ -496,7 +496,7 @@ Q3 = np.array(
 
 
 def test_closed_max_step_without_tour_is_infeasible(tmp_path, capsys):
-    """Review finding 2: CP-SAT's AddCircuit skipped an orientation without arcs and an
+    """CP-SAT's AddCircuit skipped an orientation without arcs and an
     assertion reached the user. An independent check: some orientation has fewer than two
     steps of at most 0.63, so no closed tour exists."""
     a = angle_matrix(Q3, "quotient")
@@ -557,7 +557,7 @@ POOLS = ("tesseract", "24-cell", "600-cell")
     variant=st.sampled_from(VARIANTS),
 )
 def test_perturbed_polytope_subsets_match_brute_force(name, n, seed, log_eps, metric, variant):
-    """The reviewer's sweep, bounded: subsets of polytopes moved by noise 1e-10..1e-6 make many
+    """A sweep, bounded: subsets of polytopes moved by noise 1e-10..1e-6 make many
     near-equal distances; no OPTIMAL answer may be longer than brute force by LENGTH_TOL."""
     rng = np.random.default_rng(seed)
     idx = rng.choice(len(orientation_set(name)), n, replace=False)
@@ -580,7 +580,7 @@ def test_perturbed_polytope_subsets_match_brute_force(name, n, seed, log_eps, me
     ],
 )
 def test_route_ends_are_checked_alike_everywhere(kw, match):
-    """Review finding 4: solve, enumerate and estimate refuse the same requests alike."""
+    """Solve, enumerate and estimate refuse the same requests alike."""
     from routesearch.search.counting import count_optimal_routes
     from routesearch.search.estimate import estimate_route_count
 
@@ -594,7 +594,7 @@ def test_route_ends_are_checked_alike_everywhere(kw, match):
             fn(two, closed=True)
 
 
-# --- the steps line for sets without repeated distances (issue 12c) ---------------------------
+# --- the steps line for sets without repeated distances  ---------------------------------
 
 
 @pytest.mark.parametrize("metric", ["quotient", "paper"])

@@ -1,4 +1,4 @@
-"""One-line refusals found by the review: each names what is wrong, readably."""
+"""One-line refusals: each names what is wrong, readably."""
 
 from __future__ import annotations
 

@@ -1,26 +1,19 @@
-"""Issue 16 campaign, inputs: hostile orientation files and route files against every reader.
+"""Bad orientation files and route files against every reader.
 
-Each case runs the real command in a forked child (see ``hostile_harness``) and asserts the
+Each case runs the real command in a forked child (see ``cli_harness``) and asserts the
 contract: a refused input exits 2 with exactly one stderr line and no traceback, within a time
-and memory bound, and leaves the directory as it was; an accepted form (issue 12 item 3) exits
-0; a route file whose claims are false is a verdict (exit 1), not a crash.
-
-Cases that fail today are marked ``xfail(strict=True)`` with the item of issue 16 (or issue 12
-item 3) that fixes them, so the fix flips them.
+and memory bound, and leaves the directory as it was; an accepted form exits 0; a route file
+whose claims are false is a verdict (exit 1), not a crash.
 """
 
 from __future__ import annotations
 
-import re
-
 import pytest
-from hostile_harness import assert_contract, case, run_forked, snapshot
-from hostile_inputs import BUILDERS, make
-
-SPECIAL = re.compile(r"^x_(fifo|devzero|devnull|dir|loop|missing)\.")
+from bad_inputs import SPECIAL, make, needs
+from cli_harness import assert_contract, case, run_forked, snapshot
 
 # ----------------------------------------------------------------------- orientation files
-#: accepted forms: all hold the same five orientations (tests/hostile_inputs.py FIVE)
+#: accepted forms: all hold the same five orientations (bad_inputs.FIVE)
 ACCEPTED = [
     ("q_good.csv", ["-q", "{f}"]),
     ("q_headerless.csv", ["-q", "{f}"]),
@@ -111,10 +104,6 @@ def _key(fixture: str, opts: list[str]) -> str:
     return " ".join([fixture, *(o for o in opts if o not in ("-q", "{f}"))])
 
 
-def _needs(argv: list[str]) -> list[str]:
-    return [a for a in argv if a in BUILDERS or SPECIAL.match(a)]
-
-
 #: Every kind runs against solve and validate; enumerate and estimate share their reader
 #: (cli.common.orientation_source), so they run a representative subset (keeps the suite fast).
 SUBSET = {
@@ -139,7 +128,7 @@ def _orientation_cases():
 def run_case(tmp_path, argv, expect, *, timeout=15.0):
     d = tmp_path / "case"
     d.mkdir()
-    for name in _needs(argv):
+    for name in needs(argv):
         make(d, name)
     slow_special = any(SPECIAL.match(a) for a in argv)
     before = snapshot(d)

@@ -1,4 +1,4 @@
-"""Issue 16 campaign, faults: full disks, read-only places, broken stdout, signals, races.
+"""Faults of the environment: full disks, read-only places, broken stdout, signals, races.
 
 * Full disk: a 64 KiB tmpfs filled to the last page (where this machine lets us mount one) and
   ``RLIMIT_FSIZE`` (``ulimit -f``) everywhere: exit 4, one line, no partial or temporary file.
@@ -25,7 +25,8 @@ import time
 
 import numpy as np
 import pytest
-from hostile_harness import (
+from bad_inputs import make
+from cli_harness import (
     assert_contract,
     case,
     finish_forked,
@@ -35,7 +36,6 @@ from hostile_harness import (
     snapshot,
     start_forked,
 )
-from hostile_inputs import make
 
 OS_ERROR = 4  # exit status of an operating-system failure (disk full, read-only, ...)
 
@@ -148,7 +148,7 @@ def test_deleted_working_directory(tmp_path, argv, expect):
     import shlex
     import sys
 
-    from hostile_harness import CLI
+    from cli_harness import CLI
 
     cmd = f"cd {shlex.quote(str(gone))} && rmdir {shlex.quote(str(gone))} && exec " + " ".join(
         shlex.quote(a) for a in [sys.executable, "-c", CLI, *argv]

@@ -280,7 +280,7 @@ def test_cli_json_is_clean_json_in_a_fresh_process(tmp_path):
     assert d["status"] == "OPTIMAL" and len(d["labels"]) == 60
 
 
-# --- the first route without LKH (issue 12b): iterated 2-opt/Or-opt ---------------------------
+# --- the first route without LKH : iterated 2-opt/Or-opt ----------------------------------
 
 
 def _ils_case(n, closed, start, end, seed):
@@ -356,7 +356,7 @@ def test_more_local_search_when_elimination_keeps_too_many_edges(monkeypatch):
     assert out.lower_bound <= cp + 40 * 1e-6 + 1e-9
 
 
-# --- large sets without an n x n table (issue 12c): neighbour lists, costs on the fly --------
+# --- large sets without an n x n table: neighbour lists, costs on the fly ---------------
 
 
 def _without_matrix(c):
@@ -439,7 +439,7 @@ def test_large_set_runs_without_an_n_by_n_table(monkeypatch):
     assert out.stats["first_route"].startswith(("iterated", "LKH"))
 
 
-# --- branching (issue 12c): reliability branching changes the search, never the answer -------
+# --- branching: reliability branching changes the search, never the answer -------
 
 
 @pytest.mark.parametrize("strong", [0, 3])

@@ -1,7 +1,7 @@
 """The frontier estimator: exact without thinning, unbiased with it, reproducible, refused sizes.
 
 Independent references: the subset recursion over (visited set, last vertex) of
-``tests/test_estimate_smc.py`` for paths, and a plain recursion for fixed ends and cycles
+``tests/search/estimate/test_smc.py`` for paths, and a plain recursion for fixed ends and cycles
 written here; the polytopes' exact counts from the enumerating counter.
 """
 
@@ -21,7 +21,7 @@ from routesearch.search.estimate import estimate_path_count, estimate_route_coun
 from routesearch.search.estimate.frontier import run_frontier, thin
 from routesearch.search.estimate.frontier_guide import fit_guide
 from routesearch.search.estimate.frontier_plan import frontier_plan, greedy_order
-from tests.test_estimate_smc import hamilton_paths_dp, induced
+from tests.search.estimate.test_smc import hamilton_paths_dp, induced
 
 
 def paths_between(adj, start, end=None) -> int:

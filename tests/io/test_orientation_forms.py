@@ -1,4 +1,4 @@
-"""Issue 16 / issue 12 item 3: the new readers and checks against independent methods.
+"""The orientation readers and checks against independent methods.
 
 Input forms round-tripped through scipy's Rotation; the O(n log n) duplicate and nearest-pair
 searches against brute force; exclusive output creation between two writers in one process.

@@ -7,7 +7,7 @@ from pathlib import Path
 import numpy as np
 from helpers import distances, smallest_step_paths
 
-README = Path(__file__).resolve().parent.parent / "README.md"
+README = Path(__file__).resolve().parents[2] / "README.md"
 
 
 def _blocks() -> list[str]:

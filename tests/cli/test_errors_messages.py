@@ -1,4 +1,4 @@
-"""Issue 8: every command, given bad input, prints one line, exits 2, and writes nothing."""
+"""Every command, given bad input, prints one line, exits 2, and writes nothing."""
 
 import json
 import os
@@ -144,7 +144,7 @@ def test_interrupted_enumeration_leaves_only_complete_routes(tmp_path, sig):
         pytest.skip("enumeration finished before the signal arrived")
     assert proc.returncode == 128 + sig, err
     assert "written" in err and "Traceback" not in err
-    assert not out.exists()  # issue 16: a partial listing says so in its name
+    assert not out.exists()  # a partial listing says so in its name
     lines = (tmp_path / "routes.partial.jsonl").read_text().splitlines()
     assert 0 < len(lines) < 15_095_808
     for line in lines[:: max(1, len(lines) // 1000)] + lines[-1:]:
