@@ -4,6 +4,8 @@ Every error a user can cause is a :class:`RouteSearchError`; the command line tu
 line on stderr and exit status 2.
 """
 
+from __future__ import annotations
+
 __all__ = [
     "RouteSearchError",
     "InvalidInputError",
@@ -18,7 +20,34 @@ __all__ = [
 
 
 class RouteSearchError(Exception):
-    """Base class of all errors routesearch raises on purpose."""
+    """Base class of all errors routesearch raises on purpose.
+
+    Parameters
+    ----------
+    message : str
+        What was wrong and what is accepted, without naming the parameter's spelling.
+    param : str, optional
+        The parameter at fault, as the Python API spells it (``"start"``, ``"time_limit"``).
+        ``str(err)`` then reads ``"start: <message>"``; the command line prints the option's
+        flag instead (``"--start: <message>"``), from this attribute and never by reading the
+        message.
+
+    Examples
+    --------
+    >>> err = InvalidInputError("label 13 out of range; 24-cell has labels 1..12", param="start")
+    >>> str(err)
+    'start: label 13 out of range; 24-cell has labels 1..12'
+    >>> err.param, err.message[:9]
+    ('start', 'label 13 ')
+    """
+
+    def __init__(self, message: str = "", *, param: str | None = None):
+        super().__init__(message)
+        self.message = message
+        self.param = param
+
+    def __str__(self) -> str:
+        return f"{self.param}: {self.message}" if self.param else self.message
 
 
 class InvalidInputError(RouteSearchError, ValueError):
