@@ -11,6 +11,11 @@ Two metrics are offered, both on unit quaternions ``(w, x, y, z)``:
 
 The SO(3) rotation angle of the relative rotation between two orientations is
 ``2 arccos |q_i . q_j|`` under either metric.
+
+A *symmetry* (a proper point group, :mod:`routesearch.core.point_groups`) makes the quotient
+metric the misorientation: ``min over g of arccos |q_i . (q_j g)|`` for a symmetry of the body
+(``g q_j`` for one of the world). The paper metric, which depends on the representatives, takes
+no symmetry.
 """
 
 from __future__ import annotations
@@ -19,6 +24,13 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from routesearch.core.orientations import Orientations, orientation_quaternions
+from routesearch.core.point_groups import (
+    PointGroup,
+    check_side,
+    misorientation_arcs,
+    misorientation_matrix,
+    point_group,
+)
 from routesearch.core.quaternions import TOL
 from routesearch.errors import InvalidInputError
 
@@ -27,6 +39,8 @@ __all__ = [
     "METRICS",
     "angle_matrix",
     "check_metric",
+    "check_symmetry",
+    "pair_angles",
     "distance_levels",
     "level_starts",
     "rotation_angle_matrix",
@@ -46,11 +60,89 @@ def check_metric(metric: str) -> str:
     return metric
 
 
+def check_symmetry(
+    metric: str, symmetry: str | PointGroup | None, side: str = "body"
+) -> PointGroup | None:
+    """The point group a distance uses, or None for none beyond q ~ -q.
+
+    ``symmetry`` is a group name or :class:`~routesearch.core.point_groups.PointGroup` (None, or
+    the trivial group ``"1"``, gives None); ``side`` is ``"body"`` or ``"world"``.
+
+    Raises
+    ------
+    InvalidInputError
+        An unknown group or side, or a non-trivial group with the paper metric (it measures the
+        given representatives, so an equivalent would change the distance's meaning).
+
+    Examples
+    --------
+    >>> check_symmetry("quotient", "m-3m").name
+    '432'
+    >>> check_symmetry("quotient", "1") is None
+    True
+    """
+    check_metric(metric)
+    check_side(side)
+    if symmetry is None:
+        return None
+    group = point_group(symmetry)
+    if group.trivial:
+        return None
+    if metric != "quotient":
+        raise InvalidInputError(
+            f"the paper metric measures the given representatives and takes no symmetry; "
+            f"symmetry {group.name} needs the quotient metric",
+            param="metric",
+        )
+    return group
+
+
+def pair_angles(
+    quaternions: np.ndarray,
+    i: ArrayLike,
+    j: ArrayLike,
+    metric: str = "quotient",
+    *,
+    symmetry: str | PointGroup | None = None,
+    symmetry_side: str = "body",
+) -> np.ndarray:
+    """The distances of index pairs ``(i[k], j[k])`` of unit quaternions, any number of pairs.
+
+    The same values as :func:`angle_matrix` gives at ``[i, j]``, without building the table.
+
+    Examples
+    --------
+    >>> q = np.array([[1.0, 0, 0, 0], [0, 0, 0, 1.0], [0.5, 0.5, 0.5, 0.5]])
+    >>> pair_angles(q, [0, 0], [1, 2]).round(6).tolist()
+    [1.570796, 1.047198]
+    >>> pair_angles(q, [0, 0], [1, 2], symmetry="23").tolist()
+    [0.0, 0.0]
+    """
+    group = check_symmetry(metric, symmetry, symmetry_side)
+    q = np.asarray(quaternions, dtype=np.float64)
+    a = q[np.asarray(i, dtype=np.int64)]
+    b = q[np.asarray(j, dtype=np.int64)]
+    if group is not None:
+        return misorientation_arcs(a, b, group, symmetry_side)
+    d = np.clip(np.einsum("kd,kd->k", a, b), -1.0, 1.0)
+    if metric == "quotient":
+        d = np.abs(d)
+    out = np.arccos(d)
+    out[np.abs(d - 1.0) < TOL] = 0.0
+    return out
+
+
 def _dots(q: np.ndarray) -> np.ndarray:
     return np.clip(q @ q.T, -1.0, 1.0)
 
 
-def angle_matrix(orientations: Orientations, metric: str = "quotient") -> np.ndarray:
+def angle_matrix(
+    orientations: Orientations,
+    metric: str = "quotient",
+    *,
+    symmetry: str | PointGroup | None = None,
+    symmetry_side: str = "body",
+) -> np.ndarray:
     """Pairwise angular distances in radians (S^3 arcs; the rotation angle is twice the arc).
 
     Parameters
@@ -58,6 +150,10 @@ def angle_matrix(orientations: Orientations, metric: str = "quotient") -> np.nda
     orientations : str, OrientationSet or array_like of shape (n, 4)
         A polytope name, an orientation set, or unit quaternions ``(w, x, y, z)``.
     metric : {"quotient", "paper"}
+    symmetry : str or PointGroup, optional
+        A point group (see :func:`check_symmetry`): the distances become misorientations.
+    symmetry_side : {"body", "world"}
+        Where the symmetry acts: equivalents ``q g`` (body) or ``g q`` (world).
 
     Returns
     -------
@@ -72,7 +168,9 @@ def angle_matrix(orientations: Orientations, metric: str = "quotient") -> np.nda
     >>> round(float(angle_matrix([[1, 0, 0, 0], [-0.5, 0.5, 0.5, 0.5]])[0, 1] / np.pi), 6)
     0.333333
     """
-    check_metric(metric)
+    group = check_symmetry(metric, symmetry, symmetry_side)
+    if group is not None:
+        return misorientation_matrix(orientation_quaternions(orientations), group, symmetry_side)
     d = _dots(orientation_quaternions(orientations))
     if metric == "quotient":
         d = np.abs(d)

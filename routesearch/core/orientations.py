@@ -21,6 +21,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from routesearch.core.duplicates import find_duplicate_orientations, first_appearances
+from routesearch.core.point_groups import PointGroup, equivalent_pair, point_group
 from routesearch.core.polytopes import polytope_name, polytope_vertices
 from routesearch.core.quaternions import TOL, canonical_sign, check_quaternions
 from routesearch.errors import InvalidInputError
@@ -32,6 +33,7 @@ __all__ = [
     "OrientationSet",
     "antipode_quotient",
     "as_orientation_set",
+    "check_distinct_under",
     "orientation_quaternions",
     "orientation_set",
 ]
@@ -186,6 +188,42 @@ def as_orientation_set(orientations: Orientations) -> OrientationSet:
             "orientation once (see routesearch.antipode_quotient)"
         )
     return OrientationSet("custom set", q, "user-supplied quaternions (w, x, y, z)")
+
+
+def check_distinct_under(
+    oset: OrientationSet, symmetry: str | PointGroup, side: str = "body"
+) -> None:
+    """Refuse a set two of whose orientations are one under the point group ``symmetry``.
+
+    Under a symmetry, q and its equivalents ``q g`` (``g q`` on the world side) are one
+    orientation: a route visits each once, so the set must not hold two of them.
+
+    Raises
+    ------
+    InvalidInputError
+        Two labels equivalent within :data:`~routesearch.core.duplicates.DUPLICATE_ARC_TOL`,
+        named with the group.
+
+    Examples
+    --------
+    >>> s = as_orientation_set([[1, 0, 0, 0], [0, 0, 0, 1]])
+    >>> try:
+    ...     check_distinct_under(s, "222")
+    ... except InvalidInputError as err:
+    ...     print(err.message[:52])
+    labels 1 and 2 of custom set are one orientation und
+    """
+    group = point_group(symmetry)
+    if group.trivial:
+        return
+    pair = equivalent_pair(oset.quaternions, group, side)
+    if pair is not None:
+        i, j, arc = pair
+        raise InvalidInputError(
+            f"labels {i + 1} and {j + 1} of {oset.name} are one orientation under {group.name} "
+            f"(misorientation {arc:.2g} rad); give each orientation once",
+            param="symmetry",
+        )
 
 
 def orientation_quaternions(orientations: Orientations) -> np.ndarray:

@@ -20,12 +20,14 @@ __all__ = [
     "TOL",
     "UNIT_TOL",
     "angular_velocity_from_quaternion",
+    "as_real_array",
     "canonical_sign",
     "check_quaternions",
     "direction_cosines_from_quaternion",
     "matrix_from_quaternion",
     "quaternion_conjugate",
     "quaternion_multiply",
+    "row_norms",
     "wxyz_from_xyzw",
     "xyzw_from_wxyz",
 ]
@@ -45,6 +47,92 @@ FRAMES = ("space", "body")
 BLOCK = 4096
 
 
+#: numpy kinds of real numbers (signed, unsigned integers, floats); booleans, complex numbers,
+#: strings, dates and records are not coordinates.
+REAL_KINDS = "iuf"
+
+
+def _refuse_kind(kind: str, name: str, param: str | None) -> None:
+    what = {
+        "b": "booleans",
+        "c": "complex numbers (their imaginary parts would be dropped)",
+        "U": "text",
+        "S": "bytes",
+        "M": "dates",
+        "m": "time spans",
+        "V": "records",
+    }.get(kind, f"values of numpy kind {kind!r}")
+    raise InvalidInputError(
+        f"{name} must be real numbers (integers or floats), got {what}", param=param
+    )
+
+
+def as_real_array(x: ArrayLike, *, name: str = "quaternions", param: str | None = None):
+    """``x`` as a float64 array, refusing what is not real numbers instead of converting it.
+
+    numpy would take the real part of complex numbers (with a warning), parse strings and read
+    booleans as 0 and 1; integers of any width and floats of any precision are accepted (scipy's
+    ``Rotation.from_quat`` takes integers too).
+
+    Raises
+    ------
+    InvalidInputError
+        Complex numbers, booleans, strings, dates, or a value too large for a float64 (a Python
+        integer beyond 1.8e308).
+
+    Examples
+    --------
+    >>> as_real_array([[1, 0], [0, 1]]).dtype
+    dtype('float64')
+    >>> try:
+    ...     as_real_array([1 + 0j])
+    ... except InvalidInputError as err:
+    ...     print(err.message[:66])
+    quaternions must be real numbers (integers or floats), got complex
+    """
+    try:
+        raw = np.asarray(x)
+    except (TypeError, ValueError) as exc:  # ragged nesting
+        raise InvalidInputError(f"Expected {name} as numbers: {exc}", param=param) from None
+    if raw.dtype.kind == "O":
+        for v in raw.flat:
+            if isinstance(v, (bool, np.bool_, complex, np.complexfloating, str, bytes)):
+                _refuse_kind(np.asarray(v).dtype.kind, name, param)
+    elif raw.dtype.kind not in REAL_KINDS:
+        _refuse_kind(raw.dtype.kind, name, param)
+    try:
+        with np.errstate(over="raise"):
+            return np.asarray(raw, dtype=np.float64)
+    except (TypeError, ValueError, OverflowError, FloatingPointError) as exc:
+        raise InvalidInputError(f"Expected {name} as float64 numbers: {exc}", param=param) from None
+
+
+def row_norms(q: np.ndarray) -> np.ndarray:
+    """Euclidean norm of each row, without overflow or underflow for any finite entries.
+
+    Each row is scaled by its largest magnitude first: a quaternion scaled by 1e300 has a norm
+    of about 2e300, not infinity, and one scaled by 1e-200 has a norm above zero.
+
+    Examples
+    --------
+    >>> row_norms(np.array([[3e300, 4e300, 0, 0], [3e-200, 4e-200, 0, 0]])).tolist()
+    [5e+300, 5e-200]
+    """
+    q = np.asarray(q, dtype=np.float64)
+    with np.errstate(over="ignore", under="ignore"):
+        norms = np.linalg.norm(q, axis=-1)
+    # rescale only the rows whose squares left the float range (ordinary rows keep the plain
+    # norm, bit for bit)
+    bad = ~np.isfinite(norms) | (norms < 1e-150) | (norms > 1e150)
+    if np.any(bad):
+        rows = q[bad]
+        scale = np.max(np.abs(rows), axis=-1)
+        safe = np.where(scale > 0, scale, 1.0)
+        norms = norms.copy()
+        norms[bad] = scale * np.linalg.norm(rows / safe[..., None], axis=-1)
+    return norms
+
+
 def check_quaternions(
     q: ArrayLike, *, name: str = "quaternions", tol: float = UNIT_TOL
 ) -> np.ndarray:
@@ -60,16 +148,13 @@ def check_quaternions(
     >>> check_quaternions([[1, 0, 0, 0]]).shape
     (1, 4)
     """
-    try:
-        arr = np.asarray(q, dtype=np.float64)
-    except (TypeError, ValueError) as exc:
-        raise InvalidInputError(f"Expected {name} as numbers of shape (n, 4): {exc}") from None
+    arr = as_real_array(q, name=name)
     if arr.ndim != 2 or arr.shape[1] != 4 or arr.shape[0] == 0:
         raise InvalidInputError(f"Expected {name} of shape (n, 4) with n >= 1, got {arr.shape}")
     if not np.all(np.isfinite(arr)):
         bad = int(np.argwhere(~np.isfinite(arr))[0, 0])
         raise InvalidInputError(f"{name}[{bad}] is not finite: {arr[bad].tolist()}")
-    norms = np.linalg.norm(arr, axis=1)
+    norms = row_norms(arr)
     off = np.abs(norms - 1.0)
     if np.any(off > tol):
         bad = int(np.argmax(off))
@@ -99,10 +184,7 @@ def canonical_sign(q: ArrayLike) -> np.ndarray:
 
 
 def _as_quaternion_array(q, name: str = "q") -> np.ndarray:
-    try:
-        arr = np.asarray(q, dtype=np.float64)
-    except (TypeError, ValueError) as exc:
-        raise InvalidInputError(f"Expected {name} as numbers of shape (..., 4): {exc}") from None
+    arr = as_real_array(q, name=name)
     if arr.ndim == 0 or arr.shape[-1] != 4:
         raise InvalidInputError(f"Expected {name} of shape (..., 4), got {arr.shape}")
     return arr

@@ -1,0 +1,407 @@
+"""Proper point groups and the misorientation distance they induce on orientations.
+
+A crystal, or a part a robot handles, may look the same after some rotations: its *point group*.
+Orientations related by such a rotation are one orientation for a route, and the distance
+between two orientations is the *misorientation*: the smallest S^3 arc over all equivalents
+(and over q and -q, which stay one rotation).
+
+Groups
+    The eleven proper crystallographic point groups by their international and Schoenflies names
+    as orix spells them -- ``1``/``C1``, ``2``/``C2``, ``222``/``D2``, ``4``/``C4``,
+    ``422``/``D4``, ``3``/``C3``, ``32``/``D3``, ``6``/``C6``, ``622``/``D6``, ``23``/``T``,
+    ``432``/``O`` -- in orix's axis settings (the main axis along z, a two-fold of the dihedral
+    groups along x), orix's other settings ``211``, ``121``, ``112`` and ``312`` (two-folds along
+    x, y, z, and D3 with a two-fold along y), and the icosahedral group ``532``/``I`` (its
+    two-folds along x, y and z, so that it contains ``23``; its 60 rotations are the 600-cell's
+    120 vertices up to sign). Any of the 32 crystallographic point-group names (``m-3m``,
+    ``6/mmm``, ``-43m``, ``mm2``, ...) or their Schoenflies names (``Oh``, ``D6h``, ...) stands
+    for its proper part: the rotations among its operations (an orientation is a proper rotation,
+    and orix measures distances with those alone). Names are case-insensitive.
+
+Sides
+    For *active* quaternions q (they rotate body coordinates into world coordinates, scipy's
+    convention) a symmetry of the body (crystal) gives the equivalents ``q g``
+    (``side="body"``); a symmetry of the surroundings (sample, fixture) gives ``g q``
+    (``side="world"``). For passive data (orix, MTEX: g maps sample to crystal coordinates) the
+    active quaternion is the conjugate, and orix's crystal symmetry ``s g`` becomes ``q s^-1``:
+    the body side again.
+
+Every group is an (m, 4) array of unit quaternions ``(w, x, y, z)``, identity first, one of each
+±pair with its first non-zero coordinate positive.
+
+Examples
+--------
+>>> g = point_group("m-3m")
+>>> g.name, g.schoenflies, g.order
+('432', 'O', 24)
+>>> q = np.array([[1.0, 0, 0, 0], [np.cos(np.pi / 4), 0, 0, np.sin(np.pi / 4)]])  # 90° about z
+>>> float(misorientation_matrix(q, g)[0, 1])  # a four-fold of the cube: the same orientation
+0.0
+"""
+
+from __future__ import annotations
+
+import itertools
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import ArrayLike
+
+from routesearch.core.quaternions import TOL, canonical_sign, quaternion_multiply
+from routesearch.errors import InvalidInputError
+
+__all__ = [
+    "GROUP_NAMES",
+    "SIDES",
+    "PointGroup",
+    "check_side",
+    "equivalents",
+    "misorientation_arcs",
+    "misorientation_matrix",
+    "nearest_equivalents",
+    "point_group",
+    "route_equivalents",
+]
+
+SIDES: tuple[str, ...] = ("body", "world")
+
+_S = np.sqrt(0.5)
+_X2 = (0.0, 1.0, 0.0, 0.0)
+_Y2 = (0.0, 0.0, 1.0, 0.0)
+_Z2 = (0.0, 0.0, 0.0, 1.0)
+_Z3 = (0.5, 0.0, 0.0, np.sqrt(3.0) / 2.0)
+_Z4 = (_S, 0.0, 0.0, _S)
+_Z6 = (np.sqrt(3.0) / 2.0, 0.0, 0.0, 0.5)
+_D111 = (0.5, 0.5, 0.5, 0.5)  # three-fold about [111]
+_PHI = (1.0 + np.sqrt(5.0)) / 2.0
+_I5 = (_PHI / 2.0, 0.5 / _PHI, 0.0, 0.5)  # five-fold about (1/φ, 0, 1) direction, an icosian
+
+#: (international name, Schoenflies name, generators) of each proper group.
+_GENERATORS: dict[str, tuple[str, tuple[tuple[float, ...], ...]]] = {
+    "1": ("C1", ()),
+    "2": ("C2", (_Z2,)),
+    "211": ("C2x", (_X2,)),
+    "121": ("C2y", (_Y2,)),
+    "222": ("D2", (_Z2, _X2)),
+    "4": ("C4", (_Z4,)),
+    "422": ("D4", (_Z4, _X2)),
+    "3": ("C3", (_Z3,)),
+    "32": ("D3", (_Z3, _X2)),
+    "312": ("D3y", (_Z3, _Y2)),
+    "6": ("C6", (_Z6,)),
+    "622": ("D6", (_Z6, _X2)),
+    "23": ("T", (_Z2, _X2, _D111)),
+    "432": ("O", (_Z4, _D111)),
+    "532": ("I", (_Z2, _X2, _D111, _I5)),
+}
+
+#: Full point-group names (international and Schoenflies, as orix spells them) and other
+#: spellings of the proper groups, each with the proper group it stands for.
+_ALIASES: dict[str, str] = {
+    "112": "2",
+    "321": "32",
+    # triclinic, monoclinic, orthorhombic
+    "-1": "1", "ci": "1", "m": "1", "cs": "1", "m11": "1", "1m1": "1", "11m": "1",
+    "2/m": "2", "c2h": "2", "mm2": "2", "c2v": "2", "mmm": "222", "d2h": "222",
+    # tetragonal
+    "-4": "2", "s4": "2", "4/m": "4", "c4h": "4", "4mm": "4", "c4v": "4",
+    "-42m": "222", "d2d": "222", "4/mmm": "422", "d4h": "422",
+    # trigonal
+    "-3": "3", "s6": "3", "c3i": "3", "3m": "3", "c3v": "3", "-3m": "32", "d3d": "32",
+    # hexagonal
+    "-6": "3", "c3h": "3", "6/m": "6", "c6h": "6", "6mm": "6", "c6v": "6",
+    "-6m2": "312", "d3h": "312", "6/mmm": "622", "d6h": "622",
+    # cubic and icosahedral
+    "m-3": "23", "m3": "23", "th": "23", "-43m": "23", "td": "23",
+    "m-3m": "432", "m3m": "432", "oh": "432",
+    "235": "532", "m-3-5": "532", "-5-3m": "532", "ih": "532",
+}  # fmt: skip
+
+#: Every accepted group name (proper groups first), for messages and ``--help``.
+GROUP_NAMES: tuple[str, ...] = tuple(
+    [n for k, (s, _) in _GENERATORS.items() for n in (k, s)] + list(_ALIASES)
+)
+
+_LOOKUP: dict[str, str] = {
+    **{k.lower(): k for k in _GENERATORS},
+    **{s.lower(): k for k, (s, _) in _GENERATORS.items()},
+    **_ALIASES,
+}
+
+
+@dataclass(frozen=True)
+class PointGroup:
+    """A proper point group: its names and its rotations as unit quaternions.
+
+    Attributes
+    ----------
+    name : str
+        International (Hermann-Mauguin) name of the proper group, e.g. ``"432"``.
+    schoenflies : str
+        Schoenflies name, e.g. ``"O"``.
+    quaternions : ndarray, shape (m, 4)
+        One unit quaternion ``(w, x, y, z)`` per rotation, identity first.
+    """
+
+    name: str
+    schoenflies: str
+    quaternions: np.ndarray
+
+    @property
+    def order(self) -> int:
+        """Number of rotations in the group."""
+        return len(self.quaternions)
+
+    @property
+    def trivial(self) -> bool:
+        """True for the group of the identity alone (no symmetry beyond q ~ -q)."""
+        return self.order == 1
+
+
+def _closure(generators) -> np.ndarray:
+    """All products of ``generators``: the group they generate, canonical signs, sorted."""
+    found = [np.array([1.0, 0.0, 0.0, 0.0])]
+    frontier = list(found)
+    gens = [np.asarray(g, dtype=np.float64) for g in generators]
+    while frontier:
+        new = []
+        for a, b in itertools.product(frontier, gens):
+            c = canonical_sign(quaternion_multiply(a, b))[0]
+            if all(abs(abs(float(c @ f)) - 1.0) > TOL for f in found):
+                found.append(c)
+                new.append(c)
+        frontier = new
+    q = np.array(found)
+    # exact zeros and ±1 for the coordinates that are (cleans 1e-17 noise; identity stays first)
+    q[np.abs(q) < TOL] = 0.0
+    order = np.lexsort(tuple(-np.round(q[:, c], 9) for c in (3, 2, 1, 0)))
+    return canonical_sign(q[order])
+
+
+_CACHE: dict[str, PointGroup] = {}
+
+
+def point_group(name: str | PointGroup) -> PointGroup:
+    """The proper point group of a name (proper, Laue or full point-group, either notation).
+
+    Raises
+    ------
+    InvalidInputError
+        A name that is no point group; the message lists the accepted names.
+
+    Examples
+    --------
+    >>> [point_group(n).order for n in ("1", "C2", "D2", "4", "422", "3", "32", "6", "622")]
+    [1, 2, 4, 4, 8, 3, 6, 6, 12]
+    >>> point_group("6/mmm").name, point_group("T").order, point_group("I").order
+    ('622', 12, 60)
+    """
+    if isinstance(name, PointGroup):
+        return name
+    key = _LOOKUP.get(str(name).strip().lower())
+    if key is None:
+        shown = repr(str(name)[:30])
+        raise InvalidInputError(
+            f"{shown} is not a point group; accepted: the proper groups "
+            + ", ".join(f"{k}/{s}" for k, (s, _) in _GENERATORS.items())
+            + ", or a Laue or full point-group name such as m-3m, 6/mmm, -3m, Oh (its proper "
+            "part is used)",
+            param="symmetry",
+        )
+    if key not in _CACHE:
+        schoenflies, gens = _GENERATORS[key]
+        q = _closure(gens)
+        q.setflags(write=False)
+        _CACHE[key] = PointGroup(key, schoenflies, q)
+    return _CACHE[key]
+
+
+def check_side(side: str) -> str:
+    """``side`` if it is ``"body"`` or ``"world"``, else a clear error.
+
+    Examples
+    --------
+    >>> check_side("world")
+    'world'
+    """
+    if side not in SIDES:
+        raise InvalidInputError(
+            f"{str(side)[:30]!r} is not a side; accepted: body (a symmetry of the body or "
+            "crystal, equivalents q g) or world (of the surroundings, g q)",
+            param="symmetry_side",
+        )
+    return side
+
+
+def equivalents(q: ArrayLike, group: str | PointGroup, side: str = "body") -> np.ndarray:
+    """Every symmetry-equivalent quaternion of each orientation, shape (n, m, 4).
+
+    Row ``[i, k]`` is ``q_i g_k`` (``side="body"``) or ``g_k q_i`` (``side="world"``).
+
+    Examples
+    --------
+    >>> e = equivalents([[1.0, 0, 0, 0]], "222")
+    >>> e.shape, e[0, 0].tolist()
+    ((1, 4, 4), [1.0, 0.0, 0.0, 0.0])
+    """
+    g = point_group(group).quaternions
+    arr = np.asarray(q, dtype=np.float64).reshape(-1, 4)
+    if check_side(side) == "body":
+        return quaternion_multiply(arr[:, None, :], g[None, :, :])
+    return quaternion_multiply(g[None, :, :], arr[:, None, :])
+
+
+def _arcs(best: np.ndarray) -> np.ndarray:
+    """arccos of the largest |dot| (clipped), snapped to 0 within TOL of 1 as the metrics do."""
+    best = np.minimum(best, 1.0)
+    a = np.arccos(best)
+    a[np.abs(best - 1.0) < TOL] = 0.0
+    return a
+
+
+def misorientation_arcs(
+    p: ArrayLike, q: ArrayLike, group: str | PointGroup, side: str = "body"
+) -> np.ndarray:
+    """The misorientation arc between rows ``p[k]`` and ``q[k]`` (radians, S^3 arc), shape (k,).
+
+    ``min over g and ± of arccos(p . (q g))`` (``q g`` becomes ``g q`` on the world side): half
+    the smallest rotation angle taking one orientation to an equivalent of the other.
+
+    Examples
+    --------
+    >>> p = [[1.0, 0, 0, 0]]
+    >>> q = [[np.cos(0.5), 0, 0, np.sin(0.5)]]  # 57.3° about z
+    >>> round(float(misorientation_arcs(p, q, "1")[0]), 6), round(float(
+    ...     misorientation_arcs(p, q, "432")[0]), 6)  # 90° - 57.3° to the cube's four-fold
+    (0.5, 0.285398)
+    """
+    a = np.asarray(p, dtype=np.float64).reshape(-1, 4)
+    e = equivalents(q, group, side)
+    best = np.abs(np.einsum("kd,kmd->km", a, e)).max(axis=1)
+    return _arcs(best)
+
+
+def misorientation_matrix(q: ArrayLike, group: str | PointGroup, side: str = "body") -> np.ndarray:
+    """Pairwise misorientation arcs (radians, S^3 arcs), shape (n, n), symmetric, zero diagonal.
+
+    One compiled pass over the unordered pairs (:mod:`routesearch.core.misorientation_kernels`),
+    m dot products each, memory n² for the table alone.
+
+    Examples
+    --------
+    >>> q = np.array([[1.0, 0, 0, 0], [0, 1.0, 0, 0], [0.5, 0.5, 0.5, 0.5]])
+    >>> misorientation_matrix(q, "23").round(6).tolist()  # all three are rotations of T
+    [[0.0, 0.0, 0.0], [0.0, 0.0, 0.0], [0.0, 0.0, 0.0]]
+    """
+    from routesearch.core.misorientation_kernels import largest_dots
+
+    a = np.ascontiguousarray(np.asarray(q, dtype=np.float64).reshape(-1, 4))
+    e = np.ascontiguousarray(equivalents(a, group, side))
+    out = _arcs(largest_dots(a, e))
+    np.fill_diagonal(out, 0.0)
+    return out
+
+
+def nearest_equivalents(
+    reference: ArrayLike, q: ArrayLike, group: str | PointGroup, side: str = "body"
+) -> tuple[np.ndarray, np.ndarray]:
+    """The equivalent of each ``q[k]`` nearest ``reference[k]``, signed to a non-negative dot.
+
+    Returns
+    -------
+    quaternions : ndarray, shape (k, 4)
+        ``± q_k g`` (or ``± g q_k``) with the largest ``|reference_k . (q_k g)|``, its sign
+        making the dot non-negative (the short way on S^3).
+    index : ndarray of int, shape (k,)
+        Which row of the group's quaternions gives it.
+
+    Examples
+    --------
+    >>> e, k = nearest_equivalents([[1.0, 0, 0, 0]], [[0, 0, 0, 1.0]], "4")
+    >>> e.round(6).tolist(), int(k[0])  # 180° about z (row 3 of the group) undoes it
+    ([[1.0, 0.0, 0.0, 0.0]], 3)
+    """
+    a = np.asarray(reference, dtype=np.float64).reshape(-1, 4)
+    e = equivalents(q, group, side)
+    dots = np.einsum("kd,kmd->km", a, e)
+    index = np.argmax(np.abs(dots), axis=1)
+    rows = np.arange(len(a))
+    sign = np.where(dots[rows, index] < 0, -1.0, 1.0)
+    return e[rows, index] * sign[:, None] + 0.0, index  # + 0.0: no -0.0 in files
+
+
+def route_equivalents(
+    q: ArrayLike, group: str | PointGroup, side: str = "body", *, closed: bool = False
+) -> tuple[np.ndarray, np.ndarray]:
+    """The equivalents a motion along a route uses: each step the shortest, chosen in order.
+
+    The first node keeps its quaternion; each next node takes its equivalent nearest the
+    previous node's choice (and the sign of a non-negative dot). Every step then has the
+    misorientation arc: ``arc(q_k g_k, q_{k+1} g) = arc(q_k, q_{k+1} g g_k^-1)`` runs over the
+    whole group as ``g`` does. A closed tour appends the equivalent of the first node nearest
+    the last choice (it may be another equivalent of the start: the same orientation).
+
+    Returns
+    -------
+    quaternions : ndarray, shape (n, 4), or (n + 1, 4) when ``closed``
+    index : ndarray of int
+        The group element of each node (into ``point_group(group).quaternions``).
+
+    Examples
+    --------
+    >>> q = [[1.0, 0, 0, 0], [0, 0, 0, 1.0], [0, 1.0, 0, 0]]
+    >>> e, k = route_equivalents(q, "2")
+    >>> e.round(6).tolist(), k.tolist()
+    ([[1.0, 0.0, 0.0, 0.0], [1.0, 0.0, 0.0, 0.0], [0.0, 1.0, 0.0, 0.0]], [0, 1, 0])
+    """
+    a = np.asarray(q, dtype=np.float64).reshape(-1, 4)
+    pg = point_group(group)
+    nodes = np.vstack([a, a[:1]]) if closed else a
+    out = np.empty_like(nodes)
+    index = np.zeros(len(nodes), dtype=np.int64)
+    out[0] = nodes[0]
+    for k in range(1, len(nodes)):
+        e, i = nearest_equivalents(out[k - 1 : k], nodes[k : k + 1], pg, side)
+        out[k], index[k] = e[0], i[0]
+    return out, index
+
+
+def equivalent_pair(
+    q: ArrayLike, group: str | PointGroup, side: str = "body", *, tol: float = 1e-6
+) -> tuple[int, int, float] | None:
+    """The first two rows that are one orientation under the group (arc at most ``tol``), or None.
+
+    A k-d tree over the ``2 n m`` signed equivalents finds, for every row, the equivalents of
+    other rows within the chord of ``tol``: O(n m log(n m)), no n x n table.
+
+    Returns
+    -------
+    (i, j, arc) or None
+        0-based rows ``i < j`` (the smallest ``i`` with a partner) and their misorientation arc.
+
+    Examples
+    --------
+    >>> q = [[1.0, 0, 0, 0], [0, 1.0, 0, 0], [0.9, 0.1, 0, 0]]
+    >>> equivalent_pair(q, "211")[:2]  # 180° about x: the identity again under 211
+    (0, 1)
+    >>> equivalent_pair(q, "1") is None
+    True
+    """
+    from scipy.spatial import cKDTree
+
+    a = np.asarray(q, dtype=np.float64).reshape(-1, 4)
+    n = len(a)
+    pg = point_group(group)
+    if n < 2:
+        return None
+    flat = equivalents(a, pg, side).reshape(n * pg.order, 4)
+    tree = cKDTree(np.vstack([flat, -flat]))
+    chord = 2.0 * np.sin(tol / 2.0) * (1 + 1e-12) + 1e-15
+    found = tree.query_ball_point(a, r=chord, return_sorted=True)
+    for i, near in enumerate(found):
+        others = sorted({(k % (n * pg.order)) // pg.order for k in near} - {i})
+        if others:
+            j = others[0]
+            arc = float(misorientation_arcs(a[i : i + 1], a[j : j + 1], pg, side)[0])
+            return min(i, j), max(i, j), arc
+    return None
