@@ -1,29 +1,35 @@
-"""Reading a user's own set of orientations: quaternion, rotation-matrix and Euler-angle files.
+"""Reading a user's own orientations: quaternions, rotation matrices, Euler angles, EBSD maps.
 
-Quaternions (``read_orientation_rows(path)``)
-    ``.csv``: columns found by header name in any order, ``w,x,y,z`` or ``x,y,z,w`` (any order
-    of the four names), the tool's own sample columns ``q_w,q_x,q_y,q_z`` or ``qw,qx,qy,qz``;
-    other columns are ignored; a byte-order mark (Excel's "CSV UTF-8") is dropped; ``#`` lines
-    are comments. Without a header the four columns are ``w,x,y,z``, or ``x,y,z,w`` with
-    ``scalar_last=True``. ``.npy``: real numbers of shape (n, 4), scalar-first unless
-    ``scalar_last``. ``.json``: a list of ``[w, x, y, z]`` or ``{"quaternions": [...]}``.
+Quaternions (``form="quaternions"``)
+    ``.csv``/``.txt``: columns found by header name in any order (:mod:`routesearch.io.csv_headers`:
+    ``w,x,y,z``, ``q_w,...``, ``qw,...``, orix's and MTEX's ``a,b,c,d``, ROS
+    ``*.orientation.x|y|z|w``, TUM ``timestamp tx ty tz qx qy qz qw``), other columns ignored; a
+    byte-order mark is dropped; ``#`` lines are comments. ``.tum``: a TUM trajectory
+    (``timestamp tx ty tz qx qy qz qw`` per line, whitespace-separated). ``.npy``: real numbers
+    of shape (n, 4). A file that does not name its columns (``.npy``, a CSV without a header)
+    must say its order, ``scalar_first=True`` (w, x, y, z) or ``scalar_last=True`` (x, y, z, w).
+    ``.json``: a list of ``[w, x, y, z]`` or ``{"quaternions": [...]}``.
 Rotation matrices (``form="matrices"``)
     ``.npy`` of shape (n, 3, 3) or (n, 9), or a CSV of 9 row-major columns (header
     ``R11..R33``/``r11..r33`` in any order, or none). Each must be orthonormal with determinant
     +1 within 1e-6 (``normalize`` projects onto the nearest rotation instead).
 Euler angles (``form="euler"``, ``seq``)
-    scipy's sequence strings (``"ZYZ"`` intrinsic, ``"xyz"`` extrinsic); one column per axis in
-    a CSV (a header line is allowed) or an ``.npy`` of shape (n, len(seq)); radians unless
-    ``degrees``.
+    scipy's sequence strings (``"ZYZ"`` intrinsic, ``"xyz"`` extrinsic) or ``"bunge"`` (ZXZ,
+    passive, degrees); a CSV with the angle columns named (``phi1,Phi,phi2``,
+    ``alpha,beta,gamma``, ...; other columns ignored) or exactly one column per axis, or an
+    ``.npy`` of shape (n, len(seq)). Radians unless ``degrees``: an angle beyond ±2π without
+    ``degrees`` is refused (it would be read as many turns), and angles all within ±2π with
+    ``degrees`` get a note.
+EBSD maps (``form="ebsd"``)
+    ``.ang`` and ``.ctf`` read through orix (:mod:`routesearch.io.ebsd_files`), its phase's
+    point group offered as the symmetry.
 
-Quaternions further than :data:`UNIT_TOL` from unit norm are refused unless ``normalize``, which
-reports the worst deviation. Rows that are the same orientation (q and -q, or within
-:data:`~routesearch.core.duplicates.DUPLICATE_ARC_TOL`) are refused naming both rows
-(O(n log n), :func:`~routesearch.core.duplicates.find_duplicate_orientations`).
-
-:func:`load_orientation_set` returns the :class:`~routesearch.core.orientations.OrientationSet`
-(labels 1..n in file order, each quaternion with its first non-zero coordinate positive, the
-paper's representative); :func:`read_orientation_rows` the rows and where each came from.
+``passive=True`` declares that the file's rotations map world (sample) to body (crystal)
+coordinates (:mod:`routesearch.io.read_options`); they are inverted to the active convention
+used everywhere inside. Quaternions further than :data:`UNIT_TOL` from unit norm are refused
+unless ``normalize``, which reports the worst deviation. Rows that are the same orientation (q
+and -q, or within :data:`~routesearch.core.duplicates.DUPLICATE_ARC_TOL`) are refused naming
+both rows.
 
 Examples
 --------
@@ -36,8 +42,6 @@ Examples
 
 from __future__ import annotations
 
-import csv
-import io
 import math
 import os
 from dataclasses import dataclass
@@ -46,17 +50,24 @@ import numpy as np
 
 from routesearch.core.duplicates import DUPLICATE_ARC_TOL, find_duplicate_orientations
 from routesearch.core.orientations import OrientationSet
-from routesearch.core.quaternions import canonical_sign
+from routesearch.core.quaternions import canonical_sign, row_norms
 from routesearch.errors import RouteFileError
 from routesearch.io.bounded_read import load_json_text, load_npy, read_text
+from routesearch.io.csv_headers import euler_columns, quaternion_columns
+from routesearch.io.ebsd_files import EBSD_SUFFIXES
+from routesearch.io.read_options import FORMS, ReadOptions
+from routesearch.io.text_tables import Table, numbers, read_table
 
 __all__ = [
     "FORMS",
-    "load_orientation_set",
     "MAX_ORIENTATIONS",
     "UNIT_TOL",
+    "OrientationFile",
     "OrientationRows",
+    "ReadOptions",
+    "load_orientation_set",
     "quaternions_from_rotation",
+    "read_orientation_file",
     "read_orientation_rows",
 ]
 
@@ -66,23 +77,39 @@ UNIT_TOL = 1e-6
 MAX_ORIENTATIONS = 100_000
 #: Largest Euler angle accepted, in degrees (a million turns; 1e300 rad used to pass silently).
 MAX_EULER_ANGLE_DEG = 360e6
-FORMS = ("quaternions", "matrices", "euler")
+#: Largest Euler angle read as radians without ``degrees`` (a little over a turn either way).
+RADIAN_LIMIT = 2 * math.pi + 1e-9
 
-_QUAT_HEADERS = (("w", "x", "y", "z"), ("q_w", "q_x", "q_y", "q_z"), ("qw", "qx", "qy", "qz"))
 _MATRIX_HEADER = tuple(f"r{i}{j}" for i in (1, 2, 3) for j in (1, 2, 3))
+_ORDER = (
+    "say their order with scalar_first=True (w, x, y, z) or scalar_last=True (x, y, z, w, the "
+    "order of scipy's as_quat() by default)"
+)
 
 
 @dataclass(frozen=True)
 class OrientationRows:
-    """Unit quaternions ``(w, x, y, z)`` read from a file, with where each came from.
+    """Unit quaternions ``(w, x, y, z)`` read from a file (active), with where each came from.
 
-    ``where[k]`` names row ``k`` in the file ("line 5", "row 3") for messages; ``note`` says
-    what was done to the input (normalised, converted), or is empty.
+    ``where[k]`` names row ``k`` in the file ("line 5", "row 3", "pixel 17") for messages;
+    ``note`` says what was done to the input (normalised, converted), or is empty;
+    ``symmetry`` is the point group the file states (an EBSD phase's), or None; ``passive``
+    whether the file's convention is passive.
     """
 
     quaternions: np.ndarray
     where: tuple[str, ...]
     note: str = ""
+    symmetry: str | None = None
+    passive: bool = False
+
+
+@dataclass(frozen=True)
+class OrientationFile:
+    """An orientation file read whole: the set, and what the file says about its conventions."""
+
+    orientations: OrientationSet
+    rows: OrientationRows
 
 
 def quaternions_from_rotation(rotation) -> np.ndarray:
@@ -98,90 +125,58 @@ def quaternions_from_rotation(rotation) -> np.ndarray:
     return xyzw[:, [3, 0, 1, 2]]
 
 
-def _is_number(cell: str) -> bool:
-    try:
-        float(cell)
-    except ValueError:
-        return False
-    return True
+def _where(t: Table) -> list[str]:
+    return [f"line {k}" for k in t.lines]
 
 
-def _csv_table(text: str, name: str) -> tuple[list[str] | None, list[list[str]], list[int]]:
-    """Header (lower-cased names, or None), data rows and their 1-based line numbers."""
-    lines = [
-        (k, ln)
-        for k, ln in enumerate(text.splitlines(), 1)
-        if ln.strip() and not ln.lstrip().startswith("#")
-    ]
-    if not lines:
-        raise RouteFileError(f"{name} has no data rows")
-    numbers = [k for k, _ in lines]
-    rows = list(csv.reader(io.StringIO("\n".join(ln for _, ln in lines))))
-    header = None
-    if rows and not all(_is_number(c) for c in rows[0] if c.strip()):
-        header = [c.strip().lower() for c in rows[0]]
-        rows, numbers = rows[1:], numbers[1:]
-    if len(rows) > MAX_ORIENTATIONS:
-        raise RouteFileError(f"{name} has {len(rows):,} rows; at most {MAX_ORIENTATIONS:,}")
-    return header, rows, numbers
+def _npy(path, name: str, shapes) -> np.ndarray:
+    return load_npy(path, what="orientation file", shapes=shapes, max_rows=MAX_ORIENTATIONS)
 
 
-def _columns(header: list[str], wanted: tuple[str, ...], name: str) -> list[int] | None:
-    """Where the columns ``wanted`` are, or None; a wanted name given twice is refused."""
-    if not all(c in header for c in wanted):
-        return None
-    twice = [c for c in wanted if header.count(c) > 1]
-    if twice:
-        raise RouteFileError(
-            f"{name}: header {','.join(header)[:60]!r} names the column {twice[0]!r} more than "
-            "once; each column may be named once"
-        )
-    return [header.index(c) for c in wanted]
+def _ordered(q: np.ndarray, o: ReadOptions, name: str, what: str) -> np.ndarray:
+    if not (o.scalar_first or o.scalar_last):
+        raise RouteFileError(f"{name}: {what} do not name their columns; {_ORDER}")
+    return q[:, [3, 0, 1, 2]] if o.scalar_last else q
 
 
-def _numbers(rows: list[list[str]], cols: list[int], numbers: list[int], name: str) -> np.ndarray:
-    out = np.empty((len(rows), len(cols)), dtype=np.float64)
-    for r, (row, line) in enumerate(zip(rows, numbers, strict=True)):
-        try:
-            out[r] = [float(row[c]) for c in cols]
-        except (ValueError, IndexError):
-            shown = ",".join(row)[:60]
+def _no_order_given(o: ReadOptions, name: str, why: str) -> None:
+    if o.scalar_first or o.scalar_last:
+        flag = "scalar_first=True" if o.scalar_first else "scalar_last=True"
+        raise RouteFileError(f"{name}: {why}; {flag} is only for files that do not")
+
+
+def _quaternion_table(text: str, name: str, o: ReadOptions, tum: bool) -> tuple:
+    t = read_table(text, name)
+    if tum:
+        _no_order_given(o, name, "a TUM trajectory fixes its columns (qx qy qz qw)")
+        if t.header is None and {len(r) for r in t.rows} != {8}:
+            bad = next(k for k, r in zip(t.lines, t.rows, strict=True) if len(r) != 8)
             raise RouteFileError(
-                f"{name} line {line}: {shown!r} is not {len(cols)} numbers where the columns are"
-            ) from None
-    if not np.all(np.isfinite(out)):
-        r = int(np.argwhere(~np.isfinite(out))[0, 0])
-        raise RouteFileError(f"{name} line {numbers[r]}: not a finite number")
-    return out
-
-
-def _quaternion_csv(text: str, name: str, scalar_last: bool) -> tuple[np.ndarray, list[str]]:
-    header, rows, numbers = _csv_table(text, name)
-    if header is not None:
-        if scalar_last:
-            raise RouteFileError(
-                f"{name} has a header naming its columns; scalar_last=True is only for headerless "
-                "files"
+                f"{name} line {bad}: a TUM trajectory line holds 8 values, timestamp tx ty tz "
+                "qx qy qz qw"
             )
-        cols = next((c for h in _QUAT_HEADERS if (c := _columns(header, h, name))), None)
-        if cols is None:
-            raise RouteFileError(
-                f"{name}: header {','.join(header)[:60]!r} names no quaternion columns; accepted "
-                "headers: w,x,y,z or x,y,z,w (any order), q_w,q_x,q_y,q_z, or no header"
-            )
+        cols = [7, 4, 5, 6] if t.header is None else quaternion_columns(t.header, name)
+    elif t.header is not None:
+        _no_order_given(o, name, "its header names the columns")
+        cols = quaternion_columns(t.header, name)
     else:
-        width = {len(r) for r in rows}
-        if width != {4}:
-            bad = next(k for k, r in zip(numbers, rows, strict=True) if len(r) != 4)
+        if {len(r) for r in t.rows} != {4}:
+            bad = next(k for k, r in zip(t.lines, t.rows, strict=True) if len(r) != 4)
             raise RouteFileError(
-                f"{name} line {bad}: expected 4 columns (w,x,y,z, or x,y,z,w with "
-                "scalar_last=True) or a header naming them"
+                f"{name} line {bad}: expected 4 columns of a quaternion, or a header naming them"
             )
-        cols = [3, 0, 1, 2] if scalar_last else [0, 1, 2, 3]
-    return _numbers(rows, cols, numbers, name), [f"line {k}" for k in numbers]
+        return _ordered(numbers(t, [0, 1, 2, 3], name), o, name, "headerless rows"), _where(t)
+    if cols is None:
+        raise RouteFileError(
+            f"{name}: header {','.join(t.header or [])[:60]!r} names no quaternion columns; "
+            "accepted headers: w,x,y,z or x,y,z,w (any order), q_w,..., qw,..., a,b,c,d (orix, "
+            "MTEX), ROS *.orientation.x|y|z|w, TUM timestamp tx ty tz qx qy qz qw, or no header"
+        )
+    return numbers(t, cols, name), _where(t)
 
 
-def _quaternion_json(text: str, name: str) -> np.ndarray:
+def _quaternion_json(text: str, name: str, o: ReadOptions) -> tuple:
+    _no_order_given(o, name, "JSON quaternions are [w, x, y, z] by definition")
     obj = load_json_text(text, what=name)
     data = obj.get("quaternions") if isinstance(obj, dict) else obj
     if not isinstance(data, list) or not all(
@@ -192,123 +187,173 @@ def _quaternion_json(text: str, name: str) -> np.ndarray:
         )
     if len(data) > MAX_ORIENTATIONS:
         raise RouteFileError(f"{name} has {len(data):,} quaternions; at most {MAX_ORIENTATIONS:,}")
-    return np.array(data, dtype=np.float64).reshape(-1, 4)
+    q = np.array(data, dtype=np.float64).reshape(-1, 4)
+    return q, [f"quaternion {k}" for k in range(1, len(q) + 1)]
 
 
 def _real(x) -> bool:
     return isinstance(x, (int, float)) and not isinstance(x, bool)
 
 
-def _load(path, suffix: str, name: str, shapes) -> tuple[np.ndarray, str] | tuple[None, str]:
+def _text(path, suffix: str, name: str, accepted: str) -> str:
+    if suffix in EBSD_SUFFIXES:
+        raise RouteFileError(f"{name} is an EBSD map; read it as one (form='ebsd', --ebsd FILE)")
+    if suffix not in accepted.split(", "):
+        raise RouteFileError(
+            f"orientation file {name}: unknown format {suffix!r}; accepted: {accepted}"
+        )
+    return read_text(path, what="orientation file")
+
+
+def _read_quaternions(path, suffix: str, name: str, o: ReadOptions) -> tuple:
     if suffix == ".npy":
-        return load_npy(path, what="orientation file", shapes=shapes, max_rows=MAX_ORIENTATIONS), ""
-    quaternions = shapes == ((None, 4),)
-    if suffix in (".csv", ".txt") or (suffix == ".json" and quaternions):
-        return None, read_text(path, what="orientation file")
-    raise RouteFileError(
-        f"orientation file {name}: unknown format {suffix!r}; accepted: .csv, .npy"
-        + (", .json" if quaternions else "")
-    )
-
-
-def _read_quaternions(path, suffix, name, scalar_last) -> tuple[np.ndarray, list[str]]:
-    arr, text = _load(path, suffix, name, ((None, 4),))
-    if arr is not None:
-        where = [f"row {k}" for k in range(1, len(arr) + 1)]
-        return (arr[:, [3, 0, 1, 2]] if scalar_last else arr), where
+        arr = _npy(path, name, ((None, 4),))
+        return _ordered(arr, o, name, ".npy quaternions"), [
+            f"row {k}" for k in range(1, len(arr) + 1)
+        ]
+    text = _text(path, suffix, name, ".csv, .txt, .tum, .npy, .json")
     if suffix == ".json":
-        if scalar_last:
-            raise RouteFileError("scalar_last=True applies to headerless .csv and .npy files only")
-        q = _quaternion_json(text, name)
-        return q, [f"quaternion {k}" for k in range(1, len(q) + 1)]
-    return _quaternion_csv(text, name, scalar_last)
+        return _quaternion_json(text, name, o)
+    return _quaternion_table(text, name, o, tum=suffix == ".tum")
 
 
-def _array_or_columns(path, suffix, name, shapes, columns) -> tuple[np.ndarray, list[str]]:
-    """An ``.npy`` array of one of ``shapes``, or the CSV columns ``columns(header, rows)``."""
-    arr, text = _load(path, suffix, name, shapes)
-    if arr is not None:
-        return arr, [f"row {k}" for k in range(1, len(arr) + 1)]
-    header, rows, numbers = _csv_table(text, name)
-    return _numbers(rows, columns(header, rows), numbers, name), [f"line {k}" for k in numbers]
+def _columns_or_positions(t: Table, found, width: int, name: str, what: str) -> list[int]:
+    if found is not None:
+        return found
+    if {len(r) for r in t.rows} == {width} and (t.header is None or len(t.header) == width):
+        return list(range(width))
+    raise RouteFileError(f"{name}: {what}")
 
 
-def _read_matrices(path, suffix, name, normalize) -> tuple[np.ndarray, list[str], str]:
+def _read_matrices(path, suffix: str, name: str, o: ReadOptions) -> tuple:
     from scipy.spatial.transform import Rotation
 
-    def columns(header, rows):
-        cols = list(range(9)) if header is None else _columns(header, _MATRIX_HEADER, name)
-        if cols is None:
-            raise RouteFileError(
-                f"{name}: header {','.join(header)[:60]!r} does not name R11..R33; give 9 "
-                "row-major columns R11,R12,R13,R21,...,R33 (header optional)"
-            )
-        if header is None and {len(r) for r in rows} != {9}:
-            raise RouteFileError(f"{name}: expected 9 columns per row (R11..R33, row-major)")
-        return cols
-
-    arr, where = _array_or_columns(path, suffix, name, ((None, 3, 3), (None, 9)), columns)
+    if suffix == ".npy":
+        arr = _npy(path, name, ((None, 3, 3), (None, 9)))
+        where = [f"row {k}" for k in range(1, len(arr) + 1)]
+    else:
+        t = read_table(_text(path, suffix, name, ".csv, .txt, .npy"), name)
+        found = None if t.header is None else _located_matrix(t.header)
+        what = (
+            "expected 9 row-major columns R11,R12,R13,R21,...,R33 per row (header optional, "
+            "or naming R11..R33 in any order)"
+        )
+        arr = numbers(t, _columns_or_positions(t, found, 9, name, what), name)
+        where = _where(t)
     m = arr.reshape(-1, 3, 3)
-    if not np.all(np.isfinite(m)):
-        raise RouteFileError(f"{name}: matrices must be finite numbers")
-    det = np.linalg.det(m)
+    # a matrix scaled by 1e300 has no square within the float range: judge its shape from the
+    # matrix divided by its largest entry, and its distance from a rotation as it stands
+    scale = np.abs(m).max(axis=(1, 2))
+    det = np.linalg.det(m / np.where(scale > 0, scale, 1.0)[:, None, None])
     if np.any(det <= 0):
         k = int(np.argmax(det <= 0))
-        raise RouteFileError(f"{name} {where[k]}: determinant {det[k]:.6g}; a rotation has +1")
-    off = np.abs(m @ np.swapaxes(m, 1, 2) - np.eye(3)).max(axis=(1, 2))
+        raise RouteFileError(
+            f"{name} {where[k]}: determinant {det[k] * scale[k] ** 3:.6g}; a rotation has +1"
+        )
+    with np.errstate(over="ignore", invalid="ignore"):
+        off = np.abs(m @ np.swapaxes(m, 1, 2) - np.eye(3)).max(axis=(1, 2))
+    off = np.where(np.isfinite(off), off, np.inf)
     worst = int(np.argmax(off))
     note = ""
     if off[worst] > UNIT_TOL:
-        if not normalize:
+        if not o.normalize:
             raise RouteFileError(
                 f"{name} {where[worst]}: not a rotation matrix (|R R^T - I| = {off[worst]:.3g} > "
                 f"{UNIT_TOL:g}); fix it or pass normalize=True for the nearest rotation"
             )
+        m = m / scale[:, None, None]  # the nearest rotation of s R is that of R, for s > 0
         note = f"projected onto rotations, worst |R R^T - I| {off[worst]:.3g} ({where[worst]})"
     return quaternions_from_rotation(Rotation.from_matrix(m)), where, note
 
 
-def _read_euler(path, suffix, name, seq, degrees) -> tuple[np.ndarray, list[str]]:
-    from scipy.spatial.transform import Rotation
+def _located_matrix(header: list[str]) -> list[int] | None:
+    if all(c in header for c in _MATRIX_HEADER):
+        return [header.index(c) for c in _MATRIX_HEADER]
+    return None
 
-    try:
-        Rotation.from_euler(seq, [0.0] * len(seq))
-    except (ValueError, TypeError):
-        raise RouteFileError(
-            f"Euler sequence {seq!r} not understood; give up to 3 axes, all intrinsic (e.g. "
-            "ZYZ, XYZ) or all extrinsic (zyz, xyz)"
-        ) from None
 
-    def columns(header, rows):
-        if {len(r) for r in rows} != {len(seq)}:
-            raise RouteFileError(f"{name}: expected {len(seq)} angle columns for sequence {seq!r}")
-        return list(range(len(seq)))
-
-    arr, where = _array_or_columns(path, suffix, name, ((None, len(seq)),), columns)
-    if not np.all(np.isfinite(arr)):
-        raise RouteFileError(f"{name}: Euler angles must be finite numbers")
+def _euler_units(arr: np.ndarray, where: list[str], name: str, o: ReadOptions) -> str:
     # beyond ~1e15 rad a float angle has no digits left below a turn: refuse what has no meaning
+    degrees = o.angles_in_degrees
     limit = MAX_EULER_ANGLE_DEG if degrees else math.radians(MAX_EULER_ANGLE_DEG)
     big = np.abs(arr) > limit
     if np.any(big):
-        k = int(np.argmax(big.reshape(len(arr), -1).any(axis=1)))
+        k = int(np.argmax(big.any(axis=1)))
         unit = "degrees" if degrees else "rad"
         raise RouteFileError(
             f"{name} {where[k]}: Euler angle beyond {limit:.3g} {unit}; give angles of at most "
             "a few turns (a float that large has no precision left within one turn)"
         )
-    r = Rotation.from_euler(seq, arr.reshape(-1, len(seq)), degrees=degrees)
-    return quaternions_from_rotation(r), where
+    turns = np.abs(arr) > RADIAN_LIMIT
+    if not degrees and np.any(turns):
+        k = int(np.argmax(turns.any(axis=1)))
+        value = float(arr[k][turns[k]][0])
+        raise RouteFileError(
+            f"{name} {where[k]}: Euler angle {value:g} lies outside ±2π rad; if the angles are "
+            "degrees, pass degrees=True"
+        )
+    if degrees and len(arr) > 1 and not np.any(turns):
+        return (
+            "all Euler angles lie within ±2π (±6.28) yet are read as degrees; if they are "
+            "radians, drop degrees=True"
+            + (
+                " (bunge reads degrees: use --euler ZXZ for radians)"
+                if o.seq and o.seq.lower() == "bunge"
+                else ""
+            )
+        )
+    return ""
+
+
+def _read_euler(path, suffix: str, name: str, o: ReadOptions) -> tuple:
+    from scipy.spatial.transform import Rotation
+
+    seq = o.euler_sequence or ""
+    try:
+        Rotation.from_euler(seq, [0.0] * len(seq))
+    except (ValueError, TypeError):
+        raise RouteFileError(
+            f"Euler sequence {seq!r} not understood; give up to 3 axes, all intrinsic (e.g. "
+            "ZYZ, XYZ) or all extrinsic (zyz, xyz), or bunge"
+        ) from None
+    if suffix == ".npy":
+        arr = _npy(path, name, ((None, len(seq)),))
+        where = [f"row {k}" for k in range(1, len(arr) + 1)]
+    else:
+        t = read_table(_text(path, suffix, name, ".csv, .txt, .npy"), name)
+        found = None if t.header is None else euler_columns(t.header, len(seq), name)
+        what = (
+            f"expected {len(seq)} angle columns for sequence {seq!r}, or a header naming them "
+            "(phi1,Phi,phi2; alpha,beta,gamma; euler1,euler2,euler3; other columns ignored)"
+        )
+        arr = numbers(t, _columns_or_positions(t, found, len(seq), name, what), name)
+        where = _where(t)
+    if not np.all(np.isfinite(arr)):
+        raise RouteFileError(f"{name}: Euler angles must be finite numbers")
+    arr = arr.reshape(len(arr), -1)
+    note = _euler_units(arr, where, name, o)
+    r = Rotation.from_euler(seq, arr, degrees=o.angles_in_degrees)
+    if o.passive_data:
+        note = "; ".join(
+            x
+            for x in (
+                note,
+                f"passive Euler angles read as frame rotations (Bunge): the body's active "
+                f"rotation is {seq} of the angles, the passive orientation (orix's) its inverse",
+            )
+            if x
+        )
+    return quaternions_from_rotation(r), where, note
 
 
 def _unit(q: np.ndarray, where: list[str], name: str, normalize: bool) -> tuple[np.ndarray, str]:
-    with np.errstate(over="ignore", invalid="ignore"):
-        norms = np.linalg.norm(q, axis=1)
+    norms = row_norms(q)
     off = np.abs(norms - 1.0)
-    worst = int(np.argmax(off))
-    if np.any(norms < 1e-12):
-        k = int(np.argmax(norms < 1e-12))
+    zero = ~np.any(q != 0.0, axis=1)
+    if np.any(zero):
+        k = int(np.argmax(zero))
         raise RouteFileError(f"{name} {where[k]}: a zero quaternion is no orientation")
+    worst = int(np.argmax(off))
     if off[worst] <= UNIT_TOL:
         return q / norms[:, None], ""
     if not normalize:
@@ -316,65 +361,98 @@ def _unit(q: np.ndarray, where: list[str], name: str, normalize: bool) -> tuple[
             f"{name} {where[worst]}: norm {norms[worst]:.9g} is {off[worst]:.3g} off unit (more "
             f"than {UNIT_TOL:g}); give unit quaternions or pass normalize=True"
         )
-    return q / norms[:, None], f"normalised, worst deviation {off[worst]:.3g} ({where[worst]})"
+    scaled = q / np.max(np.abs(q), axis=1)[:, None]  # exact powers aside, no digits lost
+    return scaled / np.linalg.norm(scaled, axis=1)[
+        :, None
+    ], f"normalised, worst deviation {off[worst]:.3g} ({where[worst]})"
 
 
-def read_orientation_rows(
-    path: str | os.PathLike,
-    *,
-    form: str = "quaternions",
-    seq: str | None = None,
-    degrees: bool = False,
-    scalar_last: bool = False,
-    normalize: bool = False,
-) -> OrientationRows:
-    """Read orientations from a file into unit quaternions ``(w, x, y, z)``, refusing repeats.
+def _read(path, name: str, suffix: str, o: ReadOptions) -> OrientationRows:
+    symmetry = None
+    if o.form == "quaternions":
+        q, where = _read_quaternions(path, suffix, name, o)
+        q, note = _unit(q, where, name, o.normalize)
+    elif o.form == "matrices":
+        q, where, note = _read_matrices(path, suffix, name, o)
+    elif o.form == "euler":
+        q, where, note = _read_euler(path, suffix, name, o)
+    else:
+        from routesearch.io.ebsd_files import read_ebsd
+
+        if suffix not in EBSD_SUFFIXES:
+            raise RouteFileError(f"{name}: an EBSD map is {' or '.join(EBSD_SUFFIXES)}")
+        ebsd = read_ebsd(path, select=o.select)
+        q, where, note, symmetry = ebsd.quaternions, ebsd.where, ebsd.note, ebsd.point_group
+    if o.passive and o.form in ("quaternions", "matrices"):
+        q = q * np.array([1.0, -1.0, -1.0, -1.0])  # world -> body given: its inverse is active
+        note = "; ".join(x for x in (note, "passive rotations inverted to active") if x)
+    return OrientationRows(q, tuple(where), note, symmetry, o.passive_data or o.form == "ebsd")
+
+
+def read_orientation_rows(path: str | os.PathLike, **options) -> OrientationRows:
+    """Read orientations from a file into active unit quaternions ``(w, x, y, z)``.
+
+    ``options`` are the fields of :class:`~routesearch.io.read_options.ReadOptions` (``form``,
+    ``seq``, ``degrees``, ``scalar_first``, ``scalar_last``, ``normalize``, ``passive``,
+    ``select``).
 
     Raises
     ------
     RouteFileError
         Unreadable or malformed file (one line naming the file, the row and what is accepted),
         off-unit without ``normalize``, or two rows that are the same orientation.
+    InvalidInputError
+        Options that contradict each other.
     """
+    o = ReadOptions(**options)
     name = repr(os.fspath(path))
     suffix = os.path.splitext(os.fspath(path))[1].lower()
-    note = ""
-    if form == "quaternions":
-        q, where = _read_quaternions(path, suffix, name, scalar_last)
-    elif form == "matrices":
-        q, where, note = _read_matrices(path, suffix, name, normalize)
-    elif form == "euler":
-        if not seq:
-            raise RouteFileError("Euler angles need a sequence such as ZYZ or xyz")
-        q, where = _read_euler(path, suffix, name, seq, degrees)
-    else:
-        raise RouteFileError(f"unknown orientation form {form!r}; accepted: {', '.join(FORMS)}")
+    rows = _read(path, name, suffix, o)
+    q = rows.quaternions
     if len(q) == 0:
         raise RouteFileError(f"{name} holds no orientations")
+    if len(q) > MAX_ORIENTATIONS:
+        raise RouteFileError(
+            f"{name} holds {len(q):,} orientations; at most {MAX_ORIENTATIONS:,}"
+            + (" (keep fewer with select=every:K or random:N:SEED)" if o.form == "ebsd" else "")
+        )
     if not np.all(np.isfinite(q)):
         k = int(np.argwhere(~np.isfinite(q))[0, 0])
-        raise RouteFileError(f"{name} {where[k]}: not a finite number")
-    if form == "quaternions":
-        q, note = _unit(q, where, name, normalize)
+        raise RouteFileError(f"{name} {rows.where[k]}: not a finite number")
     dup = find_duplicate_orientations(q)
     if dup is not None:
         i, j, arc = dup
         raise RouteFileError(
-            f"{name}: {where[i]} and {where[j]} are the same orientation (arc {arc:.2g} rad, q "
-            f"and -q count as one, tolerance {DUPLICATE_ARC_TOL:g}); give each orientation once"
+            f"{name}: {rows.where[i]} and {rows.where[j]} are the same orientation (arc "
+            f"{arc:.2g} rad, q and -q count as one, tolerance {DUPLICATE_ARC_TOL:g}); give each "
+            "orientation once"
         )
-    return OrientationRows(q, tuple(where), note)
+    return rows
+
+
+def read_orientation_file(
+    path: str | os.PathLike, *, name: str | None = None, **options
+) -> OrientationFile:
+    """The orientations of a file as a set, with what the file states (see the module docstring).
+
+    Raises
+    ------
+    RouteFileError
+        See :func:`read_orientation_rows`; also fewer than two orientations.
+    """
+    rows = read_orientation_rows(path, **options)
+    base = os.path.basename(os.fspath(path))
+    if len(rows.quaternions) < 2:
+        raise RouteFileError(f"{base}: fewer than two orientations; a route needs two or more")
+    form = options.get("form", "quaternions")
+    note = f"{base} ({form})" + (f"; {rows.note}" if rows.note else "")
+    stem = os.path.splitext(base)[0]
+    oset = OrientationSet(name or stem, canonical_sign(rows.quaternions), note)
+    return OrientationFile(oset, rows)
 
 
 def load_orientation_set(
-    path: str | os.PathLike,
-    *,
-    name: str | None = None,
-    form: str = "quaternions",
-    seq: str | None = None,
-    degrees: bool = False,
-    scalar_last: bool = False,
-    normalize: bool = False,
+    path: str | os.PathLike, *, name: str | None = None, **options
 ) -> OrientationSet:
     """The orientations of a file as an :class:`OrientationSet` (see the module docstring).
 
@@ -392,12 +470,4 @@ def load_orientation_set(
     >>> s.name, s.quaternions.tolist()
     ('plan', [[1.0, 0.0, 0.0, 0.0], [0.0, 1.0, 0.0, 0.0]])
     """
-    rows = read_orientation_rows(
-        path, form=form, seq=seq, degrees=degrees, scalar_last=scalar_last, normalize=normalize
-    )
-    base = os.path.basename(os.fspath(path))
-    if len(rows.quaternions) < 2:
-        raise RouteFileError(f"{base}: fewer than two orientations; a route needs two or more")
-    note = f"{base} ({form})" + (f"; {rows.note}" if rows.note else "")
-    stem = os.path.splitext(base)[0]
-    return OrientationSet(name or stem, canonical_sign(rows.quaternions), note)
+    return read_orientation_file(path, name=name, **options).orientations

@@ -90,8 +90,8 @@ def test_scalar_last_and_normalize(tmp_path):
     assert _same_orientations(load_orientation_set(p, scalar_last=True).quaternions, q)
     np.savetxt(p, 1.01 * q, delimiter=",")
     with pytest.raises(RouteFileError, match="off unit"):
-        load_orientation_set(p)
-    s = load_orientation_set(p, normalize=True)
+        load_orientation_set(p, scalar_first=True)
+    s = load_orientation_set(p, normalize=True, scalar_first=True)
     assert _same_orientations(s.quaternions, q) and "worst deviation 0.01" in s.source
 
 

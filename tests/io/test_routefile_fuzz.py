@@ -89,13 +89,16 @@ def test_deeply_nested():
 @pytest.mark.parametrize(
     "name, content, match",
     [
-        ("a.csv", "w,x,y,z\n1,0,0\n", "line 2: '1,0,0' is not 4 numbers"),
+        ("a.csv", "w,x,y,z\n1,0,0\n", "line 2: 3 values where the header names 4"),
         ("a.csv", "1,0,0,0\nfoo,0,0,0\n", "line 2: 'foo,0,0,0' is not 4 numbers"),
         ("a.csv", "2,0,0,0\n0,1,0,0\n", "norm"),
         ("a.csv", "1,0,0,0\n-1,0,0,0\n", "line 1 and line 2 are the same orientation"),
         ("a.csv", "1,0,0,0\n", "fewer than two"),
+        ("a.csv", "1,0,0,0\n0,1,0,0\n", "do not name their columns; say their order"),
+        ("a.csv", "w,x,y,z\n1,0,0,0,5\n0,1,0,0,5\n", "line 2: 5 values where the header names 4"),
+        ("a.csv", "w,x,y,z,n\n1,0,0,0,5\n0,1,0,0\n", "line 3: 4 values where the header names 5"),
         ("a.json", "{", "not valid JSON"),
-        ("a.xyz", "1,0,0,0", "accepted: .csv, .npy, .json"),
+        ("a.xyz", "1,0,0,0", "accepted: .csv, .txt, .tum, .npy, .json"),
     ],
 )
 def test_bad_orientation_files(tmp_path, name, content, match):
@@ -103,8 +106,9 @@ def test_bad_orientation_files(tmp_path, name, content, match):
 
     p = tmp_path / name
     p.write_text(content)
+    headerless = content[:1].isdigit() and "say their order" not in match
     with pytest.raises(RouteFileError, match=match):
-        load_orientation_set(p)
+        load_orientation_set(p, scalar_first=headerless)
 
 
 def test_orientation_file_npy_round_trip(tmp_path):
@@ -115,5 +119,5 @@ def test_orientation_file_npy_round_trip(tmp_path):
 
     q = orientation_set("600-cell").quaternions
     np.save(tmp_path / "q.npy", -q)  # signs flipped: the same orientations
-    s = load_orientation_set(tmp_path / "q.npy")
+    s = load_orientation_set(tmp_path / "q.npy", scalar_first=True)
     np.testing.assert_allclose(s.quaternions, q)
