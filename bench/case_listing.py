@@ -60,17 +60,18 @@ def run(ctx) -> list[dict]:
     try:
         from routesearch.io.listing_files import write_optimal_routes
         from routesearch.search.counting import count_optimal_routes
+        from routesearch.search.problem import RouteProblem
     except ImportError as exc:
         ours = skipped_side("write_optimal_routes", f"not importable ({exc})")
         total = None
     else:
-        total = count_optimal_routes(oset, "quotient").count
+        total = count_optimal_routes(RouteProblem(oset)).count
         target = total if limit is None else min(limit, total)
 
         def listing(n=limit):
             clean()
             return write_optimal_routes(
-                oset, "quotient", path=path, fmt="jsonl", limit=n, progress=False, force=True
+                RouteProblem(oset), path, fmt="jsonl", limit=n, progress=False, force=True
             )
 
         t = measure(listing, runs=3, max_seconds=40)  # a few seconds a run, 0.44 GB each
@@ -79,7 +80,7 @@ def run(ctx) -> list[dict]:
         clean()
         cli_note = _cli_once(path, limit)
         ours = side(
-            'write_optimal_routes(orientation_set("24-cell"), "quotient", path=..., fmt="jsonl")'
+            'write_optimal_routes(RouteProblem("24-cell"), path, fmt="jsonl")'
             "; CLI: routesearch enumerate --polytope 24-cell -o routes.jsonl",
             t,
             short="enumerate -o routes.jsonl",

@@ -51,20 +51,19 @@ def _baseline(q, blocks):
     return float(best), int(np.count_nonzero(values <= best + TOL))
 
 
-def _ours(q, blocks):
-    r = rank_routes(blocks, q, shortest=True, base=0, top=1)
+def _ours(problem, blocks):
+    r = rank_routes(problem, blocks, base=0, top=1)
     return r.best_value, r.best_count
 
 
 def _all(problem):
-    t, _, blocks = iter_route_blocks(problem)
-    r = rank_routes((reps for _, reps, _ in blocks), problem.quaternions, shortest=True, base=0)
+    r = rank_routes(problem)
     return r.count, r.best_value, r.best_count
 
 
 def run(ctx) -> list[dict]:
     name = "tesseract" if ctx.quick else "24-cell"
-    problem = RouteProblem.build(orientation_set(name), "quotient")
+    problem = RouteProblem(orientation_set(name), metric="quotient")
     q = problem.quaternions
     t0 = time.perf_counter()
     _, _, gen = iter_route_blocks(problem, limit=SUBSET)
@@ -72,9 +71,9 @@ def run(ctx) -> list[dict]:
     list_s = time.perf_counter() - t0
     m = sum(len(b) for b in blocks)
     runs = 2 if ctx.quick else 3
-    to = measure(lambda: _ours(q, blocks), runs=runs, warmup=1)
+    to = measure(lambda: _ours(problem, blocks), runs=runs, warmup=1)
     tb = measure(lambda: _baseline(q, blocks), runs=runs)
-    ours = side("rank_routes(blocks, q, shortest=True, base=0)", to, short="rank_routes")
+    ours = side("rank_routes(problem, blocks, base=0)", to, short="rank_routes")
     base = side("numpy: gather, align signs, tangents, arccos, sum", tb, short="plain numpy")
     agree = abs(to.result[0] - tb.result[0]) < 1e-9 and to.result[1] == tb.result[1]
     ours["note"] = f"best {to.result[0]:.12g} rad × {to.result[1]}; baseline agrees: {agree}"
@@ -83,7 +82,7 @@ def run(ctx) -> list[dict]:
     ta = measure(lambda: _all(problem), runs=1 if ctx.quick else 2)
     count, best, best_count = ta.result
     ours = side(
-        "iter_route_blocks(problem) → rank_routes (list and rank)",
+        "rank_routes(problem): list and rank every optimum",
         ta,
         short="list + rank_routes",
         note=f"{count:,} routes; best {best:.12g} rad × {best_count}",

@@ -57,7 +57,7 @@ def graph(name: str) -> np.ndarray:
         from routesearch import orientation_set
         from routesearch.search.problem import RouteProblem
 
-        return RouteProblem.build(orientation_set(name), "quotient").levels == 0
+        return RouteProblem(orientation_set(name), metric="quotient").levels == 0
     import networkx as nx
 
     g = {"hypercube Q5": nx.hypercube_graph(5), "dodecahedron": nx.dodecahedral_graph(),

@@ -5,7 +5,7 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-from routesearch.cli.common import positive_int
+from routesearch.cli.options import positive_int
 from routesearch.cli.route_motion import add_motion_options, positive_float, route_drawing
 
 __all__ = ["FORMATS", "register", "run"]

@@ -5,16 +5,9 @@ from __future__ import annotations
 import argparse
 import sys
 
-from routesearch.cli.common import (
-    add_variant_options,
-    describe_variant,
-    limit_arg,
-    nonneg_int,
-    orientation_source,
-    print_json,
-    route_variant,
-    time_left,
-)
+from routesearch.cli.inputs import describe_variant, problem_from_args, route_variant
+from routesearch.cli.options import add_variant_options, limit_arg, nonneg_int
+from routesearch.cli.output import print_json, time_left
 from routesearch.errors import EnumerationInterrupted, RouteSearchError
 
 __all__ = ["register", "run"]
@@ -42,14 +35,12 @@ def run(args: argparse.Namespace) -> int:
     from routesearch.io.listing_files import stream_route_lines, write_optimal_routes
     from routesearch.search.counting import count_optimal_routes
     from routesearch.search.listing import route_orbits
-    from routesearch.search.problem import RouteProblem
 
     _refuse_unused_rank_options(args)
-    s = orientation_source(args)
-    kw = route_variant(args)
+    problem = problem_from_args(args)
     unique = None if args.unique == "none" else args.unique
     if args.rank:
-        return _run_rank(args, s, kw, unique)
+        return _run_rank(args, problem, unique)
     if args.count_only:
         ignored = [
             flag
@@ -66,8 +57,8 @@ def run(args: argparse.Namespace) -> int:
                 f"--count-only lists nothing, so {', '.join(ignored)} would be ignored; drop "
                 "them or --count-only"
             )
-        r = count_optimal_routes(s, args.metric, **kw)
-        orbits = route_orbits(s, args.metric, **kw) if unique == "symmetry" else None
+        r = count_optimal_routes(problem)
+        orbits = route_orbits(problem) if unique == "symmetry" else None
         if args.json:
             d = r.to_dict()
             if orbits is not None:
@@ -85,7 +76,6 @@ def run(args: argparse.Namespace) -> int:
             raise RouteSearchError("npy needs a file: give --output FILE.npy")
         if args.force:
             raise RouteSearchError("--force applies to --output FILE; none was given")
-        problem = RouteProblem.build(s, args.metric, **kw)
         stream_route_lines(sys.stdout.buffer, problem, fmt=fmt, limit=args.limit, unique=unique)
         return 0
 
@@ -93,15 +83,13 @@ def run(args: argparse.Namespace) -> int:
     # finalises the file and raises EnumerationInterrupted.
     try:
         res = write_optimal_routes(
-            s,
-            args.metric,
-            path=args.output,
+            problem,
+            args.output,
             fmt=fmt,
             limit=args.limit,
             unique=unique,
             progress=not args.quiet,
             force=args.force,
-            **kw,
         )
     except EnumerationInterrupted as exc:
         sys.stderr.write(
@@ -172,12 +160,12 @@ def _check_least_turning_fits(problem, closed: bool) -> None:
         )
 
 
-def _run_least_turning(args, s, kw: dict) -> int:
+def _run_least_turning(args, problem) -> int:
     from routesearch.search.lexicographic import least_turning_route
 
     limit = DEFAULT_TIME_LIMIT if args.time_limit is None else args.time_limit
     # the limit counts from the process's start, as for solve (imports and set-up inside it)
-    res = least_turning_route(s, args.metric, time_limit=time_left(args, limit), **kw)
+    res = least_turning_route(problem, time_limit=time_left(args, limit))
     if args.json:
         print_json(res.to_dict())
     else:
@@ -199,20 +187,18 @@ def _criterion(args):
     )
 
 
-def _run_rank(args, s, kw: dict, unique) -> int:
+def _run_rank(args, problem, unique) -> int:
     """``--rank``: the optimal routes ranked by a secondary criterion, best first."""
     from routesearch.errors import TooLargeError
     from routesearch.search.listing import iter_route_blocks
-    from routesearch.search.problem import RouteProblem
     from routesearch.search.ranking import rank_routes
 
     if args.output:
         raise RouteSearchError("--rank prints the best routes (--top K); drop --output")
     criterion = _criterion(args)
-    problem = RouteProblem.build(s, args.metric, **kw)
     if criterion == "turning" and problem.n > MAX_LISTED_N:
-        _check_least_turning_fits(problem, kw["closed"])
-        return _run_least_turning(args, s, kw)
+        _check_least_turning_fits(problem, problem.closed)
+        return _run_least_turning(args, problem)
     tables, _, blocks = iter_route_blocks(problem, limit=args.limit, unique=unique)
     ranked = tables.count if args.limit is None else min(args.limit, tables.count)
     if criterion != "turning" and ranked > MAX_MOTION_RANK:
@@ -221,11 +207,9 @@ def _run_rank(args, s, kw: dict, unique) -> int:
             f"{MAX_MOTION_RANK:,} (--limit N ranks the first N listed, or rank by turning)"
         )
     res = rank_routes(
+        problem,
         (reps + 1 for _, reps, _ in blocks),
-        problem.quaternions,
         criterion=criterion,
-        shortest=args.metric == "quotient",
-        closed=kw["closed"],
         top=0 if args.count_only else DEFAULT_TOP if args.top is None else args.top,
     )
     d = res.to_dict()
@@ -234,7 +218,7 @@ def _run_rank(args, s, kw: dict, unique) -> int:
         optimal_length=tables.optimum,
         metric=args.metric,
         name=problem.name,
-        variant=describe_variant(kw),
+        variant=describe_variant(route_variant(args)),
         unique=unique,
     )
     if args.count_only:
@@ -243,7 +227,8 @@ def _run_rank(args, s, kw: dict, unique) -> int:
         print_json(d)
         return 0
     print(
-        f"{problem.name} ({args.metric}), {describe_variant(kw)}: {tables.count:,} optimal "
+        f"{problem.name} ({args.metric}), {describe_variant(route_variant(args))}: "
+        f"{tables.count:,} optimal "
         f"routes of length {tables.optimum:.9g} rad; the motion moves "
         f"{'the short way (sign-aligned)' if args.metric == 'quotient' else 'as given'}"
     )

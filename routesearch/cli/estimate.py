@@ -16,18 +16,15 @@ from __future__ import annotations
 import argparse
 import math
 
-from routesearch.cli.common import (
+from routesearch.cli.inputs import describe_variant, orientation_source, route_variant
+from routesearch.cli.options import (
     add_variant_options,
     confidence_level,
-    describe_variant,
-    orientation_source,
     positive_int,
-    print_json,
-    route_variant,
     seed_arg,
-    time_left,
     workers_arg,
 )
+from routesearch.cli.output import print_json, time_left
 from routesearch.errors import InvalidInputError
 
 __all__ = ["register", "run"]
@@ -92,7 +89,7 @@ def run(args: argparse.Namespace) -> int:
         from routesearch.search.problem import RouteProblem
         from routesearch.search.tables import check_countable
 
-        check_countable(RouteProblem.build(s, args.metric, **kw))
+        check_countable(RouteProblem(s, metric=args.metric, **kw))
     r = _estimate(args, s, kw)
     d = r.to_dict()
     if args.compare_exact:

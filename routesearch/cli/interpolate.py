@@ -5,7 +5,7 @@ from __future__ import annotations
 import argparse
 import sys
 
-from routesearch.cli.common import limit_arg
+from routesearch.cli.options import limit_arg
 
 __all__ = ["register", "run"]
 

@@ -29,8 +29,9 @@ from routesearch.cli import (
     table1,
     validate,
 )
-from routesearch.cli.common import NOTES, Parser, in_flags, process_age
 from routesearch.cli.guard import EXIT, describe_failure, prepare_streams, silence_stdout
+from routesearch.cli.output import NOTES, process_age
+from routesearch.cli.parser import Parser, error_line
 from routesearch.errors import RouteSearchError
 from routesearch.io.outputs import terminate_as_exception
 
@@ -105,8 +106,8 @@ def main(argv: list[str] | None = None) -> int:
         if debug and not isinstance(exc, BrokenPipeError):
             raise
         status, message = describe_failure(exc)
-        if isinstance(exc, RouteSearchError) and str(exc).strip():
-            message = "error: " + in_flags(str(exc).strip().splitlines()[0])
+        if isinstance(exc, RouteSearchError):
+            message = "error: " + error_line(exc)
         if not isinstance(exc, OSError):
             with contextlib.suppress(BaseException):
                 sys.stdout.flush()  # what was printed before an interrupt still goes out

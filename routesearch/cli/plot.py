@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import argparse
 
-from routesearch.cli.common import dpi_arg, positive_int
+from routesearch.cli.options import dpi_arg, positive_int
 from routesearch.cli.route_motion import add_motion_options, route_drawing
 
 __all__ = ["MAX_PLOT_SAMPLES", "register", "run"]

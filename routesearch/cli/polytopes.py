@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import argparse
 
-from routesearch.cli.common import print_json
+from routesearch.cli.output import print_json
 
 __all__ = ["register", "run"]
 

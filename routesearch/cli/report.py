@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import argparse
 
-from routesearch.cli.common import dpi_arg
+from routesearch.cli.options import dpi_arg
 
 __all__ = ["register", "run"]
 

@@ -8,7 +8,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from routesearch.cli.common import note
+from routesearch.cli.output import note
 
 if TYPE_CHECKING:
     from routesearch.motion.interpolate import RouteMotion

@@ -7,14 +7,9 @@ import math
 import sys
 import time
 
-from routesearch.cli.common import (
-    add_route_options,
-    orientation_source,
-    print_json,
-    seed_arg,
-    time_left,
-    workers_arg,
-)
+from routesearch.cli.inputs import problem_from_args
+from routesearch.cli.options import add_route_options, seed_arg, workers_arg
+from routesearch.cli.output import print_json, time_left
 from routesearch.errors import RouteSearchError, SolveInterrupted
 
 __all__ = ["register", "run"]
@@ -26,7 +21,7 @@ def _solve_angle_arg(value: str) -> float:
     try:
         x = parse_angle_symbol(value)
     except RouteSearchError as exc:
-        raise argparse.ArgumentTypeError(str(exc)) from None
+        raise argparse.ArgumentTypeError(exc.message) from None
     if not x > 0:
         raise argparse.ArgumentTypeError(f"angle must be positive, got {value!r}")
     return x
@@ -57,7 +52,7 @@ def run(args: argparse.Namespace) -> int:
     ``--time-limit`` counts from the start of the process (``args.started``, set by
     :func:`routesearch.cli.main.main`; from here when run without it): start-up, reading the
     input and building the distance tables are inside it, and
-    :data:`~routesearch.cli.common.EXIT_RESERVE` is kept for printing and leaving.
+    :data:`~routesearch.cli.output.EXIT_RESERVE` is kept for printing and leaving.
     """
     if not hasattr(args, "started"):
         args.started = time.perf_counter()
@@ -71,16 +66,12 @@ def run(args: argparse.Namespace) -> int:
         raise RouteSearchError("--force applies to --output FILE; none was given")
     interrupted = None
     try:
-        source = orientation_source(args)
+        problem = problem_from_args(args)
         tl = args.time_limit
         if math.isfinite(tl) and tl > 0:  # else refused as given, by shortest_route
             tl = time_left(args, tl)
         r = shortest_route(
-            source,
-            args.metric,
-            start=args.start,
-            end=args.end,
-            closed=args.closed,
+            problem,
             max_step=args.max_step,
             time_limit=tl,
             seed=args.seed,

@@ -4,7 +4,8 @@ from __future__ import annotations
 
 import argparse
 
-from routesearch.cli.common import add_metric, print_json
+from routesearch.cli.options import add_metric
+from routesearch.cli.output import print_json
 from routesearch.core.angles import symbolic_angle
 from routesearch.core.metrics import angle_matrix
 from routesearch.errors import InvalidInputError

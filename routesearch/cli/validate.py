@@ -5,12 +5,9 @@ from __future__ import annotations
 import argparse
 import dataclasses
 
-from routesearch.cli.common import (
-    add_orientation_files,
-    orientation_file_given,
-    orientation_source,
-    print_json,
-)
+from routesearch.cli.inputs import orientation_file_given, orientation_source
+from routesearch.cli.options import add_orientation_files
+from routesearch.cli.output import print_json
 
 __all__ = ["register", "run"]
 

@@ -29,6 +29,7 @@ __all__ = [
     "check_metric",
     "distance_levels",
     "level_starts",
+    "pair_angles",
     "rotation_angle_matrix",
 ]
 
@@ -81,6 +82,30 @@ def angle_matrix(orientations: Orientations, metric: str = "quotient") -> np.nda
     a[np.abs(d - 1.0) < TOL] = 0.0
     np.fill_diagonal(a, 0.0)
     return a
+
+
+def pair_angles(
+    quaternions: np.ndarray, i: ArrayLike, j: ArrayLike, metric: str = "quotient"
+) -> np.ndarray:
+    """Distances between rows ``i`` and ``j`` of ``quaternions`` (index arrays, broadcast).
+
+    The entries of :func:`angle_matrix` without the n x n table: for sets of any size.
+
+    Examples
+    --------
+    >>> q = np.array([[1, 0, 0, 0], [-0.5, 0.5, 0.5, 0.5], [0, 1, 0, 0]])
+    >>> np.round(pair_angles(q, [0, 0], [1, 2]) / np.pi, 6).tolist()
+    [0.333333, 0.5]
+    >>> bool(np.allclose(pair_angles(q, [0], [1], "paper"), angle_matrix(q, "paper")[0, 1]))
+    True
+    """
+    check_metric(metric)
+    i, j = np.broadcast_arrays(np.asarray(i, dtype=np.intp), np.asarray(j, dtype=np.intp))
+    d = np.clip(np.einsum("...k,...k->...", quaternions[i], quaternions[j]), -1.0, 1.0)
+    if metric == "quotient":
+        d = np.abs(d)
+    # as angle_matrix: coincident directions (and a point with itself) are at 0
+    return np.where((np.abs(d - 1.0) < TOL) | (i == j), 0.0, np.arccos(d))
 
 
 def rotation_angle_matrix(orientations: Orientations) -> np.ndarray:

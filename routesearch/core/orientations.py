@@ -21,7 +21,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from routesearch.core.duplicates import find_duplicate_orientations, first_appearances
-from routesearch.core.polytopes import polytope_name, polytope_vertices
+from routesearch.core.polytopes import POLYTOPES, polytope_name, polytope_vertices
 from routesearch.core.quaternions import TOL, canonical_sign, check_quaternions
 from routesearch.errors import InvalidInputError
 
@@ -32,6 +32,7 @@ __all__ = [
     "OrientationSet",
     "antipode_quotient",
     "as_orientation_set",
+    "builtin_polytope",
     "orientation_quaternions",
     "orientation_set",
 ]
@@ -152,6 +153,24 @@ def orientation_set(name: str) -> OrientationSet:
     return OrientationSet(
         key, reps[order], "closed-form vertices; representatives sorted descending in (w, x, y, z)"
     )
+
+
+def builtin_polytope(oset: OrientationSet) -> str | None:
+    """The polytope's name if ``oset`` is exactly a built-in set (not a file named like one).
+
+    Examples
+    --------
+    >>> builtin_polytope(orientation_set("24-cell"))
+    '24-cell'
+    >>> s = orientation_set("24-cell")
+    >>> builtin_polytope(OrientationSet("24-cell", s.quaternions[::-1], "reordered")) is None
+    True
+    """
+    if oset.name not in POLYTOPES:
+        return None
+    ref = orientation_set(oset.name).quaternions
+    same = ref.shape == oset.quaternions.shape and np.allclose(ref, oset.quaternions, atol=1e-12)
+    return oset.name if same else None
 
 
 def as_orientation_set(orientations: Orientations) -> OrientationSet:

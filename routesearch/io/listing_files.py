@@ -18,7 +18,7 @@ from dataclasses import asdict, dataclass, field
 
 import numpy as np
 
-from routesearch.core.orientations import Label, Orientations
+from routesearch.core.orientations import Label
 from routesearch.errors import (
     EnumerationInterrupted,
     InvalidInputError,
@@ -29,7 +29,7 @@ from routesearch.io.outputs import atomic_output, check_output_path, partial_nam
 from routesearch.results import Result
 from routesearch.search.counting import undirected_count
 from routesearch.search.listing import CHUNK, iter_route_blocks
-from routesearch.search.problem import RouteProblem
+from routesearch.search.problem import ProblemInput, as_problem
 from routesearch.search.tables import MAX_DP_STATES, bytes_per_route
 
 __all__ = [
@@ -191,13 +191,13 @@ def npy_header(shape: tuple[int, int], dtype, width: int | None = None) -> bytes
 
 
 def write_optimal_routes(
-    orientations: Orientations,
-    metric: str = "quotient",
-    *,
+    problem: ProblemInput,
     path: str | os.PathLike,
+    *,
+    metric: str | None = None,
     start: Label | None = None,
     end: Label | None = None,
-    closed: bool = False,
+    closed: bool | None = None,
     fmt: str = "jsonl",
     limit: int | None = None,
     unique: str | None = None,
@@ -212,8 +212,10 @@ def write_optimal_routes(
 
     Parameters
     ----------
-    orientations, metric, start, end, closed
-        As in :func:`count_optimal_routes`.
+    problem : RouteProblem
+        The set, its metric and the route's ends (or, the old call form, an orientation input
+        with ``metric``, ``start``, ``end`` and ``closed``; see
+        :func:`~routesearch.search.problem.as_problem`).
     path : str or path-like
         Output file; written to a temporary file beside it and moved into place at the end.
     fmt : {"jsonl", "csv", "npy"}
@@ -250,9 +252,9 @@ def write_optimal_routes(
     Examples
     --------
     >>> import tempfile, pathlib
-    >>> from routesearch import orientation_set
+    >>> from routesearch import RouteProblem
     >>> out = pathlib.Path(tempfile.mkdtemp()) / "r.jsonl"
-    >>> res = write_optimal_routes(orientation_set("16-cell"), path=out, start=1)
+    >>> res = write_optimal_routes(RouteProblem("16-cell", start=1), out)
     >>> res.written, out.read_text().splitlines()[0]
     (6, '[1,2,3,4]')
     """
@@ -265,7 +267,7 @@ def write_optimal_routes(
         )
     target = check_output_path(path, force=force)
     t, group, blocks = iter_route_blocks(
-        RouteProblem.build(orientations, metric, start=start, end=end, closed=closed),
+        as_problem(problem, metric, start=start, end=end, closed=closed),
         limit=limit,
         unique=unique,
         max_states=max_states,

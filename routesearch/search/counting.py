@@ -39,9 +39,9 @@ from dataclasses import asdict, dataclass, field
 
 from routesearch.core.angles import symbolic_angle
 from routesearch.core.metrics import LENGTH_TOL
-from routesearch.core.orientations import Label, Orientations
+from routesearch.core.orientations import Label
 from routesearch.results import Result
-from routesearch.search.problem import RouteProblem
+from routesearch.search.problem import ProblemInput, RouteProblem, as_problem
 from routesearch.search.tables import MAX_DP_STATES, first_optimal_route, path_tables
 
 __all__ = ["CountResult", "count_optimal_routes", "describe_ends", "undirected_count"]
@@ -187,25 +187,22 @@ def _symbol(x: float) -> str | None:
 
 
 def count_optimal_routes(
-    orientations: Orientations,
-    metric: str = "quotient",
+    problem: ProblemInput,
+    metric: str | None = None,
     *,
     start: Label | None = None,
     end: Label | None = None,
-    closed: bool = False,
+    closed: bool | None = None,
     max_states: int = MAX_DP_STATES,
 ) -> CountResult:
     """Count the optimal routes exactly, without listing them.
 
     Parameters
     ----------
-    orientations : str, OrientationSet or array_like of shape (n, 4)
-        Unit quaternions ``(w, x, y, z)``, label ``k`` in row ``k - 1``.
-    metric : {"quotient", "paper"}
-    start, end : int, optional
-        1-based labels of the first / last orientation.
-    closed : bool
-        Closed tours (return to the start) instead of open paths.
+    problem : RouteProblem
+        The set, its metric and the route's ends (closed tours return to the start). The old
+        call form, an orientation input with ``metric``, ``start``, ``end`` and ``closed``
+        beside it, builds one through :func:`~routesearch.search.problem.as_problem`.
     max_states : int
         Refuse (:class:`~routesearch.errors.TooLargeError`) if the subset table would be larger.
 
@@ -215,14 +212,13 @@ def count_optimal_routes(
 
     Examples
     --------
-    >>> from routesearch import orientation_set
-    >>> s = orientation_set("24-cell")
-    >>> r = count_optimal_routes(s, "paper", start=1)
+    >>> from routesearch import RouteProblem
+    >>> r = count_optimal_routes(RouteProblem("24-cell", metric="paper", start=1))
     >>> r.count, r.optimal_length_symbol, r.all_smallest
     (4848, '11π/3', True)
     """
     t0 = time.perf_counter()
-    p = RouteProblem.build(orientations, metric, start=start, end=end, closed=closed)
+    p = as_problem(problem, metric, start=start, end=end, closed=closed)
     t = path_tables(p, max_states)
     first = first_optimal_route(t)
     first_route = [] if first is None else [int(x) + 1 for x in first[0]]
@@ -249,7 +245,7 @@ def count_optimal_routes(
         )
     return CountResult(
         name=p.name,
-        metric=metric,
+        metric=p.metric,
         n=p.n,
         start=p.label(p.first),
         end=p.label(p.end),

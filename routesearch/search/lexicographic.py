@@ -28,8 +28,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from routesearch.core.orientations import Label
 from routesearch.errors import InvalidInputError
-from routesearch.search.problem import RouteProblem
+from routesearch.results import Result
+from routesearch.search.problem import ProblemInput, RouteProblem, as_problem
 from routesearch.search.ranking import TURNING_TOL, turning_triples
 from routesearch.search.solve.bounds import admits_route
 from routesearch.search.solve.options import check_solve_options
@@ -38,7 +40,7 @@ __all__ = ["TurningSearchResult", "least_turning_route"]
 
 
 @dataclass
-class TurningSearchResult:
+class TurningSearchResult(Result):
     """The least-turning shortest route found, with its proved bound."""
 
     status: str  # "OPTIMAL" | "FEASIBLE" | "UNKNOWN"
@@ -59,10 +61,6 @@ class TurningSearchResult:
             f"(gap {self.gap:.3g} rad), length {self.length:.9f} rad, {self.seconds:.3g} s\n"
             f"route: {route}"
         )
-
-    def to_dict(self) -> dict:
-        """JSON-ready dictionary."""
-        return dict(self.__dict__)
 
 
 _NO_SMALLEST_STEP_ROUTE = (
@@ -143,26 +141,24 @@ def _order(arcs, value, n, closed, start) -> list[int]:
     return order
 
 
-def _solver_route(orientations, metric, start, end, closed, time_limit, allowed):
-    """A shortest route from the solver, 0-based, if it uses only smallest steps (else None)."""
+def _solver_route(p: RouteProblem, time_limit, allowed):
+    """A shortest route by the solver, if it stays on ``allowed`` steps (a hint), else None."""
     from routesearch.search.solve import shortest_route
 
-    res = shortest_route(
-        orientations, metric, start=start, end=end, closed=closed, time_limit=time_limit
-    )
+    res = shortest_route(p, time_limit=time_limit)
     order = [int(x) - 1 for x in res.to_route().labels]
-    path = order + ([order[0]] if closed else [])
+    path = order + ([order[0]] if p.closed else [])
     ok = all(allowed[a, b] for a, b in zip(path[:-1], path[1:], strict=True))
     return order if ok else None
 
 
 def least_turning_route(
-    orientations,
-    metric: str = "quotient",
+    problem: ProblemInput,
+    metric: str | None = None,
     *,
-    start=None,
-    end=None,
-    closed: bool = False,
+    start: Label | None = None,
+    end: Label | None = None,
+    closed: bool | None = None,
     time_limit: float = 60.0,
     workers: int = 1,
     seed: int = 0,
@@ -175,7 +171,8 @@ def least_turning_route(
 
     Examples
     --------
-    >>> r = least_turning_route("16-cell", time_limit=10)
+    >>> from routesearch.search.problem import RouteProblem
+    >>> r = least_turning_route(RouteProblem("16-cell"), time_limit=10)
     >>> r.status, round(r.turning / np.pi, 9)
     ('OPTIMAL', 1.0)
     """
@@ -184,9 +181,10 @@ def least_turning_route(
     t0 = time.perf_counter()
     limit, workers = check_solve_options(time_limit, workers)
     deadline = t0 + limit
-    p = RouteProblem.build(orientations, metric, start=start, end=end, closed=closed)
+    p = as_problem(problem, metric, start=start, end=end, closed=closed)
+    closed = p.closed
     if p.quaternions is None:
-        raise InvalidInputError("least_turning_route needs the orientations, not distances alone")
+        raise InvalidInputError("needs the orientations, not distances alone", param="problem")
     allowed = p.levels == 0
     if not admits_route(allowed, p.start, p.end, closed):  # before any model is built
         raise InvalidInputError(_NO_SMALLEST_STEP_ROUTE)
@@ -194,7 +192,7 @@ def least_turning_route(
     ii, jj = np.nonzero(allowed)
     triples = [(i, j, k) for i, j in zip(ii.tolist(), jj.tolist(), strict=True)
                for k in np.flatnonzero(allowed[j]).tolist() if k != i]  # fmt: skip
-    shortest = metric == "quotient"
+    shortest = p.metric == "quotient"
     turns = turning_triples(p.quaternions, triples, shortest=shortest)
     m = p.n if closed else p.n - 2  # nodes that turn
     scale = 2.0 * max(m, 1) / TURNING_TOL
@@ -203,7 +201,7 @@ def least_turning_route(
     left = deadline - time.perf_counter()
     hint = None
     if left > 0:
-        hint = _solver_route(orientations, metric, start, end, closed, max(left / 4, 0.01), allowed)
+        hint = _solver_route(p, max(left / 4, 0.01), allowed)
     if hint is not None:
         _hint(model, arcs, hint, p.n, closed)
     solver = cp_model.CpSolver()

@@ -23,10 +23,10 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from routesearch.core.orientations import Label, Orientations
+from routesearch.core.orientations import Label
 from routesearch.errors import InvalidInputError, TooLargeError
 from routesearch.results import Result
-from routesearch.search.problem import RouteProblem
+from routesearch.search.problem import ProblemInput, RouteProblem, as_problem
 from routesearch.search.symmetry import RouteGroup
 from routesearch.search.tables import MAX_DP_STATES, PathTables, path_tables
 
@@ -182,7 +182,7 @@ def iter_route_blocks(
 
     Examples
     --------
-    >>> t, _, blocks = iter_route_blocks(RouteProblem.build("16-cell", start=1), limit=3)
+    >>> t, _, blocks = iter_route_blocks(RouteProblem("16-cell", start=1), limit=3)
     >>> t.count, [b[1].tolist() for b in blocks]
     (6, [[[0, 1, 2, 3], [0, 1, 3, 2], [0, 2, 1, 3]]])
     """
@@ -210,12 +210,12 @@ def iter_route_blocks(
 
 
 def iter_optimal_routes(
-    orientations: Orientations,
-    metric: str = "quotient",
+    problem: ProblemInput,
+    metric: str | None = None,
     *,
     start: Label | None = None,
     end: Label | None = None,
-    closed: bool = False,
+    closed: bool | None = None,
     limit: int | None = None,
     unique: str | None = None,
     max_states: int = MAX_DP_STATES,
@@ -232,12 +232,12 @@ def iter_optimal_routes(
 
     Examples
     --------
-    >>> from routesearch import orientation_set
-    >>> list(iter_optimal_routes(orientation_set("16-cell"), start=1, limit=2))
+    >>> from routesearch import RouteProblem
+    >>> list(iter_optimal_routes(RouteProblem("16-cell", start=1), limit=2))
     [(1, 2, 3, 4), (1, 2, 4, 3)]
     """
     _, _, blocks = iter_route_blocks(
-        RouteProblem.build(orientations, metric, start=start, end=end, closed=closed),
+        as_problem(problem, metric, start=start, end=end, closed=closed),
         limit=limit,
         unique=unique,
         max_states=max_states,
@@ -255,12 +255,12 @@ def _unpack(blocks) -> Iterator[tuple[int, ...]]:
 
 
 def optimal_route_array(
-    orientations: Orientations,
-    metric: str = "quotient",
+    problem: ProblemInput,
+    metric: str | None = None,
     *,
     start: Label | None = None,
     end: Label | None = None,
-    closed: bool = False,
+    closed: bool | None = None,
     limit: int | None = None,
     unique: str | None = None,
     max_routes: int = 20_000_000,
@@ -273,12 +273,12 @@ def optimal_route_array(
 
     Examples
     --------
-    >>> from routesearch import orientation_set
-    >>> optimal_route_array(orientation_set("16-cell"), start=1, end=4).tolist()
+    >>> from routesearch import RouteProblem
+    >>> optimal_route_array(RouteProblem("16-cell", start=1, end=4)).tolist()
     [[1, 2, 3, 4], [1, 3, 2, 4]]
     """
     t, _, blocks = iter_route_blocks(
-        RouteProblem.build(orientations, metric, start=start, end=end, closed=closed),
+        as_problem(problem, metric, start=start, end=end, closed=closed),
         limit=limit,
         unique=unique,
         max_states=max_states,
@@ -340,12 +340,12 @@ class OrbitResult(Result):
 
 
 def route_orbits(
-    orientations: Orientations,
-    metric: str = "quotient",
+    problem: ProblemInput,
+    metric: str | None = None,
     *,
     start: Label | None = None,
     end: Label | None = None,
-    closed: bool = False,
+    closed: bool | None = None,
     max_states: int = MAX_DP_STATES,
 ) -> OrbitResult:
     """Orbits of the optimal routes under the symmetries of the weighted graph.
@@ -356,13 +356,13 @@ def route_orbits(
 
     Examples
     --------
-    >>> from routesearch import orientation_set
-    >>> o = route_orbits(orientation_set("16-cell"))
+    >>> from routesearch import RouteProblem
+    >>> o = route_orbits(RouteProblem("16-cell"))
     >>> o.automorphisms, o.orbits, o.total
     (24, 1, 24)
     """
     t, group, blocks = iter_route_blocks(
-        RouteProblem.build(orientations, metric, start=start, end=end, closed=closed),
+        as_problem(problem, metric, start=start, end=end, closed=closed),
         limit=None,
         unique="symmetry",
         max_states=max_states,

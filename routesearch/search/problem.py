@@ -1,12 +1,17 @@
-"""The route problem: an orientation set, a metric and the route's ends, validated once.
+"""The route problem: one orientation set, its metric and the route's ends, validated once.
 
-:class:`RouteProblem` is what the solver, the counter, the lister and the estimator work on: built
-by :meth:`RouteProblem.build` from any orientation input (a polytope name, an
-:class:`~routesearch.core.orientations.OrientationSet`, an array of unit quaternions
-``(w, x, y, z)``), or by :meth:`RouteProblem.from_angles` from an explicit distance matrix (the
-paper's printed Table 1). Every function that takes ``orientations, metric, start, end, closed``
-builds one here, so a request is accepted by every command or refused by every command with the
-same message.
+:class:`RouteProblem` is the one way into every search: :func:`shortest_route`,
+:func:`count_optimal_routes`, :func:`iter_optimal_routes`, :func:`route_orbits`,
+:func:`rank_routes`, :func:`least_turning_route`, :func:`write_optimal_routes` and
+:func:`estimate_route_count` take it as their first argument. It is built once from any
+orientation input (a polytope name, an :class:`~routesearch.core.orientations.OrientationSet`,
+an array of unit quaternions ``(w, x, y, z)``, a scipy ``Rotation``), or by
+:meth:`RouteProblem.from_angles` from an explicit distance matrix (the paper's printed Table 1),
+and it owns everything derived from the set: the distances (a dense table where it fits,
+distances on demand at any size) and their levels, each computed once, when first asked for.
+The old call forms ``f(orientations, metric, start=..., end=..., closed=...)`` go through
+:func:`as_problem`, so a request is accepted by every search or refused by every search with
+the same message.
 
 Rules
     * ``start`` and ``end`` are 1-based labels ``1..n`` (an integer, or a string holding one).
@@ -18,29 +23,43 @@ Rules
     * An open route through ``n > 1`` orientations visits each once, so its ends differ:
       ``start == end`` is refused. With ``n = 1`` the single orientation is both ends.
 
-Every violation raises :class:`routesearch.InvalidInputError` (a malformed request, not a
-request that was searched and found impossible).
+Every violation raises :class:`routesearch.InvalidInputError` naming the parameter (a
+malformed request, not a request that was searched and found impossible).
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from functools import cached_property
+from typing import TypeAlias
 
 import numpy as np
 from numpy.typing import ArrayLike
 
-from routesearch.core.metrics import angle_matrix, check_metric, distance_levels
-from routesearch.core.orientations import Label, Orientations, as_orientation_set
+from routesearch.core.metrics import angle_matrix, check_metric, distance_levels, pair_angles
+from routesearch.core.orientations import (
+    Label,
+    Orientations,
+    OrientationSet,
+    as_orientation_set,
+    builtin_polytope,
+)
 from routesearch.errors import InvalidInputError, TooLargeError
 
-__all__ = ["MAX_ORIENTATIONS", "MIN_CLOSED", "RouteProblem", "check_route_ends"]
+__all__ = [
+    "MAX_DENSE",
+    "MIN_CLOSED",
+    "ProblemInput",
+    "RouteProblem",
+    "as_problem",
+    "check_route_ends",
+]
 
 #: Fewest orientations a closed tour may have (see the module rules).
 MIN_CLOSED = 3
 
-#: Most orientations a route problem accepts: it holds dense n x n distance and level tables
-#: (16 bytes a pair: 1.6 GB at this size, with temporaries about three times that).
-MAX_ORIENTATIONS = 10_000
+#: Most orientations whose dense n x n distance and level tables a problem builds (16 bytes a
+#: pair: 1.6 GB at this size, with temporaries about three times that).
+MAX_DENSE = 10_000
 
 
 def _shown(label) -> str:
@@ -49,16 +68,18 @@ def _shown(label) -> str:
     return text if len(text) <= 30 else text[:27] + "..."
 
 
-def _label_index(label, n: int, name: str) -> int:
+def _label_index(label, n: int, name: str, param: str) -> int:
     accepted = f"{name} has labels 1..{n}"
     try:
         k = int(str(label).strip()) if isinstance(label, str) else int(label)
     except (TypeError, ValueError, OverflowError):
-        raise InvalidInputError(f"label {_shown(label)} is not an integer; {accepted}") from None
+        raise InvalidInputError(
+            f"label {_shown(label)} is not an integer; {accepted}", param=param
+        ) from None
     if isinstance(label, bool) or (isinstance(label, float) and label != k):
-        raise InvalidInputError(f"label {_shown(label)} is not an integer; {accepted}")
+        raise InvalidInputError(f"label {_shown(label)} is not an integer; {accepted}", param=param)
     if not 1 <= k <= n:
-        raise InvalidInputError(f"label {_shown(label)} out of range; {accepted}")
+        raise InvalidInputError(f"label {_shown(label)} out of range; {accepted}", param=param)
     return k - 1
 
 
@@ -100,95 +121,96 @@ def check_route_ends(
     >>> try:
     ...     check_route_ends(12, 2, 2, False)
     ... except InvalidInputError as err:
-    ...     print(str(err)[:29])
-    start equals end (label 2); a
+    ...     print(err.param, "|", err.message[:23])
+    end | start equals end (label
     """
     n = int(n)
-    s = None if start is None else _label_index(start, n, name)
-    e = None if end is None else _label_index(end, n, name)
+    s = None if start is None else _label_index(start, n, name, "start")
+    e = None if end is None else _label_index(end, n, name, "end")
     if closed:
         if e is not None:
             raise InvalidInputError(
-                "a closed tour returns to its start and has no separate end; give start= only, "
-                "not end=, with closed=True"
+                "a closed tour returns to its start and has no separate end; give a start "
+                "only, or ask for an open route",
+                param="end",
             )
         if n < MIN_CLOSED:
             raise InvalidInputError(
                 f"a closed tour needs at least {MIN_CLOSED} orientations, got {n} (with 2 it "
-                "would join the same pair twice); ask for an open route instead"
+                "would join the same pair twice); ask for an open route instead",
+                param="closed",
             )
     elif s is not None and s == e and n > 1:
         raise InvalidInputError(
             f"start equals end (label {s + 1}); an open route through {n} orientations visits "
-            "each once, so its ends differ (for a tour that returns: closed=True)"
+            "each once, so its ends differ (for a tour that returns: a closed tour)",
+            param="end",
         )
     return s, e
 
 
-@dataclass(frozen=True)
 class RouteProblem:
-    """A validated route request: distances, their levels and the 0-based ends.
+    """A validated route request: the orientation set, its metric and the route's ends.
+
+    Built once; every search takes it. The distances are derived from the set when first asked
+    for and kept: :attr:`angles` (a dense table, for sets of at most :data:`MAX_DENSE`
+    orientations), :attr:`levels` and :attr:`level_values`, and :meth:`distance` at any size.
+
+    Parameters
+    ----------
+    orientations : str, OrientationSet, array_like of shape (n, 4) or scipy Rotation
+        A polytope name, an orientation set, or unit quaternions ``(w, x, y, z)`` (labels 1..n
+        in row order; each orientation once, q and -q being one).
+    metric : {"quotient", "paper"}
+        ``arccos|q_i.q_j|`` (the distance between orientations, half the rotation angle between
+        them) or ``arccos(q_i.q_j)`` on the given representatives, as in the paper's Table 1.
+    start, end : int or str, optional
+        1-based labels of the first and last orientation (``end`` only for open routes).
+    closed : bool
+        A tour back to its start instead of an open route.
 
     Attributes
     ----------
-    name : str
-        The set's name (a polytope name, or the user's).
-    metric : str
-        ``"quotient"`` or ``"paper"`` (see :mod:`routesearch.core.metrics`).
-    angles : ndarray, shape (n, n)
-        Pairwise distances in radians under ``metric`` (S^3 arcs), zero diagonal.
-    levels : ndarray of int, shape (n, n)
-        Each pair's distance level (:func:`~routesearch.core.metrics.distance_levels`), -1 on
-        the diagonal.
-    level_values : ndarray, shape (L,)
-        The smallest distance of each level, increasing.
+    orientations : OrientationSet or None
+        The validated set (None for a problem given by its distances alone).
+    name, metric : str
     start, end : int or None
         0-based first and last orientation, or None for a free end.
     closed : bool
-        A tour back to its start.
-    quaternions : ndarray, shape (n, 4), or None
-        The orientations ``(w, x, y, z)``; None for a problem given by its distances alone.
 
     Examples
     --------
-    >>> p = RouteProblem.build("24-cell", "paper", start=1)
-    >>> p.n, p.start, p.steps, p.label(p.start)
-    (12, 0, 11, 1)
+    >>> p = RouteProblem("24-cell", metric="paper", start=1)
+    >>> p.n, p.start, p.steps, p.label(p.start), p.polytope
+    (12, 0, 11, 1, '24-cell')
+    >>> round(float(p.distance(0, 4) / np.pi), 6), round(float(p.angles[0, 4] / np.pi), 6)
+    (0.333333, 0.333333)
     """
 
-    name: str
-    metric: str
-    angles: np.ndarray
-    levels: np.ndarray
-    level_values: np.ndarray
-    start: int | None
-    end: int | None
-    closed: bool
-    quaternions: np.ndarray | None = None
-
-    @classmethod
-    def build(
-        cls,
+    def __init__(
+        self,
         orientations: Orientations,
-        metric: str = "quotient",
         *,
+        metric: str = "quotient",
         start: Label | None = None,
         end: Label | None = None,
         closed: bool = False,
-    ) -> RouteProblem:
-        """Validate ``orientations`` (any accepted form), ``metric`` and the 1-based ends."""
-        s = as_orientation_set(orientations)
-        check_metric(metric)
-        if len(s) > MAX_ORIENTATIONS:
-            raise TooLargeError(
-                f"{s.name}: {len(s):,} orientations; a route search holds dense n x n distance "
-                f"tables ({16 * len(s) ** 2 / 1e9:.3g} GB), so at most {MAX_ORIENTATIONS:,} "
-                "orientations are accepted"
-            )
-        i0, i1 = check_route_ends(len(s), start, end, closed, name=s.name)
-        a = angle_matrix(s.quaternions, metric)
-        values, level = distance_levels(a)
-        return cls(s.name, metric, a, level, values, i0, i1, bool(closed), s.quaternions)
+    ):
+        oset = as_orientation_set(orientations)
+        self._init(oset, oset.name, len(oset), metric, start, end, closed)
+        self._given: np.ndarray | None = None
+
+    def _init(self, oset, name, n, metric, start, end, closed) -> None:
+        try:
+            check_metric(metric)
+        except InvalidInputError as exc:
+            raise InvalidInputError(exc.message, param="metric") from None
+        self.orientations: OrientationSet | None = oset
+        self.name: str = name
+        self.metric: str = metric
+        self.start, self.end = check_route_ends(n, start, end, closed, name=name)
+        self.closed: bool = bool(closed)
+        self._n = int(n)
 
     @classmethod
     def from_angles(
@@ -201,18 +223,40 @@ class RouteProblem:
         end: Label | None = None,
         closed: bool = False,
     ) -> RouteProblem:
-        """A problem on an explicit symmetric distance matrix (radians), 1-based ends."""
+        """A problem on an explicit symmetric distance matrix (radians), 1-based ends.
+
+        Examples
+        --------
+        >>> p = RouteProblem.from_angles([[0, 1, 2], [1, 0, 1], [2, 1, 0]], "line", start=1)
+        >>> p.n, p.start, p.quaternions is None, p.level_values.tolist()
+        (3, 0, True, [1.0, 2.0])
+        """
         a = np.asarray(angles, dtype=np.float64)
         if a.ndim != 2 or a.shape[0] != a.shape[1] or not np.all(np.isfinite(a)):
-            raise InvalidInputError(f"angles must be a finite square matrix, got shape {a.shape}")
-        i0, i1 = check_route_ends(len(a), start, end, closed, name=name)
-        values, level = distance_levels(a)
-        return cls(name, metric, a, level, values, i0, i1, bool(closed))
+            raise InvalidInputError(
+                f"must be a finite square matrix, got shape {a.shape}", param="angles"
+            )
+        self = cls.__new__(cls)
+        self._init(None, name, len(a), metric, start, end, closed)
+        self._given = a
+        return self
+
+    # -- the set ---------------------------------------------------------------------------
 
     @property
     def n(self) -> int:
         """Number of orientations."""
-        return len(self.angles)
+        return self._n
+
+    @property
+    def quaternions(self) -> np.ndarray | None:
+        """The orientations ``(w, x, y, z)``, shape (n, 4); None for distances alone."""
+        return None if self.orientations is None else self.orientations.quaternions
+
+    @cached_property
+    def polytope(self) -> str | None:
+        """The polytope's name if the set is exactly a built-in polytope's, else None."""
+        return None if self.orientations is None else builtin_polytope(self.orientations)
 
     @property
     def steps(self) -> int:
@@ -225,6 +269,120 @@ class RouteProblem:
         without one (a tour is the same from any of its orientations)."""
         return 0 if self.closed and self.start is None else self.start
 
+    @property
+    def kind(self) -> str:
+        """``"closed tour"`` or ``"route"``, as messages name the request."""
+        return "closed tour" if self.closed else "route"
+
     def label(self, i: int | None) -> int | None:
         """The 1-based label of 0-based index ``i`` (None stays None)."""
         return None if i is None else i + 1
+
+    # -- distances -------------------------------------------------------------------------
+
+    @property
+    def dense(self) -> bool:
+        """Whether the dense n x n tables (:attr:`angles`, :attr:`levels`) may be built."""
+        return self._given is not None or self.n <= MAX_DENSE
+
+    def check_dense(self, what: str = "this search") -> None:
+        """Refuse (:class:`TooLargeError`) before any work if the dense tables do not fit."""
+        if not self.dense:
+            raise TooLargeError(
+                f"{self.name}: {self.n:,} orientations; {what} holds dense n x n distance "
+                f"tables ({16 * self.n**2 / 1e9:.3g} GB), so at most {MAX_DENSE:,} "
+                "orientations are accepted"
+            )
+
+    @cached_property
+    def angles(self) -> np.ndarray:
+        """Pairwise distances under :attr:`metric`, radians (S^3 arcs), shape (n, n), zero
+        diagonal. Built on first use; refused above :data:`MAX_DENSE` orientations."""
+        if self._given is not None:
+            return self._given
+        self.check_dense()
+        assert self.quaternions is not None  # a problem has quaternions or given angles
+        return angle_matrix(self.quaternions, self.metric)
+
+    @cached_property
+    def _level_table(self) -> tuple[np.ndarray, np.ndarray]:
+        return distance_levels(self.angles)
+
+    @property
+    def level_values(self) -> np.ndarray:
+        """The smallest distance of each distance level, increasing (radians)."""
+        return self._level_table[0]
+
+    @property
+    def levels(self) -> np.ndarray:
+        """Each pair's distance level (:func:`~routesearch.core.metrics.distance_levels`),
+        shape (n, n), -1 on the diagonal."""
+        return self._level_table[1]
+
+    def distance(self, i: ArrayLike, j: ArrayLike) -> np.ndarray:
+        """Distances between orientations ``i`` and ``j`` (0-based indices, broadcast), radians.
+
+        The same values as :attr:`angles` without building the table: for sets of any size.
+        """
+        if self._given is not None or "angles" in self.__dict__:
+            return self.angles[np.asarray(i), np.asarray(j)]
+        assert self.quaternions is not None  # a problem has quaternions or given angles
+        return pair_angles(self.quaternions, i, j, self.metric)
+
+    def __repr__(self) -> str:
+        ends = f"start={self.label(self.start)}, end={self.label(self.end)}"
+        return (
+            f"RouteProblem({self.name!r}, n={self.n}, metric={self.metric!r}, {ends}, "
+            f"closed={self.closed})"
+        )
+
+
+#: What the search functions accept as their first argument: a :class:`RouteProblem`, or (the
+#: old call form) any orientation input, with ``metric``, ``start``, ``end`` and ``closed``
+#: given beside it.
+ProblemInput: TypeAlias = "RouteProblem | Orientations"
+
+
+def as_problem(
+    problem: ProblemInput,
+    metric: str | None = None,
+    *,
+    start: Label | None = None,
+    end: Label | None = None,
+    closed: bool | None = None,
+) -> RouteProblem:
+    """``problem`` itself, or the :class:`RouteProblem` of an orientation input and its ends.
+
+    The one boundary of the old call forms: a search function called as
+    ``f(orientations, metric, start=..., end=..., closed=...)`` builds its problem here. Given a
+    problem, the request's parameters belong to it and are refused beside it (they would be
+    silently ignored otherwise).
+
+    Examples
+    --------
+    >>> p = as_problem("16-cell", start=2)
+    >>> as_problem(p) is p, p.start
+    (True, 1)
+    >>> try:
+    ...     as_problem(p, start=3)
+    ... except InvalidInputError as err:
+    ...     print(err.param)
+    start
+    """
+    if isinstance(problem, RouteProblem):
+        given = {"metric": metric, "start": start, "end": end, "closed": closed}
+        for param, value in given.items():
+            if value is not None:
+                raise InvalidInputError(
+                    f"given beside a RouteProblem, which has its own ({param} belongs to the "
+                    "problem: give it when building RouteProblem(...))",
+                    param=param,
+                )
+        return problem
+    return RouteProblem(
+        problem,
+        metric="quotient" if metric is None else metric,
+        start=start,
+        end=end,
+        closed=bool(closed),
+    )

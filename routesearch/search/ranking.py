@@ -29,6 +29,8 @@ import numpy as np
 
 from routesearch.core.quaternions import check_quaternions
 from routesearch.errors import InvalidInputError
+from routesearch.results import Result
+from routesearch.search.problem import ProblemInput, as_problem
 
 __all__ = [
     "TURNING_TOL",
@@ -161,7 +163,7 @@ def route_turning(routes, table: np.ndarray, *, closed: bool = False, base: int 
 
 
 @dataclass
-class RankResult:
+class RankResult(Result):
     """Routes ranked by a secondary criterion, best first.
 
     Attributes
@@ -250,17 +252,18 @@ def _check_options(criterion, top, base):
     if isinstance(criterion, str):
         if criterion != "turning":
             raise InvalidInputError(
-                f"criterion {criterion!r}: only 'turning' is built in; pass a criterion object "
-                "(routesearch.motion.criteria.motion_criterion) for the motion criteria"
+                f"{criterion!r}: only 'turning' is built in; pass a criterion object "
+                "(routesearch.motion.criteria.motion_criterion) for the motion criteria",
+                param="criterion",
             )
     elif not callable(getattr(criterion, "values", None)):
         raise InvalidInputError(
-            f"criterion must be 'turning' or a criterion object, got {criterion!r}"
+            f"must be 'turning' or a criterion object, got {criterion!r}", param="criterion"
         )
     if isinstance(top, bool) or not isinstance(top, (int, np.integer)) or top < 0:
-        raise InvalidInputError(f"top must be a non-negative integer, got {top!r}")
+        raise InvalidInputError(f"must be a non-negative integer, got {top!r}", param="top")
     if base not in (0, 1):
-        raise InvalidInputError(f"base must be 0 or 1 (the first label), got {base!r}")
+        raise InvalidInputError(f"must be 0 or 1 (the first label), got {base!r}", param="base")
 
 
 def _blocks(routes) -> Iterable[np.ndarray]:
@@ -293,46 +296,53 @@ def _top(values: np.ndarray, k: int) -> np.ndarray:
 
 
 def rank_routes(
-    routes,
-    quaternions,
+    problem: ProblemInput,
+    routes=None,
     *,
     criterion="turning",
-    shortest: bool,
-    closed: bool = False,
     top: int = 10,
     base: int = 1,
 ) -> RankResult:
-    """Rank routes through ``quaternions`` by a secondary criterion (:data:`CRITERIA`).
+    """Rank routes through the problem's orientations by a secondary criterion (:data:`CRITERIA`).
 
     Parameters
     ----------
-    routes : array_like of int, shape (m, n), or an iterable of such blocks
-        Routes as labels into ``quaternions``, ``base``-based (1: labels 1..n, as in route
-        files and :func:`~routesearch.search.listing.optimal_route_array`; 0: row indices).
-    quaternions : array_like, shape (n, 4)
-        The orientations ``(w, x, y, z)``; label ``base`` is row 0.
+    problem : RouteProblem
+        The set and its metric: the quotient metric's motion moves the short way (sign-aligned
+        quaternions), the paper metric's as given; a closed tour's closing step and the turning
+        at its first node count.
+    routes : array_like of int, shape (m, n), or an iterable of such blocks, optional
+        Routes as labels, ``base``-based (1: labels 1..n, as in route files and
+        :func:`~routesearch.search.listing.optimal_route_array`; 0: row indices). Default: every
+        optimal route of the problem, streamed in blocks.
     criterion : "turning" or a criterion object
         See the module docstring; e.g. ``motion_criterion("time", omega_max=1, alpha_max=10)``.
-    shortest : bool
-        Use sign-aligned quaternions (the quotient metric's motion) or the given ones (paper).
-    closed : bool
-        Routes are closed tours (the closing step and the turning at the first node count).
     top : int
         How many of the best routes to return.
 
     Examples
     --------
-    >>> from routesearch import orientation_set
-    >>> from routesearch.search.listing import optimal_route_array
-    >>> s = orientation_set("16-cell")
-    >>> r = rank_routes(optimal_route_array(s), s.quaternions, shortest=True, top=1)
+    >>> from routesearch.search.problem import RouteProblem
+    >>> r = rank_routes(RouteProblem("16-cell"), top=1)
     >>> r.count, r.best_count, round(r.best_value / np.pi, 9)
     (24, 24, 1.0)
     """
+    p = as_problem(problem)
+    if p.quaternions is None:
+        raise InvalidInputError("needs the orientations, not distances alone", param="problem")
+    _check_options(criterion, top, base)
+    if routes is None:
+        from routesearch.search.listing import iter_route_blocks
+
+        _, _, blocks = iter_route_blocks(p)
+        routes = (reps + base for _, reps, _ in blocks)
+    return _rank(routes, p.quaternions, criterion, p.metric == "quotient", p.closed, top, base)
+
+
+def _rank(routes, quaternions, criterion, shortest: bool, closed: bool, top: int, base: int):
     import time
 
     t0 = time.perf_counter()
-    _check_options(criterion, top, base)
     q = check_quaternions(quaternions)
     n = len(q)
     turning = isinstance(criterion, str)

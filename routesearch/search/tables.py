@@ -42,7 +42,7 @@ def check_countable(p: RouteProblem, max_states: int = MAX_DP_STATES) -> None:
     Examples
     --------
     >>> from routesearch import orientation_set
-    >>> check_countable(RouteProblem.build(orientation_set("24-cell"), "paper"))  # 12: fine
+    >>> check_countable(RouteProblem(orientation_set("24-cell"), metric="paper"))  # 12: fine
     """
     states = (1 << p.n) * p.n
     if states > max_states:

@@ -105,7 +105,7 @@ def _key(fixture: str, opts: list[str]) -> str:
 
 
 #: Every kind runs against solve and validate; enumerate and estimate share their reader
-#: (cli.common.orientation_source), so they run a representative subset (keeps the suite fast).
+#: (cli.inputs.orientation_source), so they run a representative subset (keeps the suite fast).
 SUBSET = {
     "q_good.csv", "q_bom.csv", "q_xyzw.csv", "q_good.npy", "m_good.npy", "e_zyz_deg.csv",
     "q_nonunit.csv", "q_antipodal.csv", "q_near.csv", "q_deep.json", "q_bigint.json",

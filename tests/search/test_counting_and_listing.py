@@ -144,7 +144,7 @@ def test_paper_route_is_listed_under_the_paper_metric():
 def test_limit_and_chunking_keep_order():
     s = orientation_set("24-cell")
     full = optimal_route_array(s, "paper")
-    t, _, blocks = iter_route_blocks(RouteProblem.build(s, "paper"), chunk=1000)
+    t, _, blocks = iter_route_blocks(RouteProblem(s, metric="paper"), chunk=1000)
     pieces = [reps for _, reps, _ in blocks]
     assert max(len(p) for p in pieces) <= 1000
     assert np.array_equal(np.concatenate(pieces) + 1, full)
@@ -196,7 +196,7 @@ def test_automorphisms_match_networkx(q, metric):
         g, g, edge_match=lambda a, b: a["level"] == b["level"]
     )
     ref = {tuple(m[i] for i in range(len(q))) for m in gm.isomorphisms_iter()}
-    p = RouteProblem.build(q, metric)
+    p = RouteProblem(q, metric=metric)
     ours = {tuple(r) for r in automorphism_group(p.levels).tolist()}
     assert ours == ref
 
@@ -204,7 +204,7 @@ def test_automorphisms_match_networkx(q, metric):
 def _orbits_brute(q, metric, kw):
     """Orbits of the optimal routes under automorphisms (x reversal where it keeps the set)."""
     routes = {tuple(r) for r in optimal_route_array(q, metric, **kw).tolist()}
-    p = RouteProblem.build(q, metric, **kw)
+    p = RouteProblem(q, metric=metric, **kw)
     aut = automorphism_group(p.levels) + 1
 
     def norm(r):
@@ -266,7 +266,9 @@ def test_write_round_trip(tmp_path, fmt):
     s = orientation_set("24-cell")
     ref = optimal_route_array(s, "paper", start=1)
     out = tmp_path / f"r.{fmt}"
-    res = write_optimal_routes(s, "paper", path=out, start=1, fmt=fmt, progress=False)
+    res = write_optimal_routes(
+        RouteProblem(s, metric="paper", start=1), out, fmt=fmt, progress=False
+    )
     assert res.written == len(ref) and res.complete
     if fmt == "npy":
         got = np.load(out)
@@ -320,7 +322,7 @@ def test_interrupt_leaves_complete_routes(tmp_path, monkeypatch):
     monkeypatch.setattr(listing_files, "text_block", interrupting)
     out = tmp_path / "r.jsonl"
     with pytest.raises(EnumerationInterrupted) as exc:
-        write_optimal_routes(s, "paper", path=out, chunk=1000, progress=False)
+        write_optimal_routes(s, out, metric="paper", chunk=1000, progress=False)
     partial = tmp_path / "r.partial.jsonl"  # never under the target's name
     assert not out.exists() and exc.value.path == str(partial)
     got = np.array([json.loads(line) for line in partial.read_text().splitlines()])

@@ -9,6 +9,7 @@ from routesearch import orientation_set
 from routesearch.errors import InvalidInputError
 from routesearch.search.lexicographic import least_turning_route
 from routesearch.search.listing import optimal_route_array
+from routesearch.search.problem import RouteProblem
 from routesearch.search.ranking import TURNING_TOL, rank_routes, route_turning, turning_table
 from routesearch.study.paper import paper_vertices
 
@@ -27,7 +28,7 @@ def test_least_turning_equals_the_best_of_the_listing(name, metric, kw):
     q = paper_vertices() if name == "paper" else orientation_set(name).quaternions
     shortest = metric == "quotient"
     listed = optimal_route_array(q, metric, **kw)
-    best = rank_routes(listed, q, shortest=shortest, closed=kw.get("closed", False), top=1)
+    best = rank_routes(RouteProblem(q, metric=metric, **kw), listed, top=1)
     res = least_turning_route(q, metric, time_limit=20, **kw)
     assert res.status == "OPTIMAL" and res.gap <= TURNING_TOL
     assert res.turning == pytest.approx(best.best_value, abs=TURNING_TOL)

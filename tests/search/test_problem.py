@@ -4,18 +4,18 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from helpers import distances
+from helpers import distances, random_quaternions
 
 from routesearch import OrientationSet, orientation_set
 from routesearch.errors import InvalidInputError
-from routesearch.search.problem import RouteProblem
+from routesearch.search.problem import RouteProblem, as_problem
 
 
 @pytest.mark.parametrize("source", ["24-cell", "set", "array"])
 def test_every_orientation_input_builds_the_same_problem(source):
     s = orientation_set("24-cell")
     given = {"24-cell": "24-cell", "set": s, "array": s.quaternions}[source]
-    p = RouteProblem.build(given, "paper", start=3, end="5")
+    p = RouteProblem(given, metric="paper", start=3, end="5")
     assert (p.n, p.start, p.end, p.closed, p.steps) == (12, 2, 4, False, 11)
     np.testing.assert_allclose(p.angles, distances(s.quaternions, "paper"), atol=1e-12)
     assert p.level_values[0] == pytest.approx(np.pi / 3)
@@ -23,9 +23,9 @@ def test_every_orientation_input_builds_the_same_problem(source):
 
 
 def test_closed_tours_are_listed_from_label_one_unless_given():
-    p = RouteProblem.build("tesseract", closed=True)
+    p = RouteProblem("tesseract", closed=True)
     assert (p.start, p.first, p.steps) == (None, 0, 8)
-    assert RouteProblem.build("tesseract", closed=True, start=4).first == 3
+    assert RouteProblem("tesseract", closed=True, start=4).first == 3
 
 
 @pytest.mark.parametrize(
@@ -42,19 +42,19 @@ def test_closed_tours_are_listed_from_label_one_unless_given():
 def test_bad_requests_are_refused_with_what_is_accepted(kw, match):
     metric = kw.pop("metric", "quotient")
     with pytest.raises(InvalidInputError, match=match):
-        RouteProblem.build("24-cell", metric, **kw)
+        RouteProblem("24-cell", metric=metric, **kw)
 
 
 def test_a_repeated_orientation_is_refused():
     q = orientation_set("16-cell").quaternions
     with pytest.raises(InvalidInputError, match="same orientation"):
-        RouteProblem.build(np.vstack([q, -q[:1]]))
+        RouteProblem(np.vstack([q, -q[:1]]))
 
 
 def test_closed_tours_need_three_orientations():
     q = orientation_set("16-cell").quaternions[:2]
     with pytest.raises(InvalidInputError, match="at least 3"):
-        RouteProblem.build(OrientationSet("two", q, "test"), closed=True)
+        RouteProblem(OrientationSet("two", q, "test"), closed=True)
 
 
 def test_from_angles_takes_an_explicit_distance_matrix():
@@ -66,12 +66,73 @@ def test_from_angles_takes_an_explicit_distance_matrix():
         RouteProblem.from_angles(np.ones((2, 3)), "bad")
 
 
-def test_sets_beyond_the_dense_table_limit_are_refused_before_any_work():
+def test_a_big_set_builds_without_tables_and_refuses_them_in_one_line():
     from helpers import random_quaternions
 
     from routesearch.errors import TooLargeError
-    from routesearch.search.problem import MAX_ORIENTATIONS
+    from routesearch.search.problem import MAX_DENSE
 
-    q = random_quaternions(MAX_ORIENTATIONS + 1, 5)
+    q = random_quaternions(MAX_DENSE + 1, 5)
+    p = RouteProblem(q)
+    assert p.n == MAX_DENSE + 1 and not p.dense
+    # distances on demand agree with a direct computation, without any n x n table
+    i, j = np.array([0, 17, MAX_DENSE]), np.array([5, 3, 0])
+    want = np.arccos(np.clip(np.abs(np.einsum("ij,ij->i", q[i], q[j])), -1, 1))
+    np.testing.assert_allclose(p.distance(i, j), want, atol=1e-12)
+    assert "angles" not in vars(p)
     with pytest.raises(TooLargeError, match="at most 10,000 orientations"):
-        RouteProblem.build(q)
+        p.angles  # noqa: B018 - the property refuses
+
+
+@pytest.mark.parametrize("metric", ["quotient", "paper"])
+def test_distance_on_demand_equals_the_table(metric):
+    q = random_quaternions(40, 3)
+    fresh, tabled = RouteProblem(q, metric=metric), RouteProblem(q, metric=metric)
+    a = tabled.angles  # built once and kept
+    assert tabled.angles is a
+    i, j = np.meshgrid(np.arange(40), np.arange(40), indexing="ij")
+    np.testing.assert_allclose(fresh.distance(i, j), a, atol=1e-12)
+    off = ~np.eye(40, dtype=bool)  # the reference leaves arccos(1 - eps) on the diagonal
+    np.testing.assert_allclose(a[off], distances(q, metric)[off], atol=1e-12)
+    assert np.all(np.diag(fresh.distance(i, j)) == 0.0)
+
+
+def test_as_problem_keeps_a_problem_and_refuses_parameters_beside_it():
+    p = RouteProblem("24-cell", metric="paper", start=1)
+    assert as_problem(p) is p
+    for kw in ({"start": 2}, {"end": 3}, {"closed": False}):
+        with pytest.raises(InvalidInputError) as err:
+            as_problem(p, **kw)
+        assert err.value.param == next(iter(kw))
+    with pytest.raises(InvalidInputError) as err:
+        as_problem(p, "quotient")
+    assert err.value.param == "metric"
+    old = as_problem("24-cell", "paper", start=1)
+    assert (old.n, old.metric, old.start, old.closed) == (12, "paper", 0, False)
+
+
+def test_errors_name_the_parameter_at_fault():
+    cases = [({"start": 13}, "start"), ({"end": "x"}, "end"), ({"metric": "euclid"}, "metric"),
+             ({"start": 2, "end": 2}, "end"), ({"end": 2, "closed": True}, "end")]  # fmt: skip
+    for kw, param in cases:
+        with pytest.raises(InvalidInputError) as err:
+            RouteProblem("24-cell", **kw)
+        assert err.value.param == param, kw
+        assert str(err.value).startswith(f"{param}: ")
+
+
+@pytest.mark.parametrize("search", ["count", "solve", "list"])
+def test_the_old_call_form_gives_what_the_problem_gives(search):
+    from routesearch import count_optimal_routes, iter_optimal_routes, shortest_route
+
+    p = RouteProblem("tesseract", metric="paper", start=2)
+    if search == "count":
+        assert (
+            count_optimal_routes(p).count
+            == count_optimal_routes("tesseract", "paper", start=2).count
+        )
+    elif search == "solve":
+        assert shortest_route(p).labels == shortest_route("tesseract", "paper", start=2).labels
+    else:
+        got = list(iter_optimal_routes(p, limit=5))
+        assert got == list(iter_optimal_routes("tesseract", "paper", start=2, limit=5))

@@ -16,6 +16,7 @@ from routesearch.motion.criteria import motion_criterion
 from routesearch.motion.nonstop import NonstopMotion, nonstop_times
 from routesearch.motion.signs import motion_quaternions
 from routesearch.search.listing import optimal_route_array
+from routesearch.search.problem import RouteProblem
 from routesearch.search.ranking import (
     rank_routes,
     route_turning,
@@ -136,7 +137,7 @@ def test_turning_ranking_counts_match_brute_force(name, metric, closed):
     brute = brute_optima(q, metric, closed=closed)
     values = np.array([brute_turning(q, r, shortest=shortest, closed=closed) for r in brute])
     listed = optimal_route_array(s, metric, closed=closed)
-    res = rank_routes(listed, q, shortest=shortest, closed=closed, top=5)
+    res = rank_routes(RouteProblem(q, metric=metric, closed=closed), listed, top=5)
     assert res.count == len(brute) == len(listed)
     assert res.best_value == pytest.approx(values.min(), abs=1e-9)
     assert res.best_count == int(np.sum(values <= values.min() + 1e-9))
@@ -155,7 +156,7 @@ def test_subset_of_the_24_cell_against_brute_force():
     q = paper_vertices()[[0, 2, 4, 6, 8, 10, 11]]
     brute = brute_optima(q, "paper", start=0)
     values = np.array([brute_turning(q, r, shortest=False) for r in brute])
-    res = rank_routes(brute, q, shortest=False, base=0, top=3)
+    res = rank_routes(RouteProblem(q, metric="paper"), brute, base=0, top=3)
     assert res.count == len(brute)
     assert res.best_count == int(np.sum(values <= values.min() + 1e-9))
     assert res.top_values[0] == pytest.approx(values.min(), abs=1e-12)
@@ -164,15 +165,11 @@ def test_subset_of_the_24_cell_against_brute_force():
 def test_blocks_and_one_array_agree():
     s = orientation_set("24-cell")
     routes = optimal_route_array(s, "paper", start=1)
-    one = rank_routes(routes, s.quaternions, shortest=False, top=7)
-    blocks = rank_routes(
-        [routes[i : i + 1000] for i in range(0, len(routes), 1000)],
-        s.quaternions,
-        shortest=False,
-        top=7,
-    )
+    p = RouteProblem(s, metric="paper")
+    one = rank_routes(p, routes, top=7)
+    blocks = rank_routes(p, [routes[i : i + 1000] for i in range(0, len(routes), 1000)], top=7)
     assert one.to_dict() | {"seconds": 0} == blocks.to_dict() | {"seconds": 0}
-    zero = rank_routes(routes - 1, s.quaternions, shortest=False, top=7, base=0)
+    zero = rank_routes(p, routes - 1, top=7, base=0)
     assert zero.best_value == one.best_value and zero.best_count == one.best_count
     assert np.array_equal(zero.top_routes + 1, one.top_routes)
 
@@ -180,7 +177,7 @@ def test_blocks_and_one_array_agree():
 def test_paper_route_ranked_by_turning_in_paper_numbering():
     q = paper_vertices()
     routes = optimal_route_array(q, "paper", start=1)
-    res = rank_routes(routes, q, shortest=False, top=len(routes))
+    res = rank_routes(RouteProblem(q, metric="paper"), routes, top=len(routes))
     assert res.count == 4848 == sum(res.level_counts)
     pos = int(np.flatnonzero((res.top_routes == PAPER_ROUTE).all(axis=1))[0])
     paper = brute_turning(q, np.array(PAPER_ROUTE) - 1, shortest=False)
@@ -191,7 +188,7 @@ def test_time_criterion_equals_the_motion_duration():
     q = paper_vertices()
     routes = optimal_route_array(q, "paper", start=1, limit=40)
     crit = motion_criterion("time", omega_max=1.0, alpha_max=10.0)
-    res = rank_routes(routes, q, criterion=crit, shortest=False, top=2)
+    res = rank_routes(RouteProblem(q, metric="paper"), routes, criterion=crit, top=2)
     best = np.asarray(res.top_routes[0]) - 1
     m = NonstopMotion(q[best], shortest=False, omega_max=1.0, alpha_max=10.0, resolution=16)
     assert m.duration == pytest.approx(res.best_value, rel=1e-12)
@@ -203,12 +200,9 @@ def test_time_criterion_equals_the_motion_duration():
 def test_peak_acceleration_scales_with_speed_squared():
     q = paper_vertices()
     routes = optimal_route_array(q, "paper", start=1, limit=20)
-    r1 = rank_routes(
-        routes, q, criterion=motion_criterion("peak-acceleration", speed=1.0), shortest=False
-    )
-    r3 = rank_routes(
-        routes, q, criterion=motion_criterion("peak-acceleration", speed=3.0), shortest=False
-    )
+    p = RouteProblem(q, metric="paper")
+    r1 = rank_routes(p, routes, criterion=motion_criterion("peak-acceleration", speed=1.0))
+    r3 = rank_routes(p, routes, criterion=motion_criterion("peak-acceleration", speed=3.0))
     assert r3.best_value == pytest.approx(9 * r1.best_value, rel=1e-12)
     assert np.array_equal(r1.top_routes, r3.top_routes)
 
@@ -217,15 +211,14 @@ def test_peak_acceleration_scales_with_speed_squared():
     ("kwargs", "match"),
     [
         ({"criterion": "length"}, "only 'turning' is built in"),
-        ({"criterion": 3}, "criterion must be 'turning' or a criterion object"),
-        ({"top": -1}, "top must be"),
-        ({"base": 2}, "base must be 0 or 1"),
+        ({"criterion": 3}, "criterion: must be 'turning' or a criterion object"),
+        ({"top": -1}, "top: must be"),
+        ({"base": 2}, "base: must be 0 or 1"),
     ],
 )
 def test_bad_options(kwargs, match):
-    q = orientation_set("16-cell").quaternions
     with pytest.raises(InvalidInputError, match=match):
-        rank_routes([[1, 2, 3, 4]], q, shortest=True, **kwargs)
+        rank_routes(RouteProblem("16-cell"), [[1, 2, 3, 4]], **kwargs)
 
 
 @pytest.mark.parametrize(
@@ -246,16 +239,16 @@ def test_bad_motion_criteria(args, kwargs, match):
 
 
 def test_bad_routes():
-    q = orientation_set("16-cell").quaternions
+    p = RouteProblem("16-cell")
     with pytest.raises(InvalidInputError, match="route labels must lie in 1..4"):
-        rank_routes([[1, 2, 3, 5]], q, shortest=True)
+        rank_routes(p, [[1, 2, 3, 5]])
     with pytest.raises(InvalidInputError, match="repeats an orientation"):
-        rank_routes([[1, 2, 2, 4]], q, shortest=True)
+        rank_routes(p, [[1, 2, 2, 4]])
 
 
 def test_summary_dict_and_frame():
     s = orientation_set("16-cell")
-    res = rank_routes(optimal_route_array(s), s.quaternions, shortest=True, top=3)
+    res = rank_routes(RouteProblem(s), optimal_route_array(s), top=3)
     d = res.to_dict()
     assert list(d)[:3] == ["count", "best_value", "best_count"]
     assert d["tolerance"] == 1e-9 and d["tolerance_kind"] == "absolute"

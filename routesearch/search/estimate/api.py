@@ -449,7 +449,7 @@ def estimate_route_count(
         budget = 10_000 if samples is None else samples
         return sis(q, metric, start=start, end=end, closed=closed, seed=seed,
                    confidence=confidence, samples=budget, **options)  # fmt: skip
-    p = RouteProblem.build(q, metric, start=start, end=end, closed=closed)
+    p = RouteProblem(q, metric=metric, start=start, end=end, closed=closed)
     i0, i1, values = p.start, p.end, p.level_values
     adj = p.levels == 0
     r = estimate_path_count(

@@ -13,6 +13,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from routesearch.errors import InfeasibleRouteError, RouteSearchError
+from routesearch.search.problem import RouteProblem
 from routesearch.search.solve.bounds import route_length
 from routesearch.search.solve.options import MAX_STEP_TOL
 from routesearch.search.solve.result import SolveResult
@@ -22,32 +23,51 @@ __all__ = ["LevelContext", "trivial_route"]
 
 @dataclass
 class LevelContext:
-    """What every answer of one call shares: the set, its distances and the constraints."""
+    """One level-method call: the problem it works on, when it started, what it logged.
 
-    q: np.ndarray
-    a: np.ndarray
-    level: np.ndarray
-    values: np.ndarray
-    metric: str
-    closed: bool
-    s: int | None
-    e: int | None
-    polytope: str | None
+    The problem's tables are read through it (``a``, ``level``, ``values``), never copied.
+    """
+
+    problem: RouteProblem
     t0: float
     log: list[str] = field(default_factory=list)
 
     @property
+    def a(self) -> np.ndarray:
+        return self.problem.angles
+
+    @property
+    def level(self) -> np.ndarray:
+        return self.problem.levels
+
+    @property
+    def values(self) -> np.ndarray:
+        return self.problem.level_values
+
+    @property
+    def s(self) -> int | None:
+        return self.problem.start
+
+    @property
+    def e(self) -> int | None:
+        return self.problem.end
+
+    @property
+    def closed(self) -> bool:
+        return self.problem.closed
+
+    @property
     def n(self) -> int:
-        return len(self.q)
+        return self.problem.n
 
     @property
     def k(self) -> int:
         """Steps of every route: ``n - 1`` open, ``n`` closed."""
-        return self.n if self.closed else self.n - 1
+        return self.problem.steps
 
     @property
     def kind(self) -> str:
-        return "closed tour" if self.closed else "route"
+        return self.problem.kind
 
     def result(self, order, status, lb, proof, levels_used) -> SolveResult:
         n = self.n
@@ -69,20 +89,7 @@ class LevelContext:
             return length, bound, status, proof, max(length - bound, 0.0)
 
         return SolveResult.from_order(
-            order,
-            quaternions=self.q,
-            angles=self.a,
-            levels=self.level,
-            level_values=self.values,
-            levels_used=levels_used,
-            closed=self.closed,
-            settle=settle,
-            t0=self.t0,
-            metric=self.metric,
-            start=self.s,
-            end=self.e,
-            polytope=self.polytope,
-            log=self.log,
+            self.problem, order, levels_used=levels_used, settle=settle, t0=self.t0, log=self.log
         )
 
 

@@ -18,12 +18,12 @@ import time
 import numpy as np
 
 from routesearch.core.metrics import LENGTH_TOL
-from routesearch.core.orientations import as_orientation_set
+from routesearch.core.orientations import Label
 from routesearch.errors import InvalidInputError, SolveInterrupted
-from routesearch.search.problem import MAX_ORIENTATIONS, RouteProblem
+from routesearch.search.problem import ProblemInput, RouteProblem, as_problem
 from routesearch.search.solve.exact import ExactInterrupted, solve_exact
-from routesearch.search.solve.levels import shortest_route as level_route
-from routesearch.search.solve.options import builtin_polytope, check_solve_options
+from routesearch.search.solve.levels import level_route
+from routesearch.search.solve.options import check_solve_options
 from routesearch.search.solve.result import SolveResult
 
 __all__ = ["METHODS", "shortest_route"]
@@ -37,20 +37,20 @@ def _check_gap(gap) -> float:
         g = float(gap)
     except (TypeError, ValueError):
         raise InvalidInputError(
-            f"gap {gap!r} is not a number (a relative gap, e.g. 0.01)"
+            f"{gap!r} is not a number (a relative gap, e.g. 0.01)", param="gap"
         ) from None
     if not (math.isfinite(g) and 0.0 <= g < 1.0):
-        raise InvalidInputError(f"gap must be a relative gap in [0, 1), got {gap!r}")
+        raise InvalidInputError(f"must be a relative gap in [0, 1), got {gap!r}", param="gap")
     return g
 
 
 def shortest_route(
-    orientations,
-    metric: str = "quotient",
+    problem: ProblemInput,
+    metric: str | None = None,
     *,
-    start=None,
-    end=None,
-    closed: bool = False,
+    start: Label | None = None,
+    end: Label | None = None,
+    closed: bool | None = None,
     max_step: float | None = None,
     time_limit: float = 60.0,
     seed: int = 0,
@@ -63,15 +63,10 @@ def shortest_route(
 
     Parameters
     ----------
-    orientations : OrientationSet, str or array_like of shape (n, 4)
-        An orientation set, a polytope name, or unit quaternions ``(w, x, y, z)`` (labels
-        1..n in row order).
-    metric : {"quotient", "paper"}
-        ``arccos|q_i.q_j|`` (the distance between orientations) or ``arccos(q_i.q_j)``.
-    start, end : int, optional
-        1-based labels of the first and last orientation (``end`` only for open routes).
-    closed : bool
-        Closed tour instead of an open route.
+    problem : RouteProblem
+        The set, its metric and the route's ends. (The old call form, an orientation input with
+        ``metric``, ``start``, ``end`` and ``closed`` beside it, builds one through
+        :func:`~routesearch.search.problem.as_problem`.)
     max_step : float, optional
         Forbid longer steps (radians); level method only.
     time_limit : float
@@ -92,11 +87,12 @@ def shortest_route(
 
     Examples
     --------
-    >>> r = shortest_route("24-cell", "paper", start=1)
+    >>> from routesearch.search.problem import RouteProblem
+    >>> r = shortest_route(RouteProblem("24-cell", metric="paper", start=1))
     >>> r.status, r.proof.startswith("certificate")
     ('OPTIMAL', True)
     >>> from routesearch.core.grids import random_orientations
-    >>> r = shortest_route(random_orientations(30, seed=1), time_limit=30)
+    >>> r = shortest_route(RouteProblem(random_orientations(30, seed=1)), time_limit=30)
     >>> r.status, len(r.labels)
     ('OPTIMAL', 30)
     """
@@ -104,33 +100,23 @@ def shortest_route(
     tl, workers = check_solve_options(time_limit, workers)
     g = _check_gap(gap)
     if method not in METHODS:
-        raise InvalidInputError(f"method {method!r} is not known; accepted: {', '.join(METHODS)}")
-    oset = as_orientation_set(orientations)
-    if len(oset) > MAX_ORIENTATIONS:  # refuse before any dense n x n table is built
-        RouteProblem.build(oset, metric)
-    polytope = builtin_polytope(oset)
-    if method == "levels" or (method == "auto" and (max_step is not None or polytope)):
-        return level_route(
-            oset,
-            metric,
-            start=start,
-            end=end,
-            closed=closed,
-            max_step=max_step,
-            time_limit=tl,
-            seed=seed,
-            workers=workers,
+        raise InvalidInputError(
+            f"{method!r} is not known; accepted: {', '.join(METHODS)}", param="method"
         )
+    p = as_problem(problem, metric, start=start, end=end, closed=closed)
+    p.check_dense("a route search")  # refuse before any n x n table is built
+    if method == "levels" or (method == "auto" and (max_step is not None or p.polytope)):
+        return level_route(p, max_step=max_step, time_limit=tl, seed=seed, workers=workers)
     if max_step is not None:
-        raise InvalidInputError("max_step is supported by method='levels' (or 'auto') only")
-    p = RouteProblem.build(oset, metric, start=start, end=end, closed=closed)
-    return _exact(p, oset, polytope, t0, tl, g, seed, progress)
+        raise InvalidInputError(
+            "is supported by method='levels' (or 'auto') only", param="max_step"
+        )
+    return _exact(p, t0, tl, g, seed, progress)
 
 
-def _exact(p: RouteProblem, oset, polytope, t0, tl, gap, seed, progress) -> SolveResult:
-    n = p.n
-    if n == 1:
-        return _result(p, oset, polytope, [0], 0.0, "OPTIMAL", "a single orientation", t0, [])
+def _exact(p: RouteProblem, t0, tl, gap, seed, progress) -> SolveResult:
+    if p.n == 1:
+        return _result(p, [0], 0.0, "OPTIMAL", "a single orientation", t0, [])
     left = tl - (time.perf_counter() - t0)
     try:
         out = solve_exact(
@@ -147,12 +133,12 @@ def _exact(p: RouteProblem, oset, polytope, t0, tl, gap, seed, progress) -> Solv
         )
     except ExactInterrupted as exc:  # a signal: the best route so far, said to be interrupted
         o = exc.outcome
-        res = _result(p, oset, polytope, o.order, o.lower_bound, None, o.proof, t0, o.log)
+        res = _result(p, o.order, o.lower_bound, None, o.proof, t0, o.log)
         raise SolveInterrupted(res, exc.cause) from None
-    return _result(p, oset, polytope, out.order, out.lower_bound, None, out.proof, t0, out.log)
+    return _result(p, out.order, out.lower_bound, None, out.proof, t0, out.log)
 
 
-def _result(p, oset, polytope, order, lb, status, proof, t0, log) -> SolveResult:
+def _result(p: RouteProblem, order, lb, status, proof, t0, log) -> SolveResult:
     order = list(order)
     if p.closed and p.start is not None:
         i = order.index(p.start)
@@ -170,18 +156,5 @@ def _result(p, oset, polytope, order, lb, status, proof, t0, log) -> SolveResult
         return length, bound, st, why, 0.0 if st == "OPTIMAL" else max(length - bound, 0.0)
 
     return SolveResult.from_order(
-        order,
-        quaternions=p.quaternions,
-        angles=p.angles,
-        levels=p.levels,
-        level_values=p.level_values,
-        levels_used=len(p.level_values),
-        closed=p.closed,
-        settle=settle,
-        t0=t0,
-        metric=p.metric,
-        start=p.start,
-        end=p.end,
-        polytope=polytope,
-        log=list(log),
+        p, order, levels_used=len(p.level_values), settle=settle, t0=t0, log=list(log)
     )

@@ -1,6 +1,6 @@
 """The level method: shortest routes on the distance levels with CP-SAT, proved optimal.
 
-The fast path of :func:`routesearch.search.solve.shortest_route` for the polytopes (whose
+The solver :func:`routesearch.search.solve.shortest_route` takes for the polytopes (whose
 optimal routes take the smallest distance at every step, settled by a certificate) and for
 ``max_step``; general sets go to :mod:`routesearch.search.solve.exact`.
 
@@ -8,7 +8,7 @@ The problem: visit every orientation of a set exactly once along great-circle st
 the total angle under a metric of :mod:`routesearch.core.metrics` (open path, optionally with a
 fixed start and end, or a closed tour). Quaternions are scalar-first ``(w, x, y, z)``.
 
-Method (:func:`shortest_route`)
+Method (:func:`level_route`)
     "Optimal" means that no route is shorter by more than
     :data:`routesearch.core.metrics.LENGTH_TOL` (1e-9 rad), the tolerance the enumeration uses too.
     Distances are grouped into *distance
@@ -54,10 +54,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from routesearch.core.metrics import LENGTH_TOL, angle_matrix, check_metric, distance_levels
-from routesearch.core.orientations import as_orientation_set
+from routesearch.core.metrics import LENGTH_TOL
 from routesearch.errors import InfeasibleRouteError, SolveInterrupted
-from routesearch.search.problem import check_route_ends
+from routesearch.search.problem import RouteProblem
 from routesearch.search.solve.bounds import (
     DEGREE_WHY,
     admits_route,
@@ -76,43 +75,33 @@ from routesearch.search.solve.cpsat import (
 )
 from routesearch.search.solve.options import (
     MAX_STEP_TOL,
-    builtin_polytope,
     check_max_step,
     check_solve_options,
 )
 from routesearch.search.solve.result import SolveResult
 from routesearch.search.solve.rounding import InsideBound, inside_bound
 
-__all__ = ["shortest_route"]
+__all__ = ["level_route"]
 
 
 @stops_on_signal
-def shortest_route(
-    points,
-    metric: str = "quotient",
+def level_route(
+    problem: RouteProblem,
     *,
-    start=None,
-    end=None,
-    closed: bool = False,
     max_step: float | None = None,
     time_limit: float = 60.0,
     seed: int = 0,
     workers: int = 1,
 ) -> SolveResult:
-    """The shortest route through every orientation of a set, with a proof of optimality.
+    """The shortest route of ``problem`` by the level method, with a proof of optimality.
+
+    Called by :func:`routesearch.search.solve.shortest_route` for the polytopes and for
+    ``max_step``; the options are checked there.
 
     Parameters
     ----------
-    points : OrientationSet, str or array_like of shape (n, 4)
-        An orientation set, a polytope name, or any unit quaternions ``(w, x, y, z)`` (one per
-        orientation; labels are then 1..n in row order).
-    metric : {"quotient", "paper"}
-        ``quotient``: arccos|q_i·q_j| (the distance between orientations); ``paper``:
-        arccos(q_i·q_j) on the given representatives, as in the paper's Table 1.
-    start, end : int, optional
-        1-based labels of the first and last orientation (``end`` only for open routes).
-    closed : bool
-        Shortest closed tour (returns to its first orientation) instead of an open path.
+    problem : RouteProblem
+        The set, its metric and the route's ends.
     max_step : float, optional
         Forbid steps longer than this angle (radians; distances at most ``MAX_STEP_TOL`` =
         1e-9 above it count as float noise and are allowed); the route may then not exist.
@@ -130,37 +119,27 @@ def shortest_route(
 
     Raises
     ------
-    InvalidInputError
-        Malformed quaternions, a repeated orientation, unknown metric, a label out of range,
-        ``start == end`` on an open route, ``end`` with ``closed``, ``closed`` with fewer than
-        3 orientations (:func:`routesearch.search.problem.check_route_ends`), a non-positive
-        time limit.
     InfeasibleRouteError
         No route meets the constraints: ``max_step`` too small (proved by a failed
         degree/connectivity condition or by CP-SAT INFEASIBLE).
 
     Examples
     --------
-    >>> r = shortest_route("24-cell", "paper", start=1)
+    >>> r = level_route(RouteProblem("24-cell", metric="paper", start=1))
     >>> r.status, len(r.labels), r.labels[0], set(r.step_symbols)
     ('OPTIMAL', 12, 1, {'π/3'})
     >>> r.proof.startswith("certificate")
     True
-    >>> round(float(shortest_route([[1, 0, 0, 0], [0, 1, 0, 0]]).length / np.pi), 6)
+    >>> round(float(level_route(RouteProblem([[1, 0, 0, 0], [0, 1, 0, 0]])).length / np.pi), 6)
     0.5
     """
     from ortools.sat.python import cp_model  # noqa: F401  (import time is not solve time)
 
     t0 = time.perf_counter()
-    check_metric(metric)
     tl, workers = check_solve_options(time_limit, workers)
-    oset = as_orientation_set(points)
-    s, e = check_route_ends(len(oset), start, end, closed, name=oset.name)
     step_cap = check_max_step(max_step)
-    q = oset.quaternions
-    a = angle_matrix(q, metric)
-    values, level = distance_levels(a)
-    ctx = LevelContext(q, a, level, values, metric, closed, s, e, builtin_polytope(oset), t0)
+    problem.check_dense("the level method")
+    ctx = LevelContext(problem, t0)
     if ctx.n <= 2:
         return trivial_route(ctx, step_cap)
     search = _Search.begin(ctx, step_cap)

@@ -1,7 +1,6 @@
-"""Input checks shared by the solvers: time limit, workers, ``max_step``, built-in polytopes.
+"""Input checks shared by the solvers: time limit, workers, ``max_step``.
 
-Library errors name the parameter (``time_limit=``, ``max_step=``); the CLI maps them to its
-flags.
+Errors carry the parameter at fault (``err.param``); the CLI names its flag from that.
 
 Examples
 --------
@@ -17,23 +16,12 @@ import math
 
 import numpy as np
 
-from routesearch.core.orientations import OrientationSet, orientation_set
-from routesearch.core.polytopes import POLYTOPES
 from routesearch.errors import InvalidInputError
 
-__all__ = ["MAX_STEP_TOL", "builtin_polytope", "check_max_step", "check_solve_options"]
+__all__ = ["MAX_STEP_TOL", "check_max_step", "check_solve_options"]
 
 #: Distances within this of ``max_step`` count as at most ``max_step`` (float noise).
 MAX_STEP_TOL = 1e-9
-
-
-def builtin_polytope(oset: OrientationSet) -> str | None:
-    """The polytope name if ``oset`` is exactly a built-in set (not a file named like one)."""
-    if oset.name not in POLYTOPES:
-        return None
-    ref = orientation_set(oset.name).quaternions
-    same = ref.shape == oset.quaternions.shape and np.allclose(ref, oset.quaternions, atol=1e-12)
-    return oset.name if same else None
 
 
 def check_solve_options(time_limit, workers) -> tuple[float, int]:
@@ -41,11 +29,15 @@ def check_solve_options(time_limit, workers) -> tuple[float, int]:
     try:
         tl = float(time_limit)
     except (TypeError, ValueError):
-        raise InvalidInputError(f"time_limit {time_limit!r} is not a number of seconds") from None
+        raise InvalidInputError(
+            f"{time_limit!r} is not a number of seconds", param="time_limit"
+        ) from None
     if not math.isfinite(tl) or tl <= 0:
-        raise InvalidInputError(f"time_limit must be a positive number of seconds, got {tl!r}")
+        raise InvalidInputError(
+            f"must be a positive number of seconds, got {tl!r}", param="time_limit"
+        )
     if isinstance(workers, bool) or not isinstance(workers, (int, np.integer)) or workers < 1:
-        raise InvalidInputError(f"workers must be a positive integer, got {workers!r}")
+        raise InvalidInputError(f"must be a positive integer, got {workers!r}", param="workers")
     return tl, int(workers)
 
 
@@ -56,7 +48,9 @@ def check_max_step(max_step) -> float | None:
     try:
         value = float(max_step)
     except (TypeError, ValueError):
-        raise InvalidInputError(f"max_step {max_step!r} is not an angle in radians") from None
+        raise InvalidInputError(
+            f"{max_step!r} is not an angle in radians", param="max_step"
+        ) from None
     if math.isnan(value):
-        raise InvalidInputError("max_step is NaN; give an angle in radians")
+        raise InvalidInputError("is NaN; give an angle in radians", param="max_step")
     return value

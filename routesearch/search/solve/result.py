@@ -20,12 +20,17 @@ import time
 from collections import Counter
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from routesearch.core.angles import format_angle, symbolic_angle
+from routesearch.errors import InvalidInputError
 from routesearch.results import Result
 from routesearch.search.route import Route
+
+if TYPE_CHECKING:  # pragma: no cover
+    from routesearch.search.problem import RouteProblem
 
 __all__ = ["MAX_STEP_GROUPS", "BaselineResult", "Settle", "SolveResult"]
 
@@ -93,55 +98,49 @@ class SolveResult(Result):
     @classmethod
     def from_order(
         cls,
+        problem: RouteProblem,
         order: Sequence[int],
         *,
-        quaternions: np.ndarray,
-        angles: np.ndarray,
-        levels: np.ndarray,
-        level_values: np.ndarray,
         levels_used: int,
-        closed: bool,
         settle: Settle,
         t0: float,
-        metric: str,
-        start: int | None,
-        end: int | None,
-        polytope: str | None,
         log: list[str],
     ) -> SolveResult:
-        """The result of the route ``order`` (0-based indices of the set, in route order).
+        """The result of the route ``order`` (0-based indices of the problem's set, in order).
 
-        ``quaternions``, ``angles`` and ``levels`` are the set's, in index order; the steps are
-        read off them (the closing step too when ``closed``; none with one orientation).
-        ``settle`` takes the step distances and returns ``(length, lower_bound, status, proof,
-        gap)``: how the length is summed and which bound, status and proof go with it are the
-        calling solver's. ``start`` and ``end`` are 0-based (None: free); ``t0`` is the
+        The steps are read off the problem's distances (the closing step too when it is a
+        closed tour; none with one orientation). ``settle`` takes the step distances and
+        returns ``(length, lower_bound, status, proof, gap)``: how the length is summed and
+        which bound, status and proof go with it are the calling solver's. ``t0`` is the
         ``time.perf_counter()`` at the start of the call; ``log`` is kept as given (not copied).
 
         Examples
         --------
-        >>> a = np.array([[0.0, 1.0, 2.0], [1.0, 0.0, 1.0], [2.0, 1.0, 0.0]])
+        >>> from routesearch.search.problem import RouteProblem
+        >>> p = RouteProblem("16-cell", start=3)
         >>> def settle(steps):
-        ...     return float(steps.sum()), 2.0, "OPTIMAL", "by hand", 0.0
+        ...     return float(steps.sum()), 0.0, "FEASIBLE", "by hand", float(steps.sum())
         >>> r = SolveResult.from_order(
-        ...     [2, 1, 0], quaternions=np.eye(3, 4), angles=a, levels=(a > 1).astype(int),
-        ...     level_values=np.array([1.0, 2.0]), levels_used=1, closed=False, settle=settle,
-        ...     t0=time.perf_counter(), metric="quotient", start=2, end=None, polytope=None,
-        ...     log=[])
-        >>> r.labels, r.step_angles.tolist(), r.length, r.start
-        ([3, 2, 1], [1.0, 1.0], 2.0, 3)
+        ...     p, [2, 1, 0, 3], levels_used=1, settle=settle, t0=time.perf_counter(), log=[])
+        >>> r.labels, round(r.length / math.pi, 6), r.start
+        ([3, 2, 1, 4], 1.5, 3)
         """
         o = np.asarray(order, dtype=np.int64)
         if len(o) > 1:
-            cur, nxt = (o, np.roll(o, -1)) if closed else (o[:-1], o[1:])
-            steps = np.asarray(angles[cur, nxt], dtype=np.float64)
-            step_levels = np.asarray(levels[cur, nxt], dtype=np.int64)
+            cur, nxt = (o, np.roll(o, -1)) if problem.closed else (o[:-1], o[1:])
+            steps = np.asarray(problem.distance(cur, nxt), dtype=np.float64)
+            step_levels = np.asarray(problem.levels[cur, nxt], dtype=np.int64)
         else:
             steps, step_levels = np.empty(0), np.empty(0, dtype=np.int64)
         length, lower_bound, status, proof, gap = settle(steps)
+        q = problem.quaternions
+        if q is None:
+            raise InvalidInputError(
+                "a route needs the orientations, not distances alone", param="problem"
+            )
         return cls(
             labels=[int(i) + 1 for i in order],
-            quaternions=quaternions[o].copy(),
+            quaternions=q[o].copy(),
             step_angles=steps,
             step_levels=step_levels,
             length=length,
@@ -151,12 +150,12 @@ class SolveResult(Result):
             gap=gap,
             solve_time_s=time.perf_counter() - t0,
             levels_used=int(levels_used),
-            level_values=level_values,
-            metric=metric,
-            closed=closed,
-            start=None if start is None else start + 1,
-            end=None if end is None else end + 1,
-            polytope=polytope,
+            level_values=problem.level_values,
+            metric=problem.metric,
+            closed=problem.closed,
+            start=problem.label(problem.start),
+            end=problem.label(problem.end),
+            polytope=problem.polytope,
             log=log,
         )
 

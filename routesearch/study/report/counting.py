@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import pandas as pd
 
-from routesearch import count_optimal_routes, route_orbits, write_optimal_routes
+from routesearch import RouteProblem, count_optimal_routes, route_orbits, write_optimal_routes
 from routesearch.core.orientations import orientation_set
 from routesearch.study.paper import paper_claims
 from routesearch.study.report.context import BuildContext
@@ -127,9 +127,8 @@ itself) are one class (`routesearch.route_orbits`):
 
 def _listing(ctx: BuildContext) -> str:
     path = ctx.writer.path(LISTING, "text")
-    res = write_optimal_routes(
-        orientation_set("24-cell"), "paper", path=path, start=1, fmt="csv", progress=False
-    )
+    problem = RouteProblem("24-cell", metric="paper", start=1)
+    res = write_optimal_routes(problem, path, fmt="csv", progress=False)
     ctx.timings["listing_24cell_paper_start1_s"] = float(res.seconds)
     claims = paper_claims()
     paper_route = ",".join(map(str, claims["route"]["labels"]))

@@ -14,13 +14,12 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
-from routesearch.core.orientations import orientation_set
 from routesearch.motion.criteria import motion_criterion
 from routesearch.motion.limits import quintic_step_times
 from routesearch.motion.nonstop import NonstopMotion
 from routesearch.motion.rest import RouteMotion
 from routesearch.motion.signs import motion_quaternions
-from routesearch.search.listing import iter_route_blocks, optimal_route_array
+from routesearch.search.listing import optimal_route_array
 from routesearch.search.problem import RouteProblem
 from routesearch.search.ranking import rank_routes
 from routesearch.search.solve import shortest_route
@@ -57,15 +56,16 @@ def _standing(res, values_of_paper: float) -> dict:
 def _paper_ranking(ctx) -> tuple[list[dict], list]:
     q = paper_vertices()
     route = [int(x) for x in paper_claims()["route"]["labels"]]
-    routes = optimal_route_array(q, "paper", start=1)
+    problem = RouteProblem(q, metric="paper", start=1)
+    routes = optimal_route_array(problem)
     crits: list[tuple[str, object]] = [("turning", "turning")]
     crits.append(("peak-acceleration", motion_criterion("peak-acceleration", speed=OMEGA_MAX)))
     if not ctx.fast:
         crits.append(("time", motion_criterion("time", omega_max=OMEGA_MAX, alpha_max=ALPHA_MAX)))
     rows, results = [], []
     for name, crit in crits:
-        res = rank_routes(routes, q, criterion=crit, shortest=False, top=1)
-        own = rank_routes([route], q, criterion=crit, shortest=False).best_value
+        res = rank_routes(problem, routes, criterion=crit, top=1)
+        own = rank_routes(problem, [route], criterion=crit).best_value
         st = _standing(res, own)
         rows.append(
             {
@@ -85,9 +85,7 @@ def _paper_ranking(ctx) -> tuple[list[dict], list]:
 
 
 def _quotient_turning():
-    problem = RouteProblem.build(orientation_set("24-cell"), "quotient")
-    _, _, blocks = iter_route_blocks(problem)
-    return rank_routes((b + 1 for _, b, _ in blocks), problem.quaternions, shortest=True, top=3)
+    return rank_routes(RouteProblem("24-cell"), top=3)
 
 
 def _compare(name: str, q: np.ndarray, shortest: bool) -> tuple[dict, dict]:

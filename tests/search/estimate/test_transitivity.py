@@ -128,13 +128,13 @@ def test_the_polytopes_quotient_graphs_are_transitive_and_the_paper_metric_break
     from routesearch.search.problem import RouteProblem
 
     for name in ("16-cell", "tesseract", "24-cell", "600-cell", "120-cell"):
-        p = RouteProblem.build(orientation_set(name), "quotient")
+        p = RouteProblem(orientation_set(name), metric="quotient")
         adj = p.levels == 0
         r = reduce_free_start(adj, hamilton_target(adj))
         assert r is not None and r.factor == len(adj)
         assert r.target.roots.tolist() == [0] and r.target.end == -1
     # the paper's representatives: arccos(q_i . q_j) tells q from -q, and 24-cell vertices differ
-    p = RouteProblem.build(orientation_set("24-cell"), "paper")
+    p = RouteProblem(orientation_set("24-cell"), metric="paper")
     assert reduce_free_start(p.levels == 0, hamilton_target(p.levels == 0)) is None
 
 
@@ -200,7 +200,7 @@ def test_the_estimate_is_unbiased_whichever_way_the_race_goes(graph):
 def test_the_race_picks_the_fixed_ends_on_the_120_cell():
     from routesearch.search.problem import RouteProblem
 
-    p = RouteProblem.build(orientation_set("120-cell"), "quotient")
+    p = RouteProblem(orientation_set("120-cell"), metric="quotient")
     adj = p.levels == 0
     t = hamilton_target(adj)
     s = setup_frontier(

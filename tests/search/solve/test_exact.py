@@ -213,7 +213,7 @@ def test_polytopes_keep_the_certificate():
 @pytest.mark.parametrize(
     ("kwargs", "match"),
     [
-        ({"gap": -0.1}, "gap must be"),
+        ({"gap": -0.1}, "gap: must be"),
         ({"gap": "x"}, "not a number"),
         ({"method": "simplex"}, "method"),
         ({"method": "exact", "max_step": 1.0}, "max_step"),

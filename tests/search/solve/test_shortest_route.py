@@ -116,7 +116,7 @@ def test_coarse_integer_costs_still_exact(monkeypatch, scale):
         q = random_quaternions(n, 100 + seed)
         metric = ("quotient", "paper")[seed % 2]
         kw = VARIANTS[seed % len(VARIANTS)]
-        r = solve_mod.shortest_route(q, metric, time_limit=20, **kw)  # the level method
+        r = shortest_route(q, metric, time_limit=20, method="levels", **kw)
         ref = shortest_length_brute_force(angle_matrix(q, metric), **reference_kwargs(kw))
         assert r.status == "OPTIMAL", r.proof
         assert r.length == pytest.approx(ref, abs=1e-9)
@@ -129,7 +129,7 @@ def test_widening_after_infeasible_level_is_exact():
     found = False
     for seed in range(40):
         q = random_quaternions(7, seed)
-        r = solve_mod.shortest_route(q, "paper", closed=True, start=2)  # the level method
+        r = shortest_route(q, "paper", closed=True, start=2, method="levels")
         if any("INFEASIBLE" in line for line in r.log):
             found = True
             ref = shortest_length_brute_force(angle_matrix(q, "paper"), closed=True)
@@ -176,7 +176,7 @@ def test_deterministic():
 def test_time_limit_gives_feasible_with_gap():
     # The level method (the exact solver proves this set within the limit: test_exact_solver)
     q = random_quaternions(60, 11)
-    r = solve_mod.shortest_route(q, "quotient", time_limit=0.5)
+    r = shortest_route(q, "quotient", time_limit=0.5, method="levels")
     assert r.status == "FEASIBLE" and "not proved optimal" in r.proof
     assert r.gap > 0 and r.lower_bound < r.length
     assert r.solve_time_s < 5
@@ -217,8 +217,8 @@ def test_baselines_agree_with_held_karp():
         ({"start": 4, "end": 4}, InvalidInputError, r"start equals end \(label 4\)"),
         ({"closed": True, "end": 2}, InvalidInputError, "closed tour returns to its start"),
         ({"metric": "euclid"}, InvalidInputError, "unknown metric 'euclid'"),
-        ({"time_limit": 0}, InvalidInputError, "time_limit must be a positive"),
-        ({"workers": 0}, InvalidInputError, "workers must be a positive integer"),
+        ({"time_limit": 0}, InvalidInputError, "time_limit: must be a positive"),
+        ({"workers": 0}, InvalidInputError, "workers: must be a positive integer"),
         ({"max_step": 0.5}, InfeasibleRouteError, "below the shortest distance"),
     ],
 )
@@ -294,7 +294,7 @@ def test_cli_validate_invalid_and_unreadable(tmp_path, capsys):
         (["--closed", "--end", "2"], "closed tour"),
         (["--polytope", "cube"], "unknown polytope"),
         (["--max-step", "abc"], "cannot read angle"),
-        (["--time-limit", "-1"], "time_limit must be a positive"),
+        (["--time-limit", "-1"], "--time-limit: must be a positive"),
     ],
 )
 def test_cli_errors_one_line_exit_2(argv, match, capsys):
@@ -322,7 +322,7 @@ def test_fine_rescale_fallback_is_exact(monkeypatch):
     seen = False
     for seed in range(6):
         q = random_quaternions(6, 200 + seed)
-        r = solve_mod.shortest_route(q, "paper", time_limit=20)  # the level method
+        r = shortest_route(q, "paper", time_limit=20, method="levels")
         assert r.status == "OPTIMAL", r.proof
         assert r.length == pytest.approx(
             shortest_length_brute_force(angle_matrix(q, "paper")), abs=1e-9
