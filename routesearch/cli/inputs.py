@@ -13,10 +13,17 @@ from routesearch.errors import InvalidInputError
 __all__ = [
     "describe_variant",
     "orientation_file_given",
+    "motion_route",
+    "orientation_input",
+    "route_symmetry",
     "orientation_source",
     "problem_from_args",
+    "symmetry_of",
     "route_variant",
 ]
+
+
+_FILE_FLAGS = ("scalar_first", "scalar_last", "degrees", "normalize", "passive", "select")
 
 
 def _orientation_file(args) -> tuple[str, str | None, str] | None:
@@ -27,31 +34,30 @@ def _orientation_file(args) -> tuple[str, str | None, str] | None:
             ("quaternions", getattr(args, "quaternions", None)),
             ("matrices", getattr(args, "matrices", None)),
             ("euler", getattr(args, "euler", None)),
+            ("ebsd", getattr(args, "ebsd", None)),
         )
         if value is not None
     ]
     if len(given) > 1:
-        raise InvalidInputError("give one of --quaternions, --matrices and --euler, not several")
+        raise InvalidInputError(
+            "give one of --quaternions, --matrices, --euler and --ebsd, not several"
+        )
     if not given:
-        for flag in ("scalar_last", "degrees", "normalize"):
-            if getattr(args, flag, False):
+        for flag in _FILE_FLAGS:
+            if getattr(args, flag, None):
                 raise InvalidInputError(
                     f"--{flag.replace('_', '-')} applies to an orientation file "
-                    "(--quaternions, --matrices or --euler); none was given"
+                    "(--quaternions, --matrices, --euler or --ebsd); none was given"
                 )
         return None
     form, value = given[0]
     seq, path = (value[0], value[1]) if form == "euler" else (None, value)
-    wrong = {"scalar_last": form != "quaternions", "degrees": form != "euler"}
-    wrong["normalize"] = form == "euler"
-    for flag, bad in wrong.items():
-        if bad and getattr(args, flag, False):
-            raise InvalidInputError(f"--{flag.replace('_', '-')} does not apply to --{form}")
     return form, seq, path
 
 
-def orientation_source(args):
-    """The OrientationSet of the orientation file given, else of --polytope (or its default)."""
+def orientation_input(args):
+    """The OrientationSet of the options, and the file's own statements (None for a built-in
+    set): an :class:`~routesearch.io.orientation_files.OrientationRows`."""
     from routesearch.core.orientations import orientation_set
 
     chosen = _orientation_file(args)
@@ -64,33 +70,37 @@ def orientation_source(args):
         from routesearch.core.grids import grid_set
 
         try:
-            return grid_set(grid)
+            return grid_set(grid), None
         except InvalidInputError as exc:
             if repr(grid) in str(exc):  # the message names the spec already
                 raise
             raise InvalidInputError(f"--grid {grid}: {exc}") from exc
     if chosen is None:
         name = getattr(args, "polytope", None) or getattr(args, "default_polytope", "24-cell")
-        return orientation_set(name)
+        return orientation_set(name), None
     if getattr(args, "polytope", None):
         raise InvalidInputError(
             "--polytope and an orientation file both given; choose one (the file's orientations "
             "replace the polytope)"
         )
-    from routesearch.io.orientation_files import load_orientation_set
+    from routesearch.io.orientation_files import read_orientation_file
 
     form, seq, path = chosen
-    s = load_orientation_set(
+    read = read_orientation_file(
         path,
         form=form,
         seq=seq,
-        degrees=args.degrees,
-        scalar_last=args.scalar_last,
-        normalize=args.normalize,
+        **{f: getattr(args, f, None) or False for f in _FILE_FLAGS[:5]},
+        select=getattr(args, "select", None),
     )
-    if args.normalize:
-        note(f"routesearch: note: {s.source}")
-    return s
+    if read.rows.note:
+        note(f"routesearch: note: {read.orientations.source}")
+    return read.orientations, read.rows
+
+
+def orientation_source(args):
+    """The OrientationSet of the orientation file given, else of --grid or --polytope."""
+    return orientation_input(args)[0]
 
 
 def orientation_file_given(args) -> str | None:
@@ -99,11 +109,70 @@ def orientation_file_given(args) -> str | None:
     return None if chosen is None else chosen[2]
 
 
+def symmetry_of(args, rows) -> str | None:
+    """``--symmetry``, else the point group the file states (an EBSD phase's, said in a note)."""
+    given = getattr(args, "symmetry", None)
+    if given is not None or rows is None or rows.symmetry is None:
+        return given
+    from routesearch.core.point_groups import point_group
+
+    proper = point_group(rows.symmetry).name
+    note(
+        f"routesearch: note: symmetry {rows.symmetry} (its rotations: {proper}, "
+        f"{args.symmetry_side} side) from the EBSD phase; --symmetry 1 routes without it"
+    )
+    return rows.symmetry
+
+
 def problem_from_args(args):
     """The :class:`~routesearch.search.problem.RouteProblem` of the options given."""
     from routesearch.search.problem import RouteProblem
 
-    return RouteProblem(orientation_source(args), metric=args.metric, **route_variant(args))
+    oset, rows = orientation_input(args)
+    # outputs are written in the input's convention (route files, samples)
+    args.input_passive = bool(rows is not None and rows.passive)
+    return RouteProblem(
+        oset,
+        metric=args.metric,
+        symmetry=symmetry_of(args, rows),
+        symmetry_side=getattr(args, "symmetry_side", "body"),
+        **route_variant(args),
+    )
+
+
+def route_symmetry(args, route):
+    """``route`` under ``--symmetry``/``--symmetry-side``: the file's own record, or the group
+    given for a route that records none; a group contradicting the file's is refused."""
+    from dataclasses import replace
+
+    from routesearch.core.point_groups import point_group
+
+    given = getattr(args, "symmetry", None)
+    if given is None:
+        return route
+    group = point_group(given).name
+    side = getattr(args, "symmetry_side", "body")
+    if route.symmetry is None:
+        if group == "1":
+            return route
+        note(
+            f"routesearch: note: the route file records no symmetry; its nodes are taken under "
+            f"{group} ({side} side), each step to the nearest equivalent"
+        )
+        return replace(route, symmetry=group, symmetry_side=side)
+    if (group, side) != (point_group(route.symmetry).name, route.symmetry_side):
+        raise InvalidInputError(
+            f"the route file records symmetry {route.symmetry} ({route.symmetry_side} side); "
+            f"{group} ({side} side) contradicts it (drop --symmetry to use the file's)",
+            param="symmetry",
+        )
+    return route
+
+
+def motion_route(args, route):
+    """The route a motion command moves along: through the equivalents under the route's
+    symmetry (or ``--symmetry``), each step the shortest."""
+    return route_symmetry(args, route).motion_route()
 
 
 def route_variant(args) -> dict:

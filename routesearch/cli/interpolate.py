@@ -5,7 +5,7 @@ from __future__ import annotations
 import argparse
 import sys
 
-from routesearch.cli.options import limit_arg
+from routesearch.cli.options import add_symmetry, limit_arg
 
 __all__ = ["register", "run"]
 
@@ -125,9 +125,28 @@ def run(args: argparse.Namespace) -> int:
             f"output {args.output!r}: {what}; use a name ending in .csv, .npz or .json"
         )
     check_output_path(args.output, force=args.force)  # before any work
-    route = load_route(args.route)
+    from routesearch.cli.inputs import motion_route
+
+    loaded = load_route(args.route)
+    route_convention = loaded.convention
+    route = motion_route(args, loaded)
     motion = _motion(args, route)
     samples = motion.sample(args.samples, fmt=fmt)
+    if args.passive or route_convention == "passive":
+        import dataclasses
+
+        # the orientation columns in the passive convention (q*, Rᵀ: world -> body); angular
+        # velocities and accelerations are physical vectors and stay as they are
+        samples = dataclasses.replace(
+            samples,
+            quaternions=samples.quaternions * np.array([1.0, -1.0, -1.0, -1.0]) + 0.0,
+            matrices=np.ascontiguousarray(np.swapaxes(samples.matrices, 1, 2)),
+        )
+        sys.stderr.write(
+            "note: q and R are written passive (world -> body coordinates)"
+            + (", as the route file" if route_convention == "passive" else "")
+            + "\n"
+        )
     write_samples(samples, args.output, motion=motion, force=args.force)
     q = motion.nodes
     long_way = int(np.count_nonzero(np.einsum("ij,ij->i", q[:-1], q[1:]) < 0))
@@ -220,4 +239,11 @@ def register(sub) -> None:
         help="output file: .csv, .npz or .json (.npz is much faster for millions of samples)",
     )
     p.add_argument("--force", action="store_true", help="overwrite FILE if it exists")
+    p.add_argument(
+        "--passive",
+        action="store_true",
+        help="write q and R passive (world -> body coordinates, as orix and MTEX); the "
+        "default for a route file written passive",
+    )
+    add_symmetry(p)
     p.set_defaults(func=run)

@@ -7,6 +7,7 @@ ends; integer, seed, worker, resolution and limit types with one-line errors.
 from __future__ import annotations
 
 import argparse
+import math
 
 from routesearch.core.metrics import METRICS
 from routesearch.core.polytopes import POLYTOPES, polytope_name
@@ -22,6 +23,8 @@ __all__ = [
     "add_polytope",
     "add_route_options",
     "add_source",
+    "add_symmetry",
+    "step_angle_arg",
     "add_variant_options",
     "confidence_level",
     "dpi_arg",
@@ -64,14 +67,15 @@ def add_metric(p: argparse.ArgumentParser, default: str = "quotient") -> None:
 
 
 def add_orientation_files(p: argparse.ArgumentParser) -> None:
-    """Your own orientations in the forms users hold them (issue 12 item 3)."""
+    """Your own orientations in the forms users hold them, and their conventions."""
     g = p.add_argument_group("your own orientations (instead of --polytope)")
     g.add_argument(
         "--quaternions",
         "-q",
         metavar="FILE",
-        help="unit quaternions: .csv with columns named w,x,y,z or x,y,z,w (any order; "
-        "q_w,q_x,q_y,q_z; other columns ignored) or headerless w,x,y,z; .npy (n, 4); .json",
+        help="unit quaternions: .csv with named columns (w,x,y,z or x,y,z,w in any order; "
+        "q_w,...; qw,...; a,b,c,d as orix and MTEX; ROS *.orientation.x|y|z|w; TUM timestamp "
+        "tx ty tz qx qy qz qw; other columns ignored) or headerless; .tum; .npy (n, 4); .json",
     )
     g.add_argument(
         "--matrices",
@@ -82,15 +86,93 @@ def add_orientation_files(p: argparse.ArgumentParser) -> None:
         "--euler",
         nargs=2,
         metavar=("SEQ", "FILE"),
-        help="Euler angles, scipy sequence SEQ (ZYZ intrinsic, xyz extrinsic, ...): .csv or .npy",
+        help="Euler angles, scipy sequence SEQ (ZYZ intrinsic, xyz extrinsic, ...) or bunge "
+        "(passive ZXZ in degrees: phi1, Phi, phi2): .csv (columns by position, or named "
+        "phi1,Phi,phi2 / alpha,beta,gamma / euler1..3 with others ignored) or .npy",
     )
-    g.add_argument("--scalar-last", action="store_true", help="headerless quaternions are x,y,z,w")
+    g.add_argument(
+        "--ebsd",
+        metavar="FILE",
+        help="an EBSD map (.ang, .ctf) read through orix ([texture] extra); its phase's point "
+        "group becomes the default --symmetry",
+    )
+    g.add_argument(
+        "--select",
+        metavar="SPEC",
+        help="pixels of an --ebsd map to keep: phase:NAME|ID, every:K, first:N, random:N:SEED "
+        "(comma-separated, in order); not-indexed pixels are always dropped",
+    )
+    g.add_argument("--scalar-first", action="store_true", help="headerless quaternions are w,x,y,z")
+    g.add_argument(
+        "--scalar-last",
+        action="store_true",
+        help="headerless quaternions are x,y,z,w (scipy's as_quat() order)",
+    )
     g.add_argument("--degrees", action="store_true", help="--euler angles are in degrees")
+    g.add_argument(
+        "--passive",
+        action="store_true",
+        help="the file's rotations map world (sample) to body (crystal) coordinates, as orix, "
+        "MTEX and Bunge angles do (inverted on reading; outputs are written passive too)",
+    )
     g.add_argument(
         "--normalize",
         action="store_true",
         help="accept quaternions off unit norm by more than 1e-6 (or matrices off orthonormal) "
         "and normalise them, reporting the worst deviation",
+    )
+
+
+#: Units a rotation angle may carry on the command line, and their size in radians.
+ANGLE_UNITS = {"deg": math.pi / 180.0, "°": math.pi / 180.0, "rad": 1.0}
+
+
+def step_angle_arg(text: str) -> float:
+    """A step bound as an S³ arc (``π/3``, ``0.5``) or, with a unit, as the rotation angle the
+    body makes (``25deg``, ``25°``, ``0.4rad``; the arc is half of it). Returns the arc.
+
+    Examples
+    --------
+    >>> round(step_angle_arg("25deg"), 6), round(step_angle_arg("π/3"), 6)
+    (0.218166, 1.047198)
+    >>> step_angle_arg("0.4rad")
+    0.2
+    """
+    from routesearch.core.angles import parse_angle_symbol
+
+    raw = str(text).strip()
+    unit = next((u for u in ANGLE_UNITS if raw.lower().endswith(u)), None)
+    try:
+        if unit is not None:
+            value = float(raw[: -len(unit)].strip())
+            arc = value * ANGLE_UNITS[unit] / 2.0
+        else:
+            arc = parse_angle_symbol(raw)
+    except (ValueError, RouteSearchError):
+        arc = float("nan")
+    if not (math.isfinite(arc) and 0 < arc <= math.pi):
+        raise argparse.ArgumentTypeError(
+            f"expected a positive step bound: an S³ arc such as π/3 or 0.5, or a rotation angle "
+            f"with its unit such as 25deg, 25° or 0.4rad (at most 360°); got {raw[:30]!r}"
+        )
+    return float(arc)
+
+
+def add_symmetry(p: argparse.ArgumentParser) -> None:
+    """--symmetry GROUP and --symmetry-side body|world."""
+    p.add_argument(
+        "--symmetry",
+        metavar="GROUP",
+        help="a point group under which equivalent orientations are one: 1, 2, 222, 4, 422, 3, "
+        "32, 6, 622, 23, 432, 532 or their Schoenflies names (C1 ... O, I), or a Laue or full "
+        "point group (m-3m, 6/mmm, ...: its rotations); distances become misorientations",
+    )
+    p.add_argument(
+        "--symmetry-side",
+        choices=("body", "world"),
+        default="body",
+        help="body: a symmetry of the body or crystal (equivalents q g); world: of the "
+        "surroundings (g q) (default: body)",
     )
 
 
@@ -106,6 +188,7 @@ def add_source(p: argparse.ArgumentParser, *, default: str | None = "24-cell") -
         "Hopf-fibration grid, 72*8^R orientations), random:N:SEED (Haar-random) or group:T|O|I",
     )
     add_orientation_files(p)
+    add_symmetry(p)
 
 
 def add_route_options(p: argparse.ArgumentParser, *, closed_help: str) -> None:

@@ -8,6 +8,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from routesearch.cli.options import add_symmetry
 from routesearch.cli.output import note
 
 if TYPE_CHECKING:
@@ -51,6 +52,7 @@ def add_motion_options(p: argparse.ArgumentParser) -> None:
         help="use the file's quaternions as given (default for a paper-metric route)",
     )
     p.add_argument("--force", action="store_true", help="overwrite FILE if it exists")
+    add_symmetry(p)
 
 
 @dataclass
@@ -65,8 +67,9 @@ class RouteDrawing:
 def route_drawing(args: argparse.Namespace) -> RouteDrawing:
     """Load ``args.route`` and build its motion; a note on stderr for long-way steps."""
     from routesearch import RouteMotion, load_route
+    from routesearch.cli.inputs import motion_route
 
-    route = load_route(args.route)
+    route = motion_route(args, load_route(args.route))
     duration = args.duration
     if duration is None and getattr(route, "times", None) is None:
         steps = len(route.quaternions) - (0 if getattr(route, "closed", False) else 1)

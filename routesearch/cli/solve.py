@@ -8,23 +8,11 @@ import sys
 import time
 
 from routesearch.cli.inputs import problem_from_args
-from routesearch.cli.options import add_route_options, seed_arg, workers_arg
+from routesearch.cli.options import add_route_options, seed_arg, step_angle_arg, workers_arg
 from routesearch.cli.output import print_json, time_left
 from routesearch.errors import RouteSearchError, SolveInterrupted
 
 __all__ = ["register", "run"]
-
-
-def _solve_angle_arg(value: str) -> float:
-    from routesearch.core.angles import parse_angle_symbol
-
-    try:
-        x = parse_angle_symbol(value)
-    except RouteSearchError as exc:
-        raise argparse.ArgumentTypeError(exc.message) from None
-    if not x > 0:
-        raise argparse.ArgumentTypeError(f"angle must be positive, got {value!r}")
-    return x
 
 
 class _Progress:
@@ -82,7 +70,16 @@ def run(args: argparse.Namespace) -> int:
     except SolveInterrupted as exc:  # the best route so far, said to be interrupted
         r, interrupted = exc.result, exc.cause
     if args.output is not None:
-        save_route(r.to_route(), args.output, force=args.force)
+        route = r.to_route()
+        if getattr(args, "input_passive", False):
+            from routesearch.cli.output import note
+
+            route.convention = "passive"
+            note(
+                "routesearch: note: the route file is written passive, as the input: its "
+                "quaternions map world (sample) to body (crystal) coordinates"
+            )
+        save_route(route, args.output, force=args.force)
     if interrupted is not None:
         _print(args, r)
         if isinstance(interrupted, KeyboardInterrupt):  # the guard: one line, exit 130 / 143
@@ -120,7 +117,11 @@ def register(sub) -> None:
     )
     add_route_options(p, closed_help="closed tour back to the start")
     p.add_argument(
-        "--max-step", type=_solve_angle_arg, metavar="ANGLE", help="forbid longer steps, e.g. π/3"
+        "--max-step",
+        type=step_angle_arg,
+        metavar="ANGLE",
+        help="forbid longer steps: an S³ arc (π/3, 0.5) or, with a unit, the rotation angle the "
+        "body makes (25deg, 25°, 0.4rad)",
     )
     p.add_argument(
         "--time-limit", type=float, default=60.0, metavar="S", help="seconds (default: 60)"

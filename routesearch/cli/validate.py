@@ -5,8 +5,8 @@ from __future__ import annotations
 import argparse
 import dataclasses
 
-from routesearch.cli.inputs import orientation_file_given, orientation_source
-from routesearch.cli.options import add_orientation_files
+from routesearch.cli.inputs import orientation_file_given, orientation_source, route_symmetry
+from routesearch.cli.options import add_orientation_files, add_symmetry
 from routesearch.cli.output import print_json
 
 __all__ = ["register", "run"]
@@ -17,6 +17,7 @@ def run(args: argparse.Namespace) -> int:
     from routesearch.io.routefile import read_route_file, validate_route
 
     route, claims = read_route_file(args.route)
+    route = route_symmetry(args, route)
     given = orientation_file_given(args)
     ref = orientation_source(args) if given else None
     v = validate_route(route, ref, claims=claims)
@@ -40,5 +41,6 @@ def register(sub) -> None:
     )
     p.add_argument("route", metavar="ROUTE.json")
     add_orientation_files(p)  # the orientation set of a custom-set route
+    add_symmetry(p)
     p.add_argument("--json", action="store_true", help="machine-readable output")
     p.set_defaults(func=run)

@@ -98,41 +98,6 @@ def check_symmetry(
     return group
 
 
-def pair_angles(
-    quaternions: np.ndarray,
-    i: ArrayLike,
-    j: ArrayLike,
-    metric: str = "quotient",
-    *,
-    symmetry: str | PointGroup | None = None,
-    symmetry_side: str = "body",
-) -> np.ndarray:
-    """The distances of index pairs ``(i[k], j[k])`` of unit quaternions, any number of pairs.
-
-    The same values as :func:`angle_matrix` gives at ``[i, j]``, without building the table.
-
-    Examples
-    --------
-    >>> q = np.array([[1.0, 0, 0, 0], [0, 0, 0, 1.0], [0.5, 0.5, 0.5, 0.5]])
-    >>> pair_angles(q, [0, 0], [1, 2]).round(6).tolist()
-    [1.570796, 1.047198]
-    >>> pair_angles(q, [0, 0], [1, 2], symmetry="23").tolist()
-    [0.0, 0.0]
-    """
-    group = check_symmetry(metric, symmetry, symmetry_side)
-    q = np.asarray(quaternions, dtype=np.float64)
-    a = q[np.asarray(i, dtype=np.int64)]
-    b = q[np.asarray(j, dtype=np.int64)]
-    if group is not None:
-        return misorientation_arcs(a, b, group, symmetry_side)
-    d = np.clip(np.einsum("kd,kd->k", a, b), -1.0, 1.0)
-    if metric == "quotient":
-        d = np.abs(d)
-    out = np.arccos(d)
-    out[np.abs(d - 1.0) < TOL] = 0.0
-    return out
-
-
 def _dots(q: np.ndarray) -> np.ndarray:
     return np.clip(q @ q.T, -1.0, 1.0)
 
@@ -183,11 +148,18 @@ def angle_matrix(
 
 
 def pair_angles(
-    quaternions: np.ndarray, i: ArrayLike, j: ArrayLike, metric: str = "quotient"
+    quaternions: np.ndarray,
+    i: ArrayLike,
+    j: ArrayLike,
+    metric: str = "quotient",
+    *,
+    symmetry: str | PointGroup | None = None,
+    symmetry_side: str = "body",
 ) -> np.ndarray:
     """Distances between rows ``i`` and ``j`` of ``quaternions`` (index arrays, broadcast).
 
-    The entries of :func:`angle_matrix` without the n x n table: for sets of any size.
+    The entries of :func:`angle_matrix` without the n x n table: for sets of any size; under a
+    ``symmetry`` the misorientations (see :func:`check_symmetry`).
 
     Examples
     --------
@@ -196,9 +168,15 @@ def pair_angles(
     [0.333333, 0.5]
     >>> bool(np.allclose(pair_angles(q, [0], [1], "paper"), angle_matrix(q, "paper")[0, 1]))
     True
+    >>> pair_angles(q, [0, 0], [1, 2], symmetry="23").tolist()  # both are rotations of T
+    [0.0, 0.0]
     """
-    check_metric(metric)
+    group = check_symmetry(metric, symmetry, symmetry_side)
     i, j = np.broadcast_arrays(np.asarray(i, dtype=np.intp), np.asarray(j, dtype=np.intp))
+    if group is not None:
+        q = np.asarray(quaternions, dtype=np.float64)
+        arcs = misorientation_arcs(q[i.ravel()], q[j.ravel()], group, symmetry_side)
+        return np.where(i == j, 0.0, arcs.reshape(i.shape))
     d = np.clip(np.einsum("...k,...k->...", quaternions[i], quaternions[j]), -1.0, 1.0)
     if metric == "quotient":
         d = np.abs(d)

@@ -61,6 +61,8 @@ __all__ = [
     "nearest_equivalents",
     "point_group",
     "route_equivalents",
+    "smallest_misorientation",
+    "equivalent_pair",
 ]
 
 SIDES: tuple[str, ...] = ("body", "world")
@@ -172,8 +174,13 @@ def _closure(generators) -> np.ndarray:
                 new.append(c)
         frontier = new
     q = np.array(found)
-    # exact zeros and ±1 for the coordinates that are (cleans 1e-17 noise; identity stays first)
-    q[np.abs(q) < TOL] = 0.0
+    # every coordinate of these groups is one of a few exact values: snap the products' rounding
+    # noise to them (so that q g of a unit q stays as exact as q itself)
+    exact = np.array([0.0, 0.5, _S, np.sqrt(3.0) / 2.0, 1.0, _PHI / 2.0, 0.5 / _PHI])
+    near = np.abs(np.abs(q)[..., None] - exact).argmin(axis=-1)
+    snapped = np.sign(q) * exact[near]
+    assert np.abs(snapped - q).max() < 1e-12, "a group coordinate off the exact values"
+    q = snapped
     order = np.lexsort(tuple(-np.round(q[:, c], 9) for c in (3, 2, 1, 0)))
     return canonical_sign(q[order])
 
@@ -405,3 +412,33 @@ def equivalent_pair(
             arc = float(misorientation_arcs(a[i : i + 1], a[j : j + 1], pg, side)[0])
             return min(i, j), max(i, j), arc
     return None
+
+
+def smallest_misorientation(q: ArrayLike, group: str | PointGroup, side: str = "body") -> float:
+    """The smallest misorientation arc between two different rows (radians), O(n m log(n m)).
+
+    Each row's nearest equivalent of another row comes from a k-d tree over all signed
+    equivalents (the ``2m`` nearest points may all be the row's own; the ``2m + 1``-th is not);
+    the arc is then computed as :func:`misorientation_arcs` computes it.
+
+    Examples
+    --------
+    >>> q = [[1.0, 0, 0, 0], [np.cos(0.1), 0, 0, np.sin(0.1)], [0, 1.0, 0, 0]]
+    >>> round(smallest_misorientation(q, "222"), 6)  # row 3 is the identity under 222
+    0.0
+    >>> round(smallest_misorientation(q, "1"), 6)
+    0.1
+    """
+    from scipy.spatial import cKDTree
+
+    a = np.asarray(q, dtype=np.float64).reshape(-1, 4)
+    n = len(a)
+    pg = point_group(group)
+    m = pg.order
+    flat = equivalents(a, pg, side).reshape(n * m, 4)
+    _, idx = cKDTree(np.vstack([flat, -flat])).query(a, k=min(2 * m + 1, 2 * n * m))
+    owner = (np.atleast_2d(idx) % (n * m)) // m
+    other = owner != np.arange(n)[:, None]
+    first = np.argmax(other, axis=1)
+    j = owner[np.arange(n), first]
+    return float(misorientation_arcs(a, a[j], pg, side).min())

@@ -151,11 +151,11 @@ def _apply(steps, keep: np.ndarray, xmap, name: str) -> np.ndarray:
         if kind == "phase":
             keep = keep[xmap.phase_id[keep] == _phase_ids(xmap, str(arg), name)]
         elif kind == "every":
-            keep = keep[:: int(arg)]  # type: ignore[call-overload]
+            keep = keep[:: int(arg)]
         elif kind == "first":
-            keep = keep[: int(arg)]  # type: ignore[call-overload]
+            keep = keep[: int(arg)]
         else:
-            n, seed = arg  # type: ignore[misc]
+            n, seed = arg
             if n < len(keep):
                 pick = np.random.default_rng(seed).choice(len(keep), size=n, replace=False)
                 keep = keep[np.sort(pick)]

@@ -197,7 +197,7 @@ def _real(x) -> bool:
 
 def _text(path, suffix: str, name: str, accepted: str) -> str:
     if suffix in EBSD_SUFFIXES:
-        raise RouteFileError(f"{name} is an EBSD map; read it as one (form='ebsd', --ebsd FILE)")
+        raise RouteFileError(f"{name} is an EBSD map; read it with form='ebsd'")
     if suffix not in accepted.split(", "):
         raise RouteFileError(
             f"orientation file {name}: unknown format {suffix!r}; accepted: {accepted}"

@@ -194,7 +194,9 @@ def check_claims(route, data: dict | None, steps: np.ndarray, q=None) -> list[st
     if route.status == "OPTIMAL" and not problems:
         ref = route.quaternions if q is None else q
         if len(ref) <= MAX_CHEAP_N:
-            a = angle_matrix(ref, route.metric)
+            a = angle_matrix(
+                ref, route.metric, symmetry=route.symmetry, symmetry_side=route.symmetry_side
+            )
             s = route.constraints.get("start")
             e = route.constraints.get("end")
             index = {lab: i for i, lab in enumerate(route.labels)} if q is None else None

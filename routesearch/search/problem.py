@@ -35,14 +35,22 @@ from typing import TypeAlias
 import numpy as np
 from numpy.typing import ArrayLike
 
-from routesearch.core.metrics import angle_matrix, check_metric, distance_levels, pair_angles
+from routesearch.core.metrics import (
+    angle_matrix,
+    check_metric,
+    check_symmetry,
+    distance_levels,
+    pair_angles,
+)
 from routesearch.core.orientations import (
     Label,
     Orientations,
     OrientationSet,
     as_orientation_set,
     builtin_polytope,
+    check_distinct_under,
 )
+from routesearch.core.point_groups import PointGroup
 from routesearch.errors import InvalidInputError, TooLargeError
 
 __all__ = [
@@ -168,6 +176,15 @@ class RouteProblem:
         1-based labels of the first and last orientation (``end`` only for open routes).
     closed : bool
         A tour back to its start instead of an open route.
+    symmetry : str or PointGroup, optional
+        A proper point group (``"432"``, ``"O"``, ``"m-3m"``, ...; see
+        :mod:`routesearch.core.point_groups`): orientations related by it are one, and every
+        distance is the misorientation (quotient metric only). Each orientation must then be
+        given once up to the group.
+    symmetry_side : {"body", "world"}
+        Where the symmetry acts on the active quaternions q (body -> world): ``"body"`` for the
+        body's (crystal's) own symmetry, equivalents ``q g``; ``"world"`` for the
+        surroundings', ``g q``.
 
     Attributes
     ----------
@@ -177,6 +194,9 @@ class RouteProblem:
     start, end : int or None
         0-based first and last orientation, or None for a free end.
     closed : bool
+    symmetry : PointGroup or None
+        The point group of the distances (None: none beyond q ~ -q, also for ``"1"``).
+    symmetry_side : str
 
     Examples
     --------
@@ -185,7 +205,13 @@ class RouteProblem:
     (12, 0, 11, 1, '24-cell')
     >>> round(float(p.distance(0, 4) / np.pi), 6), round(float(p.angles[0, 4] / np.pi), 6)
     (0.333333, 0.333333)
+    >>> c = RouteProblem([[1, 0, 0, 0], [0.6, 0.8, 0, 0]], symmetry="m-3m")
+    >>> c.symmetry.name, c.symmetry_side
+    ('432', 'body')
     """
+
+    symmetry: PointGroup | None
+    symmetry_side: str
 
     def __init__(
         self,
@@ -195,16 +221,24 @@ class RouteProblem:
         start: Label | None = None,
         end: Label | None = None,
         closed: bool = False,
+        symmetry: str | PointGroup | None = None,
+        symmetry_side: str = "body",
     ):
         oset = as_orientation_set(orientations)
         self._init(oset, oset.name, len(oset), metric, start, end, closed)
         self._given: np.ndarray | None = None
+        self.symmetry = check_symmetry(metric, symmetry, symmetry_side)
+        self.symmetry_side = symmetry_side
+        if self.symmetry is not None:
+            check_distinct_under(oset, self.symmetry, symmetry_side)
 
     def _init(self, oset, name, n, metric, start, end, closed) -> None:
         try:
             check_metric(metric)
         except InvalidInputError as exc:
             raise InvalidInputError(exc.message, param="metric") from None
+        self.symmetry = None
+        self.symmetry_side = "body"
         self.orientations: OrientationSet | None = oset
         self.name: str = name
         self.metric: str = metric
@@ -302,7 +336,9 @@ class RouteProblem:
             return self._given
         self.check_dense()
         assert self.quaternions is not None  # a problem has quaternions or given angles
-        return angle_matrix(self.quaternions, self.metric)
+        return angle_matrix(
+            self.quaternions, self.metric, symmetry=self.symmetry, symmetry_side=self.symmetry_side
+        )
 
     @cached_property
     def _level_table(self) -> tuple[np.ndarray, np.ndarray]:
@@ -327,13 +363,25 @@ class RouteProblem:
         if self._given is not None or "angles" in self.__dict__:
             return self.angles[np.asarray(i), np.asarray(j)]
         assert self.quaternions is not None  # a problem has quaternions or given angles
-        return pair_angles(self.quaternions, i, j, self.metric)
+        return pair_angles(
+            self.quaternions,
+            i,
+            j,
+            self.metric,
+            symmetry=self.symmetry,
+            symmetry_side=self.symmetry_side,
+        )
 
     def __repr__(self) -> str:
         ends = f"start={self.label(self.start)}, end={self.label(self.end)}"
+        sym = (
+            ""
+            if self.symmetry is None
+            else f", symmetry={self.symmetry.name!r}, symmetry_side={self.symmetry_side!r}"
+        )
         return (
             f"RouteProblem({self.name!r}, n={self.n}, metric={self.metric!r}, {ends}, "
-            f"closed={self.closed})"
+            f"closed={self.closed}{sym})"
         )
 
 

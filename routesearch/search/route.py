@@ -11,8 +11,9 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from routesearch.core.angles import symbolic_angle
-from routesearch.core.metrics import check_metric
+from routesearch.core.metrics import check_metric, check_symmetry
 from routesearch.core.orientations import OrientationSet, orientation_set
+from routesearch.core.point_groups import misorientation_arcs, route_equivalents
 from routesearch.core.polytopes import POLYTOPES
 
 __all__ = ["SCHEMA", "Route", "route_from_labels", "step_angles"]
@@ -21,11 +22,19 @@ __all__ = ["SCHEMA", "Route", "route_from_labels", "step_angles"]
 SCHEMA = "routesearch.route/1"
 
 
-def step_angles(q: np.ndarray, metric: str, closed: bool) -> tuple[np.ndarray, np.ndarray]:
+def step_angles(
+    q: np.ndarray,
+    metric: str,
+    closed: bool,
+    symmetry: str | None = None,
+    symmetry_side: str = "body",
+) -> tuple[np.ndarray, np.ndarray]:
     """Each step's arc under ``metric`` and its SO(3) rotation angle, radians, in route order.
 
     ``q`` holds the route's quaternions ``(w, x, y, z)`` in order; a closed route includes the
-    closing step back to the first.
+    closing step back to the first. Under a ``symmetry`` (a point group,
+    :mod:`routesearch.core.point_groups`) each step is the misorientation: the arc to the
+    nearest equivalent, and the rotation the body makes is twice that.
 
     Examples
     --------
@@ -36,6 +45,10 @@ def step_angles(q: np.ndarray, metric: str, closed: bool) -> tuple[np.ndarray, n
     a, b = q, np.roll(q, -1, axis=0)
     if not closed:
         a, b = a[:-1], b[:-1]
+    group = check_symmetry(metric, symmetry, symmetry_side)
+    if group is not None:
+        arcs = misorientation_arcs(a, b, group, symmetry_side)
+        return arcs, 2.0 * arcs
     d = np.clip(np.einsum("ij,ij->i", a, b), -1.0, 1.0)
     angle = np.arccos(np.abs(d) if metric == "quotient" else d)
     rotation = 2.0 * np.arccos(np.abs(d))
@@ -47,7 +60,11 @@ class Route:
     """A route through orientations, with how it was obtained.
 
     ``quaternions`` has shape (n, 4), scalar-first, row k the orientation of ``labels[k]``.
-    ``steps``, ``length`` and ``length_symbol`` are derived from the quaternions.
+    ``steps``, ``length`` and ``length_symbol`` are derived from the quaternions. ``symmetry``
+    names the point group under which equivalent orientations are one (None: none beyond
+    q ~ -q) and ``symmetry_side`` where it acts (``"body"``: q g, ``"world"``: g q).
+    The quaternions are active (body -> world) always; ``convention="passive"`` writes them
+    passive (conjugated) in :meth:`to_dict`, as orix and MTEX store orientations.
     """
 
     labels: list[int]
@@ -62,23 +79,62 @@ class Route:
     proof: str | None = None
     solve_time_s: float | None = None
     constraints: dict = field(default_factory=lambda: {"start": None, "end": None})
+    symmetry: str | None = None
+    symmetry_side: str = "body"
+    convention: str = "active"
+
+    def _steps(self) -> tuple[np.ndarray, np.ndarray]:
+        return step_angles(
+            self.quaternions, self.metric, self.closed, self.symmetry, self.symmetry_side
+        )
 
     @property
     def step_angles(self) -> np.ndarray:
         """Angle of every step under the route's metric (radians), closing step included."""
-        return step_angles(self.quaternions, self.metric, self.closed)[0]
+        return self._steps()[0]
 
     @property
     def step_rotation_angles(self) -> np.ndarray:
         """SO(3) rotation angle of every step (radians)."""
-        return step_angles(self.quaternions, self.metric, self.closed)[1]
+        return self._steps()[1]
+
+    def equivalents(self) -> tuple[np.ndarray, np.ndarray] | None:
+        """The equivalents the motion uses under the symmetry (None without one): each node's
+        quaternion ``(w, x, y, z)`` (the closing node appended for a closed tour) and its
+        group element, chosen in order so that each step is the shortest
+        (:func:`~routesearch.core.point_groups.route_equivalents`)."""
+        group = check_symmetry(self.metric, self.symmetry, self.symmetry_side)
+        if group is None:
+            return None
+        return route_equivalents(self.quaternions, group, self.symmetry_side, closed=self.closed)
 
     @property
     def length(self) -> float:
         return float(self.step_angles.sum())
 
+    def motion_route(self) -> Route:
+        """The route a motion follows: under a symmetry, an open route through the chosen
+        equivalents (:meth:`equivalents`; a closed tour's closing node is the start's
+        equivalent nearest the last node, appended), sign-aligned, without symmetry; else the
+        route itself.
+
+        Examples
+        --------
+        >>> r = Route([1, 2], np.array([[1.0, 0, 0, 0], [0, 0, 0, 1.0]]), symmetry="2")
+        >>> m = r.motion_route()
+        >>> m.quaternions.tolist(), m.symmetry, float(m.length)
+        ([[1.0, 0.0, 0.0, 0.0], [1.0, 0.0, 0.0, 0.0]], None, 0.0)
+        """
+        found = self.equivalents()
+        if found is None:
+            return self
+        q, _ = found
+        labels = list(self.labels) + ([self.labels[0]] if self.closed else [])
+        times = None if self.closed else self.times
+        return Route(labels=labels, quaternions=q, metric="quotient", times=times)
+
     def steps(self) -> list[dict]:
-        ang, rot = step_angles(self.quaternions, self.metric, self.closed)
+        ang, rot = self._steps()
         nxt = self.labels[1:] + ([self.labels[0]] if self.closed else [])
         return [
             {
@@ -96,23 +152,30 @@ class Route:
         from routesearch import __version__
 
         length = self.length
+        rot = self.step_rotation_angles
+        sign = np.array([1.0, -1.0, -1.0, -1.0]) if self.convention == "passive" else 1.0
         return {
             "schema": SCHEMA,
             "polytope": self.polytope,
             "metric": self.metric,
             "closed": self.closed,
             "labels": [int(x) for x in self.labels],
-            "quaternions": [[float(c) + 0.0 for c in row] for row in self.quaternions],
+            "quaternions": [[float(c) + 0.0 for c in row] for row in self.quaternions * sign],
+            "convention": self.convention,
             "times": None if self.times is None else [float(t) for t in self.times],
             "steps": self.steps(),
             "length": length,
             "length_symbol": symbolic_angle(length, max_denominator=60),
+            "total_rotation": float(rot.sum()),
             "lower_bound": self.lower_bound,
             "gap": self.gap,
             "status": self.status,
             "proof": self.proof,
             "solve_time_s": self.solve_time_s,
             "constraints": dict(self.constraints),
+            "symmetry": None
+            if self.symmetry is None
+            else {"group": self.symmetry, "side": self.symmetry_side},
             "generator": f"routesearch {__version__}",
         }
 

@@ -120,7 +120,8 @@ def _exact(p: RouteProblem, t0, tl, gap, seed, progress) -> SolveResult:
     left = tl - (time.perf_counter() - t0)
     try:
         out = solve_exact(
-            p.quaternions,
+            # under a symmetry the arcs are misorientations: from the problem's table only
+            p.quaternions if p.symmetry is None else None,
             angles=p.angles,
             metric=p.metric,
             start=p.start,

@@ -32,7 +32,7 @@ from routesearch.search.route import Route
 if TYPE_CHECKING:  # pragma: no cover
     from routesearch.search.problem import RouteProblem
 
-__all__ = ["MAX_STEP_GROUPS", "BaselineResult", "Settle", "SolveResult"]
+__all__ = ["MAX_STEP_GROUPS", "BaselineResult", "Settle", "SolveResult", "rotation_text"]
 
 #: Steps are listed by distance level when they take at most this many levels (the polytopes
 #: take one or two); beyond it, as shortest / median / longest.
@@ -41,6 +41,17 @@ MAX_STEP_GROUPS = 12
 #: What a solver decides once the steps of its route are known (:meth:`SolveResult.from_order`):
 #: from the step distances, ``(length, lower_bound, status, proof, gap)``.
 Settle = Callable[[np.ndarray], tuple[float, float, str, str, float]]
+
+
+def rotation_text(radians: float) -> str:
+    """A rotation angle for people: degrees first, then radians.
+
+    Examples
+    --------
+    >>> rotation_text(3.9514)
+    '226.4° (3.95 rad)'
+    """
+    return f"{math.degrees(radians):.1f}° ({radians:.2f} rad)"
 
 
 @dataclass
@@ -94,6 +105,8 @@ class SolveResult(Result):
     end: int | None = None
     polytope: str | None = None
     log: list[str] = field(default_factory=list)
+    symmetry: str | None = None
+    symmetry_side: str = "body"
 
     @classmethod
     def from_order(
@@ -157,7 +170,21 @@ class SolveResult(Result):
             end=problem.label(problem.end),
             polytope=problem.polytope,
             log=log,
+            symmetry=None if problem.symmetry is None else problem.symmetry.name,
+            symmetry_side=problem.symmetry_side,
         )
+
+    @property
+    def rotation_angles(self) -> np.ndarray:
+        """The rotation angle the body makes on each step (radians, in [0, π])."""
+        x = np.asarray(self.step_angles, dtype=np.float64)
+        return 2.0 * np.minimum(x, math.pi - x)
+
+    @property
+    def total_rotation(self) -> float:
+        """What the body turns through along the route: the steps' rotation angles added
+        (radians)."""
+        return math.fsum(self.rotation_angles.tolist())
 
     @property
     def optimal(self) -> bool:
@@ -182,6 +209,8 @@ class SolveResult(Result):
             proof=self.proof,
             solve_time_s=float(self.solve_time_s),
             constraints={"start": self.start, "end": self.end},
+            symmetry=self.symmetry,
+            symmetry_side=self.symmetry_side,
         )
 
     def summary(self, name: str | None = None) -> str:
@@ -202,6 +231,8 @@ class SolveResult(Result):
             if x
         )
         kind = "closed tour" if self.closed else "open route"
+        if self.symmetry is not None:
+            kind += f", symmetry {self.symmetry} ({self.symmetry_side} side)"
         title = self.polytope or name or "custom set"
         arrow = " → ".join(str(x) for x in self.labels)
         if self.closed:
@@ -210,8 +241,9 @@ class SolveResult(Result):
             [
                 f"{title}, metric {self.metric}, {kind}" + (f", {ends}" if ends else ""),
                 f"route ({len(self.labels)} orientations): {arrow}",
+                f"total rotation: {rotation_text(self.total_rotation)}",
                 f"steps ({len(self.step_angles)}): {self.steps_text()}",
-                f"length: {format_angle(self.length)}",
+                f"length (S³ arc, half the rotation): {format_angle(self.length)}",
                 f"lower bound: {format_angle(self.lower_bound)}  (gap {self.gap:.3g} rad)",
                 f"status: {self.status}",
                 f"proof: {self.proof}",
@@ -230,7 +262,12 @@ class SolveResult(Result):
         steps = zip(self.step_levels, self.step_symbols, self.step_angles, strict=True)
         groups = Counter((int(lv), sym or f"{x:.6f}") for lv, sym, x in steps)
         if len(groups) <= MAX_STEP_GROUPS:
-            return ", ".join(f"{c} × {sym} (level {lv})" for (lv, sym), c in sorted(groups.items()))
+            rot = self.rotation_angles
+            turn_of = {int(lv): x for lv, x in zip(self.step_levels, rot, strict=True)}
+            return ", ".join(
+                f"{c} × {sym} (level {lv}, {math.degrees(turn_of[lv]):.4g}° rotation)"
+                for (lv, sym), c in sorted(groups.items())
+            )
         arcs = np.sort(np.asarray(self.step_angles, dtype=np.float64))
         picks = {"shortest": arcs[0], "median": float(np.median(arcs)), "longest": arcs[-1]}
         parts = []
@@ -267,6 +304,7 @@ class SolveResult(Result):
     def to_dict(self) -> dict:
         """The route-file dict (:meth:`to_route`) plus ``levels_used`` and the level values."""
         d = self.to_route().to_dict()
+        d["total_rotation"] = self.total_rotation
         d["levels_used"] = int(self.levels_used)
         d["level_values"] = [float(v) for v in self.level_values]
         return d
