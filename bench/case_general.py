@@ -78,13 +78,10 @@ def _timed(fn):
 
 def compare(spec: str, closed: bool, *, quick: bool = False) -> dict:
     """Every method on one set; returns ``{method: {length, seconds, proved, gap, note}}``."""
+    from bench.solver_baselines import solve_complete_cpsat, solve_routing_heuristic
     from routesearch.core.grids import grid_set
     from routesearch.core.metrics import angle_matrix
-    from routesearch.search.solve import (
-        shortest_route,
-        solve_complete_cpsat,
-        solve_routing_heuristic,
-    )
+    from routesearch.search.solve import shortest_route
     from routesearch.search.solve.exact.costs import tour_costs
     from routesearch.search.solve.exact.primal import lkh_available, lkh_tour
 

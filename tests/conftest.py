@@ -1,7 +1,7 @@
 import pytest
 from hypothesis import settings
 
-from routesearch import POLYTOPES
+from routesearch.core.polytopes import POLYTOPES
 
 # No per-example deadline: tests assert properties, never timings (a deadline fails a correct
 # test on a loaded machine). Derandomised so every run checks the same examples.

@@ -7,6 +7,7 @@ from its own layer or a lower one, at module level or inside a function alike.
 from __future__ import annotations
 
 import ast
+import importlib
 from pathlib import Path
 
 import networkx as nx
@@ -131,3 +132,82 @@ def test_no_private_attribute_of_another_module(module):
         and not n.attr.startswith("__")
     ]
     assert not bad, f"{module} uses private names of other modules: {bad}"
+
+
+# --- the public surface -------------------------------------------------------------------
+
+#: The searches of the public API: each takes the problem first (the one way in).
+SEARCHES = (
+    "shortest_route",
+    "count_optimal_routes",
+    "iter_optimal_routes",
+    "route_orbits",
+    "rank_routes",
+    "least_turning_route",
+    "write_optimal_routes",
+    "estimate_route_count",
+)
+
+
+_PENDING = pytest.mark.xfail(strict=True, reason="the estimate package is being rebuilt on it")
+
+
+@pytest.mark.parametrize(
+    "name", [pytest.param(n, marks=_PENDING) if n.startswith("estimate") else n for n in SEARCHES]
+)
+def test_every_public_search_takes_the_problem_first(name):
+    import inspect
+    import typing
+
+    fn = getattr(routesearch, name)
+    first = next(iter(inspect.signature(fn).parameters.values()))
+    assert first.name == "problem", f"{name}'s first parameter is {first.name!r}"
+    annotation = first.annotation
+    assert annotation is not inspect.Parameter.empty, f"{name}(problem) has no type annotation"
+    if isinstance(annotation, str):  # postponed evaluation: resolve it in its module
+        annotation = eval(annotation, vars(importlib.import_module(fn.__module__)))
+    args = typing.get_args(annotation) or (annotation,)
+    assert routesearch.RouteProblem in args, f"{name}(problem: {annotation}) is no RouteProblem"
+
+
+def test_the_top_level_exports_a_narrow_documented_surface():
+    assert len(routesearch.__all__) <= 35, len(routesearch.__all__)
+    for name in routesearch.__all__:
+        assert getattr(routesearch, name).__doc__, f"routesearch.{name} has no docstring"
+
+
+def _tracked_files() -> list[Path]:
+    import subprocess
+
+    root = PACKAGE.parent
+    out = subprocess.run(["git", "ls-files"], cwd=root, capture_output=True, text=True)
+    if out.returncode != 0:  # not a git checkout (an installed package): nothing to check
+        pytest.skip("not a git checkout")
+    return [root / line for line in out.stdout.splitlines()]
+
+
+def test_test_files_are_named_for_what_they_test():
+    tests = [p for p in _tracked_files() if p.parts[-1].startswith("test_")]
+    bad = [p.name for p in tests if any(w in p.name for w in ("review", "lead", "hostile"))]
+    assert not bad, bad
+
+
+@_PENDING  # the stored estimate studies quote scratch folders; they move with the package
+def test_no_path_of_a_machine_in_tracked_files():
+    # a temporary or work directory of the machine a file was written on means nothing elsewhere
+    import re
+
+    pattern = re.compile(r"(?<![\w.])/(?:tmp|work|root|home/\w+)/")
+    hits = []
+    for path in _tracked_files():
+        if "docs" in path.parts or path.suffix in {".png", ".gif", ".mp4", ".npy", ".npz"}:
+            continue  # examples in docs/ may show such paths; binaries are not text
+        try:
+            text = path.read_text(encoding="utf-8")
+        except (UnicodeDecodeError, OSError):
+            continue
+        if path.name == "test_architecture.py":
+            continue  # this check spells the pattern
+        hits += [f"{path.name}:{i}" for i, line in enumerate(text.splitlines(), 1)
+                 if pattern.search(line)]  # fmt: skip
+    assert not hits, hits[:20]

@@ -26,7 +26,8 @@ def quotient_graph(
     ----------
     orientations : str, OrientationSet or array_like of shape (n, 4)
         A polytope name, an orientation set, or one unit quaternion ``(w, x, y, z)`` per
-        orientation (already one per antipodal pair; see :func:`routesearch.antipode_quotient`).
+        orientation (already one per antipodal pair; see
+        :func:`routesearch.core.orientations.antipode_quotient`).
     metric : {"quotient", "paper"}
     labels : sequence of hashable, optional
         Node names; default ``1..n``.

@@ -202,7 +202,7 @@ def as_orientation_set(orientations: Orientations) -> OrientationSet:
         i, j = same[0] + 1, same[1] + 1
         raise InvalidInputError(
             f"quaternions {i} and {j} (1-based) are the same orientation (q and ±q); give each "
-            "orientation once (see routesearch.antipode_quotient)"
+            "orientation once (see routesearch.core.orientations.antipode_quotient)"
         )
     return OrientationSet("custom set", q, "user-supplied quaternions (w, x, y, z)")
 

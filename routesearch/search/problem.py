@@ -30,7 +30,7 @@ malformed request, not a request that was searched and found impossible).
 from __future__ import annotations
 
 from functools import cached_property
-from typing import TypeAlias
+from typing import TypeAlias, Union
 
 import numpy as np
 from numpy.typing import ArrayLike
@@ -340,7 +340,7 @@ class RouteProblem:
 #: What the search functions accept as their first argument: a :class:`RouteProblem`, or (the
 #: old call form) any orientation input, with ``metric``, ``start``, ``end`` and ``closed``
 #: given beside it.
-ProblemInput: TypeAlias = "RouteProblem | Orientations"
+ProblemInput: TypeAlias = Union[RouteProblem, Orientations]  # noqa: UP007 - a runtime alias
 
 
 def as_problem(

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import pytest
 
-from routesearch import build_report
+from routesearch.study.report.build import build_report
 
 SCREENS = ["phone", "desktop"]
 

@@ -6,16 +6,10 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
-from routesearch import (
-    InvalidInputError,
-    angle_matrix,
-    distance_levels,
-    orientation_set,
-    quotient_graph,
-    rotation_angle_matrix,
-    symbolic_angle,
-)
-from routesearch.core.angles import parse_angle_symbol
+from routesearch import InvalidInputError, orientation_set
+from routesearch.core.angles import parse_angle_symbol, symbolic_angle
+from routesearch.core.graph import quotient_graph
+from routesearch.core.metrics import angle_matrix, distance_levels, rotation_angle_matrix
 
 
 def test_24cell_graph_attributes():
@@ -104,7 +98,9 @@ def test_levels_do_not_chain(xs):
 
 
 def test_names_sets_and_arrays_are_the_same_orientations():
-    from routesearch import angle_matrix, orientation_set, quotient_graph
+    from routesearch import orientation_set
+    from routesearch.core.graph import quotient_graph
+    from routesearch.core.metrics import angle_matrix
 
     s = orientation_set("600-cell")
     a = angle_matrix(s.quaternions)
@@ -117,7 +113,7 @@ def test_names_sets_and_arrays_are_the_same_orientations():
 def test_networkx_algorithms_see_the_distances_as_weights():
     import networkx as nx
 
-    from routesearch import quotient_graph
+    from routesearch.core.graph import quotient_graph
 
     g = quotient_graph("24-cell", "paper")
     assert all(d["weight"] == d["angle"] for _, _, d in g.edges(data=True))

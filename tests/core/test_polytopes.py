@@ -2,13 +2,10 @@ import numpy as np
 import pytest
 from scipy.spatial.transform import Rotation
 
-from routesearch import (
-    InvalidInputError,
-    antipode_quotient,
-    canonical_sign,
-    orientation_set,
-    polytope_vertices,
-)
+from routesearch import InvalidInputError, orientation_set
+from routesearch.core.orientations import antipode_quotient
+from routesearch.core.polytopes import polytope_vertices
+from routesearch.core.quaternions import canonical_sign
 
 PHI = (1 + 5**0.5) / 2
 # Closed forms: vertex count, cos of the smallest angle between vertices, nearest-neighbour count.

@@ -1,6 +1,7 @@
 import numpy as np
 
-from routesearch import orientation_set, polytope_vertices
+from routesearch import orientation_set
+from routesearch.core.polytopes import polytope_vertices
 from routesearch.study.paper import (
     paper_vertices,
     printed_table1,

@@ -10,7 +10,9 @@ import pytest
 from PIL import Image
 from scipy.spatial.transform import Rotation
 
-from routesearch import angle_matrix, orientation_set, quotient_graph
+from routesearch import orientation_set
+from routesearch.core.graph import quotient_graph
+from routesearch.core.metrics import angle_matrix
 from routesearch.study.plotting.animation import save_body_animation
 from routesearch.study.plotting.graphs import shortest_level_groups, structured_layout
 from routesearch.study.plotting.heatmaps import angle_levels, plot_angle_heatmap

@@ -6,20 +6,15 @@
   :mod:`~routesearch.search.solve.bounds`, :mod:`~routesearch.search.solve.rounding` and
   :mod:`~routesearch.search.solve.context`;
 * :mod:`~routesearch.search.solve.result` -- :class:`SolveResult`, what every solver returns;
-* :mod:`~routesearch.search.solve.baselines` -- what a user would otherwise run (benchmarks);
 * :mod:`~routesearch.search.solve.exact` -- the exact solver for general sets (Held-Karp bound,
   alpha-nearness elimination, branch-and-cut with real-arithmetic bounds).
 """
 
-from routesearch.search.solve.baselines import solve_complete_cpsat, solve_routing_heuristic
 from routesearch.search.solve.dispatch import METHODS, shortest_route
-from routesearch.search.solve.result import BaselineResult, SolveResult
+from routesearch.search.solve.result import SolveResult
 
 __all__ = [
     "METHODS",
-    "BaselineResult",
     "SolveResult",
     "shortest_route",
-    "solve_complete_cpsat",
-    "solve_routing_heuristic",
 ]

@@ -11,12 +11,12 @@ fixed start and end, or a closed tour). Quaternions are scalar-first ``(w, x, y,
 Method (:func:`level_route`)
     "Optimal" means that no route is shorter by more than
     :data:`routesearch.core.metrics.LENGTH_TOL` (1e-9 rad), the tolerance the enumeration uses too.
-    Distances are grouped into *distance
-    levels* (:func:`routesearch.distance_levels`): each level is at most 1e-9 wide and its value
-    is its smallest distance, so ``v0 = values[0]`` is the true minimum distance between any two
-    orientations. Every bound below is computed from the real distances ``a_ij``, never from a
-    level's value standing in for them. CP-SAT's ``AddCircuit`` (a depot node closes an open
-    path) first solves on the subgraph of the lowest levels only and widens only when needed:
+    Distances are grouped into *distance levels* (:func:`routesearch.core.metrics.distance_levels`):
+    each level is at most 1e-9 wide and its value is its smallest distance, so ``v0 = values[0]`` is
+    the true minimum distance between any two orientations. Every bound below is computed from the
+    real distances ``a_ij``, never from a level's value standing in for them. CP-SAT's
+    ``AddCircuit`` (a depot node closes an open path) first solves on the subgraph of the lowest
+    levels only and widens only when needed:
 
     * a route whose length is within ``LENGTH_TOL`` of ``k · v0`` is optimal by a certificate
       that needs no solver: every route has ``k`` steps (``k = n - 1`` open, ``n`` closed) of at

@@ -1,5 +1,4 @@
-"""What a solve returns: :class:`SolveResult` (a route and why it is optimal) and, for the
-benchmarks, :class:`BaselineResult`.
+"""What a solve returns: :class:`SolveResult`, a route and why it is optimal.
 
 Both solvers of :mod:`routesearch.search.solve` (the level method and the exact solver for
 general sets) answer with a :class:`SolveResult`; :meth:`SolveResult.to_route` turns it into
@@ -32,7 +31,7 @@ from routesearch.search.route import Route
 if TYPE_CHECKING:  # pragma: no cover
     from routesearch.search.problem import RouteProblem
 
-__all__ = ["MAX_STEP_GROUPS", "BaselineResult", "Settle", "SolveResult"]
+__all__ = ["MAX_STEP_GROUPS", "Settle", "SolveResult"]
 
 #: Steps are listed by distance level when they take at most this many levels (the polytopes
 #: take one or two); beyond it, as shortest / median / longest.
@@ -270,20 +269,3 @@ class SolveResult(Result):
         d["levels_used"] = int(self.levels_used)
         d["level_values"] = [float(v) for v in self.level_values]
         return d
-
-
-@dataclass
-class BaselineResult:
-    """Outcome of a baseline solver (for benchmarks).
-
-    ``proved`` is true only when the solver itself proved optimality of its (integer-scaled)
-    objective; a heuristic never proves anything.
-    """
-
-    method: str
-    labels: list[int]
-    length: float
-    lower_bound: float
-    status: str
-    proved: bool
-    solve_time_s: float

@@ -4,8 +4,8 @@ from __future__ import annotations
 
 import pandas as pd
 
-from routesearch import audit_claims, twelve_readings
-from routesearch.study.audit import VERDICTS
+from routesearch.study.audit import VERDICTS, audit_claims
+from routesearch.study.readings import twelve_readings
 from routesearch.study.report.context import BuildContext
 from routesearch.study.report.markup import fmt_fixed, fmt_int, frame_markdown
 

@@ -10,10 +10,10 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
-from routesearch import RouteMotion, closed_form_quaternions
+from routesearch import RouteMotion
 from routesearch.core.angles import symbolic_angle
 from routesearch.core.orientations import orientation_set
-from routesearch.motion.interpolate import FORMULA_1_FINDINGS, time_law
+from routesearch.motion.interpolate import FORMULA_1_FINDINGS, closed_form_quaternions, time_law
 from routesearch.study.paper import paper_claims
 from routesearch.study.report.context import BuildContext
 from routesearch.study.report.markup import fmt_fixed, fmt_sci, frame_markdown

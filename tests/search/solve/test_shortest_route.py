@@ -11,16 +11,12 @@ from hypothesis import strategies as st
 
 import routesearch.search.solve.cpsat as cpsat_mod
 import routesearch.search.solve.levels as solve_mod
-from routesearch import (
-    InfeasibleRouteError,
-    InvalidInputError,
-    orientation_set,
-    polytope_vertices,
-)
+from routesearch import InfeasibleRouteError, InvalidInputError, orientation_set
 from routesearch.cli.main import main
 from routesearch.core.metrics import LENGTH_TOL, angle_matrix
+from routesearch.core.polytopes import polytope_vertices
 from routesearch.io.routefile import load_route, route_from_labels, save_route, validate_route
-from routesearch.search.solve import shortest_route, solve_complete_cpsat, solve_routing_heuristic
+from routesearch.search.solve import shortest_route
 from routesearch.search.solve.bounds import degree_bound, degree_edge_bounds
 
 SMALL = ("16-cell", "tesseract", "24-cell")
@@ -192,19 +188,6 @@ def test_tiny_sets():
     # the enumeration and the estimator (one shared rule, routesearch.search.problem)
     with pytest.raises(InvalidInputError, match="closed tour needs at least 3 orientations"):
         shortest_route([[1, 0, 0, 0], [0, 1, 0, 0]], closed=True)
-
-
-# ------------------------------------------------------------------------------ baselines
-def test_baselines_agree_with_held_karp():
-    s = orientation_set("24-cell")
-    a = angle_matrix(s.quaternions, "paper")
-    opt = held_karp(a)
-    cp = solve_complete_cpsat(s, "paper", 10)
-    assert cp.proved and cp.length == pytest.approx(opt, abs=1e-9)
-    assert sorted(cp.labels) == list(range(1, 13))
-    rt = solve_routing_heuristic(s, "paper", 0.5, start=1)
-    assert not rt.proved and rt.status == "FEASIBLE" and rt.labels[0] == 1
-    assert sorted(rt.labels) == list(range(1, 13)) and rt.length >= opt - 1e-9
 
 
 # -------------------------------------------------------------------------------- errors

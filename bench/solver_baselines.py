@@ -1,4 +1,4 @@
-"""Baselines for the benchmarks: what a user would otherwise run.
+"""Solver baselines for the benchmarks: what a user would otherwise run.
 
 * :func:`solve_complete_cpsat` -- CP-SAT ``AddCircuit`` on the complete graph;
 * :func:`solve_routing_heuristic` -- the OR-Tools routing solver with guided local search.
@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import math
 import time
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -20,9 +21,25 @@ from routesearch.search.problem import check_route_ends
 from routesearch.search.solve.bounds import route_length
 from routesearch.search.solve.cpsat import SCALE, solve_subgraph
 from routesearch.search.solve.options import check_solve_options
-from routesearch.search.solve.result import BaselineResult
 
-__all__ = ["solve_complete_cpsat", "solve_routing_heuristic"]
+__all__ = ["BaselineResult", "solve_complete_cpsat", "solve_routing_heuristic"]
+
+
+@dataclass
+class BaselineResult:
+    """Outcome of a baseline solver (for benchmarks).
+
+    ``proved`` is true only when the solver itself proved optimality of its (integer-scaled)
+    objective; a heuristic never proves anything.
+    """
+
+    method: str
+    labels: list[int]
+    length: float
+    lower_bound: float
+    status: str
+    proved: bool
+    solve_time_s: float
 
 
 def _baseline_setup(points, metric, time_limit):
