@@ -4,15 +4,17 @@ VENV   := .venv
 PY     := $(VENV)/bin/python
 STAMP  := $(VENV)/.installed-stamp
 
-.PHONY: test chromium reports bench lint format clean
+.PHONY: test chromium reports bench docs lint format clean
 
 $(STAMP): pyproject.toml
 	test -x $(PY) || $(PYTHON) -m venv $(VENV)
 	$(PY) -m pip install --quiet --disable-pip-version-check -e '.[dev,report,distributed]'
 	touch $(STAMP)
 
+# -n auto: one test process per core (pytest-xdist); --dist loadgroup keeps tests that share a
+# costly fixture (xdist_group) on one process.
 test: $(STAMP) chromium
-	$(PY) -m pytest
+	$(PY) -m pytest -n auto --dist loadgroup
 
 # The browser tests drive Debian's Chromium. Install it when missing and we are root; offline or
 # unprivileged this does nothing and the browser tests are skipped with a message saying why.
@@ -29,6 +31,10 @@ reports: $(STAMP)
 bench: $(STAMP)
 	$(PY) -m pip install --quiet --disable-pip-version-check -e '.[dev,report,distributed,bench]'
 	$(PY) -m bench --out reports
+
+# The documentation site from docs/ into build/docs (offline: the built-in theme, no CDN).
+docs: $(STAMP)
+	$(PY) -m mkdocs build --strict
 
 lint: $(STAMP)
 	$(VENV)/bin/ruff check .

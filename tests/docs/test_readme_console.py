@@ -1,4 +1,4 @@
-"""The README's console blocks against the real output of the commands they show.
+"""The console blocks of the README and the docs against the real output of the commands.
 
 Each ``$ routesearch ...`` line of a ```` ```console ```` block is run (in-process, in a temporary
 directory, in order, so files one command writes are there for the next) and its output is
@@ -23,7 +23,9 @@ import pytest
 
 from routesearch.cli.main import main
 
-README = Path(__file__).resolve().parents[2] / "README.md"
+ROOT = Path(__file__).resolve().parents[2]
+#: The pages whose console blocks are run: the README and every page of the documentation.
+PAGES = [ROOT / "README.md", *sorted((ROOT / "docs").glob("*.md"))]
 
 #: Commands shown but not run here, and why (a prefix of the command line is enough).
 NOT_RUN = {
@@ -37,7 +39,7 @@ _TIME = re.compile(r"\d+(?:\.\d+)?(?:e[+-]?\d+)?\s?(?:s|ms|µs)\b")
 
 
 def _blocks() -> list[list[tuple[str, list[str]]]]:
-    text = README.read_text(encoding="utf-8")
+    text = "\n".join(p.read_text(encoding="utf-8") for p in PAGES)
     out = []
     for block in re.findall(r"```console\n(.*?)```", text, flags=re.S):
         cmds: list[tuple[str, list[str]]] = []
@@ -87,9 +89,19 @@ def test_matcher_is_strict_where_it_should_be():
     assert not _matches(["count: 4848"], ["count: 4849"])
 
 
+def _example_files(d: Path) -> None:
+    """The files the pages' examples read: ``poses.csv``, as the README says it was made."""
+    import numpy as np
+    from scipy.spatial.transform import Rotation
+
+    q = Rotation.random(40, random_state=7).as_quat(scalar_first=True)
+    np.savetxt(d / "poses.csv", q, delimiter=",", header="w,x,y,z", comments="")
+
+
 @pytest.mark.parametrize("block", range(len(_blocks())))
 def test_console_block_matches_real_output(block, tmp_path, monkeypatch, capsys):
     monkeypatch.chdir(tmp_path)
+    _example_files(tmp_path)
     drift = []
     for cmd, expected in _blocks()[block]:
         if any(cmd.startswith(p) for p in NOT_RUN):
