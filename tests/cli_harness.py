@@ -273,3 +273,24 @@ def case(*values_and_id):
     *values, case_id = values_and_id
     case_id = re.sub(r"\d{25,}", lambda m: f"<{len(m.group())} digits>", case_id)
     return pytest.param(*values, id=case_id)
+
+
+def run_main(cwd, *argv) -> tuple[int, str, str]:
+    """``routesearch ARGV`` in this process, in directory ``cwd``: (status, stdout, stderr).
+
+    For commands that succeed (fast, no fork); refusals go through :func:`run_forked`, which
+    checks the whole exit contract.
+    """
+    import io
+
+    from routesearch.cli.main import main
+
+    out, err = io.StringIO(), io.StringIO()
+    here = os.getcwd()
+    os.chdir(cwd)
+    try:
+        with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
+            rc = main([str(a) for a in argv])
+    finally:
+        os.chdir(here)
+    return rc, out.getvalue(), err.getvalue()

@@ -16,7 +16,7 @@ from __future__ import annotations
 import argparse
 import math
 
-from routesearch.cli.inputs import describe_variant, orientation_source, route_variant
+from routesearch.cli.inputs import describe_variant, problem_from_args, route_variant
 from routesearch.cli.options import (
     add_variant_options,
     confidence_level,
@@ -83,26 +83,28 @@ def _estimate(args, s, kw):
 
 def run(args: argparse.Namespace) -> int:
     """Run ``routesearch estimate``; return the exit status."""
-    s = orientation_source(args)
-    kw = route_variant(args)
+    problem = problem_from_args(args)
+    # under a symmetry the problem carries the misorientations; else the set as before
+    symmetric = problem.symmetry is not None
+    s = problem if symmetric else problem.orientations
+    kw = {} if symmetric else route_variant(args)
     if args.compare_exact:  # refuse a set too large to count before estimating, not after
-        from routesearch.search.problem import RouteProblem
         from routesearch.search.tables import check_countable
 
-        check_countable(RouteProblem(s, metric=args.metric, **kw))
+        check_countable(problem)
     r = _estimate(args, s, kw)
     d = r.to_dict()
     if args.compare_exact:
         from routesearch.search.counting import count_optimal_routes
 
-        c = count_optimal_routes(s, args.metric, **kw)
+        c = count_optimal_routes(problem)
         d["exact_count"] = c.count
         d["exact_all_smallest"] = c.all_smallest
         d["exact_inside_ci"] = bool(r.ci_low <= c.count <= r.ci_high) if c.all_smallest else None
     if args.json:
         print_json(d)
         return 0
-    print(f"{describe_variant(kw)}: {r.summary()}")
+    print(f"{describe_variant(route_variant(args))}: {r.summary()}")
     if args.method == "sis":
         print(
             f"  {r.samples:,} probes, seed {r.seed}, proposal {r.proposal} (beta {r.beta:g}), "

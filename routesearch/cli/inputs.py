@@ -94,7 +94,9 @@ def orientation_input(args):
         select=getattr(args, "select", None),
     )
     if read.rows.note:
-        note(f"routesearch: note: {read.orientations.source}")
+        from routesearch.cli.parser import in_flags
+
+        note(f"routesearch: note: {in_flags(read.orientations.source)}")
     return read.orientations, read.rows
 
 

@@ -336,13 +336,3 @@ def _check_motion(stated: dict, route: Route, name: str) -> None:
             f"{name}: motion.quaternions are not the route's quaternions with signs "
             f"{want['signs']!r}; drop the field or correct it"
         )
-
-
-def __getattr__(name: str):
-    """:func:`validate_route` and :class:`RouteCheck` live in
-    :mod:`routesearch.io.route_validation` (which reads route files through this module)."""
-    if name in ("validate_route", "RouteCheck"):
-        from routesearch.io import route_validation
-
-        return getattr(route_validation, name)
-    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")

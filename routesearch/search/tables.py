@@ -32,7 +32,10 @@ MAX_DP_STATES = 1 << 23
 
 def _big(x: int) -> str:
     """``x`` in 3 significant digits, also past the range of a float (2^1100 * 1100)."""
-    return f"{float(x):.3g}" if x.bit_length() < 1000 else f"about 10^{len(str(x)) - 1}"
+    if x.bit_length() < 1000:
+        return f"{float(x):.3g}"
+    # the decimal exponent from the bit length: str() of an int past 4,300 digits is refused
+    return f"about 10^{int((x.bit_length() - 1) * 0.30102999566398120)}"
 
 
 def check_countable(p: RouteProblem, max_states: int = MAX_DP_STATES) -> None:
@@ -68,11 +71,7 @@ def _quick_estimate(p: RouteProblem) -> str:
     samples = 300
     try:
         r = estimate_route_count(
-            p.quaternions,
-            p.metric,
-            start=p.label(p.first),
-            end=p.label(p.end),
-            closed=p.closed,
+            p,  # the problem itself: its metric, ends and symmetry
             samples=samples,
             seed=0,
             method="smc",

@@ -16,10 +16,10 @@ from cli_harness import assert_contract, case, run_forked, snapshot
 #: accepted forms: all hold the same five orientations (bad_inputs.FIVE)
 ACCEPTED = [
     ("q_good.csv", ["-q", "{f}"]),
-    ("q_headerless.csv", ["-q", "{f}"]),
+    ("q_headerless.csv", ["-q", "{f}", "--scalar-first"]),
     ("q_comments.csv", ["-q", "{f}"]),
-    ("q_sign.csv", ["-q", "{f}"]),
-    ("q_good.npy", ["-q", "{f}"]),
+    ("q_sign.csv", ["-q", "{f}", "--scalar-first"]),
+    ("q_good.npy", ["-q", "{f}", "--scalar-first"]),
     ("q_good.json", ["-q", "{f}"]),
     ("q_bom.csv", ["-q", "{f}"]),
     ("q_xyzw.csv", ["-q", "{f}"]),
@@ -37,6 +37,8 @@ ACCEPTED = [
 ]
 
 REFUSED = [
+    ("q_headerless.csv", ["-q", "{f}"]),  # no names: the order must be said
+    ("q_good.npy", ["-q", "{f}"]),
     ("q_nonunit.csv", ["-q", "{f}"]),
     ("q_antipodal.csv", ["-q", "{f}"]),
     ("q_exactdup.csv", ["-q", "{f}"]),

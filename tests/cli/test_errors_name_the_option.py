@@ -96,8 +96,8 @@ REFUSED = [
     (["report", "--out", "", "--fast"], ["--out"]),
     # orientation files
     (["solve", "-q", "dup_w.csv"], ["'w'", "more than once"]),
-    (["solve", "--matrices", "m.json"], ["'.json'", ".csv, .npy"]),
-    (["solve", "--euler", "ZYZ", "e.json"], ["'.json'", ".csv, .npy"]),
+    (["solve", "--matrices", "m.json"], ["'.json'", ".csv, .txt, .npy"]),
+    (["solve", "--euler", "ZYZ", "e.json"], ["'.json'", ".csv, .txt, .npy"]),
     # estimate (cli/estimate.py, issue 15): a silly population runs out of memory (exit 4);
     # options the method ignores are accepted silently
     (["estimate", "-p", "24-cell", "--population", "1e12"], ["--population"]),

@@ -146,3 +146,21 @@ def test_a_set_with_two_equivalent_orientations_is_refused():
     with pytest.raises(InvalidInputError) as err:
         RouteProblem(q, metric="paper", symmetry="23")
     assert err.value.param == "metric"
+
+
+def test_counts_and_estimates_on_a_ring_the_symmetry_closes():
+    """Nine rotations about z, 10° apart: without symmetry a chain (2 directed optimal routes);
+    under the four-fold 4 the 80° one is 10° from the start, the chain closes to a ring and
+    every one of the 9 x 2 directed paths around it is optimal."""
+    a = np.radians(np.arange(9) * 10.0)
+    q = np.column_stack([np.cos(a / 2), 0 * a, 0 * a, np.sin(a / 2)])
+    from routesearch.search.estimate import estimate_route_count
+
+    for group, want in ((None, 2), ("4", 18)):
+        p = RouteProblem(q, symmetry=group)
+        ref = _scipy_table(q, group or "1", "body")
+        assert smallest_step_paths(ref) == want  # by hand from the table alone
+        c = count_optimal_routes(p)
+        assert c.all_smallest and c.count == want
+        r = estimate_route_count(p, samples=500, seed=1)
+        assert r.ci_low <= want <= r.ci_high

@@ -443,13 +443,24 @@ def estimate_route_count(
 
     if method not in METHODS:
         raise InvalidInputError(f"unknown method {method!r}; accepted: {', '.join(METHODS)}")
+    if isinstance(q, RouteProblem):  # a problem carries its own metric, ends and symmetry
+        p = q
+        metric, start, end, closed = p.metric, p.label(p.start), p.label(p.end), p.closed
+        if method == "sis" and p.symmetry is not None:
+            raise InvalidInputError(
+                "method 'sis' measures plain distances; under a symmetry use another method",
+                param="method",
+            )
+        if method == "sis":
+            q = p.orientations
     if method == "sis":
         from routesearch.search.estimate.sis import estimate_route_count as sis
 
         budget = 10_000 if samples is None else samples
         return sis(q, metric, start=start, end=end, closed=closed, seed=seed,
                    confidence=confidence, samples=budget, **options)  # fmt: skip
-    p = RouteProblem(q, metric=metric, start=start, end=end, closed=closed)
+    if not isinstance(q, RouteProblem):
+        p = RouteProblem(q, metric=metric, start=start, end=end, closed=closed)
     i0, i1, values = p.start, p.end, p.level_values
     adj = p.levels == 0
     r = estimate_path_count(
