@@ -46,6 +46,7 @@ CASES = {
     "ranking": "case_ranking",
     "estimate": "case_estimate",
     "general": "case_general",
+    "symmetry": "case_symmetry",
 }
 
 SCHEMA = "routesearch.benchmarks/1"

@@ -56,6 +56,7 @@ __all__ = [
     "PointGroup",
     "check_side",
     "equivalents",
+    "fundamental_representatives",
     "misorientation_arcs",
     "misorientation_matrix",
     "nearest_equivalents",
@@ -442,3 +443,23 @@ def smallest_misorientation(q: ArrayLike, group: str | PointGroup, side: str = "
     first = np.argmax(other, axis=1)
     j = owner[np.arange(n), first]
     return float(misorientation_arcs(a, a[j], pg, side).min())
+
+
+def fundamental_representatives(
+    q: ArrayLike, group: str | PointGroup, side: str = "body"
+) -> np.ndarray:
+    """Each orientation's equivalent nearest the identity, its scalar part made non-negative.
+
+    The nearest-to-identity cell of a proper group is its fundamental zone (the one orix and
+    MTEX reduce orientations into): ``max over g of |w(q g)|``. Routing these representatives
+    with the plain metric is what one does without a symmetry-aware router.
+
+    Examples
+    --------
+    >>> fundamental_representatives([[0, 0, 0, 1.0]], "2").round(6).tolist()  # 180° about z
+    [[1.0, 0.0, 0.0, 0.0]]
+    """
+    e = equivalents(q, group, side)
+    k = np.argmax(np.abs(e[..., 0]), axis=1)
+    best = e[np.arange(len(e)), k]
+    return best * np.where(best[:, :1] < 0, -1.0, 1.0) + 0.0

@@ -208,3 +208,15 @@ def test_metric_api_with_symmetry():
     with pytest.raises(InvalidInputError) as err:
         angle_matrix(q, symmetry="432", symmetry_side="crystal")
     assert err.value.param == "symmetry_side"
+
+
+@pytest.mark.parametrize("name", ["432", "622", "222", "32"])
+def test_fundamental_representatives_are_orix_s_reduced_orientations(name):
+    from routesearch.core.point_groups import fundamental_representatives
+
+    passive = random_quaternions(25, seed=14)
+    o = Orientation(passive, symmetry=getattr(orix_symmetry, ORIX[name])).reduce()
+    ours = fundamental_representatives(quaternion_conjugate(passive), name)
+    assert np.allclose(np.abs(np.einsum("ij,ij->i", ours, quaternion_conjugate(o.data))), 1.0,
+                       atol=1e-12)  # fmt: skip
+    assert np.all(ours[:, 0] >= 0)

@@ -48,6 +48,7 @@ from routesearch.study.report import (
     claims,
     conventions,
     counting,
+    crystal_symmetry,
     files,
     findings,
     intro,
@@ -90,6 +91,7 @@ SECTIONS = [
     ("ranking", motion_ranking),
     ("claims", claims),
     ("motion", motion),
+    ("symmetry", crystal_symmetry),
     ("benchmarks", benchmarks),
 ]
 
