@@ -2,7 +2,9 @@
 
 What a texture analyst would otherwise do: orix's ``Orientation.angle_with_outer`` (the
 symmetry-reduced distances, orix's numba kernel) and a plain TSP solver on that matrix, LKH-3
-(``elkai``, 10 runs, the same wall-clock budget as routesearch's time limit). routesearch solves
+(``elkai``, the same wall-clock budget as routesearch's time limit; 10 runs up to 100
+orientations, one run above: one run of LKH took 13-19 s on the 265-orientation sample here,
+whose many equal distances slow it). routesearch solves
 ``RouteProblem(active quaternions, symmetry="432")`` and proves what it can. Both sides get the
 same orientations: orix's passive data, conjugated for routesearch (its active convention).
 
@@ -77,10 +79,11 @@ def compare(kind: tuple, limit: float) -> dict:
     np.fill_diagonal(arcs, 0.0)
     if lkh_available():
         costs = tour_costs(n=len(q), closed=False, start=None, end=None, angles=arcs)
-        t, s = _timed(lambda: lkh_tour(costs, budget=limit, runs=10))
+        runs = 10 if len(q) <= 100 else 1
+        t, s = _timed(lambda: lkh_tour(costs, budget=limit, runs=runs))
         length = costs.tour_length(t) if t is not None else math.nan
         out["orix_lkh"] = {"length": length, "seconds": s + s_orix, "orix_seconds": s_orix,
-                           "proved": False}  # fmt: skip
+                           "proved": False, "runs": runs}  # fmt: skip
     else:
         out["orix_lkh"] = {"skipped": "elkai (LKH-3) not installed: pip install elkai"}
     return out
@@ -113,7 +116,7 @@ def run(ctx) -> list[dict]:
         else:
             above = 100 * (b["length"] / o["length"] - 1) if math.isfinite(b["length"]) else None
             base = side(
-                "orix Orientation.angle_with_outer, then LKH-3 (elkai, 10 runs)",
+                f"orix Orientation.angle_with_outer, then LKH-3 (elkai, {b['runs']} runs)",
                 median_s=b["seconds"],
                 runs=1,
                 short="orix + LKH-3",
@@ -139,7 +142,7 @@ def main(argv=None) -> int:
         lkh = (
             b["skipped"]
             if "skipped" in b
-            else f"{b['seconds']:.1f} s, {b['length']:.6f} rad, not proved"
+            else f"{b['seconds']:.1f} s, {b['length']:.6f} rad, {b['runs']} run(s), not proved"
         )
         proof = "proved" if o["proved"] else "gap {:.3f}%".format(100 * o["gap"])
         print(
