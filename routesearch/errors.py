@@ -7,6 +7,7 @@ line on stderr and exit status 2.
 from __future__ import annotations
 
 __all__ = [
+    "mention",
     "RouteSearchError",
     "InvalidInputError",
     "InfeasibleRouteError",
@@ -17,6 +18,28 @@ __all__ = [
     "SolveInterrupted",
     "Terminated",
 ]
+
+
+#: Delimits a parameter mentioned inside a message (see :func:`mention`); never in plain text.
+_MARK = "\x00"
+
+
+def mention(param: str, value: object = True) -> str:
+    """A parameter named inside an error message, spelled as the reader of the message spells it.
+
+    Python reads ``force=True`` or ``unique='symmetry'``; the command line prints ``--force`` or
+    ``--unique symmetry`` (:func:`routesearch.cli.parser.error_line`). ``value`` is the value the
+    message suggests (``True``: the parameter is a switch; ``None``: the parameter alone).
+
+    Examples
+    --------
+    >>> err = OutputExistsError(f"'out.json' exists; pass {mention('force')} to replace it")
+    >>> str(err)
+    "'out.json' exists; pass force=True to replace it"
+    >>> err.told(lambda name, value: "--" + name)
+    "'out.json' exists; pass --force to replace it"
+    """
+    return f"{_MARK}{param}{_MARK}{value!r}{_MARK}"
 
 
 class RouteSearchError(Exception):
@@ -46,8 +69,29 @@ class RouteSearchError(Exception):
         self.message = message
         self.param = param
 
+    def told(self, spell) -> str:
+        """The message with each :func:`mention` spelled by ``spell(param, value)``."""
+        parts = self.message.split(_MARK)
+        out = parts[0::3]
+        names, values = parts[1::3], parts[2::3]
+        text = out[0]
+        for k, (name, value) in enumerate(zip(names, values, strict=True)):
+            text += spell(name, _value(value)) + out[k + 1]
+        return text
+
     def __str__(self) -> str:
-        return f"{self.param}: {self.message}" if self.param else self.message
+        text = self.told(_python_spelling)
+        return f"{self.param}: {text}" if self.param else text
+
+
+def _value(text: str) -> object:
+    import ast
+
+    return ast.literal_eval(text)
+
+
+def _python_spelling(param: str, value: object) -> str:
+    return param if value is None else f"{param}={value!r}"
 
 
 class InvalidInputError(RouteSearchError, ValueError):

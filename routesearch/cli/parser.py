@@ -54,18 +54,27 @@ def flag_for(param: str) -> str | None:
     return "--" + param.replace("_", "-")
 
 
+def _spelled(param: str, value: object) -> str:
+    """A parameter mentioned in a message, as typed on the command line (``--unique symmetry``)."""
+    flag = flag_for(param) or param
+    return flag if value is None or value is True else f"{flag} {value}"
+
+
 def error_line(exc: RouteSearchError) -> str:
     """The one line the command line prints for ``exc`` (without ``routesearch: error: ``).
 
+    The parameter at fault (``exc.param``) leads as its flag; parameters the message mentions
+    (:func:`routesearch.errors.mention`) are spelled as flags too.
+
     Examples
     --------
-    >>> from routesearch.errors import InvalidInputError
+    >>> from routesearch.errors import InvalidInputError, mention
     >>> error_line(InvalidInputError("must be a positive number of seconds", param="time_limit"))
     '--time-limit: must be a positive number of seconds'
-    >>> error_line(InvalidInputError("give start= only, with closed=True"))
-    'give --start only, with --closed'
+    >>> error_line(InvalidInputError(f"npy holds no orbit sizes; {mention('unique', 'none')}"))
+    'npy holds no orbit sizes; --unique none'
     """
-    text = (exc.message if exc.param else str(exc)).strip()
+    text = exc.told(_spelled).strip()
     line = text.splitlines()[0] if text else type(exc).__name__
     if exc.param:
         flag = flag_for(exc.param)

@@ -24,6 +24,7 @@ from routesearch.errors import (
     InvalidInputError,
     Terminated,
     TooLargeError,
+    mention,
 )
 from routesearch.io.outputs import atomic_output, check_output_path, partial_name
 from routesearch.results import Result
@@ -260,10 +261,13 @@ def write_optimal_routes(
     """
     t0 = time.perf_counter()
     if fmt not in FORMATS:
-        raise InvalidInputError(f"unknown format {fmt!r}; accepted: {', '.join(FORMATS)}")
+        raise InvalidInputError(
+            f"unknown format {fmt!r}; accepted: {', '.join(FORMATS)}", param="fmt"
+        )
     if fmt == "npy" and unique == "symmetry":
         raise InvalidInputError(
-            "npy cannot hold orbit sizes; use jsonl or csv with unique='symmetry'"
+            f"npy cannot hold orbit sizes; use jsonl or csv with {mention('unique', 'symmetry')}",
+            param="fmt",
         )
     target = check_output_path(path, force=force)
     t, group, blocks = iter_route_blocks(
@@ -284,7 +288,8 @@ def write_optimal_routes(
         raise TooLargeError(
             f"{expected} routes need about {size / 1e9:.3g} GB in {fmt}, more than "
             f"{'the free disk space' if max_bytes is None else 'max_bytes'} ({cap / 1e9:.3g} GB); "
-            "pass limit=, unique=, or count them with count_optimal_routes()"
+            f"pass {mention('limit', None)} or {mention('unique', None)}, or count the routes "
+            "instead of listing them"
         )
     table = token_table(p.n, fmt) if fmt != "npy" else None
     dtype = np.uint8 if p.n < 256 else np.uint16

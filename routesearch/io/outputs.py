@@ -49,7 +49,7 @@ import stat
 import threading
 from pathlib import Path
 
-from routesearch.errors import OutputExistsError, RouteSearchError, Terminated
+from routesearch.errors import OutputExistsError, RouteSearchError, Terminated, mention
 
 __all__ = [
     "Terminated",
@@ -196,10 +196,12 @@ def check_output_target(path: str | os.PathLike, *, force: bool = False) -> Path
         elif not stat.S_ISREG(st.st_mode):
             raise RouteSearchError(
                 f"output {text!r} is {_kind(st.st_mode)}; only regular files are written"
-                + (" (force=True does not change that)" if force else "")
+                + (f" ({mention('force')} does not change that)" if force else "")
             )
         if not force:
-            raise OutputExistsError(f"output file {text!r} exists; pass force=True to replace it")
+            raise OutputExistsError(
+                f"output file {text!r} exists; pass {mention('force')} to replace it"
+            )
     parent = p.parent
     if not parent.is_dir():
         raise RouteSearchError(f"directory {str(parent)!r} for output {text!r} does not exist")
@@ -236,7 +238,7 @@ def commit_exclusive(tmp: str | os.PathLike, target: str | os.PathLike) -> None:
     except FileExistsError:
         raise OutputExistsError(
             f"output file {target!r} was created by another process while this run wrote it; "
-            "that file is left as it is (pass force=True to replace it)"
+            f"that file is left as it is (pass {mention('force')} to replace it)"
         ) from None
     except OSError as exc:
         if exc.errno not in (errno.EPERM, errno.ENOTSUP, errno.EOPNOTSUPP, errno.EMLINK):
@@ -246,7 +248,7 @@ def commit_exclusive(tmp: str | os.PathLike, target: str | os.PathLike) -> None:
         except FileExistsError:
             raise OutputExistsError(
                 f"output file {target!r} was created by another process while this run wrote "
-                "it; that file is left as it is (pass force=True to replace it)"
+                f"it; that file is left as it is (pass {mention('force')} to replace it)"
             ) from None
         return
     os.unlink(tmp)

@@ -159,10 +159,10 @@ def _reduce(
 def _validate_options(unique, limit) -> None:
     if unique not in UNIQUE:
         raise InvalidInputError(
-            f"unknown reduction unique={unique!r}; accepted: none, reversal, symmetry"
+            f"unknown reduction {unique!r}; accepted: none, reversal, symmetry", param="unique"
         )
     if limit is not None and (not isinstance(limit, (int, np.integer)) or limit < 0):
-        raise InvalidInputError(f"limit must be a non-negative integer, got {limit!r}")
+        raise InvalidInputError(f"must be a non-negative integer, got {limit!r}", param="limit")
 
 
 def iter_route_blocks(

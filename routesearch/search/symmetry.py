@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from routesearch.errors import TooLargeError
+from routesearch.errors import TooLargeError, mention
 from routesearch.search.problem import RouteProblem
 
 __all__ = ["MAX_GROUP", "RouteGroup", "automorphism_group"]
@@ -62,7 +62,7 @@ def automorphism_group(levels, *, max_order: int = MAX_GROUP) -> np.ndarray:
         if len(rows) > max_order:
             raise TooLargeError(
                 f"the automorphism group has more than {max_order} elements (at vertex {k + 1} "
-                f"of {n}); reduce with unique='reversal' instead"
+                f"of {n}); reduce with {mention('unique', 'reversal')} instead"
             )
         maps = np.concatenate([maps[rows], ys[:, None]], axis=1)
     order = np.lexsort(maps.T[::-1])

@@ -177,16 +177,14 @@ def test_route_file_records_the_quaternions_the_motion_uses(tmp_path):
 
 # ------------------------------------------------------------------ enumerate --rank
 def test_enumerate_rank_count_only_json(capsys):
-    from routesearch import orientation_set
-    from routesearch.search.listing import optimal_route_array
+    from routesearch import RouteProblem
     from routesearch.search.ranking import rank_routes
 
     assert (
         run_cli("enumerate", "-p", "tesseract", "--count-only", "--rank", "turning", "--json") == 0
     )
     d = json.loads(capsys.readouterr().out)
-    s = orientation_set("tesseract")
-    want = rank_routes(optimal_route_array(s), s.quaternions, shortest=True)
+    want = rank_routes(RouteProblem("tesseract"))
     assert d["count"] == d["optimal_routes"] == want.count
     assert d["best_value"] == pytest.approx(want.best_value, abs=1e-12)
     assert d["best_count"] == want.best_count

@@ -24,7 +24,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from routesearch.errors import OutputExistsError, Terminated
+from routesearch.errors import OutputExistsError, Terminated, mention
 from routesearch.io.outputs import atomic_output
 
 __all__ = ["BuildContext", "FigureRef", "ReportWriter", "jsonable"]
@@ -88,7 +88,7 @@ class ReportWriter:
         if p.exists() and not self.force and rel not in self.own:
             raise OutputExistsError(
                 f"{p.as_posix()} exists and was not written by a previous report build; "
-                "pass force=True to overwrite it"
+                f"pass {mention('force')} to overwrite it"
             )
 
     def path(self, rel: str, kind: str = "text") -> Path:

@@ -340,7 +340,7 @@ def test_time_limit_is_kept():
         ({"time_limit": float("inf")}, "time_limit= must be a positive number"),
         ({"time_limit": "5"}, "time_limit= must be a positive number"),
         ({"population": 0}, "population must be a positive integer"),
-        ({"workers": 0}, "workers: must be a positive integer"),
+        ({"workers": 0}, "workers must be a positive integer"),
         ({"method": "magic"}, "unknown method"),
     ],
 )
