@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import itertools
 from functools import cache
+from pathlib import Path
 
 import numpy as np
 
@@ -117,3 +118,18 @@ def smallest_step_paths(w: np.ndarray, start=None, closed=False) -> int:
 
     starts = range(n) if s0 is None else [s0]
     return sum(count(1 << s, s) for s in starts)
+
+
+def build_fast_report(out):
+    """A fast report build (``fast=True``) into ``out``, with the committed benchmarks beside
+    it so that their section and figure are built too; returns the ReportBuild."""
+    import shutil
+
+    from routesearch.study.report.build import build_report
+
+    repo_reports = Path(__file__).resolve().parents[1] / "reports"
+    (out / "figures").mkdir(parents=True, exist_ok=True)
+    for rel in ("benchmarks.md", "benchmarks.json", "figures/scaling.png"):
+        if (repo_reports / rel).is_file():
+            shutil.copy(repo_reports / rel, out / rel)
+    return build_report(out, fast=True, progress=False)

@@ -4,8 +4,6 @@ from __future__ import annotations
 
 import pytest
 
-from routesearch.study.report.build import build_report
-
 SCREENS = ["phone", "desktop"]
 
 #: For every <img>: its natural size and how many distinct colours a 64x64 sample of it has.
@@ -27,11 +25,12 @@ IMAGES_JS = """
 """
 
 
+pytestmark = pytest.mark.xdist_group("report")
+
+
 @pytest.fixture(scope="session")
-def report_html(tmp_path_factory):
-    out = tmp_path_factory.mktemp("report") / "r"
-    build_report(out, fast=True, progress=False)
-    return out / "index.html"
+def report_html(fast_report):
+    return fast_report[0] / "index.html"
 
 
 @pytest.mark.parametrize("screen", SCREENS)

@@ -21,6 +21,10 @@ from routesearch.study.readings import twelve_readings
 ROUTE = [1, 12, 11, 3, 8, 10, 2, 7, 9, 6, 5, 4]
 
 
+#: The module shares one costly fixture: its tests run on one process (pytest-xdist).
+pytestmark = pytest.mark.xdist_group("audit")
+
+
 @pytest.fixture(scope="module")
 def claims():
     return {c.id: c for c in audit_claims()}

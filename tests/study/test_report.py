@@ -1,8 +1,9 @@
 """The report, checked as a reader would: files there, figures not blank, Table 1 right, stable.
 
-Two fast builds (``fast=True``: no 600-/120-cell solves, no 120-cell figure, no GIF) are shared by
-the module. Table 1 is checked against angles recomputed here from the 24-cell coordinates,
-independently of the code that wrote the report.
+Two fast builds (``fast=True``: no 600-/120-cell solves, no 120-cell figure, no GIF): the
+session's ``fast_report`` (shared with the browser tests) and one more, for byte-identity.
+Table 1 is checked against angles recomputed here from the 24-cell coordinates, independently
+of the code that wrote the report.
 """
 
 from __future__ import annotations
@@ -14,6 +15,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from helpers import build_fast_report
 
 from routesearch.cli.main import main
 from routesearch.errors import OutputExistsError
@@ -32,17 +34,18 @@ FIGURES = (
 )
 
 
+pytestmark = pytest.mark.xdist_group("report")
+
+
 @pytest.fixture(scope="module")
-def built(tmp_path_factory):
-    out = tmp_path_factory.mktemp("rep") / "reports"
-    b = report.build_report(out, fast=True, progress=False)
-    return out, b
+def built(fast_report):
+    return fast_report
 
 
 @pytest.fixture(scope="module")
 def built_twice(tmp_path_factory, built):
     out2 = tmp_path_factory.mktemp("rep2") / "reports"
-    report.build_report(out2, fast=True, progress=False)
+    build_fast_report(out2)
     return built[0], out2
 
 
@@ -214,7 +217,8 @@ def test_no_absolute_paths_or_timestamps(built):
         assert str(out) not in text and str(out.parent) not in text, rel
         if rel.endswith("viewer_24cell.html"):  # plotly's bundle has its own example dates
             text = re.sub(r"<script>.*?</script>", "", text, count=1, flags=re.S)
-        assert not re.search(r"20\d\d-\d\d-\d\d[T ]\d\d:\d\d", text), rel
+        dated = rel.startswith("benchmarks.")  # inputs written (and dated) by make bench
+        assert dated or not re.search(r"20\d\d-\d\d-\d\d[T ]\d\d:\d\d", text), rel
 
 
 def test_manifest_hashes_match(built):
@@ -309,17 +313,11 @@ def test_audit_section_renders_every_claim(monkeypatch, tmp_path):
     assert "why shortest_count" in summary and "report's own remark" not in summary
 
 
-def test_html_embeds_the_benchmark_figure_too(tmp_path):
-    import shutil
-
+def test_html_embeds_the_benchmark_figure_too(built):
     repo_reports = Path(__file__).resolve().parents[2] / "reports"
     if not (repo_reports / "benchmarks.json").is_file():
         pytest.skip("no committed benchmarks to quote")
-    out = tmp_path / "reports"
-    (out / "figures").mkdir(parents=True)
-    for rel in ("benchmarks.md", "benchmarks.json", "figures/scaling.png"):
-        shutil.copy(repo_reports / rel, out / rel)
-    report.build_report(out, fast=True, progress=False)
+    out, _ = built
     html = (out / "index.html").read_text(encoding="utf-8")
     assert "Benchmarks" in html and 'src="figures/' not in html
     # the benchmark's own files are inputs: left exactly as they were

@@ -132,5 +132,5 @@ def build(ctx: BuildContext) -> str:
             "Solve time against problem size, routesearch and the baselines (written by "
             "`make bench`).",
         )
-        text += f"\n{fig.markdown()}"
+        text += f"\n{fig.Ref} plots the solve time against the problem size.\n\n{fig.markdown()}"
     return text
