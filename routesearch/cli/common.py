@@ -366,8 +366,8 @@ def limit_arg(name: str):
             value = text
         try:
             return check_limit(value, name)
-        except InvalidInputError as exc:
-            raise argparse.ArgumentTypeError(str(exc)) from None
+        except InvalidInputError as exc:  # argparse names the flag itself
+            raise argparse.ArgumentTypeError(exc.message) from None
 
     parse.__name__ = name
     return parse

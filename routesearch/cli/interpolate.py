@@ -6,6 +6,7 @@ import argparse
 import sys
 
 from routesearch.cli.common import limit_arg
+from routesearch.cli.route_motion import angle_arg
 
 __all__ = ["register", "run"]
 
@@ -43,29 +44,19 @@ def _shortest(args, route) -> bool:
     return route.metric == "quotient"
 
 
-def _rest_times(args, route, shortest: bool):
-    """Node times for the rest-to-rest law: from the limits (each step its quintic minimum)."""
-    import numpy as np
-
+def _limits(args) -> dict:
     from routesearch.errors import InvalidInputError
-    from routesearch.motion.limits import quintic_step_times
-    from routesearch.motion.signs import motion_quaternions
 
-    if args.times is not None:
-        raise InvalidInputError("give --times or --omega-max/--alpha-max, not both")
-    q = motion_quaternions(route.quaternions, shortest=shortest, closed=route.closed)
-    theta = 2.0 * np.arctan2(
-        np.linalg.norm(q[1:] - q[:-1], axis=1), np.linalg.norm(q[1:] + q[:-1], axis=1)
-    )
-    steps = quintic_step_times(2.0 * theta, args.omega_max, args.alpha_max)
-    if args.duration is not None:
-        if args.duration < steps.sum() * (1 - 1e-12):
-            raise InvalidInputError(
-                f"--duration {args.duration:g} s is shorter than the {steps.sum():.6g} s the "
-                "limits allow the rest-to-rest law"
-            )
-        steps = steps * (args.duration / steps.sum())
-    return np.concatenate([[0.0], np.cumsum(steps)])
+    limits = {"omega_max": args.omega_max, "alpha_max": args.alpha_max}
+    if args.jerk_max is not None:
+        if args.omega_max is None and args.alpha_max is None:
+            raise InvalidInputError("--jerk-max needs --omega-max and --alpha-max too")
+        limits["jerk_max"] = args.jerk_max
+    if args.omega_max is None and args.alpha_max is None:
+        return {}
+    if args.omega_max is None or args.alpha_max is None:
+        raise InvalidInputError("give both --omega-max and --alpha-max, or neither")
+    return limits
 
 
 def _motion(args, route):
@@ -73,14 +64,14 @@ def _motion(args, route):
     from routesearch.motion.nonstop import NonstopMotion
     from routesearch.motion.rest import RouteMotion
 
-    if (args.omega_max is None) != (args.alpha_max is None):
-        raise InvalidInputError("give both --omega-max and --alpha-max, or neither")
-    limited = args.omega_max is not None
+    limits = _limits(args)
     shortest = _shortest(args, route)
     if args.mode == "nonstop":
         if args.times is not None:
             raise InvalidInputError("--times applies to --mode rest; non-stop motion sets them")
-        if not limited and args.duration is None:
+        if args.law is not None:
+            raise InvalidInputError("--law applies to --mode rest; the non-stop motion has its own")
+        if not limits and args.duration is None:
             raise InvalidInputError(
                 "give --omega-max W --alpha-max A (the time follows) or --duration T"
             )
@@ -88,13 +79,23 @@ def _motion(args, route):
             route.quaternions,
             shortest=shortest,
             closed=route.closed,
-            omega_max=args.omega_max,
-            alpha_max=args.alpha_max,
             duration=args.duration,
+            **({} if args.tolerance is None else {"tolerance": args.tolerance}),
+            **limits,
         )
-    if limited:
-        times = _rest_times(args, route, shortest)
-        return RouteMotion.from_route(route, shortest=shortest, times=times)
+    if args.tolerance is not None:
+        raise InvalidInputError("--tolerance applies to --mode nonstop (rest passes every node)")
+    if limits:
+        return RouteMotion.from_route(
+            route,
+            shortest=shortest,
+            times=args.times,
+            duration=args.duration,
+            law=args.law,
+            **limits,
+        )
+    if args.law not in (None, "quintic"):
+        raise InvalidInputError(f"--law {args.law} needs --omega-max and --alpha-max")
     if args.duration is None and args.times is None and route.times is None:
         raise InvalidInputError(
             "give --duration T (seconds), --times t0,t1,... or --omega-max W --alpha-max A; "
@@ -102,6 +103,38 @@ def _motion(args, route):
         )
     return RouteMotion.from_route(
         route, shortest=shortest, duration=args.duration, times=args.times
+    )
+
+
+def _summary(args, motion, samples) -> str:
+    import numpy as np
+
+    facts = motion.report()
+    w = np.linalg.norm(samples.angular_velocity, axis=1).max()
+    a = np.linalg.norm(samples.angular_acceleration, axis=1).max()
+    how = f"the {facts['law']} law"
+    if args.law is None and args.mode == "rest" and facts["law"] != "quintic":
+        how += ", time-optimal under the limits"
+    signs = "the short way" if motion.shortest else "quaternions as given"
+    text = (
+        f"wrote {len(samples.t)} samples of the {args.mode} motion ({how}) through "
+        f"{len(motion.nodes)} nodes ({signs}), t in [{motion.times[0]:g}, "
+        f"{motion.times[-1]:g}] s, peak |omega| {w:.6g} rad/s, peak |alpha| {a:.6g} rad/s^2"
+    )
+    if samples.jerk is not None:
+        text += f", peak |jerk| {np.linalg.norm(samples.jerk, axis=1).max():.6g} rad/s^3"
+    text += " (on the samples)"
+    if "lower_bound_s" in facts:
+        text += (
+            f"; duration {facts['duration_s']:.6g} s against the lower bound "
+            f"{facts['lower_bound_s']:.6g} s (x{facts['ratio_to_bound']:.4f})"
+        )
+    if facts.get("stops"):
+        text += f"; stops at nodes {', '.join(str(k) for k in facts['stops'])} (faster there)"
+    if "closest_approach_max_rad" in facts:
+        text += f"; every node passed within {facts['closest_approach_max_rad']:.3g} rad"
+    return (
+        text + f", to {args.output} (q as w,x,y,z; omega space and body frame, alpha space frame)"
     )
 
 
@@ -124,10 +157,12 @@ def run(args: argparse.Namespace) -> int:
         raise InvalidInputError(
             f"output {args.output!r}: {what}; use a name ending in .csv, .npz or .json"
         )
+    if args.samples is None and not args.at_nodes:
+        raise InvalidInputError("give --samples N, --at-nodes, or both")
     check_output_path(args.output, force=args.force)  # before any work
     route = load_route(args.route)
     motion = _motion(args, route)
-    samples = motion.sample(args.samples, fmt=fmt)
+    samples = motion.sample(args.samples, fmt=fmt, at_nodes=args.at_nodes)
     write_samples(samples, args.output, motion=motion, force=args.force)
     q = motion.nodes
     long_way = int(np.count_nonzero(np.einsum("ij,ij->i", q[:-1], q[1:]) < 0))
@@ -137,15 +172,7 @@ def run(args: argparse.Namespace) -> int:
             f"note: {long_way} of {len(q) - 1} steps have q_k·q_(k+1) < 0 and turn the body "
             "the long way (more than π); --shortest takes the smaller rotation\n"
         )
-    w = np.linalg.norm(samples.angular_velocity, axis=1).max()
-    a = np.linalg.norm(samples.angular_acceleration, axis=1).max()
-    print(
-        f"wrote {len(samples.t)} samples of the {args.mode} motion through {len(q)} nodes "
-        f"({'the short way' if motion.shortest else 'quaternions as given'}), t in "
-        f"[{motion.times[0]:g}, {motion.times[-1]:g}] s, peak |omega| {w:.6g} rad/s, peak "
-        f"|alpha| {a:.6g} rad/s^2 (on the samples), to {args.output} (q as w,x,y,z; omega "
-        "space and body frame, alpha space frame)"
-    )
+    print(_summary(args, motion, samples))
     return 0
 
 
@@ -182,7 +209,20 @@ def register(sub) -> None:
         help="node times in seconds, strictly increasing, one per node (closed route: one more)",
     )
     p.add_argument(
-        "--samples", "-n", type=_sample_count, required=True, metavar="N", help="samples (>= 2)"
+        "--samples", "-n", type=_sample_count, metavar="N", help="equally spaced samples (>= 2)"
+    )
+    p.add_argument(
+        "--at-nodes",
+        action="store_true",
+        help="sample at every node time too (alone without --samples); the columns node (last "
+        "node passed) and at_node (1 at a node time) mark them",
+    )
+    p.add_argument(
+        "--law",
+        choices=("quintic", "trapezoid", "scurve"),
+        help="rest mode's time law per step: quintic (the paper's), trapezoid (time-optimal "
+        "under --omega-max and --alpha-max) or scurve (seven phases, also under --jerk-max). "
+        "Default: with limits the time-optimal one, else quintic",
     )
     p.add_argument(
         "--mode",
@@ -195,6 +235,20 @@ def register(sub) -> None:
     )
     p.add_argument(
         "--alpha-max", type=limit_arg("alpha_max"), metavar="A", help="|alpha| limit, rad/s^2"
+    )
+    p.add_argument(
+        "--jerk-max",
+        type=limit_arg("jerk_max"),
+        metavar="J",
+        help="|d alpha/dt| limit, rad/s^3 (rest: the scurve law; nonstop: alpha continuous); "
+        "adds the columns jerk_x..z",
+    )
+    p.add_argument(
+        "--tolerance",
+        type=angle_arg("tolerance"),
+        metavar="ANGLE",
+        help="nonstop: pass within ANGLE of each interior node instead of through it (blended "
+        "corners, faster); radians, or degrees with a 'deg' suffix (e.g. 2deg)",
     )
     signs = p.add_mutually_exclusive_group()
     signs.add_argument(

@@ -13,7 +13,7 @@ from routesearch.cli.common import note
 if TYPE_CHECKING:
     from routesearch.motion.interpolate import RouteMotion
 
-__all__ = ["RouteDrawing", "add_motion_options", "positive_float", "route_drawing"]
+__all__ = ["RouteDrawing", "add_motion_options", "angle_arg", "positive_float", "route_drawing"]
 
 
 def positive_float(text: str) -> float:
@@ -25,6 +25,29 @@ def positive_float(text: str) -> float:
     if not x > 0 or x == float("inf"):
         raise argparse.ArgumentTypeError(f"expected a number > 0, got {text!r}")
     return x
+
+
+def angle_arg(name: str):
+    """An argparse type for an angle > 0 and < π: radians, or degrees with a ``deg`` suffix."""
+
+    def parse(text: str) -> float:
+        body = text.strip().lower()
+        scale = 1.0
+        for suffix in ("deg", "°"):
+            if body.endswith(suffix):
+                body, scale = body[: -len(suffix)], np.pi / 180.0
+        try:
+            x = float(body) * scale
+        except ValueError:
+            x = float("nan")
+        if not 0 < x < np.pi:
+            raise argparse.ArgumentTypeError(
+                f"{name} must be an angle in (0, π) rad, e.g. 0.02 or 1deg; got {text[:30]!r}"
+            )
+        return x
+
+    parse.__name__ = name
+    return parse
 
 
 def add_motion_options(p: argparse.ArgumentParser) -> None:

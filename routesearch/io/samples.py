@@ -5,13 +5,16 @@ seconds, unit quaternions ``(w, x, y, z)``, rotation matrices R (active, body to
 angular velocity in the space and in the body frame (rad/s) and the angular acceleration in the
 space frame (rad/s²).
 
-``.csv``: one header line, then one row per sample, numbers in Python's shortest round-trip
-``repr`` (exact, but text is slow: about 20 s and 460 MB for 10⁶ rows; ``.npz`` takes about a
-second). ``.npz`` holds arrays ``t`` (N,), ``q`` (N, 4), ``R`` (N, 3, 3), ``omega``,
-``omega_body``, ``alpha`` (N, 3) and ``columns``, plus, given the motion, ``node_times``,
-``nodes`` (the quaternions the motion passes, with the signs it uses), ``shortest`` and ``mode``
-(``rest`` or ``nonstop``); ``.json`` holds an object of schema ``routesearch.samples/2`` with
-the same keys as lists.
+``.csv``: one header line (:attr:`~routesearch.motion.sampling.MotionSamples.columns`), then
+one row per sample, numbers in Python's shortest round-trip ``repr`` (exact, but text is slow:
+about 20 s and 460 MB for 10⁶ rows; ``.npz`` takes about a second), ``node`` and ``at_node`` as
+integers (``at_node`` 1 at a node time). ``.npz`` holds arrays ``t`` (N,), ``q`` (N, 4), ``R``
+(N, 3, 3), ``omega``, ``omega_body``, ``alpha`` (N, 3), ``jerk`` (N, 3, with a jerk limit),
+``node`` (N,), ``at_node`` (N,) and ``columns``, plus, given the motion, what it reports about
+itself (:func:`motion_meta`): ``node_times``, ``nodes`` (the quaternions the motion passes,
+with the signs it uses), ``shortest``, ``mode`` (``rest`` or ``nonstop``), ``law``, the limits,
+the duration and its lower bound; ``.json`` holds an object of schema ``routesearch.samples/3``
+with the same keys as lists.
 """
 
 from __future__ import annotations
@@ -23,22 +26,30 @@ import numpy as np
 
 from routesearch.errors import InvalidInputError
 from routesearch.io.outputs import atomic_output
-from routesearch.motion.sampling import COLUMNS, MotionSamples
+from routesearch.motion.sampling import NODE_COLUMNS, MotionSamples
 
-__all__ = ["SAMPLES_SCHEMA", "write_samples"]
+__all__ = ["SAMPLES_SCHEMA", "motion_meta", "write_samples"]
 
-SAMPLES_SCHEMA = "routesearch.samples/2"
+SAMPLES_SCHEMA = "routesearch.samples/3"
 
 
-def _meta(motion) -> dict:
+def motion_meta(motion) -> dict:
+    """What a motion says about itself, as numpy values: node times, nodes, signs, mode, law,
+    limits, and (under limits) the duration's lower bound and further facts of the motion.
+
+    A motion may provide ``report()`` (a dict of plain values); its entries are added.
+    """
     if motion is None:
         return {}
-    return {
+    out = {
         "node_times": np.asarray(motion.times),
         "nodes": np.asarray(motion.nodes),
         "shortest": np.bool_(motion.shortest),
-        "mode": np.str_("nonstop" if hasattr(motion, "omega_max") else "rest"),
+        "mode": np.str_(getattr(motion, "mode", "rest")),
     }
+    for key, value in (motion.report() if hasattr(motion, "report") else {}).items():
+        out[key] = np.asarray(value) if not isinstance(value, str) else np.str_(value)
+    return out
 
 
 def write_samples(samples: MotionSamples, path, *, motion=None, force: bool = False) -> Path:
@@ -70,7 +81,7 @@ def write_samples(samples: MotionSamples, path, *, motion=None, force: bool = Fa
         raise InvalidInputError(
             f"output {str(p)!r}: unknown format {p.suffix!r}; use .csv, .npz or .json"
         )
-    meta = _meta(motion)
+    meta = motion_meta(motion)
     arrays = {
         "t": samples.t,
         "q": samples.quaternions,
@@ -79,18 +90,24 @@ def write_samples(samples: MotionSamples, path, *, motion=None, force: bool = Fa
         "omega_body": samples.body_angular_velocity,
         "alpha": samples.angular_acceleration,
     }
+    for key in ("jerk", "node", "at_node"):
+        if getattr(samples, key) is not None:
+            arrays[key] = getattr(samples, key)
+    columns = samples.columns
     if fmt == ".csv":
         table = samples.table()
-        row = ",".join(["%r"] * table.shape[1]) + "\n"
+        formats = ["%d" if c in NODE_COLUMNS else "%r" for c in columns]
+        row = ",".join(formats) + "\n"
         chunk = 50_000
         with atomic_output(p, "w", force=force) as fh:
-            fh.write(",".join(COLUMNS) + "\n")
+            fh.write(",".join(columns) + "\n")
             for start in range(0, len(table), chunk):
                 block = table[start : start + chunk]
+                # %d prints the node columns (floats in the table) as integers
                 fh.write((row * len(block)) % tuple(block.ravel().tolist()))
     elif fmt == ".npz":
         with atomic_output(p, "wb", force=force) as fh:
-            np.savez(fh, columns=np.array(COLUMNS), **arrays, **meta)  # type: ignore[arg-type]
+            np.savez(fh, columns=np.array(columns), **arrays, **meta)  # type: ignore[arg-type]
     else:
         obj = {
             "schema": SAMPLES_SCHEMA,
@@ -102,8 +119,12 @@ def write_samples(samples: MotionSamples, path, *, motion=None, force: bool = Fa
                 "omega": "rad/s, space frame",
                 "omega_body": "rad/s, body frame",
                 "alpha": "rad/s^2, space frame",
+                "jerk": "rad/s^3, space frame",
+                "node": "index of the last node passed",
+                "at_node": "true at a node time",
+                "node_times": "s",
             },
-            "columns": list(COLUMNS),
+            "columns": list(columns),
             **{k: v.tolist() for k, v in arrays.items()},
             **{k: v.tolist() for k, v in meta.items()},
         }

@@ -32,14 +32,16 @@ def check_limit(value, name: str) -> float:
     2.0
     """
     if isinstance(value, bool):
-        raise InvalidInputError(f"{name} must be a positive finite number, got {value!r}")
+        raise InvalidInputError(f"must be a positive finite number, got {value!r}", param=name)
     try:
         x = float(value)
     except (TypeError, ValueError):
-        raise InvalidInputError(f"{name} must be a positive finite number, got {value!r}") from None
+        raise InvalidInputError(
+            f"must be a positive finite number, got {value!r}", param=name
+        ) from None
     if not math.isfinite(x) or x <= 0 or x > MAX_LIMIT:
         raise InvalidInputError(
-            f"{name} must be a positive finite number (at most {MAX_LIMIT:g}), got {x!r}"
+            f"must be a positive finite number (at most {MAX_LIMIT:g}), got {x:g}", param=name
         )
     return x
 

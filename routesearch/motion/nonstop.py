@@ -23,10 +23,12 @@ import numpy as np
 
 from routesearch.core.quaternions import angular_velocity_from_quaternion
 from routesearch.errors import InvalidInputError
+from routesearch.motion.laws import motion_report
 from routesearch.motion.limits import check_limit
 from routesearch.motion.path import QuaternionSpline
+from routesearch.motion.profiles import Limits
 from routesearch.motion.retiming import interval_times, limit_ratios, reachable_speeds
-from routesearch.motion.sampling import MotionSamples, check_samples
+from routesearch.motion.sampling import MotionSamples, sample_grid
 from routesearch.motion.signs import motion_quaternions
 
 __all__ = [
@@ -328,12 +330,25 @@ class NonstopMotion:
         q, _, qdd = self._state(t)
         return angular_velocity_from_quaternion(q, qdd, frame=frame)
 
-    def sample(self, samples: int, *, fmt: str = "array") -> MotionSamples:
-        """q, R, ω (space and body frame) and α at ``samples`` equally spaced times 0..end.
+    mode = "nonstop"
 
-        ``fmt`` (``"array"``, ``".npz"``, ``".csv"``, ``".json"``) sizes the memory check.
+    def report(self) -> dict:
+        """Duration, limits and the lower bound of a motion through the nodes, plain values."""
+        w, a = self.omega_max, self.alpha_max
+        limits = None if w is None or a is None else Limits(w, a)
+        angles = 4.0 * np.arctan2(
+            np.linalg.norm(self.nodes[1:] - self.nodes[:-1], axis=1),
+            np.linalg.norm(self.nodes[1:] + self.nodes[:-1], axis=1),
+        )
+        return motion_report("nonstop", limits, self.duration, angles)
+
+    def sample(
+        self, samples: int | None = None, *, fmt: str = "array", at_nodes: bool = False
+    ) -> MotionSamples:
+        """q, R, ω (space and body frame), α and the node columns at equally spaced times.
+
+        ``fmt`` (``"array"``, ``".npz"``, ``".csv"``, ``".json"``) sizes the memory check;
+        ``at_nodes`` adds the node times.
         """
-        n = check_samples(samples, fmt)
-        t = np.linspace(0.0, self.duration, n)
-        t[-1] = self.duration
-        return MotionSamples.from_state(t, *self._state(t))
+        t = sample_grid(self.times, samples, fmt, at_nodes=at_nodes)
+        return MotionSamples.from_state(t, *self._state(t), node_times=self.times)

@@ -38,19 +38,26 @@ matrix; its rows are the body axes in space coordinates. Samples:
 
 from __future__ import annotations
 
-import math
-
 import numpy as np
 
 from routesearch.core.quaternions import (
     BLOCK,
-    UNIT_TOL,
     angular_velocity_from_quaternion,
     direction_cosines_from_quaternion,
     matrix_from_quaternion,
 )
 from routesearch.errors import InvalidInputError
-from routesearch.motion.sampling import MotionSamples, check_samples
+from routesearch.motion.checks import (
+    ANTIPODAL_TOL,
+    MAX_DURATION,
+    MIN_STEP,
+    check_duration,
+    check_node_times,
+    check_nodes,
+    check_sample_times,
+)
+from routesearch.motion.laws import choose_law, limits_from, motion_report, rest_timing
+from routesearch.motion.sampling import MotionSamples, sample_grid
 from routesearch.motion.timelaw import time_law
 
 __all__ = [
@@ -64,103 +71,9 @@ __all__ = [
     "check_sample_times",
 ]
 
-#: Nodes with chord |q_k + q_{k+1}| below this are antipodal: the same rotation reached the long
-#: way, through a full turn about an axis the data does not determine.
-ANTIPODAL_TOL = 1e-9
-#: Longest accepted time span t_n - t_0 in seconds (about 32 years): longer is a units mistake.
-MAX_DURATION = 1e9
-#: Shortest accepted time between two nodes in seconds; below this the angular rates (~θ/Δt) and
-#: accelerations (~θ/Δt²) are physically absurd and approach overflow.
-MIN_STEP = 1e-9
-
-
-def check_nodes(quaternions, name: str = "quaternions") -> np.ndarray:
-    try:
-        arr = np.array(quaternions, dtype=np.float64)
-    except (TypeError, ValueError) as exc:
-        raise InvalidInputError(f"Expected {name} as numbers of shape (n, 4): {exc}") from None
-    if arr.ndim != 2 or arr.shape[1] != 4:
-        raise InvalidInputError(f"Expected {name} of shape (n, 4), got {arr.shape}")
-    if len(arr) < 2:
-        raise InvalidInputError(
-            f"a motion needs at least two nodes; got {len(arr)} {name[:-1] if len(arr) else name}"
-        )
-    if not np.all(np.isfinite(arr)):
-        bad = int(np.argwhere(~np.isfinite(arr))[0, 0])
-        raise InvalidInputError(f"{name}[{bad}] is not finite: {arr[bad].tolist()}")
-    with np.errstate(over="ignore"):
-        norms = np.linalg.norm(arr, axis=1)
-    off = np.abs(norms - 1.0)
-    if np.any(~(off <= UNIT_TOL)):
-        bad = int(np.argmax(np.where(np.isfinite(off), off, np.inf)))
-        raise InvalidInputError(
-            f"{name}[{bad}] has norm {norms[bad]:.9g}; unit quaternions (w, x, y, z) are "
-            f"required (tolerance {UNIT_TOL:g})"
-        )
-    return arr / norms[:, None]
-
-
-def check_duration(duration) -> float:
-    try:
-        d = float(duration)
-    except (TypeError, ValueError):
-        raise InvalidInputError(f"duration must be a number of seconds, got {duration!r}") from None
-    if not math.isfinite(d) or d <= 0:
-        raise InvalidInputError(f"duration must be a positive finite number of seconds, got {d!r}")
-    if d > MAX_DURATION:
-        raise InvalidInputError(
-            f"duration {d:g} s exceeds the accepted maximum {MAX_DURATION:g} s (~32 years)"
-        )
-    return d
-
-
-def check_node_times(times, count: int) -> np.ndarray:
-    try:
-        t = np.array(times, dtype=np.float64)
-    except (TypeError, ValueError) as exc:
-        raise InvalidInputError(f"node times must be numbers: {exc}") from None
-    if t.ndim != 1 or len(t) != count:
-        raise InvalidInputError(f"expected {count} node times (one per node), got shape {t.shape}")
-    if not np.all(np.isfinite(t)):
-        raise InvalidInputError("node times must be finite numbers of seconds")
-    steps = np.diff(t)
-    if np.any(steps <= 0):
-        k = int(np.argmax(steps <= 0))
-        raise InvalidInputError(
-            f"node times must be strictly increasing; t[{k}] = {t[k]!r} >= t[{k + 1}] = "
-            f"{t[k + 1]!r}"
-        )
-    if t[-1] - t[0] > MAX_DURATION:
-        raise InvalidInputError(
-            f"node times span {t[-1] - t[0]:g} s, more than the accepted {MAX_DURATION:g} s"
-        )
-    if np.any(steps < MIN_STEP):
-        k = int(np.argmin(steps))
-        raise InvalidInputError(
-            f"node times {k} and {k + 1} are {steps[k]:g} s apart; at least {MIN_STEP:g} s required"
-        )
-    return t
-
-
-def check_sample_times(t, t0: float, t1: float) -> np.ndarray:
-    try:
-        arr = np.asarray(t, dtype=np.float64)
-    except (TypeError, ValueError) as exc:
-        raise InvalidInputError(f"sample times must be numbers: {exc}") from None
-    if arr.size == 0:
-        return arr
-    lo, hi = float(np.min(arr)), float(np.max(arr))
-    if not (math.isfinite(lo) and math.isfinite(hi)):  # NaN propagates through min/max
-        raise InvalidInputError("sample times must be finite (got NaN or inf)")
-    if lo < t0 or hi > t1:
-        raise InvalidInputError(
-            f"sample times must lie in [t_0, t_n] = [{t0!r}, {t1!r}]; got [{lo!r}, {hi!r}]"
-        )
-    return arr
-
 
 class RouteMotion:
-    """Smooth motion through node orientations: slerp per arc with the quintic time law.
+    """Smooth motion through node orientations: slerp per arc, at rest at every node.
 
     Parameters
     ----------
@@ -174,7 +87,14 @@ class RouteMotion:
         Strictly increasing node times t_0 < ... < t_n in seconds.
     duration : float, optional
         Without ``times``: total time T (s), nodes equally spaced from 0 (default 1.0). With
-        ``times`` it must equal t_n - t_0 if given.
+        ``times`` it must equal t_n - t_0 if given. Under limits: every step stretched by the
+        same factor to this total (at least the minimum).
+    law : {"quintic", "trapezoid", "scurve"}, optional
+        The time law of every step (:mod:`routesearch.motion.laws`). Default: the quintic
+        without limits, the time-optimal law (trapezoid, or scurve with ``jerk_max``) with them.
+    omega_max, alpha_max, jerk_max : float, optional
+        Limits (rad/s, rad/s², rad/s³): each step then takes its law's shortest time, or runs
+        slower where ``times`` or ``duration`` ask for more.
 
     Attributes
     ----------
@@ -208,19 +128,44 @@ class RouteMotion:
     0.0
     """
 
-    def __init__(self, quaternions, *, shortest: bool, times=None, duration=None):
+    def __init__(
+        self,
+        quaternions,
+        *,
+        shortest: bool,
+        times=None,
+        duration=None,
+        law: str | None = None,
+        omega_max=None,
+        alpha_max=None,
+        jerk_max=None,
+    ):
         if not isinstance(shortest, (bool, np.bool_)):
             raise InvalidInputError(
                 f"shortest must be True or False (an explicit choice), got {shortest!r}"
             )
         q = check_nodes(quaternions)
         k = len(q)
-        if times is None:
+        limits = limits_from(omega_max, alpha_max, jerk_max)
+        self._law = choose_law(law, limits)
+        q, flipped, theta, u = _arcs(q, bool(shortest))
+        if times is not None:
+            times = check_node_times(times, k)
+        timing = rest_timing(
+            2.0 * theta,
+            self._law,
+            limits,
+            times=times,
+            duration=None if duration is None else check_duration(duration),
+        )
+        if limits is not None:
+            t = check_node_times(timing.times, k)
+        elif times is None:
             d = 1.0 if duration is None else check_duration(duration)
             t = np.linspace(0.0, d, k)
             t = check_node_times(t, k)
         else:
-            t = check_node_times(times, k)
+            t = times
             if duration is not None:
                 d = check_duration(duration)
                 span = t[-1] - t[0]
@@ -228,36 +173,9 @@ class RouteMotion:
                     raise InvalidInputError(
                         f"duration {d:g} s disagrees with the node times, which span {span:g} s"
                     )
-        dots = np.einsum("ij,ij->i", q[:-1], q[1:])
-        if shortest:
-            # Flip sign k whenever the (already flipped) previous node is on the far side; the
-            # running product of step signs does this in one pass.
-            step_sign = np.where(dots < 0, -1.0, 1.0)
-            sign = np.concatenate([[1.0], np.cumprod(step_sign)])
-            q = q * sign[:, None]
-            flipped = sign < 0
-        else:
-            flipped = np.zeros(k, dtype=bool)
-        a, b = q[:-1], q[1:]
-        plus = np.linalg.norm(b + a, axis=1)
-        minus = np.linalg.norm(b - a, axis=1)
-        if np.any(plus <= ANTIPODAL_TOL):
-            j = int(np.argmax(plus <= ANTIPODAL_TOL))
-            raise InvalidInputError(
-                f"nodes {j} and {j + 1} are antipodal (q and -q, the same orientation): the "
-                "great arc between them is not unique; pass shortest=True to hold the "
-                "orientation, or insert an intermediate node"
-            )
-        # atan2 of the two chords is accurate for every angle (arccos of the dot is not near 0).
-        theta = 2.0 * np.arctan2(minus, plus)
-        # Unit tangent at a towards b, re-orthogonalised once against rounding.
-        r = b - np.einsum("ij,ij->i", a, b)[:, None] * a
-        r -= np.einsum("ij,ij->i", r, a)[:, None] * a
-        rn = np.linalg.norm(r, axis=1)
-        ok = rn > 0
-        u = np.zeros_like(r)
-        u[ok] = r[ok] / rn[ok, None]
-        theta[~ok] = 0.0  # b == a exactly: a stationary step
+        self._profiles, self._scale = timing.profiles, timing.scale
+        self.limits = limits
+        self.minimum_duration = timing.minimum_duration
         self._nodes = q
         self._times = t
         self._theta = theta
@@ -271,8 +189,11 @@ class RouteMotion:
 
     # -- construction from a route file -------------------------------------------------
     @classmethod
-    def from_route(cls, route, *, shortest: bool, duration=None, times=None) -> RouteMotion:
+    def from_route(cls, route, *, shortest: bool, duration=None, times=None, **law) -> RouteMotion:
         """Motion along a :class:`~routesearch.search.route.Route` (closed routes end at the start).
+
+        ``law`` holds the keywords ``law``, ``omega_max``, ``alpha_max``, ``jerk_max`` of the
+        constructor; under limits the route file's own times are not used.
 
         Node times: ``times`` if given, else the route's own ``times``, else ``duration`` spread
         uniformly from 0. A closed route's closing node (its first orientation again) needs a time:
@@ -282,7 +203,8 @@ class RouteMotion:
         closed = bool(getattr(route, "closed", False))
         if closed:
             q = np.vstack([q, q[:1]])
-        if times is None and getattr(route, "times", None) is not None:
+        limited = any(law.get(k) is not None for k in ("omega_max", "alpha_max", "jerk_max"))
+        if times is None and not limited and getattr(route, "times", None) is not None:
             rt = check_node_times(route.times, len(route.quaternions))
             if closed:
                 if duration is None:
@@ -295,8 +217,8 @@ class RouteMotion:
                         f"duration {d!r} s ends before the route's last node time {rt[-1]!r} s"
                     )
                 rt = np.append(rt, rt[0] + d)
-            return cls(q, shortest=shortest, times=rt, duration=None if closed else duration)
-        return cls(q, shortest=shortest, times=times, duration=duration)
+            return cls(q, shortest=shortest, times=rt, duration=None if closed else duration, **law)
+        return cls(q, shortest=shortest, times=times, duration=duration, **law)
 
     # -- attributes ------------------------------------------------------------------------
     @property
@@ -362,27 +284,27 @@ class RouteMotion:
         idx = np.searchsorted(self._times, t, side="right")
         idx -= 1
         np.clip(idx, 0, len(self._step) - 1, out=idx)
+        a = np.take(self._nodes, idx, axis=0)  # take is ~3x faster than fancy indexing here
+        u = np.take(self._tangent, idx, axis=0)
+        if self._profiles is not None:
+            # body angle φ of the step's profile; the S³ arc moves by φ/2
+            rates = self._profiles.evaluate(idx, t - self._start[idx], self._scale)
+            slerp_state(out, a, u, *(0.5 * x for x in rates[: len(out)]))
+            return
         step = self._step[idx]
         s = t - self._start[idx]
         s /= step
         theta = self._theta[idx]
         phi = time_law(s)
         phi *= theta
-        c, sn = np.cos(phi), np.sin(phi)
-        a = np.take(self._nodes, idx, axis=0)  # take is ~3x faster than fancy indexing here
-        u = np.take(self._tangent, idx, axis=0)
-        q = out[0]
-        np.multiply(c[:, None], a, out=q)
-        q += sn[:, None] * u
+        rates = [phi]
         if len(out) > 1:
-            v = c[:, None] * u  # unit tangent of the arc at q(t): dq/dφ
-            v -= sn[:, None] * a
-            dphi = theta * time_law(s, 1) / step
-            np.multiply(dphi[:, None], v, out=out[1])
-            if len(out) > 2:
-                ddphi = theta * time_law(s, 2) / (step * step)
-                np.multiply(ddphi[:, None], v, out=out[2])
-                out[2] -= (dphi * dphi)[:, None] * q
+            rates.append(theta * time_law(s, 1) / step)
+        if len(out) > 2:
+            rates.append(theta * time_law(s, 2) / (step * step))
+        if len(out) > 3:
+            rates.append(theta * time_law(s, 3) / (step * step * step))
+        slerp_state(out, a, u, *rates)
 
     def quaternions(self, t) -> np.ndarray:
         """Unit quaternions ``(w, x, y, z)`` at times ``t`` (any shape), shape ``t.shape + (4,)``.
@@ -433,31 +355,110 @@ class RouteMotion:
         q, _, ddq = self._evaluate(t, 2)
         return angular_velocity_from_quaternion(q, ddq, frame=frame)
 
-    def sample_times(self, samples: int, fmt: str = "array") -> np.ndarray:
-        """``samples`` equally spaced times from t_0 to t_n inclusive.
+    #: What :func:`routesearch.io.samples.write_samples` records as the motion's mode.
+    mode = "rest"
+
+    def report(self) -> dict:
+        """The law, the limits, the duration and (under limits) its lower bound, as plain values.
+
+        The bound is Σθ/ω_max + ω_max/α_max over the steps' rotation angles θ (body angles,
+        twice the S³ arcs), or 2 sqrt(Σθ/α_max) when the speed limit cannot be reached.
+        """
+        return motion_report(self._law, self.limits, self.duration, self.rotation_angles)
+
+    @property
+    def law(self) -> str:
+        """The time law of every step: ``quintic``, ``trapezoid`` or ``scurve``."""
+        return self._law
+
+    def sample_times(self, samples: int | None, fmt: str = "array", *, at_nodes: bool = False):
+        """``samples`` equally spaced times from t_0 to t_n inclusive (and the node times).
 
         Raises
         ------
         InvalidInputError
-            ``samples`` is not an integer >= 2.
+            ``samples`` is not an integer >= 2 (or None with ``at_nodes``).
         TooLargeError
             The estimated memory (:func:`estimate_sample_bytes`) exceeds half the RAM.
         """
-        n = check_samples(samples, fmt)
-        t = np.linspace(self._times[0], self._times[-1], n)
-        t[-1] = self._times[-1]  # linspace's end is exact already; keep it so by construction
-        return t
+        return sample_grid(self._times, samples, fmt, at_nodes=at_nodes)
 
-    def sample(self, samples: int, *, fmt: str = "array") -> MotionSamples:
-        """q, R, ω (space and body frame) and α on ``samples`` equally spaced times.
+    def sample(
+        self, samples: int | None = None, *, fmt: str = "array", at_nodes: bool = False
+    ) -> MotionSamples:
+        """q, R, ω (space and body frame), α and the node columns on equally spaced times.
+
+        ``at_nodes`` adds every node time to the samples (alone when ``samples`` is None). With a
+        jerk limit the samples carry the jerk dα/dt too.
 
         Examples
         --------
         >>> m = RouteMotion([[1, 0, 0, 0], [0, 1, 0, 0]], shortest=False, duration=2.0)
         >>> s = m.sample(3)
-        >>> s.t.tolist(), s.table().shape
-        ([0.0, 1.0, 2.0], (3, 23))
+        >>> s.t.tolist(), s.table().shape, s.node.tolist()
+        ([0.0, 1.0, 2.0], (3, 25), [0, 0, 1])
         """
-        t = self.sample_times(samples, fmt)
-        q, dq, ddq = self._evaluate(t, 2)
-        return MotionSamples.from_state(t, q, dq, ddq)
+        t = self.sample_times(samples, fmt, at_nodes=at_nodes)
+        jerk = self.limits is not None and self.limits.jerk_max is not None
+        state = self._evaluate(t, 3 if jerk else 2)
+        return MotionSamples.from_state(t, *state, node_times=self._times)
+
+
+def _arcs(q: np.ndarray, shortest: bool):
+    """(nodes, flipped, S³ arc angles, unit tangents) of the great arcs between the nodes."""
+    k = len(q)
+    dots = np.einsum("ij,ij->i", q[:-1], q[1:])
+    if shortest:
+        # Flip sign k whenever the (already flipped) previous node is on the far side; the
+        # running product of step signs does this in one pass.
+        step_sign = np.where(dots < 0, -1.0, 1.0)
+        sign = np.concatenate([[1.0], np.cumprod(step_sign)])
+        q = q * sign[:, None]
+        flipped = sign < 0
+    else:
+        flipped = np.zeros(k, dtype=bool)
+    a, b = q[:-1], q[1:]
+    plus = np.linalg.norm(b + a, axis=1)
+    minus = np.linalg.norm(b - a, axis=1)
+    if np.any(plus <= ANTIPODAL_TOL):
+        j = int(np.argmax(plus <= ANTIPODAL_TOL))
+        raise InvalidInputError(
+            f"nodes {j} and {j + 1} are antipodal (q and -q, the same orientation): the "
+            "great arc between them is not unique; pass shortest=True to hold the "
+            "orientation, or insert an intermediate node"
+        )
+    # atan2 of the two chords is accurate for every angle (arccos of the dot is not near 0).
+    theta = 2.0 * np.arctan2(minus, plus)
+    # Unit tangent at a towards b, re-orthogonalised once against rounding.
+    r = b - np.einsum("ij,ij->i", a, b)[:, None] * a
+    r -= np.einsum("ij,ij->i", r, a)[:, None] * a
+    rn = np.linalg.norm(r, axis=1)
+    ok = rn > 0
+    u = np.zeros_like(r)
+    u[ok] = r[ok] / rn[ok, None]
+    theta[~ok] = 0.0  # b == a exactly: a stationary step
+    return q, flipped, theta, u
+
+
+def slerp_state(out: list[np.ndarray], a, u, psi, *rates) -> None:
+    """q, q̇, q̈, q⃛ (as many as ``out`` holds) on great arcs cos ψ a + sin ψ u, ψ(t) and its rates.
+
+    With v = dq/dψ: q̇ = ψ̇ v, q̈ = ψ̈ v - ψ̇² q, q⃛ = (ψ⃛ - ψ̇³) v - 3 ψ̇ ψ̈ q.
+    """
+    c, sn = np.cos(psi), np.sin(psi)
+    q = out[0]
+    np.multiply(c[:, None], a, out=q)
+    q += sn[:, None] * u
+    if len(out) == 1:
+        return
+    v = c[:, None] * u  # unit tangent of the arc at q(t): dq/dψ
+    v -= sn[:, None] * a
+    dpsi = rates[0]
+    np.multiply(dpsi[:, None], v, out=out[1])
+    if len(out) > 2:
+        ddpsi = rates[1]
+        np.multiply(ddpsi[:, None], v, out=out[2])
+        out[2] -= (dpsi * dpsi)[:, None] * q
+    if len(out) > 3:
+        np.multiply((rates[2] - dpsi * dpsi * dpsi)[:, None], v, out=out[3])
+        out[3] -= (3.0 * dpsi * rates[1])[:, None] * q

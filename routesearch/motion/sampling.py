@@ -11,7 +11,13 @@ column                         unit     meaning
 ``omega_x .. omega_z``         rad/s    angular velocity in the space (global) frame
 ``omega_body_x .. _z``         rad/s    angular velocity in the body frame (ω_b = Rᵀ ω)
 ``alpha_x .. alpha_z``         rad/s²   angular acceleration in the space frame
+``jerk_x .. jerk_z``           rad/s³   dα/dt in the space frame (only with a jerk limit)
+``node``                       1        index of the last node passed (0 .. number of nodes - 1)
+``at_node``                    1        1 at a node time, else 0
 =============================  =======  ==========================================================
+
+:data:`COLUMNS` are the 23 columns every sample file has; :attr:`MotionSamples.columns` adds the
+jerk columns (with a jerk limit) and the two node columns.
 
 Sample files themselves are written by :mod:`routesearch.io.samples`.
 """
@@ -29,10 +35,14 @@ from routesearch.errors import InvalidInputError, TooLargeError
 __all__ = [
     "BYTES_PER_SAMPLE",
     "COLUMNS",
+    "JERK_COLUMNS",
+    "NODE_COLUMNS",
     "UNITS",
     "MotionSamples",
     "check_samples",
     "estimate_sample_bytes",
+    "jerk_from_quaternion",
+    "sample_grid",
 ]
 
 #: Peak working memory per sample of a motion's ``sample`` plus writing (t, q, R, ω, ω_b, α, the
@@ -60,12 +70,17 @@ COLUMNS: tuple[str, ...] = (
     "alpha_y",
     "alpha_z",
 )
+JERK_COLUMNS: tuple[str, ...] = ("jerk_x", "jerk_y", "jerk_z")
+NODE_COLUMNS: tuple[str, ...] = ("node", "at_node")
 UNITS: dict[str, str] = {
     "t": "s",
     **{c: "1" for c in COLUMNS[1:14]},
     **{c: "rad/s (space frame)" for c in COLUMNS[14:17]},
     **{c: "rad/s (body frame)" for c in COLUMNS[17:20]},
     **{c: "rad/s^2 (space frame)" for c in COLUMNS[20:]},
+    **{c: "rad/s^3 (space frame)" for c in JERK_COLUMNS},
+    "node": "index of the last node passed",
+    "at_node": "1 at a node time",
 }
 
 
@@ -112,6 +127,41 @@ def check_samples(samples, fmt: str = "array") -> int:
     return n
 
 
+def sample_grid(node_times, samples, fmt: str = "array", *, at_nodes: bool = False):
+    """Sample times: ``samples`` equally spaced from the first node time to the last, inclusive,
+    merged with every node time when ``at_nodes`` (then ``samples`` may be None: nodes only).
+
+    Examples
+    --------
+    >>> sample_grid(np.array([0.0, 0.5, 2.0]), 3, at_nodes=True).tolist()
+    [0.0, 0.5, 1.0, 2.0]
+    """
+    nodes = np.asarray(node_times, dtype=np.float64)
+    if samples is None and at_nodes:
+        check_samples(len(nodes), fmt)
+        return nodes.copy()
+    n = check_samples(samples, fmt)
+    t = np.linspace(nodes[0], nodes[-1], n)
+    t[-1] = nodes[-1]  # linspace's end is exact already; keep it so by construction
+    if at_nodes:
+        check_samples(n + len(nodes), fmt)
+        t = np.union1d(t, nodes)
+    return t
+
+
+def jerk_from_quaternion(q, qdot, qddot, qdddot) -> np.ndarray:
+    """Space-frame jerk dα/dt = vec(2 q⃛ q*) + vec(2 q̈ q̇*), shape (..., 3).
+
+    Examples
+    --------
+    >>> jerk_from_quaternion([1, 0, 0, 0], [0, 0, 0, 0], [0, 0, 0, 0], [0, 0, 0, 0.5]).tolist()
+    [0.0, 0.0, 1.0]
+    """
+    return angular_velocity_from_quaternion(q, qdddot) + angular_velocity_from_quaternion(
+        qdot, qddot
+    )
+
+
 @dataclass(frozen=True)
 class MotionSamples:
     """Samples of a motion on a time grid (arrays, read-only).
@@ -130,6 +180,12 @@ class MotionSamples:
         Body-frame angular velocity (rad/s).
     angular_acceleration : ndarray, shape (N, 3)
         Space-frame angular acceleration (rad/s²).
+    jerk : ndarray, shape (N, 3), optional
+        Space-frame jerk dα/dt (rad/s³), with a jerk limit.
+    node : ndarray of int, shape (N,), optional
+        Index of the last node passed at each sample.
+    at_node : ndarray of bool, shape (N,), optional
+        True where a sample is at a node time.
     """
 
     t: np.ndarray
@@ -138,10 +194,27 @@ class MotionSamples:
     angular_velocity: np.ndarray
     body_angular_velocity: np.ndarray
     angular_acceleration: np.ndarray
+    jerk: np.ndarray | None = None
+    node: np.ndarray | None = None
+    at_node: np.ndarray | None = None
 
     @classmethod
-    def from_state(cls, t, q, qdot, qddot) -> MotionSamples:
-        """Samples from q, q̇, q̈ at times t: ω = vec(2 q̇ q*), ω_b = vec(2 q* q̇), α = vec(2 q̈ q*)."""
+    def from_state(
+        cls, t, q, qdot, qddot, qdddot=None, *, node_times=None, node=None
+    ) -> MotionSamples:
+        """Samples from q, q̇, q̈ (and q⃛) at times t: ω = vec(2 q̇ q*), ω_b = vec(2 q* q̇),
+        α = vec(2 q̈ q*), jerk = vec(2 q⃛ q* + 2 q̈ q̇*).
+
+        ``node_times`` (increasing) gives the node columns: the index of the last node passed
+        (``node`` overrides it) and whether a sample is at a node time.
+        """
+        t = np.asarray(t, dtype=np.float64)
+        at_node = None
+        if node_times is not None:
+            nt = np.asarray(node_times, dtype=np.float64)
+            if node is None:
+                node = np.clip(np.searchsorted(nt, t, side="right") - 1, 0, len(nt) - 1)
+            at_node = np.isin(t, nt)
         return cls(
             t=t,
             quaternions=q,
@@ -149,18 +222,30 @@ class MotionSamples:
             angular_velocity=angular_velocity_from_quaternion(q, qdot, frame="space"),
             body_angular_velocity=angular_velocity_from_quaternion(q, qdot, frame="body"),
             angular_acceleration=angular_velocity_from_quaternion(q, qddot, frame="space"),
+            jerk=None if qdddot is None else jerk_from_quaternion(q, qdot, qddot, qdddot),
+            node=None if node is None else np.asarray(node, dtype=np.int64),
+            at_node=at_node,
         )
 
+    @property
+    def columns(self) -> tuple[str, ...]:
+        """The columns of :meth:`table`: :data:`COLUMNS`, then jerk and node columns if held."""
+        extra = JERK_COLUMNS if self.jerk is not None else ()
+        return COLUMNS + extra + (NODE_COLUMNS if self.node is not None else ())
+
     def table(self) -> np.ndarray:
-        """All samples as one (N, 23) array in the order of :data:`COLUMNS`."""
+        """All samples as one (N, len(columns)) float array in the order of :attr:`columns`."""
         n = len(self.t)
-        return np.column_stack(
-            [
-                self.t,
-                self.quaternions,
-                self.matrices.reshape(n, 9),
-                self.angular_velocity,
-                self.body_angular_velocity,
-                self.angular_acceleration,
-            ]
-        )
+        parts = [
+            self.t,
+            self.quaternions,
+            self.matrices.reshape(n, 9),
+            self.angular_velocity,
+            self.body_angular_velocity,
+            self.angular_acceleration,
+        ]
+        if self.jerk is not None:
+            parts.append(self.jerk)
+        if self.node is not None:
+            parts += [self.node, np.zeros(n) if self.at_node is None else self.at_node]
+        return np.column_stack(parts)

@@ -25,10 +25,10 @@ QUINTIC_PEAK_ACCELERATION = 10.0 / math.sqrt(3.0)
 
 
 def time_law(s, derivative: int = 0) -> np.ndarray:
-    """The paper's time law f(s) = 6s⁵ - 15s⁴ + 10s³ on s ∈ [0, 1], or its 1st/2nd derivative.
+    """The paper's time law f(s) = 6s⁵ - 15s⁴ + 10s³ on s ∈ [0, 1], or a derivative (1 to 3).
 
     f(0) = 0, f(1) = 1 and f', f'' vanish at both ends: f'(s) = 30 s²(1 - s)²,
-    f''(s) = 60 s (1 - s)(1 - 2s).
+    f''(s) = 60 s (1 - s)(1 - 2s), f'''(s) = 60 (1 - 6s + 6s²).
 
     Examples
     --------
@@ -45,4 +45,6 @@ def time_law(s, derivative: int = 0) -> np.ndarray:
         return 30.0 * u * u
     if derivative == 2:
         return 60.0 * s * (1.0 - s) * (1.0 - 2.0 * s)
-    raise InvalidInputError(f"derivative must be 0, 1 or 2, got {derivative!r}")
+    if derivative == 3:
+        return 60.0 * (1.0 - 6.0 * s * (1.0 - s))
+    raise InvalidInputError(f"derivative must be 0, 1, 2 or 3, got {derivative!r}")

@@ -79,7 +79,7 @@ def test_600_cell_peak_speed_is_that_of_its_72_degree_steps(solved, tmp_path):
 
 def test_rest_mode_with_limits_takes_the_quintic_minimum(paper_route_file, tmp_path, capsys):
     out = tmp_path / "rest.npz"
-    args = ("--omega-max", 1, "--alpha-max", 10, "--samples", 20001, "-o", out)
+    args = ("--law", "quintic", "--omega-max", 1, "--alpha-max", 10, "--samples", 20001, "-o", out)
     assert run_cli("interpolate", paper_route_file, *args) == 0
     z = _load(out)
     want = quintic_step_times(np.full(11, 2 * np.pi / 3), 1.0, 10.0)
@@ -105,8 +105,9 @@ def test_nonstop_mode_is_faster_and_within_limits(paper_route_file, tmp_path):
     args = ("--mode", "nonstop", "--duration", 30, "-n", 11, "-o", csv)
     assert run_cli("interpolate", paper_route_file, *args) == 0
     header = csv.read_text().splitlines()[0].split(",")
-    assert header[-6:] == [
+    assert header[-8:] == [
         "omega_body_x", "omega_body_y", "omega_body_z", "alpha_x", "alpha_y", "alpha_z",
+        "node", "at_node",
     ]  # fmt: skip
 
 
@@ -228,7 +229,7 @@ def test_enumerate_rank_bad_requests(capsys, tmp_path, extra, match, monkeypatch
 def test_enumerate_rank_bad_limit_is_refused_by_the_parser(capsys):
     with pytest.raises(SystemExit) as exc:
         run_cli("enumerate", "-p", "16-cell", "--rank", "time", "--omega-max", "nan")
-    assert exc.value.code == 2 and "omega_max must be" in capsys.readouterr().err
+    assert exc.value.code == 2 and "argument --omega-max: must be" in capsys.readouterr().err
 
 
 def test_enumerate_rank_turning_on_a_set_too_large_to_list(capsys):

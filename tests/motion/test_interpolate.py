@@ -543,7 +543,7 @@ def test_misc_bad_arguments():
     with pytest.raises(InvalidInputError, match="frame"):
         m.angular_velocity([0.5], frame="inertial")
     with pytest.raises(InvalidInputError, match="derivative"):
-        time_law(0.5, derivative=3)
+        time_law(0.5, derivative=4)
     with pytest.raises(InvalidInputError, match=r"shape \(3,\) or \(m, 3\)"):
         m.points([0.5], [1.0, 2.0])
     with pytest.raises(InvalidInputError, match=r"\(\.\.\., 4\)"):
@@ -557,7 +557,7 @@ def test_sample_shapes_and_scalar_times():
     assert m.angular_velocity([]).shape == (0, 3)
     s = m.sample(12)
     np.testing.assert_array_equal(s.t, m.times)
-    assert s.table().shape == (12, len(ip.COLUMNS))
+    assert s.table().shape == (12, len(ip.COLUMNS) + 2) and s.columns[-2:] == ("node", "at_node")
 
 
 def test_time_law_properties():
@@ -578,7 +578,7 @@ def test_write_samples_round_trip(tmp_path, suffix):
     write_samples(s, path, motion=m)
     if suffix == ".csv":
         lines = path.read_text().splitlines()
-        assert lines[0] == ",".join(ip.COLUMNS)
+        assert lines[0] == ",".join(s.columns) and s.columns[:23] == ip.COLUMNS
         table = np.array([[float(x) for x in ln.split(",")] for ln in lines[1:]])
         np.testing.assert_array_equal(table, s.table())  # repr round-trips exactly
     elif suffix == ".npz":
@@ -589,10 +589,12 @@ def test_write_samples_round_trip(tmp_path, suffix):
             np.testing.assert_array_equal(z["nodes"], m.nodes)
             np.testing.assert_array_equal(z["omega_body"], s.body_angular_velocity)
             np.testing.assert_array_equal(z["alpha"], s.angular_acceleration)
-            assert list(z["columns"]) == list(ip.COLUMNS) and str(z["mode"]) == "rest"
+            assert list(z["columns"]) == list(s.columns) and str(z["mode"]) == "rest"
+            np.testing.assert_array_equal(z["node"], s.node)
     else:
         obj = json.loads(path.read_text())
-        assert obj["schema"] == "routesearch.samples/2"
+        assert obj["schema"] == "routesearch.samples/3"
+        assert obj["node_times"] == m.times.tolist() and obj["law"] == "quintic"
         np.testing.assert_array_equal(np.array(obj["q"]), s.quaternions)
         np.testing.assert_array_equal(np.array(obj["omega"]), s.angular_velocity)
         np.testing.assert_array_equal(np.array(obj["alpha"]), s.angular_acceleration)
@@ -630,7 +632,7 @@ def test_cli_writes_csv(route_file, tmp_path, capsys):
     out = tmp_path / "s.csv"
     assert run_cli("interpolate", route_file, "--duration", 11, "--samples", 45, "-o", out) == 0
     lines = out.read_text().splitlines()
-    assert lines[0] == ",".join(ip.COLUMNS) and len(lines) == 46
+    assert lines[0] == ",".join(ip.COLUMNS + ("node", "at_node")) and len(lines) == 46
     table = np.array([[float(x) for x in ln.split(",")] for ln in lines[1:]])
     np.testing.assert_array_equal(table, paper_motion(11.0).sample(45).table())
     assert "45 samples" in capsys.readouterr().out

@@ -207,11 +207,11 @@ def test_sign_alignment():
 
 @pytest.mark.parametrize("bad", [0, -1.0, float("nan"), float("inf"), "fast", None, True])
 def test_bad_limits_are_refused(bad):
-    with pytest.raises(InvalidInputError, match="omega_max must be a positive finite number"):
+    with pytest.raises(InvalidInputError, match="omega_max: must be a positive finite number"):
         check_limit(bad, "omega_max")
     q = paper_route()
     if bad is not None:
-        with pytest.raises(InvalidInputError, match="alpha_max must be"):
+        with pytest.raises(InvalidInputError, match="alpha_max: must be"):
             NonstopMotion(q, shortest=False, omega_max=1.0, alpha_max=bad)
 
 
@@ -237,4 +237,4 @@ def test_bad_sample_times_and_counts():
     with pytest.raises(InvalidInputError, match="samples must be an integer >= 2"):
         m.sample(1)
     s = m.sample(101)
-    assert s.table().shape == (101, 23)
+    assert s.table().shape == (101, 25)

@@ -234,9 +234,9 @@ def test_bad_options(kwargs, match):
         (("length",), {}, "criterion 'length' is not one of turning, peak-acceleration, time"),
         (("time",), {"omega_max": 1.0}, "needs omega_max and alpha_max"),
         (("peak-acceleration",), {}, "needs a speed"),
-        (("time",), {"omega_max": 0.0, "alpha_max": 1.0}, "omega_max must be"),
-        (("time",), {"omega_max": 1.0, "alpha_max": float("nan")}, "alpha_max must be"),
-        (("time",), {"omega_max": 1.0, "alpha_max": -2}, "alpha_max must be"),
+        (("time",), {"omega_max": 0.0, "alpha_max": 1.0}, "omega_max: must be"),
+        (("time",), {"omega_max": 1.0, "alpha_max": float("nan")}, "alpha_max: must be"),
+        (("time",), {"omega_max": 1.0, "alpha_max": -2}, "alpha_max: must be"),
         (("time",), {"omega_max": 1, "alpha_max": 1, "resolution": 0}, "resolution must be"),
     ],
 )
