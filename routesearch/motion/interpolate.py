@@ -8,18 +8,19 @@ The concepts live in their own modules, re-exported here for the callers of one 
 * :mod:`routesearch.motion.formula1`: the paper's closed form (1) and its findings;
 * :mod:`routesearch.motion.nonstop`: :class:`NonstopMotion`, through the nodes without stopping.
 
-Sample files are written by :mod:`routesearch.io.samples`. Everything here imports only numpy and
-the standard library.
+Sample files are written by :mod:`routesearch.io.samples`. Everything here imports only numpy,
+numba and the standard library.
 """
 
 from __future__ import annotations
+
+from typing import TYPE_CHECKING
 
 from routesearch.motion.formula1 import (
     FORMULA_1_FINDINGS,
     algebraic_heaviside,
     closed_form_quaternions,
 )
-from routesearch.motion.nonstop import NonstopMotion
 from routesearch.motion.rest import RouteMotion
 from routesearch.motion.sampling import (
     BYTES_PER_SAMPLE,
@@ -29,6 +30,19 @@ from routesearch.motion.sampling import (
     estimate_sample_bytes,
 )
 from routesearch.motion.timelaw import time_law
+
+if TYPE_CHECKING:
+    from routesearch.motion.nonstop import NonstopMotion
+
+
+def __getattr__(name: str):
+    # the non-stop motion compiles numba kernels: imported only when asked for
+    if name == "NonstopMotion":
+        from routesearch.motion.nonstop import NonstopMotion
+
+        return NonstopMotion
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+
 
 __all__ = [
     "BYTES_PER_SAMPLE",

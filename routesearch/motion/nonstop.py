@@ -1,153 +1,176 @@
-"""Non-stop motion through a route: a C² path, timed as fast as speed and acceleration limits allow.
+"""Non-stop motion through a route: great arcs joined by blends, timed under ω, α (and jerk) limits.
 
-The body follows :class:`~routesearch.motion.path.QuaternionSpline` through the node orientations
-(with the signs the metric means, :mod:`routesearch.motion.signs`), starts from rest, passes every
-node without stopping and comes to rest at the last node (for a closed tour: back at the first,
-on a periodic path). The timing s(t) is time-optimal on a fine grid under |ω| <= ω_max and
-|α| <= α_max (:mod:`routesearch.motion.retiming`, the better of the path's two directions), then
-checked at :data:`CHECK_FRACTIONS` inside every grid interval (peaks between them refined
-parabolically); where a limit is exceeded it is tightened locally and the timing solved again,
-and any excess left is removed by slowing down uniformly, so the limits hold on the check points
-by construction (the tests check them on independent dense samples to 1e-6).
+The path follows each step's great arc and turns at each interior node along a blend
+(:mod:`routesearch.motion.blends`): through the node (the default) or, with a ``tolerance``,
+past it within that angle (fly-by, as industrial controllers' zones do). On the arcs the motion
+is one-dimensional (the angular velocity keeps its axis), timed by the exact time-optimal
+profiles of :mod:`routesearch.motion.profiles`; through a blend the parameter speed is constant,
+at most what the limits allow there. Which blend, of which radius, at which speed, or a stop,
+is chosen at every node by dynamic programming over the whole route
+(:mod:`routesearch.motion.plan`), so:
 
-The timed motion has continuous ω; α is bounded but, as in every time-optimal (bang-bang)
-timing, jumps where the active limit changes. The path itself is C² in its parameter.
+* the motion is never slower than stopping at every node with the time-optimal rest-to-rest
+  law (that is one of the plans); where stopping is faster at a node it stops there, and says so
+  (:attr:`NonstopMotion.stops`);
+* with ``jerk_max`` the acceleration is continuous (zero where arcs and blends join, the
+  profiles jerk-limited, the blends' jerk J'' v³ bounded) and |jerk| <= J;
+* what it gives up against the true time optimum along a path through the nodes: the path is
+  chosen from a finite family (radii a ladder of halvings of the largest that fits, speeds five
+  fractions of the fastest the blend and the route's reachable speeds allow) and the speed is
+  held constant through each blend, where a time-optimal timing would brake towards the apex
+  and accelerate out of it. At sharp corners and low acceleration limits this costs most: the
+  motion then often stops at the corner, which is the faster of the plans it has.
 
-With only a ``duration`` the time-optimal profile for unit limits is stretched to that duration;
-with limits and a duration, the duration must be at least the minimum time.
+Start and end are at rest (a closed tour starts and ends at rest at its first orientation).
+The limits hold exactly on the arcs and, on the blends, at their peaks found on
+``resolution`` points per blend piece refined parabolically, with a relative margin
+:data:`MARGIN`; the tests check them on independent dense samples to 1e-6.
+
+Everything is linear in the number of nodes, and sampling is vectorised. With only a
+``duration`` the motion for unit limits is stretched to it; with limits and a duration, the
+duration must be at least the minimum time.
 """
 
 from __future__ import annotations
 
+import math
+from dataclasses import dataclass
+
 import numpy as np
 
-from routesearch.core.quaternions import angular_velocity_from_quaternion
 from routesearch.errors import InvalidInputError
-from routesearch.motion.laws import motion_report
+from routesearch.motion.blends import PEAK_POINTS, Blends, evaluate_pieces
+from routesearch.motion.checks import check_duration
+from routesearch.motion.laws import check_total_time, motion_report
 from routesearch.motion.limits import check_limit
-from routesearch.motion.path import QuaternionSpline
-from routesearch.motion.profiles import Limits
-from routesearch.motion.retiming import interval_times, limit_ratios, reachable_speeds
+from routesearch.motion.plan import best_plan, reachable_speeds
+from routesearch.motion.profiles import Limits, Profiles
+from routesearch.motion.rest import great_arcs, slerp_state
 from routesearch.motion.sampling import MotionSamples, sample_grid
 from routesearch.motion.signs import motion_quaternions
+from routesearch.motion.spline_criteria import nonstop_peak_acceleration
 
 __all__ = [
-    "CHECK_FRACTIONS",
+    "MARGIN",
     "NonstopMotion",
     "check_resolution",
     "nonstop_peak_acceleration",
+    "nonstop_plan",
     "nonstop_times",
 ]
 
-#: Grid intervals per route step of the retiming (the default ``resolution``).
-RESOLUTION = 64
 #: Largest accepted ``resolution``.
 MAX_RESOLUTION = 100_000
+#: Relative margin on the blends' speeds against their sampled peaks.
+MARGIN = 1e-5
+#: Radii tried at a node: the largest that fits, halved again and again.
+RADIUS_HALVINGS = 7
+#: Speeds tried on a blend, as fractions of the fastest its limits allow.
+SPEED_FRACTIONS = (1.0, 0.8, 0.6, 0.4, 0.2)
 #: Samples per block when evaluating the motion (temporaries stay in cache).
 BLOCK = 8192
-#: Where inside each grid interval the limits are re-checked (fractions of the interval).
-CHECK_FRACTIONS = np.linspace(0.0, 1.0, 17)
-#: Rounds of tightening the limits where the interval check finds them exceeded.
-TIGHTEN_ROUNDS = 6
 
 
 def check_resolution(resolution) -> int:
-    """Grid intervals per step as an int in 2..:data:`MAX_RESOLUTION`, or InvalidInputError."""
+    """Points per blend piece as an int in 8..:data:`MAX_RESOLUTION`, or InvalidInputError."""
     if (
         isinstance(resolution, bool)
         or not isinstance(resolution, (int, np.integer))
-        or not (2 <= resolution <= MAX_RESOLUTION)
+        or not (8 <= resolution <= MAX_RESOLUTION)
     ):
         raise InvalidInputError(
-            f"resolution must be an integer in 2..{MAX_RESOLUTION}, got {resolution!r}"
+            f"must be an integer in 8..{MAX_RESOLUTION}, got {resolution!r}", param="resolution"
         )
     return int(resolution)
 
 
-def _grid(spline: QuaternionSpline, m: int):
-    """Parameter grid (batch, n·m + 1), steps (batch, n·m) and the knot interval of each step."""
-    h = np.diff(spline.knots, axis=1)  # (batch, n)
-    f = np.arange(m) / m
-    s = (spline.knots[:, :-1, None] + h[..., None] * f).reshape(len(h), -1)
-    s = np.concatenate([s, spline.knots[:, -1:]], axis=1)
-    seg = np.repeat(np.arange(h.shape[1]), m)
-    return s, np.diff(s, axis=1), seg
+@dataclass(frozen=True)
+class Plan:
+    """The chosen state of every node: blend kind (0 stop, 1 through, 2 cut), radius, speed."""
+
+    kind: np.ndarray
+    radius: np.ndarray
+    speed: np.ndarray
+    coef: np.ndarray
+    approach: np.ndarray
+    total: float
 
 
-def _velocity(q, dq, ddq):
-    """J = vec(2 q' q*) and J' = vec(2 q'' q*) (space frame)."""
-    return (
-        angular_velocity_from_quaternion(q, dq, frame="space"),
-        angular_velocity_from_quaternion(q, ddq, frame="space"),
+def nonstop_plan(nodes, tangents, arcs, limits: Limits, *, tolerance=None, points=PEAK_POINTS):
+    """The fastest plan (:class:`Plan`) over the blend candidates at every node (module doc)."""
+    n = len(arcs)
+    ladder = 0.5 ** np.arange(RADIUS_HALVINGS)
+    radii = np.zeros((n + 1, RADIUS_HALVINGS))
+    if n >= 2:
+        fit = 0.5 * np.minimum(arcs[:-1], arcs[1:])
+        radii[1:n] = fit[:, None] * ladder
+    kinds = [(1, Blends(nodes, tangents, arcs, radii, cut=False))]
+    if tolerance is not None:
+        kinds.append((2, Blends(nodes, tangents, arcs, radii, cut=True)))
+    w, a, j = limits.omega_max, limits.alpha_max, limits.jerk_max
+    # per radius level, how fast the route can be at each node with blends of that level
+    # everywhere (they shorten the arcs and are flown at constant speed)
+    jj = 0.0 if j is None else j
+    reach = np.column_stack(
+        [
+            reachable_speeds(np.maximum(arcs - radii[:-1, i] - radii[1:, i], 0.0), w, a, jj)
+            for i in range(RADIUS_HALVINGS)
+        ]
+    )
+    rad, spd, kind = [np.zeros(n + 1)], [np.zeros(n + 1)], [np.zeros(n + 1, int)]
+    ref: list[tuple[int, Blends, int] | None] = [None]
+    approach = {}
+    for code, blends in kinds:
+        pk = blends.peaks(points)
+        with np.errstate(divide="ignore"):
+            cap = np.minimum(w / pk[..., 0], np.sqrt(a / pk[..., 1]))
+            if j is not None:
+                cap = np.minimum(cap, np.cbrt(j / pk[..., 2]))
+        cap = np.where(blends.valid, np.minimum(cap * (1.0 - MARGIN), reach), 0.0)
+        if code == 2:
+            approach[code] = blends.approach(nodes, points)
+            cap = np.where(approach[code] <= tolerance, cap, 0.0)
+        for i in range(RADIUS_HALVINGS):
+            for f in SPEED_FRACTIONS:
+                rad.append(radii[:, i])
+                spd.append(f * cap[:, i])
+                kind.append(np.full(n + 1, code))
+                ref.append((code, blends, i))
+    radius, speed = np.column_stack(rad), np.column_stack(spd)
+    speed[[0, n], 1:] = 0.0
+    states, total = best_plan(
+        np.ascontiguousarray(arcs), radius, speed, w, a, 0.0 if j is None else j
+    )
+    rows = np.arange(n + 1)
+    chosen_coef = np.zeros((n + 1, 2, 6, 4))
+    close = np.zeros(n + 1)
+    for k, s in enumerate(states):
+        entry = ref[s]
+        if entry is not None:
+            code, blends, i = entry
+            chosen_coef[k] = blends.coef[k, i]
+            if code == 2:
+                close[k] = approach[code][k, i]
+    return Plan(
+        kind=np.column_stack(kind)[rows, states],
+        radius=radius[rows, states],
+        speed=speed[rows, states],
+        coef=chosen_coef,
+        approach=close,
+        total=float(total),
     )
 
 
-def _grid_terms(spline: QuaternionSpline, m: int, *, inner: bool = True):
-    """J, J' at the grid points (batch, n·m + 1, 3) and (``inner``) at CHECK_FRACTIONS inside
-    each grid interval (batch, n·m, F, 3), evaluated step by step as matrix products."""
-    nb, n = spline.knots.shape[0], spline.knots.shape[1] - 1
-    j, dj = _velocity(*spline.evaluate_fractions(np.arange(m + 1) / m))  # (batch, n, m + 1, 3)
-    grid = [
-        np.concatenate([a[:, :, :m].reshape(nb, n * m, 3), a[:, -1:, m]], axis=1) for a in (j, dj)
-    ]
-    if not inner:
-        return grid[0], grid[1], None, None
-    points = (np.arange(m)[:, None] + CHECK_FRACTIONS) / m  # (m, F)
-    ji, dji = _velocity(*spline.evaluate_fractions(points.ravel()))
-    shape = (nb, n * m, len(CHECK_FRACTIONS), 3)
-    return grid[0], grid[1], ji.reshape(shape), dji.reshape(shape)
-
-
-def _optimal_x(j, dj, ji, dji, ds, omega_max, alpha_max):
-    """Time-optimal x on the grid that passes the interval check, and its duration (batch,).
-
-    The limits are tightened at the ends of every interval where the check finds an excess and
-    the timing is solved again (a few rounds); what excess remains is removed by slowing down
-    uniformly.
-    """
-    w = np.full(j.shape[:2], omega_max)
-    a = np.full(j.shape[:2], alpha_max)
-    for _ in range(TIGHTEN_ROUNDS):
-        x = reachable_speeds(j, dj, ds, w, a)
-        rw, ra = limit_ratios(
-            ji, dji, x[:, :-1], x[:, 1:], ds, CHECK_FRACTIONS, omega_max, alpha_max
+def _route_geometry(quaternions, shortest, closed):
+    nodes = motion_quaternions(quaternions, shortest=shortest, closed=closed)
+    nodes, _, half, tangents = great_arcs(nodes, False)
+    if np.any(half <= 0):
+        k = int(np.argmax(half <= 0))
+        raise InvalidInputError(
+            f"nodes {k} and {k + 1} are the same orientation; remove the repeated node",
+            param="quaternions",
         )
-        if rw.max() <= 1.0 and ra.max() <= 1.0:
-            break
-        for lim, ratio in ((w, rw), (a, ra)):
-            over = np.where(ratio > 1.0, ratio * (1.0 + 1e-9), 1.0)
-            lim[:, :-1] /= over
-            lim[:, 1:] /= over
-    c = np.maximum(1.0, np.maximum(rw.max(axis=1), np.sqrt(ra.max(axis=1))))
-    x = x / (c * c)[:, None]
-    return x, interval_times(x, ds).sum(axis=1)
-
-
-def _timed(spline, m, omega_max, alpha_max):
-    """(s grid, ds, seg, x) of the time-optimal timing, the better of the two directions.
-
-    The discrete method treats the two ends of an interval differently, so timing the path
-    backwards (J(s) -> -J(L - s), J' unchanged; the time-reversed motion has the same |ω| and
-    |α|) can be slightly faster; taking the better one makes a route and its reverse take the
-    same time.
-    """
-    s, ds, seg = _grid(spline, m)
-    j, dj, ji, dji = _grid_terms(spline, m)
-    x, t = _optimal_x(j, dj, ji, dji, ds, omega_max, alpha_max)
-    rev = (slice(None), slice(None, None, -1))
-    xr, tr = _optimal_x(
-        -j[rev], dj[rev], -ji[rev][:, :, ::-1], dji[rev][:, :, ::-1], ds[rev], omega_max, alpha_max
-    )
-    better = tr < t
-    x[better] = xr[rev][better]
-    return s, ds, seg, x
-
-
-def _batch_nodes(quaternions, shortest, closed):
-    q = np.asarray(quaternions, dtype=np.float64)
-    if q.ndim == 2:
-        q = q[None]
-    return np.stack([motion_quaternions(r, shortest=shortest, closed=closed) for r in q])
+    return nodes, tangents, 2.0 * half
 
 
 def nonstop_times(
@@ -157,44 +180,31 @@ def nonstop_times(
     closed: bool = False,
     omega_max: float,
     alpha_max: float,
+    jerk_max: float | None = None,
     resolution: int = 16,
 ) -> np.ndarray:
     """Minimum traversal time (s) of the non-stop motion of each route, shape (batch,).
 
-    ``quaternions`` has shape (batch, n, 4): the routes' orientations in route order. Computed
-    on ``resolution`` grid intervals per step (a coarse grid gives a slightly longer, still
-    admissible, time).
+    ``quaternions`` has shape (batch, n, 4): the routes' orientations in route order.
+    ``resolution``: points per blend piece where the limits are evaluated.
 
     Examples
     --------
     >>> q = [[1, 0, 0, 0], [np.cos(0.25), np.sin(0.25), 0, 0], [np.cos(0.5), np.sin(0.5), 0, 0]]
-    >>> t = nonstop_times([q], shortest=True, omega_max=1.0, alpha_max=1.0, resolution=200)
-    >>> round(float(t[0]), 3)  # one axis, 1 rad: bang-bang 2·sqrt(1/1) = 2 s
+    >>> t = nonstop_times([q], shortest=True, omega_max=1.0, alpha_max=1.0)
+    >>> round(float(t[0]), 2)  # one axis, 1 rad: bang-bang 2·sqrt(1/1) = 2 s, blends cost 0.1%
     2.0
     """
-    w, a = check_limit(omega_max, "omega_max"), check_limit(alpha_max, "alpha_max")
-    resolution = check_resolution(resolution)
-    spline = QuaternionSpline(_batch_nodes(quaternions, shortest, closed), closed=closed)
-    s, ds, seg, x = _timed(spline, resolution, w, a)
-    return interval_times(x, ds).sum(axis=1)
-
-
-def nonstop_peak_acceleration(
-    quaternions, *, shortest: bool, closed: bool = False, speed: float, resolution: int = 16
-) -> np.ndarray:
-    """Peak |α| (rad/s²) along each route's path traversed at constant angular speed ``speed``.
-
-    At constant |ω| = v the acceleration is v² κ with κ = |J × J'| / |J|³ the path's curvature
-    per radian of rotation; this returns v² max κ over the grid (the start and the stop, where a
-    real motion must change speed, excluded). Shape (batch,).
-    """
-    v = check_limit(speed, "speed")
-    resolution = check_resolution(resolution)
-    spline = QuaternionSpline(_batch_nodes(quaternions, shortest, closed), closed=closed)
-    j, dj, _, _ = _grid_terms(spline, resolution, inner=False)
-    jn = np.linalg.norm(j, axis=-1)
-    kappa = np.linalg.norm(np.cross(j, dj), axis=-1) / jn**3
-    return v * v * kappa.max(axis=1)
+    limits = Limits(omega_max, alpha_max, jerk_max)
+    points = check_resolution(resolution)
+    q = np.asarray(quaternions, dtype=np.float64)
+    if q.ndim == 2:
+        q = q[None]
+    out = np.empty(len(q))
+    for b, route in enumerate(q):
+        nodes, tangents, arcs = _route_geometry(route, shortest, closed)
+        out[b] = nonstop_plan(nodes, tangents, arcs, limits, points=points).total
+    return out
 
 
 class NonstopMotion:
@@ -208,31 +218,42 @@ class NonstopMotion:
         True: sign-aligned nodes, every step the short rotation (the quotient metric);
         False: the quaternions as given (the paper metric).
     closed : bool
-        Return to the first orientation, on a periodic path.
+        Return to the first orientation.
     omega_max, alpha_max : float, optional
         Limits on |ω| (rad/s) and |α| (rad/s²); give both, or neither and a ``duration``.
+    jerk_max : float, optional
+        Limit on |dα/dt| (rad/s³): the acceleration is then continuous.
     duration : float, optional
-        Total time (s). Without limits: the unit-limit optimal profile stretched to it.
+        Total time (s). Without limits: the unit-limit motion stretched to it.
+    tolerance : float, optional
+        Pass within this rotation angle (rad, in (0, π)) of each interior node instead of
+        through it, where that is faster.
     resolution : int
-        Grid intervals per step of the retiming.
+        Points per blend piece where the limits are evaluated (default 48).
 
     Attributes
     ----------
     nodes : ndarray, shape (n (+1), 4)
-        The quaternions the motion passes, at ``times``.
+        The quaternions the motion passes (or passes near, with a tolerance), at ``times``.
     times : ndarray
-        When each node is passed (s); ``times[0] = 0``, ``times[-1] = duration``.
+        When each node is passed (closest approach for fly-by nodes); ``times[-1] = duration``.
+    stops : ndarray of int
+        Interior nodes where the motion comes to rest because that is faster there.
+    closest_approach : ndarray
+        Rotation angle (rad) between the motion and each node at its node time.
 
     Examples
     --------
     >>> from routesearch.study.paper import paper_vertices
     >>> q = paper_vertices()[[k - 1 for k in [1, 12, 11, 3, 8, 10, 2, 7, 9, 6, 5, 4]]]
     >>> m = NonstopMotion(q, shortest=False, omega_max=1.0, alpha_max=10.0)
-    >>> bool(m.duration < 43.2 / 1.5)  # the quintic rest-to-rest law needs 43.2 s
+    >>> bool(m.duration < 24.14)  # stopping at every node (time-optimal) takes 24.14 s
     True
     >>> bool(np.abs(m.quaternions(m.times) - m.nodes).max() < 1e-9)
     True
     """
+
+    mode = "nonstop"
 
     def __init__(
         self,
@@ -242,113 +263,174 @@ class NonstopMotion:
         closed: bool = False,
         omega_max=None,
         alpha_max=None,
+        jerk_max=None,
         duration=None,
-        resolution: int = RESOLUTION,
+        tolerance=None,
+        resolution: int = PEAK_POINTS,
     ):
         if (omega_max is None) != (alpha_max is None):
-            raise InvalidInputError("give both omega_max and alpha_max, or neither")
+            missing = "alpha_max" if alpha_max is None else "omega_max"
+            raise InvalidInputError("give both omega_max and alpha_max, or neither", param=missing)
         if omega_max is None and duration is None:
             raise InvalidInputError("give omega_max and alpha_max, or a duration")
-        resolution = check_resolution(resolution)
+        if jerk_max is not None and omega_max is None:
+            raise InvalidInputError("a jerk limit needs omega_max and alpha_max", param="jerk_max")
+        points = check_resolution(resolution)
         limited = omega_max is not None
-        w = check_limit(omega_max, "omega_max") if limited else 1.0
-        a = check_limit(alpha_max, "alpha_max") if limited else 1.0
-        self.nodes = motion_quaternions(quaternions, shortest=shortest, closed=closed)
+        limits = Limits(omega_max, alpha_max, jerk_max) if limited else Limits(1.0, 1.0)
+        if tolerance is not None:
+            tolerance = check_limit(tolerance, "tolerance")
+            if tolerance >= math.pi:
+                raise InvalidInputError("must be an angle below π rad", param="tolerance")
+        self.nodes, self._tangents, self._arcs = _route_geometry(quaternions, shortest, closed)
         self.shortest, self.closed = bool(shortest), bool(closed)
-        self.omega_max: float | None = w if limited else None
-        self.alpha_max: float | None = a if limited else None
-        self._spline = QuaternionSpline(self.nodes, closed=closed)
-        s, ds, seg, x = _timed(self._spline, int(resolution), w, a)
-        self.minimum_duration = float(interval_times(x, ds).sum()) if limited else None
+        self.limits = limits if limited else None
+        self.omega_max = limits.omega_max if limited else None
+        self.alpha_max = limits.alpha_max if limited else None
+        self.jerk_max = limits.jerk_max if limited else None
+        self.tolerance = tolerance
+        plan = nonstop_plan(
+            self.nodes, self._tangents, self._arcs, limits, tolerance=tolerance, points=points
+        )
+        self._build(plan, limits)
+        check_total_time(self._end, limits, self._arcs)
+        self.minimum_duration = self._end if limited else None
+        self._scale = 1.0
         if duration is not None:
-            d = check_limit(duration, "duration")
-            t_opt = float(interval_times(x, ds).sum())
-            if limited and d < t_opt * (1 - 1e-12):
+            d = check_duration(duration)
+            if limited and d < self._end * (1 - 1e-12):
                 raise InvalidInputError(
-                    f"duration {d:g} s is shorter than the {t_opt:.6g} s the limits allow"
+                    f"{d:g} s is shorter than the {self._end:.6g} s the limits allow",
+                    param="duration",
                 )
-            x = x * (t_opt / d) ** 2
-        self._s, self._ds, self._seg = s[0], ds[0], seg
-        self._v = np.sqrt(x[0])
-        self._u = np.diff(x[0]) / (2.0 * self._ds)
-        dt = interval_times(x, ds)[0]
-        self._t = np.concatenate([[0.0], np.cumsum(dt)])
-        self.times = self._t[:: int(resolution)].copy()
+            self._scale = d / self._end
+        self.times = self._node_times * self._scale
+        self.times[-1] = self.duration
+        self.stops = np.flatnonzero(plan.kind[1:-1] == 0) + 1
+        self.closest_approach = plan.approach
+        self.plan = plan
+
+    def _build(self, plan: Plan, limits: Limits) -> None:
+        """The piece table: per step the out-half of node k, the arc, the in-half of node k+1."""
+        n = len(self._arcs)
+        r, v = plan.radius, plan.speed
+        dist = self._arcs - r[:-1] - r[1:]
+        self._profiles = Profiles.build(v[:-1], v[1:], np.maximum(dist, 0.0), limits)
+        arc_time = self._profiles.duration
+        with np.errstate(divide="ignore", invalid="ignore"):
+            half = np.where(plan.kind > 0, r / np.where(v > 0, v, 1.0), 0.0)
+        # pieces in time order: (kind 0 arc / 1 blend, index), durations
+        dur = np.column_stack([half[:-1], arc_time, half[1:]]).ravel()
+        kind = np.tile([1, 0, 1], n)
+        index = np.column_stack([2 * np.arange(n), np.arange(n), 2 * np.arange(1, n + 1) + 1])
+        index[:, 0] = 2 * np.arange(n) + 1  # node k's out-piece
+        index[:, 2] = 2 * np.arange(1, n + 1)  # node k+1's in-piece
+        keep = dur > 0
+        starts = np.concatenate([[0.0], np.cumsum(dur)])
+        self._end = float(starts[-1])
+        node_pos = np.concatenate([[0], 3 * np.arange(1, n + 1)])  # piece index starting node k
+        self._node_times = starts[node_pos].copy()
+        self._node_times[-1] = self._end
+        self._start = starts[:-1][keep]
+        self._kind = kind[keep]
+        self._index = index.ravel()[keep]
+        self._coef = plan.coef.reshape(-1, 6, 4)  # node k's in-piece 2k, out-piece 2k + 1
+        self._piece_speed = np.repeat(v, 2)
+        self._arc_offset = r[:-1]
 
     @property
     def duration(self) -> float:
-        return float(self._t[-1])
+        return float(self._end * self._scale)
 
     def __repr__(self) -> str:
         return (
             f"NonstopMotion({len(self.nodes)} nodes, {self.duration:.6g} s, "
-            f"omega_max={self.omega_max}, alpha_max={self.alpha_max}, shortest={self.shortest})"
+            f"omega_max={self.omega_max}, alpha_max={self.alpha_max}, jerk_max={self.jerk_max}, "
+            f"shortest={self.shortest})"
         )
 
-    def _state(self, t):
-        """(q, q̇, q̈) at times t (any shape), each t.shape + (4,)."""
+    def report(self) -> dict:
+        """Duration, limits, the lower bound for a motion through the nodes, stops, approach."""
+        out = motion_report("nonstop", self.limits, self.duration, self._arcs)
+        out["stops"] = [int(k) for k in self.stops]
+        if self.tolerance is not None:
+            out["tolerance_rad"] = self.tolerance
+            out["closest_approach_rad"] = self.closest_approach.tolist()
+            out["closest_approach_max_rad"] = float(self.closest_approach.max())
+        return out
+
+    def _state(self, t, order: int = 2):
+        """(q, q̇, q̈[, q⃛]) at times t (any shape), each t.shape + (4,)."""
         t = np.asarray(t, dtype=np.float64)
-        if t.size and not (np.all(np.isfinite(t)) and t.min() >= 0 and t.max() <= self._t[-1]):
+        end = self.duration
+        if t.size and not (np.all(np.isfinite(t)) and t.min() >= 0 and t.max() <= end):
             raise InvalidInputError(
-                f"sample times must be finite and lie in [0, {self._t[-1]!r}] s"
+                f"sample times must be finite and lie in [0, {end:.17g}] s", param="t"
             )
         flat = t.ravel()
-        out = [np.empty((flat.size, 4)) for _ in range(3)]
-        for lo in range(0, flat.size, BLOCK):  # cache-sized blocks: about 2x faster
+        out = [np.empty((flat.size, 4)) for _ in range(order + 1)]
+        for lo in range(0, flat.size, BLOCK):  # cache-sized blocks
             self._state_block(flat[lo : lo + BLOCK], [x[lo : lo + BLOCK] for x in out])
-        q, qd, qdd = out
         shape = t.shape + (4,)
-        return q.reshape(shape), qd.reshape(shape), qdd.reshape(shape)
+        return tuple(x.reshape(shape) for x in out)
 
     def _state_block(self, t: np.ndarray, out: list[np.ndarray]) -> None:
-        i = np.clip(np.searchsorted(self._t, t, side="right") - 1, 0, len(self._ds) - 1)
-        tau = t - self._t[i]
-        v, u = self._v[i], self._u[i]
-        s = np.clip(self._s[i] + tau * (v + 0.5 * u * tau), self._s[i], self._s[i + 1])
-        sd = np.maximum(v + u * tau, 0.0)[:, None]
-        q, dq, ddq = self._spline.evaluate(s, route=0, segment=self._seg[i])
-        out[0][:] = q
-        np.multiply(dq, sd, out=out[1])
-        np.multiply(ddq, sd * sd, out=out[2])
-        out[2] += dq * u[:, None]
+        c = self._scale
+        tl = t / c if c != 1.0 else t
+        i = np.clip(np.searchsorted(self._start, tl, side="right") - 1, 0, len(self._start) - 1)
+        tau = tl - self._start[i]
+        kind, index = self._kind[i], self._index[i]
+        arc = kind == 0
+        if arc.any():
+            k = index[arc]
+            pos, vel, acc, jerk = self._profiles.evaluate(k, tau[arc])
+            rates = [0.5 * (self._arc_offset[k] + pos), 0.5 * vel, 0.5 * acc, 0.5 * jerk]
+            part = [np.empty((int(arc.sum()), 4)) for _ in out]
+            slerp_state(part, self.nodes[k], self._tangents[k], *rates[: len(out)])
+            for o, p in zip(out, part, strict=True):
+                o[arc] = p
+        blend = ~arc
+        if blend.any():
+            p = index[blend]
+            v = self._piece_speed[p][:, None]
+            q = evaluate_pieces(self._coef, p, v[:, 0] * tau[blend])
+            for m, o in enumerate(out):
+                o[blend] = q[m] * v**m
+        if c != 1.0:
+            for m, o in enumerate(out[1:], start=1):
+                o /= c**m
 
     def quaternion_derivatives(self, t) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """(q, q̇, q̈) at times ``t``, each of shape ``t.shape + (4,)``; q̇ in 1/s, q̈ in 1/s²."""
-        return self._state(t)
+        q, qd, qdd = self._state(t)
+        return q, qd, qdd
 
     def quaternions(self, t) -> np.ndarray:
         """Unit quaternions ``(w, x, y, z)`` at times ``t``, shape ``t.shape + (4,)``."""
-        return self._state(t)[0]
+        return self._state(t, 0)[0]
 
     def angular_velocity(self, t, *, frame: str = "space") -> np.ndarray:
         """ω (rad/s) at times ``t``: vec(2 q̇ q*) (space) or vec(2 q* q̇) (body)."""
-        q, qd, _ = self._state(t)
+        from routesearch.core.quaternions import angular_velocity_from_quaternion
+
+        q, qd = self._state(t, 1)
         return angular_velocity_from_quaternion(q, qd, frame=frame)
 
     def angular_acceleration(self, t, *, frame: str = "space") -> np.ndarray:
         """α (rad/s²) at times ``t``: vec(2 q̈ q*) (space) or vec(2 q* q̈) (body)."""
+        from routesearch.core.quaternions import angular_velocity_from_quaternion
+
         q, _, qdd = self._state(t)
         return angular_velocity_from_quaternion(q, qdd, frame=frame)
-
-    mode = "nonstop"
-
-    def report(self) -> dict:
-        """Duration, limits and the lower bound of a motion through the nodes, plain values."""
-        w, a = self.omega_max, self.alpha_max
-        limits = None if w is None or a is None else Limits(w, a)
-        angles = 4.0 * np.arctan2(
-            np.linalg.norm(self.nodes[1:] - self.nodes[:-1], axis=1),
-            np.linalg.norm(self.nodes[1:] + self.nodes[:-1], axis=1),
-        )
-        return motion_report("nonstop", limits, self.duration, angles)
 
     def sample(
         self, samples: int | None = None, *, fmt: str = "array", at_nodes: bool = False
     ) -> MotionSamples:
-        """q, R, ω (space and body frame), α and the node columns at equally spaced times.
+        """q, R, ω (space and body frame), α (and the jerk, with a jerk limit) and the node
+        columns at ``samples`` equally spaced times 0..end, with the node times if ``at_nodes``.
 
-        ``fmt`` (``"array"``, ``".npz"``, ``".csv"``, ``".json"``) sizes the memory check;
-        ``at_nodes`` adds the node times.
+        ``fmt`` (``"array"``, ``".npz"``, ``".csv"``, ``".json"``) sizes the memory check.
         """
         t = sample_grid(self.times, samples, fmt, at_nodes=at_nodes)
-        return MotionSamples.from_state(t, *self._state(t), node_times=self.times)
+        state = self._state(t, 3 if self.jerk_max is not None else 2)
+        return MotionSamples.from_state(t, *state, node_times=self.times)

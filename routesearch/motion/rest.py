@@ -69,6 +69,8 @@ __all__ = [
     "check_node_times",
     "check_nodes",
     "check_sample_times",
+    "great_arcs",
+    "slerp_state",
 ]
 
 
@@ -148,7 +150,7 @@ class RouteMotion:
         k = len(q)
         limits = limits_from(omega_max, alpha_max, jerk_max)
         self._law = choose_law(law, limits)
-        q, flipped, theta, u = _arcs(q, bool(shortest))
+        q, flipped, theta, u = great_arcs(q, bool(shortest))
         if times is not None:
             times = check_node_times(times, k)
         timing = rest_timing(
@@ -404,7 +406,7 @@ class RouteMotion:
         return MotionSamples.from_state(t, *state, node_times=self._times)
 
 
-def _arcs(q: np.ndarray, shortest: bool):
+def great_arcs(q: np.ndarray, shortest: bool):
     """(nodes, flipped, S³ arc angles, unit tangents) of the great arcs between the nodes."""
     k = len(q)
     dots = np.einsum("ij,ij->i", q[:-1], q[1:])

@@ -84,7 +84,7 @@ HEAVY = ("networkx", "ortools", "pandas", "scipy", "matplotlib", "jsonschema", "
 
 
 @pytest.mark.parametrize("path", sorted(Path(ip.__file__).parent.glob("*.py")), ids=str)
-def test_motion_modules_import_only_numpy_stdlib_and_lower_layers(path):
+def test_motion_modules_import_only_numpy_numba_stdlib_and_lower_layers(path):
     tree = ast.parse(path.read_text(encoding="utf-8"))
     top = []
     for node in tree.body:  # module level only; imports inside functions are lazy
@@ -92,7 +92,7 @@ def test_motion_modules_import_only_numpy_stdlib_and_lower_layers(path):
             top += [a.name.split(".")[0] for a in node.names]
         elif isinstance(node, ast.ImportFrom):
             top.append(("." * node.level) + (node.module or ""))
-    allowed = {"__future__", "math", "os", "dataclasses", "pathlib", "numpy"}
+    allowed = {"__future__", "math", "os", "dataclasses", "pathlib", "typing", "numpy", "numba"}
     ours = ("routesearch.errors", "routesearch.core.quaternions", "routesearch.motion.")
     extra = {m for m in top if m not in allowed and not m.startswith(ours)}
     assert not extra, extra

@@ -220,7 +220,7 @@ def test_bad_limits_are_refused(bad):
     [
         ({"omega_max": 1.0}, "give both omega_max and alpha_max"),
         ({}, "give omega_max and alpha_max, or a duration"),
-        ({"duration": 5.0, "resolution": 1}, "resolution must be"),
+        ({"duration": 5.0, "resolution": 1}, "resolution: must be"),
     ],
 )
 def test_bad_motion_arguments(kwargs, match):

@@ -237,7 +237,7 @@ def test_bad_options(kwargs, match):
         (("time",), {"omega_max": 0.0, "alpha_max": 1.0}, "omega_max: must be"),
         (("time",), {"omega_max": 1.0, "alpha_max": float("nan")}, "alpha_max: must be"),
         (("time",), {"omega_max": 1.0, "alpha_max": -2}, "alpha_max: must be"),
-        (("time",), {"omega_max": 1, "alpha_max": 1, "resolution": 0}, "resolution must be"),
+        (("time",), {"omega_max": 1, "alpha_max": 1, "resolution": 0}, "resolution: must be"),
     ],
 )
 def test_bad_motion_criteria(args, kwargs, match):
