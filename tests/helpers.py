@@ -117,3 +117,19 @@ def smallest_step_paths(w: np.ndarray, start=None, closed=False) -> int:
 
     starts = range(n) if s0 is None else [s0]
     return sum(count(1 << s, s) for s in starts)
+
+
+def random_walk_route(seed: int, n: int, step: float, *, flip_signs: bool = False) -> np.ndarray:
+    """n unit quaternions, each a random rotation of S³ arc in [0.3, 1] · ``step`` from the last
+    (random sign per node if ``flip_signs``): a route with random corners for motion tests."""
+    from routesearch.core.quaternions import quaternion_multiply
+
+    rng = np.random.default_rng(seed)
+    q = [np.array([1.0, 0, 0, 0])]
+    for _ in range(n - 1):
+        axis = rng.normal(size=3)
+        axis /= np.linalg.norm(axis)
+        arc = step * rng.uniform(0.3, 1.0)
+        r = np.concatenate([[np.cos(arc)], np.sin(arc) * axis])
+        q.append(quaternion_multiply(q[-1], r) * (rng.choice([-1.0, 1.0]) if flip_signs else 1.0))
+    return np.array(q)

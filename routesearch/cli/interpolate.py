@@ -115,6 +115,8 @@ def _summary(args, motion, samples) -> str:
     how = f"the {facts['law']} law"
     if args.law is None and args.mode == "rest" and facts["law"] != "quintic":
         how += ", time-optimal under the limits"
+    if args.mode == "nonstop":
+        how = "great arcs and corner blends, chosen node by node for the shortest time"
     signs = "the short way" if motion.shortest else "quaternions as given"
     text = (
         f"wrote {len(samples.t)} samples of the {args.mode} motion ({how}) through "
@@ -127,7 +129,8 @@ def _summary(args, motion, samples) -> str:
     if "lower_bound_s" in facts:
         text += (
             f"; duration {facts['duration_s']:.6g} s against the lower bound "
-            f"{facts['lower_bound_s']:.6g} s (x{facts['ratio_to_bound']:.4f})"
+            f"{facts['lower_bound_s']:.6g} s of a motion through the nodes "
+            f"(x{facts['ratio_to_bound']:.4f})"
         )
     if facts.get("stops"):
         text += f"; stops at nodes {', '.join(str(k) for k in facts['stops'])} (faster there)"

@@ -75,7 +75,7 @@ def shifted(c, h):
     return out
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _point(c, tau, out, work):
     """q, q', q'', q''' (rows of ``out``, (4, 4)) of the projected quintic ``c`` at ``tau``.
 
@@ -109,7 +109,7 @@ def _point(c, tau, out, work):
         out[3, i] = (d3[i] - r3 * out[0, i] - 3.0 * r2 * out[1, i] - 3.0 * r1 * out[2, i]) / r
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _vec_times_conj(a, b, out):
     """out += vec(2 a b*) (quaternions scalar-first)."""
     out[0] += 2.0 * (b[0] * a[1] - a[0] * b[1] - (a[2] * b[3] - a[3] * b[2]))
@@ -117,7 +117,7 @@ def _vec_times_conj(a, b, out):
     out[2] += 2.0 * (b[0] * a[3] - a[0] * b[3] - (a[1] * b[2] - a[2] * b[1]))
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _refined_max(y):
     """Largest value of ``y``, refined parabolically at interior local maxima."""
     best = y.max()
@@ -128,7 +128,7 @@ def _refined_max(y):
     return best
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def blend_peaks(coef, length, points):
     """max |J|, |J'|, |J''| over each piece (C, 6, 4) on [0, length]: array (C, 3)."""
     n = coef.shape[0]
@@ -152,7 +152,7 @@ def blend_peaks(coef, length, points):
     return out
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _closest(coef, length, node, points):
     n = coef.shape[0]
     out = np.zeros(n)
@@ -176,7 +176,7 @@ def closest_approach(coef, length, node, points: int = PEAK_POINTS) -> np.ndarra
     return 2.0 * np.arccos(dots)
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _evaluate(coef, piece, tau, out):
     st = np.empty((4, 4))
     work = np.empty((4, 4))

@@ -140,6 +140,8 @@ def rest_timing(
     theta = np.asarray(rotation_angles, dtype=np.float64)
     if limits is None:
         return RestTiming(law, None, None, None, None, None)  # type: ignore[arg-type]
+    # refused before any work when even the lower bound is too long
+    check_total_time(limits.floor(math.fsum(theta.tolist())), limits, theta)
     if law == "quintic":
         profiles = None
         steps = quintic_step_times(theta, limits.omega_max, limits.alpha_max)

@@ -289,6 +289,8 @@ class NonstopMotion:
         self.alpha_max = limits.alpha_max if limited else None
         self.jerk_max = limits.jerk_max if limited else None
         self.tolerance = tolerance
+        # refused before any work when even the lower bound is too long
+        check_total_time(limits.floor(math.fsum(self._arcs.tolist())), limits, self._arcs)
         plan = nonstop_plan(
             self.nodes, self._tangents, self._arcs, limits, tolerance=tolerance, points=points
         )

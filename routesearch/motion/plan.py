@@ -28,7 +28,7 @@ from numba import njit
 __all__ = ["best_plan", "reachable_speeds", "segment_time"]
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _change(dv, a, j):
     """Time of a speed change by dv >= 0 with zero end accelerations (j = 0: no jerk limit)."""
     if j == 0.0:
@@ -38,7 +38,7 @@ def _change(dv, a, j):
     return 2.0 * math.sqrt(dv / j)
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _change_slope(dv, a, j):
     if j == 0.0:
         return 1.0 / a
@@ -47,18 +47,24 @@ def _change_slope(dv, a, j):
     return 1.0 / math.sqrt(max(dv, 1e-300) * j)
 
 
-@njit(cache=True)
-def _dist(vp, va, vb, a, j):
-    return 0.5 * (va + vp) * _change(vp - va, a, j) + 0.5 * (vp + vb) * _change(vp - vb, a, j)
+@njit(cache=True, error_model="numpy")
+def _dist(e, lo, va, vb, a, j):
+    """Distance of va -> lo + e -> vb, the speed changes taken from the excess e (no
+    cancellation when the peak is barely above an end speed)."""
+    vp = lo + e
+    da, db = (lo - va) + e, (lo - vb) + e
+    return 0.5 * (va + vp) * _change(da, a, j) + 0.5 * (vp + vb) * _change(db, a, j)
 
 
-@njit(cache=True)
-def _dist_slope(vp, va, vb, a, j):
-    s = 0.5 * _change(vp - va, a, j) + 0.5 * (va + vp) * _change_slope(vp - va, a, j)
-    return s + 0.5 * _change(vp - vb, a, j) + 0.5 * (vp + vb) * _change_slope(vp - vb, a, j)
+@njit(cache=True, error_model="numpy")
+def _dist_slope(e, lo, va, vb, a, j):
+    da, db = (lo - va) + e, (lo - vb) + e
+    vp = lo + e
+    s = 0.5 * _change(da, a, j) + 0.5 * (va + vp) * _change_slope(da, a, j)
+    return s + 0.5 * _change(db, a, j) + 0.5 * (vp + vb) * _change_slope(db, a, j)
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def segment_time(va, vb, d, w, a, j):
     """Time-optimal time from speed ``va`` to ``vb`` over ``d`` (inf if infeasible); j = 0: no
     jerk limit."""
@@ -66,43 +72,45 @@ def segment_time(va, vb, d, w, a, j):
     dmin = 0.5 * (va + vb) * _change(abs(vb - va), a, j)
     if d < dmin * (1.0 - 1e-12) or d < 0.0:
         return np.inf
-    full = _dist(w, va, vb, a, j)
+    full = _dist(w - lo, lo, va, vb, a, j)
     if full <= d:
         return _change(w - va, a, j) + _change(w - vb, a, j) + (d - full) / w
     if j == 0.0:
-        vp = math.sqrt(a * d + 0.5 * (va * va + vb * vb))
+        e = min(max(math.sqrt(a * d + 0.5 * (va * va + vb * vb)), lo), w) - lo
     else:
         c = d + (va * va + vb * vb) / (2.0 * a) - (va + vb) * a / (2.0 * j)
         vp = 0.5 * a * (-a / j + math.sqrt(a * a / (j * j) + 4.0 * max(c, 0.0) / a))
-        if vp < lo + a * a / j:
-            if va == 0.0 and vb == 0.0:
-                vp = np.cbrt(0.5 * d * math.sqrt(j)) ** 2
-            else:
-                vp = _newton(va, vb, d, lo, w, a, j)
-    vp = min(max(vp, lo), w)
-    return _change(vp - va, a, j) + _change(vp - vb, a, j)
+        if vp >= lo + a * a / j:
+            e = min(max(vp, lo), w) - lo
+        elif va == 0.0 and vb == 0.0:
+            e = min(np.cbrt(0.5 * d * math.sqrt(j)) ** 2, w)
+        else:
+            e = _newton(va, vb, d, lo, w - lo, a, j)
+    return _change((lo - va) + e, a, j) + _change((lo - vb) + e, a, j)
 
 
-@njit(cache=True)
-def _newton(va, vb, d, lo, hi, a, j):
-    x = 0.5 * (lo + hi)
-    for _ in range(60):
-        f = _dist(x, va, vb, a, j) - d
+@njit(cache=True, error_model="numpy")
+def _newton(va, vb, d, base, hi, a, j):
+    """The excess e in [0, hi] of the peak speed over ``base`` = max(va, vb) where the
+    distance is d: Newton steps kept inside a shrinking bracket."""
+    lo = 0.0
+    x = 0.5 * hi
+    for _ in range(100):
+        f = _dist(x, base, va, vb, a, j) - d
         if f > 0:
             hi = x
         else:
             lo = x
-        step = f / _dist_slope(x, va, vb, a, j)
-        nxt = x - step
+        nxt = x - f / _dist_slope(x, base, va, vb, a, j)
         if not (lo < nxt < hi):
             nxt = 0.5 * (lo + hi)
-        if abs(nxt - x) <= 1e-15 * max(x, 1e-300) or hi - lo <= 1e-15 * hi:
+        if abs(nxt - x) <= 1e-16 * max(x, 1e-300) or hi - lo <= 1e-16 * hi:
             return nxt
         x = nxt
     return x
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def best_plan(arcs, radius, speed, w, a, j):
     """Viterbi over node states; returns (state index per node, total time).
 
@@ -138,7 +146,7 @@ def best_plan(arcs, radius, speed, w, a, j):
     return states, best[0]
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _reachable(v0, d, w, a, j):
     """Fastest speed <= w reachable from v0 over d (speed change only, zero end accelerations)."""
     lo, hi = v0, w
@@ -153,7 +161,7 @@ def _reachable(v0, d, w, a, j):
     return lo
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def reachable_speeds(arcs, w, a, j):
     """Per node, the fastest speed a motion from rest at the start and to rest at the end can
     have there along the arcs (forward and backward passes); zero at both ends."""

@@ -84,6 +84,17 @@ class Limits:
         d = float(total_angle)
         return d / w + w / a if d >= w * w / a else 2.0 * math.sqrt(d / a)
 
+    def floor(self, total_angle: float) -> float:
+        """A lower bound that knows the jerk limit too: max(:meth:`bound`, (24 Σθ / J)^(1/3)).
+
+        From rest with α = 0 at both ends, |α(t)| <= J min(t, T - t), so |ω| <= J t²/2 on the
+        first half (and symmetrically), and the motion turns at most J T³/24 in time T.
+        """
+        out = self.bound(total_angle)
+        if self.jerk_max is not None:
+            out = max(out, (24.0 * float(total_angle) / self.jerk_max) ** (1.0 / 3.0))
+        return out
+
 
 def speed_change(dv, alpha: float, jerk: float | None):
     """(ramp, hold, peak): jerk-ramp time, constant-acceleration time and peak acceleration.
@@ -110,11 +121,46 @@ def _change_time(dv, alpha, jerk):
     return 2.0 * ramp + hold
 
 
-def _distance(vp, va, vb, alpha, jerk):
-    """Distance of the two speed changes va -> vp -> vb (no cruise)."""
-    return 0.5 * (va + vp) * _change_time(vp - va, alpha, jerk) + 0.5 * (vp + vb) * _change_time(
-        vp - vb, alpha, jerk
+def _distance(vp, va, vb, alpha, jerk, excess=None):
+    """Distance of the two speed changes va -> vp -> vb (no cruise).
+
+    With ``excess`` = vp - max(va, vb) given, the speed changes are computed from it, without
+    the cancellation of vp - va when vp is barely above va.
+    """
+    if excess is None:
+        da, db = vp - va, vp - vb
+    else:
+        lo = np.maximum(va, vb)
+        da, db = (lo - va) + excess, (lo - vb) + excess
+    return 0.5 * (va + vp) * _change_time(da, alpha, jerk) + 0.5 * (vp + vb) * _change_time(
+        db, alpha, jerk
     )
+
+
+def _peak(va, vb, distance, limits: Limits):
+    """(lo, excess, cruise): the peak speed is lo + excess, lo = max(va, vb); ``cruise`` where
+    it is ω_max with a cruise between the speed changes."""
+    w, a, j = limits.omega_max, limits.alpha_max, limits.jerk_max
+    va, vb, d = np.broadcast_arrays(*(np.asarray(x, dtype=np.float64) for x in (va, vb, distance)))
+    lo = np.maximum(va, vb)
+    cruise = _distance(np.full_like(d, w), va, vb, a, j) <= d
+    if j is None:
+        vp = np.sqrt(a * d + 0.5 * (va * va + vb * vb))
+        return lo, np.where(cruise, w, np.clip(vp, lo, w)) - lo, cruise
+    # both speed changes reach α: vp²/α + vp α/J = D + (va² + vb²)/(2α) - (va + vb) α/(2J)
+    c = d + (va * va + vb * vb) / (2.0 * a) - (va + vb) * a / (2.0 * j)
+    quad = 0.5 * a * (-a / j + np.sqrt(a * a / (j * j) + 4.0 * np.maximum(c, 0.0) / a))
+    both = quad >= lo + a * a / j
+    # from rest, neither reaches α: 2 vp sqrt(vp/J) = D
+    rest = (va == 0.0) & (vb == 0.0)
+    vrest = np.cbrt(0.5 * d * math.sqrt(j)) ** 2
+    closed = np.where(both, quad, vrest)
+    known = cruise | both | rest
+    excess = np.clip(np.where(cruise, w, closed), lo, w) - lo
+    if not known.all():
+        u = ~known
+        excess[u] = _bisect(va[u], vb[u], d[u], lo[u], w, a, j)
+    return lo, excess, cruise
 
 
 def peak_speed(va, vb, distance, limits: Limits) -> np.ndarray:
@@ -128,37 +174,20 @@ def peak_speed(va, vb, distance, limits: Limits) -> np.ndarray:
     >>> float(peak_speed(0.0, 0.0, 0.05, Limits(1.0, 10.0)))  # sqrt(α D) = sqrt(0.5)
     0.7071067811865476
     """
-    w, a, j = limits.omega_max, limits.alpha_max, limits.jerk_max
-    va, vb, d = np.broadcast_arrays(*(np.asarray(x, dtype=np.float64) for x in (va, vb, distance)))
-    lo = np.maximum(va, vb)
-    cruise = _distance(np.full_like(d, w), va, vb, a, j) <= d
-    if j is None:
-        vp = np.sqrt(a * d + 0.5 * (va * va + vb * vb))
-        return np.where(cruise, w, np.clip(vp, lo, w))
-    # both speed changes reach α: vp²/α + vp α/J = D + (va² + vb²)/(2α) - (va + vb) α/(2J)
-    c = d + (va * va + vb * vb) / (2.0 * a) - (va + vb) * a / (2.0 * j)
-    quad = 0.5 * a * (-a / j + np.sqrt(a * a / (j * j) + 4.0 * np.maximum(c, 0.0) / a))
-    both = quad >= lo + a * a / j
-    # from rest, neither reaches α: 2 vp sqrt(vp/J) = D
-    rest = (va == 0.0) & (vb == 0.0)
-    vrest = np.cbrt(0.5 * d * math.sqrt(j)) ** 2
-    closed = np.where(both, quad, vrest)
-    known = cruise | both | rest
-    vp = np.where(cruise, w, closed)
-    if not known.all():
-        vp[~known] = _bisect(va[~known], vb[~known], d[~known], lo[~known], w, a, j)
-    return np.clip(vp, lo, w)
+    lo, excess, _ = _peak(va, vb, distance, limits)
+    return lo + excess
 
 
 def _bisect(va, vb, d, lo, w, a, j):
-    lo = lo.copy()
-    hi = np.full_like(lo, w)
+    """The excess e of the peak speed over lo where the distance reaches d, to the last bit."""
+    e_lo = np.zeros_like(lo)
+    e_hi = w - lo
     for _ in range(BISECTION_ROUNDS):
-        mid = 0.5 * (lo + hi)
-        over = _distance(mid, va, vb, a, j) > d
-        hi = np.where(over, mid, hi)
-        lo = np.where(over, lo, mid)
-    return lo
+        mid = 0.5 * (e_lo + e_hi)
+        over = _distance(lo + mid, va, vb, a, j, excess=mid) > d
+        e_hi = np.where(over, mid, e_hi)
+        e_lo = np.where(over, e_lo, mid)
+    return e_lo
 
 
 def rest_time(theta, limits: Limits) -> np.ndarray:
@@ -224,10 +253,10 @@ class Profiles:
         va, vb, d = (np.atleast_1d(np.asarray(x, dtype=np.float64)) for x in (va, vb, distance))
         va, vb, d = np.broadcast_arrays(va, vb, d)
         dur = _durations(va, vb, d, limits)
-        vp = peak_speed(va, vb, d, limits)
+        lo, excess, _ = _peak(va, vb, d, limits)
         j = 0.0 if limits.jerk_max is None else limits.jerk_max
-        _, _, up = speed_change(vp - va, limits.alpha_max, limits.jerk_max)
-        _, _, down = speed_change(vp - vb, limits.alpha_max, limits.jerk_max)
+        _, _, up = speed_change((lo - va) + excess, limits.alpha_max, limits.jerk_max)
+        _, _, down = speed_change((lo - vb) + excess, limits.alpha_max, limits.jerk_max)
         zero = np.zeros_like(d)
         acc = np.stack([zero, up, up, zero, zero, -down, -down], axis=-1)
         jerk = np.broadcast_to(np.array([j, 0.0, -j, 0.0, -j, 0.0, j]), acc.shape).copy()
@@ -275,11 +304,12 @@ class Profiles:
 def _durations(va, vb, d, limits: Limits) -> np.ndarray:
     """Phase durations (m, 7) of the time-optimal profiles."""
     a, j = limits.alpha_max, limits.jerk_max
-    vp = peak_speed(va, vb, d, limits)
-    r1, h1, _ = speed_change(vp - va, a, j)
-    r2, h2, _ = speed_change(vp - vb, a, j)
-    covered = _distance(vp, va, vb, a, j)
-    cruise = np.where(vp >= limits.omega_max, np.maximum(d - covered, 0.0) / vp, 0.0)
+    lo, excess, full = _peak(va, vb, d, limits)
+    vp = np.where(full, limits.omega_max, lo + excess)
+    r1, h1, _ = speed_change(np.where(full, limits.omega_max - va, (lo - va) + excess), a, j)
+    r2, h2, _ = speed_change(np.where(full, limits.omega_max - vb, (lo - vb) + excess), a, j)
+    covered = _distance(vp, va, vb, a, j, excess=np.where(full, vp - lo, excess))
+    cruise = np.where(full, np.maximum(d - covered, 0.0) / vp, 0.0)
     if not np.all(np.isfinite(cruise)):
         raise InvalidInputError("the motion's duration would not be finite", param="omega_max")
     return np.stack([r1, h1, r1, cruise, r2, h2, r2], axis=-1)

@@ -243,3 +243,75 @@ def test_enumerate_rank_turning_on_a_set_too_large_to_list(capsys):
     if d["labels"]:
         assert sorted(d["labels"]) == list(range(1, 61))
         assert d["length"] == pytest.approx(59 * np.pi / 5)
+
+
+def test_rest_mode_default_law_is_time_optimal_and_says_so(paper_route_file, tmp_path, capsys):
+    out = tmp_path / "rest.npz"
+    args = ("--omega-max", 1, "--alpha-max", 10, "--jerk-max", 100, "-n", 2001, "-o", out)
+    assert run_cli("interpolate", paper_route_file, *args) == 0
+    printed = capsys.readouterr().out
+    assert "the scurve law, time-optimal under the limits" in printed
+    assert "lower bound" in printed
+    z = _load(out)
+    assert str(z["law"]) == "scurve" and z["jerk"].shape == (2001, 3)
+    assert z["node_times"][-1] == pytest.approx(25.2383, abs=1e-4)  # ruckig: 25.24 s
+    assert float(z["lower_bound_s"]) == pytest.approx(22 * np.pi / 3 + 0.1)
+
+
+def test_at_nodes_samples_every_node_time(paper_route_file, tmp_path):
+    out = tmp_path / "nodes.csv"
+    args = ("--mode", "nonstop", "--omega-max", 1, "--alpha-max", 10, "--at-nodes", "-o", out)
+    assert run_cli("interpolate", paper_route_file, *args) == 0
+    lines = out.read_text().splitlines()
+    header = lines[0].split(",")
+    rows = np.array([[float(x) for x in ln.split(",")] for ln in lines[1:]])
+    assert len(rows) == 12 and header[-2:] == ["node", "at_node"]
+    assert rows[:, -1].tolist() == [1.0] * 12 and rows[:, -2].tolist() == list(range(12))
+    assert all(ln.endswith(f",{k},1") for k, ln in enumerate(lines[1:]))  # integers
+    q = rows[:, 1:5]
+    route = json.loads(paper_route_file.read_text())
+    want = np.array(route["quaternions"])
+    assert np.abs(np.abs(np.einsum("ij,ij->i", q, want)) - 1).max() < 1e-12
+
+
+def test_tolerance_passes_near_the_nodes_and_is_faster(paper_route_file, tmp_path, capsys):
+    base = ("--mode", "nonstop", "--omega-max", 1, "--alpha-max", 1, "--at-nodes")
+    assert run_cli("interpolate", paper_route_file, *base, "-o", tmp_path / "a.npz") == 0
+    exact = _load(tmp_path / "a.npz")
+    assert (
+        run_cli(
+            "interpolate", paper_route_file, *base, "--tolerance", "5deg", "-o", tmp_path / "b.npz"
+        )
+        == 0
+    )
+    fly = _load(tmp_path / "b.npz")
+    assert fly["node_times"][-1] < exact["node_times"][-1]
+    assert fly["closest_approach_rad"].max() <= np.deg2rad(5)
+    assert "every node passed within" in capsys.readouterr().out
+
+
+@pytest.mark.parametrize(
+    ("flag", "value", "name"),
+    [
+        ("--omega-max", "1e-300", "omega_max"),
+        ("--alpha-max", "1e-300", "alpha_max"),
+        ("--jerk-max", "1e-300", "jerk_max"),
+        ("--alpha-max", "1e300", "alpha-max"),
+    ],
+)
+@pytest.mark.parametrize("mode", ["rest", "nonstop"])
+def test_limits_at_the_edge_of_floating_point(paper_route_file, tmp_path, flag, value, name, mode):
+    from cli_harness import run_forked
+
+    limits = {"--omega-max": "1", "--alpha-max": "1", "--jerk-max": None}
+    limits[flag] = value
+    args = ["interpolate", str(paper_route_file), "--mode", mode, "-n", "5"]
+    for f, v in limits.items():
+        if v is not None:
+            args += [f, v]
+    res = run_forked(args + ["-o", str(tmp_path / "s.npz")], tmp_path)
+    assert res.rc == 2, res.describe()
+    assert len(res.err_lines) == 1, res.describe()  # no RuntimeWarning lines
+    assert name.replace("_", "-") in res.err or name in res.err
+    assert "np.float64" not in res.err and "Warning" not in res.err
+    assert not list(tmp_path.iterdir())

@@ -1,5 +1,7 @@
 """Rest-to-rest laws and one-dimensional profiles against ruckig; limits on dense samples."""
 
+import warnings
+
 import numpy as np
 import pytest
 from hypothesis import given, settings
@@ -147,11 +149,15 @@ def test_stretched_laws_keep_the_limits_and_the_given_times():
         ({"omega_max": 1, "alpha_max": 1, "duration": 0.5}, "duration"),
         ({"omega_max": 1e-300, "alpha_max": 1}, "omega_max"),
         ({"omega_max": 1, "alpha_max": 1e-300}, "alpha_max"),
+        ({"omega_max": 1, "alpha_max": 1, "jerk_max": 1e-300}, "jerk_max"),
+        ({"omega_max": 1e-12, "alpha_max": 1e12}, "omega_max"),
     ],
 )
 def test_bad_laws_and_limits_are_refused_naming_the_parameter(kwargs, param):
-    with pytest.raises(InvalidInputError) as err:
-        RouteMotion(paper_route(), shortest=False, **kwargs)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")  # no RuntimeWarning may escape
+        with pytest.raises(InvalidInputError) as err:
+            RouteMotion(paper_route(), shortest=False, **kwargs)
     assert err.value.param == param or str(err.value).startswith(param)
     assert "\n" not in str(err.value) and "np.float64" not in str(err.value)
 

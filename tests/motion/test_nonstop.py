@@ -2,10 +2,11 @@
 
 import numpy as np
 import pytest
+from helpers import random_walk_route
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from routesearch.core.quaternions import angular_velocity_from_quaternion, quaternion_multiply
+from routesearch.core.quaternions import angular_velocity_from_quaternion
 from routesearch.errors import InvalidInputError
 from routesearch.motion.interpolate import RouteMotion, time_law
 from routesearch.motion.limits import (
@@ -59,17 +60,21 @@ def test_quintic_step_times_meet_the_limits_exactly():
 def test_paper_route_target():
     q = paper_route()
     m = NonstopMotion(q, shortest=False, omega_max=1.0, alpha_max=10.0)
-    theta = RouteMotion(q, shortest=False).rotation_angles
-    rest = quintic_step_times(theta, 1.0, 10.0).sum()
-    assert rest == pytest.approx(11 * 15 / 8 * 2 * np.pi / 3)  # ω-limited, 43.2 s
-    assert rest / m.duration >= 1.5
+    rest = RouteMotion(q, shortest=False, omega_max=1.0, alpha_max=10.0)  # time-optimal stops
+    assert rest.law == "trapezoid" and m.duration <= rest.duration
+    bound = m.report()["lower_bound_s"]
+    assert bound == pytest.approx(22 * np.pi / 3 + 0.1) and m.duration <= 1.05 * bound
     t, w, a = dense_check(m, 200_001)
     assert w.max() <= 1.0 * (1 + LIMIT_TOL)
     assert a.max() <= 10.0 * (1 + LIMIT_TOL)
     assert w.max() > 0.999  # time-optimal: the speed limit is reached
     assert np.abs(m.quaternions(m.times) - m.nodes).max() < 1e-9
     assert w[0] == 0.0 and w[-1] < 1e-9
-    assert np.all(w[1:-1] > 0)  # at rest only at the two ends
+    # at rest only at the ends and at the nodes where the plan stops
+    rest_at = m.times[np.concatenate([[0], m.stops, [len(m.nodes) - 1]])]
+    assert np.abs(m.angular_velocity(rest_at)).max() < 1e-12
+    moving = np.all(np.abs(t[:, None] - rest_at) > 1e-3, axis=1)
+    assert np.all(w[moving] > 0)
 
 
 def test_one_axis_motion_matches_the_bang_bang_closed_form():
@@ -98,50 +103,13 @@ def test_duration_option_stretches_the_profile():
         NonstopMotion(q, shortest=False, omega_max=1.0, alpha_max=10.0, duration=10.0)
 
 
-# ------------------------------------------------------------------------- properties
-def _random_route(seed, n, step):
-    rng = np.random.default_rng(seed)
-    q = [np.array([1.0, 0, 0, 0])]
-    for _ in range(n - 1):
-        axis = rng.normal(size=3)
-        axis /= np.linalg.norm(axis)
-        arc = step * rng.uniform(0.4, 1.0)
-        r = np.concatenate([[np.cos(arc)], np.sin(arc) * axis])
-        q.append(quaternion_multiply(q[-1], r) * rng.choice([-1.0, 1.0]))
-    return np.array(q)
-
-
-@settings(max_examples=12, deadline=None)
-@given(
-    seed=st.integers(0, 2**32 - 1),
-    n=st.integers(2, 7),
-    step=st.floats(0.1, 1.2),
-    w=st.floats(0.1, 10.0),
-    a=st.floats(0.1, 50.0),
-    closed=st.booleans(),
-)
-def test_limits_nodes_and_continuity_on_dense_samples(seed, n, step, w, a, closed):
-    q = _random_route(seed, max(n, 3) if closed else n, step)
-    try:
-        m = NonstopMotion(q, shortest=True, closed=closed, omega_max=w, alpha_max=a)
-    except InvalidInputError as exc:  # a closing step too long for one spline piece
-        assert "intermediate nodes" in str(exc) and closed
-        return
-    t, om, al = dense_check(m, 20_001)
-    assert om.max() <= w * (1 + LIMIT_TOL) and al.max() <= a * (1 + LIMIT_TOL)
-    assert np.abs(m.quaternions(m.times) - m.nodes).max() < 1e-9
-    assert om[0] == 0 and om[-1] < 1e-9 * w and np.all(om[1:-1] > 0)
-    # ω is continuous: jumps between neighbouring samples are bounded by α_max Δt
-    wv = m.angular_velocity(t)
-    assert np.linalg.norm(np.diff(wv, axis=0), axis=1).max() <= a * (t[1] - t[0]) * (1 + 1e-6)
-    # the nodes are those of the short way
-    assert np.all(np.einsum("ij,ij->i", m.nodes[:-1], m.nodes[1:]) >= 0)
-
-
+# ------------------------------------------------------------------------- the path
 @settings(max_examples=20, deadline=None)
 @given(seed=st.integers(0, 2**32 - 1), n=st.integers(3, 8), closed=st.booleans())
 def test_path_is_c2_at_every_node(seed, n, closed):
-    nodes = motion_quaternions(_random_route(seed, n, 0.9), shortest=True, closed=closed)
+    nodes = motion_quaternions(
+        random_walk_route(seed, n, 0.9, flip_signs=True), shortest=True, closed=closed
+    )
     sp = QuaternionSpline(nodes, closed=closed)
     kn = sp.knots[0]
     k = len(kn) - 1
