@@ -5,7 +5,7 @@ from __future__ import annotations
 import argparse
 import sys
 
-from routesearch.cli.common import limit_arg
+from routesearch.cli.options import limit_arg
 from routesearch.cli.route_motion import angle_arg
 
 __all__ = ["register", "run"]
@@ -112,20 +112,21 @@ def _summary(args, motion, samples) -> str:
     facts = motion.report()
     w = np.linalg.norm(samples.angular_velocity, axis=1).max()
     a = np.linalg.norm(samples.angular_acceleration, axis=1).max()
-    how = f"the {facts['law']} law"
-    if args.law is None and args.mode == "rest" and facts["law"] != "quintic":
-        how += ", time-optimal under the limits"
-    if args.mode == "nonstop":
-        how = "great arcs and corner blends, chosen node by node for the shortest time"
     signs = "the short way" if motion.shortest else "quaternions as given"
     text = (
-        f"wrote {len(samples.t)} samples of the {args.mode} motion ({how}) through "
-        f"{len(motion.nodes)} nodes ({signs}), t in [{motion.times[0]:g}, "
-        f"{motion.times[-1]:g}] s, peak |omega| {w:.6g} rad/s, peak |alpha| {a:.6g} rad/s^2"
+        f"wrote {len(samples.t)} samples of the {args.mode} motion through {len(motion.nodes)} "
+        f"nodes ({signs}), t in [{motion.times[0]:g}, {motion.times[-1]:g}] s, peak |omega| "
+        f"{w:.6g} rad/s, peak |alpha| {a:.6g} rad/s^2"
     )
     if samples.jerk is not None:
         text += f", peak |jerk| {np.linalg.norm(samples.jerk, axis=1).max():.6g} rad/s^3"
     text += " (on the samples)"
+    if args.mode == "nonstop":
+        text += "; great arcs and corner blends chosen node by node for the shortest time"
+    elif "lower_bound_s" in facts:
+        text += f"; the {facts['law']} law"
+        if args.law is None:
+            text += " (time-optimal under the limits)"
     if "lower_bound_s" in facts:
         text += (
             f"; duration {facts['duration_s']:.6g} s against the lower bound "

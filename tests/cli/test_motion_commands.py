@@ -250,7 +250,7 @@ def test_rest_mode_default_law_is_time_optimal_and_says_so(paper_route_file, tmp
     args = ("--omega-max", 1, "--alpha-max", 10, "--jerk-max", 100, "-n", 2001, "-o", out)
     assert run_cli("interpolate", paper_route_file, *args) == 0
     printed = capsys.readouterr().out
-    assert "the scurve law, time-optimal under the limits" in printed
+    assert "the scurve law (time-optimal under the limits)" in printed
     assert "lower bound" in printed
     z = _load(out)
     assert str(z["law"]) == "scurve" and z["jerk"].shape == (2001, 3)

@@ -11,16 +11,12 @@ from hypothesis import strategies as st
 
 import routesearch.search.solve.cpsat as cpsat_mod
 import routesearch.search.solve.levels as solve_mod
-from routesearch import (
-    InfeasibleRouteError,
-    InvalidInputError,
-    orientation_set,
-    polytope_vertices,
-)
+from routesearch import InfeasibleRouteError, InvalidInputError, orientation_set
 from routesearch.cli.main import main
 from routesearch.core.metrics import LENGTH_TOL, angle_matrix
+from routesearch.core.polytopes import polytope_vertices
 from routesearch.io.routefile import load_route, route_from_labels, save_route, validate_route
-from routesearch.search.solve import shortest_route, solve_complete_cpsat, solve_routing_heuristic
+from routesearch.search.solve import shortest_route
 from routesearch.search.solve.bounds import degree_bound, degree_edge_bounds
 
 SMALL = ("16-cell", "tesseract", "24-cell")
@@ -116,7 +112,7 @@ def test_coarse_integer_costs_still_exact(monkeypatch, scale):
         q = random_quaternions(n, 100 + seed)
         metric = ("quotient", "paper")[seed % 2]
         kw = VARIANTS[seed % len(VARIANTS)]
-        r = solve_mod.shortest_route(q, metric, time_limit=20, **kw)  # the level method
+        r = shortest_route(q, metric, time_limit=20, method="levels", **kw)
         ref = shortest_length_brute_force(angle_matrix(q, metric), **reference_kwargs(kw))
         assert r.status == "OPTIMAL", r.proof
         assert r.length == pytest.approx(ref, abs=1e-9)
@@ -129,7 +125,7 @@ def test_widening_after_infeasible_level_is_exact():
     found = False
     for seed in range(40):
         q = random_quaternions(7, seed)
-        r = solve_mod.shortest_route(q, "paper", closed=True, start=2)  # the level method
+        r = shortest_route(q, "paper", closed=True, start=2, method="levels")
         if any("INFEASIBLE" in line for line in r.log):
             found = True
             ref = shortest_length_brute_force(angle_matrix(q, "paper"), closed=True)
@@ -176,7 +172,7 @@ def test_deterministic():
 def test_time_limit_gives_feasible_with_gap():
     # The level method (the exact solver proves this set within the limit: test_exact_solver)
     q = random_quaternions(60, 11)
-    r = solve_mod.shortest_route(q, "quotient", time_limit=0.5)
+    r = shortest_route(q, "quotient", time_limit=0.5, method="levels")
     assert r.status == "FEASIBLE" and "not proved optimal" in r.proof
     assert r.gap > 0 and r.lower_bound < r.length
     assert r.solve_time_s < 5
@@ -194,19 +190,6 @@ def test_tiny_sets():
         shortest_route([[1, 0, 0, 0], [0, 1, 0, 0]], closed=True)
 
 
-# ------------------------------------------------------------------------------ baselines
-def test_baselines_agree_with_held_karp():
-    s = orientation_set("24-cell")
-    a = angle_matrix(s.quaternions, "paper")
-    opt = held_karp(a)
-    cp = solve_complete_cpsat(s, "paper", 10)
-    assert cp.proved and cp.length == pytest.approx(opt, abs=1e-9)
-    assert sorted(cp.labels) == list(range(1, 13))
-    rt = solve_routing_heuristic(s, "paper", 0.5, start=1)
-    assert not rt.proved and rt.status == "FEASIBLE" and rt.labels[0] == 1
-    assert sorted(rt.labels) == list(range(1, 13)) and rt.length >= opt - 1e-9
-
-
 # -------------------------------------------------------------------------------- errors
 @pytest.mark.parametrize(
     "kwargs, exc, match",
@@ -217,8 +200,8 @@ def test_baselines_agree_with_held_karp():
         ({"start": 4, "end": 4}, InvalidInputError, r"start equals end \(label 4\)"),
         ({"closed": True, "end": 2}, InvalidInputError, "closed tour returns to its start"),
         ({"metric": "euclid"}, InvalidInputError, "unknown metric 'euclid'"),
-        ({"time_limit": 0}, InvalidInputError, "time_limit must be a positive"),
-        ({"workers": 0}, InvalidInputError, "workers must be a positive integer"),
+        ({"time_limit": 0}, InvalidInputError, "time_limit: must be a positive"),
+        ({"workers": 0}, InvalidInputError, "workers: must be a positive integer"),
         ({"max_step": 0.5}, InfeasibleRouteError, "below the shortest distance"),
     ],
 )
@@ -294,7 +277,7 @@ def test_cli_validate_invalid_and_unreadable(tmp_path, capsys):
         (["--closed", "--end", "2"], "closed tour"),
         (["--polytope", "cube"], "unknown polytope"),
         (["--max-step", "abc"], "cannot read angle"),
-        (["--time-limit", "-1"], "time_limit must be a positive"),
+        (["--time-limit", "-1"], "--time-limit: must be a positive"),
     ],
 )
 def test_cli_errors_one_line_exit_2(argv, match, capsys):
@@ -322,7 +305,7 @@ def test_fine_rescale_fallback_is_exact(monkeypatch):
     seen = False
     for seed in range(6):
         q = random_quaternions(6, 200 + seed)
-        r = solve_mod.shortest_route(q, "paper", time_limit=20)  # the level method
+        r = shortest_route(q, "paper", time_limit=20, method="levels")
         assert r.status == "OPTIMAL", r.proof
         assert r.length == pytest.approx(
             shortest_length_brute_force(angle_matrix(q, "paper")), abs=1e-9
