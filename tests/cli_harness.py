@@ -183,13 +183,13 @@ def run_forked(argv, cwd, *, timeout: float = 20.0, memory=MEMORY_LIMIT, fsize=N
     return finish_forked(start_forked(argv, cwd, memory=memory, fsize=fsize), timeout=timeout)
 
 
-def _preexec(fsize=None, close_stdout=False):
+def _preexec(fsize=None, close=()):
     def fn():  # pragma: no cover - in the child
         # `make test &` starts the suite with SIGINT ignored; the child must see it.
         signal.signal(signal.SIGINT, signal.SIG_DFL)
         signal.signal(signal.SIGTERM, signal.SIG_DFL)
-        if close_stdout:
-            os.close(1)
+        for fd in close:
+            os.close(fd)
         if fsize is not None:
             resource.setrlimit(resource.RLIMIT_FSIZE, (fsize, fsize))
 
@@ -197,9 +197,18 @@ def _preexec(fsize=None, close_stdout=False):
 
 
 def popen(
-    argv, cwd, *, env=None, stdout=subprocess.PIPE, fsize=None, close_stdout=False, **kw
+    argv,
+    cwd,
+    *,
+    env=None,
+    stdout=subprocess.PIPE,
+    fsize=None,
+    close_stdout=False,
+    close_stderr=False,
+    **kw,
 ) -> subprocess.Popen:
-    """Start ``routesearch ARGV`` as a fresh interpreter (``close_stdout``: as with ``>&-``)."""
+    """Start ``routesearch ARGV`` as a fresh interpreter (``close_stdout``: as with ``>&-``,
+    ``close_stderr``: as with ``2>&-``)."""
     full_env = dict(os.environ)
     full_env.update(env or {})
     full_env = {k: v for k, v in full_env.items() if v != ""}
@@ -212,7 +221,7 @@ def popen(
         stdin=subprocess.DEVNULL,
         stdout=stdout,
         stderr=subprocess.PIPE,
-        preexec_fn=_preexec(fsize, close_stdout),
+        preexec_fn=_preexec(fsize, (1,) * close_stdout + (2,) * close_stderr),
         **kw,
     )
 

@@ -24,6 +24,7 @@ from __future__ import annotations
 
 import codecs
 import errno
+import io
 import os
 import sys
 
@@ -108,6 +109,7 @@ def prepare_streams() -> str | None:
     tool's symbols (→, π, λ under ``PYTHONIOENCODING=ascii`` or ``LC_ALL=C``) transliterates
     them (``->``, ``pi``, ``lambda``) instead of failing.
     """
+    _occupy_closed_descriptors()
     out = sys.stdout
     if out is None:
         return "stdout is closed; run with stdout open (e.g. > /dev/null)"
@@ -128,6 +130,37 @@ def prepare_streams() -> str | None:
         except (UnicodeEncodeError, LookupError):
             stream.reconfigure(errors="routesearch-ascii")
     return None
+
+
+def _occupy_closed_descriptors() -> None:
+    """Put ``/dev/null`` on a closed stdin or stderr (``<&-``, ``2>&-``) and give Python a stream
+    on it.
+
+    A closed descriptor 0 or 2 would be handed to the next file opened (an output's temporary
+    file), and whatever a library then writes to "stderr" would land in that file; with no
+    ``sys.stderr`` at all, the first failure to print a message would itself fail and end the
+    process with status 1, the status of a verdict. Both streams then exist, and the exit status
+    is the one the contract names even when nobody can read the message.
+    """
+    for fd, mode in ((0, os.O_RDONLY), (2, os.O_WRONLY)):
+        try:
+            os.fstat(fd)
+            continue
+        except OSError:
+            pass
+        try:
+            new = os.open(os.devnull, mode)
+        except OSError:
+            continue
+        if new != fd:
+            os.dup2(new, fd)
+            os.close(new)
+        if fd == 2:
+            sys.stderr = io.TextIOWrapper(
+                io.FileIO(2, "w", closefd=False), errors="backslashreplace", line_buffering=True
+            )
+        else:
+            sys.stdin = io.TextIOWrapper(io.FileIO(0, "r", closefd=False))
 
 
 def silence_stdout() -> None:

@@ -216,6 +216,28 @@ def test_stdout(tmp_path, spec, expect):
 
 
 @pytest.mark.parametrize(
+    "argv, expect",
+    [
+        case(["solve", "--bogus"], 2, "stderr-closed:usage error"),
+        case(["solve", "-p", "16-cell", "--start", "99"], 2, "stderr-closed:label out of range"),
+        case(["validate", "c_steps.json"], 1, "stderr-closed:verdict invalid"),
+        case(["solve", "-p", "16-cell", "-o", "r.json"], 0, "stderr-closed:solve -o"),
+    ],
+)
+def test_stderr_closed_keeps_the_exit_status(tmp_path, argv, expect):
+    # 2>&-: the one line has nowhere to go, but the status is still the contract's (it was 1,
+    # the status of a verdict, for every command, and 0 runs ended 1 too)
+    from routesearch.io.routefile import load_route
+
+    d = _case_dir(tmp_path)
+    make(d, "c_steps.json")
+    o = run_process(argv, d, close_stderr=True, timeout=40)
+    assert not o.timed_out and o.rc == expect, o.describe()
+    if "-o" in argv:  # the file opened where stderr was is the route file, intact
+        assert load_route(d / "r.json").labels
+
+
+@pytest.mark.parametrize(
     "fmt, expect",
     [
         case("jsonl", "pipe", "stdout-broken-pipe:jsonl"),
