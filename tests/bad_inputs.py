@@ -105,6 +105,7 @@ def _orientation_builders() -> dict:
         "q_exactdup.csv": lambda p: p.write_text(_csv(np.vstack([five, five[1:2]]), "w,x,y,z")),
         "q_near.csv": lambda p: p.write_text(_csv(np.vstack([five, _nudge(five[3], 1e-13)]))),
         "q_one.csv": lambda p: p.write_text(_csv(five[:1], "w,x,y,z")),
+        "q_two.csv": lambda p: p.write_text(_csv(five[:2], "w,x,y,z")),
         "q_zero.csv": lambda p: p.write_text(_csv(np.vstack([five, np.zeros(4)]))),
         "q_nan.csv": lambda p: p.write_text("w,x,y,z\n1,0,0,0\nnan,0,0,0\n"),
         "q_inf.csv": lambda p: p.write_text("w,x,y,z\n1,0,0,0\ninf,0,0,0\n"),

@@ -63,12 +63,7 @@ def orientation_source(args):
             )
         from routesearch.core.grids import grid_set
 
-        try:
-            return grid_set(grid)
-        except InvalidInputError as exc:
-            if repr(grid) in str(exc):  # the message names the spec already
-                raise
-            raise InvalidInputError(f"--grid {grid}: {exc}") from exc
+        return grid_set(grid)
     if chosen is None:
         name = getattr(args, "polytope", None) or getattr(args, "default_polytope", "24-cell")
         return orientation_set(name)

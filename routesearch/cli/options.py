@@ -10,6 +10,7 @@ import argparse
 
 from routesearch.core.metrics import METRICS
 from routesearch.core.polytopes import POLYTOPES, polytope_name
+from routesearch.core.seeds import MAX_SEED, check_seed
 from routesearch.errors import InvalidInputError, RouteSearchError
 
 __all__ = [
@@ -29,6 +30,7 @@ __all__ = [
     "nonneg_int",
     "polytope_arg",
     "positive_int",
+    "checked_by",
     "seed_arg",
     "workers_arg",
 ]
@@ -125,9 +127,6 @@ def add_variant_options(p: argparse.ArgumentParser) -> None:
 #: Largest integer any count option accepts (a 64-bit count).
 MAX_COUNT = 2**63 - 1
 
-#: Largest random seed (CP-SAT and numpy both take 32-bit seeds).
-MAX_SEED = 2**31 - 1
-
 #: Most CP-SAT workers accepted.
 MAX_WORKERS = 256
 
@@ -149,9 +148,35 @@ def nonneg_int(text: str) -> int:
     return _bounded_int(text, 0, MAX_COUNT, "expected a non-negative integer:")
 
 
-def seed_arg(text: str) -> int:
-    """A random seed in 0..2^31-1."""
-    return _bounded_int(text, 0, MAX_SEED, "the seed")
+def _number(text: str) -> int | float | str:
+    """``text`` as the number it spells (an int if integral), else the text itself, for a
+    library check to refuse in its own words."""
+    if len(text) > 40:
+        return text[:40] + "..."
+    for kind in (int, float):
+        try:
+            return kind(text)
+        except ValueError:
+            pass
+    return text
+
+
+def checked_by(check, name: str):
+    """An argparse type that parses a number and leaves its validation to the library's
+    ``check`` (one check per option: the CLI says what the library says)."""
+
+    def parse(text: str):
+        try:
+            return check(_number(text))
+        except InvalidInputError as exc:
+            raise argparse.ArgumentTypeError(exc.message) from None
+
+    parse.__name__ = name
+    return parse
+
+
+#: A random seed in 0..2^31-1, checked by :func:`routesearch.core.seeds.check_seed`.
+seed_arg = checked_by(check_seed, "seed")
 
 
 def workers_arg(text: str) -> int:
@@ -195,20 +220,12 @@ def confidence_level(text: str) -> float:
 
 
 def limit_arg(name: str):
-    """An argparse type for a positive finite limit (``omega_max``, ``alpha_max``, ``speed``)."""
+    """An argparse type for a positive finite limit (``omega_max``, ``alpha_max``, ``speed``),
+    checked by :func:`routesearch.motion.limits.check_limit`."""
 
-    def parse(text: str) -> float:
+    def check(value):
         from routesearch.motion.limits import check_limit
 
-        value: float | str
-        try:
-            value = float(text)
-        except ValueError:
-            value = text
-        try:
-            return check_limit(value, name)
-        except InvalidInputError as exc:
-            raise argparse.ArgumentTypeError(exc.message) from None
+        return check_limit(value, name)
 
-    parse.__name__ = name
-    return parse
+    return checked_by(check, name)

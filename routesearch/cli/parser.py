@@ -38,6 +38,7 @@ FLAG_OF: dict[str, str | None] = {
     "quaternions": None,
     "angles": None,
     "path": "--output",
+    "spec": "--grid",
 }
 
 

@@ -24,6 +24,8 @@ import math
 
 import numpy as np
 
+from routesearch.core.orientations import MIN_ROUTE
+from routesearch.core.seeds import check_seed
 from routesearch.errors import InvalidInputError
 
 __all__ = [
@@ -39,7 +41,7 @@ __all__ = [
 ]
 
 #: The accepted grid names, for messages.
-GRID_FORMS = "hopf:R (R = 0..4), random:N:SEED (N >= 1, SEED >= 0) or group:T|O|I"
+GRID_FORMS = "hopf:R (R = 0..4), random:N:SEED (N >= 2, SEED >= 0) or group:T|O|I"
 #: hopf:5 would hold 2.4 million orientations, beyond what any solver here can route.
 MAX_HOPF_RESOLUTION = 4
 #: Largest random set accepted by name (a route through more is beyond the solvers here).
@@ -159,7 +161,8 @@ def random_orientations(n: int, seed: int | None = None) -> np.ndarray:
     n : int
         Number of orientations (>= 1).
     seed : int or None
-        Seed of ``numpy.random.default_rng``; the same seed gives the same set.
+        Seed of ``numpy.random.default_rng`` in ``0..2**31 - 1``; the same seed gives the same
+        set (None: fresh entropy, a new set each call).
 
     Returns
     -------
@@ -173,7 +176,7 @@ def random_orientations(n: int, seed: int | None = None) -> np.ndarray:
     ((5, 4), True)
     """
     n = _small_int(n, "n", 1, MAX_RANDOM_SIZE)
-    rng = np.random.default_rng(seed)
+    rng = np.random.default_rng(None if seed is None else check_seed(seed))
     g = rng.standard_normal((n, 4))
     return _signed(g / np.linalg.norm(g, axis=1, keepdims=True))
 
@@ -196,7 +199,7 @@ def group_orientations(group: str) -> np.ndarray:
 
     g = str(group).strip().upper()
     if g not in GROUP_SIZES:
-        raise InvalidInputError(f"group {group!r} is not known; accepted: T, O or I")
+        raise InvalidInputError(f"{group!r} is not known; accepted: T, O or I", param="group")
     xyzw = Rotation.create_group(g).as_quat()
     return _signed(np.column_stack([xyzw[:, 3], xyzw[:, :3]]))
 
@@ -207,7 +210,8 @@ def grid_orientations(spec: str) -> np.ndarray:
     Raises
     ------
     InvalidInputError
-        The name does not follow one of the accepted forms (:data:`GRID_FORMS`).
+        The name does not follow one of the accepted forms (:data:`GRID_FORMS`), or a number in
+        it is out of range; ``param`` is ``"spec"`` and the message names the part at fault.
 
     Examples
     --------
@@ -220,31 +224,47 @@ def grid_orientations(spec: str) -> np.ndarray:
     kind, _, rest = text.partition(":")
     kind = kind.lower()
     parts = rest.split(":") if rest else []
-    bad = f"grid {spec!r} is not known; accepted: {GRID_FORMS}"
-    if kind == "hopf" and len(parts) == 1:
-        return hopf_grid(_parse_int(parts[0], bad))
-    if kind == "random" and len(parts) == 2:
-        seed = _parse_int(parts[1], bad)
-        if seed < 0:
-            raise InvalidInputError(f"grid {spec!r}: SEED must be >= 0; accepted: {GRID_FORMS}")
-        return random_orientations(_parse_int(parts[0], bad), seed)
-    if kind == "group" and len(parts) == 1:
-        return group_orientations(parts[0])
-    raise InvalidInputError(bad)
-
-
-def _parse_int(text: str, message: str) -> int:
     try:
-        return int(text.strip())
+        if kind == "hopf" and len(parts) == 1:
+            return hopf_grid(_parse_int(parts[0], "resolution"))
+        if kind == "random" and len(parts) == 2:
+            n, seed = _parse_int(parts[0], "n"), _parse_int(parts[1], "seed")
+            _small_int(n, "n", MIN_ROUTE, MAX_RANDOM_SIZE)  # a set to route through
+            return random_orientations(n, check_seed(seed))
+        if kind == "group" and len(parts) == 1:
+            return group_orientations(parts[0])
+    except InvalidInputError as exc:
+        part = _SPEC_PARTS.get(exc.param or "", "")
+        accepted = "" if "accepted" in exc.message else f"; accepted: {GRID_FORMS}"
+        raise InvalidInputError(
+            f"{_shown(text)}: {part} {exc.message}{accepted}", param="spec"
+        ) from None
+    raise InvalidInputError(f"{_shown(text)} is not known; accepted: {GRID_FORMS}", param="spec")
+
+
+#: The parameters of the grid functions as a spec names them (``random:N:SEED``).
+_SPEC_PARTS = {"resolution": "R", "n": "N", "seed": "SEED", "group": "the group"}
+
+
+def _shown(text: str) -> str:
+    """A spec as a message shows it: quoted, cut to 40 characters."""
+    return repr(text if len(text) <= 40 else text[:37] + "...")
+
+
+def _parse_int(text: str, param: str) -> int:
+    try:
+        return int(text.strip()) if len(text) <= 40 else int("x")
     except ValueError:
-        raise InvalidInputError(message) from None
+        raise InvalidInputError(f"must be an integer, got {text[:40]!r}", param=param) from None
 
 
 def _small_int(value, name: str, low: int, high: int) -> int:
-    if isinstance(value, bool) or not isinstance(value, (int, np.integer)):
-        raise InvalidInputError(f"{name} must be an integer in {low}..{high}, got {value!r}")
-    if not low <= int(value) <= high:
-        raise InvalidInputError(f"{name} must be an integer in {low}..{high}, got {value!r}")
+    integral = isinstance(value, (int, np.integer)) and not isinstance(value, (bool, np.bool_))
+    if not integral or not low <= int(value) <= high:
+        shown = value.item() if isinstance(value, np.generic) else value
+        raise InvalidInputError(
+            f"must be an integer in {low}..{high:,}, got {shown!r}"[:120], param=name
+        )
     return int(value)
 
 

@@ -26,6 +26,7 @@ from routesearch.core.quaternions import TOL, canonical_sign, check_quaternions
 from routesearch.errors import InvalidInputError
 
 __all__ = [
+    "MIN_ROUTE",
     "PAPER_24CELL_NUMBERING",
     "Label",
     "Orientations",
@@ -36,6 +37,12 @@ __all__ = [
     "orientation_quaternions",
     "orientation_set",
 ]
+
+#: Fewest orientations a route goes through: one step. The one rule for every way a set comes in
+#: (a problem, an orientation file, a grid spec) and for route files (their schema's
+#: ``minItems``), so whatever the tool accepts it can also write, read back, validate and move
+#: along; a single orientation has no route.
+MIN_ROUTE = 2
 
 #: A 1-based label: an integer, or a string holding one (as typed on a command line).
 Label: TypeAlias = "int | str"

@@ -45,7 +45,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from routesearch.core.duplicates import DUPLICATE_ARC_TOL, find_duplicate_orientations
-from routesearch.core.orientations import OrientationSet
+from routesearch.core.orientations import MIN_ROUTE, OrientationSet
 from routesearch.core.quaternions import canonical_sign
 from routesearch.errors import RouteFileError
 from routesearch.io.bounded_read import load_json_text, load_npy, read_text
@@ -396,7 +396,7 @@ def load_orientation_set(
         path, form=form, seq=seq, degrees=degrees, scalar_last=scalar_last, normalize=normalize
     )
     base = os.path.basename(os.fspath(path))
-    if len(rows.quaternions) < 2:
+    if len(rows.quaternions) < MIN_ROUTE:
         raise RouteFileError(f"{base}: fewer than two orientations; a route needs two or more")
     note = f"{base} ({form})" + (f"; {rows.note}" if rows.note else "")
     stem = os.path.splitext(base)[0]

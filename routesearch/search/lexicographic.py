@@ -29,6 +29,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from routesearch.core.orientations import Label
+from routesearch.core.seeds import check_seed
 from routesearch.errors import InvalidInputError
 from routesearch.results import Result
 from routesearch.search.problem import ProblemInput, RouteProblem, as_problem
@@ -180,6 +181,7 @@ def least_turning_route(
 
     t0 = time.perf_counter()
     limit, workers = check_solve_options(time_limit, workers)
+    seed = check_seed(seed)
     deadline = t0 + limit
     p = as_problem(problem, metric, start=start, end=end, closed=closed)
     closed = p.closed

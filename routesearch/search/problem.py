@@ -17,11 +17,14 @@ Rules
     * ``start`` and ``end`` are 1-based labels ``1..n`` (an integer, or a string holding one).
     * A closed tour returns to its start: it takes ``start`` (where it is listed from) but no
       ``end``.
+    * A route goes through at least 2 orientations
+      (:data:`~routesearch.core.orientations.MIN_ROUTE`): a single orientation has no step, and
+      no route file, motion or figure of one. Refused with ``param="orientations"``.
     * A closed tour needs at least 3 orientations. With ``n = 2`` the "tour" would take the one
       step there and back, joining the same pair twice, which is not a tour through distinct
-      steps; with ``n = 1`` it has no step at all. Both are refused (ask for an open route).
-    * An open route through ``n > 1`` orientations visits each once, so its ends differ:
-      ``start == end`` is refused. With ``n = 1`` the single orientation is both ends.
+      steps (ask for an open route).
+    * An open route visits each orientation once, so its ends differ: ``start == end`` is
+      refused.
 
 Every violation raises :class:`routesearch.InvalidInputError` naming the parameter (a
 malformed request, not a request that was searched and found impossible).
@@ -37,6 +40,7 @@ from numpy.typing import ArrayLike
 
 from routesearch.core.metrics import angle_matrix, check_metric, distance_levels, pair_angles
 from routesearch.core.orientations import (
+    MIN_ROUTE,
     Label,
     Orientations,
     OrientationSet,
@@ -201,6 +205,12 @@ class RouteProblem:
         self._given: np.ndarray | None = None
 
     def _init(self, oset, name, n, metric, start, end, closed) -> None:
+        if n < MIN_ROUTE:
+            raise InvalidInputError(
+                f"a route goes through at least {MIN_ROUTE} orientations (one step); {name} has "
+                f"{n}",
+                param="orientations",
+            )
         try:
             check_metric(metric)
         except InvalidInputError as exc:

@@ -214,3 +214,24 @@ def _route_cases():
 @pytest.mark.parametrize("argv, expect", _route_cases())
 def test_route_file(tmp_path, argv, expect):
     run_case(tmp_path, argv, expect)
+
+
+# --------------------------------------------------------------------------- smallest sets
+@pytest.mark.parametrize(
+    "source, expect",
+    [
+        case(["-q", "q_two.csv"], "ok", "smallest-set:two orientations from a file"),
+        case(["--grid", "random:2:5"], "ok", "smallest-set:two orientations of a grid"),
+        case(["-q", "q_one.csv"], "refuse", "smallest-set:one orientation from a file"),
+        case(["--grid", "random:1:1"], "refuse", "smallest-set:one orientation of a grid"),
+    ],
+)
+def test_what_solve_accepts_it_can_read_back(tmp_path, source, expect):
+    # one rule (core.orientations.MIN_ROUTE) for sets and route files: a one-orientation set
+    # was solved and written to a file that validate then refused as "too short"
+    run_case(tmp_path, ["solve", *source, "-o", "r.json"], expect)
+    if expect == "ok":
+        ref = source if source[0] == "-q" else []
+        o = run_forked(["validate", "r.json", *ref], tmp_path / "case")
+        assert_contract(o, 0, lines=0)
+        assert b": valid " in o.out, o.describe()

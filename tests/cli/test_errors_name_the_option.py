@@ -76,8 +76,11 @@ REFUSED = [
     (["enumerate", "-p", "16-cell", "-o", "x.npy", "--unique", "symmetry"], ["--unique symmetry"]),
     (["solve", "-p", "600-cell", "--max-step", "0.1"], ["--max-step", "0.628319"]),
     (["estimate", "-p", "16-cell", "--beta", "nan"], ["--beta", ">= 0"]),
-    (["solve", "--grid", "hopf:-1"], ["--grid hopf:-1", "0..4"]),
-    (["solve", "--grid", "random:0:1"], ["--grid random:0:1", "1..1000000"]),
+    (["solve", "--grid", "hopf:-1"], ["--grid", "'hopf:-1'", "R must be", "0..4"]),
+    (["solve", "--grid", "random:0:1"], ["--grid", "'random:0:1'", "2..1,000,000"]),
+    # one orientation: no route (it wrote a route file validate refused as too short)
+    (["solve", "--grid", "random:1:1", "-o", "one.json"], ["--grid", "N must be", "2.."]),
+    (["solve", "--grid", "random:3:-1"], ["--grid", "SEED must be", "0..2,147,483,647"]),
     # sizes that ran out of memory or past a minute
     ([*["plot", *R], "-o", "f.png", "--dpi", "100000"], ["--dpi", "1..600"]),
     ([*["plot", *R], "-o", "f.png", "--samples-per-step", "100000000"], ["200,000"]),

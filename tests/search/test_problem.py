@@ -51,6 +51,34 @@ def test_a_repeated_orientation_is_refused():
         RouteProblem(np.vstack([q, -q[:1]]))
 
 
+@pytest.mark.parametrize("form", ["array", "scipy single", "scipy stack of one", "angles 1x1"])
+def test_a_single_orientation_is_no_route(form):
+    # the one rule (core.orientations.MIN_ROUTE) of every door: a route file of one orientation
+    # would be refused by its own schema (minItems 2) and by the motion (no step to move along)
+    from scipy.spatial.transform import Rotation
+
+    given = {
+        "array": lambda: [[1.0, 0, 0, 0]],
+        "scipy single": lambda: Rotation.from_quat([0.0, 0, 0, 1]),
+        "scipy stack of one": lambda: Rotation.random(1, random_state=3),
+    }
+    with pytest.raises(InvalidInputError, match="at least 2 orientations") as err:
+        if form == "angles 1x1":
+            RouteProblem.from_angles([[0.0]], "dot")
+        else:
+            RouteProblem(given[form]())
+    assert err.value.param == "orientations"
+
+
+def test_route_files_take_what_problems_take():
+    from routesearch.core.orientations import MIN_ROUTE
+    from routesearch.io.routefile import route_schema
+
+    fields = route_schema()["properties"]
+    assert fields["labels"]["minItems"] == fields["quaternions"]["minItems"] == MIN_ROUTE
+    RouteProblem(random_quaternions(MIN_ROUTE, 1))  # the smallest set is accepted
+
+
 def test_closed_tours_need_three_orientations():
     q = orientation_set("16-cell").quaternions[:2]
     with pytest.raises(InvalidInputError, match="at least 3"):

@@ -19,6 +19,7 @@ import numpy as np
 
 from routesearch.core.metrics import LENGTH_TOL
 from routesearch.core.orientations import Label
+from routesearch.core.seeds import check_seed
 from routesearch.errors import InvalidInputError, SolveInterrupted
 from routesearch.search.problem import ProblemInput, RouteProblem, as_problem
 from routesearch.search.solve.exact import ExactInterrupted, solve_exact
@@ -98,6 +99,7 @@ def shortest_route(
     """
     t0 = time.perf_counter()
     tl, workers = check_solve_options(time_limit, workers)
+    seed = check_seed(seed)
     g = _check_gap(gap)
     if method not in METHODS:
         raise InvalidInputError(

@@ -180,8 +180,8 @@ def test_time_limit_gives_feasible_with_gap():
 
 
 def test_tiny_sets():
-    r = shortest_route([[1, 0, 0, 0]])
-    assert r.labels == [1] and r.length == 0 and r.status == "OPTIMAL"
+    with pytest.raises(InvalidInputError, match="at least 2 orientations"):
+        shortest_route([[1, 0, 0, 0]])  # no step: no route (search.problem's rules)
     r = shortest_route([[1, 0, 0, 0], [0, 1, 0, 0]], start=2)
     assert r.labels == [2, 1] and r.length == pytest.approx(np.pi / 2)
     # a closed "tour" through 2 orientations would join the same pair twice: refused, as by
