@@ -49,6 +49,8 @@ def run(args: argparse.Namespace) -> int:
     mo = d.motion
     steps = len(mo) - 1
     _check_frames(args.frames_per_step * steps + 1, suffix, args.size or DEFAULT_SIZE)
+    span = float(mo.times[-1] - mo.times[0])
+    fps = _frame_rate(args, steps, span, suffix)  # before any frame is drawn
     t = np.linspace(mo.times[0], mo.times[-1], args.frames_per_step * steps + 1)
     if suffix == ".html":
         from routesearch.study.plotting.viewer3d import viewer_html
@@ -73,8 +75,6 @@ def run(args: argparse.Namespace) -> int:
         titles = [
             f"t = {x:.2f} s: {d.labels[k]} → {d.labels[k + 1]}" for x, k in zip(t, seg, strict=True)
         ]
-        span = float(mo.times[-1] - mo.times[0])
-        fps = max(1, round(args.frames_per_step * args.speed * steps / span))
         with atomic_output(args.output, "wb", force=args.force) as fh:
             frames = save_body_animation(
                 mo.matrices(t),
@@ -87,6 +87,26 @@ def run(args: argparse.Namespace) -> int:
             )
     print(f"wrote {args.output}: {FORMATS[suffix]}, {frames} frames over {steps} steps")
     return 0
+
+
+def _frame_rate(args, steps: int, span: float, suffix: str) -> float:
+    """Frames per second that play the motion's ``span`` seconds at ``--speed`` (motion seconds
+    per real second), exactly; refused when the format cannot play that rate."""
+    from routesearch.errors import InvalidInputError
+    from routesearch.study.plotting.animation import frame_delays_ms
+
+    fps = args.frames_per_step * steps * args.speed / span
+    if suffix == ".html":
+        return fps  # the page plays any speed
+    try:
+        frame_delays_ms(2, fps, suffix[1:])
+    except InvalidInputError as exc:
+        raise InvalidInputError(
+            f"{args.speed:g} with --frames-per-step {args.frames_per_step} over a {span:g}-s "
+            f"motion: {exc.message}; change --speed or --frames-per-step, or write .html",
+            param="speed",
+        ) from None
+    return fps
 
 
 def _check_frames(frames: int, suffix: str, size: int) -> None:

@@ -86,6 +86,13 @@ REFUSED = [
     ([*["plot", *R], "-o", "f.png", "--samples-per-step", "100000000"], ["200,000"]),
     ([*["animate", *R], "-o", "a.gif", "--size", "100000"], ["--size", "GB"]),
     ([*["animate", *R], "-o", "a.html", "--frames-per-step", "100000000"], ["100,000"]),
+    # a playback speed the format cannot show: refused, not rounded (it played 23 s, not 1,100)
+    (
+        [*["animate", *R], "-o", "a.gif", "-T", "1100", "--speed", "0.01"]
+        + ["--frames-per-step", "2"],
+        ["--speed", "5000 s", "655.35"],
+    ),
+    ([*["animate", *R], "-o", "a.gif", "--speed", "1000"], ["--speed", "0.02"]),
     (["report", "--out", "rep", "--dpi", "100000"], ["--dpi", "1..600"]),
     # options a format or mode ignores
     ([*["plot", *R], "-o", "f.svg", "--dpi", "50"], ["--dpi", ".png"]),

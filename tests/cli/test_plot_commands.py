@@ -108,6 +108,26 @@ def test_animate_gif_frames_and_size(tmp_path, capsys, route_file):
     assert "23 frames over 11 steps" in stdout
 
 
+@pytest.mark.parametrize("speed", [0.05, 0.37, 3.0])
+def test_animate_gif_plays_the_motion_at_the_speed_asked(tmp_path, capsys, route_file, speed):
+    # --speed is motion seconds per real second: frame k, at motion time t_k, must be shown at
+    # t_k / speed (the frame rate was rounded to an integer and never below 1: at 0.05 this
+    # 11-s motion played 23 s instead of 220 s)
+    out = tmp_path / "a.gif"
+    argv = ["animate", route_file, "-o", out, "-T", 11, "--speed", speed]
+    code, _, _ = _run(capsys, *argv, "--frames-per-step", 2, "--size", 80)
+    assert code == 0
+    img = Image.open(out)
+    delays = []
+    for k in range(img.n_frames):
+        img.seek(k)
+        delays.append(img.info["duration"] / 1000)
+    assert img.n_frames == 23
+    t = np.linspace(0.0, 11.0, 23)  # the frames' motion times (-T 11, nodes equally spaced)
+    shown = np.concatenate([[0.0], np.cumsum(delays)[:-1]])
+    assert np.max(np.abs(shown - t / speed)) <= 0.01  # GIF delays are whole centiseconds
+
+
 def test_animate_html_is_the_interactive_view(tmp_path, capsys, route_file):
     out = tmp_path / "a.html"
     code, _, _ = _run(capsys, "animate", route_file, "-o", out, "--frames-per-step", 3)

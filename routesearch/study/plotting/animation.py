@@ -13,6 +13,7 @@ import shutil
 import subprocess
 import tempfile
 from collections.abc import Sequence
+from fractions import Fraction
 from typing import IO
 
 import numpy as np
@@ -21,10 +22,61 @@ from routesearch.errors import InvalidInputError, RouteSearchError
 from routesearch.study.plotting.bodies import plot_rigid_body
 from routesearch.study.plotting.style import check_matrices, pyplot
 
-__all__ = ["ANIMATION_FORMATS", "mp4_encoder", "save_body_animation"]
+__all__ = [
+    "ANIMATION_FORMATS",
+    "GIF_DELAY_S",
+    "MP4_FPS",
+    "frame_delays_ms",
+    "mp4_encoder",
+    "save_body_animation",
+]
 
 #: Formats :func:`save_body_animation` writes (``html`` is the interactive view, elsewhere).
 ANIMATION_FORMATS = ("gif", "mp4")
+#: Shortest and longest time a GIF frame is shown (s): the format counts whole centiseconds, at
+#: most 65,535, and browsers show a delay under 20 ms as 100 ms.
+GIF_DELAY_S = (0.02, 655.35)
+#: Frame rates (frames per second) an MP4 is written at: below or above these players differ.
+MP4_FPS = (0.1, 240.0)
+
+
+def frame_delays_ms(frames: int, fps: float, fmt: str = "gif") -> list[int] | None:
+    """How long each frame is shown so that frame k starts at ``k / fps`` s (GIF), or None (an
+    MP4 has a constant rate).
+
+    GIF delays are whole centiseconds: they are rounded on the running total, so that the
+    animation lasts ``frames / fps`` to within 10 ms however many frames it has.
+
+    Raises
+    ------
+    InvalidInputError
+        ``fps`` is not a rate the format plays as asked (:data:`GIF_DELAY_S`, :data:`MP4_FPS`);
+        ``param`` is ``"fps"``.
+
+    Examples
+    --------
+    >>> frame_delays_ms(4, 40 / 3)  # 75 ms a frame: 70 or 80 ms, 300 ms in all
+    [80, 70, 70, 80]
+    """
+    import math
+
+    rate = float(fps)
+    lo, hi = (1 / GIF_DELAY_S[1], 1 / GIF_DELAY_S[0]) if fmt == "gif" else MP4_FPS
+    if not (math.isfinite(rate) and lo <= rate <= hi):
+        what = (
+            f"a GIF frame is shown {GIF_DELAY_S[0]:g} to {GIF_DELAY_S[1]:g} s"
+            if fmt == "gif"
+            else f"an MP4 plays {MP4_FPS[0]:g} to {MP4_FPS[1]:g} frames per second"
+        )
+        raise InvalidInputError(
+            f"a frame every {1 / rate:.6g} s ({rate:.6g} frames per second) cannot be played "
+            f"as asked: {what}",
+            param="fps",
+        )
+    if fmt != "gif":
+        return None
+    starts = [round(k * 100 / rate) for k in range(frames + 1)]
+    return [10 * (b - a) for a, b in zip(starts[:-1], starts[1:], strict=True)]
 
 
 def mp4_encoder() -> str | None:
@@ -51,7 +103,7 @@ def save_body_animation(
     target: str | os.PathLike | IO[bytes],
     *,
     fmt: str = "gif",
-    fps: int = 16,
+    fps: float = 16,
     size_px: int = 520,
     titles: Sequence[str] | None = None,
     suptitle: str | None = None,
@@ -65,8 +117,10 @@ def save_body_animation(
     target : path or binary file object
         Where the bytes go (a file object lets the caller write atomically).
     fmt : {"gif", "mp4"}
-    fps : int
-        Frames per second.
+    fps : float
+        Frames per second, as played: a GIF's frame k starts at ``k / fps`` s (to within 10 ms,
+        :func:`frame_delays_ms`), an MP4 runs at exactly this rate; a rate the format cannot
+        play is refused, never rounded.
     size_px : int
         Width of the picture in pixels (the height is 5 % more, for the title).
     titles : sequence of str, optional
@@ -81,8 +135,8 @@ def save_body_animation(
     Raises
     ------
     InvalidInputError
-        ``fmt`` is not gif or mp4, or mp4 was asked for and no encoder exists (see
-        :func:`mp4_encoder`).
+        ``fmt`` is not gif or mp4, ``fps`` cannot be played in it (:func:`frame_delays_ms`), or
+        mp4 was asked for and no encoder exists (see :func:`mp4_encoder`).
 
     Examples
     --------
@@ -96,6 +150,7 @@ def save_body_animation(
     if fmt not in ANIMATION_FORMATS:
         raise InvalidInputError(f"fmt: expected gif or mp4, got {fmt!r}")
     m = check_matrices(matrices)
+    delays = frame_delays_ms(len(m), fps, fmt)  # refused before any frame is drawn
     if titles is not None and len(titles) != len(m):
         raise InvalidInputError("titles: expected one title per frame")
     exe = mp4_encoder() if fmt == "mp4" else None
@@ -111,7 +166,7 @@ def save_body_animation(
             format="GIF",
             save_all=True,
             append_images=frames[1:],
-            duration=round(1000 / fps),
+            duration=delays,
             loop=0,
         )
     elif exe is not None:
@@ -142,14 +197,15 @@ def _frames(m: np.ndarray, *, size_px: int, titles, suptitle) -> list:
     return frames
 
 
-def _write_mp4(frames: list, target, *, exe: str, fps: int) -> None:
+def _write_mp4(frames: list, target, *, exe: str, fps: float) -> None:
     """H.264 in an MP4 container through ffmpeg (it needs a seekable file: a temporary one)."""
     w, h = frames[0].size
     w2, h2 = w - w % 2, h - h % 2  # yuv420p wants even sizes
     with tempfile.TemporaryDirectory() as tmp:
         out = os.path.join(tmp, "a.mp4")
         cmd = [exe, "-loglevel", "error", "-y", "-f", "rawvideo", "-pix_fmt", "rgb24"]
-        cmd += ["-s", f"{w2}x{h2}", "-r", str(fps), "-i", "pipe:0"]
+        rate = Fraction(fps).limit_denominator(100_000)  # ffmpeg takes a rational rate
+        cmd += ["-s", f"{w2}x{h2}", "-r", f"{rate.numerator}/{rate.denominator}", "-i", "pipe:0"]
         cmd += ["-c:v", "libx264", "-pix_fmt", "yuv420p", "-f", "mp4", out]
         raw = b"".join(f.crop((0, 0, w2, h2)).tobytes() for f in frames)
         proc = subprocess.run(cmd, input=raw, capture_output=True, check=False)
