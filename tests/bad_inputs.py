@@ -158,6 +158,40 @@ def _euler(q: np.ndarray, seq: str, degrees: bool) -> np.ndarray:
     return Rotation.from_quat(q[:, [1, 2, 3, 0]]).as_euler(seq, degrees=degrees)
 
 
+def given_route(route_dict: dict, drop: int | None = None) -> dict:
+    """The file of a route given by hand (no solver claims, no steps stated), with label
+    ``drop`` left out of it (its length recomputed, so only the coverage is wrong)."""
+    d = dict(route_dict)
+    keep = [k for k, x in enumerate(d["labels"]) if x != drop]
+    q = np.asarray(d["quaternions"])[keep]
+    arcs = np.arccos(np.clip(np.abs(np.einsum("ij,ij->i", q[:-1], q[1:])), -1, 1))
+    d.update(
+        labels=[d["labels"][k] for k in keep],
+        quaternions=q.tolist(),
+        length=float(arcs.sum()),
+        status="GIVEN",
+        lower_bound=None,
+        gap=None,
+        proof=None,
+    )
+    for field in ("steps", "motion", "length_symbol"):
+        d.pop(field, None)
+    return d
+
+
+def _hopf_route(drop: int | None = None, anonymous: bool = False):
+    def build(p: Path) -> None:
+        from routesearch.core.grids import grid_set
+
+        s = grid_set("hopf:0")
+        d = given_route(route_from_labels(list(range(1, len(s) + 1)), s).to_dict(), drop)
+        if anonymous:
+            del d["grid"]
+        _write_json_text(p, d)
+
+    return build
+
+
 def _custom_route(n: int, seed: int, late_duplicate: bool = False) -> dict:
     q = _random_quaternions(n, seed)
     d = route_from_labels(list(range(1, n + 1)), q).to_dict()
@@ -233,6 +267,11 @@ def _route_builders() -> dict:
         "c_gap.json": tamper(status="OPTIMAL", gap=10.5),
         "c_optimal_no_bound.json": tamper(status="OPTIMAL", lower_bound=1.0, gap=10.5),
         "c_status.json": tamper(status="PROVED"),
+        # routes of a grid (hopf:0, 72 orientations): whole, a node dropped, and without the
+        # grid field (as files were written before they recorded it)
+        "g_hopf.json": _hopf_route(),
+        "g_hopf_drop.json": _hopf_route(drop=6),
+        "g_hopf_drop_anon.json": _hopf_route(drop=6, anonymous=True),
     }
     return b
 

@@ -18,6 +18,7 @@ __all__ = [
     "MAX_DPI",
     "MAX_SEED",
     "MAX_WORKERS",
+    "add_grid",
     "add_metric",
     "add_orientation_files",
     "add_polytope",
@@ -101,13 +102,18 @@ def add_source(p: argparse.ArgumentParser, *, default: str | None = "24-cell") -
     --euler)."""
     add_polytope(p, default=None)
     p.set_defaults(default_polytope=default)
+    add_grid(p)
+    add_orientation_files(p)
+
+
+def add_grid(p: argparse.ArgumentParser) -> None:
+    """--grid SPEC: a built-in grid (core.grids)."""
     p.add_argument(
         "--grid",
         metavar="SPEC",
         help="a built-in orientation set instead of a polytope: hopf:R (Yershova et al.'s "
         "Hopf-fibration grid, 72*8^R orientations), random:N:SEED (Haar-random) or group:T|O|I",
     )
-    add_orientation_files(p)
 
 
 def add_route_options(p: argparse.ArgumentParser, *, closed_help: str) -> None:

@@ -85,7 +85,7 @@ def route_drawing(args: argparse.Namespace) -> RouteDrawing:
             f"note: {long_way} of {len(motion) - 1} steps have q_k·q_(k+1) < 0 and turn the body "
             "the long way (more than π); --shortest takes the smaller rotation"
         )
-    source = getattr(route, "source", None) or getattr(route, "polytope", None) or "route"
+    source = route.polytope or route.grid or "route"
     metric = getattr(route, "metric", None)
     title = f"{source}" + (f", {metric} metric" if metric else "") + f": {len(labels)} nodes"
     return RouteDrawing(motion=motion, labels=labels, title=title)

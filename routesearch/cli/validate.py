@@ -6,7 +6,7 @@ import argparse
 import dataclasses
 
 from routesearch.cli.inputs import orientation_file_given, orientation_source
-from routesearch.cli.options import add_orientation_files
+from routesearch.cli.options import add_grid, add_orientation_files
 from routesearch.cli.output import print_json
 
 __all__ = ["register", "run"]
@@ -17,7 +17,7 @@ def run(args: argparse.Namespace) -> int:
     from routesearch.io.routefile import read_route_file, validate_route
 
     route, claims = read_route_file(args.route)
-    given = orientation_file_given(args)
+    given = orientation_file_given(args) or args.grid
     ref = orientation_source(args) if given else None
     v = validate_route(route, ref, claims=claims)
     v = dataclasses.replace(v, path=args.route, reference=given if ref is not None else None)
@@ -33,12 +33,13 @@ def register(sub) -> None:
     p = sub.add_parser(
         "validate",
         help="check a route file independently",
-        description="Check a route file: schema, every orientation of its polytope (or of "
-        "--quaternions FILE, for a custom set) exactly once, length recomputed from the set's "
-        "own vertices, and the minimum-step certificate. Exit 0 valid, 1 invalid, "
-        "2 unreadable.",
+        description="Check a route file: schema, every orientation of its set exactly once (the "
+        "polytope or grid the file names, or the set given with --grid SPEC or --quaternions "
+        "FILE), length recomputed from the set's own orientations, and the minimum-step "
+        "certificate. Exit 0 valid, 1 invalid, 2 unreadable.",
     )
     p.add_argument("route", metavar="ROUTE.json")
+    add_grid(p)
     add_orientation_files(p)  # the orientation set of a custom-set route
     p.add_argument("--json", action="store_true", help="machine-readable output")
     p.set_defaults(func=run)

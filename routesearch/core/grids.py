@@ -30,6 +30,8 @@ from routesearch.errors import InvalidInputError
 
 __all__ = [
     "GRID_FORMS",
+    "builtin_grid",
+    "grid_spec",
     "MAX_HOPF_RESOLUTION",
     "MAX_RANDOM_SIZE",
     "grid_orientations",
@@ -197,11 +199,28 @@ def group_orientations(group: str) -> np.ndarray:
     """
     from scipy.spatial.transform import Rotation
 
+    xyzw = Rotation.create_group(_group(group)).as_quat()
+    return _signed(np.column_stack([xyzw[:, 3], xyzw[:, :3]]))
+
+
+def _group(group) -> str:
     g = str(group).strip().upper()
     if g not in GROUP_SIZES:
         raise InvalidInputError(f"{group!r} is not known; accepted: T, O or I", param="group")
-    xyzw = Rotation.create_group(g).as_quat()
-    return _signed(np.column_stack([xyzw[:, 3], xyzw[:, :3]]))
+    return g
+
+
+def grid_spec(spec: str) -> str:
+    """The canonical name of a grid spec (``"hopf:R"``, ``"random:N:SEED"``, ``"group:G"``),
+    the name its sets and route files carry; refused as :func:`grid_orientations` refuses it.
+
+    Examples
+    --------
+    >>> grid_spec(" Random:010:3"), grid_spec("group:i"), grid_spec("HOPF:1")
+    ('random:10:3', 'group:I', 'hopf:1')
+    """
+    kind, args = _parse_spec(spec)
+    return ":".join([kind, *map(str, args)])
 
 
 def grid_orientations(spec: str) -> np.ndarray:
@@ -220,19 +239,30 @@ def grid_orientations(spec: str) -> np.ndarray:
     >>> grid_orientations("group:I").shape
     (60, 4)
     """
+    kind, args = _parse_spec(spec)
+    if kind == "hopf":
+        return hopf_grid(*args)
+    if kind == "random":
+        return random_orientations(*args)
+    return group_orientations(*args)
+
+
+def _parse_spec(spec: str) -> tuple[str, tuple]:
+    """``(kind, arguments)`` of a grid spec, every part checked."""
     text = str(spec).strip()
     kind, _, rest = text.partition(":")
     kind = kind.lower()
     parts = rest.split(":") if rest else []
     try:
         if kind == "hopf" and len(parts) == 1:
-            return hopf_grid(_parse_int(parts[0], "resolution"))
+            r = _parse_int(parts[0], "resolution")
+            return kind, (_small_int(r, "resolution", 0, MAX_HOPF_RESOLUTION),)
         if kind == "random" and len(parts) == 2:
             n, seed = _parse_int(parts[0], "n"), _parse_int(parts[1], "seed")
-            _small_int(n, "n", MIN_ROUTE, MAX_RANDOM_SIZE)  # a set to route through
-            return random_orientations(n, check_seed(seed))
+            n = _small_int(n, "n", MIN_ROUTE, MAX_RANDOM_SIZE)  # a set to route through
+            return kind, (n, check_seed(seed))
         if kind == "group" and len(parts) == 1:
-            return group_orientations(parts[0])
+            return kind, (_group(parts[0]),)
     except InvalidInputError as exc:
         part = _SPEC_PARTS.get(exc.param or "", "")
         accepted = "" if "accepted" in exc.message else f"; accepted: {GRID_FORMS}"
@@ -280,6 +310,29 @@ def grid_set(spec: str):
     """
     from routesearch.core.orientations import OrientationSet
 
-    q = grid_orientations(spec)
-    name = str(spec).strip().lower()
-    return OrientationSet(name, q, f"built-in grid {name} (routesearch.core.grids)")
+    name = grid_spec(spec)
+    source = f"built-in grid {name} (routesearch.core.grids)"
+    return OrientationSet(name, grid_orientations(name), source)
+
+
+def builtin_grid(oset) -> str | None:
+    """The grid's spec if ``oset`` is exactly a built-in grid's set (not a file named like one).
+
+    Examples
+    --------
+    >>> from routesearch.core.orientations import OrientationSet
+    >>> builtin_grid(grid_set("group:T"))
+    'group:T'
+    >>> s = grid_set("hopf:0")
+    >>> builtin_grid(OrientationSet("hopf:0", s.quaternions[::-1], "reordered")) is None
+    True
+    """
+    try:
+        name = grid_spec(oset.name)
+    except InvalidInputError:
+        return None
+    if name != oset.name or len(oset) > MAX_RANDOM_SIZE:
+        return None
+    ref = grid_orientations(name)
+    same = ref.shape == oset.quaternions.shape and np.allclose(ref, oset.quaternions, atol=1e-12)
+    return name if same else None

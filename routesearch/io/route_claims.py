@@ -109,7 +109,9 @@ def cheap_route_length(
 
 
 def _step_problems(route, data: dict, steps: np.ndarray) -> list[str]:
-    claimed = data.get("steps") or []
+    claimed = data.get("steps")
+    if claimed is None:  # optional in the schema: a file that states no steps claims none
+        return []
     labels = list(route.labels)
     nxt = labels[1:] + ([labels[0]] if route.closed else [])
     if len(claimed) != len(nxt):

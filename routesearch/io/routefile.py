@@ -5,6 +5,7 @@ Schema ``routesearch.route/1`` (JSON Schema: ``routesearch/io/schemas/route-1.sc
     {
       "schema": "routesearch.route/1",
       "polytope": "24-cell",            # or null for a custom quaternion set
+      "grid": "hopf:1",                 # optional: the built-in grid of a grid's route
       "metric": "paper",                # "quotient" | "paper"
       "closed": false,                  # true: a closing step back to the first node
       "labels": [1, 12, 11, ...],       # 1-based, in route order
@@ -59,6 +60,7 @@ __all__ = [
     "UNIT_TOL",
     "Route",
     "RouteCheck",
+    "builtin_set",
     "check_stated_length",
     "load_route",
     "motion_record",
@@ -212,21 +214,50 @@ def _check_times(times, n: int, name: str):
     return times
 
 
-def _check_polytope(polytope, labels, q, name: str) -> None:
-    if polytope is None:
+def builtin_set(polytope: str | None, grid: str | None) -> OrientationSet | None:
+    """The built-in set a route file names (its polytope, else its grid), or None."""
+    if polytope is not None:
+        return orientation_set(polytope)
+    if grid is not None:
+        from routesearch.core.grids import grid_set
+
+        return grid_set(grid)
+    return None
+
+
+def _check_builtin(s: OrientationSet | None, labels, q, name: str) -> None:
+    """The file's quaternions are ± the orientations of its labels in the set it names."""
+    if s is None:
         return
-    s = orientation_set(polytope)
     if max(labels) > len(s):
-        raise RouteFileError(
-            f"{name}: label {max(labels)} out of range; {polytope} has 1..{len(s)}"
-        )
+        raise RouteFileError(f"{name}: label {max(labels)} out of range; {s.name} has 1..{len(s)}")
     same = np.abs(np.einsum("ij,ij->i", s.quaternions[np.array(labels) - 1], q))
     off = np.flatnonzero(same < 1 - 1e-6)
     if off.size:
         k = int(off[0])
         raise RouteFileError(
-            f"{name}: quaternion {k} is not ± the {polytope} orientation of label {labels[k]}"
+            f"{name}: quaternion {k} is not ± the {s.name} orientation of label {labels[k]}"
         )
+
+
+def _grid_of(data: dict, name: str) -> str | None:
+    """The file's ``grid`` in its canonical spelling (None if absent); refused if not a grid's
+    spec, or given beside a polytope."""
+    from routesearch.core.grids import grid_spec
+    from routesearch.errors import InvalidInputError
+
+    grid = data.get("grid")
+    if grid is None:
+        return None
+    if data.get("polytope") is not None:
+        raise RouteFileError(f"{name}: names both a polytope and a grid; a route has one set")
+    try:
+        spec = grid_spec(grid)
+    except InvalidInputError as exc:
+        raise RouteFileError(f"{name}: field grid: {exc.message}") from None
+    if spec != grid:
+        raise RouteFileError(f"{name}: field grid: {grid!r} is spelled {spec!r} in route files")
+    return spec
 
 
 #: What a bound of the schema accepts, as a reader would say it.
@@ -274,8 +305,8 @@ def route_from_dict(data, *, name: str = "route") -> Route:
         )
     q = _check_quaternions(q, name)
     times = _check_times(data.get("times"), len(q), name)
-    polytope = data.get("polytope")
-    _check_polytope(polytope, labels, q, name)
+    polytope, grid = data.get("polytope"), _grid_of(data, name)
+    _check_builtin(builtin_set(polytope, grid), labels, q, name)
     cons = data.get("constraints") or {}
     route = Route(
         labels=labels,
@@ -290,6 +321,7 @@ def route_from_dict(data, *, name: str = "route") -> Route:
         proof=data.get("proof"),
         solve_time_s=data.get("solve_time_s"),
         constraints={"start": cons.get("start"), "end": cons.get("end")},
+        grid=grid,
     )
     if data.get("motion") is not None:
         _check_motion(data["motion"], route, name)
@@ -337,6 +369,8 @@ class RouteCheck(Result):
         is shorter (None when unchecked or the route has problems).
     polytope, metric, claimed_status : str or None
         From the route file.
+    grid : str or None
+        The built-in grid the route file names (its coverage is checked against it).
     reference : str or None
         Name of the reference set given for a custom-set route.
     path : str or None
@@ -355,14 +389,15 @@ class RouteCheck(Result):
     claimed_status: str | None = None
     reference: str | None = None
     path: str | None = None
+    grid: str | None = None
 
     def summary(self) -> str:
         """The text ``routesearch validate`` prints."""
         from routesearch.core.angles import format_angle
 
         state = "valid" if self.ok else "INVALID"
-        if self.polytope is not None:
-            name = self.polytope
+        if self.polytope is not None or self.grid is not None:
+            name = self.polytope or self.grid
         else:
             name = f"custom-set ({self.reference})" if self.reference else "custom-set"
         of = f"of {self.orientations} " if self.orientations is not None else ""
@@ -378,8 +413,8 @@ class RouteCheck(Result):
         lines += [f"  problem: {p}" for p in self.problems]
         if not self.coverage_checked:
             lines.append(
-                "  coverage not checked: the file names no polytope; give the set with "
-                "--quaternions FILE"
+                "  coverage not checked: the file names no polytope or grid; give the set with "
+                "--quaternions FILE (or --matrices, --euler, --grid SPEC)"
             )
         if self.minimum_step_certificate:
             lines.append(
@@ -400,10 +435,11 @@ def validate_route(
 
     The reference set is ``orientations`` (an :class:`OrientationSet` or an (n, 4) array of
     unit quaternions ``(w, x, y, z)``, labels 1..n) if given, else the route's polytope,
-    recomputed from :func:`routesearch.polytope_vertices` through its labels, not from the
-    file's own quaternions. A route of a custom set (``polytope: null``) without
-    ``orientations`` can only be checked against itself: its orientations must be distinct and
-    its length must match its quaternions; ``coverage_checked`` is then false.
+    recomputed from :func:`routesearch.polytope_vertices` through its labels, or its grid,
+    regenerated from its spec (:func:`routesearch.core.grids.grid_set`); not from the file's
+    own quaternions. A route of a custom set (no polytope or grid) without ``orientations``
+    can only be checked against itself: its orientations must be distinct and its length must
+    match its quaternions; ``coverage_checked`` is then false.
 
     Every claim is checked too (:func:`routesearch.io.route_claims.check_claims`): the stated
     steps and length (``claims``, the decoded file, when a path is given or passed), the lower
@@ -437,16 +473,15 @@ def validate_route(
     if not isinstance(route, Route):
         path = os.fspath(route)
         route, claims = read_route_file(route)
+    ref: OrientationSet | None
     if orientations is not None:
         ref = (
             orientations
             if isinstance(orientations, OrientationSet)
             else OrientationSet("custom set", np.asarray(orientations, dtype=np.float64), "user")
         )
-    elif route.polytope is not None:
-        ref = orientation_set(route.polytope)
     else:
-        ref = None
+        ref = builtin_set(route.polytope, route.grid)
     problems: list[str] = []
     got = list(route.labels)
     repeated = sorted(x for x, c in Counter(got).items() if c > 1)
@@ -495,6 +530,7 @@ def validate_route(
         polytope=route.polytope,
         metric=route.metric,
         claimed_status=route.status,
-        reference=None if ref is None or route.polytope is not None else ref.name,
+        reference=None if ref is None or orientations is None else ref.name,
         path=path,
+        grid=route.grid,
     )

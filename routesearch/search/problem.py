@@ -268,6 +268,14 @@ class RouteProblem:
         """The polytope's name if the set is exactly a built-in polytope's, else None."""
         return None if self.orientations is None else builtin_polytope(self.orientations)
 
+    @cached_property
+    def grid(self) -> str | None:
+        """The grid's spec (``"hopf:1"``) if the set is exactly a built-in grid's, else None:
+        the source its route files record, so that their coverage can be checked."""
+        from routesearch.core.grids import builtin_grid
+
+        return None if self.orientations is None else builtin_grid(self.orientations)
+
     @property
     def steps(self) -> int:
         """Steps of a route: n - 1 for an open route, n for a closed tour."""

@@ -62,6 +62,8 @@ class Route:
     proof: str | None = None
     solve_time_s: float | None = None
     constraints: dict = field(default_factory=lambda: {"start": None, "end": None})
+    #: The built-in grid the labels index (``"hopf:1"``), for a route of one; None otherwise.
+    grid: str | None = None
 
     @property
     def step_angles(self) -> np.ndarray:
@@ -99,6 +101,7 @@ class Route:
         return {
             "schema": SCHEMA,
             "polytope": self.polytope,
+            **({"grid": self.grid} if self.grid is not None else {}),
             "metric": self.metric,
             "closed": self.closed,
             "labels": [int(x) for x in self.labels],
@@ -136,8 +139,13 @@ def route_from_labels(
     check_metric(metric)
     if isinstance(source, str):
         source = orientation_set(source)
+    grid = None
     if isinstance(source, OrientationSet):
         polytope = source.name if source.name in POLYTOPES else None
+        if polytope is None:
+            from routesearch.core.grids import builtin_grid
+
+            grid = builtin_grid(source)
         q = source.quaternions
         idx = [source.index(x) for x in labels]
     else:
@@ -151,5 +159,6 @@ def route_from_labels(
         metric=metric,
         closed=closed,
         polytope=meta.pop("polytope", polytope),
+        grid=meta.pop("grid", grid),
         **meta,
     )

@@ -208,6 +208,17 @@ def _route_cases():
     for fixture in ("route.json", "r5.json"):
         out.append(case(["validate", fixture], "ok", f"validate:ok:{fixture}"))
     out.append(case(["validate", "r5.json", "-q", "q_good.csv"], "ok", "validate:ok:r5 -q"))
+    # coverage of grid routes: checked against the grid the file names, or the one given
+    for argv, expect in (
+        (["g_hopf.json"], "ok"),
+        (["g_hopf.json", "--grid", "hopf:0"], "ok"),
+        (["g_hopf_drop.json"], "invalid"),
+        (["g_hopf_drop_anon.json", "--grid", "hopf:0"], "invalid"),
+        (["g_hopf_drop_anon.json"], "ok"),  # no set to check coverage against: said so
+        (["g_hopf.json", "--grid", "hopf:9"], "refuse"),
+        (["g_hopf.json", "--grid", "hopf:0", "-q", "q_good.csv"], "refuse"),
+    ):
+        out.append(case(["validate", *argv], expect, f"validate-grid:{expect}:{' '.join(argv)}"))
     return out
 
 

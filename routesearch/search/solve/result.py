@@ -93,6 +93,7 @@ class SolveResult(Result):
     end: int | None = None
     polytope: str | None = None
     log: list[str] = field(default_factory=list)
+    grid: str | None = None
 
     @classmethod
     def from_order(
@@ -156,6 +157,7 @@ class SolveResult(Result):
             end=problem.label(problem.end),
             polytope=problem.polytope,
             log=log,
+            grid=None if problem.polytope else problem.grid,
         )
 
     @property
@@ -175,6 +177,7 @@ class SolveResult(Result):
             metric=self.metric,
             closed=self.closed,
             polytope=self.polytope,
+            grid=self.grid,
             lower_bound=float(self.lower_bound),
             gap=float(self.gap),
             status=self.status,
