@@ -208,9 +208,41 @@ def _route_cases():
     for fixture in ("route.json", "r5.json"):
         out.append(case(["validate", fixture], "ok", f"validate:ok:{fixture}"))
     out.append(case(["validate", "r5.json", "-q", "q_good.csv"], "ok", "validate:ok:r5 -q"))
+    # coverage of grid routes: checked against the grid the file names, or the one given
+    for argv, expect in (
+        (["g_hopf.json"], "ok"),
+        (["g_hopf.json", "--grid", "hopf:0"], "ok"),
+        (["g_hopf_drop.json"], "invalid"),
+        (["g_hopf_drop_anon.json", "--grid", "hopf:0"], "invalid"),
+        (["g_hopf_drop_anon.json"], "ok"),  # no set to check coverage against: said so
+        (["g_hopf.json", "--grid", "hopf:9"], "refuse"),
+        (["g_hopf.json", "--grid", "hopf:0", "-q", "q_good.csv"], "refuse"),
+    ):
+        out.append(case(["validate", *argv], expect, f"validate-grid:{expect}:{' '.join(argv)}"))
     return out
 
 
 @pytest.mark.parametrize("argv, expect", _route_cases())
 def test_route_file(tmp_path, argv, expect):
     run_case(tmp_path, argv, expect)
+
+
+# --------------------------------------------------------------------------- smallest sets
+@pytest.mark.parametrize(
+    "source, expect",
+    [
+        case(["-q", "q_two.csv"], "ok", "smallest-set:two orientations from a file"),
+        case(["--grid", "random:2:5"], "ok", "smallest-set:two orientations of a grid"),
+        case(["-q", "q_one.csv"], "refuse", "smallest-set:one orientation from a file"),
+        case(["--grid", "random:1:1"], "refuse", "smallest-set:one orientation of a grid"),
+    ],
+)
+def test_what_solve_accepts_it_can_read_back(tmp_path, source, expect):
+    # one rule (core.orientations.MIN_ROUTE) for sets and route files: a one-orientation set
+    # was solved and written to a file that validate then refused as "too short"
+    run_case(tmp_path, ["solve", *source, "-o", "r.json"], expect)
+    if expect == "ok":
+        ref = source if source[0] == "-q" else []
+        o = run_forked(["validate", "r.json", *ref], tmp_path / "case")
+        assert_contract(o, 0, lines=0)
+        assert b": valid " in o.out, o.describe()
