@@ -6,14 +6,14 @@ Usage::
         --out routesearch/study/data/frontier_symmetry.json
 
 On vertex-transitive graphs the free-ends count is ``n`` times the routes from vertex 0
-(``routesearch.search.estimate.transitivity``), and those are ``k`` times the routes from 0 to a
-uniformly drawn one of ``k`` possible last vertices. Per graph and budget this runs the three
-ways, each with its own pilot-fitted guide (the drawn-end way shares the start-fixed guide, as
-the estimator does), on seeds ``0 .. runs-1``, and reports per way the mean (log10), the
-relative variance of one run's estimate and the standard deviation of its log10 (over the runs
-that found a route; the others are counted): the lower, the fewer batches an interval of a
-given width needs. ``setup_frontier`` races the free and the
-drawn-end ways on 8 batches each; this study shows why neither can be the fixed rule.
+(``routesearch.search.estimate.frontier.transitivity``), and those are ``k`` times the routes
+from 0 to a uniformly drawn one of ``k`` possible last vertices. Per graph and budget this runs
+the three ways, each with its own pilot-fitted guide (the drawn-end way shares the start-fixed
+guide, as the estimator does), on seeds ``0 .. runs-1``, and reports per way the mean (log10),
+the relative variance of one run's estimate and the standard deviation of its log10 (over the
+runs that found a route; the others are counted): the lower, the fewer batches an interval of a
+given width needs. ``setup_frontier`` races the free and the drawn-end ways on 10 batches each;
+this study shows why neither can be the fixed rule.
 
 The relative variance is heavy-tailed: over a few dozen runs it understates the long-run value
 (the 120-cell's start-fixed way: 0.9 over 60 runs, 2.7 over 543 batches of a 600-s run).
@@ -33,10 +33,10 @@ import numpy as np
 
 from bench.harness import write_study
 from routesearch.search.estimate import hamilton_target
-from routesearch.search.estimate.frontier_guide import fit_guide
-from routesearch.search.estimate.frontier_plan import frontier_plan
-from routesearch.search.estimate.frontier_setup import run_frontier_batch
-from routesearch.search.estimate.transitivity import end_candidates
+from routesearch.search.estimate.frontier.guide import fit_guide
+from routesearch.search.estimate.frontier.plan import frontier_plan
+from routesearch.search.estimate.frontier.setup import run_frontier_batch
+from routesearch.search.estimate.frontier.transitivity import end_candidates
 
 __all__ = ["CASES", "main", "measure"]
 

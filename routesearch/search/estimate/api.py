@@ -18,9 +18,9 @@ from typing import Any
 import numpy as np
 
 from routesearch.errors import InvalidInputError
-from routesearch.search.estimate.frontier_guide import PILOT_BUDGET
-from routesearch.search.estimate.frontier_plan import frontier_plan
-from routesearch.search.estimate.frontier_setup import setup_frontier
+from routesearch.search.estimate.frontier.guide import PILOT_BUDGET
+from routesearch.search.estimate.frontier.plan import frontier_plan
+from routesearch.search.estimate.frontier.setup import setup_frontier
 from routesearch.search.estimate.parallel import BatchPlan, iter_batches
 from routesearch.search.estimate.result import (
     FRONTIER_METHOD,
@@ -28,9 +28,9 @@ from routesearch.search.estimate.result import (
     TWISTED_METHOD,
     SMCEstimateResult,
 )
+from routesearch.search.estimate.smc.twist import PILOT_POPULATION, fit_twist
 from routesearch.search.estimate.stats import BatchSummary, summarise_batches
 from routesearch.search.estimate.target import hamilton_target
-from routesearch.search.estimate.twist import PILOT_POPULATION, fit_twist
 
 __all__ = ["DEFAULT_SAMPLES", "METHODS", "estimate_path_count", "estimate_route_count"]
 

@@ -21,10 +21,10 @@ from dataclasses import dataclass
 import numpy as np
 
 from routesearch.errors import InvalidInputError
-from routesearch.search.estimate.frontier import run_frontier
-from routesearch.search.estimate.frontier_plan import FrontierPlan
-from routesearch.search.estimate.frontier_setup import run_frontier_batch
-from routesearch.search.estimate.smc import PopulationResult, run_population
+from routesearch.search.estimate.frontier.kernel import run_frontier
+from routesearch.search.estimate.frontier.plan import FrontierPlan
+from routesearch.search.estimate.frontier.setup import run_frontier_batch
+from routesearch.search.estimate.smc.population import PopulationResult, run_population
 from routesearch.search.estimate.target import HamiltonTarget
 
 __all__ = ["CONNECT_TIMEOUT", "BatchPlan", "default_workers", "iter_batches", "run_batch"]

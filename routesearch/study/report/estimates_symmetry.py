@@ -20,7 +20,7 @@ from __future__ import annotations
 from routesearch.core.orientations import orientation_set
 from routesearch.search.counting import count_optimal_routes
 from routesearch.search.estimate import estimate_route_count
-from routesearch.search.estimate.frontier_setup import RACE_BATCHES, RACE_MARGIN
+from routesearch.search.estimate.frontier.setup import RACE_BATCHES, RACE_MARGIN
 from routesearch.study.report.estimates_smc import (
     figure,
     intervals_overlap,

@@ -18,9 +18,9 @@ from routesearch import orientation_set
 from routesearch.errors import InvalidInputError
 from routesearch.search.counting import count_optimal_routes
 from routesearch.search.estimate import estimate_path_count, estimate_route_count, hamilton_target
-from routesearch.search.estimate.frontier import run_frontier, thin
-from routesearch.search.estimate.frontier_guide import fit_guide
-from routesearch.search.estimate.frontier_plan import frontier_plan, greedy_order
+from routesearch.search.estimate.frontier.guide import fit_guide
+from routesearch.search.estimate.frontier.kernel import run_frontier, thin
+from routesearch.search.estimate.frontier.plan import frontier_plan, greedy_order
 from tests.search.estimate.test_smc import hamilton_paths_dp, induced
 
 

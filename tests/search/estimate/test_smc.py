@@ -19,9 +19,9 @@ from routesearch.search.estimate import (
     estimate_route_count,
     hamilton_target,
 )
-from routesearch.search.estimate.proofs import completable
-from routesearch.search.estimate.pruning import children
-from routesearch.search.estimate.smc import systematic_resample
+from routesearch.search.estimate.smc.population import systematic_resample
+from routesearch.search.estimate.smc.proofs import completable
+from routesearch.search.estimate.smc.pruning import children
 from routesearch.search.estimate.stats import summarise_batches, t_quantile
 
 # (polytope, metric, 1-based options): every case with an exact count, each kind of ends

@@ -18,9 +18,9 @@ from hypothesis import strategies as st
 
 from routesearch import orientation_set
 from routesearch.search.estimate import estimate_path_count, estimate_route_count, hamilton_target
-from routesearch.search.estimate.frontier_plan import frontier_plan
-from routesearch.search.estimate.frontier_setup import run_frontier_batch, setup_frontier
-from routesearch.search.estimate.transitivity import (
+from routesearch.search.estimate.frontier.plan import frontier_plan
+from routesearch.search.estimate.frontier.setup import run_frontier_batch, setup_frontier
+from routesearch.search.estimate.frontier.transitivity import (
     end_candidates,
     is_automorphism,
     orbit,

@@ -24,11 +24,11 @@ from hypothesis import strategies as st
 from routesearch.cli.main import main
 from routesearch.errors import InvalidInputError
 from routesearch.search.estimate import estimate_path_count, hamilton_target
-from routesearch.search.estimate.frontier import run_frontier
-from routesearch.search.estimate.frontier_guide import fit_guide
-from routesearch.search.estimate.frontier_plan import frontier_plan
-from routesearch.search.estimate.frontier_setup import run_frontier_batch
-from routesearch.search.estimate.transitivity import (
+from routesearch.search.estimate.frontier.guide import fit_guide
+from routesearch.search.estimate.frontier.kernel import run_frontier
+from routesearch.search.estimate.frontier.plan import frontier_plan
+from routesearch.search.estimate.frontier.setup import run_frontier_batch
+from routesearch.search.estimate.frontier.transitivity import (
     end_candidates,
     is_automorphism,
     orbit,
@@ -465,7 +465,7 @@ def test_the_same_estimate_on_one_and_two_workers_with_both_ends_fixed():
 def test_setup_frontier_is_a_function_of_its_seeds():
     import pickle
 
-    from routesearch.search.estimate.frontier_setup import setup_frontier
+    from routesearch.search.estimate.frontier.setup import setup_frontier
 
     a = dense(VT_GRAPHS["moebius-kantor"])
     t = hamilton_target(a)

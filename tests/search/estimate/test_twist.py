@@ -11,8 +11,8 @@ import pytest
 from routesearch import orientation_set
 from routesearch.search.counting import count_optimal_routes
 from routesearch.search.estimate import estimate_path_count, estimate_route_count, hamilton_target
-from routesearch.search.estimate.smc import run_population
-from routesearch.search.estimate.twist import fit_twist, route_features
+from routesearch.search.estimate.smc.population import run_population
+from routesearch.search.estimate.smc.twist import fit_twist, route_features
 from tests.search.estimate.test_smc import hamilton_paths_dp, induced
 
 # (polytope, metric, 1-based options) with an exact count

@@ -14,7 +14,7 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-from routesearch.search.estimate.pruning import kept_moves, new_workspaces, visit
+from routesearch.search.estimate.smc.pruning import kept_moves, new_workspaces, visit
 
 __all__ = ["completable"]
 

@@ -32,7 +32,7 @@ import time
 import numpy as np
 from threadpoolctl import threadpool_limits
 
-from routesearch.search.estimate.smc import run_population
+from routesearch.search.estimate.smc.population import run_population
 from routesearch.search.estimate.target import HamiltonTarget
 
 __all__ = ["PILOT_POPULATION", "fit_twist", "route_features"]

@@ -40,7 +40,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from routesearch.search.estimate.pruning import SPARSE_DEGREE, advance, children
+from routesearch.search.estimate.smc.pruning import SPARSE_DEGREE, advance, children
 from routesearch.search.estimate.target import HamiltonTarget
 
 __all__ = ["PopulationResult", "run_population", "systematic_resample"]

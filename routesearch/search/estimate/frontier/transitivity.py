@@ -23,7 +23,7 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
-from routesearch.search.estimate.frontier_plan import FrontierPlan
+from routesearch.search.estimate.frontier.plan import FrontierPlan
 from routesearch.search.estimate.target import HamiltonTarget, hamilton_target
 
 __all__ = [
@@ -278,7 +278,7 @@ def draw_end(
 
     Examples
     --------
-    >>> from routesearch.search.estimate.frontier_plan import frontier_plan
+    >>> from routesearch.search.estimate.frontier.plan import frontier_plan
     >>> c5 = np.roll(np.eye(5, dtype=bool), 1, axis=1); c5 = c5 | c5.T  # the 5-cycle
     >>> t = hamilton_target(c5, start=0)
     >>> p, log_weight = draw_end(frontier_plan(t), end_candidates(t), np.random.default_rng(1))

@@ -24,7 +24,7 @@ import numpy as np
 from numba import njit
 from threadpoolctl import threadpool_limits
 
-from routesearch.search.estimate.frontier import (
+from routesearch.search.estimate.frontier.kernel import (
     CATEGORIES,
     DEG0,
     INNER,
@@ -33,7 +33,7 @@ from routesearch.search.estimate.frontier import (
     log_guide,
     run_frontier,
 )
-from routesearch.search.estimate.frontier_plan import PAIR_BUCKETS, FrontierPlan
+from routesearch.search.estimate.frontier.plan import PAIR_BUCKETS, FrontierPlan
 from routesearch.search.estimate.target import HamiltonTarget
 
 __all__ = ["PILOT_BUDGET", "features", "fit_guide"]
@@ -134,7 +134,7 @@ def fit_guide(
 
     Examples
     --------
-    >>> from routesearch.search.estimate.frontier_plan import frontier_plan
+    >>> from routesearch.search.estimate.frontier.plan import frontier_plan
     >>> from routesearch.search.estimate.target import hamilton_target
     >>> k5 = np.ones((5, 5), dtype=bool) & ~np.eye(5, dtype=bool)
     >>> t = hamilton_target(k5)

@@ -33,8 +33,8 @@ import time
 import numpy as np
 from numba import njit
 
-from routesearch.search.estimate.frontier_plan import FrontierPlan
-from routesearch.search.estimate.smc import PopulationResult
+from routesearch.search.estimate.frontier.plan import FrontierPlan
+from routesearch.search.estimate.smc.population import PopulationResult
 from routesearch.search.estimate.target import HamiltonTarget
 
 __all__ = ["defensive", "run_frontier", "thin"]
@@ -352,7 +352,7 @@ def run_frontier(
 
     Examples
     --------
-    >>> from routesearch.search.estimate.frontier_plan import frontier_plan
+    >>> from routesearch.search.estimate.frontier.plan import frontier_plan
     >>> from routesearch.search.estimate.target import hamilton_target
     >>> k5 = np.ones((5, 5), dtype=bool) & ~np.eye(5, dtype=bool)
     >>> t = hamilton_target(k5)

@@ -23,12 +23,16 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
-from routesearch.search.estimate.frontier import run_frontier
-from routesearch.search.estimate.frontier_guide import fit_guide
-from routesearch.search.estimate.frontier_plan import FrontierPlan, frontier_plan
-from routesearch.search.estimate.smc import PopulationResult
+from routesearch.search.estimate.frontier.guide import fit_guide
+from routesearch.search.estimate.frontier.kernel import run_frontier
+from routesearch.search.estimate.frontier.plan import FrontierPlan, frontier_plan
+from routesearch.search.estimate.frontier.transitivity import (
+    draw_end,
+    end_candidates,
+    reduce_free_start,
+)
+from routesearch.search.estimate.smc.population import PopulationResult
 from routesearch.search.estimate.target import HamiltonTarget
-from routesearch.search.estimate.transitivity import draw_end, end_candidates, reduce_free_start
 
 __all__ = [
     "RACE_BATCHES",

@@ -49,7 +49,7 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-from routesearch.search.estimate.forcing import (
+from routesearch.search.estimate.smc.forcing import (
     FORCING_ROWS,
     edge_workspace,
     forcing_ok,
