@@ -8,8 +8,9 @@ next to the measured seconds and half-width.
 
 Rows:
 
-* routesearch default (sequential Monte Carlo, ``method="smc"``) against today's estimator
-  before this change (``method="sis"``, sequential importance sampling with dead-end pruning);
+* routesearch default (sequential Monte Carlo, ``method="smc"``) against independent probes
+  with dead-end pruning and a degree proposal (sequential importance sampling, the estimator
+  before the population methods; :func:`bench.sis_baseline.sis_estimate`);
 * the same against naive Knuth probes (uniform, no pruning;
   :func:`bench.baselines.knuth_naive_estimate`);
 * ``workers=2`` against ``workers=1`` on the same seed and samples: the estimate is identical,
@@ -28,9 +29,11 @@ import os
 
 from bench.baselines import knuth_naive_estimate, smallest_level_subgraph
 from bench.harness import measure, row, side, skipped_side
+from bench.sis_baseline import sis_estimate
 from routesearch import orientation_set
 from routesearch.errors import InvalidInputError
 from routesearch.search.estimate import estimate_route_count
+from routesearch.search.problem import RouteProblem
 
 __all__ = ["TARGET", "run"]
 
@@ -76,28 +79,25 @@ def _ours(ctx, s600, samples, runs, workers=1):
     )
 
 
-def _sis(ctx, s600, probes, runs):
-    t = measure(
-        lambda: estimate_route_count(s600, method="sis", samples=probes, seed=ctx.seed),
-        runs=runs,
-    )
+def _sis(ctx, probes, runs):
+    problem = RouteProblem.build("600-cell")
+    t = measure(lambda: sis_estimate(problem, samples=probes, seed=ctx.seed), runs=runs)
     r = t.result
-    rel = (r.ci_high - r.ci_low) / 2 / r.estimate
+    rel = (r["ci_high"] - r["ci_low"]) / 2 / r["estimate"]
     return side(
-        f'estimate_route_count(orientation_set("600-cell"), method="sis", samples={probes:,})'
-        f"; CLI: routesearch estimate -p 600-cell --method sis --samples {probes}",
-        short="today's estimator (sis)",
+        f'sis_estimate(RouteProblem.build("600-cell"), samples={probes:,}) (bench/sis_baseline.py)',
+        short="independent probes with pruning (sis)",
         median_s=_t_target(t.median, rel),
         runs=t.runs,
         proved_optimal="estimate (no proof)",
         extrapolated=True,
         note=(
-            f"measured {t.median:.3g} s for {probes:,} probes: estimate {r.estimate:.4g} "
-            f"± {rel:.2%} (ESS {r.ess:.0f}); median shown = projected time to ±{TARGET:.0%}"
+            f"measured {t.median:.3g} s for {probes:,} probes: estimate {r['estimate']:.4g} "
+            f"± {rel:.2%} (ESS {r['ess']:.0f}); median shown = projected time to ±{TARGET:.0%}"
         ),
         measured_s=t.median,
         relative_half_width=rel,
-        estimate=r.estimate,
+        estimate=r["estimate"],
     )
 
 
@@ -139,7 +139,7 @@ def _limited(
             s, time_limit=seconds, seed=seed, workers=workers, method=method,
             population=population, use_symmetry=use_symmetry,
         )  # fmt: skip
-    except InvalidInputError as exc:  # e.g. the twisted pilot did not fit into the time limit
+    except InvalidInputError as exc:  # e.g. too few batches in the time limit
         return skipped_side(f"estimate (--method {method})", str(exc), short=label or method)
     rel = r.relative_half_width or float("inf")
     off = "" if use_symmetry else ", use_symmetry=False"
@@ -212,7 +212,7 @@ def run(ctx) -> list[dict]:
     estimate_route_count(s600, samples=40, seed=0)  # compile / load the kernels first
     t1, r1, ours = _ours(ctx, s600, samples, runs)
     rows = [
-        row("estimate", work + " vs today's estimator", ours, _sis(ctx, s600, probes, runs)),
+        row("estimate", work + " vs independent probes", ours, _sis(ctx, probes, runs)),
         row("estimate", work + " vs naive Knuth probes", ours, _naive(ctx, 10 * probes, 1)),
     ]
     t2, r2, _ = _ours(ctx, s600, samples, runs, workers=2)

@@ -12,12 +12,11 @@ Usage::
 
     .venv/bin/python -m bench.study_estimate_coverage --runs 200 --out reports/data
     .venv/bin/python -m bench.study_estimate_coverage --runs 20 --quick   # a smoke run
-    .venv/bin/python -m bench.study_estimate_coverage --method twisted --out reports/data
     .venv/bin/python -m bench.study_estimate_coverage --method frontier --population 8 \
         --samples 160 --out reports/data
 
-Writes ``estimate_coverage.json`` and ``estimate_coverage.md`` (``_twisted`` or ``_frontier``
-appended to the names for those methods; the report quotes them). The frontier method counts
+Writes ``estimate_coverage.json`` and ``estimate_coverage.md`` (``_frontier`` appended to the
+names for that method; the report quotes them). The frontier method counts
 these small cases exactly unless its budget binds, hence ``--population 8`` states per step.
 """
 
@@ -199,7 +198,7 @@ def main(argv=None) -> int:
     ap.add_argument("--samples", type=int, default=2000)
     ap.add_argument("--workers", type=int, default=2)
     ap.add_argument("--quick", action="store_true", help="first three cases only")
-    ap.add_argument("--method", choices=("smc", "twisted", "frontier"), default="smc")
+    ap.add_argument("--method", choices=("smc", "frontier"), default="smc")
     ap.add_argument("--population", type=int, default=None, help="per batch (frontier: states)")
     ap.add_argument("--out", type=Path, default=None)
     args = ap.parse_args(argv)

@@ -47,32 +47,9 @@ def positive_seconds(text: str) -> float:
 def _estimate(args, s, kw):
     from routesearch.search.estimate import estimate_route_count
 
-    if args.method == "sis":
-        if (
-            args.time_limit is not None
-            or args.workers != 1
-            or args.scheduler is not None
-            or args.population is not None
-            or args.no_symmetry
-        ):
-            raise InvalidInputError(
-                "--method sis takes --samples only (no --time-limit, --workers, --scheduler, "
-                "--population, --no-symmetry: those are for --method auto or frontier, and "
-                "all but --no-symmetry for smc and twisted)"
-            )
-        return estimate_route_count(
-            s, args.metric, method="sis", samples=args.samples, seed=args.seed,
-            proposal=args.proposal or "degree", beta=args.beta, confidence=args.confidence, **kw,
-        )  # fmt: skip
-    if args.no_symmetry and args.method in ("smc", "twisted"):
+    if args.no_symmetry and args.method == "smc":
         raise InvalidInputError(
-            f"--no-symmetry applies to --method auto or frontier; --method {args.method} "
-            "does not use symmetry"
-        )
-    if args.proposal is not None:
-        raise InvalidInputError(
-            f"--proposal applies to --method sis only; --method {args.method} scores moves by "
-            "degree (--beta)"
+            "--no-symmetry applies to --method auto or frontier; --method smc does not use symmetry"
         )
     # the limit counts from the process's start, as for solve (start-up and set-up inside it)
     limit = None if args.time_limit is None else time_left(args, args.time_limit)
@@ -106,12 +83,7 @@ def run(args: argparse.Namespace) -> int:
         print_json(d)
         return 0
     print(f"{describe_variant(kw)}: {r.summary()}")
-    if args.method == "sis":
-        print(
-            f"  {r.samples:,} probes, seed {r.seed}, proposal {r.proposal} (beta {r.beta:g}), "
-            f"{r.seconds:.3g} s; counts {r.counts}"
-        )
-    elif r.exact:
+    if r.exact:
         print(f"  one frontier run in this process, nothing thinned, {r.seconds:.3g} s; counts "
               f"{r.counts}")  # fmt: skip
     else:
@@ -141,18 +113,17 @@ def register(sub) -> None:
         "proves it), in independent batches with a Student t interval over them. Methods: "
         "frontier (frontier dynamic programming thinned to --population states per step; "
         "exact, and said so, when nothing had to be thinned), smc (sequential Monte Carlo "
-        "over growing routes with pruning and adaptive resampling), twisted (smc with moves "
-        "scored by a fitted guess of their completions), sis (the earlier independent "
-        "probes). Default auto: frontier on graphs of smallest steps with at most 6 "
-        "neighbours per orientation (the 120-cell), smc on denser ones (the 600-cell).",
+        "over growing routes with pruning and adaptive resampling). Default auto: frontier "
+        "on graphs of smallest steps with at most 6 neighbours per orientation (the "
+        "120-cell), smc on denser ones (the 600-cell).",
     )
     add_variant_options(p)
     p.add_argument(
         "--method",
-        choices=("auto", "smc", "twisted", "frontier", "sis"),
+        choices=("auto", "smc", "frontier"),
         default="auto",
         help="auto (default: frontier up to 6 neighbours per orientation, else smc), "
-        "frontier, smc, twisted or sis",
+        "frontier or smc",
     )
     p.add_argument(
         "--samples",
@@ -161,7 +132,7 @@ def register(sub) -> None:
         default=None,
         metavar="N",
         help="particles over all batches (default 20000 without --time-limit; frontier: "
-        "batches x states) or probes (sis, default 10000)",
+        "batches x states)",
     )
     p.add_argument(
         "--time-limit",
@@ -199,9 +170,6 @@ def register(sub) -> None:
     )
     p.add_argument("--seed", type=seed_arg, default=0, help="random seed (default: 0)")
     p.add_argument("--beta", type=float, default=1.0, help="degree proposal exponent (default: 1)")
-    p.add_argument(
-        "--proposal", choices=("degree", "uniform"), default=None, help="sis only (default degree)"
-    )
     p.add_argument("--confidence", type=confidence_level, default=0.95, metavar="C")
     p.add_argument(
         "--compare-exact", action="store_true", help="also count exactly (small sets only)"

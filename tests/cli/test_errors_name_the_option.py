@@ -98,14 +98,8 @@ REFUSED = [
     (["solve", "-q", "dup_w.csv"], ["'w'", "more than once"]),
     (["solve", "--matrices", "m.json"], ["'.json'", ".csv, .npy"]),
     (["solve", "--euler", "ZYZ", "e.json"], ["'.json'", ".csv, .npy"]),
-    # estimate (cli/estimate.py, issue 15): a silly population runs out of memory (exit 4);
-    # options the method ignores are accepted silently
+    # estimate: a silly population runs out of memory (exit 4)
     (["estimate", "-p", "24-cell", "--population", "1e12"], ["--population"]),
-    (["estimate", "-p", "24-cell", "--proposal", "uniform", "-n", "100"], ["--proposal", "sis"]),
-    (
-        ["estimate", "-p", "24-cell", "--method", "sis", "--population", "10", "-n", "100"],
-        ["--population", "smc"],
-    ),  # fmt: skip
 ]
 
 

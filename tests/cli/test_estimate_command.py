@@ -21,9 +21,9 @@ BAD = [
     ["--workers", "0"],
     ["--workers", "two"],
     ["--method", "magic"],
-    ["--method", "sis", "--time-limit", "5"],
-    ["--method", "sis", "--workers", "2"],
-    ["--method", "sis", "--no-symmetry"],
+    ["--method", "sis"],
+    ["--method", "twisted"],
+    ["--proposal", "uniform"],
     ["--method", "smc", "--no-symmetry"],
 ]
 
@@ -38,7 +38,7 @@ def test_bad_budgets_refused_in_one_line(capsys, bad):
     assert code == 2, err
     assert len(err.splitlines()) == 1 and "Traceback" not in err
     flag = bad[0].lstrip("-").split("-")[0]
-    assert flag in err or "scheduler" in err or "sis" in err
+    assert flag in err or "scheduler" in err
 
 
 def test_unreachable_scheduler_refused_in_one_line(capsys, monkeypatch):
@@ -69,11 +69,6 @@ def test_text_output_names_the_method_and_workers(capsys):
     out = capsys.readouterr().out
     assert "400 particles in 20 batches" in out and "2 process(es)" in out
     assert "sequential Monte Carlo" in out
-
-
-def test_sis_method_still_runs(capsys):
-    assert main(["estimate", "-p", "24-cell", "--method", "sis", "--samples", "500"]) == 0
-    assert "probes" in capsys.readouterr().out
 
 
 def test_time_limit_alone(capsys):

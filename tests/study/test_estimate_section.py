@@ -21,7 +21,6 @@ def test_stored_studies_have_the_fields_the_section_reads():
     for name, keys in (
         ("estimate_large.json", {"case", "estimate", "ci_low", "ci_high", "command"}),
         ("estimate_coverage.json", {"case", "exact", "coverage", "z", "relative_bias"}),
-        ("estimate_coverage_twisted.json", {"case", "exact", "coverage", "z", "relative_bias"}),
     ):
         study = stored_study(name)
         assert study is not None, f"{name} is missing from routesearch/study/data"
@@ -109,12 +108,12 @@ def test_withdrawn_needs_the_same_case_and_disjoint_intervals():
     check = {"case": "c", "estimate": 40.0, "ci_low": 30.0, "ci_high": 50.0}
     rows = [
         {"case": "c", "estimate": 2.0, "ci_low": 1.0, "ci_high": 3.0},
-        {"case": "c (--method twisted)", "estimate": 2.0, "ci_low": 1.0, "ci_high": 3.0},
+        {"case": "c (1 worker)", "estimate": 2.0, "ci_low": 1.0, "ci_high": 3.0},
         {"case": "c", "estimate": 20.0, "ci_low": 10.0, "ci_high": 31.0},  # overlaps
         {"case": "cd", "estimate": 2.0, "ci_low": 1.0, "ci_high": 3.0},  # another case
     ]
     marks = withdrawn(rows, [check])
-    assert set(marks) == {"c", "c (--method twisted)"} and marks["c"] is check
+    assert set(marks) == {"c", "c (1 worker)"} and marks["c"] is check
     assert withdrawn(rows[2:3], [check]) == {}
     row = {**rows[3], "case": "c", "relative_half_width": 0.5, "batches": 2, "population": 3,
            "seconds": 1.0, "command": "x"}  # fmt: skip

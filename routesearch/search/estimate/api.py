@@ -4,7 +4,7 @@
 :func:`estimate_path_count` takes the graph itself (a boolean adjacency matrix). Both count
 directed Hamiltonian paths (or cycles) of the graph of smallest steps, with the conventions of
 the exact counter, by sequential Monte Carlo (:mod:`.smc`) over independent batches
-(:mod:`.parallel`), and return an :class:`~.result.SMCEstimateResult`.
+(:mod:`.parallel`), and return an :class:`~.result.EstimateResult`.
 """
 
 from __future__ import annotations
@@ -22,20 +22,14 @@ from routesearch.search.estimate.frontier.guide import PILOT_BUDGET
 from routesearch.search.estimate.frontier.plan import frontier_plan
 from routesearch.search.estimate.frontier.setup import setup_frontier
 from routesearch.search.estimate.parallel import BatchPlan, iter_batches
-from routesearch.search.estimate.result import (
-    FRONTIER_METHOD,
-    SMC_METHOD,
-    TWISTED_METHOD,
-    SMCEstimateResult,
-)
-from routesearch.search.estimate.smc.twist import PILOT_POPULATION, fit_twist
+from routesearch.search.estimate.result import FRONTIER_METHOD, SMC_METHOD, EstimateResult
 from routesearch.search.estimate.stats import BatchSummary, summarise_batches
 from routesearch.search.estimate.target import hamilton_target
 
 __all__ = ["DEFAULT_SAMPLES", "METHODS", "estimate_path_count", "estimate_route_count"]
 
 #: Estimators accepted by ``method=``.
-METHODS = ("auto", "smc", "twisted", "frontier", "sis")
+METHODS = ("auto", "smc", "frontier")
 #: ``method="auto"`` takes the frontier method on graphs of at most this degree (the 120-cell's
 #: is 4: there growing routes die and the smc estimate is far too low), smc above (the
 #: 600-cell's is 12: smc reaches ±1 % in 10 s, the frontier method ±10 %).
@@ -46,7 +40,7 @@ FRONTIER_BUDGET = 2000
 PILOT_MIN = 50
 #: Largest frontier (slots) the frontier method takes: each state holds one code per slot.
 MAX_FRONTIER_SLOTS = 2000
-_METHOD_TEXT = {"smc": SMC_METHOD, "twisted": TWISTED_METHOD, "frontier": FRONTIER_METHOD}
+_METHOD_TEXT = {"smc": SMC_METHOD, "frontier": FRONTIER_METHOD}
 #: Spawn keys of the pilots and of the frontier method's symmetry race (batches use keys
 #: below :data:`MAX_BATCHES`).
 PILOT_KEY = 10**7
@@ -138,7 +132,7 @@ def estimate_path_count(
     use_symmetry: bool = True,
     name: str = "graph",
     metric: str = "",
-) -> SMCEstimateResult:
+) -> EstimateResult:
     """Estimate the number of directed Hamiltonian paths (or cycles) of a graph.
 
     Parameters
@@ -161,13 +155,11 @@ def estimate_path_count(
     beta, threshold, alpha, lookahead
         Proposal exponent, resampling threshold and selection exponent, lookahead
         (:func:`~.smc.run_population`).
-    method : {"auto", "smc", "twisted", "frontier"}
+    method : {"auto", "smc", "frontier"}
         ``"auto"`` (default): ``"frontier"`` on graphs of degree at most
         :data:`AUTO_FRONTIER_DEGREE`, else ``"smc"`` (and ``"smc"`` when the frontier pilot
         does not fit into half of ``time_limit``; the result's ``note`` says so). ``"smc"``:
-        moves scored by the degree rule; ``"twisted"``: by a guess of their number
-        of completions fitted on pilot populations first (:mod:`.twist`; the pilot's time
-        counts against ``time_limit``); ``"frontier"``: frontier dynamic programming thinned
+        moves scored by the degree rule; ``"frontier"``: frontier dynamic programming thinned
         to ``population`` states per step (default :data:`FRONTIER_BUDGET`), guided by a fit
         on pilot runs (:mod:`.frontier`, :mod:`.frontier_guide`); ``samples`` then counts
         batches times states.
@@ -190,7 +182,7 @@ def estimate_path_count(
 
     Returns
     -------
-    SMCEstimateResult
+    EstimateResult
 
     Examples
     --------
@@ -264,22 +256,9 @@ def estimate_path_count(
     method = chosen
     largest = FRONTIER_BUDGET if method == "frontier" else MAX_POPULATION
     pop, count = _plan_size(samples, time_limit, population, largest)
-    coef = None
-    if method == "twisted" and target.connected:
-        pilot = np.random.SeedSequence(ss.entropy, spawn_key=(PILOT_KEY,))
-        deadline = None if time_limit is None else time.time() + time_limit
-        coef = fit_twist(
-            target, pilot, particles=min(PILOT_POPULATION, max(pop, 100)), lookahead=lookahead,
-            deadline=deadline,
-        )  # fmt: skip
-        if coef is None:
-            raise InvalidInputError(
-                f"the twisted method's pilot did not finish within time_limit= {time_limit} s; "
-                "give more time or use method smc"
-            )
     left = None if time_limit is None else time_limit - (time.perf_counter() - t0)
     plan = BatchPlan(
-        target, pop, int(ss.entropy), float(beta), threshold, alpha, lookahead, coef,  # type: ignore[arg-type]
+        target, pop, int(ss.entropy), float(beta), threshold, alpha, lookahead,  # type: ignore[arg-type]
         frontier, guide, ends,
     )  # fmt: skip
     use_dask = dask or scheduler is not None
@@ -321,7 +300,7 @@ def estimate_path_count(
         )  # fmt: skip
     seconds = time.perf_counter() - t0
     positive = int(sum(bool(p.log_estimate > -math.inf) for p in pops))
-    return SMCEstimateResult(
+    return EstimateResult(
         name=name,
         metric=metric,
         n=int(len(np.asarray(adjacency))),
@@ -417,19 +396,17 @@ def estimate_route_count(
         1-based labels of the first / last orientation.
     closed : bool
         Closed tours, counted from ``start`` (label 1 by default) once per direction.
-    method : {"auto", "smc", "twisted", "frontier", "sis"}
-        ``"auto"`` (default), ``"smc"``, ``"twisted"`` and ``"frontier"``:
-        :func:`estimate_path_count` with that ``method``; ``"sis"``: the earlier sequential
-        importance sampling (independent probes, normal interval; ``samples`` probes).
+    method : {"auto", "smc", "frontier"}
+        As in :func:`estimate_path_count`.
     samples, seed, confidence
         As in :func:`estimate_path_count`.
     **options
         Further keywords of :func:`estimate_path_count` (``time_limit``, ``workers``,
-        ``scheduler``, ``population``, ...) or, for ``"sis"``, of the earlier estimator.
+        ``scheduler``, ``population``, ...).
 
     Returns
     -------
-    SMCEstimateResult (or the earlier EstimateResult for ``"sis"``)
+    EstimateResult
 
     Examples
     --------
@@ -441,14 +418,6 @@ def estimate_route_count(
     from routesearch.core.angles import symbolic_angle
     from routesearch.search.problem import RouteProblem
 
-    if method not in METHODS:
-        raise InvalidInputError(f"unknown method {method!r}; accepted: {', '.join(METHODS)}")
-    if method == "sis":
-        from routesearch.search.estimate.sis import estimate_route_count as sis
-
-        budget = 10_000 if samples is None else samples
-        return sis(q, metric, start=start, end=end, closed=closed, seed=seed,
-                   confidence=confidence, samples=budget, **options)  # fmt: skip
     p = RouteProblem.build(q, metric, start=start, end=end, closed=closed)
     i0, i1, values = p.start, p.end, p.level_values
     adj = p.levels == 0

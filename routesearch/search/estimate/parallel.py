@@ -44,7 +44,6 @@ class BatchPlan:
     threshold: float
     alpha: float
     lookahead: bool
-    coef: np.ndarray | None = None
     #: Set for the frontier method: its plan and fitted guide (``population`` is its budget).
     frontier: FrontierPlan | None = None
     guide: list | None = None
@@ -69,7 +68,6 @@ def run_batch(plan: BatchPlan, index: int, deadline: float | None) -> Population
         threshold=plan.threshold,
         alpha=plan.alpha,
         lookahead=plan.lookahead,
-        coef=plan.coef,
         deadline=deadline,
     )
 
@@ -99,7 +97,7 @@ def _warm(plan: BatchPlan) -> None:
     if plan.frontier is not None:
         run_frontier(plan.target, plan.frontier, 2, rng, guide=plan.guide)
         return
-    run_population(plan.target, 2, rng, beta=plan.beta, lookahead=plan.lookahead, coef=plan.coef)
+    run_population(plan.target, 2, rng, beta=plan.beta, lookahead=plan.lookahead)
 
 
 def _pool(plan, count, deadline, workers) -> Iterator[tuple[int, PopulationResult | None]]:

@@ -6,7 +6,7 @@ from dataclasses import dataclass, field
 
 from routesearch.results import Result
 
-__all__ = ["FRONTIER_METHOD", "HEAVY_TAIL", "SMC_METHOD", "SMCEstimateResult", "TWISTED_METHOD"]
+__all__ = ["FRONTIER_METHOD", "HEAVY_TAIL", "SMC_METHOD", "EstimateResult"]
 
 #: The summary warns when the batch ESS is below this fraction of the batches.
 HEAVY_TAIL = 0.5
@@ -24,17 +24,10 @@ FRONTIER_METHOD = (
     "by a fitted guess of each state's completions; unbiased per batch; Student t interval "
     "over independent batches"
 )
-#: The twisted variant (``--method twisted``).
-TWISTED_METHOD = (
-    "twisted sequential Monte Carlo (moves scored by a guess of their number of completions, "
-    "log-linear in the unvisited vertices' degrees, fitted on pilot populations of their own "
-    "seed; pruning as smc); unbiased per batch given the fit; Student t interval over "
-    "independent batches"
-)
 
 
 @dataclass
-class SMCEstimateResult(Result):
+class EstimateResult(Result):
     """An unbiased estimate of the number of all-smallest-step routes with its interval.
 
     Attributes
@@ -66,7 +59,7 @@ class SMCEstimateResult(Result):
     batch_log10 : list of float
         log10 of every batch estimate, in batch order (None for 0).
     estimator : str
-        ``"smc"``, ``"twisted"`` or ``"frontier"`` (``method`` describes it in words); what
+        ``"smc"`` or ``"frontier"`` (``method`` describes it in words); what
         ``method="auto"`` chose.
     note : str
         Why ``"auto"`` chose as it did, when that is not the rule by degree (else empty).

@@ -155,13 +155,8 @@ visiting order, lexicographic order; `routesearch.write_optimal_routes`). The pa
 
 def build(ctx: BuildContext) -> str:
     """Exact counts, the classes up to symmetry, the listing from λ(1), then the estimates."""
-    from routesearch.study.report import (
-        estimates,
-        estimates_frontier,
-        estimates_smc,
-        estimates_symmetry,
-    )
+    from routesearch.study.report import estimates_frontier, estimates_smc, estimates_symmetry
 
-    parts = [_exact_counts(ctx), _orbits(ctx), _listing(ctx), estimates.build(ctx)]
+    parts = [_exact_counts(ctx), _orbits(ctx), _listing(ctx)]
     later = [estimates_smc.build(ctx), estimates_frontier.build(ctx), estimates_symmetry.build(ctx)]
     return "\n".join([*parts, *later])

@@ -7,8 +7,8 @@
   ``estimate_large.json`` (600-cell and 120-cell, ``python -m bench.study_estimate_large``),
   checked against ``estimate_large_frontier.json`` (a row whose interval the frontier
   estimate of the same count does not overlap is marked withdrawn, with both figures),
-  and ``estimate_coverage.json`` / ``estimate_coverage_twisted.json`` (coverage and bias of
-  ``--method smc`` / ``twisted``, ``python -m bench.study_estimate_coverage [--method twisted]``).
+  and ``estimate_coverage.json`` (coverage and bias of ``--method smc``,
+  ``python -m bench.study_estimate_coverage``).
 
 It takes the report's context object (anything with ``fast`` and a ``data`` dict) and records
 what it shows under ``data["estimates_smc"]``; the text is byte-reproducible.
@@ -165,8 +165,8 @@ def tail_note(row: dict) -> str:
         "trustworthy there (its coverage cannot be measured on a set this size). With forced-edge "
         f"and overload pruning {row['batches_positive']} of the {row['batches']} populations "
         "completed routes; what is left is the spread of "
-        "the completions a partial route has, which the degree-based proposals (smc, twisted) "
-        "predict only in part; what they miss accumulates over the stages."
+        "the completions a partial route has, which the degree-based proposal predicts only "
+        "in part; what it misses accumulates over the stages."
     )
 
 
@@ -179,14 +179,12 @@ def build(ctx) -> str:
     inside = r.ci_low <= exact <= r.ci_high
     large = stored_study("estimate_large.json")
     coverage = stored_study("estimate_coverage.json")
-    twisted = stored_study("estimate_coverage_twisted.json")
     frontier = stored_study("estimate_large_frontier.json")
     marks = {} if large is None or frontier is None else withdrawn(large["rows"], frontier["rows"])
     ctx.data["estimates_smc"] = {
         "live": {"estimate": r.estimate, "ci": [r.ci_low, r.ci_high], "exact": exact},
         "large": None if large is None else large["rows"],
         "coverage": None if coverage is None else coverage["rows"],
-        "coverage_twisted": None if twisted is None else twisted["rows"],
         "withdrawn": {
             case: {"by": c["command"], "estimate": c["estimate"], "ci": [c["ci_low"], c["ci_high"]]}
             for case, c in marks.items()
@@ -210,6 +208,4 @@ def build(ctx) -> str:
     if coverage is not None:
         parts += ["Coverage and bias over seeds on every case with an exact count (smc):\n",
                   coverage_table(coverage), ""]  # fmt: skip
-    if twisted is not None:
-        parts += ["The same for `--method twisted`:\n", coverage_table(twisted), ""]
     return "\n".join(parts) + "\n"

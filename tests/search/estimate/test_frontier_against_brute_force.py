@@ -469,7 +469,7 @@ def test_thin_keeps_every_weight_in_expectation_exactly(w, g, budget):
         {"population": 2.5},
         {"population": True},
         {"method": "frontiers"},
-        {"method": "sis"},  # sis is for estimate_route_count only
+        {"method": "sis"},
         {"samples": 3, "population": 2},
         {"start": 9},
         {"closed": True, "end": 1},

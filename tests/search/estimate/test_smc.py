@@ -174,9 +174,8 @@ def test_pruning_keeps_every_move_that_can_be_completed(g, ends, seed):
         k = np.zeros(1, dtype=np.int64)
         tot = np.zeros(1)
         m = t.n - stage - 1
-        no_feats = np.zeros((0, 1, 1), np.int16)
-        children(t.indptr, t.indices, vis, rdeg, heads, t.roots, m, t.end, 1.0, False,
-                 np.zeros(0), cand, score, k, tot, np.zeros(1), no_feats)  # fmt: skip
+        graph = (t.indptr, t.indices, t.roots, t.end)
+        children(graph, (vis, rdeg, heads), m, (1.0, False, True), (cand, score, k, tot))
         kept = set(cand[0, : k[0]].tolist())
         options = t.roots.tolist() if not path else np.flatnonzero(big[path[-1]]).tolist()
         for u in options:
@@ -224,9 +223,9 @@ def test_forcing_and_overload_tests_keep_every_completable_move(g, ends, seed):
         heads = np.array([path[-1] if path else -1], dtype=np.int64)
         cand = np.zeros((1, n), dtype=np.int64)
         k = np.zeros(1, dtype=np.int64)
-        children(t.indptr, t.indices, vis, rdeg, heads, t.roots, n - stage - 1, t.end, 1.0,
-                 False, np.zeros(0), cand, np.zeros((1, n)), k, np.zeros(1), np.zeros(1),
-                 np.zeros((0, 1, 1), np.int16))  # fmt: skip
+        graph = (t.indptr, t.indices, t.roots, t.end)
+        moves = (cand, np.zeros((1, n)), k, np.zeros(1))
+        children(graph, (vis, rdeg, heads), n - stage - 1, (1.0, False, True), moves)
         kept = set(cand[0, : k[0]].tolist())
         options = t.roots.tolist() if not path else np.flatnonzero(adj[path[-1]]).tolist()
         good = [u for u in options if u not in path and _completable_dfs(adj, [*path, u], t.end)]
@@ -257,7 +256,7 @@ def test_completable_proves_dead_ends_and_finds_completions():
     for head, expected in [(0, 1), (2, 0)]:
         vis = np.arange(5) == head
         rd = (adj & ~vis[None, :]).sum(axis=1).astype(np.int32)
-        got = completable(head, vis, rd, t.roots, 4, -1, t.indptr, t.indices, 1000)
+        got = completable(head, vis, rd, 4, (t.indptr, t.indices, t.roots, -1), 1000)
         assert got == expected == int(_completable_dfs(adj, [head], -1))
         assert (vis == (np.arange(5) == head)).all()  # restored
         assert (rd == (adj & ~vis[None, :]).sum(axis=1)).all()
@@ -347,12 +346,6 @@ def test_time_limit_is_kept():
 def test_bad_budgets_are_refused(kw, match):
     with pytest.raises(InvalidInputError, match=match):
         estimate_route_count(orientation_set("16-cell"), **kw)
-
-
-def test_sis_is_still_available():
-    r = estimate_route_count(orientation_set("24-cell"), "paper", start=1, method="sis",
-                             samples=3000)  # fmt: skip
-    assert r.ci_low <= 4848 <= r.ci_high and "Knuth" in r.method
 
 
 def test_t_quantile_against_scipy():

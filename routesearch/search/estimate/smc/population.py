@@ -35,7 +35,6 @@ from __future__ import annotations
 
 import math
 import time
-from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
@@ -114,8 +113,6 @@ def run_population(
     threshold: float = 0.5,
     alpha: float = 0.0,
     lookahead: bool = False,
-    coef: np.ndarray | None = None,
-    recorder: Callable | None = None,
     deadline: float | None = None,
 ) -> PopulationResult | None:
     """Run one population of ``particles`` through all the stages.
@@ -137,12 +134,6 @@ def run_population(
     lookahead : bool
         Drop moves after which no move is kept, and score moves by their number of onward
         moves (two-step lookahead; slower, rarely worth it on the polytopes).
-    coef : ndarray, shape (n + 1, F), optional
-        Twisted proposal (:mod:`.twist`): a move to a route of ``t`` vertices scores
-        ``exp(coef[t] @ phi)`` instead of the degree score.
-    recorder : callable, optional
-        Called at every stage after resampling as ``recorder(stage, visited, rdeg, heads,
-        feats, k)`` with the features of every kept move (for fitting :mod:`.twist`).
     deadline : float, optional
         ``time.time()`` after which the population stops and returns None.
 
@@ -169,10 +160,8 @@ def run_population(
     rdeg = t.degrees[None, :].copy()
     heads = np.full(1, -1, dtype=np.int64)
     lgprev = np.zeros(1)
-    nf = 0 if coef is None else coef.shape[1]
-    nfe = 2 * (int(t.degrees.max()) + 1) if recorder is not None else nf
-    no_coef = np.zeros(0)
-    sparse = int(t.degrees.max()) <= SPARSE_DEGREE
+    graph = (t.indptr, t.indices, t.roots, t.end)
+    rule = (float(beta), bool(lookahead), int(t.degrees.max()) <= SPARSE_DEGREE)
     logw = np.zeros(1)
     log_z = 0.0
     min_ess = 1.0
@@ -185,15 +174,9 @@ def run_population(
         score = np.zeros((p_now, width))
         k = np.zeros(p_now, dtype=np.int64)
         total = np.zeros(p_now)
-        shift = np.zeros(p_now)
-        feats = np.zeros((p_now if recorder else 0, width, nfe), dtype=np.int16)
-        c = no_coef if coef is None else coef[stage + 1]
-        children(
-            t.indptr, t.indices, visited, rdeg, heads, t.roots, n - stage - 1, t.end, beta,
-            lookahead, c, cand, score, k, total, shift, feats, sparse,
-        )  # fmt: skip
+        children(graph, (visited, rdeg, heads), n - stage - 1, rule, (cand, score, k, total))
         with np.errstate(divide="ignore"):
-            logw = logw + np.log(total) + shift - lgprev
+            logw = logw + np.log(total) - lgprev
         ess, w = _ess(logw)
         if ess == 0.0:
             return PopulationResult(-math.inf, 0.0, 0.0, resamplings, 0, stage + 1)
@@ -218,17 +201,13 @@ def run_population(
             idx = None
         if idx is not None:
             visited, rdeg, heads = visited[idx], rdeg[idx], heads[idx]
-            cand, score, k, total, shift = cand[idx], score[idx], k[idx], total[idx], shift[idx]
-            if recorder is not None:
-                feats = feats[idx]
+            cand, score, k, total = cand[idx], score[idx], k[idx], total[idx]
             if stage == 0:
                 logw = logw[idx]
-        if recorder is not None:
-            recorder(stage, visited, rdeg, heads, feats, k)
         gprev = np.ones(particles)
         uniforms = rng.random(particles)
-        advance(t.indptr, t.indices, visited, rdeg, heads, cand, score, k, total, uniforms, gprev)
-        lgprev = np.log(gprev) + shift
+        advance(graph, (visited, rdeg, heads), (cand, score, k, total), uniforms, gprev)
+        lgprev = np.log(gprev)
     logw = logw - lgprev
     ess, w = _ess(logw)
     log_z += math.log(w.mean()) + logw.max()

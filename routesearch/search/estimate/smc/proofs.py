@@ -14,25 +14,26 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-from routesearch.search.estimate.smc.pruning import kept_moves, new_workspaces, visit
+from routesearch.search.estimate.smc.pruning import kept_moves, new_scratch, visit
 
 __all__ = ["completable"]
 
 
 @njit(cache=True)
-def completable(h, vis, rd, roots, m, end, indptr, indices, budget):
+def completable(h, vis, rd, m, graph, budget):
     """Whether the route with head ``h`` (``m`` unvisited vertices) can be completed.
 
     Depth-first search over the kept moves (the conditions above at every node), the move to
     the vertex with the fewest unvisited neighbours first. Returns 1 (a completion was found),
     0 (the search was exhausted: none exists, a proof) or -1 (more than ``budget`` nodes: not
-    known). ``vis`` and ``rd`` are restored before it returns.
+    known). ``graph`` is ``(indptr, indices, roots, end)`` as for :func:`.pruning.kept_moves`;
+    ``vis`` and ``rd`` are restored before it returns.
     """
     if m == 0:
         return 1
+    indptr, indices, roots, _ = graph
     n = vis.size
-    ws, es, fw = new_workspaces(indptr, indices)
-    old1 = np.zeros(n, dtype=np.int64)
+    scratch = new_scratch(indptr, indices)
     width = 0
     for v in range(n):
         width = max(width, indptr[v + 1] - indptr[v])
@@ -48,9 +49,7 @@ def completable(h, vis, rd, roots, m, end, indptr, indices, budget):
     result = 0
     while True:
         # list and order the kept moves of the current node (fewest unvisited neighbours first)
-        kk = kept_moves(
-            head, vis, rd, roots, m - depth - 1, end, indptr, indices, ws, old1, buf, es, fw, True
-        )
+        kk = kept_moves(head, vis, rd, m - depth - 1, graph, scratch, buf, True)
         for a in range(kk):
             best = a
             for b in range(a + 1, kk):

@@ -64,7 +64,7 @@ __all__ = [
     "advance",
     "children",
     "kept_moves",
-    "new_workspaces",
+    "new_scratch",
     "visit",
 ]
 
@@ -192,7 +192,10 @@ def _end_block(v, nb, ws):
 
 @njit(cache=True)
 def _feasible(u, m, end, indptr, indices, vis, rdeg, old1, n_old1, nb, end_block, ws):
-    """The conditions of the module docstring for a move to ``u`` leaving ``m`` vertices."""
+    """The conditions of the module docstring for a move to ``u`` leaving ``m`` vertices.
+
+    ``old1[:n_old1]``: the vertices of ``R`` with one unvisited neighbour; ``nb``,
+    ``end_block``: from the block test. Flat arguments, as in :func:`_kept`."""
     if m == 0:
         return end < 0 or u == end
     if u == end or rdeg[u] == 0:
@@ -229,22 +232,32 @@ def _feasible(u, m, end, indptr, indices, vis, rdeg, old1, n_old1, nb, end_block
 
 
 @njit(cache=True)
-def new_workspaces(indptr, indices):
-    """Scratch arrays ``(ws, es, fw)`` for :func:`kept_moves` on this graph."""
+def new_scratch(indptr, indices):
+    """Scratch arrays ``(ws, old1, es, fw)`` for :func:`kept_moves` on this graph."""
     n = indptr.size - 1
     ws = np.zeros((12, n), dtype=np.int64)
     es = edge_workspace(indptr, indices)
     fw = np.zeros((FORCING_ROWS, n + 1), dtype=np.int64)
-    return ws, es, fw
+    return ws, np.zeros(n, dtype=np.int64), es, fw
 
 
 @njit(cache=True)
-def kept_moves(h, vis, rd, roots, m, end, indptr, indices, ws, old1, out, es, fw, sparse_tests):
+def kept_moves(h, vis, rd, m, graph, scratch, out, sparse_tests):
     """Kept moves of one state (head ``h``, -1 for the empty route) into ``out``; their number.
 
-    ``m``: unvisited vertices left after the move; ``ws, es, fw`` from :func:`new_workspaces`,
-    ``old1`` and ``out`` int64 scratch of size ``n``; ``sparse_tests``: run the overload and
-    forced-edge tests (see :data:`SPARSE_DEGREE`)."""
+    ``m``: unvisited vertices left after the move; ``graph``: ``(indptr, indices, roots,
+    end)``, the CSR graph, the first vertices allowed and the required last one (-1: any);
+    ``scratch`` from :func:`new_scratch`; ``out`` int64 of size ``n``; ``sparse_tests``: run
+    the overload and forced-edge tests (see :data:`SPARSE_DEGREE`)."""
+    indptr, indices, roots, end = graph
+    ws, old1, es, fw = scratch
+    return _kept(h, vis, rd, roots, m, end, indptr, indices, ws, old1, out, es, fw, sparse_tests)
+
+
+@njit(cache=True)
+def _kept(h, vis, rd, roots, m, end, indptr, indices, ws, old1, out, es, fw, sparse_tests):
+    """:func:`kept_moves` with its tuples unpacked: the hot path, where passing the tuples of
+    arrays down cost a fifth of the sampling time on the 600-cell (measured)."""
     n = vis.size
     n_old1 = 0
     zeros = 0
@@ -298,158 +311,75 @@ def visit(u, vis, rd, indptr, indices, step):
 
 
 @njit(cache=True)
-def _child_features(u, vis, rd, indptr, indices, hist, out):
-    """Features of the route extended by ``u`` (see :func:`children`) into ``out``."""
-    d1 = hist.size
-    for d in range(d1):
-        out[d] = hist[d]
-        out[d1 + d] = 0
-    out[rd[u]] -= 1
-    for p in range(indptr[u], indptr[u + 1]):
-        w = indices[p]
-        if not vis[w]:
-            out[rd[w]] -= 1
-            out[rd[w] - 1] += 1
-    out[d1 + rd[u]] = 1
-
-
-@njit(cache=True)
-def children(
-    indptr,
-    indices,
-    visited,
-    rdeg,
-    heads,
-    roots,
-    m,
-    end,
-    beta,
-    lookahead,
-    coef,
-    cand,
-    score,
-    k,
-    total,
-    shift,
-    feats,
-    sparse_tests=True,
-):
+def children(graph, particles, m, rule, moves):
     """Kept moves and their proposal scores for every particle.
 
     Parameters
     ----------
-    indptr, indices : int32 arrays
-        The graph in CSR form.
-    visited : bool (P, n); rdeg : int32 (P, n); heads : int64 (P,)
-        Particle states (a head of -1 is the empty route: its moves are ``roots``).
-    roots : int64 array
-        First vertices allowed for the empty route.
+    graph : tuple
+        ``(indptr, indices, roots, end)``: the graph in CSR form (int32 arrays), the first
+        vertices allowed for the empty route (int64) and the required last vertex (-1: any).
+    particles : tuple
+        ``(visited, rdeg, heads)``: bool ``(P, n)``, int32 ``(P, n)`` and int64 ``(P,)``; a head
+        of -1 is the empty route (its moves are ``roots``).
     m : int
         Unvisited vertices left after the move.
-    end : int
-        Required last vertex, or -1.
-    beta : float
-        Exponent of the degree score (when ``coef`` is empty).
-    lookahead : bool
-        Also list the kept moves after each move: a move with none is dropped, and (without
-        ``coef``) the score is multiplied by their number.
-    coef : float array (F,)
-        Empty: the degree score ``rdeg[u] ** -beta``. Otherwise the score of a move is
-        ``exp(coef @ phi)``, where ``phi`` (``F = 2 (D + 1)``, ``D`` the largest degree) holds
-        the number of unvisited vertices with ``d = 0 .. D`` unvisited neighbours after the
-        move, then a one-hot of the new head's ``rdeg`` (:mod:`.twist`).
-    cand, score : (P, w) arrays, filled; k, total, shift : (P,) arrays, filled
-        Kept moves, their scores divided by ``exp(shift)``, their number and the sum of the
-        scaled scores (``shift``: the largest log-score, so nothing overflows; 0 without
-        ``coef``).
-    feats : int16 (P, w, F) array, filled if it has rows
-        ``phi`` of every kept move (for fitting :mod:`.twist`).
-    sparse_tests : bool
-        Run the overload and forced-edge tests (:data:`SPARSE_DEGREE`).
+    rule : tuple
+        ``(beta, lookahead, sparse_tests)``: the score of a move is ``rdeg[u] ** -beta``;
+        with ``lookahead`` it is multiplied by the number of kept moves after it (a move with
+        none is dropped); ``sparse_tests`` runs the overload and forced-edge tests
+        (:data:`SPARSE_DEGREE`).
+    moves : tuple
+        ``(cand, score, k, total)``, filled: the kept moves ``(P, w)``, their scores ``(P, w)``,
+        their number ``(P,)`` and the sum of the scores ``(P,)``.
     """
-    n_part, n = visited.shape
-    ws, es, fw = new_workspaces(indptr, indices)
-    old1 = np.zeros(n, dtype=np.int64)
+    indptr, indices, roots, end = graph
+    visited, rdeg, heads = particles
+    beta, lookahead, sparse_tests = rule
+    cand, score, k, total = moves
+    ws, old1, es, fw = new_scratch(indptr, indices)
+    n = visited.shape[1]
     first = np.zeros(n, dtype=np.int64)
     second = np.zeros(n, dtype=np.int64)
-    nf = coef.size
-    record = feats.shape[0] > 0
-    nfe = feats.shape[2] if record else nf
-    hist = np.zeros(max(nfe // 2, 1), dtype=np.int64)
-    phi = np.zeros(max(nfe, 1), dtype=np.int64)
-    for i in range(n_part):
+    for i in range(visited.shape[0]):
         vis = visited[i]
         rd = rdeg[i]
-        kk = kept_moves(
+        kk = _kept(
             heads[i], vis, rd, roots, m, end, indptr, indices, ws, old1, first, es, fw, sparse_tests
         )
-        if (nf > 0 or record) and kk > 0:
-            hist[:] = 0
-            for w in range(n):
-                if not vis[w]:
-                    hist[rd[w]] += 1
         kept = 0
-        top = -np.inf
+        tot = 0.0
         for j in range(kk):
             u = first[j]
             s = 1.0 if beta == 0.0 else max(rd[u], 1) ** -beta
-            if nf > 0 or record:
-                _child_features(u, vis, rd, indptr, indices, hist, phi)
-                if nf > 0:
-                    s = 0.0
-                    for f in range(nf):
-                        s += coef[f] * phi[f]
-                if record:
-                    for f in range(nfe):
-                        feats[i, kept, f] = phi[f]
             if lookahead and m >= 1:
                 visit(u, vis, rd, indptr, indices, -1)
-                k2 = kept_moves(
-                    u,
-                    vis,
-                    rd,
-                    roots,
-                    m - 1,
-                    end,
-                    indptr,
-                    indices,
-                    ws,
-                    old1,
-                    second,
-                    es,
-                    fw,
+                k2 = _kept(
+                    u, vis, rd, roots, m - 1, end, indptr, indices, ws, old1, second, es, fw,
                     sparse_tests,
-                )
+                )  # fmt: skip
                 visit(u, vis, rd, indptr, indices, 1)
                 if k2 == 0:
                     continue
-                if nf == 0:
-                    s *= k2
+                s *= k2
             cand[i, kept] = u
             score[i, kept] = s
-            top = max(top, s)
+            tot += s
             kept += 1
         k[i] = kept
-        tot = 0.0
-        if nf > 0 and kept > 0:
-            for j in range(kept):
-                score[i, j] = np.exp(score[i, j] - top)
-                tot += score[i, j]
-            shift[i] = top
-        else:
-            for j in range(kept):
-                tot += score[i, j]
-            shift[i] = 0.0
         total[i] = tot
 
 
 @njit(cache=True)
-def advance(indptr, indices, visited, rdeg, heads, cand, score, k, total, uniforms, gprev):
+def advance(graph, particles, moves, uniforms, gprev):
     """Move every particle to one kept move drawn with probability ``score / total``.
 
     ``gprev[i]`` receives the score of the move made (the next stage divides by it); particles
     without a kept move (``k[i] == 0``) stay where they are.
     """
+    indptr, indices = graph[0], graph[1]
+    visited, rdeg, heads = particles
+    cand, score, k, total = moves
     for i in range(visited.shape[0]):
         if k[i] == 0:
             continue  # a dead particle (weight 0) waits for the next resampling
