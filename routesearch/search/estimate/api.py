@@ -418,7 +418,7 @@ def estimate_route_count(
     from routesearch.core.angles import symbolic_angle
     from routesearch.search.problem import RouteProblem
 
-    p = RouteProblem.build(q, metric, start=start, end=end, closed=closed)
+    p = RouteProblem(q, metric=metric, start=start, end=end, closed=closed)
     i0, i1, values = p.start, p.end, p.level_values
     adj = p.levels == 0
     r = estimate_path_count(
