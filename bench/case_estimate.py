@@ -80,12 +80,12 @@ def _ours(ctx, s600, samples, runs, workers=1):
 
 
 def _sis(ctx, probes, runs):
-    problem = RouteProblem.build("600-cell")
+    problem = RouteProblem("600-cell")
     t = measure(lambda: sis_estimate(problem, samples=probes, seed=ctx.seed), runs=runs)
     r = t.result
     rel = (r["ci_high"] - r["ci_low"]) / 2 / r["estimate"]
     return side(
-        f'sis_estimate(RouteProblem.build("600-cell"), samples={probes:,}) (bench/sis_baseline.py)',
+        f'sis_estimate(RouteProblem("600-cell"), samples={probes:,}) (bench/sis_baseline.py)',
         short="independent probes with pruning (sis)",
         median_s=_t_target(t.median, rel),
         runs=t.runs,

@@ -109,7 +109,7 @@ def sis_estimate(
 
     Examples
     --------
-    >>> r = sis_estimate(RouteProblem.build("24-cell", "paper", start=1), samples=2000, seed=0)
+    >>> r = sis_estimate(RouteProblem("24-cell", metric="paper", start=1), samples=2000, seed=0)
     >>> r["ci_low"] <= 4848 <= r["ci_high"]  # the exact count (enumerate --count-only)
     True
     """

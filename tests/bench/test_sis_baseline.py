@@ -25,7 +25,7 @@ CASES = [
 def test_the_mean_over_seeds_is_the_exact_count(name, metric, kw):
     exact = count_optimal_routes(name, metric, **kw)
     assert exact.all_smallest
-    problem = RouteProblem.build(name, metric, **kw)
+    problem = RouteProblem(name, metric=metric, **kw)
     runs = [sis_estimate(problem, samples=500, seed=seed) for seed in range(8)]
     est = np.array([r["estimate"] for r in runs])
     # each run's half-width is 1.96 standard errors: pooled, the mean's standard error
@@ -37,5 +37,5 @@ def test_the_mean_over_seeds_is_the_exact_count(name, metric, kw):
 def test_a_set_without_all_smallest_routes_estimates_zero():
     # tesseract quotient from 1 to 4: no route has every step at the smallest distance
     assert not count_optimal_routes("tesseract", start=1, end=4).all_smallest
-    r = sis_estimate(RouteProblem.build("tesseract", start=1, end=4), samples=200, seed=0)
+    r = sis_estimate(RouteProblem("tesseract", start=1, end=4), samples=200, seed=0)
     assert r["estimate"] == 0 and r["completed_probes"] == 0
