@@ -6,7 +6,7 @@ import argparse
 import dataclasses
 
 from routesearch.cli.inputs import orientation_file_given, orientation_source, route_symmetry
-from routesearch.cli.options import add_orientation_files, add_symmetry
+from routesearch.cli.options import add_grid, add_orientation_files, add_symmetry
 from routesearch.cli.output import print_json
 
 __all__ = ["register", "run"]
@@ -19,7 +19,7 @@ def run(args: argparse.Namespace) -> int:
 
     route, claims = read_route_file(args.route)
     route = route_symmetry(args, route)
-    given = orientation_file_given(args)
+    given = orientation_file_given(args) or args.grid
     ref = orientation_source(args) if given else None
     v = validate_route(route, ref, claims=claims)
     v = dataclasses.replace(v, path=args.route, reference=given if ref is not None else None)
@@ -35,12 +35,13 @@ def register(sub) -> None:
     p = sub.add_parser(
         "validate",
         help="check a route file independently",
-        description="Check a route file: schema, every orientation of its polytope (or of "
-        "--quaternions FILE, for a custom set) exactly once, length recomputed from the set's "
-        "own vertices, and the minimum-step certificate. Exit 0 valid, 1 invalid, "
-        "2 unreadable.",
+        description="Check a route file: schema, every orientation of its set exactly once (the "
+        "polytope or grid the file names, or the set given with --grid SPEC or --quaternions "
+        "FILE), length recomputed from the set's own orientations, and the minimum-step "
+        "certificate. Exit 0 valid, 1 invalid, 2 unreadable.",
     )
     p.add_argument("route", metavar="ROUTE.json")
+    add_grid(p)
     add_orientation_files(p)  # the orientation set of a custom-set route
     add_symmetry(p)
     p.add_argument("--json", action="store_true", help="machine-readable output")

@@ -13,10 +13,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from routesearch.core.orientations import OrientationSet, orientation_set
+from routesearch.core.orientations import OrientationSet
 from routesearch.core.point_groups import smallest_misorientation
 from routesearch.io.route_symmetry import membership
-from routesearch.io.routefile import read_route_file
+from routesearch.io.routefile import builtin_set, read_route_file
 from routesearch.results import Result
 from routesearch.search.route import Route, step_angles
 
@@ -47,6 +47,8 @@ class RouteCheck(Result):
         is shorter (None when unchecked or the route has problems).
     polytope, metric, claimed_status : str or None
         From the route file.
+    grid : str or None
+        The built-in grid the route file names (its coverage is checked against it).
     reference : str or None
         Name of the reference set given for a custom-set route.
     path : str or None
@@ -66,14 +68,15 @@ class RouteCheck(Result):
     claimed_status: str | None = None
     reference: str | None = None
     path: str | None = None
+    grid: str | None = None
 
     def summary(self) -> str:
         """The text ``routesearch validate`` prints."""
         from routesearch.core.angles import format_angle
 
         state = "valid" if self.ok else "INVALID"
-        if self.polytope is not None:
-            name = self.polytope
+        if self.polytope is not None or self.grid is not None:
+            name = self.polytope or self.grid
         else:
             name = f"custom-set ({self.reference})" if self.reference else "custom-set"
         of = f"of {self.orientations} " if self.orientations is not None else ""
@@ -90,8 +93,8 @@ class RouteCheck(Result):
         lines += [f"  problem: {p}" for p in self.problems]
         if not self.coverage_checked:
             lines.append(
-                "  coverage not checked: the file names no polytope; give the set with "
-                "--quaternions FILE"
+                "  coverage not checked: the file names no polytope or grid; give the set with "
+                "--quaternions FILE (or --matrices, --euler, --grid SPEC)"
             )
         if self.minimum_step_certificate:
             lines.append(
@@ -112,10 +115,11 @@ def validate_route(
 
     The reference set is ``orientations`` (an :class:`OrientationSet` or an (n, 4) array of
     unit quaternions ``(w, x, y, z)``, labels 1..n) if given, else the route's polytope,
-    recomputed from :func:`routesearch.polytope_vertices` through its labels, not from the
-    file's own quaternions. A route of a custom set (``polytope: null``) without
-    ``orientations`` can only be checked against itself: its orientations must be distinct and
-    its length must match its quaternions; ``coverage_checked`` is then false.
+    recomputed from :func:`routesearch.polytope_vertices` through its labels, or its grid,
+    regenerated from its spec (:func:`routesearch.core.grids.grid_set`); not from the file's
+    own quaternions. A route of a custom set (no polytope or grid) without ``orientations``
+    can only be checked against itself: its orientations must be distinct and its length must
+    match its quaternions; ``coverage_checked`` is then false.
 
     Every claim is checked too (:func:`routesearch.io.route_claims.check_claims`): the stated
     steps and length (``claims``, the decoded file, when a path is given or passed), the lower
@@ -150,16 +154,15 @@ def validate_route(
     if not isinstance(route, Route):
         path = os.fspath(route)
         route, claims = read_route_file(route)
+    ref: OrientationSet | None
     if orientations is not None:
         ref = (
             orientations
             if isinstance(orientations, OrientationSet)
             else OrientationSet("custom set", np.asarray(orientations, dtype=np.float64), "user")
         )
-    elif route.polytope is not None:
-        ref = orientation_set(route.polytope)
     else:
-        ref = None
+        ref = builtin_set(route.polytope, route.grid)
     problems: list[str] = []
     got = list(route.labels)
     repeated = sorted(x for x, c in Counter(got).items() if c > 1)
@@ -219,6 +222,7 @@ def validate_route(
         metric=route.metric,
         symmetry=route.symmetry,
         claimed_status=route.status,
-        reference=None if ref is None or route.polytope is not None else ref.name,
+        reference=None if ref is None or orientations is None else ref.name,
         path=path,
+        grid=route.grid,
     )

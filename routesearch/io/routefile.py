@@ -5,6 +5,7 @@ Schema ``routesearch.route/1`` (JSON Schema: ``routesearch/io/schemas/route-1.sc
     {
       "schema": "routesearch.route/1",
       "polytope": "24-cell",            # or null for a custom quaternion set
+      "grid": "hopf:1",                 # optional: the built-in grid of a grid's route
       "metric": "paper",                # "quotient" | "paper"
       "closed": false,                  # true: a closing step back to the first node
       "labels": [1, 12, 11, ...],       # 1-based, in route order
@@ -44,7 +45,7 @@ from pathlib import Path
 import numpy as np
 
 from routesearch.core.duplicates import find_duplicate_orientations
-from routesearch.core.orientations import orientation_set
+from routesearch.core.orientations import OrientationSet, orientation_set
 from routesearch.core.point_groups import equivalent_pair
 from routesearch.core.quaternions import UNIT_TOL
 from routesearch.errors import RouteFileError
@@ -58,6 +59,7 @@ __all__ = [
     "SCHEMA",
     "UNIT_TOL",
     "Route",
+    "builtin_set",
     "check_stated_length",
     "load_route",
     "motion_record",
@@ -219,21 +221,50 @@ def _check_times(times, n: int, name: str):
     return times
 
 
-def _check_polytope(polytope, labels, q, name: str) -> None:
-    if polytope is None:
+def builtin_set(polytope: str | None, grid: str | None) -> OrientationSet | None:
+    """The built-in set a route file names (its polytope, else its grid), or None."""
+    if polytope is not None:
+        return orientation_set(polytope)
+    if grid is not None:
+        from routesearch.core.grids import grid_set
+
+        return grid_set(grid)
+    return None
+
+
+def _check_builtin(s: OrientationSet | None, labels, q, name: str) -> None:
+    """The file's quaternions are ± the orientations of its labels in the set it names."""
+    if s is None:
         return
-    s = orientation_set(polytope)
     if max(labels) > len(s):
-        raise RouteFileError(
-            f"{name}: label {max(labels)} out of range; {polytope} has 1..{len(s)}"
-        )
+        raise RouteFileError(f"{name}: label {max(labels)} out of range; {s.name} has 1..{len(s)}")
     same = np.abs(np.einsum("ij,ij->i", s.quaternions[np.array(labels) - 1], q))
     off = np.flatnonzero(same < 1 - 1e-6)
     if off.size:
         k = int(off[0])
         raise RouteFileError(
-            f"{name}: quaternion {k} is not ± the {polytope} orientation of label {labels[k]}"
+            f"{name}: quaternion {k} is not ± the {s.name} orientation of label {labels[k]}"
         )
+
+
+def _grid_of(data: dict, name: str) -> str | None:
+    """The file's ``grid`` in its canonical spelling (None if absent); refused if not a grid's
+    spec, or given beside a polytope."""
+    from routesearch.core.grids import grid_spec
+    from routesearch.errors import InvalidInputError
+
+    grid = data.get("grid")
+    if grid is None:
+        return None
+    if data.get("polytope") is not None:
+        raise RouteFileError(f"{name}: names both a polytope and a grid; a route has one set")
+    try:
+        spec = grid_spec(grid)
+    except InvalidInputError as exc:
+        raise RouteFileError(f"{name}: field grid: {exc.message}") from None
+    if spec != grid:
+        raise RouteFileError(f"{name}: field grid: {grid!r} is spelled {spec!r} in route files")
+    return spec
 
 
 #: What a bound of the schema accepts, as a reader would say it.
@@ -283,8 +314,8 @@ def route_from_dict(data, *, name: str = "route") -> Route:
         )
     q = _check_quaternions(q, name)
     times = _check_times(data.get("times"), len(q), name)
-    polytope = data.get("polytope")
-    _check_polytope(polytope, labels, q, name)
+    polytope, grid = data.get("polytope"), _grid_of(data, name)
+    _check_builtin(builtin_set(polytope, grid), labels, q, name)
     cons = data.get("constraints") or {}
     route = Route(
         labels=labels,
@@ -302,6 +333,7 @@ def route_from_dict(data, *, name: str = "route") -> Route:
         symmetry=(data.get("symmetry") or {}).get("group"),
         symmetry_side=(data.get("symmetry") or {}).get("side", "body"),
         convention="passive" if passive else "active",
+        grid=grid,
     )
     if route.symmetry is not None:
         pair = equivalent_pair(q, route.symmetry, route.symmetry_side)

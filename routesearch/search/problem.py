@@ -17,11 +17,14 @@ Rules
     * ``start`` and ``end`` are 1-based labels ``1..n`` (an integer, or a string holding one).
     * A closed tour returns to its start: it takes ``start`` (where it is listed from) but no
       ``end``.
+    * A route goes through at least 2 orientations
+      (:data:`~routesearch.core.orientations.MIN_ROUTE`): a single orientation has no step, and
+      no route file, motion or figure of one. Refused with ``param="orientations"``.
     * A closed tour needs at least 3 orientations. With ``n = 2`` the "tour" would take the one
       step there and back, joining the same pair twice, which is not a tour through distinct
-      steps; with ``n = 1`` it has no step at all. Both are refused (ask for an open route).
-    * An open route through ``n > 1`` orientations visits each once, so its ends differ:
-      ``start == end`` is refused. With ``n = 1`` the single orientation is both ends.
+      steps (ask for an open route).
+    * An open route visits each orientation once, so its ends differ: ``start == end`` is
+      refused.
 
 Every violation raises :class:`routesearch.InvalidInputError` naming the parameter (a
 malformed request, not a request that was searched and found impossible).
@@ -43,6 +46,7 @@ from routesearch.core.metrics import (
     pair_angles,
 )
 from routesearch.core.orientations import (
+    MIN_ROUTE,
     Label,
     Orientations,
     OrientationSet,
@@ -233,6 +237,12 @@ class RouteProblem:
             check_distinct_under(oset, self.symmetry, symmetry_side)
 
     def _init(self, oset, name, n, metric, start, end, closed) -> None:
+        if n < MIN_ROUTE:
+            raise InvalidInputError(
+                f"a route goes through at least {MIN_ROUTE} orientations (one step); {name} has "
+                f"{n}",
+                param="orientations",
+            )
         try:
             check_metric(metric)
         except InvalidInputError as exc:
@@ -291,6 +301,14 @@ class RouteProblem:
     def polytope(self) -> str | None:
         """The polytope's name if the set is exactly a built-in polytope's, else None."""
         return None if self.orientations is None else builtin_polytope(self.orientations)
+
+    @cached_property
+    def grid(self) -> str | None:
+        """The grid's spec (``"hopf:1"``) if the set is exactly a built-in grid's, else None:
+        the source its route files record, so that their coverage can be checked."""
+        from routesearch.core.grids import builtin_grid
+
+        return None if self.orientations is None else builtin_grid(self.orientations)
 
     @property
     def steps(self) -> int:

@@ -104,6 +104,7 @@ class SolveResult(Result):
     end: int | None = None
     polytope: str | None = None
     log: list[str] = field(default_factory=list)
+    grid: str | None = None
     symmetry: str | None = None
     symmetry_side: str = "body"
 
@@ -169,6 +170,7 @@ class SolveResult(Result):
             end=problem.label(problem.end),
             polytope=problem.polytope,
             log=log,
+            grid=None if problem.polytope else problem.grid,
             symmetry=None if problem.symmetry is None else problem.symmetry.name,
             symmetry_side=problem.symmetry_side,
         )
@@ -202,6 +204,7 @@ class SolveResult(Result):
             metric=self.metric,
             closed=self.closed,
             polytope=self.polytope,
+            grid=self.grid,
             lower_bound=float(self.lower_bound),
             gap=float(self.gap),
             status=self.status,
