@@ -277,7 +277,7 @@ def test_cli_validate_invalid_and_unreadable(tmp_path, capsys):
         (["--start", "2", "--end", "2"], "start equals end (label 2)"),
         (["--closed", "--end", "2"], "closed tour"),
         (["--polytope", "cube"], "unknown polytope"),
-        (["--max-step", "abc"], "cannot read angle"),
+        (["--max-step", "abc"], "expected a positive step bound"),
         (["--time-limit", "-1"], "--time-limit: must be a positive"),
     ],
 )
@@ -608,4 +608,4 @@ def test_cli_steps_summary_for_a_general_set(capsys, metric):
 
 def test_cli_steps_by_level_for_a_polytope(capsys):
     assert main(["solve", "--polytope", "24-cell", "--metric", "paper", "--quiet"]) == 0
-    assert "steps (11): 11 × π/3 (level 0)" in capsys.readouterr().out.splitlines()
+    assert "steps (11): 11 × π/3 (level 0, 120° rotation)" in capsys.readouterr().out.splitlines()
