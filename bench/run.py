@@ -46,6 +46,7 @@ CASES = {
     "ranking": "case_ranking",
     "estimate": "case_estimate",
     "general": "case_general",
+    "shapes": "case_shapes",
 }
 
 SCHEMA = "routesearch.benchmarks/1"

@@ -18,6 +18,7 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 from scipy.spatial.transform import Rotation
 
+from bench.families import clusters
 from routesearch.core.grids import group_orientations, hopf_grid, random_orientations
 from routesearch.search.solve.exact import LENGTH_TOL, solve_exact
 from routesearch.search.solve.exact.branchcut import branch_and_cut
@@ -336,24 +337,23 @@ def test_first_route_without_lkh_is_the_iterated_search():
     assert abs(out.length - held_karp_dp(a, closed=True)) <= LENGTH_TOL
 
 
-def test_more_local_search_when_elimination_keeps_too_many_edges(monkeypatch):
-    # a first route by local search alone and a tiny edge allowance force the extra rounds
+def test_routes_from_the_lp_when_the_first_route_is_poor(monkeypatch):
+    # no kicks in the first local search: the route built from the root LP's values and the
+    # rounds of local search on the LP's neighbour lists must close the gap
     import routesearch.search.solve.exact.primal as primal
-    import routesearch.search.solve.exact.refine as refine
 
     monkeypatch.setattr(primal, "KICKS_PER_NODE", 0)
-    monkeypatch.setattr(refine, "MAX_EDGES_PER_NODE", 1)
-    q = random_orientations(40, seed=1)
+    monkeypatch.setattr(primal, "lkh_available", lambda: False)
+    q = clusters(6, 7, 2.0, seed=3)
     a = arcs(q)
-    out = solve_exact(q, closed=True, time_limit=20)
+    out = solve_exact(q, closed=True, time_limit=30)
     check_answer(out, a, closed=True)
-    assert out.stats["ils_rounds"] >= 1
-    assert out.stats["hk_passes"] >= 1  # the Held-Karp ascent was resumed from its penalties
-    # against a second model (CP-SAT on the complete graph, costs rounded to 1e-6 per step):
-    # the route is no shorter than its optimum, the proved bound no higher
+    assert out.stats["lp_bound"] <= out.length + 1e-12
+    # against a second model (CP-SAT on the complete graph, costs rounded to 1e-6 per step)
     cp = complete_graph_cpsat(a, closed=True)
     assert cp - 1e-9 <= out.length
-    assert out.lower_bound <= cp + 40 * 1e-6 + 1e-9
+    assert out.lower_bound <= cp + 42 * 1e-6 + 1e-9
+    assert out.status == "OPTIMAL"
 
 
 # --- large sets without an n x n table: neighbour lists, costs on the fly ---------------

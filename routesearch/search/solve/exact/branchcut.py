@@ -19,21 +19,30 @@ from __future__ import annotations
 
 import heapq
 import math
-import sys
 import time
 from dataclasses import dataclass, field
 
 import numpy as np
 
 from routesearch.search.solve.exact.branching import Pseudocosts, choose_edge
+from routesearch.search.solve.exact.lp import SubtourLP
 
-__all__ = ["BranchCutOutcome", "branch_and_cut"]
+__all__ = ["BranchCutOutcome", "branch_and_cut", "node_lp", "slack_cost"]
 
 UNIT_ROUNDOFF = 2.0**-53
 #: Slack cost per unit is this times the incumbent's length (plus 10 rad): dear enough never to
 #: pay at a node that can hold a better tour, small enough to keep the duals (and so the
 #: rounding margin of the reduced costs) small.
 SLACK_FACTOR = 2.0
+
+
+def slack_cost(upper: float) -> float:
+    """Cost per unit of a row's slack, for an incumbent of length ``upper``."""
+    return SLACK_FACTOR * upper + 10.0
+
+
+#: Nodes between two calls of the caller's route heuristic.
+HEURISTIC_EVERY = 10
 #: Separation rounds per B&B node.
 MAX_ROUNDS = 30
 
@@ -49,150 +58,6 @@ class BranchCutOutcome:
     nodes: int
     cuts: int
     log: list[str] = field(default_factory=list)
-
-
-def _new_highs():
-    """A silent HiGHS instance. HiGHS prints its banner on the process's first instance,
-    straight to file descriptor 1, before any option can be set: it would corrupt output such
-    as ``routesearch solve --json``, so that one construction writes to /dev/null."""
-    import ctypes
-    import os
-
-    import highspy
-
-    sys.stdout.flush()
-    try:
-        saved, null = os.dup(1), os.open(os.devnull, os.O_WRONLY)
-    except OSError:  # no file descriptor 1 to protect
-        return highspy.Highs()
-    try:
-        os.dup2(null, 1)
-        h = highspy.Highs()
-        ctypes.CDLL(None).fflush(None)
-    finally:
-        os.dup2(saved, 1)
-        os.close(saved)
-        os.close(null)
-    h.setOptionValue("output_flag", False)
-    # Every LP after the first is a small change of the last: warm-started dual simplex, no
-    # presolve (which would discard the basis on each bound change)
-    h.setOptionValue("presolve", "off")
-    return h
-
-
-class _LP:
-    """The LP with its cut pool; columns: edges, then one or two slacks per row."""
-
-    def __init__(self, n_nodes, ei, ej, cost, lower, upper, slack_cost):
-        import highspy
-
-        self.h = _new_highs()
-        self.h.setOptionValue("output_flag", False)
-        self.h.setOptionValue("threads", 1)
-        # tight tolerances: the real bound from the duals is then within ~1e-10 of the LP value
-        self.h.setOptionValue("dual_feasibility_tolerance", 1e-10)
-        self.h.setOptionValue("primal_feasibility_tolerance", 1e-10)
-        self.n, self.ei, self.ej = n_nodes, ei, ej
-        self.m = len(ei)
-        self.cost = cost
-        self.slack_cost = float(slack_cost)
-        self.rows: list[tuple[np.ndarray, float, float]] = []  # (edge columns, lower, upper)
-        self.cut_sets: set[bytes] = set()
-        inf = highspy.kHighsInf
-        self.inf = inf
-        self.h.addCols(self.m, cost, lower, upper, 0, [], [], [])
-        self.bounds = (np.asarray(lower, dtype=float).copy(), np.asarray(upper, dtype=float).copy())
-        for v in range(n_nodes):
-            cols = np.nonzero((ei == v) | (ej == v))[0]
-            self._add_row(cols, 2.0, 2.0, two_slacks=True)
-
-    def _add_row(self, cols, lo, hi, *, two_slacks=False):
-        cols = np.asarray(cols, dtype=np.int32)
-        h_lo = lo if lo > -math.inf else -self.inf
-        h_hi = hi if hi < math.inf else self.inf
-        self.h.addRow(h_lo, h_hi, len(cols), cols, np.ones(len(cols)))
-        r = len(self.rows)
-        self.rows.append((cols, lo, hi))
-        # a slack that relaxes the row: +1 for >= rows, -1 for <= rows, both for equalities
-        signs = (1.0, -1.0) if two_slacks else ((1.0,) if hi == math.inf else (-1.0,))
-        for sign in signs:
-            self.h.addCol(
-                self.slack_cost, 0.0, 2.0, 1, np.array([r], dtype=np.int32), np.array([sign])
-            )
-
-    def add_cut(self, mask: np.ndarray) -> bool:
-        """Subtour constraint x(delta(S)) >= 2 for the node set ``mask``."""
-        key = b"S" + np.packbits(mask if mask[0] else ~mask).tobytes()
-        if key in self.cut_sets:
-            return False
-        self.cut_sets.add(key)
-        cols = np.nonzero(mask[self.ei] != mask[self.ej])[0]
-        self._add_row(cols, 2.0, math.inf)
-        return True
-
-    def add_blossom(self, handle: np.ndarray, teeth: np.ndarray) -> bool:
-        """2-matching constraint x(E(H)) + x(T) <= |H| + (|T| - 1) / 2 (|T| odd)."""
-        key = b"B" + np.packbits(handle).tobytes() + np.sort(teeth).tobytes()
-        if key in self.cut_sets:
-            return False
-        self.cut_sets.add(key)
-        inside = np.nonzero(handle[self.ei] & handle[self.ej])[0]
-        cols = np.union1d(inside, teeth)
-        self._add_row(cols, -math.inf, float(handle.sum() + (len(teeth) - 1) // 2))
-        return True
-
-    def set_bounds(self, lower, upper):
-        """Set the edge bounds, passing HiGHS only the columns that change."""
-        cur_lo, cur_hi = self.bounds
-        idx = np.nonzero((cur_lo != lower) | (cur_hi != upper))[0].astype(np.int32)
-        if len(idx):
-            self.h.changeColsBounds(len(idx), idx, lower[idx], upper[idx])
-            self.bounds = (lower.copy(), upper.copy())
-
-    def solve(self, deadline=None):
-        if deadline is not None:
-            self.h.setOptionValue("time_limit", max(0.01, deadline - time.perf_counter()))
-        self.h.run()  # any multipliers give a valid bound, so a stopped LP is still sound
-        sol = self.h.getSolution()
-        x = np.asarray(sol.col_value)[: self.m]
-        y = np.asarray(sol.row_dual)
-        return x, y
-
-    def matrix(self):
-        """The rows as a sparse matrix over the edge columns (cached until a row is added)."""
-        from scipy.sparse import csr_matrix
-
-        if getattr(self, "_cache", (None, -1))[1] != len(self.rows):
-            cols = np.concatenate([r[0] for r in self.rows])
-            rows = np.repeat(np.arange(len(self.rows)), [len(r[0]) for r in self.rows])
-            a = csr_matrix((np.ones(len(cols)), (rows, cols)), shape=(len(self.rows), self.m))
-            lo = np.array([r[1] for r in self.rows])
-            hi = np.array([r[2] for r in self.rows])
-            self._cache = ((a.T.tocsr(), lo, hi, np.diff(a.tocsc().indptr)), len(self.rows))
-        return self._cache[0]
-
-    def safe_bound(self, y, lower, upper) -> tuple[float, np.ndarray]:
-        """Real lower bound on c.x over the box [lower, upper] from multipliers ``y``, and the
-        reduced costs rounded down (for fixing)."""
-        at, lo_rows, hi_rows, count = self.matrix()
-        y = y.copy()
-        y[hi_rows == math.inf] = np.maximum(y[hi_rows == math.inf], 0.0)  # >= rows: y >= 0
-        y[lo_rows == -math.inf] = np.minimum(y[lo_rows == -math.inf], 0.0)  # <= rows: y <= 0
-        ay = np.abs(y)
-        r = self.cost - at @ y
-        mag = np.abs(self.cost) + at @ ay
-        # each reduced cost is a sum of count + 1 terms: error <= (count + 1) u mag, doubled
-        r_lo = r - 2.0 * (count + 2) * UNIT_ROUNDOFF * mag
-        terms = np.minimum(lower * r_lo, upper * r_lo)
-        # Slack columns: cost P, bounds [0, 2], coefficient +-1, so reduced cost >= P - |y_k|
-        # and each contributes min(0, 2 (P - |y_k|)) at worst (two per equality row).
-        p_lo = self.slack_cost * (1 - 4 * UNIT_ROUNDOFF) - ay * (1 + 4 * UNIT_ROUNDOFF)
-        slack = (np.minimum(0.0, 2.0 * p_lo) * 2.0).tolist()
-        b = np.where(hi_rows == math.inf, lo_rows, hi_rows)
-        rhs = (b * y).tolist()
-        total = math.fsum(rhs + terms.tolist() + slack)
-        err = 4.0 * UNIT_ROUNDOFF * math.fsum(np.abs(rhs).tolist() + np.abs(terms).tolist())
-        return total - err - 4.0 * UNIT_ROUNDOFF * abs(total), r_lo
 
 
 def _blossoms(n, ei, ej, x, eps=1e-6):
@@ -244,14 +109,28 @@ def _separate(n, ei, ej, x, *, min_cut: bool, eps=1e-6, deadline=math.inf) -> li
         return [label == c for c in range(k)]
     if not min_cut:
         return []
+    # Shrink the edges at 1 (Padberg & Rinaldi): a cut through none of them is found on the
+    # smaller graph; the cut sets are node sets all the same, checked against x below.
+    one = w >= 1.0 - 1e-9
+    ng, group = connected_components(
+        coo_matrix((np.ones(one.sum()), (a[one], b[one])), shape=(n, n)), directed=False
+    )
+    if ng <= 2:
+        return (
+            [group == 0] if ng == 2 and float(x[(group[ei] != group[ej])].sum()) < 2 - eps else []
+        )
+    ga, gb = group[a], group[b]
+    cross = ga != gb
+    ga, gb, w = ga[cross], gb[cross], w[cross]
     cap = np.floor(w * 1e6).astype(np.int32)
     graph = csr_matrix(
-        (np.concatenate([cap, cap]), (np.concatenate([a, b]), np.concatenate([b, a]))), shape=(n, n)
+        (np.concatenate([cap, cap]), (np.concatenate([ga, gb]), np.concatenate([gb, ga]))),
+        shape=(ng, ng),
     )
     graph.sum_duplicates()
     found, seen = [], set()
-    sink_side_done = np.zeros(n, dtype=bool)
-    for t in range(1, n):
+    sink_side_done = np.zeros(ng, dtype=bool)
+    for t in range(1, ng):
         if sink_side_done[t]:
             continue
         if time.perf_counter() > deadline:
@@ -262,10 +141,11 @@ def _separate(n, ei, ej, x, *, min_cut: bool, eps=1e-6, deadline=math.inf) -> li
         resid = graph - res.flow
         resid.data = (resid.data > 0).astype(np.int8)
         resid.eliminate_zeros()
-        side = np.zeros(n, dtype=bool)
-        side[breadth_first_order(resid, 0, directed=True, return_predecessors=False)] = True
+        gside = np.zeros(ng, dtype=bool)
+        gside[breadth_first_order(resid, 0, directed=True, return_predecessors=False)] = True
+        sink_side_done |= ~gside
+        side = gside[group]
         cut = float(x[side[ei] != side[ej]].sum())
-        sink_side_done |= ~side
         key = side.tobytes()
         if cut < 2.0 - eps and key not in seen:
             seen.add(key)
@@ -292,8 +172,9 @@ def _is_tour(n, ei, ej, x) -> list[tuple[int, int]] | None:
     return list(zip(ei[chosen].tolist(), ej[chosen].tolist(), strict=True))
 
 
-def _node_lp(lp, lower, upper, deadline, *, min_cut=True):
-    """Solve a node's LP with cut rounds; returns (x, safe bound)."""
+def node_lp(lp, lower, upper, deadline, *, min_cut=True):
+    """Solve a node's LP with cut rounds; returns ``(x, safe bound, reduced costs rounded
+    down, duals)``."""
     lp.set_bounds(lower, upper)
     x, y = lp.solve(deadline)
     for _ in range(MAX_ROUNDS):
@@ -310,7 +191,7 @@ def _node_lp(lp, lower, upper, deadline, *, min_cut=True):
             break
         x, y = lp.solve(deadline)
     bound, r_lo = lp.safe_bound(y, lower, upper)
-    return x, bound, r_lo
+    return x, bound, r_lo, y
 
 
 def _fix_by_reduced_cost(lo, hi, bound, r_lo, target):
@@ -354,19 +235,34 @@ def branch_and_cut(
     deadline: float,
     stop_gap: float = 0.0,
     on_progress=None,
+    lp: SubtourLP | None = None,
+    heuristic=None,
 ) -> BranchCutOutcome:
     """Shortest tour on the edges ``(ei, ej)`` with real costs ``cost``.
 
     ``upper`` is the length of a known tour (which need not use only these edges); nodes whose
     real bound reaches ``upper - prune_tol`` are pruned. ``fixed_one`` marks edges every tour
-    must use. Stops at ``deadline`` or once ``best - bound <= stop_gap``.
+    must use. Stops at ``deadline`` or once ``best - bound <= stop_gap``. ``lp``, when given,
+    is a root LP already built on these edges (its columns and cuts are kept). ``heuristic(x)``,
+    when given, is called with the LP solution of the root and of every
+    :data:`HEURISTIC_EVERY`-th node and returns the length of a route it found (or None); a
+    shorter one becomes the incumbent that prunes (its route is the caller's to keep).
     """
     lower = fixed_one.astype(float)
     upper_b = np.ones(len(ei))
-    lp = _LP(n_nodes, ei, ej, cost, lower, upper_b, SLACK_FACTOR * upper + 10.0)
+    if lp is None:
+        lp = SubtourLP(n_nodes, ei, ej, cost, lower, upper_b, slack_cost(upper))
     best, best_edges = upper, None
-    x, root, r_lo = _node_lp(lp, lower, upper_b, deadline)
+    x, root, r_lo, _ = node_lp(lp, lower, upper_b, deadline)
     log = [f"root LP with {len(lp.cut_sets)} cuts: real bound {root:.9f}"]
+
+    def try_heuristic(xv):
+        nonlocal best, best_edges
+        found = heuristic(xv) if heuristic is not None else None
+        if found is not None and found < best:
+            best, best_edges = found, None
+
+    try_heuristic(x)
     base = (lower, upper_b)
     # open nodes hold only their bound changes and the LP solution's support (memory: a few
     # kB a node, not 4 arrays over every edge); reduced-cost fixing is applied when a node is
@@ -388,6 +284,8 @@ def branch_and_cut(
             closed_bound = min(closed_bound, node_bound)
             continue
         lo, hi, x = _unpack(packed, base)
+        if nodes % HEURISTIC_EVERY == 0:
+            try_heuristic(x)
         tour = _is_tour(n_nodes, ei, ej, x)
         if tour is not None:
             length = math.fsum(cost[np.nonzero(x > 0.5)[0]].tolist())
@@ -399,7 +297,7 @@ def branch_and_cut(
         for val in (1.0, 0.0):
             clo, chi = lo.copy(), hi.copy()
             clo[e] = chi[e] = val
-            cx, cb, cr = _node_lp(lp, clo, chi, deadline, min_cut=False)
+            cx, cb, cr, _ = node_lp(lp, clo, chi, deadline, min_cut=False)
             pc.record(e, val, float(x[e]), cb - node_bound)
             if cb >= best - prune_tol:
                 closed_bound = min(closed_bound, cb)

@@ -22,10 +22,12 @@ from numba import njit
 
 from routesearch.search.solve.exact.costs import TourCosts, nearest_neighbours
 
-__all__ = ["ils_tour", "neighbour_lists"]
+__all__ = ["guided_neighbours", "ils_tour", "neighbour_lists"]
 
 #: Neighbours per node in the move lists.
 NEIGHBOURS = 10
+#: Kicks over the whole tour (every other one) up to this many nodes: each costs O(N).
+WIDE_MAX = 5000
 #: Largest position span of the two segments of a kick.
 KICK_SPAN = 50
 
@@ -81,6 +83,31 @@ def neighbour_lists(costs: TourCosts, k: int = NEIGHBOURS) -> np.ndarray:
         else:
             out[v, a:k] = near[v, a:]
     out[m, :k] = np.argsort(sp, kind="stable")[:k]
+    return out
+
+
+def guided_neighbours(costs: TourCosts, nbr: np.ndarray, ei, ej) -> np.ndarray:
+    """The lists ``nbr`` (see :func:`neighbour_lists`) with the partners ``ej[k]`` of nodes
+    ``ei[k]`` merged in, each list sorted by cost again (the moves stop at the first neighbour
+    dearer than the edge they would remove) and ``-1`` padded."""
+    n = costs.size
+    rows = np.repeat(np.arange(n), nbr.shape[1])
+    a = np.concatenate([rows, np.asarray(ei, dtype=np.int64)])
+    b = np.concatenate([nbr.ravel(), np.asarray(ej, dtype=np.int64)])
+    ok = (b >= 0) & (a != b)
+    pairs = np.unique(np.stack([a[ok], b[ok]], axis=1), axis=0)
+    a, b = pairs[:, 0], pairs[:, 1]
+    sp = _special_costs(costs)
+    on_sp = (a == n - 1) | (b == n - 1)
+    c = np.empty(len(a))
+    c[on_sp] = sp[np.where(a == n - 1, b, a)[on_sp]]
+    c[~on_sp] = costs.edge_cost(a[~on_sp], b[~on_sp])
+    order = np.lexsort((b, c, a))
+    a, b = a[order], b[order]
+    start = np.searchsorted(a, np.arange(n))
+    rank = np.arange(len(a)) - start[a]
+    out = np.full((n, int(rank.max()) + 1), -1, dtype=np.int64)
+    out[a, rank] = b
     return out
 
 
@@ -300,8 +327,11 @@ def _kicks(cm, nbr, tour, best, pos, buf, queue, inq, state, ends, kicks, eps):
     n = len(tour)
     span = min(KICK_SPAN, n - 2)
     gained = 0.0
-    for _ in range(kicks):
-        added = _kick(cm, tour, pos, buf, queue, inq, state, span)
+    for t in range(kicks):
+        # every other kick spans the whole tour (sets up to WIDE_MAX): on clustered sets the
+        # order of whole clusters changes only by such moves
+        wide = t % 2 == 1 and n <= WIDE_MAX
+        added = _kick(cm, tour, pos, buf, queue, inq, state, n - 2 if wide else span)
         g = _local_search(cm, nbr, tour, pos, buf, queue, inq, state, ends, eps)
         if g - added > eps:
             gained += g - added

@@ -28,7 +28,6 @@ __all__ = [
     "HeldKarp",
     "OneTree",
     "bound_margin",
-    "edge_lower_bounds",
     "held_karp",
     "one_tree",
     "sparse_one_tree",
@@ -217,45 +216,3 @@ def held_karp(
     tree = one_tree(costs, pi)
     proved = tree.value - bound_margin(costs, pi, tree.value)
     return HeldKarp(proved, pi, tree, it, bool(np.all(tree.degree == 2)))
-
-
-def edge_lower_bounds(costs: TourCosts, hk: HeldKarp) -> tuple[np.ndarray, np.ndarray]:
-    """Proved lower bounds on every tour through each edge (dense costs only).
-
-    Returns
-    -------
-    inner : ndarray, shape (N-1, N-1)
-        Bound for tours through edge ``(i, j)`` of non-special nodes.
-    special : ndarray, shape (N-1,)
-        Bound for tours through the edge from the special node to ``j``.
-    """
-    tree, pi = hk.tree, hk.pi
-    m = costs.size - 1
-    w = tree.value
-    margin = w - hk.bound  # the margin held_karp subtracted
-    # beta[i, j] = the largest modified cost on the tree path from i to j (Prim order).
-    pos = np.empty(m, dtype=np.int64)
-    pos[tree.order] = np.arange(m)
-    beta = np.zeros((m, m))
-    for k in range(1, m):
-        v = tree.order[k]
-        p = pos[tree.parent[v]]
-        row = np.maximum(beta[p, :k], tree.weight[v])
-        row[p] = tree.weight[v]
-        beta[k, :k] = row
-        beta[:k, k] = row
-    beta = beta[np.ix_(pos, pos)]
-    f = costs.dense + pi[:, None] + pi[None, :]
-    inner = w + (f - beta) - 2.0 * margin
-    np.fill_diagonal(inner, math.inf)
-    pair, fs = _special_pair(costs, pi)
-    free_pair = [j for j in pair if j not in costs.forced]
-    # Forcing a special edge to j replaces the dearest non-forced special edge.
-    out = max((fs[j] for j in free_pair), default=math.inf)
-    finite = np.isfinite(costs.special)
-    special = np.full(m, math.inf)
-    if out < math.inf:
-        special[finite] = w + (fs[finite] - out) - 2.0 * margin
-    special[list(pair)] = hk.bound
-    special[~finite] = math.inf
-    return np.maximum(inner, hk.bound), np.maximum(special, hk.bound)

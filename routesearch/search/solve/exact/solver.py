@@ -10,11 +10,10 @@ an :class:`ExactOutcome`. Steps, each bounded by the one wall-clock deadline:
 3. the Held-Karp 1-tree bound with subgradient penalties, proved in real arithmetic;
 4. sets above :data:`BRANCH_CUT_MAX`: more rounds of local search in the time left, and the
    Held-Karp bound is the answer; otherwise
-5. alpha-nearness elimination: an edge whose every 1-tree exceeds the best route (less half of
-   ``LENGTH_TOL``) is in no shorter route; while it keeps too many edges, more local search and
-   a resumed Held-Karp ascent (:mod:`.refine`), then on the surviving graph
-6. branch-and-cut with subtour and 2-matching cuts, reliability branching (:mod:`.branching`)
-   and real (safe) dual bounds.
+5. the subtour/2-matching LP on the complete graph by pricing (:mod:`.root`), routes built from
+   its values and local search on its cheap edges, reduced-cost elimination and branch-and-cut
+   with subtour and 2-matching cuts, reliability branching and real (safe) dual bounds until the
+   proof, the asked gap or the deadline (:mod:`.lpphase`).
 
 ``OPTIMAL`` only when the proved bound meets the route within ``LENGTH_TOL``; otherwise the
 best route, the proved bound and the gap, and the reason. SIGINT/SIGTERM stop the search:
@@ -32,7 +31,6 @@ import numpy as np
 
 from routesearch.core.metrics import LENGTH_TOL
 from routesearch.errors import Terminated
-from routesearch.search.solve.exact.branchcut import branch_and_cut
 from routesearch.search.solve.exact.costs import (
     DENSE_LIMIT,
     TourCosts,
@@ -40,14 +38,10 @@ from routesearch.search.solve.exact.costs import (
     tour_costs,
 )
 from routesearch.search.solve.exact.ils import neighbour_lists
+from routesearch.search.solve.exact.lpphase import prove, tour_from_edges
 from routesearch.search.solve.exact.onetree import bound_margin, held_karp, one_tree
 from routesearch.search.solve.exact.primal import first_tour, two_opt_tour
-from routesearch.search.solve.exact.refine import (
-    MAX_EDGES_PER_NODE,
-    improve_large,
-    tighten,
-    valid_tour,
-)
+from routesearch.search.solve.exact.refine import improve_large, valid_tour
 
 __all__ = ["ENUMERATE_MAX", "LENGTH_TOL", "ExactInterrupted", "ExactOutcome", "solve_exact"]
 
@@ -134,19 +128,6 @@ def _route_from_tour(costs: TourCosts, tour: list[int]) -> list[int]:
     if (s is not None and order[0] != s) or (s is None and e is not None and order[-1] != e):
         order = order[::-1]
     return order
-
-
-def _tour_from_edges(size: int, edges: list[tuple[int, int]]) -> list[int]:
-    nbr: dict[int, list[int]] = {v: [] for v in range(size)}
-    for a, b in edges:
-        nbr[a].append(b)
-        nbr[b].append(a)
-    tour, prev, node = [size - 1], None, size - 1
-    for _ in range(size - 1):
-        nxt = nbr[node][0] if nbr[node][0] != prev else nbr[node][1]
-        tour.append(nxt)
-        prev, node = node, nxt
-    return tour
 
 
 def _enumerate(costs: TourCosts) -> tuple[list[int], float]:
@@ -274,7 +255,7 @@ def _solve(costs, t0, time_limit, gap, seed, progress, keep) -> ExactOutcome:
         if progress is not None:
             progress(upper, hk.bound, time.perf_counter() - t0)
     if hk.is_tour:  # the 1-tree is itself a route: take it if shorter
-        t = _tour_from_edges(costs.size, hk.tree.edges())
+        t = tour_from_edges(costs.size, hk.tree.edges())
         if valid_tour(costs, t) and costs.tour_length(t) < upper:
             tour, upper = t, costs.tour_length(t)
     if upper - hk.bound <= LENGTH_TOL or costs.dense is None or large:
@@ -292,7 +273,7 @@ def _solve(costs, t0, time_limit, gap, seed, progress, keep) -> ExactOutcome:
     if deadline - time.perf_counter() < SECONDS_PER_EDGE * costs.size**2:
         why = hk_why + "; no time left for alpha-nearness and branch-and-cut, so this is the bound"
         return done(tour, hk.bound, why, stats)
-    return _branch_and_cut_phase(
+    return _lp_phase(
         costs, tour, upper, hk, deadline, gap, progress, t0, stats, hk_why, done, keep, seed
     )
 
@@ -353,74 +334,15 @@ def _hk_why(hk) -> str:
     )
 
 
-def _branch_and_cut_phase(
-    costs, tour, upper, hk, deadline, gap, progress, t0, stats, hk_why, done, keep, seed
-):
-    m = costs.size - 1
-    resumed = hk
-    tour, upper, hk, (ei, ej, excluded) = tighten(
-        costs,
-        tour,
-        upper,
-        hk,
-        deadline,
-        seed,
-        keep,
-        stats,
-        min_left=4 * SECONDS_PER_EDGE * costs.size**2,
-    )
-    if hk is not resumed:  # the resumed ascent proved more
-        hk_why = _hk_why(hk) + f" (resumed {stats['hk_passes']} times)"
-        stats["held_karp"] = hk.bound
-        keep["bound"], keep["why"] = hk.bound, hk_why
-        keep["steps"].append(hk_why)
-    stats["edges_kept"] = int(len(ei))
-    stats["edges_total"] = int(m * (m - 1) // 2 + np.isfinite(costs.special).sum())
-    fixed = np.isin(ej, list(costs.forced)) & (ei == m)
-    cost = costs.edge_cost(ei, ej)
-    if len(ei) > MAX_EDGES_PER_NODE * costs.size or time.perf_counter() > deadline:
-        # the route is too far from the bound (or no time is left) for the LP to pay
-        why = (
-            f"{hk_why}; alpha-nearness kept {len(ei)} of {stats['edges_total']} edges, too many "
-            "for branch-and-cut in the time left, so this is the bound"
-        )
-        return done(tour, hk.bound, why, stats)
+def _lp_phase(costs, tour, upper, hk, deadline, gap, progress, t0, stats, hk_why, done, keep, seed):
+    """The priced root LP and branch-and-cut (:mod:`.lpphase`), reporting as it goes."""
 
     def report(best, bound):
-        proved = max(min(bound, excluded), hk.bound)
-        if proved > keep["bound"]:  # for a signal: the bound branch-and-cut has proved so far
-            keep["bound"] = proved
-            keep["why"] = (
-                f"{hk_why}; alpha-nearness kept {len(ei)} edges (every route through an "
-                f"eliminated edge is >= {excluded:.9f}); branch-and-cut on them had proved "
-                f"{proved:.9f} when stopped"
-            )
+        if bound > keep["bound"]:  # for a signal: the bound proved so far
+            keep["bound"] = bound
+            keep["why"] = f"{hk_why}; the LP and branch-and-cut had proved {bound:.9f} when stopped"
         if progress is not None:
-            progress(best, proved, time.perf_counter() - t0)
+            progress(best, bound, time.perf_counter() - t0)
 
-    bc = branch_and_cut(
-        costs.size,
-        ei,
-        ej,
-        cost,
-        fixed_one=fixed,
-        upper=upper,
-        prune_tol=LENGTH_TOL / 2,
-        deadline=deadline,
-        stop_gap=gap * upper,
-        on_progress=report,
-    )
-    stats.update(nodes=bc.nodes, cuts=bc.cuts)
-    if bc.tour_edges is not None and bc.tour_length < upper:
-        tour = _tour_from_edges(costs.size, bc.tour_edges)
-        upper = costs.tour_length(tour)
-    lb = max(hk.bound, min(bc.bound, excluded))
-    why = (
-        f"{hk_why}; alpha-nearness kept {len(ei)} of {stats['edges_total']} edges (every route "
-        f"through an eliminated edge is >= {excluded:.9f}); branch-and-cut on them "
-        f"({bc.nodes} nodes, {bc.cuts} subtour and 2-matching cuts, bounds from HiGHS duals "
-        f"checked in real arithmetic): {bc.status.lower()}, bound {bc.bound:.9f}"
-    )
-    if bc.status != "OPTIMAL":
-        why += " (stopped by the time limit or the requested gap)"
-    return done(tour, lb, why, stats)
+    tour, lb, why = prove(costs, tour, upper, hk, deadline, gap, seed, keep, stats, report)
+    return done(tour, lb, f"{hk_why}; {why}", stats)

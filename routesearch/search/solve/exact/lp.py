@@ -1,0 +1,244 @@
+"""The subtour LP of the tour problem in HiGHS, its cut pool and its real (safe) dual bound.
+
+Columns are edges (more can be added: pricing), then one or two slack columns per row (cost
+``slack_cost``, above any route) so that every LP is feasible and every bound comes from duals.
+Rows are the degree equations ``x(delta(v)) = 2``, subtour cuts ``x(delta(S)) >= 2`` and
+2-matching (blossom) cuts ``x(E(H)) + x(T) <= |H| + (|T| - 1) / 2``. Each cut is kept by its
+definition (the node set, the handle and teeth), so that an edge added later gets its right
+coefficient in every row.
+
+Bounds in real arithmetic (Neumaier & Shcherbina 2004): for *any* row multipliers ``y`` (those
+of cut rows clipped to their sign), every ``x`` in a box satisfies
+``c.x >= b.y + sum_e min(l_e r_e, u_e r_e)`` with ``r = c - A^T y``; the reduced costs are
+widened by a rigorous bound on their rounding error and the sums correctly rounded.
+"""
+
+from __future__ import annotations
+
+import math
+import sys
+import time
+
+import numpy as np
+
+__all__ = ["SubtourLP", "UNIT_ROUNDOFF", "new_highs"]
+
+UNIT_ROUNDOFF = 2.0**-53
+
+
+def new_highs():
+    """A silent HiGHS instance. HiGHS prints its banner on the process's first instance,
+    straight to file descriptor 1, before any option can be set: it would corrupt output such
+    as ``routesearch solve --json``, so that one construction writes to /dev/null."""
+    import ctypes
+    import os
+
+    import highspy
+
+    sys.stdout.flush()
+    try:
+        saved, null = os.dup(1), os.open(os.devnull, os.O_WRONLY)
+    except OSError:  # no file descriptor 1 to protect
+        return highspy.Highs()
+    try:
+        os.dup2(null, 1)
+        h = highspy.Highs()
+        ctypes.CDLL(None).fflush(None)
+    finally:
+        os.dup2(saved, 1)
+        os.close(saved)
+        os.close(null)
+    h.setOptionValue("output_flag", False)
+    # Every LP after the first is a small change of the last: warm-started dual simplex, no
+    # presolve (which would discard the basis on each bound change)
+    h.setOptionValue("presolve", "off")
+    return h
+
+
+class SubtourLP:
+    """The LP with its cut pool; ``ei, ej, cost`` are the edge columns (0-based node pairs)."""
+
+    def __init__(self, n_nodes, ei, ej, cost, lower, upper, slack_cost):
+        import highspy
+
+        self.h = new_highs()
+        self.h.setOptionValue("threads", 1)
+        # tight tolerances: the real bound from the duals is then within ~1e-10 of the LP value
+        self.h.setOptionValue("dual_feasibility_tolerance", 1e-10)
+        self.h.setOptionValue("primal_feasibility_tolerance", 1e-10)
+        self.n = n_nodes
+        self.ei = np.asarray(ei, dtype=np.int64)
+        self.ej = np.asarray(ej, dtype=np.int64)
+        self.cost = np.asarray(cost, dtype=float)
+        self.slack_cost = float(slack_cost)
+        self.rows: list[tuple[np.ndarray, float, float]] = []  # (edge indices, lower, upper)
+        self.defs: list[tuple] = []  # what each row is: ("deg", v), ("S", mask), ("B", handle)
+        self.cut_sets: set[bytes] = set()
+        self.inf = highspy.kHighsInf
+        m = len(self.ei)
+        self.h.addCols(m, self.cost, lower, upper, 0, [], [], [])
+        self.col = np.arange(m, dtype=np.int32)  # HiGHS column of each edge
+        self.n_cols = m
+        self.bounds = (np.asarray(lower, dtype=float).copy(), np.asarray(upper, dtype=float).copy())
+        for v in range(n_nodes):
+            cols = np.nonzero((self.ei == v) | (self.ej == v))[0]
+            self._add_row(cols, 2.0, 2.0, ("deg", v), two_slacks=True)
+
+    @property
+    def m(self) -> int:
+        """Number of edge columns."""
+        return len(self.ei)
+
+    def _add_row(self, cols, lo, hi, what, *, two_slacks=False):
+        cols = np.asarray(cols, dtype=np.int64)
+        h_lo = lo if lo > -math.inf else -self.inf
+        h_hi = hi if hi < math.inf else self.inf
+        self.h.addRow(h_lo, h_hi, len(cols), self.col[cols], np.ones(len(cols)))
+        r = len(self.rows)
+        self.rows.append((cols, lo, hi))
+        self.defs.append(what)
+        # a slack that relaxes the row: +1 for >= rows, -1 for <= rows, both for equalities
+        signs = (1.0, -1.0) if two_slacks else ((1.0,) if hi == math.inf else (-1.0,))
+        for sign in signs:
+            self.h.addCol(
+                self.slack_cost, 0.0, 2.0, 1, np.array([r], dtype=np.int32), np.array([sign])
+            )
+            self.n_cols += 1
+
+    def _member(self, what, ei, ej) -> np.ndarray:
+        """Which of the edges ``(ei, ej)`` have coefficient 1 in the row defined by ``what``."""
+        kind, arg = what
+        if kind == "deg":
+            return (ei == arg) | (ej == arg)
+        if kind == "S":
+            return arg[ei] != arg[ej]
+        return arg[ei] & arg[ej]  # blossom: inside the handle (new edges are never teeth)
+
+    def add_columns(self, ei, ej, cost) -> None:
+        """New edge columns at bounds [0, 1], with their coefficients in every row so far."""
+        from scipy.sparse import coo_matrix
+
+        ei = np.asarray(ei, dtype=np.int64)
+        ej = np.asarray(ej, dtype=np.int64)
+        k = len(ei)
+        if k == 0:
+            return
+        rr, cc = [], []
+        for r, what in enumerate(self.defs):
+            hit = np.nonzero(self._member(what, ei, ej))[0]
+            rr.append(np.full(len(hit), r))
+            cc.append(hit)
+        rows, cols = np.concatenate(rr), np.concatenate(cc)
+        a = coo_matrix((np.ones(len(rows)), (rows, cols)), shape=(len(self.defs), k)).tocsc()
+        self.h.addCols(
+            k,
+            np.asarray(cost, dtype=float),
+            np.zeros(k),
+            np.ones(k),
+            len(a.data),
+            a.indptr[:-1].astype(np.int32),
+            a.indices.astype(np.int32),
+            a.data,
+        )
+        first = self.m
+        self.col = np.concatenate([self.col, np.arange(self.n_cols, self.n_cols + k)]).astype(
+            np.int32
+        )
+        self.n_cols += k
+        self.ei, self.ej = np.concatenate([self.ei, ei]), np.concatenate([self.ej, ej])
+        self.cost = np.concatenate([self.cost, cost])
+        self.bounds = (
+            np.concatenate([self.bounds[0], np.zeros(k)]),
+            np.concatenate([self.bounds[1], np.ones(k)]),
+        )
+        csr = a.tocsr()
+        for r, (old, lo, hi) in enumerate(self.rows):
+            new = csr.indices[csr.indptr[r] : csr.indptr[r + 1]] + first
+            if len(new):
+                self.rows[r] = (np.concatenate([old, new]), lo, hi)
+        self._cache = (None, -1)
+
+    def add_cut(self, mask: np.ndarray) -> bool:
+        """Subtour constraint x(delta(S)) >= 2 for the node set ``mask``."""
+        key = b"S" + np.packbits(mask if mask[0] else ~mask).tobytes()
+        if key in self.cut_sets:
+            return False
+        self.cut_sets.add(key)
+        cols = np.nonzero(mask[self.ei] != mask[self.ej])[0]
+        self._add_row(cols, 2.0, math.inf, ("S", mask.copy()))
+        return True
+
+    def add_blossom(self, handle: np.ndarray, teeth: np.ndarray) -> bool:
+        """2-matching constraint x(E(H)) + x(T) <= |H| + (|T| - 1) / 2 (|T| odd)."""
+        key = b"B" + np.packbits(handle).tobytes() + np.sort(teeth).tobytes()
+        if key in self.cut_sets:
+            return False
+        self.cut_sets.add(key)
+        inside = np.nonzero(handle[self.ei] & handle[self.ej])[0]
+        cols = np.union1d(inside, teeth)
+        self._add_row(cols, -math.inf, float(handle.sum() + (len(teeth) - 1) // 2), ("B", handle))
+        return True
+
+    def set_bounds(self, lower, upper):
+        """Set the edge bounds, passing HiGHS only the columns that change."""
+        cur_lo, cur_hi = self.bounds
+        idx = np.nonzero((cur_lo != lower) | (cur_hi != upper))[0]
+        if len(idx):
+            self.h.changeColsBounds(len(idx), self.col[idx], lower[idx], upper[idx])
+            self.bounds = (lower.copy(), upper.copy())
+
+    def solve(self, deadline=None):
+        """Run HiGHS; the edge values ``x`` and the row duals ``y``."""
+        if deadline is not None:
+            self.h.setOptionValue("time_limit", max(0.01, deadline - time.perf_counter()))
+        self.h.run()  # any multipliers give a valid bound, so a stopped LP is still sound
+        sol = self.h.getSolution()
+        x = np.asarray(sol.col_value)[self.col]
+        y = np.asarray(sol.row_dual)
+        return x, y
+
+    def matrix(self):
+        """The rows as a sparse matrix over the edge columns (cached until a row is added)."""
+        from scipy.sparse import csr_matrix
+
+        if getattr(self, "_cache", (None, -1))[1] != (len(self.rows), self.m):
+            cols = np.concatenate([r[0] for r in self.rows])
+            rows = np.repeat(np.arange(len(self.rows)), [len(r[0]) for r in self.rows])
+            a = csr_matrix((np.ones(len(cols)), (rows, cols)), shape=(len(self.rows), self.m))
+            lo = np.array([r[1] for r in self.rows])
+            hi = np.array([r[2] for r in self.rows])
+            self._cache = (
+                (a.T.tocsr(), lo, hi, np.diff(a.tocsc().indptr)),
+                (len(self.rows), self.m),
+            )
+        return self._cache[0]
+
+    def signed_duals(self, y) -> np.ndarray:
+        """``y`` with each cut row's multiplier clipped to its sign (>= rows: >= 0, <= rows:
+        <= 0): any such multipliers give a valid bound."""
+        _, lo_rows, hi_rows, _ = self.matrix()
+        y = np.asarray(y, dtype=float).copy()
+        y[hi_rows == math.inf] = np.maximum(y[hi_rows == math.inf], 0.0)
+        y[lo_rows == -math.inf] = np.minimum(y[lo_rows == -math.inf], 0.0)
+        return y
+
+    def safe_bound(self, y, lower, upper) -> tuple[float, np.ndarray]:
+        """Real lower bound on c.x over the box [lower, upper] from multipliers ``y``, and the
+        reduced costs rounded down (for fixing)."""
+        at, lo_rows, hi_rows, count = self.matrix()
+        y = self.signed_duals(y)
+        ay = np.abs(y)
+        r = self.cost - at @ y
+        mag = np.abs(self.cost) + at @ ay
+        # each reduced cost is a sum of count + 1 terms: error <= (count + 1) u mag, doubled
+        r_lo = r - 2.0 * (count + 2) * UNIT_ROUNDOFF * mag
+        terms = np.minimum(lower * r_lo, upper * r_lo)
+        # Slack columns: cost P, bounds [0, 2], coefficient +-1, so reduced cost >= P - |y_k|
+        # and each contributes min(0, 2 (P - |y_k|)) at worst (two per equality row).
+        p_lo = self.slack_cost * (1 - 4 * UNIT_ROUNDOFF) - ay * (1 + 4 * UNIT_ROUNDOFF)
+        slack = (np.minimum(0.0, 2.0 * p_lo) * 2.0).tolist()
+        b = np.where(hi_rows == math.inf, lo_rows, hi_rows)
+        rhs = (b * y).tolist()
+        total = math.fsum(rhs + terms.tolist() + slack)
+        err = 4.0 * UNIT_ROUNDOFF * math.fsum(np.abs(rhs).tolist() + np.abs(terms).tolist())
+        return total - err - 4.0 * UNIT_ROUNDOFF * abs(total), r_lo

@@ -1,0 +1,163 @@
+"""From a route and a Held-Karp bound to a proof: the priced root LP, then branch-and-cut.
+
+1. the subtour/2-matching LP on the complete graph (:mod:`.root`, by pricing);
+2. more iterated local search on neighbour lists that hold the LP's cheap edges (reduced cost
+   near 0 or in the LP's support): on clustered sets these are the links between clusters,
+   which nearest-neighbour lists miss;
+3. every edge whose reduced cost is below the gap to the best route enters the LP; the rest
+   are in no shorter route (:func:`.root.add_survivors`);
+4. branch-and-cut on that LP (:mod:`.branchcut`) until the deadline, the proof or the asked gap.
+
+Every bound is proved in real arithmetic (the LP's safe dual bounds); routes are only ever
+upper bounds.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+
+import numpy as np
+
+from routesearch.core.metrics import LENGTH_TOL
+from routesearch.search.solve.exact.branchcut import branch_and_cut
+from routesearch.search.solve.exact.costs import TourCosts
+from routesearch.search.solve.exact.ils import guided_neighbours, ils_tour
+from routesearch.search.solve.exact.lptour import greedy_tour
+from routesearch.search.solve.exact.primal import KICKS_PER_NODE
+from routesearch.search.solve.exact.refine import ils_rounds, valid_tour
+from routesearch.search.solve.exact.root import add_survivors, root_lp
+
+__all__ = ["ROOT_SHARE", "prove", "tour_from_edges"]
+
+#: Share of the time left that the root LP may take (the rest: local search, branch-and-cut).
+ROOT_SHARE = 0.6
+#: Share of the time left after the root for more local search on the LP's neighbour lists.
+SEARCH_SHARE = 0.2
+#: Kicks per node of the local search after each route built from a branch-and-cut node's LP.
+HEURISTIC_KICKS = 5
+#: LP edges of smallest reduced cost added to each node's neighbour list.
+GUIDED = 6
+
+
+def tour_from_edges(size: int, edges: list[tuple[int, int]]) -> list[int]:
+    """The tour (from the special node ``size - 1``) of a Hamiltonian cycle's edges."""
+    nbr: dict[int, list[int]] = {v: [] for v in range(size)}
+    for a, b in edges:
+        nbr[a].append(b)
+        nbr[b].append(a)
+    tour, prev, node = [size - 1], None, size - 1
+    for _ in range(size - 1):
+        nxt = nbr[node][0] if nbr[node][0] != prev else nbr[node][1]
+        tour.append(nxt)
+        prev, node = node, nxt
+    return tour
+
+
+def _start_edges(tour, hk, cand) -> tuple[np.ndarray, np.ndarray]:
+    """The root LP's first columns: candidates, the route, the final 1-tree."""
+    t = np.asarray(tour, dtype=np.int64)
+    tree = np.asarray(hk.tree.edges(), dtype=np.int64).reshape(-1, 2)
+    ei = np.concatenate([cand[0], t, tree[:, 0]])
+    ej = np.concatenate([cand[1], np.roll(t, -1), tree[:, 1]])
+    return ei, ej
+
+
+def _cheap_pairs(root) -> tuple[np.ndarray, np.ndarray]:
+    """The LP's support and, per node, its :data:`GUIDED` columns of least reduced cost."""
+    lp, r = root.lp, root.r_lo
+    m = min(len(r), lp.m)
+    ei, ej, r = lp.ei[:m], lp.ej[:m], np.where(root.x[:m] > 1e-9, -math.inf, r[:m])
+    ends = np.concatenate([ei, ej])
+    other = np.concatenate([ej, ei])
+    rr = np.concatenate([r, r])
+    order = np.lexsort((rr, ends))
+    ends, other = ends[order], other[order]
+    first = np.searchsorted(ends, ends, side="left")
+    rank = np.arange(len(ends)) - first
+    pick = rank < GUIDED
+    return ends[pick], other[pick]
+
+
+def prove(costs: TourCosts, tour, upper, hk, deadline, gap, seed, keep, stats, report):
+    """Root LP, guided local search, branch-and-cut; returns ``(tour, bound, why)``.
+
+    ``report(best, bound)`` is told of progress (and keeps the bound for a signal).
+    """
+    m = costs.size - 1
+    t_root = time.perf_counter() + ROOT_SHARE * (deadline - time.perf_counter())
+    root = root_lp(costs, _start_edges(tour, hk, keep["cand"]), upper, t_root)
+    bound = max(hk.bound, root.bound)
+    stats.update(lp_bound=root.bound, pricing_rounds=root.rounds, priced_edges=root.priced)
+    why = (
+        f"the subtour/2-matching LP on the complete graph ({root.rounds} pricing rounds, "
+        f"{root.priced} edges priced in, {len(root.lp.cut_sets)} cuts; bound from HiGHS duals "
+        f"checked in real arithmetic) proves {root.bound:.9f}"
+    )
+    if not root.complete:
+        why += " (pricing stopped by the time limit; every edge's reduced cost still counted)"
+    report(upper, bound)
+
+    def open_gap(u):
+        return u - bound > max(LENGTH_TOL, gap * u)
+
+    best = {"tour": tour, "upper": upper, "calls": 0}
+
+    def from_lp(x, kicks):
+        """A route from LP values ``x`` (greedy, then local search); its length if shorter."""
+        best["calls"] += 1
+        t = greedy_tour(costs, root.lp.ei[: len(x)], root.lp.ej[: len(x)], x)
+        t, _ = ils_tour(
+            costs, t, kicks=kicks, deadline=deadline, seed=seed + best["calls"], nbr=keep["nbr"]
+        )
+        length = costs.tour_length(t)
+        if valid_tour(costs, t) and length < best["upper"]:
+            best.update(tour=t, upper=length)
+            keep["tour"] = t
+            return length
+        return None
+
+    if open_gap(upper):
+        keep["nbr"] = guided_neighbours(costs, keep["nbr"], *_cheap_pairs(root))
+        from_lp(root.x, KICKS_PER_NODE * costs.size)
+        t_end = time.perf_counter() + SEARCH_SHARE * (deadline - time.perf_counter())
+        tour, upper, rounds = ils_rounds(
+            costs, best["tour"], best["upper"], t_end, seed + 7, keep, open_gap
+        )
+        best.update(tour=tour, upper=upper)
+        stats["guided_rounds"] = rounds
+    if not open_gap(upper) or time.perf_counter() > deadline:
+        return tour, bound, why
+    excluded = add_survivors(root, costs, upper, LENGTH_TOL / 2)
+    lp = root.lp
+    stats["edges_kept"] = int(lp.m)
+    fixed = ((lp.ei == m) & np.isin(lp.ej, costs.forced)) | (
+        (lp.ej == m) & np.isin(lp.ei, costs.forced)
+    )
+    bc = branch_and_cut(
+        costs.size,
+        lp.ei,
+        lp.ej,
+        lp.cost,
+        fixed_one=fixed,
+        upper=upper,
+        prune_tol=LENGTH_TOL / 2,
+        deadline=deadline,
+        stop_gap=gap * upper,
+        on_progress=lambda u, b: report(u, max(bound, min(b, excluded))),
+        lp=lp,
+        heuristic=lambda x: from_lp(x, HEURISTIC_KICKS * costs.size),
+    )
+    stats.update(nodes=bc.nodes, cuts=bc.cuts, lp_routes=best["calls"])
+    tour = best["tour"]
+    if bc.tour_edges is not None and bc.tour_length < best["upper"]:
+        tour = tour_from_edges(costs.size, bc.tour_edges)
+    lb = max(bound, min(bc.bound, excluded))
+    why += (
+        f"; {lp.m} edges have a reduced cost below the gap (every route through another is "
+        f">= {excluded:.9f}); branch-and-cut on them ({bc.nodes} nodes, {bc.cuts} subtour and "
+        f"2-matching cuts): {bc.status.lower()}, bound {bc.bound:.9f}"
+    )
+    if bc.status != "OPTIMAL":
+        why += " (stopped by the time limit or the requested gap)"
+    return tour, lb, why
