@@ -8,10 +8,6 @@ finds the minimum for those floats; each float differs from the real modified co
 ``2 u (|c| + 2 max|pi|)`` (u = 2**-53), so subtracting ``N`` times that, plus the error of the
 correctly rounded sums (``math.fsum``) and a per-step allowance for the arc evaluation itself,
 gives a bound that holds in real arithmetic (:func:`bound_margin`).
-
-The same tree gives, for every edge ``e``, a lower bound on every tour through ``e``: the
-cheapest 1-tree forced to contain ``e`` (:func:`edge_lower_bounds`, Helsgaun's alpha-nearness).
-An edge whose bound exceeds a route's length cannot be in a shorter route.
 """
 
 from __future__ import annotations

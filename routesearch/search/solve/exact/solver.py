@@ -54,7 +54,7 @@ CANDIDATES = 10
 BRANCH_CUT_MAX = 2000
 #: Share of the time limit kept back after the search's deadline.
 DEADLINE_RESERVE = 0.005
-#: Time per edge of the complete graph that alpha-nearness elimination needs (O(N^2) arrays;
+#: Time per edge of the complete graph that the priced LP and its elimination need (O(N^2) arrays;
 #: twice what it took at N = 2000 on the shared 2-core machine): with less time left than that
 #: the Held-Karp bound is the answer, so that the time limit holds.
 SECONDS_PER_EDGE = 2.5e-7
@@ -271,7 +271,7 @@ def _solve(costs, t0, time_limit, gap, seed, progress, keep) -> ExactOutcome:
     if gap > 0 and (upper - hk.bound) <= gap * upper:
         return done(tour, hk.bound, hk_why + f"; within the requested gap {gap:g}", stats)
     if deadline - time.perf_counter() < SECONDS_PER_EDGE * costs.size**2:
-        why = hk_why + "; no time left for alpha-nearness and branch-and-cut, so this is the bound"
+        why = hk_why + "; no time left for the LP and branch-and-cut, so this is the bound"
         return done(tour, hk.bound, why, stats)
     return _lp_phase(
         costs, tour, upper, hk, deadline, gap, progress, t0, stats, hk_why, done, keep, seed
