@@ -25,6 +25,8 @@ import resource
 import sys
 import time
 
+import numpy as np
+
 from bench.families import FAMILIES, family
 from bench.harness import row, side, skipped_side
 
@@ -35,7 +37,7 @@ DEFAULT_ROWS = [("clusters-10x20-3deg", True), ("clusters-10x20-3deg", False)]
 #: routesearch's time limit (the target: proved within it).
 OURS_LIMIT = 30.0
 #: The textbook's time limit.
-TEXTBOOK_LIMIT = 300.0
+TEXTBOOK_LIMIT = 120.0
 
 
 def _in_child(fn, *args):
@@ -101,8 +103,28 @@ def _textbook(q, closed, limit):
     }
 
 
+_WARM: list[bool] = []
+
+
+def _warm_up() -> None:
+    """Compile the solver's numba code once in this process (children inherit it), so that no
+    row pays the one-off compilation (minutes on a loaded machine, cached on disk after)."""
+    if _WARM:
+        return
+    from routesearch.search.solve.exact import solve_exact
+    from routesearch.search.solve.exact.costs import tour_costs
+    from routesearch.search.solve.exact.lptour import greedy_tour
+
+    q = family("clusters-10x20-3deg")[:60]
+    solve_exact(q, closed=True, time_limit=20)
+    c = tour_costs(n=60, closed=False, start=None, end=None, q=q)
+    greedy_tour(c, np.array([0]), np.array([1]), np.array([1.0]))
+    _WARM.append(True)
+
+
 def compare(name: str, closed: bool, *, ours_limit=OURS_LIMIT, textbook_limit=TEXTBOOK_LIMIT):
     """Both sides on one family; ``{side: {seconds, length, proved, gap, peak_mib}}``."""
+    _warm_up()
     q = family(name)
     out = {}
     res, peak = _in_child(_ours, q, closed, ours_limit)

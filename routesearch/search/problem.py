@@ -309,6 +309,11 @@ class RouteProblem:
         return distance_levels(self.angles)
 
     @property
+    def levels_built(self) -> bool:
+        """Whether the dense level table (:attr:`levels`) has been built."""
+        return "_level_table" in self.__dict__
+
+    @property
     def level_values(self) -> np.ndarray:
         """The smallest distance of each distance level, increasing (radians)."""
         return self._level_table[0]
@@ -328,6 +333,36 @@ class RouteProblem:
             return self.angles[np.asarray(i), np.asarray(j)]
         assert self.quaternions is not None  # a problem has quaternions or given angles
         return pair_angles(self.quaternions, i, j, self.metric)
+
+    @cached_property
+    def tree(self):
+        """The :class:`~routesearch.core.neighbours.OrientationTree` of the set (k-d tree over
+        both signs of each quaternion under the quotient metric), built on first use."""
+        from routesearch.core.neighbours import OrientationTree
+
+        if self.quaternions is None:
+            raise InvalidInputError("a problem given by distances has no k-d tree", param="problem")
+        return OrientationTree(self.quaternions, self.metric)
+
+    def neighbours(self, k: int) -> tuple[np.ndarray, np.ndarray]:
+        """Each orientation's ``k`` nearest others, ``(indices, distances)`` of shape (n, k),
+        nearest first (ties by index); memory O(n k), computed once per ``k``.
+
+        Examples
+        --------
+        >>> idx, d = RouteProblem("24-cell").neighbours(2)
+        >>> idx.shape, round(float(d[0, 0] / np.pi), 6)
+        ((12, 2), 0.333333)
+        """
+        cache = self.__dict__.setdefault("_neighbours", {})
+        if k not in cache:
+            if self._given is not None:
+                a = self._given + np.diag(np.full(self.n, np.inf))
+                idx = np.argsort(a, axis=1, kind="stable")[:, :k]
+                cache[k] = idx, np.take_along_axis(a, idx, axis=1)
+            else:
+                cache[k] = self.tree.query(k)
+        return cache[k]
 
     def __repr__(self) -> str:
         ends = f"start={self.label(self.start)}, end={self.label(self.end)}"

@@ -22,7 +22,9 @@ from routesearch.core.orientations import Label
 from routesearch.errors import InvalidInputError, SolveInterrupted
 from routesearch.search.problem import ProblemInput, RouteProblem, as_problem
 from routesearch.search.solve.exact import ExactInterrupted, solve_exact
+from routesearch.search.solve.exact.costs import DENSE_LIMIT
 from routesearch.search.solve.levels import level_route
+from routesearch.search.solve.memory import check_memory
 from routesearch.search.solve.options import check_solve_options
 from routesearch.search.solve.result import SolveResult
 
@@ -104,8 +106,12 @@ def shortest_route(
             f"{method!r} is not known; accepted: {', '.join(METHODS)}", param="method"
         )
     p = as_problem(problem, metric, start=start, end=end, closed=closed)
-    p.check_dense("a route search")  # refuse before any n x n table is built
-    if method == "levels" or (method == "auto" and (max_step is not None or p.polytope)):
+    levels = method == "levels" or (method == "auto" and (max_step is not None or p.polytope))
+    if levels:
+        p.check_dense("the level method")  # refuse before any n x n table is built
+    else:
+        check_memory(p.n)
+    if levels:
         return level_route(p, max_step=max_step, time_limit=tl, seed=seed, workers=workers)
     if max_step is not None:
         raise InvalidInputError(
@@ -121,7 +127,9 @@ def _exact(p: RouteProblem, t0, tl, gap, seed, progress) -> SolveResult:
     try:
         out = solve_exact(
             p.quaternions,
-            angles=p.angles,
+            # the table only where the solver keeps one (its rows come from the quaternions
+            # above, so no n x n table is built)
+            angles=p.angles if p.n <= DENSE_LIMIT or p.quaternions is None else None,
             metric=p.metric,
             start=p.start,
             end=p.end,
@@ -155,6 +163,4 @@ def _result(p: RouteProblem, order, lb, status, proof, t0, log) -> SolveResult:
             why = f"not proved optimal; proved lower bound {bound:.9f}: {why}"
         return length, bound, st, why, 0.0 if st == "OPTIMAL" else max(length - bound, 0.0)
 
-    return SolveResult.from_order(
-        p, order, levels_used=len(p.level_values), settle=settle, t0=t0, log=list(log)
-    )
+    return SolveResult.from_order(p, order, levels_used=None, settle=settle, t0=t0, log=list(log))

@@ -24,6 +24,8 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from routesearch.core.angles import format_angle, symbolic_angle
+from routesearch.core.metrics import level_starts
+from routesearch.core.quaternions import TOL
 from routesearch.errors import InvalidInputError
 from routesearch.results import Result
 from routesearch.search.route import Route
@@ -31,7 +33,7 @@ from routesearch.search.route import Route
 if TYPE_CHECKING:  # pragma: no cover
     from routesearch.search.problem import RouteProblem
 
-__all__ = ["MAX_STEP_GROUPS", "Settle", "SolveResult"]
+__all__ = ["DENSE_LEVELS_MAX", "MAX_STEP_GROUPS", "Settle", "SolveResult"]
 
 #: Steps are listed by distance level when they take at most this many levels (the polytopes
 #: take one or two); beyond it, as shortest / median / longest.
@@ -40,6 +42,24 @@ MAX_STEP_GROUPS = 12
 #: What a solver decides once the steps of its route are known (:meth:`SolveResult.from_order`):
 #: from the step distances, ``(length, lower_bound, status, proof, gap)``.
 Settle = Callable[[np.ndarray], tuple[float, float, str, str, float]]
+
+
+#: Above this many orientations a result's levels are read from its steps (see from_order).
+DENSE_LEVELS_MAX = 2500
+
+
+def _levels(problem: RouteProblem, order: np.ndarray, steps: np.ndarray):
+    """``(step_levels, level_values)`` of a route's steps (see :meth:`SolveResult.from_order`)."""
+    if problem.n <= DENSE_LEVELS_MAX or problem.levels_built:
+        if len(order) > 1:
+            cur, nxt = (order, np.roll(order, -1)) if problem.closed else (order[:-1], order[1:])
+            lev = np.asarray(problem.levels[cur, nxt], dtype=np.int64)
+        else:
+            lev = np.empty(0, dtype=np.int64)
+        return lev, problem.level_values
+    smallest = float(problem.neighbours(1)[1].min())
+    values = level_starts(np.unique(np.concatenate([[smallest], steps])), TOL)
+    return (np.searchsorted(values, steps, side="right") - 1).astype(np.int64), values
 
 
 @dataclass
@@ -100,12 +120,18 @@ class SolveResult(Result):
         problem: RouteProblem,
         order: Sequence[int],
         *,
-        levels_used: int,
+        levels_used: int | None,
         settle: Settle,
         t0: float,
         log: list[str],
     ) -> SolveResult:
         """The result of the route ``order`` (0-based indices of the problem's set, in order).
+
+        ``levels_used`` None: every level (a solver that admits every step). Levels: those of
+        every pair (:attr:`RouteProblem.levels`) up to
+        :data:`DENSE_LEVELS_MAX` orientations or when already built; above, the levels of the
+        set's smallest distance and of the route's steps alone (no n x n table), so level 0 is
+        still the smallest distance of the set.
 
         The steps are read off the problem's distances (the closing step too when it is a
         closed tour; none with one orientation). ``settle`` takes the step distances and
@@ -128,9 +154,9 @@ class SolveResult(Result):
         if len(o) > 1:
             cur, nxt = (o, np.roll(o, -1)) if problem.closed else (o[:-1], o[1:])
             steps = np.asarray(problem.distance(cur, nxt), dtype=np.float64)
-            step_levels = np.asarray(problem.levels[cur, nxt], dtype=np.int64)
         else:
-            steps, step_levels = np.empty(0), np.empty(0, dtype=np.int64)
+            steps = np.empty(0)
+        step_levels, values = _levels(problem, o, steps)
         length, lower_bound, status, proof, gap = settle(steps)
         q = problem.quaternions
         if q is None:
@@ -148,8 +174,8 @@ class SolveResult(Result):
             proof=proof,
             gap=gap,
             solve_time_s=time.perf_counter() - t0,
-            levels_used=int(levels_used),
-            level_values=problem.level_values,
+            levels_used=len(values) if levels_used is None else int(levels_used),
+            level_values=values,
             metric=problem.metric,
             closed=problem.closed,
             start=problem.label(problem.start),
@@ -226,9 +252,12 @@ class SolveResult(Result):
         """
         if len(self.step_angles) == 0:
             return "none"
-        steps = zip(self.step_levels, self.step_symbols, self.step_angles, strict=True)
-        groups = Counter((int(lv), sym or f"{x:.6f}") for lv, sym, x in steps)
-        if len(groups) <= MAX_STEP_GROUPS:
+        groups: Counter = Counter()
+        # many levels: the compact form, without a symbol per step (O(n) for large routes)
+        if len(np.unique(self.step_levels)) <= MAX_STEP_GROUPS:
+            steps = zip(self.step_levels, self.step_symbols, self.step_angles, strict=True)
+            groups = Counter((int(lv), sym or f"{x:.6f}") for lv, sym, x in steps)
+        if groups and len(groups) <= MAX_STEP_GROUPS:
             return ", ".join(f"{c} × {sym} (level {lv})" for (lv, sym), c in sorted(groups.items()))
         arcs = np.sort(np.asarray(self.step_angles, dtype=np.float64))
         picks = {"shortest": arcs[0], "median": float(np.median(arcs)), "longest": arcs[-1]}
@@ -236,7 +265,8 @@ class SolveResult(Result):
         for label, arc in picks.items():
             turn = math.degrees(2.0 * min(arc, math.pi - arc))
             parts.append(f"{label} {arc:.6f} rad ({turn:.2f}° rotation)")
-        return f"{len(groups)} distinct lengths (S³ arcs): " + ", ".join(parts)
+        distinct = len(groups) or len(np.unique(self.step_levels))
+        return f"{distinct} distinct lengths (S³ arcs): " + ", ".join(parts)
 
     def rows(self) -> list[dict]:
         """One row per step (:meth:`to_frame`): from, to, S³ arc, rotation angle, level.

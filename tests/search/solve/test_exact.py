@@ -22,7 +22,7 @@ from bench.families import clusters
 from routesearch.core.grids import group_orientations, hopf_grid, random_orientations
 from routesearch.search.solve.exact import LENGTH_TOL, solve_exact
 from routesearch.search.solve.exact.branchcut import branch_and_cut
-from routesearch.search.solve.exact.costs import tour_costs
+from routesearch.search.solve.exact.costs import DENSE_LIMIT, tour_costs
 from routesearch.search.solve.exact.ils import ils_tour
 from routesearch.search.solve.exact.onetree import held_karp, one_tree
 from routesearch.search.solve.exact.primal import lkh_available, two_opt_tour
@@ -496,3 +496,18 @@ def test_no_time_left_gives_a_route_and_a_proved_bound(closed):
     assert out.stats["first_route"] == "nearest neighbour"
     check_answer(out, a, closed=closed)
     assert out.lower_bound <= held_karp_dp(a, closed=closed) + 1e-12
+
+
+@pytest.mark.parametrize("closed", [False, True])
+def test_no_time_left_on_a_set_without_a_stored_matrix(closed):
+    # above the dense limit: a greedy route on neighbour lists and the sparse 1-tree bound,
+    # checked against the dense 1-tree of the same set (Prim on the complete graph)
+    q = random_orientations(DENSE_LIMIT + 100, seed=8)
+    out = solve_exact(q, closed=closed, time_limit=1e-9)
+    assert out.stats["first_route"] == "greedy on neighbour lists"
+    assert sorted(out.order) == list(range(len(q)))
+    c = tour_costs(n=len(q), closed=closed, start=None, end=None, q=q)
+    assert c.dense is None
+    dense = one_tree(c, np.zeros(c.size - 1)).value
+    assert out.lower_bound == pytest.approx(dense, abs=1e-8)
+    assert out.lower_bound <= out.length

@@ -183,17 +183,9 @@ def nearest_neighbours(costs: TourCosts, k: int) -> np.ndarray:
         np.fill_diagonal(d, math.inf)
         nbr = np.argpartition(d, k - 1, axis=1)[:, :k]
     else:
-        from scipy.spatial import cKDTree
+        from routesearch.core.neighbours import OrientationTree
 
-        q = costs.quaternions()[:m]
-        pts = np.vstack([q, -q]) if costs.metric == "quotient" else q
-        _, idx = cKDTree(pts).query(q, k=2 * k + 2 if costs.metric == "quotient" else k + 1)
-        idx = idx % m
-        nbr = np.empty((m, k), dtype=np.int64)
-        for r in range(m):  # first k distinct neighbours other than r itself
-            seen = list(dict.fromkeys(x for x in idx[r].tolist() if x != r))[:k]
-            nbr[r, : len(seen)] = seen
-            nbr[r, len(seen) :] = seen[-1]
+        nbr, _ = OrientationTree(costs.quaternions()[:m], costs.metric).query(k)
     c = costs.edge_cost(np.repeat(np.arange(m), k), nbr.ravel()).reshape(m, k)
     order = np.lexsort((nbr, c), axis=1)  # by cost, ties by index: deterministic
     return np.take_along_axis(nbr, order, axis=1).astype(np.int64)

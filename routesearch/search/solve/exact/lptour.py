@@ -11,55 +11,108 @@ polishes it. Routes here are only ever upper bounds.
 from __future__ import annotations
 
 import numpy as np
+from numba import njit
 
 from routesearch.search.solve.exact.costs import TourCosts
 
 __all__ = ["greedy_tour"]
 
 
+@njit(cache=True)
+def _roots(root, vs):
+    """The union-find root of each node ``vs[t]`` (paths halved on the way)."""
+    out = np.empty(len(vs), dtype=np.int64)
+    for t in range(len(vs)):
+        v = vs[t]
+        while root[v] != v:
+            root[v] = root[root[v]]
+            v = root[v]
+        out[t] = v
+    return out
+
+
+@njit(cache=True)
+def _add_all(root, deg, adj, a, b):
+    """Add the edges ``(a[t], b[t])`` in order, each only if both ends have degree < 2 and it
+    closes no cycle."""
+    for t in range(len(a)):
+        u, v = a[t], b[t]
+        if u == v or deg[u] >= 2 or deg[v] >= 2:
+            continue
+        r = _roots(root, np.array([u, v]))
+        ru, rv = r[0], r[1]
+        if ru == rv:
+            continue
+        root[ru] = rv
+        adj[u, deg[u]] = v
+        adj[v, deg[v]] = u
+        deg[u] += 1
+        deg[v] += 1
+
+
 class _Fragments:
-    """Union-find over nodes with degree counts: paths grown edge by edge."""
+    """Union-find over nodes with degree counts: paths grown edge by edge (compiled)."""
 
     def __init__(self, n: int):
-        self.root = np.arange(n)
+        self.root = np.arange(n, dtype=np.int64)
         self.deg = np.zeros(n, dtype=np.int64)
-        self.adj: list[list[int]] = [[] for _ in range(n)]
+        self.adj = np.full((n, 2), -1, dtype=np.int64)
 
-    def find(self, v: int) -> int:
-        while self.root[v] != v:
-            self.root[v] = self.root[self.root[v]]
-            v = int(self.root[v])
-        return v
+    def add_all(self, a, b) -> None:
+        _add_all(self.root, self.deg, self.adj, np.asarray(a, np.int64), np.asarray(b, np.int64))
 
-    def add(self, a: int, b: int) -> bool:
-        if a == b or self.deg[a] >= 2 or self.deg[b] >= 2:
-            return False
-        ra, rb = self.find(a), self.find(b)
-        if ra == rb:
-            return False
-        self.root[ra] = rb
-        self.deg[a] += 1
-        self.deg[b] += 1
-        self.adj[a].append(b)
-        self.adj[b].append(a)
-        return True
+    def groups(self, v: np.ndarray) -> np.ndarray:
+        return _roots(self.root, np.asarray(v, dtype=np.int64))
+
+
+#: Up to this many free path ends the paths are joined by comparing every pair of ends.
+ALL_PAIRS_MAX = 3000
+
+
+def _free_ends(fr: _Fragments) -> tuple[np.ndarray, np.ndarray]:
+    ends = np.nonzero(fr.deg < 2)[0]
+    return ends, fr.groups(ends)
+
+
+def _link(fr: _Fragments, a, b, c) -> None:
+    order = np.lexsort((b, a, c))
+    fr.add_all(a[order], b[order])
 
 
 def _join(costs: TourCosts, fr: _Fragments) -> None:
-    """Join the paths end to end (cheapest link first) into one Hamiltonian path."""
+    """Join the paths end to end (cheapest link first) into one Hamiltonian path: by every pair
+    of free ends when they are few, else by each end's nearest free ends (a k-d tree over the
+    ends' quaternions, more neighbours each round), so memory stays O(ends)."""
     n = costs.size
+    k = 8
     while True:
-        ends = np.nonzero(fr.deg < 2)[0]
-        groups = np.array([fr.find(int(v)) for v in ends])
+        ends, groups = _free_ends(fr)
         if len(np.unique(groups)) <= 1:
             return
-        a = np.repeat(ends, len(ends))
-        b = np.tile(ends, len(ends))
-        ok = groups[np.repeat(np.arange(len(ends)), len(ends))] != np.tile(groups, len(ends))
-        a, b = a[ok], b[ok]
-        c = _pair_costs(costs, a, b, n)
-        for k in np.lexsort((b, a, c)).tolist():
-            fr.add(int(a[k]), int(b[k]))
+        if len(ends) <= ALL_PAIRS_MAX or costs.q is None:
+            a, b = np.repeat(ends, len(ends)), np.tile(ends, len(ends))
+        else:
+            a, b = _near_ends(costs, ends, k)
+            k *= 2
+        ga, gb = groups[np.searchsorted(ends, a)], groups[np.searchsorted(ends, b)]
+        a, b = a[ga != gb], b[ga != gb]
+        _link(fr, a, b, _pair_costs(costs, a, b, n))
+
+
+def _near_ends(costs: TourCosts, ends: np.ndarray, k: int) -> tuple[np.ndarray, np.ndarray]:
+    """Pairs (end, one of its ``k`` nearest free ends); the special node pairs with every end."""
+    from routesearch.core.neighbours import OrientationTree
+
+    sp = costs.size - 1
+    pts = ends[ends < costs.n]  # orientations (the dummy of an open route has no quaternion)
+    tree = OrientationTree(costs.quaternions()[pts], costs.metric)
+    idx, _ = tree.query(min(k, len(pts) - 1))
+    a = np.repeat(pts, idx.shape[1])
+    b = pts[idx.ravel()]
+    if not costs.closed and sp in ends:  # the dummy of an open route: an edge to every end
+        a = np.concatenate([a, np.full(len(pts), sp)])
+        b = np.concatenate([b, pts])
+    return a, b
 
 
 def _pair_costs(costs: TourCosts, a, b, n) -> np.ndarray:
@@ -85,22 +138,27 @@ def greedy_tour(costs: TourCosts, ei, ej, x) -> list[int]:
     """
     n = costs.size
     fr = _Fragments(n)
-    for f in costs.forced:
-        fr.add(n - 1, int(f))
+    forced = np.asarray(costs.forced, dtype=np.int64)
+    fr.add_all(np.full(len(forced), n - 1), forced)
     ei, ej, x = np.asarray(ei), np.asarray(ej), np.asarray(x)
     use = x > 1e-6
     ei, ej, x = ei[use], ej[use], x[use]
-    cost = _pair_costs(costs, ei, ej, n)
-    for k in np.lexsort((cost, -x)).tolist():
-        fr.add(int(ei[k]), int(ej[k]))
+    order = np.lexsort((_pair_costs(costs, ei, ej, n), -x))
+    fr.add_all(ei[order], ej[order])
     _join(costs, fr)
     ends = np.nonzero(fr.deg < 2)[0]
     if len(ends) == 2:  # close the path into a cycle
-        fr.adj[int(ends[0])].append(int(ends[1]))
-        fr.adj[int(ends[1])].append(int(ends[0]))
-    tour, prev, node = [n - 1], -1, n - 1
-    for _ in range(n - 1):
-        nxt = fr.adj[node][0] if fr.adj[node][0] != prev else fr.adj[node][1]
-        tour.append(nxt)
+        fr.adj[ends[0], 1] = ends[1]
+        fr.adj[ends[1], 1] = ends[0]
+    return _walk(fr.adj, n).tolist()
+
+
+@njit(cache=True)
+def _walk(adj, n):
+    tour = np.empty(n, dtype=np.int64)
+    tour[0], prev, node = n - 1, -1, n - 1
+    for t in range(1, n):
+        nxt = adj[node, 0] if adj[node, 0] != prev else adj[node, 1]
+        tour[t] = nxt
         prev, node = node, nxt
     return tour

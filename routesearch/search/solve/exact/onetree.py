@@ -24,9 +24,11 @@ __all__ = [
     "HeldKarp",
     "OneTree",
     "bound_margin",
+    "dense_proof",
     "held_karp",
     "one_tree",
     "sparse_one_tree",
+    "special_pair",
 ]
 
 UNIT_ROUNDOFF = 2.0**-53
@@ -52,7 +54,7 @@ class OneTree:
         return out + [(sp, j) for j in self.special_edges]
 
 
-def _special_pair(costs: TourCosts, pi: np.ndarray) -> tuple[tuple[int, int], np.ndarray]:
+def special_pair(costs: TourCosts, pi: np.ndarray) -> tuple[tuple[int, int], np.ndarray]:
     """The two special edges of a minimum 1-tree: the forced ends, then the cheapest others."""
     f = costs.special + pi
     chosen = list(costs.forced)
@@ -86,7 +88,7 @@ def one_tree(costs: TourCosts, pi: np.ndarray) -> OneTree:
         key[better] = row[better]
         parent[better] = v
         v = int(np.argmin(np.where(free, key, math.inf)))
-    pair, f = _special_pair(costs, pi)
+    pair, f = special_pair(costs, pi)
     degree = np.bincount(parent[parent >= 0], minlength=m) + (parent >= 0)
     degree[list(pair)] += 1
     value = math.fsum(weight.tolist() + [f[pair[0]], f[pair[1]]]) - 2.0 * math.fsum(pi.tolist())
@@ -112,7 +114,7 @@ class HeldKarp:
 
     bound: float  # proved lower bound (real arithmetic) on every tour
     pi: np.ndarray
-    tree: OneTree  # minimum 1-tree of the complete graph for pi
+    tree: OneTree | None  # minimum 1-tree of the complete graph for pi (None: sparse proof)
     iterations: int
     is_tour: bool  # the best 1-tree is a tour (then it is optimal)
 
@@ -129,13 +131,21 @@ def sparse_one_tree(costs: TourCosts, pi: np.ndarray, cand: tuple) -> tuple[floa
     shift = 1.0 - float(w.min())  # scipy drops zero weights: make every weight positive
     tree = minimum_spanning_tree(coo_matrix((w + shift, (i, j)), shape=(m, m)).tocsr()).tocoo()
     degree = np.bincount(tree.row, minlength=m) + np.bincount(tree.col, minlength=m)
-    pair, f = _special_pair(costs, pi)
+    pair, f = special_pair(costs, pi)
     degree[list(pair)] += 1
     value = float(tree.data.sum()) - shift * len(tree.data) + f[pair[0]] + f[pair[1]]
     return value - 2.0 * float(pi.sum()), degree
 
 
-def _ascent(costs, tree_fn, pi, upper, deadline, max_iter, on_progress=None, every=10.0):
+def dense_proof(costs: TourCosts, pi: np.ndarray) -> tuple[float, OneTree]:
+    """The bound proved for ``pi`` by the minimum 1-tree of the complete graph, and the tree."""
+    tree = one_tree(costs, pi)
+    return tree.value - bound_margin(costs, pi, tree.value), tree
+
+
+def _ascent(
+    costs, tree_fn, pi, upper, deadline, max_iter, on_progress=None, every=10.0, prove=None
+):
     """Polyak-step subgradient ascent; returns (best value, best pi, iterations).
 
     ``on_progress(bound)`` gets, every ``every`` seconds, the bound proved on the complete
@@ -161,8 +171,7 @@ def _ascent(costs, tree_fn, pi, upper, deadline, max_iter, on_progress=None, eve
         if lam < 1e-4 or upper - best <= 1e-10 or time.perf_counter() > deadline:
             break
         if on_progress is not None and time.perf_counter() - last > every:
-            tree = one_tree(costs, best_pi)
-            on_progress(tree.value - bound_margin(costs, best_pi, tree.value))
+            on_progress((prove or dense_proof)(costs, best_pi)[0])
             last = time.perf_counter()
         direction = 0.7 * g + 0.3 * g_prev
         step = lam * max(upper - value, 1e-9) / max(float(direction @ direction), 1e-12)
@@ -180,12 +189,15 @@ def held_karp(
     max_iter: int | None = None,
     pi0: np.ndarray | None = None,
     on_progress=None,
+    prove=None,
 ) -> HeldKarp:
     """Subgradient ascent on ``w(pi)`` (Held & Karp 1971, Polyak steps towards ``upper``).
 
     The ascent runs on the candidate edges ``(i, j, cost)`` when given (fast, sparse); the
     penalties it finds are then evaluated on the complete graph by :func:`one_tree`, which is
-    what the returned bound rests on, so candidates never make the bound invalid.
+    what the returned bound rests on, so candidates never make the bound invalid. ``prove``,
+    when given, replaces that evaluation: ``prove(costs, pi) -> (bound, tree or None)`` (the
+    sparse bound of :mod:`.sparsebound` for sets without a stored matrix).
 
     Examples
     --------
@@ -208,7 +220,6 @@ def held_karp(
         return sparse_one_tree(costs, p, candidates)
 
     fn = sparse if candidates else dense
-    _, pi, it = _ascent(costs, fn, pi, upper, deadline, max_iter, on_progress)
-    tree = one_tree(costs, pi)
-    proved = tree.value - bound_margin(costs, pi, tree.value)
-    return HeldKarp(proved, pi, tree, it, bool(np.all(tree.degree == 2)))
+    _, pi, it = _ascent(costs, fn, pi, upper, deadline, max_iter, on_progress, prove=prove)
+    proved, tree = (prove or dense_proof)(costs, pi)
+    return HeldKarp(proved, pi, tree, it, tree is not None and bool(np.all(tree.degree == 2)))

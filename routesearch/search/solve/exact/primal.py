@@ -19,11 +19,13 @@ import numpy as np
 from routesearch.search.solve.exact.costs import TourCosts
 from routesearch.search.solve.exact.ils import ils_tour
 
-__all__ = ["first_tour", "lkh_available", "lkh_tour", "two_opt_tour"]
+__all__ = ["first_tour", "lkh_available", "lkh_tour", "start_tour", "two_opt_tour"]
 
 #: Integer units per radian in the matrix handed to LKH (heuristic only: lengths are
 #: re-evaluated in real arithmetic). LKH multiplies by its PRECISION (100) in 32-bit ints.
 LKH_SCALE = 1_000_000
+#: Largest tour handed to LKH: its problem text is a full matrix (N^2 numbers).
+LKH_MAX = 2501
 
 
 def lkh_available() -> bool:
@@ -74,7 +76,7 @@ def _lkh_child(problem: str, params: str, conn) -> None:
 
 def lkh_tour(costs: TourCosts, *, budget: float, seed: int = 0, runs: int = 1) -> list[int] | None:
     """An LKH-3 tour over the ``N`` nodes, or None if LKH is missing or out of time."""
-    if not lkh_available() or costs.size < 5 or budget <= 0.05:
+    if not lkh_available() or costs.size < 5 or costs.size > LKH_MAX or budget <= 0.05:
         return None
     t_end = time.perf_counter() + budget
     problem = _lkh_matrix(costs)
@@ -158,6 +160,20 @@ def two_opt_tour(costs: TourCosts, *, deadline: float) -> list[int]:
     return tour.tolist()
 
 
+def start_tour(costs: TourCosts, nbr: np.ndarray | None = None) -> list[int]:
+    """A quick first tour: nearest neighbour on a stored matrix; without one, greedy on the
+    neighbour lists ``nbr`` (:func:`.ils.neighbour_lists`), paths joined by a k-d tree, so
+    memory and time stay O(N k log N)."""
+    if costs.dense is not None or nbr is None:
+        return two_opt_tour(costs, deadline=time.perf_counter())  # nearest neighbour only
+    from routesearch.search.solve.exact.lptour import greedy_tour
+
+    i = np.repeat(np.arange(len(nbr)), nbr.shape[1])
+    j = nbr.ravel()
+    ok = j >= 0
+    return greedy_tour(costs, i[ok], j[ok], np.ones(int(ok.sum())))
+
+
 #: Double-bridge kicks of the first iterated local search, per node (fixed: deterministic).
 KICKS_PER_NODE = 100
 
@@ -180,7 +196,7 @@ def first_tour(
     tour = lkh_tour(costs, budget=0.8 * budget, seed=seed)  # the rest for 2-opt if it fails
     if tour is not None:
         return tour, "LKH-3 (elkai)"
-    nn = two_opt_tour(costs, deadline=time.perf_counter())  # nearest neighbour only
+    nn = start_tour(costs, nbr)
     if keep is not None:
         keep["tour"] = nn
     kicks = KICKS_PER_NODE * costs.size

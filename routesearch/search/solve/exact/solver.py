@@ -30,6 +30,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from routesearch.core.metrics import LENGTH_TOL
+from routesearch.core.neighbours import OrientationTree
 from routesearch.errors import Terminated
 from routesearch.search.solve.exact.costs import (
     DENSE_LIMIT,
@@ -39,9 +40,10 @@ from routesearch.search.solve.exact.costs import (
 )
 from routesearch.search.solve.exact.ils import neighbour_lists
 from routesearch.search.solve.exact.lpphase import prove, tour_from_edges
-from routesearch.search.solve.exact.onetree import bound_margin, held_karp, one_tree
-from routesearch.search.solve.exact.primal import first_tour, two_opt_tour
+from routesearch.search.solve.exact.onetree import dense_proof, held_karp
+from routesearch.search.solve.exact.primal import first_tour, start_tour
 from routesearch.search.solve.exact.refine import improve_large, valid_tour
+from routesearch.search.solve.exact.sparsebound import sparse_bound
 
 __all__ = ["ENUMERATE_MAX", "LENGTH_TOL", "ExactInterrupted", "ExactOutcome", "solve_exact"]
 
@@ -54,6 +56,9 @@ CANDIDATES = 10
 BRANCH_CUT_MAX = 2000
 #: Share of the time limit kept back after the search's deadline.
 DEADLINE_RESERVE = 0.005
+#: Time per orientation that the sparse path needs to set up (k-d tree, neighbour lists, one
+#: sparse bound); measured ~25 us at 36,864 on the shared machine, doubled.
+SECONDS_PER_NODE = 5e-5
 #: Time per edge of the complete graph that the priced LP and its elimination need (O(N^2) arrays;
 #: twice what it took at N = 2000 on the shared 2-core machine): with less time left than that
 #: the Held-Karp bound is the answer, so that the time limit holds.
@@ -208,7 +213,7 @@ def _interrupted(costs: TourCosts, keep: dict, cause: BaseException, t0: float) 
     """The outcome of a search stopped by ``cause``: the best route kept, the bound proved."""
     tour: list[int] | None = None if keep["tour"] is None else np.asarray(keep["tour"]).tolist()
     if tour is None or not valid_tour(costs, tour):
-        tour = list(two_opt_tour(costs, deadline=time.perf_counter()))  # nearest neighbour
+        tour = list(start_tour(costs, keep.get("nbr")))
     what = "SIGINT" if isinstance(cause, KeyboardInterrupt) else "SIGTERM"
     length = costs.tour_length(tour)
     lb = min(keep["bound"], length)
@@ -245,8 +250,8 @@ def _solve(costs, t0, time_limit, gap, seed, progress, keep) -> ExactOutcome:
         tour, length = _enumerate(costs)
         why = f"every route through the {n} orientations was enumerated and compared"
         return done(tour, length, why, {"method": "enumeration"})
-    if deadline - time.perf_counter() < SECONDS_PER_EDGE * costs.size**2:
-        return _no_time(costs, done)
+    if deadline - time.perf_counter() < _setup_seconds(costs):
+        return _no_time(costs, done, keep)
     large = costs.size - 1 > BRANCH_CUT_MAX
     tour, upper, hk, stats, hk_why = _route_and_bound(costs, deadline, seed, progress, t0, keep)
     if large and upper - hk.bound > max(LENGTH_TOL, gap * upper):
@@ -254,7 +259,7 @@ def _solve(costs, t0, time_limit, gap, seed, progress, keep) -> ExactOutcome:
         stats["ils_rounds"] = keep.get("rounds", 0)
         if progress is not None:
             progress(upper, hk.bound, time.perf_counter() - t0)
-    if hk.is_tour:  # the 1-tree is itself a route: take it if shorter
+    if hk.is_tour and hk.tree is not None:  # the 1-tree is itself a route: take it if shorter
         t = tour_from_edges(costs.size, hk.tree.edges())
         if valid_tour(costs, t) and costs.tour_length(t) < upper:
             tour, upper = t, costs.tour_length(t)
@@ -278,18 +283,41 @@ def _solve(costs, t0, time_limit, gap, seed, progress, keep) -> ExactOutcome:
     )
 
 
-def _no_time(costs, done) -> ExactOutcome:
-    """The answer when the time limit is (nearly) spent before the search: the nearest-neighbour
-    route and the minimum 1-tree without penalties (proved as in :mod:`.onetree`)."""
-    tour = two_opt_tour(costs, deadline=time.perf_counter())  # nearest neighbour only
-    pi = np.zeros(costs.size - 1)
-    tree = one_tree(costs, pi)
-    bound = tree.value - bound_margin(costs, pi, tree.value)
+def _setup_seconds(costs) -> float:
+    """Time the search needs before it can improve on the quick answer of :func:`_no_time`:
+    O(N^2) with a stored matrix (the LP prices every pair), O(N k log N) without."""
+    if costs.dense is not None:
+        return SECONDS_PER_EDGE * costs.size**2
+    return SECONDS_PER_NODE * costs.size
+
+
+def _prover(costs, keep):
+    """How a bound is proved for given penalties: the dense 1-tree, or the sparse bound of
+    :mod:`.sparsebound` (k-d tree radius queries) when no matrix is stored."""
+    if costs.dense is not None:
+        return dense_proof
+    if "tree" not in keep:
+        keep["tree"] = OrientationTree(costs.quaternions(), costs.metric)
+
+    def prove(c, pi):
+        return sparse_bound(c, pi, keep["tree"]).bound, None
+
+    return prove
+
+
+def _no_time(costs, done, keep) -> ExactOutcome:
+    """The answer when the time limit is (nearly) spent before the search: a quick route
+    (:func:`.primal.start_tour`) and the minimum 1-tree without penalties (proved as in
+    :mod:`.onetree` or :mod:`.sparsebound`)."""
+    nbr = None if costs.dense is not None else neighbour_lists(costs)
+    tour = start_tour(costs, nbr)
+    bound, _ = _prover(costs, keep)(costs, np.zeros(costs.size - 1))
     why = (
         f"1-tree bound {bound:.9f} (no penalties: the time limit was spent before the search "
-        "began; the route is the nearest-neighbour route)"
+        "began; the route is the quick first route)"
     )
-    return done(tour, bound, why, {"first_route": "nearest neighbour", "held_karp": bound})
+    how = "nearest neighbour" if nbr is None else "greedy on neighbour lists"
+    return done(tour, bound, why, {"first_route": how, "held_karp": bound})
 
 
 def _route_and_bound(costs, deadline, seed, progress, t0, keep):
@@ -311,6 +339,7 @@ def _route_and_bound(costs, deadline, seed, progress, t0, keep):
     hk = held_karp(
         costs,
         upper,
+        prove=_prover(costs, keep),
         deadline=hk_deadline,
         candidates=cand,
         max_iter=20_000 if large else None,
