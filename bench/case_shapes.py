@@ -115,8 +115,15 @@ def _warm_up() -> None:
     from routesearch.search.solve.exact.costs import tour_costs
     from routesearch.search.solve.exact.lptour import greedy_tour
 
+    import routesearch.search.solve.exact.primal as primal
+
     q = family("clusters-10x20-3deg")[:60]
-    solve_exact(q, closed=True, time_limit=20)
+    saved = primal.lkh_available
+    primal.lkh_available = lambda: False  # the local search is what must be compiled
+    try:
+        solve_exact(q, closed=True, time_limit=20)
+    finally:
+        primal.lkh_available = saved
     c = tour_costs(n=60, closed=False, start=None, end=None, q=q)
     greedy_tour(c, np.array([0]), np.array([1]), np.array([1.0]))
     _WARM.append(True)

@@ -59,8 +59,9 @@ def greedy_route(a, start, end, closed) -> list[int]:
 
 
 def admits_route(allowed, start, end, closed) -> bool:
-    """Cheap necessary conditions for a Hamiltonian route on the arcs ``allowed``."""
-    deg = allowed.sum(axis=1)
+    """Cheap necessary conditions for a Hamiltonian route on the arcs ``allowed`` (a boolean
+    matrix, dense or scipy sparse)."""
+    deg = np.asarray(allowed.sum(axis=1)).ravel()
     if closed:
         if np.any(deg < 2):
             return False

@@ -19,16 +19,17 @@ import numpy as np
 
 from routesearch.core.metrics import LENGTH_TOL
 from routesearch.core.orientations import Label
-from routesearch.errors import InvalidInputError, SolveInterrupted
+from routesearch.errors import InfeasibleRouteError, InvalidInputError, SolveInterrupted
 from routesearch.search.problem import ProblemInput, RouteProblem, as_problem
+from routesearch.search.solve.bounds import admits_route
 from routesearch.search.solve.exact import ExactInterrupted, solve_exact
 from routesearch.search.solve.exact.costs import DENSE_LIMIT
 from routesearch.search.solve.levels import level_route
 from routesearch.search.solve.memory import check_memory
-from routesearch.search.solve.options import check_solve_options
+from routesearch.search.solve.options import check_max_step, check_solve_options
 from routesearch.search.solve.result import SolveResult
 
-__all__ = ["METHODS", "shortest_route"]
+__all__ = ["METHODS", "refuse_max_step", "shortest_route"]
 
 #: ``method=`` values: choose by the problem, or force one solver.
 METHODS = ("auto", "levels", "exact")
@@ -109,6 +110,9 @@ def shortest_route(
     levels = method == "levels" or (method == "auto" and (max_step is not None or p.polytope))
     if levels:
         p.check_dense("the level method")  # refuse before any n x n table is built
+        if max_step is not None:
+            refuse_max_step(p, check_max_step(max_step))
+        refuse_short_limit(p, tl, t0)
     else:
         check_memory(p.n)
     if levels:
@@ -118,6 +122,60 @@ def shortest_route(
             "is supported by method='levels' (or 'auto') only", param="max_step"
         )
     return _exact(p, t0, tl, g, seed, progress)
+
+
+#: Seconds per pair of orientations that the level method's dense tables take to build (the
+#: distances, their levels and the smallest-step graph; measured at 3,000 and 8,000
+#: orientations on the shared 2-core machine under load: 0.9-1.5 us).
+LEVEL_SECONDS_PER_PAIR = 4e-7
+
+
+def refuse_short_limit(p: RouteProblem, time_limit: float, t0: float) -> None:
+    """Refuse at once when the level method's tables alone would take longer than the time
+    left (a wall-clock promise counts the set-up): estimated from the set's size."""
+    need = LEVEL_SECONDS_PER_PAIR * p.n * p.n
+    left = time_limit - (time.perf_counter() - t0)
+    if need > left:
+        raise InvalidInputError(
+            f"{time_limit:g} s ({max(left, 0.0):.3g} s left) is too short for the level method "
+            f"on {p.n:,} orientations: its n x n tables alone take about {need:.3g} s; raise it "
+            f"to at least {2 * need:.3g} s",
+            param="time_limit",
+        )
+
+
+def refuse_max_step(p: RouteProblem, step: float) -> None:
+    """Refuse at once (:class:`InfeasibleRouteError`) when the steps of at most ``step`` fail a
+    necessary condition for a route (an orientation with too few, too many forced ends, or
+    a graph in pieces): found by k-d tree radius queries, in O(n k), before any table is built.
+
+    The pairs kept are those within ``step`` plus a rounding allowance, so the graph checked
+    holds every admissible step: a refusal here is a proof.
+
+    Examples
+    --------
+    >>> from routesearch.core.grids import random_orientations
+    >>> try:
+    ...     refuse_max_step(RouteProblem(random_orientations(50, 1)), 0.01)
+    ... except InfeasibleRouteError as err:
+    ...     print(str(err)[:24])
+    no route through all 50
+    """
+    from scipy.sparse import coo_matrix
+
+    if p.quaternions is None or p.n < 2:
+        return
+    i, j = p.tree.within(np.full(p.n, step + 1e-9))
+    keep = p.distance(i, j) <= step + 1e-9
+    i, j = i[keep], j[keep]
+    g = coo_matrix((np.ones(2 * len(i), dtype=bool), (np.r_[i, j], np.r_[j, i])), (p.n, p.n))
+    if not admits_route(g.tocsr(), p.start, p.end, p.closed):
+        raise InfeasibleRouteError(
+            f"no {p.kind} through all {p.n} orientations has every step at most {step:.9f} "
+            "rad: some orientation has too few such steps or they do not connect all "
+            "orientations (found before the search)",
+            param="max_step",
+        )
 
 
 def _exact(p: RouteProblem, t0, tl, gap, seed, progress) -> SolveResult:

@@ -333,7 +333,9 @@ def _route_and_bound(costs, deadline, seed, progress, t0, keep):
     steps.append(f"first route by {source}: {upper:.9f} rad")
     edges = list(zip(tour, tour[1:] + tour[:1], strict=True))
     cand = keep["cand"] = candidate_edges(costs, CANDIDATES, edges)
-    hk_share = 0.7 if large else 0.3  # large: the rest for more local search
+    # large: the rest for more local search; otherwise the priced LP gives the bound, and the
+    # ascent only its penalties' 1-tree edges as the LP's first columns
+    hk_share = 0.7 if large else 0.1
     hk_deadline = time.perf_counter() + hk_share * (deadline - time.perf_counter())
     # large sets get no branch-and-cut: let the ascent use the time it is given
     hk = held_karp(
@@ -342,7 +344,7 @@ def _route_and_bound(costs, deadline, seed, progress, t0, keep):
         prove=_prover(costs, keep),
         deadline=hk_deadline,
         candidates=cand,
-        max_iter=20_000 if large else None,
+        max_iter=20_000 if large else min(300, 2 * costs.size),
         on_progress=None
         if progress is None
         else (lambda b: progress(upper, b, time.perf_counter() - t0)),
