@@ -111,11 +111,10 @@ def _warm_up() -> None:
     row pays the one-off compilation (minutes on a loaded machine, cached on disk after)."""
     if _WARM:
         return
+    import routesearch.search.solve.exact.primal as primal
     from routesearch.search.solve.exact import solve_exact
     from routesearch.search.solve.exact.costs import tour_costs
     from routesearch.search.solve.exact.lptour import greedy_tour
-
-    import routesearch.search.solve.exact.primal as primal
 
     q = family("clusters-10x20-3deg")[:60]
     saved = primal.lkh_available

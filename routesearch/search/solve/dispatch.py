@@ -26,7 +26,11 @@ from routesearch.search.solve.exact import ExactInterrupted, solve_exact
 from routesearch.search.solve.exact.costs import DENSE_LIMIT
 from routesearch.search.solve.levels import level_route
 from routesearch.search.solve.memory import check_memory
-from routesearch.search.solve.options import check_max_step, check_solve_options
+from routesearch.search.solve.options import (
+    MAX_STEP_TOL,
+    check_max_step,
+    check_solve_options,
+)
 from routesearch.search.solve.result import SolveResult
 
 __all__ = ["METHODS", "refuse_max_step", "shortest_route"]
@@ -158,16 +162,23 @@ def refuse_max_step(p: RouteProblem, step: float) -> None:
     >>> try:
     ...     refuse_max_step(RouteProblem(random_orientations(50, 1)), 0.01)
     ... except InfeasibleRouteError as err:
-    ...     print(str(err)[:24])
-    no route through all 50
+    ...     print(err.param)
+    max_step
     """
     from scipy.sparse import coo_matrix
 
     if p.quaternions is None or p.n < 2:
         return
-    i, j = p.tree.within(np.full(p.n, step + 1e-9))
-    keep = p.distance(i, j) <= step + 1e-9
+    i, j = p.tree.within(np.full(p.n, step + MAX_STEP_TOL))
+    keep = p.distance(i, j) <= step + MAX_STEP_TOL
     i, j = i[keep], j[keep]
+    if not len(i):
+        smallest = float(p.neighbours(1)[1].min())
+        raise InfeasibleRouteError(
+            f"max_step {step:.6f} rad is below the shortest distance {smallest:.6f} rad "
+            "between orientations; no route",
+            param="max_step",
+        )
     g = coo_matrix((np.ones(2 * len(i), dtype=bool), (np.r_[i, j], np.r_[j, i])), (p.n, p.n))
     if not admits_route(g.tocsr(), p.start, p.end, p.closed):
         raise InfeasibleRouteError(
