@@ -47,6 +47,7 @@ CASES = {
     "estimate": "case_estimate",
     "general": "case_general",
     "shapes": "case_shapes",
+    "scale": "case_scale",
 }
 
 SCHEMA = "routesearch.benchmarks/1"
