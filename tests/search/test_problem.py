@@ -164,3 +164,16 @@ def test_the_old_call_form_gives_what_the_problem_gives(search):
     else:
         got = list(iter_optimal_routes(p, limit=5))
         assert got == list(iter_optimal_routes("tesseract", "paper", start=2, limit=5))
+
+
+@pytest.mark.parametrize("side", ["body", "world"])
+def test_neighbours_under_a_symmetry_are_the_nearest_misorientations(side):
+    from routesearch.core.point_groups import misorientation_matrix
+
+    q = random_quaternions(60, 3)
+    p = RouteProblem(q, symmetry="432", symmetry_side=side)
+    a = misorientation_matrix(q, "432", side)  # the dense reference, by the group's formula
+    np.fill_diagonal(a, np.inf)
+    idx, d = p.neighbours(3)
+    np.testing.assert_allclose(d, np.sort(a, axis=1)[:, :3], atol=1e-12)
+    np.testing.assert_allclose(a[np.arange(60)[:, None], idx], d, atol=1e-12)
