@@ -353,9 +353,13 @@ class RouteProblem:
         if self._given is not None:
             return self._given
         self.check_dense()
-        assert self.quaternions is not None  # a problem has quaternions or given angles
+        assert self.orientations is not None  # a problem has orientations or given angles
+        # the validated set itself: its quaternions are not checked again
         return angle_matrix(
-            self.quaternions, self.metric, symmetry=self.symmetry, symmetry_side=self.symmetry_side
+            self.orientations,
+            self.metric,
+            symmetry=self.symmetry,
+            symmetry_side=self.symmetry_side,
         )
 
     @cached_property

@@ -177,3 +177,63 @@ def test_neighbours_under_a_symmetry_are_the_nearest_misorientations(side):
     idx, d = p.neighbours(3)
     np.testing.assert_allclose(d, np.sort(a, axis=1)[:, :3], atol=1e-12)
     np.testing.assert_allclose(a[np.arange(60)[:, None], idx], d, atol=1e-12)
+
+
+def _call(name: str, problem, tmp_path):
+    import routesearch
+
+    fn = getattr(routesearch, name)
+    if name == "write_optimal_routes":
+        return fn(problem, tmp_path / "routes.jsonl", progress=False)
+    if name == "iter_optimal_routes":
+        return list(fn(problem, limit=3))
+    if name == "estimate_route_count":
+        return fn(problem, samples=200, seed=0)
+    if name == "shortest_route":
+        return fn(problem, time_limit=20)
+    if name == "least_turning_route":
+        return fn(problem, time_limit=20)
+    return fn(problem)
+
+
+SEARCH_NAMES = [
+    "shortest_route",
+    "count_optimal_routes",
+    "iter_optimal_routes",
+    "route_orbits",
+    "rank_routes",
+    "least_turning_route",
+    "write_optimal_routes",
+    "estimate_route_count",
+]
+
+
+@pytest.mark.parametrize("name", SEARCH_NAMES)
+def test_each_search_validates_the_set_once_and_builds_its_tables_once(name, monkeypatch, tmp_path):
+    """One trip for the orientation set: validated when the problem is built, never again, and
+    its distance table built once, however many parts of the search read it."""
+    import routesearch.core.metrics as metrics
+    import routesearch.core.orientations as orientations
+    import routesearch.search.problem as problem_module
+
+    q = orientation_set("tesseract").quaternions
+    calls = {"validate": 0, "table": 0}
+    real_check = orientations.check_quaternions
+    real_table = problem_module.angle_matrix
+
+    def counted_check(*args, **kwargs):
+        calls["validate"] += 1
+        return real_check(*args, **kwargs)
+
+    def counted_table(*args, **kwargs):
+        calls["table"] += 1
+        return real_table(*args, **kwargs)
+
+    monkeypatch.setattr(orientations, "check_quaternions", counted_check)
+    monkeypatch.setattr(problem_module, "angle_matrix", counted_table)
+    monkeypatch.setattr(metrics, "angle_matrix", counted_table)
+    p = RouteProblem(q)
+    assert calls == {"validate": 1, "table": 0}  # built: validated, no table yet
+    _call(name, p, tmp_path)
+    assert calls["validate"] == 1, f"{name} validated the set again"
+    assert calls["table"] <= 1, f"{name} built the distance table {calls['table']} times"
