@@ -171,7 +171,7 @@ def test_markdown_has_verdicts(built):
     assert "λ(3)" in md and "Verdict" in md
     # Sections in the order of the study.
     heads = re.findall(r"^## (\d+)\. (.*)$", md, flags=re.M)
-    assert [int(n) for n, _ in heads] == list(range(1, 11))
+    assert [int(n) for n, _ in heads] == list(range(1, 12))
     words = [
         "Conventions",
         "polytopes",
@@ -182,6 +182,7 @@ def test_markdown_has_verdicts(built):
         "optima",
         "claims",
         "motion",
+        "symmetry",
         "Benchmarks",
     ]
     for (_, title), word in zip(heads, words, strict=True):
