@@ -21,10 +21,16 @@ is chosen at every node by dynamic programming over the whole route
   and accelerate out of it. At sharp corners and low acceleration limits this costs most: the
   motion then often stops at the corner, which is the faster of the plans it has.
 
+Without a jerk limit, on routes of up to :data:`SPLINE_MAX_NODES` nodes, the C² spline
+through the nodes retimed time-optimally (:mod:`routesearch.motion.spline_timing`) is a second
+candidate, whose speed varies through every turn; the faster of the two is the motion
+(:attr:`NonstopMotion.method` says which). Both are never slower than stopping.
+
 Start and end are at rest (a closed tour starts and ends at rest at its first orientation).
 The limits hold exactly on the arcs and, on the blends, at their peaks found on
-``resolution`` points per blend piece refined parabolically, with a relative margin
-:data:`MARGIN`; the tests check them on independent dense samples to 1e-6.
+:data:`~routesearch.motion.blends.PEAK_POINTS` points per blend piece refined parabolically,
+with a relative margin :data:`MARGIN`; the tests check them on independent dense samples to
+1e-6.
 
 Everything is linear in the number of nodes, and sampling is vectorised. With only a
 ``duration`` the motion for unit limits is stretched to it; with limits and a duration, the
@@ -49,6 +55,12 @@ from routesearch.motion.rest import great_arcs, slerp_state
 from routesearch.motion.sampling import MotionSamples, sample_grid
 from routesearch.motion.signs import motion_quaternions
 from routesearch.motion.spline_criteria import nonstop_peak_acceleration
+from routesearch.motion.spline_timing import (
+    RESOLUTION,
+    SPLINE_MAX_NODES,
+    SplineTiming,
+    spline_times,
+)
 
 __all__ = [
     "MARGIN",
@@ -72,16 +84,33 @@ BLOCK = 8192
 
 
 def check_resolution(resolution) -> int:
-    """Points per blend piece as an int in 8..:data:`MAX_RESOLUTION`, or InvalidInputError."""
+    """Grid intervals per step of the spline's retiming, an int in 2..:data:`MAX_RESOLUTION`."""
     if (
         isinstance(resolution, bool)
         or not isinstance(resolution, (int, np.integer))
-        or not (8 <= resolution <= MAX_RESOLUTION)
+        or not (2 <= resolution <= MAX_RESOLUTION)
     ):
         raise InvalidInputError(
-            f"must be an integer in 8..{MAX_RESOLUTION}, got {resolution!r}", param="resolution"
+            f"must be an integer in 2..{MAX_RESOLUTION}, got {resolution!r}", param="resolution"
         )
     return int(resolution)
+
+
+def _spline_timing(nodes, closed, limits: Limits, resolution: int):
+    """The spline alternative (:mod:`routesearch.motion.spline_timing`), None where it does
+    not apply: a jerk limit, too many nodes, or nodes too far apart for one spline piece."""
+    if limits.jerk_max is not None or len(nodes) > SPLINE_MAX_NODES:
+        return None
+    try:
+        return SplineTiming(
+            nodes,
+            closed=closed,
+            omega_max=limits.omega_max,
+            alpha_max=limits.alpha_max,
+            resolution=resolution if len(nodes) <= 500 else min(resolution, 32),
+        )
+    except InvalidInputError:
+        return None
 
 
 @dataclass(frozen=True)
@@ -186,7 +215,9 @@ def nonstop_times(
     """Minimum traversal time (s) of the non-stop motion of each route, shape (batch,).
 
     ``quaternions`` has shape (batch, n, 4): the routes' orientations in route order.
-    ``resolution``: points per blend piece where the limits are evaluated.
+    ``resolution``: grid intervals per step of the spline's retiming (coarse and fast; the time
+    is then slightly longer, still admissible). The faster of the two motions of
+    :class:`NonstopMotion` (the spline only without a jerk limit).
 
     Examples
     --------
@@ -196,14 +227,26 @@ def nonstop_times(
     2.0
     """
     limits = Limits(omega_max, alpha_max, jerk_max)
-    points = check_resolution(resolution)
+    grid = check_resolution(resolution)
     q = np.asarray(quaternions, dtype=np.float64)
     if q.ndim == 2:
         q = q[None]
     out = np.empty(len(q))
-    for b, route in enumerate(q):
-        nodes, tangents, arcs = _route_geometry(route, shortest, closed)
-        out[b] = nonstop_plan(nodes, tangents, arcs, limits, points=points).total
+    geometry = [_route_geometry(route, shortest, closed) for route in q]
+    for b, (nodes, tangents, arcs) in enumerate(geometry):
+        out[b] = nonstop_plan(nodes, tangents, arcs, limits).total
+    if jerk_max is None and q.shape[1] <= SPLINE_MAX_NODES:
+        try:
+            along = spline_times(
+                np.stack([g[0] for g in geometry]),
+                closed=closed,
+                omega_max=limits.omega_max,
+                alpha_max=limits.alpha_max,
+                resolution=grid,
+            )
+        except InvalidInputError:  # nodes too far apart for the spline: blends only
+            return out
+        out = np.minimum(out, along)
     return out
 
 
@@ -229,7 +272,7 @@ class NonstopMotion:
         Pass within this rotation angle (rad, in (0, π)) of each interior node instead of
         through it, where that is faster.
     resolution : int
-        Points per blend piece where the limits are evaluated (default 48).
+        Grid intervals per step of the spline alternative's retiming (default 64).
 
     Attributes
     ----------
@@ -241,6 +284,9 @@ class NonstopMotion:
         Interior nodes where the motion comes to rest because that is faster there.
     closest_approach : ndarray
         Rotation angle (rad) between the motion and each node at its node time.
+    method : str
+        ``"blends"`` (great arcs and corner blends) or ``"spline"`` (the retimed spline), the
+        faster for this route and these limits.
 
     Examples
     --------
@@ -254,6 +300,7 @@ class NonstopMotion:
     """
 
     mode = "nonstop"
+    _end: float
 
     def __init__(
         self,
@@ -266,7 +313,7 @@ class NonstopMotion:
         jerk_max=None,
         duration=None,
         tolerance=None,
-        resolution: int = PEAK_POINTS,
+        resolution: int = RESOLUTION,
     ):
         if (omega_max is None) != (alpha_max is None):
             missing = "alpha_max" if alpha_max is None else "omega_max"
@@ -275,7 +322,7 @@ class NonstopMotion:
             raise InvalidInputError("give omega_max and alpha_max, or a duration")
         if jerk_max is not None and omega_max is None:
             raise InvalidInputError("a jerk limit needs omega_max and alpha_max", param="jerk_max")
-        points = check_resolution(resolution)
+        grid = check_resolution(resolution)
         limited = omega_max is not None
         limits = Limits(omega_max, alpha_max, jerk_max) if limited else Limits(1.0, 1.0)
         if tolerance is not None:
@@ -291,10 +338,22 @@ class NonstopMotion:
         self.tolerance = tolerance
         # refused before any work when even the lower bound is too long
         check_total_time(limits.floor(math.fsum(self._arcs.tolist())), limits, self._arcs)
-        plan = nonstop_plan(
-            self.nodes, self._tangents, self._arcs, limits, tolerance=tolerance, points=points
-        )
+        plan = nonstop_plan(self.nodes, self._tangents, self._arcs, limits, tolerance=tolerance)
         self._build(plan, limits)
+        self._spline = _spline_timing(self.nodes, closed, limits, grid)
+        if self._spline is not None and self._spline.end < self._end:
+            self.method = "spline"
+            self._end, self._node_times = self._spline.end, self._spline.node_times
+            plan = Plan(
+                kind=np.ones(len(self.nodes), int),
+                radius=np.zeros(len(self.nodes)),
+                speed=np.zeros(len(self.nodes)),
+                coef=plan.coef,
+                approach=np.zeros(len(self.nodes)),
+                total=self._end,
+            )
+        else:
+            self.method, self._spline = "blends", None
         check_total_time(self._end, limits, self._arcs)
         self.minimum_duration = self._end if limited else None
         self._scale = 1.0
@@ -333,7 +392,7 @@ class NonstopMotion:
         node_pos = np.concatenate([[0], 3 * np.arange(1, n + 1)])  # piece index starting node k
         self._node_times = starts[node_pos].copy()
         self._node_times[-1] = self._end
-        self._start = starts[:-1][keep]
+        self._start: np.ndarray = starts[:-1][keep]
         self._kind = kind[keep]
         self._index = index.ravel()[keep]
         self._coef = plan.coef.reshape(-1, 6, 4)  # node k's in-piece 2k, out-piece 2k + 1
@@ -354,6 +413,7 @@ class NonstopMotion:
     def report(self) -> dict:
         """Duration, limits, the lower bound for a motion through the nodes, stops, approach."""
         out = motion_report("nonstop", self.limits, self.duration, self._arcs)
+        out["method"] = self.method
         out["stops"] = [int(k) for k in self.stops]
         if self.tolerance is not None:
             out["tolerance_rad"] = self.tolerance
@@ -379,6 +439,11 @@ class NonstopMotion:
     def _state_block(self, t: np.ndarray, out: list[np.ndarray]) -> None:
         c = self._scale
         tl = t / c if c != 1.0 else t
+        if self._spline is not None:
+            self._spline.state_block(tl, out)
+            for m, o in enumerate(out[1:], start=1):
+                o /= c**m
+            return
         i = np.clip(np.searchsorted(self._start, tl, side="right") - 1, 0, len(self._start) - 1)
         tau = tl - self._start[i]
         kind, index = self._kind[i], self._index[i]

@@ -8,8 +8,8 @@ tour the spline is periodic, p(s + L) = σ p(s), with σ = +1 when the closing n
 σ = -1 when sign alignment brings it back as -y_0 (the same orientation), so the curve closes C²
 on SO(3) either way.
 
-The construction is linear (one small dense solve per route) and batched: ``nodes`` may carry a
-leading batch axis of routes with the same number of nodes. Between nodes less than π/2 apart on
+The construction is linear (a tridiagonal solve per route, O(n)) and batched: ``nodes`` may
+carry a leading batch axis of routes with the same number of nodes. Between nodes less than π/2 apart on
 S³ (rotations under π) the chord stays well away from 0; :data:`MIN_RADIUS` guards the rest.
 
 Derivatives with respect to s: with r = |p|, q' = (p' - q r')/r and q'' = (p'' - r'' q - 2r' q')/r,
@@ -28,35 +28,68 @@ __all__ = ["MIN_RADIUS", "QuaternionSpline"]
 MIN_RADIUS = 0.2
 
 
+def _thomas(lower, diag, upper, rhs):
+    """Solve tridiagonal systems, batched: ``lower``, ``diag``, ``upper`` (b, n) (lower[:, 0] and
+    upper[:, -1] unused), ``rhs`` (b, n, m). Elementwise arithmetic in a fixed order (no BLAS or
+    LAPACK, whose kernels differ between processors), O(n)."""
+    n = diag.shape[1]
+    c = np.zeros_like(diag)
+    d = np.zeros_like(rhs)
+    c[:, 0] = upper[:, 0] / diag[:, 0]
+    d[:, 0] = rhs[:, 0] / diag[:, 0, None]
+    for k in range(1, n):
+        den = diag[:, k] - lower[:, k] * c[:, k - 1]
+        c[:, k] = upper[:, k] / den
+        d[:, k] = (rhs[:, k] - lower[:, k, None] * d[:, k - 1]) / den[:, None]
+    x = np.zeros_like(rhs)
+    x[:, n - 1] = d[:, n - 1]
+    for k in range(n - 2, -1, -1):
+        x[:, k] = d[:, k] - c[:, k, None] * x[:, k + 1]
+    return x
+
+
 def _second_derivatives(y: np.ndarray, h: np.ndarray, sigma: float | None) -> np.ndarray:
-    """Spline second derivatives M (batch, n + 1, 4); ``sigma`` None: natural, else σ-periodic."""
+    """Spline second derivatives M (batch, n + 1, 4); ``sigma`` None: natural, else σ-periodic.
+
+    The systems are tridiagonal (natural) or cyclic tridiagonal (periodic, by Sherman-Morrison):
+    linear in the number of nodes.
+    """
     b, k1, _ = y.shape
     n = k1 - 1
     d = np.diff(y, axis=1) / h[..., None]  # (b, n, 4) chord slopes
     if sigma is None:
-        a = np.zeros((b, k1, k1))
+        lower, diag, upper = np.zeros((b, k1)), np.ones((b, k1)), np.zeros((b, k1))
         rhs = np.zeros((b, k1, 4))
-        a[:, 0, 0] = a[:, n, n] = 1.0
-        for k in range(1, n):
-            a[:, k, k - 1] = h[:, k - 1]
-            a[:, k, k] = 2.0 * (h[:, k - 1] + h[:, k])
-            a[:, k, k + 1] = h[:, k]
-            rhs[:, k] = 6.0 * (d[:, k] - d[:, k - 1])
-        return np.linalg.solve(a, rhs)
+        lower[:, 1:n] = h[:, : n - 1]
+        diag[:, 1:n] = 2.0 * (h[:, : n - 1] + h[:, 1:n])
+        upper[:, 1:n] = h[:, 1:n]
+        rhs[:, 1:n] = 6.0 * (d[:, 1:n] - d[:, : n - 1])
+        return _thomas(lower, diag, upper, rhs)
     # unknowns M_0..M_{n-1}, M_n = σ M_0; node k's left neighbour of node 0 is σ·node n-1
-    a = np.zeros((b, n, n))
-    rhs = np.zeros((b, n, 4))
-    for k in range(n):
-        left, right = (k - 1) % n, (k + 1) % n
-        hl, hr = h[:, k - 1] if k else h[:, n - 1], h[:, k]
-        sl = sigma if k == 0 else 1.0
-        sr = sigma if k == n - 1 else 1.0
-        a[:, k, k] += 2.0 * (hl + hr)
-        a[:, k, left] += sl * hl
-        a[:, k, right] += sr * hr
-        dl = d[:, n - 1] * sigma if k == 0 else d[:, k - 1]
-        rhs[:, k] = 6.0 * (d[:, k] - dl)
-    m = np.linalg.solve(a, rhs)
+    hl = np.concatenate([h[:, n - 1 :], h[:, : n - 1]], axis=1)  # h_{k-1}, cyclically
+    diag = 2.0 * (hl + h)
+    dl = np.concatenate([sigma * d[:, n - 1 :], d[:, : n - 1]], axis=1)
+    rhs = 6.0 * (d - dl)
+    corner = sigma * h[:, n - 1]  # a[0, n-1] = a[n-1, 0]
+    if n == 2:  # both neighbours of each row are the other row
+        off = h[:, 0] + corner
+        det = diag[:, 0] * diag[:, 1] - off * off
+        m0 = (diag[:, 1, None] * rhs[:, 0] - off[:, None] * rhs[:, 1]) / det[:, None]
+        m1 = (diag[:, 0, None] * rhs[:, 1] - off[:, None] * rhs[:, 0]) / det[:, None]
+        m = np.stack([m0, m1], axis=1)
+    else:
+        lower, upper = hl.copy(), h.copy()
+        gamma = -diag[:, 0]
+        tdiag = diag.copy()
+        tdiag[:, 0] -= gamma
+        tdiag[:, n - 1] -= corner * corner / gamma
+        u = np.zeros((b, n, 1))
+        u[:, 0, 0], u[:, n - 1, 0] = gamma, corner
+        ys = _thomas(lower, tdiag, upper, rhs)
+        zs = _thomas(lower, tdiag, upper, u)
+        vy = ys[:, 0] + (corner / gamma)[:, None] * ys[:, n - 1]
+        vz = zs[:, 0] + (corner / gamma)[:, None] * zs[:, n - 1]
+        m = ys - (vy / (1.0 + vz))[:, None, :] * zs
     return np.concatenate([m, sigma * m[:, :1]], axis=1)
 
 
@@ -190,10 +223,11 @@ class QuaternionSpline:
             v0 = g[:, None] ** i
             v1 = np.where(i > 0, i * g[:, None] ** (i - 1), 0.0)
             v2 = np.where(i > 1, i * (i - 1) * g[:, None] ** (i - 2), 0.0)
-        sw = np.swapaxes(scaled, -1, -2)  # (batch, n, component, coefficient)
-        p = np.swapaxes(sw @ v0.T, -1, -2)
-        dp = np.swapaxes(sw @ v1.T, -1, -2) / h
-        ddp = np.swapaxes(sw @ v2.T, -1, -2) / (h * h)
+        # Σ_i c_i h^i g^i (and the derivatives), term by term: no matrix product, whose BLAS
+        # kernels round differently on different processors
+        p = sum(scaled[..., None, i, :] * v0[:, i, None] for i in range(4))
+        dp = sum(scaled[..., None, i, :] * v1[:, i, None] for i in range(4)) / h
+        ddp = sum(scaled[..., None, i, :] * v2[:, i, None] for i in range(4)) / (h * h)
         return _project(p, dp, ddp)
 
 

@@ -26,6 +26,7 @@ they are exceeded and solves again, and finally slows the motion uniformly by an
 from __future__ import annotations
 
 import numpy as np
+from numba import njit
 
 __all__ = ["interval_times", "limit_ratios", "reachable_speeds"]
 
@@ -71,26 +72,37 @@ def reachable_speeds(j, dj, ds, omega_max, alpha_max) -> np.ndarray:
         c = cross2[:, :-1] * inv * inv
         sq = np.sqrt(c * rr)
         vfree = np.where(sq > _TINY, -pr * al[:, :-1] / sq, np.where(pr > 0, -np.inf, np.inf))
-    cols = [np.ascontiguousarray(a.T) for a in (vfree, pp * a2[:, :-1], c, pr, 1.0 / pp)]
-    vf, ppa2, cc, prr, ipp = cols
-    xm = np.ascontiguousarray(xmax.T)
-    hi = np.zeros((n1, nb))
-    for i in range(n1 - 2, -1, -1):
-        v = np.minimum(np.maximum(vf[i], 0.0), hi[i + 1])
-        reach = (np.sqrt(np.maximum(ppa2[i] - cc[i] * v * v, 0.0)) - prr[i] * v) * ipp[i]
-        hi[i] = np.minimum(xm[i], reach)
-    bba2 = np.ascontiguousarray((bb * a2).T)
-    cr2 = np.ascontiguousarray(cross2.T)
-    mab = np.ascontiguousarray(-ab.T)
-    ibb = np.ascontiguousarray(1.0 / bb.T)
-    step = np.ascontiguousarray(2.0 * ds.T)
-    x = np.zeros((n1, nb))
-    for i in range(n1 - 1):
-        xi = x[i]
-        umax = (mab[i] * xi + np.sqrt(np.maximum(bba2[i] - cr2[i] * xi * xi, 0.0))) * ibb[i]
-        x[i + 1] = np.maximum(np.minimum(xi + step[i] * umax, hi[i + 1]), 0.0)
-    x[-1] = 0.0
-    return np.ascontiguousarray(x.T)
+    hi = _backward(vfree, pp * a2[:, :-1], c, pr, 1.0 / pp, np.ascontiguousarray(xmax))
+    return _forward(bb * a2, cross2, -ab, 1.0 / bb, 2.0 * ds, hi)
+
+
+@njit(cache=True, error_model="numpy")
+def _backward(vf, ppa2, cc, prr, ipp, xm):
+    """Largest x_i from which rest at the end stays reachable (the backward pass), (batch, N+1)."""
+    nb, n1 = xm.shape
+    hi = np.zeros((nb, n1))
+    for b in range(nb):
+        for i in range(n1 - 2, -1, -1):
+            v = min(max(vf[b, i], 0.0), hi[b, i + 1])
+            reach = (np.sqrt(max(ppa2[b, i] - cc[b, i] * v * v, 0.0)) - prr[b, i] * v) * ipp[b, i]
+            hi[b, i] = min(xm[b, i], reach)
+    return hi
+
+
+@njit(cache=True, error_model="numpy")
+def _forward(bba2, cr2, mab, ibb, step, hi):
+    """From rest, the largest admissible acceleration at each step (the forward pass)."""
+    nb, n1 = hi.shape
+    x = np.zeros((nb, n1))
+    for b in range(nb):
+        for i in range(n1 - 1):
+            xi = x[b, i]
+            umax = (mab[b, i] * xi + np.sqrt(max(bba2[b, i] - cr2[b, i] * xi * xi, 0.0))) * ibb[
+                b, i
+            ]
+            x[b, i + 1] = max(min(xi + step[b, i] * umax, hi[b, i + 1]), 0.0)
+        x[b, n1 - 1] = 0.0
+    return x
 
 
 def interval_times(x: np.ndarray, ds: np.ndarray) -> np.ndarray:

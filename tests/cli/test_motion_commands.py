@@ -178,16 +178,14 @@ def test_route_file_records_the_quaternions_the_motion_uses(tmp_path):
 
 # ------------------------------------------------------------------ enumerate --rank
 def test_enumerate_rank_count_only_json(capsys):
-    from routesearch import orientation_set
-    from routesearch.search.listing import optimal_route_array
+    from routesearch import RouteProblem
     from routesearch.search.ranking import rank_routes
 
     assert (
         run_cli("enumerate", "-p", "tesseract", "--count-only", "--rank", "turning", "--json") == 0
     )
     d = json.loads(capsys.readouterr().out)
-    s = orientation_set("tesseract")
-    want = rank_routes(optimal_route_array(s), s.quaternions, shortest=True)
+    want = rank_routes(RouteProblem("tesseract"))
     assert d["count"] == d["optimal_routes"] == want.count
     assert d["best_value"] == pytest.approx(want.best_value, abs=1e-12)
     assert d["best_count"] == want.best_count
@@ -275,7 +273,7 @@ def test_at_nodes_samples_every_node_time(paper_route_file, tmp_path):
 
 
 def test_tolerance_passes_near_the_nodes_and_is_faster(paper_route_file, tmp_path, capsys):
-    base = ("--mode", "nonstop", "--omega-max", 1, "--alpha-max", 1, "--at-nodes")
+    base = ("--mode", "nonstop", "--omega-max", 1, "--alpha-max", 10, "--at-nodes")
     assert run_cli("interpolate", paper_route_file, *base, "-o", tmp_path / "a.npz") == 0
     exact = _load(tmp_path / "a.npz")
     assert (

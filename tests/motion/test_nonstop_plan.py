@@ -103,9 +103,9 @@ def test_fly_by_closest_approach_against_brute_force(seed, n, tol, jerk):
 
 
 def test_fly_by_is_faster_on_the_paper_route():
-    exact = NonstopMotion(paper_route(), shortest=False, omega_max=1.0, alpha_max=1.0)
-    fly = NonstopMotion(paper_route(), shortest=False, omega_max=1.0, alpha_max=1.0, tolerance=0.1)
-    assert fly.duration < exact.duration
+    exact = NonstopMotion(paper_route(), shortest=False, omega_max=1.0, alpha_max=10.0)
+    fly = NonstopMotion(paper_route(), shortest=False, omega_max=1.0, alpha_max=10.0, tolerance=0.1)
+    assert exact.method == fly.method == "blends" and fly.duration < exact.duration
     assert fly.report()["closest_approach_max_rad"] <= 0.1
 
 
