@@ -73,8 +73,9 @@ __all__ = [
 
 #: Largest accepted ``resolution``.
 MAX_RESOLUTION = 100_000
-#: Relative margin on the blends' speeds against their sampled peaks.
-MARGIN = 1e-5
+#: Relative margin on the blends' speeds against their sampled peaks (which underestimate the
+#: true ones by at most 2e-4 on random routes' blends: measured against 4,096 points).
+MARGIN = 1e-3
 #: Radii tried at a node: the largest that fits, halved again and again.
 RADIUS_HALVINGS = 7
 #: Speeds tried on a blend, as fractions of the fastest its limits allow.

@@ -85,18 +85,22 @@ def segment_time(va, vb, d, w, a, j):
         elif va == 0.0 and vb == 0.0:
             e = min(np.cbrt(0.5 * d * math.sqrt(j)) ** 2, w)
         else:
-            e = _newton(va, vb, d, lo, w - lo, a, j)
+            # without the jerk limit the same distance needs a lower peak: start from below
+            free = math.sqrt(a * d + 0.5 * (va * va + vb * vb))
+            e = _newton(va, vb, d, lo, w - lo, min(max(free - lo, 0.0), w - lo), a, j)
     return _change((lo - va) + e, a, j) + _change((lo - vb) + e, a, j)
 
 
 @njit(cache=True, error_model="numpy")
-def _newton(va, vb, d, base, hi, a, j):
+def _newton(va, vb, d, base, hi, start, a, j):
     """The excess e in [0, hi] of the peak speed over ``base`` = max(va, vb) where the
-    distance is d: Newton steps kept inside a shrinking bracket."""
+    distance is d: Newton steps from ``start`` kept inside a shrinking bracket."""
     lo = 0.0
-    x = 0.5 * hi
-    for _ in range(100):
+    x = start
+    for _ in range(60):
         f = _dist(x, base, va, vb, a, j) - d
+        if f == 0.0:
+            return x
         if f > 0:
             hi = x
         else:
@@ -104,7 +108,7 @@ def _newton(va, vb, d, base, hi, a, j):
         nxt = x - f / _dist_slope(x, base, va, vb, a, j)
         if not (lo < nxt < hi):
             nxt = 0.5 * (lo + hi)
-        if abs(nxt - x) <= 1e-16 * max(x, 1e-300) or hi - lo <= 1e-16 * hi:
+        if abs(nxt - x) <= 4e-16 * max(x, 1e-300) or hi - lo <= 4e-16 * hi:
             return nxt
         x = nxt
     return x
@@ -134,6 +138,8 @@ def best_plan(arcs, radius, speed, w, a, j):
                 vi = speed[k, ii]
                 half_out = radius[k, ii] / vi if ii > 0 else 0.0
                 d = arcs[k] - radius[k, ii] - radius[k + 1, jj]
+                if best[ii] + half_out + half_in + d / w >= nxt[jj]:
+                    continue  # cannot beat the best so far even at full speed throughout
                 t = best[ii] + half_out + segment_time(vi, vj, d, w, a, j) + half_in
                 if t < nxt[jj]:
                     nxt[jj] = t
