@@ -10,7 +10,8 @@ on SO(3) either way.
 
 The construction is linear (a tridiagonal solve per route, O(n)) and batched: ``nodes`` may
 carry a leading batch axis of routes with the same number of nodes. Between nodes less than π/2
-apart on S³ (rotations under π) the chord stays well away from 0; :data:`MIN_RADIUS` guards the rest.
+apart on S³ (rotations under π) the chord stays well away from 0; :data:`MIN_RADIUS` guards
+the rest.
 
 Derivatives with respect to s: with r = |p|, q' = (p' - q r')/r and q'' = (p'' - r'' q - 2r' q')/r,
 where r' = q·p' and r'' = (|p'|² + p·p'' - r'²)/r.
