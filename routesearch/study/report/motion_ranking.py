@@ -15,15 +15,12 @@ import numpy as np
 import pandas as pd
 
 from routesearch.motion.criteria import motion_criterion
-from routesearch.motion.limits import quintic_step_times
-from routesearch.motion.nonstop import NonstopMotion
-from routesearch.motion.rest import RouteMotion
-from routesearch.motion.signs import motion_quaternions
 from routesearch.search.listing import optimal_route_array
 from routesearch.search.problem import RouteProblem
 from routesearch.search.ranking import rank_routes
 from routesearch.search.solve import shortest_route
 from routesearch.study.paper import paper_claims, paper_vertices
+from routesearch.study.report import motion_comparison
 from routesearch.study.report.context import BuildContext, FigureRef
 
 __all__ = ["ALPHA_MAX", "OMEGA_MAX", "TITLE", "build"]
@@ -31,7 +28,6 @@ __all__ = ["ALPHA_MAX", "OMEGA_MAX", "TITLE", "build"]
 TITLE = "The best of the equal-length optima, and motion without stopping"
 
 OMEGA_MAX, ALPHA_MAX = 1.0, 10.0  # rad/s, rad/s^2: the issue's limits
-SAMPLES = 20_001
 
 
 def _standing(res, values_of_paper: float) -> dict:
@@ -88,26 +84,7 @@ def _quotient_turning():
     return rank_routes(RouteProblem("24-cell"), top=3)
 
 
-def _compare(name: str, q: np.ndarray, shortest: bool) -> tuple[dict, dict]:
-    nodes = motion_quaternions(q, shortest=shortest)
-    theta = 2 * np.arccos(np.clip(np.einsum("ij,ij->i", nodes[:-1], nodes[1:]), -1, 1))
-    times = np.concatenate([[0.0], np.cumsum(quintic_step_times(theta, OMEGA_MAX, ALPHA_MAX))])
-    rest = RouteMotion(nodes, shortest=False, times=times)
-    fly = NonstopMotion(q, shortest=shortest, omega_max=OMEGA_MAX, alpha_max=ALPHA_MAX)
-    out: dict = {"route": name}
-    prof = {}
-    for key, m, t0, t1 in (("rest", rest, 0.0, rest.duration), ("nonstop", fly, 0.0, fly.duration)):
-        t = np.linspace(t0, t1, SAMPLES)
-        w = np.linalg.norm(m.angular_velocity(t), axis=-1)
-        a = np.linalg.norm(m.angular_acceleration(t), axis=-1)
-        out[key] = {"time_s": float(t1), "peak_omega": float(w.max()), "peak_alpha": float(a.max())}
-        prof[key] = (t, w, a)
-    out["speedup"] = out["rest"]["time_s"] / out["nonstop"]["time_s"]
-    out["node_error"] = float(np.abs(fly.quaternions(fly.times) - fly.nodes).max())
-    return out, prof
-
-
-def _figures(ctx: BuildContext, results, quotient, profiles) -> tuple[FigureRef, FigureRef]:
+def _figures(ctx: BuildContext, results, quotient) -> FigureRef:
     from routesearch.study.plotting.style import pyplot
 
     plt = pyplot()
@@ -131,45 +108,29 @@ def _figures(ctx: BuildContext, results, quotient, profiles) -> tuple[FigureRef,
         + ("; the 24-cell quotient optima by turning" if quotient is not None else "")
         + ").",
     )
-    fig, axes = plt.subplots(len(profiles), 2, figsize=(10, 3 * len(profiles)), squeeze=False)
-    for row, (name, prof) in zip(axes, profiles.items(), strict=True):
-        for key, style in (("rest", "-"), ("nonstop", "-")):
-            t, w, a = prof[key]
-            row[0].plot(t, w, style, lw=0.8, label=key)
-            row[1].plot(t, a, style, lw=0.8, label=key)
-        row[0].set_title(f"{name}: |ω| (rad/s)", fontsize=9)
-        row[1].set_title(f"{name}: |α| (rad/s²)", fontsize=9)
-        for ax in row:
-            ax.set_xlabel("t (s)")
-            ax.legend(fontsize=8)
-    fig.tight_layout()
-    prof = ctx.add_figure(
-        "nonstop_vs_rest",
-        fig,
-        f"Angular speed |ω| and acceleration |α| against time, rest-to-rest against non-stop, "
-        f"under |ω| ≤ {OMEGA_MAX:g} rad/s and |α| ≤ {ALPHA_MAX:g} rad/s².",
-    )
     plt.close("all")
-    return dist, prof
+    return dist
 
 
 def build(ctx: BuildContext) -> str:
-    """Markdown of the section (and its two figures, one CSV)."""
+    """Markdown of the section (and its three figures, one CSV)."""
     rows, results = _paper_ranking(ctx)
     quotient = None if ctx.fast else _quotient_turning()
     paper_q = paper_vertices()[[int(x) - 1 for x in paper_claims()["route"]["labels"]]]
     r600 = shortest_route("600-cell", "quotient", time_limit=60).to_route()
-    comps, profiles = [], {}
+    comps, profiles, across = [], {}, []
     for name, q, shortest in (
         ("paper's 24-cell route (paper metric)", paper_q, False),
         ("600-cell route (quotient metric)", r600.quaternions, True),
     ):
-        c, p = _compare(name, q, shortest)
+        c, p = motion_comparison.compare(name, q, shortest)
         comps.append(c)
         profiles[name] = p
+        across += motion_comparison.sweep(name, q, shortest)
     ctx.data["motion_ranking"] = {
         "paper_routes": rows,
         "comparison": comps,
+        "across_alpha": across,
         "quotient_turning": None if quotient is None else quotient.to_dict(),
     }
     qt = ctx.data["motion_ranking"]["quotient_turning"]
@@ -201,12 +162,13 @@ def build(ctx: BuildContext) -> str:
             ],
         ),
     )
-    figs = _figures(ctx, results, quotient, profiles)
-    return _markdown(rows, quotient, comps, ctx.fast, figs)
+    dist = _figures(ctx, results, quotient)
+    text = _markdown(rows, quotient, ctx.fast, dist)
+    figs = motion_comparison.figures(ctx, profiles, across)
+    return text + "\n" + motion_comparison.markdown(comps, across, figs)
 
 
-def _markdown(rows, quotient, comps, fast: bool, figs: tuple[FigureRef, FigureRef]) -> str:
-    dist, prof = figs
+def _markdown(rows, quotient, fast: bool, dist: FigureRef) -> str:
     out = [
         "Every optimal route has the same length; they differ in the motion they make. Each "
         "criterion is computed on the quaternions the motion uses (the paper metric: its "
@@ -241,23 +203,4 @@ def _markdown(rows, quotient, comps, fast: bool, figs: tuple[FigureRef, FigureRe
             f"{' → '.join(str(int(x)) for x in quotient.top_routes[0])}."
         )
     out.append(f"\n{dist.Ref} shows the distributions.\n\n{dist.markdown()}")
-    out += [
-        f"### Rest-to-rest against non-stop, |ω| ≤ {OMEGA_MAX:g} rad/s, "
-        f"|α| ≤ {ALPHA_MAX:g} rad/s²\n",
-        "The rest-to-rest law gives each step its own shortest quintic time, "
-        "max(15θ/(8ω_max), √(10θ/(√3 α_max))) for a step turning the body by θ; the "
-        "non-stop motion follows a C² path through every node, starting and ending at rest, "
-        "timed as fast as the limits allow (checked on dense samples).\n",
-        "| route | rest-to-rest time | non-stop time | speed-up | peak \\|ω\\| rest / non-stop "
-        "| peak \\|α\\| rest / non-stop | nodes passed within |",
-        "|---|---|---|---|---|---|---|",
-    ]
-    for c in comps:
-        r, n = c["rest"], c["nonstop"]
-        out.append(
-            f"| {c['route']} | {r['time_s']:.3f} s | {n['time_s']:.3f} s | "
-            f"×{c['speedup']:.2f} | {r['peak_omega']:.4f} / {n['peak_omega']:.4f} | "
-            f"{r['peak_alpha']:.4f} / {n['peak_alpha']:.4f} | {c['node_error']:.1e} |"
-        )
-    out.append(f"\n{prof.Ref} compares the profiles.\n\n{prof.markdown()}")
     return "\n".join(out) + "\n"
