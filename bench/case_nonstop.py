@@ -1,17 +1,23 @@
 """Non-stop motion: sampling against scipy's RotationSpline, retiming against toppra.
 
 Row 1: build the motion and take 10⁶ samples of q(t) and ω(t) along the paper's route. Ours is
-:class:`routesearch.motion.nonstop.NonstopMotion` (projected C² spline, time-optimal under
-ω_max = 1 rad/s, α_max = 10 rad/s²); the baseline is scipy ``RotationSpline`` (C² cubic in
-rotation vectors) through the same nodes at the same node times, sampled at the same times for
-q and angular rate. Different curves of the same smoothness class: the row compares the cost.
+:class:`routesearch.motion.nonstop.NonstopMotion` (great arcs and corner blends, or the retimed
+spline, the faster, under ω_max = 1 rad/s, α_max = 10 rad/s²); the baseline is scipy
+``RotationSpline`` (C² cubic in rotation vectors) through the same nodes at the same node times,
+sampled at the same times for q and angular rate. Different curves: the row compares the cost.
 
-Row 2: the time-optimal retiming of the same path. toppra (TOPP-RA, Pham & Pham 2018) takes the
-path as a one-degree-of-freedom path p(s) = s with the second-order constraint
-α = J'(s) ṡ² + J(s) s̈ inside a polyhedral inner approximation of the ball |α| <= α_max
-(:data:`FACETS` face normals, scaled so the polyhedron lies inside the ball) and the speed limit
-as a varying velocity bound |ṡ| <= ω_max / |J(s)|. Ours treats the ball exactly. Both on the
-same grid; the row notes both motion times.
+Row 2: the time-optimal retiming of the C² spline through the paper's route (the non-stop
+motion's spline candidate, :mod:`routesearch.motion.spline_timing`). toppra (TOPP-RA, Pham &
+Pham 2018) takes the path as a one-degree-of-freedom path p(s) = s with the second-order
+constraint α = J'(s) ṡ² + J(s) s̈ inside a polyhedral inner approximation of the ball
+|α| <= α_max (:data:`FACETS` face normals, scaled so the polyhedron lies inside the ball) and the
+speed limit as a varying velocity bound |ṡ| <= ω_max / |J(s)|. Ours treats the ball exactly.
+Both on the same grid; the row notes both motion times.
+
+Row 3: the non-stop motion through the 36,864 orientations of the Hopf grid r = 3 in a greedy
+nearest-neighbour order (:mod:`bench.route_order`; any order serves to time the motion) with
+10⁶ samples, against scipy's RotationSpline through the same nodes at our node times. The
+rest-to-rest laws against ruckig are :mod:`bench.case_laws`.
 """
 
 from __future__ import annotations
@@ -22,6 +28,7 @@ from bench.harness import measure, row, side, skipped_side
 from routesearch.core.quaternions import angular_velocity_from_quaternion
 from routesearch.motion.nonstop import NonstopMotion
 from routesearch.motion.path import QuaternionSpline
+from routesearch.motion.spline_timing import SplineTiming
 from routesearch.study.paper import paper_vertices
 
 __all__ = ["run"]
@@ -151,17 +158,19 @@ def run(ctx) -> list[dict]:
     grid = 16 if ctx.quick else 64
     ct = measure(
         lambda: (
-            NonstopMotion(
-                q, shortest=False, omega_max=OMEGA_MAX, alpha_max=ALPHA_MAX, resolution=grid
-            ).duration
+            SplineTiming(
+                q, closed=False, omega_max=OMEGA_MAX, alpha_max=ALPHA_MAX, resolution=grid
+            ).end
         ),
         runs=3,
     )
     ours = side(
-        f"NonstopMotion(..., resolution={grid}).duration (exact ball |α| <= α_max)",
+        f"SplineTiming(q, omega_max=1, alpha_max=10, resolution={grid}).end (exact ball "
+        "|α| <= α_max)",
         ct,
-        short="NonstopMotion retiming",
+        short="spline retiming",
         motion_time_s=ct.result,
+        note=f"the non-stop motion itself ({m.method}) takes {m.duration:.4f} s",
     )
     try:
         tt = measure(lambda: _toppra_time(q, grid), runs=1 if ctx.quick else 3)
@@ -186,4 +195,48 @@ def run(ctx) -> list[dict]:
             "nonstop", f"time-optimal retiming, paper route, {grid} grid steps per step", ours, base
         )
     )
+    rows.append(_scale_row(ctx))
     return rows
+
+
+def _scale_row(ctx) -> dict:
+    """The non-stop motion through a Hopf grid in a nearest-neighbour order, 10⁶ samples."""
+    from bench.route_order import nearest_neighbour_order
+    from routesearch.core.grids import hopf_grid
+
+    level, n = (2, 100_000) if ctx.quick else (3, 1_000_000)
+    grid = hopf_grid(level)
+    q = grid[nearest_neighbour_order(grid)]
+
+    def ours_run():
+        m = NonstopMotion(q, shortest=True, omega_max=OMEGA_MAX, alpha_max=ALPHA_MAX)
+        t = np.linspace(0.0, m.duration, n)
+        qt, qd, _ = m.quaternion_derivatives(t)
+        return m, angular_velocity_from_quaternion(qt, qd)
+
+    to = measure(ours_run, runs=1)
+    m = to.result[0]
+    ours = side(
+        f"NonstopMotion(hopf:{level} in a nearest-neighbour order, omega_max=1, alpha_max=10) "
+        f"→ {n:,} samples of q(t), ω(t)",
+        to,
+        samples=n,
+        short="NonstopMotion",
+        motion_time_s=m.duration,
+        note=f"{len(q):,} nodes, {m.method}, stops at {len(m.stops):,}; lower bound "
+        f"{m.report()['lower_bound_s']:.1f} s",
+    )
+    t = np.linspace(0.0, m.duration, n)
+    try:
+        tb = measure(lambda: _scipy(np.asarray(m.nodes), m.times, t), runs=1)
+    except ImportError as exc:
+        base = skipped_side("scipy RotationSpline", str(exc))
+    else:
+        base = side(
+            "RotationSpline(node_times, ...) → sp(t), sp(t, 1) at our node times",
+            tb,
+            samples=n,
+            short="scipy RotationSpline",
+            note="not limit-aware",
+        )
+    return row("nonstop", f"{len(q):,} nodes (Hopf r = {level}), {n:,} samples", ours, base)

@@ -43,6 +43,7 @@ CASES = {
     "listing": "case_listing",
     "interpolate": "case_interpolate",
     "nonstop": "case_nonstop",
+    "laws": "case_laws",
     "ranking": "case_ranking",
     "estimate": "case_estimate",
     "general": "case_general",
