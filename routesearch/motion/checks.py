@@ -86,8 +86,8 @@ def check_node_times(times, count: int) -> np.ndarray:
     if np.any(steps <= 0):
         k = int(np.argmax(steps <= 0))
         raise InvalidInputError(
-            f"node times must be strictly increasing; t[{k}] = {t[k]!r} >= t[{k + 1}] = "
-            f"{t[k + 1]!r}"
+            f"node times must be strictly increasing; t[{k}] = {float(t[k])!r} >= t[{k + 1}] = "
+            f"{float(t[k + 1])!r}"
         )
     if t[-1] - t[0] > MAX_DURATION:
         raise InvalidInputError(
@@ -113,6 +113,7 @@ def check_sample_times(t, t0: float, t1: float) -> np.ndarray:
         raise InvalidInputError("sample times must be finite (got NaN or inf)")
     if lo < t0 or hi > t1:
         raise InvalidInputError(
-            f"sample times must lie in [t_0, t_n] = [{t0!r}, {t1!r}]; got [{lo!r}, {hi!r}]"
+            f"sample times must lie in [t_0, t_n] = [{float(t0)!r}, {float(t1)!r}]; got "
+            f"[{lo!r}, {hi!r}]"
         )
     return arr

@@ -36,8 +36,9 @@ def check_limit(value, name: str) -> float:
     try:
         x = float(value)
     except (TypeError, ValueError):
+        shown = value if isinstance(value, str) else type(value).__name__
         raise InvalidInputError(
-            f"must be a positive finite number, got {value!r}", param=name
+            f"must be a positive finite number, got {shown!r}", param=name
         ) from None
     if not math.isfinite(x) or x <= 0 or x > MAX_LIMIT:
         raise InvalidInputError(

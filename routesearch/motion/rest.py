@@ -216,7 +216,7 @@ class RouteMotion:
                 d = check_duration(duration)
                 if rt[0] + d <= rt[-1]:
                     raise InvalidInputError(
-                        f"duration {d!r} s ends before the route's last node time {rt[-1]!r} s"
+                        f"duration {d!r} s ends before the route's last node time {float(rt[-1])!r} s"
                     )
                 rt = np.append(rt, rt[0] + d)
             return cls(q, shortest=shortest, times=rt, duration=None if closed else duration, **law)

@@ -113,7 +113,8 @@ def check_samples(samples, fmt: str = "array") -> int:
         if isinstance(samples, float) and samples.is_integer():
             samples = int(samples)
         else:
-            raise InvalidInputError(f"samples must be an integer >= 2, got {samples!r}")
+            shown = repr(float(samples)) if isinstance(samples, float) else repr(samples)
+            raise InvalidInputError(f"samples must be an integer >= 2, got {shown}")
     n = int(samples)
     if n < 2:
         raise InvalidInputError(f"samples must be an integer >= 2 (both ends), got {n}")

@@ -165,3 +165,17 @@ def test_bad_laws_and_limits_are_refused_naming_the_parameter(kwargs, param):
 def test_default_law_is_the_time_optimal_one():
     assert choose_law(None, Limits(1, 1, 3)) == "scurve"
     assert RouteMotion(paper_route(), shortest=False).law == "quintic"
+
+
+def test_messages_show_numbers_not_numpy_reprs():
+    m = RouteMotion(paper_route()[:3], shortest=False, omega_max=1, alpha_max=1)
+    bad = [
+        lambda: m.quaternions([np.float64(100.0)]),
+        lambda: RouteMotion(paper_route()[:3], shortest=False, times=np.array([0.0, 2.0, 1.0])),
+        lambda: m.sample(np.float64(2.5)),
+        lambda: RouteMotion(paper_route(), shortest=False, omega_max=np.float64(-1), alpha_max=1),
+    ]
+    for call in bad:
+        with pytest.raises(InvalidInputError) as err:
+            call()
+        assert "np.float64" not in str(err.value) and "\n" not in str(err.value)
