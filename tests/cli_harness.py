@@ -183,13 +183,13 @@ def run_forked(argv, cwd, *, timeout: float = 20.0, memory=MEMORY_LIMIT, fsize=N
     return finish_forked(start_forked(argv, cwd, memory=memory, fsize=fsize), timeout=timeout)
 
 
-def _preexec(fsize=None, close_stdout=False):
+def _preexec(fsize=None, close=()):
     def fn():  # pragma: no cover - in the child
         # `make test &` starts the suite with SIGINT ignored; the child must see it.
         signal.signal(signal.SIGINT, signal.SIG_DFL)
         signal.signal(signal.SIGTERM, signal.SIG_DFL)
-        if close_stdout:
-            os.close(1)
+        for fd in close:
+            os.close(fd)
         if fsize is not None:
             resource.setrlimit(resource.RLIMIT_FSIZE, (fsize, fsize))
 
@@ -197,9 +197,18 @@ def _preexec(fsize=None, close_stdout=False):
 
 
 def popen(
-    argv, cwd, *, env=None, stdout=subprocess.PIPE, fsize=None, close_stdout=False, **kw
+    argv,
+    cwd,
+    *,
+    env=None,
+    stdout=subprocess.PIPE,
+    fsize=None,
+    close_stdout=False,
+    close_stderr=False,
+    **kw,
 ) -> subprocess.Popen:
-    """Start ``routesearch ARGV`` as a fresh interpreter (``close_stdout``: as with ``>&-``)."""
+    """Start ``routesearch ARGV`` as a fresh interpreter (``close_stdout``: as with ``>&-``,
+    ``close_stderr``: as with ``2>&-``)."""
     full_env = dict(os.environ)
     full_env.update(env or {})
     full_env = {k: v for k, v in full_env.items() if v != ""}
@@ -212,7 +221,7 @@ def popen(
         stdin=subprocess.DEVNULL,
         stdout=stdout,
         stderr=subprocess.PIPE,
-        preexec_fn=_preexec(fsize, close_stdout),
+        preexec_fn=_preexec(fsize, (1,) * close_stdout + (2,) * close_stderr),
         **kw,
     )
 
@@ -273,3 +282,24 @@ def case(*values_and_id):
     *values, case_id = values_and_id
     case_id = re.sub(r"\d{25,}", lambda m: f"<{len(m.group())} digits>", case_id)
     return pytest.param(*values, id=case_id)
+
+
+def run_main(cwd, *argv) -> tuple[int, str, str]:
+    """``routesearch ARGV`` in this process, in directory ``cwd``: (status, stdout, stderr).
+
+    For commands that succeed (fast, no fork); refusals go through :func:`run_forked`, which
+    checks the whole exit contract.
+    """
+    import io
+
+    from routesearch.cli.main import main
+
+    out, err = io.StringIO(), io.StringIO()
+    here = os.getcwd()
+    os.chdir(cwd)
+    try:
+        with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
+            rc = main([str(a) for a in argv])
+    finally:
+        os.chdir(here)
+    return rc, out.getvalue(), err.getvalue()

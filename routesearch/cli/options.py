@@ -7,9 +7,11 @@ ends; integer, seed, worker, resolution and limit types with one-line errors.
 from __future__ import annotations
 
 import argparse
+import math
 
 from routesearch.core.metrics import METRICS
 from routesearch.core.polytopes import POLYTOPES, polytope_name
+from routesearch.core.seeds import MAX_SEED, check_seed
 from routesearch.errors import InvalidInputError, RouteSearchError
 
 __all__ = [
@@ -17,11 +19,14 @@ __all__ = [
     "MAX_DPI",
     "MAX_SEED",
     "MAX_WORKERS",
+    "add_grid",
     "add_metric",
     "add_orientation_files",
     "add_polytope",
     "add_route_options",
     "add_source",
+    "add_symmetry",
+    "step_angle_arg",
     "add_variant_options",
     "confidence_level",
     "dpi_arg",
@@ -29,6 +34,7 @@ __all__ = [
     "nonneg_int",
     "polytope_arg",
     "positive_int",
+    "checked_by",
     "seed_arg",
     "workers_arg",
 ]
@@ -64,14 +70,15 @@ def add_metric(p: argparse.ArgumentParser, default: str = "quotient") -> None:
 
 
 def add_orientation_files(p: argparse.ArgumentParser) -> None:
-    """Your own orientations in the forms users hold them (issue 12 item 3)."""
+    """Your own orientations in the forms users hold them, and their conventions."""
     g = p.add_argument_group("your own orientations (instead of --polytope)")
     g.add_argument(
         "--quaternions",
         "-q",
         metavar="FILE",
-        help="unit quaternions: .csv with columns named w,x,y,z or x,y,z,w (any order; "
-        "q_w,q_x,q_y,q_z; other columns ignored) or headerless w,x,y,z; .npy (n, 4); .json",
+        help="unit quaternions: .csv with named columns (w,x,y,z or x,y,z,w in any order; "
+        "q_w,...; qw,...; a,b,c,d as orix and MTEX; ROS *.orientation.x|y|z|w; TUM timestamp "
+        "tx ty tz qx qy qz qw; other columns ignored) or headerless; .tum; .npy (n, 4); .json",
     )
     g.add_argument(
         "--matrices",
@@ -82,10 +89,35 @@ def add_orientation_files(p: argparse.ArgumentParser) -> None:
         "--euler",
         nargs=2,
         metavar=("SEQ", "FILE"),
-        help="Euler angles, scipy sequence SEQ (ZYZ intrinsic, xyz extrinsic, ...): .csv or .npy",
+        help="Euler angles, scipy sequence SEQ (ZYZ intrinsic, xyz extrinsic, ...) or bunge "
+        "(passive ZXZ in degrees: phi1, Phi, phi2): .csv (columns by position, or named "
+        "phi1,Phi,phi2 / alpha,beta,gamma / euler1..3 with others ignored) or .npy",
     )
-    g.add_argument("--scalar-last", action="store_true", help="headerless quaternions are x,y,z,w")
+    g.add_argument(
+        "--ebsd",
+        metavar="FILE",
+        help="an EBSD map (.ang, .ctf) read through orix ([texture] extra); its phase's point "
+        "group becomes the default --symmetry",
+    )
+    g.add_argument(
+        "--select",
+        metavar="SPEC",
+        help="pixels of an --ebsd map to keep: phase:NAME|ID, every:K, first:N, random:N:SEED "
+        "(comma-separated, in order); not-indexed pixels are always dropped",
+    )
+    g.add_argument("--scalar-first", action="store_true", help="headerless quaternions are w,x,y,z")
+    g.add_argument(
+        "--scalar-last",
+        action="store_true",
+        help="headerless quaternions are x,y,z,w (scipy's as_quat() order)",
+    )
     g.add_argument("--degrees", action="store_true", help="--euler angles are in degrees")
+    g.add_argument(
+        "--passive",
+        action="store_true",
+        help="the file's rotations map world (sample) to body (crystal) coordinates, as orix, "
+        "MTEX and Bunge angles do (inverted on reading; outputs are written passive too)",
+    )
     g.add_argument(
         "--normalize",
         action="store_true",
@@ -94,18 +126,77 @@ def add_orientation_files(p: argparse.ArgumentParser) -> None:
     )
 
 
+#: Units a rotation angle may carry on the command line, and their size in radians.
+ANGLE_UNITS = {"deg": math.pi / 180.0, "°": math.pi / 180.0, "rad": 1.0}
+
+
+def step_angle_arg(text: str) -> float:
+    """A step bound as an S³ arc (``π/3``, ``0.5``) or, with a unit, as the rotation angle the
+    body makes (``25deg``, ``25°``, ``0.4rad``; the arc is half of it). Returns the arc.
+
+    Examples
+    --------
+    >>> round(step_angle_arg("25deg"), 6), round(step_angle_arg("π/3"), 6)
+    (0.218166, 1.047198)
+    >>> step_angle_arg("0.4rad")
+    0.2
+    """
+    from routesearch.core.angles import parse_angle_symbol
+
+    raw = str(text).strip()
+    unit = next((u for u in ANGLE_UNITS if raw.lower().endswith(u)), None)
+    try:
+        if unit is not None:
+            value = float(raw[: -len(unit)].strip())
+            arc = value * ANGLE_UNITS[unit] / 2.0
+        else:
+            arc = parse_angle_symbol(raw)
+    except (ValueError, RouteSearchError):
+        arc = float("nan")
+    if not (math.isfinite(arc) and 0 < arc <= math.pi):
+        raise argparse.ArgumentTypeError(
+            f"expected a positive step bound: an S³ arc such as π/3 or 0.5, or a rotation angle "
+            f"with its unit such as 25deg, 25° or 0.4rad (at most 360°); got {raw[:30]!r}"
+        )
+    return float(arc)
+
+
+def add_symmetry(p: argparse.ArgumentParser) -> None:
+    """--symmetry GROUP and --symmetry-side body|world."""
+    p.add_argument(
+        "--symmetry",
+        metavar="GROUP",
+        help="a point group under which equivalent orientations are one: 1, 2, 222, 4, 422, 3, "
+        "32, 6, 622, 23, 432, 532 or their Schoenflies names (C1 ... O, I), or a Laue or full "
+        "point group (m-3m, 6/mmm, ...: its rotations); distances become misorientations",
+    )
+    p.add_argument(
+        "--symmetry-side",
+        choices=("body", "world"),
+        default="body",
+        help="body: a symmetry of the body or crystal (equivalents q g); world: of the "
+        "surroundings (g q) (default: body)",
+    )
+
+
 def add_source(p: argparse.ArgumentParser, *, default: str | None = "24-cell") -> None:
     """--polytope NAME, --grid SPEC, or your own orientations (--quaternions, --matrices,
     --euler)."""
     add_polytope(p, default=None)
     p.set_defaults(default_polytope=default)
+    add_grid(p)
+    add_orientation_files(p)
+    add_symmetry(p)
+
+
+def add_grid(p: argparse.ArgumentParser) -> None:
+    """--grid SPEC: a built-in grid (core.grids)."""
     p.add_argument(
         "--grid",
         metavar="SPEC",
         help="a built-in orientation set instead of a polytope: hopf:R (Yershova et al.'s "
         "Hopf-fibration grid, 72*8^R orientations), random:N:SEED (Haar-random) or group:T|O|I",
     )
-    add_orientation_files(p)
 
 
 def add_route_options(p: argparse.ArgumentParser, *, closed_help: str) -> None:
@@ -124,9 +215,6 @@ def add_variant_options(p: argparse.ArgumentParser) -> None:
 
 #: Largest integer any count option accepts (a 64-bit count).
 MAX_COUNT = 2**63 - 1
-
-#: Largest random seed (CP-SAT and numpy both take 32-bit seeds).
-MAX_SEED = 2**31 - 1
 
 #: Most CP-SAT workers accepted.
 MAX_WORKERS = 256
@@ -149,9 +237,35 @@ def nonneg_int(text: str) -> int:
     return _bounded_int(text, 0, MAX_COUNT, "expected a non-negative integer:")
 
 
-def seed_arg(text: str) -> int:
-    """A random seed in 0..2^31-1."""
-    return _bounded_int(text, 0, MAX_SEED, "the seed")
+def _number(text: str) -> int | float | str:
+    """``text`` as the number it spells (an int if integral), else the text itself, for a
+    library check to refuse in its own words."""
+    if len(text) > 40:
+        return text[:40] + "..."
+    for kind in (int, float):
+        try:
+            return kind(text)
+        except ValueError:
+            pass
+    return text
+
+
+def checked_by(check, name: str):
+    """An argparse type that parses a number and leaves its validation to the library's
+    ``check`` (one check per option: the CLI says what the library says)."""
+
+    def parse(text: str):
+        try:
+            return check(_number(text))
+        except InvalidInputError as exc:
+            raise argparse.ArgumentTypeError(exc.message) from None
+
+    parse.__name__ = name
+    return parse
+
+
+#: A random seed in 0..2^31-1, checked by :func:`routesearch.core.seeds.check_seed`.
+seed_arg = checked_by(check_seed, "seed")
 
 
 def workers_arg(text: str) -> int:
@@ -195,20 +309,12 @@ def confidence_level(text: str) -> float:
 
 
 def limit_arg(name: str):
-    """An argparse type for a positive finite limit (``omega_max``, ``alpha_max``, ``speed``)."""
+    """An argparse type for a positive finite limit (``omega_max``, ``alpha_max``, ``speed``),
+    checked by :func:`routesearch.motion.limits.check_limit`."""
 
-    def parse(text: str) -> float:
+    def check(value):
         from routesearch.motion.limits import check_limit
 
-        value: float | str
-        try:
-            value = float(text)
-        except ValueError:
-            value = text
-        try:
-            return check_limit(value, name)
-        except InvalidInputError as exc:
-            raise argparse.ArgumentTypeError(exc.message) from None
+        return check_limit(value, name)
 
-    parse.__name__ = name
-    return parse
+    return checked_by(check, name)

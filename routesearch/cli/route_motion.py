@@ -8,6 +8,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from routesearch.cli.options import add_symmetry
 from routesearch.cli.output import note
 
 if TYPE_CHECKING:
@@ -74,6 +75,7 @@ def add_motion_options(p: argparse.ArgumentParser) -> None:
         help="use the file's quaternions as given (default for a paper-metric route)",
     )
     p.add_argument("--force", action="store_true", help="overwrite FILE if it exists")
+    add_symmetry(p)
 
 
 @dataclass
@@ -88,8 +90,9 @@ class RouteDrawing:
 def route_drawing(args: argparse.Namespace) -> RouteDrawing:
     """Load ``args.route`` and build its motion; a note on stderr for long-way steps."""
     from routesearch import RouteMotion, load_route
+    from routesearch.cli.inputs import motion_route
 
-    route = load_route(args.route)
+    route = motion_route(args, load_route(args.route))
     duration = args.duration
     if duration is None and getattr(route, "times", None) is None:
         steps = len(route.quaternions) - (0 if getattr(route, "closed", False) else 1)
@@ -108,7 +111,7 @@ def route_drawing(args: argparse.Namespace) -> RouteDrawing:
             f"note: {long_way} of {len(motion) - 1} steps have q_k·q_(k+1) < 0 and turn the body "
             "the long way (more than π); --shortest takes the smaller rotation"
         )
-    source = getattr(route, "source", None) or getattr(route, "polytope", None) or "route"
+    source = route.polytope or route.grid or "route"
     metric = getattr(route, "metric", None)
     title = f"{source}" + (f", {metric} metric" if metric else "") + f": {len(labels)} nodes"
     return RouteDrawing(motion=motion, labels=labels, title=title)

@@ -11,6 +11,11 @@ Two metrics are offered, both on unit quaternions ``(w, x, y, z)``:
 
 The SO(3) rotation angle of the relative rotation between two orientations is
 ``2 arccos |q_i . q_j|`` under either metric.
+
+A *symmetry* (a proper point group, :mod:`routesearch.core.point_groups`) makes the quotient
+metric the misorientation: ``min over g of arccos |q_i . (q_j g)|`` for a symmetry of the body
+(``g q_j`` for one of the world). The paper metric, which depends on the representatives, takes
+no symmetry.
 """
 
 from __future__ import annotations
@@ -19,6 +24,13 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from routesearch.core.orientations import Orientations, orientation_quaternions
+from routesearch.core.point_groups import (
+    PointGroup,
+    check_side,
+    misorientation_arcs,
+    misorientation_matrix,
+    point_group,
+)
 from routesearch.core.quaternions import TOL
 from routesearch.errors import InvalidInputError
 
@@ -27,6 +39,8 @@ __all__ = [
     "METRICS",
     "angle_matrix",
     "check_metric",
+    "check_symmetry",
+    "pair_angles",
     "distance_levels",
     "level_starts",
     "pair_angles",
@@ -47,11 +61,54 @@ def check_metric(metric: str) -> str:
     return metric
 
 
+def check_symmetry(
+    metric: str, symmetry: str | PointGroup | None, side: str = "body"
+) -> PointGroup | None:
+    """The point group a distance uses, or None for none beyond q ~ -q.
+
+    ``symmetry`` is a group name or :class:`~routesearch.core.point_groups.PointGroup` (None, or
+    the trivial group ``"1"``, gives None); ``side`` is ``"body"`` or ``"world"``.
+
+    Raises
+    ------
+    InvalidInputError
+        An unknown group or side, or a non-trivial group with the paper metric (it measures the
+        given representatives, so an equivalent would change the distance's meaning).
+
+    Examples
+    --------
+    >>> check_symmetry("quotient", "m-3m").name
+    '432'
+    >>> check_symmetry("quotient", "1") is None
+    True
+    """
+    check_metric(metric)
+    check_side(side)
+    if symmetry is None:
+        return None
+    group = point_group(symmetry)
+    if group.trivial:
+        return None
+    if metric != "quotient":
+        raise InvalidInputError(
+            f"the paper metric measures the given representatives and takes no symmetry; "
+            f"symmetry {group.name} needs the quotient metric",
+            param="metric",
+        )
+    return group
+
+
 def _dots(q: np.ndarray) -> np.ndarray:
     return np.clip(q @ q.T, -1.0, 1.0)
 
 
-def angle_matrix(orientations: Orientations, metric: str = "quotient") -> np.ndarray:
+def angle_matrix(
+    orientations: Orientations,
+    metric: str = "quotient",
+    *,
+    symmetry: str | PointGroup | None = None,
+    symmetry_side: str = "body",
+) -> np.ndarray:
     """Pairwise angular distances in radians (S^3 arcs; the rotation angle is twice the arc).
 
     Parameters
@@ -59,6 +116,10 @@ def angle_matrix(orientations: Orientations, metric: str = "quotient") -> np.nda
     orientations : str, OrientationSet or array_like of shape (n, 4)
         A polytope name, an orientation set, or unit quaternions ``(w, x, y, z)``.
     metric : {"quotient", "paper"}
+    symmetry : str or PointGroup, optional
+        A point group (see :func:`check_symmetry`): the distances become misorientations.
+    symmetry_side : {"body", "world"}
+        Where the symmetry acts: equivalents ``q g`` (body) or ``g q`` (world).
 
     Returns
     -------
@@ -73,7 +134,9 @@ def angle_matrix(orientations: Orientations, metric: str = "quotient") -> np.nda
     >>> round(float(angle_matrix([[1, 0, 0, 0], [-0.5, 0.5, 0.5, 0.5]])[0, 1] / np.pi), 6)
     0.333333
     """
-    check_metric(metric)
+    group = check_symmetry(metric, symmetry, symmetry_side)
+    if group is not None:
+        return misorientation_matrix(orientation_quaternions(orientations), group, symmetry_side)
     d = _dots(orientation_quaternions(orientations))
     if metric == "quotient":
         d = np.abs(d)
@@ -85,11 +148,18 @@ def angle_matrix(orientations: Orientations, metric: str = "quotient") -> np.nda
 
 
 def pair_angles(
-    quaternions: np.ndarray, i: ArrayLike, j: ArrayLike, metric: str = "quotient"
+    quaternions: np.ndarray,
+    i: ArrayLike,
+    j: ArrayLike,
+    metric: str = "quotient",
+    *,
+    symmetry: str | PointGroup | None = None,
+    symmetry_side: str = "body",
 ) -> np.ndarray:
     """Distances between rows ``i`` and ``j`` of ``quaternions`` (index arrays, broadcast).
 
-    The entries of :func:`angle_matrix` without the n x n table: for sets of any size.
+    The entries of :func:`angle_matrix` without the n x n table: for sets of any size; under a
+    ``symmetry`` the misorientations (see :func:`check_symmetry`).
 
     Examples
     --------
@@ -98,9 +168,15 @@ def pair_angles(
     [0.333333, 0.5]
     >>> bool(np.allclose(pair_angles(q, [0], [1], "paper"), angle_matrix(q, "paper")[0, 1]))
     True
+    >>> pair_angles(q, [0, 0], [1, 2], symmetry="23").tolist()  # both are rotations of T
+    [0.0, 0.0]
     """
-    check_metric(metric)
+    group = check_symmetry(metric, symmetry, symmetry_side)
     i, j = np.broadcast_arrays(np.asarray(i, dtype=np.intp), np.asarray(j, dtype=np.intp))
+    if group is not None:
+        q = np.asarray(quaternions, dtype=np.float64)
+        arcs = misorientation_arcs(q[i.ravel()], q[j.ravel()], group, symmetry_side)
+        return np.where(i == j, 0.0, arcs.reshape(i.shape))
     d = np.clip(np.einsum("...k,...k->...", quaternions[i], quaternions[j]), -1.0, 1.0)
     if metric == "quotient":
         d = np.abs(d)

@@ -21,11 +21,13 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from routesearch.core.duplicates import find_duplicate_orientations, first_appearances
+from routesearch.core.point_groups import PointGroup, equivalent_pair, point_group
 from routesearch.core.polytopes import POLYTOPES, polytope_name, polytope_vertices
 from routesearch.core.quaternions import TOL, canonical_sign, check_quaternions
 from routesearch.errors import InvalidInputError
 
 __all__ = [
+    "MIN_ROUTE",
     "PAPER_24CELL_NUMBERING",
     "Label",
     "Orientations",
@@ -33,9 +35,16 @@ __all__ = [
     "antipode_quotient",
     "as_orientation_set",
     "builtin_polytope",
+    "check_distinct_under",
     "orientation_quaternions",
     "orientation_set",
 ]
+
+#: Fewest orientations a route goes through: one step. The one rule for every way a set comes in
+#: (a problem, an orientation file, a grid spec) and for route files (their schema's
+#: ``minItems``), so whatever the tool accepts it can also write, read back, validate and move
+#: along; a single orientation has no route.
+MIN_ROUTE = 2
 
 #: A 1-based label: an integer, or a string holding one (as typed on a command line).
 Label: TypeAlias = "int | str"
@@ -205,6 +214,42 @@ def as_orientation_set(orientations: Orientations) -> OrientationSet:
             "orientation once (see routesearch.core.orientations.antipode_quotient)"
         )
     return OrientationSet("custom set", q, "user-supplied quaternions (w, x, y, z)")
+
+
+def check_distinct_under(
+    oset: OrientationSet, symmetry: str | PointGroup, side: str = "body"
+) -> None:
+    """Refuse a set two of whose orientations are one under the point group ``symmetry``.
+
+    Under a symmetry, q and its equivalents ``q g`` (``g q`` on the world side) are one
+    orientation: a route visits each once, so the set must not hold two of them.
+
+    Raises
+    ------
+    InvalidInputError
+        Two labels equivalent within :data:`~routesearch.core.duplicates.DUPLICATE_ARC_TOL`,
+        named with the group.
+
+    Examples
+    --------
+    >>> s = as_orientation_set([[1, 0, 0, 0], [0, 0, 0, 1]])
+    >>> try:
+    ...     check_distinct_under(s, "222")
+    ... except InvalidInputError as err:
+    ...     print(err.message[:52])
+    labels 1 and 2 of custom set are one orientation und
+    """
+    group = point_group(symmetry)
+    if group.trivial:
+        return
+    pair = equivalent_pair(oset.quaternions, group, side)
+    if pair is not None:
+        i, j, arc = pair
+        raise InvalidInputError(
+            f"labels {i + 1} and {j + 1} of {oset.name} are one orientation under {group.name} "
+            f"(misorientation {arc:.2g} rad); give each orientation once",
+            param="symmetry",
+        )
 
 
 def orientation_quaternions(orientations: Orientations) -> np.ndarray:
