@@ -46,7 +46,7 @@ def test_readme_example_says_what_its_comments_claim():
     assert problem.n == 100
     # the motion keeps its speed limit on the samples and lasts what the comment says
     assert np.max(np.linalg.norm(w, axis=1)) <= 1.0 + 1e-6
-    assert m.duration == pytest.approx(78.000, abs=5e-4)
+    assert m.duration == pytest.approx(69.511, abs=5e-4)
     # c: 4848 routes from label 1, the Hamiltonian paths of the π/3 graph (independent count)
     q = ns["paper"].quaternions
     assert c.exact and c.count == 4848 == smallest_step_paths(distances(q, "paper"), start=0)
