@@ -25,7 +25,8 @@ q = v[[k - 1 for k in [1, 12, 11, 3, 8, 10, 2, 7, 9, 6, 5, 4]]]
 out = []
 for a, j in ((10.0, None), (1.0, None), (1.0, 100.0)):
     m = NonstopMotion(q, shortest=False, omega_max=1.0, alpha_max=a, jerk_max=j)
-    out += [m.duration, float(np.abs(m.angular_acceleration(np.linspace(0, m.duration, 999))).sum())]
+    t = np.linspace(0, m.duration, 999)
+    out += [m.duration, float(np.abs(m.angular_acceleration(t)).sum())]
 batch = np.stack([q, q[::-1], q[[0, 2, 1, *range(3, 12)]]])
 out += nonstop_times(batch, shortest=False, omega_max=1.0, alpha_max=10.0).tolist()
 out += nonstop_peak_acceleration(batch, shortest=False, speed=1.0).tolist()
