@@ -133,8 +133,10 @@ def _summary(args, motion, samples) -> str:
             f"{facts['lower_bound_s']:.6g} s of a motion through the nodes "
             f"(x{facts['ratio_to_bound']:.4f})"
         )
-    if facts.get("stops"):
-        text += f"; stops at nodes {', '.join(str(k) for k in facts['stops'])} (faster there)"
+    stops = facts.get("stops") or []
+    if stops:
+        shown = ", ".join(str(k) for k in stops[:10]) + (", ..." if len(stops) > 10 else "")
+        text += f"; stops at {len(stops)} node(s) where that is faster: {shown}"
     if "closest_approach_max_rad" in facts:
         text += f"; every node passed within {facts['closest_approach_max_rad']:.3g} rad"
     return (
