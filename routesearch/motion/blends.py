@@ -61,7 +61,15 @@ def hermite(p0, d0, dd0, p1, d1, dd1, h):
     u4 = 15.0 * p0 + 8.0 * hd0 + 1.5 * h2dd0 - h2dd1 + 7.0 * hd1 - 15.0 * p1
     u5 = -6.0 * p0 - 3.0 * hd0 - 0.5 * h2dd0 + 0.5 * h2dd1 - 3.0 * hd1 + 6.0 * p1
     return np.stack(
-        [p0, d0 + 0.0 * h, 0.5 * dd0 + 0.0 * h, u3 / h**3, u4 / h**4, u5 / h**5], axis=-2
+        [
+            p0,
+            d0 + 0.0 * h,
+            0.5 * dd0 + 0.0 * h,
+            u3 / (h * h * h),
+            u4 / (h * h * h * h),
+            u5 / (h * h * h * h * h),
+        ],
+        axis=-2,  # fmt: skip
     )
 
 
@@ -69,9 +77,12 @@ def shifted(c, h):
     """Coefficients of the same quintic in τ' = τ - h (a Taylor shift by ``h``)."""
     h = np.asarray(h, dtype=np.float64)[..., None]
     out = np.zeros_like(c)
+    powers = [np.ones_like(h)]
+    for _ in range(5):  # h^0 .. h^5 by multiplication (no power function)
+        powers.append(powers[-1] * h)
     for i in range(6):
         for k in range(i + 1):  # c_i (τ' + h)^i contributes binom(i, k) h^(i-k) to τ'^k
-            out[..., k, :] += math.comb(i, k) * h ** (i - k) * c[..., i, :]
+            out[..., k, :] += math.comb(i, k) * powers[i - k] * c[..., i, :]
     return out
 
 
@@ -264,24 +275,21 @@ class Blends:
         )
         db = 0.5 * (-np.sin(0.5 * rr)[..., None] * y[k][:, None] + np.cos(0.5 * rr)[..., None]
                     * u[k][:, None])  # fmt: skip
+        ends = (a, da, -0.25 * a), (b, db, -0.25 * b)  # Hermite data at A and at B
         ok = rr > 0
-        if cut:
-            full = hermite(a, da, -0.25 * a, b, db, -0.25 * b, 2.0 * rr)
-            pieces = np.stack([full, shifted(full, rr)], axis=-3)
-        else:
-            e_in = -np.sin(0.5 * thin)[:, None] * yin + np.cos(0.5 * thin)[:, None] * uin
-            t, has = through_tangents(e_in, u[k])
-            yk = np.broadcast_to(y[k][:, None], a.shape)
-            tk = np.broadcast_to(t[:, None], a.shape)
-            mid = -0.25 * yk
-            pieces = np.stack(
-                [
-                    hermite(a, da, -0.25 * a, yk, tk, mid, rr),
-                    hermite(yk, tk, mid, b, db, -0.25 * b, rr),
-                ],
-                axis=-3,
-            )
-            ok &= has[:, None]
+        with np.errstate(divide="ignore", invalid="ignore"):  # r = 0: no blend, masked below
+            if cut:
+                full = hermite(*ends[0], *ends[1], 2.0 * rr)
+                pieces = np.stack([full, shifted(full, rr)], axis=-3)
+            else:
+                e_in = -np.sin(0.5 * thin)[:, None] * yin + np.cos(0.5 * thin)[:, None] * uin
+                t, has = through_tangents(e_in, u[k])
+                yk = np.broadcast_to(y[k][:, None], a.shape)
+                node = (yk, np.broadcast_to(t[:, None], a.shape), -0.25 * yk)
+                pieces = np.stack(
+                    [hermite(*ends[0], *node, rr), hermite(*node, *ends[1], rr)], axis=-3
+                )
+                ok &= has[:, None]
         self.coef[k] = np.where(ok[..., None, None, None], pieces, 0.0)
         self.valid[k] = ok
 

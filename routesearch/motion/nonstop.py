@@ -124,12 +124,22 @@ class Plan:
     coef: np.ndarray
     approach: np.ndarray
     total: float
+    at_rest: np.ndarray | None = None
 
 
-def nonstop_plan(nodes, tangents, arcs, limits: Limits, *, tolerance=None, points=PEAK_POINTS):
-    """The fastest plan (:class:`Plan`) over the blend candidates at every node (module doc)."""
+def nonstop_plan(
+    nodes, tangents, arcs, limits: Limits, *, tolerance=None, points=PEAK_POINTS, forced=None
+):
+    """The fastest plan (:class:`Plan`) over the blend candidates at every node (module doc).
+
+    ``forced`` (boolean, n + 1) marks where the motion must be at rest (default: the two ends;
+    several routes laid end to end are planned in one pass by forcing rest where they meet).
+    """
     n = len(arcs)
-    ladder = 0.5 ** np.arange(RADIUS_HALVINGS)
+    if forced is None:
+        forced = np.zeros(n + 1, dtype=bool)
+        forced[[0, n]] = True
+    ladder = np.ldexp(1.0, -np.arange(RADIUS_HALVINGS))  # 1, 1/2, 1/4, ... exactly
     radii = np.zeros((n + 1, RADIUS_HALVINGS))
     if n >= 2:
         fit = 0.5 * np.minimum(arcs[:-1], arcs[1:])
@@ -143,7 +153,7 @@ def nonstop_plan(nodes, tangents, arcs, limits: Limits, *, tolerance=None, point
     jj = 0.0 if j is None else j
     reach = np.column_stack(
         [
-            reachable_speeds(np.maximum(arcs - radii[:-1, i] - radii[1:, i], 0.0), w, a, jj)
+            reachable_speeds(np.maximum(arcs - radii[:-1, i] - radii[1:, i], 0.0), w, a, jj, forced)
             for i in range(RADIUS_HALVINGS)
         ]
     )
@@ -167,8 +177,8 @@ def nonstop_plan(nodes, tangents, arcs, limits: Limits, *, tolerance=None, point
                 kind.append(np.full(n + 1, code))
                 ref.append((code, blends, i))
     radius, speed = np.column_stack(rad), np.column_stack(spd)
-    speed[[0, n], 1:] = 0.0
-    states, total = best_plan(
+    speed[forced, 1:] = 0.0
+    states, total, at_rest = best_plan(
         np.ascontiguousarray(arcs), radius, speed, w, a, 0.0 if j is None else j
     )
     rows = np.arange(n + 1)
@@ -188,6 +198,7 @@ def nonstop_plan(nodes, tangents, arcs, limits: Limits, *, tolerance=None, point
         coef=chosen_coef,
         approach=close,
         total=float(total),
+        at_rest=at_rest,
     )
 
 
@@ -232,10 +243,8 @@ def nonstop_times(
     q = np.asarray(quaternions, dtype=np.float64)
     if q.ndim == 2:
         q = q[None]
-    out = np.empty(len(q))
     geometry = [_route_geometry(route, shortest, closed) for route in q]
-    for b, (nodes, tangents, arcs) in enumerate(geometry):
-        out[b] = nonstop_plan(nodes, tangents, arcs, limits).total
+    out = _laid_end_to_end(geometry, limits)
     if jerk_max is None and q.shape[1] <= SPLINE_MAX_NODES:
         try:
             along = spline_times(
@@ -249,6 +258,34 @@ def nonstop_times(
             return out
         out = np.minimum(out, along)
     return out
+
+
+def _laid_end_to_end(geometry, limits: Limits) -> np.ndarray:
+    """The plan times of many routes in one pass: laid end to end with a zero-length step
+    between them and rest forced where they meet (the plan then splits exactly there)."""
+    nodes = np.concatenate([g[0] for g in geometry])
+    zero = np.zeros((1, 4))
+    tangents = np.concatenate([np.concatenate([g[1], zero]) for g in geometry])[:-1]
+    arcs = np.concatenate([np.concatenate([g[2], [0.0]]) for g in geometry])[:-1]
+    sizes = np.array([len(g[0]) for g in geometry])
+    ends = np.cumsum(sizes) - 1
+    forced = np.zeros(len(nodes), dtype=bool)
+    forced[ends] = True
+    forced[ends[:-1] + 1] = True
+    forced[0] = True
+    at_rest = nonstop_plan(nodes, tangents, arcs, limits, forced=forced).at_rest
+    totals = at_rest[ends]
+    return np.diff(np.concatenate([[0.0], totals]))
+
+
+def _unscale(out: list[np.ndarray], c: float) -> None:
+    """Divide the m-th time derivative by c^m (the motion stretched c times in time)."""
+    if c == 1.0:
+        return
+    div = 1.0
+    for o in out[1:]:
+        div *= c
+        o /= div
 
 
 class NonstopMotion:
@@ -442,8 +479,7 @@ class NonstopMotion:
         tl = t / c if c != 1.0 else t
         if self._spline is not None:
             self._spline.state_block(tl, out)
-            for m, o in enumerate(out[1:], start=1):
-                o /= c**m
+            _unscale(out, c)
             return
         i = np.clip(np.searchsorted(self._start, tl, side="right") - 1, 0, len(self._start) - 1)
         tau = tl - self._start[i]
@@ -462,11 +498,11 @@ class NonstopMotion:
             p = index[blend]
             v = self._piece_speed[p][:, None]
             q = evaluate_pieces(self._coef, p, v[:, 0] * tau[blend])
+            scale = np.ones_like(v)
             for m, o in enumerate(out):
-                o[blend] = q[m] * v**m
-        if c != 1.0:
-            for m, o in enumerate(out[1:], start=1):
-                o /= c**m
+                o[blend] = q[m] * scale
+                scale = scale * v  # v^m by multiplication
+        _unscale(out, c)
 
     def quaternion_derivatives(self, t) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """(q, q̇, q̈) at times ``t``, each of shape ``t.shape + (4,)``; q̇ in 1/s, q̈ in 1/s²."""

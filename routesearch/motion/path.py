@@ -20,6 +20,7 @@ where r' = q·p' and r'' = (|p'|² + p·p'' - r'²)/r.
 from __future__ import annotations
 
 import numpy as np
+from numba import njit
 
 from routesearch.errors import InvalidInputError
 
@@ -213,23 +214,32 @@ class QuaternionSpline:
     def evaluate_fractions(self, fractions):
         """(q, q', q'') at s_k + f (s_{k+1} - s_k) for every route, step k and fraction f.
 
-        The same points in every step make this a matrix product (no gathers): shape
-        (batch, n, len(fractions), 4) each.
+        Shape (batch, n, len(fractions), 4) each.
         """
         g = np.asarray(fractions, dtype=np.float64)
-        h = np.diff(self.knots, axis=1)[..., None, None]  # (batch, n, 1, 1)
-        i = np.arange(4.0)
-        scaled = self._c * h ** i[:, None]  # c_i h^i, (batch, n, 4, 4)
-        with np.errstate(divide="ignore", invalid="ignore"):
-            v0 = g[:, None] ** i
-            v1 = np.where(i > 0, i * g[:, None] ** (i - 1), 0.0)
-            v2 = np.where(i > 1, i * (i - 1) * g[:, None] ** (i - 2), 0.0)
-        # Σ_i c_i h^i g^i (and the derivatives), term by term: no matrix product, whose BLAS
-        # kernels round differently on different processors
-        p = sum(scaled[..., None, i, :] * v0[:, i, None] for i in range(4))
-        dp = sum(scaled[..., None, i, :] * v1[:, i, None] for i in range(4)) / h
-        ddp = sum(scaled[..., None, i, :] * v2[:, i, None] for i in range(4)) / (h * h)
-        return _project(p, dp, ddp)
+        h = np.diff(self.knots, axis=1)
+        return _project(*_fractions(self._c, h, g))
+
+
+@njit(cache=True, error_model="numpy")
+def _fractions(c, h, g):
+    """p, p', p'' at τ = g h in every step: Horner's rule, elementwise in a fixed order (no
+    matrix product or power function, whose vector kernels differ between processors)."""
+    nb, n = h.shape
+    m = len(g)
+    p = np.empty((nb, n, m, 4))
+    dp = np.empty((nb, n, m, 4))
+    ddp = np.empty((nb, n, m, 4))
+    for b in range(nb):
+        for k in range(n):
+            for f in range(m):
+                t = g[f] * h[b, k]
+                for i in range(4):
+                    c0, c1, c2, c3 = c[b, k, 0, i], c[b, k, 1, i], c[b, k, 2, i], c[b, k, 3, i]
+                    p[b, k, f, i] = c0 + t * (c1 + t * (c2 + t * c3))
+                    dp[b, k, f, i] = c1 + t * (2.0 * c2 + t * (3.0 * c3))
+                    ddp[b, k, f, i] = 2.0 * c2 + (6.0 * t) * c3
+    return p, dp, ddp
 
 
 def _project(p, dp, ddp):

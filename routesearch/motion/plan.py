@@ -116,7 +116,8 @@ def _newton(va, vb, d, base, hi, start, a, j):
 
 @njit(cache=True, error_model="numpy")
 def best_plan(arcs, radius, speed, w, a, j):
-    """Viterbi over node states; returns (state index per node, total time).
+    """Viterbi over node states; returns (state index per node, total time, and per node the
+    best time to reach it at rest: at a forced stop, the time of everything before it).
 
     ``radius``, ``speed`` (n + 1, S): each node's states (state 0 is the stop; a speed <= 0
     marks an unusable state); ``arcs`` (n,) the steps' body angles.
@@ -125,6 +126,7 @@ def best_plan(arcs, radius, speed, w, a, j):
     best = np.full(s, np.inf)
     best[0] = 0.0
     back = np.zeros((n1, s), dtype=np.int64)
+    at_rest = np.zeros(n1)
     for k in range(n1 - 1):
         nxt = np.full(s, np.inf)
         for jj in range(s):
@@ -145,11 +147,12 @@ def best_plan(arcs, radius, speed, w, a, j):
                     nxt[jj] = t
                     back[k + 1, jj] = ii
         best = nxt
+        at_rest[k + 1] = best[0]
     states = np.zeros(n1, dtype=np.int64)
     states[n1 - 1] = 0
     for k in range(n1 - 1, 0, -1):
         states[k - 1] = back[k, states[k]]
-    return states, best[0]
+    return states, best[0], at_rest
 
 
 @njit(cache=True, error_model="numpy")
@@ -168,17 +171,14 @@ def _reachable(v0, d, w, a, j):
 
 
 @njit(cache=True, error_model="numpy")
-def reachable_speeds(arcs, w, a, j):
-    """Per node, the fastest speed a motion from rest at the start and to rest at the end can
-    have there along the arcs (forward and backward passes); zero at both ends."""
+def reachable_speeds(arcs, w, a, j, forced):
+    """Per node, the fastest speed a motion at rest at the ``forced`` stops (boolean, n + 1;
+    the two ends among them) can have there along the arcs (forward and backward passes)."""
     n = len(arcs)
     fwd = np.zeros(n + 1)
     bwd = np.zeros(n + 1)
     for k in range(n):
-        fwd[k + 1] = _reachable(fwd[k], arcs[k], w, a, j)
+        fwd[k + 1] = 0.0 if forced[k + 1] else _reachable(fwd[k], arcs[k], w, a, j)
     for k in range(n - 1, -1, -1):
-        bwd[k] = _reachable(bwd[k + 1], arcs[k], w, a, j)
-    out = np.minimum(fwd, bwd)
-    out[0] = 0.0
-    out[n] = 0.0
-    return out
+        bwd[k] = 0.0 if forced[k] else _reachable(bwd[k + 1], arcs[k], w, a, j)
+    return np.minimum(fwd, bwd)

@@ -58,5 +58,5 @@ def nonstop_peak_acceleration(
     spline = QuaternionSpline(_batch_nodes(quaternions, shortest, closed), closed=closed)
     j, dj = _grid_terms(spline, int(resolution))
     jn = np.linalg.norm(j, axis=-1)
-    kappa = np.linalg.norm(np.cross(j, dj), axis=-1) / jn**3
+    kappa = np.linalg.norm(np.cross(j, dj), axis=-1) / (jn * jn * jn)
     return v * v * kappa.max(axis=1)
