@@ -353,14 +353,23 @@ class RouteProblem:
         if self._given is not None:
             return self._given
         self.check_dense()
-        assert self.quaternions is not None  # a problem has quaternions or given angles
+        assert self.orientations is not None  # a problem has orientations or given angles
+        # the validated set itself: its quaternions are not checked again
         return angle_matrix(
-            self.quaternions, self.metric, symmetry=self.symmetry, symmetry_side=self.symmetry_side
+            self.orientations,
+            self.metric,
+            symmetry=self.symmetry,
+            symmetry_side=self.symmetry_side,
         )
 
     @cached_property
     def _level_table(self) -> tuple[np.ndarray, np.ndarray]:
         return distance_levels(self.angles)
+
+    @property
+    def levels_built(self) -> bool:
+        """Whether the dense level table (:attr:`levels`) has been built."""
+        return "_level_table" in self.__dict__
 
     @property
     def level_values(self) -> np.ndarray:
@@ -389,6 +398,44 @@ class RouteProblem:
             symmetry=self.symmetry,
             symmetry_side=self.symmetry_side,
         )
+
+    @cached_property
+    def tree(self):
+        """The :class:`~routesearch.core.neighbours.OrientationTree` of the set (k-d tree over
+        both signs of each quaternion under the quotient metric, and over every equivalent under
+        a symmetry), built on first use."""
+        from routesearch.core.neighbours import OrientationTree
+        from routesearch.core.quaternions import quaternion_conjugate
+
+        if self.quaternions is None:
+            raise InvalidInputError("a problem given by distances has no k-d tree", param="problem")
+        if self.symmetry is None:
+            return OrientationTree(self.quaternions, self.metric)
+        q = self.quaternions
+        if self.symmetry_side == "world":
+            # |<p, g q>| = |<p*, q* g*>| and g* runs over the group: body-side on conjugates
+            q = quaternion_conjugate(q)
+        return OrientationTree(q, self.metric, group=self.symmetry.quaternions)
+
+    def neighbours(self, k: int) -> tuple[np.ndarray, np.ndarray]:
+        """Each orientation's ``k`` nearest others, ``(indices, distances)`` of shape (n, k),
+        nearest first (ties by index); memory O(n k), computed once per ``k``.
+
+        Examples
+        --------
+        >>> idx, d = RouteProblem("24-cell").neighbours(2)
+        >>> idx.shape, round(float(d[0, 0] / np.pi), 6)
+        ((12, 2), 0.333333)
+        """
+        cache = self.__dict__.setdefault("_neighbours", {})
+        if k not in cache:
+            if self._given is not None:
+                a = self._given + np.diag(np.full(self.n, np.inf))
+                idx = np.argsort(a, axis=1, kind="stable")[:, :k]
+                cache[k] = idx, np.take_along_axis(a, idx, axis=1)
+            else:
+                cache[k] = self.tree.query(k)
+        return cache[k]
 
     def __repr__(self) -> str:
         ends = f"start={self.label(self.start)}, end={self.label(self.end)}"

@@ -8,10 +8,6 @@ finds the minimum for those floats; each float differs from the real modified co
 ``2 u (|c| + 2 max|pi|)`` (u = 2**-53), so subtracting ``N`` times that, plus the error of the
 correctly rounded sums (``math.fsum``) and a per-step allowance for the arc evaluation itself,
 gives a bound that holds in real arithmetic (:func:`bound_margin`).
-
-The same tree gives, for every edge ``e``, a lower bound on every tour through ``e``: the
-cheapest 1-tree forced to contain ``e`` (:func:`edge_lower_bounds`, Helsgaun's alpha-nearness).
-An edge whose bound exceeds a route's length cannot be in a shorter route.
 """
 
 from __future__ import annotations
@@ -28,10 +24,11 @@ __all__ = [
     "HeldKarp",
     "OneTree",
     "bound_margin",
-    "edge_lower_bounds",
+    "dense_proof",
     "held_karp",
     "one_tree",
     "sparse_one_tree",
+    "special_pair",
 ]
 
 UNIT_ROUNDOFF = 2.0**-53
@@ -57,7 +54,7 @@ class OneTree:
         return out + [(sp, j) for j in self.special_edges]
 
 
-def _special_pair(costs: TourCosts, pi: np.ndarray) -> tuple[tuple[int, int], np.ndarray]:
+def special_pair(costs: TourCosts, pi: np.ndarray) -> tuple[tuple[int, int], np.ndarray]:
     """The two special edges of a minimum 1-tree: the forced ends, then the cheapest others."""
     f = costs.special + pi
     chosen = list(costs.forced)
@@ -91,7 +88,7 @@ def one_tree(costs: TourCosts, pi: np.ndarray) -> OneTree:
         key[better] = row[better]
         parent[better] = v
         v = int(np.argmin(np.where(free, key, math.inf)))
-    pair, f = _special_pair(costs, pi)
+    pair, f = special_pair(costs, pi)
     degree = np.bincount(parent[parent >= 0], minlength=m) + (parent >= 0)
     degree[list(pair)] += 1
     value = math.fsum(weight.tolist() + [f[pair[0]], f[pair[1]]]) - 2.0 * math.fsum(pi.tolist())
@@ -117,7 +114,7 @@ class HeldKarp:
 
     bound: float  # proved lower bound (real arithmetic) on every tour
     pi: np.ndarray
-    tree: OneTree  # minimum 1-tree of the complete graph for pi
+    tree: OneTree | None  # minimum 1-tree of the complete graph for pi (None: sparse proof)
     iterations: int
     is_tour: bool  # the best 1-tree is a tour (then it is optimal)
 
@@ -134,13 +131,21 @@ def sparse_one_tree(costs: TourCosts, pi: np.ndarray, cand: tuple) -> tuple[floa
     shift = 1.0 - float(w.min())  # scipy drops zero weights: make every weight positive
     tree = minimum_spanning_tree(coo_matrix((w + shift, (i, j)), shape=(m, m)).tocsr()).tocoo()
     degree = np.bincount(tree.row, minlength=m) + np.bincount(tree.col, minlength=m)
-    pair, f = _special_pair(costs, pi)
+    pair, f = special_pair(costs, pi)
     degree[list(pair)] += 1
     value = float(tree.data.sum()) - shift * len(tree.data) + f[pair[0]] + f[pair[1]]
     return value - 2.0 * float(pi.sum()), degree
 
 
-def _ascent(costs, tree_fn, pi, upper, deadline, max_iter, on_progress=None, every=10.0):
+def dense_proof(costs: TourCosts, pi: np.ndarray) -> tuple[float, OneTree]:
+    """The bound proved for ``pi`` by the minimum 1-tree of the complete graph, and the tree."""
+    tree = one_tree(costs, pi)
+    return tree.value - bound_margin(costs, pi, tree.value), tree
+
+
+def _ascent(
+    costs, tree_fn, pi, upper, deadline, max_iter, on_progress=None, every=10.0, prove=None
+):
     """Polyak-step subgradient ascent; returns (best value, best pi, iterations).
 
     ``on_progress(bound)`` gets, every ``every`` seconds, the bound proved on the complete
@@ -166,8 +171,7 @@ def _ascent(costs, tree_fn, pi, upper, deadline, max_iter, on_progress=None, eve
         if lam < 1e-4 or upper - best <= 1e-10 or time.perf_counter() > deadline:
             break
         if on_progress is not None and time.perf_counter() - last > every:
-            tree = one_tree(costs, best_pi)
-            on_progress(tree.value - bound_margin(costs, best_pi, tree.value))
+            on_progress((prove or dense_proof)(costs, best_pi)[0])
             last = time.perf_counter()
         direction = 0.7 * g + 0.3 * g_prev
         step = lam * max(upper - value, 1e-9) / max(float(direction @ direction), 1e-12)
@@ -185,12 +189,15 @@ def held_karp(
     max_iter: int | None = None,
     pi0: np.ndarray | None = None,
     on_progress=None,
+    prove=None,
 ) -> HeldKarp:
     """Subgradient ascent on ``w(pi)`` (Held & Karp 1971, Polyak steps towards ``upper``).
 
     The ascent runs on the candidate edges ``(i, j, cost)`` when given (fast, sparse); the
     penalties it finds are then evaluated on the complete graph by :func:`one_tree`, which is
-    what the returned bound rests on, so candidates never make the bound invalid.
+    what the returned bound rests on, so candidates never make the bound invalid. ``prove``,
+    when given, replaces that evaluation: ``prove(costs, pi) -> (bound, tree or None)`` (the
+    sparse bound of :mod:`.sparsebound` for sets without a stored matrix).
 
     Examples
     --------
@@ -213,49 +220,6 @@ def held_karp(
         return sparse_one_tree(costs, p, candidates)
 
     fn = sparse if candidates else dense
-    _, pi, it = _ascent(costs, fn, pi, upper, deadline, max_iter, on_progress)
-    tree = one_tree(costs, pi)
-    proved = tree.value - bound_margin(costs, pi, tree.value)
-    return HeldKarp(proved, pi, tree, it, bool(np.all(tree.degree == 2)))
-
-
-def edge_lower_bounds(costs: TourCosts, hk: HeldKarp) -> tuple[np.ndarray, np.ndarray]:
-    """Proved lower bounds on every tour through each edge (dense costs only).
-
-    Returns
-    -------
-    inner : ndarray, shape (N-1, N-1)
-        Bound for tours through edge ``(i, j)`` of non-special nodes.
-    special : ndarray, shape (N-1,)
-        Bound for tours through the edge from the special node to ``j``.
-    """
-    tree, pi = hk.tree, hk.pi
-    m = costs.size - 1
-    w = tree.value
-    margin = w - hk.bound  # the margin held_karp subtracted
-    # beta[i, j] = the largest modified cost on the tree path from i to j (Prim order).
-    pos = np.empty(m, dtype=np.int64)
-    pos[tree.order] = np.arange(m)
-    beta = np.zeros((m, m))
-    for k in range(1, m):
-        v = tree.order[k]
-        p = pos[tree.parent[v]]
-        row = np.maximum(beta[p, :k], tree.weight[v])
-        row[p] = tree.weight[v]
-        beta[k, :k] = row
-        beta[:k, k] = row
-    beta = beta[np.ix_(pos, pos)]
-    f = costs.dense + pi[:, None] + pi[None, :]
-    inner = w + (f - beta) - 2.0 * margin
-    np.fill_diagonal(inner, math.inf)
-    pair, fs = _special_pair(costs, pi)
-    free_pair = [j for j in pair if j not in costs.forced]
-    # Forcing a special edge to j replaces the dearest non-forced special edge.
-    out = max((fs[j] for j in free_pair), default=math.inf)
-    finite = np.isfinite(costs.special)
-    special = np.full(m, math.inf)
-    if out < math.inf:
-        special[finite] = w + (fs[finite] - out) - 2.0 * margin
-    special[list(pair)] = hk.bound
-    special[~finite] = math.inf
-    return np.maximum(inner, hk.bound), np.maximum(special, hk.bound)
+    _, pi, it = _ascent(costs, fn, pi, upper, deadline, max_iter, on_progress, prove=prove)
+    proved, tree = (prove or dense_proof)(costs, pi)
+    return HeldKarp(proved, pi, tree, it, tree is not None and bool(np.all(tree.degree == 2)))
