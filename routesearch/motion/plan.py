@@ -85,18 +85,22 @@ def segment_time(va, vb, d, w, a, j):
         elif va == 0.0 and vb == 0.0:
             e = min(np.cbrt(0.5 * d * math.sqrt(j)) ** 2, w)
         else:
-            e = _newton(va, vb, d, lo, w - lo, a, j)
+            # without the jerk limit the same distance needs a lower peak: start from below
+            free = math.sqrt(a * d + 0.5 * (va * va + vb * vb))
+            e = _newton(va, vb, d, lo, w - lo, min(max(free - lo, 0.0), w - lo), a, j)
     return _change((lo - va) + e, a, j) + _change((lo - vb) + e, a, j)
 
 
 @njit(cache=True, error_model="numpy")
-def _newton(va, vb, d, base, hi, a, j):
+def _newton(va, vb, d, base, hi, start, a, j):
     """The excess e in [0, hi] of the peak speed over ``base`` = max(va, vb) where the
-    distance is d: Newton steps kept inside a shrinking bracket."""
+    distance is d: Newton steps from ``start`` kept inside a shrinking bracket."""
     lo = 0.0
-    x = 0.5 * hi
-    for _ in range(100):
+    x = start
+    for _ in range(60):
         f = _dist(x, base, va, vb, a, j) - d
+        if f == 0.0:
+            return x
         if f > 0:
             hi = x
         else:
@@ -104,7 +108,7 @@ def _newton(va, vb, d, base, hi, a, j):
         nxt = x - f / _dist_slope(x, base, va, vb, a, j)
         if not (lo < nxt < hi):
             nxt = 0.5 * (lo + hi)
-        if abs(nxt - x) <= 1e-16 * max(x, 1e-300) or hi - lo <= 1e-16 * hi:
+        if abs(nxt - x) <= 4e-16 * max(x, 1e-300) or hi - lo <= 4e-16 * hi:
             return nxt
         x = nxt
     return x
@@ -112,7 +116,8 @@ def _newton(va, vb, d, base, hi, a, j):
 
 @njit(cache=True, error_model="numpy")
 def best_plan(arcs, radius, speed, w, a, j):
-    """Viterbi over node states; returns (state index per node, total time).
+    """Viterbi over node states; returns (state index per node, total time, and per node the
+    best time to reach it at rest: at a forced stop, the time of everything before it).
 
     ``radius``, ``speed`` (n + 1, S): each node's states (state 0 is the stop; a speed <= 0
     marks an unusable state); ``arcs`` (n,) the steps' body angles.
@@ -121,6 +126,7 @@ def best_plan(arcs, radius, speed, w, a, j):
     best = np.full(s, np.inf)
     best[0] = 0.0
     back = np.zeros((n1, s), dtype=np.int64)
+    at_rest = np.zeros(n1)
     for k in range(n1 - 1):
         nxt = np.full(s, np.inf)
         for jj in range(s):
@@ -134,16 +140,19 @@ def best_plan(arcs, radius, speed, w, a, j):
                 vi = speed[k, ii]
                 half_out = radius[k, ii] / vi if ii > 0 else 0.0
                 d = arcs[k] - radius[k, ii] - radius[k + 1, jj]
+                if best[ii] + half_out + half_in + d / w >= nxt[jj]:
+                    continue  # cannot beat the best so far even at full speed throughout
                 t = best[ii] + half_out + segment_time(vi, vj, d, w, a, j) + half_in
                 if t < nxt[jj]:
                     nxt[jj] = t
                     back[k + 1, jj] = ii
         best = nxt
+        at_rest[k + 1] = best[0]
     states = np.zeros(n1, dtype=np.int64)
     states[n1 - 1] = 0
     for k in range(n1 - 1, 0, -1):
         states[k - 1] = back[k, states[k]]
-    return states, best[0]
+    return states, best[0], at_rest
 
 
 @njit(cache=True, error_model="numpy")
@@ -162,17 +171,14 @@ def _reachable(v0, d, w, a, j):
 
 
 @njit(cache=True, error_model="numpy")
-def reachable_speeds(arcs, w, a, j):
-    """Per node, the fastest speed a motion from rest at the start and to rest at the end can
-    have there along the arcs (forward and backward passes); zero at both ends."""
+def reachable_speeds(arcs, w, a, j, forced):
+    """Per node, the fastest speed a motion at rest at the ``forced`` stops (boolean, n + 1;
+    the two ends among them) can have there along the arcs (forward and backward passes)."""
     n = len(arcs)
     fwd = np.zeros(n + 1)
     bwd = np.zeros(n + 1)
     for k in range(n):
-        fwd[k + 1] = _reachable(fwd[k], arcs[k], w, a, j)
+        fwd[k + 1] = 0.0 if forced[k + 1] else _reachable(fwd[k], arcs[k], w, a, j)
     for k in range(n - 1, -1, -1):
-        bwd[k] = _reachable(bwd[k + 1], arcs[k], w, a, j)
-    out = np.minimum(fwd, bwd)
-    out[0] = 0.0
-    out[n] = 0.0
-    return out
+        bwd[k] = 0.0 if forced[k] else _reachable(bwd[k + 1], arcs[k], w, a, j)
+    return np.minimum(fwd, bwd)
