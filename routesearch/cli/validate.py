@@ -14,8 +14,7 @@ __all__ = ["register", "run"]
 
 def run(args: argparse.Namespace) -> int:
     """Run ``routesearch validate``; return the exit status."""
-    from routesearch.io.route_validation import validate_route
-    from routesearch.io.routefile import read_route_file
+    from routesearch.io.routefile import read_route_file, validate_route
 
     route, claims = read_route_file(args.route)
     route = route_symmetry(args, route)
