@@ -11,7 +11,7 @@ import numpy as np
 
 from routesearch.core.duplicates import find_duplicate_orientations
 from routesearch.core.orientations import OrientationSet, orientation_set
-from routesearch.core.quaternions import UNIT_TOL
+from routesearch.core.quaternions import UNIT_TOL, row_norms
 from routesearch.errors import RouteFileError
 
 __all__ = [
@@ -44,8 +44,7 @@ def check_labels(labels: list[int], name: str) -> None:
 def check_quaternion_rows(q: np.ndarray, name: str) -> np.ndarray:
     if not np.all(np.isfinite(q)):
         raise RouteFileError(f"{name}: quaternions must be finite numbers")
-    with np.errstate(over="ignore", invalid="ignore"):  # huge entries: inf norm, caught below
-        norms = np.linalg.norm(q, axis=1)
+    norms = row_norms(q)  # the true norm of huge or tiny entries, for the message
     bad = np.flatnonzero(np.abs(norms - 1) > UNIT_TOL)
     if bad.size:
         raise RouteFileError(

@@ -35,6 +35,8 @@ TITLE = "Routes under a crystal symmetry"
 CASES = (("cubic", "432", 200, 1), ("hexagonal", "622", 200, 2))
 #: Seconds each solve may take (each proves in a few seconds on an idle machine).
 TIME_LIMIT = 300.0
+#: Orientations per case in a fast build.
+FAST_SIZE = 60
 
 
 def _solve(problem: RouteProblem) -> tuple[float, str]:
@@ -42,10 +44,12 @@ def _solve(problem: RouteProblem) -> tuple[float, str]:
     return math.degrees(r.total_rotation), r.status
 
 
-def symmetry_rows() -> list[dict]:
-    """One row per case: the three routes' total rotations (degrees) and their statuses."""
+def symmetry_rows(size: int | None = None) -> list[dict]:
+    """One row per case: the three routes' total rotations (degrees) and their statuses;
+    ``size`` orientations per case instead of the case's own (a fast build)."""
     rows = []
-    for name, group, n, seed in CASES:
+    for name, group, full, seed in CASES:
+        n = full if size is None else size
         q = random_orientations(n, seed)
         plain, s0 = _solve(RouteProblem(q))
         zone, s1 = _solve(RouteProblem(fundamental_representatives(q, group)))
@@ -69,7 +73,7 @@ def symmetry_rows() -> list[dict]:
 
 def build(ctx: BuildContext) -> str:
     """The table of the two examples and what it shows."""
-    rows = symmetry_rows()
+    rows = symmetry_rows(FAST_SIZE if ctx.fast else None)
     frame = pd.DataFrame(rows)
     ctx.writer.csv("data/crystal_symmetry_routes.csv", frame)
     ctx.data["crystal_symmetry"] = rows
@@ -108,4 +112,4 @@ two neighbours can lie on opposite faces of the zone, so the route still crosses
 way, {zone_c:.1f} % (cubic) and {zone_h:.1f} % (hexagonal) longer than the symmetric optimum.
 
 Data: [`data/crystal_symmetry_routes.csv`](data/crystal_symmetry_routes.csv).
-"""
+""" + (f"\n*Fast build: {FAST_SIZE} orientations per case.*\n" if ctx.fast else "")
