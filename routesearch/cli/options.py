@@ -155,8 +155,9 @@ def step_angle_arg(text: str) -> float:
         arc = float("nan")
     if not (math.isfinite(arc) and 0 < arc <= math.pi):
         raise argparse.ArgumentTypeError(
-            f"expected a positive step bound: an S³ arc such as π/3 or 0.5, or a rotation angle "
-            f"with its unit such as 25deg, 25° or 0.4rad (at most 360°); got {raw[:30]!r}"
+            f"cannot read angle {raw[:30]!r}; expected a positive step bound: an S³ arc such as "
+            "π/3 or 0.5, or a rotation angle with its unit such as 25deg, 25° or 0.4rad (at most "
+            "360°)"
         )
     return float(arc)
 
