@@ -73,7 +73,7 @@ def test_solve_summary_many_step_lengths_compact():
     a = angle_matrix(q, "quotient")
     idx = np.array(r.labels) - 1
     steps = a[idx[:-1], idx[1:]]
-    line = r.summary(name="random:40:3").splitlines()[2]
+    line = r.summary(name="random:40:3").splitlines()[3]  # after the total rotation
     assert line.startswith("steps (39): 39 distinct lengths")
     got = [float(x) for x in re.findall(r"(\d+\.\d+) rad", line)]
     assert got == pytest.approx([steps.min(), np.median(steps), steps.max()], abs=1e-6)

@@ -221,8 +221,8 @@ class SolveResult(Result):
         Examples
         --------
         >>> from routesearch.search.solve import shortest_route
-        >>> print(shortest_route("16-cell").summary().splitlines()[2])
-        steps (3): 3 × π/2 (level 0)
+        >>> print(shortest_route("16-cell").summary().splitlines()[3])
+        steps (3): 3 × π/2 (level 0, 180° rotation)
         """
         ends = ", ".join(
             x

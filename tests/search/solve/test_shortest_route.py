@@ -607,4 +607,4 @@ def test_cli_steps_summary_for_a_general_set(capsys, metric):
 
 def test_cli_steps_by_level_for_a_polytope(capsys):
     assert main(["solve", "--polytope", "24-cell", "--metric", "paper", "--quiet"]) == 0
-    assert "steps (11): 11 × π/3 (level 0)" in capsys.readouterr().out.splitlines()
+    assert "steps (11): 11 × π/3 (level 0, 120° rotation)" in capsys.readouterr().out.splitlines()
