@@ -18,10 +18,11 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 from scipy.spatial.transform import Rotation
 
+from bench.families import clusters
 from routesearch.core.grids import group_orientations, hopf_grid, random_orientations
 from routesearch.search.solve.exact import LENGTH_TOL, solve_exact
 from routesearch.search.solve.exact.branchcut import branch_and_cut
-from routesearch.search.solve.exact.costs import tour_costs
+from routesearch.search.solve.exact.costs import DENSE_LIMIT, tour_costs
 from routesearch.search.solve.exact.ils import ils_tour
 from routesearch.search.solve.exact.onetree import held_karp, one_tree
 from routesearch.search.solve.exact.primal import lkh_available, two_opt_tour
@@ -336,24 +337,23 @@ def test_first_route_without_lkh_is_the_iterated_search():
     assert abs(out.length - held_karp_dp(a, closed=True)) <= LENGTH_TOL
 
 
-def test_more_local_search_when_elimination_keeps_too_many_edges(monkeypatch):
-    # a first route by local search alone and a tiny edge allowance force the extra rounds
+def test_routes_from_the_lp_when_the_first_route_is_poor(monkeypatch):
+    # no kicks in the first local search: the route built from the root LP's values and the
+    # rounds of local search on the LP's neighbour lists must close the gap
     import routesearch.search.solve.exact.primal as primal
-    import routesearch.search.solve.exact.refine as refine
 
     monkeypatch.setattr(primal, "KICKS_PER_NODE", 0)
-    monkeypatch.setattr(refine, "MAX_EDGES_PER_NODE", 1)
-    q = random_orientations(40, seed=1)
+    monkeypatch.setattr(primal, "lkh_available", lambda: False)
+    q = clusters(6, 7, 2.0, seed=3)
     a = arcs(q)
-    out = solve_exact(q, closed=True, time_limit=20)
+    out = solve_exact(q, closed=True, time_limit=30)
     check_answer(out, a, closed=True)
-    assert out.stats["ils_rounds"] >= 1
-    assert out.stats["hk_passes"] >= 1  # the Held-Karp ascent was resumed from its penalties
-    # against a second model (CP-SAT on the complete graph, costs rounded to 1e-6 per step):
-    # the route is no shorter than its optimum, the proved bound no higher
+    assert out.stats["lp_bound"] <= out.length + 1e-12
+    # against a second model (CP-SAT on the complete graph, costs rounded to 1e-6 per step)
     cp = complete_graph_cpsat(a, closed=True)
     assert cp - 1e-9 <= out.length
-    assert out.lower_bound <= cp + 40 * 1e-6 + 1e-9
+    assert out.lower_bound <= cp + 42 * 1e-6 + 1e-9
+    assert out.status == "OPTIMAL"
 
 
 # --- large sets without an n x n table: neighbour lists, costs on the fly ---------------
@@ -496,3 +496,18 @@ def test_no_time_left_gives_a_route_and_a_proved_bound(closed):
     assert out.stats["first_route"] == "nearest neighbour"
     check_answer(out, a, closed=closed)
     assert out.lower_bound <= held_karp_dp(a, closed=closed) + 1e-12
+
+
+@pytest.mark.parametrize("closed", [False, True])
+def test_no_time_left_on_a_set_without_a_stored_matrix(closed):
+    # above the dense limit: a greedy route on neighbour lists and the sparse 1-tree bound,
+    # checked against the dense 1-tree of the same set (Prim on the complete graph)
+    q = random_orientations(DENSE_LIMIT + 100, seed=8)
+    out = solve_exact(q, closed=closed, time_limit=1e-9)
+    assert out.stats["first_route"] == "greedy on neighbour lists"
+    assert sorted(out.order) == list(range(len(q)))
+    c = tour_costs(n=len(q), closed=closed, start=None, end=None, q=q)
+    assert c.dense is None
+    dense = one_tree(c, np.zeros(c.size - 1)).value
+    assert out.lower_bound == pytest.approx(dense, abs=1e-8)
+    assert out.lower_bound <= out.length

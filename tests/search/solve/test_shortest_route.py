@@ -276,7 +276,7 @@ def test_cli_validate_invalid_and_unreadable(tmp_path, capsys):
         (["--start", "2", "--end", "2"], "start equals end (label 2)"),
         (["--closed", "--end", "2"], "closed tour"),
         (["--polytope", "cube"], "unknown polytope"),
-        (["--max-step", "abc"], "cannot read angle"),
+        (["--max-step", "abc"], "expected a positive step bound"),
         (["--time-limit", "-1"], "--time-limit: must be a positive"),
     ],
 )
