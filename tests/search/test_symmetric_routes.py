@@ -163,3 +163,16 @@ def test_counts_and_estimates_on_a_ring_the_symmetry_closes():
         assert c.all_smallest and c.count == want
         r = estimate_route_count(p, samples=500, seed=1)
         assert r.ci_low <= want <= r.ci_high
+
+
+@pytest.mark.parametrize("side", ["body", "world"])
+@pytest.mark.parametrize("name", ["222", "622", "432", "532"])
+def test_neighbour_lists_are_the_nearest_by_misorientation(name, side):
+    q = random_quaternions(40, seed=30)
+    p = RouteProblem(q, symmetry=name, symmetry_side=side)
+    idx, dist = p.neighbours(5)
+    ref = _scipy_table(q, name, side)
+    np.fill_diagonal(ref, np.inf)
+    want = np.sort(ref, axis=1)[:, :5]
+    assert np.allclose(dist, want, atol=1e-7)
+    assert np.allclose(ref[np.arange(40)[:, None], idx], want, atol=1e-7)
