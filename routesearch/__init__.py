@@ -56,7 +56,7 @@ _EXPORTS = {
     "route_from_labels": "search.route",
     "load_route": "io.routefile",
     "save_route": "io.routefile",
-    "validate_route": "io.routefile",
+    "validate_route": "io.route_validation",
     # errors
     "RouteSearchError": "errors",
     "InvalidInputError": "errors",

@@ -14,7 +14,8 @@ __all__ = ["register", "run"]
 
 def run(args: argparse.Namespace) -> int:
     """Run ``routesearch validate``; return the exit status."""
-    from routesearch.io.routefile import read_route_file, validate_route
+    from routesearch.io.route_validation import validate_route
+    from routesearch.io.routefile import read_route_file
 
     route, claims = read_route_file(args.route)
     route = route_symmetry(args, route)

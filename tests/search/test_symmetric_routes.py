@@ -15,7 +15,8 @@ from helpers import held_karp, random_quaternions, smallest_step_paths
 from scipy.spatial.transform import Rotation
 
 from routesearch.core.point_groups import misorientation_arcs, point_group
-from routesearch.io.routefile import load_route, save_route, validate_route
+from routesearch.io.route_validation import validate_route
+from routesearch.io.routefile import load_route, save_route
 from routesearch.search.counting import count_optimal_routes
 from routesearch.search.listing import iter_optimal_routes
 from routesearch.search.problem import RouteProblem

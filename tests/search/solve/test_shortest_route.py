@@ -15,7 +15,8 @@ from routesearch import InfeasibleRouteError, InvalidInputError, orientation_set
 from routesearch.cli.main import main
 from routesearch.core.metrics import LENGTH_TOL, angle_matrix
 from routesearch.core.polytopes import polytope_vertices
-from routesearch.io.routefile import load_route, route_from_labels, save_route, validate_route
+from routesearch.io.route_validation import validate_route
+from routesearch.io.routefile import load_route, route_from_labels, save_route
 from routesearch.search.solve import shortest_route
 from routesearch.search.solve.bounds import degree_bound, degree_edge_bounds
 
