@@ -44,13 +44,20 @@ from pathlib import Path
 
 import numpy as np
 
-from routesearch.core.duplicates import find_duplicate_orientations
-from routesearch.core.orientations import OrientationSet, orientation_set
 from routesearch.core.point_groups import equivalent_pair
 from routesearch.core.quaternions import UNIT_TOL
 from routesearch.errors import RouteFileError
 from routesearch.io.bounded_read import load_json_text, read_text
 from routesearch.io.outputs import atomic_output
+from routesearch.io.route_fields import (
+    builtin_set,
+    check_builtin,
+    check_labels,
+    check_quaternion_rows,
+    check_times,
+    grid_of,
+    schema_message,
+)
 from routesearch.io.route_symmetry import check_symmetric_motion, conjugated, symmetric_motion
 from routesearch.motion.signs import motion_quaternions
 from routesearch.search.route import SCHEMA, Route, route_from_labels
@@ -71,8 +78,6 @@ __all__ = [
 
 #: Route files larger than this are refused before parsing (a 120-cell route is ~100 kB).
 MAX_FILE_BYTES = 64 * 1024 * 1024
-#: Largest label accepted in a route file.
-MAX_LABEL = 10**9
 
 
 @lru_cache(maxsize=1)
@@ -178,116 +183,6 @@ def route_from_json(text: str, *, name: str = "route") -> Route:
     return route
 
 
-def _check_labels(labels: list[int], name: str) -> None:
-    big = next((x for x in labels if x > MAX_LABEL), None)
-    if big is not None:
-        raise RouteFileError(f"{name}: label {str(big)[:20]} is out of range (1..{MAX_LABEL:,})")
-    arr = np.asarray(labels, dtype=np.int64)
-    uniq, first, counts = np.unique(arr, return_index=True, return_counts=True)
-    if np.any(counts > 1):
-        dup = int(uniq[np.argmax(counts > 1)])
-        raise RouteFileError(f"{name}: label {dup} appears twice; a route visits each once")
-
-
-def _check_quaternions(q: np.ndarray, name: str) -> np.ndarray:
-    if not np.all(np.isfinite(q)):
-        raise RouteFileError(f"{name}: quaternions must be finite numbers")
-    with np.errstate(over="ignore", invalid="ignore"):  # huge entries: inf norm, caught below
-        norms = np.linalg.norm(q, axis=1)
-    bad = np.flatnonzero(np.abs(norms - 1) > UNIT_TOL)
-    if bad.size:
-        raise RouteFileError(
-            f"{name}: quaternion {int(bad[0])} has norm {norms[bad[0]]:.9g}; unit norm "
-            f"(within {UNIT_TOL:g}) is required"
-        )
-    q = q / norms[:, None]
-    dup = find_duplicate_orientations(q)
-    if dup is not None:
-        i, j, _ = dup
-        raise RouteFileError(
-            f"{name}: nodes {i} and {j} are the same orientation (q and ±q); each once"
-        )
-    return q
-
-
-def _check_times(times, n: int, name: str):
-    if times is None:
-        return None
-    times = np.asarray(times, dtype=np.float64)
-    if len(times) != n:
-        raise RouteFileError(f"{name}: {len(times)} times for {n} nodes; one per node")
-    if not np.all(np.isfinite(times)) or np.any(np.diff(times) <= 0):
-        raise RouteFileError(f"{name}: times must be finite and strictly increasing")
-    return times
-
-
-def builtin_set(polytope: str | None, grid: str | None) -> OrientationSet | None:
-    """The built-in set a route file names (its polytope, else its grid), or None."""
-    if polytope is not None:
-        return orientation_set(polytope)
-    if grid is not None:
-        from routesearch.core.grids import grid_set
-
-        return grid_set(grid)
-    return None
-
-
-def _check_builtin(s: OrientationSet | None, labels, q, name: str) -> None:
-    """The file's quaternions are ± the orientations of its labels in the set it names."""
-    if s is None:
-        return
-    if max(labels) > len(s):
-        raise RouteFileError(f"{name}: label {max(labels)} out of range; {s.name} has 1..{len(s)}")
-    same = np.abs(np.einsum("ij,ij->i", s.quaternions[np.array(labels) - 1], q))
-    off = np.flatnonzero(same < 1 - 1e-6)
-    if off.size:
-        k = int(off[0])
-        raise RouteFileError(
-            f"{name}: quaternion {k} is not ± the {s.name} orientation of label {labels[k]}"
-        )
-
-
-def _grid_of(data: dict, name: str) -> str | None:
-    """The file's ``grid`` in its canonical spelling (None if absent); refused if not a grid's
-    spec, or given beside a polytope."""
-    from routesearch.core.grids import grid_spec
-    from routesearch.errors import InvalidInputError
-
-    grid = data.get("grid")
-    if grid is None:
-        return None
-    if data.get("polytope") is not None:
-        raise RouteFileError(f"{name}: names both a polytope and a grid; a route has one set")
-    try:
-        spec = grid_spec(grid)
-    except InvalidInputError as exc:
-        raise RouteFileError(f"{name}: field grid: {exc.message}") from None
-    if spec != grid:
-        raise RouteFileError(f"{name}: field grid: {grid!r} is spelled {spec!r} in route files")
-    return spec
-
-
-#: What a bound of the schema accepts, as a reader would say it.
-_BOUNDS = {
-    "minItems": "at least {} items",
-    "maxItems": "at most {} items",
-    "minimum": ">= {}",
-    "maximum": "<= {}",
-    "exclusiveMinimum": "> {}",
-    "exclusiveMaximum": "< {}",
-    "minLength": "at least {} characters",
-    "maxLength": "at most {} characters",
-}
-
-
-def _schema_message(exc) -> str:
-    """jsonschema's message, its middle cut when long (the end says what is wrong), and the
-    bound that is accepted (``[[0, 1, 0, 0]] is too short; accepted: at least 2 items``)."""
-    msg = exc.message if len(exc.message) <= 200 else f"{exc.message[:90]} ... {exc.message[-90:]}"
-    bound = _BOUNDS.get(exc.validator)
-    return msg if bound is None else f"{msg}; accepted: {bound.format(exc.validator_value)}"
-
-
 def route_from_dict(data, *, name: str = "route") -> Route:
     """Validate a decoded route-file object's structure and build the :class:`Route`."""
     import jsonschema
@@ -302,9 +197,9 @@ def route_from_dict(data, *, name: str = "route") -> Route:
         jsonschema.validate(data, route_schema())
     except jsonschema.ValidationError as exc:
         where = "/".join(str(x) for x in exc.absolute_path) or "(top level)"
-        raise RouteFileError(f"{name}: field {where}: {_schema_message(exc)}") from None
+        raise RouteFileError(f"{name}: field {where}: {schema_message(exc)}") from None
     labels = [int(x) for x in data["labels"]]
-    _check_labels(labels, name)
+    check_labels(labels, name)
     passive = data.get("convention") == "passive"
     q = np.asarray(data["quaternions"], dtype=np.float64)
     q = conjugated(q) if passive else q
@@ -312,10 +207,10 @@ def route_from_dict(data, *, name: str = "route") -> Route:
         raise RouteFileError(
             f"{name}: {len(labels)} labels but {len(q)} quaternions; one quaternion per label"
         )
-    q = _check_quaternions(q, name)
-    times = _check_times(data.get("times"), len(q), name)
-    polytope, grid = data.get("polytope"), _grid_of(data, name)
-    _check_builtin(builtin_set(polytope, grid), labels, q, name)
+    q = check_quaternion_rows(q, name)
+    times = check_times(data.get("times"), len(q), name)
+    polytope, grid = data.get("polytope"), grid_of(data, name)
+    check_builtin(builtin_set(polytope, grid), labels, q, name)
     cons = data.get("constraints") or {}
     route = Route(
         labels=labels,
