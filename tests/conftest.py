@@ -29,3 +29,19 @@ def fast_report(tmp_path_factory):
 
     out = tmp_path_factory.mktemp("report") / "reports"
     return out, build_fast_report(out)
+
+
+def pytest_configure(config):
+    """In the controlling process, before pytest-xdist starts its workers: import orix once.
+
+    orix compiles numba functions when it is imported and caches them beside its modules. In a
+    fresh environment, workers importing it at the same moment wrote that cache concurrently
+    and left it broken: every worker then crashed (a segmentation fault) importing orix. Written
+    here once, the workers only read it.
+    """
+    if hasattr(config, "workerinput"):  # a worker: the controller did it already
+        return
+    try:
+        import orix.quaternion  # noqa: F401
+    except ImportError:  # orix is a test dependency; without it its tests fail on their own
+        pass
