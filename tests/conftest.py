@@ -1,3 +1,5 @@
+import contextlib
+
 import pytest
 from hypothesis import settings
 
@@ -41,7 +43,6 @@ def pytest_configure(config):
     """
     if hasattr(config, "workerinput"):  # a worker: the controller did it already
         return
-    try:
+    # orix is a test dependency; without it, its tests fail on their own
+    with contextlib.suppress(ImportError):
         import orix.quaternion  # noqa: F401
-    except ImportError:  # orix is a test dependency; without it its tests fail on their own
-        pass
