@@ -17,7 +17,7 @@ import numpy as np
 
 from routesearch.core.metrics import angle_matrix, check_metric
 from routesearch.core.orientations import as_orientation_set
-from routesearch.search.problem import check_route_ends
+from routesearch.search.route_ends import check_route_ends
 from routesearch.search.solve.bounds import route_length
 from routesearch.search.solve.cpsat import SCALE, solve_subgraph
 from routesearch.search.solve.options import check_solve_options

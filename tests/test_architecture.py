@@ -211,3 +211,9 @@ def test_no_path_of_a_machine_in_tracked_files():
         hits += [f"{path.name}:{i}" for i, line in enumerate(text.splitlines(), 1)
                  if pattern.search(line)]  # fmt: skip
     assert not hits, hits[:20]
+
+
+@pytest.mark.parametrize("module", sorted(MODULES))
+def test_modules_stay_short_enough_to_read(module):
+    lines = MODULES[module].read_text(encoding="utf-8").count("\n")
+    assert lines <= 500, f"{module}: {lines} lines; split it by concept"

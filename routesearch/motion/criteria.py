@@ -14,11 +14,8 @@ import numpy as np
 
 from routesearch.errors import InvalidInputError
 from routesearch.motion.limits import check_limit
-from routesearch.motion.nonstop import (
-    check_resolution,
-    nonstop_peak_acceleration,
-    nonstop_times,
-)
+from routesearch.motion.nonstop_planning import check_resolution, nonstop_times
+from routesearch.motion.spline_criteria import nonstop_peak_acceleration
 
 __all__ = ["MOTION_CRITERIA", "MotionCriterion", "motion_criterion"]
 

@@ -40,252 +40,31 @@ duration must be at least the minimum time.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
 
 import numpy as np
 
 from routesearch.errors import InvalidInputError
-from routesearch.motion.blends import PEAK_POINTS, Blends, evaluate_pieces
+from routesearch.motion.blends import evaluate_pieces
 from routesearch.motion.checks import check_duration
 from routesearch.motion.laws import check_total_time, motion_report
 from routesearch.motion.limits import check_limit
-from routesearch.motion.plan import best_plan, reachable_speeds
+from routesearch.motion.nonstop_planning import (
+    BLOCK,
+    Plan,
+    check_resolution,
+    nonstop_plan,
+    route_geometry,
+    spline_timing_of,
+    unscale,
+)
 from routesearch.motion.profiles import Limits, Profiles
-from routesearch.motion.rest import great_arcs, slerp_state
+from routesearch.motion.rest import slerp_state
 from routesearch.motion.sampling import MotionSamples, sample_grid
-from routesearch.motion.signs import motion_quaternions
-from routesearch.motion.spline_criteria import nonstop_peak_acceleration
 from routesearch.motion.spline_timing import (
     RESOLUTION,
-    SPLINE_MAX_NODES,
-    SplineTiming,
-    spline_times,
 )
 
-__all__ = [
-    "MARGIN",
-    "NonstopMotion",
-    "check_resolution",
-    "nonstop_peak_acceleration",
-    "nonstop_plan",
-    "nonstop_times",
-]
-
-#: Largest accepted ``resolution``.
-MAX_RESOLUTION = 100_000
-#: Relative margin on the blends' speeds against their sampled peaks (which underestimate the
-#: true ones by at most 2e-4 on random routes' blends: measured against 4,096 points).
-MARGIN = 1e-3
-#: Radii tried at a node: the largest that fits, halved again and again.
-RADIUS_HALVINGS = 7
-#: Speeds tried on a blend, as fractions of the fastest its limits allow.
-SPEED_FRACTIONS = (1.0, 0.8, 0.6, 0.4, 0.2)
-#: Samples per block when evaluating the motion (temporaries stay in cache).
-BLOCK = 8192
-
-
-def check_resolution(resolution) -> int:
-    """Grid intervals per step of the spline's retiming, an int in 2..:data:`MAX_RESOLUTION`."""
-    if (
-        isinstance(resolution, bool)
-        or not isinstance(resolution, (int, np.integer))
-        or not (2 <= resolution <= MAX_RESOLUTION)
-    ):
-        raise InvalidInputError(
-            f"must be an integer in 2..{MAX_RESOLUTION}, got {resolution!r}", param="resolution"
-        )
-    return int(resolution)
-
-
-def _spline_timing(nodes, closed, limits: Limits, resolution: int):
-    """The spline alternative (:mod:`routesearch.motion.spline_timing`), None where it does
-    not apply: a jerk limit, too many nodes, or nodes too far apart for one spline piece."""
-    if limits.jerk_max is not None or len(nodes) > SPLINE_MAX_NODES:
-        return None
-    try:
-        return SplineTiming(
-            nodes,
-            closed=closed,
-            omega_max=limits.omega_max,
-            alpha_max=limits.alpha_max,
-            resolution=resolution if len(nodes) <= 500 else min(resolution, 32),
-        )
-    except InvalidInputError:
-        return None
-
-
-@dataclass(frozen=True)
-class Plan:
-    """The chosen state of every node: blend kind (0 stop, 1 through, 2 cut), radius, speed."""
-
-    kind: np.ndarray
-    radius: np.ndarray
-    speed: np.ndarray
-    coef: np.ndarray
-    approach: np.ndarray
-    total: float
-    at_rest: np.ndarray | None = None
-
-
-def nonstop_plan(
-    nodes, tangents, arcs, limits: Limits, *, tolerance=None, points=PEAK_POINTS, forced=None
-):
-    """The fastest plan (:class:`Plan`) over the blend candidates at every node (module doc).
-
-    ``forced`` (boolean, n + 1) marks where the motion must be at rest (default: the two ends;
-    several routes laid end to end are planned in one pass by forcing rest where they meet).
-    """
-    n = len(arcs)
-    if forced is None:
-        forced = np.zeros(n + 1, dtype=bool)
-        forced[[0, n]] = True
-    ladder = np.ldexp(1.0, -np.arange(RADIUS_HALVINGS))  # 1, 1/2, 1/4, ... exactly
-    radii = np.zeros((n + 1, RADIUS_HALVINGS))
-    if n >= 2:
-        fit = 0.5 * np.minimum(arcs[:-1], arcs[1:])
-        radii[1:n] = fit[:, None] * ladder
-    kinds = [(1, Blends(nodes, tangents, arcs, radii, cut=False))]
-    if tolerance is not None:
-        kinds.append((2, Blends(nodes, tangents, arcs, radii, cut=True)))
-    w, a, j = limits.omega_max, limits.alpha_max, limits.jerk_max
-    # per radius level, how fast the route can be at each node with blends of that level
-    # everywhere (they shorten the arcs and are flown at constant speed)
-    jj = 0.0 if j is None else j
-    reach = np.column_stack(
-        [
-            reachable_speeds(np.maximum(arcs - radii[:-1, i] - radii[1:, i], 0.0), w, a, jj, forced)
-            for i in range(RADIUS_HALVINGS)
-        ]
-    )
-    rad, spd, kind = [np.zeros(n + 1)], [np.zeros(n + 1)], [np.zeros(n + 1, int)]
-    ref: list[tuple[int, Blends, int] | None] = [None]
-    approach = {}
-    for code, blends in kinds:
-        pk = blends.peaks(points)
-        with np.errstate(divide="ignore"):
-            cap = np.minimum(w / pk[..., 0], np.sqrt(a / pk[..., 1]))
-            if j is not None:
-                cap = np.minimum(cap, np.cbrt(j / pk[..., 2]))
-        cap = np.where(blends.valid, np.minimum(cap * (1.0 - MARGIN), reach), 0.0)
-        if code == 2:
-            approach[code] = blends.approach(nodes, points)
-            cap = np.where(approach[code] <= tolerance, cap, 0.0)
-        for i in range(RADIUS_HALVINGS):
-            for f in SPEED_FRACTIONS:
-                rad.append(radii[:, i])
-                spd.append(f * cap[:, i])
-                kind.append(np.full(n + 1, code))
-                ref.append((code, blends, i))
-    radius, speed = np.column_stack(rad), np.column_stack(spd)
-    speed[forced, 1:] = 0.0
-    states, total, at_rest = best_plan(
-        np.ascontiguousarray(arcs), radius, speed, w, a, 0.0 if j is None else j
-    )
-    rows = np.arange(n + 1)
-    chosen_coef = np.zeros((n + 1, 2, 6, 4))
-    close = np.zeros(n + 1)
-    for k, s in enumerate(states):
-        entry = ref[s]
-        if entry is not None:
-            code, blends, i = entry
-            chosen_coef[k] = blends.coef[k, i]
-            if code == 2:
-                close[k] = approach[code][k, i]
-    return Plan(
-        kind=np.column_stack(kind)[rows, states],
-        radius=radius[rows, states],
-        speed=speed[rows, states],
-        coef=chosen_coef,
-        approach=close,
-        total=float(total),
-        at_rest=at_rest,
-    )
-
-
-def _route_geometry(quaternions, shortest, closed):
-    nodes = motion_quaternions(quaternions, shortest=shortest, closed=closed)
-    nodes, _, half, tangents = great_arcs(nodes, False)
-    if np.any(half <= 0):
-        k = int(np.argmax(half <= 0))
-        raise InvalidInputError(
-            f"nodes {k} and {k + 1} are the same orientation; remove the repeated node",
-            param="quaternions",
-        )
-    return nodes, tangents, 2.0 * half
-
-
-def nonstop_times(
-    quaternions,
-    *,
-    shortest: bool,
-    closed: bool = False,
-    omega_max: float,
-    alpha_max: float,
-    jerk_max: float | None = None,
-    resolution: int = 16,
-) -> np.ndarray:
-    """Minimum traversal time (s) of the non-stop motion of each route, shape (batch,).
-
-    ``quaternions`` has shape (batch, n, 4): the routes' orientations in route order.
-    ``resolution``: grid intervals per step of the spline's retiming (coarse and fast; the time
-    is then slightly longer, still admissible). The faster of the two motions of
-    :class:`NonstopMotion` (the spline only without a jerk limit).
-
-    Examples
-    --------
-    >>> q = [[1, 0, 0, 0], [np.cos(0.25), np.sin(0.25), 0, 0], [np.cos(0.5), np.sin(0.5), 0, 0]]
-    >>> t = nonstop_times([q], shortest=True, omega_max=1.0, alpha_max=1.0)
-    >>> round(float(t[0]), 2)  # one axis, 1 rad: bang-bang 2·sqrt(1/1) = 2 s, blends cost 0.1%
-    2.0
-    """
-    limits = Limits(omega_max, alpha_max, jerk_max)
-    grid = check_resolution(resolution)
-    q = np.asarray(quaternions, dtype=np.float64)
-    if q.ndim == 2:
-        q = q[None]
-    geometry = [_route_geometry(route, shortest, closed) for route in q]
-    out = _laid_end_to_end(geometry, limits)
-    if jerk_max is None and q.shape[1] <= SPLINE_MAX_NODES:
-        try:
-            along = spline_times(
-                np.stack([g[0] for g in geometry]),
-                closed=closed,
-                omega_max=limits.omega_max,
-                alpha_max=limits.alpha_max,
-                resolution=grid,
-            )
-        except InvalidInputError:  # nodes too far apart for the spline: blends only
-            return out
-        out = np.minimum(out, along)
-    return out
-
-
-def _laid_end_to_end(geometry, limits: Limits) -> np.ndarray:
-    """The plan times of many routes in one pass: laid end to end with a zero-length step
-    between them and rest forced where they meet (the plan then splits exactly there)."""
-    nodes = np.concatenate([g[0] for g in geometry])
-    zero = np.zeros((1, 4))
-    tangents = np.concatenate([np.concatenate([g[1], zero]) for g in geometry])[:-1]
-    arcs = np.concatenate([np.concatenate([g[2], [0.0]]) for g in geometry])[:-1]
-    sizes = np.array([len(g[0]) for g in geometry])
-    ends = np.cumsum(sizes) - 1
-    forced = np.zeros(len(nodes), dtype=bool)
-    forced[ends] = True
-    forced[ends[:-1] + 1] = True
-    forced[0] = True
-    at_rest = nonstop_plan(nodes, tangents, arcs, limits, forced=forced).at_rest
-    totals = at_rest[ends]
-    return np.diff(np.concatenate([[0.0], totals]))
-
-
-def _unscale(out: list[np.ndarray], c: float) -> None:
-    """Divide the m-th time derivative by c^m (the motion stretched c times in time)."""
-    if c == 1.0:
-        return
-    div = 1.0
-    for o in out[1:]:
-        div *= c
-        o /= div
+__all__ = ["NonstopMotion"]
 
 
 class NonstopMotion:
@@ -367,7 +146,7 @@ class NonstopMotion:
             tolerance = check_limit(tolerance, "tolerance")
             if tolerance >= math.pi:
                 raise InvalidInputError("must be an angle below π rad", param="tolerance")
-        self.nodes, self._tangents, self._arcs = _route_geometry(quaternions, shortest, closed)
+        self.nodes, self._tangents, self._arcs = route_geometry(quaternions, shortest, closed)
         self.shortest, self.closed = bool(shortest), bool(closed)
         self.limits = limits if limited else None
         self.omega_max = limits.omega_max if limited else None
@@ -378,7 +157,7 @@ class NonstopMotion:
         check_total_time(limits.floor(math.fsum(self._arcs.tolist())), limits, self._arcs)
         plan = nonstop_plan(self.nodes, self._tangents, self._arcs, limits, tolerance=tolerance)
         self._build(plan, limits)
-        self._spline = _spline_timing(self.nodes, closed, limits, grid)
+        self._spline = spline_timing_of(self.nodes, closed, limits, grid)
         if self._spline is not None and self._spline.end < self._end:
             self.method = "spline"
             self._end, self._node_times = self._spline.end, self._spline.node_times
@@ -479,7 +258,7 @@ class NonstopMotion:
         tl = t / c if c != 1.0 else t
         if self._spline is not None:
             self._spline.state_block(tl, out)
-            _unscale(out, c)
+            unscale(out, c)
             return
         i = np.clip(np.searchsorted(self._start, tl, side="right") - 1, 0, len(self._start) - 1)
         tau = tl - self._start[i]
@@ -502,7 +281,7 @@ class NonstopMotion:
             for m, o in enumerate(out):
                 o[blend] = q[m] * scale
                 scale = scale * v  # v^m by multiplication
-        _unscale(out, c)
+        unscale(out, c)
 
     def quaternion_derivatives(self, t) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """(q, q̇, q̈) at times ``t``, each of shape ``t.shape + (4,)``; q̇ in 1/s, q̈ in 1/s²."""

@@ -8,7 +8,7 @@ import pytest
 from routesearch.cli.main import main
 from routesearch.errors import InvalidInputError
 from routesearch.motion.rest import RouteMotion
-from routesearch.search.problem import check_route_ends
+from routesearch.search.route_ends import check_route_ends
 
 
 def test_huge_euler_angles_refused(tmp_path, capsys):

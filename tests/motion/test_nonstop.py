@@ -15,7 +15,8 @@ from routesearch.motion.limits import (
     check_limit,
     quintic_step_times,
 )
-from routesearch.motion.nonstop import NonstopMotion, nonstop_times
+from routesearch.motion.nonstop import NonstopMotion
+from routesearch.motion.nonstop_planning import nonstop_times
 from routesearch.motion.path import QuaternionSpline
 from routesearch.motion.signs import motion_quaternions, sign_alignment
 from routesearch.study.paper import paper_vertices

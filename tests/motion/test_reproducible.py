@@ -17,7 +17,8 @@ import pytest
 
 CODE = """
 import numpy as np
-from routesearch.motion.nonstop import NonstopMotion, nonstop_times
+from routesearch.motion.nonstop import NonstopMotion
+from routesearch.motion.nonstop_planning import nonstop_times
 from routesearch.motion.spline_criteria import nonstop_peak_acceleration
 from routesearch.study.paper import paper_vertices
 v = paper_vertices()

@@ -13,7 +13,8 @@ from routesearch.core.metrics import LENGTH_TOL, angle_matrix
 from routesearch.core.quaternions import quaternion_conjugate, quaternion_multiply
 from routesearch.errors import InvalidInputError
 from routesearch.motion.criteria import motion_criterion
-from routesearch.motion.nonstop import NonstopMotion, nonstop_times
+from routesearch.motion.nonstop import NonstopMotion
+from routesearch.motion.nonstop_planning import nonstop_times
 from routesearch.motion.signs import motion_quaternions
 from routesearch.search.listing import optimal_route_array
 from routesearch.search.problem import RouteProblem
