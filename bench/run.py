@@ -48,6 +48,7 @@ CASES = {
     "general": "case_general",
     "shapes": "case_shapes",
     "scale": "case_scale",
+    "symmetry": "case_symmetry",
 }
 
 SCHEMA = "routesearch.benchmarks/1"

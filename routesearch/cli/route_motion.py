@@ -8,12 +8,13 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from routesearch.cli.options import add_symmetry
 from routesearch.cli.output import note
 
 if TYPE_CHECKING:
     from routesearch.motion.interpolate import RouteMotion
 
-__all__ = ["RouteDrawing", "add_motion_options", "positive_float", "route_drawing"]
+__all__ = ["RouteDrawing", "add_motion_options", "angle_arg", "positive_float", "route_drawing"]
 
 
 def positive_float(text: str) -> float:
@@ -25,6 +26,29 @@ def positive_float(text: str) -> float:
     if not x > 0 or x == float("inf"):
         raise argparse.ArgumentTypeError(f"expected a number > 0, got {text!r}")
     return x
+
+
+def angle_arg(name: str):
+    """An argparse type for an angle > 0 and < π: radians, or degrees with a ``deg`` suffix."""
+
+    def parse(text: str) -> float:
+        body = text.strip().lower()
+        scale = 1.0
+        for suffix in ("deg", "°"):
+            if body.endswith(suffix):
+                body, scale = body[: -len(suffix)], np.pi / 180.0
+        try:
+            x = float(body) * scale
+        except ValueError:
+            x = float("nan")
+        if not 0 < x < np.pi:
+            raise argparse.ArgumentTypeError(
+                f"{name} must be an angle in (0, π) rad, e.g. 0.02 or 1deg; got {text[:30]!r}"
+            )
+        return x
+
+    parse.__name__ = name
+    return parse
 
 
 def add_motion_options(p: argparse.ArgumentParser) -> None:
@@ -51,6 +75,7 @@ def add_motion_options(p: argparse.ArgumentParser) -> None:
         help="use the file's quaternions as given (default for a paper-metric route)",
     )
     p.add_argument("--force", action="store_true", help="overwrite FILE if it exists")
+    add_symmetry(p)
 
 
 @dataclass
@@ -65,8 +90,9 @@ class RouteDrawing:
 def route_drawing(args: argparse.Namespace) -> RouteDrawing:
     """Load ``args.route`` and build its motion; a note on stderr for long-way steps."""
     from routesearch import RouteMotion, load_route
+    from routesearch.cli.inputs import motion_route
 
-    route = load_route(args.route)
+    route = motion_route(args, load_route(args.route))
     duration = args.duration
     if duration is None and getattr(route, "times", None) is None:
         steps = len(route.quaternions) - (0 if getattr(route, "closed", False) else 1)
@@ -85,7 +111,7 @@ def route_drawing(args: argparse.Namespace) -> RouteDrawing:
             f"note: {long_way} of {len(motion) - 1} steps have q_k·q_(k+1) < 0 and turn the body "
             "the long way (more than π); --shortest takes the smaller rotation"
         )
-    source = getattr(route, "source", None) or getattr(route, "polytope", None) or "route"
+    source = route.polytope or route.grid or "route"
     metric = getattr(route, "metric", None)
     title = f"{source}" + (f", {metric} metric" if metric else "") + f": {len(labels)} nodes"
     return RouteDrawing(motion=motion, labels=labels, title=title)

@@ -55,7 +55,8 @@ class OrientationTree:
         Unit quaternions ``(w, x, y, z)``.
     metric : {"quotient", "paper"}
     group : ndarray, shape (g, 4), optional
-        Unit quaternions of a symmetry group: ``q`` and ``q g`` are the same orientation.
+        Unit quaternions of a symmetry group: ``q`` and ``q g`` (``side="body"``) or ``g q``
+        (``side="world"``) are the same orientation.
 
     Examples
     --------
@@ -66,13 +67,20 @@ class OrientationTree:
     ([2, 2, 0], [0.14, 1.43, 0.14])
     """
 
-    def __init__(self, quaternions: np.ndarray, metric: str = "quotient", group=None):
+    def __init__(
+        self, quaternions: np.ndarray, metric: str = "quotient", group=None, side: str = "body"
+    ):
         from scipy.spatial import cKDTree
 
         check_metric(metric)
         q = np.ascontiguousarray(quaternions, dtype=float)
         self.q, self.metric, self.n = q, metric, len(q)
-        reps = [q] if group is None else [quaternion_multiply(q, g) for g in np.asarray(group)]
+        if group is None:
+            reps = [q]
+        elif side == "world":
+            reps = [quaternion_multiply(g, q) for g in np.asarray(group)]
+        else:
+            reps = [quaternion_multiply(q, g) for g in np.asarray(group)]
         if metric == "quotient":
             reps += [-r for r in reps]
         self.copies = len(reps)
@@ -124,7 +132,7 @@ class OrientationTree:
 
 
 def nearest_neighbours(
-    quaternions: np.ndarray, k: int, metric: str = "quotient", group=None
+    quaternions: np.ndarray, k: int, metric: str = "quotient", group=None, side: str = "body"
 ) -> tuple[np.ndarray, np.ndarray]:
     """Each orientation's ``k`` nearest others, ``(indices, arcs)`` of shape (n, k).
 
@@ -135,4 +143,4 @@ def nearest_neighbours(
     >>> idx.shape, bool(np.all(np.diff(arc, axis=1) >= 0))
     ((72, 4), True)
     """
-    return OrientationTree(quaternions, metric, group).query(k)
+    return OrientationTree(quaternions, metric, group, side).query(k)

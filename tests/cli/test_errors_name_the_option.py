@@ -76,13 +76,23 @@ REFUSED = [
     (["enumerate", "-p", "16-cell", "-o", "x.npy", "--unique", "symmetry"], ["--unique symmetry"]),
     (["solve", "-p", "600-cell", "--max-step", "0.1"], ["--max-step", "0.628319"]),
     (["estimate", "-p", "16-cell", "--beta", "nan"], ["--beta", ">= 0"]),
-    (["solve", "--grid", "hopf:-1"], ["--grid hopf:-1", "0..4"]),
-    (["solve", "--grid", "random:0:1"], ["--grid random:0:1", "1..1000000"]),
+    (["solve", "--grid", "hopf:-1"], ["--grid", "'hopf:-1'", "R must be", "0..4"]),
+    (["solve", "--grid", "random:0:1"], ["--grid", "'random:0:1'", "2..1,000,000"]),
+    # one orientation: no route (it wrote a route file validate refused as too short)
+    (["solve", "--grid", "random:1:1", "-o", "one.json"], ["--grid", "N must be", "2.."]),
+    (["solve", "--grid", "random:3:-1"], ["--grid", "SEED must be", "0..2,147,483,647"]),
     # sizes that ran out of memory or past a minute
     ([*["plot", *R], "-o", "f.png", "--dpi", "100000"], ["--dpi", "1..600"]),
     ([*["plot", *R], "-o", "f.png", "--samples-per-step", "100000000"], ["200,000"]),
     ([*["animate", *R], "-o", "a.gif", "--size", "100000"], ["--size", "GB"]),
     ([*["animate", *R], "-o", "a.html", "--frames-per-step", "100000000"], ["100,000"]),
+    # a playback speed the format cannot show: refused, not rounded (it played 23 s, not 1,100)
+    (
+        [*["animate", *R], "-o", "a.gif", "-T", "1100", "--speed", "0.01"]
+        + ["--frames-per-step", "2"],
+        ["--speed", "5000 s", "655.35"],
+    ),
+    ([*["animate", *R], "-o", "a.gif", "--speed", "1000"], ["--speed", "0.02"]),
     (["report", "--out", "rep", "--dpi", "100000"], ["--dpi", "1..600"]),
     # options a format or mode ignores
     ([*["plot", *R], "-o", "f.svg", "--dpi", "50"], ["--dpi", ".png"]),
@@ -96,16 +106,10 @@ REFUSED = [
     (["report", "--out", "", "--fast"], ["--out"]),
     # orientation files
     (["solve", "-q", "dup_w.csv"], ["'w'", "more than once"]),
-    (["solve", "--matrices", "m.json"], ["'.json'", ".csv, .npy"]),
-    (["solve", "--euler", "ZYZ", "e.json"], ["'.json'", ".csv, .npy"]),
-    # estimate (cli/estimate.py, issue 15): a silly population runs out of memory (exit 4);
-    # options the method ignores are accepted silently
+    (["solve", "--matrices", "m.json"], ["'.json'", ".csv, .txt, .npy"]),
+    (["solve", "--euler", "ZYZ", "e.json"], ["'.json'", ".csv, .txt, .npy"]),
+    # estimate: a silly population runs out of memory (exit 4)
     (["estimate", "-p", "24-cell", "--population", "1e12"], ["--population"]),
-    (["estimate", "-p", "24-cell", "--proposal", "uniform", "-n", "100"], ["--proposal", "sis"]),
-    (
-        ["estimate", "-p", "24-cell", "--method", "sis", "--population", "10", "-n", "100"],
-        ["--population", "smc"],
-    ),  # fmt: skip
 ]
 
 

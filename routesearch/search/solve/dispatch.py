@@ -19,6 +19,7 @@ import numpy as np
 
 from routesearch.core.metrics import LENGTH_TOL
 from routesearch.core.orientations import Label
+from routesearch.core.seeds import check_seed
 from routesearch.errors import InfeasibleRouteError, InvalidInputError, SolveInterrupted
 from routesearch.search.problem import ProblemInput, RouteProblem, as_problem
 from routesearch.search.solve.bounds import admits_route
@@ -105,6 +106,7 @@ def shortest_route(
     """
     t0 = time.perf_counter()
     tl, workers = check_solve_options(time_limit, workers)
+    seed = check_seed(seed)
     g = _check_gap(gap)
     if method not in METHODS:
         raise InvalidInputError(
@@ -193,12 +195,14 @@ def _exact(p: RouteProblem, t0, tl, gap, seed, progress) -> SolveResult:
     if p.n == 1:
         return _result(p, [0], 0.0, "OPTIMAL", "a single orientation", t0, [])
     left = tl - (time.perf_counter() - t0)
+    q = p.quaternions if p.symmetry is None else None
     try:
         out = solve_exact(
-            p.quaternions,
-            # the table only where the solver keeps one (its rows come from the quaternions
-            # above, so no n x n table is built)
-            angles=p.angles if p.n <= DENSE_LIMIT or p.quaternions is None else None,
+            # under a symmetry the arcs are misorientations: from the problem's table only
+            q,
+            # the table only where the solver keeps one (above, its rows come from the
+            # quaternions, so no n x n table is built)
+            angles=p.angles if p.n <= DENSE_LIMIT or q is None else None,
             metric=p.metric,
             start=p.start,
             end=p.end,

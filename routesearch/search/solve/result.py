@@ -33,7 +33,7 @@ from routesearch.search.route import Route
 if TYPE_CHECKING:  # pragma: no cover
     from routesearch.search.problem import RouteProblem
 
-__all__ = ["DENSE_LEVELS_MAX", "MAX_STEP_GROUPS", "Settle", "SolveResult"]
+__all__ = ["DENSE_LEVELS_MAX", "MAX_STEP_GROUPS", "Settle", "SolveResult", "rotation_text"]
 
 #: Steps are listed by distance level when they take at most this many levels (the polytopes
 #: take one or two); beyond it, as shortest / median / longest.
@@ -60,6 +60,17 @@ def _levels(problem: RouteProblem, order: np.ndarray, steps: np.ndarray):
     smallest = float(problem.neighbours(1)[1].min())
     values = level_starts(np.unique(np.concatenate([[smallest], steps])), TOL)
     return (np.searchsorted(values, steps, side="right") - 1).astype(np.int64), values
+
+
+def rotation_text(radians: float) -> str:
+    """A rotation angle for people: degrees first, then radians.
+
+    Examples
+    --------
+    >>> rotation_text(3.9514)
+    '226.4° (3.95 rad)'
+    """
+    return f"{math.degrees(radians):.1f}° ({radians:.2f} rad)"
 
 
 @dataclass
@@ -113,6 +124,9 @@ class SolveResult(Result):
     end: int | None = None
     polytope: str | None = None
     log: list[str] = field(default_factory=list)
+    grid: str | None = None
+    symmetry: str | None = None
+    symmetry_side: str = "body"
 
     @classmethod
     def from_order(
@@ -182,7 +196,22 @@ class SolveResult(Result):
             end=problem.label(problem.end),
             polytope=problem.polytope,
             log=log,
+            grid=None if problem.polytope else problem.grid,
+            symmetry=None if problem.symmetry is None else problem.symmetry.name,
+            symmetry_side=problem.symmetry_side,
         )
+
+    @property
+    def rotation_angles(self) -> np.ndarray:
+        """The rotation angle the body makes on each step (radians, in [0, π])."""
+        x = np.asarray(self.step_angles, dtype=np.float64)
+        return 2.0 * np.minimum(x, math.pi - x)
+
+    @property
+    def total_rotation(self) -> float:
+        """What the body turns through along the route: the steps' rotation angles added
+        (radians)."""
+        return math.fsum(self.rotation_angles.tolist())
 
     @property
     def optimal(self) -> bool:
@@ -201,12 +230,15 @@ class SolveResult(Result):
             metric=self.metric,
             closed=self.closed,
             polytope=self.polytope,
+            grid=self.grid,
             lower_bound=float(self.lower_bound),
             gap=float(self.gap),
             status=self.status,
             proof=self.proof,
             solve_time_s=float(self.solve_time_s),
             constraints={"start": self.start, "end": self.end},
+            symmetry=self.symmetry,
+            symmetry_side=self.symmetry_side,
         )
 
     def summary(self, name: str | None = None) -> str:
@@ -215,8 +247,8 @@ class SolveResult(Result):
         Examples
         --------
         >>> from routesearch.search.solve import shortest_route
-        >>> print(shortest_route("16-cell").summary().splitlines()[2])
-        steps (3): 3 × π/2 (level 0)
+        >>> print(shortest_route("16-cell").summary().splitlines()[3])
+        steps (3): 3 × π/2 (level 0, 180° rotation)
         """
         ends = ", ".join(
             x
@@ -227,6 +259,8 @@ class SolveResult(Result):
             if x
         )
         kind = "closed tour" if self.closed else "open route"
+        if self.symmetry is not None:
+            kind += f", symmetry {self.symmetry} ({self.symmetry_side} side)"
         title = self.polytope or name or "custom set"
         arrow = " → ".join(str(x) for x in self.labels)
         if self.closed:
@@ -235,8 +269,9 @@ class SolveResult(Result):
             [
                 f"{title}, metric {self.metric}, {kind}" + (f", {ends}" if ends else ""),
                 f"route ({len(self.labels)} orientations): {arrow}",
+                f"total rotation: {rotation_text(self.total_rotation)}",
                 f"steps ({len(self.step_angles)}): {self.steps_text()}",
-                f"length: {format_angle(self.length)}",
+                f"length (S³ arc, half the rotation): {format_angle(self.length)}",
                 f"lower bound: {format_angle(self.lower_bound)}  (gap {self.gap:.3g} rad)",
                 f"status: {self.status}",
                 f"proof: {self.proof}",
@@ -258,7 +293,12 @@ class SolveResult(Result):
             steps = zip(self.step_levels, self.step_symbols, self.step_angles, strict=True)
             groups = Counter((int(lv), sym or f"{x:.6f}") for lv, sym, x in steps)
         if groups and len(groups) <= MAX_STEP_GROUPS:
-            return ", ".join(f"{c} × {sym} (level {lv})" for (lv, sym), c in sorted(groups.items()))
+            rot = self.rotation_angles
+            turn_of = {int(lv): x for lv, x in zip(self.step_levels, rot, strict=True)}
+            return ", ".join(
+                f"{c} × {sym} (level {lv}, {math.degrees(turn_of[lv]):.4g}° rotation)"
+                for (lv, sym), c in sorted(groups.items())
+            )
         arcs = np.sort(np.asarray(self.step_angles, dtype=np.float64))
         picks = {"shortest": arcs[0], "median": float(np.median(arcs)), "longest": arcs[-1]}
         parts = []
@@ -296,6 +336,7 @@ class SolveResult(Result):
     def to_dict(self) -> dict:
         """The route-file dict (:meth:`to_route`) plus ``levels_used`` and the level values."""
         d = self.to_route().to_dict()
+        d["total_rotation"] = self.total_rotation
         d["levels_used"] = int(self.levels_used)
         d["level_values"] = [float(v) for v in self.level_values]
         return d

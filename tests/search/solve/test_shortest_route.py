@@ -15,7 +15,8 @@ from routesearch import InfeasibleRouteError, InvalidInputError, orientation_set
 from routesearch.cli.main import main
 from routesearch.core.metrics import LENGTH_TOL, angle_matrix
 from routesearch.core.polytopes import polytope_vertices
-from routesearch.io.routefile import load_route, route_from_labels, save_route, validate_route
+from routesearch.io.route_validation import validate_route
+from routesearch.io.routefile import load_route, route_from_labels, save_route
 from routesearch.search.solve import shortest_route
 from routesearch.search.solve.bounds import degree_bound, degree_edge_bounds
 
@@ -180,8 +181,8 @@ def test_time_limit_gives_feasible_with_gap():
 
 
 def test_tiny_sets():
-    r = shortest_route([[1, 0, 0, 0]])
-    assert r.labels == [1] and r.length == 0 and r.status == "OPTIMAL"
+    with pytest.raises(InvalidInputError, match="at least 2 orientations"):
+        shortest_route([[1, 0, 0, 0]])  # no step: no route (search.problem's rules)
     r = shortest_route([[1, 0, 0, 0], [0, 1, 0, 0]], start=2)
     assert r.labels == [2, 1] and r.length == pytest.approx(np.pi / 2)
     # a closed "tour" through 2 orientations would join the same pair twice: refused, as by
@@ -276,7 +277,7 @@ def test_cli_validate_invalid_and_unreadable(tmp_path, capsys):
         (["--start", "2", "--end", "2"], "start equals end (label 2)"),
         (["--closed", "--end", "2"], "closed tour"),
         (["--polytope", "cube"], "unknown polytope"),
-        (["--max-step", "abc"], "cannot read angle"),
+        (["--max-step", "abc"], "expected a positive step bound"),
         (["--time-limit", "-1"], "--time-limit: must be a positive"),
     ],
 )
@@ -607,4 +608,4 @@ def test_cli_steps_summary_for_a_general_set(capsys, metric):
 
 def test_cli_steps_by_level_for_a_polytope(capsys):
     assert main(["solve", "--polytope", "24-cell", "--metric", "paper", "--quiet"]) == 0
-    assert "steps (11): 11 × π/3 (level 0)" in capsys.readouterr().out.splitlines()
+    assert "steps (11): 11 × π/3 (level 0, 120° rotation)" in capsys.readouterr().out.splitlines()
