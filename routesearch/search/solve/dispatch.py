@@ -116,8 +116,9 @@ def shortest_route(
     levels = method == "levels" or (method == "auto" and (max_step is not None or p.polytope))
     if levels:
         p.check_dense("the level method")  # refuse before any n x n table is built
-        if max_step is not None:
-            refuse_max_step(p, check_max_step(max_step))
+        step = check_max_step(max_step)
+        if step is not None:
+            refuse_max_step(p, step)
         refuse_short_limit(p, tl, t0)
     else:
         check_memory(p.n)
