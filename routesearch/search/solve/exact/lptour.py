@@ -141,7 +141,7 @@ def greedy_tour(costs: TourCosts, ei, ej, x) -> list[int]:
     forced = np.asarray(costs.forced, dtype=np.int64)
     fr.add_all(np.full(len(forced), n - 1), forced)
     ei, ej, x = np.asarray(ei), np.asarray(ej), np.asarray(x)
-    use = x > 1e-6
+    use = (x > 1e-6) & (ei != ej)
     ei, ej, x = ei[use], ej[use], x[use]
     order = np.lexsort((_pair_costs(costs, ei, ej, n), -x))
     fr.add_all(ei[order], ej[order])

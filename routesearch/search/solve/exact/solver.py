@@ -56,6 +56,8 @@ CANDIDATES = 10
 BRANCH_CUT_MAX = 2000
 #: Share of the time limit kept back after the search's deadline.
 DEADLINE_RESERVE = 0.005
+#: Seconds kept back per orientation for the result and the exit.
+RESERVE_PER_NODE = 4e-5
 #: Time per orientation that the sparse path needs to set up (k-d tree, neighbour lists, one
 #: sparse bound); measured ~25 us at 36,864 on the shared machine, doubled.
 SECONDS_PER_NODE = 5e-5
@@ -235,7 +237,9 @@ def _solve(costs, t0, time_limit, gap, seed, progress, keep) -> ExactOutcome:
     # 0.5 % of the time kept back: the last LP of branch-and-cut, the result and the exit run
     # after the deadline (random:1000:1 with --time-limit 300 ended 0.57 s late on a loaded
     # machine without it)
-    deadline = t0 + (1.0 - DEADLINE_RESERVE) * time_limit
+    # and per orientation for what follows the search: the result's steps and levels, the
+    # summary (hopf:3 under a 300-s limit ended 1.5 s late on a loaded machine without it)
+    deadline = t0 + (1.0 - DEADLINE_RESERVE) * time_limit - RESERVE_PER_NODE * costs.n
     n = costs.n
     steps: list[str] = keep["steps"]
 
