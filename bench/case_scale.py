@@ -40,7 +40,7 @@ def measure_cli(grid: str, limit: float) -> dict:
     peak = resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss
 
     def grab(name):
-        m = re.search(rf"^{name}: ([0-9.]+)", out, re.M)
+        m = re.search(rf"^{name}[^:\n]*: ([0-9.]+)", out, re.M)
         return float(m[1]) if m else float("nan")
 
     length, bound = grab("length"), grab("lower bound")

@@ -179,7 +179,8 @@ def rows_for(sets, **limits) -> list[dict]:
         kind = "closed tour" if closed else "open route"
         work = f"shortest {kind}, {name} ({res['n']} orientations), quotient metric"
         ours = _side(
-            f"shortest_route(family({name!r}), closed={closed}, time_limit={OURS_LIMIT:g})",
+            f"shortest_route(family({name!r}), closed={closed}, "
+            f"time_limit={limits.get('ours_limit', OURS_LIMIT):g})",
             "routesearch",
             res["routesearch"],
             "",

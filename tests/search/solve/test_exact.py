@@ -500,14 +500,17 @@ def test_no_time_left_gives_a_route_and_a_proved_bound(closed):
 
 @pytest.mark.parametrize("closed", [False, True])
 def test_no_time_left_on_a_set_without_a_stored_matrix(closed):
-    # above the dense limit: a greedy route on neighbour lists and the sparse 1-tree bound,
-    # checked against the dense 1-tree of the same set (Prim on the complete graph)
+    # above the dense limit: a greedy route on neighbour lists and the degree bound, checked
+    # against the same bound from the dense matrix (half the sum of everyone's two shortest
+    # steps; an open route's two ends have one)
     q = random_orientations(DENSE_LIMIT + 100, seed=8)
     out = solve_exact(q, closed=closed, time_limit=1e-9)
     assert out.stats["first_route"] == "greedy on neighbour lists"
     assert sorted(out.order) == list(range(len(q)))
-    c = tour_costs(n=len(q), closed=closed, start=None, end=None, q=q)
-    assert c.dense is None
-    dense = one_tree(c, np.zeros(c.size - 1)).value
-    assert out.lower_bound == pytest.approx(dense, abs=1e-8)
+    a = arcs(q)
+    np.fill_diagonal(a, np.inf)
+    two = np.sort(a, axis=1)[:, :2]
+    expect = two.sum() - (0.0 if closed else np.sort(two[:, 1])[-2:].sum())
+    assert out.lower_bound == pytest.approx(0.5 * expect, abs=1e-8)
+    assert tour_costs(n=len(q), closed=closed, start=None, end=None, q=q).dense is None
     assert out.lower_bound <= out.length

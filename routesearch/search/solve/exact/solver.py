@@ -43,7 +43,7 @@ from routesearch.search.solve.exact.lpphase import prove, tour_from_edges
 from routesearch.search.solve.exact.onetree import dense_proof, held_karp
 from routesearch.search.solve.exact.primal import first_tour, start_tour
 from routesearch.search.solve.exact.refine import improve_large, valid_tour
-from routesearch.search.solve.exact.sparsebound import sparse_bound
+from routesearch.search.solve.exact.sparsebound import degree_bound, sparse_bound
 
 __all__ = ["ENUMERATE_MAX", "LENGTH_TOL", "ExactInterrupted", "ExactOutcome", "solve_exact"]
 
@@ -240,6 +240,7 @@ def _solve(costs, t0, time_limit, gap, seed, progress, keep) -> ExactOutcome:
     # and per orientation for what follows the search: the result's steps and levels, the
     # summary (hopf:3 under a 300-s limit ended 1.5 s late on a loaded machine without it)
     deadline = t0 + (1.0 - DEADLINE_RESERVE) * time_limit - RESERVE_PER_NODE * costs.n
+    keep["deadline"] = deadline
     n = costs.n
     steps: list[str] = keep["steps"]
 
@@ -313,11 +314,19 @@ def _no_time(costs, done, keep) -> ExactOutcome:
     """The answer when the time limit is (nearly) spent before the search: a quick route
     (:func:`.primal.start_tour`) and the minimum 1-tree without penalties (proved as in
     :mod:`.onetree` or :mod:`.sparsebound`)."""
+    late = time.perf_counter() > keep["deadline"]
     nbr = None if costs.dense is not None else neighbour_lists(costs)
     tour = start_tour(costs, nbr)
-    bound, _ = _prover(costs, keep)(costs, np.zeros(costs.size - 1))
+    if late and nbr is not None:  # not even the sparse 1-tree fits: the cheapest bound
+        if "tree" not in keep:
+            keep["tree"] = OrientationTree(costs.quaternions(), costs.metric)
+        bound = degree_bound(costs, keep["tree"])
+        what = "degree bound from each orientation's two nearest others"
+    else:
+        bound, _ = _prover(costs, keep)(costs, np.zeros(costs.size - 1))
+        what = "1-tree bound"
     why = (
-        f"1-tree bound {bound:.9f} (no penalties: the time limit was spent before the search "
+        f"{what} {bound:.9f} (no penalties: the time limit was spent before the search "
         "began; the route is the quick first route)"
     )
     how = "nearest neighbour" if nbr is None else "greedy on neighbour lists"

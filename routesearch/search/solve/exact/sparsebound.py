@@ -27,7 +27,7 @@ from routesearch.core.neighbours import OrientationTree
 from routesearch.search.solve.exact.costs import TourCosts
 from routesearch.search.solve.exact.onetree import bound_margin, special_pair
 
-__all__ = ["MAX_PAIRS_PER_NODE", "MIN_PAIRS", "SparseBound", "sparse_bound"]
+__all__ = ["MAX_PAIRS_PER_NODE", "MIN_PAIRS", "SparseBound", "degree_bound", "sparse_bound"]
 
 #: Most pairs per orientation the radius query may return (else the threshold is lowered),
 #: and at least this many pairs in all (small sets: always the exact tree).
@@ -130,3 +130,29 @@ def sparse_bound(
     value -= 2.0 * math.fsum(pi.tolist())
     bound = value - bound_margin(costs, pi, value) - 4.0 * 2.0**-53 * (k - 1) * abs(tau)
     return SparseBound(value, bound, k, tau, len(i))
+
+
+def degree_bound(costs: TourCosts, tree: OrientationTree) -> float:
+    """The degree bound from each orientation's two nearest others: in a closed tour every
+    orientation has two steps, so twice the length is at least the sum of everyone's two
+    shortest steps; an open route's two ends have one step each (less the two largest second
+    steps). O(n log n), proved as the 1-tree bound is (a margin per step).
+
+    Examples
+    --------
+    >>> from routesearch.core.grids import random_orientations
+    >>> from routesearch.search.solve.exact.costs import tour_costs
+    >>> q = random_orientations(50, seed=1)
+    >>> c = tour_costs(n=50, closed=True, start=None, end=None, q=q)
+    >>> t = OrientationTree(q)
+    >>> degree_bound(c, t) <= sparse_bound(c, np.zeros(49), t).value
+    True
+    """
+    _, arc = tree.query(2)
+    d1, d2 = arc[:, 0], arc[:, -1]
+    total = math.fsum(d1.tolist()) + math.fsum(d2.tolist())
+    if not costs.closed:
+        total -= float(np.sum(np.sort(d2)[-2:]))
+    value = 0.5 * total
+    n = len(d1)
+    return value - n * (8.0 * 2.0**-53 * math.pi + 1e-14) - 4.0 * 2.0**-53 * abs(value)
