@@ -46,9 +46,9 @@ CASES = {
     "ranking": "case_ranking",
     "estimate": "case_estimate",
     "general": "case_general",
+    "symmetry": "case_symmetry",
     "shapes": "case_shapes",
     "scale": "case_scale",
-    "symmetry": "case_symmetry",
 }
 
 SCHEMA = "routesearch.benchmarks/1"

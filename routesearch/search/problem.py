@@ -353,9 +353,13 @@ class RouteProblem:
         if self._given is not None:
             return self._given
         self.check_dense()
-        assert self.quaternions is not None  # a problem has quaternions or given angles
+        assert self.orientations is not None  # a problem has orientations or given angles
+        # the validated set itself: its quaternions are not checked again
         return angle_matrix(
-            self.quaternions, self.metric, symmetry=self.symmetry, symmetry_side=self.symmetry_side
+            self.orientations,
+            self.metric,
+            symmetry=self.symmetry,
+            symmetry_side=self.symmetry_side,
         )
 
     @cached_property
@@ -398,14 +402,20 @@ class RouteProblem:
     @cached_property
     def tree(self):
         """The :class:`~routesearch.core.neighbours.OrientationTree` of the set (k-d tree over
-        both signs of each quaternion under the quotient metric, and every equivalent under
-        the symmetry), built on first use."""
+        both signs of each quaternion under the quotient metric, and over every equivalent under
+        a symmetry), built on first use."""
         from routesearch.core.neighbours import OrientationTree
+        from routesearch.core.quaternions import quaternion_conjugate
 
         if self.quaternions is None:
             raise InvalidInputError("a problem given by distances has no k-d tree", param="problem")
-        group = None if self.symmetry is None else self.symmetry.quaternions
-        return OrientationTree(self.quaternions, self.metric, group, self.symmetry_side)
+        if self.symmetry is None:
+            return OrientationTree(self.quaternions, self.metric)
+        q = self.quaternions
+        if self.symmetry_side == "world":
+            # |<p, g q>| = |<p*, q* g*>| and g* runs over the group: body-side on conjugates
+            q = quaternion_conjugate(q)
+        return OrientationTree(q, self.metric, group=self.symmetry.quaternions)
 
     def neighbours(self, k: int) -> tuple[np.ndarray, np.ndarray]:
         """Each orientation's ``k`` nearest others, ``(indices, distances)`` of shape (n, k),

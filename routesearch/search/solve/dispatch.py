@@ -196,14 +196,17 @@ def _exact(p: RouteProblem, t0, tl, gap, seed, progress) -> SolveResult:
     if p.n == 1:
         return _result(p, [0], 0.0, "OPTIMAL", "a single orientation", t0, [])
     left = tl - (time.perf_counter() - t0)
-    q = p.quaternions if p.symmetry is None else None
     try:
         out = solve_exact(
-            # under a symmetry the arcs are misorientations: from the problem's table only
-            q,
-            # the table only where the solver keeps one (above, its rows come from the
+            # under a symmetry the arcs are misorientations: from the problem's table only;
+            # otherwise the table only where the solver keeps one (its rows come from the
             # quaternions, so no n x n table is built)
-            angles=p.angles if p.n <= DENSE_LIMIT or q is None else None,
+            None if p.symmetry is not None else p.quaternions,
+            angles=(
+                p.angles
+                if p.symmetry is not None or p.n <= DENSE_LIMIT or p.quaternions is None
+                else None
+            ),
             metric=p.metric,
             start=p.start,
             end=p.end,

@@ -44,6 +44,17 @@ MAX_STEP_GROUPS = 12
 Settle = Callable[[np.ndarray], tuple[float, float, str, str, float]]
 
 
+def rotation_text(radians: float) -> str:
+    """A rotation angle for people: degrees first, then radians.
+
+    Examples
+    --------
+    >>> rotation_text(3.9514)
+    '226.4° (3.95 rad)'
+    """
+    return f"{math.degrees(radians):.1f}° ({radians:.2f} rad)"
+
+
 #: Above this many orientations a result's levels are read from its steps (see from_order).
 DENSE_LEVELS_MAX = 2500
 
@@ -60,17 +71,6 @@ def _levels(problem: RouteProblem, order: np.ndarray, steps: np.ndarray):
     smallest = float(problem.neighbours(1)[1].min())
     values = level_starts(np.unique(np.concatenate([[smallest], steps])), TOL)
     return (np.searchsorted(values, steps, side="right") - 1).astype(np.int64), values
-
-
-def rotation_text(radians: float) -> str:
-    """A rotation angle for people: degrees first, then radians.
-
-    Examples
-    --------
-    >>> rotation_text(3.9514)
-    '226.4° (3.95 rad)'
-    """
-    return f"{math.degrees(radians):.1f}° ({radians:.2f} rad)"
 
 
 @dataclass
