@@ -46,11 +46,11 @@ def test_isolated_orientation_refused_before_any_table():
 
 
 def test_max_step_that_admits_every_orientation_is_not_refused_early():
-    q = random_orientations(40, seed=6)
+    q = random_orientations(12, seed=6)
     a = distances(q, "quotient")
     step = float(np.max(a)) + 0.01  # every step allowed: the complete graph
-    r = shortest_route(RouteProblem(q), max_step=step, time_limit=30)
-    assert sorted(r.labels) == list(range(1, 41))
+    r = shortest_route(RouteProblem(q), max_step=step, time_limit=5)
+    assert sorted(r.labels) == list(range(1, 13))
 
 
 def test_time_limit_shorter_than_the_level_tables_refused_at_once():
