@@ -55,3 +55,23 @@ def test_radius_query_finds_every_pair(seed, scale):
     want = {(u, v) for u in range(n) for v in range(u + 1, n) if a[u, v] <= max(r[u], r[v])}
     assert want <= got  # every pair within the radius is found
     assert all(a[u, v] <= max(r[u], r[v]) + 1e-9 for u, v in got)  # and little else
+
+
+@pytest.mark.parametrize("side", ["body", "world"])
+def test_nearest_under_a_symmetry_match_brute_force(side):
+    from routesearch.core.quaternions import quaternion_multiply
+
+    rng = np.random.default_rng(3)
+    q = rng.standard_normal((30, 4))
+    q /= np.linalg.norm(q, axis=1, keepdims=True)
+    xyzw = Rotation.create_group("O").as_quat()
+    group = np.column_stack([xyzw[:, 3], xyzw[:, :3]])
+    # brute force: the smallest quotient arc over every equivalent of the second orientation
+    best = np.full((30, 30), -1.0)
+    for g in group:
+        eq = quaternion_multiply(q, g) if side == "body" else quaternion_multiply(g, q)
+        best = np.maximum(best, np.abs(q @ eq.T))
+    a = np.arccos(np.clip(best, -1, 1))
+    np.fill_diagonal(a, np.inf)
+    _, arc = nearest_neighbours(q, 3, "quotient", group, side)
+    assert np.allclose(arc, np.sort(a, axis=1)[:, :3], atol=1e-7)
