@@ -8,12 +8,14 @@ STAMP  := $(VENV)/.installed-stamp
 
 $(STAMP): pyproject.toml
 	test -x $(PY) || $(PYTHON) -m venv $(VENV)
-	$(PY) -m pip install --quiet --disable-pip-version-check -e '.[dev,report,distributed]'
+	$(PY) -m pip install --quiet --disable-pip-version-check --no-compile -e '.[dev,report,distributed]'
 	touch $(STAMP)
 
-# -n auto: one test process per core (pytest-xdist); --dist loadgroup keeps tests that share a
-# costly fixture (xdist_group) on one process.
-test: $(STAMP) chromium
+# The venv and Debian's Chromium install side by side (-j2); then the tests, one process per
+# core (pytest-xdist -n auto); --dist loadgroup keeps tests that share a costly fixture
+# (xdist_group) on one process.
+test:
+	@$(MAKE) --no-print-directory -j2 $(STAMP) chromium
 	$(PY) -m pytest -n auto --dist loadgroup
 
 # The browser tests drive Debian's Chromium. Install it when missing and we are root; offline or
