@@ -152,9 +152,7 @@ SEARCHES = (
 _PENDING = pytest.mark.xfail(strict=True, reason="the estimate package is being rebuilt on it")
 
 
-@pytest.mark.parametrize(
-    "name", [pytest.param(n, marks=_PENDING) if n.startswith("estimate") else n for n in SEARCHES]
-)
+@pytest.mark.parametrize("name", SEARCHES)
 def test_every_public_search_takes_the_problem_first(name):
     import inspect
     import typing

@@ -14,84 +14,83 @@ any scheduler (the batches are seeded by their index).
 from __future__ import annotations
 
 import argparse
-import math
+from dataclasses import replace
 
 from routesearch.cli.inputs import describe_variant, problem_from_args, route_variant
-from routesearch.cli.options import (
-    add_variant_options,
-    confidence_level,
-    positive_int,
-    seed_arg,
-    workers_arg,
-)
+from routesearch.cli.options import add_variant_options, positive_int, seed_arg
 from routesearch.cli.output import print_json, time_left
 from routesearch.errors import InvalidInputError
 
-__all__ = ["register", "run"]
+__all__ = ["options_from_args", "register", "run"]
 
 
-def positive_seconds(text: str) -> float:
-    """A finite number of seconds > 0."""
-    try:
-        v = float(text)
-    except ValueError:
-        v = float("nan")
-    if not (math.isfinite(v) and v > 0):
-        raise argparse.ArgumentTypeError(f"expected a positive number of seconds, got {text!r}")
-    return v
+def options_from_args(args: argparse.Namespace):
+    """The :class:`~routesearch.search.estimate.EstimateOptions` of the options given.
 
-
-def _estimate(args, s, kw):
-    from routesearch.search.estimate import estimate_route_count
+    Validated as given, then with the time limit counted from the process's start, as for solve
+    (start-up and set-up inside it).
+    """
+    from routesearch.search.estimate import EstimateOptions
 
     if args.no_symmetry and args.method == "smc":
         raise InvalidInputError(
             "--no-symmetry applies to --method auto or frontier; --method smc does not use symmetry"
         )
-    # the limit counts from the process's start, as for solve (start-up and set-up inside it)
-    limit = None if args.time_limit is None else time_left(args, args.time_limit)
-    return estimate_route_count(
-        s, args.metric, method=args.method, samples=args.samples, time_limit=limit,
-        population=args.population, seed=args.seed, beta=args.beta,
-        confidence=args.confidence, workers=args.workers, scheduler=args.scheduler,
-        progress=not args.quiet and not args.json, use_symmetry=not args.no_symmetry, **kw,
+    options = EstimateOptions(
+        method=args.method, samples=args.samples, time_limit=args.time_limit,
+        population=args.population, seed=args.seed, confidence=args.confidence,
+        workers=args.workers, scheduler=args.scheduler, use_symmetry=not args.no_symmetry,
+        progress=not args.quiet and not args.json, beta=args.beta,
     )  # fmt: skip
+    if options.time_limit is None:
+        return options
+    return replace(options, time_limit=time_left(args, options.time_limit))
+
+
+def _exact_check(problem, r) -> dict:
+    from routesearch.search.counting import count_optimal_routes
+
+    c = count_optimal_routes(problem)
+    inside = bool(r.ci_low <= c.count <= r.ci_high) if c.all_smallest else None
+    return {"exact_count": c.count, "exact_all_smallest": c.all_smallest, "exact_inside_ci": inside}
+
+
+def _how(r) -> str:
+    """The second line of the text output: how the figure was made."""
+    if r.proved_zero:
+        return f"  proved without sampling, {r.seconds:.3g} s; counts {r.counts}"
+    if r.exact:
+        return (
+            f"  one frontier run in this process, nothing thinned, {r.seconds:.3g} s; counts "
+            f"{r.counts}"
+        )
+    where = f"Dask ({r.scheduler})" if r.scheduler else f"{r.workers} process(es)"
+    return (
+        f"  {r.samples:,} {r.unit} in {r.batches} batches, seed {r.seed}, {where}, "
+        f"{r.seconds:.3g} s ({r.samples_per_second:,.0f} {r.unit}/s); method: {r.method}; "
+        f"counts {r.counts}"
+    )
 
 
 def run(args: argparse.Namespace) -> int:
     """Run ``routesearch estimate``; return the exit status."""
+    from routesearch.search.estimate import estimate_route_count
+
     problem = problem_from_args(args)
-    # under a symmetry the problem carries the misorientations; else the set as before
-    symmetric = problem.symmetry is not None
-    s = problem if symmetric else problem.orientations
-    kw = {} if symmetric else route_variant(args)
+    options = options_from_args(args)
     if args.compare_exact:  # refuse a set too large to count before estimating, not after
         from routesearch.search.tables import check_countable
 
         check_countable(problem)
-    r = _estimate(args, s, kw)
+    r = estimate_route_count(problem, options)
     d = r.to_dict()
     if args.compare_exact:
-        from routesearch.search.counting import count_optimal_routes
-
-        c = count_optimal_routes(problem)
-        d["exact_count"] = c.count
-        d["exact_all_smallest"] = c.all_smallest
-        d["exact_inside_ci"] = bool(r.ci_low <= c.count <= r.ci_high) if c.all_smallest else None
+        d.update(_exact_check(problem, r))
     if args.json:
         print_json(d)
         return 0
     print(f"{describe_variant(route_variant(args))}: {r.summary()}")
-    if r.exact:
-        print(f"  one frontier run in this process, nothing thinned, {r.seconds:.3g} s; counts "
-              f"{r.counts}")  # fmt: skip
-    else:
-        where = f"Dask ({r.scheduler})" if r.scheduler else f"{r.workers} process(es)"
-        print(
-            f"  {r.samples:,} {r.unit} in {r.batches} batches, seed {r.seed}, {where}, "
-            f"{r.seconds:.3g} s ({r.samples_per_second:,.0f} {r.unit}/s); method: {r.method}; "
-            f"counts {r.counts}"
-        )
+    print(_how(r))
     if "exact_count" in d:
         inside = d["exact_inside_ci"]
         print(
@@ -135,7 +134,7 @@ def register(sub) -> None:
     )
     p.add_argument(
         "--time-limit",
-        type=positive_seconds,
+        type=float,
         default=None,
         metavar="S",
         help="sample until S seconds of wall clock have passed (with --samples: whichever "
@@ -150,7 +149,12 @@ def register(sub) -> None:
         "step (default min(2000, samples/20))",
     )
     p.add_argument(
-        "--workers", type=workers_arg, default=1, metavar="K", help="processes, 1..256 (default 1)"
+        "--workers",
+        type=positive_int,
+        default=None,
+        metavar="K",
+        help="processes, 1..256 (default: the cores this process may use, once the run proves "
+        "long enough to pay for them; the estimate is the same for any number)",
     )
     p.add_argument(
         "--scheduler",
@@ -169,7 +173,7 @@ def register(sub) -> None:
     )
     p.add_argument("--seed", type=seed_arg, default=0, help="random seed (default: 0)")
     p.add_argument("--beta", type=float, default=1.0, help="degree proposal exponent (default: 1)")
-    p.add_argument("--confidence", type=confidence_level, default=0.95, metavar="C")
+    p.add_argument("--confidence", type=float, default=0.95, metavar="C")
     p.add_argument(
         "--compare-exact", action="store_true", help="also count exactly (small sets only)"
     )

@@ -66,15 +66,12 @@ def _quick_estimate(p: RouteProblem) -> str:
     """
     if p.quaternions is None:
         return "no estimate available"
-    from routesearch.search.estimate import estimate_route_count
+    from routesearch.search.estimate import EstimateOptions, estimate_route_count
 
     samples = 300
     try:
         r = estimate_route_count(
-            p,  # the problem itself: its metric, ends and symmetry
-            samples=samples,
-            seed=0,
-            method="smc",
+            p, EstimateOptions(method="smc", samples=samples, seed=0, workers=1)
         )
     except Exception as exc:  # the refusal must not fail because of its own hint
         return f"no estimate ({type(exc).__name__})"

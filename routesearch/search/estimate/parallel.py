@@ -1,82 +1,44 @@
-"""Batches of populations on this process, on worker processes, or on a Dask cluster.
+"""Batches on this process, on worker processes, or on a Dask cluster.
 
-Batch ``b`` draws its randomness from ``numpy.random.SeedSequence(entropy, spawn_key=(b,))``
-(the ``b``-th child of ``SeedSequence(entropy).spawn``), so its result depends on the seed and
-its index only. The estimate is the mean over batches ``0 .. B-1`` taken in index order, hence
-identical for any number of workers and on any scheduler for a given seed and sample count.
+Every batch depends on the run's seed and its index only (:func:`.batches.batch_rng`). The
+estimate is the mean over batches ``0 .. B-1`` taken in index order, hence identical for any
+number of workers and on any scheduler for a given seed and sample count.
 
 Under a time limit the batches are submitted in index order and the estimate uses the longest
 run ``0 .. B-1`` of batches finished in time (a batch running at the deadline stops at its next
 stage and is discarded); ``B`` then depends on the machine's speed, the batches themselves do not.
+
+Without a number of workers, the cores this process may use run the batches (this process and
+one worker process per further core) once the first batch, run here, shows that the rest (or
+the time left) would take longer than :data:`POOL_AFTER` seconds, so that short estimates start
+no processes.
 """
 
 from __future__ import annotations
 
-import os
 import time
 from collections.abc import Callable, Iterator
 from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
-from dataclasses import dataclass
-
-import numpy as np
 
 from routesearch.errors import InvalidInputError
-from routesearch.search.estimate.frontier.kernel import run_frontier
-from routesearch.search.estimate.frontier.plan import FrontierPlan
-from routesearch.search.estimate.frontier.setup import run_frontier_batch
-from routesearch.search.estimate.smc.population import PopulationResult, run_population
-from routesearch.search.estimate.target import HamiltonTarget
+from routesearch.search.estimate.batches import BatchRunner
+from routesearch.search.estimate.options import available_cores
+from routesearch.search.estimate.result import BatchResult
 
-__all__ = ["CONNECT_TIMEOUT", "BatchPlan", "default_workers", "iter_batches", "run_batch"]
+__all__ = ["CONNECT_TIMEOUT", "POOL_AFTER", "Batches", "run_batch"]
 
 #: Seconds to wait for a remote Dask scheduler.
 CONNECT_TIMEOUT = 10
+#: Without a number of workers, processes start only when the batches left would take longer
+#: than this on one core (process start-up costs a fraction of a second).
+POOL_AFTER = 1.0
+
+Stream = Iterator[tuple[int, BatchResult | None]]
 
 
-@dataclass(frozen=True)
-class BatchPlan:
-    """Everything a worker needs to run any batch (picklable, small)."""
-
-    target: HamiltonTarget
-    population: int
-    entropy: int
-    beta: float
-    threshold: float
-    alpha: float
-    lookahead: bool
-    #: Set for the frontier method: its plan and fitted guide (``population`` is its budget).
-    frontier: FrontierPlan | None = None
-    guide: list | None = None
-    #: Frontier method on routes from vertex 0: each batch draws the last vertex from these
-    #: (:func:`.transitivity.draw_end`).
-    end_candidates: np.ndarray | None = None
-
-
-def run_batch(plan: BatchPlan, index: int, deadline: float | None) -> PopulationResult | None:
-    """Run batch ``index`` of ``plan``; None if the wall clock passed ``deadline`` first."""
-    rng = np.random.default_rng(np.random.SeedSequence(plan.entropy, spawn_key=(index,)))
-    if plan.frontier is not None:
-        return run_frontier_batch(
-            plan.target, plan.frontier, plan.population, rng, guide=plan.guide,
-            end_candidates=plan.end_candidates, deadline=deadline,
-        )  # fmt: skip
-    return run_population(
-        plan.target,
-        plan.population,
-        rng,
-        beta=plan.beta,
-        threshold=plan.threshold,
-        alpha=plan.alpha,
-        lookahead=plan.lookahead,
-        deadline=deadline,
-    )
-
-
-def _sequential(plan, count, deadline) -> Iterator[tuple[int, PopulationResult | None]]:
-    for b in range(count):
-        if deadline is not None and time.time() >= deadline:
-            return
-        yield b, run_batch(plan, b, deadline)
+def run_batch(runner: BatchRunner, index: int, deadline: float | None) -> BatchResult | None:
+    """Batch ``index`` of ``runner`` (a module-level function: what the workers are sent)."""
+    return runner.run(index, deadline)
 
 
 def _context():
@@ -91,70 +53,21 @@ def _context():
     return multiprocessing.get_context("forkserver" if "forkserver" in methods else "spawn")
 
 
-def _warm(plan: BatchPlan) -> None:
-    """Compile (or load) the kernels here once, before workers are forked."""
-    rng = np.random.default_rng(0)
-    if plan.frontier is not None:
-        run_frontier(plan.target, plan.frontier, 2, rng, guide=plan.guide)
-        return
-    run_population(plan.target, 2, rng, beta=plan.beta, lookahead=plan.lookahead)
-
-
-def _pool(plan, count, deadline, workers) -> Iterator[tuple[int, PopulationResult | None]]:
-    with ProcessPoolExecutor(max_workers=workers, mp_context=_context()) as ex:
-        submit = lambda b: ex.submit(run_batch, plan, b, deadline)  # noqa: E731
-        yield from _drive(submit, wait, count, deadline, workers)
-
-
-def _dask(
-    plan, count, deadline, workers, scheduler
-) -> Iterator[tuple[int, PopulationResult | None]]:
-    try:
-        from distributed import Client, LocalCluster
-        from distributed import wait as dask_wait
-    except ImportError:
-        raise InvalidInputError(
-            "scheduler= needs dask.distributed: pip install 'routesearch[distributed]'"
-        ) from None
-    cluster = None
-    if scheduler in (None, "local"):
-        cluster = LocalCluster(
-            n_workers=workers, threads_per_worker=1, processes=True, dashboard_address=None
-        )
-        client = Client(cluster)
-    else:
-        try:
-            client = Client(scheduler, timeout=CONNECT_TIMEOUT)
-        except (OSError, TimeoutError, ValueError) as exc:
-            raise InvalidInputError(
-                f"cannot reach a Dask scheduler at scheduler={scheduler!r} ({exc}); give a "
-                "running scheduler's address (tcp://host:port) or 'local'"
-            ) from None
-    try:
-        slots = max(workers, sum(client.nthreads().values()))
-        remote = client.scatter(plan, broadcast=True)
-
-        def submit(b):
-            return client.submit(run_batch, remote, b, deadline, pure=False, key=f"rs-batch-{b}")
-
-        yield from _drive(submit, dask_wait, count, deadline, slots)
-    finally:
-        client.close()
-        if cluster is not None:
-            cluster.close()
-
-
-def _drive(submit: Callable, waiter: Callable, count: int, deadline, slots: int):
+def _drive(submit: Callable, waiter: Callable, indices: range, deadline, slots: int) -> Stream:
     """Keep ``2 * slots`` batches in flight, in index order; yield them as they finish."""
     pending: dict = {}
-    nxt = 0
-    while nxt < count or pending:
-        while nxt < count and len(pending) < 2 * slots:
+    todo = iter(indices)
+    exhausted = False
+    while not exhausted or pending:
+        while not exhausted and len(pending) < 2 * slots:
             if deadline is not None and time.time() >= deadline:
-                count = nxt  # submit nothing more
+                exhausted = True  # submit nothing more
                 break
-            pending[submit(nxt)] = nxt
-            nxt += 1
+            b = next(todo, None)
+            if b is None:
+                exhausted = True
+                break
+            pending[submit(b)] = b
         if not pending:
             break
         done, _ = waiter(list(pending), return_when=FIRST_COMPLETED)
@@ -162,43 +75,144 @@ def _drive(submit: Callable, waiter: Callable, count: int, deadline, slots: int)
             yield pending.pop(f), f.result()
 
 
-def iter_batches(
-    plan: BatchPlan,
-    count: int,
-    *,
-    time_limit: float | None = None,
-    workers: int = 1,
-    scheduler: str | None = None,
-    use_dask: bool = False,
-) -> Iterator[tuple[int, PopulationResult | None]]:
-    """Yield ``(index, result)`` for batches ``0 .. count-1`` as they finish (any order).
+class Batches:
+    """Where and how the batches of one estimate run.
 
     Parameters
     ----------
-    plan : BatchPlan
+    runner : BatchRunner
+        Runs any batch (:class:`~.batches.Prepared`'s).
     count : int
-        Batches to run at most (``math.inf``-like large numbers are fine with a time limit).
-    time_limit : float, optional
-        Seconds from now; batches still running then stop and give None.
-    workers : int
-        Processes (or Dask workers of a local cluster).
+        Batches to run at most (large numbers are fine with a time limit).
+    workers : int, optional
+        Processes (or Dask workers of a local cluster); None: the available cores, when the
+        run is long enough (module docstring).
     scheduler : str, optional
         Address of a Dask scheduler, or "local" for a local cluster (with ``use_dask``).
     use_dask : bool
         Run on Dask instead of a process pool.
+
+    ``used`` is the number of processes that ran batches, once they ran.
     """
-    deadline = None if time_limit is None else time.time() + max(time_limit, 0.0)
-    if use_dask:
-        return _dask(plan, count, deadline, workers, scheduler)
-    if workers <= 1:
-        return _sequential(plan, count, deadline)
-    _warm(plan)
-    return _pool(plan, count, deadline, workers)
+
+    def __init__(self, runner, count, *, workers=None, scheduler=None, use_dask=False):
+        self.runner, self.count, self.workers = runner, count, workers
+        self.scheduler, self.use_dask = scheduler, use_dask
+        self.used = 1
+
+    def stream(self, time_limit: float | None = None) -> Stream:
+        """``(index, result)`` of the batches as they finish (any order); ``time_limit``:
+        seconds from now, after which running batches stop and give None."""
+        deadline = None if time_limit is None else time.time() + max(time_limit, 0.0)
+        if self.use_dask:
+            self.used = self.workers or available_cores()
+            return self._dask(deadline)
+        return self._local(deadline)
+
+    def _sequential(self, indices: range, deadline) -> Stream:
+        for b in indices:
+            if deadline is not None and time.time() >= deadline:
+                return
+            yield b, self.runner.run(b, deadline)
+
+    def _local(self, deadline) -> Stream:
+        workers = self.workers or available_cores()
+        if workers <= 1 or self.count <= 1:
+            yield from self._sequential(range(self.count), deadline)
+            return
+        self.runner.warm()  # compiled once here, before the clock below and before any fork
+        start = 0
+        if self.workers is None:
+            t0 = time.perf_counter()
+            yield from self._sequential(range(1), deadline)
+            start = 1
+            if not self._worth_a_pool(time.perf_counter() - t0, deadline):
+                yield from self._sequential(range(1, self.count), deadline)
+                return
+            self.used = workers
+            yield from self._shared(range(1, self.count), deadline, workers)
+            return
+        self.used = workers
+        yield from self._pool(range(start, self.count), deadline, workers)
+
+    def _worth_a_pool(self, first: float, deadline: float | None) -> bool:
+        """Whether the batches left (as long as the first, or the time left) pay for starting
+        processes: :data:`POOL_AFTER` seconds of work, five times that where the processes must
+        import everything anew (a process with threads cannot fork safely)."""
+        work = first * (self.count - 1)
+        if deadline is not None:
+            work = min(work, deadline - time.time())
+        fork = _context().get_start_method() == "fork"
+        return work > POOL_AFTER * (1 if fork else 5)
+
+    def _pool(self, indices: range, deadline, workers: int) -> Stream:
+        with ProcessPoolExecutor(max_workers=workers, mp_context=_context()) as ex:
+            submit = lambda b: ex.submit(run_batch, self.runner, b, deadline)  # noqa: E731
+            yield from _drive(submit, wait, indices, deadline, workers)
+
+    def _shared(self, indices: range, deadline, cores: int) -> Stream:
+        """The batches on ``cores - 1`` processes and this one: whenever no result is in,
+        this process runs the next batch itself, so that it neither idles while the workers
+        start nor waits on them."""
+        slots = cores - 1
+        with ProcessPoolExecutor(max_workers=slots, mp_context=_context()) as ex:
+            pending: dict = {}
+            todo = iter(indices)
+            nxt = next(todo, None)
+            while nxt is not None or pending:
+                if deadline is not None and time.time() >= deadline:
+                    nxt = None  # submit nothing more, run nothing more here
+                while nxt is not None and len(pending) < 2 * slots:
+                    pending[ex.submit(run_batch, self.runner, nxt, deadline)] = nxt
+                    nxt = next(todo, None)
+                for f in [f for f in pending if f.done()]:
+                    yield pending.pop(f), f.result()
+                if nxt is not None:
+                    here, nxt = nxt, next(todo, None)
+                    yield here, self.runner.run(here, deadline)
+                elif pending:
+                    finished, _ = wait(list(pending), return_when=FIRST_COMPLETED)
+                    for f in finished:
+                        yield pending.pop(f), f.result()
+
+    def _dask(self, deadline) -> Stream:
+        client, cluster = _dask_client(self.scheduler, self.used)
+        try:
+            from distributed import wait as dask_wait
+
+            slots = max(self.used, sum(client.nthreads().values()))
+            remote = client.scatter(self.runner, broadcast=True)
+
+            def submit(b):
+                return client.submit(
+                    run_batch, remote, b, deadline, pure=False, key=f"rs-batch-{b}"
+                )
+
+            yield from _drive(submit, dask_wait, range(self.count), deadline, slots)
+        finally:
+            client.close()
+            if cluster is not None:
+                cluster.close()
 
 
-def default_workers() -> int:
-    """Cores this process may use."""
+def _dask_client(scheduler: str | None, workers: int):
+    """A client of ``scheduler`` (a local cluster of ``workers`` for None / "local")."""
     try:
-        return len(os.sched_getaffinity(0))
-    except AttributeError:  # pragma: no cover - not on Linux
-        return os.cpu_count() or 1
+        from distributed import Client, LocalCluster
+    except ImportError:
+        raise InvalidInputError(
+            "needs dask.distributed: pip install 'routesearch[distributed]'", param="scheduler"
+        ) from None
+    if scheduler in (None, "local"):
+        cluster = LocalCluster(
+            n_workers=workers, threads_per_worker=1, processes=True, dashboard_address=None
+        )
+        return Client(cluster), cluster
+    try:
+        return Client(scheduler, timeout=CONNECT_TIMEOUT), None
+    except (OSError, TimeoutError, ValueError) as exc:
+        raise InvalidInputError(
+            f"cannot reach a Dask scheduler at {scheduler!r} ({exc}); give a running "
+            "scheduler's address (tcp://host:port) or 'local'",
+            param="scheduler",
+        ) from None

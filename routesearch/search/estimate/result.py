@@ -1,34 +1,76 @@
-"""The result of a population Monte Carlo count: estimate, interval, diagnostics, per batch."""
+"""What an estimate returns: one batch's figures, and the whole estimate with its interval."""
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 
 from routesearch.results import Result
 
-__all__ = ["FRONTIER_METHOD", "HEAVY_TAIL", "SMC_METHOD", "EstimateResult"]
+__all__ = ["HEAVY_TAIL", "BatchResult", "Counted", "EstimateResult"]
 
 #: The summary warns when the batch ESS is below this fraction of the batches.
 HEAVY_TAIL = 0.5
-
-#: How the estimate is made, stated in every result.
-SMC_METHOD = (
-    "sequential Monte Carlo with adaptive resampling (a population of partial routes, "
-    "Warnsdorff-degree proposal, pruning by degree, block-cut-tree, overload and forced-edge "
-    "conditions); unbiased per batch; Student t interval over independent batches"
-)
-#: The frontier method (``--method frontier``).
-FRONTIER_METHOD = (
-    "frontier dynamic programming over a greedy vertex order (partial routes merged into "
-    "frontier states), thinned to the budget by unbiased Fearnhead-Clifford resampling guided "
-    "by a fitted guess of each state's completions; unbiased per batch; Student t interval "
-    "over independent batches"
-)
+#: What a batch's size counts, by method (particles unless said here).
+UNITS = {"frontier": "states"}
 
 
-@dataclass
-class EstimateResult(Result):
+@dataclass(frozen=True)
+class BatchResult:
+    """One batch's estimate and diagnostics (a population of particles, or one frontier run).
+
+    Attributes
+    ----------
+    log_estimate : float
+        Natural log of the estimate (``-inf`` when every particle died).
+    min_ess_fraction : float
+        Smallest effective sample size of the weights over the stages, divided by the batch
+        size.
+    final_ess_fraction : float
+        Effective sample size of the final weights, divided by the batch size.
+    resamplings : int
+        Stages at which the population was resampled (frontier: steps thinned).
+    completed : int
+        Particles that completed a route (positive final weight).
+    stages : int
+        Stages run (one per vertex; fewer if the population died).
+    exact_count : int or None
+        The exact count, when the run is one (the frontier method when no state was thinned
+        and every weight stayed an integer below 2**52); else None.
+    """
+
+    log_estimate: float
+    min_ess_fraction: float
+    final_ess_fraction: float
+    resamplings: int
+    completed: int
+    stages: int
+    exact_count: int | None = None
+
+    @property
+    def estimate(self) -> float:
+        """The estimate itself (may overflow to ``inf`` above about 1e308)."""
+        return math.exp(self.log_estimate) if self.log_estimate > -math.inf else 0.0
+
+
+@dataclass(frozen=True)
+class Counted:
+    """What an estimate counts: the set's name and metric, its size and the route's ends
+    (1-based labels for a route problem, 0-based vertices for a graph)."""
+
+    name: str
+    metric: str
+    n: int
+    start: int | None
+    end: int | None
+    closed: bool
+
+
+@dataclass(frozen=True)
+class EstimateResult(Counted, Result):
     """An unbiased estimate of the number of all-smallest-step routes with its interval.
+
+    The same for every method (``estimator`` names it, ``method`` describes it).
 
     Attributes
     ----------
@@ -41,26 +83,29 @@ class EstimateResult(Result):
     relative_half_width : float or None
         ``(ci_high - ci_low) / 2 / estimate``.
     batches, population, samples : int
-        Independent populations, particles in each, and their product.
+        Independent batches, particles (frontier: states per step) in each, and their product.
     ess : float
         Effective number of batches ``(ΣZ)² / ΣZ²`` (close to ``batches`` means the batch
         estimates agree; far below it, trust the interval less).
     mean_min_ess_fraction : float
-        Mean over batches of the smallest within-population effective sample size / P.
+        Mean over batches of the smallest within-batch effective sample size / batch size.
     batches_positive : int
         Batches that completed at least one route (each proves such routes exist).
     exists : bool
         Some batch completed a route: routes with every step at the smallest distance exist,
         so they are the optimal routes.
     proved_zero : bool
-        The smallest-step graph is disconnected, so no such route exists (a proof).
+        No such route exists, proved before any sampling (``proof`` says how).
     time_limited : bool
         The run stopped at ``time_limit``; ``batches`` says how many finished.
     batch_log10 : list of float
         log10 of every batch estimate, in batch order (None for 0).
+    exact : bool
+        ``estimate`` is the exact count (no frontier state had to be thinned, or a proof of 0).
     estimator : str
-        ``"smc"`` or ``"frontier"`` (``method`` describes it in words); what
-        ``method="auto"`` chose.
+        ``"smc"`` or ``"frontier"``: what ``method="auto"`` chose, or what was asked for.
+    method : str
+        The estimator in words.
     note : str
         Why ``"auto"`` chose as it did, when that is not the rule by degree (else empty).
     symmetry : str
@@ -71,12 +116,6 @@ class EstimateResult(Result):
         Routes counted per route the batches count: ``n`` when the reduction was used, else 1.
     """
 
-    name: str
-    metric: str
-    n: int
-    start: int | None
-    end: int | None
-    closed: bool
     estimate: float
     ci_low: float
     ci_high: float
@@ -109,7 +148,7 @@ class EstimateResult(Result):
     batch_log10: list = field(default_factory=list)
     exact: bool = False
     estimator: str = "smc"
-    method: str = SMC_METHOD
+    method: str = ""
     note: str = ""
     symmetry: str = ""
     symmetry_factor: int = 1
@@ -121,7 +160,7 @@ class EstimateResult(Result):
     @property
     def unit(self) -> str:
         """What ``population`` counts: particles, or frontier states kept per step."""
-        return "states" if self.estimator == "frontier" else "particles"
+        return UNITS.get(self.estimator, "particles")
 
     def rows(self) -> list[dict]:
         """One row per batch for :meth:`to_frame`: index and log10 estimate (None for 0)."""
@@ -129,35 +168,51 @@ class EstimateResult(Result):
 
     def summary(self) -> str:
         """One paragraph in plain words."""
-        step = self.smallest_step_symbol or f"{self.smallest_step:.6g}"
+        head = f"{self.name} ({self.metric}): "
         if self.proved_zero:
-            return (
-                f"{self.name} ({self.metric}): the graph of smallest steps ({step}) is "
-                "disconnected, so no route has every step at the smallest distance (proved)."
-            )
+            return head + self._proved_zero()
         if self.exact:
-            return (
-                f"{self.name} ({self.metric}): exactly {round(self.estimate):,} routes with every "
-                f"step {step} (frontier dynamic programming: no state had to be thinned with "
-                f"{self.population} states per step, so this is the exact count"
-                + (", and none exists (proved)" if self.estimate == 0 else "")
-                + ")."
-                + (f" Symmetry: {self.symmetry}." if self.symmetry else "")
-            )
+            return head + self._exact_count()
         if not self.exists:
-            return (
-                f"{self.name} ({self.metric}): none of {self.batches} populations of "
-                f"{self.population} completed a route with every step {step}; the estimate is 0, "
-                "which does NOT show that no such route exists."
+            return head + (
+                f"none of {self.batches} populations of {self.population} completed a route "
+                f"with every step {self._step}; the estimate is 0, which does NOT show that no "
+                "such route exists."
             )
+        return head + self._interval() + self._remarks()
+
+    @property
+    def _step(self) -> str:
+        return self.smallest_step_symbol or f"{self.smallest_step:.6g}"
+
+    def _proved_zero(self) -> str:
+        return (
+            f"the graph of smallest steps ({self._step}) is disconnected, so no route has "
+            "every step at the smallest distance (proved)."
+        )
+
+    def _exact_count(self) -> str:
+        return (
+            f"exactly {round(self.estimate):,} routes with every step {self._step} (frontier "
+            f"dynamic programming: no state had to be thinned with {self.population} states per "
+            "step, so this is the exact count"
+            + (", and none exists (proved)" if self.estimate == 0 else "")
+            + ")."
+            + (f" Symmetry: {self.symmetry}." if self.symmetry else "")
+        )
+
+    def _interval(self) -> str:
         pct = int(round(100 * self.confidence))
         limited = " (stopped at the time limit)" if self.time_limited else ""
-        text = (
-            f"{self.name} ({self.metric}): about {self.estimate:.4g} routes ({pct}% CI "
-            f"{self.ci_low:.4g} .. {self.ci_high:.4g}, ±{100 * self.relative_half_width:.2g}%); "  # type: ignore[operator]
+        return (
+            f"about {self.estimate:.4g} routes ({pct}% CI {self.ci_low:.4g} .. "
+            f"{self.ci_high:.4g}, ±{100 * (self.relative_half_width or 0.0):.2g}%); "
             f"{self.batches} batches of {self.population} {self.unit}{limited}, "
             f"{self.batches_positive} completed routes, batch ESS {self.ess:.3g}."
         )
+
+    def _remarks(self) -> str:
+        text = ""
         if self.ess < HEAVY_TAIL * self.batches:
             text += (
                 " WARNING: the batch estimates are heavy-tailed (a few batches carry most of the "

@@ -9,17 +9,21 @@ graph from an allowed first vertex to an optional fixed last vertex*:
 * a closed tour from ``s``: the graph gets a copy ``s*`` of ``s`` adjacent to the neighbours of
   ``s``, and the paths ``s -> ... -> s*`` are exactly the directed Hamiltonian cycles listed from
   ``s`` (one per direction), the convention of the exact counter.
+
+The graph is held as neighbour lists (CSR), never as an n x n table: :func:`graph_target` builds
+it from its edges; :func:`hamilton_target` from a boolean adjacency matrix, for small graphs
+given that way.
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
 from routesearch.errors import InvalidInputError
 
-__all__ = ["HamiltonTarget", "hamilton_target"]
+__all__ = ["HamiltonTarget", "graph_target", "hamilton_target"]
 
 
 @dataclass(frozen=True)
@@ -29,7 +33,7 @@ class HamiltonTarget:
     Attributes
     ----------
     indptr, indices : ndarray of int32
-        Neighbours of vertex ``v``: ``indices[indptr[v]:indptr[v + 1]]``.
+        Neighbours of vertex ``v``: ``indices[indptr[v]:indptr[v + 1]]``, increasing.
     roots : ndarray of int64
         Allowed first vertices.
     end : int
@@ -52,19 +56,91 @@ class HamiltonTarget:
         """Number of neighbours of every vertex."""
         return np.diff(self.indptr).astype(np.int32)
 
+    @property
+    def free_ends(self) -> bool:
+        """Paths may start and end anywhere (no end fixed, not a tour)."""
+        return self.roots.size == self.n and self.end < 0
 
-def _is_connected(adj: np.ndarray) -> bool:
-    n = len(adj)
+    def with_start(self, vertex: int) -> HamiltonTarget:
+        """The paths of this graph from ``vertex`` (free ends only).
+
+        Examples
+        --------
+        >>> t = hamilton_target(np.ones((3, 3), dtype=bool) & ~np.eye(3, dtype=bool))
+        >>> t.with_start(0).roots.tolist(), t.roots.tolist()
+        ([0], [0, 1, 2])
+        """
+        assert self.free_ends, "only a free-ends target takes a start"
+        return replace(self, roots=np.array([vertex], dtype=np.int64))
+
+
+def _connected(n: int, indptr: np.ndarray, indices: np.ndarray) -> bool:
+    from scipy.sparse import csr_matrix
+    from scipy.sparse.csgraph import connected_components
+
     if n == 0:
         return False
-    seen = np.zeros(n, dtype=bool)
-    seen[0] = True
-    frontier = seen.copy()
-    while frontier.any():
-        reach = adj[frontier].any(axis=0) & ~seen
-        seen |= reach
-        frontier = reach
-    return bool(seen.all())
+    g = csr_matrix((np.ones(indices.size, dtype=np.int8), indices, indptr), shape=(n, n))
+    return bool(connected_components(g, directed=False)[0] == 1)
+
+
+def _check_ends(n: int, start: int | None, end: int | None, closed: bool) -> None:
+    for name, v in (("start", start), ("end", end)):
+        if v is not None and not 0 <= v < n:
+            raise InvalidInputError(f"must be a vertex 0..{n - 1}, got {v}", param=name)
+    if start is not None and end is not None and start == end and n > 1:
+        raise InvalidInputError(
+            f"the same vertex as the start ({start}); give different ones, or closed=True for "
+            "tours",
+            param="end",
+        )
+    if closed and end is not None:
+        raise InvalidInputError("a closed tour has no separate end; give start only", param="end")
+    if closed and n < 3:
+        raise InvalidInputError(f"a closed tour needs at least 3 vertices, got {n}", param="closed")
+
+
+def graph_target(
+    n: int,
+    rows: np.ndarray,
+    cols: np.ndarray,
+    *,
+    start: int | None = None,
+    end: int | None = None,
+    closed: bool = False,
+) -> HamiltonTarget:
+    """The counting target of the graph on ``n`` vertices with the directed edges
+    ``rows[k] -> cols[k]`` (both directions of every edge, no loops, no repeats).
+
+    ``start`` and ``end`` are 0-based; ``closed`` counts the directed Hamiltonian cycles listed
+    from ``start`` (vertex 0 by default).
+
+    Examples
+    --------
+    >>> t = graph_target(3, np.array([0, 1, 1, 2]), np.array([1, 0, 2, 1]), start=0)
+    >>> t.indptr.tolist(), t.indices.tolist(), t.roots.tolist(), t.connected
+    ([0, 1, 3, 4], [1, 0, 2, 1], [0], True)
+    """
+    if n < 1:
+        raise InvalidInputError("must have at least one vertex", param="adjacency")
+    _check_ends(n, start, end, closed)
+    rows, cols = np.asarray(rows, dtype=np.int64), np.asarray(cols, dtype=np.int64)
+    if closed:
+        s = 0 if start is None else int(start)
+        nb = cols[rows == s]
+        rows = np.concatenate([rows, np.full(nb.size, n), nb])
+        cols = np.concatenate([cols, nb, np.full(nb.size, n)])
+        n, start, end = n + 1, s, n
+    elif start is None and end is not None:
+        start, end = end, None  # paths ending at t are the reverses of paths starting at t
+    order = np.lexsort((cols, rows))
+    rows, cols = rows[order], cols[order]
+    indptr = np.zeros(n + 1, dtype=np.int32)
+    np.cumsum(np.bincount(rows, minlength=n), out=indptr[1:])
+    indices = cols.astype(np.int32)
+    roots = np.arange(n, dtype=np.int64) if start is None else np.array([start], dtype=np.int64)
+    end_ = -1 if end is None else int(end)
+    return HamiltonTarget(indptr, indices, roots, end_, n, _connected(n, indptr, indices))
 
 
 def hamilton_target(
@@ -93,44 +169,11 @@ def hamilton_target(
     """
     a = np.asarray(adjacency)
     if a.ndim != 2 or a.shape[0] != a.shape[1]:
-        raise InvalidInputError(f"adjacency must be a square (n, n) matrix, got shape {a.shape}")
-    a = a.astype(bool)
-    n = a.shape[0]
-    if n == 0:
-        raise InvalidInputError("adjacency must have at least one vertex")
-    if (a != a.T).any() or a.diagonal().any():
-        raise InvalidInputError("adjacency must be symmetric with a False diagonal")
-    for name, v in (("start", start), ("end", end)):
-        if v is not None and not 0 <= v < n:
-            raise InvalidInputError(f"{name} must be a vertex 0..{n - 1}, got {v}")
-    if start is not None and end is not None and start == end and n > 1:
         raise InvalidInputError(
-            f"start and end are the same vertex ({start}); give different ones, or closed=True "
-            "for tours"
+            f"must be a square (n, n) matrix, got shape {a.shape}", param="adjacency"
         )
-    if closed:
-        if end is not None:
-            raise InvalidInputError("a closed tour has no separate end; give start only")
-        if n < 3:
-            raise InvalidInputError(f"a closed tour needs at least 3 vertices, got {n}")
-        s = 0 if start is None else int(start)
-        big = np.zeros((n + 1, n + 1), dtype=bool)
-        big[:n, :n] = a
-        big[n, :n] = a[s]
-        big[:n, n] = a[s]
-        a, start, end = big, s, n
-    elif start is None and end is not None:
-        start, end = end, None  # paths ending at t are the reverses of paths starting at t
-    n = a.shape[0]
+    a = a.astype(bool)
+    if (a != a.T).any() or a.diagonal().any():
+        raise InvalidInputError("must be symmetric with a False diagonal", param="adjacency")
     rows, cols = np.nonzero(a)
-    indptr = np.zeros(n + 1, dtype=np.int32)
-    np.cumsum(np.bincount(rows, minlength=n), out=indptr[1:])
-    roots = np.arange(n, dtype=np.int64) if start is None else np.array([start], dtype=np.int64)
-    return HamiltonTarget(
-        indptr=indptr,
-        indices=cols.astype(np.int32),
-        roots=roots,
-        end=-1 if end is None else int(end),
-        n=n,
-        connected=_is_connected(a),
-    )
+    return graph_target(a.shape[0], rows, cols, start=start, end=end, closed=closed)

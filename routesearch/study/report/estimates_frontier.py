@@ -15,10 +15,11 @@ It records what it shows under ``ctx.data["estimates_frontier"]``; the text is b
 from __future__ import annotations
 
 import math
+from dataclasses import replace
 
-from routesearch.core.orientations import orientation_set
 from routesearch.search.counting import count_optimal_routes
-from routesearch.search.estimate import FRONTIER_METHOD, estimate_route_count
+from routesearch.search.estimate import REGISTRY, EstimateOptions, estimate_route_count
+from routesearch.search.problem import RouteProblem
 from routesearch.study.report.estimates_smc import (
     batch_spread,
     coverage_table,
@@ -80,16 +81,13 @@ def compare_rows(smc: dict, frontier: dict) -> str:
 
 def build(ctx) -> str:
     """The Markdown of the section (see the module docstring)."""
-    s = orientation_set("24-cell")
-    exact = count_optimal_routes(s, "paper", start=1).count
-    whole = estimate_route_count(
-        s, "paper", start=1, method="frontier", population=50_000, samples=100_000,
-        seed=LIVE_SEED,
-    )  # fmt: skip
+    problem = RouteProblem("24-cell", metric="paper", start=1)
+    exact = count_optimal_routes(problem).count
+    frontier = EstimateOptions(method="frontier", seed=LIVE_SEED)
+    whole = estimate_route_count(problem, replace(frontier, population=50_000, samples=100_000))
     thinned = estimate_route_count(
-        s, "paper", start=1, method="frontier", population=LIVE_BUDGET,
-        samples=40 * LIVE_BUDGET, seed=LIVE_SEED,
-    )  # fmt: skip
+        problem, replace(frontier, population=LIVE_BUDGET, samples=40 * LIVE_BUDGET)
+    )
     inside = thinned.ci_low <= exact <= thinned.ci_high
     large = stored_study("estimate_large_frontier.json")
     smc_large = stored_study("estimate_large.json")
@@ -103,8 +101,8 @@ def build(ctx) -> str:
     parts = [
         "### Estimates by frontier dynamic programming (`--method frontier`, the default on "
         "sparse graphs)\n",
-        f"Method: {FRONTIER_METHOD}. When no state has to be thinned the result is the exact "
-        "count and is reported as such.\n",
+        f"Method: {REGISTRY['frontier'].description}. When no state has to be thinned the "
+        "result is the exact count and is reported as such.\n",
         f"Live check, 24-cell (paper metric), start at label 1, seed {LIVE_SEED}: with 50,000 "
         f"states per step nothing is thinned and the count is {whole.estimate:,.0f} "
         f"({'exact, as reported' if whole.exact else 'NOT reported exact'}; the enumerating "

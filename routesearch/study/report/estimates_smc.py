@@ -20,9 +20,9 @@ import json
 import math
 from importlib import resources
 
-from routesearch.core.orientations import orientation_set
 from routesearch.search.counting import count_optimal_routes
-from routesearch.search.estimate import SMC_METHOD, estimate_route_count
+from routesearch.search.estimate import REGISTRY, EstimateOptions, estimate_route_count
+from routesearch.search.problem import RouteProblem
 
 __all__ = [
     "LIVE_SAMPLES",
@@ -172,10 +172,12 @@ def tail_note(row: dict) -> str:
 
 def build(ctx) -> str:
     """The Markdown of the section (see the module docstring)."""
-    s = orientation_set("24-cell")
+    problem = RouteProblem("24-cell", metric="paper", start=1)
     samples = 4_000 if getattr(ctx, "fast", False) else LIVE_SAMPLES
-    r = estimate_route_count(s, "paper", start=1, method="smc", samples=samples, seed=LIVE_SEED)
-    exact = count_optimal_routes(s, "paper", start=1).count
+    r = estimate_route_count(
+        problem, EstimateOptions(method="smc", samples=samples, seed=LIVE_SEED)
+    )
+    exact = count_optimal_routes(problem).count
     inside = r.ci_low <= exact <= r.ci_high
     large = stored_study("estimate_large.json")
     coverage = stored_study("estimate_coverage.json")
@@ -193,7 +195,7 @@ def build(ctx) -> str:
     parts = [
         "### Estimates by sequential Monte Carlo (`--method smc`, the default on dense graphs "
         "such as the 600-cell)\n",
-        f"Method: {SMC_METHOD}.\n",
+        f"Method: {REGISTRY['smc'].description}.\n",
         f"Live check, 24-cell (paper metric), start at label 1, {samples:,} particles, seed "
         f"{LIVE_SEED}: {_sci(r.estimate)} (95% CI {_sci(r.ci_low)} .. {_sci(r.ci_high)}); the "
         f"exact count {exact:,} is {'inside' if inside else 'OUTSIDE'} the interval.\n",

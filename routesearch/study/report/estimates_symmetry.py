@@ -17,10 +17,10 @@ byte-reproducible.
 
 from __future__ import annotations
 
-from routesearch.core.orientations import orientation_set
 from routesearch.search.counting import count_optimal_routes
-from routesearch.search.estimate import estimate_route_count
+from routesearch.search.estimate import EstimateOptions, estimate_route_count
 from routesearch.search.estimate.frontier.setup import RACE_BATCHES, RACE_MARGIN
+from routesearch.search.problem import RouteProblem
 from routesearch.study.report.estimates_smc import (
     figure,
     intervals_overlap,
@@ -91,12 +91,13 @@ def _against_free(sym: dict, free: dict) -> str:
 
 def build(ctx) -> str:
     """The Markdown of the section (see the module docstring)."""
-    s = orientation_set("24-cell")
-    exact = count_optimal_routes(s, "quotient").count
-    live = estimate_route_count(
-        s, "quotient", method="frontier", population=LIVE_BUDGET,
-        samples=LIVE_BATCHES * LIVE_BUDGET, seed=LIVE_SEED,
+    problem = RouteProblem("24-cell")
+    exact = count_optimal_routes(problem).count
+    options = EstimateOptions(
+        method="frontier", population=LIVE_BUDGET, samples=LIVE_BATCHES * LIVE_BUDGET,
+        seed=LIVE_SEED,
     )  # fmt: skip
+    live = estimate_route_count(problem, options)
     inside = live.ci_low <= exact <= live.ci_high
     large = stored_study("estimate_large_symmetry.json")
     free = stored_study("estimate_large_frontier.json")

@@ -19,8 +19,9 @@ from routesearch.errors import InvalidInputError
 from routesearch.search.counting import count_optimal_routes
 from routesearch.search.estimate import estimate_path_count, estimate_route_count, hamilton_target
 from routesearch.search.estimate.frontier.guide import fit_guide
-from routesearch.search.estimate.frontier.kernel import run_frontier, thin
+from routesearch.search.estimate.frontier.kernel import thin
 from routesearch.search.estimate.frontier.plan import frontier_plan, greedy_order
+from routesearch.search.estimate.frontier.run import run_frontier
 from tests.search.estimate.test_smc import hamilton_paths_dp, induced
 
 

@@ -19,13 +19,9 @@ import pytest
 from routesearch.errors import InvalidInputError
 from routesearch.search.estimate import estimate_path_count, hamilton_target
 from routesearch.search.estimate.frontier.guide import fit_guide
-from routesearch.search.estimate.frontier.kernel import (
-    CATEGORIES,
-    INNER,
-    run_frontier,
-    thin,
-)
+from routesearch.search.estimate.frontier.kernel import CATEGORIES, INNER, thin
 from routesearch.search.estimate.frontier.plan import PAIR_BUCKETS, frontier_plan
+from routesearch.search.estimate.frontier.run import run_frontier
 
 # ---------------------------------------------------------------------------------------------
 # references

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import itertools
 import math
+from dataclasses import replace
 
 import numpy as np
 import pytest
@@ -12,7 +13,6 @@ from hypothesis import strategies as st
 
 from routesearch import orientation_set
 from routesearch.core.metrics import angle_matrix, distance_levels
-from routesearch.errors import InvalidInputError
 from routesearch.search.counting import count_optimal_routes
 from routesearch.search.estimate import (
     estimate_path_count,
@@ -327,27 +327,6 @@ def test_time_limit_is_kept():
     assert r.seconds <= 1.5 + 0.5
 
 
-@pytest.mark.parametrize(
-    "kw,match",
-    [
-        ({"samples": 0}, "samples must be a positive integer"),
-        ({"samples": -3}, "samples must be a positive integer"),
-        ({"samples": 2.5}, "samples must be a positive integer"),
-        ({"samples": True}, "samples must be a positive integer"),
-        ({"time_limit": 0}, "time_limit= must be a positive number"),
-        ({"time_limit": float("nan")}, "time_limit= must be a positive number"),
-        ({"time_limit": float("inf")}, "time_limit= must be a positive number"),
-        ({"time_limit": "5"}, "time_limit= must be a positive number"),
-        ({"population": 0}, "population must be a positive integer"),
-        ({"workers": 0}, "workers must be a positive integer"),
-        ({"method": "magic"}, "unknown method"),
-    ],
-)
-def test_bad_budgets_are_refused(kw, match):
-    with pytest.raises(InvalidInputError, match=match):
-        estimate_route_count(orientation_set("16-cell"), **kw)
-
-
 def test_t_quantile_against_scipy():
     stats = pytest.importorskip("scipy.stats")
     for df in (1, 2, 3, 5, 9, 19, 39, 200):
@@ -388,5 +367,4 @@ def test_result_presents_itself():
 def test_summary_warns_about_heavy_tails():
     r = estimate_route_count(orientation_set("24-cell"), method="smc", samples=400, seed=0)
     assert "WARNING" not in r.summary()
-    r.ess = 0.1 * r.batches
-    assert "heavy-tailed" in r.summary()
+    assert "heavy-tailed" in replace(r, ess=0.1 * r.batches).summary()

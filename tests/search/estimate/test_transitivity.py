@@ -19,7 +19,11 @@ from hypothesis import strategies as st
 from routesearch import orientation_set
 from routesearch.search.estimate import estimate_path_count, estimate_route_count, hamilton_target
 from routesearch.search.estimate.frontier.plan import frontier_plan
-from routesearch.search.estimate.frontier.setup import run_frontier_batch, setup_frontier
+from routesearch.search.estimate.frontier.setup import (
+    SetupRequest,
+    run_frontier_batch,
+    setup_frontier,
+)
 from routesearch.search.estimate.frontier.transitivity import (
     end_candidates,
     is_automorphism,
@@ -130,26 +134,26 @@ def test_the_polytopes_quotient_graphs_are_transitive_and_the_paper_metric_break
     for name in ("16-cell", "tesseract", "24-cell", "600-cell", "120-cell"):
         p = RouteProblem(orientation_set(name), metric="quotient")
         adj = p.levels == 0
-        r = reduce_free_start(adj, hamilton_target(adj))
+        r = reduce_free_start(hamilton_target(adj))
         assert r is not None and r.factor == len(adj)
         assert r.target.roots.tolist() == [0] and r.target.end == -1
     # the paper's representatives: arccos(q_i . q_j) tells q from -q, and 24-cell vertices differ
     p = RouteProblem(orientation_set("24-cell"), metric="paper")
-    assert reduce_free_start(p.levels == 0, hamilton_target(p.levels == 0)) is None
+    assert reduce_free_start(hamilton_target(p.levels == 0)) is None
 
 
 def test_only_free_ends_are_reduced():
     adj = circulant(8, [1, 3])
-    assert reduce_free_start(adj, hamilton_target(adj, start=2)) is None
-    assert reduce_free_start(adj, hamilton_target(adj, start=1, end=4)) is None
-    assert reduce_free_start(adj, hamilton_target(adj, closed=True)) is None
+    assert reduce_free_start(hamilton_target(adj, start=2)) is None
+    assert reduce_free_start(hamilton_target(adj, start=1, end=4)) is None
+    assert reduce_free_start(hamilton_target(adj, closed=True)) is None
 
 
 @settings(max_examples=40, deadline=None)
 @given(st.integers(3, 10), st.sets(st.integers(1, 5), min_size=1, max_size=3))
 def test_the_reduced_count_is_the_exact_count(n, jumps):
     adj = circulant(n, [j for j in jumps if j % n])
-    r = reduce_free_start(adj, hamilton_target(adj))
+    r = reduce_free_start(hamilton_target(adj))
     if r is None:  # disconnected (a circulant is vertex-transitive otherwise)
         assert not nx.is_connected(nx.from_numpy_array(adj.astype(int)))
         return
@@ -203,10 +207,8 @@ def test_the_race_picks_the_fixed_ends_on_the_120_cell():
     p = RouteProblem(orientation_set("120-cell"), metric="quotient")
     adj = p.levels == 0
     t = hamilton_target(adj)
-    s = setup_frontier(
-        adj, t, frontier_plan(t), budget=300, pilot_budget=300,
-        pilot_ss=np.random.SeedSequence(1), race_ss=np.random.SeedSequence(2),
-    )  # fmt: skip
+    seeds = np.random.SeedSequence(1), np.random.SeedSequence(2)
+    s = setup_frontier(t, frontier_plan(t), SetupRequest(300, 300, *seeds))
     assert s.factor == 300 and s.end_candidates.size == 299 and s.guide is not None
     assert s.symmetry.startswith("free ends counted exactly as 300 x")
 

@@ -25,8 +25,8 @@ from routesearch.cli.main import main
 from routesearch.errors import InvalidInputError
 from routesearch.search.estimate import estimate_path_count, hamilton_target
 from routesearch.search.estimate.frontier.guide import fit_guide
-from routesearch.search.estimate.frontier.kernel import run_frontier
 from routesearch.search.estimate.frontier.plan import frontier_plan
+from routesearch.search.estimate.frontier.run import run_frontier
 from routesearch.search.estimate.frontier.setup import run_frontier_batch
 from routesearch.search.estimate.frontier.transitivity import (
     end_candidates,
@@ -243,7 +243,7 @@ def test_shuffled_vertex_transitive_graphs_are_proved(name, shuffle):
 def test_graphs_known_not_vertex_transitive_are_refused(name):
     a = dense(NOT_VT[name], shuffle=3)
     assert transitive_automorphisms(*csr(a)) is None
-    assert reduce_free_start(a, hamilton_target(a)) is None
+    assert reduce_free_start(hamilton_target(a)) is None
 
 
 @settings(max_examples=40, deadline=None)
@@ -257,7 +257,7 @@ def test_cayley_graphs_of_dihedral_groups_are_proved_and_reduce_exactly(m, data)
     p = np.random.default_rng(m).permutation(len(a))
     a = a[np.ix_(p, p)]
     connected = nx.is_connected(nx.from_numpy_array(a.astype(int)))
-    r = reduce_free_start(a, hamilton_target(a))
+    r = reduce_free_start(hamilton_target(a))
     assert (r is not None) == connected
     if r is not None:
         assert r.factor == len(a) and r.target.roots.tolist() == [0] and r.target.end == -1
@@ -288,7 +288,7 @@ def test_a_passed_deadline_gives_none_never_a_wrong_proof():
                                 {"closed": True}, {"closed": True, "start": 4}])  # fmt: skip
 def test_fixed_ends_and_tours_are_never_reduced(kw):
     a = dense(nx.petersen_graph())
-    assert reduce_free_start(a, hamilton_target(a, **kw)) is None
+    assert reduce_free_start(hamilton_target(a, **kw)) is None
     r = estimate_path_count(a, method="frontier", population=2, samples=2 * 6, seed=1, **kw)
     assert r.symmetry == ""
 
@@ -465,15 +465,14 @@ def test_the_same_estimate_on_one_and_two_workers_with_both_ends_fixed():
 def test_setup_frontier_is_a_function_of_its_seeds():
     import pickle
 
-    from routesearch.search.estimate.frontier.setup import setup_frontier
+    from routesearch.search.estimate.frontier.setup import SetupRequest, setup_frontier
 
     a = dense(VT_GRAPHS["moebius-kantor"])
     t = hamilton_target(a)
     plan = frontier_plan(t)
-    pilot_ss, race_ss = np.random.SeedSequence(5), np.random.SeedSequence(6)
-    kw = {"budget": 3, "pilot_budget": 50, "pilot_ss": pilot_ss, "race_ss": race_ss}
-    first = setup_frontier(a, t, plan, **kw)
-    second = setup_frontier(a, t, plan, **kw)
+    req = SetupRequest(3, 50, np.random.SeedSequence(5), np.random.SeedSequence(6))
+    first = setup_frontier(t, plan, req)
+    second = setup_frontier(t, plan, req)
     assert pickle.dumps(first.guide) == pickle.dumps(second.guide)
     assert first.symmetry == second.symmetry
 

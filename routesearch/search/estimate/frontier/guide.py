@@ -1,6 +1,6 @@
 r"""A guide for the frontier estimator: a fitted guess of each state's number of completions.
 
-:func:`.frontier.thin` keeps a state with probability ``min(1, w g / c)``; the estimate is
+:func:`.kernel.thin` keeps a state with probability ``min(1, w g / c)``; the estimate is
 unbiased for any guide ``g > 0``, and its spread is smallest when ``g`` is proportional to the
 state's number of completions. Here ``log g`` is linear in one-hot features of the state: for
 every frontier slot its category (degree 0; degree 1 with the fragment's other end on the
@@ -31,9 +31,9 @@ from routesearch.search.estimate.frontier.kernel import (
     OUT,
     UNUSED,
     log_guide,
-    run_frontier,
 )
 from routesearch.search.estimate.frontier.plan import PAIR_BUCKETS, FrontierPlan
+from routesearch.search.estimate.frontier.run import run_frontier
 from routesearch.search.estimate.target import HamiltonTarget
 
 __all__ = ["PILOT_BUDGET", "features", "fit_guide"]
@@ -136,10 +136,9 @@ def fit_guide(
     --------
     >>> from routesearch.search.estimate.frontier.plan import frontier_plan
     >>> from routesearch.search.estimate.target import hamilton_target
-    >>> k5 = np.ones((5, 5), dtype=bool) & ~np.eye(5, dtype=bool)
-    >>> t = hamilton_target(k5)
-    >>> len(fit_guide(t, frontier_plan(t), np.random.SeedSequence(0), budget=3))
-    5
+    >>> t = hamilton_target(np.ones((6, 6), dtype=bool) & ~np.eye(6, dtype=bool), start=2)
+    >>> len(fit_guide(t, frontier_plan(t), np.random.SeedSequence(0), budget=3))  # one per step
+    6
     """
     guide = None
     for ss in seed_sequence.spawn(rounds):

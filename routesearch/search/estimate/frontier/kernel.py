@@ -12,7 +12,7 @@ vertices; ``bench/study_frontier_width.py``).
 
 Here the state set is *thinned* whenever it exceeds a budget ``B``: with weights ``w_i``
 (multiplicities) and a guide ``g_i > 0`` (a guess of each state's number of completions,
-:mod:`.frontier_guide`; 1 without one), each state is kept with probability
+:mod:`.guide`; 1 without one), each state is kept with probability
 ``p_i = min(1, w_i g_i / c)`` and its weight becomes ``w_i / p_i``, where ``c`` makes the
 expected number kept equal ``B`` (Fearnhead & Clifford 2003, *JRSS B* 65, optimal resampling;
 systematic draws among the states with ``p_i < 1``). Every step of the exact count is linear
@@ -22,22 +22,31 @@ number of states it *is* the exact count (tested against brute force). No state 
 a dead end the way a growing route dies: a state carries every partial route that reaches it.
 
 The count is of undirected paths; free ends give directed routes ×2, a fixed start (or both
-ends fixed) counts each path once, as :mod:`.target` defines.
+ends fixed) counts each path once, as :mod:`..target` defines. The steps run in :mod:`.run`.
 """
 
 from __future__ import annotations
 
 import math
-import time
 
 import numpy as np
 from numba import njit
 
-from routesearch.search.estimate.frontier.plan import FrontierPlan
-from routesearch.search.estimate.smc.population import PopulationResult
-from routesearch.search.estimate.target import HamiltonTarget
-
-__all__ = ["defensive", "run_frontier", "thin"]
+__all__ = [
+    "CATEGORIES",
+    "DEG0",
+    "INNER",
+    "OUT",
+    "UNUSED",
+    "defensive",
+    "depart_pass",
+    "edge_pass",
+    "log_guide",
+    "merge",
+    "prune",
+    "state_hash",
+    "thin",
+]
 
 #: Slot codes (values >= 0 are the slot of the fragment's other end).
 UNUSED, DEG0, INNER, OUT = -1, -2, -3, -4
@@ -46,8 +55,6 @@ UNUSED, DEG0, INNER, OUT = -1, -2, -3, -4
 CATEGORIES = 4
 #: Share of the unguided keep probabilities in the guided ones (:func:`defensive`).
 DEFENSIVE = 0.05
-#: Weights stay unscaled integers (so that an unthinned run is an exact count) below this.
-INTEGER_WEIGHTS = 2.0**52
 
 
 @njit(cache=True)
@@ -69,13 +76,17 @@ def _closed_path(row):
 
 
 @njit(cache=True)
-def edge_pass(codes, ends, w, src, a, b, ra, rb, final, done_by):
+def edge_pass(states, a, b, ra, rb, final, done_by):
     """Decide the edge between slots ``a`` and ``b`` in every state: skip it, or take it.
+
+    ``states``: ``(codes, ends, w, src)``, the slot codes, route ends fixed, weights and the
+    index of each state's parent; returned with the sum of the routes finished.
 
     Taking it needs both ends below degree 2 (a required end below 1) and must not close a
     cycle; a fragment whose two ends are both fixed route ends is a finished route, counted
     (into the returned sum and ``done_by[src]``) only at the last step with nothing else open.
     """
+    codes, ends, w, src = states
     n, width = codes.shape
     oc = np.empty((2 * n, width), np.int16)
     oe = np.empty(2 * n, np.int8)
@@ -120,8 +131,12 @@ def edge_pass(codes, ends, w, src, a, b, ra, rb, final, done_by):
 
 
 @njit(cache=True)
-def depart_pass(codes, ends, w, src, x, rx, final, done_by):
-    """Slot ``x``'s vertex leaves the frontier: degree 0 is a dead state, degree 1 a route end."""
+def depart_pass(states, x, rx, final, done_by):
+    """Slot ``x``'s vertex leaves the frontier: degree 0 is a dead state, degree 1 a route end.
+
+    ``states`` as for :func:`edge_pass` (its codes and ends are updated in place); returns the
+    states kept and the sum of the routes finished."""
+    codes, ends, w, src = states
     n = codes.shape[0]
     keep = np.ones(n, np.bool_)
     done = 0.0
@@ -306,156 +321,3 @@ def thin(w: np.ndarray, budget: int, rng: np.random.Generator, g: np.ndarray | N
     # a thinned state carries w / p with p = v / cval
     nw = np.concatenate([w[big], w[small[picks]] * (cval / v[small[picks]])])
     return idx, nw
-
-
-def run_frontier(
-    target: HamiltonTarget,
-    plan: FrontierPlan,
-    budget: int,
-    rng: np.random.Generator,
-    *,
-    guide=None,
-    recorder=None,
-    deadline: float | None = None,
-    initial: tuple | None = None,
-    exact_only: bool = False,
-) -> PopulationResult | None:
-    """One unbiased estimate of the number of directed Hamiltonian paths of ``target``.
-
-    Parameters
-    ----------
-    target : HamiltonTarget
-    plan : FrontierPlan
-        From :func:`.frontier_plan.frontier_plan`.
-    budget : int
-        States kept per step (in expectation) once there are more.
-    rng : numpy.random.Generator
-    guide : sequence of (table, by_ends, by_pair), optional
-        Per step, the log-linear guide of :func:`log_guide` (:mod:`.frontier_guide`).
-    recorder : list, optional
-        Receives per step ``(kept codes, kept ends, parent, where, states, ends, done_by,
-        buckets)`` for fitting the guide.
-    deadline : float, optional
-        ``time.time()`` after which the run stops and returns None.
-    exact_only : bool
-        Return None as soon as a step would have to thin (a cheap test of whether the budget
-        gives the exact count).
-    initial : (step, codes, ends), optional
-        Start from these states (weight 1 each) as they are after ``step`` instead of from
-        the empty route: the estimate is then of their completions (for studying the guide).
-
-    Returns
-    -------
-    PopulationResult or None
-        ``min_ess_fraction``: the smallest ``(Σ w g)² / Σ (w g)²`` over the thinned steps,
-        over the budget; ``resamplings``: steps thinned; ``completed``: 1 if a route was found.
-
-    Examples
-    --------
-    >>> from routesearch.search.estimate.frontier.plan import frontier_plan
-    >>> from routesearch.search.estimate.target import hamilton_target
-    >>> k5 = np.ones((5, 5), dtype=bool) & ~np.eye(5, dtype=bool)
-    >>> t = hamilton_target(k5)
-    >>> r = run_frontier(t, frontier_plan(t), 100, np.random.default_rng(0))
-    >>> round(r.estimate)  # 5! directed paths, exact: 100 states are never thinned here
-    120
-    """
-    n = target.n
-    if budget < 1:
-        raise ValueError(f"budget must be at least 1 state, got {budget}")
-    if not target.connected:
-        return PopulationResult(-math.inf, 0.0, 0.0, 0, 0, 0)
-    if n == 1:
-        return PopulationResult(0.0, 1.0, 1.0, 0, 1, 1, 1)
-    width = plan.slots
-    codes = np.full((1, width), UNUSED, dtype=np.int16)
-    ends = np.zeros(1, dtype=np.int8)
-    w = np.ones(1)
-    log_scale, log_done = 0.0, -math.inf
-    min_ess, thinned = 1.0, 0
-    required = plan.required
-    required_later = int(required.sum())
-    slot_vertex = np.full(width, -1, dtype=np.int64)
-    stages = 0
-    done_total = 0.0
-    first = 0
-    if initial is not None:
-        first = initial[0] + 1
-        codes, ends = initial[1].copy(), initial[2].copy()
-        w = np.ones(len(codes))
-        slot_vertex = plan.occupant[initial[0]].copy()
-        required_later -= int(required[plan.order[:first]].sum())
-    for i in range(first, n):
-        v = plan.order[i]
-        if deadline is not None and time.time() >= deadline:
-            return None
-        stages = i + 1
-        final = i == n - 1
-        s = plan.slot[v]
-        codes[:, s] = DEG0
-        slot_vertex[s] = v
-        required_later -= int(required[v])
-        src = np.arange(len(w))
-        done_by = np.zeros(len(w), dtype=np.int64)
-        done = 0.0
-        for a in plan.back[i]:
-            u = slot_vertex[a]
-            codes, ends, w, src, d = edge_pass(
-                codes, ends, w, src, a, s, required[u], required[v], final, done_by
-            )
-            done += d
-        for x in plan.leaving[i]:
-            keep, d = depart_pass(codes, ends, w, src, plan.slot[x], required[x], final, done_by)
-            done += d
-            codes, ends, w, src = codes[keep], ends[keep], w[keep], src[keep]
-            slot_vertex[plan.slot[x]] = -1
-        if done > 0:
-            log_done = float(np.logaddexp(log_done, math.log(done) + log_scale))
-            done_total += done
-        if len(w):
-            req_slots = np.zeros(width, dtype=np.bool_)
-            live = slot_vertex >= 0
-            req_slots[live] = required[slot_vertex[live]]
-            keep = prune(codes, ends, plan.remaining[i], req_slots, required_later)
-            codes, ends, w, src = codes[keep], ends[keep], w[keep], src[keep]
-        if len(w) == 0:
-            if recorder is not None:
-                empty = np.zeros((0, width), dtype=np.int16)
-                none = np.zeros(0, dtype=np.int64)
-                recorder.append(
-                    (empty, none.astype(np.int8), src, none, empty, none, done_by, None)
-                )
-            break
-        h = state_hash(codes, ends)
-        codes, ends, w, where = merge(codes, ends, w, h, np.argsort(h, kind="stable"))
-        g = None
-        states = len(w)
-        if exact_only and states > budget:
-            return None
-        buckets = None
-        if recorder is not None or (guide is not None and states > budget):
-            buckets = plan.pair_buckets(slot_vertex)
-        if guide is not None and states > budget:
-            table, by_ends, by_pair = guide[i]
-            lg = log_guide(codes, ends, table, by_ends, by_pair, buckets)
-            g = defensive(np.exp(np.maximum(lg - lg.max(), -700.0)), w)
-        idx, w = thin(w, budget, rng, g)
-        if recorder is not None:
-            recorder.append((codes[idx], ends[idx], src, where, codes, ends, done_by, buckets))
-        codes, ends = codes[idx], ends[idx]
-        if states > budget:
-            thinned += 1
-            v_ = w if g is None else w * g[idx]
-            min_ess = min(min_ess, float(v_.sum() ** 2 / (v_ @ v_)) / budget)
-        top = float(w.max())
-        if thinned or top > INTEGER_WEIGHTS:  # else keep integer weights: an exact count
-            w = w / top
-            log_scale += math.log(top)
-    factor = 2 if plan.free_ends else 1
-    exact = thinned == 0 and log_scale == 0.0 and done_total < INTEGER_WEIGHTS
-    if log_done > -math.inf:
-        log_done += math.log(factor)
-    return PopulationResult(
-        log_done, min_ess, 1.0, thinned, int(log_done > -math.inf), stages,
-        factor * round(done_total) if exact else None,
-    )  # fmt: skip

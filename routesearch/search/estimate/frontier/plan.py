@@ -12,16 +12,15 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+from numba import njit
 
 from routesearch.search.estimate.target import HamiltonTarget
 
-__all__ = ["MAX_PAIR_VERTICES", "PAIR_BUCKETS", "FrontierPlan", "frontier_plan", "greedy_order"]
+__all__ = ["PAIR_BUCKETS", "FrontierPlan", "PairDistances", "frontier_plan", "greedy_order"]
 
 #: Graph distances between the two frontier ends of a fragment, bucketed 1, 2, .., PAIR_BUCKETS
 #: (and more) for the guide: how far apart the ends are that must not be joined directly.
 PAIR_BUCKETS = 6
-#: Above this many vertices the guide does without the distance buckets (an n x n table).
-MAX_PAIR_VERTICES = 5000
 
 
 @dataclass(frozen=True)
@@ -48,9 +47,10 @@ class FrontierPlan:
         Vertices that must be route ends (a fixed start or end).
     free_ends : bool
         No end is fixed (directed routes are twice the paths).
-    distance : ndarray of int8, shape (n, n)
-        Graph distances capped at :data:`PAIR_BUCKETS` (zeros above
-        :data:`MAX_PAIR_VERTICES` vertices).
+    entry : ndarray of int8, shape (n, slots)
+        Per step, the graph distance (capped at :data:`PAIR_BUCKETS`) from the vertex that
+        enters the frontier to the vertex in each slot: the only distances the guide reads, so
+        no n x n table is held (:class:`PairDistances`).
     """
 
     order: np.ndarray
@@ -62,24 +62,64 @@ class FrontierPlan:
     occupant: np.ndarray
     required: np.ndarray
     free_ends: bool
-    distance: np.ndarray
+    entry: np.ndarray
 
-    def pair_buckets(self, slot_vertex: np.ndarray) -> np.ndarray:
+
+class PairDistances:
+    """The capped graph distances between the vertices of every two slots, kept step by step.
+
+    Step ``i`` sets the row and column of the slot its vertex enters from
+    :attr:`FrontierPlan.entry`; every other pair of occupied slots is as before. Free slots
+    hold stale values, which nothing reads (a fragment's ends are both on the frontier).
+    """
+
+    def __init__(self, plan: FrontierPlan, upto: int = -1):
+        self.plan = plan
+        self.table = np.zeros((plan.slots, plan.slots), dtype=np.int8)
+        for i in range(upto + 1):
+            self.enter(i)
+
+    def enter(self, i: int) -> None:
+        """The vertex of step ``i`` takes its slot."""
+        s = self.plan.slot[self.plan.order[i]]
+        self.table[s, :] = self.plan.entry[i]
+        self.table[:, s] = self.plan.entry[i]
+
+    def buckets(self) -> np.ndarray:
         """Bucket (0 .. PAIR_BUCKETS - 1) of the distance between the vertices of two slots."""
-        sv = np.maximum(slot_vertex, 0)
-        return np.maximum(self.distance[np.ix_(sv, sv)].astype(np.int64) - 1, 0)
+        return np.maximum(self.table.astype(np.int64) - 1, 0)
 
 
-def _capped_distances(target: HamiltonTarget) -> np.ndarray:
-    n = target.n
-    if n > MAX_PAIR_VERTICES:
-        return np.zeros((1, 1), dtype=np.int8)
-    from scipy.sparse import csr_matrix
-    from scipy.sparse.csgraph import shortest_path
-
-    g = csr_matrix((np.ones(target.indices.size), target.indices, target.indptr), shape=(n, n))
-    d = shortest_path(g, unweighted=True, directed=False)
-    return np.minimum(np.where(np.isfinite(d), d, PAIR_BUCKETS), PAIR_BUCKETS).astype(np.int8)
+@njit(cache=True)
+def _entry_distances(indptr, indices, order, occupant, cap):
+    """Per step, the distance (breadth-first, capped at ``cap``) from the entering vertex to the
+    vertex of each slot; O(vertices within ``cap`` steps) per step, no n x n table."""
+    n, width = occupant.shape
+    dist = np.full(indptr.size - 1, -1, dtype=np.int64)
+    queue = np.empty(indptr.size - 1, dtype=np.int64)
+    out = np.zeros((n, width), dtype=np.int8)
+    for i in range(n):
+        queue[0] = order[i]
+        dist[order[i]] = 0
+        head, tail = 0, 1
+        while head < tail:
+            x = queue[head]
+            head += 1
+            if dist[x] >= cap:
+                continue
+            for p in range(indptr[x], indptr[x + 1]):
+                y = indices[p]
+                if dist[y] < 0:
+                    dist[y] = dist[x] + 1
+                    queue[tail] = y
+                    tail += 1
+        for s in range(width):
+            u = occupant[i, s]
+            if u >= 0:
+                out[i, s] = dist[u] if dist[u] >= 0 else cap
+        for k in range(tail):
+            dist[queue[k]] = -1
+    return out
 
 
 def greedy_order(indptr: np.ndarray, indices: np.ndarray, first: int = 0) -> np.ndarray:
@@ -184,12 +224,13 @@ def frontier_plan(target: HamiltonTarget) -> FrontierPlan:
         occupant[i, slot[on]] = on
         remaining[i, slot[on]] = und
     required = np.zeros(n, dtype=bool)
-    free_ends = target.roots.size == n and target.end < 0
+    free_ends = target.free_ends
     if not free_ends:
         required[target.roots] = True
         if target.end >= 0:
             required[target.end] = True
+    entry = _entry_distances(target.indptr, target.indices, order, occupant, PAIR_BUCKETS)
     return FrontierPlan(
         order, width, slot, tuple(back), tuple(leaving), remaining, occupant, required,
-        free_ends, _capped_distances(target),
+        free_ends, entry,
     )  # fmt: skip

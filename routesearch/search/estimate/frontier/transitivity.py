@@ -2,7 +2,7 @@
 
 On a vertex-transitive graph every vertex starts equally many directed Hamiltonian paths, so
 the paths with free ends number exactly ``n`` times those from vertex 0. The frontier
-estimator uses this (:mod:`.api`): with the start fixed, its states no longer carry where the
+estimator uses this (:mod:`.setup`): with the start fixed, its states no longer carry where the
 first route end lies, and its batch estimates spread less.
 
 :func:`transitive_automorphisms` returns automorphisms that *generate a group moving vertex 0
@@ -24,7 +24,7 @@ from dataclasses import dataclass, replace
 import numpy as np
 
 from routesearch.search.estimate.frontier.plan import FrontierPlan
-from routesearch.search.estimate.target import HamiltonTarget, hamilton_target
+from routesearch.search.estimate.target import HamiltonTarget
 
 __all__ = [
     "MAX_SYMMETRY_VERTICES",
@@ -212,7 +212,7 @@ class StartReduction:
 
 
 def reduce_free_start(
-    adjacency, target: HamiltonTarget, *, deadline: float | None = None
+    target: HamiltonTarget, *, deadline: float | None = None
 ) -> StartReduction | None:
     """The start-fixed count equivalent to ``target``'s free-ends count, if symmetry proves it.
 
@@ -221,18 +221,18 @@ def reduce_free_start(
 
     Examples
     --------
+    >>> from routesearch.search.estimate.target import hamilton_target
     >>> k4 = np.ones((4, 4), dtype=bool) & ~np.eye(4, dtype=bool)
-    >>> r = reduce_free_start(k4, hamilton_target(k4))
+    >>> r = reduce_free_start(hamilton_target(k4))
     >>> r.factor, r.target.roots.tolist()  # 4 x the 3! routes from vertex 0 = 4! routes
     (4, [0])
     """
-    free = target.roots.size == target.n and target.end < 0
-    if not free or target.n < 2 or not target.connected:
+    if not target.free_ends or target.n < 2 or not target.connected:
         return None
     generators = transitive_automorphisms(target.indptr, target.indices, deadline=deadline)
     if generators is None:
         return None
-    return StartReduction(hamilton_target(adjacency, start=0), target.n, len(generators))
+    return StartReduction(target.with_start(0), target.n, len(generators))
 
 
 def end_candidates(target: HamiltonTarget) -> np.ndarray:
@@ -244,6 +244,7 @@ def end_candidates(target: HamiltonTarget) -> np.ndarray:
 
     Examples
     --------
+    >>> from routesearch.search.estimate.target import hamilton_target
     >>> c6 = np.roll(np.eye(6, dtype=bool), 1, axis=1); c6 = c6 | c6.T  # the 6-cycle
     >>> end_candidates(hamilton_target(c6, start=0)).tolist()
     [1, 3, 5]
@@ -278,6 +279,7 @@ def draw_end(
 
     Examples
     --------
+    >>> from routesearch.search.estimate.target import hamilton_target
     >>> from routesearch.search.estimate.frontier.plan import frontier_plan
     >>> c5 = np.roll(np.eye(5, dtype=bool), 1, axis=1); c5 = c5 | c5.T  # the 5-cycle
     >>> t = hamilton_target(c5, start=0)

@@ -39,47 +39,36 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from routesearch.search.estimate.result import BatchResult
 from routesearch.search.estimate.smc.pruning import SPARSE_DEGREE, advance, children
 from routesearch.search.estimate.target import HamiltonTarget
 
-__all__ = ["PopulationResult", "run_population", "systematic_resample"]
+__all__ = ["SmcRule", "run_population", "systematic_resample"]
 
 
 @dataclass(frozen=True)
-class PopulationResult:
-    """One population's estimate and diagnostics.
+class SmcRule:
+    """How the particles move and when the population is resampled.
 
     Attributes
     ----------
-    log_estimate : float
-        Natural log of the estimate (``-inf`` when every particle died).
-    min_ess_fraction : float
-        Smallest effective sample size of the weights over the stages, divided by ``P``.
-    final_ess_fraction : float
-        Effective sample size of the final weights, divided by ``P``.
-    resamplings : int
-        Stages at which the population was resampled.
-    completed : int
-        Particles that completed a route (positive final weight).
-    stages : int
-        Stages run (one per vertex; fewer if the population died).
-    exact_count : int or None
-        The exact count, when the run is one (the frontier method when no state was thinned
-        and every weight stayed an integer below 2**52); else None.
+    beta : float
+        Exponent of the degree score (0: uniform among kept moves).
+    threshold : float
+        Resample when the effective sample size falls below ``threshold * P`` (0: never, which
+        is sequential importance sampling with pruning; 1: at every stage).
+    alpha : float
+        Selection exponent: resample the live particles with probabilities ``w**alpha``
+        (0: uniformly, replacing the dead only; 1: proportionally to the weights).
+    lookahead : bool
+        Drop moves after which no move is kept, and score moves by their number of onward
+        moves (two-step lookahead; slower, rarely worth it on the polytopes).
     """
 
-    log_estimate: float
-    min_ess_fraction: float
-    final_ess_fraction: float
-    resamplings: int
-    completed: int
-    stages: int
-    exact_count: int | None = None
-
-    @property
-    def estimate(self) -> float:
-        """The estimate itself (may overflow to ``inf`` above about 1e308)."""
-        return math.exp(self.log_estimate) if self.log_estimate > -math.inf else 0.0
+    beta: float = 1.0
+    threshold: float = 0.5
+    alpha: float = 0.0
+    lookahead: bool = False
 
 
 def systematic_resample(weights: np.ndarray, size: int, rng: np.random.Generator) -> np.ndarray:
@@ -104,17 +93,62 @@ def _ess(logw: np.ndarray) -> tuple[float, np.ndarray]:
     return float(w.sum() ** 2 / (w @ w)), w
 
 
+def _selection(logw: np.ndarray, w: np.ndarray, alpha: float) -> tuple[np.ndarray, float]:
+    """Selection probabilities ``pi ~ w**alpha`` on the live particles and their ESS; an
+    offspring of ``i`` carries ``w_i / (P pi_i)``, so the weighted sum is kept in expectation."""
+    alive = w > 0
+    lsel = np.where(alive, alpha * np.where(alive, logw, 0.0), -np.inf)
+    pi = np.exp(lsel - lsel.max())
+    sel_ess = float(pi.sum() ** 2 / (pi @ pi))
+    return pi / pi.sum(), sel_ess
+
+
+class _Particles:
+    """The population's routes, weights and this stage's kept moves."""
+
+    def __init__(self, t: HamiltonTarget):
+        # stage 0 is the same for every particle: computed once, then copied
+        self.visited = np.zeros((1, t.n), dtype=bool)
+        self.rdeg = t.degrees[None, :].copy()
+        self.heads = np.full(1, -1, dtype=np.int64)
+        self.logw = np.zeros(1)
+        self.lgprev = np.zeros(1)
+        self.width = max(int(t.degrees.max()), t.roots.size)
+
+    def list_moves(self, graph: tuple, m: int, rule: tuple) -> None:
+        """Kept moves and scores of every particle; the weights take the stage factor."""
+        p = len(self.heads)
+        self.moves = (
+            np.zeros((p, self.width), dtype=np.int64),
+            np.zeros((p, self.width)),
+            np.zeros(p, dtype=np.int64),
+            np.zeros(p),
+        )
+        children(graph, (self.visited, self.rdeg, self.heads), m, rule, self.moves)
+        with np.errstate(divide="ignore"):
+            self.logw = self.logw + np.log(self.moves[3]) - self.lgprev
+
+    def take(self, idx: np.ndarray) -> None:
+        """Keep the particles ``idx`` (with repetitions: the offspring of a resampling)."""
+        self.visited, self.rdeg, self.heads = self.visited[idx], self.rdeg[idx], self.heads[idx]
+        self.moves = tuple(a[idx] for a in self.moves)
+
+    def step(self, graph: tuple, rng: np.random.Generator) -> None:
+        """Every particle to one of its kept moves, drawn in proportion to the scores."""
+        size = len(self.heads)
+        gprev = np.ones(size)
+        advance(graph, (self.visited, self.rdeg, self.heads), self.moves, rng.random(size), gprev)
+        self.lgprev = np.log(gprev)
+
+
 def run_population(
     target: HamiltonTarget,
     particles: int,
     rng: np.random.Generator,
+    rule: SmcRule = SmcRule(),
     *,
-    beta: float = 1.0,
-    threshold: float = 0.5,
-    alpha: float = 0.0,
-    lookahead: bool = False,
     deadline: float | None = None,
-) -> PopulationResult | None:
+) -> BatchResult | None:
     """Run one population of ``particles`` through all the stages.
 
     Parameters
@@ -123,23 +157,14 @@ def run_population(
     particles : int
         Population size ``P``.
     rng : numpy.random.Generator
-    beta : float
-        Exponent of the degree score (0: uniform among kept moves).
-    threshold : float
-        Resample when the effective sample size falls below ``threshold * P`` (0: never, which
-        is sequential importance sampling with pruning; 1: at every stage).
-    alpha : float
-        Selection exponent: resample the live particles with probabilities ``w**alpha``
-        (0: uniformly, replacing the dead only; 1: proportionally to the weights).
-    lookahead : bool
-        Drop moves after which no move is kept, and score moves by their number of onward
-        moves (two-step lookahead; slower, rarely worth it on the polytopes).
+    rule : SmcRule
+        Proposal and resampling rule.
     deadline : float, optional
         ``time.time()`` after which the population stops and returns None.
 
     Returns
     -------
-    PopulationResult or None
+    BatchResult or None
         None if ``deadline`` passed first.
 
     Examples
@@ -151,67 +176,36 @@ def run_population(
     24.0
     """
     t = target
-    n = t.n
     if not t.connected:
-        return PopulationResult(-math.inf, 0.0, 0.0, 0, 0, 0)
-    width = max(int(t.degrees.max()), t.roots.size)
-    # stage 0 is the same for every particle: compute it once, then copy
-    visited = np.zeros((1, n), dtype=bool)
-    rdeg = t.degrees[None, :].copy()
-    heads = np.full(1, -1, dtype=np.int64)
-    lgprev = np.zeros(1)
+        return BatchResult(-math.inf, 0.0, 0.0, 0, 0, 0)
     graph = (t.indptr, t.indices, t.roots, t.end)
-    rule = (float(beta), bool(lookahead), int(t.degrees.max()) <= SPARSE_DEGREE)
-    logw = np.zeros(1)
-    log_z = 0.0
-    min_ess = 1.0
-    resamplings = 0
-    for stage in range(n):
+    kernel_rule = (float(rule.beta), bool(rule.lookahead), int(t.degrees.max()) <= SPARSE_DEGREE)
+    pop = _Particles(t)
+    log_z, min_ess, resamplings = 0.0, 1.0, 0
+    for stage in range(t.n):
         if deadline is not None and time.time() >= deadline:
             return None
-        p_now = len(heads)
-        cand = np.zeros((p_now, width), dtype=np.int64)
-        score = np.zeros((p_now, width))
-        k = np.zeros(p_now, dtype=np.int64)
-        total = np.zeros(p_now)
-        children(graph, (visited, rdeg, heads), n - stage - 1, rule, (cand, score, k, total))
-        with np.errstate(divide="ignore"):
-            logw = logw + np.log(total) - lgprev
-        ess, w = _ess(logw)
+        pop.list_moves(graph, t.n - stage - 1, kernel_rule)
+        ess, w = _ess(pop.logw)
         if ess == 0.0:
-            return PopulationResult(-math.inf, 0.0, 0.0, resamplings, 0, stage + 1)
-        alive = w > 0
-        # selection probabilities pi ~ w**alpha on the live particles; an offspring of i
-        # carries w_i / (P pi_i), so the weighted sum is kept in expectation
-        lsel = np.where(alive, alpha * np.where(alive, logw, 0.0), -np.inf)
-        pi = np.exp(lsel - lsel.max())
-        sel_ess = float(pi.sum() ** 2 / (pi @ pi))
-        pi /= pi.sum()
-        min_ess = min(min_ess, ess / p_now)
+            return BatchResult(-math.inf, 0.0, 0.0, resamplings, 0, stage + 1)
+        pi, sel_ess = _selection(pop.logw, w, rule.alpha)
+        min_ess = min(min_ess, ess / len(pop.heads))
         if stage == 0:
-            idx = np.zeros(particles, dtype=np.int64)
-        elif sel_ess < threshold * p_now:
+            first = np.zeros(particles, dtype=np.int64)
+            pop.take(first)
+            pop.logw = pop.logw[first]
+        elif sel_ess < rule.threshold * len(pop.heads):
             idx = systematic_resample(pi, particles, rng)
             resamplings += 1
-            logw = logw[idx] - np.log(particles * pi[idx])
+            logw = pop.logw[idx] - np.log(particles * pi[idx])
             top = logw.max()
             log_z += top
-            logw -= top
-        else:
-            idx = None
-        if idx is not None:
-            visited, rdeg, heads = visited[idx], rdeg[idx], heads[idx]
-            cand, score, k, total = cand[idx], score[idx], k[idx], total[idx]
-            if stage == 0:
-                logw = logw[idx]
-        gprev = np.ones(particles)
-        uniforms = rng.random(particles)
-        advance(graph, (visited, rdeg, heads), (cand, score, k, total), uniforms, gprev)
-        lgprev = np.log(gprev)
-    logw = logw - lgprev
+            pop.take(idx)
+            pop.logw = logw - top
+        pop.step(graph, rng)
+    logw = pop.logw - pop.lgprev
     ess, w = _ess(logw)
     log_z += math.log(w.mean()) + logw.max()
     survivors = int(np.isfinite(logw).sum())
-    return PopulationResult(
-        float(log_z), float(min_ess), ess / particles, resamplings, survivors, n
-    )
+    return BatchResult(float(log_z), float(min_ess), ess / particles, resamplings, survivors, t.n)
