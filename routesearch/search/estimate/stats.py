@@ -15,6 +15,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from routesearch.core.quaternions import TOL
+
 __all__ = ["BatchSummary", "summarise_batches", "t_quantile"]
 
 
@@ -109,9 +111,9 @@ def summarise_batches(log_estimates, confidence: float) -> BatchSummary:
     se_s = sd_s / math.sqrt(b)
     t = t_quantile(0.5 + confidence / 2, b - 1) if b > 1 else math.inf
     half = t * se_s
-    # widened by 1e-9 relative: equal batch estimates give a point, and they are float products
-    lo = max(0.0, mean_s - half - 1e-9 * mean_s)
-    hi = mean_s + half + 1e-9 * mean_s
+    # widened by TOL relative: equal batch estimates give a point, and they are float products
+    lo = max(0.0, mean_s - half - TOL * mean_s)
+    hi = mean_s + half + TOL * mean_s
     return BatchSummary(
         estimate=mean_s * scale,
         std_error=se_s * scale,
