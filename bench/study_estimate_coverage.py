@@ -10,10 +10,10 @@ subset dynamic programme.
 
 Usage::
 
-    .venv/bin/python -m bench.study_estimate_coverage --runs 200 --out reports/data
+    .venv/bin/python -m bench.study_estimate_coverage --runs 200 --out bench/data
     .venv/bin/python -m bench.study_estimate_coverage --runs 20 --quick   # a smoke run
     .venv/bin/python -m bench.study_estimate_coverage --method frontier --population 8 \
-        --samples 160 --out reports/data
+        --samples 160 --out bench/data
 
 Writes ``estimate_coverage.json`` and ``estimate_coverage.md`` (``_frontier`` appended to the
 names for that method; the report quotes them). The frontier method counts
@@ -192,6 +192,18 @@ def render(rows: list[dict], meta: dict) -> str:
     return head + body + tail
 
 
+def _quoted(argv) -> list[str]:
+    """The arguments as the stored study quotes them: written where stored studies live, not to
+    the scratch folder of the machine that ran it."""
+    args = list(sys.argv[1:] if argv is None else argv)
+    for k, a in enumerate(args):
+        if a == "--out" and k + 1 < len(args):
+            args[k + 1] = "bench/data"
+        elif a.startswith("--out="):
+            args[k] = "--out=bench/data"
+    return args
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--runs", type=int, default=200)
@@ -216,7 +228,7 @@ def main(argv=None) -> int:
             rows.append(row)
             print(json.dumps(row), file=sys.stderr, flush=True)
     meta = {
-        "command": "python -m bench.study_estimate_coverage " + " ".join(argv or sys.argv[1:]),
+        "command": "python -m bench.study_estimate_coverage " + " ".join(_quoted(argv)),
         "seconds": time.time() - t0,
         "workers": args.workers,
         "method": args.method,

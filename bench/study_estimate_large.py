@@ -3,7 +3,7 @@
 Usage::
 
     .venv/bin/python -m bench.study_estimate_large --workers 2 \\
-        --out routesearch/study/data/estimate_large.json
+        --out bench/data/estimate_large.json
 
 Runs, each with seed 2024 (the commands are recorded in the output):
 

@@ -3,7 +3,7 @@
 Usage::
 
     .venv/bin/python -m bench.study_frontier_symmetry \\
-        --out routesearch/study/data/frontier_symmetry.json
+        --out bench/data/frontier_symmetry.json
 
 On vertex-transitive graphs the free-ends count is ``n`` times the routes from vertex 0
 (``routesearch.search.estimate.frontier.transitivity``), and those are ``k`` times the routes

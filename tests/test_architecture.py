@@ -149,9 +149,6 @@ SEARCHES = (
 )
 
 
-_PENDING = pytest.mark.xfail(strict=True, reason="the estimate package is being rebuilt on it")
-
-
 @pytest.mark.parametrize("name", SEARCHES)
 def test_every_public_search_takes_the_problem_first(name):
     import inspect
@@ -190,7 +187,6 @@ def test_test_files_are_named_for_what_they_test():
     assert not bad, bad
 
 
-@_PENDING  # the stored estimate studies quote scratch folders; they move with the package
 def test_no_path_of_a_machine_in_tracked_files():
     # a temporary or work directory of the machine a file was written on means nothing elsewhere
     import re

@@ -23,7 +23,7 @@ def test_stored_studies_have_the_fields_the_section_reads():
         ("estimate_coverage.json", {"case", "exact", "coverage", "z", "relative_bias"}),
     ):
         study = stored_study(name)
-        assert study is not None, f"{name} is missing from routesearch/study/data"
+        assert study is not None, f"{name} is missing from bench/data"
         assert study["rows"] and all(keys <= set(r) for r in study["rows"])
     assert stored_study("no-such-study.json") is None
 
@@ -152,3 +152,22 @@ def test_the_spread_table_marks_the_lowest_variance_of_each_graph():
     lines = spread_table({"rows": rows}).splitlines()
     assert "| g | 5 | 3 | 9 | start fixed | 1.000 | **0.25** | 0.100 | 0 |" in lines
     assert "| g | 5 | 3 | 9 | free ends | 1.000 | 0.5 | 0.100 | 0 |" in lines
+
+
+def test_the_stored_studies_live_in_the_benchmarks_folder_not_in_the_package():
+    from pathlib import Path
+
+    import routesearch
+    from routesearch.study.report.estimates_smc import STUDIES
+
+    package_data = Path(routesearch.__file__).parent / "study" / "data"
+    assert sorted(p.name for p in package_data.iterdir() if p.suffix in (".json", ".md", ".csv"))
+    assert all(
+        p.name.startswith("paper_") or p.name == "README.md"
+        for p in package_data.iterdir()
+        if p.suffix in (".json", ".md", ".csv")
+    )
+    assert STUDIES.name == "data" and STUDIES.parent.name == "bench"
+    stored = sorted(p.name for p in STUDIES.glob("*.json"))
+    assert "estimate_large.json" in stored and "frontier_symmetry.json" in stored
+    assert all(stored_study(name) is not None for name in stored)

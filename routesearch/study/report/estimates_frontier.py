@@ -4,7 +4,7 @@
 
 * a live check on a case with an exact count (fixed seed and budget: reproducible), once with a
   budget that never binds (the exact count) and once with one that does (an estimate);
-* the stored studies in ``routesearch/study/data``: ``estimate_large_frontier.json`` (the
+* the stored studies in ``bench/data/``: ``estimate_large_frontier.json`` (the
   120-cell, ``python -m bench.study_estimate_large --skip-600 --method frontier``), compared
   with the smc row of ``estimate_large.json``, and ``estimate_coverage_frontier.json``
   (``python -m bench.study_estimate_coverage --method frontier``).

@@ -3,7 +3,8 @@
 :func:`build` renders Markdown from
 
 * one live estimate on a case with an exact count (fixed seed and samples: reproducible);
-* the stored results of the long studies, shipped in ``routesearch/study/data``:
+* the stored results of the long studies, in ``bench/data/`` of the repository checkout
+  (:data:`STUDIES`; benchmark output, not package data):
   ``estimate_large.json`` (600-cell and 120-cell, ``python -m bench.study_estimate_large``),
   checked against ``estimate_large_frontier.json`` (a row whose interval the frontier
   estimate of the same count does not overlap is marked withdrawn, with both figures),
@@ -18,7 +19,7 @@ from __future__ import annotations
 
 import json
 import math
-from importlib import resources
+from pathlib import Path
 
 from routesearch.search.counting import count_optimal_routes
 from routesearch.search.estimate import REGISTRY, EstimateOptions, estimate_route_count
@@ -26,6 +27,7 @@ from routesearch.search.problem import RouteProblem
 
 __all__ = [
     "LIVE_SAMPLES",
+    "STUDIES",
     "LIVE_SEED",
     "batch_spread",
     "coverage_table",
@@ -38,16 +40,19 @@ __all__ = [
     "withdrawn_note",
 ]
 
+#: Where the stored studies are: ``bench/data/`` of the checkout this package is imported from.
+STUDIES = Path(__file__).resolve().parents[3] / "bench" / "data"
 #: The live check: 24-cell, paper metric, start at label 1.
 LIVE_SEED = 2024
 LIVE_SAMPLES = 20_000
 
 
 def stored_study(name: str) -> dict | None:
-    """A stored study result from ``routesearch/study/data`` (None if absent)."""
+    """A stored study result from :data:`STUDIES` (None if absent: an installed package
+    without the repository, whose sections then leave the stored parts out)."""
     try:
-        text = resources.files("routesearch.study.data").joinpath(name).read_text()
-    except (FileNotFoundError, ModuleNotFoundError):
+        text = (STUDIES / name).read_text(encoding="utf-8")
+    except (FileNotFoundError, NotADirectoryError):
         return None
     return json.loads(text)
 

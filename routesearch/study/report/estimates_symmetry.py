@@ -5,7 +5,7 @@
 * a live check (fixed seed and budget: reproducible): the 24-cell's quotient graph, counted
   exactly by the enumerating counter, estimated by the frontier method with a budget that
   thins, saying which way the race chose and whether the exact count is inside the interval;
-* the stored studies in ``routesearch/study/data``: ``estimate_large_symmetry.json`` (the
+* the stored studies in ``bench/data/``: ``estimate_large_symmetry.json`` (the
   120-cell by the default method, ``python -m bench.study_estimate_large --skip-600 --method
   auto``), set against the free-ends row of ``estimate_large_frontier.json``, and
   ``frontier_symmetry.json`` (``python -m bench.study_frontier_symmetry``: the three ways'
