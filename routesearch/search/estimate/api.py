@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import math
 import sys
+from contextlib import contextmanager
 from dataclasses import asdict, dataclass, field, fields, replace
 
 import numpy as np
@@ -146,8 +147,47 @@ def estimate_path_count(
     return _estimate(target, opts, subject)
 
 
+def _interrupt_behind(exc: BaseException) -> BaseException | None:
+    """The interrupt (KeyboardInterrupt, a termination: a BaseException that is no Exception)
+    chained behind ``exc``, if any."""
+    seen = exc
+    for _ in range(8):
+        nxt = seen.__cause__ or seen.__context__
+        if nxt is None:
+            return None
+        if not isinstance(nxt, Exception):
+            return nxt
+        seen = nxt
+    return None
+
+
+@contextmanager
+def _interrupts_surface():
+    """Let a signal that interrupts a compiled kernel come out as itself.
+
+    A signal handler that raises (Ctrl-C, or SIGTERM where the command line makes it raise)
+    while numba's dispatcher is calling or returning from a kernel makes CPython report
+    ``SystemError: CPUDispatcher(...) returned a result with an exception set``, with the
+    handler's exception chained behind it; it is that exception which stopped the run.
+    """
+    try:
+        yield
+    except SystemError as exc:
+        cause = _interrupt_behind(exc)
+        if cause is None:
+            raise
+        raise cause from None
+
+
 def _estimate(target: HamiltonTarget, options: EstimateOptions, subject: Subject) -> EstimateResult:
     """The estimate of ``target``'s count: choose and set up the method, run, assemble."""
+    with _interrupts_surface():
+        return _estimate_now(target, options, subject)
+
+
+def _estimate_now(
+    target: HamiltonTarget, options: EstimateOptions, subject: Subject
+) -> EstimateResult:
     clock = Clock(options.time_limit)
     entropy = int(np.random.SeedSequence(options.seed).entropy)  # type: ignore[arg-type]
     if not target.connected:  # no Hamiltonian path at all: proved, nothing to sample
