@@ -149,8 +149,14 @@ graphs = st.integers(3, 7).flatmap(
 
 
 @settings(max_examples=60, deadline=None)
-@given(g=graphs, ends=st.sampled_from(["free", "start", "both", "closed"]), seed=st.integers(0, 99))
-def test_pruning_keeps_every_move_that_can_be_completed(g, ends, seed):
+@given(
+    g=graphs,
+    ends=st.sampled_from(["free", "start", "both", "closed"]),
+    seed=st.integers(0, 99),
+    sparse=st.booleans(),
+)
+def test_pruning_keeps_every_move_that_can_be_completed(g, ends, seed, sparse):
+    # sparse: the tests of graphs of low degree (overload, forced edges, the block test early)
     n, bits = g
     a = np.array(bits).reshape(n, n)
     adj = (a | a.T) & ~np.eye(n, dtype=bool)
@@ -175,7 +181,7 @@ def test_pruning_keeps_every_move_that_can_be_completed(g, ends, seed):
         tot = np.zeros(1)
         m = t.n - stage - 1
         graph = (t.indptr, t.indices, t.roots, t.end)
-        children(graph, (vis, rdeg, heads), m, (1.0, False, True), (cand, score, k, tot))
+        children(graph, (vis, rdeg, heads), m, (1.0, False, sparse), (cand, score, k, tot))
         kept = set(cand[0, : k[0]].tolist())
         options = t.roots.tolist() if not path else np.flatnonzero(big[path[-1]]).tolist()
         for u in options:

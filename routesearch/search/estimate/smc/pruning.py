@@ -17,9 +17,10 @@ necessary conditions hold (``m = |R| - 1`` vertices are left after it):
   if ``R`` has more than one block, ``u`` is a non-cut vertex of an end block and ``end`` a
   non-cut vertex of the other one. This implies that ``R \ {u}`` is connected, and it is the
   same test for every move of a state, so it costs one depth-first search per particle and
-  stage. It runs when some unvisited vertex has at most :data:`BLOCK_DEGREE` unvisited
-  neighbours or at most :data:`BLOCK_SIZE` vertices are left (a dense remainder is rarely cut;
-  skipping a necessary test only keeps more moves, so it never biases).
+  stage. On sparse graphs it runs when some unvisited vertex has at most :data:`BLOCK_DEGREE`
+  unvisited neighbours or at most :data:`BLOCK_SIZE` vertices are left, on dense ones when at
+  most :data:`DENSE_BLOCK_SIZE` are left (a dense remainder is rarely cut; skipping a
+  necessary test only keeps more moves, so it never biases).
 * *overload*: after the move, a vertex ``v`` of ``R' = R \\ {u}`` with ``rdeg[v] = 2`` (counted
   before the move: its edges into ``R'`` plus one to ``u`` if adjacent) uses both its edges unless
   it is the last vertex, so no vertex may have three such neighbours other than the end: with a
@@ -60,6 +61,7 @@ from routesearch.search.estimate.smc.forcing import (
 __all__ = [
     "BLOCK_DEGREE",
     "BLOCK_SIZE",
+    "DENSE_BLOCK_SIZE",
     "SPARSE_DEGREE",
     "advance",
     "children",
@@ -68,10 +70,16 @@ __all__ = [
     "visit",
 ]
 
-#: The block test runs when some unvisited vertex has at most this many unvisited neighbours ...
+#: On graphs of degree at most :data:`SPARSE_DEGREE` the block test runs when some unvisited
+#: vertex has at most this many unvisited neighbours ...
 BLOCK_DEGREE = 3
-#: ... or when at most this many vertices are left (dense graphs are rarely cut before that).
+#: ... or when at most this many vertices are left.
 BLOCK_SIZE = 24
+#: On denser graphs it runs only when at most this many vertices are left: on the 600-cell
+#: (degree 12) running it from 24 left, or wherever a vertex had 3 unvisited neighbours, took
+#: 44 % of the sampling time without narrowing the spread (relative variance of a batch of
+#: 1,000 over 100 batches: 0.0022 +- 0.0003 with it, 0.0023 +- 0.0003 from 12 left).
+DENSE_BLOCK_SIZE = 12
 #: The overload and forced-edge tests run on graphs of at most this degree: on the 120-cell
 #: (degree 4) they are what lets populations finish; on the 600-cell (degree 12) they pruned
 #: nothing that changed the spread and cost 30 % of the time (measured).
@@ -275,7 +283,7 @@ def _kept(h, vis, rd, roots, m, end, indptr, indices, ws, old1, out, es, fw, spa
     if m >= 1 and zeros > 0:
         return 0
     nb, ok = 1, True
-    if low <= BLOCK_DEGREE or m <= BLOCK_SIZE:
+    if m <= DENSE_BLOCK_SIZE or (sparse_tests and (low <= BLOCK_DEGREE or m <= BLOCK_SIZE)):
         nb, ok = _blocks(indptr, indices, vis, ws)
     end_block = -1
     if end >= 0 and m >= 1:
