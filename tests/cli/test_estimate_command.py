@@ -90,3 +90,51 @@ def test_the_symmetry_race_is_reported_and_can_be_turned_off(capsys):
     assert off["symmetry"] == "" and off["batches"] == on["batches"] == 50
     assert main(args[:-1]) == 0
     assert "Symmetry: " in capsys.readouterr().out
+
+
+def _session(sid: int) -> list[int]:
+    """Processes of session ``sid`` (its leader and everything it started), from /proc."""
+    import os
+
+    found = []
+    for entry in os.listdir("/proc"):
+        if entry.isdigit():
+            try:
+                if os.getsid(int(entry)) == sid:
+                    found.append(int(entry))
+            except OSError:  # gone meanwhile
+                pass
+    return found
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("signum,status", [("SIGINT", 130), ("SIGTERM", 143)])
+def test_an_interrupted_local_dask_run_says_one_line_and_leaves_no_process(signum, status):
+    # Ctrl-C reaches the whole process group, the local cluster's workers too
+    import os
+    import signal
+    import subprocess
+    import sys
+    import time
+
+    pytest.importorskip("distributed")
+    argv = [sys.executable, "-m", "routesearch", "estimate", "-p", "600-cell", "--time-limit",
+            "120", "--scheduler", "local", "--workers", "2", "--quiet"]  # fmt: skip
+    p = subprocess.Popen(argv, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                         start_new_session=True)  # fmt: skip
+    try:
+        t0 = time.time()
+        while len(_session(p.pid)) < 3 and time.time() - t0 < 60:  # the workers are up
+            time.sleep(0.2)
+        time.sleep(1.0)  # and running batches
+        os.killpg(p.pid, getattr(signal, signum))
+        _, err = p.communicate(timeout=60)
+    finally:
+        if p.poll() is None:
+            os.killpg(p.pid, signal.SIGKILL)
+    assert p.returncode == status, err
+    assert len(err.strip().splitlines()) == 1 and "Traceback" not in err, err
+    t0 = time.time()
+    while _session(p.pid) and time.time() - t0 < 10:
+        time.sleep(0.2)
+    assert _session(p.pid) == []

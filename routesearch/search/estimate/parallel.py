@@ -16,9 +16,15 @@ no processes.
 
 from __future__ import annotations
 
+import logging
+import os
+import signal
+import sys
+import threading
 import time
 from collections.abc import Callable, Iterator
 from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
+from contextlib import contextmanager
 
 from routesearch.errors import InvalidInputError
 from routesearch.search.estimate.batches import BatchRunner
@@ -176,8 +182,15 @@ class Batches:
                         yield pending.pop(f), f.result()
 
     def _dask(self, deadline) -> Stream:
-        client, cluster = _dask_client(self.scheduler, self.used)
+        held = _HeldSignals()  # a cluster interrupted while it starts is left half-built
         try:
+            with held:
+                client, cluster = _dask_client(self.scheduler, self.used)
+        except Exception:
+            held.deliver()  # Ctrl-C reached the starting workers too: it, not their failure
+            raise
+        try:
+            held.deliver()
             from distributed import wait as dask_wait
 
             slots = max(self.used, sum(client.nthreads().values()))
@@ -195,6 +208,50 @@ class Batches:
                 cluster.close()
 
 
+class _HeldSignals:
+    """SIGINT and SIGTERM held back while the block runs (main thread only), and delivered
+    afterwards by :meth:`deliver` to the handlers there were before."""
+
+    def __init__(self):
+        self.got: list[int] = []
+        self.previous: dict = {}
+
+    def __enter__(self):
+        if threading.current_thread() is threading.main_thread():
+            for s in (signal.SIGINT, signal.SIGTERM):
+                self.previous[s] = signal.signal(s, lambda signum, frame: self.got.append(signum))
+        return self
+
+    def __exit__(self, *exc) -> None:
+        for s, handler in self.previous.items():
+            signal.signal(s, handler)
+
+    def deliver(self) -> None:
+        """Raise the first signal held, now that its handler is back."""
+        if self.got:
+            signal.raise_signal(self.got[0])
+
+
+@contextmanager
+def _children_quiet():
+    """Start processes with their standard error on the null device: a local cluster's workers
+    share the terminal's process group, so Ctrl-C reached them too, and each printed its
+    traceback and Dask its warnings besides the command's one line. This process keeps its own
+    standard error (restored as soon as the cluster is up) and reports what happens; Dask
+    reports a failing worker to it, and logs nothing below errors."""
+    sys.stderr.flush()
+    saved = os.dup(2)
+    null = os.open(os.devnull, os.O_WRONLY)
+    try:
+        os.dup2(null, 2)
+        yield
+    finally:
+        sys.stderr.flush()
+        os.dup2(saved, 2)
+        os.close(saved)
+        os.close(null)
+
+
 def _dask_client(scheduler: str | None, workers: int):
     """A client of ``scheduler`` (a local cluster of ``workers`` for None / "local")."""
     try:
@@ -204,9 +261,11 @@ def _dask_client(scheduler: str | None, workers: int):
             "needs dask.distributed: pip install 'routesearch[distributed]'", param="scheduler"
         ) from None
     if scheduler in (None, "local"):
-        cluster = LocalCluster(
-            n_workers=workers, threads_per_worker=1, processes=True, dashboard_address=None
-        )
+        with _children_quiet():
+            cluster = LocalCluster(
+                n_workers=workers, threads_per_worker=1, processes=True, dashboard_address=None,
+                silence_logs=logging.CRITICAL, preload=["routesearch.search.estimate.dask_worker"],
+            )  # fmt: skip
         return Client(cluster), cluster
     try:
         return Client(scheduler, timeout=CONNECT_TIMEOUT), None
