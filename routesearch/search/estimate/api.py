@@ -27,6 +27,7 @@ from routesearch.search.estimate.result import BatchResult, Counted, EstimateRes
 from routesearch.search.estimate.stats import BatchSummary, summarise_batches
 from routesearch.search.estimate.steps import smallest_steps
 from routesearch.search.estimate.target import HamiltonTarget, graph_target, hamilton_target
+from routesearch.search.estimate.zero import no_route_proof
 from routesearch.search.problem import ProblemInput, RouteProblem, as_problem
 
 __all__ = ["estimate_path_count", "estimate_route_count"]
@@ -93,12 +94,13 @@ def estimate_route_count(
     route = {k: legacy.pop(k) for k in ROUTE_KEYS if k in legacy}
     p = as_problem(problem, **route)
     opts = _options(options, legacy)
+    clock = Clock(opts.time_limit)  # the limit counts the graph's construction too
     steps = smallest_steps(p)
     target = graph_target(p.n, steps.rows, steps.cols, start=p.start, end=p.end, closed=p.closed)
     counted = Counted(p.name, p.metric, p.n, p.label(p.start), p.label(p.end), p.closed)
     degrees = sorted(set(steps.degrees.tolist()))
     subject = Subject(counted, steps.value, symbolic_angle(steps.value), degrees)
-    return _estimate(target, opts, subject)
+    return _estimate(target, opts, subject, clock)
 
 
 def estimate_path_count(
@@ -141,10 +143,11 @@ def estimate_path_count(
     (120, 20)
     """
     opts = _options(options, legacy)
+    clock = Clock(opts.time_limit)
     target = hamilton_target(adjacency, start=start, end=end, closed=closed)
     n = int(len(np.asarray(adjacency)))
     subject = Subject(Counted(name, "", n, start, end, bool(closed)))
-    return _estimate(target, opts, subject)
+    return _estimate(target, opts, subject, clock)
 
 
 def _interrupt_behind(exc: BaseException) -> BaseException | None:
@@ -179,24 +182,27 @@ def _interrupts_surface():
         raise cause from None
 
 
-def _estimate(target: HamiltonTarget, options: EstimateOptions, subject: Subject) -> EstimateResult:
-    """The estimate of ``target``'s count: choose and set up the method, run, assemble."""
+def _estimate(
+    target: HamiltonTarget, options: EstimateOptions, subject: Subject, clock: Clock
+) -> EstimateResult:
+    """The estimate of ``target``'s count: prove it 0, or choose and set up the method, run
+    its batches, assemble the result."""
     with _interrupts_surface():
-        return _estimate_now(target, options, subject)
+        return _estimate_now(target, options, subject, clock)
 
 
 def _estimate_now(
-    target: HamiltonTarget, options: EstimateOptions, subject: Subject
+    target: HamiltonTarget, options: EstimateOptions, subject: Subject, clock: Clock
 ) -> EstimateResult:
-    clock = Clock(options.time_limit)
     entropy = int(np.random.SeedSequence(options.seed).entropy)  # type: ignore[arg-type]
-    if not target.connected:  # no Hamiltonian path at all: proved, nothing to sample
-        prepared = Prepared(choose(target, options.method), None, _population(target, options),
-                            0, target)  # fmt: skip
+    proof = no_route_proof(target)  # linear in the graph: before any pilot or batch
+    if proof is not None:
+        method = choose(target, options.method)
+        prepared = Prepared(method, None, _population(target, options), 0, target)
     else:
         prepared = prepare(Request(target, options, clock, entropy))
     batches, used = _run(prepared, options, clock)
-    return _assemble(subject, options, prepared, batches, used, clock, entropy)
+    return _assemble(subject, options, prepared, (batches, used, proof or ""), clock, entropy)
 
 
 def _population(target: HamiltonTarget, options: EstimateOptions) -> int:
@@ -299,12 +305,14 @@ def _assemble(
     subject: Subject,
     options: EstimateOptions,
     prepared: Prepared,
-    batches: list[BatchResult],
-    used: int,
+    ran: tuple[list[BatchResult], int, str],
     clock: Clock,
     entropy: int,
 ) -> EstimateResult:
-    proved_zero = not prepared.target.connected
+    """The result; ``ran``: the batches, the processes that ran them, and a proof that no route
+    exists ("" for none)."""
+    batches, used, proof = ran
+    proved_zero = bool(proof)
     figures = _figures(batches, options.confidence)
     done, pop, seconds = len(batches), prepared.population, clock.elapsed()
     budgeted = options.budget is not None and done >= prepared.count
@@ -316,6 +324,7 @@ def _assemble(
         population=pop,
         samples=done * pop,
         proved_zero=proved_zero,
+        proof=proof,
         entropy=entropy,
         seconds=seconds,
         samples_per_second=done * pop / seconds,

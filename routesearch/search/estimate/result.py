@@ -96,6 +96,8 @@ class EstimateResult(Counted, Result):
         so they are the optimal routes.
     proved_zero : bool
         No such route exists, proved before any sampling (``proof`` says how).
+    proof : str
+        Why no route exists, in words, when ``proved_zero`` (else empty).
     time_limited : bool
         The run stopped at ``time_limit``; ``batches`` says how many finished.
     batch_log10 : list of float
@@ -152,6 +154,7 @@ class EstimateResult(Counted, Result):
     note: str = ""
     symmetry: str = ""
     symmetry_factor: int = 1
+    proof: str = ""
     counts: str = (
         "directed routes whose every step has the smallest distance (the optimal routes, if "
         "any exists); same conventions as enumerate --count-only"
@@ -186,9 +189,10 @@ class EstimateResult(Counted, Result):
         return self.smallest_step_symbol or f"{self.smallest_step:.6g}"
 
     def _proved_zero(self) -> str:
+        step = f" (smallest step {self._step})" if self.smallest_step > 0 else ""
         return (
-            f"the graph of smallest steps ({self._step}) is disconnected, so no route has "
-            "every step at the smallest distance (proved)."
+            f"{self.proof}{step}, so no route has every step at the smallest distance (proved, "
+            "before any sampling)."
         )
 
     def _exact_count(self) -> str:

@@ -22,6 +22,7 @@ from routesearch.search.estimate.frontier.guide import fit_guide
 from routesearch.search.estimate.frontier.kernel import CATEGORIES, INNER, thin
 from routesearch.search.estimate.frontier.plan import PAIR_BUCKETS, frontier_plan
 from routesearch.search.estimate.frontier.run import run_frontier
+from routesearch.search.estimate.zero import no_route_proof
 
 # ---------------------------------------------------------------------------------------------
 # references
@@ -265,14 +266,24 @@ def test_closed_tour_on_fewer_than_three_vertices_is_refused(n):
         estimate_path_count(complete(n), method="frontier", closed=True, samples=100)
 
 
+#: No check before sampling proves it (routesearch.search.estimate.zero), yet it has no
+#: Hamiltonian path: its ends must be the leaves 2 and 5, and a path from 1 to 3 between them
+#: takes 0 or 4, not both.
+NO_PATH_UNPROVED = graph(6, [(0, 1), (0, 3), (1, 2), (1, 3), (1, 4), (3, 4), (3, 5)])
+
+
 def test_an_exact_zero_is_reported_exact():
-    # the star K1,3 is connected but has no Hamiltonian path: no state is ever thinned
-    r = estimate_path_count(star(4), method="frontier", samples=100)
+    assert brute_paths(NO_PATH_UNPROVED) == 0
+    assert no_route_proof(hamilton_target(NO_PATH_UNPROVED)) is None
+    r = estimate_path_count(NO_PATH_UNPROVED, method="frontier", samples=100)
     assert r.exact and r.estimate == r.ci_high == 0 and not r.exists and not r.proved_zero
+    # the star K1,3 has three vertices of degree 1 for two ends: proved 0 before any batch
+    star_r = estimate_path_count(star(4), method="frontier", samples=100)
+    assert star_r.proved_zero and star_r.exact and star_r.batches == 0 and star_r.estimate == 0
 
 
 def test_the_summary_of_an_exact_zero_says_it_is_exact():
-    r = estimate_path_count(star(4), method="frontier", samples=100)
+    r = estimate_path_count(NO_PATH_UNPROVED, method="frontier", samples=100)
     assert r.exact
     assert "NOT show" not in r.summary() and "exact" in r.summary()
 

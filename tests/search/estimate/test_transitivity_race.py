@@ -512,7 +512,7 @@ def _only_the_old_way_finishes(a, limits, **kw) -> float | None:
         try:
             estimate_path_count(a, time_limit=limit, seed=1, **kw)
         except InvalidInputError as exc:
-            assert "finished within time_limit" in str(exc)
+            assert exc.param == "time_limit" and "finished within" in exc.message
             if old.batches >= 2:
                 return limit
     return None
