@@ -149,12 +149,7 @@ SEARCHES = (
 )
 
 
-_PENDING = pytest.mark.xfail(strict=True, reason="the estimate package is being rebuilt on it")
-
-
-@pytest.mark.parametrize(
-    "name", [pytest.param(n, marks=_PENDING) if n.startswith("estimate") else n for n in SEARCHES]
-)
+@pytest.mark.parametrize("name", SEARCHES)
 def test_every_public_search_takes_the_problem_first(name):
     import inspect
     import typing
@@ -192,7 +187,6 @@ def test_test_files_are_named_for_what_they_test():
     assert not bad, bad
 
 
-@_PENDING  # the stored estimate studies quote scratch folders; they move with the package
 def test_no_path_of_a_machine_in_tracked_files():
     # a temporary or work directory of the machine a file was written on means nothing elsewhere
     import re
