@@ -50,7 +50,7 @@ import numpy as np
 
 from routesearch.core.duplicates import DUPLICATE_ARC_TOL, find_duplicate_orientations
 from routesearch.core.orientations import MIN_ROUTE, OrientationSet
-from routesearch.core.quaternions import canonical_sign, row_norms
+from routesearch.core.quaternions import UNIT_TOL, canonical_sign, row_norms
 from routesearch.errors import RouteFileError
 from routesearch.io.bounded_read import load_json_text, load_npy, read_text
 from routesearch.io.csv_headers import euler_columns, quaternion_columns
@@ -61,7 +61,6 @@ from routesearch.io.text_tables import Table, numbers, read_table
 __all__ = [
     "FORMS",
     "MAX_ORIENTATIONS",
-    "UNIT_TOL",
     "OrientationFile",
     "OrientationRows",
     "ReadOptions",
@@ -71,8 +70,6 @@ __all__ = [
     "read_orientation_rows",
 ]
 
-#: Largest deviation from unit norm (quaternions) or orthonormality (matrices) accepted as is.
-UNIT_TOL = 1e-6
 #: Most orientations read from one file.
 MAX_ORIENTATIONS = 100_000
 #: Largest Euler angle accepted, in degrees (a million turns; 1e300 rad used to pass silently).

@@ -11,12 +11,10 @@ from collections.abc import Sequence
 
 import numpy as np
 
+from routesearch.core.quaternions import TOL
 from routesearch.study.plotting.style import pyplot
 
 __all__ = ["angle_levels", "plot_angle_heatmap"]
-
-#: Angles closer than this (radians) are one level.
-LEVEL_TOL = 1e-9
 
 
 def angle_levels(*matrices) -> np.ndarray:
@@ -28,7 +26,7 @@ def angle_levels(*matrices) -> np.ndarray:
     [0.0, 1.0]
     """
     values = np.sort(np.concatenate([np.asarray(m, dtype=np.float64).ravel() for m in matrices]))
-    keep = np.concatenate([[True], np.diff(values) > LEVEL_TOL])
+    keep = np.concatenate([[True], np.diff(values) > TOL])
     return values[keep]
 
 
