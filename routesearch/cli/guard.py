@@ -23,15 +23,19 @@ Exit statuses (:data:`EXIT`) and what each guarantees about files:
 from __future__ import annotations
 
 import codecs
+import contextlib
 import errno
 import io
 import os
+import signal
 import sys
 
+from routesearch.cli.output import NOTES, process_age
+from routesearch.cli.parser import error_line
 from routesearch.errors import RouteSearchError
-from routesearch.io.outputs import Terminated
+from routesearch.io.outputs import Terminated, terminate_as_exception
 
-__all__ = ["EXIT", "describe_failure", "prepare_streams", "silence_stdout"]
+__all__ = ["EXIT", "describe_failure", "prepare_streams", "run_guarded", "silence_stdout"]
 
 EXIT = {
     "ok": 0,
@@ -211,3 +215,44 @@ def describe_failure(exc: BaseException) -> tuple[int, str]:
         + (f": {text}" if text else "")
         + " (a bug; rerun with --debug for the traceback and please report it)"
     )
+
+
+def run_guarded(argv: list[str] | None, called: float, build_parser) -> int:
+    """Parse ``argv``, run the subcommand and turn whatever happens into an exit status and
+    at most one line on stderr (see :data:`EXIT`); ``called`` is when ``main`` was entered."""
+    problem = prepare_streams()
+    if problem:
+        sys.stderr.write(f"routesearch: error: {problem}\n")
+        return EXIT["os"]
+    previous = terminate_as_exception()
+    debug = "--debug" in (sys.argv[1:] if argv is None else argv)
+    NOTES.clear()
+    try:
+        # when the user's clock started: the process's start for a real command line (so
+        # --time-limit covers start-up and imports), this call's start when called in-process
+        args = build_parser().parse_args(argv)
+        args.started = called - (process_age() if argv is None else 0.0)
+        rc = int(args.func(args) or 0)
+        if rc in (0, 1):  # done (1: a verdict); an interrupted run said its one line already
+            sys.stderr.write("".join(f"{line}\n" for line in NOTES))
+        sys.stdout.flush()
+        return rc
+    except SystemExit:  # argparse: usage errors (2, one line) and --help/--version (0)
+        raise
+    except BaseException as exc:
+        if debug and not isinstance(exc, BrokenPipeError):
+            raise
+        status, message = describe_failure(exc)
+        if isinstance(exc, RouteSearchError):
+            message = "error: " + error_line(exc)
+        if not isinstance(exc, OSError):
+            with contextlib.suppress(BaseException):
+                sys.stdout.flush()  # what was printed before an interrupt still goes out
+        if argv is None:  # the program itself (not a call from Python): nothing may fail at exit
+            silence_stdout()
+        if message:  # a broken pipe (the reader stopped early) has none
+            sys.stderr.write(f"routesearch: {message}\n")
+        return status
+    finally:
+        if previous is not None:
+            signal.signal(signal.SIGTERM, previous)

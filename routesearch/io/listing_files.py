@@ -150,14 +150,22 @@ class WriteResult(Result):
 
 
 @contextlib.contextmanager
-def deferred_signals(enabled: bool):
-    """Turn SIGINT/SIGTERM into a flag (a non-empty list) for the duration of the block."""
+def deferred_signals(enabled: bool, *, raise_now: bool = False):
+    """Turn SIGINT/SIGTERM into a flag (a non-empty list) for the duration of the block.
+
+    ``raise_now``: also raise at once (KeyboardInterrupt, or
+    :class:`~routesearch.errors.Terminated`), for work that may stop anywhere; the flag stays,
+    so that an exception a finaliser swallowed ("Exception ignored in ...") still stops the
+    caller at its next look at the flag.
+    """
     caught: list[int] = []
     old = {}
     if enabled and threading.current_thread() is threading.main_thread():
 
         def handler(signum, frame):
             caught.append(signum)
+            if raise_now:
+                raise Terminated(signum) if signum == signal.SIGTERM else KeyboardInterrupt
 
         for sig in (signal.SIGINT, signal.SIGTERM):
             if signal.getsignal(sig) in (signal.SIG_IGN, None):

@@ -8,6 +8,7 @@ minimum, independent of any solver; 2^n * n states, refused above :data:`MAX_DP_
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -31,8 +32,15 @@ MAX_DP_STATES = 1 << 23
 
 
 def _big(x: int) -> str:
-    """``x`` in 3 significant digits, also past the range of a float (2^1100 * 1100)."""
-    return f"{float(x):.3g}" if x.bit_length() < 1000 else f"about 10^{len(str(x)) - 1}"
+    """``x`` in 3 significant digits, also past the range of a float (2^1100 * 1100) and of
+    Python's int-to-text conversion (4,300 digits: 2^100000 * 100000).
+
+    Examples
+    --------
+    >>> _big(2**20 * 20), _big(2**1100 * 1100), _big(2**100_000 * 100_000)
+    ('2.1e+07', 'about 10^334', 'about 10^30107')
+    """
+    return f"{float(x):.3g}" if x.bit_length() < 1000 else f"about 10^{math.floor(math.log10(x))}"
 
 
 def check_countable(p: RouteProblem, max_states: int = MAX_DP_STATES) -> None:

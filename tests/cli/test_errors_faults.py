@@ -412,6 +412,65 @@ def test_signal_report(tmp_path, sig, expect):
     assert not (d / "rep").exists() or not os.listdir(d / "rep"), os.listdir(d / "rep")
 
 
+class _InterruptedImport:
+    """A meta-path finder that answers the import of ``name`` with a Ctrl-C."""
+
+    def __init__(self, name):
+        self.name = name
+
+    def find_spec(self, fullname, path=None, target=None):
+        if fullname == self.name:
+            raise KeyboardInterrupt
+        return None
+
+
+@pytest.mark.parametrize(
+    "module, expect",
+    [
+        case("routesearch.cli.guard", "one line", "signal:ctrl-c importing the guard"),
+        case("routesearch.cli.report", "one line", "signal:ctrl-c importing a subcommand"),
+    ],
+)
+def test_ctrl_c_while_starting_is_one_line(monkeypatch, capsys, module, expect):
+    # the subcommands' imports (numpy, scipy) took most of the start-up, before the guard: a
+    # Ctrl-C there (to a pipeline such as `enumerate | head`, just started) printed a traceback
+    import sys
+
+    from routesearch.cli.main import main
+
+    monkeypatch.delitem(sys.modules, module, raising=False)
+    monkeypatch.setattr(sys, "meta_path", [_InterruptedImport(module), *sys.meta_path])
+    assert main(["polytopes"]) == 130
+    out, err = capsys.readouterr()
+    assert out == "" and len(err.splitlines()) == 1 and err.startswith("routesearch: interrupted")
+
+
+def test_ctrl_c_to_a_whole_pipeline(tmp_path):
+    # Ctrl-C in a terminal signals every process of the pipeline: head ends, enumerate is
+    # writing into a pipe whose reader is going; one line or none (a broken pipe), no traceback
+    import shlex
+    import sys
+
+    from cli_harness import CLI
+
+    argv = [sys.executable, "-c", CLI, "enumerate", "-p", "24-cell"]
+    cli = " ".join(shlex.quote(a) for a in argv)
+    out = tmp_path / "head.out"
+    p = subprocess.Popen(
+        ["sh", "-c", f"{cli} | head -n 100000000 > {shlex.quote(str(out))}"],
+        stderr=subprocess.PIPE,
+        start_new_session=True,
+        preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL),
+    )
+    assert _wait_for(lambda: out.exists() and out.stat().st_size > 0, proc=p), "no output"
+    os.killpg(p.pid, signal.SIGINT)
+    _, err = p.communicate(timeout=30)
+    err = err.decode()
+    assert "Traceback" not in err and "Exception ignored" not in err, err
+    assert len(err.splitlines()) <= 1, err
+    assert all(line.startswith("routesearch: interrupted") for line in err.splitlines()), err
+
+
 # ----------------------------------------------------------------------- races and leftovers
 @pytest.mark.parametrize(
     "suffix, expect",

@@ -41,7 +41,7 @@ import time
 from dataclasses import dataclass
 from pathlib import Path
 
-from routesearch.errors import InvalidInputError, RouteSearchError
+from routesearch.errors import InvalidInputError, RouteSearchError, SolveInterrupted
 from routesearch.io.listing_files import deferred_signals
 from routesearch.study.report import (
     benchmarks,
@@ -208,9 +208,14 @@ def build_report(
         ctx = BuildContext(
             fast=fast, writer=writer, dpi=int(dpi), figure_suffix=f".{figure_format}"
         )
-        with deferred_signals(True) as caught:
-            ctx.signals = caught  # the handlers append to this very list
-            return _build(ctx, progress=progress)
+        try:
+            # a signal stops the computation at once (everything is staged: nothing to
+            # finish); the flag also catches one a finaliser swallowed, at the next check
+            with deferred_signals(True, raise_now=True) as caught:
+                ctx.signals = caught  # the handlers append to this very list
+                return _build(ctx, progress=progress)
+        except SolveInterrupted as exc:  # a solve inside a section stopped: so does the build
+            raise exc.cause from None
     except BaseException:
         shutil.rmtree(stage, ignore_errors=True)
         if created:  # a failed or interrupted build leaves no empty directory behind
@@ -260,8 +265,9 @@ def _build(ctx: BuildContext, *, progress: bool) -> ReportBuild:
     writer.json("timings.json", _round_timings(ctx.timings), kind="timings")
     _write_manifest(writer, ctx.fast)
     ctx.stop_if_signalled()  # last chance before anything appears under the final names
-    writer.commit()
-    _remove_stale(writer.out, writer.own, set(writer.written))
+    with deferred_signals(True):  # the files move into place together; a signal now is too late
+        writer.commit()
+        _remove_stale(writer.out, writer.own, set(writer.written))
     return ReportBuild(
         out=writer.out,
         files=sorted(writer.written),
