@@ -30,17 +30,15 @@ def _enum_format(args) -> str:
     return fmt
 
 
-def run(args: argparse.Namespace) -> int:
-    """Run ``routesearch enumerate``; return the exit status."""
-    from routesearch.io.listing_files import stream_route_lines, write_optimal_routes
-    from routesearch.search.counting import count_optimal_routes
-    from routesearch.search.listing import route_orbits
+def _refuse_before_reading(args) -> str:
+    """Every refusal the options alone decide, before the orientation set is read or built
+    (a 100,000-row file took seconds to read before an existing output was refused); the
+    listing's format."""
+    from routesearch.io.outputs import check_output_path
 
     _refuse_unused_rank_options(args)
-    problem = problem_from_args(args)
-    unique = None if args.unique == "none" else args.unique
-    if args.rank:
-        return _run_rank(args, problem, unique)
+    if args.rank and args.output:
+        raise RouteSearchError("--rank prints the best routes (--top K); drop --output")
     if args.count_only:
         ignored = [
             flag
@@ -57,6 +55,31 @@ def run(args: argparse.Namespace) -> int:
                 f"--count-only lists nothing, so {', '.join(ignored)} would be ignored; drop "
                 "them or --count-only"
             )
+    if args.rank or args.count_only:
+        return "jsonl"
+    fmt = _enum_format(args)
+    if args.output is None:
+        if fmt == "npy":
+            raise RouteSearchError("npy needs a file: give --output FILE.npy")
+        if args.force:
+            raise RouteSearchError("--force applies to --output FILE; none was given")
+    else:
+        check_output_path(args.output, force=args.force)
+    return fmt
+
+
+def run(args: argparse.Namespace) -> int:
+    """Run ``routesearch enumerate``; return the exit status."""
+    from routesearch.io.listing_files import stream_route_lines, write_optimal_routes
+    from routesearch.search.counting import count_optimal_routes
+    from routesearch.search.listing import route_orbits
+
+    fmt = _refuse_before_reading(args)
+    problem = problem_from_args(args)
+    unique = None if args.unique == "none" else args.unique
+    if args.rank:
+        return _run_rank(args, problem, unique)
+    if args.count_only:
         r = count_optimal_routes(problem)
         orbits = route_orbits(problem) if unique == "symmetry" else None
         if args.json:
@@ -69,13 +92,8 @@ def run(args: argparse.Namespace) -> int:
         if orbits is not None:
             print(orbits.summary())
         return 0
-    fmt = _enum_format(args)
     if args.output is None:
         # Stream to stdout (for pipes); the library writes files, this only prints lines.
-        if fmt == "npy":
-            raise RouteSearchError("npy needs a file: give --output FILE.npy")
-        if args.force:
-            raise RouteSearchError("--force applies to --output FILE; none was given")
         stream_route_lines(sys.stdout.buffer, problem, fmt=fmt, limit=args.limit, unique=unique)
         return 0
 
@@ -178,10 +196,10 @@ def _run_least_turning(args, problem) -> int:
 
 
 def _criterion(args):
+    if args.rank == "turning":
+        return "turning"  # without the motion package (numba, pandas: seconds of a time limit)
     from routesearch.motion.criteria import motion_criterion
 
-    if args.rank == "turning":
-        return "turning"
     return motion_criterion(
         args.rank, omega_max=args.omega_max, alpha_max=args.alpha_max, speed=args.speed
     )
@@ -193,8 +211,6 @@ def _run_rank(args, problem, unique) -> int:
     from routesearch.search.listing import iter_route_blocks
     from routesearch.search.ranking import rank_routes
 
-    if args.output:
-        raise RouteSearchError("--rank prints the best routes (--top K); drop --output")
     criterion = _criterion(args)
     if criterion == "turning" and problem.n > MAX_LISTED_N:
         _check_least_turning_fits(problem, problem.closed)

@@ -20,6 +20,7 @@ from routesearch.search.problem import RouteProblem
 __all__ = [
     "MAX_DP_STATES",
     "PathTables",
+    "QUICK_ESTIMATE_MAX_N",
     "bytes_per_route",
     "check_countable",
     "first_optimal_route",
@@ -29,6 +30,10 @@ __all__ = [
 
 #: Largest subset-DP table (2^n * n entries) built without being asked; n <= 18.
 MAX_DP_STATES = 1 << 23
+#: Largest set whose too-large refusal carries a quick estimate: the estimator's tables grow as
+#: n^2 (9,000 random orientations took 85 s and 4.2 GB to say "too large"; 1,000 take about a
+#: second).
+QUICK_ESTIMATE_MAX_N = 1_000
 
 
 def _big(x: int) -> str:
@@ -71,6 +76,8 @@ def _quick_estimate(p: RouteProblem) -> str:
     """
     if p.quaternions is None:
         return "no estimate available"
+    if p.n > QUICK_ESTIMATE_MAX_N:  # the hint would cost more than the refusal is worth
+        return f"no quick estimate above {QUICK_ESTIMATE_MAX_N:,} orientations"
     from routesearch.search.estimate import estimate_route_count
 
     samples = 300
@@ -85,8 +92,8 @@ def _quick_estimate(p: RouteProblem) -> str:
             seed=0,
             method="smc",
         )
-    except Exception as exc:  # the refusal must not fail because of its own hint
-        return f"no estimate ({type(exc).__name__})"
+    except Exception:  # the refusal must not fail because of its own hint
+        return "no quick estimate"
     if not r.exists:
         return f"a quick estimate ({samples} smc particles) completed no route"
     size = r.estimate * bytes_per_route(p.n, "jsonl")

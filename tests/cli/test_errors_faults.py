@@ -282,8 +282,24 @@ def _random_set(d, n, seed):
     return f"r{n}.csv"
 
 
+def _group_left(pgid: int, wait: float = 5.0) -> bool:
+    """Whether a process of group ``pgid`` is still there ``wait`` seconds after its leader
+    ended (a worker or helper process the command started and did not stop)."""
+
+    def gone() -> bool:
+        try:
+            os.killpg(pgid, 0)
+        except ProcessLookupError:
+            return True
+        return False
+
+    return not _wait_for(gone, timeout=wait)
+
+
 def _signal_run(d, argv, sig, *, ready, delay=0.3, timeout=30.0):
-    p = popen(argv, d, stdout=subprocess.PIPE)
+    # its own process group: what it started is found by the group id, and the signal goes
+    # to the command alone (as with kill PID)
+    p = popen(argv, d, stdout=subprocess.PIPE, start_new_session=True)
     started = ready is None or _wait_for(ready, proc=p)
     time.sleep(delay)
     t_sig = time.monotonic()
@@ -294,6 +310,7 @@ def _signal_run(d, argv, sig, *, ready, delay=0.3, timeout=30.0):
     except subprocess.TimeoutExpired:
         p.kill()
         out, err = p.communicate()
+    assert not _group_left(p.pid), "a process the command started outlived it"
     return (
         p.returncode,
         out.decode(errors="replace"),
@@ -537,6 +554,22 @@ def test_time_limit_is_wall_clock(tmp_path, n, limit, expect):
     # interpreter start-up and imports (about a second, more on a loaded machine) come on top
     solve_time = float(re.search(rb"time: ([\d.]+) s", o.out).group(1))
     assert solve_time < limit + 0.5, f"--time-limit {limit}: the solve took {solve_time:.1f} s"
+    assert o.seconds < limit + 8.0, f"--time-limit {limit} took {o.seconds:.1f} s in all"
+
+
+@pytest.mark.parametrize(
+    "argv, limit",
+    [
+        case(["enumerate", "-p", "120-cell", "--rank", "turning"], 2.0, "time-limit:ranking"),
+    ],
+)
+def test_time_limit_of_a_ranking_is_wall_clock(tmp_path, argv, limit):
+    # enumerate --rank turning on a set too large to list searches with CP-SAT under the limit,
+    # counted from the process's start (it also imported the motion package it did not use)
+    d = _case_dir(tmp_path)
+    o = run_process([*argv, "--time-limit", str(limit)], d, timeout=60)
+    assert_contract(o, 0, lines=None)
+    assert b"time limit 2 s" in o.out, o.describe()
     assert o.seconds < limit + 8.0, f"--time-limit {limit} took {o.seconds:.1f} s in all"
 
 

@@ -81,6 +81,12 @@ REFUSED = [
     # one orientation: no route (it wrote a route file validate refused as too short)
     (["solve", "--grid", "random:1:1", "-o", "one.json"], ["--grid", "N must be", "2.."]),
     (["solve", "--grid", "random:3:-1"], ["--grid", "SEED must be", "0..2,147,483,647"]),
+    # refusals the options decide come before the set is read (the missing file is not named)
+    (["enumerate", "-q", "missing.csv", "-o", "route.json"], ["'route.json' exists", "--force"]),
+    (["enumerate", "-q", "missing.csv", "--count-only", "--limit", "3"], ["--limit", "ignored"]),
+    (["enumerate", "-q", "missing.csv", "-o", "x.txt"], ["'x.txt'", ".jsonl, .csv"]),
+    (["enumerate", "-q", "missing.csv", "--rank", "turning", "-o", "x.jsonl"], ["--output"]),
+    (["solve", "-q", "missing.csv", "-o", "route.json"], ["'route.json' exists"]),
     # sizes that ran out of memory or past a minute
     ([*["plot", *R], "-o", "f.png", "--dpi", "100000"], ["--dpi", "1..600"]),
     ([*["plot", *R], "-o", "f.png", "--samples-per-step", "100000000"], ["200,000"]),

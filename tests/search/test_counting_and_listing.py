@@ -418,3 +418,16 @@ def test_cli_existing_output_needs_force(tmp_path, capsys):
     assert out.read_text() == "keep"
     assert main(["enumerate", "-p", "16-cell", "-o", str(out), "--force"]) == 0
     assert len(out.read_text().splitlines()) == 24
+
+
+def test_a_set_too_large_to_count_is_refused_without_its_distance_table():
+    # the refusal's hint (a quick estimate) built the estimator's n^2 tables first: 9,000
+    # random orientations took 85 s and 4.2 GB to be told "too large"
+    from routesearch.core.grids import grid_set
+    from routesearch.search.problem import RouteProblem
+    from routesearch.search.tables import QUICK_ESTIMATE_MAX_N, check_countable
+
+    p = RouteProblem(grid_set(f"random:{QUICK_ESTIMATE_MAX_N + 1}:1"))
+    with pytest.raises(TooLargeError, match="no quick estimate above 1,000 orientations"):
+        check_countable(p)
+    assert "angles" not in p.__dict__ and "_level_table" not in p.__dict__
