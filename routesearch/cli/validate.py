@@ -5,8 +5,8 @@ from __future__ import annotations
 import argparse
 import dataclasses
 
-from routesearch.cli.inputs import orientation_file_given, orientation_source
-from routesearch.cli.options import add_grid, add_orientation_files
+from routesearch.cli.inputs import orientation_file_given, orientation_source, route_symmetry
+from routesearch.cli.options import add_grid, add_orientation_files, add_symmetry
 from routesearch.cli.output import print_json
 
 __all__ = ["register", "run"]
@@ -14,9 +14,11 @@ __all__ = ["register", "run"]
 
 def run(args: argparse.Namespace) -> int:
     """Run ``routesearch validate``; return the exit status."""
-    from routesearch.io.routefile import read_route_file, validate_route
+    from routesearch.io.route_validation import validate_route
+    from routesearch.io.routefile import read_route_file
 
     route, claims = read_route_file(args.route)
+    route = route_symmetry(args, route)
     given = orientation_file_given(args) or args.grid
     ref = orientation_source(args) if given else None
     v = validate_route(route, ref, claims=claims)
@@ -41,5 +43,6 @@ def register(sub) -> None:
     p.add_argument("route", metavar="ROUTE.json")
     add_grid(p)
     add_orientation_files(p)  # the orientation set of a custom-set route
+    add_symmetry(p)
     p.add_argument("--json", action="store_true", help="machine-readable output")
     p.set_defaults(func=run)

@@ -83,11 +83,7 @@ def _quick_estimate(p: RouteProblem) -> str:
     samples = 300
     try:
         r = estimate_route_count(
-            p.quaternions,
-            p.metric,
-            start=p.label(p.first),
-            end=p.label(p.end),
-            closed=p.closed,
+            p,  # the problem itself: its metric, ends and symmetry
             samples=samples,
             seed=0,
             method="smc",
