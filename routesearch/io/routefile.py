@@ -30,8 +30,8 @@ the short rotation, q_k · q_(k+1) >= 0), for the paper metric the representativ
 Angles are radians: ``angle`` under the file's metric, ``rotation_angle`` the SO(3) angle of the
 step's relative rotation. :func:`load_route` validates a file against the schema and then checks
 the numbers (finite, unit norm within :data:`UNIT_TOL`, consistent lengths, distinct
-orientations, increasing times); :func:`validate_route` independently re-derives the route from
-the polytope's own vertices.
+orientations, increasing times); :func:`routesearch.io.route_validation.validate_route`
+independently re-derives the route from the set's own orientations.
 """
 
 from __future__ import annotations

@@ -15,7 +15,8 @@ from bad_inputs import given_route as _given
 from routesearch import OrientationSet, RouteProblem, load_route, save_route, shortest_route
 from routesearch.core.grids import grid_orientations, grid_set
 from routesearch.errors import RouteFileError
-from routesearch.io.routefile import route_from_labels, validate_route
+from routesearch.io.route_validation import validate_route
+from routesearch.io.routefile import route_from_labels
 
 
 @pytest.mark.parametrize("spec", ["hopf:0", "random:30:4", "group:T"])

@@ -7,12 +7,12 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from routesearch import RouteFileError, orientation_set
+from routesearch.io.route_validation import validate_route
 from routesearch.io.routefile import (
     load_route,
     route_from_json,
     route_from_labels,
     save_route,
-    validate_route,
 )
 
 PAPER_ROUTE = [1, 12, 11, 3, 8, 10, 2, 7, 9, 6, 5, 4]
