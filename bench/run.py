@@ -47,6 +47,8 @@ CASES = {
     "estimate": "case_estimate",
     "general": "case_general",
     "symmetry": "case_symmetry",
+    "shapes": "case_shapes",
+    "scale": "case_scale",
 }
 
 SCHEMA = "routesearch.benchmarks/1"

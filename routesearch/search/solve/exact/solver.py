@@ -10,11 +10,10 @@ an :class:`ExactOutcome`. Steps, each bounded by the one wall-clock deadline:
 3. the Held-Karp 1-tree bound with subgradient penalties, proved in real arithmetic;
 4. sets above :data:`BRANCH_CUT_MAX`: more rounds of local search in the time left, and the
    Held-Karp bound is the answer; otherwise
-5. alpha-nearness elimination: an edge whose every 1-tree exceeds the best route (less half of
-   ``LENGTH_TOL``) is in no shorter route; while it keeps too many edges, more local search and
-   a resumed Held-Karp ascent (:mod:`.refine`), then on the surviving graph
-6. branch-and-cut with subtour and 2-matching cuts, reliability branching (:mod:`.branching`)
-   and real (safe) dual bounds.
+5. the subtour/2-matching LP on the complete graph by pricing (:mod:`.root`), routes built from
+   its values and local search on its cheap edges, reduced-cost elimination and branch-and-cut
+   with subtour and 2-matching cuts, reliability branching and real (safe) dual bounds until the
+   proof, the asked gap or the deadline (:mod:`.lpphase`).
 
 ``OPTIMAL`` only when the proved bound meets the route within ``LENGTH_TOL``; otherwise the
 best route, the proved bound and the gap, and the reason. SIGINT/SIGTERM stop the search:
@@ -31,8 +30,8 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from routesearch.core.metrics import LENGTH_TOL
+from routesearch.core.neighbours import OrientationTree
 from routesearch.errors import Terminated
-from routesearch.search.solve.exact.branchcut import branch_and_cut
 from routesearch.search.solve.exact.costs import (
     DENSE_LIMIT,
     TourCosts,
@@ -40,14 +39,11 @@ from routesearch.search.solve.exact.costs import (
     tour_costs,
 )
 from routesearch.search.solve.exact.ils import neighbour_lists
-from routesearch.search.solve.exact.onetree import bound_margin, held_karp, one_tree
-from routesearch.search.solve.exact.primal import first_tour, two_opt_tour
-from routesearch.search.solve.exact.refine import (
-    MAX_EDGES_PER_NODE,
-    improve_large,
-    tighten,
-    valid_tour,
-)
+from routesearch.search.solve.exact.lpphase import prove, tour_from_edges
+from routesearch.search.solve.exact.onetree import dense_proof, held_karp
+from routesearch.search.solve.exact.primal import first_tour, start_tour
+from routesearch.search.solve.exact.refine import improve_large, valid_tour
+from routesearch.search.solve.exact.sparsebound import sparse_bound
 
 __all__ = ["ENUMERATE_MAX", "LENGTH_TOL", "ExactInterrupted", "ExactOutcome", "solve_exact"]
 
@@ -60,7 +56,10 @@ CANDIDATES = 10
 BRANCH_CUT_MAX = 2000
 #: Share of the time limit kept back after the search's deadline.
 DEADLINE_RESERVE = 0.005
-#: Time per edge of the complete graph that alpha-nearness elimination needs (O(N^2) arrays;
+#: Time per orientation that the sparse path needs to set up (k-d tree, neighbour lists, one
+#: sparse bound); measured ~25 us at 36,864 on the shared machine, doubled.
+SECONDS_PER_NODE = 5e-5
+#: Time per edge of the complete graph that the priced LP and its elimination need (O(N^2) arrays;
 #: twice what it took at N = 2000 on the shared 2-core machine): with less time left than that
 #: the Held-Karp bound is the answer, so that the time limit holds.
 SECONDS_PER_EDGE = 2.5e-7
@@ -134,19 +133,6 @@ def _route_from_tour(costs: TourCosts, tour: list[int]) -> list[int]:
     if (s is not None and order[0] != s) or (s is None and e is not None and order[-1] != e):
         order = order[::-1]
     return order
-
-
-def _tour_from_edges(size: int, edges: list[tuple[int, int]]) -> list[int]:
-    nbr: dict[int, list[int]] = {v: [] for v in range(size)}
-    for a, b in edges:
-        nbr[a].append(b)
-        nbr[b].append(a)
-    tour, prev, node = [size - 1], None, size - 1
-    for _ in range(size - 1):
-        nxt = nbr[node][0] if nbr[node][0] != prev else nbr[node][1]
-        tour.append(nxt)
-        prev, node = node, nxt
-    return tour
 
 
 def _enumerate(costs: TourCosts) -> tuple[list[int], float]:
@@ -227,7 +213,7 @@ def _interrupted(costs: TourCosts, keep: dict, cause: BaseException, t0: float) 
     """The outcome of a search stopped by ``cause``: the best route kept, the bound proved."""
     tour: list[int] | None = None if keep["tour"] is None else np.asarray(keep["tour"]).tolist()
     if tour is None or not valid_tour(costs, tour):
-        tour = list(two_opt_tour(costs, deadline=time.perf_counter()))  # nearest neighbour
+        tour = list(start_tour(costs, keep.get("nbr")))
     what = "SIGINT" if isinstance(cause, KeyboardInterrupt) else "SIGTERM"
     length = costs.tour_length(tour)
     lb = min(keep["bound"], length)
@@ -264,8 +250,8 @@ def _solve(costs, t0, time_limit, gap, seed, progress, keep) -> ExactOutcome:
         tour, length = _enumerate(costs)
         why = f"every route through the {n} orientations was enumerated and compared"
         return done(tour, length, why, {"method": "enumeration"})
-    if deadline - time.perf_counter() < SECONDS_PER_EDGE * costs.size**2:
-        return _no_time(costs, done)
+    if deadline - time.perf_counter() < _setup_seconds(costs):
+        return _no_time(costs, done, keep)
     large = costs.size - 1 > BRANCH_CUT_MAX
     tour, upper, hk, stats, hk_why = _route_and_bound(costs, deadline, seed, progress, t0, keep)
     if large and upper - hk.bound > max(LENGTH_TOL, gap * upper):
@@ -273,8 +259,8 @@ def _solve(costs, t0, time_limit, gap, seed, progress, keep) -> ExactOutcome:
         stats["ils_rounds"] = keep.get("rounds", 0)
         if progress is not None:
             progress(upper, hk.bound, time.perf_counter() - t0)
-    if hk.is_tour:  # the 1-tree is itself a route: take it if shorter
-        t = _tour_from_edges(costs.size, hk.tree.edges())
+    if hk.is_tour and hk.tree is not None:  # the 1-tree is itself a route: take it if shorter
+        t = tour_from_edges(costs.size, hk.tree.edges())
         if valid_tour(costs, t) and costs.tour_length(t) < upper:
             tour, upper = t, costs.tour_length(t)
     if upper - hk.bound <= LENGTH_TOL or costs.dense is None or large:
@@ -290,25 +276,48 @@ def _solve(costs, t0, time_limit, gap, seed, progress, keep) -> ExactOutcome:
     if gap > 0 and (upper - hk.bound) <= gap * upper:
         return done(tour, hk.bound, hk_why + f"; within the requested gap {gap:g}", stats)
     if deadline - time.perf_counter() < SECONDS_PER_EDGE * costs.size**2:
-        why = hk_why + "; no time left for alpha-nearness and branch-and-cut, so this is the bound"
+        why = hk_why + "; no time left for the LP and branch-and-cut, so this is the bound"
         return done(tour, hk.bound, why, stats)
-    return _branch_and_cut_phase(
+    return _lp_phase(
         costs, tour, upper, hk, deadline, gap, progress, t0, stats, hk_why, done, keep, seed
     )
 
 
-def _no_time(costs, done) -> ExactOutcome:
-    """The answer when the time limit is (nearly) spent before the search: the nearest-neighbour
-    route and the minimum 1-tree without penalties (proved as in :mod:`.onetree`)."""
-    tour = two_opt_tour(costs, deadline=time.perf_counter())  # nearest neighbour only
-    pi = np.zeros(costs.size - 1)
-    tree = one_tree(costs, pi)
-    bound = tree.value - bound_margin(costs, pi, tree.value)
+def _setup_seconds(costs) -> float:
+    """Time the search needs before it can improve on the quick answer of :func:`_no_time`:
+    O(N^2) with a stored matrix (the LP prices every pair), O(N k log N) without."""
+    if costs.dense is not None:
+        return SECONDS_PER_EDGE * costs.size**2
+    return SECONDS_PER_NODE * costs.size
+
+
+def _prover(costs, keep):
+    """How a bound is proved for given penalties: the dense 1-tree, or the sparse bound of
+    :mod:`.sparsebound` (k-d tree radius queries) when no matrix is stored."""
+    if costs.dense is not None:
+        return dense_proof
+    if "tree" not in keep:
+        keep["tree"] = OrientationTree(costs.quaternions(), costs.metric)
+
+    def prove(c, pi):
+        return sparse_bound(c, pi, keep["tree"]).bound, None
+
+    return prove
+
+
+def _no_time(costs, done, keep) -> ExactOutcome:
+    """The answer when the time limit is (nearly) spent before the search: a quick route
+    (:func:`.primal.start_tour`) and the minimum 1-tree without penalties (proved as in
+    :mod:`.onetree` or :mod:`.sparsebound`)."""
+    nbr = None if costs.dense is not None else neighbour_lists(costs)
+    tour = start_tour(costs, nbr)
+    bound, _ = _prover(costs, keep)(costs, np.zeros(costs.size - 1))
     why = (
         f"1-tree bound {bound:.9f} (no penalties: the time limit was spent before the search "
-        "began; the route is the nearest-neighbour route)"
+        "began; the route is the quick first route)"
     )
-    return done(tour, bound, why, {"first_route": "nearest neighbour", "held_karp": bound})
+    how = "nearest neighbour" if nbr is None else "greedy on neighbour lists"
+    return done(tour, bound, why, {"first_route": how, "held_karp": bound})
 
 
 def _route_and_bound(costs, deadline, seed, progress, t0, keep):
@@ -324,15 +333,18 @@ def _route_and_bound(costs, deadline, seed, progress, t0, keep):
     steps.append(f"first route by {source}: {upper:.9f} rad")
     edges = list(zip(tour, tour[1:] + tour[:1], strict=True))
     cand = keep["cand"] = candidate_edges(costs, CANDIDATES, edges)
-    hk_share = 0.7 if large else 0.3  # large: the rest for more local search
+    # large: the rest for more local search; otherwise the priced LP gives the bound, and the
+    # ascent only its penalties' 1-tree edges as the LP's first columns
+    hk_share = 0.7 if large else 0.1
     hk_deadline = time.perf_counter() + hk_share * (deadline - time.perf_counter())
     # large sets get no branch-and-cut: let the ascent use the time it is given
     hk = held_karp(
         costs,
         upper,
+        prove=_prover(costs, keep),
         deadline=hk_deadline,
         candidates=cand,
-        max_iter=20_000 if large else None,
+        max_iter=20_000 if large else min(300, 2 * costs.size),
         on_progress=None
         if progress is None
         else (lambda b: progress(upper, b, time.perf_counter() - t0)),
@@ -353,74 +365,15 @@ def _hk_why(hk) -> str:
     )
 
 
-def _branch_and_cut_phase(
-    costs, tour, upper, hk, deadline, gap, progress, t0, stats, hk_why, done, keep, seed
-):
-    m = costs.size - 1
-    resumed = hk
-    tour, upper, hk, (ei, ej, excluded) = tighten(
-        costs,
-        tour,
-        upper,
-        hk,
-        deadline,
-        seed,
-        keep,
-        stats,
-        min_left=4 * SECONDS_PER_EDGE * costs.size**2,
-    )
-    if hk is not resumed:  # the resumed ascent proved more
-        hk_why = _hk_why(hk) + f" (resumed {stats['hk_passes']} times)"
-        stats["held_karp"] = hk.bound
-        keep["bound"], keep["why"] = hk.bound, hk_why
-        keep["steps"].append(hk_why)
-    stats["edges_kept"] = int(len(ei))
-    stats["edges_total"] = int(m * (m - 1) // 2 + np.isfinite(costs.special).sum())
-    fixed = np.isin(ej, list(costs.forced)) & (ei == m)
-    cost = costs.edge_cost(ei, ej)
-    if len(ei) > MAX_EDGES_PER_NODE * costs.size or time.perf_counter() > deadline:
-        # the route is too far from the bound (or no time is left) for the LP to pay
-        why = (
-            f"{hk_why}; alpha-nearness kept {len(ei)} of {stats['edges_total']} edges, too many "
-            "for branch-and-cut in the time left, so this is the bound"
-        )
-        return done(tour, hk.bound, why, stats)
+def _lp_phase(costs, tour, upper, hk, deadline, gap, progress, t0, stats, hk_why, done, keep, seed):
+    """The priced root LP and branch-and-cut (:mod:`.lpphase`), reporting as it goes."""
 
     def report(best, bound):
-        proved = max(min(bound, excluded), hk.bound)
-        if proved > keep["bound"]:  # for a signal: the bound branch-and-cut has proved so far
-            keep["bound"] = proved
-            keep["why"] = (
-                f"{hk_why}; alpha-nearness kept {len(ei)} edges (every route through an "
-                f"eliminated edge is >= {excluded:.9f}); branch-and-cut on them had proved "
-                f"{proved:.9f} when stopped"
-            )
+        if bound > keep["bound"]:  # for a signal: the bound proved so far
+            keep["bound"] = bound
+            keep["why"] = f"{hk_why}; the LP and branch-and-cut had proved {bound:.9f} when stopped"
         if progress is not None:
-            progress(best, proved, time.perf_counter() - t0)
+            progress(best, bound, time.perf_counter() - t0)
 
-    bc = branch_and_cut(
-        costs.size,
-        ei,
-        ej,
-        cost,
-        fixed_one=fixed,
-        upper=upper,
-        prune_tol=LENGTH_TOL / 2,
-        deadline=deadline,
-        stop_gap=gap * upper,
-        on_progress=report,
-    )
-    stats.update(nodes=bc.nodes, cuts=bc.cuts)
-    if bc.tour_edges is not None and bc.tour_length < upper:
-        tour = _tour_from_edges(costs.size, bc.tour_edges)
-        upper = costs.tour_length(tour)
-    lb = max(hk.bound, min(bc.bound, excluded))
-    why = (
-        f"{hk_why}; alpha-nearness kept {len(ei)} of {stats['edges_total']} edges (every route "
-        f"through an eliminated edge is >= {excluded:.9f}); branch-and-cut on them "
-        f"({bc.nodes} nodes, {bc.cuts} subtour and 2-matching cuts, bounds from HiGHS duals "
-        f"checked in real arithmetic): {bc.status.lower()}, bound {bc.bound:.9f}"
-    )
-    if bc.status != "OPTIMAL":
-        why += " (stopped by the time limit or the requested gap)"
-    return done(tour, lb, why, stats)
+    tour, lb, why = prove(costs, tour, upper, hk, deadline, gap, seed, keep, stats, report)
+    return done(tour, lb, f"{hk_why}; {why}", stats)
