@@ -8,6 +8,9 @@ from __future__ import annotations
 
 __all__ = [
     "mention",
+    "shown",
+    "spelled",
+    "python_spelling",
     "RouteSearchError",
     "InvalidInputError",
     "InfeasibleRouteError",
@@ -42,6 +45,25 @@ def mention(param: str, value: object = True) -> str:
     return f"{_MARK}{param}{_MARK}{value!r}{_MARK}"
 
 
+def shown(value: object, width: int = 40) -> str:
+    """A value as an error message shows it: its Python spelling (numpy scalars as the numbers
+    they hold, never ``np.float64(...)``), cut to ``width`` characters.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> shown(np.float64(0.5)), shown(np.int64(-3)), shown(np.str_("xml")), shown(float("inf"))
+    ('0.5', '-3', "'xml'", 'inf')
+    >>> shown("9" * 100, width=12)
+    "'9999999..."
+    """
+    item = getattr(value, "item", None)
+    if callable(item) and getattr(value, "shape", None) == ():  # a numpy scalar or 0-d array
+        value = item()
+    text = repr(value)
+    return text if len(text) <= width else text[: max(width - 3, 1)] + "..."
+
+
 class RouteSearchError(Exception):
     """Base class of all errors routesearch raises on purpose.
 
@@ -71,17 +93,31 @@ class RouteSearchError(Exception):
 
     def told(self, spell) -> str:
         """The message with each :func:`mention` spelled by ``spell(param, value)``."""
-        parts = self.message.split(_MARK)
-        out = parts[0::3]
-        names, values = parts[1::3], parts[2::3]
-        text = out[0]
-        for k, (name, value) in enumerate(zip(names, values, strict=True)):
-            text += spell(name, _value(value)) + out[k + 1]
-        return text
+        return spelled(self.message, spell)
 
     def __str__(self) -> str:
-        text = self.told(_python_spelling)
+        text = self.told(python_spelling)
         return f"{self.param}: {text}" if self.param else text
+
+
+def spelled(text: str, spell=None) -> str:
+    """``text`` with each :func:`mention` in it spelled by ``spell(param, value)`` (default: as
+    Python reads it). For errors, :meth:`RouteSearchError.told`; for notes that name
+    parameters too (what a reader did to a file, and how to undo it).
+
+    Examples
+    --------
+    >>> spelled(f"read as degrees; if they are radians, drop {mention('degrees')}")
+    'read as degrees; if they are radians, drop degrees=True'
+    """
+    spell = python_spelling if spell is None else spell
+    parts = text.split(_MARK)
+    out = parts[0::3]
+    names, values = parts[1::3], parts[2::3]
+    told = out[0]
+    for k, (name, value) in enumerate(zip(names, values, strict=True)):
+        told += spell(name, _value(value)) + out[k + 1]
+    return told
 
 
 def _value(text: str) -> object:
@@ -90,7 +126,9 @@ def _value(text: str) -> object:
     return ast.literal_eval(text)
 
 
-def _python_spelling(param: str, value: object) -> str:
+def python_spelling(param: str, value: object) -> str:
+    """A mentioned parameter as Python reads it: ``force=True``, ``unique='symmetry'``, or the
+    name alone for ``value=None``."""
     return param if value is None else f"{param}={value!r}"
 
 

@@ -89,9 +89,9 @@ def orientation_input(args):
         select=getattr(args, "select", None),
     )
     if read.rows.note:
-        from routesearch.cli.parser import in_flags
+        from routesearch.cli.parser import cli_spelling
 
-        note(f"routesearch: note: {in_flags(read.orientations.source)}")
+        note(f"routesearch: note: {read.described(cli_spelling)}")
     return read.orientations, read.rows
 
 

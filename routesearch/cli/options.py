@@ -9,6 +9,7 @@ from __future__ import annotations
 import argparse
 import math
 
+from routesearch.cli.parser import in_cli_words
 from routesearch.core.metrics import METRICS
 from routesearch.core.polytopes import POLYTOPES, polytope_name
 from routesearch.core.seeds import MAX_SEED, check_seed
@@ -44,7 +45,7 @@ def polytope_arg(value: str) -> str:
     try:
         return polytope_name(value)
     except RouteSearchError as exc:
-        raise argparse.ArgumentTypeError(exc.message) from None
+        raise argparse.ArgumentTypeError(in_cli_words(exc.message)) from None
 
 
 def add_polytope(p: argparse.ArgumentParser, *, default: str | None = "24-cell") -> None:
@@ -258,7 +259,7 @@ def checked_by(check, name: str):
         try:
             return check(_number(text))
         except InvalidInputError as exc:
-            raise argparse.ArgumentTypeError(exc.message) from None
+            raise argparse.ArgumentTypeError(in_cli_words(exc.message)) from None
 
     parse.__name__ = name
     return parse

@@ -12,11 +12,13 @@ from __future__ import annotations
 import argparse
 import re
 
-from routesearch.errors import RouteSearchError
+from routesearch.errors import RouteSearchError, spelled
 
 __all__ = [
     "FLAG_OF",
     "Parser",
+    "cli_spelling",
+    "in_cli_words",
     "error_line",
     "flag_for",
     "in_flags",
@@ -39,6 +41,7 @@ FLAG_OF: dict[str, str | None] = {
     "angles": None,
     "path": "--output",
     "spec": "--grid",
+    "seq": "--euler",
 }
 
 
@@ -55,10 +58,25 @@ def flag_for(param: str) -> str | None:
     return "--" + param.replace("_", "-")
 
 
-def _spelled(param: str, value: object) -> str:
-    """A parameter mentioned in a message, as typed on the command line (``--unique symmetry``)."""
+def cli_spelling(param: str, value: object) -> str:
+    """A parameter mentioned in a message, as typed on the command line (``--unique symmetry``).
+
+    ``form`` is the one parameter whose value is the flag: ``form='ebsd'`` is ``--ebsd``.
+
+    Examples
+    --------
+    >>> [cli_spelling(*m) for m in [("force", True), ("unique", "symmetry"), ("form", "ebsd")]]
+    ['--force', '--unique symmetry', '--ebsd']
+    """
+    if param == "form":
+        return f"--{value}"
     flag = flag_for(param) or param
     return flag if value is None or value is True else f"{flag} {value}"
+
+
+def in_cli_words(text: str) -> str:
+    """A library text (a message, a note) with the parameters it mentions as flags."""
+    return spelled(text, cli_spelling)
 
 
 def error_line(exc: RouteSearchError) -> str:
@@ -75,7 +93,7 @@ def error_line(exc: RouteSearchError) -> str:
     >>> error_line(InvalidInputError(f"npy holds no orbit sizes; {mention('unique', 'none')}"))
     'npy holds no orbit sizes; --unique none'
     """
-    text = exc.told(_spelled).strip()
+    text = exc.told(cli_spelling).strip()
     line = text.splitlines()[0] if text else type(exc).__name__
     if exc.param:
         flag = flag_for(exc.param)

@@ -6,7 +6,7 @@ from fractions import Fraction
 
 import numpy as np
 
-from routesearch.errors import InvalidInputError
+from routesearch.errors import InvalidInputError, shown
 
 __all__ = ["format_angle", "parse_angle_symbol", "symbolic_angle"]
 
@@ -49,7 +49,7 @@ def parse_angle_symbol(symbol: str) -> float:
         return float(Fraction(int(num), int(den) if den else 1)) * np.pi
     except (ValueError, ZeroDivisionError):
         raise InvalidInputError(
-            f"cannot read angle {symbol!r}; expected e.g. 0, π/3, 2π/3"
+            f"cannot read angle {shown(symbol)}; expected e.g. 0, π/3, 2π/3", param="symbol"
         ) from None
 
 

@@ -55,7 +55,7 @@ def quotient_graph(
     n = len(q)
     labels = list(range(1, n + 1)) if labels is None else list(labels)
     if len(labels) != n or len(set(labels)) != n:
-        raise InvalidInputError(f"Expected {n} distinct labels, got {len(labels)}")
+        raise InvalidInputError(f"expected {n} distinct labels, got {len(labels)}", param="labels")
     a = angle_matrix(q, metric)
     rot = rotation_angle_matrix(q)
     values, level = distance_levels(a)

@@ -32,7 +32,7 @@ from routesearch.core.point_groups import (
     point_group,
 )
 from routesearch.core.quaternions import TOL
-from routesearch.errors import InvalidInputError
+from routesearch.errors import InvalidInputError, shown
 
 __all__ = [
     "LENGTH_TOL",
@@ -57,7 +57,9 @@ LENGTH_TOL = 1e-9
 def check_metric(metric: str) -> str:
     """Return ``metric`` if it is one of :data:`METRICS`, else raise a clear error."""
     if metric not in METRICS:
-        raise InvalidInputError(f"unknown metric {metric!r}; accepted: {', '.join(METRICS)}")
+        raise InvalidInputError(
+            f"unknown metric {shown(metric)}; accepted: {', '.join(METRICS)}", param="metric"
+        )
     return metric
 
 

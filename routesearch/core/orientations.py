@@ -24,7 +24,7 @@ from routesearch.core.duplicates import find_duplicate_orientations, first_appea
 from routesearch.core.point_groups import PointGroup, equivalent_pair, point_group
 from routesearch.core.polytopes import POLYTOPES, polytope_name, polytope_vertices
 from routesearch.core.quaternions import TOL, canonical_sign, check_quaternions
-from routesearch.errors import InvalidInputError
+from routesearch.errors import InvalidInputError, shown
 
 __all__ = [
     "MIN_ROUTE",
@@ -130,12 +130,16 @@ class OrientationSet:
         accepted = f"{self.name} has labels 1..{len(self)}"
         try:
             k = int(str(label).strip()) if isinstance(label, str) else int(label)
-        except (TypeError, ValueError):
-            raise InvalidInputError(f"label {label!r} is not an integer; {accepted}") from None
+        except (TypeError, ValueError, OverflowError):
+            raise InvalidInputError(
+                f"label {shown(label)} is not an integer; {accepted}", param="label"
+            ) from None
         if isinstance(label, float) and label != k or isinstance(label, bool):
-            raise InvalidInputError(f"label {label!r} is not an integer; {accepted}")
+            raise InvalidInputError(
+                f"label {shown(label)} is not an integer; {accepted}", param="label"
+            )
         if not 1 <= k <= len(self):
-            raise InvalidInputError(f"label {label!r} out of range; {accepted}")
+            raise InvalidInputError(f"label {shown(label)} out of range; {accepted}", param="label")
         return k - 1
 
 
@@ -204,14 +208,15 @@ def as_orientation_set(orientations: Orientations) -> OrientationSet:
         return orientations
     if isinstance(orientations, str):
         return orientation_set(orientations)
-    q = check_quaternions(_from_rotation(orientations))
+    q = check_quaternions(_from_rotation(orientations), param="orientations")
     # q and -q are one orientation; a route visits each orientation once (O(n log n))
     same = find_duplicate_orientations(q)
     if same is not None:
         i, j = same[0] + 1, same[1] + 1
         raise InvalidInputError(
             f"quaternions {i} and {j} (1-based) are the same orientation (q and ±q); give each "
-            "orientation once (see routesearch.core.orientations.antipode_quotient)"
+            "orientation once (see routesearch.core.orientations.antipode_quotient)",
+            param="orientations",
         )
     return OrientationSet("custom set", q, "user-supplied quaternions (w, x, y, z)")
 
@@ -268,7 +273,7 @@ def orientation_quaternions(orientations: Orientations) -> np.ndarray:
         return orientations.quaternions
     if isinstance(orientations, str):
         return orientation_set(orientations).quaternions
-    return check_quaternions(_from_rotation(orientations))
+    return check_quaternions(_from_rotation(orientations), param="orientations")
 
 
 def _from_rotation(x):

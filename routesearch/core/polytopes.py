@@ -11,7 +11,7 @@ import itertools
 
 import numpy as np
 
-from routesearch.errors import InvalidInputError
+from routesearch.errors import InvalidInputError, shown
 
 __all__ = ["POLYTOPES", "polytope_name", "polytope_vertices"]
 
@@ -93,7 +93,8 @@ def polytope_name(name: str) -> str:
     key = _ALIASES.get(key, key)
     if key not in POLYTOPES:
         raise InvalidInputError(
-            f"unknown polytope {name!r}; accepted: {', '.join(POLYTOPES)} (alias 8-cell)"
+            f"unknown polytope {shown(name)}; accepted: {', '.join(POLYTOPES)} (alias 8-cell)",
+            param="polytope",
         )
     return key
 

@@ -13,7 +13,7 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import ArrayLike
 
-from routesearch.errors import InvalidInputError
+from routesearch.errors import InvalidInputError, shown
 
 __all__ = [
     "FRAMES",
@@ -61,7 +61,7 @@ def _refuse_kind(kind: str, name: str, param: str | None) -> None:
         "M": "dates",
         "m": "time spans",
         "V": "records",
-    }.get(kind, f"values of numpy kind {kind!r}")
+    }.get(kind, f"values of numpy kind {shown(kind)}")
     raise InvalidInputError(
         f"{name} must be real numbers (integers or floats), got {what}", param=param
     )
@@ -134,7 +134,7 @@ def row_norms(q: np.ndarray) -> np.ndarray:
 
 
 def check_quaternions(
-    q: ArrayLike, *, name: str = "quaternions", tol: float = UNIT_TOL
+    q: ArrayLike, *, name: str = "quaternions", tol: float = UNIT_TOL, param: str | None = None
 ) -> np.ndarray:
     """Validate ``q`` as unit quaternions ``(w, x, y, z)`` and return a float64 ``(n, 4)`` array.
 
@@ -148,19 +148,23 @@ def check_quaternions(
     >>> check_quaternions([[1, 0, 0, 0]]).shape
     (1, 4)
     """
-    arr = as_real_array(q, name=name)
+    param = name if param is None else param
+    arr = as_real_array(q, name=name, param=param)
     if arr.ndim != 2 or arr.shape[1] != 4 or arr.shape[0] == 0:
-        raise InvalidInputError(f"Expected {name} of shape (n, 4) with n >= 1, got {arr.shape}")
+        raise InvalidInputError(
+            f"expected {name} of shape (n, 4) with n >= 1, got {arr.shape}", param=param
+        )
     if not np.all(np.isfinite(arr)):
         bad = int(np.argwhere(~np.isfinite(arr))[0, 0])
-        raise InvalidInputError(f"{name}[{bad}] is not finite: {arr[bad].tolist()}")
+        raise InvalidInputError(f"{name}[{bad}] is not finite: {arr[bad].tolist()}", param=param)
     norms = row_norms(arr)
     off = np.abs(norms - 1.0)
     if np.any(off > tol):
         bad = int(np.argmax(off))
         raise InvalidInputError(
             f"{name}[{bad}] has norm {norms[bad]:.9g}; unit quaternions are required "
-            f"(tolerance {tol:g})"
+            f"(tolerance {tol:g})",
+            param=param,
         )
     return arr / norms[:, None]
 
@@ -184,9 +188,9 @@ def canonical_sign(q: ArrayLike) -> np.ndarray:
 
 
 def _as_quaternion_array(q, name: str = "q") -> np.ndarray:
-    arr = as_real_array(q, name=name)
+    arr = as_real_array(q, name=name, param=name)
     if arr.ndim == 0 or arr.shape[-1] != 4:
-        raise InvalidInputError(f"Expected {name} of shape (..., 4), got {arr.shape}")
+        raise InvalidInputError(f"expected {name} of shape (..., 4), got {arr.shape}", param=name)
     return arr
 
 
@@ -314,7 +318,7 @@ def angular_velocity_from_quaternion(
     [0.0, 0.0, 0.3]
     """
     if frame not in FRAMES:
-        raise InvalidInputError(f"frame {frame!r} is not one of {', '.join(FRAMES)}")
+        raise InvalidInputError(f"{shown(frame)} is not one of {', '.join(FRAMES)}", param="frame")
     q = _as_quaternion_array(q)
     qdot = _as_quaternion_array(qdot, "qdot")
     if frame == "space":

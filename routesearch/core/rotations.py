@@ -14,7 +14,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from routesearch.core.quaternions import quaternion_conjugate, quaternion_multiply
-from routesearch.errors import InvalidInputError
+from routesearch.errors import InvalidInputError, shown
 from routesearch.results import Result
 
 __all__ = ["StepRotations", "step_rotations"]
@@ -99,7 +99,7 @@ def step_rotations(
     elif frame == "space":
         rel = quaternion_multiply(b, quaternion_conjugate(a))
     else:
-        raise InvalidInputError(f"frame must be 'body' or 'space', got {frame!r}")
+        raise InvalidInputError(f"must be 'body' or 'space', got {shown(frame)}", param="frame")
     # q and -q are the same rotation: take w >= 0 so the angle lies in [0, π].
     rel = rel * np.where(rel[:, :1] < 0, -1.0, 1.0)
     angle = 2.0 * np.arccos(np.clip(rel[:, 0], -1.0, 1.0))

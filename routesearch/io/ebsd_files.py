@@ -36,7 +36,7 @@ import warnings
 
 import numpy as np
 
-from routesearch.errors import RouteFileError
+from routesearch.errors import RouteFileError, mention
 
 __all__ = ["EBSD_SUFFIXES", "EbsdOrientations", "parse_select", "read_ebsd"]
 
@@ -55,8 +55,8 @@ def _count(text: str, what: str, spec: str, *, low: int = 1) -> int:
         value = low - 1
     if not low <= value <= 2**32 - 1:
         raise RouteFileError(
-            f"select {spec[:40]!r}: {what} must be an integer in {low}..{2**32 - 1}, got "
-            f"{text[:20]!r}"
+            f"{spec[:40]!r}: {what} must be an integer in {low}..{2**32 - 1}, got {text[:20]!r}",
+            param="select",
         )
     return value
 
@@ -75,7 +75,7 @@ def parse_select(spec: str) -> list[tuple[str, object]]:
             steps.append(("random", (_count(n, "N", spec), _count(seed, "SEED", spec, low=0))))
         else:
             raise RouteFileError(
-                f"select {str(spec)[:40]!r} not understood; accepted: {_SELECT_FORMS}"
+                f"{str(spec)[:40]!r} not understood; accepted: {_SELECT_FORMS}", param="select"
             )
     return steps
 
@@ -178,7 +178,7 @@ def read_ebsd(path: str | os.PathLike, *, select: str | None = None) -> EbsdOrie
     dropped = int(xmap.size) - len(indexed)
     keep = _apply(steps, indexed, xmap, name)
     if len(keep) == 0:
-        raise RouteFileError(f"{name}: no indexed pixel left after select {select!r}")
+        raise RouteFileError(f"{name}: no indexed pixel left after {mention('select', select)}")
     ids = sorted({int(i) for i in np.unique(np.asarray(xmap.phase_id)[keep])})
     phases = dict(xmap.phases)
     groups = {phases[i].point_group.name if phases[i].point_group else None for i in ids}
@@ -186,7 +186,7 @@ def read_ebsd(path: str | os.PathLike, *, select: str | None = None) -> EbsdOrie
         listed = ", ".join(f"{phases[i].name} ({phases[i].point_group.name})" for i in ids)
         raise RouteFileError(
             f"{name}: the pixels kept belong to phases of different symmetry ({listed}); keep "
-            "one with select='phase:NAME'"
+            f"one with {mention('select', 'phase:NAME')}"
         )
     group = groups.pop()
     if group is None:

@@ -25,6 +25,7 @@ from routesearch.errors import (
     Terminated,
     TooLargeError,
     mention,
+    shown,
 )
 from routesearch.io.outputs import atomic_output, check_output_path, partial_name
 from routesearch.results import Result
@@ -270,7 +271,7 @@ def write_optimal_routes(
     t0 = time.perf_counter()
     if fmt not in FORMATS:
         raise InvalidInputError(
-            f"unknown format {fmt!r}; accepted: {', '.join(FORMATS)}", param="fmt"
+            f"unknown format {shown(fmt)}; accepted: {', '.join(FORMATS)}", param="fmt"
         )
     if fmt == "npy" and unique == "symmetry":
         raise InvalidInputError(
@@ -295,7 +296,8 @@ def write_optimal_routes(
     if size > cap:
         raise TooLargeError(
             f"{expected} routes need about {size / 1e9:.3g} GB in {fmt}, more than "
-            f"{'the free disk space' if max_bytes is None else 'max_bytes'} ({cap / 1e9:.3g} GB); "
+            f"{'the free disk space' if max_bytes is None else mention('max_bytes', None)} "
+            f"({cap / 1e9:.3g} GB); "
             f"pass {mention('limit', None)} or {mention('unique', None)}, or count the routes "
             "instead of listing them"
         )
@@ -413,7 +415,9 @@ def stream_route_lines(stream, problem, *, fmt: str = "jsonl", limit=None, uniqu
     :func:`write_optimal_routes`). Returns the number of routes written.
     """
     if fmt not in ("jsonl", "csv"):
-        raise InvalidInputError(f"streamed listings are jsonl or csv, got {fmt!r}")
+        raise InvalidInputError(
+            f"streamed listings are jsonl or csv, got {shown(fmt)}", param="fmt"
+        )
     _, _, blocks = iter_route_blocks(problem, limit=limit, unique=unique)
     tables = token_table(problem.n, fmt)
     if fmt == "csv":

@@ -51,7 +51,7 @@ import numpy as np
 from routesearch.core.duplicates import DUPLICATE_ARC_TOL, find_duplicate_orientations
 from routesearch.core.orientations import MIN_ROUTE, OrientationSet
 from routesearch.core.quaternions import canonical_sign, row_norms
-from routesearch.errors import RouteFileError
+from routesearch.errors import RouteFileError, mention, python_spelling, spelled
 from routesearch.io.bounded_read import load_json_text, load_npy, read_text
 from routesearch.io.csv_headers import euler_columns, quaternion_columns
 from routesearch.io.ebsd_files import EBSD_SUFFIXES
@@ -82,8 +82,8 @@ RADIAN_LIMIT = 2 * math.pi + 1e-9
 
 _MATRIX_HEADER = tuple(f"r{i}{j}" for i in (1, 2, 3) for j in (1, 2, 3))
 _ORDER = (
-    "say their order with scalar_first=True (w, x, y, z) or scalar_last=True (x, y, z, w, the "
-    "order of scipy's as_quat() by default)"
+    f"say their order with {mention('scalar_first')} (w, x, y, z) or {mention('scalar_last')} "
+    "(x, y, z, w, the order of scipy's as_quat() by default)"
 )
 
 
@@ -92,7 +92,8 @@ class OrientationRows:
     """Unit quaternions ``(w, x, y, z)`` read from a file (active), with where each came from.
 
     ``where[k]`` names row ``k`` in the file ("line 5", "row 3", "pixel 17") for messages;
-    ``note`` says what was done to the input (normalised, converted), or is empty;
+    ``note`` says what was done to the input (normalised, converted), or is empty (``told``:
+    the same with the parameters it names marked, :func:`routesearch.errors.mention`);
     ``symmetry`` is the point group the file states (an EBSD phase's), or None; ``passive``
     whether the file's convention is passive.
     """
@@ -102,6 +103,7 @@ class OrientationRows:
     note: str = ""
     symmetry: str | None = None
     passive: bool = False
+    told: str = ""
 
 
 @dataclass(frozen=True)
@@ -110,6 +112,13 @@ class OrientationFile:
 
     orientations: OrientationSet
     rows: OrientationRows
+    #: The set's ``source`` with the parameters it names marked (:func:`routesearch.errors.mention`,
+    #: e.g. "drop degrees=True"): :meth:`described` spells them for another reader.
+    told: str = ""
+
+    def described(self, spell=python_spelling) -> str:
+        """What was read and done to it, the parameters named as ``spell`` spells them."""
+        return spelled(self.told, spell)
 
 
 def quaternions_from_rotation(rotation) -> np.ndarray:
@@ -141,7 +150,7 @@ def _ordered(q: np.ndarray, o: ReadOptions, name: str, what: str) -> np.ndarray:
 
 def _no_order_given(o: ReadOptions, name: str, why: str) -> None:
     if o.scalar_first or o.scalar_last:
-        flag = "scalar_first=True" if o.scalar_first else "scalar_last=True"
+        flag = mention("scalar_first" if o.scalar_first else "scalar_last")
         raise RouteFileError(f"{name}: {why}; {flag} is only for files that do not")
 
 
@@ -197,7 +206,7 @@ def _real(x) -> bool:
 
 def _text(path, suffix: str, name: str, accepted: str) -> str:
     if suffix in EBSD_SUFFIXES:
-        raise RouteFileError(f"{name} is an EBSD map; read it with form='ebsd'")
+        raise RouteFileError(f"{name} is an EBSD map; read it with {mention('form', 'ebsd')}")
     if suffix not in accepted.split(", "):
         raise RouteFileError(
             f"orientation file {name}: unknown format {suffix!r}; accepted: {accepted}"
@@ -259,7 +268,7 @@ def _read_matrices(path, suffix: str, name: str, o: ReadOptions) -> tuple:
         if not o.normalize:
             raise RouteFileError(
                 f"{name} {where[worst]}: not a rotation matrix (|R R^T - I| = {off[worst]:.3g} > "
-                f"{UNIT_TOL:g}); fix it or pass normalize=True for the nearest rotation"
+                f"{UNIT_TOL:g}); fix it or pass {mention('normalize')} for the nearest rotation"
             )
         m = m / scale[:, None, None]  # the nearest rotation of s R is that of R, for s > 0
         note = f"projected onto rotations, worst |R R^T - I| {off[worst]:.3g} ({where[worst]})"
@@ -290,14 +299,14 @@ def _euler_units(arr: np.ndarray, where: list[str], name: str, o: ReadOptions) -
         value = float(arr[k][turns[k]][0])
         raise RouteFileError(
             f"{name} {where[k]}: Euler angle {value:g} lies outside ±2π rad; if the angles are "
-            "degrees, pass degrees=True"
+            f"degrees, pass {mention('degrees')}"
         )
     if degrees and len(arr) > 1 and not np.any(turns):
         return (
             "all Euler angles lie within ±2π (±6.28) yet are read as degrees; if they are "
-            "radians, drop degrees=True"
+            f"radians, drop {mention('degrees')}"
             + (
-                " (bunge reads degrees: use --euler ZXZ for radians)"
+                f" (bunge reads degrees: use {mention('seq', 'ZXZ')} for radians)"
                 if o.seq and o.seq.lower() == "bunge"
                 else ""
             )
@@ -359,7 +368,7 @@ def _unit(q: np.ndarray, where: list[str], name: str, normalize: bool) -> tuple[
     if not normalize:
         raise RouteFileError(
             f"{name} {where[worst]}: norm {norms[worst]:.9g} is {off[worst]:.3g} off unit (more "
-            f"than {UNIT_TOL:g}); give unit quaternions or pass normalize=True"
+            f"than {UNIT_TOL:g}); give unit quaternions or pass {mention('normalize')}"
         )
     scaled = q / np.max(np.abs(q), axis=1)[:, None]  # exact powers aside, no digits lost
     return scaled / np.linalg.norm(scaled, axis=1)[
@@ -386,7 +395,8 @@ def _read(path, name: str, suffix: str, o: ReadOptions) -> OrientationRows:
     if o.passive and o.form in ("quaternions", "matrices"):
         q = q * np.array([1.0, -1.0, -1.0, -1.0])  # world -> body given: its inverse is active
         note = "; ".join(x for x in (note, "passive rotations inverted to active") if x)
-    return OrientationRows(q, tuple(where), note, symmetry, o.passive_data or o.form == "ebsd")
+    passive = o.passive_data or o.form == "ebsd"
+    return OrientationRows(q, tuple(where), spelled(note), symmetry, passive, told=note)
 
 
 def read_orientation_rows(path: str | os.PathLike, **options) -> OrientationRows:
@@ -445,10 +455,10 @@ def read_orientation_file(
     if len(rows.quaternions) < MIN_ROUTE:
         raise RouteFileError(f"{base}: fewer than two orientations; a route needs two or more")
     form = options.get("form", "quaternions")
-    note = f"{base} ({form})" + (f"; {rows.note}" if rows.note else "")
+    told = f"{base} ({form})" + (f"; {rows.told}" if rows.told else "")
     stem = os.path.splitext(base)[0]
-    oset = OrientationSet(name or stem, canonical_sign(rows.quaternions), note)
-    return OrientationFile(oset, rows)
+    oset = OrientationSet(name or stem, canonical_sign(rows.quaternions), spelled(told))
+    return OrientationFile(oset, rows, told)
 
 
 def load_orientation_set(

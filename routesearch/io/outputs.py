@@ -31,7 +31,7 @@ Examples
 >>> with atomic_output(d / "a.txt") as fh:  # doctest: +IGNORE_EXCEPTION_DETAIL
 ...     _ = fh.write("again")
 Traceback (most recent call last):
-OutputExistsError: output file '.../a.txt' exists; pass force=True to replace it
+OutputExistsError: path: file '.../a.txt' exists; pass force=True to replace it
 """
 
 from __future__ import annotations
@@ -174,37 +174,41 @@ def check_output_target(path: str | os.PathLike, *, force: bool = False) -> Path
     """
     text = os.fspath(path)
     if text == "":
-        raise RouteSearchError("output file name is empty; give a file name")
+        raise RouteSearchError("the file name is empty; give a file name", param="path")
     if text == "-":
-        raise RouteSearchError("output '-' (stdout) is not supported here; give a file name")
+        raise RouteSearchError("'-' (stdout) is not supported here; give a file name", param="path")
     p = Path(text)
     try:
         st = os.lstat(p)
     except FileNotFoundError:
         st = None
     except OSError as exc:
-        raise RouteSearchError(f"cannot use output {text!r}: {exc.strerror}") from None
+        raise RouteSearchError(f"cannot use {text!r}: {exc.strerror}", param="path") from None
     if st is not None:
         if stat.S_ISLNK(st.st_mode):
             with contextlib.suppress(OSError):
                 target_st = os.stat(p)
                 if not stat.S_ISREG(target_st.st_mode):
                     raise RouteSearchError(
-                        f"output {text!r} links to {_kind(target_st.st_mode)}; only regular "
-                        "files are written"
+                        f"{text!r} links to {_kind(target_st.st_mode)}; only regular files are "
+                        "written",
+                        param="path",
                     )
         elif not stat.S_ISREG(st.st_mode):
             raise RouteSearchError(
-                f"output {text!r} is {_kind(st.st_mode)}; only regular files are written"
-                + (f" ({mention('force')} does not change that)" if force else "")
+                f"{text!r} is {_kind(st.st_mode)}; only regular files are written"
+                + (f" ({mention('force')} does not change that)" if force else ""),
+                param="path",
             )
         if not force:
             raise OutputExistsError(
-                f"output file {text!r} exists; pass {mention('force')} to replace it"
+                f"file {text!r} exists; pass {mention('force')} to replace it", param="path"
             )
     parent = p.parent
     if not parent.is_dir():
-        raise RouteSearchError(f"directory {str(parent)!r} for output {text!r} does not exist")
+        raise RouteSearchError(
+            f"directory {str(parent)!r} of {text!r} does not exist", param="path"
+        )
     return p
 
 
@@ -237,8 +241,9 @@ def commit_exclusive(tmp: str | os.PathLike, target: str | os.PathLike) -> None:
         os.link(tmp, target)
     except FileExistsError:
         raise OutputExistsError(
-            f"output file {target!r} was created by another process while this run wrote it; "
-            f"that file is left as it is (pass {mention('force')} to replace it)"
+            f"file {target!r} was created by another process while this run wrote it; that "
+            f"file is left as it is (pass {mention('force')} to replace it)",
+            param="path",
         ) from None
     except OSError as exc:
         if exc.errno not in (errno.EPERM, errno.ENOTSUP, errno.EOPNOTSUPP, errno.EMLINK):
@@ -247,8 +252,9 @@ def commit_exclusive(tmp: str | os.PathLike, target: str | os.PathLike) -> None:
             _renameat2_noreplace(tmp, target)
         except FileExistsError:
             raise OutputExistsError(
-                f"output file {target!r} was created by another process while this run wrote "
-                f"it; that file is left as it is (pass {mention('force')} to replace it)"
+                f"file {target!r} was created by another process while this run wrote it; "
+                f"that file is left as it is (pass {mention('force')} to replace it)",
+                param="path",
             ) from None
         return
     os.unlink(tmp)

@@ -36,7 +36,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from routesearch.errors import InvalidInputError
+from routesearch.errors import InvalidInputError, mention, shown
 
 __all__ = ["EULER_ALIASES", "FORMS", "ReadOptions"]
 
@@ -80,12 +80,13 @@ class ReadOptions:
     def __post_init__(self) -> None:
         if self.form not in FORMS:
             raise InvalidInputError(
-                f"unknown orientation form {self.form!r}; accepted: {', '.join(FORMS)}",
+                f"unknown orientation form {shown(self.form)}; accepted: {', '.join(FORMS)}",
                 param="form",
             )
         if self.scalar_first and self.scalar_last:
             raise InvalidInputError(
-                "give scalar_first=True or scalar_last=True, not both", param="scalar_first"
+                f"give {mention('scalar_first')} or {mention('scalar_last')}, not both",
+                param="scalar_first",
             )
         if self.form == "euler" and not self.seq:
             raise InvalidInputError(
@@ -93,29 +94,30 @@ class ReadOptions:
             )
         if self.form != "euler" and (self.seq is not None or self.degrees):
             raise InvalidInputError(
-                f"degrees=True and a sequence apply to Euler angles, not to {self.form}",
+                f"{mention('degrees')} and a sequence apply to Euler angles, not to {self.form}",
                 param="degrees",
             )
         if self.form in ("euler", "matrices", "ebsd") and (self.scalar_first or self.scalar_last):
             raise InvalidInputError(
-                f"scalar_first=True and scalar_last=True apply to quaternions, not to {self.form}",
+                f"{mention('scalar_first')} and {mention('scalar_last')} apply to quaternions, "
+                f"not to {self.form}",
                 param="scalar_first",
             )
         if self.form in ("euler", "ebsd") and self.normalize:
             raise InvalidInputError(
-                f"normalize=True applies to quaternions and matrices, not to {self.form}",
+                f"{mention('normalize')} applies to quaternions and matrices, not to {self.form}",
                 param="normalize",
             )
         if self.form == "ebsd" and self.passive:
             raise InvalidInputError(
                 "an EBSD map says its convention itself (orix reads it as passive); drop "
-                "passive=True",
+                f"{mention('passive')}",
                 param="passive",
             )
         if self.select is not None and self.form != "ebsd":
             raise InvalidInputError(
-                "select= keeps pixels of an EBSD map (.ang, .ctf); this file is read as "
-                f"{self.form}",
+                f"{mention('select', None)} keeps pixels of an EBSD map (.ang, .ctf); this file "
+                f"is read as {self.form}",
                 param="select",
             )
 

@@ -79,7 +79,7 @@ def write_samples(samples: MotionSamples, path, *, motion=None, force: bool = Fa
     fmt = p.suffix.lower()
     if fmt not in (".csv", ".npz", ".json"):
         raise InvalidInputError(
-            f"output {str(p)!r}: unknown format {p.suffix!r}; use .csv, .npz or .json"
+            f"{str(p)!r}: unknown format {p.suffix!r}; use .csv, .npz or .json", param="path"
         )
     meta = motion_meta(motion)
     arrays = {

@@ -189,7 +189,7 @@ def least_turning_route(
         raise InvalidInputError("needs the orientations, not distances alone", param="problem")
     allowed = p.levels == 0
     if not admits_route(allowed, p.start, p.end, closed):  # before any model is built
-        raise InvalidInputError(_NO_SMALLEST_STEP_ROUTE)
+        raise InvalidInputError(_NO_SMALLEST_STEP_ROUTE, param="problem")
     # only the turns along the smallest-step graph enter the model (a few per node, not n³)
     ii, jj = np.nonzero(allowed)
     triples = [(i, j, k) for i, j in zip(ii.tolist(), jj.tolist(), strict=True)
@@ -212,7 +212,7 @@ def least_turning_route(
     solver.parameters.random_seed = int(seed)
     st = solver.solve(model)
     if st == cp_model.INFEASIBLE:
-        raise InvalidInputError(_NO_SMALLEST_STEP_ROUTE)
+        raise InvalidInputError(_NO_SMALLEST_STEP_ROUTE, param="problem")
     secs = time.perf_counter() - t0
     if st not in (cp_model.OPTIMAL, cp_model.FEASIBLE):
         bound = max(0.0, (solver.best_objective_bound - m / 2) / scale)

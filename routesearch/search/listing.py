@@ -24,7 +24,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from routesearch.core.orientations import Label
-from routesearch.errors import InvalidInputError, TooLargeError
+from routesearch.errors import InvalidInputError, TooLargeError, shown
 from routesearch.results import Result
 from routesearch.search.problem import ProblemInput, RouteProblem, as_problem
 from routesearch.search.symmetry import RouteGroup
@@ -159,10 +159,13 @@ def _reduce(
 def _validate_options(unique, limit) -> None:
     if unique not in UNIQUE:
         raise InvalidInputError(
-            f"unknown reduction {unique!r}; accepted: none, reversal, symmetry", param="unique"
+            f"unknown reduction {shown(unique)}; accepted: none, reversal, symmetry",
+            param="unique",
         )
     if limit is not None and (not isinstance(limit, (int, np.integer)) or limit < 0):
-        raise InvalidInputError(f"must be a non-negative integer, got {limit!r}", param="limit")
+        raise InvalidInputError(
+            f"must be a non-negative integer, got {shown(limit)}", param="limit"
+        )
 
 
 def iter_route_blocks(
@@ -287,8 +290,9 @@ def optimal_route_array(
     total = t.count if limit is None else min(limit, t.count)
     if total > max_routes:
         raise TooLargeError(
-            f"{total} routes of {t.p.n} labels exceed max_routes={max_routes}; "
-            "stream them with iter_optimal_routes or write_optimal_routes"
+            f"{total} routes of {t.p.n} labels exceed {max_routes:,}; stream them with "
+            "iter_optimal_routes or write_optimal_routes",
+            param="max_routes",
         )
     parts = [reps.astype(np.int16) + 1 for _, reps, _ in blocks]
     return np.concatenate(parts) if parts else np.empty((0, t.p.n), dtype=np.int16)

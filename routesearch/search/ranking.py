@@ -28,7 +28,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from routesearch.core.quaternions import check_quaternions
-from routesearch.errors import InvalidInputError
+from routesearch.errors import InvalidInputError, shown
 from routesearch.results import Result
 from routesearch.search.problem import ProblemInput, as_problem
 
@@ -139,7 +139,7 @@ def route_turning(routes, table: np.ndarray, *, closed: bool = False, base: int 
     """
     r = np.asarray(routes)
     if r.ndim != 2:
-        raise InvalidInputError(f"Expected routes of shape (m, n), got {r.shape}")
+        raise InvalidInputError(f"expected routes of shape (m, n), got {r.shape}", param="routes")
     n = table.shape[0]
     cols = np.ascontiguousarray(r.T, dtype=np.int32)
     if base:
@@ -252,18 +252,21 @@ def _check_options(criterion, top, base):
     if isinstance(criterion, str):
         if criterion != "turning":
             raise InvalidInputError(
-                f"{criterion!r}: only 'turning' is built in; pass a criterion object "
+                f"{shown(criterion)}: only 'turning' is built in; pass a criterion object "
                 "(routesearch.motion.criteria.motion_criterion) for the motion criteria",
                 param="criterion",
             )
     elif not callable(getattr(criterion, "values", None)):
         raise InvalidInputError(
-            f"must be 'turning' or a criterion object, got {criterion!r}", param="criterion"
+            f"must be 'turning' or a criterion object, got {shown(criterion)}",
+            param="criterion",
         )
     if isinstance(top, bool) or not isinstance(top, (int, np.integer)) or top < 0:
-        raise InvalidInputError(f"must be a non-negative integer, got {top!r}", param="top")
+        raise InvalidInputError(f"must be a non-negative integer, got {shown(top)}", param="top")
     if base not in (0, 1):
-        raise InvalidInputError(f"must be 0 or 1 (the first label), got {base!r}", param="base")
+        raise InvalidInputError(
+            f"must be 0 or 1 (the first label), got {shown(base)}", param="base"
+        )
 
 
 def _blocks(routes) -> Iterable[np.ndarray]:
@@ -272,14 +275,18 @@ def _blocks(routes) -> Iterable[np.ndarray]:
     ):
         arr = np.asarray(routes)
         if arr.ndim != 2:
-            raise InvalidInputError(f"Expected routes of shape (m, n), got {arr.shape}")
+            raise InvalidInputError(
+                f"expected routes of shape (m, n), got {arr.shape}", param="routes"
+            )
         for lo in range(0, len(arr), TURNING_BLOCK):
             yield arr[lo : lo + TURNING_BLOCK]
     else:
         for b in routes:
             b = np.asarray(b)
             if b.ndim != 2:
-                raise InvalidInputError(f"Expected route blocks of shape (m, n), got {b.shape}")
+                raise InvalidInputError(
+                    f"expected route blocks of shape (m, n), got {b.shape}", param="routes"
+                )
             yield b
 
 
@@ -350,14 +357,18 @@ def _rank(routes, quaternions, criterion, shortest: bool, closed: bool, top: int
     hist_v, hist_c, cand_v, cand_r, seen = [], [], [], [], 0
     for block in _blocks(routes):
         if block.size and (block.min() < base or block.max() >= n + base):
-            raise InvalidInputError(f"route labels must lie in {base}..{n - 1 + base}")
+            raise InvalidInputError(
+                f"route labels must lie in {base}..{n - 1 + base}", param="routes"
+            )
         if table is not None:
             v = route_turning(block, table, closed=closed, base=base)
         else:
             qr = q[block.astype(np.intp) - base]
             v = _criterion_values(criterion, qr, shortest, closed)
         if not np.all(np.isfinite(v)):
-            raise InvalidInputError("a route repeats an orientation (no turning angle defined)")
+            raise InvalidInputError(
+                "a route repeats an orientation (no turning angle defined)", param="routes"
+            )
         uv, uc = np.unique(v, return_counts=True)  # exact values: few per block
         hist_v.append(uv)
         hist_c.append(uc)

@@ -101,7 +101,8 @@ def trivial_route(ctx: LevelContext, step_cap: float | None) -> SolveResult:
         order = order[::-1]
     if n == 2 and step_cap is not None and a[0, 1] > step_cap + MAX_STEP_TOL:
         raise InfeasibleRouteError(
-            f"the only step is {a[0, 1]:.6f} rad > max_step {step_cap:.6f}; no route"
+            f"the only step is {a[0, 1]:.6f} rad, longer than {step_cap:.6f} rad; no route",
+            param="max_step",
         )
     return ctx.result(
         order,

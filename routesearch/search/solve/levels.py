@@ -55,7 +55,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from routesearch.core.metrics import LENGTH_TOL
-from routesearch.errors import InfeasibleRouteError, SolveInterrupted
+from routesearch.errors import InfeasibleRouteError, SolveInterrupted, mention
 from routesearch.search.problem import RouteProblem
 from routesearch.search.solve.bounds import (
     DEGREE_WHY,
@@ -177,8 +177,9 @@ class _Search:
             admissible &= a <= step_cap + MAX_STEP_TOL
             if not admissible.any():
                 raise InfeasibleRouteError(
-                    f"max_step {step_cap:.6f} rad is below the shortest distance "
-                    f"{values[0]:.6f} rad between orientations; no route"
+                    f"{step_cap:.6f} rad is below the shortest distance {values[0]:.6f} rad "
+                    "between orientations; no route",
+                    param="max_step",
                 )
         # values[0] is the smallest distance of level 0, i.e. the true minimum pairwise distance
         # (each level's value is its minimum, a valid lower bound for every pair in it).
@@ -393,8 +394,9 @@ class _Search:
             raise cause
         if self.best is None:
             raise InfeasibleRouteError(
-                f"no route found within the time limit of {tl:g} s (max_step leaves no "
-                "heuristic start); raise time_limit"
+                f"no route found within {tl:g} s ({mention('max_step', None)} leaves no "
+                "heuristic start); give more time",
+                param="time_limit",
             )
         if self.best_len <= self.lb + LENGTH_TOL:
             status = "OPTIMAL"

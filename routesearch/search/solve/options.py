@@ -16,7 +16,7 @@ import math
 
 import numpy as np
 
-from routesearch.errors import InvalidInputError
+from routesearch.errors import InvalidInputError, shown
 
 __all__ = ["MAX_STEP_TOL", "check_max_step", "check_solve_options"]
 
@@ -30,14 +30,16 @@ def check_solve_options(time_limit, workers) -> tuple[float, int]:
         tl = float(time_limit)
     except (TypeError, ValueError):
         raise InvalidInputError(
-            f"{time_limit!r} is not a number of seconds", param="time_limit"
+            f"{shown(time_limit)} is not a number of seconds", param="time_limit"
         ) from None
     if not math.isfinite(tl) or tl <= 0:
         raise InvalidInputError(
-            f"must be a positive number of seconds, got {tl!r}", param="time_limit"
+            f"must be a positive number of seconds, got {shown(tl)}", param="time_limit"
         )
     if isinstance(workers, bool) or not isinstance(workers, (int, np.integer)) or workers < 1:
-        raise InvalidInputError(f"must be a positive integer, got {workers!r}", param="workers")
+        raise InvalidInputError(
+            f"must be a positive integer, got {shown(workers)}", param="workers"
+        )
     return tl, int(workers)
 
 
@@ -49,7 +51,7 @@ def check_max_step(max_step) -> float | None:
         value = float(max_step)
     except (TypeError, ValueError):
         raise InvalidInputError(
-            f"{max_step!r} is not an angle in radians", param="max_step"
+            f"{shown(max_step)} is not an angle in radians", param="max_step"
         ) from None
     if math.isnan(value):
         raise InvalidInputError("is NaN; give an angle in radians", param="max_step")

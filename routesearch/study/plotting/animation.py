@@ -18,7 +18,7 @@ from typing import IO
 
 import numpy as np
 
-from routesearch.errors import InvalidInputError, RouteSearchError
+from routesearch.errors import InvalidInputError, RouteSearchError, shown
 from routesearch.study.plotting.bodies import plot_rigid_body
 from routesearch.study.plotting.style import check_matrices, pyplot
 
@@ -148,16 +148,17 @@ def save_body_animation(
     b'GIF89a'
     """
     if fmt not in ANIMATION_FORMATS:
-        raise InvalidInputError(f"fmt: expected gif or mp4, got {fmt!r}")
+        raise InvalidInputError(f"expected gif or mp4, got {shown(fmt)}", param="fmt")
     m = check_matrices(matrices)
     delays = frame_delays_ms(len(m), fps, fmt)  # refused before any frame is drawn
     if titles is not None and len(titles) != len(m):
-        raise InvalidInputError("titles: expected one title per frame")
+        raise InvalidInputError("expected one title per frame", param="titles")
     exe = mp4_encoder() if fmt == "mp4" else None
     if fmt == "mp4" and exe is None:
         raise InvalidInputError(
             "no MP4 encoder: install the 'imageio-ffmpeg' package or ffmpeg, "
-            "or write a .gif or .html instead"
+            "or write a .gif or .html instead",
+            param="fmt",
         )
     frames = _frames(m, size_px=size_px, titles=titles, suptitle=suptitle)
     if fmt == "gif":

@@ -12,7 +12,7 @@ from typing import IO
 
 import numpy as np
 
-from routesearch.errors import InvalidInputError
+from routesearch.errors import InvalidInputError, shown
 
 __all__ = [
     "AXIS_COLOURS",
@@ -71,7 +71,7 @@ def check_matrices(m, name: str = "matrices") -> np.ndarray:
     if arr.ndim == 2:
         arr = arr[None]
     if arr.ndim != 3 or arr.shape[1:] != (3, 3):
-        raise InvalidInputError(f"{name}: expected shape (n, 3, 3), got {arr.shape}")
+        raise InvalidInputError(f"expected shape (n, 3, 3), got {arr.shape}", param=name)
     return arr
 
 
@@ -87,7 +87,8 @@ def figure_format(path: str | os.PathLike) -> str:
     if suffix not in FIGURE_FORMATS:
         raise InvalidInputError(
             f"figure file {os.fspath(path)!r}: expected a name ending in "
-            + ", ".join(f".{f}" for f in FIGURE_FORMATS)
+            + ", ".join(f".{f}" for f in FIGURE_FORMATS),
+            param="path",
         )
     return suffix
 
@@ -121,7 +122,9 @@ def save_figure(fig, target: str | os.PathLike | IO[bytes], *, fmt: str, dpi: in
 
     plt = pyplot()
     if fmt not in FIGURE_FORMATS:
-        raise InvalidInputError(f"fmt: expected one of {', '.join(FIGURE_FORMATS)}, got {fmt!r}")
+        raise InvalidInputError(
+            f"expected one of {', '.join(FIGURE_FORMATS)}, got {shown(fmt)}", param="fmt"
+        )
     with matplotlib.rc_context({"svg.hashsalt": SVG_HASHSALT, "svg.fonttype": "path"}):
         fig.savefig(
             target,

@@ -25,7 +25,7 @@ import numpy as np
 import numpy.typing as npt
 
 from routesearch.core.quaternions import matrix_from_quaternion
-from routesearch.errors import InvalidInputError
+from routesearch.errors import InvalidInputError, shown
 
 __all__ = ["MAX_FRAMES", "MAX_TRACE_POINTS", "body_frames", "viewer_html"]
 
@@ -44,22 +44,24 @@ def _check_samples(quaternions, times) -> tuple[np.ndarray, np.ndarray]:
     t = np.asarray(times, dtype=np.float64)
     if q.ndim != 2 or q.shape[1] != 4 or len(q) < 2:
         raise InvalidInputError(
-            f"quaternions: expected shape (n, 4) with n >= 2, (w, x, y, z) scalar first, "
-            f"got {q.shape}"
+            f"expected shape (n, 4) with n >= 2, (w, x, y, z) scalar first, got {q.shape}",
+            param="quaternions",
         )
     if t.shape != (len(q),):
         raise InvalidInputError(
-            f"times: expected shape ({len(q)},), one time per quaternion, got {t.shape}"
+            f"expected shape ({len(q)},), one time per quaternion, got {t.shape}", param="times"
         )
-    if not (np.all(np.isfinite(q)) and np.all(np.isfinite(t))):
-        raise InvalidInputError("quaternions and times must be finite numbers")
+    if not np.all(np.isfinite(q)):
+        raise InvalidInputError("must be finite numbers", param="quaternions")
+    if not np.all(np.isfinite(t)):
+        raise InvalidInputError("must be finite numbers", param="times")
     if np.any(np.diff(t) <= 0):
-        raise InvalidInputError("times must be strictly increasing")
+        raise InvalidInputError("must be strictly increasing", param="times")
     norms = np.linalg.norm(q, axis=1)
     if np.any(np.abs(norms - 1.0) > 1e-6):
         worst = float(np.abs(norms - 1.0).max())
         raise InvalidInputError(
-            f"quaternions must be unit quaternions (|‖q‖ − 1| up to {worst:.3g})"
+            f"must be unit quaternions (|‖q‖ − 1| up to {worst:.3g})", param="quaternions"
         )
     return q / norms[:, None], t
 
@@ -103,7 +105,9 @@ def body_frames(
     """
     q, t = _check_samples(quaternions, times)
     if max_frames < 2:
-        raise InvalidInputError(f"max_frames: expected an integer >= 2, got {max_frames}")
+        raise InvalidInputError(
+            f"expected an integer >= 2, got {shown(max_frames)}", param="max_frames"
+        )
     k = _thin(len(t), max_frames)
     return t[k], matrix_from_quaternion(q[k])
 
@@ -229,11 +233,13 @@ def viewer_html(
     if node_times is not None:
         nt = np.asarray(node_times, dtype=np.float64).ravel()
         if not np.all(np.isfinite(nt)):
-            raise InvalidInputError("node_times must be finite numbers")
+            raise InvalidInputError("must be finite numbers", param="node_times")
     if node_labels is not None and (nt is None or len(node_labels) != len(nt)):
-        raise InvalidInputError("node_labels: expected one label per node time")
+        raise InvalidInputError("expected one label per node time", param="node_labels")
     if not seconds_per_unit > 0:
-        raise InvalidInputError(f"seconds_per_unit: expected > 0, got {seconds_per_unit}")
+        raise InvalidInputError(
+            f"expected > 0, got {shown(seconds_per_unit)}", param="seconds_per_unit"
+        )
     payload = _payload(q, t, node_times=nt, node_labels=node_labels, max_frames=max_frames)
     payload["secondsPerUnit"] = float(seconds_per_unit)
     from plotly import __version__ as plotly_version

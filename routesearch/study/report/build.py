@@ -41,7 +41,7 @@ import time
 from dataclasses import dataclass
 from pathlib import Path
 
-from routesearch.errors import InvalidInputError, RouteSearchError, SolveInterrupted
+from routesearch.errors import InvalidInputError, RouteSearchError, SolveInterrupted, shown
 from routesearch.io.listing_files import deferred_signals
 from routesearch.study.report import (
     benchmarks,
@@ -190,14 +190,18 @@ def build_report(
     report: 27 files in reports/ (README.md, index.html, 5 numbered figures, viewer_24cell.html)
     """
     if figure_format not in FIGURE_FORMATS:
-        raise InvalidInputError(f"figure_format: expected svg or png, got {figure_format!r}")
+        raise InvalidInputError(
+            f"expected svg or png, got {shown(figure_format)}", param="figure_format"
+        )
     if int(dpi) < 1:
-        raise InvalidInputError(f"dpi: expected a positive integer, got {dpi!r}")
+        raise InvalidInputError(f"expected a positive integer, got {shown(dpi)}", param="dpi")
     out = Path(out)
     if out.exists() and not out.is_dir():
-        raise RouteSearchError(f"report output {out.as_posix()!r} exists and is not a directory")
+        raise RouteSearchError(f"{out.as_posix()!r} exists and is not a directory", param="out")
     if not out.parent.is_dir():
-        raise RouteSearchError(f"parent directory of {out.as_posix()!r} does not exist")
+        raise RouteSearchError(
+            f"parent directory of {out.as_posix()!r} does not exist", param="out"
+        )
     own = _previous_files(out)
     created = not out.exists()
     out.mkdir(exist_ok=True)
