@@ -45,7 +45,7 @@ def mention(param: str, value: object = True) -> str:
     return f"{_MARK}{param}{_MARK}{value!r}{_MARK}"
 
 
-def shown(value: object, width: int = 40) -> str:
+def shown(value: object, width: int = 200) -> str:
     """A value as an error message shows it: its Python spelling (numpy scalars as the numbers
     they hold, never ``np.float64(...)``), cut to ``width`` characters.
 

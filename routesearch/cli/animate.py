@@ -7,6 +7,7 @@ from pathlib import Path
 
 from routesearch.cli.options import positive_int
 from routesearch.cli.route_motion import add_motion_options, positive_float, route_drawing
+from routesearch.errors import shown
 
 __all__ = ["FORMATS", "register", "run"]
 
@@ -31,7 +32,7 @@ def run(args: argparse.Namespace) -> int:
     suffix = Path(args.output).suffix.lower()
     if suffix not in FORMATS:
         raise InvalidInputError(
-            f"output {args.output!r}: unknown format {Path(args.output).suffix!r}; "
+            f"output {shown(args.output)}: unknown format {shown(Path(args.output).suffix)}; "
             "use .gif, .mp4 or .html"
         )
     if suffix == ".mp4":

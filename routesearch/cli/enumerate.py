@@ -8,7 +8,7 @@ import sys
 from routesearch.cli.inputs import describe_variant, problem_from_args, route_variant
 from routesearch.cli.options import add_variant_options, limit_arg, nonneg_int
 from routesearch.cli.output import print_json, time_left
-from routesearch.errors import EnumerationInterrupted, RouteSearchError
+from routesearch.errors import EnumerationInterrupted, RouteSearchError, shown
 
 __all__ = ["register", "run"]
 
@@ -24,7 +24,7 @@ def _enum_format(args) -> str:
     fmt = {".jsonl": "jsonl", ".json": "jsonl", ".csv": "csv", ".npy": "npy"}.get(suffix)
     if fmt is None:
         raise RouteSearchError(
-            f"cannot tell the format of {args.output!r} from its suffix; use .jsonl, .csv or "
+            f"cannot tell the format of {shown(args.output)} from its suffix; use .jsonl, .csv or "
             ".npy, or give --format jsonl|csv|npy"
         )
     return fmt

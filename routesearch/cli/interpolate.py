@@ -7,14 +7,16 @@ import sys
 
 from routesearch.cli.options import add_symmetry, limit_arg
 from routesearch.cli.route_motion import angle_arg
+from routesearch.errors import shown
 
 __all__ = ["register", "run"]
 
 
 def _sample_count(text: str) -> int:
-    """An integer sample count; also accepts integral scientific notation such as 1e6."""
+    """An integer sample count; also accepts integral scientific notation such as 1e6. How
+    many are accepted is the library's check (motion.sampling.check_samples), at sampling."""
     if len(text) > 30:
-        raise argparse.ArgumentTypeError(f"samples must be an integer >= 2, got {text[:30]!r}...")
+        raise argparse.ArgumentTypeError(f"expected an integer, got {text[:30]!r}...")
     try:
         return int(text)
     except ValueError:
@@ -24,7 +26,7 @@ def _sample_count(text: str) -> int:
     except ValueError:
         x = float("nan")
     if not x.is_integer():
-        raise argparse.ArgumentTypeError(f"samples must be an integer >= 2, got {text!r}")
+        raise argparse.ArgumentTypeError(f"expected an integer, got {text!r}")
     return int(x)
 
 
@@ -45,18 +47,9 @@ def _shortest(args, route) -> bool:
 
 
 def _limits(args) -> dict:
-    from routesearch.errors import InvalidInputError
-
-    limits = {"omega_max": args.omega_max, "alpha_max": args.alpha_max}
-    if args.jerk_max is not None:
-        if args.omega_max is None and args.alpha_max is None:
-            raise InvalidInputError("--jerk-max needs --omega-max and --alpha-max too")
-        limits["jerk_max"] = args.jerk_max
-    if args.omega_max is None and args.alpha_max is None:
-        return {}
-    if args.omega_max is None or args.alpha_max is None:
-        raise InvalidInputError("give both --omega-max and --alpha-max, or neither")
-    return limits
+    """The limits given; which combinations are accepted is the motion's own check."""
+    given = {"omega_max": args.omega_max, "alpha_max": args.alpha_max, "jerk_max": args.jerk_max}
+    return {k: v for k, v in given.items() if v is not None}
 
 
 def _motion(args, route):
@@ -71,10 +64,6 @@ def _motion(args, route):
             raise InvalidInputError("--times applies to --mode rest; non-stop motion sets them")
         if args.law is not None:
             raise InvalidInputError("--law applies to --mode rest; the non-stop motion has its own")
-        if not limits and args.duration is None:
-            raise InvalidInputError(
-                "give --omega-max W --alpha-max A (the time follows) or --duration T"
-            )
         return NonstopMotion(
             route.quaternions,
             shortest=shortest,
@@ -85,24 +74,13 @@ def _motion(args, route):
         )
     if args.tolerance is not None:
         raise InvalidInputError("--tolerance applies to --mode nonstop (rest passes every node)")
-    if limits:
-        return RouteMotion.from_route(
-            route,
-            shortest=shortest,
-            times=args.times,
-            duration=args.duration,
-            law=args.law,
-            **limits,
-        )
-    if args.law not in (None, "quintic"):
-        raise InvalidInputError(f"--law {args.law} needs --omega-max and --alpha-max")
-    if args.duration is None and args.times is None and route.times is None:
+    if not limits and args.duration is None and args.times is None and route.times is None:
         raise InvalidInputError(
             "give --duration T (seconds), --times t0,t1,... or --omega-max W --alpha-max A; "
             "the route file has no times"
         )
     return RouteMotion.from_route(
-        route, shortest=shortest, duration=args.duration, times=args.times
+        route, shortest=shortest, times=args.times, duration=args.duration, law=args.law, **limits
     )
 
 
@@ -161,7 +139,7 @@ def run(args: argparse.Namespace) -> int:
         suffix = Path(args.output).suffix
         what = f"unknown format {suffix!r}" if suffix else "no suffix to tell the format"
         raise InvalidInputError(
-            f"output {args.output!r}: {what}; use a name ending in .csv, .npz or .json"
+            f"output {shown(args.output)}: {what}; use a name ending in .csv, .npz or .json"
         )
     if args.samples is None and not args.at_nodes:
         raise InvalidInputError("give --samples N, --at-nodes, or both")

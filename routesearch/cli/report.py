@@ -5,6 +5,7 @@ from __future__ import annotations
 import argparse
 
 from routesearch.cli.options import dpi_arg
+from routesearch.errors import shown
 
 __all__ = ["register", "run"]
 
@@ -15,7 +16,7 @@ def run(args: argparse.Namespace) -> int:
     from routesearch.study.report.build import build_report
 
     if not args.out.strip():  # "" would build into the working directory
-        raise InvalidInputError(f"--out needs a directory name, got {args.out!r}")
+        raise InvalidInputError(f"--out needs a directory name, got {shown(args.out)}")
     b = build_report(
         args.out,
         fast=args.fast,

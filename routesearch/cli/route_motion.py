@@ -57,7 +57,7 @@ def add_motion_options(p: argparse.ArgumentParser) -> None:
     p.add_argument(
         "--duration",
         "-T",
-        type=positive_float,
+        type=float,  # which durations are accepted is the motion's own check (check_duration)
         metavar="T",
         help="total time in seconds, nodes equally spaced (default: the route file's node times, "
         "else 1 s per step)",

@@ -26,7 +26,7 @@ import numpy as np
 
 from routesearch.core.orientations import MIN_ROUTE
 from routesearch.core.seeds import check_seed
-from routesearch.errors import InvalidInputError
+from routesearch.errors import InvalidInputError, shown
 
 __all__ = [
     "GRID_FORMS",
@@ -206,7 +206,7 @@ def group_orientations(group: str) -> np.ndarray:
 def _group(group) -> str:
     g = str(group).strip().upper()
     if g not in GROUP_SIZES:
-        raise InvalidInputError(f"{group!r} is not known; accepted: T, O or I", param="group")
+        raise InvalidInputError(f"{shown(group)} is not known; accepted: T, O or I", param="group")
     return g
 
 
@@ -267,33 +267,29 @@ def _parse_spec(spec: str) -> tuple[str, tuple]:
         part = _SPEC_PARTS.get(exc.param or "", "")
         accepted = "" if "accepted" in exc.message else f"; accepted: {GRID_FORMS}"
         raise InvalidInputError(
-            f"{_shown(text)}: {part} {exc.message}{accepted}", param="spec"
+            f"{shown(text)}: {part} {exc.message}{accepted}", param="spec"
         ) from None
-    raise InvalidInputError(f"{_shown(text)} is not known; accepted: {GRID_FORMS}", param="spec")
+    raise InvalidInputError(f"{shown(text)} is not known; accepted: {GRID_FORMS}", param="spec")
 
 
 #: The parameters of the grid functions as a spec names them (``random:N:SEED``).
 _SPEC_PARTS = {"resolution": "R", "n": "N", "seed": "SEED", "group": "the group"}
 
 
-def _shown(text: str) -> str:
-    """A spec as a message shows it: quoted, cut to 40 characters."""
-    return repr(text if len(text) <= 40 else text[:37] + "...")
-
-
 def _parse_int(text: str, param: str) -> int:
     try:
         return int(text.strip()) if len(text) <= 40 else int("x")
     except ValueError:
-        raise InvalidInputError(f"must be an integer, got {text[:40]!r}", param=param) from None
+        raise InvalidInputError(
+            f"must be an integer, got {shown(text[:40])}", param=param
+        ) from None
 
 
 def _small_int(value, name: str, low: int, high: int) -> int:
     integral = isinstance(value, (int, np.integer)) and not isinstance(value, (bool, np.bool_))
     if not integral or not low <= int(value) <= high:
-        shown = value.item() if isinstance(value, np.generic) else value
         raise InvalidInputError(
-            f"must be an integer in {low}..{high:,}, got {shown!r}"[:120], param=name
+            f"must be an integer in {low}..{high:,}, got {shown(value)}", param=name
         )
     return int(value)
 

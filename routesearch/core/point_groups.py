@@ -48,7 +48,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from routesearch.core.quaternions import TOL, canonical_sign, quaternion_multiply
-from routesearch.errors import InvalidInputError
+from routesearch.errors import InvalidInputError, shown
 
 __all__ = [
     "GROUP_NAMES",
@@ -208,9 +208,8 @@ def point_group(name: str | PointGroup) -> PointGroup:
         return name
     key = _LOOKUP.get(str(name).strip().lower())
     if key is None:
-        shown = repr(str(name)[:30])
         raise InvalidInputError(
-            f"{shown} is not a point group; accepted: the proper groups "
+            f"{shown(str(name), 32)} is not a point group; accepted: the proper groups "
             + ", ".join(f"{k}/{s}" for k, (s, _) in _GENERATORS.items())
             + ", or a Laue or full point-group name such as m-3m, 6/mmm, -3m, Oh (its proper "
             "part is used)",
@@ -234,7 +233,7 @@ def check_side(side: str) -> str:
     """
     if side not in SIDES:
         raise InvalidInputError(
-            f"{str(side)[:30]!r} is not a side; accepted: body (a symmetry of the body or "
+            f"{shown(str(side)[:30])} is not a side; accepted: body (a symmetry of the body or "
             "crystal, equivalents q g) or world (of the surroundings, g q)",
             param="symmetry_side",
         )

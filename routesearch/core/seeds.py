@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from routesearch.errors import InvalidInputError
+from routesearch.errors import InvalidInputError, shown
 
 __all__ = ["MAX_SEED", "check_seed"]
 
@@ -32,7 +32,7 @@ def check_seed(seed) -> int:
     """
     integral = isinstance(seed, (int, np.integer)) and not isinstance(seed, (bool, np.bool_))
     if not integral or not 0 <= int(seed) <= MAX_SEED:
-        shown = repr(seed.item() if isinstance(seed, np.generic) else seed)
-        shown = shown if len(shown) <= 30 else shown[:27] + "..."
-        raise InvalidInputError(f"must be an integer in 0..{MAX_SEED:,}, got {shown}", param="seed")
+        raise InvalidInputError(
+            f"must be an integer in 0..{MAX_SEED:,}, got {shown(seed, 30)}", param="seed"
+        )
     return int(seed)

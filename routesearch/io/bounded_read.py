@@ -27,7 +27,7 @@ import stat
 
 import numpy as np
 
-from routesearch.errors import RouteFileError
+from routesearch.errors import RouteFileError, shown
 
 __all__ = [
     "MAX_INPUT_BYTES",
@@ -64,16 +64,17 @@ def _open_regular(path: str | os.PathLike, what: str, max_bytes: int) -> tuple[i
     try:
         fd = os.open(name, os.O_RDONLY | os.O_NONBLOCK | getattr(os, "O_CLOEXEC", 0))
     except OSError as exc:
-        raise RouteFileError(f"cannot read {what} {name!r}: {exc.strerror}") from None
+        raise RouteFileError(f"cannot read {what} {shown(name)}: {exc.strerror}") from None
     st = os.fstat(fd)
     if not stat.S_ISREG(st.st_mode):
         os.close(fd)
         kind = next((k for test, k in _KINDS.items() if test(st.st_mode)), "not a regular file")
-        raise RouteFileError(f"{what} {name!r} is {kind}; only regular files are read")
+        raise RouteFileError(f"{what} {shown(name)} is {kind}; only regular files are read")
     if st.st_size > max_bytes:
         os.close(fd)
         raise RouteFileError(
-            f"{what} {name!r} is {st.st_size:,} bytes; at most {max_bytes:,} bytes are accepted"
+            f"{what} {shown(name)} is {st.st_size:,} bytes; at most {max_bytes:,} bytes are "
+            "accepted"
         )
     return fd, st.st_size
 
@@ -85,9 +86,13 @@ def read_bytes(path: str | os.PathLike, *, what: str, max_bytes: int = MAX_INPUT
         with os.fdopen(fd, "rb") as fh:
             data = fh.read(max_bytes + 1)
     except OSError as exc:
-        raise RouteFileError(f"cannot read {what} {os.fspath(path)!r}: {exc.strerror}") from None
+        raise RouteFileError(
+            f"cannot read {what} {shown(os.fspath(path))}: {exc.strerror}"
+        ) from None
     if len(data) > max_bytes:
-        raise RouteFileError(f"{what} {os.fspath(path)!r} is over {max_bytes:,} bytes; refused")
+        raise RouteFileError(
+            f"{what} {shown(os.fspath(path))} is over {max_bytes:,} bytes; refused"
+        )
     return data
 
 
@@ -98,7 +103,8 @@ def read_text(path: str | os.PathLike, *, what: str, max_bytes: int = MAX_INPUT_
         return data.decode("utf-8-sig")
     except UnicodeDecodeError as exc:
         raise RouteFileError(
-            f"{what} {os.fspath(path)!r} is not UTF-8 text (byte {exc.start}); save it as UTF-8"
+            f"{what} {shown(os.fspath(path))} is not UTF-8 text (byte {exc.start}); save it as "
+            "UTF-8"
         ) from None
 
 
@@ -206,26 +212,26 @@ def load_npy(
             reader = fmt.read_array_header_1_0 if version == (1, 0) else fmt.read_array_header_2_0
             shape, fortran, dtype = reader(fh)
         except (ValueError, OSError, SyntaxError, TypeError) as exc:
-            raise RouteFileError(f"{what} {name!r} is not a valid .npy file: {exc}") from None
+            raise RouteFileError(f"{what} {shown(name)} is not a valid .npy file: {exc}") from None
         if dtype.kind not in REAL_KINDS or dtype.hasobject or dtype.fields:
             raise RouteFileError(
-                f"{what} {name!r} has dtype {dtype}; only real numbers (integer or float) are "
+                f"{what} {shown(name)} has dtype {dtype}; only real numbers (integer or float) are "
                 "accepted"
             )
         if not any(_shape_matches(shape, s) for s in shapes):
             want = " or ".join(
                 "(" + ", ".join("n" if d is None else str(d) for d in s) + ")" for s in shapes
             )
-            raise RouteFileError(f"{what} {name!r} has shape {shape}; expected {want}")
+            raise RouteFileError(f"{what} {shown(name)} has shape {shape}; expected {want}")
         if shape[0] > max_rows:
             raise RouteFileError(
-                f"{what} {name!r} has {shape[0]:,} rows; at most {max_rows:,} are accepted"
+                f"{what} {shown(name)} has {shape[0]:,} rows; at most {max_rows:,} are accepted"
             )
         need = int(np.prod(shape, dtype=np.int64)) * dtype.itemsize
         if need > size - fh.tell():
             raise RouteFileError(
-                f"{what} {name!r}: its header claims shape {shape} ({need:,} bytes) but the file "
-                f"holds {size - fh.tell():,}"
+                f"{what} {shown(name)}: its header claims shape {shape} ({need:,} bytes) but the "
+                f"file holds {size - fh.tell():,}"
             )
         data = np.frombuffer(fh.read(need), dtype=dtype)
     arr = data.reshape(shape, order="F" if fortran else "C")

@@ -23,7 +23,7 @@ Examples
 
 from __future__ import annotations
 
-from routesearch.errors import RouteFileError
+from routesearch.errors import RouteFileError, shown
 
 __all__ = ["EULER_HEADERS", "QUATERNION_HEADERS", "euler_columns", "quaternion_columns", "clean"]
 
@@ -58,8 +58,8 @@ def _located(header: list[str], wanted: tuple[str, ...], name: str) -> list[int]
     twice = [c for c in wanted if header.count(c) > 1]
     if twice:
         raise RouteFileError(
-            f"{name}: header {','.join(header)[:60]!r} names the column {twice[0]!r} more than "
-            "once; each column may be named once"
+            f"{name}: header {shown(','.join(header)[:60])} names the column {shown(twice[0])} "
+            "more than once; each column may be named once"
         )
     return [header.index(c) for c in wanted]
 

@@ -36,7 +36,7 @@ import warnings
 
 import numpy as np
 
-from routesearch.errors import RouteFileError, mention
+from routesearch.errors import RouteFileError, mention, shown
 
 __all__ = ["EBSD_SUFFIXES", "EbsdOrientations", "parse_select", "read_ebsd"]
 
@@ -55,7 +55,8 @@ def _count(text: str, what: str, spec: str, *, low: int = 1) -> int:
         value = low - 1
     if not low <= value <= 2**32 - 1:
         raise RouteFileError(
-            f"{spec[:40]!r}: {what} must be an integer in {low}..{2**32 - 1}, got {text[:20]!r}",
+            f"{shown(spec[:40])}: {what} must be an integer in {low}..{2**32 - 1}, got "
+            f"{shown(text[:20])}",
             param="select",
         )
     return value
@@ -75,7 +76,7 @@ def parse_select(spec: str) -> list[tuple[str, object]]:
             steps.append(("random", (_count(n, "N", spec), _count(seed, "SEED", spec, low=0))))
         else:
             raise RouteFileError(
-                f"{str(spec)[:40]!r} not understood; accepted: {_SELECT_FORMS}", param="select"
+                f"{shown(str(spec)[:40])} not understood; accepted: {_SELECT_FORMS}", param="select"
             )
     return steps
 
@@ -143,7 +144,7 @@ def _phase_ids(xmap, wanted: str, name: str) -> int:
         if wanted in (p.name, str(i)):
             return i
     listed = ", ".join(f"{i} ({p.name})" for i, p in phases.items())
-    raise RouteFileError(f"{name}: no phase {wanted!r}; the map's phases: {listed}")
+    raise RouteFileError(f"{name}: no phase {shown(wanted)}; the map's phases: {listed}")
 
 
 def _apply(steps, keep: np.ndarray, xmap, name: str) -> np.ndarray:

@@ -51,7 +51,7 @@ import numpy as np
 from routesearch.core.duplicates import DUPLICATE_ARC_TOL, find_duplicate_orientations
 from routesearch.core.orientations import MIN_ROUTE, OrientationSet
 from routesearch.core.quaternions import canonical_sign, row_norms
-from routesearch.errors import RouteFileError, mention, python_spelling, spelled
+from routesearch.errors import RouteFileError, mention, python_spelling, shown, spelled
 from routesearch.io.bounded_read import load_json_text, load_npy, read_text
 from routesearch.io.csv_headers import euler_columns, quaternion_columns
 from routesearch.io.ebsd_files import EBSD_SUFFIXES
@@ -177,7 +177,7 @@ def _quaternion_table(text: str, name: str, o: ReadOptions, tum: bool) -> tuple:
         return _ordered(numbers(t, [0, 1, 2, 3], name), o, name, "headerless rows"), _where(t)
     if cols is None:
         raise RouteFileError(
-            f"{name}: header {','.join(t.header or [])[:60]!r} names no quaternion columns; "
+            f"{name}: header {shown(','.join(t.header or [])[:60])} names no quaternion columns; "
             "accepted headers: w,x,y,z or x,y,z,w (any order), q_w,..., qw,..., a,b,c,d (orix, "
             "MTEX), ROS *.orientation.x|y|z|w, TUM timestamp tx ty tz qx qy qz qw, or no header"
         )
@@ -209,7 +209,7 @@ def _text(path, suffix: str, name: str, accepted: str) -> str:
         raise RouteFileError(f"{name} is an EBSD map; read it with {mention('form', 'ebsd')}")
     if suffix not in accepted.split(", "):
         raise RouteFileError(
-            f"orientation file {name}: unknown format {suffix!r}; accepted: {accepted}"
+            f"orientation file {name}: unknown format {shown(suffix)}; accepted: {accepted}"
         )
     return read_text(path, what="orientation file")
 
@@ -322,7 +322,7 @@ def _read_euler(path, suffix: str, name: str, o: ReadOptions) -> tuple:
         Rotation.from_euler(seq, [0.0] * len(seq))
     except (ValueError, TypeError):
         raise RouteFileError(
-            f"Euler sequence {seq!r} not understood; give up to 3 axes, all intrinsic (e.g. "
+            f"Euler sequence {shown(seq)} not understood; give up to 3 axes, all intrinsic (e.g. "
             "ZYZ, XYZ) or all extrinsic (zyz, xyz), or bunge"
         ) from None
     if suffix == ".npy":

@@ -49,7 +49,7 @@ import stat
 import threading
 from pathlib import Path
 
-from routesearch.errors import OutputExistsError, RouteSearchError, Terminated, mention
+from routesearch.errors import OutputExistsError, RouteSearchError, Terminated, mention, shown
 
 __all__ = [
     "Terminated",
@@ -183,31 +183,31 @@ def check_output_target(path: str | os.PathLike, *, force: bool = False) -> Path
     except FileNotFoundError:
         st = None
     except OSError as exc:
-        raise RouteSearchError(f"cannot use {text!r}: {exc.strerror}", param="path") from None
+        raise RouteSearchError(f"cannot use {shown(text)}: {exc.strerror}", param="path") from None
     if st is not None:
         if stat.S_ISLNK(st.st_mode):
             with contextlib.suppress(OSError):
                 target_st = os.stat(p)
                 if not stat.S_ISREG(target_st.st_mode):
                     raise RouteSearchError(
-                        f"{text!r} links to {_kind(target_st.st_mode)}; only regular files are "
-                        "written",
+                        f"{shown(text)} links to {_kind(target_st.st_mode)}; only regular files "
+                        "are written",
                         param="path",
                     )
         elif not stat.S_ISREG(st.st_mode):
             raise RouteSearchError(
-                f"{text!r} is {_kind(st.st_mode)}; only regular files are written"
+                f"{shown(text)} is {_kind(st.st_mode)}; only regular files are written"
                 + (f" ({mention('force')} does not change that)" if force else ""),
                 param="path",
             )
         if not force:
             raise OutputExistsError(
-                f"file {text!r} exists; pass {mention('force')} to replace it", param="path"
+                f"file {shown(text)} exists; pass {mention('force')} to replace it", param="path"
             )
     parent = p.parent
     if not parent.is_dir():
         raise RouteSearchError(
-            f"directory {str(parent)!r} of {text!r} does not exist", param="path"
+            f"directory {shown(str(parent))} of {shown(text)} does not exist", param="path"
         )
     return p
 
@@ -241,7 +241,7 @@ def commit_exclusive(tmp: str | os.PathLike, target: str | os.PathLike) -> None:
         os.link(tmp, target)
     except FileExistsError:
         raise OutputExistsError(
-            f"file {target!r} was created by another process while this run wrote it; that "
+            f"file {shown(target)} was created by another process while this run wrote it; that "
             f"file is left as it is (pass {mention('force')} to replace it)",
             param="path",
         ) from None
@@ -252,7 +252,7 @@ def commit_exclusive(tmp: str | os.PathLike, target: str | os.PathLike) -> None:
             _renameat2_noreplace(tmp, target)
         except FileExistsError:
             raise OutputExistsError(
-                f"file {target!r} was created by another process while this run wrote it; "
+                f"file {shown(target)} was created by another process while this run wrote it; "
                 f"that file is left as it is (pass {mention('force')} to replace it)",
                 param="path",
             ) from None

@@ -12,7 +12,7 @@ import numpy as np
 from routesearch.core.duplicates import find_duplicate_orientations
 from routesearch.core.orientations import OrientationSet, orientation_set
 from routesearch.core.quaternions import UNIT_TOL, row_norms
-from routesearch.errors import RouteFileError
+from routesearch.errors import RouteFileError, shown
 
 __all__ = [
     "BOUNDS",
@@ -114,7 +114,9 @@ def grid_of(data: dict, name: str) -> str | None:
     except InvalidInputError as exc:
         raise RouteFileError(f"{name}: field grid: {exc.message}") from None
     if spec != grid:
-        raise RouteFileError(f"{name}: field grid: {grid!r} is spelled {spec!r} in route files")
+        raise RouteFileError(
+            f"{name}: field grid: {shown(grid)} is spelled {shown(spec)} in route files"
+        )
     return spec
 
 

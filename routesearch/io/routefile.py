@@ -46,7 +46,7 @@ import numpy as np
 
 from routesearch.core.point_groups import equivalent_pair
 from routesearch.core.quaternions import UNIT_TOL
-from routesearch.errors import RouteFileError
+from routesearch.errors import RouteFileError, shown
 from routesearch.io.bounded_read import load_json_text, read_text
 from routesearch.io.outputs import atomic_output
 from routesearch.io.route_fields import (
@@ -171,7 +171,8 @@ def check_stated_length(route: Route, data: dict, *, name: str) -> None:
     """Refuse a file whose stated length the quaternions contradict (beyond 1e-6 rad)."""
     if abs(route.length - float(data["length"])) > 1e-6:
         raise RouteFileError(
-            f"{name}: stated length {data['length']!r} but the quaternions give {route.length:.9f}"
+            f"{name}: stated length {shown(data['length'])} but the quaternions give "
+            f"{route.length:.9f}"
         )
 
 
@@ -191,7 +192,8 @@ def route_from_dict(data, *, name: str = "route") -> Route:
         raise RouteFileError(f"{name}: expected a JSON object of schema {SCHEMA}")
     if data.get("schema") != SCHEMA:
         raise RouteFileError(
-            f"{name}: schema is {str(data.get('schema'))[:40]!r}; this version reads {SCHEMA!r}"
+            f"{name}: schema is {shown(str(data.get('schema'))[:40])}; this version reads "
+            f"{shown(SCHEMA)}"
         )
     try:
         jsonschema.validate(data, route_schema())
@@ -252,8 +254,8 @@ def _check_motion(stated: dict, route: Route, name: str) -> None:
     want = _active_motion(route)
     if stated["signs"] != want["signs"]:
         raise RouteFileError(
-            f"{name}: motion.signs is {stated['signs']!r}, but a {route.metric}-metric route "
-            f"moves with {want['signs']!r} quaternions"
+            f"{name}: motion.signs is {shown(stated['signs'])}, but a {route.metric}-metric route "
+            f"moves with {shown(want['signs'])} quaternions"
         )
     got = np.asarray(stated["quaternions"], dtype=np.float64)
     if got.shape != (len(route.labels), 4) or not np.allclose(
@@ -261,5 +263,5 @@ def _check_motion(stated: dict, route: Route, name: str) -> None:
     ):
         raise RouteFileError(
             f"{name}: motion.quaternions are not the route's quaternions with signs "
-            f"{want['signs']!r}; drop the field or correct it"
+            f"{shown(want['signs'])}; drop the field or correct it"
         )

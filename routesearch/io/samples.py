@@ -24,7 +24,7 @@ from pathlib import Path
 
 import numpy as np
 
-from routesearch.errors import InvalidInputError
+from routesearch.errors import InvalidInputError, shown
 from routesearch.io.outputs import atomic_output
 from routesearch.motion.sampling import NODE_COLUMNS, MotionSamples
 
@@ -79,7 +79,8 @@ def write_samples(samples: MotionSamples, path, *, motion=None, force: bool = Fa
     fmt = p.suffix.lower()
     if fmt not in (".csv", ".npz", ".json"):
         raise InvalidInputError(
-            f"{str(p)!r}: unknown format {p.suffix!r}; use .csv, .npz or .json", param="path"
+            f"{shown(str(p))}: unknown format {shown(p.suffix)}; use .csv, .npz or .json",
+            param="path",
         )
     meta = motion_meta(motion)
     arrays = {

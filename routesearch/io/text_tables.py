@@ -24,7 +24,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from routesearch.errors import RouteFileError
+from routesearch.errors import RouteFileError, shown
 from routesearch.io.csv_headers import clean
 
 __all__ = ["MAX_ROWS", "Table", "numbers", "read_table"]
@@ -109,9 +109,10 @@ def numbers(table: Table, cols: list[int], name: str) -> np.ndarray:
         try:
             out[r] = [float(row[c]) for c in cols]
         except (ValueError, IndexError):
-            shown = ",".join(row)[:60]
+            given = ",".join(row)[:60]
             raise RouteFileError(
-                f"{name} line {line}: {shown!r} is not {len(cols)} numbers where the columns are"
+                f"{name} line {line}: {shown(given)} is not {len(cols)} numbers where the columns "
+                "are"
             ) from None
     if not np.all(np.isfinite(out)):
         r = int(np.argwhere(~np.isfinite(out))[0, 0])

@@ -11,7 +11,7 @@ import math
 import numpy as np
 
 from routesearch.core.quaternions import UNIT_TOL
-from routesearch.errors import InvalidInputError
+from routesearch.errors import InvalidInputError, shown
 
 __all__ = [
     "ANTIPODAL_TOL",
@@ -37,16 +37,19 @@ def check_nodes(quaternions, name: str = "quaternions") -> np.ndarray:
     try:
         arr = np.array(quaternions, dtype=np.float64)
     except (TypeError, ValueError) as exc:
-        raise InvalidInputError(f"Expected {name} as numbers of shape (n, 4): {exc}") from None
+        raise InvalidInputError(
+            f"expected {name} as numbers of shape (n, 4): {exc}", param=name
+        ) from None
     if arr.ndim != 2 or arr.shape[1] != 4:
-        raise InvalidInputError(f"Expected {name} of shape (n, 4), got {arr.shape}")
+        raise InvalidInputError(f"expected {name} of shape (n, 4), got {arr.shape}", param=name)
     if len(arr) < 2:
         raise InvalidInputError(
-            f"a motion needs at least two nodes; got {len(arr)} {name[:-1] if len(arr) else name}"
+            f"a motion needs at least two nodes; got {len(arr)} {name[:-1] if len(arr) else name}",
+            param=name,
         )
     if not np.all(np.isfinite(arr)):
         bad = int(np.argwhere(~np.isfinite(arr))[0, 0])
-        raise InvalidInputError(f"{name}[{bad}] is not finite: {arr[bad].tolist()}")
+        raise InvalidInputError(f"{name}[{bad}] is not finite: {arr[bad].tolist()}", param=name)
     with np.errstate(over="ignore"):
         norms = np.linalg.norm(arr, axis=1)
     off = np.abs(norms - 1.0)
@@ -54,7 +57,8 @@ def check_nodes(quaternions, name: str = "quaternions") -> np.ndarray:
         bad = int(np.argmax(np.where(np.isfinite(off), off, np.inf)))
         raise InvalidInputError(
             f"{name}[{bad}] has norm {norms[bad]:.9g}; unit quaternions (w, x, y, z) are "
-            f"required (tolerance {UNIT_TOL:g})"
+            f"required (tolerance {UNIT_TOL:g})",
+            param=name,
         )
     return arr / norms[:, None]
 
@@ -63,12 +67,17 @@ def check_duration(duration) -> float:
     try:
         d = float(duration)
     except (TypeError, ValueError):
-        raise InvalidInputError(f"duration must be a number of seconds, got {duration!r}") from None
+        raise InvalidInputError(
+            f"must be a number of seconds, got {shown(duration)}", param="duration"
+        ) from None
     if not math.isfinite(d) or d <= 0:
-        raise InvalidInputError(f"duration must be a positive finite number of seconds, got {d!r}")
+        raise InvalidInputError(
+            f"must be a positive finite number of seconds, got {shown(d)}", param="duration"
+        )
     if d > MAX_DURATION:
         raise InvalidInputError(
-            f"duration {d:g} s exceeds the accepted maximum {MAX_DURATION:g} s (~32 years)"
+            f"{d:g} s exceeds the accepted maximum {MAX_DURATION:g} s (~32 years)",
+            param="duration",
         )
     return d
 
@@ -77,26 +86,32 @@ def check_node_times(times, count: int) -> np.ndarray:
     try:
         t = np.array(times, dtype=np.float64)
     except (TypeError, ValueError) as exc:
-        raise InvalidInputError(f"node times must be numbers: {exc}") from None
+        raise InvalidInputError(f"node times must be numbers: {exc}", param="times") from None
     if t.ndim != 1 or len(t) != count:
-        raise InvalidInputError(f"expected {count} node times (one per node), got shape {t.shape}")
+        raise InvalidInputError(
+            f"expected {count} node times (one per node), got shape {t.shape}", param="times"
+        )
     if not np.all(np.isfinite(t)):
-        raise InvalidInputError("node times must be finite numbers of seconds")
+        raise InvalidInputError("node times must be finite numbers of seconds", param="times")
     steps = np.diff(t)
     if np.any(steps <= 0):
         k = int(np.argmax(steps <= 0))
         raise InvalidInputError(
-            f"node times must be strictly increasing; t[{k}] = {float(t[k])!r} >= t[{k + 1}] = "
-            f"{float(t[k + 1])!r}"
+            f"node times must be strictly increasing; t[{k}] = {shown(float(t[k]))} >= "
+            f"t[{k + 1}] = {shown(float(t[k + 1]))}",
+            param="times",
         )
     if t[-1] - t[0] > MAX_DURATION:
         raise InvalidInputError(
-            f"node times span {t[-1] - t[0]:g} s, more than the accepted {MAX_DURATION:g} s"
+            f"node times span {t[-1] - t[0]:g} s, more than the accepted {MAX_DURATION:g} s",
+            param="times",
         )
     if np.any(steps < MIN_STEP):
         k = int(np.argmin(steps))
         raise InvalidInputError(
-            f"node times {k} and {k + 1} are {steps[k]:g} s apart; at least {MIN_STEP:g} s required"
+            f"node times {k} and {k + 1} are {steps[k]:g} s apart; at least {MIN_STEP:g} s "
+            "required",
+            param="times",
         )
     return t
 
@@ -105,15 +120,16 @@ def check_sample_times(t, t0: float, t1: float) -> np.ndarray:
     try:
         arr = np.asarray(t, dtype=np.float64)
     except (TypeError, ValueError) as exc:
-        raise InvalidInputError(f"sample times must be numbers: {exc}") from None
+        raise InvalidInputError(f"sample times must be numbers: {exc}", param="t") from None
     if arr.size == 0:
         return arr
     lo, hi = float(np.min(arr)), float(np.max(arr))
     if not (math.isfinite(lo) and math.isfinite(hi)):  # NaN propagates through min/max
-        raise InvalidInputError("sample times must be finite (got NaN or inf)")
+        raise InvalidInputError("sample times must be finite (got NaN or inf)", param="t")
     if lo < t0 or hi > t1:
         raise InvalidInputError(
-            f"sample times must lie in [t_0, t_n] = [{float(t0)!r}, {float(t1)!r}]; got "
-            f"[{lo!r}, {hi!r}]"
+            f"sample times must lie in [t_0, t_n] = [{shown(float(t0))}, {shown(float(t1))}]; got "
+            f"[{shown(lo)}, {shown(hi)}]",
+            param="t",
         )
     return arr

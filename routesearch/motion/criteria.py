@@ -12,7 +12,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from routesearch.errors import InvalidInputError
+from routesearch.errors import InvalidInputError, mention, shown
 from routesearch.motion.limits import check_limit
 from routesearch.motion.nonstop import (
     check_resolution,
@@ -77,7 +77,11 @@ def motion_criterion(
     resolution = check_resolution(resolution)
     if name == "time":
         if omega_max is None or alpha_max is None:
-            raise InvalidInputError("criterion 'time' needs omega_max and alpha_max")
+            raise InvalidInputError(
+                f"criterion 'time' needs {mention('omega_max', None)} and "
+                f"{mention('alpha_max', None)}",
+                param="name",
+            )
         params = {
             "omega_max": check_limit(omega_max, "omega_max"),
             "alpha_max": check_limit(alpha_max, "alpha_max"),
@@ -87,9 +91,13 @@ def motion_criterion(
     if name == "peak-acceleration":
         v = speed if speed is not None else omega_max
         if v is None:
-            raise InvalidInputError("criterion 'peak-acceleration' needs a speed (or omega_max)")
+            raise InvalidInputError(
+                f"criterion 'peak-acceleration' needs a speed (or {mention('omega_max', None)})",
+                param="speed",
+            )
         params = {"speed": check_limit(v, "speed"), "resolution": int(resolution)}
         return MotionCriterion("peak-acceleration", "rad/s^2", params)
     raise InvalidInputError(
-        f"criterion {name!r} is not one of turning, {', '.join(MOTION_CRITERIA)}"
+        f"criterion {shown(name)} is not one of turning, {', '.join(MOTION_CRITERIA)}",
+        param="name",
     )

@@ -169,7 +169,8 @@ def closed_form_quaternions(nodes, times, t, *, printed_constants: bool = False)
             vartheta = math.acos(dot)
             if np.linalg.norm(lam[k] + lam[k + 1]) <= ANTIPODAL_TOL:
                 raise InvalidInputError(
-                    f"nodes {k} and {k + 1} are antipodal: sin ϑ = 0 and the arc is not unique"
+                    f"nodes {k} and {k + 1} are antipodal: sin ϑ = 0 and the arc is not unique",
+                    param="nodes",
                 )
             # sin(xϑ)/(2 sin ϑ) = x sinc(xϑ/π) / (2 sinc(ϑ/π)): finite as ϑ -> 0 (limit x/2).
             den = 2.0 * np.sinc(vartheta / np.pi)

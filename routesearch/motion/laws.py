@@ -21,7 +21,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from routesearch.errors import InvalidInputError
+from routesearch.errors import InvalidInputError, mention, shown
 from routesearch.motion.checks import MAX_DURATION
 from routesearch.motion.limits import quintic_step_times
 from routesearch.motion.profiles import Limits, Profiles
@@ -52,7 +52,9 @@ def limits_from(omega_max=None, alpha_max=None, jerk_max=None) -> Limits | None:
     if omega_max is None or alpha_max is None:
         missing = "omega_max" if omega_max is None else "alpha_max"
         raise InvalidInputError(
-            "the limits need both omega_max and alpha_max (jerk_max is optional)", param=missing
+            f"the limits need both {mention('omega_max', None)} and "
+            f"{mention('alpha_max', None)} ({mention('jerk_max', None)} is optional)",
+            param=missing,
         )
     return Limits(omega_max, alpha_max, jerk_max)
 
@@ -70,21 +72,25 @@ def choose_law(law: str | None, limits: Limits | None) -> str:
             return "quintic"
         return "trapezoid" if limits.jerk_max is None else "scurve"
     if law not in LAWS:
-        raise InvalidInputError(f"must be one of {', '.join(LAWS)}, got {law!r}", param="law")
+        raise InvalidInputError(f"must be one of {', '.join(LAWS)}, got {shown(law)}", param="law")
     if law != "quintic" and limits is None:
         raise InvalidInputError(
-            f"the {law} law is defined by its limits: give omega_max and alpha_max", param="law"
+            f"the {law} law is defined by its limits: give {mention('omega_max', None)} and "
+            f"{mention('alpha_max', None)}",
+            param="law",
         )
     if law == "trapezoid" and limits is not None and limits.jerk_max is not None:
         raise InvalidInputError(
-            "the trapezoid law's acceleration jumps (unbounded jerk); with jerk_max use scurve",
+            "the trapezoid law's acceleration jumps (unbounded jerk); with "
+            f"{mention('jerk_max', None)} use scurve",
             param="law",
         )
     if law == "scurve" and limits is not None and limits.jerk_max is None:
         raise InvalidInputError("the scurve law needs a jerk limit", param="jerk_max")
     if law == "quintic" and limits is not None and limits.jerk_max is not None:
         raise InvalidInputError(
-            "the quintic law's step times follow from omega_max and alpha_max only; use scurve",
+            f"the quintic law's step times follow from {mention('omega_max', None)} and "
+            f"{mention('alpha_max', None)} only; use scurve",
             param="jerk_max",
         )
     return law
@@ -152,7 +158,10 @@ def rest_timing(
     check_total_time(minimum, limits, theta)
     if times is not None:
         if duration is not None:
-            raise InvalidInputError("give times or a duration, not both, with limits")
+            raise InvalidInputError(
+                f"give node times or {mention('duration', None)}, not both, with limits",
+                param="times",
+            )
         t = np.asarray(times, dtype=np.float64)
         if t.shape != (len(theta) + 1,):
             raise InvalidInputError(

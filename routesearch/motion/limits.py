@@ -14,7 +14,7 @@ import math
 
 import numpy as np
 
-from routesearch.errors import InvalidInputError
+from routesearch.errors import InvalidInputError, shown
 from routesearch.motion.timelaw import QUINTIC_PEAK_ACCELERATION, QUINTIC_PEAK_RATE
 
 __all__ = ["MAX_LIMIT", "check_limit", "quintic_step_times"]
@@ -32,13 +32,13 @@ def check_limit(value, name: str) -> float:
     2.0
     """
     if isinstance(value, bool):
-        raise InvalidInputError(f"must be a positive finite number, got {value!r}", param=name)
+        raise InvalidInputError(f"must be a positive finite number, got {shown(value)}", param=name)
     try:
         x = float(value)
     except (TypeError, ValueError):
-        shown = value if isinstance(value, str) else type(value).__name__
+        given = value if isinstance(value, str) else type(value).__name__
         raise InvalidInputError(
-            f"must be a positive finite number, got {shown!r}", param=name
+            f"must be a positive finite number, got {shown(given)}", param=name
         ) from None
     if not math.isfinite(x) or x <= 0 or x > MAX_LIMIT:
         raise InvalidInputError(
@@ -71,5 +71,7 @@ def quintic_step_times(rotation_angles, omega_max: float, alpha_max: float) -> n
     a = check_limit(alpha_max, "alpha_max")
     theta = np.asarray(rotation_angles, dtype=np.float64)
     if theta.ndim != 1 or not np.all(np.isfinite(theta)) or np.any(theta < 0):
-        raise InvalidInputError("rotation_angles must be a 1-d array of finite angles >= 0")
+        raise InvalidInputError(
+            "must be a 1-d array of finite angles >= 0", param="rotation_angles"
+        )
     return np.maximum(QUINTIC_PEAK_RATE * theta / w, np.sqrt(QUINTIC_PEAK_ACCELERATION * theta / a))

@@ -44,7 +44,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from routesearch.errors import InvalidInputError
+from routesearch.errors import InvalidInputError, mention, shown
 from routesearch.motion.blends import PEAK_POINTS, Blends, evaluate_pieces
 from routesearch.motion.checks import check_duration
 from routesearch.motion.laws import check_total_time, motion_report
@@ -92,7 +92,8 @@ def check_resolution(resolution) -> int:
         or not (2 <= resolution <= MAX_RESOLUTION)
     ):
         raise InvalidInputError(
-            f"must be an integer in 2..{MAX_RESOLUTION}, got {resolution!r}", param="resolution"
+            f"must be an integer in 2..{MAX_RESOLUTION}, got {shown(resolution)}",
+            param="resolution",
         )
     return int(resolution)
 
@@ -355,11 +356,22 @@ class NonstopMotion:
     ):
         if (omega_max is None) != (alpha_max is None):
             missing = "alpha_max" if alpha_max is None else "omega_max"
-            raise InvalidInputError("give both omega_max and alpha_max, or neither", param=missing)
+            raise InvalidInputError(
+                f"give both {mention('omega_max', None)} and {mention('alpha_max', None)}, or "
+                "neither",
+                param=missing,
+            )
         if omega_max is None and duration is None:
-            raise InvalidInputError("give omega_max and alpha_max, or a duration")
+            raise InvalidInputError(
+                f"give {mention('omega_max', None)} and {mention('alpha_max', None)}, or a "
+                "duration",
+                param="duration",
+            )
         if jerk_max is not None and omega_max is None:
-            raise InvalidInputError("a jerk limit needs omega_max and alpha_max", param="jerk_max")
+            raise InvalidInputError(
+                f"a jerk limit needs {mention('omega_max', None)} and {mention('alpha_max', None)}",
+                param="jerk_max",
+            )
         grid = check_resolution(resolution)
         limited = omega_max is not None
         limits = Limits(omega_max, alpha_max, jerk_max) if limited else Limits(1.0, 1.0)

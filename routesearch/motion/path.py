@@ -124,21 +124,29 @@ class QuaternionSpline:
         if y.ndim == 2:
             y = y[None]
         if y.ndim != 3 or y.shape[-1] != 4 or y.shape[1] < 2:
-            raise InvalidInputError(f"Expected nodes of shape ([batch,] n + 1, 4), got {y.shape}")
+            raise InvalidInputError(
+                f"expected shape ([batch,] n + 1, 4), got {y.shape}", param="nodes"
+            )
         dots = np.clip(np.einsum("bij,bij->bi", y[:, :-1], y[:, 1:]), -1.0, 1.0)
         arcs = 2.0 * np.arctan2(
             np.linalg.norm(y[:, 1:] - y[:, :-1], axis=-1),
             np.linalg.norm(y[:, 1:] + y[:, :-1], axis=-1),
         )
         if np.any(arcs <= 1e-12) or np.any(dots <= -1.0 + 1e-12):
-            raise InvalidInputError("consecutive nodes must be distinct and not antipodal")
+            raise InvalidInputError(
+                "consecutive nodes must be distinct and not antipodal", param="nodes"
+            )
         sigma = None
         if closed:
             if y.shape[1] < 3:
-                raise InvalidInputError("a closed tour needs at least two distinct orientations")
+                raise InvalidInputError(
+                    "a closed tour needs at least two distinct orientations", param="nodes"
+                )
             end = np.einsum("bi,bi->b", y[:, 0], y[:, -1])
             if not (np.all(end > 1 - 1e-12) or np.all(end < -1 + 1e-12)):
-                raise InvalidInputError("closed: the last node must be ± the first, for all routes")
+                raise InvalidInputError(
+                    "the last node must be ± the first, for all routes", param="closed"
+                )
             sigma = 1.0 if end[0] > 0 else -1.0
         h = arcs
         self.knots = np.concatenate([np.zeros((len(y), 1)), np.cumsum(h, axis=1)], axis=1)

@@ -46,7 +46,7 @@ from routesearch.core.quaternions import (
     direction_cosines_from_quaternion,
     matrix_from_quaternion,
 )
-from routesearch.errors import InvalidInputError
+from routesearch.errors import InvalidInputError, mention, shown
 from routesearch.motion.checks import (
     ANTIPODAL_TOL,
     MAX_DURATION,
@@ -144,7 +144,8 @@ class RouteMotion:
     ):
         if not isinstance(shortest, (bool, np.bool_)):
             raise InvalidInputError(
-                f"shortest must be True or False (an explicit choice), got {shortest!r}"
+                f"must be True or False (an explicit choice), got {shown(shortest)}",
+                param="shortest",
             )
         q = check_nodes(quaternions)
         k = len(q)
@@ -173,7 +174,8 @@ class RouteMotion:
                 span = t[-1] - t[0]
                 if abs(span - d) > 1e-9 * max(1.0, d):
                     raise InvalidInputError(
-                        f"duration {d:g} s disagrees with the node times, which span {span:g} s"
+                        f"{d:g} s disagrees with the node times, which span {span:g} s",
+                        param="duration",
                     )
         self._profiles, self._scale = timing.profiles, timing.scale
         self.limits = limits
@@ -211,13 +213,15 @@ class RouteMotion:
             if closed:
                 if duration is None:
                     raise InvalidInputError(
-                        "closed route with node times: give a duration for the closing step"
+                        "a closed route with node times needs one for its closing step",
+                        param="duration",
                     )
                 d = check_duration(duration)
                 if rt[0] + d <= rt[-1]:
                     raise InvalidInputError(
-                        f"duration {d!r} s ends before the route's last node time "
-                        f"{float(rt[-1])!r} s"
+                        f"{shown(d)} s ends before the route's last node time "
+                        f"{shown(float(rt[-1]))} s",
+                        param="duration",
                     )
                 rt = np.append(rt, rt[0] + d)
             return cls(q, shortest=shortest, times=rt, duration=None if closed else duration, **law)
@@ -339,7 +343,9 @@ class RouteMotion:
         """
         r0 = np.asarray(r0, dtype=np.float64)
         if r0.shape[-1:] != (3,) or r0.ndim > 2:
-            raise InvalidInputError(f"Expected body points of shape (3,) or (m, 3), got {r0.shape}")
+            raise InvalidInputError(
+                f"expected body points of shape (3,) or (m, 3), got {r0.shape}", param="r0"
+            )
         R = self.matrices(t)
         if r0.ndim == 1:
             return np.einsum("...ij,j->...i", R, r0)
@@ -427,8 +433,9 @@ def great_arcs(q: np.ndarray, shortest: bool):
         j = int(np.argmax(plus <= ANTIPODAL_TOL))
         raise InvalidInputError(
             f"nodes {j} and {j + 1} are antipodal (q and -q, the same orientation): the "
-            "great arc between them is not unique; pass shortest=True to hold the "
-            "orientation, or insert an intermediate node"
+            f"great arc between them is not unique; pass {mention('shortest')} to hold the "
+            "orientation, or insert an intermediate node",
+            param="quaternions",
         )
     # atan2 of the two chords is accurate for every angle (arccos of the dot is not near 0).
     theta = 2.0 * np.arctan2(minus, plus)

@@ -30,7 +30,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from routesearch.core.quaternions import angular_velocity_from_quaternion, matrix_from_quaternion
-from routesearch.errors import InvalidInputError, TooLargeError
+from routesearch.errors import InvalidInputError, TooLargeError, shown
 
 __all__ = [
     "BYTES_PER_SAMPLE",
@@ -104,7 +104,9 @@ def estimate_sample_bytes(samples: int, fmt: str = "array") -> int:
     600
     """
     if fmt not in BYTES_PER_SAMPLE:
-        raise InvalidInputError(f"unknown format {fmt!r}; one of {', '.join(BYTES_PER_SAMPLE)}")
+        raise InvalidInputError(
+            f"unknown format {shown(fmt)}; one of {', '.join(BYTES_PER_SAMPLE)}", param="fmt"
+        )
     return int(samples) * BYTES_PER_SAMPLE[fmt]
 
 
@@ -113,11 +115,12 @@ def check_samples(samples, fmt: str = "array") -> int:
         if isinstance(samples, float) and samples.is_integer():
             samples = int(samples)
         else:
-            shown = repr(float(samples)) if isinstance(samples, float) else repr(samples)
-            raise InvalidInputError(f"samples must be an integer >= 2, got {shown}")
+            raise InvalidInputError(
+                f"must be an integer >= 2, got {shown(samples)}", param="samples"
+            )
     n = int(samples)
     if n < 2:
-        raise InvalidInputError(f"samples must be an integer >= 2 (both ends), got {n}")
+        raise InvalidInputError(f"must be an integer >= 2 (both ends), got {n}", param="samples")
     need, budget = estimate_sample_bytes(n, fmt), _memory_budget()
     if need > budget:
         raise TooLargeError(

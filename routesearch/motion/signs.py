@@ -16,7 +16,7 @@ from __future__ import annotations
 import numpy as np
 
 from routesearch.core.quaternions import check_quaternions
-from routesearch.errors import InvalidInputError
+from routesearch.errors import InvalidInputError, shown
 
 __all__ = ["motion_quaternions", "sign_alignment"]
 
@@ -54,7 +54,7 @@ def motion_quaternions(quaternions, *, shortest: bool, closed: bool = False) -> 
     [[1.0, 0.0, 0.0, 0.0], [0.6, -0.8, -0.0, -0.0]]
     """
     if not isinstance(shortest, (bool, np.bool_)):
-        raise InvalidInputError(f"shortest must be True or False, got {shortest!r}")
+        raise InvalidInputError(f"must be True or False, got {shown(shortest)}", param="shortest")
     q = check_quaternions(quaternions)
     if closed:
         q = np.vstack([q, q[:1]])

@@ -11,7 +11,7 @@ from __future__ import annotations
 import numpy as np
 
 from routesearch.core.quaternions import angular_velocity_from_quaternion
-from routesearch.errors import InvalidInputError
+from routesearch.errors import InvalidInputError, shown
 from routesearch.motion.limits import check_limit
 from routesearch.motion.path import QuaternionSpline
 from routesearch.motion.signs import motion_quaternions
@@ -54,7 +54,7 @@ def nonstop_peak_acceleration(
     """
     v = check_limit(speed, "speed")
     if isinstance(resolution, bool) or not isinstance(resolution, (int, np.integer)):
-        raise InvalidInputError(f"must be an integer, got {resolution!r}", param="resolution")
+        raise InvalidInputError(f"must be an integer, got {shown(resolution)}", param="resolution")
     spline = QuaternionSpline(_batch_nodes(quaternions, shortest, closed), closed=closed)
     j, dj = _grid_terms(spline, int(resolution))
     jn = np.linalg.norm(j, axis=-1)

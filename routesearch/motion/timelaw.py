@@ -14,7 +14,7 @@ import math
 
 import numpy as np
 
-from routesearch.errors import InvalidInputError
+from routesearch.errors import InvalidInputError, shown
 
 __all__ = ["QUINTIC_PEAK_ACCELERATION", "QUINTIC_PEAK_RATE", "time_law"]
 
@@ -47,4 +47,4 @@ def time_law(s, derivative: int = 0) -> np.ndarray:
         return 60.0 * s * (1.0 - s) * (1.0 - 2.0 * s)
     if derivative == 3:
         return 60.0 * (1.0 - 6.0 * s * (1.0 - s))
-    raise InvalidInputError(f"derivative must be 0, 1, 2 or 3, got {derivative!r}")
+    raise InvalidInputError(f"must be 0, 1, 2 or 3, got {shown(derivative)}", param="derivative")

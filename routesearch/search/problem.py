@@ -55,7 +55,7 @@ from routesearch.core.orientations import (
     check_distinct_under,
 )
 from routesearch.core.point_groups import PointGroup
-from routesearch.errors import InvalidInputError, TooLargeError
+from routesearch.errors import InvalidInputError, TooLargeError, shown
 
 __all__ = [
     "MAX_DENSE",
@@ -74,24 +74,20 @@ MIN_CLOSED = 3
 MAX_DENSE = 10_000
 
 
-def _shown(label) -> str:
-    """``label`` as an error message shows it: its repr, cut to 30 characters."""
-    text = repr(label)
-    return text if len(text) <= 30 else text[:27] + "..."
-
-
 def _label_index(label, n: int, name: str, param: str) -> int:
     accepted = f"{name} has labels 1..{n}"
     try:
         k = int(str(label).strip()) if isinstance(label, str) else int(label)
     except (TypeError, ValueError, OverflowError):
         raise InvalidInputError(
-            f"label {_shown(label)} is not an integer; {accepted}", param=param
+            f"label {shown(label, 30)} is not an integer; {accepted}", param=param
         ) from None
     if isinstance(label, bool) or (isinstance(label, float) and label != k):
-        raise InvalidInputError(f"label {_shown(label)} is not an integer; {accepted}", param=param)
+        raise InvalidInputError(
+            f"label {shown(label, 30)} is not an integer; {accepted}", param=param
+        )
     if not 1 <= k <= n:
-        raise InvalidInputError(f"label {_shown(label)} out of range; {accepted}", param=param)
+        raise InvalidInputError(f"label {shown(label, 30)} out of range; {accepted}", param=param)
     return k - 1
 
 

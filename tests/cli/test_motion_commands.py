@@ -128,7 +128,7 @@ def test_bad_limits_are_refused_in_one_line(paper_route_file, tmp_path, capsys, 
     ("extra", "match"),
     [
         (("--mode", "nonstop", "--omega-max", 1), "give both --omega-max and --alpha-max"),
-        (("--mode", "nonstop"), "give --omega-max W --alpha-max A"),
+        (("--mode", "nonstop"), "give --omega-max and --alpha-max, or a duration"),
         (("--mode", "nonstop", "--times", "0,1,2"), "--times applies to --mode rest"),
         (("--omega-max", 1, "--alpha-max", 1, "--duration", 1), "shorter than"),
         (("--mode", "nonstop", "--omega-max", 1, "--alpha-max", 1, "-T", 1), "shorter than"),
@@ -209,7 +209,7 @@ def test_enumerate_rank_lists_the_best_first(capsys):
 @pytest.mark.parametrize(
     ("extra", "match"),
     [
-        (("--rank", "time", "--omega-max", 1), "needs omega_max and alpha_max"),
+        (("--rank", "time", "--omega-max", 1), "needs --omega-max and --alpha-max"),
         (("--rank", "peak-acceleration"), "needs a speed"),
         (("--rank", "turning", "-o", "x.jsonl"), "drop --output"),
         (("--metric", "quotient", "--rank", "time", "--omega-max", 1, "--alpha-max", 1), "at most"),

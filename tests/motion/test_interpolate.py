@@ -526,7 +526,7 @@ def test_bad_sample_times(t, match):
 @pytest.mark.parametrize("samples", [1, 0, -5, 2.5, "10", True, None])
 def test_bad_sample_counts(samples):
     m = RouteMotion(GOOD, shortest=False)
-    with pytest.raises(InvalidInputError, match="samples must be an integer"):
+    with pytest.raises(InvalidInputError, match="samples: must be an integer"):
         m.sample(samples)
 
 
@@ -658,9 +658,9 @@ def test_cli_times_and_shortest(route_file, tmp_path):
 @pytest.mark.parametrize(
     ("extra", "match"),
     [
-        (["--duration", "-3", "--samples", "10"], "duration must be a positive"),
-        (["--duration", "nan", "--samples", "10"], "duration must be a positive"),
-        (["--duration", "11", "--samples", "1"], "samples must be an integer >= 2"),
+        (["--duration", "-3", "--samples", "10"], "--duration: must be a positive"),
+        (["--duration", "nan", "--samples", "10"], "--duration: must be a positive"),
+        (["--duration", "11", "--samples", "1"], "--samples: must be an integer >= 2"),
         (["--duration", "11", "--samples", "1e15"], "GB of memory"),
         (["--samples", "10"], "give --duration"),
         (["--times", "0,1,2", "--samples", "10"], "expected 12 node times"),

@@ -202,7 +202,7 @@ def test_bad_sample_times_and_counts():
         m.quaternions([11.0])
     with pytest.raises(InvalidInputError, match="sample times"):
         m.quaternions([float("nan")])
-    with pytest.raises(InvalidInputError, match="samples must be an integer >= 2"):
+    with pytest.raises(InvalidInputError, match="samples: must be an integer >= 2"):
         m.sample(1)
     s = m.sample(101)
     assert s.table().shape == (101, 25)

@@ -20,7 +20,13 @@ import numpy as np
 from routesearch.core.metrics import LENGTH_TOL
 from routesearch.core.orientations import Label
 from routesearch.core.seeds import check_seed
-from routesearch.errors import InfeasibleRouteError, InvalidInputError, SolveInterrupted
+from routesearch.errors import (
+    InfeasibleRouteError,
+    InvalidInputError,
+    SolveInterrupted,
+    mention,
+    shown,
+)
 from routesearch.search.problem import ProblemInput, RouteProblem, as_problem
 from routesearch.search.solve.bounds import admits_route
 from routesearch.search.solve.exact import ExactInterrupted, solve_exact
@@ -45,10 +51,10 @@ def _check_gap(gap) -> float:
         g = float(gap)
     except (TypeError, ValueError):
         raise InvalidInputError(
-            f"{gap!r} is not a number (a relative gap, e.g. 0.01)", param="gap"
+            f"{shown(gap)} is not a number (a relative gap, e.g. 0.01)", param="gap"
         ) from None
     if not (math.isfinite(g) and 0.0 <= g < 1.0):
-        raise InvalidInputError(f"must be a relative gap in [0, 1), got {gap!r}", param="gap")
+        raise InvalidInputError(f"must be a relative gap in [0, 1), got {shown(gap)}", param="gap")
     return g
 
 
@@ -110,7 +116,7 @@ def shortest_route(
     g = _check_gap(gap)
     if method not in METHODS:
         raise InvalidInputError(
-            f"{method!r} is not known; accepted: {', '.join(METHODS)}", param="method"
+            f"{shown(method)} is not known; accepted: {', '.join(METHODS)}", param="method"
         )
     p = as_problem(problem, metric, start=start, end=end, closed=closed)
     levels = method == "levels" or (method == "auto" and (max_step is not None or p.polytope))
@@ -126,7 +132,7 @@ def shortest_route(
         return level_route(p, max_step=max_step, time_limit=tl, seed=seed, workers=workers)
     if max_step is not None:
         raise InvalidInputError(
-            "is supported by method='levels' (or 'auto') only", param="max_step"
+            f"is supported by {mention('method', 'levels')} (or 'auto') only", param="max_step"
         )
     return _exact(p, t0, tl, g, seed, progress)
 
@@ -178,7 +184,7 @@ def refuse_max_step(p: RouteProblem, step: float) -> None:
     if not len(i):
         smallest = float(p.neighbours(1)[1].min())
         raise InfeasibleRouteError(
-            f"max_step {step:.6f} rad is below the shortest distance {smallest:.6f} rad "
+            f"{step:.6f} rad is below the shortest distance {smallest:.6f} rad "
             "between orientations; no route",
             param="max_step",
         )

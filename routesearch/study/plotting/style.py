@@ -86,7 +86,7 @@ def figure_format(path: str | os.PathLike) -> str:
     suffix = os.path.splitext(os.fspath(path))[1].lower().lstrip(".")
     if suffix not in FIGURE_FORMATS:
         raise InvalidInputError(
-            f"figure file {os.fspath(path)!r}: expected a name ending in "
+            f"figure file {shown(os.fspath(path))}: expected a name ending in "
             + ", ".join(f".{f}" for f in FIGURE_FORMATS),
             param="path",
         )

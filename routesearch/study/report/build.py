@@ -197,10 +197,12 @@ def build_report(
         raise InvalidInputError(f"expected a positive integer, got {shown(dpi)}", param="dpi")
     out = Path(out)
     if out.exists() and not out.is_dir():
-        raise RouteSearchError(f"{out.as_posix()!r} exists and is not a directory", param="out")
+        raise RouteSearchError(
+            f"{shown(out.as_posix())} exists and is not a directory", param="out"
+        )
     if not out.parent.is_dir():
         raise RouteSearchError(
-            f"parent directory of {out.as_posix()!r} does not exist", param="out"
+            f"parent directory of {shown(out.as_posix())} does not exist", param="out"
         )
     own = _previous_files(out)
     created = not out.exists()
