@@ -424,7 +424,12 @@ def read_orientation_rows(path: str | os.PathLike, **options) -> OrientationRows
     if len(q) > MAX_ORIENTATIONS:
         raise RouteFileError(
             f"{name} holds {len(q):,} orientations; at most {MAX_ORIENTATIONS:,}"
-            + (" (keep fewer with select=every:K or random:N:SEED)" if o.form == "ebsd" else "")
+            + (
+                f" (keep fewer with {mention('select', 'every:K')} or "
+                f"{mention('select', 'random:N:SEED')})"
+                if o.form == "ebsd"
+                else ""
+            )
         )
     if not np.all(np.isfinite(q)):
         k = int(np.argwhere(~np.isfinite(q))[0, 0])
