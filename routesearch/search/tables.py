@@ -78,15 +78,12 @@ def _quick_estimate(p: RouteProblem) -> str:
         return "no estimate available"
     if p.n > QUICK_ESTIMATE_MAX_N:  # the hint would cost more than the refusal is worth
         return f"no quick estimate above {QUICK_ESTIMATE_MAX_N:,} orientations"
-    from routesearch.search.estimate import estimate_route_count
+    from routesearch.search.estimate import EstimateOptions, estimate_route_count
 
     samples = 300
     try:
         r = estimate_route_count(
-            p,  # the problem itself: its metric, ends and symmetry
-            samples=samples,
-            seed=0,
-            method="smc",
+            p, EstimateOptions(method="smc", samples=samples, seed=0, workers=1)
         )
     except Exception:  # the refusal must not fail because of its own hint
         return "no quick estimate"
