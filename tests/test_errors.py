@@ -113,21 +113,14 @@ def _problems(path: Path) -> list[str]:
     return out
 
 
-#: Modules being rebuilt by their owner while these checks were written; they follow once
-#: converted (strict: a module that passes must leave this list).
-IN_FLUX = ("search/estimate/", "cli/estimate.py")
-
-
 def _modules():
-    for path in sorted(PACKAGE.rglob("*.py")):
-        rel = path.relative_to(PACKAGE).as_posix()
-        if any(rel.startswith(p) for p in IN_FLUX) and _problems(path):
-            yield pytest.param(path, id=rel, marks=pytest.mark.xfail(strict=True))
-        else:
-            yield pytest.param(path, id=rel)
+    return [
+        pytest.param(path, id=path.relative_to(PACKAGE).as_posix())
+        for path in sorted(PACKAGE.rglob("*.py"))
+    ]
 
 
-@pytest.mark.parametrize("path", list(_modules()))
+@pytest.mark.parametrize("path", _modules())
 def test_messages_name_parameters_through_the_error_and_show_values_plainly(path):
     # the command line names flags from err.param and mention(): a message that spells
     # force=True or opens with 'duration must' reached the terminal in Python's words, and

@@ -77,7 +77,7 @@ def motion_criterion(
             raise InvalidInputError(
                 f"criterion 'time' needs {mention('omega_max', None)} and "
                 f"{mention('alpha_max', None)}",
-                param="name",
+                param="omega_max" if omega_max is None else "alpha_max",
             )
         params = {
             "omega_max": check_limit(omega_max, "omega_max"),

@@ -18,7 +18,7 @@ from dataclasses import asdict, dataclass, field, fields, replace
 import numpy as np
 
 from routesearch.core.angles import symbolic_angle
-from routesearch.errors import InvalidInputError
+from routesearch.errors import InvalidInputError, mention
 from routesearch.search.estimate.batches import Clock, Prepared, Request, batch_sizes
 from routesearch.search.estimate.methods import REGISTRY, choose, prepare
 from routesearch.search.estimate.options import EstimateOptions
@@ -245,7 +245,7 @@ def _too_few(done: int, prepared: Prepared, options: EstimateOptions) -> Invalid
     return InvalidInputError(
         f"only {done} batch(es) of {prepared.population:,} {unit} finished within {limit} "
         f"(method {prepared.method}{note}); an interval needs 2: give more time or a smaller "
-        "population",
+        f"{mention('population', None)}",
         param="time_limit",
     )
 

@@ -26,7 +26,7 @@ from collections.abc import Callable, Iterator
 from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
 from contextlib import contextmanager
 
-from routesearch.errors import InvalidInputError
+from routesearch.errors import InvalidInputError, shown
 from routesearch.search.estimate.batches import BatchRunner
 from routesearch.search.estimate.options import available_cores
 from routesearch.search.estimate.result import BatchResult
@@ -271,7 +271,7 @@ def _dask_client(scheduler: str | None, workers: int):
         return Client(scheduler, timeout=CONNECT_TIMEOUT), None
     except (OSError, TimeoutError, ValueError) as exc:
         raise InvalidInputError(
-            f"cannot reach a Dask scheduler at {scheduler!r} ({exc}); give a running "
+            f"cannot reach a Dask scheduler at {shown(scheduler)} ({exc}); give a running "
             "scheduler's address (tcp://host:port) or 'local'",
             param="scheduler",
         ) from None

@@ -21,7 +21,7 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
-from routesearch.errors import InvalidInputError
+from routesearch.errors import InvalidInputError, mention
 
 __all__ = ["HamiltonTarget", "graph_target", "hamilton_target"]
 
@@ -90,12 +90,14 @@ def _check_ends(n: int, start: int | None, end: int | None, closed: bool) -> Non
             raise InvalidInputError(f"must be a vertex 0..{n - 1}, got {v}", param=name)
     if start is not None and end is not None and start == end and n > 1:
         raise InvalidInputError(
-            f"the same vertex as the start ({start}); give different ones, or closed=True for "
-            "tours",
+            f"the same vertex as the start ({start}); give different ones, or "
+            f"{mention('closed')} for tours",
             param="end",
         )
     if closed and end is not None:
-        raise InvalidInputError("a closed tour has no separate end; give start only", param="end")
+        raise InvalidInputError(
+            f"a closed tour has no separate end; give {mention('start', None)} only", param="end"
+        )
     if closed and n < 3:
         raise InvalidInputError(f"a closed tour needs at least 3 vertices, got {n}", param="closed")
 
