@@ -51,7 +51,7 @@ import numpy as np
 from routesearch.core.duplicates import DUPLICATE_ARC_TOL, find_duplicate_orientations
 from routesearch.core.orientations import MIN_ROUTE, OrientationSet
 from routesearch.core.quaternions import UNIT_TOL, canonical_sign, row_norms
-from routesearch.errors import RouteFileError
+from routesearch.errors import RouteFileError, mention, python_spelling, shown, spelled
 from routesearch.io.bounded_read import load_json_text, load_npy, read_text
 from routesearch.io.csv_headers import euler_columns, quaternion_columns
 from routesearch.io.ebsd_files import EBSD_SUFFIXES
@@ -79,8 +79,8 @@ RADIAN_LIMIT = 2 * math.pi + 1e-9
 
 _MATRIX_HEADER = tuple(f"r{i}{j}" for i in (1, 2, 3) for j in (1, 2, 3))
 _ORDER = (
-    "say their order with scalar_first=True (w, x, y, z) or scalar_last=True (x, y, z, w, the "
-    "order of scipy's as_quat() by default)"
+    f"say their order with {mention('scalar_first')} (w, x, y, z) or {mention('scalar_last')} "
+    "(x, y, z, w, the order of scipy's as_quat() by default)"
 )
 
 
@@ -89,7 +89,8 @@ class OrientationRows:
     """Unit quaternions ``(w, x, y, z)`` read from a file (active), with where each came from.
 
     ``where[k]`` names row ``k`` in the file ("line 5", "row 3", "pixel 17") for messages;
-    ``note`` says what was done to the input (normalised, converted), or is empty;
+    ``note`` says what was done to the input (normalised, converted), or is empty (``told``:
+    the same with the parameters it names marked, :func:`routesearch.errors.mention`);
     ``symmetry`` is the point group the file states (an EBSD phase's), or None; ``passive``
     whether the file's convention is passive.
     """
@@ -99,6 +100,7 @@ class OrientationRows:
     note: str = ""
     symmetry: str | None = None
     passive: bool = False
+    told: str = ""
 
 
 @dataclass(frozen=True)
@@ -107,6 +109,13 @@ class OrientationFile:
 
     orientations: OrientationSet
     rows: OrientationRows
+    #: The set's ``source`` with the parameters it names marked (:func:`routesearch.errors.mention`,
+    #: e.g. "drop degrees=True"): :meth:`described` spells them for another reader.
+    told: str = ""
+
+    def described(self, spell=python_spelling) -> str:
+        """What was read and done to it, the parameters named as ``spell`` spells them."""
+        return spelled(self.told, spell)
 
 
 def quaternions_from_rotation(rotation) -> np.ndarray:
@@ -138,7 +147,7 @@ def _ordered(q: np.ndarray, o: ReadOptions, name: str, what: str) -> np.ndarray:
 
 def _no_order_given(o: ReadOptions, name: str, why: str) -> None:
     if o.scalar_first or o.scalar_last:
-        flag = "scalar_first=True" if o.scalar_first else "scalar_last=True"
+        flag = mention("scalar_first" if o.scalar_first else "scalar_last")
         raise RouteFileError(f"{name}: {why}; {flag} is only for files that do not")
 
 
@@ -165,7 +174,7 @@ def _quaternion_table(text: str, name: str, o: ReadOptions, tum: bool) -> tuple:
         return _ordered(numbers(t, [0, 1, 2, 3], name), o, name, "headerless rows"), _where(t)
     if cols is None:
         raise RouteFileError(
-            f"{name}: header {','.join(t.header or [])[:60]!r} names no quaternion columns; "
+            f"{name}: header {shown(','.join(t.header or [])[:60])} names no quaternion columns; "
             "accepted headers: w,x,y,z or x,y,z,w (any order), q_w,..., qw,..., a,b,c,d (orix, "
             "MTEX), ROS *.orientation.x|y|z|w, TUM timestamp tx ty tz qx qy qz qw, or no header"
         )
@@ -194,10 +203,10 @@ def _real(x) -> bool:
 
 def _text(path, suffix: str, name: str, accepted: str) -> str:
     if suffix in EBSD_SUFFIXES:
-        raise RouteFileError(f"{name} is an EBSD map; read it with form='ebsd'")
+        raise RouteFileError(f"{name} is an EBSD map; read it with {mention('form', 'ebsd')}")
     if suffix not in accepted.split(", "):
         raise RouteFileError(
-            f"orientation file {name}: unknown format {suffix!r}; accepted: {accepted}"
+            f"orientation file {name}: unknown format {shown(suffix)}; accepted: {accepted}"
         )
     return read_text(path, what="orientation file")
 
@@ -256,7 +265,7 @@ def _read_matrices(path, suffix: str, name: str, o: ReadOptions) -> tuple:
         if not o.normalize:
             raise RouteFileError(
                 f"{name} {where[worst]}: not a rotation matrix (|R R^T - I| = {off[worst]:.3g} > "
-                f"{UNIT_TOL:g}); fix it or pass normalize=True for the nearest rotation"
+                f"{UNIT_TOL:g}); fix it or pass {mention('normalize')} for the nearest rotation"
             )
         m = m / scale[:, None, None]  # the nearest rotation of s R is that of R, for s > 0
         note = f"projected onto rotations, worst |R R^T - I| {off[worst]:.3g} ({where[worst]})"
@@ -287,14 +296,14 @@ def _euler_units(arr: np.ndarray, where: list[str], name: str, o: ReadOptions) -
         value = float(arr[k][turns[k]][0])
         raise RouteFileError(
             f"{name} {where[k]}: Euler angle {value:g} lies outside ±2π rad; if the angles are "
-            "degrees, pass degrees=True"
+            f"degrees, pass {mention('degrees')}"
         )
     if degrees and len(arr) > 1 and not np.any(turns):
         return (
             "all Euler angles lie within ±2π (±6.28) yet are read as degrees; if they are "
-            "radians, drop degrees=True"
+            f"radians, drop {mention('degrees')}"
             + (
-                " (bunge reads degrees: use --euler ZXZ for radians)"
+                f" (bunge reads degrees: use {mention('seq', 'ZXZ')} for radians)"
                 if o.seq and o.seq.lower() == "bunge"
                 else ""
             )
@@ -310,7 +319,7 @@ def _read_euler(path, suffix: str, name: str, o: ReadOptions) -> tuple:
         Rotation.from_euler(seq, [0.0] * len(seq))
     except (ValueError, TypeError):
         raise RouteFileError(
-            f"Euler sequence {seq!r} not understood; give up to 3 axes, all intrinsic (e.g. "
+            f"Euler sequence {shown(seq)} not understood; give up to 3 axes, all intrinsic (e.g. "
             "ZYZ, XYZ) or all extrinsic (zyz, xyz), or bunge"
         ) from None
     if suffix == ".npy":
@@ -356,7 +365,7 @@ def _unit(q: np.ndarray, where: list[str], name: str, normalize: bool) -> tuple[
     if not normalize:
         raise RouteFileError(
             f"{name} {where[worst]}: norm {norms[worst]:.9g} is {off[worst]:.3g} off unit (more "
-            f"than {UNIT_TOL:g}); give unit quaternions or pass normalize=True"
+            f"than {UNIT_TOL:g}); give unit quaternions or pass {mention('normalize')}"
         )
     scaled = q / np.max(np.abs(q), axis=1)[:, None]  # exact powers aside, no digits lost
     return scaled / np.linalg.norm(scaled, axis=1)[
@@ -383,7 +392,8 @@ def _read(path, name: str, suffix: str, o: ReadOptions) -> OrientationRows:
     if o.passive and o.form in ("quaternions", "matrices"):
         q = q * np.array([1.0, -1.0, -1.0, -1.0])  # world -> body given: its inverse is active
         note = "; ".join(x for x in (note, "passive rotations inverted to active") if x)
-    return OrientationRows(q, tuple(where), note, symmetry, o.passive_data or o.form == "ebsd")
+    passive = o.passive_data or o.form == "ebsd"
+    return OrientationRows(q, tuple(where), spelled(note), symmetry, passive, told=note)
 
 
 def read_orientation_rows(path: str | os.PathLike, **options) -> OrientationRows:
@@ -411,7 +421,12 @@ def read_orientation_rows(path: str | os.PathLike, **options) -> OrientationRows
     if len(q) > MAX_ORIENTATIONS:
         raise RouteFileError(
             f"{name} holds {len(q):,} orientations; at most {MAX_ORIENTATIONS:,}"
-            + (" (keep fewer with select=every:K or random:N:SEED)" if o.form == "ebsd" else "")
+            + (
+                f" (keep fewer with {mention('select', 'every:K')} or "
+                f"{mention('select', 'random:N:SEED')})"
+                if o.form == "ebsd"
+                else ""
+            )
         )
     if not np.all(np.isfinite(q)):
         k = int(np.argwhere(~np.isfinite(q))[0, 0])
@@ -442,10 +457,10 @@ def read_orientation_file(
     if len(rows.quaternions) < MIN_ROUTE:
         raise RouteFileError(f"{base}: fewer than two orientations; a route needs two or more")
     form = options.get("form", "quaternions")
-    note = f"{base} ({form})" + (f"; {rows.note}" if rows.note else "")
+    told = f"{base} ({form})" + (f"; {rows.told}" if rows.told else "")
     stem = os.path.splitext(base)[0]
-    oset = OrientationSet(name or stem, canonical_sign(rows.quaternions), note)
-    return OrientationFile(oset, rows)
+    oset = OrientationSet(name or stem, canonical_sign(rows.quaternions), spelled(told))
+    return OrientationFile(oset, rows, told)
 
 
 def load_orientation_set(

@@ -14,7 +14,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from routesearch.errors import InvalidInputError
+from routesearch.errors import InvalidInputError, shown
 from routesearch.motion.blends import PEAK_POINTS, Blends
 from routesearch.motion.plan import best_plan, reachable_speeds
 from routesearch.motion.profiles import Limits
@@ -62,7 +62,8 @@ def check_resolution(resolution) -> int:
         or not (2 <= resolution <= MAX_RESOLUTION)
     ):
         raise InvalidInputError(
-            f"must be an integer in 2..{MAX_RESOLUTION}, got {resolution!r}", param="resolution"
+            f"must be an integer in 2..{MAX_RESOLUTION}, got {shown(resolution)}",
+            param="resolution",
         )
     return int(resolution)
 

@@ -5,18 +5,12 @@ routes (see :mod:`routesearch.search.problem`).
 from __future__ import annotations
 
 from routesearch.core.orientations import Label
-from routesearch.errors import InvalidInputError
+from routesearch.errors import InvalidInputError, shown
 
 __all__ = ["MIN_CLOSED", "check_route_ends"]
 
 #: Fewest orientations a closed tour may have (see the module rules).
 MIN_CLOSED = 3
-
-
-def _shown(label) -> str:
-    """``label`` as an error message shows it: its repr, cut to 30 characters."""
-    text = repr(label)
-    return text if len(text) <= 30 else text[:27] + "..."
 
 
 def _label_index(label, n: int, name: str, param: str) -> int:
@@ -25,12 +19,14 @@ def _label_index(label, n: int, name: str, param: str) -> int:
         k = int(str(label).strip()) if isinstance(label, str) else int(label)
     except (TypeError, ValueError, OverflowError):
         raise InvalidInputError(
-            f"label {_shown(label)} is not an integer; {accepted}", param=param
+            f"label {shown(label, 30)} is not an integer; {accepted}", param=param
         ) from None
     if isinstance(label, bool) or (isinstance(label, float) and label != k):
-        raise InvalidInputError(f"label {_shown(label)} is not an integer; {accepted}", param=param)
+        raise InvalidInputError(
+            f"label {shown(label, 30)} is not an integer; {accepted}", param=param
+        )
     if not 1 <= k <= n:
-        raise InvalidInputError(f"label {_shown(label)} out of range; {accepted}", param=param)
+        raise InvalidInputError(f"label {shown(label, 30)} out of range; {accepted}", param=param)
     return k - 1
 
 

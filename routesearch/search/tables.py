@@ -8,6 +8,7 @@ minimum, independent of any solver; 2^n * n states, refused above :data:`MAX_DP_
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -19,6 +20,7 @@ from routesearch.search.problem import RouteProblem
 __all__ = [
     "MAX_DP_STATES",
     "PathTables",
+    "QUICK_ESTIMATE_MAX_N",
     "bytes_per_route",
     "check_countable",
     "first_optimal_route",
@@ -28,14 +30,22 @@ __all__ = [
 
 #: Largest subset-DP table (2^n * n entries) built without being asked; n <= 18.
 MAX_DP_STATES = 1 << 23
+#: Largest set whose too-large refusal carries a quick estimate: the estimator's tables grow as
+#: n^2 (9,000 random orientations took 85 s and 4.2 GB to say "too large"; 1,000 take about a
+#: second).
+QUICK_ESTIMATE_MAX_N = 1_000
 
 
 def _big(x: int) -> str:
-    """``x`` in 3 significant digits, also past the range of a float (2^1100 * 1100)."""
-    if x.bit_length() < 1000:
-        return f"{float(x):.3g}"
-    # the decimal exponent from the bit length: str() of an int past 4,300 digits is refused
-    return f"about 10^{int((x.bit_length() - 1) * 0.30102999566398120)}"
+    """``x`` in 3 significant digits, also past the range of a float (2^1100 * 1100) and of
+    Python's int-to-text conversion (4,300 digits: 2^100000 * 100000).
+
+    Examples
+    --------
+    >>> _big(2**20 * 20), _big(2**1100 * 1100), _big(2**100_000 * 100_000)
+    ('2.1e+07', 'about 10^334', 'about 10^30107')
+    """
+    return f"{float(x):.3g}" if x.bit_length() < 1000 else f"about 10^{math.floor(math.log10(x))}"
 
 
 def check_countable(p: RouteProblem, max_states: int = MAX_DP_STATES) -> None:
@@ -66,6 +76,8 @@ def _quick_estimate(p: RouteProblem) -> str:
     """
     if p.quaternions is None:
         return "no estimate available"
+    if p.n > QUICK_ESTIMATE_MAX_N:  # the hint would cost more than the refusal is worth
+        return f"no quick estimate above {QUICK_ESTIMATE_MAX_N:,} orientations"
     from routesearch.search.estimate import EstimateOptions, estimate_route_count
 
     samples = 300
@@ -73,8 +85,8 @@ def _quick_estimate(p: RouteProblem) -> str:
         r = estimate_route_count(
             p, EstimateOptions(method="smc", samples=samples, seed=0, workers=1)
         )
-    except Exception as exc:  # the refusal must not fail because of its own hint
-        return f"no estimate ({type(exc).__name__})"
+    except Exception:  # the refusal must not fail because of its own hint
+        return "no quick estimate"
     if not r.exists:
         return f"a quick estimate ({samples} smc particles) completed no route"
     size = r.estimate * bytes_per_route(p.n, "jsonl")

@@ -282,8 +282,24 @@ def _random_set(d, n, seed):
     return f"r{n}.csv"
 
 
+def _group_left(pgid: int, wait: float = 5.0) -> bool:
+    """Whether a process of group ``pgid`` is still there ``wait`` seconds after its leader
+    ended (a worker or helper process the command started and did not stop)."""
+
+    def gone() -> bool:
+        try:
+            os.killpg(pgid, 0)
+        except ProcessLookupError:
+            return True
+        return False
+
+    return not _wait_for(gone, timeout=wait)
+
+
 def _signal_run(d, argv, sig, *, ready, delay=0.3, timeout=30.0):
-    p = popen(argv, d, stdout=subprocess.PIPE)
+    # its own process group: what it started is found by the group id, and the signal goes
+    # to the command alone (as with kill PID)
+    p = popen(argv, d, stdout=subprocess.PIPE, start_new_session=True)
     started = ready is None or _wait_for(ready, proc=p)
     time.sleep(delay)
     t_sig = time.monotonic()
@@ -294,6 +310,7 @@ def _signal_run(d, argv, sig, *, ready, delay=0.3, timeout=30.0):
     except subprocess.TimeoutExpired:
         p.kill()
         out, err = p.communicate()
+    assert not _group_left(p.pid), "a process the command started outlived it"
     return (
         p.returncode,
         out.decode(errors="replace"),
@@ -412,6 +429,65 @@ def test_signal_report(tmp_path, sig, expect):
     assert not (d / "rep").exists() or not os.listdir(d / "rep"), os.listdir(d / "rep")
 
 
+class _InterruptedImport:
+    """A meta-path finder that answers the import of ``name`` with a Ctrl-C."""
+
+    def __init__(self, name):
+        self.name = name
+
+    def find_spec(self, fullname, path=None, target=None):
+        if fullname == self.name:
+            raise KeyboardInterrupt
+        return None
+
+
+@pytest.mark.parametrize(
+    "module, expect",
+    [
+        case("routesearch.cli.guard", "one line", "signal:ctrl-c importing the guard"),
+        case("routesearch.cli.report", "one line", "signal:ctrl-c importing a subcommand"),
+    ],
+)
+def test_ctrl_c_while_starting_is_one_line(monkeypatch, capsys, module, expect):
+    # the subcommands' imports (numpy, scipy) took most of the start-up, before the guard: a
+    # Ctrl-C there (to a pipeline such as `enumerate | head`, just started) printed a traceback
+    import sys
+
+    from routesearch.cli.main import main
+
+    monkeypatch.delitem(sys.modules, module, raising=False)
+    monkeypatch.setattr(sys, "meta_path", [_InterruptedImport(module), *sys.meta_path])
+    assert main(["polytopes"]) == 130
+    out, err = capsys.readouterr()
+    assert out == "" and len(err.splitlines()) == 1 and err.startswith("routesearch: interrupted")
+
+
+def test_ctrl_c_to_a_whole_pipeline(tmp_path):
+    # Ctrl-C in a terminal signals every process of the pipeline: head ends, enumerate is
+    # writing into a pipe whose reader is going; one line or none (a broken pipe), no traceback
+    import shlex
+    import sys
+
+    from cli_harness import CLI
+
+    argv = [sys.executable, "-c", CLI, "enumerate", "-p", "24-cell"]
+    cli = " ".join(shlex.quote(a) for a in argv)
+    out = tmp_path / "head.out"
+    p = subprocess.Popen(
+        ["sh", "-c", f"{cli} | head -n 100000000 > {shlex.quote(str(out))}"],
+        stderr=subprocess.PIPE,
+        start_new_session=True,
+        preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL),
+    )
+    assert _wait_for(lambda: out.exists() and out.stat().st_size > 0, proc=p), "no output"
+    os.killpg(p.pid, signal.SIGINT)
+    _, err = p.communicate(timeout=30)
+    err = err.decode()
+    assert "Traceback" not in err and "Exception ignored" not in err, err
+    assert len(err.splitlines()) <= 1, err
+    assert all(line.startswith("routesearch: interrupted") for line in err.splitlines()), err
+
+
 # ----------------------------------------------------------------------- races and leftovers
 @pytest.mark.parametrize(
     "suffix, expect",
@@ -478,6 +554,22 @@ def test_time_limit_is_wall_clock(tmp_path, n, limit, expect):
     # interpreter start-up and imports (about a second, more on a loaded machine) come on top
     solve_time = float(re.search(rb"time: ([\d.]+) s", o.out).group(1))
     assert solve_time < limit + 0.5, f"--time-limit {limit}: the solve took {solve_time:.1f} s"
+    assert o.seconds < limit + 8.0, f"--time-limit {limit} took {o.seconds:.1f} s in all"
+
+
+@pytest.mark.parametrize(
+    "argv, limit",
+    [
+        case(["enumerate", "-p", "120-cell", "--rank", "turning"], 2.0, "time-limit:ranking"),
+    ],
+)
+def test_time_limit_of_a_ranking_is_wall_clock(tmp_path, argv, limit):
+    # enumerate --rank turning on a set too large to list searches with CP-SAT under the limit,
+    # counted from the process's start (it also imported the motion package it did not use)
+    d = _case_dir(tmp_path)
+    o = run_process([*argv, "--time-limit", str(limit)], d, timeout=60)
+    assert_contract(o, 0, lines=None)
+    assert b"time limit 2 s" in o.out, o.describe()
     assert o.seconds < limit + 8.0, f"--time-limit {limit} took {o.seconds:.1f} s in all"
 
 

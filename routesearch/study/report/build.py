@@ -41,7 +41,7 @@ import time
 from dataclasses import dataclass
 from pathlib import Path
 
-from routesearch.errors import InvalidInputError, RouteSearchError
+from routesearch.errors import InvalidInputError, RouteSearchError, SolveInterrupted, shown
 from routesearch.io.listing_files import deferred_signals
 from routesearch.study.report import (
     benchmarks,
@@ -190,14 +190,20 @@ def build_report(
     report: 27 files in reports/ (README.md, index.html, 5 numbered figures, viewer_24cell.html)
     """
     if figure_format not in FIGURE_FORMATS:
-        raise InvalidInputError(f"figure_format: expected svg or png, got {figure_format!r}")
+        raise InvalidInputError(
+            f"expected svg or png, got {shown(figure_format)}", param="figure_format"
+        )
     if int(dpi) < 1:
-        raise InvalidInputError(f"dpi: expected a positive integer, got {dpi!r}")
+        raise InvalidInputError(f"expected a positive integer, got {shown(dpi)}", param="dpi")
     out = Path(out)
     if out.exists() and not out.is_dir():
-        raise RouteSearchError(f"report output {out.as_posix()!r} exists and is not a directory")
+        raise RouteSearchError(
+            f"{shown(out.as_posix())} exists and is not a directory", param="out"
+        )
     if not out.parent.is_dir():
-        raise RouteSearchError(f"parent directory of {out.as_posix()!r} does not exist")
+        raise RouteSearchError(
+            f"parent directory of {shown(out.as_posix())} does not exist", param="out"
+        )
     own = _previous_files(out)
     created = not out.exists()
     out.mkdir(exist_ok=True)
@@ -210,9 +216,14 @@ def build_report(
         ctx = BuildContext(
             fast=fast, writer=writer, dpi=int(dpi), figure_suffix=f".{figure_format}"
         )
-        with deferred_signals(True) as caught:
-            ctx.signals = caught  # the handlers append to this very list
-            return _build(ctx, progress=progress)
+        try:
+            # a signal stops the computation at once (everything is staged: nothing to
+            # finish); the flag also catches one a finaliser swallowed, at the next check
+            with deferred_signals(True, raise_now=True) as caught:
+                ctx.signals = caught  # the handlers append to this very list
+                return _build(ctx, progress=progress)
+        except SolveInterrupted as exc:  # a solve inside a section stopped: so does the build
+            raise exc.cause from None
     except BaseException:
         shutil.rmtree(stage, ignore_errors=True)
         if created:  # a failed or interrupted build leaves no empty directory behind
@@ -262,8 +273,9 @@ def _build(ctx: BuildContext, *, progress: bool) -> ReportBuild:
     writer.json("timings.json", _round_timings(ctx.timings), kind="timings")
     _write_manifest(writer, ctx.fast)
     ctx.stop_if_signalled()  # last chance before anything appears under the final names
-    writer.commit()
-    _remove_stale(writer.out, writer.own, set(writer.written))
+    with deferred_signals(True):  # the files move into place together; a signal now is too late
+        writer.commit()
+        _remove_stale(writer.out, writer.own, set(writer.written))
     return ReportBuild(
         out=writer.out,
         files=sorted(writer.written),
