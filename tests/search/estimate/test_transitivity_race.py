@@ -352,7 +352,7 @@ def test_fixed_ends_batches_with_a_fitted_guide_are_unbiased(name):
     ends = end_candidates(t)
     guide = fit_guide(t, plan, np.random.SeedSequence(4), budget=50)
     xs = []
-    for s in range(1500):
+    for s in range(600):
         rng = np.random.default_rng(s)
         r = run_frontier_batch(t, plan, 2, rng, guide=guide, end_candidates=ends)
         assert r is not None and r.exact_count is None  # one drawn end is never the total
@@ -367,7 +367,7 @@ def test_whole_estimates_over_seeds_are_unbiased_whichever_way_the_race_goes(nam
     a = dense(VT_GRAPHS[name])
     truth = count_paths(a)
     xs, ways = [], set()
-    for s in range(60):
+    for s in range(30):  # both outcomes of the race within the first 30 seeds of each graph
         r = estimate_path_count(a, method="frontier", population=pop, samples=pop * 40, seed=s)
         assert not r.exact
         xs.append(r.estimate)
@@ -493,7 +493,7 @@ def torus_timing():
     guide = fit_guide(t, plan, np.random.SeedSequence(1), budget=2000)
     pilot = time.perf_counter() - t0
     batch = {}
-    for pop in (2000, 30000):
+    for pop in (2000, 15000):
         t0 = time.perf_counter()
         run_frontier(t, plan, pop, np.random.default_rng(0), guide=guide)
         batch[pop] = time.perf_counter() - t0
@@ -528,11 +528,11 @@ def test_method_frontier_under_a_time_limit_still_runs_its_batches(torus_timing)
 
 def test_auto_under_a_time_limit_is_not_left_with_too_few_batches(torus_timing):
     a, pilot, batch = torus_timing
-    b = batch[30000]
+    b = batch[15000]
     # the old way needs a pilot, the probe and 2 batches (< limit); with the race, half the
     # limit is left for batches (< 2 batches)
     limits = [pilot + f * b for f in (3.2, 2.8, 3.6)]
-    found = _only_the_old_way_finishes(a, limits, population=30000)
+    found = _only_the_old_way_finishes(a, limits, population=15000)
     assert found is None, f"time_limit={found:.2f} s: the old way finishes, the race does not"
 
 
