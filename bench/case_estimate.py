@@ -15,11 +15,11 @@ Rows:
   :func:`bench.baselines.knuth_naive_estimate`);
 * ``workers=2`` against ``workers=1`` on the same seed and samples: the estimate is identical,
   the ratio is the speed-up (the machine is shared with other jobs: read it as a lower bound);
-* the 600-cell under ``--time-limit 10`` with 2 workers against 1 (the half-width each reached:
-  the ±1 % in 10 s target), and the 120-cell under a time limit, ``--method frontier`` (the
-  default there, ends fixed by symmetry when its race says so) against the same with free ends
-  (``use_symmetry=False``, the default before) and against ``smc`` (projected time to ±10 %;
-  heavy-tailed there, see the notes).
+* the 600-cell under ``--time-limit 10`` as a user runs it (default options: the machine's
+  cores) against ``--workers 1`` (the half-width each reached: the ±1 % in 10 s target), and the
+  120-cell under a time limit, ``--method frontier`` (the default there, ends fixed by symmetry
+  when its race says so) against the same with free ends (``use_symmetry=False``) and against
+  ``smc`` (projected time to ±10 %; heavy-tailed there, see the notes).
   The load average is recorded beside them.
 """
 
@@ -130,25 +130,36 @@ def _naive(ctx, probes, runs):
     )
 
 
+def _given(**options) -> tuple[str, str]:
+    """The options that are not the defaults, as keywords and as flags."""
+    given = {k: v for k, v in options.items() if v is not None and v is not True}
+    keywords = "".join(f", {k}={v!r}" for k, v in given.items())
+    flags = "".join(
+        " --no-symmetry" if k == "use_symmetry" else f" --{k.replace('_', '-')} {v}"
+        for k, v in given.items()
+    )
+    return keywords, flags
+
+
 def _limited(
-    s, seconds, target, *, seed, workers=1, method="smc", label="", population=1000,
+    s, seconds, target, *, seed, workers=None, method=None, label="", population=None,
     use_symmetry=True,
 ):  # fmt: skip
+    """One run under ``--time-limit seconds``; None options are the defaults (not given)."""
+    options = {"workers": workers, "method": method, "population": population,
+               "use_symmetry": use_symmetry}  # fmt: skip
     try:
         r = estimate_route_count(
-            s, time_limit=seconds, seed=seed, workers=workers, method=method,
-            population=population, use_symmetry=use_symmetry,
-        )  # fmt: skip
+            s, time_limit=seconds, seed=seed, **{k: v for k, v in options.items() if v is not None}
+        )
     except InvalidInputError as exc:  # e.g. too few batches in the time limit
-        return skipped_side(f"estimate (--method {method})", str(exc), short=label or method)
+        return skipped_side(f"estimate ({method or 'auto'})", str(exc), short=label or method)
     rel = r.relative_half_width or float("inf")
-    off = "" if use_symmetry else ", use_symmetry=False"
+    keywords, flags = _given(**options)
     return side(
-        f'estimate_route_count(orientation_set("{r.name}"), time_limit={seconds:g}, '
-        f'workers={workers}, method="{method}", population={population}{off}); CLI: routesearch '
-        f"estimate -p {r.name} --time-limit {seconds:g} --workers {workers} --method {method} "
-        f"--population {population}" + ("" if use_symmetry else " --no-symmetry"),
-        short=label or f"{method}, {workers} worker(s)",
+        f'estimate_route_count(orientation_set("{r.name}"), time_limit={seconds:g}{keywords}); '
+        f"CLI: routesearch estimate -p {r.name} --time-limit {seconds:g}{flags}",
+        short=label or f"{r.estimator}, {r.workers} process(es)",
         median_s=seconds * (rel / target) ** 2,
         runs=1,
         proved_optimal="estimate (no proof)",
@@ -171,14 +182,15 @@ def _limited(
 def _time_limited_rows(ctx, s600) -> list[dict]:
     secs = 2 if ctx.quick else 10
     pop = 100 if ctx.quick else 1000
-    two = _limited(s600, secs, TARGET, seed=ctx.seed, workers=2, population=pop)
-    one = _limited(s600, secs, TARGET, seed=ctx.seed, workers=1, population=pop)
+    quick = {"population": pop} if ctx.quick else {}
+    default = _limited(s600, secs, TARGET, seed=ctx.seed, label="default options", **quick)
+    one = _limited(s600, secs, TARGET, seed=ctx.seed, workers=1, label="--workers 1", **quick)
     rows = [
         row(
             "estimate",
-            f"600-cell estimate under --time-limit {secs}: 2 workers vs 1 "
-            f"(projected time to ±{TARGET:.0%})",
-            two,
+            f"600-cell estimate under --time-limit {secs} as a user runs it (default options: "
+            f"the machine's cores) vs 1 worker (projected time to ±{TARGET:.0%})",
+            default,
             one,
         )  # fmt: skip
     ]
