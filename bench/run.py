@@ -43,10 +43,13 @@ CASES = {
     "listing": "case_listing",
     "interpolate": "case_interpolate",
     "nonstop": "case_nonstop",
+    "laws": "case_laws",
     "ranking": "case_ranking",
     "estimate": "case_estimate",
     "general": "case_general",
     "symmetry": "case_symmetry",
+    "shapes": "case_shapes",
+    "scale": "case_scale",
 }
 
 SCHEMA = "routesearch.benchmarks/1"

@@ -15,8 +15,9 @@ import numpy as np
 
 from routesearch.core.orientations import OrientationSet
 from routesearch.core.point_groups import smallest_misorientation
+from routesearch.io.route_fields import builtin_set
 from routesearch.io.route_symmetry import membership
-from routesearch.io.routefile import builtin_set, read_route_file
+from routesearch.io.routefile import read_route_file
 from routesearch.results import Result
 from routesearch.search.route import Route, step_angles
 

@@ -21,10 +21,16 @@ is chosen at every node by dynamic programming over the whole route
   and accelerate out of it. At sharp corners and low acceleration limits this costs most: the
   motion then often stops at the corner, which is the faster of the plans it has.
 
+Without a jerk limit, on routes of up to :data:`SPLINE_MAX_NODES` nodes, the C² spline
+through the nodes retimed time-optimally (:mod:`routesearch.motion.spline_timing`) is a second
+candidate, whose speed varies through every turn; the faster of the two is the motion
+(:attr:`NonstopMotion.method` says which). Both are never slower than stopping.
+
 Start and end are at rest (a closed tour starts and ends at rest at its first orientation).
 The limits hold exactly on the arcs and, on the blends, at their peaks found on
-``resolution`` points per blend piece refined parabolically, with a relative margin
-:data:`MARGIN`; the tests check them on independent dense samples to 1e-6.
+:data:`~routesearch.motion.blends.PEAK_POINTS` points per blend piece refined parabolically,
+with a relative margin :data:`MARGIN`; the tests check them on independent dense samples to
+1e-6.
 
 Everything is linear in the number of nodes, and sampling is vectorised. With only a
 ``duration`` the motion for unit limits is stretched to it; with limits and a duration, the
@@ -34,177 +40,31 @@ duration must be at least the minimum time.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
 
 import numpy as np
 
 from routesearch.errors import InvalidInputError
-from routesearch.motion.blends import PEAK_POINTS, Blends, evaluate_pieces
+from routesearch.motion.blends import evaluate_pieces
 from routesearch.motion.checks import check_duration
 from routesearch.motion.laws import check_total_time, motion_report
 from routesearch.motion.limits import check_limit
-from routesearch.motion.plan import best_plan, reachable_speeds
+from routesearch.motion.nonstop_planning import (
+    BLOCK,
+    Plan,
+    check_resolution,
+    nonstop_plan,
+    route_geometry,
+    spline_timing_of,
+    unscale,
+)
 from routesearch.motion.profiles import Limits, Profiles
-from routesearch.motion.rest import great_arcs, slerp_state
+from routesearch.motion.rest import slerp_state
 from routesearch.motion.sampling import MotionSamples, sample_grid
-from routesearch.motion.signs import motion_quaternions
-from routesearch.motion.spline_criteria import nonstop_peak_acceleration
+from routesearch.motion.spline_timing import (
+    RESOLUTION,
+)
 
-__all__ = [
-    "MARGIN",
-    "NonstopMotion",
-    "check_resolution",
-    "nonstop_peak_acceleration",
-    "nonstop_plan",
-    "nonstop_times",
-]
-
-#: Largest accepted ``resolution``.
-MAX_RESOLUTION = 100_000
-#: Relative margin on the blends' speeds against their sampled peaks.
-MARGIN = 1e-5
-#: Radii tried at a node: the largest that fits, halved again and again.
-RADIUS_HALVINGS = 7
-#: Speeds tried on a blend, as fractions of the fastest its limits allow.
-SPEED_FRACTIONS = (1.0, 0.8, 0.6, 0.4, 0.2)
-#: Samples per block when evaluating the motion (temporaries stay in cache).
-BLOCK = 8192
-
-
-def check_resolution(resolution) -> int:
-    """Points per blend piece as an int in 8..:data:`MAX_RESOLUTION`, or InvalidInputError."""
-    if (
-        isinstance(resolution, bool)
-        or not isinstance(resolution, (int, np.integer))
-        or not (8 <= resolution <= MAX_RESOLUTION)
-    ):
-        raise InvalidInputError(
-            f"must be an integer in 8..{MAX_RESOLUTION}, got {resolution!r}", param="resolution"
-        )
-    return int(resolution)
-
-
-@dataclass(frozen=True)
-class Plan:
-    """The chosen state of every node: blend kind (0 stop, 1 through, 2 cut), radius, speed."""
-
-    kind: np.ndarray
-    radius: np.ndarray
-    speed: np.ndarray
-    coef: np.ndarray
-    approach: np.ndarray
-    total: float
-
-
-def nonstop_plan(nodes, tangents, arcs, limits: Limits, *, tolerance=None, points=PEAK_POINTS):
-    """The fastest plan (:class:`Plan`) over the blend candidates at every node (module doc)."""
-    n = len(arcs)
-    ladder = 0.5 ** np.arange(RADIUS_HALVINGS)
-    radii = np.zeros((n + 1, RADIUS_HALVINGS))
-    if n >= 2:
-        fit = 0.5 * np.minimum(arcs[:-1], arcs[1:])
-        radii[1:n] = fit[:, None] * ladder
-    kinds = [(1, Blends(nodes, tangents, arcs, radii, cut=False))]
-    if tolerance is not None:
-        kinds.append((2, Blends(nodes, tangents, arcs, radii, cut=True)))
-    w, a, j = limits.omega_max, limits.alpha_max, limits.jerk_max
-    # per radius level, how fast the route can be at each node with blends of that level
-    # everywhere (they shorten the arcs and are flown at constant speed)
-    jj = 0.0 if j is None else j
-    reach = np.column_stack(
-        [
-            reachable_speeds(np.maximum(arcs - radii[:-1, i] - radii[1:, i], 0.0), w, a, jj)
-            for i in range(RADIUS_HALVINGS)
-        ]
-    )
-    rad, spd, kind = [np.zeros(n + 1)], [np.zeros(n + 1)], [np.zeros(n + 1, int)]
-    ref: list[tuple[int, Blends, int] | None] = [None]
-    approach = {}
-    for code, blends in kinds:
-        pk = blends.peaks(points)
-        with np.errstate(divide="ignore"):
-            cap = np.minimum(w / pk[..., 0], np.sqrt(a / pk[..., 1]))
-            if j is not None:
-                cap = np.minimum(cap, np.cbrt(j / pk[..., 2]))
-        cap = np.where(blends.valid, np.minimum(cap * (1.0 - MARGIN), reach), 0.0)
-        if code == 2:
-            approach[code] = blends.approach(nodes, points)
-            cap = np.where(approach[code] <= tolerance, cap, 0.0)
-        for i in range(RADIUS_HALVINGS):
-            for f in SPEED_FRACTIONS:
-                rad.append(radii[:, i])
-                spd.append(f * cap[:, i])
-                kind.append(np.full(n + 1, code))
-                ref.append((code, blends, i))
-    radius, speed = np.column_stack(rad), np.column_stack(spd)
-    speed[[0, n], 1:] = 0.0
-    states, total = best_plan(
-        np.ascontiguousarray(arcs), radius, speed, w, a, 0.0 if j is None else j
-    )
-    rows = np.arange(n + 1)
-    chosen_coef = np.zeros((n + 1, 2, 6, 4))
-    close = np.zeros(n + 1)
-    for k, s in enumerate(states):
-        entry = ref[s]
-        if entry is not None:
-            code, blends, i = entry
-            chosen_coef[k] = blends.coef[k, i]
-            if code == 2:
-                close[k] = approach[code][k, i]
-    return Plan(
-        kind=np.column_stack(kind)[rows, states],
-        radius=radius[rows, states],
-        speed=speed[rows, states],
-        coef=chosen_coef,
-        approach=close,
-        total=float(total),
-    )
-
-
-def _route_geometry(quaternions, shortest, closed):
-    nodes = motion_quaternions(quaternions, shortest=shortest, closed=closed)
-    nodes, _, half, tangents = great_arcs(nodes, False)
-    if np.any(half <= 0):
-        k = int(np.argmax(half <= 0))
-        raise InvalidInputError(
-            f"nodes {k} and {k + 1} are the same orientation; remove the repeated node",
-            param="quaternions",
-        )
-    return nodes, tangents, 2.0 * half
-
-
-def nonstop_times(
-    quaternions,
-    *,
-    shortest: bool,
-    closed: bool = False,
-    omega_max: float,
-    alpha_max: float,
-    jerk_max: float | None = None,
-    resolution: int = 16,
-) -> np.ndarray:
-    """Minimum traversal time (s) of the non-stop motion of each route, shape (batch,).
-
-    ``quaternions`` has shape (batch, n, 4): the routes' orientations in route order.
-    ``resolution``: points per blend piece where the limits are evaluated.
-
-    Examples
-    --------
-    >>> q = [[1, 0, 0, 0], [np.cos(0.25), np.sin(0.25), 0, 0], [np.cos(0.5), np.sin(0.5), 0, 0]]
-    >>> t = nonstop_times([q], shortest=True, omega_max=1.0, alpha_max=1.0)
-    >>> round(float(t[0]), 2)  # one axis, 1 rad: bang-bang 2·sqrt(1/1) = 2 s, blends cost 0.1%
-    2.0
-    """
-    limits = Limits(omega_max, alpha_max, jerk_max)
-    points = check_resolution(resolution)
-    q = np.asarray(quaternions, dtype=np.float64)
-    if q.ndim == 2:
-        q = q[None]
-    out = np.empty(len(q))
-    for b, route in enumerate(q):
-        nodes, tangents, arcs = _route_geometry(route, shortest, closed)
-        out[b] = nonstop_plan(nodes, tangents, arcs, limits, points=points).total
-    return out
+__all__ = ["NonstopMotion"]
 
 
 class NonstopMotion:
@@ -229,7 +89,7 @@ class NonstopMotion:
         Pass within this rotation angle (rad, in (0, π)) of each interior node instead of
         through it, where that is faster.
     resolution : int
-        Points per blend piece where the limits are evaluated (default 48).
+        Grid intervals per step of the spline alternative's retiming (default 64).
 
     Attributes
     ----------
@@ -241,6 +101,9 @@ class NonstopMotion:
         Interior nodes where the motion comes to rest because that is faster there.
     closest_approach : ndarray
         Rotation angle (rad) between the motion and each node at its node time.
+    method : str
+        ``"blends"`` (great arcs and corner blends) or ``"spline"`` (the retimed spline), the
+        faster for this route and these limits.
 
     Examples
     --------
@@ -254,6 +117,7 @@ class NonstopMotion:
     """
 
     mode = "nonstop"
+    _end: float
 
     def __init__(
         self,
@@ -266,7 +130,7 @@ class NonstopMotion:
         jerk_max=None,
         duration=None,
         tolerance=None,
-        resolution: int = PEAK_POINTS,
+        resolution: int = RESOLUTION,
     ):
         if (omega_max is None) != (alpha_max is None):
             missing = "alpha_max" if alpha_max is None else "omega_max"
@@ -275,14 +139,14 @@ class NonstopMotion:
             raise InvalidInputError("give omega_max and alpha_max, or a duration")
         if jerk_max is not None and omega_max is None:
             raise InvalidInputError("a jerk limit needs omega_max and alpha_max", param="jerk_max")
-        points = check_resolution(resolution)
+        grid = check_resolution(resolution)
         limited = omega_max is not None
         limits = Limits(omega_max, alpha_max, jerk_max) if limited else Limits(1.0, 1.0)
         if tolerance is not None:
             tolerance = check_limit(tolerance, "tolerance")
             if tolerance >= math.pi:
                 raise InvalidInputError("must be an angle below π rad", param="tolerance")
-        self.nodes, self._tangents, self._arcs = _route_geometry(quaternions, shortest, closed)
+        self.nodes, self._tangents, self._arcs = route_geometry(quaternions, shortest, closed)
         self.shortest, self.closed = bool(shortest), bool(closed)
         self.limits = limits if limited else None
         self.omega_max = limits.omega_max if limited else None
@@ -291,10 +155,22 @@ class NonstopMotion:
         self.tolerance = tolerance
         # refused before any work when even the lower bound is too long
         check_total_time(limits.floor(math.fsum(self._arcs.tolist())), limits, self._arcs)
-        plan = nonstop_plan(
-            self.nodes, self._tangents, self._arcs, limits, tolerance=tolerance, points=points
-        )
+        plan = nonstop_plan(self.nodes, self._tangents, self._arcs, limits, tolerance=tolerance)
         self._build(plan, limits)
+        self._spline = spline_timing_of(self.nodes, closed, limits, grid)
+        if self._spline is not None and self._spline.end < self._end:
+            self.method = "spline"
+            self._end, self._node_times = self._spline.end, self._spline.node_times
+            plan = Plan(
+                kind=np.ones(len(self.nodes), int),
+                radius=np.zeros(len(self.nodes)),
+                speed=np.zeros(len(self.nodes)),
+                coef=plan.coef,
+                approach=np.zeros(len(self.nodes)),
+                total=self._end,
+            )
+        else:
+            self.method, self._spline = "blends", None
         check_total_time(self._end, limits, self._arcs)
         self.minimum_duration = self._end if limited else None
         self._scale = 1.0
@@ -333,7 +209,7 @@ class NonstopMotion:
         node_pos = np.concatenate([[0], 3 * np.arange(1, n + 1)])  # piece index starting node k
         self._node_times = starts[node_pos].copy()
         self._node_times[-1] = self._end
-        self._start = starts[:-1][keep]
+        self._start: np.ndarray = starts[:-1][keep]
         self._kind = kind[keep]
         self._index = index.ravel()[keep]
         self._coef = plan.coef.reshape(-1, 6, 4)  # node k's in-piece 2k, out-piece 2k + 1
@@ -354,6 +230,7 @@ class NonstopMotion:
     def report(self) -> dict:
         """Duration, limits, the lower bound for a motion through the nodes, stops, approach."""
         out = motion_report("nonstop", self.limits, self.duration, self._arcs)
+        out["method"] = self.method
         out["stops"] = [int(k) for k in self.stops]
         if self.tolerance is not None:
             out["tolerance_rad"] = self.tolerance
@@ -379,6 +256,10 @@ class NonstopMotion:
     def _state_block(self, t: np.ndarray, out: list[np.ndarray]) -> None:
         c = self._scale
         tl = t / c if c != 1.0 else t
+        if self._spline is not None:
+            self._spline.state_block(tl, out)
+            unscale(out, c)
+            return
         i = np.clip(np.searchsorted(self._start, tl, side="right") - 1, 0, len(self._start) - 1)
         tau = tl - self._start[i]
         kind, index = self._kind[i], self._index[i]
@@ -396,11 +277,11 @@ class NonstopMotion:
             p = index[blend]
             v = self._piece_speed[p][:, None]
             q = evaluate_pieces(self._coef, p, v[:, 0] * tau[blend])
+            scale = np.ones_like(v)
             for m, o in enumerate(out):
-                o[blend] = q[m] * v**m
-        if c != 1.0:
-            for m, o in enumerate(out[1:], start=1):
-                o /= c**m
+                o[blend] = q[m] * scale
+                scale = scale * v  # v^m by multiplication
+        unscale(out, c)
 
     def quaternion_derivatives(self, t) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """(q, q̇, q̈) at times ``t``, each of shape ``t.shape + (4,)``; q̇ in 1/s, q̈ in 1/s²."""

@@ -56,109 +56,18 @@ from routesearch.core.orientations import (
 )
 from routesearch.core.point_groups import PointGroup
 from routesearch.errors import InvalidInputError, TooLargeError
+from routesearch.search.route_ends import check_route_ends
 
 __all__ = [
     "MAX_DENSE",
-    "MIN_CLOSED",
     "ProblemInput",
     "RouteProblem",
     "as_problem",
-    "check_route_ends",
 ]
-
-#: Fewest orientations a closed tour may have (see the module rules).
-MIN_CLOSED = 3
 
 #: Most orientations whose dense n x n distance and level tables a problem builds (16 bytes a
 #: pair: 1.6 GB at this size, with temporaries about three times that).
 MAX_DENSE = 10_000
-
-
-def _shown(label) -> str:
-    """``label`` as an error message shows it: its repr, cut to 30 characters."""
-    text = repr(label)
-    return text if len(text) <= 30 else text[:27] + "..."
-
-
-def _label_index(label, n: int, name: str, param: str) -> int:
-    accepted = f"{name} has labels 1..{n}"
-    try:
-        k = int(str(label).strip()) if isinstance(label, str) else int(label)
-    except (TypeError, ValueError, OverflowError):
-        raise InvalidInputError(
-            f"label {_shown(label)} is not an integer; {accepted}", param=param
-        ) from None
-    if isinstance(label, bool) or (isinstance(label, float) and label != k):
-        raise InvalidInputError(f"label {_shown(label)} is not an integer; {accepted}", param=param)
-    if not 1 <= k <= n:
-        raise InvalidInputError(f"label {_shown(label)} out of range; {accepted}", param=param)
-    return k - 1
-
-
-def check_route_ends(
-    n: int, start: Label | None, end: Label | None, closed: bool, *, name: str = "the set"
-) -> tuple[int | None, int | None]:
-    """Check ``start``, ``end`` and ``closed`` for a set of ``n`` orientations.
-
-    Parameters
-    ----------
-    n : int
-        Number of orientations.
-    start, end : int or str, optional
-        1-based labels of the first and last orientation.
-    closed : bool
-        A closed tour (returns to its start) instead of an open route.
-    name : str
-        The set's name, used in error messages ("24-cell has labels 1..12").
-
-    Returns
-    -------
-    start_index, end_index : int or None
-        0-based indices (None where not given).
-
-    Raises
-    ------
-    InvalidInputError
-        A label that is not an integer in ``1..n``; ``end`` with ``closed``; ``closed`` with
-        fewer than 3 orientations; ``start == end`` on an open route through ``n > 1``.
-
-    Examples
-    --------
-    >>> check_route_ends(12, 1, "4", False)
-    (0, 3)
-    >>> check_route_ends(12, None, None, True)
-    (None, None)
-    >>> check_route_ends(1, 1, 1, False)
-    (0, 0)
-    >>> try:
-    ...     check_route_ends(12, 2, 2, False)
-    ... except InvalidInputError as err:
-    ...     print(err.param, "|", err.message[:23])
-    end | start equals end (label
-    """
-    n = int(n)
-    s = None if start is None else _label_index(start, n, name, "start")
-    e = None if end is None else _label_index(end, n, name, "end")
-    if closed:
-        if e is not None:
-            raise InvalidInputError(
-                "a closed tour returns to its start and has no separate end; give a start "
-                "only, or ask for an open route",
-                param="end",
-            )
-        if n < MIN_CLOSED:
-            raise InvalidInputError(
-                f"a closed tour needs at least {MIN_CLOSED} orientations, got {n} (with 2 it "
-                "would join the same pair twice); ask for an open route instead",
-                param="closed",
-            )
-    elif s is not None and s == e and n > 1:
-        raise InvalidInputError(
-            f"start equals end (label {s + 1}); an open route through {n} orientations visits "
-            "each once, so its ends differ (for a tour that returns: a closed tour)",
-            param="end",
-        )
-    return s, e
 
 
 class RouteProblem:
@@ -353,14 +262,23 @@ class RouteProblem:
         if self._given is not None:
             return self._given
         self.check_dense()
-        assert self.quaternions is not None  # a problem has quaternions or given angles
+        assert self.orientations is not None  # a problem has orientations or given angles
+        # the validated set itself: its quaternions are not checked again
         return angle_matrix(
-            self.quaternions, self.metric, symmetry=self.symmetry, symmetry_side=self.symmetry_side
+            self.orientations,
+            self.metric,
+            symmetry=self.symmetry,
+            symmetry_side=self.symmetry_side,
         )
 
     @cached_property
     def _level_table(self) -> tuple[np.ndarray, np.ndarray]:
         return distance_levels(self.angles)
+
+    @property
+    def levels_built(self) -> bool:
+        """Whether the dense level table (:attr:`levels`) has been built."""
+        return "_level_table" in self.__dict__
 
     @property
     def level_values(self) -> np.ndarray:
@@ -389,6 +307,44 @@ class RouteProblem:
             symmetry=self.symmetry,
             symmetry_side=self.symmetry_side,
         )
+
+    @cached_property
+    def tree(self):
+        """The :class:`~routesearch.core.neighbours.OrientationTree` of the set (k-d tree over
+        both signs of each quaternion under the quotient metric, and over every equivalent under
+        a symmetry), built on first use."""
+        from routesearch.core.neighbours import OrientationTree
+        from routesearch.core.quaternions import quaternion_conjugate
+
+        if self.quaternions is None:
+            raise InvalidInputError("a problem given by distances has no k-d tree", param="problem")
+        if self.symmetry is None:
+            return OrientationTree(self.quaternions, self.metric)
+        q = self.quaternions
+        if self.symmetry_side == "world":
+            # |<p, g q>| = |<p*, q* g*>| and g* runs over the group: body-side on conjugates
+            q = quaternion_conjugate(q)
+        return OrientationTree(q, self.metric, group=self.symmetry.quaternions)
+
+    def neighbours(self, k: int) -> tuple[np.ndarray, np.ndarray]:
+        """Each orientation's ``k`` nearest others, ``(indices, distances)`` of shape (n, k),
+        nearest first (ties by index); memory O(n k), computed once per ``k``.
+
+        Examples
+        --------
+        >>> idx, d = RouteProblem("24-cell").neighbours(2)
+        >>> idx.shape, round(float(d[0, 0] / np.pi), 6)
+        ((12, 2), 0.333333)
+        """
+        cache = self.__dict__.setdefault("_neighbours", {})
+        if k not in cache:
+            if self._given is not None:
+                a = self._given + np.diag(np.full(self.n, np.inf))
+                idx = np.argsort(a, axis=1, kind="stable")[:, :k]
+                cache[k] = idx, np.take_along_axis(a, idx, axis=1)
+            else:
+                cache[k] = self.tree.query(k)
+        return cache[k]
 
     def __repr__(self) -> str:
         ends = f"start={self.label(self.start)}, end={self.label(self.end)}"

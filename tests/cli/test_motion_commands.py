@@ -273,7 +273,7 @@ def test_at_nodes_samples_every_node_time(paper_route_file, tmp_path):
 
 
 def test_tolerance_passes_near_the_nodes_and_is_faster(paper_route_file, tmp_path, capsys):
-    base = ("--mode", "nonstop", "--omega-max", 1, "--alpha-max", 1, "--at-nodes")
+    base = ("--mode", "nonstop", "--omega-max", 1, "--alpha-max", 10, "--at-nodes")
     assert run_cli("interpolate", paper_route_file, *base, "-o", tmp_path / "a.npz") == 0
     exact = _load(tmp_path / "a.npz")
     assert (
