@@ -9,6 +9,7 @@ STAMP  := $(VENV)/.installed-stamp
 $(STAMP): pyproject.toml
 	test -x $(PY) || $(PYTHON) -m venv $(VENV)
 	$(PY) -m pip install --quiet --disable-pip-version-check --no-compile -e '.[dev,report,distributed]'
+	rm -rf $(VENV)/numba-seed && NUMBA_CACHE_DIR=$(VENV)/numba-seed $(PY) tests/numba_seed.py
 	touch $(STAMP)
 
 # The venv and Debian's Chromium install side by side (-j2); then the tests, one process per

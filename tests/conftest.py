@@ -1,9 +1,47 @@
+import atexit
 import contextlib
+import os
+import shutil
+import sys
+import tempfile
+from pathlib import Path
 
-import pytest
-from hypothesis import settings
 
-from routesearch.core.polytopes import POLYTOPES
+def _private_numba_cache() -> None:
+    """Give this pytest-xdist worker a numba cache directory of its own.
+
+    numba's cache is not safe for processes compiling the same function at once: two workers
+    appending signatures to one index number their compiled files alike, and a later load takes
+    another signature's machine code (a segmentation fault on import, in every process after).
+    Each worker therefore writes only its own directory, seeded with the orix functions
+    ``make test`` compiled beforehand (``tests/numba_seed.py`` into ``.venv/numba-seed``). This
+    has to run before anything imports numba, hence here, at the top of the first conftest.
+    """
+    worker = os.environ.get("PYTEST_XDIST_WORKER")
+    run = os.environ.get("PYTEST_XDIST_TESTRUNUID")
+    if not worker or not run:
+        return  # one process: nothing compiles concurrently
+    cache = Path(tempfile.gettempdir()) / f"routesearch-numba-{run}" / worker
+    seed = Path(sys.prefix) / "numba-seed"
+    if seed.is_dir():
+        shutil.copytree(seed, cache, dirs_exist_ok=True)
+    cache.mkdir(parents=True, exist_ok=True)
+    os.environ["NUMBA_CACHE_DIR"] = str(cache)  # subprocesses of the tests inherit it
+    atexit.register(_remove_cache, cache)
+
+
+def _remove_cache(cache: Path) -> None:
+    shutil.rmtree(cache, ignore_errors=True)
+    with contextlib.suppress(OSError):  # the other workers' directories may still be there
+        cache.parent.rmdir()
+
+
+_private_numba_cache()
+
+import pytest  # noqa: E402
+from hypothesis import settings  # noqa: E402
+
+from routesearch.core.polytopes import POLYTOPES  # noqa: E402
 
 # No per-example deadline: tests assert properties, never timings (a deadline fails a correct
 # test on a loaded machine). Derandomised so every run checks the same examples.
@@ -31,18 +69,3 @@ def fast_report(tmp_path_factory):
 
     out = tmp_path_factory.mktemp("report") / "reports"
     return out, build_fast_report(out)
-
-
-def pytest_configure(config):
-    """In the controlling process, before pytest-xdist starts its workers: import orix once.
-
-    orix compiles numba functions when it is imported and caches them beside its modules. In a
-    fresh environment, workers importing it at the same moment wrote that cache concurrently
-    and left it broken: every worker then crashed (a segmentation fault) importing orix. Written
-    here once, the workers only read it.
-    """
-    if hasattr(config, "workerinput"):  # a worker: the controller did it already
-        return
-    # orix is a test dependency; without it, its tests fail on their own
-    with contextlib.suppress(ImportError):
-        import orix.quaternion  # noqa: F401
