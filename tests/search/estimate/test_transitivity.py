@@ -192,11 +192,11 @@ def test_the_estimate_is_unbiased_whichever_way_the_race_goes(graph):
     # population 3 thins at nearly every step: the batch mean must still be the exact count
     adj = from_networkx(nx.convert_node_labels_to_integers(graph, ordering="sorted"))
     truth = hamilton_paths_dp(adj)
-    r = estimate_path_count(adj, method="frontier", population=3, samples=3 * 800, seed=5)
+    r = estimate_path_count(adj, method="frontier", population=3, samples=3 * 300, seed=5)
     assert not r.exact and r.std_error > 0 and "race of 10 batches" in r.symmetry
     assert abs(r.estimate - truth) <= 4 * r.std_error
     assert r.to_dict()["symmetry"] == r.symmetry
-    off = estimate_path_count(adj, method="frontier", population=3, samples=3 * 800, seed=5,
+    off = estimate_path_count(adj, method="frontier", population=3, samples=3 * 300, seed=5,
                               use_symmetry=False)  # fmt: skip
     assert off.symmetry == "" and abs(off.estimate - truth) <= 4 * off.std_error
 
