@@ -9,7 +9,10 @@ STAMP  := $(VENV)/.installed-stamp
 $(STAMP): pyproject.toml
 	test -x $(PY) || $(PYTHON) -m venv $(VENV)
 	$(PY) -m pip install --quiet --disable-pip-version-check --no-compile -e '.[dev,report,distributed]'
-	rm -rf $(VENV)/numba-seed && NUMBA_CACHE_DIR=$(VENV)/numba-seed $(PY) tests/numba_seed.py
+	@# numba's compiled functions, once, for the test workers to copy (see tests/conftest.py)
+	rm -rf $(VENV)/numba-seed
+	export NUMBA_CACHE_DIR=$(VENV)/numba-seed; $(PY) tests/numba_seed.py orix & o=$$!; \
+	  $(PY) tests/numba_seed.py routesearch && wait $$o
 	touch $(STAMP)
 
 # The venv and Debian's Chromium install side by side (-j2); then the tests, one process per
@@ -17,7 +20,7 @@ $(STAMP): pyproject.toml
 # (xdist_group) on one process.
 test:
 	@$(MAKE) --no-print-directory -j2 $(STAMP) chromium
-	$(PY) -m pytest -n auto --dist loadgroup
+	$(PY) -m pytest -n auto --dist loadgroup --durations=10
 
 # The browser tests drive Debian's Chromium. Install it when missing and we are root; offline or
 # unprivileged this does nothing and the browser tests are skipped with a message saying why.

@@ -55,7 +55,8 @@ def add_polytope(p: argparse.ArgumentParser, *, default: str | None = "24-cell")
         type=polytope_arg,
         default=default,
         metavar="NAME",
-        help=f"one of {', '.join(POLYTOPES)} (default: {default})",
+        help=f"one of {', '.join(POLYTOPES)}"
+        + (f" (default: {default})" if default else "; or give --grid or a file"),
     )
 
 
