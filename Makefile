@@ -9,6 +9,10 @@ STAMP  := $(VENV)/.installed-stamp
 $(STAMP): pyproject.toml
 	test -x $(PY) || $(PYTHON) -m venv $(VENV)
 	$(PY) -m pip install --quiet --disable-pip-version-check --no-compile -e '.[dev,report,distributed]'
+	@# Bytecode once, on both cores: where PYTHONDONTWRITEBYTECODE is set nothing
+	@# writes it later, and every command the tests start would compile its imports again (~1 s).
+	@# A file some package ships that does not compile is that package's business: go on.
+	-$(PY) -m compileall -q -j 0 "$$($(PY) -c 'import sysconfig; print(sysconfig.get_paths()["purelib"])')" routesearch >/dev/null
 	@# numba's compiled functions, once, for the test workers to copy (see tests/conftest.py)
 	rm -rf $(VENV)/numba-seed
 	export NUMBA_CACHE_DIR=$(VENV)/numba-seed; $(PY) tests/numba_seed.py orix & o=$$!; \
