@@ -143,6 +143,10 @@ def run(args: argparse.Namespace) -> int:
         )
     if args.samples is None and not args.at_nodes:
         raise InvalidInputError("give --samples N, --at-nodes, or both")
+    if args.degrees and not args.euler_columns:
+        raise InvalidInputError(
+            "only with --euler-columns SEQ (the unit of those columns)", param="degrees"
+        )
     check_output_path(args.output, force=args.force)  # before any work
     from routesearch.cli.inputs import motion_route
 
@@ -151,6 +155,8 @@ def run(args: argparse.Namespace) -> int:
     route = motion_route(args, loaded)
     motion = _motion(args, route)
     samples = motion.sample(args.samples, fmt=fmt, at_nodes=args.at_nodes)
+    if args.euler_columns:  # from the active quaternions, before any passive conversion
+        samples = samples.with_euler(args.euler_columns, degrees=args.degrees)
     if args.passive or route_convention == "passive":
         import dataclasses
 
@@ -283,5 +289,28 @@ def register(sub) -> None:
         help="write q and R passive (world -> body coordinates, as orix and MTEX); the "
         "default for a route file written passive",
     )
+    p.add_argument(
+        "--euler-columns",
+        type=euler_sequence_arg,
+        metavar="SEQ",
+        help="add the orientation's Euler angles as three columns: scipy's sequence SEQ (ZYZ "
+        "intrinsic, xyz extrinsic, ...) as euler1..3 in rad (degrees with --degrees), or bunge: "
+        "phi1, Phi, phi2 in degrees, as --euler SEQ FILE reads them back",
+    )
+    p.add_argument(
+        "--degrees", action="store_true", help="--euler-columns in degrees (bunge always is)"
+    )
     add_symmetry(p)
     p.set_defaults(func=run)
+
+
+def euler_sequence_arg(text: str) -> str:
+    """An Euler sequence for the output columns, checked as the samples check it."""
+    from routesearch.errors import InvalidInputError
+    from routesearch.motion.sampling import check_euler_sequence
+
+    try:
+        check_euler_sequence(text)
+    except InvalidInputError as exc:
+        raise argparse.ArgumentTypeError(exc.message) from None
+    return text

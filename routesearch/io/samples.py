@@ -10,7 +10,8 @@ one row per sample, numbers in Python's shortest round-trip ``repr`` (exact, but
 about 20 s and 460 MB for 10⁶ rows; ``.npz`` takes about a second), ``node`` and ``at_node`` as
 integers (``at_node`` 1 at a node time). ``.npz`` holds arrays ``t`` (N,), ``q`` (N, 4), ``R``
 (N, 3, 3), ``omega``, ``omega_body``, ``alpha`` (N, 3), ``jerk`` (N, 3, with a jerk limit),
-``node`` (N,), ``at_node`` (N,) and ``columns``, plus, given the motion, what it reports about
+``node`` (N,), ``at_node`` (N,), ``euler`` (N, 3) with its ``euler_columns`` when asked for,
+and ``columns``, plus, given the motion, what it reports about
 itself (:func:`motion_meta`): ``node_times``, ``nodes`` (the quaternions the motion passes,
 with the signs it uses), ``shortest``, ``mode`` (``rest`` or ``nonstop``), ``law``, the limits,
 the duration and its lower bound; ``.json`` holds an object of schema ``routesearch.samples/3``
@@ -91,9 +92,11 @@ def write_samples(samples: MotionSamples, path, *, motion=None, force: bool = Fa
         "omega_body": samples.body_angular_velocity,
         "alpha": samples.angular_acceleration,
     }
-    for key in ("jerk", "node", "at_node"):
+    for key in ("jerk", "node", "at_node", "euler"):
         if getattr(samples, key) is not None:
             arrays[key] = getattr(samples, key)
+    if samples.euler is not None:
+        meta["euler_columns"] = np.array(samples.euler_columns)
     columns = samples.columns
     if fmt == ".csv":
         table = samples.table()
@@ -124,6 +127,8 @@ def write_samples(samples: MotionSamples, path, *, motion=None, force: bool = Fa
                 "node": "index of the last node passed",
                 "at_node": "true at a node time",
                 "node_times": "s",
+                "euler": "the columns euler_columns: phi1, Phi, phi2 (Bunge, degrees) or "
+                "euler1..3 of the sequence asked for",
             },
             "columns": list(columns),
             **{k: v.tolist() for k, v in arrays.items()},

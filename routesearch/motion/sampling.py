@@ -25,7 +25,7 @@ Sample files themselves are written by :mod:`routesearch.io.samples`.
 from __future__ import annotations
 
 import os
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
@@ -166,6 +166,28 @@ def jerk_from_quaternion(q, qdot, qddot, qdddot) -> np.ndarray:
     )
 
 
+def check_euler_sequence(seq: str) -> str:
+    """scipy's three-axis Euler sequence for ``seq``: itself, or ``"ZXZ"`` for ``"bunge"``.
+
+    Examples
+    --------
+    >>> check_euler_sequence("bunge"), check_euler_sequence("xyz")
+    ('ZXZ', 'xyz')
+    """
+    from scipy.spatial.transform import Rotation
+
+    order = "ZXZ" if str(seq).lower() == "bunge" else str(seq)
+    try:
+        Rotation.from_euler(order, [0.0, 0.0, 0.0])
+    except (ValueError, TypeError):
+        raise InvalidInputError(
+            f"Euler sequence {shown(seq)} not understood; give 3 axes, all intrinsic (e.g. ZYZ, "
+            "XYZ) or all extrinsic (zyz, xyz), or bunge",
+            param="seq",
+        ) from None
+    return order
+
+
 @dataclass(frozen=True)
 class MotionSamples:
     """Samples of a motion on a time grid (arrays, read-only).
@@ -190,6 +212,10 @@ class MotionSamples:
         Index of the last node passed at each sample.
     at_node : ndarray of bool, shape (N,), optional
         True where a sample is at a node time.
+    euler : ndarray, shape (N, 3), optional
+        Euler angles of each orientation (:meth:`with_euler`), in the columns ``euler_columns``.
+    euler_columns : tuple of str
+        Their column names (empty without Euler angles).
     """
 
     t: np.ndarray
@@ -201,6 +227,8 @@ class MotionSamples:
     jerk: np.ndarray | None = None
     node: np.ndarray | None = None
     at_node: np.ndarray | None = None
+    euler: np.ndarray | None = None
+    euler_columns: tuple[str, ...] = ()
 
     @classmethod
     def from_state(
@@ -233,9 +261,43 @@ class MotionSamples:
 
     @property
     def columns(self) -> tuple[str, ...]:
-        """The columns of :meth:`table`: :data:`COLUMNS`, then jerk and node columns if held."""
-        extra = JERK_COLUMNS if self.jerk is not None else ()
-        return COLUMNS + extra + (NODE_COLUMNS if self.node is not None else ())
+        """The columns of :meth:`table`: :data:`COLUMNS`, then the jerk, node and Euler columns
+        if held."""
+        jerk = JERK_COLUMNS if self.jerk is not None else ()
+        nodes = NODE_COLUMNS if self.node is not None else ()
+        return COLUMNS + jerk + nodes + self.euler_columns
+
+    def with_euler(self, seq: str, *, degrees: bool = False) -> MotionSamples:
+        """These samples with the Euler angles of their orientations as three more columns.
+
+        ``seq`` is scipy's sequence (``"ZYZ"`` intrinsic, ``"xyz"`` extrinsic), columns
+        ``euler1, euler2, euler3`` (rad, or degrees with ``degrees``), or ``"bunge"``: ZXZ in
+        degrees, columns ``phi1, Phi, phi2``. The angles are those the orientation readers take
+        back (``--euler SEQ``, ``--euler bunge``): the active rotation is ``seq`` of the angles,
+        which for Bunge angles is the frame rotation g's inverse, as orix has it. Call it on the
+        active quaternions (the samples a motion gives).
+
+        Examples
+        --------
+        >>> from routesearch.motion.rest import RouteMotion
+        >>> m = RouteMotion(np.eye(4)[:2], duration=1.0, shortest=True)
+        >>> s = m.sample(3).with_euler("bunge")
+        >>> s.columns[-3:], np.round(s.euler[-1], 6).tolist()  # 180° about x: Phi = 180
+        (('phi1', 'Phi', 'phi2'), [0.0, 180.0, 0.0])
+        """
+        import warnings
+
+        from scipy.spatial.transform import Rotation
+
+        order = check_euler_sequence(seq)
+        bunge = order != seq
+        with warnings.catch_warnings():
+            # at gimbal lock scipy sets the third angle to zero and says so; still exact
+            warnings.simplefilter("ignore", UserWarning)
+            r = Rotation.from_quat(self.quaternions, scalar_first=True)
+            angles = r.as_euler(order, degrees=bunge or degrees) + 0.0
+        names = ("phi1", "Phi", "phi2") if bunge else ("euler1", "euler2", "euler3")
+        return replace(self, euler=angles, euler_columns=names)
 
     def table(self) -> np.ndarray:
         """All samples as one (N, len(columns)) float array in the order of :attr:`columns`."""
@@ -252,4 +314,6 @@ class MotionSamples:
             parts.append(self.jerk)
         if self.node is not None:
             parts += [self.node, np.zeros(n) if self.at_node is None else self.at_node]
+        if self.euler is not None:
+            parts.append(self.euler)
         return np.column_stack(parts)
