@@ -195,7 +195,7 @@ def _time_limited_rows(ctx, s600) -> list[dict]:
         )  # fmt: skip
     ]
     s120 = orientation_set("120-cell")
-    secs = 20 if ctx.quick else 60
+    secs = 20 if ctx.quick else (60 if ctx.long else 30)
     kw = {"seed": ctx.seed, "workers": 2, "method": "frontier", "population": 2 * pop}
     fr = _limited(s120, secs, 0.1, label="frontier, ends fixed by symmetry (default)", **kw)
     free = _limited(s120, secs, 0.1, label="frontier, free ends", use_symmetry=False, **kw)

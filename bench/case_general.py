@@ -163,7 +163,10 @@ NAMES = {
 def run(ctx) -> list[dict]:
     """Harness rows: routesearch against each baseline on the default sets."""
     rows = []
-    sets = DEFAULT_SETS[:1] if ctx.quick else DEFAULT_SETS
+    if ctx.quick:
+        sets = DEFAULT_SETS[:1]
+    else:  # the default run keeps to ten minutes; the rest are long rows
+        sets = DEFAULT_SETS + LONG_SETS if ctx.long else DEFAULT_SETS[:3]
     for spec, closed in sets:
         kind = "closed tour" if closed else "open route"
         work = f"shortest {kind}, {spec}, quotient metric"

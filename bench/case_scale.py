@@ -84,7 +84,7 @@ def rows_for(sets) -> list[dict]:
 
 
 def run(ctx) -> list[dict]:
-    return rows_for(DEFAULT_ROWS)
+    return rows_for(DEFAULT_ROWS + (LONG_ROWS if ctx.long else []))
 
 
 def main(argv=None) -> int:

@@ -200,7 +200,10 @@ def run(ctx) -> list[dict]:
     """Harness rows: the default families (quick: one open row, short limits)."""
     if ctx.quick:
         return rows_for(DEFAULT_ROWS[1:], ours_limit=5.0, textbook_limit=5.0)
-    return rows_for(DEFAULT_ROWS)
+    if ctx.long:
+        return rows_for([(name, closed) for name in FAMILIES for closed in (False, True)])
+    # one row by default, the textbook at half its long limit (it proves none in either)
+    return rows_for(DEFAULT_ROWS[1:], textbook_limit=TEXTBOOK_LIMIT / 2)
 
 
 def main(argv=None) -> int:

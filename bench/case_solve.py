@@ -13,13 +13,13 @@ from __future__ import annotations
 
 import math
 
-from bench.harness import measure, row, side, skipped_side
+from bench.harness import measure, row, side
 
 __all__ = ["CPSAT_LIMIT", "ROUTING_LIMIT", "run"]
 
 POLYTOPES = ("16-cell", "tesseract", "24-cell", "600-cell", "120-cell")
 #: Seconds for plain CP-SAT on the complete graph (it is the 120-cell that cannot be proved).
-CPSAT_LIMIT = {"16-cell": 10, "tesseract": 10, "24-cell": 10, "600-cell": 10, "120-cell": 60}
+CPSAT_LIMIT = {"16-cell": 10, "tesseract": 10, "24-cell": 10, "600-cell": 10, "120-cell": 20}
 #: Seconds for the routing heuristic, which always uses all of them.
 ROUTING_LIMIT = {"16-cell": 1, "tesseract": 1, "24-cell": 1, "600-cell": 2, "120-cell": 5}
 
@@ -33,23 +33,8 @@ def _quality(length: float, best: float) -> str:
 
 
 def run(ctx) -> list[dict]:
-    try:
-        from routesearch.search.solve import (
-            shortest_route,
-            solve_complete_cpsat,
-            solve_routing_heuristic,
-        )
-    except ImportError as exc:
-        return [
-            row(
-                "solve",
-                f"shortest route, {p}",
-                skipped_side("shortest_route", str(exc)),
-                skipped_side("solve_complete_cpsat", str(exc)),
-            )
-            for p in POLYTOPES
-        ]
-    from routesearch import orientation_set
+    from bench.solver_baselines import solve_complete_cpsat, solve_routing_heuristic
+    from routesearch import orientation_set, shortest_route
 
     polytopes = POLYTOPES[:3] if ctx.quick else POLYTOPES
     rows = []

@@ -29,6 +29,8 @@ from bench.harness import row, side, skipped_side
 __all__ = ["SETS", "compare", "main", "run"]
 
 #: (name, how to make the passive orix data, time limit in seconds).
+#: Seconds for the plain route (without symmetry) beside each symmetric one.
+PLAIN_LIMIT = 20.0
 SETS = [
     ("orix FZ sample 15°, 432", ("fundamental", 15), 60.0),
     ("orix FZ sample 10°, 432", ("fundamental", 10), 60.0),
@@ -70,7 +72,8 @@ def compare(kind: tuple, limit: float) -> dict:
     r, s = _timed(lambda: shortest_route(RouteProblem(q, symmetry="432"), time_limit=limit))
     out["routesearch"] = {"length": r.length, "seconds": s, "proved": r.status == "OPTIMAL",
                           "gap": r.gap / r.length if r.length else 0.0}  # fmt: skip
-    plain, s = _timed(lambda: shortest_route(RouteProblem(q), time_limit=limit))
+    # the plain route only shows how much longer it is: its proved bound after a shorter solve
+    plain, s = _timed(lambda: shortest_route(RouteProblem(q), time_limit=min(limit, PLAIN_LIMIT)))
     out["plain"] = {"length": plain.length, "lower_bound": plain.lower_bound, "seconds": s,
                     "proved": plain.status == "OPTIMAL"}  # fmt: skip
     o = Orientation(g, symmetry=orix_symmetry.Oh)
@@ -92,7 +95,10 @@ def compare(kind: tuple, limit: float) -> dict:
 def run(ctx) -> list[dict]:
     """Harness rows: routesearch under 432 against orix distances + LKH-3."""
     rows = []
-    sets = [("60 random cubic, 432", ("random", 60), 10.0)] if ctx.quick else SETS
+    if ctx.quick:
+        sets = [("60 random cubic, 432", ("random", 60), 10.0)]
+    else:  # the 10-degree sample (791 orientations, two minutes) is a long row
+        sets = SETS if ctx.long else [s for s in SETS if s[1] != ("fundamental", 10)]
     for name, kind, limit in sets:
         res = compare(kind, limit)
         o, p = res["routesearch"], res["plain"]

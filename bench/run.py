@@ -17,6 +17,7 @@ from __future__ import annotations
 import argparse
 import importlib
 import json
+import math
 import os
 import sys
 import tempfile
@@ -62,6 +63,8 @@ class Context:
     quick: bool
     budget: Budget
     tmpdir: Path
+    #: The long rows too (minutes to an hour each): ``python -m bench --long``.
+    long: bool = False
     seed: int = 20261212
     facts: dict = field(default_factory=dict)
     scaling: dict = field(default_factory=dict)
@@ -174,6 +177,9 @@ def render_markdown(result: dict) -> str:
         for key, doc in result["method"].items():
             # the case modules' docstrings, with reST literals turned into Markdown code
             lines += [f"### {key}", "", doc.replace("``", "`"), ""]
+    if result.get("skipped"):
+        lines += ["", "## Cases not run", ""]
+        lines += [f"- `{k}`: {v}" for k, v in result["skipped"].items()]
     if result["errors"]:
         lines += ["", "## Cases that failed", ""]
         lines += [f"- `{k}`: {v}" for k, v in result["errors"].items()]
@@ -205,7 +211,14 @@ def main(argv: list[str] | None = None) -> int:
         "--budget",
         type=float,
         default=480.0,
-        help="no case starts after this many seconds (default 480; a full run takes ~4 min)",
+        help="no case starts after this many seconds (default 480; a run takes about ten "
+        "minutes on two cores)",
+    )
+    p.add_argument(
+        "--long",
+        action="store_true",
+        help="the long rows too (symmetry's 10-degree sample, every shape family, the general "
+        "sets up to Hopf r = 2, Hopf r = 3 and 4, random 100,000: hours), without a budget",
     )
     args = p.parse_args(argv)
 
@@ -213,7 +226,7 @@ def main(argv: list[str] | None = None) -> int:
     if not out.is_dir():
         p.error(f"output folder {str(out)!r} does not exist")
     (out / "figures").mkdir(exist_ok=True)
-    budget = Budget(args.budget)
+    budget = Budget(math.inf if args.long else args.budget)
     command = "python -m bench " + " ".join(sys.argv[1:] if argv is None else argv)
     result: dict = {
         "schema": SCHEMA,
@@ -223,14 +236,18 @@ def main(argv: list[str] | None = None) -> int:
         "started_utc": time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime()),
         "rows": [],
         "errors": {},
+        "skipped": {},
         "method": {},
     }
     with tempfile.TemporaryDirectory(prefix="routesearch-bench-") as tmp:
-        ctx = Context(quick=args.quick, budget=budget, tmpdir=Path(tmp))
+        ctx = Context(quick=args.quick, budget=budget, tmpdir=Path(tmp), long=args.long)
         for key in args.only or CASES:
             if budget.remaining() <= 0:
                 # keep `make bench` inside its limit even on a slow day; say what was skipped
-                result["errors"][key] = f"skipped: the {args.budget:g} s budget was used up"
+                result["skipped"][key] = (
+                    f"not started: the {args.budget:g} s budget was used up; run it with "
+                    f"`python -m bench --only {key}`"
+                )
                 continue
             ctx.log(f"case {key}")
             try:
