@@ -46,11 +46,12 @@ CASES = {
     "nonstop": "case_nonstop",
     "laws": "case_laws",
     "ranking": "case_ranking",
-    "estimate": "case_estimate",
-    "general": "case_general",
+    "scale": "case_scale",
     "symmetry": "case_symmetry",
     "shapes": "case_shapes",
-    "scale": "case_scale",
+    "general": "case_general",
+    # the longest last: on a loaded machine the budget leaves it out, not the others
+    "estimate": "case_estimate",
 }
 
 SCHEMA = "routesearch.benchmarks/1"
