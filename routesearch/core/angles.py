@@ -8,7 +8,7 @@ import numpy as np
 
 from routesearch.errors import InvalidInputError, shown
 
-__all__ = ["format_angle", "parse_angle_symbol", "symbolic_angle"]
+__all__ = ["format_angle", "parse_angle_symbol", "symbolic_angle", "symbolic_angles"]
 
 
 def symbolic_angle(theta: float, *, max_denominator: int = 12, tol: float = 1e-9) -> str | None:
@@ -30,6 +30,29 @@ def symbolic_angle(theta: float, *, max_denominator: int = 12, tol: float = 1e-9
         return "0"
     num = "π" if r.numerator == 1 else f"{r.numerator}π"
     return num if r.denominator == 1 else f"{num}/{r.denominator}"
+
+
+def symbolic_angles(theta, *, max_denominator: int = 12, tol: float = 1e-9) -> list[str | None]:
+    """:func:`symbolic_angle` of every angle of an array, in O(n) numpy work.
+
+    Only angles within ``tol`` (and rounding) of some multiple of π/d, d <= ``max_denominator``,
+    can have a symbol; :func:`symbolic_angle` decides those, so the result is the same.
+
+    Examples
+    --------
+    >>> symbolic_angles([np.pi / 3, 0.27, 0.0, 2 * np.pi / 3])
+    ['π/3', None, '0', '2π/3']
+    """
+    x = np.asarray(theta, dtype=np.float64).ravel()
+    out: list[str | None] = [None] * len(x)
+    near = np.zeros(len(x), dtype=bool)
+    with np.errstate(invalid="ignore"):
+        for d in range(1, max_denominator + 1):
+            t = x / np.pi * d
+            near |= np.abs(t - np.round(t)) * np.pi / d <= tol * (1 + 1e-6) + 1e-15 * np.abs(x)
+    for k in np.flatnonzero(near):
+        out[k] = symbolic_angle(float(x[k]), max_denominator=max_denominator, tol=tol)
+    return out
 
 
 def parse_angle_symbol(symbol: str) -> float:

@@ -36,6 +36,7 @@ __all__ = [
     "load_json_file",
     "load_json_text",
     "load_npy",
+    "npy_header",
     "read_bytes",
     "read_text",
 ]
@@ -81,10 +82,15 @@ def _open_regular(path: str | os.PathLike, what: str, max_bytes: int) -> tuple[i
 
 def read_bytes(path: str | os.PathLike, *, what: str, max_bytes: int = MAX_INPUT_BYTES) -> bytes:
     """The contents of a regular file of at most ``max_bytes`` (also if it grows meanwhile)."""
-    fd, _ = _open_regular(path, what, max_bytes)
+    fd, size = _open_regular(path, what, max_bytes)
     try:
         with os.fdopen(fd, "rb") as fh:
-            data = fh.read(max_bytes + 1)
+            # the file's size first: read(max_bytes + 1) would allocate max_bytes at once
+            data = fh.read(size + 1)
+            while len(data) <= max_bytes and (
+                more := fh.read(min(1 << 20, max_bytes + 1 - len(data)))
+            ):
+                data += more
     except OSError as exc:
         raise RouteFileError(
             f"cannot read {what} {shown(os.fspath(path))}: {exc.strerror}"
@@ -109,31 +115,63 @@ def read_text(path: str | os.PathLike, *, what: str, max_bytes: int = MAX_INPUT_
 
 
 _STRING = re.compile(rb'"(?:[^"\\]|\\.)*"', re.DOTALL)
-_NUMBER = re.compile(rb"-?\d[\d.eE+-]*")
+#: Bytes that can be part of a JSON number (outside strings, only true/false add an ``e``).
+_NUMBER_BYTES = np.zeros(256, dtype=bool)
+_NUMBER_BYTES[np.frombuffer(b"0123456789.eE+-", dtype=np.uint8)] = True
+#: +1 for a byte that opens a level, -1 for one that closes it.
+_NESTING = np.zeros(256, dtype=np.int32)
+_NESTING[[ord("["), ord("{")]], _NESTING[[ord("]"), ord("}")]] = 1, -1
+_LONG_EXPONENT = re.compile(rb"[eE][+-]?[0-9]{3}")
+_CHUNK = 1 << 20
 
 
-def _json_shape_check(text: str, what: str, max_depth: int, max_number: int) -> None:
-    """Nesting depth and number lengths, in C-speed passes (no recursion, no big ints)."""
+def _may_overflow(raw: bytes) -> bool:
+    """Whether an exponent has three digits or more (signed or with leading zeros: a superset):
+    the only way a number of at most 40 characters can overflow float64 (10^40 x 10^99 is
+    finite)."""
+    return _LONG_EXPONENT.search(raw) is not None
+
+
+def _longest_number(codes: np.ndarray) -> int:
+    """The longest run of number bytes (an upper bound of the longest number literal), in
+    chunks of bounded temporary memory; a run crossing a chunk boundary is carried over."""
+    longest, carry = 0, 0
+    for lo in range(0, len(codes), _CHUNK):
+        c = _NUMBER_BYTES[codes[lo : lo + _CHUNK]]
+        edges = np.flatnonzero(np.diff(c.view(np.int8), prepend=np.int8(0), append=np.int8(0)))
+        starts, ends = edges[::2], edges[1::2]  # runs [start, end)
+        if not len(starts):
+            carry = 0
+            continue
+        runs = ends - starts
+        if starts[0] == 0:
+            runs[0] += carry
+        longest = max(longest, int(runs.max()))
+        carry = int(runs[-1]) if ends[-1] == len(c) else 0
+    return longest
+
+
+def _json_shape_check(text: str, what: str, max_depth: int, max_number: int) -> bool:
+    """Nesting depth and number lengths, in C-speed passes (no recursion, no big ints); whether
+    a number may overflow float64 (then each is parsed with a check)."""
     raw = _STRING.sub(b'""', text.encode("utf-8", "surrogatepass"))
     codes = np.frombuffer(raw, dtype=np.uint8)
     depth, level = 0, 0
-    for lo in range(0, len(codes), 1 << 20):  # chunks: bounded temporary memory
-        c = codes[lo : lo + (1 << 20)]
-        step = (c == ord("[")).astype(np.int32) + (c == ord("{"))
-        step -= (c == ord("]")).astype(np.int32) + (c == ord("}"))
-        run = level + np.cumsum(step)
+    for lo in range(0, len(codes), _CHUNK):  # chunks: bounded temporary memory
+        run = level + np.cumsum(_NESTING[codes[lo : lo + _CHUNK]], dtype=np.int32)
         if len(run):
             depth, level = max(depth, int(run.max())), int(run[-1])
     if depth > max_depth:
         raise RouteFileError(
             f"{what} is nested {depth} deep; at most {max_depth} levels are accepted"
         )
-    longest = max((len(m) for m in _NUMBER.findall(raw)), default=0)
+    longest = _longest_number(codes)
     if longest > max_number:
         raise RouteFileError(
             f"{what} has a number of {longest} characters; at most {max_number} are accepted "
             "(float64 holds 17 significant digits)"
         )
+    return _may_overflow(raw)
 
 
 def _reject_constant(name: str):
@@ -148,7 +186,7 @@ def load_json_text(
     max_number: int = MAX_NUMBER_CHARS,
 ):
     """Parse JSON with bounded depth and number sizes; NaN, Infinity and overflows refused."""
-    _json_shape_check(text, what, max_depth, max_number)
+    may_overflow = _json_shape_check(text, what, max_depth, max_number)
 
     def parse_float(s: str) -> float:
         x = float(s)
@@ -157,7 +195,9 @@ def load_json_text(
         return x
 
     try:
-        return json.loads(text, parse_constant=_reject_constant, parse_float=parse_float)
+        return json.loads(
+            text, parse_constant=_reject_constant, parse_float=parse_float if may_overflow else None
+        )
     except json.JSONDecodeError as exc:
         raise RouteFileError(f"{what} is not valid JSON: {exc.msg} at line {exc.lineno}") from None
     except ValueError as exc:
@@ -169,7 +209,7 @@ def load_json_text(
 def load_json_file(path: str | os.PathLike, *, what: str, max_bytes: int = MAX_INPUT_BYTES):
     """:func:`load_json_text` of a regular file read with :func:`read_text`."""
     text = read_text(path, what=what, max_bytes=max_bytes)
-    return load_json_text(text, what=f"{what} {os.fspath(path)!r}")
+    return load_json_text(text, what=f"{what} {shown(os.fspath(path))}")
 
 
 def load_npy(
@@ -198,21 +238,8 @@ def load_npy(
     """
     name = os.fspath(path)
     fd, size = _open_regular(path, what, max_bytes)
-    fmt = np.lib.format
     with os.fdopen(fd, "rb") as fh:
-        try:
-            version = fmt.read_magic(fh)
-            if version not in ((1, 0), (2, 0), (3, 0)):
-                raise ValueError(f"unknown .npy version {version}")
-            width = 2 if version == (1, 0) else 4
-            header_len = int.from_bytes(fh.read(width), "little")
-            if header_len > min(size, 1 << 16):  # checked before numpy reads (and allocates) it
-                raise ValueError(f"header of {header_len:,} bytes")
-            fh.seek(-width, os.SEEK_CUR)
-            reader = fmt.read_array_header_1_0 if version == (1, 0) else fmt.read_array_header_2_0
-            shape, fortran, dtype = reader(fh)
-        except (ValueError, OSError, SyntaxError, TypeError) as exc:
-            raise RouteFileError(f"{what} {shown(name)} is not a valid .npy file: {exc}") from None
+        shape, fortran, dtype = npy_header(fh, size, f"{what} {shown(name)}")
         if dtype.kind not in REAL_KINDS or dtype.hasobject or dtype.fields:
             raise RouteFileError(
                 f"{what} {shown(name)} has dtype {dtype}; only real numbers (integer or float) are "
@@ -236,6 +263,31 @@ def load_npy(
         data = np.frombuffer(fh.read(need), dtype=dtype)
     arr = data.reshape(shape, order="F" if fortran else "C")
     return np.asarray(arr, dtype=np.float64)
+
+
+def npy_header(fh, size: int, what: str) -> tuple[tuple[int, ...], bool, np.dtype]:
+    """The shape, Fortran order and dtype of the ``.npy`` data at ``fh`` (a seekable binary
+    file of ``size`` bytes), the header's length checked before numpy reads (and allocates) it.
+
+    Raises
+    ------
+    RouteFileError
+        Not an ``.npy`` header (``what`` names the file in the message).
+    """
+    fmt = np.lib.format
+    try:
+        version = fmt.read_magic(fh)
+        if version not in ((1, 0), (2, 0), (3, 0)):
+            raise ValueError(f"unknown .npy version {version}")
+        width = 2 if version == (1, 0) else 4
+        header_len = int.from_bytes(fh.read(width), "little")
+        if header_len > min(size, 1 << 16):  # checked before numpy reads (and allocates) it
+            raise ValueError(f"header of {header_len:,} bytes")
+        fh.seek(-width, os.SEEK_CUR)
+        reader = fmt.read_array_header_1_0 if version == (1, 0) else fmt.read_array_header_2_0
+        return reader(fh)
+    except (ValueError, OSError, SyntaxError, TypeError) as exc:
+        raise RouteFileError(f"{what} is not a valid .npy file: {exc}") from None
 
 
 def _shape_matches(shape: tuple, pattern: tuple) -> bool:

@@ -26,6 +26,8 @@ import time
 
 import numpy as np
 
+from routesearch.errors import shown
+
 __all__ = ["CLAIM_TOL", "check_claims", "cheap_route_length"]
 
 #: Largest disagreement accepted between a stated and a recomputed angle or length (radians);
@@ -108,32 +110,40 @@ def cheap_route_length(
     return best
 
 
-def _step_problems(route, data: dict, steps: np.ndarray) -> list[str]:
-    claimed = data.get("steps")
-    if claimed is None:  # optional in the schema: a file that states no steps claims none
+def _step_problems(route, record, steps: np.ndarray) -> list[str]:
+    """The first stated step that is not the route's (its ends, angle, rotation angle)."""
+    stated = record.column("steps.from")
+    if stated is None:  # optional in the schema: a file that states no steps claims none
         return []
-    labels = list(route.labels)
-    nxt = labels[1:] + ([labels[0]] if route.closed else [])
-    if len(claimed) != len(nxt):
-        return [f"states {len(claimed)} steps; the route has {len(nxt)}"]
+    labels = np.asarray(route.labels, dtype=np.int64)
+    nxt = np.roll(labels, -1)[: len(steps)]
+    if len(stated) != len(nxt):
+        return [f"states {len(stated)} steps; the route has {len(nxt)}"]
     rot = 2.0 * np.minimum(steps, np.pi - steps)  # the SO(3) angle of each step
-    for k, (st, a, b) in enumerate(zip(claimed, labels[: len(nxt)], nxt, strict=True)):
-        if st.get("from") != a or st.get("to") != b:
-            return [
-                f"step {k + 1} is stated {st.get('from')} -> {st.get('to')}; the route has "
-                f"{a} -> {b}"
-            ]
-        if abs(float(st.get("angle", math.nan)) - float(steps[k])) > CLAIM_TOL:
-            return [
-                f"step {k + 1} ({a} -> {b}) is stated {st.get('angle')!r} rad; the "
-                f"quaternions give {float(steps[k]):.9f}"
-            ]
-        if abs(float(st.get("rotation_angle", rot[k])) - rot[k]) > CLAIM_TOL:
-            return [
-                f"step {k + 1} states rotation angle {st.get('rotation_angle')!r}; the "
-                f"quaternions give {rot[k]:.9f}"
-            ]
-    return []
+    to, angle = record.column("steps.to"), record.column("steps.angle")
+    stated_rot = record.column("steps.rotation_angle")
+    stated_rot = np.where(np.isnan(stated_rot), rot, stated_rot)  # NaN: not stated
+    ends = (stated != labels[: len(nxt)]) | (to != nxt)
+    off = np.abs(angle - steps) > CLAIM_TOL
+    turn = np.abs(stated_rot - rot) > CLAIM_TOL
+    bad = ends | off | turn
+    if not bad.any():
+        return []
+    k = int(np.argmax(bad))
+    a, b = int(labels[k]), int(nxt[k])
+    if ends[k]:
+        return [
+            f"step {k + 1} is stated {int(stated[k])} -> {int(to[k])}; the route has {a} -> {b}"
+        ]
+    if off[k]:
+        return [
+            f"step {k + 1} ({a} -> {b}) is stated {shown(float(angle[k]))} rad; the quaternions "
+            f"give {float(steps[k]):.9f}"
+        ]
+    return [
+        f"step {k + 1} states rotation angle {shown(float(stated_rot[k]))}; the quaternions give "
+        f"{rot[k]:.9f}"
+    ]
 
 
 def _bound_problems(route, length: float) -> list[str]:
@@ -169,14 +179,15 @@ def _constraint_problems(route) -> list[str]:
     return problems
 
 
-def check_claims(route, data: dict | None, steps: np.ndarray, q=None) -> list[str]:
-    """Every false claim of ``route`` (and of its file's decoded object ``data``), one line each.
+def check_claims(route, record, steps: np.ndarray, q=None) -> list[str]:
+    """Every false claim of ``route`` (and of its file's content ``record``), one line each.
 
     Parameters
     ----------
     route : Route
-    data : dict or None
-        The decoded route file (its stated steps and length), or None for a Route object.
+    record : RouteRecord or None
+        The route file's content (:class:`~routesearch.io.route_columns.RouteRecord`: its
+        stated steps and length), or None for a Route object.
     steps : ndarray
         The step angles recomputed from the reference orientations.
     q : ndarray, optional
@@ -187,10 +198,11 @@ def check_claims(route, data: dict | None, steps: np.ndarray, q=None) -> list[st
 
     length = float(np.sum(steps))
     problems: list[str] = []
-    if data is not None:
-        if abs(float(data.get("length", math.nan)) - length) > CLAIM_TOL:
-            problems.append(f"states length {data.get('length')!r}; recomputed {length:.9f}")
-        problems += _step_problems(route, data, steps)
+    if record is not None:
+        stated = record.fields.get("length", math.nan)
+        if abs(float(stated) - length) > CLAIM_TOL:
+            problems.append(f"states length {shown(stated)}; recomputed {length:.9f}")
+        problems += _step_problems(route, record, steps)
     problems += _bound_problems(route, length)
     problems += _constraint_problems(route)
     if route.status == "OPTIMAL" and not problems:

@@ -30,12 +30,13 @@ __all__ = [
 MAX_LABEL = 10**9
 
 
-def check_labels(labels: list[int], name: str) -> None:
-    big = next((x for x in labels if x > MAX_LABEL), None)
-    if big is not None:
-        raise RouteFileError(f"{name}: label {str(big)[:20]} is out of range (1..{MAX_LABEL:,})")
+def check_labels(labels, name: str) -> None:
+    """Labels within 1..:data:`MAX_LABEL` (the schema's minimum is checked before), each once."""
     arr = np.asarray(labels, dtype=np.int64)
-    uniq, first, counts = np.unique(arr, return_index=True, return_counts=True)
+    if np.any(arr > MAX_LABEL):
+        big = int(arr[np.argmax(arr > MAX_LABEL)])
+        raise RouteFileError(f"{name}: label {str(big)[:20]} is out of range (1..{MAX_LABEL:,})")
+    uniq, counts = np.unique(arr, return_counts=True)
     if np.any(counts > 1):
         dup = int(uniq[np.argmax(counts > 1)])
         raise RouteFileError(f"{name}: label {dup} appears twice; a route visits each once")
@@ -87,9 +88,10 @@ def check_builtin(s: OrientationSet | None, labels, q, name: str) -> None:
     """The file's quaternions are ± the orientations of its labels in the set it names."""
     if s is None:
         return
-    if max(labels) > len(s):
-        raise RouteFileError(f"{name}: label {max(labels)} out of range; {s.name} has 1..{len(s)}")
-    same = np.abs(np.einsum("ij,ij->i", s.quaternions[np.array(labels) - 1], q))
+    labels = np.asarray(labels, dtype=np.int64)
+    if labels.max() > len(s):
+        raise RouteFileError(f"{name}: label {labels.max()} out of range; {s.name} has 1..{len(s)}")
+    same = np.abs(np.einsum("ij,ij->i", s.quaternions[labels - 1], q))
     off = np.flatnonzero(same < 1 - 1e-6)
     if off.size:
         k = int(off[0])

@@ -20,7 +20,7 @@ Examples
 >>> import numpy as np
 >>> r = Route([1, 2], np.array([[1.0, 0, 0, 0], [0, 0, 0, 1.0]]), symmetry="4")
 >>> rec = symmetric_motion(r)
->>> rec["equivalents"], rec["quaternions"][1]
+>>> rec["equivalents"].tolist(), rec["quaternions"][1].tolist()
 ([0, 3], [1.0, 0.0, 0.0, 0.0])
 """
 
@@ -58,14 +58,15 @@ def conjugated(q) -> np.ndarray:
 
 
 def symmetric_motion(route) -> dict:
-    """The ``motion`` record of a route with a symmetry: equivalents, each step the shortest."""
+    """The ``motion`` record of a route with a symmetry, as arrays: the equivalents (their
+    group elements and quaternions), each step the shortest."""
     found = route.equivalents()
     assert found is not None, "a route with a symmetry"
     q, index = found
     return {
         "signs": "aligned",
-        "equivalents": [int(k) for k in index],
-        "quaternions": [[float(c) + 0.0 for c in row] for row in q],
+        "equivalents": np.asarray(index, dtype=np.int64),
+        "quaternions": np.asarray(q, dtype=np.float64) + 0.0,
     }
 
 
@@ -98,12 +99,13 @@ def check_symmetric_motion(stated: dict, route, name: str) -> None:
         )
     index = stated.get("equivalents")
     if index is not None:
-        if len(index) != len(nodes) or not all(0 <= int(i) < group.order for i in index):
+        index = np.asarray(index)
+        if len(index) != len(nodes) or np.any((index < 0) | (index >= group.order)):
             raise RouteFileError(
                 f"{name}: motion.equivalents must give one element 0..{group.order - 1} of "
                 f"{group.name} per node"
             )
-        e = equivalents(nodes, group, side)[np.arange(len(nodes)), np.asarray(index, dtype=int)]
+        e = equivalents(nodes, group, side)[np.arange(len(nodes)), index.astype(int)]
         if np.any(np.abs(np.einsum("kd,kd->k", e, got)) < 1.0 - MOTION_TOL):
             raise RouteFileError(
                 f"{name}: motion.equivalents do not name the equivalents motion.quaternions pass"

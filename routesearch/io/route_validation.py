@@ -15,9 +15,10 @@ import numpy as np
 
 from routesearch.core.orientations import OrientationSet
 from routesearch.core.point_groups import smallest_misorientation
+from routesearch.io.route_columns import RouteRecord
 from routesearch.io.route_fields import builtin_set
 from routesearch.io.route_symmetry import membership
-from routesearch.io.routefile import read_route_file
+from routesearch.io.routefile import read_route_file, record_from_json
 from routesearch.results import Result
 from routesearch.search.route import Route, step_angles
 
@@ -110,7 +111,10 @@ class RouteCheck(Result):
 
 
 def validate_route(
-    route: Route | str | os.PathLike, orientations=None, *, claims: dict | None = None
+    route: Route | str | os.PathLike,
+    orientations=None,
+    *,
+    claims: RouteRecord | dict | None = None,
 ) -> RouteCheck:
     """Independent check of a route: each orientation once, length recomputed, certificate.
 
@@ -123,9 +127,10 @@ def validate_route(
     match its quaternions; ``coverage_checked`` is then false.
 
     Every claim is checked too (:func:`routesearch.io.route_claims.check_claims`): the stated
-    steps and length (``claims``, the decoded file, when a path is given or passed), the lower
-    bound, the gap, the status and its proof, the constraints; an OPTIMAL claim is also tested
-    against a route found cheaply. Work is O(n log n) in the size of the set (KD-tree), plus a
+    steps and length (``claims``: the file's content, read when a path is given, or a decoded
+    JSON route file), the lower bound, the gap, the status and its proof, the constraints; an
+    OPTIMAL claim is also tested against a route found cheaply. Work and memory are O(n log n)
+    in the size of the set (numpy over the labels, KD-trees for the smallest step), plus a
     dense matrix for the cheap route on sets of at most 2,000.
 
     Returns
@@ -145,8 +150,6 @@ def validate_route(
     >>> v.summary().startswith("route: valid 24-cell route, metric paper, 12 of 12 orientations")
     True
     """
-    from collections import Counter
-
     from routesearch.core.duplicates import smallest_distance
     from routesearch.core.metrics import LENGTH_TOL
     from routesearch.io.route_claims import check_claims
@@ -155,6 +158,8 @@ def validate_route(
     if not isinstance(route, Route):
         path = os.fspath(route)
         route, claims = read_route_file(route)
+    elif isinstance(claims, dict):
+        claims = record_from_json(claims, "claims")
     ref: OrientationSet | None
     if orientations is not None:
         ref = (
@@ -165,35 +170,37 @@ def validate_route(
     else:
         ref = builtin_set(route.polytope, route.grid)
     problems: list[str] = []
-    got = list(route.labels)
-    repeated = sorted(x for x, c in Counter(got).items() if c > 1)
-    if repeated:
-        problems.append(f"repeats orientation(s): {repeated[:10]}")
+    got = np.asarray(route.labels, dtype=np.int64)
+    distinct, counts = np.unique(got, return_counts=True)
+    if np.any(counts > 1):
+        problems.append(f"repeats orientation(s): {distinct[counts > 1][:10].tolist()}")
+    outside = np.zeros(0, dtype=np.int64)
     if ref is None:
         q = route.quaternions
-        outside: list[int] = []
     else:
-        want = set(range(1, len(ref) + 1))
-        missing = sorted(want - set(got))
-        outside = sorted(set(got) - want)
-        if missing:
-            problems.append(f"skips {len(missing)} orientation(s): {missing[:10]}")
-        if outside:
-            problems.append(f"labels outside 1..{len(ref)}: {outside[:10]}")
-        q = ref.quaternions[np.clip(np.array(got) - 1, 0, len(ref) - 1)]
+        inside = (distinct >= 1) & (distinct <= len(ref))
+        seen = np.zeros(len(ref), dtype=bool)
+        seen[distinct[inside] - 1] = True
+        missing = np.flatnonzero(~seen) + 1
+        outside = distinct[~inside]
+        if len(missing):
+            problems.append(f"skips {len(missing)} orientation(s): {missing[:10].tolist()}")
+        if len(outside):
+            problems.append(f"labels outside 1..{len(ref)}: {outside[:10].tolist()}")
+        q = ref.quaternions[np.clip(got - 1, 0, len(ref) - 1)]
         if route.symmetry is None:
             same = np.abs(np.einsum("ij,ij->i", q, route.quaternions))
         else:  # under a symmetry a node may be given as any equivalent of its orientation
             same = membership(q, route.quaternions, route.symmetry, route.symmetry_side)
-        if not outside and np.any(same < 1 - 1e-6):
+        if not len(outside) and np.any(same < 1 - 1e-6):
             k = int(np.argmax(same < 1 - 1e-6))
             problems.append(
-                f"quaternion {k} is not ± orientation {got[k]} of the reference set"
+                f"quaternion {k} is not ± orientation {int(got[k])} of the reference set"
                 + ("" if route.symmetry is None else f" nor an equivalent under {route.symmetry}")
             )
     length = float("nan")
     certificate = None
-    if not outside:
+    if not len(outside):
         # the paper metric depends on the signs: the file must use the set's representatives
         signs = np.einsum("ij,ij->i", q, route.quaternions)
         if route.metric == "paper" and ref is not None and np.any(signs < 0):
@@ -216,7 +223,7 @@ def validate_route(
         problems=problems,
         length=length,
         orientations=None if ref is None else len(ref),
-        visited=len(set(got)),
+        visited=len(distinct),
         coverage_checked=ref is not None,
         minimum_step_certificate=certificate if not problems else None,
         polytope=route.polytope,

@@ -10,7 +10,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from routesearch.core.angles import symbolic_angle
+from routesearch.core.angles import symbolic_angle, symbolic_angles
 from routesearch.core.metrics import check_metric, check_symmetry
 from routesearch.core.orientations import OrientationSet, orientation_set
 from routesearch.core.point_groups import misorientation_arcs, route_equivalents
@@ -137,36 +137,36 @@ class Route:
 
     def steps(self) -> list[dict]:
         ang, rot = self._steps()
-        nxt = self.labels[1:] + ([self.labels[0]] if self.closed else [])
-        return [
-            {
-                "from": int(a),
-                "to": int(b),
-                "angle": float(x),
-                "symbol": symbolic_angle(x),
-                "rotation_angle": float(r),
-            }
-            for a, b, x, r in zip(self.labels, nxt, ang, rot, strict=False)
-        ]
+        labels = np.asarray(self.labels, dtype=np.int64).tolist()
+        nxt = labels[1:] + ([labels[0]] if self.closed else [])
+        keys = ("from", "to", "angle", "symbol", "rotation_angle")
+        rows = zip(labels, nxt, ang.tolist(), symbolic_angles(ang), rot.tolist(), strict=False)
+        return [dict(zip(keys, row, strict=True)) for row in rows]
 
-    def to_dict(self) -> dict:
-        """The JSON-ready dict of schema :data:`SCHEMA`."""
+    def to_dict(self, *, columns: bool = True) -> dict:
+        """The JSON-ready dict of schema :data:`SCHEMA` (``columns=False``: without labels,
+        quaternions, times and steps, which a binary route file stores as arrays)."""
         from routesearch import __version__
 
         length = self.length
         rot = self.step_rotation_angles
         sign = np.array([1.0, -1.0, -1.0, -1.0]) if self.convention == "passive" else 1.0
+        bulk: dict = {"convention": self.convention}
+        if columns:
+            bulk = {
+                "labels": np.asarray(self.labels, dtype=np.int64).tolist(),
+                "quaternions": (np.asarray(self.quaternions) * sign + 0.0).tolist(),
+                "convention": self.convention,
+                "times": None if self.times is None else np.asarray(self.times, float).tolist(),
+                "steps": self.steps(),
+            }
         return {
             "schema": SCHEMA,
             "polytope": self.polytope,
             **({"grid": self.grid} if self.grid is not None else {}),
             "metric": self.metric,
             "closed": self.closed,
-            "labels": [int(x) for x in self.labels],
-            "quaternions": [[float(c) + 0.0 for c in row] for row in self.quaternions * sign],
-            "convention": self.convention,
-            "times": None if self.times is None else [float(t) for t in self.times],
-            "steps": self.steps(),
+            **bulk,
             "length": length,
             "length_symbol": symbolic_angle(length, max_denominator=60),
             "total_rotation": float(rot.sum()),

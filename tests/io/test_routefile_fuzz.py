@@ -66,12 +66,16 @@ def test_mutated_quaternion_entry(row, col, value):
     _loads_or_own_error(json.dumps(d))
 
 
-def test_huge_file_refused_before_parsing(tmp_path):
-    p = tmp_path / "big.json"
-    with open(p, "wb") as fh:
-        fh.seek(65 * 1024 * 1024)
+@pytest.mark.parametrize("suffix", [".json", ".npz"])
+def test_huge_file_refused_before_parsing(tmp_path, suffix):
+    from routesearch.io.routefile import MAX_FILE_BYTES
+
+    p = tmp_path / f"big{suffix}"
+    with open(p, "wb") as fh:  # sparse: nothing is written, and nothing must be read
+        fh.write(b"PK\x03\x04" if suffix == ".npz" else b"{")
+        fh.seek(MAX_FILE_BYTES)
         fh.write(b"\n")
-    with pytest.raises(RouteFileError, match="refused"):
+    with pytest.raises(RouteFileError, match=f"at most {MAX_FILE_BYTES:,} bytes are accepted"):
         load_route(p)
 
 
