@@ -201,7 +201,9 @@ def register(sub) -> None:
         "R11..R33 (row-major, r = R r0), omega_x..z (rad/s, space frame), omega_body_x..z (body "
         "frame), alpha_x..z (rad/s^2, space frame). A closed route returns to its start.",
     )
-    p.add_argument("route", metavar="ROUTE.json", help="route file (schema routesearch.route/1)")
+    p.add_argument(
+        "route", metavar="ROUTE", help="route file (schema routesearch.route/1; JSON or .npz)"
+    )
     p.add_argument(
         "--duration",
         "-T",

@@ -52,8 +52,10 @@ def angle_arg(name: str):
 
 
 def add_motion_options(p: argparse.ArgumentParser) -> None:
-    """ROUTE.json, --duration, --shortest / --as-given, --force."""
-    p.add_argument("route", metavar="ROUTE.json", help="route file (schema routesearch.route/1)")
+    """ROUTE, --duration, --shortest / --as-given, --force."""
+    p.add_argument(
+        "route", metavar="ROUTE", help="route file (schema routesearch.route/1; JSON or .npz)"
+    )
     p.add_argument(
         "--duration",
         "-T",

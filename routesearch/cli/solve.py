@@ -147,6 +147,11 @@ def register(sub) -> None:
         "--quiet", action="store_true", help="no progress line on stderr during long solves"
     )
     p.add_argument("--json", action="store_true", help="the route file as JSON on stdout")
-    p.add_argument("--output", "-o", metavar="FILE", help="write the route file (JSON)")
+    p.add_argument(
+        "--output",
+        "-o",
+        metavar="FILE",
+        help="write the route file (JSON; the binary form for a name ending in .npz)",
+    )
     p.add_argument("--force", action="store_true", help="overwrite an existing --output")
     p.set_defaults(func=run)

@@ -40,7 +40,7 @@ def register(sub) -> None:
         "FILE), length recomputed from the set's own orientations, and the minimum-step "
         "certificate. Exit 0 valid, 1 invalid, 2 unreadable.",
     )
-    p.add_argument("route", metavar="ROUTE.json")
+    p.add_argument("route", metavar="ROUTE", help="route file (JSON or .npz)")
     add_grid(p)
     add_orientation_files(p)  # the orientation set of a custom-set route
     add_symmetry(p)
