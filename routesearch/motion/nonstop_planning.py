@@ -52,6 +52,9 @@ RADIUS_HALVINGS = 7
 SPEED_FRACTIONS = (1.0, 0.8, 0.6, 0.4, 0.2)
 #: Samples per block when evaluating the motion (temporaries stay in cache).
 BLOCK = 8192
+#: Nodes whose blend candidates are built at once: a node's candidates take ~8 kB while they
+#: are built, so a route of 10^5-10^6 nodes is planned in blocks of bounded memory.
+BLEND_BLOCK = 1 << 14
 
 
 def check_resolution(resolution) -> int:
@@ -115,9 +118,7 @@ def nonstop_plan(
     if n >= 2:
         fit = 0.5 * np.minimum(arcs[:-1], arcs[1:])
         radii[1:n] = fit[:, None] * ladder
-    kinds = [(1, Blends(nodes, tangents, arcs, radii, cut=False))]
-    if tolerance is not None:
-        kinds.append((2, Blends(nodes, tangents, arcs, radii, cut=True)))
+    codes = [1] if tolerance is None else [1, 2]  # 1 through blends, 2 cut blends
     w, a, j = limits.omega_max, limits.alpha_max, limits.jerk_max
     # per radius level, how fast the route can be at each node with blends of that level
     # everywhere (they shorten the arcs and are flown at constant speed)
@@ -128,42 +129,44 @@ def nonstop_plan(
             for i in range(RADIUS_HALVINGS)
         ]
     )
-    rad, spd, kind = [np.zeros(n + 1)], [np.zeros(n + 1)], [np.zeros(n + 1, int)]
-    ref: list[tuple[int, Blends, int] | None] = [None]
+    rad, spd = [np.zeros(n + 1)], [np.zeros(n + 1)]
+    ref = [(0, -1)]  # (code, radius level) of each state; state 0 stops
     approach = {}
-    for code, blends in kinds:
-        pk = blends.peaks(points)
+    for code in codes:
+        pk, valid, near = _candidates(nodes, tangents, arcs, radii, code, points)
         with np.errstate(divide="ignore"):
             cap = np.minimum(w / pk[..., 0], np.sqrt(a / pk[..., 1]))
             if j is not None:
                 cap = np.minimum(cap, np.cbrt(j / pk[..., 2]))
-        cap = np.where(blends.valid, np.minimum(cap * (1.0 - MARGIN), reach), 0.0)
+        cap = np.where(valid, np.minimum(cap * (1.0 - MARGIN), reach), 0.0)
         if code == 2:
-            approach[code] = blends.approach(nodes, points)
-            cap = np.where(approach[code] <= tolerance, cap, 0.0)
+            approach[code] = near
+            cap = np.where(near <= tolerance, cap, 0.0)
         for i in range(RADIUS_HALVINGS):
             for f in SPEED_FRACTIONS:
                 rad.append(radii[:, i])
                 spd.append(f * cap[:, i])
-                kind.append(np.full(n + 1, code))
-                ref.append((code, blends, i))
+                ref.append((code, i))
     radius, speed = np.column_stack(rad), np.column_stack(spd)
     speed[forced, 1:] = 0.0
     states, total, at_rest = best_plan(
         np.ascontiguousarray(arcs), radius, speed, w, a, 0.0 if j is None else j
     )
     rows = np.arange(n + 1)
+    code_of, level_of = (np.array(x)[states] for x in zip(*ref, strict=True))
     chosen_coef = np.zeros((n + 1, 2, 6, 4))
     close = np.zeros(n + 1)
-    for k, s in enumerate(states):
-        entry = ref[s]
-        if entry is not None:
-            code, blends, i = entry
-            chosen_coef[k] = blends.coef[k, i]
-            if code == 2:
-                close[k] = approach[code][k, i]
+    for code in codes:
+        for lo, hi in _blocks(n):
+            ks = lo + np.flatnonzero(code_of[lo:hi] == code)
+            if len(ks):
+                blends, first = _block_blends(nodes, tangents, arcs, radii, lo, hi, code)
+                chosen_coef[ks] = blends.coef[ks - first, level_of[ks]]
+        if code == 2:
+            ks = np.flatnonzero(code_of == 2)
+            close[ks] = approach[code][ks, level_of[ks]]
     return Plan(
-        kind=np.column_stack(kind)[rows, states],
+        kind=code_of,
         radius=radius[rows, states],
         speed=speed[rows, states],
         coef=chosen_coef,
@@ -171,6 +174,41 @@ def nonstop_plan(
         total=float(total),
         at_rest=at_rest,
     )
+
+
+def _blocks(n: int) -> list[tuple[int, int]]:
+    """Node rows [lo, hi) covering 0..n in blocks of :data:`BLEND_BLOCK`."""
+    return [(lo, min(lo + BLEND_BLOCK, n + 1)) for lo in range(0, n + 1, BLEND_BLOCK)]
+
+
+def _block_blends(nodes, tangents, arcs, radii, lo: int, hi: int, code: int):
+    """The blend candidates of nodes ``lo..hi - 1`` and the row of the first one's neighbour:
+    a node's candidates depend on it and its two neighbours only, so a block with one more node
+    on either side gives them exactly."""
+    first, last = max(lo - 1, 0), min(hi + 1, len(nodes))
+    blends = Blends(
+        nodes[first:last],
+        tangents[first : last - 1],
+        arcs[first : last - 1],
+        radii[first:last],
+        cut=code == 2,
+    )
+    return blends, first
+
+
+def _candidates(nodes, tangents, arcs, radii, code: int, points: int):
+    """Peaks (n + 1, R, 3), validity (n + 1, R) and, for cut blends, closest approach (n + 1, R)
+    of every candidate, built block by block."""
+    n = len(arcs)
+    pk, valid = np.zeros(radii.shape + (3,)), np.zeros(radii.shape, dtype=bool)
+    near = np.zeros(radii.shape) if code == 2 else None
+    for lo, hi in _blocks(n):
+        blends, first = _block_blends(nodes, tangents, arcs, radii, lo, hi, code)
+        own = slice(lo - first, hi - first)
+        pk[lo:hi], valid[lo:hi] = blends.peaks(points)[own], blends.valid[own]
+        if near is not None:
+            near[lo:hi] = blends.approach(nodes[first : first + len(blends.radii)], points)[own]
+    return pk, valid, near
 
 
 def route_geometry(quaternions, shortest, closed):

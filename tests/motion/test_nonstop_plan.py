@@ -147,3 +147,30 @@ def test_limits_at_the_edge_of_floating_point_are_refused_in_one_line(kwargs, pa
             NonstopMotion(paper_route(), shortest=False, **kwargs)
     assert err.value.param == param
     assert "\n" not in str(err.value) and "np.float64" not in str(err.value)
+
+
+@settings(max_examples=30, deadline=None)
+@given(
+    seed=st.integers(0, 2**32 - 1),
+    n=st.integers(3, 40),
+    block=st.integers(1, 9),
+    tol=st.one_of(st.none(), st.floats(0.005, 0.3)),
+    closed=st.booleans(),
+)
+def test_a_plan_built_in_blocks_of_nodes_is_the_plan_built_at_once(seed, n, block, tol, closed):
+    # blend candidates depend on a node and its two neighbours only: blocks of any size give
+    # the same candidates, so the same plan, bit for bit
+    from routesearch.motion import nonstop_planning as planning
+
+    nodes, tangents, arcs = planning.route_geometry(random_walk_route(seed, n, 1.0), True, closed)
+    limits = Limits(omega_max=1.0, alpha_max=5.0)
+    whole = planning.nonstop_plan(nodes, tangents, arcs, limits, tolerance=tol)
+    saved = planning.BLEND_BLOCK
+    try:
+        planning.BLEND_BLOCK = block
+        blocked = planning.nonstop_plan(nodes, tangents, arcs, limits, tolerance=tol)
+    finally:
+        planning.BLEND_BLOCK = saved
+    assert whole.total == blocked.total
+    for name in ("kind", "radius", "speed", "coef", "approach", "at_rest"):
+        np.testing.assert_array_equal(getattr(whole, name), getattr(blocked, name), err_msg=name)
