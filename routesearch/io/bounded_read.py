@@ -121,15 +121,22 @@ _NUMBER_BYTES[np.frombuffer(b"0123456789.eE+-", dtype=np.uint8)] = True
 #: +1 for a byte that opens a level, -1 for one that closes it.
 _NESTING = np.zeros(256, dtype=np.int32)
 _NESTING[[ord("["), ord("{")]], _NESTING[[ord("]"), ord("}")]] = 1, -1
-_LONG_EXPONENT = re.compile(rb"[eE][+-]?[0-9]{3}")
+_DIGIT = np.zeros(256, dtype=bool)
+_DIGIT[np.frombuffer(b"0123456789", dtype=np.uint8)] = True
 _CHUNK = 1 << 20
 
 
-def _may_overflow(raw: bytes) -> bool:
+def _may_overflow(codes: np.ndarray) -> bool:
     """Whether an exponent has three digits or more (signed or with leading zeros: a superset):
     the only way a number of at most 40 characters can overflow float64 (10^40 x 10^99 is
-    finite)."""
-    return _LONG_EXPONENT.search(raw) is not None
+    finite). In chunks, each read with the 4 bytes past it (an exponent across the edge)."""
+    for lo in range(0, len(codes), _CHUNK):
+        c = np.concatenate([codes[lo : lo + _CHUNK + 4], np.zeros(4, dtype=np.uint8)])
+        e = np.flatnonzero((c[:_CHUNK] | 0x20) == ord("e"))  # e or E
+        j = e + 1 + ((c[e + 1] == ord("+")) | (c[e + 1] == ord("-")))
+        if np.any(_DIGIT[c[j]] & _DIGIT[c[j + 1]] & _DIGIT[c[j + 2]]):
+            return True
+    return False
 
 
 def _longest_number(codes: np.ndarray) -> int:
@@ -171,7 +178,7 @@ def _json_shape_check(text: str, what: str, max_depth: int, max_number: int) -> 
             f"{what} has a number of {longest} characters; at most {max_number} are accepted "
             "(float64 holds 17 significant digits)"
         )
-    return _may_overflow(raw)
+    return _may_overflow(codes)
 
 
 def _reject_constant(name: str):
