@@ -198,7 +198,7 @@ def _explain(value, spec: ColumnSpec, where: str, name: str) -> RouteFileError:
         jsonschema.Draft202012Validator(spec.item).iter_errors(value)
     )
     if err is None:  # valid for the schema, but outside what a route file can hold
-        return RouteFileError(f"{name}: field {where}: {str(value)[:24]} is out of range")
+        return RouteFileError(f"{name}: field {where}: {shown(value, 24)} is out of range")
     inner = "".join(f"/{x}" for x in err.absolute_path)
     return RouteFileError(f"{name}: field {where}{inner}: {schema_message(err)}")
 
@@ -303,7 +303,7 @@ def columns_from_json(data: dict, name: str) -> dict[str, np.ndarray]:
     steps = data.get("steps")
     if steps is not None and not set(map(type, steps)) <= {dict}:
         k = next(i for i, s in enumerate(steps) if type(s) is not dict)
-        what = str(steps[k])[:40]
+        what = shown(steps[k], 40)  # as jsonschema shows it (repr), never raw text of the file
         raise RouteFileError(f"{name}: field steps/{k}: {what} is not of type 'object'")
     out = {}
     for key, path in COLUMNS.items():

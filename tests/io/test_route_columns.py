@@ -130,3 +130,15 @@ def test_the_columns_of_a_valid_file_are_its_values():
     assert record.column("steps.angle").tolist() == [s["angle"] for s in VALID["steps"]]
     assert record.column("motion.quaternions").tolist() == VALID["motion"]["quaternions"]
     assert "labels" not in record.fields and record.fields["motion"] == {"signs": "as_given"}
+
+
+@pytest.mark.parametrize("value", ["\x00", "a\x00b" * 20, {"\x00": 1}, ["\x00"]])
+@pytest.mark.parametrize("place", [("steps", "#"), ("labels", "#"), ("quaternions", "#")])
+def test_a_value_of_the_file_is_shown_escaped(place, value):
+    # a message quotes a file's value as Python spells it: raw control characters (NUL marks a
+    # parameter's mention in routesearch's messages) never reach it
+    data = copy.deepcopy(VALID)
+    _set(data, place, 3, value)
+    refusal = _reader_refusal(data)
+    assert refusal is not None and "\x00" not in refusal
+    _check(data)
