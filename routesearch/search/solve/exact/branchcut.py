@@ -1,8 +1,8 @@
 """Branch-and-cut on the surviving sparse graph: HiGHS LPs, subtour cuts, safe dual bounds.
 
-The LP is the subtour relaxation of the symmetric tour problem: ``x(delta(v)) = 2`` at every
-node, ``x(delta(S)) >= 2`` for the node sets ``S`` separated on fractional points (connected
-components of the support graph, then a Stoer-Wagner minimum cut), ``0 <= x_e <= 1``. Every
+The LP is the subtour relaxation of the symmetric tour problem with 2-matching cuts:
+``x(delta(v)) = 2`` at every node, ``x(delta(S)) >= 2`` and blossoms for the node sets and
+handles separated on fractional points (the cut loop of :mod:`.cutloop`), ``0 <= x_e <= 1``. Every
 row has a slack column (cost :data:`SLACK_FACTOR` times the incumbent, above any route) so
 that every LP is feasible and every node's bound comes from duals.
 
@@ -25,6 +25,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from routesearch.search.solve.exact.branching import Pseudocosts, choose_edge
+from routesearch.search.solve.exact.cutloop import node_lp
 from routesearch.search.solve.exact.lp import SubtourLP
 
 __all__ = ["BranchCutOutcome", "branch_and_cut", "node_lp", "slack_cost"]
@@ -43,8 +44,6 @@ def slack_cost(upper: float) -> float:
 
 #: Nodes between two calls of the caller's route heuristic.
 HEURISTIC_EVERY = 10
-#: Separation rounds per B&B node.
-MAX_ROUNDS = 30
 
 
 @dataclass
@@ -58,99 +57,6 @@ class BranchCutOutcome:
     nodes: int
     cuts: int
     log: list[str] = field(default_factory=list)
-
-
-def _blossoms(n, ei, ej, x, eps=1e-6):
-    """Heuristic 2-matching blossoms (Padberg & Hong): handles are the components of the
-    fractional edges; teeth the edges at 1 leaving a handle."""
-    from scipy.sparse import coo_matrix
-    from scipy.sparse.csgraph import connected_components
-
-    frac = (x > eps) & (x < 1 - eps)
-    if not frac.any():
-        return []
-    g = coo_matrix((np.ones(frac.sum()), (ei[frac], ej[frac])), shape=(n, n))
-    k, label = connected_components(g, directed=False)
-    ones = np.nonzero(x >= 1 - eps)[0]
-    out = []
-    touched = np.zeros(n, dtype=bool)
-    touched[ei[frac]] = touched[ej[frac]] = True
-    for c in np.unique(label[touched]):
-        handle = label == c
-        leaving = ones[handle[ei[ones]] != handle[ej[ones]]]
-        if len(leaving) < 3 or len(leaving) % 2 == 0:
-            continue
-        ends = np.concatenate([ei[leaving], ej[leaving]])
-        if len(np.unique(ends)) != 2 * len(leaving):
-            continue  # teeth must be disjoint
-        inside = handle[ei] & handle[ej]
-        lhs = float(x[inside].sum() + x[leaving].sum())
-        if lhs > handle.sum() + (len(leaving) - 1) // 2 + eps:
-            out.append((handle, leaving))
-    return out
-
-
-def _separate(n, ei, ej, x, *, min_cut: bool, eps=1e-6, deadline=math.inf) -> list[np.ndarray]:
-    """Node sets whose subtour constraint ``x`` violates by more than ``eps``.
-
-    Connected components of the support graph first; if it is connected and ``min_cut``, the
-    minimum cut between node 0 and every other node (Gusfield's n - 1 maximum flows, in
-    scipy's C code on capacities scaled to integers); every cut found is checked against ``x``
-    itself, and any node set gives a valid constraint, so the scaling costs nothing in rigour.
-    """
-    from scipy.sparse import coo_matrix, csr_matrix
-    from scipy.sparse.csgraph import breadth_first_order, connected_components, maximum_flow
-
-    sup = x > 1e-9
-    a, b, w = ei[sup], ej[sup], x[sup]
-    g = coo_matrix((w, (a, b)), shape=(n, n))
-    k, label = connected_components(g, directed=False)
-    if k > 1:
-        return [label == c for c in range(k)]
-    if not min_cut:
-        return []
-    # Shrink the edges at 1 (Padberg & Rinaldi): a cut through none of them is found on the
-    # smaller graph; the cut sets are node sets all the same, checked against x below.
-    one = w >= 1.0 - 1e-9
-    ng, group = connected_components(
-        coo_matrix((np.ones(one.sum()), (a[one], b[one])), shape=(n, n)), directed=False
-    )
-    if ng <= 2:
-        return (
-            [group == 0] if ng == 2 and float(x[(group[ei] != group[ej])].sum()) < 2 - eps else []
-        )
-    ga, gb = group[a], group[b]
-    cross = ga != gb
-    ga, gb, w = ga[cross], gb[cross], w[cross]
-    cap = np.floor(w * 1e6).astype(np.int32)
-    graph = csr_matrix(
-        (np.concatenate([cap, cap]), (np.concatenate([ga, gb]), np.concatenate([gb, ga]))),
-        shape=(ng, ng),
-    )
-    graph.sum_duplicates()
-    found, seen = [], set()
-    sink_side_done = np.zeros(ng, dtype=bool)
-    for t in range(1, ng):
-        if sink_side_done[t]:
-            continue
-        if time.perf_counter() > deadline:
-            break
-        res = maximum_flow(graph, 0, t)
-        if res.flow_value >= (2.0 - eps) * 1e6:
-            continue
-        resid = graph - res.flow
-        resid.data = (resid.data > 0).astype(np.int8)
-        resid.eliminate_zeros()
-        gside = np.zeros(ng, dtype=bool)
-        gside[breadth_first_order(resid, 0, directed=True, return_predecessors=False)] = True
-        sink_side_done |= ~gside
-        side = gside[group]
-        cut = float(x[side[ei] != side[ej]].sum())
-        key = side.tobytes()
-        if cut < 2.0 - eps and key not in seen:
-            seen.add(key)
-            found.append(side)
-    return found
 
 
 def _is_tour(n, ei, ej, x) -> list[tuple[int, int]] | None:
@@ -170,28 +76,6 @@ def _is_tour(n, ei, ej, x) -> list[tuple[int, int]] | None:
     if connected_components(g, directed=False)[0] != 1:
         return None
     return list(zip(ei[chosen].tolist(), ej[chosen].tolist(), strict=True))
-
-
-def node_lp(lp, lower, upper, deadline, *, min_cut=True):
-    """Solve a node's LP with cut rounds; returns ``(x, safe bound, reduced costs rounded
-    down, duals)``."""
-    lp.set_bounds(lower, upper)
-    x, y = lp.solve(deadline)
-    for _ in range(MAX_ROUNDS):
-        if time.perf_counter() > deadline:
-            break
-        # cheap separators first; the n - 1 max flows only when they find nothing
-        added = [lp.add_cut(s) for s in _separate(lp.n, lp.ei, lp.ej, x, min_cut=False)]
-        if not any(added):
-            added = [lp.add_blossom(h, t) for h, t in _blossoms(lp.n, lp.ei, lp.ej, x)]
-        if not any(added) and min_cut:
-            cuts = _separate(lp.n, lp.ei, lp.ej, x, min_cut=True, deadline=deadline)
-            added = [lp.add_cut(s) for s in cuts]
-        if not any(added):
-            break
-        x, y = lp.solve(deadline)
-    bound, r_lo = lp.safe_bound(y, lower, upper)
-    return x, bound, r_lo, y
 
 
 def _fix_by_reduced_cost(lo, hi, bound, r_lo, target):

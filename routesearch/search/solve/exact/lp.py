@@ -75,6 +75,8 @@ class SubtourLP:
         self.defs: list[tuple] = []  # what each row is: ("deg", v), ("S", mask), ("B", handle)
         self.cut_sets: set[bytes] = set()
         self.inf = highspy.kHighsInf
+        self.status_optimal = highspy.HighsModelStatus.kOptimal
+        self.optimal = False  # whether the last solve ended at an optimum (not stopped by time)
         m = len(self.ei)
         self.h.addCols(m, self.cost, lower, upper, 0, [], [], [])
         self.col = np.arange(m, dtype=np.int32)  # HiGHS column of each edge
@@ -190,12 +192,20 @@ class SubtourLP:
     def solve(self, deadline=None):
         """Run HiGHS; the edge values ``x`` and the row duals ``y``."""
         if deadline is not None:
-            self.h.setOptionValue("time_limit", max(0.01, deadline - time.perf_counter()))
+            # HiGHS compares its time limit with the instance's run time summed over every
+            # run so far, not with this run's: the limit is that sum plus the time left
+            left = max(0.01, deadline - time.perf_counter())
+            self.h.setOptionValue("time_limit", self.h.getRunTime() + left)
         self.h.run()  # any multipliers give a valid bound, so a stopped LP is still sound
+        self.optimal = self.h.getModelStatus() == self.status_optimal
         sol = self.h.getSolution()
         x = np.asarray(sol.col_value)[self.col]
         y = np.asarray(sol.row_dual)
         return x, y
+
+    def objective(self) -> float:
+        """HiGHS's objective value of the last solve (floating point: a guide, not a bound)."""
+        return float(self.h.getInfo().objective_function_value)
 
     def matrix(self):
         """The rows as a sparse matrix over the edge columns (cached until a row is added)."""

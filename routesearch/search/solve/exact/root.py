@@ -23,8 +23,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from routesearch.search.solve.exact.branchcut import node_lp, slack_cost
+from routesearch.search.solve.exact.branchcut import slack_cost
 from routesearch.search.solve.exact.costs import TourCosts
+from routesearch.search.solve.exact.cutloop import node_lp
 from routesearch.search.solve.exact.lp import UNIT_ROUNDOFF, SubtourLP
 
 __all__ = ["RootLP", "full_costs", "price", "root_lp"]
