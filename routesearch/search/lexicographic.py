@@ -146,7 +146,12 @@ def _solver_route(p: RouteProblem, time_limit, allowed):
     """A shortest route by the solver, if it stays on ``allowed`` steps (a hint), else None."""
     from routesearch.search.solve import shortest_route
 
-    res = shortest_route(p, time_limit=time_limit)
+    try:
+        res = shortest_route(p, time_limit=time_limit)
+    except InvalidInputError as err:
+        if err.param != "time_limit":
+            raise
+        return None  # too little of the limit left to build its tables: search without a hint
     order = [int(x) - 1 for x in res.to_route().labels]
     path = order + ([order[0]] if p.closed else [])
     ok = all(allowed[a, b] for a, b in zip(path[:-1], path[1:], strict=True))

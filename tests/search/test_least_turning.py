@@ -47,3 +47,29 @@ def test_sets_whose_optima_use_longer_steps_are_refused():
     q /= np.linalg.norm(q, axis=1, keepdims=True)
     with pytest.raises(InvalidInputError, match="no route uses only the smallest step"):
         least_turning_route(q, "quotient", time_limit=5)
+
+
+def test_a_first_route_refused_for_lack_of_time_leaves_the_search_without_a_hint(monkeypatch):
+    # Under load the quarter of the limit given to the solver's first route can be too short
+    # for its tables; the search must go on without that hint, and give the same optimum.
+    import routesearch.search.solve as solve
+
+    def refuse(problem, **kw):
+        raise InvalidInputError("0.1 s is too short for the level method", param="time_limit")
+
+    expected = least_turning_route(RouteProblem("tesseract"), time_limit=20)
+    monkeypatch.setattr(solve, "shortest_route", refuse)
+    got = least_turning_route(RouteProblem("tesseract"), time_limit=20)
+    assert got.status == expected.status == "OPTIMAL"
+    assert got.turning == pytest.approx(expected.turning, abs=TURNING_TOL)
+
+
+def test_other_refusals_of_the_first_route_are_not_swallowed(monkeypatch):
+    import routesearch.search.solve as solve
+
+    def refuse(problem, **kw):
+        raise InvalidInputError("something else is wrong", param="problem")
+
+    monkeypatch.setattr(solve, "shortest_route", refuse)
+    with pytest.raises(InvalidInputError, match="something else"):
+        least_turning_route(RouteProblem("tesseract"), time_limit=20)
