@@ -16,6 +16,18 @@ import numpy as np
 #: Two route lengths closer than this are equal (the library's LENGTH_TOL, restated).
 TOL = 1e-9
 
+#: The searches of the public API: each takes a RouteProblem first (the one way in).
+SEARCHES = (
+    "shortest_route",
+    "count_optimal_routes",
+    "iter_optimal_routes",
+    "route_orbits",
+    "rank_routes",
+    "least_turning_route",
+    "write_optimal_routes",
+    "estimate_route_count",
+)
+
 
 def random_quaternions(n: int, seed: int) -> np.ndarray:
     """``n`` Haar-random unit quaternions ``(w, x, y, z)`` (normalised Gaussians), seeded."""

@@ -12,6 +12,7 @@ from pathlib import Path
 
 import networkx as nx
 import pytest
+from helpers import SEARCHES
 
 import routesearch
 
@@ -135,18 +136,6 @@ def test_no_private_attribute_of_another_module(module):
 
 
 # --- the public surface -------------------------------------------------------------------
-
-#: The searches of the public API: each takes the problem first (the one way in).
-SEARCHES = (
-    "shortest_route",
-    "count_optimal_routes",
-    "iter_optimal_routes",
-    "route_orbits",
-    "rank_routes",
-    "least_turning_route",
-    "write_optimal_routes",
-    "estimate_route_count",
-)
 
 
 @pytest.mark.parametrize("name", SEARCHES)

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from helpers import distances, random_quaternions
+from helpers import SEARCHES, distances, random_quaternions
 
 from routesearch import OrientationSet, orientation_set
 from routesearch.errors import InvalidInputError
@@ -196,19 +196,7 @@ def _call(name: str, problem, tmp_path):
     return fn(problem)
 
 
-SEARCH_NAMES = [
-    "shortest_route",
-    "count_optimal_routes",
-    "iter_optimal_routes",
-    "route_orbits",
-    "rank_routes",
-    "least_turning_route",
-    "write_optimal_routes",
-    "estimate_route_count",
-]
-
-
-@pytest.mark.parametrize("name", SEARCH_NAMES)
+@pytest.mark.parametrize("name", SEARCHES)
 def test_each_search_validates_the_set_once_and_builds_its_tables_once(name, monkeypatch, tmp_path):
     """One trip for the orientation set: validated when the problem is built, never again, and
     its distance table built once, however many parts of the search read it."""
