@@ -103,12 +103,13 @@ def prove(costs: TourCosts, tour, upper, hk, deadline, gap, seed, keep, stats, r
 
     best = {"tour": tour, "upper": upper, "calls": 0}
 
-    def from_lp(x, kicks):
-        """A route from LP values ``x`` (greedy, then local search); its length if shorter."""
+    def from_lp(x, kicks, until=deadline):
+        """A route from LP values ``x`` (greedy, then local search until ``until`` at the
+        latest); its length if shorter."""
         best["calls"] += 1
         t = greedy_tour(costs, root.lp.ei[: len(x)], root.lp.ej[: len(x)], x)
         t, _ = ils_tour(
-            costs, t, kicks=kicks, deadline=deadline, seed=seed + best["calls"], nbr=keep["nbr"]
+            costs, t, kicks=kicks, deadline=until, seed=seed + best["calls"], nbr=keep["nbr"]
         )
         length = costs.tour_length(t)
         if valid_tour(costs, t) and length < best["upper"]:
@@ -118,9 +119,12 @@ def prove(costs: TourCosts, tour, upper, hk, deadline, gap, seed, keep, stats, r
         return None
 
     if open_gap(upper):
-        keep["nbr"] = guided_neighbours(costs, keep["nbr"], *_cheap_pairs(root))
-        from_lp(root.x, KICKS_PER_NODE * costs.size)
+        # the route from the root LP and the rounds after it share SEARCH_SHARE of the time
+        # left: its KICKS_PER_NODE kicks alone took 28 of 60 s on random:1000:1, after LKH-3
+        # had found the route it never improved, and left branch-and-cut 12 s
         t_end = time.perf_counter() + SEARCH_SHARE * (deadline - time.perf_counter())
+        keep["nbr"] = guided_neighbours(costs, keep["nbr"], *_cheap_pairs(root))
+        from_lp(root.x, KICKS_PER_NODE * costs.size, t_end)
         tour, upper, rounds = ils_rounds(
             costs, best["tour"], best["upper"], t_end, seed + 7, keep, open_gap
         )
