@@ -44,6 +44,8 @@ def slack_cost(upper: float) -> float:
 
 #: Nodes between two calls of the caller's route heuristic.
 HEURISTIC_EVERY = 10
+#: Nodes between two purges of the cut rows left slack (:meth:`.lp.SubtourLP.purge`).
+PURGE_EVERY = 10
 
 
 @dataclass
@@ -90,6 +92,23 @@ def _fix_by_reduced_cost(lo, hi, bound, r_lo, target):
     return lo, hi
 
 
+def _tie_edge(lp, lo, hi, x, deadline) -> int | None:
+    """At a node whose LP solution is a tour but whose real bound falls short of it by more
+    than the tolerance: the free edge at 0 of most negative reduced cost, to branch on.
+
+    HiGHS's duals may leave reduced costs down to minus its dual feasibility tolerance (1e-10)
+    on edges at 0, and each counts in full against the real bound, so that on random:1000:1 a
+    closed tree fell 1.6e-9 short of the optimum it had found. Fixing such an edge to 0 takes
+    its term out of the bound (the tour stays the LP's optimum); fixing it to 1 changes the LP,
+    whose bound then rises far. None when no free edge at 0 has a negative reduced cost.
+    """
+    _, _, r_lo, _ = node_lp(lp, lo, hi, deadline, min_cut=False)
+    tie = (lo < hi) & (x < 0.5) & (r_lo < 0.0)
+    if not tie.any():
+        return None
+    return int(np.argmin(np.where(tie, r_lo, math.inf)))
+
+
 def _pack(lo, hi, x, base):
     """An open node: the edges whose bounds differ from ``base`` and the support of ``x``."""
     idx = np.nonzero((lo != base[0]) | (hi != base[1]))[0].astype(np.int32)
@@ -128,9 +147,10 @@ def branch_and_cut(
     real bound reaches ``upper - prune_tol`` are pruned. ``fixed_one`` marks edges every tour
     must use. Stops at ``deadline`` or once ``best - bound <= stop_gap``. ``lp``, when given,
     is a root LP already built on these edges (its columns and cuts are kept). ``heuristic(x)``,
-    when given, is called with the LP solution of the root and of every
-    :data:`HEURISTIC_EVERY`-th node and returns the length of a route it found (or None); a
-    shorter one becomes the incumbent that prunes (its route is the caller's to keep).
+    when given, is called with the LP solution of the root and of nodes
+    :data:`HEURISTIC_EVERY` apart (twice as far after each call that finds nothing) and
+    returns the length of a route it found (or None); a shorter one becomes the incumbent that
+    prunes (its route is the caller's to keep).
     """
     lower = fixed_one.astype(float)
     upper_b = np.ones(len(ei))
@@ -138,13 +158,22 @@ def branch_and_cut(
         lp = SubtourLP(n_nodes, ei, ej, cost, lower, upper_b, slack_cost(upper))
     best, best_edges = upper, None
     x, root, r_lo, _ = node_lp(lp, lower, upper_b, deadline)
-    log = [f"root LP with {len(lp.cut_sets)} cuts: real bound {root:.9f}"]
+    log = [f"root LP with {lp.cut_count} cuts: real bound {root:.9f}"]
+    lp.purge()
+
+    # a call that finds nothing doubles the nodes to the next one (on random:1000:1, whose
+    # first route was already optimal, the calls every 10 nodes took 30 % of the search)
+    every = {"gap": HEURISTIC_EVERY, "next": HEURISTIC_EVERY}
 
     def try_heuristic(xv):
         nonlocal best, best_edges
         found = heuristic(xv) if heuristic is not None else None
         if found is not None and found < best:
             best, best_edges = found, None
+            every["gap"] = HEURISTIC_EVERY
+        else:
+            every["gap"] *= 2
+        every["next"] += every["gap"]
 
     try_heuristic(x)
     base = (lower, upper_b)
@@ -168,16 +197,22 @@ def branch_and_cut(
             closed_bound = min(closed_bound, node_bound)
             continue
         lo, hi, x = _unpack(packed, base)
-        if nodes % HEURISTIC_EVERY == 0:
+        if nodes >= every["next"]:
             try_heuristic(x)
         tour = _is_tour(n_nodes, ei, ej, x)
+        e = None
         if tour is not None:
             length = math.fsum(cost[np.nonzero(x > 0.5)[0]].tolist())
             if length < best:
                 best, best_edges = length, tour
-            closed_bound = min(closed_bound, node_bound)
-            continue
-        e = choose_edge(lp, x, lo, hi, pc, node_bound)
+            e = None if node_bound >= best - prune_tol else _tie_edge(lp, lo, hi, x, deadline)
+            if e is None:
+                closed_bound = min(closed_bound, node_bound)
+                continue
+        if nodes % PURGE_EVERY == 0:
+            lp.purge()
+        if e is None:
+            e = choose_edge(lp, x, lo, hi, pc, node_bound)
         for val in (1.0, 0.0):
             clo, chi = lo.copy(), hi.copy()
             clo[e] = chi[e] = val
@@ -194,5 +229,5 @@ def branch_and_cut(
     # those tours alone: the bound proved is at most best - prune_tol.
     bound = min(open_bound, closed_bound, best - prune_tol)
     status = "OPTIMAL" if not heap else "STOPPED"
-    log.append(f"branch-and-cut: {nodes} nodes, {len(lp.cut_sets)} cuts, {status.lower()}")
-    return BranchCutOutcome(status, best_edges, best, bound, nodes, len(lp.cut_sets), log)
+    log.append(f"branch-and-cut: {nodes} nodes, {lp.cut_count} cuts, {status.lower()}")
+    return BranchCutOutcome(status, best_edges, best, bound, nodes, lp.cut_count, log)

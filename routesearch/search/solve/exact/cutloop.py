@@ -1,6 +1,7 @@
 """The cutting-plane loop of one LP: separate, add the cuts, solve again, keep the best bound.
 
-Separators, cheapest first, each only when the ones before found nothing: the connected
+Separators, cheapest first, each only when the ones before found nothing: the cuts of the
+pool that ``x`` violates (rows :meth:`.lp.SubtourLP.purge` took out of the LP); the connected
 components of the support graph (each a violated subtour constraint); blossoms with handles
 from the fractional components (:func:`.blossoms.fast_blossoms`); at the root only, subtour
 constraints from minimum cuts (Gusfield's maximum flows, :func:`subtour_cuts`), then the exact
@@ -118,6 +119,8 @@ def subtour_cuts(n, ei, ej, x, *, min_cut: bool, eps=1e-6, deadline=math.inf) ->
 def _round(lp, x, *, root: bool, deadline: float, exact_until: float) -> bool:
     """One round of separation on ``x``, cheapest separator first; whether a cut entered."""
     n, ei, ej = lp.n, lp.ei, lp.ej
+    if lp.restore_violated(x):
+        return True
     if any([lp.add_cut(s) for s in subtour_cuts(n, ei, ej, x, min_cut=False)]):
         return True
     if any([lp.add_blossom(h, t) for h, t in fast_blossoms(n, ei, ej, x)]):

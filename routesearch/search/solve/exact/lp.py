@@ -73,8 +73,14 @@ class SubtourLP:
         self.slack_cost = float(slack_cost)
         self.rows: list[tuple[np.ndarray, float, float]] = []  # (edge indices, lower, upper)
         self.defs: list[tuple] = []  # what each row is: ("deg", v), ("S", mask), ("B", handle)
-        self.cut_sets: set[bytes] = set()
+        self.cut_sets: set[bytes] = set()  # the keys of the cut rows in the LP
+        self.keys: list[bytes | None] = []  # each row's key (None: a degree row)
+        self.slacks: list[list[int]] = []  # each row's slack columns in HiGHS
+        # cuts taken out of the LP by purge(): key -> (definition, edge indices, lower, upper)
+        self.pool: dict[bytes, tuple] = {}
+        self.version = 0  # changes whenever a row or a column is added or removed
         self.inf = highspy.kHighsInf
+        self.basic = highspy.HighsBasisStatus.kBasic
         self.status_optimal = highspy.HighsModelStatus.kOptimal
         self.optimal = False  # whether the last solve ended at an optimum (not stopped by time)
         m = len(self.ei)
@@ -91,20 +97,32 @@ class SubtourLP:
         """Number of edge columns."""
         return len(self.ei)
 
-    def _add_row(self, cols, lo, hi, what, *, two_slacks=False):
+    @property
+    def cut_count(self) -> int:
+        """Cuts found so far, in the LP or in the pool."""
+        return len(self.cut_sets) + len(self.pool)
+
+    def _add_row(self, cols, lo, hi, what, *, two_slacks=False, key=None):
         cols = np.asarray(cols, dtype=np.int64)
+        self.version += 1
         h_lo = lo if lo > -math.inf else -self.inf
         h_hi = hi if hi < math.inf else self.inf
         self.h.addRow(h_lo, h_hi, len(cols), self.col[cols], np.ones(len(cols)))
         r = len(self.rows)
         self.rows.append((cols, lo, hi))
         self.defs.append(what)
+        self.keys.append(key)
+        if key is not None:
+            self.cut_sets.add(key)
+            self.pool.pop(key, None)
         # a slack that relaxes the row: +1 for >= rows, -1 for <= rows, both for equalities
         signs = (1.0, -1.0) if two_slacks else ((1.0,) if hi == math.inf else (-1.0,))
+        self.slacks.append([])
         for sign in signs:
             self.h.addCol(
                 self.slack_cost, 0.0, 2.0, 1, np.array([r], dtype=np.int32), np.array([sign])
             )
+            self.slacks[-1].append(self.n_cols)
             self.n_cols += 1
 
     def _member(self, what, ei, ej) -> np.ndarray:
@@ -158,16 +176,18 @@ class SubtourLP:
             new = csr.indices[csr.indptr[r] : csr.indptr[r + 1]] + first
             if len(new):
                 self.rows[r] = (np.concatenate([old, new]), lo, hi)
-        self._cache = (None, -1)
+        for key, (what, old, lo, hi) in self.pool.items():
+            new = np.nonzero(self._member(what, ei, ej))[0] + first
+            self.pool[key] = (what, np.concatenate([old, new]), lo, hi)
+        self.version += 1
 
     def add_cut(self, mask: np.ndarray) -> bool:
         """Subtour constraint x(delta(S)) >= 2 for the node set ``mask``."""
         key = b"S" + np.packbits(mask if mask[0] else ~mask).tobytes()
         if key in self.cut_sets:
             return False
-        self.cut_sets.add(key)
         cols = np.nonzero(mask[self.ei] != mask[self.ej])[0]
-        self._add_row(cols, 2.0, math.inf, ("S", mask.copy()))
+        self._add_row(cols, 2.0, math.inf, ("S", mask.copy()), key=key)
         return True
 
     def add_blossom(self, handle: np.ndarray, teeth: np.ndarray) -> bool:
@@ -175,11 +195,76 @@ class SubtourLP:
         key = b"B" + np.packbits(handle).tobytes() + np.sort(teeth).tobytes()
         if key in self.cut_sets:
             return False
-        self.cut_sets.add(key)
         inside = np.nonzero(handle[self.ei] & handle[self.ej])[0]
         cols = np.union1d(inside, teeth)
-        self._add_row(cols, -math.inf, float(handle.sum() + (len(teeth) - 1) // 2), ("B", handle))
+        rhs = float(handle.sum() + (len(teeth) - 1) // 2)
+        self._add_row(cols, -math.inf, rhs, ("B", handle), key=key)
         return True
+
+    def purge(self) -> int:
+        """Move to the pool every cut row that the last LP, solved to optimality, left slack
+        (basic, multiplier 0, its slack column not basic): the LP's optimum stays the same,
+        and each solve after is cheaper (rows of cuts with large sets hold most of the
+        matrix). Returns the number of rows moved."""
+        if not self.optimal:
+            return 0
+        basis = self.h.getBasis()
+        rs, cs = basis.row_status, basis.col_status
+        y = np.asarray(self.h.getSolution().row_dual)
+        drop = [
+            r
+            for r in range(len(self.rows))
+            if self.keys[r] is not None
+            and y[r] == 0.0
+            and rs[r] == self.basic
+            and all(cs[c] != self.basic for c in self.slacks[r])
+        ]
+        if not drop:
+            return 0
+        gone = np.array(sorted(c for r in drop for c in self.slacks[r]), dtype=np.int32)
+        self.h.deleteRows(len(drop), np.array(drop, dtype=np.int32))
+        self.h.deleteCols(len(gone), gone)
+
+        def shift(c):  # HiGHS's index of column c once the columns ``gone`` are deleted
+            return np.asarray(c) - np.searchsorted(gone, c)
+
+        keep = np.ones(len(self.rows), dtype=bool)
+        keep[drop] = False
+        for r in drop:
+            key = self.keys[r]
+            assert key is not None  # only cut rows are dropped
+            self.pool[key] = (self.defs[r], *self.rows[r])
+            self.cut_sets.discard(key)
+        self.rows = [v for v, k in zip(self.rows, keep, strict=True) if k]
+        self.defs = [v for v, k in zip(self.defs, keep, strict=True) if k]
+        self.keys = [v for v, k in zip(self.keys, keep, strict=True) if k]
+        self.slacks = [shift(v).tolist() for v, k in zip(self.slacks, keep, strict=True) if k]
+        self.col = shift(self.col).astype(np.int32)
+        self.n_cols -= len(gone)
+        self.version += 1
+        return len(drop)
+
+    def restore_violated(self, x, eps: float = 1e-6) -> bool:
+        """Put back into the LP every pooled cut that ``x`` violates by more than ``eps``;
+        whether there was one."""
+        from scipy.sparse import csr_matrix
+
+        if not self.pool:
+            return False
+        entries = list(self.pool.items())
+        cols = [e[1][1] for e in entries]
+        rows = np.repeat(np.arange(len(entries)), [len(c) for c in cols])
+        a = csr_matrix(
+            (np.ones(len(rows)), (rows, np.concatenate(cols))), shape=(len(entries), self.m)
+        )
+        lhs = a @ x
+        lo = np.array([e[1][2] for e in entries])
+        hi = np.array([e[1][3] for e in entries])
+        hit = np.nonzero((lhs < lo - eps) | (lhs > hi + eps))[0]
+        for k in hit.tolist():
+            key, (what, c, row_lo, row_hi) = entries[k]
+            self._add_row(c, row_lo, row_hi, what, key=key)
+        return len(hit) > 0
 
     def set_bounds(self, lower, upper):
         """Set the edge bounds, passing HiGHS only the columns that change."""
@@ -208,10 +293,11 @@ class SubtourLP:
         return float(self.h.getInfo().objective_function_value)
 
     def matrix(self):
-        """The rows as a sparse matrix over the edge columns (cached until a row is added)."""
+        """The rows as a sparse matrix over the edge columns (cached until a row or column is
+        added or removed)."""
         from scipy.sparse import csr_matrix
 
-        if getattr(self, "_cache", (None, -1))[1] != (len(self.rows), self.m):
+        if getattr(self, "_cache", (None, -1))[1] != self.version:
             cols = np.concatenate([r[0] for r in self.rows])
             rows = np.repeat(np.arange(len(self.rows)), [len(r[0]) for r in self.rows])
             a = csr_matrix((np.ones(len(cols)), (rows, cols)), shape=(len(self.rows), self.m))
@@ -219,7 +305,7 @@ class SubtourLP:
             hi = np.array([r[2] for r in self.rows])
             self._cache = (
                 (a.T.tocsr(), lo, hi, np.diff(a.tocsc().indptr)),
-                (len(self.rows), self.m),
+                self.version,
             )
         return self._cache[0]
 

@@ -91,7 +91,7 @@ def prove(costs: TourCosts, tour, upper, hk, deadline, gap, seed, keep, stats, r
     stats.update(lp_bound=root.bound, pricing_rounds=root.rounds, priced_edges=root.priced)
     why = (
         f"the subtour/2-matching LP on the complete graph ({root.rounds} pricing rounds, "
-        f"{root.priced} edges priced in, {len(root.lp.cut_sets)} cuts; bound from HiGHS duals "
+        f"{root.priced} edges priced in, {root.lp.cut_count} cuts; bound from HiGHS duals "
         f"checked in real arithmetic) proves {root.bound:.9f}"
     )
     if not root.complete:
