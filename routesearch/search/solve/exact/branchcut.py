@@ -217,7 +217,11 @@ def branch_and_cut(
             clo, chi = lo.copy(), hi.copy()
             clo[e] = chi[e] = val
             cx, cb, cr, _ = node_lp(lp, clo, chi, deadline, min_cut=False)
-            pc.record(e, val, float(x[e]), cb - node_bound)
+            if lp.optimal:
+                pc.record(e, val, float(x[e]), cb - node_bound)
+            # the parent's bound holds for the child too: an LP stopped by the deadline gives a
+            # weak bound (random:1000:1 had ended at 152.692, below its root LP's 152.753)
+            cb = max(cb, node_bound)
             if cb >= best - prune_tol:
                 closed_bound = min(closed_bound, cb)
                 continue

@@ -33,7 +33,7 @@ __all__ = ["ROOT_SHARE", "prove", "tour_from_edges"]
 #: Share of the time left that the root LP may take (the rest: local search, branch-and-cut).
 ROOT_SHARE = 0.6
 #: Share of the time left after the root for more local search on the LP's neighbour lists.
-SEARCH_SHARE = 0.2
+SEARCH_SHARE = 0.1
 #: Kicks per node of the local search after each route built from a branch-and-cut node's LP.
 HEURISTIC_KICKS = 5
 #: LP edges of smallest reduced cost added to each node's neighbour list.
