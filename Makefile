@@ -3,17 +3,25 @@ PYTHON ?= python3
 VENV   := .venv
 PY     := $(VENV)/bin/python
 STAMP  := $(VENV)/.installed-stamp
+UV     := UV_LINK_MODE=copy $(VENV)/bin/uv
+EXTRAS := dev,report,distributed
+
+# Bytecode is written on first import, as Python does by default: where the environment says
+# PYTHONDONTWRITEBYTECODE nothing would keep it, and every command the tests start (hundreds)
+# would compile its imports again, about a second each.
+unexport PYTHONDONTWRITEBYTECODE
 
 .PHONY: test chromium reports bench docs lint format clean
 
 $(STAMP): pyproject.toml
 	test -x $(PY) || $(PYTHON) -m venv $(VENV)
-	$(PY) -m pip install --quiet --disable-pip-version-check --no-compile -e '.[dev,report,distributed]'
-	@# Bytecode once, on both cores: where PYTHONDONTWRITEBYTECODE is set nothing
-	@# writes it later, and every command the tests start would compile its imports again (~1 s).
-	@# A file some package ships that does not compile is that package's business: go on.
-	-$(PY) -m compileall -q -j 0 "$$($(PY) -c 'import sysconfig; print(sysconfig.get_paths()["purelib"])')" routesearch >/dev/null
-	@# numba's compiled functions, once, for the test workers to copy (see tests/conftest.py)
+	@# uv installs the same packages as pip (same resolution, checked with pip freeze) in about a
+	@# third of the time, downloading in parallel; pip does it alone where uv cannot be had.
+	($(PY) -m pip install --quiet --disable-pip-version-check uv && \
+	  $(UV) pip install --quiet --python $(PY) -e '.[$(EXTRAS)]') || \
+	  $(PY) -m pip install --quiet --disable-pip-version-check -e '.[$(EXTRAS)]'
+	@# numba's compiled functions, once, for the test workers to copy (see tests/conftest.py);
+	@# these imports also write the bytecode of most of what the tests import.
 	rm -rf $(VENV)/numba-seed
 	export NUMBA_CACHE_DIR=$(VENV)/numba-seed; $(PY) tests/numba_seed.py orix & o=$$!; \
 	  $(PY) tests/numba_seed.py routesearch && wait $$o
@@ -39,7 +47,8 @@ reports: $(STAMP)
 	$(PY) -m routesearch.cli report --out reports
 
 bench: $(STAMP)
-	$(PY) -m pip install --quiet --disable-pip-version-check -e '.[dev,report,distributed,bench]'
+	$(UV) pip install --quiet --python $(PY) -e '.[$(EXTRAS),bench]' || \
+	  $(PY) -m pip install --quiet --disable-pip-version-check -e '.[$(EXTRAS),bench]'
 	$(PY) -m bench --out reports
 
 # The documentation site from docs/ into build/docs (offline: the built-in theme, no CDN).

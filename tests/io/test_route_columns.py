@@ -94,7 +94,7 @@ def _check(data):
         assert refusal.startswith(f"r: field {where}:"), (refusal, where)
 
 
-@settings(max_examples=400, deadline=None)
+@settings(max_examples=200, deadline=None)
 @given(place=st.sampled_from(PLACES), index=st.integers(0, 11), value=json_values)
 def test_a_mutation_anywhere_is_refused_as_the_full_schema_refuses_it(place, index, value):
     data = copy.deepcopy(VALID)

@@ -120,7 +120,7 @@ def _tours(n):
 
 
 @settings(max_examples=40)
-@given(n=st.integers(6, 8), seed=st.integers(0, 10**6))
+@given(n=st.integers(6, 7), seed=st.integers(0, 10**6))  # the brute force is 2^(n-1) x 2^|cut|
 def test_exact_separation_finds_the_most_violated_blossom(n, seed):
     ei, ej, x = _fractional_point(n, seed)
     brute = _brute_most_violated(n, ei, ej, x)
