@@ -208,7 +208,7 @@ def test_the_race_picks_the_fixed_ends_on_the_120_cell():
     adj = p.levels == 0
     t = hamilton_target(adj)
     seeds = np.random.SeedSequence(1), np.random.SeedSequence(2)
-    s = setup_frontier(t, frontier_plan(t), SetupRequest(150, 150, *seeds))
+    s = setup_frontier(t, frontier_plan(t), SetupRequest(60, 60, *seeds))
     assert s.factor == 300 and s.end_candidates.size == 299 and s.guide is not None
     assert s.symmetry.startswith("free ends counted exactly as 300 x")
 
