@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import math
 import multiprocessing
+import signal
 import time
 
 import numpy as np
@@ -67,6 +68,10 @@ def _lkh_matrix(costs: TourCosts) -> str:
 def _lkh_child(problem: str, params: str, conn) -> None:
     import elkai
 
+    # The forked child inherits the command's handlers, which turn SIGTERM into an exception:
+    # the parent alone answers a signal, and kills this child quietly on its way out.
+    signal.signal(signal.SIGTERM, signal.SIG_DFL)
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
     try:
         conn.send([x - 1 for x in elkai._elkai.solve_problem(params, problem)])
     except Exception as exc:  # reported to the parent, never raised in the child
@@ -96,16 +101,17 @@ def lkh_tour(costs: TourCosts, *, budget: float, seed: int = 0, runs: int = 1) -
     proc.start()
     child.close()
     tour = None
-    if parent.poll(max(0.0, t_end - time.perf_counter())):
-        try:
+    try:
+        if parent.poll(max(0.0, t_end - time.perf_counter())):
             got = parent.recv()
             tour = got if isinstance(got, list) else None
-        except EOFError:
-            tour = None
-    if proc.is_alive():
-        proc.kill()
-    proc.join()
-    parent.close()
+    except EOFError:
+        tour = None
+    finally:  # also when a signal interrupts the wait: no LKH run outlives the search
+        if proc.is_alive():
+            proc.kill()
+        proc.join()
+        parent.close()
     if tour is None or sorted(tour) != list(range(costs.size)):
         return None
     sp = costs.size - 1
@@ -176,6 +182,12 @@ def start_tour(costs: TourCosts, nbr: np.ndarray | None = None) -> list[int]:
 
 #: Double-bridge kicks of the first iterated local search, per node (fixed: deterministic).
 KICKS_PER_NODE = 100
+#: Seconds that loading the compiled local search takes on its first call in a process (0.6-0.7
+#: s measured on the 2-core machine, several seconds when it is loaded); the load cannot be
+#: interrupted, so with less time than this a stored matrix gets the numpy 2-opt instead.
+COMPILED_LOAD_SECONDS = 1.0
+
+_compiled_loaded = False
 
 
 def first_tour(
@@ -196,9 +208,13 @@ def first_tour(
     tour = lkh_tour(costs, budget=0.8 * budget, seed=seed)  # the rest for 2-opt if it fails
     if tour is not None:
         return tour, "LKH-3 (elkai)"
+    global _compiled_loaded
+    if not _compiled_loaded and costs.dense is not None and budget < COMPILED_LOAD_SECONDS:
+        return two_opt_tour(costs, deadline=deadline), "nearest neighbour and 2-opt"
     nn = start_tour(costs, nbr)
     if keep is not None:
         keep["tour"] = nn
     kicks = KICKS_PER_NODE * costs.size
     tour, done = ils_tour(costs, nn, kicks=kicks, deadline=deadline, seed=seed, keep=keep, nbr=nbr)
+    _compiled_loaded = True
     return tour, f"iterated 2-opt/Or-opt ({done} double-bridge kicks)"
