@@ -18,7 +18,7 @@ For a given handle the best teeth are the crossing edges with ``x_e > 1/2``, the
   1-edges leaving is itself a handle), which keeps the flows small.
 
 Every cut returned is checked against ``x`` itself; any handle and odd teeth give a valid
-inequality, so the heuristics and the integer scaling of the flows cost nothing in rigour.
+inequality, so the heuristics and the flows' tolerance cost nothing in rigour.
 """
 
 from __future__ import annotations
@@ -27,10 +27,9 @@ import time
 
 import numpy as np
 
-__all__ = ["best_teeth", "exact_blossoms", "fast_blossoms", "row_violation"]
+from routesearch.search.solve.exact.mincut import gusfield
 
-#: Integer units per unit of ``x`` in the maximum flows.
-FLOW_SCALE = 10**7
+__all__ = ["best_teeth", "exact_blossoms", "fast_blossoms", "row_violation"]
 
 
 def best_teeth(handle: np.ndarray, ei, ej, x) -> tuple[np.ndarray, float]:
@@ -132,30 +131,6 @@ def fast_blossoms(n: int, ei, ej, x, eps: float = 1e-6) -> list[tuple[np.ndarray
     return out
 
 
-def _flow_graph(k, a, b, w):
-    from scipy.sparse import csr_matrix
-
-    cap = np.round(w * FLOW_SCALE).astype(np.int64).astype(np.int32)
-    g = csr_matrix(
-        (np.concatenate([cap, cap]), (np.concatenate([a, b]), np.concatenate([b, a]))), (k, k)
-    )
-    g.sum_duplicates()
-    return g
-
-
-def _min_cut_side(g, s: int, t: int) -> np.ndarray:
-    """The source side of a minimum ``s``-``t`` cut of the capacity graph ``g``."""
-    from scipy.sparse.csgraph import breadth_first_order, maximum_flow
-
-    res = maximum_flow(g, s, t)
-    resid = g - res.flow
-    resid.data = (resid.data > 0).astype(np.int8)
-    resid.eliminate_zeros()
-    side = np.zeros(g.shape[0], dtype=bool)
-    side[breadth_first_order(resid, s, directed=True, return_predecessors=False)] = True
-    return side
-
-
 def _subtrees(parent: np.ndarray) -> list[np.ndarray]:
     """For a tree given by ``parent`` (the root is its own parent), the node set below each
     non-root node (the side of its fundamental cut)."""
@@ -176,23 +151,13 @@ def _subtrees(parent: np.ndarray) -> list[np.ndarray]:
 
 
 def _cut_tree_sides(k, a, b, w, deadline) -> list[np.ndarray]:
-    """The fundamental cuts of a Gomory-Hu cut tree (Gusfield 1990) of the graph on ``k``
-    nodes, and the minimum cuts computed on the way (both are candidate handles)."""
-    g = _flow_graph(k, a, b, w)
-    parent = np.zeros(k, dtype=np.int64)
-    sides: list[np.ndarray] = []
-    for s in range(1, k):
-        if time.perf_counter() > deadline:
-            return sides
-        t = int(parent[s])
-        side = _min_cut_side(g, s, t)
-        sides.append(side)
-        move = side & (parent == t)
-        move[s] = False
-        parent[move] = s
-        if side[parent[t]]:
-            parent[s], parent[t] = parent[t], s
-    return sides + _subtrees(parent)
+    """The fundamental cuts of a Gomory-Hu cut tree (Gusfield 1990, :func:`.mincut.gusfield`)
+    of the graph on ``k`` nodes, and the minimum cuts computed on the way (both are candidate
+    handles); none once ``deadline`` has passed."""
+    if time.perf_counter() > deadline:
+        return []
+    sides, _, parent = gusfield(k, a, b, w)
+    return list(sides) + _subtrees(parent)
 
 
 def exact_blossoms(
