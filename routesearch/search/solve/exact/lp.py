@@ -79,6 +79,8 @@ class SubtourLP:
         # cuts taken out of the LP by purge(): key -> (definition, edge indices, lower, upper)
         self.pool: dict[bytes, tuple] = {}
         self.version = 0  # changes whenever a row or a column is added or removed
+        self.pool_version = 0  # changes whenever the pool does
+        self._pool_cache: tuple = (None,)
         self.inf = highspy.kHighsInf
         self.basic = highspy.HighsBasisStatus.kBasic
         self.status_optimal = highspy.HighsModelStatus.kOptimal
@@ -114,7 +116,8 @@ class SubtourLP:
         self.keys.append(key)
         if key is not None:
             self.cut_sets.add(key)
-            self.pool.pop(key, None)
+            if self.pool.pop(key, None) is not None:
+                self.pool_version += 1
         # a slack that relaxes the row: +1 for >= rows, -1 for <= rows, both for equalities
         signs = (1.0, -1.0) if two_slacks else ((1.0,) if hi == math.inf else (-1.0,))
         self.slacks.append([])
@@ -180,6 +183,7 @@ class SubtourLP:
             new = np.nonzero(self._member(what, ei, ej))[0] + first
             self.pool[key] = (what, np.concatenate([old, new]), lo, hi)
         self.version += 1
+        self.pool_version += 1
 
     def add_cut(self, mask: np.ndarray) -> bool:
         """Subtour constraint x(delta(S)) >= 2 for the node set ``mask``."""
@@ -242,6 +246,7 @@ class SubtourLP:
         self.col = shift(self.col).astype(np.int32)
         self.n_cols -= len(gone)
         self.version += 1
+        self.pool_version += 1
         return len(drop)
 
     def restore_violated(self, x, eps: float = 1e-6) -> bool:
@@ -251,15 +256,18 @@ class SubtourLP:
 
         if not self.pool:
             return False
-        entries = list(self.pool.items())
-        cols = [e[1][1] for e in entries]
-        rows = np.repeat(np.arange(len(entries)), [len(c) for c in cols])
-        a = csr_matrix(
-            (np.ones(len(rows)), (rows, np.concatenate(cols))), shape=(len(entries), self.m)
-        )
+        if self._pool_cache[0] != (self.pool_version, self.m):
+            entries = list(self.pool.items())
+            cols = [e[1][1] for e in entries]
+            rows = np.repeat(np.arange(len(entries)), [len(c) for c in cols])
+            a = csr_matrix(
+                (np.ones(len(rows)), (rows, np.concatenate(cols))), shape=(len(entries), self.m)
+            )
+            lo = np.array([e[1][2] for e in entries])
+            hi = np.array([e[1][3] for e in entries])
+            self._pool_cache = ((self.pool_version, self.m), entries, a, lo, hi)
+        _, entries, a, lo, hi = self._pool_cache
         lhs = a @ x
-        lo = np.array([e[1][2] for e in entries])
-        hi = np.array([e[1][3] for e in entries])
         hit = np.nonzero((lhs < lo - eps) | (lhs > hi + eps))[0]
         for k in hit.tolist():
             key, (what, c, row_lo, row_hi) = entries[k]
