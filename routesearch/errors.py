@@ -6,6 +6,9 @@ line on stderr and exit status 2.
 
 from __future__ import annotations
 
+import re
+import unicodedata
+
 __all__ = [
     "mention",
     "shown",
@@ -105,25 +108,55 @@ def spelled(text: str, spell=None) -> str:
     Python reads it). For errors, :meth:`RouteSearchError.told`; for notes that name
     parameters too (what a reader did to a file, and how to undo it).
 
+    The result is one line without raw control characters, whatever ``text`` holds (a message
+    may quote a file's bytes): line breaks and tabs read as one space, other control characters
+    as their escape (``\\x00``); a mark that does not open a whole mention is such a character.
+
     Examples
     --------
     >>> spelled(f"read as degrees; if they are radians, drop {mention('degrees')}")
     'read as degrees; if they are radians, drop degrees=True'
+    >>> spelled("could not convert 'a\\x00b'\\nto float")
+    "could not convert 'a\\\\x00b' to float"
     """
     spell = python_spelling if spell is None else spell
-    parts = text.split(_MARK)
-    out = parts[0::3]
-    names, values = parts[1::3], parts[2::3]
-    told = out[0]
-    for k, (name, value) in enumerate(zip(names, values, strict=True)):
-        told += spell(name, _value(value)) + out[k + 1]
-    return told
+    told, at = [], 0
+    for found in _MENTION.finditer(text):
+        told += [text[at : found.start()], str(spell(found["param"], _value(found["value"])))]
+        at = found.end()
+    told.append(text[at:])
+    return _BREAKS.sub(" ", "".join(told)).translate(_ESCAPES)
+
+
+#: A whole :func:`mention`: a parameter's name and a value's repr between three marks.
+_MENTION = re.compile(
+    f"{_MARK}(?P<param>[A-Za-z_][A-Za-z0-9_]*){_MARK}(?P<value>[^{_MARK}]*){_MARK}"
+)
+#: Characters that break a line or space it out: one space each run, the text stays one line.
+_BREAKS = re.compile("[\t\n\v\f\r\x1c-\x1f\x85\u2028\u2029]+")
+#: Every other control character (and a lone surrogate, which no output encoding takes) shown
+#: by its escape, so the reader sees that it is there.
+_ESCAPES = {
+    c: repr(chr(c))[1:-1]
+    for c in (*range(0x20), *range(0x7F, 0xA0), *range(0xD800, 0xE000))
+    if unicodedata.category(chr(c)) in ("Cc", "Cs")
+}
+
+
+class _Verbatim(str):
+    """A mentioned value that is no Python literal (``inf``): spelled as written."""
+
+    def __repr__(self) -> str:
+        return str(self)
 
 
 def _value(text: str) -> object:
     import ast
 
-    return ast.literal_eval(text)
+    try:
+        return ast.literal_eval(text)
+    except (ValueError, SyntaxError, TypeError, MemoryError, RecursionError):
+        return _Verbatim(text)
 
 
 def python_spelling(param: str, value: object) -> str:
