@@ -1,12 +1,14 @@
 """Iterated local search for the first tour when LKH-3 is not installed (own code, MIT-clean).
 
-2-opt and Or-opt (segments of 1-3 nodes, either way round) over nearest-neighbour lists with a
-queue of nodes to look at (don't-look bits), restarted from local double-bridge kicks (two
-adjacent segments within :data:`KICK_SPAN` positions swap places); a kicked tour is kept only
-when it is shorter. Memory is O(N K): the costs come from the stored matrix when the set is
-small enough to keep one, else from the quaternions on the fly, and the neighbour lists from a
-k-d tree, so sets of thousands of orientations need no ``N x N`` table. Moves and kicks are local
-(a segment moves by shifting the shorter side; a reversal takes the shorter side).
+Sequential 2-opt and 3-opt moves (Lin-Kernighan's move to depth 3, :mod:`.lk`) and Or-opt
+(segments of 1-3 nodes, either way round) over nearest-neighbour lists with a queue of nodes to
+look at (don't-look bits), restarted from local double-bridge kicks (two adjacent segments
+within :data:`KICK_SPAN` positions swap places); a kicked tour is kept only when it is shorter,
+else undone from a journal of what the kick changed. Memory is O(N K): the costs come from the
+stored matrix when the set is small enough to keep one, else from the quaternions on the fly,
+and the neighbour lists from a k-d tree, so sets of thousands of orientations need no
+``N x N`` table. Moves and kicks are local (a segment moves by shifting the shorter side; a
+reversal takes the shorter side).
 
 The number of kicks is fixed by the caller, so the same seed gives the same tour; the deadline
 is only a safety stop. Lengths inside are float64 sums of the real arcs, tracked by the gains of
@@ -21,8 +23,9 @@ import numpy as np
 from numba import njit
 
 from routesearch.search.solve.exact.costs import TourCosts, nearest_neighbours
+from routesearch.search.solve.exact.lk import arc, keep_changes, place, three_opt_at, undo
 
-__all__ = ["guided_neighbours", "ils_tour", "neighbour_lists"]
+__all__ = ["cost_arrays", "guided_neighbours", "ils_tour", "neighbour_lists"]
 
 #: Neighbours per node in the move lists.
 NEIGHBOURS = 10
@@ -43,10 +46,19 @@ def _special_costs(costs: TourCosts) -> np.ndarray:
     return sp
 
 
-def _cost_arrays(costs: TourCosts) -> tuple:
-    """``(dense, q, special, quotient)`` for the compiled cost: the ``N x N`` node matrix when
-    the costs are stored (else an empty one), the quaternions (else an empty array), the special
-    node's costs (:func:`_special_costs`)."""
+def cost_arrays(costs: TourCosts) -> tuple:
+    """``(dense, q, special, quotient)`` for the compiled cost (:func:`.lk.arc`): the ``N x N``
+    node matrix when the costs are stored (else an empty one), the quaternions (else an empty
+    array), the special node's costs (:func:`_special_costs`).
+
+    Examples
+    --------
+    >>> from routesearch.core.grids import random_orientations
+    >>> from routesearch.search.solve.exact.costs import tour_costs
+    >>> c = tour_costs(n=5, closed=False, start=None, end=None, q=random_orientations(5, 1))
+    >>> [a.shape for a in cost_arrays(c)[:3]]
+    [(6, 6), (0, 4), (5,)]
+    """
     m = costs.size - 1
     sp = _special_costs(costs)
     if costs.dense is not None:
@@ -111,57 +123,11 @@ def guided_neighbours(costs: TourCosts, nbr: np.ndarray, ei, ej) -> np.ndarray:
     return out
 
 
-@njit(cache=True, inline="always")
-def _c(cm, a, b):
-    """Cost of the edge ``(a, b)`` between tour nodes (the special node is the last)."""
-    dense, q, sp, quot = cm
-    if dense.shape[0] > 0:  # first and alone: a branchy lookup here costs ten times more
-        return dense[a, b]
-    m = sp.shape[0]
-    if a == b:
-        return 0.0
-    if a == m or b == m:
-        return sp[a + b - m]
-    dot = q[a, 0] * q[b, 0]
-    dot = dot + q[a, 1] * q[b, 1]
-    dot = dot + q[a, 2] * q[b, 2]
-    dot = dot + q[a, 3] * q[b, 3]
-    if quot:
-        dot = abs(dot)
-    if dot > 1.0:
-        dot = 1.0
-    elif dot < -1.0:
-        dot = -1.0
-    return np.arccos(dot)
-
-
-@njit(cache=True, inline="always")
-def _set(tour, pos, p, node):
-    """``tour[p] = node`` and its position."""
-    tour[p] = node
-    pos[node] = p
-
-
 @njit(cache=True)
-def _reverse(tour, pos, i, j):
-    """Reverse tour positions i..j (circular); the shorter side is reversed (same cycle)."""
-    n = len(tour)
-    length = (j - i) % n + 1
-    if 2 * length > n:
-        i, j = (j + 1) % n, (i - 1) % n
-        length = n - length
-    for _ in range(length // 2):
-        a, b = tour[i], tour[j]
-        _set(tour, pos, i, b)
-        _set(tour, pos, j, a)
-        i = (i + 1) % n
-        j = (j - 1) % n
-
-
-@njit(cache=True)
-def _move_segment(tour, pos, buf, s1, length, x, rev):
+def _move_segment(tr, buf, s1, length, x, rev):
     """Move the segment of ``length`` nodes from ``s1`` to between ``x`` and its successor,
     shifting whichever side between them is shorter."""
+    tour, pos = tr[0], tr[1]
     n = len(tour)
     ps = pos[s1]
     for t in range(length):
@@ -172,15 +138,15 @@ def _move_segment(tour, pos, buf, s1, length, x, rev):
     if forward <= backward:
         for t in range(forward):  # they move back by ``length``
             p = (ps + length + t) % n
-            _set(tour, pos, (p - length) % n, tour[p])
+            place(tr, (p - length) % n, tour[p])
         start = (px - length + 1) % n
     else:
         for t in range(backward):  # they move on by ``length``
             p = (ps - 1 - t) % n
-            _set(tour, pos, (p + length) % n, tour[p])
+            place(tr, (p + length) % n, tour[p])
         start = (px + 1) % n
     for t in range(length):
-        _set(tour, pos, (start + t) % n, buf[t])
+        place(tr, (start + t) % n, buf[t])
 
 
 @njit(cache=True, inline="always")
@@ -193,35 +159,9 @@ def _push(queue, inq, state, v):
 
 
 @njit(cache=True)
-def _two_opt_at(cm, nbr, tour, pos, ends, a, eps):
-    """An improving 2-opt move at ``a``; its gain (0: none) and its four nodes in ``ends``."""
-    n = len(tour)
-    for direction in (1, -1):
-        b = tour[(pos[a] + direction) % n]
-        dab = _c(cm, a, b)
-        for c in nbr[a]:
-            if c < 0:
-                break
-            g1 = dab - _c(cm, a, c)
-            if g1 <= eps:
-                break
-            e = tour[(pos[c] + direction) % n]
-            if c == b or e == a:
-                continue
-            gain = g1 + _c(cm, c, e) - _c(cm, b, e)
-            if gain > eps:
-                if direction == 1:
-                    _reverse(tour, pos, pos[b], pos[c])
-                else:
-                    _reverse(tour, pos, pos[a], pos[e])
-                ends[0], ends[1], ends[2], ends[3] = a, b, c, e
-                return gain
-    return 0.0
-
-
-@njit(cache=True)
-def _or_opt_at(cm, nbr, tour, pos, buf, ends, a, eps):
+def _or_opt_at(cm, nbr, tr, buf, ends, a, eps):
     """An improving Or-opt move of a segment starting or ending at ``a``; its gain (0: none)."""
+    tour, pos = tr[0], tr[1]
     n = len(tour)
     for length in range(1, 4):
         if length + 3 > n:
@@ -231,10 +171,10 @@ def _or_opt_at(cm, nbr, tour, pos, buf, ends, a, eps):
             s2 = tour[(pos[s1] + length - 1) % n]
             p = tour[(pos[s1] - 1) % n]
             nx = tour[(pos[s2] + 1) % n]
-            removed = _c(cm, p, s1) + _c(cm, s2, nx) - _c(cm, p, nx)
+            removed = arc(cm, p, s1) + arc(cm, s2, nx) - arc(cm, p, nx)
             for end in (s1, s2):
                 for c in nbr[end]:
-                    if c < 0 or _c(cm, end, c) >= removed - eps:
+                    if c < 0 or arc(cm, end, c) >= removed - eps:
                         break
                     if (pos[c] - pos[s1]) % n < length:
                         continue  # c inside the segment
@@ -246,9 +186,9 @@ def _or_opt_at(cm, nbr, tour, pos, buf, ends, a, eps):
                         # orientation: ``end`` next to c
                         rev = (end == s1) != (side == 0)
                         first, last = (s2, s1) if rev else (s1, s2)
-                        gain = removed + _c(cm, x, y) - _c(cm, x, first) - _c(cm, last, y)
+                        gain = removed + arc(cm, x, y) - arc(cm, x, first) - arc(cm, last, y)
                         if gain > eps:
-                            _move_segment(tour, pos, buf, s1, length, x, rev)
+                            _move_segment(tr, buf, s1, length, x, rev)
                             ends[0], ends[1], ends[2], ends[3] = p, nx, x, y
                             ends[4], ends[5] = s1, s2
                             return gain
@@ -256,21 +196,20 @@ def _or_opt_at(cm, nbr, tour, pos, buf, ends, a, eps):
 
 
 @njit(cache=True)
-def _local_search(cm, nbr, tour, pos, buf, queue, inq, state, ends, eps):
-    """2-opt + Or-opt until no queued node improves; returns the total gain."""
-    n = len(tour)
+def _local_search(cm, nbr, tr, ws, depth, eps):
+    """Sequential 2-opt (and 3-opt when ``depth`` is 3) and Or-opt until no queued node
+    improves; returns the total gain. ``ws`` is the work space ``(buf, queue, inq, state,
+    ends)``: a segment's copy, the queue of nodes to look at, and a move's nodes."""
+    buf, queue, inq, state, ends = ws
+    n = len(queue)
     total = 0.0
     while state[0] < state[1]:
         a = queue[state[0] % n]
         state[0] += 1
         inq[a] = False
-        g = _two_opt_at(cm, nbr, tour, pos, ends, a, eps)
-        if g > 0.0:
-            total += g
-            for t in range(4):
-                _push(queue, inq, state, ends[t])
-            continue
-        g = _or_opt_at(cm, nbr, tour, pos, buf, ends, a, eps)
+        g = three_opt_at(cm, nbr, tr, ends, a, depth, eps)
+        if g <= 0.0:
+            g = _or_opt_at(cm, nbr, tr, buf, ends, a, eps)
         if g > 0.0:
             total += g
             for t in range(6):
@@ -284,19 +223,23 @@ def _seed(seed):
 
 
 @njit(cache=True)
-def _descend(cm, nbr, tour, pos, buf, queue, inq, state, ends, eps):
-    """Local search from ``tour`` with every node queued."""
+def _descend(cm, nbr, tr, ws, depth, eps):
+    """Local search from the tour with every node queued."""
+    tour, pos = tr[0], tr[1]
     n = len(tour)
     for i in range(n):
         pos[tour[i]] = i
     for v in range(n):
-        _push(queue, inq, state, v)
-    _local_search(cm, nbr, tour, pos, buf, queue, inq, state, ends, eps)
+        _push(ws[1], ws[2], ws[3], v)
+    _local_search(cm, nbr, tr, ws, depth, eps)
+    tr[4][0] = 0  # the journal starts here
 
 
 @njit(cache=True)
-def _kick(cm, tour, pos, buf, queue, inq, state, span):
+def _kick(cm, tr, ws, span):
     """Swap two adjacent segments within ``span`` positions; returns the length added."""
+    tour = tr[0]
+    buf, queue, inq, state = ws[0], ws[1], ws[2], ws[3]
     n = len(tour)
     off = np.random.randint(n)  # noqa: NPY002
     i = 1 + np.random.randint(span - 2)  # noqa: NPY002
@@ -305,16 +248,16 @@ def _kick(cm, tour, pos, buf, queue, inq, state, span):
     # A = ..off+i-1 | B = off+i..off+j-1 | C = off+j..off+k-1 | D = off+k..  ->  A C B D
     a0, b0, b1 = tour[(off + i - 1) % n], tour[(off + i) % n], tour[(off + j - 1) % n]
     c0, c1, d0 = tour[(off + j) % n], tour[(off + k - 1) % n], tour[(off + k) % n]
-    added = _c(cm, a0, c0) + _c(cm, c1, b0) + _c(cm, b1, d0)
-    added -= _c(cm, a0, b0) + _c(cm, b1, c0) + _c(cm, c1, d0)
+    added = arc(cm, a0, c0) + arc(cm, c1, b0) + arc(cm, b1, d0)
+    added -= arc(cm, a0, b0) + arc(cm, b1, c0) + arc(cm, c1, d0)
     for t in range(k - i):
         buf[t] = tour[(off + i + t) % n]
     w = 0
     for t in range(j - i, k - i):
-        _set(tour, pos, (off + i + w) % n, buf[t])
+        place(tr, (off + i + w) % n, buf[t])
         w += 1
     for t in range(j - i):
-        _set(tour, pos, (off + i + w) % n, buf[t])
+        place(tr, (off + i + w) % n, buf[t])
         w += 1
     for v in (a0, b0, b1, c0, c1, d0):
         _push(queue, inq, state, v)
@@ -322,8 +265,10 @@ def _kick(cm, tour, pos, buf, queue, inq, state, span):
 
 
 @njit(cache=True)
-def _kicks(cm, nbr, tour, best, pos, buf, queue, inq, state, ends, kicks, eps):
-    """``kicks`` kicks from ``best`` (== ``tour``); returns the total shortening."""
+def _kicks(cm, nbr, tr, best, ws, kicks, depth, eps):
+    """``kicks`` kicks from ``best`` (== the tour); returns the total shortening. A kick that
+    does not pay is undone from the journal (what it changed), else kept in ``best``."""
+    tour, pos = tr[0], tr[1]
     n = len(tour)
     span = min(KICK_SPAN, n - 2)
     gained = 0.0
@@ -331,12 +276,12 @@ def _kicks(cm, nbr, tour, best, pos, buf, queue, inq, state, ends, kicks, eps):
         # every other kick spans the whole tour (sets up to WIDE_MAX): on clustered sets the
         # order of whole clusters changes only by such moves
         wide = t % 2 == 1 and n <= WIDE_MAX
-        added = _kick(cm, tour, pos, buf, queue, inq, state, n - 2 if wide else span)
-        g = _local_search(cm, nbr, tour, pos, buf, queue, inq, state, ends, eps)
+        added = _kick(cm, tr, ws, n - 2 if wide else span)
+        g = _local_search(cm, nbr, tr, ws, depth, eps)
         if g - added > eps:
             gained += g - added
-            best[:] = tour
-        else:  # a copy is cheaper than a record of the changes (measured at N = 200 and 4608)
+            keep_changes(tr, best)
+        elif not undo(tr):  # the journal overflowed: back to the copy
             tour[:] = best
             for p in range(n):
                 pos[tour[p]] = p
@@ -345,6 +290,8 @@ def _kicks(cm, nbr, tour, best, pos, buf, queue, inq, state, ends, kicks, eps):
 
 #: Kicks between two looks at the clock (and chances for a signal to stop the search).
 CHUNK = 1024
+#: Depth of the sequential moves: 3 (3-opt, :func:`.lk.three_opt_at`) or 2 (2-opt only).
+DEPTH = 3
 
 
 def ils_tour(
@@ -357,7 +304,7 @@ def ils_tour(
     keep: dict | None = None,
     nbr: np.ndarray | None = None,
 ) -> tuple[list[int], int]:
-    """Improve ``start`` (a tour over the ``N`` nodes) by iterated 2-opt/Or-opt.
+    """Improve ``start`` (a tour over the ``N`` nodes) by iterated 3-opt/Or-opt.
 
     Returns the best tour and the number of kicks made (``kicks`` unless the deadline came
     first). Works on the stored costs or, for large sets, on the quaternions (memory O(N)).
@@ -373,13 +320,14 @@ def ils_tour(
     >>> sorted(t) == list(range(30)), c.tour_length(t) < c.tour_length(list(range(30)))
     (True, True)
     """
-    cm = _cost_arrays(costs)
+    cm = cost_arrays(costs)
     n = costs.size
     nbr = neighbour_lists(costs) if nbr is None else nbr
     tour = np.asarray(start, dtype=np.int64).copy()
-    pos, buf, queue = (np.empty(n, np.int64) for _ in range(3))
-    inq, state, ends = np.zeros(n, np.bool_), np.zeros(2, np.int64), np.zeros(6, np.int64)
-    _descend(cm, nbr, tour, pos, buf, queue, inq, state, ends, 1e-12)
+    pos, buf, queue, jpos, jold = (np.empty(n, np.int64) for _ in range(5))
+    tr = (tour, pos, jpos, jold, np.zeros(1, np.int64))
+    ws = (buf, queue, np.zeros(n, np.bool_), np.zeros(2, np.int64), np.zeros(6, np.int64))
+    _descend(cm, nbr, tr, ws, DEPTH, 1e-12)
     best = tour.copy()
     if keep is not None:
         keep["tour"] = best
@@ -387,6 +335,6 @@ def ils_tour(
     _seed(int(seed))
     while n >= 8 and done < kicks and time.perf_counter() < deadline:
         step = min(CHUNK, kicks - done)
-        _kicks(cm, nbr, tour, best, pos, buf, queue, inq, state, ends, step, 1e-12)
+        _kicks(cm, nbr, tr, best, ws, step, DEPTH, 1e-12)
         done += step
     return best.tolist(), int(done)
