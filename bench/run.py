@@ -192,7 +192,9 @@ def render_markdown(result: dict) -> str:
         "",
         "Solve time against the number of orientations (4, 8, 12, 60, 300), listing time against "
         "the number of routes listed, and interpolation time against the number of samples (log "
-        "axes). The numbers behind the figure are in `benchmarks.json` under `scaling`.",
+        "axes); below, wall time and peak memory of the large-set rows (`scale`) against the "
+        "number of orientations, with the slopes of least-squares lines through the logarithms. "
+        "The numbers behind the figure are in `benchmarks.json` under `scaling`.",
         "",
     ]
     if result["facts"]:
