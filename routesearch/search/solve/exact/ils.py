@@ -33,6 +33,8 @@ NEIGHBOURS = 10
 WIDE_MAX = 5000
 #: Largest position span of the two segments of a kick.
 KICK_SPAN = 50
+#: Most passes of the first descent over every node.
+DESCENTS = 20
 
 
 def _special_costs(costs: TourCosts) -> np.ndarray:
@@ -224,14 +226,17 @@ def _seed(seed):
 
 @njit(cache=True)
 def _descend(cm, nbr, tr, ws, depth, eps):
-    """Local search from the tour with every node queued."""
+    """Local search from the tour with every node queued, again while a pass gains (a node
+    looked at before its neighbourhood changed is not looked at again within a pass)."""
     tour, pos = tr[0], tr[1]
     n = len(tour)
     for i in range(n):
         pos[tour[i]] = i
-    for v in range(n):
-        _push(ws[1], ws[2], ws[3], v)
-    _local_search(cm, nbr, tr, ws, depth, eps)
+    for _ in range(DESCENTS):
+        for v in range(n):
+            _push(ws[1], ws[2], ws[3], v)
+        if _local_search(cm, nbr, tr, ws, depth, eps) <= eps:
+            break
     tr[4][0] = 0  # the journal starts here
 
 

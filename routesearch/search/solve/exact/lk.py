@@ -267,18 +267,19 @@ def three_opt_at(cm, nbr, tr, ends, t2, depth, eps):
                     return g2 - arc(cm, t4, t1)
                 if depth < 3:
                     continue
-                gain = _close_three(cm, nbr, tr, ends, t1, t2, t3, t4, g2, back, direction, eps)
+                gain = _close_three(cm, nbr, tr, ends, (t1, t2, t3, t4), g2, back, direction, eps)
                 if gain > 0.0:
                     return gain
     return 0.0
 
 
 @njit(cache=True)
-def _close_three(cm, nbr, tr, ends, t1, t2, t3, t4, g2, back, direction, eps):
+def _close_three(cm, nbr, tr, ends, t14, g2, back, direction, eps):
     """The third exchange of :func:`three_opt_at` after ``t1..t4``: an improving ``t5, t6``,
     made; its gain (0: none)."""
     tour, pos = tr[0], tr[1]
     n = len(tour)
+    t1, t2, t3, t4 = t14
     for t5 in nbr[t4]:
         if t5 < 0:
             break
