@@ -163,15 +163,18 @@ def test_three_opt_improves_on_two_opt_local_optima(monkeypatch):
     assert found >= 5
 
 
-def test_same_seed_same_tour():
+def test_same_seed_same_tour(monkeypatch):
+    # whatever the chunks the kicks are made in between looks at the clock
     q, c = _case(300, ENDS[0], 7, stored=False)
     start = _random_tour(c, np.random.default_rng(7))
-    runs = [
-        ils.ils_tour(c, start, kicks=3000, deadline=time.perf_counter() + 60, seed=s)[0]
-        for s in (4, 4, 5)
-    ]
-    assert runs[0] == runs[1]
-    assert runs[0] != runs[2]  # the seed is used
+
+    def run(seed):
+        return ils.ils_tour(c, start, kicks=3001, deadline=time.perf_counter() + 60, seed=seed)
+
+    first, kicks = run(4)
+    monkeypatch.setattr(ils, "CHUNK", 3)
+    assert run(4) == (first, kicks) and kicks == 3001
+    assert run(5)[0] != first  # the seed is used
 
 
 @given(

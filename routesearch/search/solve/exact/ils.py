@@ -271,13 +271,15 @@ def _kick(cm, tr, ws, span):
 
 @njit(cache=True)
 def _kicks(cm, nbr, tr, best, ws, kicks, depth, eps):
-    """``kicks`` kicks from ``best`` (== the tour); returns the total shortening. A kick that
-    does not pay is undone from the journal (what it changed), else kept in ``best``."""
+    """Kicks ``first .. first + count - 1`` (``kicks = (first, count)``) from ``best`` (== the
+    tour); returns the total shortening. A kick that does not pay is undone from the journal
+    (what it changed), else kept in ``best``."""
     tour, pos = tr[0], tr[1]
     n = len(tour)
     span = min(KICK_SPAN, n - 2)
     gained = 0.0
-    for t in range(kicks):
+    first, count = kicks
+    for t in range(first, first + count):
         # every other kick spans the whole tour (sets up to WIDE_MAX): on clustered sets the
         # order of whole clusters changes only by such moves
         wide = t % 2 == 1 and n <= WIDE_MAX
@@ -293,8 +295,11 @@ def _kicks(cm, nbr, tr, best, ws, kicks, depth, eps):
     return gained
 
 
-#: Kicks between two looks at the clock (and chances for a signal to stop the search).
+#: Most kicks between two looks at the clock (and chances for a signal to stop the search).
 CHUNK = 1024
+#: Seconds a chunk of kicks should take: the deadline is kept to about this (a kick at 10^5
+#: nodes takes about a millisecond).
+CHUNK_SECONDS = 0.02
 #: Depth of the sequential moves: 3 (3-opt, :func:`.lk.three_opt_at`) or 2 (2-opt only).
 DEPTH = 3
 
@@ -336,10 +341,14 @@ def ils_tour(
     best = tour.copy()
     if keep is not None:
         keep["tour"] = best
-    done = 0
+    done, step = 0, 16
     _seed(int(seed))
-    while n >= 8 and done < kicks and time.perf_counter() < deadline:
-        step = min(CHUNK, kicks - done)
-        _kicks(cm, nbr, tr, best, ws, step, DEPTH, 1e-12)
+    while n >= 8 and done < kicks and (now := time.perf_counter()) < deadline:
+        step = min(step, kicks - done)
+        _kicks(cm, nbr, tr, best, ws, (done, step), DEPTH, 1e-12)
         done += step
+        # the next chunk sized to take about CHUNK_SECONDS, and no more than the time left
+        rate = step / max(time.perf_counter() - now, 1e-6)
+        left = min(CHUNK_SECONDS, deadline - time.perf_counter())
+        step = int(min(CHUNK, max(1.0, rate * left)))
     return best.tolist(), int(done)
