@@ -7,6 +7,7 @@ Held-Karp subset dynamic programme on up to 12 orientations, and the tour before
 
 from __future__ import annotations
 
+import math
 import time
 
 import numpy as np
@@ -210,3 +211,31 @@ def _replay(tr, ops, n):
             u, v = int(tr[0][i]), int(tr[0][j])
             place(tr, i, v)
             place(tr, j, u)
+
+
+def test_a_spent_deadline_stops_the_first_descent_with_a_tour(monkeypatch):
+    # the clock is read between chunks of the descent: a deadline already spent leaves the
+    # start; a few looks between reads stop it part way, still on a valid, no longer tour
+    q, c = _case(200, ENDS[2], 11, stored=False)
+    full = _full_costs(q, c)
+    start = _random_tour(c, np.random.default_rng(11))
+    tour, kicks = ils.ils_tour(c, start, kicks=100, deadline=time.perf_counter() - 1)
+    assert (tour, kicks) == (start, 0)
+    monkeypatch.setattr(ils, "LOOKS", 1)
+    monkeypatch.setattr(time, "perf_counter", _clock_after(40))
+    part, kicks = ils.ils_tour(c, start, kicks=100, deadline=1.0)
+    whole, _ = ils.ils_tour(c, start, kicks=0, deadline=math.inf)
+    assert kicks == 0 and sorted(part) == list(range(c.size))
+    assert _length(full, whole) < _length(full, part) < _length(full, start)
+
+
+def _clock_after(reads: int):
+    """A clock that reads 0 for ``reads`` reads, then 2: past a deadline of 1 part way through
+    the descent."""
+    count = {"n": 0}
+
+    def clock():
+        count["n"] += 1
+        return 0.0 if count["n"] <= reads else 2.0
+
+    return clock

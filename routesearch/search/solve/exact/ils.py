@@ -35,6 +35,10 @@ WIDE_MAX = 5000
 KICK_SPAN = 50
 #: Most passes of the first descent over every node.
 DESCENTS = 20
+#: Nodes the first descent looks at between two looks at the clock.
+LOOKS = 2000
+#: Smallest gain of a move (radians): below it, rounding.
+EPS = 1e-12
 
 
 def _special_costs(costs: TourCosts) -> np.ndarray:
@@ -198,14 +202,16 @@ def _or_opt_at(cm, nbr, tr, buf, ends, a, eps):
 
 
 @njit(cache=True)
-def _local_search(cm, nbr, tr, ws, depth, eps):
+def _local_search(cm, nbr, tr, ws, depth, eps, looks):
     """Sequential 2-opt (and 3-opt when ``depth`` is 3) and Or-opt until no queued node
-    improves; returns the total gain. ``ws`` is the work space ``(buf, queue, inq, state,
-    ends)``: a segment's copy, the queue of nodes to look at, and a move's nodes."""
+    improves or ``looks`` nodes were looked at (the queue kept for the next call); returns the
+    total gain. ``ws`` is the work space ``(buf, queue, inq, state, ends)``: a segment's copy,
+    the queue of nodes to look at, and a move's nodes."""
     buf, queue, inq, state, ends = ws
     n = len(queue)
     total = 0.0
-    while state[0] < state[1]:
+    stop = state[0] + looks
+    while state[0] < state[1] and state[0] < stop:
         a = queue[state[0] % n]
         state[0] += 1
         inq[a] = False
@@ -225,17 +231,26 @@ def _seed(seed):
 
 
 @njit(cache=True)
-def _descend(cm, nbr, tr, ws, depth, eps):
-    """Local search from the tour with every node queued, again while a pass gains (a node
-    looked at before its neighbourhood changed is not looked at again within a pass)."""
+def _queue_all(tr, ws):
+    """Every node's position, and every node queued."""
     tour, pos = tr[0], tr[1]
-    n = len(tour)
-    for i in range(n):
+    for i in range(len(tour)):
         pos[tour[i]] = i
+        _push(ws[1], ws[2], ws[3], tour[i])
+
+
+def _descend(cm, nbr, tr, ws, deadline: float) -> None:
+    """Local search from the tour with every node queued, again while a pass gains (a node
+    looked at before its neighbourhood changed is not looked at again within a pass), until
+    the deadline: the clock is read every :data:`LOOKS` nodes (a descent from the greedy route
+    of 10^5 nodes takes seconds)."""
+    state = ws[3]
     for _ in range(DESCENTS):
-        for v in range(n):
-            _push(ws[1], ws[2], ws[3], v)
-        if _local_search(cm, nbr, tr, ws, depth, eps) <= eps:
+        _queue_all(tr, ws)
+        gained = 0.0
+        while state[0] < state[1] and time.perf_counter() < deadline:
+            gained += _local_search(cm, nbr, tr, ws, DEPTH, EPS, LOOKS)
+        if gained <= EPS or time.perf_counter() >= deadline:
             break
     tr[4][0] = 0  # the journal starts here
 
@@ -284,7 +299,7 @@ def _kicks(cm, nbr, tr, best, ws, kicks, depth, eps):
         # order of whole clusters changes only by such moves
         wide = t % 2 == 1 and n <= WIDE_MAX
         added = _kick(cm, tr, ws, n - 2 if wide else span)
-        g = _local_search(cm, nbr, tr, ws, depth, eps)
+        g = _local_search(cm, nbr, tr, ws, depth, eps, 1 << 62)  # to the end
         if g - added > eps:
             gained += g - added
             keep_changes(tr, best)
@@ -337,7 +352,7 @@ def ils_tour(
     pos, buf, queue, jpos, jold = (np.empty(n, np.int64) for _ in range(5))
     tr = (tour, pos, jpos, jold, np.zeros(1, np.int64))
     ws = (buf, queue, np.zeros(n, np.bool_), np.zeros(2, np.int64), np.zeros(6, np.int64))
-    _descend(cm, nbr, tr, ws, DEPTH, 1e-12)
+    _descend(cm, nbr, tr, ws, deadline)
     best = tour.copy()
     if keep is not None:
         keep["tour"] = best
@@ -345,7 +360,7 @@ def ils_tour(
     _seed(int(seed))
     while n >= 8 and done < kicks and (now := time.perf_counter()) < deadline:
         step = min(step, kicks - done)
-        _kicks(cm, nbr, tr, best, ws, (done, step), DEPTH, 1e-12)
+        _kicks(cm, nbr, tr, best, ws, (done, step), DEPTH, EPS)
         done += step
         # the next chunk sized to take about CHUNK_SECONDS, and no more than the time left
         rate = step / max(time.perf_counter() - now, 1e-6)
