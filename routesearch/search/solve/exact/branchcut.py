@@ -97,8 +97,9 @@ def _tie_edge(lp, lo, hi, x, deadline) -> int | None:
     than the tolerance: the free edge at 0 of most negative reduced cost, to branch on.
 
     HiGHS's duals may leave reduced costs down to minus its dual feasibility tolerance (1e-10)
-    on edges at 0, and each counts in full against the real bound, so that on random:1000:1 a
-    closed tree fell 1.6e-9 short of the optimum it had found. Fixing such an edge to 0 takes
+    on edges at 0, and each counts in full against the real bound: a dozen of them put the
+    bound of the optimal tour's own node more than ``LENGTH_TOL`` below it (seen on
+    random:1000:1, a closed tree 1.6e-9 short). Fixing such an edge to 0 takes
     its term out of the bound (the tour stays the LP's optimum); fixing it to 1 changes the LP,
     whose bound then rises far. None when no free edge at 0 has a negative reduced cost.
     """
@@ -220,7 +221,7 @@ def branch_and_cut(
             if lp.optimal:
                 pc.record(e, val, float(x[e]), cb - node_bound)
             # the parent's bound holds for the child too: an LP stopped by the deadline gives a
-            # weak bound (random:1000:1 had ended at 152.692, below its root LP's 152.753)
+            # weak bound, which as an open node's would become the search's final bound
             cb = max(cb, node_bound)
             if cb >= best - prune_tol:
                 closed_bound = min(closed_bound, cb)
