@@ -5,6 +5,8 @@ PY     := $(VENV)/bin/python
 STAMP  := $(VENV)/.installed-stamp
 UV     := UV_LINK_MODE=copy $(VENV)/bin/uv
 EXTRAS := dev,report,distributed
+SEED   := $(VENV)/.numba-seed-stamp
+SOURCES := $(shell find routesearch -name '*.py')
 
 # Bytecode is written on first import, as Python does by default: where the environment says
 # PYTHONDONTWRITEBYTECODE nothing would keep it, and every command the tests start (hundreds)
@@ -20,18 +22,23 @@ $(STAMP): pyproject.toml
 	($(PY) -m pip install --quiet --disable-pip-version-check uv && \
 	  $(UV) pip install --quiet --python $(PY) -e '.[$(EXTRAS)]') || \
 	  $(PY) -m pip install --quiet --disable-pip-version-check -e '.[$(EXTRAS)]'
-	@# numba's compiled functions, once, for the test workers to copy (see tests/conftest.py);
-	@# these imports also write the bytecode of most of what the tests import.
-	rm -rf $(VENV)/numba-seed
-	export NUMBA_CACHE_DIR=$(VENV)/numba-seed; $(PY) tests/numba_seed.py orix & o=$$!; \
-	  $(PY) tests/numba_seed.py routesearch && wait $$o
 	touch $(STAMP)
+
+# numba's compiled functions, once, for the test workers to copy (see tests/conftest.py); these
+# imports also write the bytecode of most of what the tests import. Built again when the
+# package changes: numba checks a cached function against its own file only, not against the
+# compiled functions it calls from other files.
+$(SEED): $(STAMP) tests/numba_seed.py $(SOURCES)
+	rm -rf $(VENV)/numba-seed
+	export NUMBA_CACHE_DIR=$(VENV)/numba-seed; $(PY) tests/numba_seed.py orix motion & o=$$!; \
+	  $(PY) tests/numba_seed.py solve estimate && wait $$o
+	touch $(SEED)
 
 # The venv and Debian's Chromium install side by side (-j2); then the tests, one process per
 # core (pytest-xdist -n auto); --dist loadgroup keeps tests that share a costly fixture
 # (xdist_group) on one process.
 test:
-	@$(MAKE) --no-print-directory -j2 $(STAMP) chromium
+	@$(MAKE) --no-print-directory -j2 $(SEED) chromium
 	$(PY) -m pytest -n auto --dist loadgroup --durations=10
 
 # The browser tests drive Debian's Chromium. Install it when missing and we are root; offline or

@@ -1,12 +1,12 @@
 """Compile the numba functions of orix and of routesearch once, into ``NUMBA_CACHE_DIR``.
 
-``make test`` runs this after installing, in one process, so that the test workers start from a
+``make test`` runs this after installing, in two processes, so that the test workers start from a
 warm copy (``conftest.py`` gives each worker its own cache directory, seeded from this one).
 orix compiles about 26 s of numba code on its first import and routesearch's solver, estimator
 and motion kernels about as much on their first calls; once here instead of once per worker.
 It also keeps first-call compilation out of the tests that hold commands to their time limits
 (a first run after an install compiles, as docs/contract.md says). Run as
-``python tests/numba_seed.py [orix] [routesearch]``.
+``python tests/numba_seed.py [orix] [solve] [estimate] [motion]``.
 """
 
 from __future__ import annotations
@@ -25,32 +25,54 @@ def orix_kernels() -> None:
     orientations.angle_with_outer(orientations)
 
 
-def routesearch_kernels() -> None:
-    """One small call of each search and motion that runs compiled code."""
-    from routesearch import (
-        NonstopMotion,
-        RouteProblem,
-        estimate_route_count,
-        random_orientations,
-        shortest_route,
-    )
+def solve_kernels() -> None:
+    """One small solve of each kind that runs compiled code: a stored matrix, a symmetry, and
+    the arcs computed on demand (the path above ``DENSE_LIMIT``, forced here on a small set
+    as its tests force it, since its functions compile for other argument types)."""
+    import sys
 
-    plain = RouteProblem(random_orientations(60, seed=1))
-    route = shortest_route(plain, time_limit=20)
+    sys.modules["elkai"] = None  # LKH-3, where installed, would take the compiled search's place
+    from routesearch import RouteProblem, random_orientations, shortest_route
+    from routesearch.search.solve.exact import costs, solver
+
+    shortest_route(RouteProblem(random_orientations(60, seed=1)), time_limit=20)
     shortest_route(RouteProblem(random_orientations(40, seed=2), symmetry="432"), time_limit=20)
+    limit = costs.DENSE_LIMIT
+    costs.DENSE_LIMIT = solver.DENSE_LIMIT = 0
+    try:
+        shortest_route(RouteProblem(random_orientations(60, seed=3)), time_limit=20)
+    finally:
+        costs.DENSE_LIMIT = solver.DENSE_LIMIT = limit
+
+
+def estimate_kernels() -> None:
+    """The two estimators' kernels: sequential Monte Carlo and the frontier method."""
+    from routesearch import RouteProblem, estimate_route_count
+
     for name in ("600-cell", "120-cell"):  # smc and frontier
         estimate_route_count(RouteProblem(name), samples=200, seed=0)
+
+
+def motion_kernels() -> None:
+    """The non-stop motion's planning and sampling, with and without a jerk limit."""
+    from routesearch import NonstopMotion, random_orientations
+
+    q = random_orientations(30, seed=4)
     for jerk in (None, 100.0):
-        motion = NonstopMotion(
-            route.quaternions, shortest=True, omega_max=1.0, alpha_max=5.0, jerk_max=jerk
-        )
+        motion = NonstopMotion(q, shortest=True, omega_max=1.0, alpha_max=5.0, jerk_max=jerk)
         motion.angular_velocity(np.linspace(0.0, motion.duration, 50))
 
 
 if __name__ == "__main__":
     import sys
 
-    # The two sets of functions are disjoint: make runs them side by side, one per core.
-    parts = {"orix": orix_kernels, "routesearch": routesearch_kernels}
+    # The parts are disjoint: make runs two processes side by side, one per core, with about
+    # the same compile time each (orix's 26 s and motion's, against solve and estimate).
+    parts = {
+        "orix": orix_kernels,
+        "solve": solve_kernels,
+        "estimate": estimate_kernels,
+        "motion": motion_kernels,
+    }
     for part in sys.argv[1:] or list(parts):
         parts[part]()
