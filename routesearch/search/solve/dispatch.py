@@ -128,6 +128,7 @@ def shortest_route(
         refuse_short_limit(p, tl, t0)
     else:
         check_memory(p.n)
+        refuse_short_limit(p, tl, t0, method="exact")
     if levels:
         return level_route(p, max_step=max_step, time_limit=tl, seed=seed, workers=workers)
     if max_step is not None:
@@ -143,15 +144,32 @@ def shortest_route(
 LEVEL_SECONDS_PER_PAIR = 4e-7
 
 
-def refuse_short_limit(p: RouteProblem, time_limit: float, t0: float) -> None:
-    """Refuse at once when the level method's tables alone would take longer than the time
-    left (a wall-clock promise counts the set-up): estimated from the set's size."""
-    need = LEVEL_SECONDS_PER_PAIR * p.n * p.n
+#: Seconds that the exact solver's quickest answer (a first route and an unpenalised bound)
+#: takes, per pair of orientations where it keeps a table and per orientation above
+#: ``DENSE_LIMIT`` (k-d tree, neighbour lists, greedy route, degree bound), measured on the
+#: shared 2-core machine: 0.9 s at 2,000 orientations, 3.3-3.5 s at 32,000.
+QUICKEST_SECONDS_PER_PAIR = 2e-7
+QUICKEST_SECONDS_PER_NODE = 1e-4
+
+
+def refuse_short_limit(
+    p: RouteProblem, time_limit: float, t0: float, *, method: str = "levels"
+) -> None:
+    """Refuse at once when the least the method must do would take longer than the time left
+    (a wall-clock promise counts the set-up): estimated from the set's size. The level method
+    builds n x n tables; the exact solver's quickest answer is a first route and a bound."""
+    if method == "levels":
+        need = LEVEL_SECONDS_PER_PAIR * p.n * p.n
+        what = "the level method", "its n x n tables alone take"
+    else:
+        dense = p.symmetry is not None or p.n <= DENSE_LIMIT
+        need = QUICKEST_SECONDS_PER_PAIR * p.n * p.n if dense else QUICKEST_SECONDS_PER_NODE * p.n
+        what = "the exact solver", "a first route and a bound alone take"
     left = time_limit - (time.perf_counter() - t0)
     if need > left:
         raise InvalidInputError(
-            f"{time_limit:g} s ({max(left, 0.0):.3g} s left) is too short for the level method "
-            f"on {p.n:,} orientations: its n x n tables alone take about {need:.3g} s; raise it "
+            f"the {max(left, 0.0):.3g} s left of it is too short for {what[0]} "
+            f"on {p.n:,} orientations: {what[1]} about {need:.3g} s; raise it "
             f"to at least {2 * need:.3g} s",
             param="time_limit",
         )
