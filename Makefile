@@ -30,8 +30,8 @@ $(STAMP): pyproject.toml
 # compiled functions it calls from other files.
 $(SEED): $(STAMP) tests/numba_seed.py $(SOURCES)
 	rm -rf $(VENV)/numba-seed
-	export NUMBA_CACHE_DIR=$(VENV)/numba-seed; $(PY) tests/numba_seed.py orix motion & o=$$!; \
-	  $(PY) tests/numba_seed.py solve estimate && wait $$o
+	export NUMBA_CACHE_DIR=$(VENV)/numba-seed; $(PY) tests/numba_seed.py orix frontier & o=$$!; \
+	  $(PY) tests/numba_seed.py solve smc motion && wait $$o
 	touch $(SEED)
 
 # The venv and Debian's Chromium install side by side (-j2); then the tests, one process per

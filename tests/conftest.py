@@ -69,3 +69,11 @@ def fast_report(tmp_path_factory):
 
     out = tmp_path_factory.mktemp("report") / "reports"
     return out, build_fast_report(out)
+
+
+def pytest_collection_modifyitems(items):
+    """The audit's doctests run the whole audit (cached per process): on the process of the
+    audit tests' group, once, instead of again on another."""
+    for item in items:
+        if item.nodeid.startswith("routesearch/study/audit/"):
+            item.add_marker(pytest.mark.xdist_group("audit"))

@@ -6,7 +6,7 @@ orix compiles about 26 s of numba code on its first import and routesearch's sol
 and motion kernels about as much on their first calls; once here instead of once per worker.
 It also keeps first-call compilation out of the tests that hold commands to their time limits
 (a first run after an install compiles, as docs/contract.md says). Run as
-``python tests/numba_seed.py [orix] [solve] [estimate] [motion]``.
+``python tests/numba_seed.py [orix] [solve] [smc] [frontier] [motion]``.
 """
 
 from __future__ import annotations
@@ -45,12 +45,18 @@ def solve_kernels() -> None:
         costs.DENSE_LIMIT = solver.DENSE_LIMIT = limit
 
 
-def estimate_kernels() -> None:
-    """The two estimators' kernels: sequential Monte Carlo and the frontier method."""
+def smc_kernels() -> None:
+    """The sequential Monte Carlo estimator's kernels (the 600-cell's default method)."""
     from routesearch import RouteProblem, estimate_route_count
 
-    for name in ("600-cell", "120-cell"):  # smc and frontier
-        estimate_route_count(RouteProblem(name), samples=200, seed=0)
+    estimate_route_count(RouteProblem("600-cell"), samples=200, seed=0)
+
+
+def frontier_kernels() -> None:
+    """The frontier estimator's kernels (the 120-cell's default method)."""
+    from routesearch import RouteProblem, estimate_route_count
+
+    estimate_route_count(RouteProblem("120-cell"), samples=200, seed=0)
 
 
 def motion_kernels() -> None:
@@ -67,11 +73,13 @@ if __name__ == "__main__":
     import sys
 
     # The parts are disjoint: make runs two processes side by side, one per core, with about
-    # the same compile time each (orix's 26 s and motion's, against solve and estimate).
+    # the same compile time each (measured alone: orix 26 s, solve 22 s, the estimators 23 s,
+    # motion 9 s).
     parts = {
         "orix": orix_kernels,
         "solve": solve_kernels,
-        "estimate": estimate_kernels,
+        "smc": smc_kernels,
+        "frontier": frontier_kernels,
         "motion": motion_kernels,
     }
     for part in sys.argv[1:] or list(parts):

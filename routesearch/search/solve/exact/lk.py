@@ -239,7 +239,7 @@ def three_opt_at(cm, nbr, tr, ends, t2, depth, eps):
 
     >>> x = np.array([0.0, 1, 2, 3, 4, 5])
     >>> cm = (np.abs(x[:, None] - x[None, :]), np.zeros((0, 4)), np.zeros(5), True)
-    >>> nbr = np.argsort(cm[0], axis=1, kind="stable")[:, 1:]
+    >>> nbr = np.ascontiguousarray(np.argsort(cm[0], axis=1, kind="stable")[:, 1:])
     >>> tr, ends = new_tour([0, 1, 4, 3, 2, 5]), np.zeros(6, np.int64)
     >>> float(three_opt_at(cm, nbr, tr, ends, 1, 3, 1e-12)), tr[0].tolist()
     (4.0, [0, 1, 2, 3, 4, 5])
