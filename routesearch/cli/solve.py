@@ -111,8 +111,8 @@ def register(sub) -> None:
         description="Shortest Hamiltonian route through the orientations of a polytope (or "
         "--quaternions FILE, or --grid SPEC) under a metric, solved exactly: polytopes by a "
         "certificate on the distance levels, other sets by branch-and-cut from a first route "
-        "(LKH-3 when elkai is installed, else iterated 2-opt/Or-opt) with bounds proved in real "
-        "arithmetic. "
+        "(LKH-3 when elkai is installed, else iterated 2-opt/3-opt/Or-opt) with bounds proved "
+        "in real arithmetic. "
         "Prints the route, its steps, length, proved lower bound, status (OPTIMAL only with a "
         "proof) and the proof.",
     )

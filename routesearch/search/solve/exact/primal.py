@@ -2,10 +2,10 @@
 
 LKH-3 (Keld Helsgaun) is free for academic and non-commercial use only; ``elkai`` (which
 bundles it) carries the same restriction. It is therefore an *optional* dependency: without
-it the solver starts from its own iterated 2-opt/Or-opt tour (:mod:`.ils`) and still proves the
-same optimum, only later. LKH runs in a child process that is killed at its time budget, so
-time limits hold even though ``elkai`` keeps the GIL and LKH's preprocessing ignores its own
-``TIME_LIMIT``.
+it the solver starts from its own iterated 2-opt/3-opt/Or-opt tour (:mod:`.ils`) and still
+proves the same optimum, only later. LKH runs in a child process that is killed at its time
+budget, so time limits hold even though ``elkai`` keeps the GIL and LKH's preprocessing ignores
+its own ``TIME_LIMIT``.
 """
 
 from __future__ import annotations
@@ -200,7 +200,7 @@ def first_tour(
 ) -> tuple[list[int], str]:
     """The best available first tour and what produced it.
 
-    LKH-3 when installed; else iterated 2-opt/Or-opt (:func:`ils_tour`, on neighbour lists
+    LKH-3 when installed; else iterated 2-opt/3-opt/Or-opt (:func:`ils_tour`, on neighbour lists
     ``nbr`` when given) from nearest neighbour, for any size (memory O(N) beyond the costs).
     ``keep["tour"]`` holds the best tour so far while the search runs (see :func:`ils_tour`).
     """
@@ -217,4 +217,4 @@ def first_tour(
     kicks = KICKS_PER_NODE * costs.size
     tour, done = ils_tour(costs, nn, kicks=kicks, deadline=deadline, seed=seed, keep=keep, nbr=nbr)
     _compiled_loaded = True
-    return tour, f"iterated 2-opt/Or-opt ({done} double-bridge kicks)"
+    return tour, f"iterated 2-opt/3-opt/Or-opt ({done} double-bridge kicks)"

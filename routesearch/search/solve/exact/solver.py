@@ -4,7 +4,7 @@
 an :class:`ExactOutcome`. Steps, each bounded by the one wall-clock deadline:
 
 1. up to :data:`ENUMERATE_MAX` orientations: every route is enumerated (exact by itself);
-2. a first tour: LKH-3 (``elkai``, optional) or iterated 2-opt/Or-opt (:mod:`.ils`, on
+2. a first tour: LKH-3 (``elkai``, optional) or iterated 2-opt/3-opt/Or-opt (:mod:`.ils`, on
    neighbour lists; above ``DENSE_LIMIT`` orientations the arcs come from the quaternions on
    the fly, so no ``n x n`` table is held);
 3. the Held-Karp 1-tree bound with subgradient penalties, proved in real arithmetic;
