@@ -162,8 +162,11 @@ def refuse_short_limit(
         need = LEVEL_SECONDS_PER_PAIR * p.n * p.n
         what = "the level method", "its n x n tables alone take"
     else:
-        dense = p.symmetry is not None or p.n <= DENSE_LIMIT
-        need = QUICKEST_SECONDS_PER_PAIR * p.n * p.n if dense else QUICKEST_SECONDS_PER_NODE * p.n
+        need = (
+            QUICKEST_SECONDS_PER_PAIR * p.n * p.n
+            if _keeps_table(p)
+            else QUICKEST_SECONDS_PER_NODE * p.n
+        )
         what = "the exact solver", "a first route and a bound alone take"
     left = time_limit - (time.perf_counter() - t0)
     if need > left:
@@ -216,21 +219,21 @@ def refuse_max_step(p: RouteProblem, step: float) -> None:
         )
 
 
+def _keeps_table(p: RouteProblem) -> bool:
+    """Whether the exact solver works on the problem's n x n table: under a symmetry (the arcs
+    are misorientations, from the table only), without quaternions, or up to ``DENSE_LIMIT``
+    orientations; otherwise its rows come from the quaternions, and no table is built."""
+    return p.symmetry is not None or p.n <= DENSE_LIMIT or p.quaternions is None
+
+
 def _exact(p: RouteProblem, t0, tl, gap, seed, progress) -> SolveResult:
     if p.n == 1:
         return _result(p, [0], 0.0, "OPTIMAL", "a single orientation", t0, [])
     left = tl - (time.perf_counter() - t0)
     try:
         out = solve_exact(
-            # under a symmetry the arcs are misorientations: from the problem's table only;
-            # otherwise the table only where the solver keeps one (its rows come from the
-            # quaternions, so no n x n table is built)
             None if p.symmetry is not None else p.quaternions,
-            angles=(
-                p.angles
-                if p.symmetry is not None or p.n <= DENSE_LIMIT or p.quaternions is None
-                else None
-            ),
+            angles=p.angles if _keeps_table(p) else None,
             metric=p.metric,
             start=p.start,
             end=p.end,

@@ -25,7 +25,7 @@ from numba import njit
 from routesearch.search.solve.exact.costs import TourCosts, nearest_neighbours
 from routesearch.search.solve.exact.lk import arc, keep_changes, place, three_opt_at, undo
 
-__all__ = ["cost_arrays", "guided_neighbours", "ils_tour", "neighbour_lists"]
+__all__ = ["compiled_loaded", "cost_arrays", "guided_neighbours", "ils_tour", "neighbour_lists"]
 
 #: Neighbours per node in the move lists.
 NEIGHBOURS = 10
@@ -366,4 +366,16 @@ def ils_tour(
         rate = step / max(time.perf_counter() - now, 1e-6)
         left = min(CHUNK_SECONDS, deadline - time.perf_counter())
         step = int(min(CHUNK, max(1.0, rate * left)))
+    _LOADED[0] = True
     return best.tolist(), int(done)
+
+
+#: Whether this process has run the compiled search (see :func:`compiled_loaded`).
+_LOADED = [False]
+
+
+def compiled_loaded() -> bool:
+    """Whether :func:`ils_tour` has run in this process: its first call loads the compiled
+    functions (0.6-0.7 s on the 2-core machine, seconds when it is loaded), which no deadline
+    can interrupt; later calls start at once."""
+    return _LOADED[0]

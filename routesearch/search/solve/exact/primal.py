@@ -18,7 +18,7 @@ import time
 import numpy as np
 
 from routesearch.search.solve.exact.costs import TourCosts
-from routesearch.search.solve.exact.ils import ils_tour
+from routesearch.search.solve.exact.ils import compiled_loaded, ils_tour
 
 __all__ = ["first_tour", "lkh_available", "lkh_tour", "start_tour", "two_opt_tour"]
 
@@ -187,8 +187,6 @@ KICKS_PER_NODE = 100
 #: interrupted, so with less time than this a stored matrix gets the numpy 2-opt instead.
 COMPILED_LOAD_SECONDS = 1.0
 
-_compiled_loaded = False
-
 
 def first_tour(
     costs: TourCosts,
@@ -208,13 +206,11 @@ def first_tour(
     tour = lkh_tour(costs, budget=0.8 * budget, seed=seed)  # the rest for 2-opt if it fails
     if tour is not None:
         return tour, "LKH-3 (elkai)"
-    global _compiled_loaded
-    if not _compiled_loaded and costs.dense is not None and budget < COMPILED_LOAD_SECONDS:
+    if not compiled_loaded() and costs.dense is not None and budget < COMPILED_LOAD_SECONDS:
         return two_opt_tour(costs, deadline=deadline), "nearest neighbour and 2-opt"
     nn = start_tour(costs, nbr)
     if keep is not None:
         keep["tour"] = nn
     kicks = KICKS_PER_NODE * costs.size
     tour, done = ils_tour(costs, nn, kicks=kicks, deadline=deadline, seed=seed, keep=keep, nbr=nbr)
-    _compiled_loaded = True
     return tour, f"iterated 2-opt/3-opt/Or-opt ({done} double-bridge kicks)"
