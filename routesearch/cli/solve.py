@@ -47,7 +47,9 @@ def run(args: argparse.Namespace) -> int:
     from routesearch.io.outputs import check_output_path
     from routesearch.io.routefile import save_route
     from routesearch.search.solve import shortest_route
+    from routesearch.search.solve.options import check_first_route
 
+    check_first_route(args.first_route)  # before reading the input
     if args.output is not None:
         check_output_path(args.output, force=args.force)  # refuse before a long solve
     elif args.force:
@@ -66,6 +68,7 @@ def run(args: argparse.Namespace) -> int:
             workers=args.workers,
             gap=args.gap,
             progress=None if args.quiet else _Progress(),
+            first_route=args.first_route,
         )
     except SolveInterrupted as exc:  # the best route so far, said to be interrupted
         r, interrupted = exc.result, exc.cause
@@ -142,6 +145,16 @@ def register(sub) -> None:
         metavar="G",
         help="stop once the route is proved within relative gap G, e.g. 0.01 (default: 0, "
         "prove optimality)",
+    )
+    p.add_argument(
+        "--first-route",
+        default="auto",
+        metavar="HOW",
+        help="where the exact solver's first route comes from, one of auto, lkh, "
+        "local-search: LKH-3 when elkai is installed "
+        "and the set has at most 2,500 orientations, else the built-in local search (auto); "
+        "LKH-3, refused when it cannot run (lkh); the built-in iterated 2-opt/3-opt/Or-opt "
+        "alone (local-search). The proof names the one that ran (default: auto)",
     )
     p.add_argument(
         "--quiet", action="store_true", help="no progress line on stderr during long solves"

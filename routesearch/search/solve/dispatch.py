@@ -35,6 +35,7 @@ from routesearch.search.solve.levels import level_route
 from routesearch.search.solve.memory import check_memory
 from routesearch.search.solve.options import (
     MAX_STEP_TOL,
+    check_first_route,
     check_max_step,
     check_solve_options,
 )
@@ -72,6 +73,7 @@ def shortest_route(
     gap: float = 0.0,
     progress=None,
     method: str = "auto",
+    first_route: str = "auto",
 ) -> SolveResult:
     """The shortest route through every orientation of a set, with a proof of optimality.
 
@@ -94,6 +96,11 @@ def shortest_route(
         ``progress(best, bound, elapsed)`` during long exact searches.
     method : {"auto", "levels", "exact"}
         Force a solver; ``auto`` chooses as the module says.
+    first_route : {"auto", "lkh", "local-search"}
+        The exact solver's first route: LKH-3 where the optional ``elkai`` is installed and the
+        set fits it (``auto``), LKH-3 or a refusal (``lkh``), or the built-in iterated
+        2-opt/3-opt/Or-opt alone (``local-search``); the proof names the one that ran. The
+        level method makes no first route and does not use it.
 
     Returns
     -------
@@ -120,6 +127,7 @@ def shortest_route(
         )
     p = as_problem(problem, metric, start=start, end=end, closed=closed)
     levels = method == "levels" or (method == "auto" and (max_step is not None or p.polytope))
+    check_first_route(first_route, None if levels else p.n)  # the level method makes none
     if levels:
         p.check_dense("the level method")  # refuse before any n x n table is built
         step = check_max_step(max_step)
@@ -135,7 +143,7 @@ def shortest_route(
         raise InvalidInputError(
             f"is supported by {mention('method', 'levels')} (or 'auto') only", param="max_step"
         )
-    return _exact(p, t0, tl, g, seed, progress)
+    return _exact(p, t0, tl, g, seed, progress, first_route)
 
 
 #: Seconds per pair of orientations that the level method's dense tables take to build (the
@@ -226,7 +234,7 @@ def _keeps_table(p: RouteProblem) -> bool:
     return p.symmetry is not None or p.n <= DENSE_LIMIT or p.quaternions is None
 
 
-def _exact(p: RouteProblem, t0, tl, gap, seed, progress) -> SolveResult:
+def _exact(p: RouteProblem, t0, tl, gap, seed, progress, first_route) -> SolveResult:
     if p.n == 1:
         return _result(p, [0], 0.0, "OPTIMAL", "a single orientation", t0, [])
     left = tl - (time.perf_counter() - t0)
@@ -242,6 +250,7 @@ def _exact(p: RouteProblem, t0, tl, gap, seed, progress) -> SolveResult:
             gap=gap,
             seed=seed,
             progress=progress,
+            first_route=first_route,
         )
     except ExactInterrupted as exc:  # a signal: the best route so far, said to be interrupted
         o = exc.outcome

@@ -1,4 +1,4 @@
-"""Input checks shared by the solvers: time limit, workers, ``max_step``.
+"""Input checks shared by the solvers: time limit, workers, ``max_step``, the first route.
 
 Errors carry the parameter at fault (``err.param``); the CLI names its flag from that.
 
@@ -8,6 +8,8 @@ Examples
 (30.0, 1)
 >>> check_max_step(None) is None, check_max_step("0.5")
 (True, 0.5)
+>>> check_first_route("local-search")
+'local-search'
 """
 
 from __future__ import annotations
@@ -18,10 +20,21 @@ import numpy as np
 
 from routesearch.errors import InvalidInputError, shown
 
-__all__ = ["MAX_STEP_TOL", "check_max_step", "check_solve_options"]
+__all__ = [
+    "FIRST_ROUTES",
+    "MAX_STEP_TOL",
+    "check_first_route",
+    "check_max_step",
+    "check_solve_options",
+]
 
 #: Distances within this of ``max_step`` count as at most ``max_step`` (float noise).
 MAX_STEP_TOL = 1e-9
+
+#: ``first_route=`` values of the exact solver: LKH-3 where the optional ``elkai`` is installed
+#: and the set fits it, else the built-in local search (``auto``); LKH-3 or a refusal
+#: (``lkh``); the built-in iterated 2-opt/3-opt/Or-opt alone (``local-search``).
+FIRST_ROUTES = ("auto", "lkh", "local-search")
 
 
 def check_solve_options(time_limit, workers) -> tuple[float, int]:
@@ -56,3 +69,31 @@ def check_max_step(max_step) -> float | None:
     if math.isnan(value):
         raise InvalidInputError("is NaN; give an angle in radians", param="max_step")
     return value
+
+
+def check_first_route(first_route, n: int | None = None) -> str:
+    """``first_route`` if it is one of :data:`FIRST_ROUTES`, else refused; ``"lkh"`` is refused
+    too when ``elkai`` (LKH-3) cannot be imported, saying how to get it, and for a set of ``n``
+    orientations too large for the full matrix LKH-3 reads."""
+    if not isinstance(first_route, str) or first_route not in FIRST_ROUTES:
+        raise InvalidInputError(
+            f"{shown(first_route)} is not known; accepted: {', '.join(FIRST_ROUTES)}",
+            param="first_route",
+        )
+    if first_route != "lkh":
+        return first_route
+    from routesearch.search.solve.exact.primal import LKH_MAX, lkh_available
+
+    if not lkh_available():
+        raise InvalidInputError(
+            "'lkh' needs LKH-3 from the optional package elkai, which is not installed: "
+            "pip install elkai, or choose auto or local-search",
+            param="first_route",
+        )
+    if n is not None and n + 1 > LKH_MAX:
+        raise InvalidInputError(
+            f"'lkh' takes at most {LKH_MAX - 1:,} orientations (LKH-3 reads a full matrix), "
+            f"got {n:,}; choose auto or local-search",
+            param="first_route",
+        )
+    return first_route

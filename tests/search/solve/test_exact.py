@@ -25,7 +25,7 @@ from routesearch.search.solve.exact.branchcut import branch_and_cut
 from routesearch.search.solve.exact.costs import DENSE_LIMIT, tour_costs
 from routesearch.search.solve.exact.ils import ils_tour
 from routesearch.search.solve.exact.onetree import held_karp, one_tree
-from routesearch.search.solve.exact.primal import lkh_available, two_opt_tour
+from routesearch.search.solve.exact.primal import two_opt_tour
 
 
 def arcs(q, metric="quotient"):
@@ -326,12 +326,11 @@ def test_ils_tour_same_seed_same_tour():
 
 
 def test_first_route_without_lkh_is_the_iterated_search():
-    if lkh_available():
-        pytest.skip("elkai installed: the first route comes from LKH-3")
     q = random_orientations(13, seed=5)
     a = arcs(q)
-    out = solve_exact(q, closed=True, time_limit=20)
+    out = solve_exact(q, closed=True, time_limit=20, first_route="local-search")
     assert out.stats["first_route"].startswith("iterated 2-opt/3-opt/Or-opt")
+    assert out.proof.endswith("first route by " + out.stats["first_route"])
     check_answer(out, a, closed=True)
     assert out.status == "OPTIMAL"
     assert abs(out.length - held_karp_dp(a, closed=True)) <= LENGTH_TOL
@@ -343,10 +342,9 @@ def test_routes_from_the_lp_when_the_first_route_is_poor(monkeypatch):
     import routesearch.search.solve.exact.primal as primal
 
     monkeypatch.setattr(primal, "KICKS_PER_NODE", 0)
-    monkeypatch.setattr(primal, "lkh_available", lambda: False)
     q = clusters(6, 7, 2.0, seed=3)
     a = arcs(q)
-    out = solve_exact(q, closed=True, time_limit=30)
+    out = solve_exact(q, closed=True, time_limit=30, first_route="local-search")
     check_answer(out, a, closed=True)
     assert out.stats["lp_bound"] <= out.length + 1e-12
     # against a second model (CP-SAT on the complete graph, costs rounded to 1e-6 per step)

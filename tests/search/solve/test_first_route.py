@@ -62,3 +62,73 @@ def test_a_short_budget_gets_a_whole_route_without_the_compiled_search(start, en
 def test_a_long_budget_gets_the_compiled_search():
     got = _first_route(40, None, None, 5 * COMPILED_LOAD_SECONDS)
     assert got["source"].startswith("iterated 2-opt/3-opt/Or-opt")
+
+
+# --- which first route: the first_route option ---------------------------------------------
+
+
+def _small_problem(n=12, seed=5):
+    from routesearch.search.problem import RouteProblem
+
+    return RouteProblem(random_orientations(n, seed), closed=True)
+
+
+def test_local_search_is_used_when_asked_even_with_lkh_installed():
+    from helpers import held_karp
+
+    from routesearch.search.solve import shortest_route
+
+    p = _small_problem()
+    r = shortest_route(p, time_limit=30, first_route="local-search", method="exact")
+    assert "first route by iterated 2-opt/3-opt/Or-opt" in r.proof
+    assert "LKH-3" not in r.proof
+    assert r.status == "OPTIMAL"
+    # the optimum by dynamic programming over subsets, an independent method
+    assert abs(r.length - held_karp(p.angles, closed=True)) <= 1e-9
+
+
+def test_lkh_is_used_when_asked():
+    pytest.importorskip("elkai")
+    from routesearch.search.solve.exact import solve_exact
+
+    q = random_orientations(30, 2)
+    out = solve_exact(q, time_limit=30, first_route="lkh")
+    assert out.stats["first_route"] == "LKH-3 (elkai)"
+    assert out.proof.endswith("; first route by LKH-3 (elkai)")
+
+
+@pytest.mark.parametrize("bad", ["LKH", "local_search", "", None, 1, "auto "])
+def test_an_unknown_first_route_is_refused_naming_the_accepted(bad):
+    from routesearch.errors import InvalidInputError
+    from routesearch.search.solve import shortest_route
+
+    with pytest.raises(InvalidInputError) as err:
+        shortest_route(_small_problem(), time_limit=5, first_route=bad)
+    assert err.value.param == "first_route"
+    assert "auto, lkh, local-search" in str(err.value)
+
+
+def test_lkh_without_elkai_is_refused_saying_how_to_get_it(monkeypatch):
+    from routesearch.errors import InvalidInputError
+    from routesearch.search.solve import shortest_route
+
+    monkeypatch.setitem(sys.modules, "elkai", None)  # as if elkai were not installed
+    with pytest.raises(InvalidInputError) as err:
+        shortest_route(_small_problem(), time_limit=5, first_route="lkh")
+    assert err.value.param == "first_route" and "pip install elkai" in str(err.value)
+    # the other choices still run, from the built-in local search
+    r = shortest_route(_small_problem(), time_limit=30, first_route="auto", method="exact")
+    assert "first route by iterated 2-opt/3-opt/Or-opt" in r.proof
+
+
+def test_lkh_beyond_its_full_matrix_is_refused_before_the_search():
+    pytest.importorskip("elkai")
+    from routesearch.errors import InvalidInputError
+    from routesearch.search.problem import RouteProblem
+    from routesearch.search.solve import shortest_route
+    from routesearch.search.solve.exact.primal import LKH_MAX
+
+    p = RouteProblem(random_orientations(LKH_MAX, 1))  # an open route: LKH_MAX + 1 nodes
+    with pytest.raises(InvalidInputError) as err:
+        shortest_route(p, time_limit=1e-3, first_route="lkh")  # refused before the time check
+    assert err.value.param == "first_route" and f"{LKH_MAX - 1:,}" in str(err.value)

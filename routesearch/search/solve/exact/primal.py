@@ -1,4 +1,5 @@
-"""A strong first tour: LKH-3 through ``elkai`` when installed, else iterated local search.
+"""A strong first tour: LKH-3 through ``elkai`` when installed (and not declined), else
+iterated local search.
 
 LKH-3 (Keld Helsgaun) is free for academic and non-commercial use only; ``elkai`` (which
 bundles it) carries the same restriction. It is therefore an *optional* dependency: without
@@ -195,22 +196,30 @@ def first_tour(
     seed: int = 0,
     keep: dict | None = None,
     nbr: np.ndarray | None = None,
+    use_lkh: bool = True,
 ) -> tuple[list[int], str]:
     """The best available first tour and what produced it.
 
-    LKH-3 when installed; else iterated 2-opt/3-opt/Or-opt (:func:`ils_tour`, on neighbour lists
-    ``nbr`` when given) from nearest neighbour, for any size (memory O(N) beyond the costs).
+    LKH-3 when installed and ``use_lkh``; else (or when LKH-3 gives no tour in its share of the
+    budget) iterated 2-opt/3-opt/Or-opt (:func:`ils_tour`, on neighbour lists ``nbr`` when
+    given) from nearest neighbour, for any size (memory O(N) beyond the costs).
     ``keep["tour"]`` holds the best tour so far while the search runs (see :func:`ils_tour`).
     """
     deadline = time.perf_counter() + budget
-    tour = lkh_tour(costs, budget=0.8 * budget, seed=seed)  # the rest for 2-opt if it fails
-    if tour is not None:
-        return tour, "LKH-3 (elkai)"
+    note = ""
+    if use_lkh and lkh_available():
+        tour = lkh_tour(costs, budget=0.8 * budget, seed=seed)  # the rest for 2-opt if it fails
+        if tour is not None:
+            return tour, "LKH-3 (elkai)"
+        if costs.size > LKH_MAX:
+            note = f"; LKH-3 takes at most {LKH_MAX:,} nodes"
+        elif costs.size >= 5:
+            note = "; LKH-3 gave no route within its share of the time"
     if not compiled_loaded() and costs.dense is not None and budget < COMPILED_LOAD_SECONDS:
-        return two_opt_tour(costs, deadline=deadline), "nearest neighbour and 2-opt"
+        return two_opt_tour(costs, deadline=deadline), "nearest neighbour and 2-opt" + note
     nn = start_tour(costs, nbr)
     if keep is not None:
         keep["tour"] = nn
     kicks = KICKS_PER_NODE * costs.size
     tour, done = ils_tour(costs, nn, kicks=kicks, deadline=deadline, seed=seed, keep=keep, nbr=nbr)
-    return tour, f"iterated 2-opt/3-opt/Or-opt ({done} double-bridge kicks)"
+    return tour, f"iterated 2-opt/3-opt/Or-opt ({done} double-bridge kicks{note})"

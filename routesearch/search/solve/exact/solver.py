@@ -44,6 +44,7 @@ from routesearch.search.solve.exact.onetree import dense_proof, held_karp
 from routesearch.search.solve.exact.primal import first_tour, start_tour
 from routesearch.search.solve.exact.refine import improve_large, valid_tour
 from routesearch.search.solve.exact.sparsebound import degree_bound, sparse_bound
+from routesearch.search.solve.options import check_first_route
 
 __all__ = ["ENUMERATE_MAX", "LENGTH_TOL", "ExactInterrupted", "ExactOutcome", "solve_exact"]
 
@@ -167,6 +168,7 @@ def solve_exact(
     gap: float = 0.0,
     seed: int = 0,
     progress=None,
+    first_route: str = "auto",
 ) -> ExactOutcome:
     """Shortest route through every orientation, proved optimal or with a proved gap.
 
@@ -190,6 +192,11 @@ def solve_exact(
         Seed of the heuristics (same inputs and seed, same route).
     progress : callable or None
         Called as ``progress(best, bound, elapsed)`` during long searches.
+    first_route : {"auto", "lkh", "local-search"}
+        Where the first route comes from (:data:`~routesearch.search.solve.options.FIRST_ROUTES`):
+        LKH-3 where ``elkai`` is installed and the set fits it, else the built-in local search;
+        LKH-3 (refused when it cannot run); the built-in iterated 2-opt/3-opt/Or-opt alone.
+        The proof names the one that ran.
 
     Examples
     --------
@@ -200,11 +207,13 @@ def solve_exact(
     """
     t0 = time.perf_counter()
     n = len(angles) if angles is not None else len(np.asarray(q))
+    check_first_route(first_route, n)
     if q is not None and n > DENSE_LIMIT:
         angles = None  # arcs row by row from the quaternions: memory O(n), not n x n
     costs = tour_costs(n=n, closed=closed, start=start, end=end, angles=angles, q=q, metric=metric)
     # the best route and proved bound so far, for a signal that stops the search
     keep: dict = {"tour": None, "bound": 0.0, "why": "no bound proved yet", "steps": []}
+    keep["use_lkh"] = first_route != "local-search"
     try:
         return _solve(costs, t0, float(time_limit), gap, seed, progress, keep)
     except (KeyboardInterrupt, Terminated) as exc:
@@ -228,9 +237,16 @@ def _interrupted(costs: TourCosts, keep: dict, cause: BaseException, t0: float) 
             f"proved lower bound {lb:.9f}: {why}"
         )
     order = _route_from_tour(costs, tour)
-    return ExactOutcome(
-        order, length, lb, status, why, elapsed, {"interrupted": what}, keep["steps"]
-    )
+    why = _naming_first_route(why, keep.get("first_route"))
+    stats = {"interrupted": what}
+    if keep.get("first_route") is not None:
+        stats["first_route"] = keep["first_route"]
+    return ExactOutcome(order, length, lb, status, why, elapsed, stats, keep["steps"])
+
+
+def _naming_first_route(why: str, source: str | None) -> str:
+    """The proof with the first route's source at its end (LKH-3 or the built-in search)."""
+    return why if source is None else f"{why}; first route by {source}"
 
 
 def _solve(costs, t0, time_limit, gap, seed, progress, keep) -> ExactOutcome:
@@ -249,6 +265,7 @@ def _solve(costs, t0, time_limit, gap, seed, progress, keep) -> ExactOutcome:
         length = costs.tour_length(tour)
         lb = min(lb, length)
         status = "OPTIMAL" if length <= lb + LENGTH_TOL else "FEASIBLE"
+        why = _naming_first_route(why, stats.get("first_route"))
         return ExactOutcome(order, length, lb, status, why, time.perf_counter() - t0, stats, steps)
 
     if costs.size - 1 <= ENUMERATE_MAX:
@@ -340,8 +357,10 @@ def _route_and_bound(costs, deadline, seed, progress, t0, keep):
     share = 0.5 if large else 0.3
     budget = share * (deadline - time.perf_counter())
     keep["nbr"] = neighbour_lists(costs)
-    tour, source = first_tour(costs, budget=budget, seed=seed, keep=keep, nbr=keep["nbr"])
-    keep["tour"] = tour
+    tour, source = first_tour(
+        costs, budget=budget, seed=seed, keep=keep, nbr=keep["nbr"], use_lkh=keep["use_lkh"]
+    )
+    keep["tour"], keep["first_route"] = tour, source
     upper = costs.tour_length(tour)
     steps.append(f"first route by {source}: {upper:.9f} rad")
     edges = list(zip(tour, tour[1:] + tour[:1], strict=True))
