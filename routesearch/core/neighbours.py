@@ -127,8 +127,9 @@ class OrientationTree:
         lo, hi = np.minimum(i[keep], j[keep]), np.maximum(i[keep], j[keep])
         if not len(lo):
             return lo, hi
-        pairs = np.unique(np.stack([lo, hi], axis=1), axis=0)
-        return pairs[:, 0], pairs[:, 1]
+        # one int64 key per pair: np.unique on rows sorts records, several times slower
+        key = np.unique(lo * self.n + hi)
+        return key // self.n, key % self.n
 
 
 def nearest_neighbours(

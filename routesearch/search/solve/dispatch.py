@@ -154,10 +154,11 @@ LEVEL_SECONDS_PER_PAIR = 4e-7
 
 #: Seconds that the exact solver's quickest answer (a first route and an unpenalised bound)
 #: takes, per pair of orientations where it keeps a table and per orientation above
-#: ``DENSE_LIMIT`` (k-d tree, neighbour lists, greedy route, degree bound), measured on the
-#: shared 2-core machine: 0.9 s at 2,000 orientations, 3.3-3.5 s at 32,000.
+#: ``DENSE_LIMIT`` (k-d tree, neighbour lists, greedy route, degree bound, the result), measured
+#: on the shared 2-core machine: 0.9 s at 2,000 orientations; 1.2 s at random 32,000 and 3.2 s
+#: at random 100,000 (3.8e-5 and 3.2e-5 s per orientation), with a margin.
 QUICKEST_SECONDS_PER_PAIR = 2e-7
-QUICKEST_SECONDS_PER_NODE = 1e-4
+QUICKEST_SECONDS_PER_NODE = 5e-5
 
 
 def refuse_short_limit(

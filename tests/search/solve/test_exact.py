@@ -512,3 +512,27 @@ def test_no_time_left_on_a_set_without_a_stored_matrix(closed):
     assert out.lower_bound == pytest.approx(0.5 * expect, abs=1e-8)
     assert tour_costs(n=len(q), closed=closed, start=None, end=None, q=q).dense is None
     assert out.lower_bound <= out.length
+
+
+@pytest.mark.parametrize("closed", [False, True])
+def test_time_for_a_bound_but_not_the_search_gives_the_one_tree(monkeypatch, closed):
+    # the search's set-up judged too long, a bound still in time: the route is the quick one and
+    # the bound the 1-tree without penalties, here against scipy's minimum spanning tree of the
+    # whole matrix (an open route's dummy node costs 0 to every end; a closed tour's special
+    # node is the last orientation, joined by its two shortest steps)
+    from scipy.sparse.csgraph import minimum_spanning_tree
+
+    import routesearch.search.solve.exact.solver as solver
+
+    monkeypatch.setattr(solver, "SECONDS_PER_NODE", 1e9)
+    monkeypatch.setattr(solver, "BOUND_SECONDS_PER_NODE", 0.0)
+    q = random_orientations(DENSE_LIMIT + 50, seed=4)
+    out = solve_exact(q, closed=closed, time_limit=60)
+    assert out.stats["first_route"] == "greedy on neighbour lists"
+    assert out.proof.startswith("1-tree bound") and sorted(out.order) == list(range(len(q)))
+    a = arcs(q)
+    rest = a[:-1, :-1] if closed else a
+    mst = minimum_spanning_tree(rest + 1.0).sum() - (len(rest) - 1)  # +1: scipy drops zeros
+    expect = mst + (np.sort(a[-1, :-1])[:2].sum() if closed else 0.0)
+    assert out.lower_bound == pytest.approx(expect, abs=1e-7)
+    assert out.lower_bound <= expect

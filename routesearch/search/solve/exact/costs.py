@@ -16,7 +16,7 @@ are computed row by row and never stored as an ``n x n`` matrix.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -76,6 +76,10 @@ class TourCosts:
     forced: tuple[int, ...] = ()
     start: int | None = None
     end: int | None = None
+    #: :func:`nearest_neighbours` by ``k``, kept: the move lists and the ascent's candidates
+    #: ask for the same ones, and above ``DENSE_LIMIT`` each query is a k-d tree pass (0.8 s at
+    #: 32,000 orientations).
+    near: dict = field(default_factory=dict, init=False, repr=False, compare=False)
 
     @property
     def size(self) -> int:
@@ -178,6 +182,8 @@ def nearest_neighbours(costs: TourCosts, k: int) -> np.ndarray:
     costs are not stored, so memory stays O(N k))."""
     m = costs.size - 1
     k = min(k, m - 1)
+    if k in costs.near:
+        return costs.near[k]
     if costs.dense is not None:
         d = costs.dense.copy()
         np.fill_diagonal(d, math.inf)
@@ -188,7 +194,10 @@ def nearest_neighbours(costs: TourCosts, k: int) -> np.ndarray:
         nbr, _ = OrientationTree(costs.quaternions()[:m], costs.metric).query(k)
     c = costs.edge_cost(np.repeat(np.arange(m), k), nbr.ravel()).reshape(m, k)
     order = np.lexsort((nbr, c), axis=1)  # by cost, ties by index: deterministic
-    return np.take_along_axis(nbr, order, axis=1).astype(np.int64)
+    out = np.take_along_axis(nbr, order, axis=1).astype(np.int64)
+    out.flags.writeable = False  # shared by every caller
+    costs.near[k] = out
+    return out
 
 
 def candidate_edges(
@@ -205,6 +214,6 @@ def candidate_edges(
         e = np.array(ex, dtype=np.int64)
         i, j = np.concatenate([i, e[:, 0]]), np.concatenate([j, e[:, 1]])
     lo, hi = np.minimum(i, j), np.maximum(i, j)
-    pairs = np.unique(np.stack([lo, hi], axis=1)[lo != hi], axis=0)
-    c = costs.edge_cost(pairs[:, 0], pairs[:, 1])
-    return pairs[:, 0], pairs[:, 1], c
+    key = np.unique((lo * m + hi)[lo != hi])  # one int64 key per pair (rows sort slowly)
+    lo, hi = key // m, key % m
+    return lo, hi, costs.edge_cost(lo, hi)

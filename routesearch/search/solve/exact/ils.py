@@ -250,6 +250,7 @@ def _descend(cm, nbr, tr, ws, deadline: float) -> None:
         gained = 0.0
         while state[0] < state[1] and time.perf_counter() < deadline:
             gained += _local_search(cm, nbr, tr, ws, DEPTH, EPS, LOOKS)
+            _LOADED[0] = True
         if gained <= EPS or time.perf_counter() >= deadline:
             break
     tr[4][0] = 0  # the journal starts here
@@ -366,7 +367,6 @@ def ils_tour(
         rate = step / max(time.perf_counter() - now, 1e-6)
         left = min(CHUNK_SECONDS, deadline - time.perf_counter())
         step = int(min(CHUNK, max(1.0, rate * left)))
-    _LOADED[0] = True
     return best.tolist(), int(done)
 
 
@@ -375,7 +375,8 @@ _LOADED = [False]
 
 
 def compiled_loaded() -> bool:
-    """Whether :func:`ils_tour` has run in this process: its first call loads the compiled
-    functions (0.6-0.7 s on the 2-core machine, seconds when it is loaded), which no deadline
-    can interrupt; later calls start at once."""
+    """Whether the compiled local search has run in this process (a call of :func:`ils_tour`
+    whose deadline came before its first move does not count): its first run loads the
+    compiled functions (0.25-0.7 s on the 2-core machine, seconds when it is loaded), which no
+    deadline can interrupt; later runs start at once."""
     return _LOADED[0]

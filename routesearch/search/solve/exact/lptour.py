@@ -65,8 +65,10 @@ class _Fragments:
         return _roots(self.root, np.asarray(v, dtype=np.int64))
 
 
-#: Up to this many free path ends the paths are joined by comparing every pair of ends.
-ALL_PAIRS_MAX = 3000
+#: Up to this many free path ends the paths are joined by comparing every pair of ends (a
+#: million pairs at most; the 2,131 ends of the greedy route on random 32,000 took 2.7 s by all
+#: pairs, 0.1 s by the k-d tree, whose route was no longer).
+ALL_PAIRS_MAX = 1000
 
 
 def _free_ends(fr: _Fragments) -> tuple[np.ndarray, np.ndarray]:

@@ -143,14 +143,15 @@ def dense_proof(costs: TourCosts, pi: np.ndarray) -> tuple[float, OneTree]:
     return tree.value - bound_margin(costs, pi, tree.value), tree
 
 
-def _ascent(
-    costs, tree_fn, pi, upper, deadline, max_iter, on_progress=None, every=10.0, prove=None
-):
+def _ascent(costs, tree_fn, pi, upper, deadline, max_iter, on_progress=None, prove=None, **kw):
     """Polyak-step subgradient ascent; returns (best value, best pi, iterations).
 
-    ``on_progress(bound)`` gets, every ``every`` seconds, the bound proved on the complete
-    graph for the best penalties so far (the ascent's own values may come from candidates).
+    ``on_progress(bound)`` gets, every ``every`` seconds (keyword, default 10), the bound
+    proved on the complete graph for the best penalties so far (the ascent's own values may
+    come from candidates), unless less than ``prove_seconds`` (keyword) are left before the
+    deadline: a proof takes that long, and the deadline holds.
     """
+    every, prove_seconds = kw.get("every", 10.0), kw.get("prove_seconds", 0.0)
     m = costs.size - 1
     last = time.perf_counter()
     best, best_pi = -math.inf, pi.copy()
@@ -170,7 +171,8 @@ def _ascent(
             lam, stall = lam / 2.0, 0
         if lam < 1e-4 or upper - best <= 1e-10 or time.perf_counter() > deadline:
             break
-        if on_progress is not None and time.perf_counter() - last > every:
+        now = time.perf_counter()
+        if on_progress is not None and now - last > every and deadline - now > prove_seconds:
             on_progress((prove or dense_proof)(costs, best_pi)[0])
             last = time.perf_counter()
         direction = 0.7 * g + 0.3 * g_prev
@@ -190,6 +192,7 @@ def held_karp(
     pi0: np.ndarray | None = None,
     on_progress=None,
     prove=None,
+    prove_seconds: float = 0.0,
 ) -> HeldKarp:
     """Subgradient ascent on ``w(pi)`` (Held & Karp 1971, Polyak steps towards ``upper``).
 
@@ -197,7 +200,9 @@ def held_karp(
     penalties it finds are then evaluated on the complete graph by :func:`one_tree`, which is
     what the returned bound rests on, so candidates never make the bound invalid. ``prove``,
     when given, replaces that evaluation: ``prove(costs, pi) -> (bound, tree or None)`` (the
-    sparse bound of :mod:`.sparsebound` for sets without a stored matrix).
+    sparse bound of :mod:`.sparsebound` for sets without a stored matrix). ``prove_seconds``:
+    how long such a proof takes; progress reports (``on_progress(bound)``, each a proof) are
+    skipped when less is left before ``deadline``.
 
     Examples
     --------
@@ -220,6 +225,8 @@ def held_karp(
         return sparse_one_tree(costs, p, candidates)
 
     fn = sparse if candidates else dense
-    _, pi, it = _ascent(costs, fn, pi, upper, deadline, max_iter, on_progress, prove=prove)
+    _, pi, it = _ascent(
+        costs, fn, pi, upper, deadline, max_iter, on_progress, prove, prove_seconds=prove_seconds
+    )
     proved, tree = (prove or dense_proof)(costs, pi)
     return HeldKarp(proved, pi, tree, it, tree is not None and bool(np.all(tree.degree == 2)))

@@ -221,5 +221,7 @@ def first_tour(
     if keep is not None:
         keep["tour"] = nn
     kicks = KICKS_PER_NODE * costs.size
+    if not compiled_loaded():  # the load comes first and no deadline interrupts it
+        deadline -= COMPILED_LOAD_SECONDS
     tour, done = ils_tour(costs, nn, kicks=kicks, deadline=deadline, seed=seed, keep=keep, nbr=nbr)
     return tour, f"iterated 2-opt/3-opt/Or-opt ({done} double-bridge kicks{note})"

@@ -13,8 +13,8 @@ import numpy as np
 
 from routesearch.core.metrics import LENGTH_TOL
 from routesearch.search.solve.exact.costs import TourCosts
-from routesearch.search.solve.exact.ils import ils_tour
-from routesearch.search.solve.exact.primal import KICKS_PER_NODE
+from routesearch.search.solve.exact.ils import compiled_loaded, ils_tour
+from routesearch.search.solve.exact.primal import COMPILED_LOAD_SECONDS, KICKS_PER_NODE
 
 __all__ = ["adjacent", "ils_rounds", "improve_large", "valid_tour"]
 
@@ -57,6 +57,8 @@ def improve_large(costs, tour, upper, bound, deadline, gap, seed, keep):
     """More iterated local search on a set too large for branch-and-cut, until the time is
     used (a small reserve kept), the gap is within ``gap`` or a round finds nothing."""
     t_end = deadline - 0.02 * max(deadline - time.perf_counter(), 0.0) - 0.05
+    if not compiled_loaded():  # the load comes first and no deadline interrupts it
+        t_end -= COMPILED_LOAD_SECONDS
     tour, upper, keep["rounds"] = ils_rounds(
         costs, tour, upper, t_end, seed, keep, lambda u: u - bound > max(LENGTH_TOL, gap * u)
     )

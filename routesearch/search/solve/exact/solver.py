@@ -57,11 +57,24 @@ CANDIDATES = 10
 BRANCH_CUT_MAX = 2000
 #: Share of the time limit kept back after the search's deadline.
 DEADLINE_RESERVE = 0.005
-#: Seconds kept back per orientation for the result and the exit.
-RESERVE_PER_NODE = 4e-5
-#: Time per orientation that the sparse path needs to set up (k-d tree, neighbour lists, one
-#: sparse bound); measured ~25 us at 36,864 on the shared machine, doubled.
-SECONDS_PER_NODE = 5e-5
+#: Seconds kept back per orientation for what follows the search: the result's steps and
+#: levels, the summary and the interpreter's exit (0.35 s at random 32,000 and 0.7 s at random
+#: 100,000 measured, 1.1e-5 and 7e-6 s per orientation), with a margin. The search's own phases
+#: keep their deadlines (the sparse bound's proof is budgeted, :data:`PROVE_SECONDS_PER_NODE`).
+RESERVE_PER_NODE = 1.5e-5
+#: Time per orientation that the sparse path needs before it can improve on the quick answer
+#: (neighbour lists, greedy route, loading the compiled local search, candidate edges, a
+#: subgradient step and the sparse bound proved for its penalties): 7.3e-5 s at random 32,000
+#: and 8.3e-5 s at random 100,000 measured (phases timed in the process, the other core busy),
+#: with a margin for a loaded machine.
+SECONDS_PER_NODE = 1e-4
+#: Time per orientation that proving the sparse bound (:mod:`.sparsebound`) for the ascent's
+#: penalties takes, kept back from the ascent: 2.9e-5 s at random 32,000, 4.5e-5 s at random
+#: 100,000 (the radius queries return more pairs once the penalties spread), with a margin.
+PROVE_SECONDS_PER_NODE = 6e-5
+#: The same without penalties (the quick answer's bound, else the degree bound): 1.7e-5 s at
+#: random 32,000, 2.8e-5 s at random 100,000, with a margin.
+BOUND_SECONDS_PER_NODE = 4e-5
 #: Time per edge of the complete graph that the priced LP and its elimination need (O(N^2) arrays;
 #: twice what it took at N = 2000 on the shared 2-core machine): with less time left than that
 #: the Held-Karp bound is the answer, so that the time limit holds.
@@ -253,8 +266,7 @@ def _solve(costs, t0, time_limit, gap, seed, progress, keep) -> ExactOutcome:
     # 0.5 % of the time kept back: the last LP of branch-and-cut, the result and the exit run
     # after the deadline (random:1000:1 with --time-limit 300 ended 0.57 s late on a loaded
     # machine without it)
-    # and per orientation for what follows the search: the result's steps and levels, the
-    # summary (hopf:3 under a 300-s limit ended 1.5 s late on a loaded machine without it)
+    # and per orientation for what follows the search (RESERVE_PER_NODE)
     deadline = t0 + (1.0 - DEADLINE_RESERVE) * time_limit - RESERVE_PER_NODE * costs.n
     keep["deadline"] = deadline
     n = costs.n
@@ -328,12 +340,12 @@ def _prover(costs, keep):
 
 
 def _no_time(costs, done, keep) -> ExactOutcome:
-    """The answer when the time limit is (nearly) spent before the search: a quick route
+    """The answer when the time left is shorter than the search's set-up: a quick route
     (:func:`.primal.start_tour`) and the minimum 1-tree without penalties (proved as in
-    :mod:`.onetree` or :mod:`.sparsebound`)."""
-    late = time.perf_counter() > keep["deadline"]
+    :mod:`.onetree` or :mod:`.sparsebound`), or the degree bound when not even that fits."""
     nbr = None if costs.dense is not None else neighbour_lists(costs)
     tour = start_tour(costs, nbr)
+    late = keep["deadline"] - time.perf_counter() < BOUND_SECONDS_PER_NODE * costs.size
     if late and nbr is not None:  # not even the sparse 1-tree fits: the cheapest bound
         if "tree" not in keep:
             keep["tree"] = OrientationTree(costs.quaternions(), costs.metric)
@@ -343,8 +355,8 @@ def _no_time(costs, done, keep) -> ExactOutcome:
         bound, _ = _prover(costs, keep)(costs, np.zeros(costs.size - 1))
         what = "1-tree bound"
     why = (
-        f"{what} {bound:.9f} (no penalties: the time limit was spent before the search "
-        "began; the route is the quick first route)"
+        f"{what} {bound:.9f} (no penalties: the time left was too short for the search; "
+        "the route is the quick first route)"
     )
     how = "nearest neighbour" if nbr is None else "greedy on neighbour lists"
     return done(tour, bound, why, {"first_route": how, "held_karp": bound})
@@ -369,6 +381,8 @@ def _route_and_bound(costs, deadline, seed, progress, t0, keep):
     # ascent only its penalties' 1-tree edges as the LP's first columns
     hk_share = 0.7 if large else 0.1
     hk_deadline = time.perf_counter() + hk_share * (deadline - time.perf_counter())
+    prove_seconds = 0.0 if costs.dense is not None else PROVE_SECONDS_PER_NODE * costs.size
+    hk_deadline = min(hk_deadline, deadline - prove_seconds)  # the bound is proved after it
     # large sets get no branch-and-cut: let the ascent use the time it is given
     hk = held_karp(
         costs,
@@ -377,6 +391,7 @@ def _route_and_bound(costs, deadline, seed, progress, t0, keep):
         deadline=hk_deadline,
         candidates=cand,
         max_iter=20_000 if large else min(300, 2 * costs.size),
+        prove_seconds=prove_seconds,
         on_progress=None
         if progress is None
         else (lambda b: progress(upper, b, time.perf_counter() - t0)),

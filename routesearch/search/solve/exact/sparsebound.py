@@ -24,7 +24,7 @@ import math
 import numpy as np
 
 from routesearch.core.neighbours import OrientationTree
-from routesearch.search.solve.exact.costs import TourCosts
+from routesearch.search.solve.exact.costs import TourCosts, nearest_neighbours
 from routesearch.search.solve.exact.onetree import bound_margin, special_pair
 
 __all__ = ["MAX_PAIRS_PER_NODE", "MIN_PAIRS", "SparseBound", "degree_bound", "sparse_bound"]
@@ -33,6 +33,9 @@ __all__ = ["MAX_PAIRS_PER_NODE", "MIN_PAIRS", "SparseBound", "degree_bound", "sp
 #: and at least this many pairs in all (small sets: always the exact tree).
 MAX_PAIRS_PER_NODE = 60
 MIN_PAIRS = 2_000_000
+#: Nearest neighbours per orientation in the graph whose spanning tree sets the first ``tau``
+#: (the same lists as the local search's, :data:`.ils.NEIGHBOURS`).
+NEIGHBOURS_FOR_TAU = 10
 
 
 class SparseBound:
@@ -106,11 +109,11 @@ def sparse_bound(
     m = costs.size - 1
     pi = np.asarray(pi, dtype=float)
     if tau is None:
-        idx, _ = tree.query(min(10, max(1, m - 1)))
-        i = np.repeat(np.arange(tree.n), idx.shape[1])
+        # any connected candidate graph gives a tau above the tree's largest edge; the costs'
+        # neighbour lists are kept from the search's set-up, so this costs no k-d tree pass
+        idx = nearest_neighbours(costs, NEIGHBOURS_FOR_TAU)
+        i = np.repeat(np.arange(m), idx.shape[1])
         j = idx.ravel()
-        keep = (i < m) & (j < m)
-        i, j = i[keep], j[keep]
         w = costs.edge_cost(i, j) + pi[i] + pi[j]
         k, ti, tj = _forest(m, i, j, w)
         tw = costs.edge_cost(ti, tj) + pi[ti] + pi[tj]
