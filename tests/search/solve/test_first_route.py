@@ -132,3 +132,32 @@ def test_lkh_beyond_its_full_matrix_is_refused_before_the_search():
     with pytest.raises(InvalidInputError) as err:
         shortest_route(p, time_limit=1e-3, first_route="lkh")  # refused before the time check
     assert err.value.param == "first_route" and f"{LKH_MAX - 1:,}" in str(err.value)
+
+
+def test_without_a_matrix_the_search_starts_from_the_better_descent():
+    # above DENSE_LIMIT (here: the matrix dropped) the first route starts from the greedy route
+    # or nearest neighbour, whichever is shorter after a descent; kicks only shorten it
+    import dataclasses
+    import time
+
+    from routesearch.core.grids import hopf_grid
+    from routesearch.search.solve.exact.ils import ils_tour, neighbour_lists
+    from routesearch.search.solve.exact.primal import first_tour, start_tour
+
+    q = hopf_grid(1)
+    c = dataclasses.replace(
+        tour_costs(n=len(q), closed=False, start=None, end=None, q=q), dense=None
+    )
+    nbr = neighbour_lists(c)
+    far = time.perf_counter() + 60
+    descents = {
+        "the greedy route": ils_tour(c, start_tour(c, nbr), kicks=0, deadline=far, nbr=nbr)[0],
+        "nearest neighbour": ils_tour(
+            c, two_opt_tour(c, deadline=0.0), kicks=0, deadline=far, nbr=nbr
+        )[0],
+    }
+    lengths = {k: c.tour_length(t) for k, t in descents.items()}
+    tour, source = first_tour(c, budget=3.0, nbr=nbr, use_lkh=False)
+    assert sorted(tour) == list(range(c.size))
+    assert c.tour_length(tour) <= min(lengths.values()) + 1e-12
+    assert f"from {min(lengths, key=lengths.get)} (" in source

@@ -14,7 +14,7 @@ import numpy as np
 import pytest
 from helpers import distances
 from helpers import held_karp as held_karp_dp
-from hypothesis import HealthCheck, given, settings
+from hypothesis import HealthCheck, assume, given, settings
 from hypothesis import strategies as st
 
 from routesearch.core.grids import random_orientations
@@ -121,18 +121,25 @@ def test_each_move_gains_what_it_says_and_keeps_a_tour(stored):
 )
 @settings(max_examples=40, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 def test_the_search_never_lengthens_and_keeps_the_fixed_ends(n, ends, seed, kicks):
-    q, c = _case(n, ends, seed)
+    _check_search(*_case(n, ends, seed), ends, seed, kicks, slack=1e-12)
+
+
+def _check_search(q, c, ends, seed, kicks, slack):
+    """The search from a random tour: a tour of every node, no longer than the start (lengths
+    summed from the quaternions, within ``slack``), the fixed ends kept, never below the DP
+    optimum on small sets."""
     full = _full_costs(q, c)
     start = _random_tour(c, np.random.default_rng(seed))
     tour, done = ils.ils_tour(c, start, kicks=kicks, deadline=time.perf_counter() + 60, seed=seed)
     assert sorted(tour) == list(range(c.size))
-    assert _length(full, tour) <= _length(full, start) + 1e-12
+    assert _length(full, tour) <= _length(full, start) + slack
     i = tour.index(c.size - 1)
     for f in c.forced:
         assert f in (tour[i - 1], tour[(i + 1) % len(tour)])
-    if n <= 11:
+    if len(q) <= 11:
         opt = held_karp_dp(distances(q, "quotient"), closed=ends[0], start=ends[1], end=ends[2])
         assert c.tour_length(tour) >= opt - 1e-9
+    return done
 
 
 def test_iterated_search_reaches_the_optimum_on_small_sets():
@@ -239,3 +246,44 @@ def _clock_after(reads: int):
         return 0.0 if count["n"] <= reads else 2.0
 
     return clock
+
+
+def _tied_case(n, ends, seed):
+    """``n`` of the 72 orientations of the Hopf grid r = 0, where distances tie."""
+    from routesearch.core.grids import hopf_grid
+
+    closed, start, end = ends
+    q = hopf_grid(0)[np.random.default_rng(seed).choice(72, size=n, replace=False)]
+    return q, tour_costs(n=n, closed=closed, start=start, end=end, q=q)
+
+
+def _tied_share(q, k=ils.NEIGHBOURS):
+    """Share of orientations with two of their k nearest at the same distance, from the full
+    distance matrix."""
+    d = distances(q, "quotient")
+    np.fill_diagonal(d, np.inf)
+    near = np.sort(d, axis=1)[:, :k]
+    return float(np.mean(np.any(np.diff(near, axis=1) <= ils.EPS, axis=1)))
+
+
+@pytest.mark.parametrize("grid", ["hopf", "random"])
+def test_tied_sets_are_told_from_the_full_matrix(grid):
+    for seed in range(4):
+        q, c = _tied_case(40, ENDS[1], seed) if grid == "hopf" else _case(80, ENDS[1], seed)
+        m = c.size - 1  # a closed tour's special node is its last orientation
+        assert ils.tied(c) == (_tied_share(q[:m]) >= ils.TIED_SHARE)
+        assert ils.tied(c) == (grid == "hopf")
+
+
+@given(
+    n=st.integers(10, 50),
+    ends=st.sampled_from(ENDS),
+    seed=st.integers(0, 10_000),
+)
+@settings(max_examples=25, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+def test_plateau_kicks_never_lengthen_on_tied_sets(n, ends, seed):
+    # on a tied set kicks that leave the length unchanged are kept: the tour still never gets
+    # longer (by the lengths summed from the quaternions) and keeps its fixed ends
+    q, c = _tied_case(n, ends, seed)
+    assume(ils.tied(c))
+    assert _check_search(q, c, ends, seed, 300, slack=1e-9) == 300  # kept kicks: within EPS

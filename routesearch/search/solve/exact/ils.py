@@ -3,8 +3,9 @@
 Sequential 2-opt and 3-opt moves (Lin-Kernighan's move to depth 3, :mod:`.lk`) and Or-opt
 (segments of 1-3 nodes, either way round) over nearest-neighbour lists with a queue of nodes to
 look at (don't-look bits), restarted from local double-bridge kicks (two adjacent segments
-within :data:`KICK_SPAN` positions swap places); a kicked tour is kept only when it is shorter,
-else undone from a journal of what the kick changed. Memory is O(N K): the costs come from the
+within :data:`KICK_SPAN` positions swap places); a kicked tour is kept only when it is shorter
+(or, on sets with tied distances, no longer: :func:`tied`), else undone from a journal of what
+the kick changed. Memory is O(N K): the costs come from the
 stored matrix when the set is small enough to keep one, else from the quaternions on the fly,
 and the neighbour lists from a k-d tree, so sets of thousands of orientations need no
 ``N x N`` table. Moves and kicks are local (a segment moves by shifting the shorter side; a
@@ -25,12 +26,30 @@ from numba import njit
 from routesearch.search.solve.exact.costs import TourCosts, nearest_neighbours
 from routesearch.search.solve.exact.lk import arc, keep_changes, place, three_opt_at, undo
 
-__all__ = ["compiled_loaded", "cost_arrays", "guided_neighbours", "ils_tour", "neighbour_lists"]
+__all__ = [
+    "compiled_loaded",
+    "cost_arrays",
+    "guided_neighbours",
+    "ils_tour",
+    "neighbour_lists",
+    "tied",
+]
 
 #: Neighbours per node in the move lists.
 NEIGHBOURS = 10
 #: Kicks over the whole tour (every other one) up to this many nodes: each costs O(N).
 WIDE_MAX = 5000
+#: Every this many kicks, one spans the whole tour (sets up to WIDE_MAX). From the same start
+#: and 30 s (15 s on 1,000) of kicks, every 8th against every 2nd: hopf:2 583.5725 / 583.5851
+#: rad, 40 clusters of 100 42.54 / 43.33, 20 clusters of 50 17.57 / 17.75, random 1000 153.14 /
+#: 153.06 (random sets above WIDE_MAX have none).
+WIDE_EVERY = 8
+#: Kicks that leave the length unchanged (within :data:`EPS`) are kept, not undone, on sets
+#: where at least this share of the orientations have two of their nearest others at the same
+#: distance (the Hopf grids: all of them; random and clustered sets: none). On such plateaus
+#: the search must move sideways: hopf:2 from nearest neighbour, 30 s of kicks, 583.5725 ->
+#: 583.5471 rad (the Held-Karp bound 583.5396); on clustered sets keeping them cost 0.5 %.
+TIED_SHARE = 0.5
 #: Largest position span of the two segments of a kick.
 KICK_SPAN = 50
 #: Most passes of the first descent over every node.
@@ -39,6 +58,27 @@ DESCENTS = 20
 LOOKS = 2000
 #: Smallest gain of a move (radians): below it, rounding.
 EPS = 1e-12
+
+
+def tied(costs: TourCosts) -> bool:
+    """Whether at least :data:`TIED_SHARE` of the orientations have two of their
+    :data:`NEIGHBOURS` nearest others at the same distance (within :data:`EPS`).
+
+    Examples
+    --------
+    >>> from routesearch.core.grids import hopf_grid, random_orientations
+    >>> from routesearch.search.solve.exact.costs import tour_costs
+    >>> def costs(q):
+    ...     return tour_costs(n=len(q), closed=True, start=None, end=None, q=q)
+    >>> tied(costs(hopf_grid(1))), tied(costs(random_orientations(500, 1)))
+    (True, False)
+    """
+    m = costs.size - 1
+    if m < 3:
+        return False
+    near = nearest_neighbours(costs, NEIGHBOURS)
+    d = costs.edge_cost(np.repeat(np.arange(m), near.shape[1]), near.ravel()).reshape(near.shape)
+    return bool(np.mean(np.any(np.diff(d, axis=1) <= EPS, axis=1)) >= TIED_SHARE)
 
 
 def _special_costs(costs: TourCosts) -> np.ndarray:
@@ -287,21 +327,23 @@ def _kick(cm, tr, ws, span):
 
 @njit(cache=True)
 def _kicks(cm, nbr, tr, best, ws, kicks, depth, eps):
-    """Kicks ``first .. first + count - 1`` (``kicks = (first, count)``) from ``best`` (== the
+    """Kicks ``first .. first + count - 1`` (``kicks = (first, count, wide_every, span,
+    plateau)``: every ``wide_every``-th kick spans the whole tour, the others ``span``
+    positions; ``plateau``: keep kicks that leave the length unchanged) from ``best`` (== the
     tour); returns the total shortening. A kick that does not pay is undone from the journal
     (what it changed), else kept in ``best``."""
     tour, pos = tr[0], tr[1]
     n = len(tour)
-    span = min(KICK_SPAN, n - 2)
+    first, count, wide_every, span0, plateau = kicks
+    span = min(span0, n - 2)
     gained = 0.0
-    first, count = kicks
     for t in range(first, first + count):
-        # every other kick spans the whole tour (sets up to WIDE_MAX): on clustered sets the
+        # every WIDE_EVERY-th kick spans the whole tour (sets up to WIDE_MAX): on clustered sets the
         # order of whole clusters changes only by such moves
-        wide = t % 2 == 1 and n <= WIDE_MAX
+        wide = n <= WIDE_MAX and wide_every > 0 and t % wide_every == wide_every - 1
         added = _kick(cm, tr, ws, n - 2 if wide else span)
         g = _local_search(cm, nbr, tr, ws, depth, eps, 1 << 62)  # to the end
-        if g - added > eps:
+        if g - added > eps or (plateau and g - added >= -eps):
             gained += g - added
             keep_changes(tr, best)
         elif not undo(tr):  # the journal overflowed: back to the copy
@@ -354,6 +396,7 @@ def ils_tour(
     tr = (tour, pos, jpos, jold, np.zeros(1, np.int64))
     ws = (buf, queue, np.zeros(n, np.bool_), np.zeros(2, np.int64), np.zeros(6, np.int64))
     _descend(cm, nbr, tr, ws, deadline)
+    plateau = tied(costs)
     best = tour.copy()
     if keep is not None:
         keep["tour"] = best
@@ -361,7 +404,7 @@ def ils_tour(
     _seed(int(seed))
     while n >= 8 and done < kicks and (now := time.perf_counter()) < deadline:
         step = min(step, kicks - done)
-        _kicks(cm, nbr, tr, best, ws, (done, step), DEPTH, EPS)
+        _kicks(cm, nbr, tr, best, ws, (done, step, WIDE_EVERY, KICK_SPAN, plateau), DEPTH, EPS)
         done += step
         # the next chunk sized to take about CHUNK_SECONDS, and no more than the time left
         rate = step / max(time.perf_counter() - now, 1e-6)

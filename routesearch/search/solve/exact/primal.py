@@ -217,11 +217,41 @@ def first_tour(
             note = "; LKH-3 gave no route within its share of the time"
     if not compiled_loaded() and costs.dense is not None and budget < COMPILED_LOAD_SECONDS:
         return two_opt_tour(costs, deadline=deadline), "nearest neighbour and 2-opt" + note
-    nn = start_tour(costs, nbr)
-    if keep is not None:
-        keep["tour"] = nn
-    kicks = KICKS_PER_NODE * costs.size
     if not compiled_loaded():  # the load comes first and no deadline interrupts it
         deadline -= COMPILED_LOAD_SECONDS
+    nn, start = _local_start(costs, nbr, deadline, seed, keep)
+    kicks = KICKS_PER_NODE * costs.size
     tour, done = ils_tour(costs, nn, kicks=kicks, deadline=deadline, seed=seed, keep=keep, nbr=nbr)
-    return tour, f"iterated 2-opt/3-opt/Or-opt ({done} double-bridge kicks{note})"
+    return tour, f"iterated 2-opt/3-opt/Or-opt from {start} ({done} double-bridge kicks{note})"
+
+
+#: Seconds per pair of orientations of the nearest-neighbour route on the fly (arc rows; 0.41 s
+#: at hopf:2, 4,608 orientations: 2e-8 s, doubled), and the share of the first route's budget
+#: it may take above ``DENSE_LIMIT``.
+NN_SECONDS_PER_PAIR = 4e-8
+NN_SHARE = 0.05
+
+
+def _local_start(costs, nbr, deadline, seed, keep) -> tuple[list[int], str]:
+    """The route the iterated local search starts from, and its name. With a stored matrix the
+    nearest-neighbour route; without one the greedy route on neighbour lists and, where it fits
+    in :data:`NN_SHARE` of the time, the nearest-neighbour route too, each taken to a local
+    optimum and the shorter kept: on the Hopf grids the greedy route's joins are long (hopf:2:
+    greedy 599.46 -> 584.64 rad after the descent, nearest neighbour 587.63 -> 583.84), on
+    random sets greedy's is the shorter (random:5000:1: 445.54 against 449.46)."""
+    first = start_tour(costs, nbr)
+    if keep is not None:
+        keep["tour"] = first
+    if costs.dense is not None or nbr is None:
+        return first, "nearest neighbour"
+    if NN_SECONDS_PER_PAIR * costs.size**2 > NN_SHARE * (deadline - time.perf_counter()):
+        return first, "the greedy route"
+    starts = {"the greedy route": first, "nearest neighbour": two_opt_tour(costs, deadline=0.0)}
+    best, name, length = first, "the greedy route", math.inf
+    for what, tour in starts.items():
+        t, _ = ils_tour(costs, tour, kicks=0, deadline=deadline, seed=seed, nbr=nbr)
+        if costs.tour_length(t) < length:
+            best, name, length = t, what, costs.tour_length(t)
+    if keep is not None:
+        keep["tour"] = best
+    return best, name
