@@ -331,7 +331,7 @@ def test_first_route_without_lkh_is_the_iterated_search():
     q = random_orientations(13, seed=5)
     a = arcs(q)
     out = solve_exact(q, closed=True, time_limit=20)
-    assert out.stats["first_route"].startswith("iterated 2-opt/3-opt/Or-opt")
+    assert "iterated 2-opt/3-opt/Or-opt" in out.stats["first_route"]
     check_answer(out, a, closed=True)
     assert out.status == "OPTIMAL"
     assert abs(out.length - held_karp_dp(a, closed=True)) <= LENGTH_TOL

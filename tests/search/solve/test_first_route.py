@@ -61,4 +61,4 @@ def test_a_short_budget_gets_a_whole_route_without_the_compiled_search(start, en
 
 def test_a_long_budget_gets_the_compiled_search():
     got = _first_route(40, None, None, 5 * COMPILED_LOAD_SECONDS)
-    assert got["source"].startswith("iterated 2-opt/3-opt/Or-opt")
+    assert "iterated 2-opt/3-opt/Or-opt" in got["source"]

@@ -24,6 +24,7 @@ from routesearch.search.solve.exact.branchcut import branch_and_cut
 from routesearch.search.solve.exact.costs import TourCosts
 from routesearch.search.solve.exact.ils import guided_neighbours, ils_tour
 from routesearch.search.solve.exact.lptour import greedy_tour
+from routesearch.search.solve.exact.merge import TourPool
 from routesearch.search.solve.exact.primal import KICKS_PER_NODE
 from routesearch.search.solve.exact.refine import ils_rounds, valid_tour
 from routesearch.search.solve.exact.root import add_survivors, root_lp
@@ -105,15 +106,18 @@ def prove(costs: TourCosts, tour, upper, hk, deadline, gap, seed, keep, stats, r
         return u - bound > max(LENGTH_TOL, gap * u)
 
     best = {"tour": tour, "upper": upper, "calls": 0}
+    pool = keep.get("pool") or TourPool(costs)
+    pool.add(tour)
 
     def from_lp(x, kicks, until=deadline):
         """A route from LP values ``x`` (greedy, then local search until ``until`` at the
-        latest); its length if shorter."""
+        latest, then merged with the pool of routes); its length if shorter."""
         best["calls"] += 1
         t = greedy_tour(costs, root.lp.ei[: len(x)], root.lp.ej[: len(x)], x)
         t, _ = ils_tour(
             costs, t, kicks=kicks, deadline=until, seed=seed + best["calls"], nbr=keep["nbr"]
         )
+        t = pool.merged(t, until)
         length = costs.tour_length(t)
         if valid_tour(costs, t) and length < best["upper"]:
             best.update(tour=t, upper=length)

@@ -19,6 +19,7 @@ import numpy as np
 
 from routesearch.search.solve.exact.costs import TourCosts
 from routesearch.search.solve.exact.ils import compiled_loaded, ils_tour
+from routesearch.search.solve.exact.merge import MERGE_RUNS, ils_runs
 
 __all__ = ["first_tour", "lkh_available", "lkh_tour", "start_tour", "two_opt_tour"]
 
@@ -199,7 +200,9 @@ def first_tour(
     """The best available first tour and what produced it.
 
     LKH-3 when installed; else iterated 2-opt/3-opt/Or-opt (:func:`ils_tour`, on neighbour lists
-    ``nbr`` when given) from nearest neighbour, for any size (memory O(N) beyond the costs).
+    ``nbr`` when given) from nearest neighbour, for any size (memory O(N) beyond the costs):
+    with a stored matrix, several runs merged (:func:`.merge.ils_runs`; ``keep["pool"]`` then
+    holds their tours for later merges), else one run.
     ``keep["tour"]`` holds the best tour so far while the search runs (see :func:`ils_tour`).
     """
     deadline = time.perf_counter() + budget
@@ -212,5 +215,19 @@ def first_tour(
     if keep is not None:
         keep["tour"] = nn
     kicks = KICKS_PER_NODE * costs.size
-    tour, done = ils_tour(costs, nn, kicks=kicks, deadline=deadline, seed=seed, keep=keep, nbr=nbr)
-    return tour, f"iterated 2-opt/3-opt/Or-opt ({done} double-bridge kicks)"
+    if costs.dense is None:
+        # large sets (no stored matrix): one long run; the merge's branch-and-cut is sized for
+        # the sets that get a branch-and-cut themselves
+        tour, done = ils_tour(
+            costs, nn, kicks=kicks, deadline=deadline, seed=seed, keep=keep, nbr=nbr
+        )
+        return tour, f"iterated 2-opt/3-opt/Or-opt ({done} double-bridge kicks)"
+    tour, done, pool = ils_runs(
+        costs, nn, kicks=kicks, deadline=deadline, seed=seed, keep=keep, nbr=nbr
+    )
+    if keep is not None:
+        keep["pool"] = pool
+    return tour, (
+        f"{MERGE_RUNS} runs of iterated 2-opt/3-opt/Or-opt ({done} double-bridge kicks in all), "
+        "merged"
+    )
