@@ -25,7 +25,7 @@ from routesearch.search.solve.exact.branchcut import branch_and_cut
 from routesearch.search.solve.exact.costs import DENSE_LIMIT, tour_costs
 from routesearch.search.solve.exact.ils import ils_tour
 from routesearch.search.solve.exact.onetree import held_karp, one_tree
-from routesearch.search.solve.exact.primal import lkh_available, two_opt_tour
+from routesearch.search.solve.exact.primal import two_opt_tour
 
 
 def arcs(q, metric="quotient"):
@@ -326,12 +326,11 @@ def test_ils_tour_same_seed_same_tour():
 
 
 def test_first_route_without_lkh_is_the_iterated_search():
-    if lkh_available():
-        pytest.skip("elkai installed: the first route comes from LKH-3")
     q = random_orientations(13, seed=5)
     a = arcs(q)
-    out = solve_exact(q, closed=True, time_limit=20)
+    out = solve_exact(q, closed=True, time_limit=20, first_route="local-search")
     assert "iterated 2-opt/3-opt/Or-opt" in out.stats["first_route"]
+    assert out.proof.endswith("first route by " + out.stats["first_route"])
     check_answer(out, a, closed=True)
     assert out.status == "OPTIMAL"
     assert abs(out.length - held_karp_dp(a, closed=True)) <= LENGTH_TOL
@@ -343,10 +342,9 @@ def test_routes_from_the_lp_when_the_first_route_is_poor(monkeypatch):
     import routesearch.search.solve.exact.primal as primal
 
     monkeypatch.setattr(primal, "KICKS_PER_NODE", 0)
-    monkeypatch.setattr(primal, "lkh_available", lambda: False)
     q = clusters(6, 7, 2.0, seed=3)
     a = arcs(q)
-    out = solve_exact(q, closed=True, time_limit=30)
+    out = solve_exact(q, closed=True, time_limit=30, first_route="local-search")
     check_answer(out, a, closed=True)
     assert out.stats["lp_bound"] <= out.length + 1e-12
     # against a second model (CP-SAT on the complete graph, costs rounded to 1e-6 per step)
@@ -514,3 +512,27 @@ def test_no_time_left_on_a_set_without_a_stored_matrix(closed):
     assert out.lower_bound == pytest.approx(0.5 * expect, abs=1e-8)
     assert tour_costs(n=len(q), closed=closed, start=None, end=None, q=q).dense is None
     assert out.lower_bound <= out.length
+
+
+@pytest.mark.parametrize("closed", [False, True])
+def test_time_for_a_bound_but_not_the_search_gives_the_one_tree(monkeypatch, closed):
+    # the search's set-up judged too long, a bound still in time: the route is the quick one and
+    # the bound the 1-tree without penalties, here against scipy's minimum spanning tree of the
+    # whole matrix (an open route's dummy node costs 0 to every end; a closed tour's special
+    # node is the last orientation, joined by its two shortest steps)
+    from scipy.sparse.csgraph import minimum_spanning_tree
+
+    import routesearch.search.solve.exact.solver as solver
+
+    monkeypatch.setattr(solver, "SECONDS_PER_NODE", 1e9)
+    monkeypatch.setattr(solver, "BOUND_SECONDS_PER_NODE", 0.0)
+    q = random_orientations(DENSE_LIMIT + 50, seed=4)
+    out = solve_exact(q, closed=closed, time_limit=60)
+    assert out.stats["first_route"] == "greedy on neighbour lists"
+    assert out.proof.startswith("1-tree bound") and sorted(out.order) == list(range(len(q)))
+    a = arcs(q)
+    rest = a[:-1, :-1] if closed else a
+    mst = minimum_spanning_tree(rest + 1.0).sum() - (len(rest) - 1)  # +1: scipy drops zeros
+    expect = mst + (np.sort(a[-1, :-1])[:2].sum() if closed else 0.0)
+    assert out.lower_bound == pytest.approx(expect, abs=1e-7)
+    assert out.lower_bound <= expect

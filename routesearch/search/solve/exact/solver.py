@@ -44,6 +44,7 @@ from routesearch.search.solve.exact.onetree import dense_proof, held_karp
 from routesearch.search.solve.exact.primal import first_tour, start_tour
 from routesearch.search.solve.exact.refine import improve_large, valid_tour
 from routesearch.search.solve.exact.sparsebound import degree_bound, sparse_bound
+from routesearch.search.solve.options import check_first_route
 
 __all__ = ["ENUMERATE_MAX", "LENGTH_TOL", "ExactInterrupted", "ExactOutcome", "solve_exact"]
 
@@ -56,11 +57,24 @@ CANDIDATES = 10
 BRANCH_CUT_MAX = 2000
 #: Share of the time limit kept back after the search's deadline.
 DEADLINE_RESERVE = 0.005
-#: Seconds kept back per orientation for the result and the exit.
-RESERVE_PER_NODE = 4e-5
-#: Time per orientation that the sparse path needs to set up (k-d tree, neighbour lists, one
-#: sparse bound); measured ~25 us at 36,864 on the shared machine, doubled.
-SECONDS_PER_NODE = 5e-5
+#: Seconds kept back per orientation for what follows the search: the result's steps and
+#: levels, the summary and the interpreter's exit (0.35 s at random 32,000 and 0.7 s at random
+#: 100,000 measured, 1.1e-5 and 7e-6 s per orientation), with a margin. The search's own phases
+#: keep their deadlines (the sparse bound's proof is budgeted, :data:`PROVE_SECONDS_PER_NODE`).
+RESERVE_PER_NODE = 1.5e-5
+#: Time per orientation that the sparse path needs before it can improve on the quick answer
+#: (neighbour lists, greedy route, loading the compiled local search, candidate edges, a
+#: subgradient step and the sparse bound proved for its penalties): 7.3e-5 s at random 32,000
+#: and 8.3e-5 s at random 100,000 measured (phases timed in the process, the other core busy),
+#: with a margin for a loaded machine.
+SECONDS_PER_NODE = 1e-4
+#: Time per orientation that proving the sparse bound (:mod:`.sparsebound`) for the ascent's
+#: penalties takes, kept back from the ascent: 2.9e-5 s at random 32,000, 4.5e-5 s at random
+#: 100,000 (the radius queries return more pairs once the penalties spread), with a margin.
+PROVE_SECONDS_PER_NODE = 6e-5
+#: The same without penalties (the quick answer's bound, else the degree bound): 1.7e-5 s at
+#: random 32,000, 2.8e-5 s at random 100,000, with a margin.
+BOUND_SECONDS_PER_NODE = 4e-5
 #: Time per edge of the complete graph that the priced LP and its elimination need (O(N^2) arrays;
 #: twice what it took at N = 2000 on the shared 2-core machine): with less time left than that
 #: the Held-Karp bound is the answer, so that the time limit holds.
@@ -167,6 +181,7 @@ def solve_exact(
     gap: float = 0.0,
     seed: int = 0,
     progress=None,
+    first_route: str = "auto",
 ) -> ExactOutcome:
     """Shortest route through every orientation, proved optimal or with a proved gap.
 
@@ -190,6 +205,11 @@ def solve_exact(
         Seed of the heuristics (same inputs and seed, same route).
     progress : callable or None
         Called as ``progress(best, bound, elapsed)`` during long searches.
+    first_route : {"auto", "lkh", "local-search"}
+        Where the first route comes from (:data:`~routesearch.search.solve.options.FIRST_ROUTES`):
+        LKH-3 where ``elkai`` is installed and the set fits it, else the built-in local search;
+        LKH-3 (refused when it cannot run); the built-in iterated 2-opt/3-opt/Or-opt alone.
+        The proof names the one that ran.
 
     Examples
     --------
@@ -200,11 +220,13 @@ def solve_exact(
     """
     t0 = time.perf_counter()
     n = len(angles) if angles is not None else len(np.asarray(q))
+    check_first_route(first_route, n)
     if q is not None and n > DENSE_LIMIT:
         angles = None  # arcs row by row from the quaternions: memory O(n), not n x n
     costs = tour_costs(n=n, closed=closed, start=start, end=end, angles=angles, q=q, metric=metric)
     # the best route and proved bound so far, for a signal that stops the search
     keep: dict = {"tour": None, "bound": 0.0, "why": "no bound proved yet", "steps": []}
+    keep["use_lkh"] = first_route != "local-search"
     try:
         return _solve(costs, t0, float(time_limit), gap, seed, progress, keep)
     except (KeyboardInterrupt, Terminated) as exc:
@@ -228,17 +250,23 @@ def _interrupted(costs: TourCosts, keep: dict, cause: BaseException, t0: float) 
             f"proved lower bound {lb:.9f}: {why}"
         )
     order = _route_from_tour(costs, tour)
-    return ExactOutcome(
-        order, length, lb, status, why, elapsed, {"interrupted": what}, keep["steps"]
-    )
+    why = _naming_first_route(why, keep.get("first_route"))
+    stats = {"interrupted": what}
+    if keep.get("first_route") is not None:
+        stats["first_route"] = keep["first_route"]
+    return ExactOutcome(order, length, lb, status, why, elapsed, stats, keep["steps"])
+
+
+def _naming_first_route(why: str, source: str | None) -> str:
+    """The proof with the first route's source at its end (LKH-3 or the built-in search)."""
+    return why if source is None else f"{why}; first route by {source}"
 
 
 def _solve(costs, t0, time_limit, gap, seed, progress, keep) -> ExactOutcome:
     # 0.5 % of the time kept back: the last LP of branch-and-cut, the result and the exit run
     # after the deadline (random:1000:1 with --time-limit 300 ended 0.57 s late on a loaded
     # machine without it)
-    # and per orientation for what follows the search: the result's steps and levels, the
-    # summary (hopf:3 under a 300-s limit ended 1.5 s late on a loaded machine without it)
+    # and per orientation for what follows the search (RESERVE_PER_NODE)
     deadline = t0 + (1.0 - DEADLINE_RESERVE) * time_limit - RESERVE_PER_NODE * costs.n
     keep["deadline"] = deadline
     n = costs.n
@@ -249,6 +277,7 @@ def _solve(costs, t0, time_limit, gap, seed, progress, keep) -> ExactOutcome:
         length = costs.tour_length(tour)
         lb = min(lb, length)
         status = "OPTIMAL" if length <= lb + LENGTH_TOL else "FEASIBLE"
+        why = _naming_first_route(why, stats.get("first_route"))
         return ExactOutcome(order, length, lb, status, why, time.perf_counter() - t0, stats, steps)
 
     if costs.size - 1 <= ENUMERATE_MAX:
@@ -311,12 +340,12 @@ def _prover(costs, keep):
 
 
 def _no_time(costs, done, keep) -> ExactOutcome:
-    """The answer when the time limit is (nearly) spent before the search: a quick route
+    """The answer when the time left is shorter than the search's set-up: a quick route
     (:func:`.primal.start_tour`) and the minimum 1-tree without penalties (proved as in
-    :mod:`.onetree` or :mod:`.sparsebound`)."""
-    late = time.perf_counter() > keep["deadline"]
+    :mod:`.onetree` or :mod:`.sparsebound`), or the degree bound when not even that fits."""
     nbr = None if costs.dense is not None else neighbour_lists(costs)
     tour = start_tour(costs, nbr)
+    late = keep["deadline"] - time.perf_counter() < BOUND_SECONDS_PER_NODE * costs.size
     if late and nbr is not None:  # not even the sparse 1-tree fits: the cheapest bound
         if "tree" not in keep:
             keep["tree"] = OrientationTree(costs.quaternions(), costs.metric)
@@ -326,8 +355,8 @@ def _no_time(costs, done, keep) -> ExactOutcome:
         bound, _ = _prover(costs, keep)(costs, np.zeros(costs.size - 1))
         what = "1-tree bound"
     why = (
-        f"{what} {bound:.9f} (no penalties: the time limit was spent before the search "
-        "began; the route is the quick first route)"
+        f"{what} {bound:.9f} (no penalties: the time left was too short for the search; "
+        "the route is the quick first route)"
     )
     how = "nearest neighbour" if nbr is None else "greedy on neighbour lists"
     return done(tour, bound, why, {"first_route": how, "held_karp": bound})
@@ -340,8 +369,10 @@ def _route_and_bound(costs, deadline, seed, progress, t0, keep):
     share = 0.5 if large else 0.3
     budget = share * (deadline - time.perf_counter())
     keep["nbr"] = neighbour_lists(costs)
-    tour, source = first_tour(costs, budget=budget, seed=seed, keep=keep, nbr=keep["nbr"])
-    keep["tour"] = tour
+    tour, source = first_tour(
+        costs, budget=budget, seed=seed, keep=keep, nbr=keep["nbr"], use_lkh=keep["use_lkh"]
+    )
+    keep["tour"], keep["first_route"] = tour, source
     upper = costs.tour_length(tour)
     steps.append(f"first route by {source}: {upper:.9f} rad")
     edges = list(zip(tour, tour[1:] + tour[:1], strict=True))
@@ -350,6 +381,8 @@ def _route_and_bound(costs, deadline, seed, progress, t0, keep):
     # ascent only its penalties' 1-tree edges as the LP's first columns
     hk_share = 0.7 if large else 0.1
     hk_deadline = time.perf_counter() + hk_share * (deadline - time.perf_counter())
+    prove_seconds = 0.0 if costs.dense is not None else PROVE_SECONDS_PER_NODE * costs.size
+    hk_deadline = min(hk_deadline, deadline - prove_seconds)  # the bound is proved after it
     # large sets get no branch-and-cut: let the ascent use the time it is given
     hk = held_karp(
         costs,
@@ -358,6 +391,7 @@ def _route_and_bound(costs, deadline, seed, progress, t0, keep):
         deadline=hk_deadline,
         candidates=cand,
         max_iter=20_000 if large else min(300, 2 * costs.size),
+        prove_seconds=prove_seconds,
         on_progress=None
         if progress is None
         else (lambda b: progress(upper, b, time.perf_counter() - t0)),
