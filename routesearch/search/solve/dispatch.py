@@ -39,7 +39,7 @@ from routesearch.search.solve.options import (
     check_max_step,
     check_solve_options,
 )
-from routesearch.search.solve.result import SolveResult
+from routesearch.search.solve.result import DENSE_LEVELS_MAX, SolveResult
 
 __all__ = ["METHODS", "refuse_max_step", "shortest_route"]
 
@@ -155,9 +155,10 @@ LEVEL_SECONDS_PER_PAIR = 4e-7
 #: Seconds that the exact solver's quickest answer (a first route and an unpenalised bound)
 #: takes, per pair of orientations where it keeps a table and per orientation above
 #: ``DENSE_LIMIT`` (k-d tree, neighbour lists, greedy route, degree bound, the result), measured
-#: on the shared 2-core machine: 0.9 s at 2,000 orientations; 1.2 s at random 32,000 and 3.2 s
-#: at random 100,000 (3.8e-5 and 3.2e-5 s per orientation), with a margin.
-QUICKEST_SECONDS_PER_PAIR = 2e-7
+#: on the shared 2-core machine: 0.9 s at 2,000 orientations, and the result's level table
+#: 0.46 s more; 1.2 s at random 32,000 and 3.2 s at random 100,000 (3.8e-5 and 3.2e-5 s per
+#: orientation), with a margin.
+QUICKEST_SECONDS_PER_PAIR = 3e-7
 QUICKEST_SECONDS_PER_NODE = 5e-5
 
 
@@ -238,6 +239,10 @@ def _keeps_table(p: RouteProblem) -> bool:
 def _exact(p: RouteProblem, t0, tl, gap, seed, progress, first_route) -> SolveResult:
     if p.n == 1:
         return _result(p, [0], 0.0, "OPTIMAL", "a single orientation", t0, [])
+    if p.n <= DENSE_LEVELS_MAX:
+        # the result's step levels come from the set's level table, O(n^2) (0.46 s at 2,000
+        # orientations): built first, so that it counts inside the time limit, not after it
+        p.levels  # noqa: B018
     left = tl - (time.perf_counter() - t0)
     try:
         out = solve_exact(

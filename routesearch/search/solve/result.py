@@ -334,9 +334,12 @@ class SolveResult(Result):
         ]
 
     def to_dict(self) -> dict:
-        """The route-file dict (:meth:`to_route`) plus ``levels_used`` and the level values."""
+        """The route-file dict (:meth:`to_route`) plus ``levels_used`` and ``level_values``, the
+        value of each level a step takes (``{"level": value}``; every pair's levels would be
+        ``n^2 / 2`` numbers on a set without ties: 40 MB of JSON at 2,000 orientations)."""
         d = self.to_route().to_dict()
         d["total_rotation"] = self.total_rotation
         d["levels_used"] = int(self.levels_used)
-        d["level_values"] = [float(v) for v in self.level_values]
+        used = np.unique(self.step_levels)
+        d["level_values"] = {str(int(k)): float(self.level_values[k]) for k in used}
         return d

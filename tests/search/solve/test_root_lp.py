@@ -176,3 +176,17 @@ def test_families_proved_optimal_as_a_dfj_mip_finds(name, closed):
     assert out.status == "OPTIMAL"
     assert out.length == pytest.approx(opt, abs=1e-9)
     assert out.lower_bound <= opt + 1e-12
+
+
+def test_survivors_beyond_the_limit_enter_nothing():
+    from routesearch.search.solve.exact.root import add_survivors
+
+    q = random_orientations(40, seed=6)
+    c, root = _root(q, closed=True)
+    m = root.lp.m
+    # a loose upper bound: every edge outside the LP survives elimination
+    outside = int(np.isfinite(outside_reduced_costs(full_costs(c), root.lp, root.y)).sum())
+    assert add_survivors(root, c, upper=1e3, tol=0.0, limit=outside - 1) is None
+    assert root.lp.m == m
+    excluded = add_survivors(root, c, upper=1e3, tol=0.0, limit=outside)
+    assert excluded == math.inf and root.lp.m == m + outside

@@ -42,6 +42,10 @@ SEARCH_SHARE_AFTER_LKH = 0.1
 HEURISTIC_KICKS = 5
 #: LP edges of smallest reduced cost added to each node's neighbour list.
 GUIDED = 6
+#: Seconds per edge that entering the LP and branch-and-cut on it take at least (adding the
+#: columns alone: 8 us an edge, measured with 2 million at 2,000 orientations); with more edges
+#: surviving elimination than the time left allows, the root LP's bound is the answer.
+SECONDS_PER_KEPT_EDGE = 2e-5
 
 
 def tour_from_edges(size: int, edges: list[tuple[int, int]]) -> list[int]:
@@ -140,7 +144,16 @@ def prove(costs: TourCosts, tour, upper, hk, deadline, gap, seed, keep, stats, r
         stats["guided_rounds"] = rounds
     if not open_gap(upper) or time.perf_counter() > deadline:
         return tour, bound, why
-    excluded = add_survivors(root, costs, upper, LENGTH_TOL / 2)
+    left = deadline - time.perf_counter()
+    excluded = add_survivors(
+        root, costs, upper, LENGTH_TOL / 2, limit=int(left / SECONDS_PER_KEPT_EDGE)
+    )
+    if excluded is None:
+        why += (
+            f"; more edges have a reduced cost below the gap than branch-and-cut can take in the "
+            f"{max(left, 0.0):.2g} s left, so this is the bound"
+        )
+        return best["tour"], bound, why
     lp = root.lp
     stats["edges_kept"] = int(lp.m)
     fixed = ((lp.ei == m) & np.isin(lp.ej, costs.forced)) | (

@@ -183,9 +183,12 @@ def root_lp(
     return RootLP(lp, bound, sparse, x, y, r_lo, rounds, priced, not len(neg[0]))
 
 
-def add_survivors(root: RootLP, costs: TourCosts, upper: float, tol: float) -> float:
+def add_survivors(
+    root: RootLP, costs: TourCosts, upper: float, tol: float, limit: int | None = None
+) -> float | None:
     """Add to the LP every outside edge that a route shorter than ``upper - tol`` can use
     (reduced cost below the gap); return the bound on every route through an edge left out.
+    None, and nothing added, when more than ``limit`` edges would enter.
 
     A tour through an outside edge ``e`` is at least ``bound + max(r_e, 0)``: the term of
     ``e`` in the bound moves from ``min(0, r_e)`` to ``r_e``.
@@ -194,6 +197,8 @@ def add_survivors(root: RootLP, costs: TourCosts, upper: float, tol: float) -> f
     r_out = outside_reduced_costs(c, root.lp, root.y)
     slack = upper - tol - root.bound
     add = np.nonzero(r_out < slack)
+    if limit is not None and len(add[0]) > limit:
+        return None
     if len(add[0]):
         root.lp.add_columns(add[0], add[1], c[add])
         r_out[add] = math.inf
