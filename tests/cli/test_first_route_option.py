@@ -52,7 +52,8 @@ def test_the_first_route_asked_for_is_the_one_named(tmp_path, how):
     proof = json.loads(out)["proof"]
     lkh = "first route by LKH-3 (elkai)"
     if how == "local-search":
-        assert "first route by iterated 2-opt/3-opt/Or-opt" in proof and lkh not in proof
+        assert "iterated 2-opt/3-opt/Or-opt" in proof.rsplit("first route by ", 1)[1]
+        assert lkh not in proof
     elif how == "lkh":
         assert lkh in proof
     else:  # auto: LKH-3 where it is installed

@@ -329,7 +329,7 @@ def test_first_route_without_lkh_is_the_iterated_search():
     q = random_orientations(13, seed=5)
     a = arcs(q)
     out = solve_exact(q, closed=True, time_limit=20, first_route="local-search")
-    assert out.stats["first_route"].startswith("iterated 2-opt/3-opt/Or-opt")
+    assert "iterated 2-opt/3-opt/Or-opt" in out.stats["first_route"]
     assert out.proof.endswith("first route by " + out.stats["first_route"])
     check_answer(out, a, closed=True)
     assert out.status == "OPTIMAL"

@@ -61,7 +61,7 @@ def test_a_short_budget_gets_a_whole_route_without_the_compiled_search(start, en
 
 def test_a_long_budget_gets_the_compiled_search():
     got = _first_route(40, None, None, 5 * COMPILED_LOAD_SECONDS)
-    assert got["source"].startswith("iterated 2-opt/3-opt/Or-opt")
+    assert "iterated 2-opt/3-opt/Or-opt" in got["source"]
 
 
 # --- which first route: the first_route option ---------------------------------------------
@@ -80,7 +80,7 @@ def test_local_search_is_used_when_asked_even_with_lkh_installed():
 
     p = _small_problem()
     r = shortest_route(p, time_limit=30, first_route="local-search", method="exact")
-    assert "first route by iterated 2-opt/3-opt/Or-opt" in r.proof
+    assert "iterated 2-opt/3-opt/Or-opt" in r.proof.rsplit("first route by ", 1)[1]
     assert "LKH-3" not in r.proof
     assert r.status == "OPTIMAL"
     # the optimum by dynamic programming over subsets, an independent method
@@ -118,7 +118,7 @@ def test_lkh_without_elkai_is_refused_saying_how_to_get_it(monkeypatch):
     assert err.value.param == "first_route" and "pip install elkai" in str(err.value)
     # the other choices still run, from the built-in local search
     r = shortest_route(_small_problem(), time_limit=30, first_route="auto", method="exact")
-    assert "first route by iterated 2-opt/3-opt/Or-opt" in r.proof
+    assert "iterated 2-opt/3-opt/Or-opt" in r.proof.rsplit("first route by ", 1)[1]
 
 
 def test_lkh_beyond_its_full_matrix_is_refused_before_the_search():

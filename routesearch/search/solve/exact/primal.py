@@ -20,6 +20,7 @@ import numpy as np
 
 from routesearch.search.solve.exact.costs import TourCosts
 from routesearch.search.solve.exact.ils import compiled_loaded, ils_tour
+from routesearch.search.solve.exact.merge import MERGE_RUNS, ils_runs
 
 __all__ = ["first_tour", "lkh_available", "lkh_tour", "start_tour", "two_opt_tour"]
 
@@ -202,7 +203,9 @@ def first_tour(
 
     LKH-3 when installed and ``use_lkh``; else (or when LKH-3 gives no tour in its share of the
     budget) iterated 2-opt/3-opt/Or-opt (:func:`ils_tour`, on neighbour lists ``nbr`` when
-    given) from nearest neighbour, for any size (memory O(N) beyond the costs).
+    given) from nearest neighbour, for any size (memory O(N) beyond the costs): with a stored
+    matrix, several runs merged (:func:`.merge.ils_runs`; ``keep["pool"]`` then holds their
+    tours for later merges), else one run.
     ``keep["tour"]`` holds the best tour so far while the search runs (see :func:`ils_tour`).
     """
     deadline = time.perf_counter() + budget
@@ -221,8 +224,22 @@ def first_tour(
         deadline -= COMPILED_LOAD_SECONDS
     nn, start = _local_start(costs, nbr, deadline, seed, keep)
     kicks = KICKS_PER_NODE * costs.size
-    tour, done = ils_tour(costs, nn, kicks=kicks, deadline=deadline, seed=seed, keep=keep, nbr=nbr)
-    return tour, f"iterated 2-opt/3-opt/Or-opt from {start} ({done} double-bridge kicks{note})"
+    if costs.dense is None:
+        # large sets (no stored matrix): one long run; the merge's branch-and-cut is sized for
+        # the sets that get a branch-and-cut themselves
+        tour, done = ils_tour(
+            costs, nn, kicks=kicks, deadline=deadline, seed=seed, keep=keep, nbr=nbr
+        )
+        return tour, f"iterated 2-opt/3-opt/Or-opt from {start} ({done} double-bridge kicks{note})"
+    tour, done, pool = ils_runs(
+        costs, nn, kicks=kicks, deadline=deadline, seed=seed, keep=keep, nbr=nbr
+    )
+    if keep is not None:
+        keep["pool"] = pool
+    return tour, (
+        f"{MERGE_RUNS} runs of iterated 2-opt/3-opt/Or-opt ({done} double-bridge kicks in all, "
+        f"merged{note})"
+    )
 
 
 #: Seconds per pair of orientations of the nearest-neighbour route on the fly (arc rows; 0.41 s
