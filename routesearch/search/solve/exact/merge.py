@@ -27,8 +27,10 @@ __all__ = ["MERGE_RUNS", "TourPool", "ils_runs", "merge_tours"]
 
 #: Independent local-search runs merged into the first route.
 MERGE_RUNS = 8
-#: Share of the kicks of one long run that each of the merged runs makes.
-RUN_KICKS = 1 / 4
+#: Share of the kicks of one long run that each of the merged runs makes: all of them together
+#: make as many as the one long run would (easy sets are proved as fast as from one run: curve
+#: 500 and 10 clusters of 20 in 2.8 s, where runs of a quarter each took 4.6-4.8 s).
+RUN_KICKS = 1 / 8
 #: Tours kept in a pool for later merges (the shortest distinct ones).
 POOL_SIZE = 16
 #: Share of the time left that a merge may take.
