@@ -2,6 +2,7 @@ import atexit
 import contextlib
 import os
 import shutil
+import signal
 import sys
 import tempfile
 from pathlib import Path
@@ -37,6 +38,21 @@ def _remove_cache(cache: Path) -> None:
 
 
 _private_numba_cache()
+
+
+def _interrupts_as_from_a_terminal() -> None:
+    """Let SIGINT raise KeyboardInterrupt in this process, as it does from a terminal.
+
+    A shell starts a background job (``make test &``, ``nohup``) with SIGINT ignored, and Python
+    then leaves it ignored: the tests that send SIGINT to their own process would see nothing
+    happen (and the workers of pytest-xdist inherit the same). The suite is about what the
+    tool does when interrupted, not about how it was started.
+    """
+    if signal.getsignal(signal.SIGINT) is signal.SIG_IGN:
+        signal.signal(signal.SIGINT, signal.default_int_handler)
+
+
+_interrupts_as_from_a_terminal()
 
 import pytest  # noqa: E402
 from hypothesis import settings  # noqa: E402
