@@ -23,13 +23,13 @@ from routesearch.core.metrics import LENGTH_TOL
 from routesearch.search.solve.exact.branchcut import branch_and_cut
 from routesearch.search.solve.exact.costs import TourCosts
 from routesearch.search.solve.exact.ils import guided_neighbours, ils_tour
-from routesearch.search.solve.exact.lptour import greedy_tour
+from routesearch.search.solve.exact.lptour import greedy_tour, tour_from_edges
 from routesearch.search.solve.exact.merge import TourPool
 from routesearch.search.solve.exact.primal import KICKS_PER_NODE
 from routesearch.search.solve.exact.refine import ils_rounds, valid_tour
 from routesearch.search.solve.exact.root import add_survivors, root_lp
 
-__all__ = ["ROOT_SHARE", "prove", "tour_from_edges"]
+__all__ = ["ROOT_SHARE", "prove"]
 
 #: Share of the time left that the root LP may take (the rest: local search, branch-and-cut).
 ROOT_SHARE = 0.6
@@ -46,20 +46,6 @@ GUIDED = 6
 #: columns alone: 8 us an edge, measured with 2 million at 2,000 orientations); with more edges
 #: surviving elimination than the time left allows, the root LP's bound is the answer.
 SECONDS_PER_KEPT_EDGE = 2e-5
-
-
-def tour_from_edges(size: int, edges: list[tuple[int, int]]) -> list[int]:
-    """The tour (from the special node ``size - 1``) of a Hamiltonian cycle's edges."""
-    nbr: dict[int, list[int]] = {v: [] for v in range(size)}
-    for a, b in edges:
-        nbr[a].append(b)
-        nbr[b].append(a)
-    tour, prev, node = [size - 1], None, size - 1
-    for _ in range(size - 1):
-        nxt = nbr[node][0] if nbr[node][0] != prev else nbr[node][1]
-        tour.append(nxt)
-        prev, node = node, nxt
-    return tour
 
 
 def _start_edges(tour, hk, cand) -> tuple[np.ndarray, np.ndarray]:

@@ -15,7 +15,7 @@ from numba import njit
 
 from routesearch.search.solve.exact.costs import TourCosts
 
-__all__ = ["greedy_tour"]
+__all__ = ["greedy_tour", "tour_from_edges"]
 
 
 @njit(cache=True)
@@ -162,5 +162,19 @@ def _walk(adj, n):
     for t in range(1, n):
         nxt = adj[node, 0] if adj[node, 0] != prev else adj[node, 1]
         tour[t] = nxt
+        prev, node = node, nxt
+    return tour
+
+
+def tour_from_edges(size: int, edges: list[tuple[int, int]]) -> list[int]:
+    """The tour (from the special node ``size - 1``) of a Hamiltonian cycle's edges."""
+    nbr: dict[int, list[int]] = {v: [] for v in range(size)}
+    for a, b in edges:
+        nbr[a].append(b)
+        nbr[b].append(a)
+    tour, prev, node = [size - 1], None, size - 1
+    for _ in range(size - 1):
+        nxt = nbr[node][0] if nbr[node][0] != prev else nbr[node][1]
+        tour.append(nxt)
         prev, node = node, nxt
     return tour

@@ -22,6 +22,7 @@ import numpy as np
 from routesearch.search.solve.exact.branchcut import branch_and_cut
 from routesearch.search.solve.exact.costs import TourCosts
 from routesearch.search.solve.exact.ils import ils_tour
+from routesearch.search.solve.exact.lptour import tour_from_edges
 
 __all__ = ["MERGE_RUNS", "TourPool", "ils_runs", "merge_tours"]
 
@@ -46,23 +47,6 @@ def _cycle_edges(tours) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         parts.append(np.stack([np.minimum(t, u), np.maximum(t, u)], axis=1))
     pairs, count = np.unique(np.concatenate(parts), axis=0, return_counts=True)
     return pairs[:, 0], pairs[:, 1], count
-
-
-def _tour_from_edges(size: int, ei: np.ndarray, ej: np.ndarray) -> list[int]:
-    """The tour from the special node ``size - 1`` along a Hamiltonian cycle's edges."""
-    nbr = np.full((size, 2), -1, dtype=np.int64)
-    fill = np.zeros(size, dtype=np.int64)
-    for a, b in zip(ei.tolist(), ej.tolist(), strict=True):
-        nbr[a, fill[a]] = b
-        nbr[b, fill[b]] = a
-        fill[a] += 1
-        fill[b] += 1
-    tour, prev, node = [size - 1], -1, size - 1
-    for _ in range(size - 1):
-        nxt = int(nbr[node, 0]) if nbr[node, 0] != prev else int(nbr[node, 1])
-        tour.append(nxt)
-        prev, node = node, nxt
-    return tour
 
 
 def merge_tours(costs: TourCosts, tours: list, deadline: float) -> list[int]:
@@ -102,8 +86,7 @@ def merge_tours(costs: TourCosts, tours: list, deadline: float) -> list[int]:
     )
     if out.tour_edges is None:
         return list(best)
-    e = np.asarray(out.tour_edges, dtype=np.int64)
-    tour = _tour_from_edges(costs.size, e[:, 0], e[:, 1])
+    tour = tour_from_edges(costs.size, out.tour_edges)
     return tour if costs.tour_length(tour) < upper else list(best)
 
 

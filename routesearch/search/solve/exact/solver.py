@@ -39,7 +39,8 @@ from routesearch.search.solve.exact.costs import (
     tour_costs,
 )
 from routesearch.search.solve.exact.ils import neighbour_lists
-from routesearch.search.solve.exact.lpphase import prove, tour_from_edges
+from routesearch.search.solve.exact.lpphase import prove
+from routesearch.search.solve.exact.lptour import tour_from_edges
 from routesearch.search.solve.exact.onetree import dense_proof, held_karp
 from routesearch.search.solve.exact.primal import first_tour, start_tour
 from routesearch.search.solve.exact.refine import improve_large, valid_tour
