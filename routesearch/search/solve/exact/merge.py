@@ -125,12 +125,14 @@ def ils_runs(
     seed: int,
     keep: dict | None,
     nbr: np.ndarray | None,
+    pool: TourPool | None = None,
 ) -> tuple[list[int], int, TourPool]:
     """:data:`MERGE_RUNS` runs of :func:`.ils.ils_tour` from ``start`` (seeds ``seed``,
     ``seed + 1``, ...; each ``RUN_KICKS * kicks`` kicks and an equal share of the time left),
-    merged (:func:`merge_tours`). Returns the tour, the kicks made and the pool of tours.
+    merged (:func:`merge_tours`) with each other and the tours of ``pool`` (a new pool when
+    None). Returns the tour, the kicks made and the pool of tours.
     ``keep["tour"]`` holds the best tour so far (for a signal)."""
-    pool = TourPool(costs)
+    pool = TourPool(costs) if pool is None else pool
     done = 0
     per_run = max(1, int(RUN_KICKS * kicks))
     for r in range(MERGE_RUNS):

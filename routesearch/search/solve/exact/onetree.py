@@ -22,6 +22,7 @@ from routesearch.search.solve.exact.costs import TourCosts
 
 __all__ = [
     "HeldKarp",
+    "alpha_nearest",
     "OneTree",
     "bound_margin",
     "dense_proof",
@@ -93,6 +94,53 @@ def one_tree(costs: TourCosts, pi: np.ndarray) -> OneTree:
     degree[list(pair)] += 1
     value = math.fsum(weight.tolist() + [f[pair[0]], f[pair[1]]]) - 2.0 * math.fsum(pi.tolist())
     return OneTree(value, parent, order, weight, pair, degree)
+
+
+def alpha_nearest(costs: TourCosts, tree: OneTree, pi: np.ndarray, k: int):
+    """The ``k`` alpha-nearest others of each non-special node, as index arrays ``(i, j)``.
+
+    Helsgaun's alpha-nearness (LKH, 2000): with the modified costs ``c' = c + pi_i + pi_j``,
+    ``alpha(i, j) = c'_ij - beta(i, j)``, ``beta`` the largest modified cost on the path from
+    ``i`` to ``j`` in the minimum spanning tree ``tree`` (the 1-tree for ``pi`` without its
+    special node): how much the tree must grow to contain ``ij``. Edges that join clusters
+    are alpha-near although no cluster member has them among its nearest, which is what the
+    local search's move lists lack on clustered sets. Stored matrices only: O(N^2) time and
+    memory.
+
+    Examples
+    --------
+    >>> from routesearch.search.solve.exact.costs import tour_costs
+    >>> from routesearch.core.grids import random_orientations
+    >>> c = tour_costs(n=30, closed=True, start=None, end=None, q=random_orientations(30, 1))
+    >>> pi = np.zeros(29)
+    >>> i, j = alpha_nearest(c, one_tree(c, pi), pi, 3)
+    >>> len(i), bool(np.all(i != j))
+    (87, True)
+    """
+    if costs.dense is None:
+        raise ValueError("alpha_nearest needs the stored cost matrix")
+    m = costs.size - 1
+    alpha = costs.dense + pi[:, None] + pi[None, :]
+    # Kruskal's order on the tree's edges: the edge that joins two groups is the largest on
+    # the tree path of every pair across them, so it is their beta
+    child = np.nonzero(tree.parent >= 0)[0]
+    members = [[v] for v in range(m)]
+    group = np.arange(m)
+    for v in child[np.argsort(tree.weight[child], kind="stable")]:
+        a, b = int(group[v]), int(group[tree.parent[v]])
+        if len(members[a]) < len(members[b]):
+            a, b = b, a
+        big, small = members[a], members[b]
+        w = tree.weight[v]
+        alpha[np.ix_(big, small)] -= w
+        alpha[np.ix_(small, big)] -= w
+        big.extend(small)
+        group[small] = a
+        members[b] = []
+    np.fill_diagonal(alpha, math.inf)
+    k = max(1, min(k, m - 1))
+    near = np.argpartition(alpha, k - 1, axis=1)[:, :k]
+    return np.repeat(np.arange(m), k), near.ravel()
 
 
 def bound_margin(costs: TourCosts, pi: np.ndarray, value: float) -> float:

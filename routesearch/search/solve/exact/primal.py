@@ -19,10 +19,18 @@ import time
 import numpy as np
 
 from routesearch.search.solve.exact.costs import TourCosts
-from routesearch.search.solve.exact.ils import compiled_loaded, ils_tour
+from routesearch.search.solve.exact.ils import compiled_loaded, guided_neighbours, ils_tour
 from routesearch.search.solve.exact.merge import MERGE_RUNS, ils_runs
+from routesearch.search.solve.exact.onetree import HeldKarp, alpha_nearest
 
-__all__ = ["first_tour", "lkh_available", "lkh_tour", "start_tour", "two_opt_tour"]
+__all__ = [
+    "first_tour",
+    "lkh_available",
+    "lkh_tour",
+    "start_tour",
+    "two_opt_tour",
+    "widened_runs",
+]
 
 #: Integer units per radian in the matrix handed to LKH (heuristic only: lengths are
 #: re-evaluated in real arithmetic). LKH multiplies by its PRECISION (100) in 32-bit ints.
@@ -239,6 +247,50 @@ def first_tour(
     return tour, (
         f"{MERGE_RUNS} runs of iterated 2-opt/3-opt/Or-opt ({done} double-bridge kicks in all, "
         f"merged{note})"
+    )
+
+
+#: Alpha-nearest others merged into each move list by :func:`widened_runs` (LKH's default
+#: candidate count).
+ALPHA_NEIGHBOURS = 5
+#: Share of the first route's budget that the runs on the nearest-neighbour lists take; the
+#: runs on the widened lists (:func:`widened_runs`) take the rest.
+PLAIN_SHARE = 0.5
+
+
+def widened_runs(
+    costs: TourCosts, tour: list[int], hk: HeldKarp, *, deadline: float, seed: int, keep: dict
+) -> tuple[list[int], str]:
+    """Runs of the first route's local search again, from ``tour``, on move lists widened by
+    the :data:`ALPHA_NEIGHBOURS` alpha-nearest others of each orientation for the ascent's
+    penalties (:func:`.onetree.alpha_nearest`), merged with the first runs' tours
+    (``keep["pool"]``); ``keep["nbr"]`` becomes the widened lists. Returns the tour and what
+    was done.
+
+    On clustered sets the nearest others of an orientation are its own cluster's, so the
+    nearest-neighbour lists hold no move that changes how clusters are joined: mixture-500
+    closed, eight runs of 6,250 kicks: 51.694 rad on those lists, 51.569 (LKH-3's best of 30
+    runs) on the widened ones.
+    """
+    assert hk.tree is not None and costs.dense is not None
+    nbr = guided_neighbours(
+        costs, keep["nbr"], *alpha_nearest(costs, hk.tree, hk.pi, ALPHA_NEIGHBOURS)
+    )
+    keep["nbr"] = nbr
+    kicks = KICKS_PER_NODE * costs.size
+    tour, done, _ = ils_runs(
+        costs,
+        tour,
+        kicks=kicks,
+        deadline=deadline,
+        seed=seed + MERGE_RUNS,
+        keep=keep,
+        nbr=nbr,
+        pool=keep["pool"],
+    )
+    return tour, (
+        f"then {MERGE_RUNS} runs on move lists widened by the {ALPHA_NEIGHBOURS} alpha-nearest "
+        f"({done} kicks in all), merged with the first"
     )
 
 

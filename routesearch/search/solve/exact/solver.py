@@ -42,7 +42,13 @@ from routesearch.search.solve.exact.ils import neighbour_lists
 from routesearch.search.solve.exact.lpphase import prove
 from routesearch.search.solve.exact.lptour import tour_from_edges
 from routesearch.search.solve.exact.onetree import dense_proof, held_karp
-from routesearch.search.solve.exact.primal import first_tour, start_tour
+from routesearch.search.solve.exact.primal import (
+    PLAIN_SHARE,
+    first_tour,
+    lkh_available,
+    start_tour,
+    widened_runs,
+)
 from routesearch.search.solve.exact.refine import improve_large, valid_tour
 from routesearch.search.solve.exact.sparsebound import degree_bound, sparse_bound
 from routesearch.search.solve.options import check_first_route
@@ -369,9 +375,18 @@ def _route_and_bound(costs, deadline, seed, progress, t0, keep):
     large = costs.size - 1 > BRANCH_CUT_MAX
     share = 0.5 if large else 0.3
     budget = share * (deadline - time.perf_counter())
+    first_until = time.perf_counter() + budget
     keep["nbr"] = neighbour_lists(costs)
+    # the built-in search on a stored matrix runs twice: on the nearest-neighbour lists, then,
+    # once the ascent has penalties, on lists widened by alpha-nearness (widened_runs)
+    widen = costs.dense is not None and not large and not (keep["use_lkh"] and lkh_available())
     tour, source = first_tour(
-        costs, budget=budget, seed=seed, keep=keep, nbr=keep["nbr"], use_lkh=keep["use_lkh"]
+        costs,
+        budget=budget * (PLAIN_SHARE if widen else 1.0),
+        seed=seed,
+        keep=keep,
+        nbr=keep["nbr"],
+        use_lkh=keep["use_lkh"],
     )
     keep["tour"], keep["first_route"] = tour, source
     upper = costs.tour_length(tour)
@@ -397,6 +412,12 @@ def _route_and_bound(costs, deadline, seed, progress, t0, keep):
         if progress is None
         else (lambda b: progress(upper, b, time.perf_counter() - t0)),
     )
+    if widen and "pool" in keep and hk.tree is not None and upper - hk.bound > LENGTH_TOL:
+        tour, more = widened_runs(costs, tour, hk, deadline=first_until, seed=seed, keep=keep)
+        source = f"{source}, {more}"
+        keep["tour"], keep["first_route"] = tour, source
+        upper = costs.tour_length(tour)
+        steps.append(f"{more}: {upper:.9f} rad")
     stats = {"first_route": source, "held_karp": hk.bound, "hk_iterations": hk.iterations}
     hk_why = _hk_why(hk)
     steps.append(hk_why)
