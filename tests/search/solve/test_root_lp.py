@@ -65,7 +65,7 @@ def test_pricing_matches_brute_force(closed, seed):
     q = _with_ties_and_antipodes(seed)
     c, root = _root(q, closed)
     full = full_costs(c)
-    r_lo = outside_reduced_costs(full, root.lp, root.y)
+    r_lo = outside_reduced_costs(c, root.lp, root.y)
     brute = _brute_reduced_costs(full, root.lp, root.y)
     out = np.isfinite(r_lo)
     iu = np.triu(np.ones_like(out), 1) & np.isfinite(full)
@@ -185,7 +185,7 @@ def test_survivors_beyond_the_limit_enter_nothing():
     c, root = _root(q, closed=True)
     m = root.lp.m
     # a loose upper bound: every edge outside the LP survives elimination
-    outside = int(np.isfinite(outside_reduced_costs(full_costs(c), root.lp, root.y)).sum())
+    outside = int(np.isfinite(outside_reduced_costs(c, root.lp, root.y)).sum())
     assert add_survivors(root, c, upper=1e3, tol=0.0, limit=outside - 1) is None
     assert root.lp.m == m
     excluded = add_survivors(root, c, upper=1e3, tol=0.0, limit=outside)

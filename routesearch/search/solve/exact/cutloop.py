@@ -149,7 +149,8 @@ def node_lp(lp, lower, upper, deadline, *, min_cut=True):
     """Solve a node's LP with cut rounds (``min_cut``: the root's, with every separator);
     returns ``(x, safe bound, reduced costs rounded down, duals)``.
 
-    The bound is the better of the last LP's and, when HiGHS stopped that one by the time
+    The bound is the best of the last LP's, its duals refined at the root
+    (:meth:`.lp.SubtourLP.refined_duals`) and, when HiGHS stopped the last LP by the time
     limit, the last LP solved to optimality (its multipliers, 0 on the rows added since).
     """
     lp.set_bounds(lower, upper)
@@ -173,7 +174,10 @@ def node_lp(lp, lower, upper, deadline, *, min_cut=True):
         ):
             break
     best = None
-    for cx, cy in [(x, y)] + ([kept] if kept is not None and kept[1] is not y else []):
+    tried = [(x, y)] + ([kept] if kept is not None and kept[1] is not y else [])
+    if min_cut and lp.optimal:  # the root's basis is current: its duals refined as well
+        tried.append((x, lp.refined_duals(y)))
+    for cx, cy in tried:
         full = _padded(lp, cy)
         bound, r_lo = lp.safe_bound(full, lower, upper)
         if best is None or bound > best[1]:

@@ -24,6 +24,9 @@ import numpy as np
 __all__ = ["SubtourLP", "UNIT_ROUNDOFF", "new_highs"]
 
 UNIT_ROUNDOFF = 2.0**-53
+#: Reduced costs rounded down to between this and 0 are summed again exactly (see
+#: :meth:`SubtourLP.safe_bound`).
+EXACT_NEAR = 1e-7
 
 
 def new_highs():
@@ -84,6 +87,7 @@ class SubtourLP:
         self.inf = highspy.kHighsInf
         self.basic = highspy.HighsBasisStatus.kBasic
         self.status_optimal = highspy.HighsModelStatus.kOptimal
+        self.status_ok = highspy.HighsStatus.kOk
         self.optimal = False  # whether the last solve ended at an optimum (not stopped by time)
         m = len(self.ei)
         self.h.addCols(m, self.cost, lower, upper, 0, [], [], [])
@@ -326,6 +330,57 @@ class SubtourLP:
         y[lo_rows == -math.inf] = np.minimum(y[lo_rows == -math.inf], 0.0)
         return y
 
+    def refined_duals(self, y: np.ndarray, rounds: int = 2) -> np.ndarray:
+        """``y`` refined on the last solve's basis (call right after an optimal solve).
+
+        The dual equations of the basic columns (``c_j - a_j^T y = 0``, and ``y_r = 0`` for
+        a basic row) have residuals of the order of HiGHS's dual tolerance; each round sums
+        them exactly (``math.fsum``) and corrects ``y`` by HiGHS's own factorization of the
+        basis (``getBasisTransposeSolve``). On degenerate LPs (the grids: thousands of columns
+        whose reduced cost is 0 in exact arithmetic) those columns' reduced costs then lie
+        within rounding of 0 rather than within the tolerance, and the safe bound no longer
+        loses their sum (hopf:2: 7e-9 rad). Any multipliers give a valid bound: this only
+        sharpens it.
+        """
+        status, basic = self.h.getBasicVariables()
+        basic = np.asarray(basic)
+        if len(basic) != len(self.rows):
+            return np.asarray(y, dtype=float)
+        at = self.matrix()[0]
+        edge_of = np.full(self.n_cols, -1, dtype=np.int64)
+        edge_of[self.col] = np.arange(self.m)
+        slack_of: dict[int, tuple[int, float]] = {}
+        for r, cols in enumerate(self.slacks):
+            signs = (
+                (1.0, -1.0)
+                if len(cols) == 2
+                else (1.0,)
+                if self.rows[r][2] == math.inf
+                else (-1.0,)
+            )
+            slack_of.update({c: (r, s) for c, s in zip(cols, signs, strict=True)})
+        y = np.asarray(y, dtype=float).copy()
+        for _ in range(rounds):
+            res = np.empty(len(basic))
+            for k, v in enumerate(basic.tolist()):
+                if v < 0:  # the logical of row -v - 1 (coefficient +1, cost 0)
+                    res[k] = -y[-v - 1]
+                elif edge_of[v] >= 0:
+                    e = int(edge_of[v])
+                    lo, hi = at.indptr[e], at.indptr[e + 1]
+                    terms = [float(self.cost[e])] + (
+                        -at.data[lo:hi] * y[at.indices[lo:hi]]
+                    ).tolist()
+                    res[k] = math.fsum(terms)
+                else:
+                    r, sign = slack_of[v]
+                    res[k] = math.fsum([self.slack_cost, -sign * y[r]])
+            status, delta = self.h.getBasisTransposeSolve(res)
+            if status != self.status_ok or not np.all(np.isfinite(delta)):
+                break
+            y = y + np.asarray(delta)
+        return y
+
     def safe_bound(self, y, lower, upper) -> tuple[float, np.ndarray]:
         """Real lower bound on c.x over the box [lower, upper] from multipliers ``y``, and the
         reduced costs rounded down (for fixing)."""
@@ -336,6 +391,13 @@ class SubtourLP:
         mag = np.abs(self.cost) + at @ ay
         # each reduced cost is a sum of count + 1 terms: error <= (count + 1) u mag, doubled
         r_lo = r - 2.0 * (count + 2) * UNIT_ROUNDOFF * mag
+        # near 0 the widening is most of what a negative reduced cost costs the bound (on
+        # degenerate LPs thousands of columns are there): those are summed exactly instead
+        # (correctly rounded, then one step down: the coefficients are 1, the terms exact)
+        for e in np.nonzero((r_lo < 0.0) & (r_lo > -EXACT_NEAR))[0].tolist():
+            lo, hi = at.indptr[e], at.indptr[e + 1]
+            terms = [float(self.cost[e])] + (-at.data[lo:hi] * y[at.indices[lo:hi]]).tolist()
+            r_lo[e] = max(r_lo[e], math.nextafter(math.fsum(terms), -math.inf))
         terms = np.minimum(lower * r_lo, upper * r_lo)
         # Slack columns: cost P, bounds [0, 2], coefficient +-1, so reduced cost >= P - |y_k|
         # and each contributes min(0, 2 (P - |y_k|)) at worst (two per equality row).

@@ -29,7 +29,7 @@ from routesearch.search.solve.exact.primal import KICKS_PER_NODE
 from routesearch.search.solve.exact.refine import ils_rounds, valid_tour
 from routesearch.search.solve.exact.root import add_survivors, root_lp
 
-__all__ = ["ROOT_SHARE", "prove"]
+__all__ = ["ROOT_SHARE", "priced_bound", "prove"]
 
 #: Share of the time left that the root LP may take (the rest: local search, branch-and-cut).
 ROOT_SHARE = 0.6
@@ -49,9 +49,11 @@ SECONDS_PER_KEPT_EDGE = 2e-5
 
 
 def _start_edges(tour, hk, cand) -> tuple[np.ndarray, np.ndarray]:
-    """The root LP's first columns: candidates, the route, the final 1-tree."""
+    """The root LP's first columns: candidates, the route, the final 1-tree (when the bound
+    came from the complete graph's)."""
     t = np.asarray(tour, dtype=np.int64)
-    tree = np.asarray(hk.tree.edges(), dtype=np.int64).reshape(-1, 2)
+    tree = np.asarray(hk.tree.edges() if hk.tree is not None else [], dtype=np.int64)
+    tree = tree.reshape(-1, 2)
     ei = np.concatenate([cand[0], t, tree[:, 0]])
     ej = np.concatenate([cand[1], np.roll(t, -1), tree[:, 1]])
     return ei, ej
@@ -71,6 +73,22 @@ def _cheap_pairs(root) -> tuple[np.ndarray, np.ndarray]:
     rank = np.arange(len(ends)) - first
     pick = rank < GUIDED
     return ends[pick], other[pick]
+
+
+def priced_bound(costs: TourCosts, tour, upper, hk, deadline, keep) -> tuple[float, str]:
+    """The root LP alone, for sets too large for branch-and-cut: its proved bound and what
+    proves it. The pricing takes :data:`.root.BLOCK` rows of costs at a time, computed on
+    demand, so no ``N x N`` table is held."""
+    root = root_lp(costs, _start_edges(tour, hk, keep["cand"]), upper, deadline)
+    why = (
+        f"the subtour/2-matching LP on the complete graph ({root.rounds} pricing rounds over "
+        f"every pair, {root.priced} edges priced in, {root.lp.cut_count} cuts; bound from "
+        f"HiGHS duals refined on the basis and checked in real arithmetic) proves "
+        f"{root.bound:.9f}"
+    )
+    if not root.complete:
+        why += " (pricing stopped by the time limit; every edge's reduced cost still counted)"
+    return root.bound, why
 
 
 def prove(costs: TourCosts, tour, upper, hk, deadline, gap, seed, keep, stats, report):

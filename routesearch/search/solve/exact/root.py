@@ -28,12 +28,26 @@ from routesearch.search.solve.exact.costs import TourCosts
 from routesearch.search.solve.exact.cutloop import node_lp
 from routesearch.search.solve.exact.lp import UNIT_ROUNDOFF, SubtourLP
 
-__all__ = ["RootLP", "full_costs", "price", "root_lp"]
+__all__ = [
+    "Priced",
+    "RootLP",
+    "add_survivors",
+    "cost_block",
+    "full_costs",
+    "outside_reduced_costs",
+    "price",
+    "root_lp",
+    "scan_outside",
+    "tour_edge_costs",
+]
 
 #: Rows of the cost matrix priced at once (memory: this many rows of N floats, a few times).
 BLOCK = 512
 #: Reduced costs above ``-PRICE_TOL`` do not enter the LP (they still count in the bound).
 PRICE_TOL = 1e-9
+#: Seconds per pair of tour nodes of one pricing pass over every pair, which the bound needs
+#: after the last LP (hopf:2: 1.7 s for 21 million pairs with the other core busy; doubled).
+SCAN_SECONDS_PER_PAIR = 1.6e-7
 
 
 @dataclass
@@ -51,17 +65,34 @@ class RootLP:
     complete: bool  # pricing found no negative reduced cost outside (else stopped by time)
 
 
-def full_costs(costs: TourCosts) -> np.ndarray:
-    """``(N, N)`` costs of the tour problem, the special node last (``inf``: no edge, also on
-    the diagonal). Dense costs only."""
-    if costs.dense is None:
-        raise ValueError("full_costs needs the stored cost matrix")
+def cost_block(costs: TourCosts, lo: int, hi: int) -> np.ndarray:
+    """Rows ``lo .. hi - 1`` of the ``(N, N)`` costs of the tour problem, the special node
+    last (``inf``: no edge, also on the diagonal), computed on demand: with or without a
+    stored matrix, memory ``(hi - lo) N``."""
     m = costs.size - 1
-    c = np.empty((m + 1, m + 1))
-    c[:m, :m] = costs.dense
-    c[m, :m] = c[:m, m] = costs.special
-    np.fill_diagonal(c, math.inf)
-    return c
+    out = np.empty((hi - lo, m + 1))
+    top = min(hi, m)
+    if top > lo:
+        out[: top - lo, :m] = costs.rows(np.arange(lo, top))
+        out[: top - lo, m] = costs.special[lo:top]
+    if hi > m:
+        out[m - lo, :m] = costs.special
+        out[m - lo, m] = math.inf
+    out[np.arange(hi - lo), np.arange(lo, hi)] = math.inf
+    return out
+
+
+def full_costs(costs: TourCosts) -> np.ndarray:
+    """The ``(N, N)`` costs of the tour problem (:func:`cost_block` of every row): for small
+    sets."""
+    return cost_block(costs, 0, costs.size)
+
+
+def tour_edge_costs(costs: TourCosts, i: np.ndarray, j: np.ndarray) -> np.ndarray:
+    """Costs of the node pairs ``(i, j)`` of the tour problem (``inf`` for ``i == j``)."""
+    out = costs.edge_cost(i, j)
+    out[np.asarray(i) == np.asarray(j)] = math.inf
+    return out
 
 
 def _cut_terms(lp: SubtourLP, y: np.ndarray) -> tuple:
@@ -85,9 +116,10 @@ def _cut_terms(lp: SubtourLP, y: np.ndarray) -> tuple:
     return stack(sub), np.asarray(ys, float), stack(hand), np.asarray(yb, float), total
 
 
-def price(c: np.ndarray, lp: SubtourLP, y: np.ndarray, rows: slice) -> np.ndarray:
+def price(block: np.ndarray, lp: SubtourLP, y: np.ndarray, rows: slice) -> np.ndarray:
     """Reduced costs, rounded down, of the edges from the nodes ``rows`` to every node, for
-    the sign-corrected multipliers ``y`` of ``lp``'s rows (``inf`` where there is no edge).
+    the sign-corrected multipliers ``y`` of ``lp``'s rows (``inf`` where there is no edge);
+    ``block`` holds those rows' costs (:func:`cost_block`).
 
     ``r_ij = c_ij - y_i - y_j - sum_S y_S [ij crosses S] - sum_B y_B [ij inside H_B]``, with
     ``[ij crosses S] = M_iS + M_jS - 2 M_iS M_jS``, so the sums are two matrix products. Every
@@ -101,7 +133,6 @@ def price(c: np.ndarray, lp: SubtourLP, y: np.ndarray, rows: slice) -> np.ndarra
     node = yd + a
     cross = (m_s[rows] * y_s) @ m_s.T
     inside = (h_b[rows] * y_b) @ h_b.T
-    block = c[rows]
     r = block - node[rows, None] - node[None, :] + 2.0 * cross - inside
     k = len(y_s) + len(y_b)
     mag = np.abs(block) + np.abs(yd[rows, None]) + np.abs(yd[None, :]) + 4.0 * total
@@ -109,35 +140,83 @@ def price(c: np.ndarray, lp: SubtourLP, y: np.ndarray, rows: slice) -> np.ndarra
         return np.where(np.isfinite(block), r - 2.0 * (k + 8) * UNIT_ROUNDOFF * mag, math.inf)
 
 
-def _outside(lp: SubtourLP, n: int) -> np.ndarray:
-    """Boolean ``(N, N)`` upper triangle of the edges not yet in the LP."""
-    out = np.triu(np.ones((n, n), dtype=bool), 1)
-    out[np.minimum(lp.ei, lp.ej), np.maximum(lp.ei, lp.ej)] = False
-    return out
+@dataclass
+class Priced:
+    """What pricing found among the edges outside the LP (upper triangle, ``i < j``)."""
+
+    i: np.ndarray  # the edges whose reduced cost is below the threshold asked
+    j: np.ndarray
+    r: np.ndarray  # their reduced costs, rounded down
+    negative_sum: float  # sum of min(0, r) over every outside edge, rounded down
+    rest_min: float  # smallest reduced cost of the outside edges not listed (inf: none)
 
 
-def outside_reduced_costs(c: np.ndarray, lp: SubtourLP, y: np.ndarray) -> np.ndarray:
-    """Reduced costs (rounded down) of every edge not in the LP, ``inf`` elsewhere: upper
-    triangle of an ``(N, N)`` array."""
+def scan_outside(
+    costs: TourCosts,
+    lp: SubtourLP,
+    y: np.ndarray,
+    below: float,
+    *,
+    most: int | None = None,
+    limit: int | None = None,
+) -> Priced | None:
+    """Price every edge outside the LP, :data:`BLOCK` rows of costs at a time (memory
+    ``BLOCK x N``, never ``N x N``): the edges with reduced cost below ``below`` (only the
+    ``most`` smallest when given; None as soon as more than ``limit`` are found), the sum of
+    the negative reduced costs and the smallest of the others.
+
+    The negative sum is a sum of per-block correctly rounded sums of terms of one sign, so it
+    is within ``2 u`` (relative) of the exact sum, which :func:`complete_bound` allows for.
+    """
     n = lp.n
-    out = _outside(lp, n)
-    r = np.full((n, n), math.inf)
-    for i0 in range(0, n, BLOCK):
-        rows = slice(i0, min(n, i0 + BLOCK))
-        blk = price(c, lp, y, rows)
-        r[rows] = np.where(out[rows], blk, math.inf)
+    a, b = np.minimum(lp.ei, lp.ej), np.maximum(lp.ei, lp.ej)
+    cols = np.arange(n)
+    found: list[tuple[np.ndarray, np.ndarray, np.ndarray]] = []
+    count, parts, rest = 0, [], math.inf
+    for lo in range(0, n, BLOCK):
+        hi = min(n, lo + BLOCK)
+        r = price(cost_block(costs, lo, hi), lp, y, slice(lo, hi))
+        r[cols[None, :] <= cols[lo:hi, None]] = math.inf  # each edge once, as i < j
+        mine = (a >= lo) & (a < hi)
+        r[a[mine] - lo, b[mine]] = math.inf  # the LP's own columns
+        parts.append(math.fsum(r[r < 0.0].tolist()))
+        hit = r < below
+        ri, rj = np.nonzero(hit)
+        found.append((ri + lo, rj, r[ri, rj]))
+        count += len(ri)
+        if limit is not None and count > limit:
+            return None
+        r[hit] = math.inf
+        rest = min(rest, float(r.min(initial=math.inf)))
+        if most is not None and count > most:
+            fi, fj, fr = (np.concatenate(v) for v in zip(*found, strict=True))
+            keep = np.argsort(fr, kind="stable")[:most]
+            rest = min(rest, float(np.delete(fr, keep).min(initial=math.inf)))
+            found, count = [(fi[keep], fj[keep], fr[keep])], most
+    fi, fj, fr = (np.concatenate(v) for v in zip(*found, strict=True))
+    order = np.lexsort((fj, fi, fr))  # by reduced cost, ties by the pair: deterministic
+    total = math.fsum(parts)
+    return Priced(fi[order], fj[order], fr[order], total, rest)
+
+
+def outside_reduced_costs(costs: TourCosts, lp: SubtourLP, y: np.ndarray) -> np.ndarray:
+    """Reduced costs (rounded down) of every edge not in the LP, ``inf`` elsewhere, as the
+    upper triangle of an ``(N, N)`` array: for small sets (:func:`scan_outside` prices any
+    size without it)."""
+    out = scan_outside(costs, lp, y, math.inf)
+    assert out is not None  # no limit
+    r = np.full((lp.n, lp.n), math.inf)
+    r[out.i, out.j] = out.r
     return r
 
 
-def complete_bound(sparse: float, r_out: np.ndarray) -> float:
+def complete_bound(sparse: float, negative_sum: float) -> float:
     """The bound on every tour of the complete graph: the LP columns' safe bound plus every
-    outside edge's negative reduced cost (correctly rounded, less its rounding)."""
-    neg = r_out[r_out < 0.0]
-    if not len(neg):
+    outside edge's negative reduced cost (their sum, less its rounding)."""
+    if negative_sum == 0.0:
         return sparse
-    s = math.fsum(neg.tolist())
-    total = sparse + s
-    return total - 4.0 * UNIT_ROUNDOFF * (abs(sparse) + abs(s) + abs(total))
+    total = sparse + negative_sum
+    return total - 4.0 * UNIT_ROUNDOFF * (abs(sparse) + abs(negative_sum) + abs(total))
 
 
 def root_lp(
@@ -151,36 +230,35 @@ def root_lp(
     """The subtour/2-matching LP on the complete graph, by pricing from ``edges`` (node pairs;
     the forced end edges are added). Stops at ``deadline`` (the bound is then still valid:
     the reduced costs of every outside edge are counted)."""
-    c = full_costs(costs)
     n = costs.size
     sp = n - 1
     ei, ej = (np.asarray(e, dtype=np.int64) for e in edges)
     forced = np.asarray(costs.forced, dtype=np.int64)
     ei, ej = np.concatenate([ei, np.full(len(forced), sp)]), np.concatenate([ej, forced])
     lo_e, hi_e = np.minimum(ei, ej), np.maximum(ei, ej)
-    keep = (lo_e != hi_e) & np.isfinite(c[lo_e, hi_e])
+    keep = (lo_e != hi_e) & np.isfinite(tour_edge_costs(costs, lo_e, hi_e))
     pairs = np.unique(np.stack([lo_e[keep], hi_e[keep]], axis=1), axis=0)
     ei, ej = pairs[:, 0], pairs[:, 1]
     fixed = (ej == sp) & np.isin(ei, forced) | (ei == sp) & np.isin(ej, forced)
-    lp = SubtourLP(n, ei, ej, c[ei, ej], fixed.astype(float), np.ones(len(ei)), slack_cost(upper))
+    cost = tour_edge_costs(costs, ei, ej)
+    lp = SubtourLP(n, ei, ej, cost, fixed.astype(float), np.ones(len(ei)), slack_cost(upper))
     per_round = per_round or max(100, n)
     rounds = priced = 0
+    lp_deadline = deadline - SCAN_SECONDS_PER_PAIR * n * n  # the last pass comes after it
     while True:
         lower = np.zeros(lp.m)
         lower[: len(fixed)] = fixed
-        x, sparse, r_lo, y = node_lp(lp, lower, np.ones(lp.m), deadline)
+        x, sparse, r_lo, y = node_lp(lp, lower, np.ones(lp.m), lp_deadline)
         y = lp.signed_duals(y)
-        r_out = outside_reduced_costs(c, lp, y)
-        neg = np.nonzero(r_out < -PRICE_TOL)
+        neg = scan_outside(costs, lp, y, -PRICE_TOL, most=per_round)
+        assert neg is not None  # no limit
         rounds += 1
-        if not len(neg[0]) or time.perf_counter() > deadline:
+        if not len(neg.i) or time.perf_counter() > lp_deadline:
             break
-        worst = np.argsort(r_out[neg], kind="stable")[:per_round]
-        ni, nj = neg[0][worst], neg[1][worst]
-        lp.add_columns(ni, nj, c[ni, nj])
-        priced += len(ni)
-    bound = complete_bound(sparse, r_out)
-    return RootLP(lp, bound, sparse, x, y, r_lo, rounds, priced, not len(neg[0]))
+        lp.add_columns(neg.i, neg.j, tour_edge_costs(costs, neg.i, neg.j))
+        priced += len(neg.i)
+    bound = complete_bound(sparse, neg.negative_sum)
+    return RootLP(lp, bound, sparse, x, y, r_lo, rounds, priced, not len(neg.i))
 
 
 def add_survivors(
@@ -193,18 +271,14 @@ def add_survivors(
     A tour through an outside edge ``e`` is at least ``bound + max(r_e, 0)``: the term of
     ``e`` in the bound moves from ``min(0, r_e)`` to ``r_e``.
     """
-    c = full_costs(costs)
-    r_out = outside_reduced_costs(c, root.lp, root.y)
     slack = upper - tol - root.bound
-    add = np.nonzero(r_out < slack)
-    if limit is not None and len(add[0]) > limit:
+    found = scan_outside(costs, root.lp, root.y, slack, limit=limit)
+    if found is None:
         return None
-    if len(add[0]):
-        root.lp.add_columns(add[0], add[1], c[add])
-        r_out[add] = math.inf
-    left = r_out[np.isfinite(r_out)]
-    if not len(left):
+    if len(found.i):
+        root.lp.add_columns(found.i, found.j, tour_edge_costs(costs, found.i, found.j))
+    if found.rest_min == math.inf:
         return math.inf
-    low = float(np.maximum(left.min(), 0.0))
+    low = max(found.rest_min, 0.0)
     ex = root.bound + low
     return ex - 4.0 * UNIT_ROUNDOFF * (abs(root.bound) + low + abs(ex))

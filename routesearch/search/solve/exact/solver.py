@@ -39,7 +39,7 @@ from routesearch.search.solve.exact.costs import (
     tour_costs,
 )
 from routesearch.search.solve.exact.ils import neighbour_lists
-from routesearch.search.solve.exact.lpphase import prove
+from routesearch.search.solve.exact.lpphase import priced_bound, prove
 from routesearch.search.solve.exact.lptour import tour_from_edges
 from routesearch.search.solve.exact.onetree import dense_proof, held_karp
 from routesearch.search.solve.exact.primal import (
@@ -62,6 +62,14 @@ CANDIDATES = 10
 #: Above this many orientations no branch-and-cut is tried: the answer is the best route and
 #: the Held-Karp bound (an LP of that size does not close in minutes in this implementation).
 BRANCH_CUT_MAX = 2000
+#: Up to this many orientations the sets above BRANCH_CUT_MAX still get the root LP, priced
+#: over every pair without an n x n table (:func:`.lpphase.priced_bound`): at hopf:2 (4,608)
+#: it proves 583.539647452 (the optimum) in 47-65 s wall with the other core busy (30 s CPU),
+#: 0.4 GB, where the Held-Karp ascent stops 1.6e-3 rad lower.
+PRICED_LP_MAX = 5000
+#: Time kept for that LP after the local search: seconds per pair of tour nodes (hopf:2:
+#: 30 s CPU for 21 million pairs, so 1.4e-6, rounded up).
+LP_SECONDS_PER_PAIR = 1.5e-6
 #: Share of the time limit kept back after the search's deadline.
 DEADLINE_RESERVE = 0.005
 #: Seconds kept back per orientation for what follows the search: the result's steps and
@@ -295,8 +303,10 @@ def _solve(costs, t0, time_limit, gap, seed, progress, keep) -> ExactOutcome:
         return _no_time(costs, done, keep)
     large = costs.size - 1 > BRANCH_CUT_MAX
     tour, upper, hk, stats, hk_why = _route_and_bound(costs, deadline, seed, progress, t0, keep)
+    lp_time = LP_SECONDS_PER_PAIR * costs.size**2 if _priced(costs) else 0.0
     if large and upper - hk.bound > max(LENGTH_TOL, gap * upper):
-        tour, upper = improve_large(costs, tour, upper, hk.bound, deadline, gap, seed, keep)
+        until = deadline - lp_time
+        tour, upper = improve_large(costs, tour, upper, hk.bound, until, gap, seed, keep)
         stats["ils_rounds"] = keep.get("rounds", 0)
         if progress is not None:
             progress(upper, hk.bound, time.perf_counter() - t0)
@@ -304,16 +314,24 @@ def _solve(costs, t0, time_limit, gap, seed, progress, keep) -> ExactOutcome:
         t = tour_from_edges(costs.size, hk.tree.edges())
         if valid_tour(costs, t) and costs.tour_length(t) < upper:
             tour, upper = t, costs.tour_length(t)
-    if upper - hk.bound <= LENGTH_TOL or costs.dense is None or large:
-        why = (
-            hk_why
-            if upper - hk.bound <= LENGTH_TOL
-            else (
-                hk_why + f"; {n} orientations are more than the {BRANCH_CUT_MAX} of the "
+    bound, why = hk.bound, hk_why
+    # with less than half its time left the LP could not finish
+    lp_fits = lp_time and deadline - time.perf_counter() >= 0.5 * lp_time
+    if lp_fits and upper - bound > max(LENGTH_TOL, gap * upper):
+        lp_bound, lp_why = priced_bound(costs, tour, upper, hk, deadline, keep)
+        stats["lp_bound"] = lp_bound
+        if lp_bound > bound:
+            bound, why = lp_bound, f"{hk_why}; {lp_why}"
+            keep["bound"], keep["why"] = bound, why
+            if progress is not None:
+                progress(upper, bound, time.perf_counter() - t0)
+    if upper - bound <= LENGTH_TOL or costs.dense is None or large:
+        if upper - bound > LENGTH_TOL:
+            why += (
+                f"; {n} orientations are more than the {BRANCH_CUT_MAX} of the "
                 "branch-and-cut, so this is the bound"
             )
-        )
-        return done(tour, hk.bound, why, stats)
+        return done(tour, bound, why, stats)
     if gap > 0 and (upper - hk.bound) <= gap * upper:
         return done(tour, hk.bound, hk_why + f"; within the requested gap {gap:g}", stats)
     if deadline - time.perf_counter() < SECONDS_PER_EDGE * costs.size**2:
@@ -322,6 +340,11 @@ def _solve(costs, t0, time_limit, gap, seed, progress, keep) -> ExactOutcome:
     return _lp_phase(
         costs, tour, upper, hk, deadline, gap, progress, t0, stats, hk_why, done, keep, seed
     )
+
+
+def _priced(costs) -> bool:
+    """Whether a set too large for branch-and-cut still gets the priced root LP."""
+    return BRANCH_CUT_MAX < costs.size - 1 <= PRICED_LP_MAX
 
 
 def _setup_seconds(costs) -> float:
@@ -395,7 +418,7 @@ def _route_and_bound(costs, deadline, seed, progress, t0, keep):
     cand = keep["cand"] = candidate_edges(costs, CANDIDATES, edges)
     # large: the rest for more local search; otherwise the priced LP gives the bound, and the
     # ascent only its penalties' 1-tree edges as the LP's first columns
-    hk_share = 0.7 if large else 0.1
+    hk_share = 0.1 if not large else 0.2 if _priced(costs) else 0.7
     hk_deadline = time.perf_counter() + hk_share * (deadline - time.perf_counter())
     prove_seconds = 0.0 if costs.dense is not None else PROVE_SECONDS_PER_NODE * costs.size
     hk_deadline = min(hk_deadline, deadline - prove_seconds)  # the bound is proved after it
