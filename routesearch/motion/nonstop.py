@@ -53,6 +53,7 @@ from routesearch.motion.nonstop_planning import (
     Plan,
     check_resolution,
     nonstop_plan,
+    repeated_nodes,
     route_geometry,
     spline_timing_of,
     unscale,
@@ -97,6 +98,8 @@ class NonstopMotion:
         The quaternions the motion passes (or passes near, with a tolerance), at ``times``.
     times : ndarray
         When each node is passed (closest approach for fly-by nodes); ``times[-1] = duration``.
+        A node repeating the one before it (q or -q, a zero-length step) is passed with it, at
+        the same time.
     stops : ndarray of int
         Interior nodes where the motion comes to rest because that is faster there.
     closest_approach : ndarray
@@ -157,7 +160,12 @@ class NonstopMotion:
             tolerance = check_limit(tolerance, "tolerance")
             if tolerance >= math.pi:
                 raise InvalidInputError("must be an angle below π rad", param="tolerance")
-        self.nodes, self._tangents, self._arcs = route_geometry(quaternions, shortest, closed)
+        repeats = repeated_nodes(quaternions, shortest, closed)
+        if repeats is None:
+            self.nodes, self._tangents, self._arcs = route_geometry(quaternions, shortest, closed)
+        else:  # the distinct nodes (already signed and closed), expanded again at the end
+            self.nodes, self._tangents, self._arcs = route_geometry(repeats[1], False, False)
+        self._arc_nodes = self.nodes
         self.shortest, self.closed = bool(shortest), bool(closed)
         self.limits = limits if limited else None
         self.omega_max = limits.omega_max if limited else None
@@ -198,6 +206,16 @@ class NonstopMotion:
         self.stops = np.flatnonzero(plan.kind[1:-1] == 0) + 1
         self.closest_approach = plan.approach
         self.plan = plan
+        if repeats is not None:
+            self._expand(*repeats[::2])
+
+    def _expand(self, nodes: np.ndarray, group: np.ndarray) -> None:
+        """Node attributes for every node, a repeated one with its twin's time and approach."""
+        self.nodes = nodes
+        self.times = self.times[group]
+        self.closest_approach = self.closest_approach[group]
+        self.stops = np.flatnonzero(np.isin(group, self.stops))
+        self.stops = self.stops[(self.stops > 0) & (self.stops < len(nodes) - 1)]
 
     def _build(self, plan: Plan, limits: Limits) -> None:
         """The piece table: per step the out-half of node k, the arc, the in-half of node k+1."""
@@ -280,7 +298,7 @@ class NonstopMotion:
             pos, vel, acc, jerk = self._profiles.evaluate(k, tau[arc])
             rates = [0.5 * (self._arc_offset[k] + pos), 0.5 * vel, 0.5 * acc, 0.5 * jerk]
             part = [np.empty((int(arc.sum()), 4)) for _ in out]
-            slerp_state(part, self.nodes[k], self._tangents[k], *rates[: len(out)])
+            slerp_state(part, self._arc_nodes[k], self._tangents[k], *rates[: len(out)])
             for o, p in zip(out, part, strict=True):
                 o[arc] = p
         blend = ~arc

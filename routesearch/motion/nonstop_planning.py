@@ -211,6 +211,26 @@ def _candidates(nodes, tangents, arcs, radii, code: int, points: int):
     return pk, valid, near
 
 
+def repeated_nodes(quaternions, shortest, closed):
+    """(the motion's nodes, the distinct nodes, the index of each node among them) when some
+    node repeats the one before it (q or -q: a zero-length step), else None.
+
+    A repeated node is passed with its twin: the motion is that of the distinct nodes.
+    """
+    nodes = motion_quaternions(quaternions, shortest=shortest, closed=closed)
+    repeat = np.all(nodes[1:] == nodes[:-1], axis=1)
+    if not repeat.any():
+        return None
+    keep = np.concatenate([[True], ~repeat])
+    if keep.sum() < 2:
+        raise InvalidInputError(
+            "every node is the same orientation (q or -q): there is no motion to time; give "
+            "two different orientations at least",
+            param="quaternions",
+        )
+    return nodes, nodes[keep], np.cumsum(keep) - 1
+
+
 def route_geometry(quaternions, shortest, closed):
     nodes = motion_quaternions(quaternions, shortest=shortest, closed=closed)
     nodes, _, half, tangents = great_arcs(nodes, False)

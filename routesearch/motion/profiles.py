@@ -309,7 +309,8 @@ def _durations(va, vb, d, limits: Limits) -> np.ndarray:
     r1, h1, _ = speed_change(np.where(full, limits.omega_max - va, (lo - va) + excess), a, j)
     r2, h2, _ = speed_change(np.where(full, limits.omega_max - vb, (lo - vb) + excess), a, j)
     covered = _distance(vp, va, vb, a, j, excess=np.where(full, vp - lo, excess))
-    cruise = np.where(full, np.maximum(d - covered, 0.0) / vp, 0.0)
+    # a zero-length profile has vp = 0: divide only where there is a cruise
+    cruise = np.divide(np.maximum(d - covered, 0.0), vp, out=np.zeros_like(d), where=full)
     if not np.all(np.isfinite(cruise)):
         raise InvalidInputError("the motion's duration would not be finite", param="omega_max")
     return np.stack([r1, h1, r1, cruise, r2, h2, r2], axis=-1)

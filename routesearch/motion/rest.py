@@ -104,6 +104,8 @@ class RouteMotion:
         The quaternions actually interpolated (after the sign choice). The motion passes through
         ``nodes[k]`` exactly at ``times[k]``.
     times : ndarray, shape (n + 1,)
+        Node times. Under limits a zero-length step (an orientation repeated, as q or -q)
+        takes no time: its two nodes share one time.
     flipped : ndarray of bool, shape (n + 1,)
         Which input quaternions were negated (always all False if ``shortest=False``).
     arc_angles : ndarray, shape (n,)
@@ -162,7 +164,15 @@ class RouteMotion:
             duration=None if duration is None else check_duration(duration),
         )
         if limits is not None:
-            t = check_node_times(timing.times, k)
+            if not np.any(theta > 0):
+                raise InvalidInputError(
+                    "every node is the same orientation (q or -q): there is no motion to time "
+                    "under the limits; give two different orientations at least",
+                    param="quaternions",
+                )
+            # given times were checked above; times from the limits may repeat where a step
+            # has zero length (a repeated orientation is passed at the same instant)
+            t = np.asarray(timing.times, dtype=np.float64)
         elif times is None:
             d = 1.0 if duration is None else check_duration(duration)
             t = np.linspace(0.0, d, k)
@@ -299,6 +309,8 @@ class RouteMotion:
             slerp_state(out, a, u, *(0.5 * x for x in rates[: len(out)]))
             return
         step = self._step[idx]
+        # a zero-length step under limits takes no time (θ = 0 there: the body holds still)
+        step = np.where(step > 0, step, 1.0)
         s = t - self._start[idx]
         s /= step
         theta = self._theta[idx]
