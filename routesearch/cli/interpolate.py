@@ -99,7 +99,12 @@ def _summary(args, motion, samples) -> str:
     if samples.jerk is not None:
         text += f", peak |jerk| {np.linalg.norm(samples.jerk, axis=1).max():.6g} rad/s^3"
     text += " (on the samples)"
-    if args.mode == "nonstop":
+    if args.mode == "nonstop" and getattr(motion, "method", None) == "spline":
+        text += (
+            "; the C2 spline through the nodes retimed time-optimally (faster here than arcs "
+            "joined by corner blends)"
+        )
+    elif args.mode == "nonstop":
         text += "; great arcs and corner blends chosen node by node for the shortest time"
     elif "lower_bound_s" in facts:
         text += f"; the {facts['law']} law"
@@ -191,15 +196,21 @@ def register(sub) -> None:
         "interpolate",
         help="sample the smooth motion along a route (q, R, angular velocity, acceleration)",
         description="Smooth motion through the route's orientations. --mode rest (default): "
-        "slerp on each step with the paper's time law f(s) = 6s^5 - 15s^4 + 10s^3, at rest at "
-        "every node. --mode nonstop: a C2 path through every node, from rest to rest without "
-        "stopping, time-optimal under --omega-max and --alpha-max. With the limits the time "
-        "follows from them (rest: each step its quintic minimum); --duration stretches it. "
+        "slerp on each step, at rest at every node, with the paper's time law f(s) = 6s^5 - "
+        "15s^4 + 10s^3 (without limits) or --law. --mode nonstop: through every node (or "
+        "within --tolerance of it), from "
+        "rest to rest, stopping only at nodes where that is faster, under --omega-max and "
+        "--alpha-max (and --jerk-max): great arcs joined by corner blends, or the C2 spline "
+        "through the nodes retimed, whichever is faster. With the limits the time follows "
+        "from them (rest: each step the shortest its --law allows, by default the "
+        "time-optimal law); --duration stretches it. "
         "Signs: a quotient-metric route moves the short way (sign-aligned quaternions), a "
         "paper-metric route between its quaternions as given; --shortest / --as-given override. "
         "Writes N equally spaced samples from start to end inclusive. Columns: t (s), q_w..q_z, "
         "R11..R33 (row-major, r = R r0), omega_x..z (rad/s, space frame), omega_body_x..z (body "
-        "frame), alpha_x..z (rad/s^2, space frame). A closed route returns to its start.",
+        "frame), alpha_x..z (rad/s^2, space frame). A closed route returns to its start "
+        "(under a symmetry, to the start's "
+        "equivalent nearest the last node).",
     )
     p.add_argument(
         "route", metavar="ROUTE", help="route file (schema routesearch.route/1; JSON or .npz)"
@@ -239,7 +250,8 @@ def register(sub) -> None:
         "--mode",
         choices=("rest", "nonstop"),
         default="rest",
-        help="rest: stop at every node (the paper's law); nonstop: fly through (default rest)",
+        help="rest: stop at every node (time law: --law); nonstop: pass the nodes without "
+        "stopping where that is faster (default rest)",
     )
     p.add_argument(
         "--omega-max", type=limit_arg("omega_max"), metavar="W", help="|omega| limit, rad/s"
