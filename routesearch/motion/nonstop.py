@@ -45,7 +45,7 @@ import numpy as np
 
 from routesearch.errors import InvalidInputError, mention
 from routesearch.motion.blends import evaluate_pieces
-from routesearch.motion.checks import check_duration
+from routesearch.motion.checks import check_duration, check_nodes
 from routesearch.motion.laws import check_total_time, motion_report
 from routesearch.motion.limits import check_limit
 from routesearch.motion.nonstop_planning import (
@@ -153,6 +153,7 @@ class NonstopMotion:
                 f"a jerk limit needs {mention('omega_max', None)} and {mention('alpha_max', None)}",
                 param="jerk_max",
             )
+        check_nodes(quaternions)  # at least two finite unit quaternions, as rest motion asks
         grid = check_resolution(resolution)
         limited = omega_max is not None
         limits = Limits(omega_max, alpha_max, jerk_max) if limited else Limits(1.0, 1.0)

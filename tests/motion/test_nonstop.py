@@ -207,3 +207,12 @@ def test_bad_sample_times_and_counts():
         m.sample(1)
     s = m.sample(101)
     assert s.table().shape == (101, 25)
+
+
+@pytest.mark.parametrize("make", [NonstopMotion, RouteMotion])
+@pytest.mark.parametrize("kwargs", [{"omega_max": 1.0, "alpha_max": 1.0}, {"duration": 2.0}])
+def test_one_node_is_not_a_motion(make, kwargs):
+    # a single orientation has nothing to move through: refused as the rest motion refuses it
+    with pytest.raises(InvalidInputError, match="at least two nodes") as err:
+        make([[1.0, 0.0, 0.0, 0.0]], shortest=True, **kwargs)
+    assert err.value.param == "quaternions"
