@@ -16,7 +16,7 @@ def _sample_count(text: str) -> int:
     """An integer sample count; also accepts integral scientific notation such as 1e6. How
     many are accepted is the library's check (motion.sampling.check_samples), at sampling."""
     if len(text) > 30:
-        raise argparse.ArgumentTypeError(f"expected an integer, got {text[:30]!r}...")
+        raise argparse.ArgumentTypeError(f"expected an integer >= 2, got {text[:30]!r}...")
     try:
         return int(text)
     except ValueError:
@@ -26,7 +26,7 @@ def _sample_count(text: str) -> int:
     except ValueError:
         x = float("nan")
     if not x.is_integer():
-        raise argparse.ArgumentTypeError(f"expected an integer, got {text!r}")
+        raise argparse.ArgumentTypeError(f"expected an integer >= 2 (1e6 allowed), got {text!r}")
     return int(x)
 
 
