@@ -197,6 +197,10 @@ def rest_timing(
 def motion_report(law: str, limits: Limits | None, duration: float, rotation_angles) -> dict:
     """Law, limits, duration, and under limits the lower bound and the ratio to it.
 
+    ``rotation_angles`` are the motion's steps (in [0, 2π): quaternions taken as given may turn
+    the long way); ``total_rotation_rad`` is their sum. The bound is that of any motion through
+    the same orientations, which may turn each step the short way, min(θ, 2π - θ).
+
     Examples
     --------
     >>> r = motion_report("trapezoid", Limits(1, 10), 2.2, [2.0])
@@ -206,8 +210,9 @@ def motion_report(law: str, limits: Limits | None, duration: float, rotation_ang
     out: dict = {"law": law, "duration_s": float(duration)}
     if limits is None:
         return out
-    total = math.fsum(np.asarray(rotation_angles, dtype=np.float64).tolist())
-    bound = limits.bound(total)
+    theta = np.asarray(rotation_angles, dtype=np.float64)
+    total = math.fsum(theta.tolist())
+    bound = limits.bound(math.fsum(np.minimum(theta, 2.0 * math.pi - theta).tolist()))
     out.update(
         omega_max=limits.omega_max,
         alpha_max=limits.alpha_max,

@@ -383,7 +383,9 @@ class RouteMotion:
         """The law, the limits, the duration and (under limits) its lower bound, as plain values.
 
         The bound is Σθ/ω_max + ω_max/α_max over the steps' rotation angles θ (body angles,
-        twice the S³ arcs), or 2 sqrt(Σθ/α_max) when the speed limit cannot be reached.
+        twice the S³ arcs; the smaller rotation where a step as given turns the long way), or
+        2 sqrt(Σθ/α_max) when the speed limit cannot be reached: no motion through the same
+        orientations is faster.
         """
         return motion_report(self._law, self.limits, self.duration, self.rotation_angles)
 
