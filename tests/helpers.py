@@ -161,3 +161,20 @@ def random_walk_route(seed: int, n: int, step: float, *, flip_signs: bool = Fals
         r = np.concatenate([[np.cos(arc)], np.sin(arc) * axis])
         q.append(quaternion_multiply(q[-1], r) * (rng.choice([-1.0, 1.0]) if flip_signs else 1.0))
     return np.array(q)
+
+
+def ruckig_duration(distance, w, a, j=None, va=0.0, vb=0.0) -> float:
+    """ruckig's time-optimal duration of one degree of freedom over ``distance`` from speed
+    ``va`` to ``vb`` under |v| <= w, |a| <= a (and |jerk| <= j), zero end accelerations: the
+    reference for the motion's time laws (the test skips where ruckig is not installed)."""
+    import pytest
+
+    ruckig = pytest.importorskip("ruckig")
+    inp = ruckig.InputParameter(1)
+    inp.current_position, inp.current_velocity = [0.0], [float(va)]
+    inp.target_position, inp.target_velocity = [float(distance)], [float(vb)]
+    inp.max_velocity, inp.max_acceleration = [float(w)], [float(a)]
+    inp.max_jerk = [float("inf") if j is None else float(j)]
+    traj = ruckig.Trajectory(1)
+    assert ruckig.Ruckig(1).calculate(inp, traj) == ruckig.Result.Working
+    return traj.duration

@@ -212,7 +212,14 @@ class RouteMotion:
         Node times: ``times`` if given, else the route's own ``times``, else ``duration`` spread
         uniformly from 0. A closed route's closing node (its first orientation again) needs a time:
         with ``times`` give one for it, otherwise it is placed at t_0 + ``duration``.
+
+        Under a symmetry (a route that records a point group) the motion moves through the
+        equivalents the route chooses (its ``motion_route()``: each step the misorientation),
+        as the command line does.
         """
+        to_motion = getattr(route, "motion_route", None)
+        if callable(to_motion):  # the route itself without a symmetry
+            route = to_motion()
         q = np.asarray(route.quaternions, dtype=np.float64)
         closed = bool(getattr(route, "closed", False))
         if closed:

@@ -11,25 +11,16 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from helpers import ruckig_duration
 from scipy.spatial.transform import Rotation
 
 from routesearch.cli.main import main
 from routesearch.io.routefile import save_route
 from routesearch.search.route import Route
 
-ruckig = pytest.importorskip("ruckig")
+pytest.importorskip("ruckig")
 
 GROUPS = {None: "C1", "432": "O", "2": "C2"}
-
-
-def ruckig_time(theta: float, w: float, a: float, j: float | None) -> float:
-    inp = ruckig.InputParameter(1)
-    inp.current_position, inp.target_position = [0.0], [float(theta)]
-    inp.max_velocity, inp.max_acceleration = [w], [a]
-    inp.max_jerk = [float("inf") if j is None else j]
-    traj = ruckig.Trajectory(1)
-    assert ruckig.Ruckig(1).calculate(inp, traj) == ruckig.Result.Working
-    return traj.duration
 
 
 @pytest.mark.parametrize("mode", ["rest", "nonstop"])
@@ -56,4 +47,4 @@ def test_one_step_takes_ruckig_s_duration(tmp_path, capsys, mode, jerk, angle, s
         duration = float(z["node_times"][-1])
         moved = Rotation.from_quat(z["nodes"], scalar_first=True)
     assert (moved[0].inv() * moved[1]).magnitude() == pytest.approx(theta, abs=1e-12)
-    assert duration == pytest.approx(ruckig_time(theta, w, a, jerk), rel=1e-9)
+    assert duration == pytest.approx(ruckig_duration(theta, w, a, jerk), rel=1e-9)

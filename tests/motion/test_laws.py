@@ -4,6 +4,7 @@ import warnings
 
 import numpy as np
 import pytest
+from helpers import ruckig_duration
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
@@ -13,7 +14,7 @@ from routesearch.motion.profiles import Limits, Profiles, rest_time
 from routesearch.motion.rest import RouteMotion
 from routesearch.study.paper import paper_vertices
 
-ruckig = pytest.importorskip("ruckig")
+pytest.importorskip("ruckig")
 
 PAPER_ROUTE = [1, 12, 11, 3, 8, 10, 2, 7, 9, 6, 5, 4]
 LIMIT_TOL = 1e-6
@@ -21,18 +22,6 @@ LIMIT_TOL = 1e-6
 
 def paper_route():
     return paper_vertices()[[k - 1 for k in PAPER_ROUTE]]
-
-
-def ruckig_time(distance, va, vb, w, a, j=None) -> float:
-    """ruckig's time-optimal duration, one degree of freedom, zero end accelerations."""
-    inp = ruckig.InputParameter(1)
-    inp.current_position, inp.current_velocity = [0.0], [float(va)]
-    inp.target_position, inp.target_velocity = [float(distance)], [float(vb)]
-    inp.max_velocity, inp.max_acceleration = [float(w)], [float(a)]
-    inp.max_jerk = [float("inf") if j is None else float(j)]
-    traj = ruckig.Trajectory(1)
-    assert ruckig.Ruckig(1).calculate(inp, traj) == ruckig.Result.Working
-    return traj.duration
 
 
 limits_st = st.tuples(
@@ -45,7 +34,7 @@ limits_st = st.tuples(
 def test_rest_to_rest_time_equals_ruckig(theta, lim):
     w, a, j = lim
     ours = float(rest_time([theta], Limits(w, a, j))[0])
-    assert ours == pytest.approx(ruckig_time(theta, 0, 0, w, a, j), rel=1e-9)
+    assert ours == pytest.approx(ruckig_duration(theta, w, a, j), rel=1e-9)
 
 
 @settings(max_examples=150, deadline=None)
@@ -63,7 +52,7 @@ def test_profile_between_speeds_equals_ruckig(d, fa, fb, lim):
         assert Profiles.segment_time(va, vb, d, limits) == np.inf
         return
     ours = float(Profiles.segment_time(va, vb, d, limits))
-    assert ours == pytest.approx(ruckig_time(d, va, vb, w, a, j), rel=1e-8)
+    assert ours == pytest.approx(ruckig_duration(d, w, a, j, va, vb), rel=1e-8)
     # the table integrates to the distance and the end speed
     prof = Profiles.build(va, vb, d, limits)
     pos, vel, acc, _ = prof.evaluate(np.array([0]), prof.duration)
@@ -77,7 +66,7 @@ def test_paper_route_targets():
     q = paper_route()
     for law, j, want in (("trapezoid", None, 24.14), ("scurve", 100.0, 25.24)):
         m = RouteMotion(q, shortest=False, law=law, omega_max=1.0, alpha_max=10.0, jerk_max=j)
-        ref = 11 * ruckig_time(2 * np.pi / 3, 0, 0, 1.0, 10.0, j)
+        ref = 11 * ruckig_duration(2 * np.pi / 3, 1.0, 10.0, j)
         assert m.duration == pytest.approx(ref, rel=1e-3)
         assert m.duration == pytest.approx(want, abs=0.005)
         assert m.report()["lower_bound_s"] == pytest.approx(22 * np.pi / 3 + 0.1)

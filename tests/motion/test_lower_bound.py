@@ -11,21 +11,13 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from helpers import ruckig_duration
 from scipy.spatial.transform import Rotation
 
 from routesearch.motion.nonstop import NonstopMotion
 from routesearch.motion.rest import RouteMotion
 
-ruckig = pytest.importorskip("ruckig")
-
-
-def ruckig_rest_time(theta: float, w: float, a: float) -> float:
-    inp = ruckig.InputParameter(1)
-    inp.current_position, inp.target_position = [0.0], [float(theta)]
-    inp.max_velocity, inp.max_acceleration, inp.max_jerk = [w], [a], [float("inf")]
-    traj = ruckig.Trajectory(1)
-    assert ruckig.Ruckig(1).calculate(inp, traj) == ruckig.Result.Working
-    return traj.duration
+pytest.importorskip("ruckig")
 
 
 @pytest.mark.parametrize("seed", [5, 6])
@@ -40,7 +32,7 @@ def test_the_bound_holds_for_the_short_way_through_the_same_orientations(seed, m
     bound = make(q, shortest=False, omega_max=w, alpha_max=a).report()["lower_bound_s"]
     r = Rotation.from_quat(q, scalar_first=True)
     short = (r[:-1].inv() * r[1:]).magnitude()  # scipy: the smaller rotation, <= π
-    stopping = sum(ruckig_rest_time(t, w, a) for t in short)
+    stopping = sum(ruckig_duration(t, w, a) for t in short)
     flying = NonstopMotion(q, shortest=True, omega_max=w, alpha_max=a).duration
     assert bound <= min(stopping, flying) * (1 + 1e-12)
     # and it is the bound of that short turning: Σθ/ω + ω/α (the speed limit is reached)

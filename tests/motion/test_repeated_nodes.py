@@ -12,25 +12,16 @@ import warnings
 
 import numpy as np
 import pytest
+from helpers import ruckig_duration
 from scipy.spatial.transform import Rotation
 
 from routesearch.errors import InvalidInputError
 from routesearch.motion.nonstop import NonstopMotion
 from routesearch.motion.rest import RouteMotion
 
-ruckig = pytest.importorskip("ruckig")
+pytest.importorskip("ruckig")
 
 LIMIT_TOL = 1e-9
-
-
-def ruckig_rest_time(theta: float, w: float, a: float, j: float | None) -> float:
-    inp = ruckig.InputParameter(1)
-    inp.current_position, inp.target_position = [0.0], [float(theta)]
-    inp.max_velocity, inp.max_acceleration = [w], [a]
-    inp.max_jerk = [float("inf") if j is None else j]
-    traj = ruckig.Trajectory(1)
-    assert ruckig.Ruckig(1).calculate(inp, traj) == ruckig.Result.Working
-    return traj.duration
 
 
 def route_with_repeats(seed: int) -> tuple[np.ndarray, list[int]]:
@@ -81,7 +72,7 @@ def test_rest_motion_under_limits_holds_a_repeated_node_for_no_time(law, j):
     theta = rotation_angles(q)
     assert np.flatnonzero(steps == 0).tolist() == np.flatnonzero(theta < 1e-12).tolist() == [2, 5]
     if law != "quintic":
-        expected = sum(ruckig_rest_time(t, w, a, j) for t in theta if t > 1e-12)
+        expected = sum(ruckig_duration(t, w, a, j) for t in theta if t > 1e-12)
         assert m.duration == pytest.approx(expected, rel=1e-9)
     s = m.sample(None, at_nodes=True)
     assert np.abs(s.angular_velocity).max() == 0.0  # at rest at every node
@@ -105,7 +96,7 @@ def test_nonstop_motion_passes_a_repeated_node_with_its_twin(j, closed):
     )
     assert m.duration == pytest.approx(plain.duration, rel=1e-12)
     # never slower than stopping at every node with the time-optimal law (ruckig's times)
-    stopping = sum(ruckig_rest_time(t, w, a, j) for t in rotation_angles(nodes) if t > 1e-12)
+    stopping = sum(ruckig_duration(t, w, a, j) for t in rotation_angles(nodes) if t > 1e-12)
     assert m.duration <= stopping * (1 + 1e-9)
 
 
