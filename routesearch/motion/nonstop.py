@@ -218,6 +218,29 @@ class NonstopMotion:
         self.stops = np.flatnonzero(np.isin(group, self.stops))
         self.stops = self.stops[(self.stops > 0) & (self.stops < len(nodes) - 1)]
 
+    @classmethod
+    def from_route(cls, route, *, shortest: bool = True, **options) -> NonstopMotion:
+        """The non-stop motion along a :class:`~routesearch.search.route.Route` (or a result's
+        ``to_route()``): under a symmetry through the equivalents the route chooses (its
+        ``motion_route()``, each step the misorientation), a closed route back to its start.
+
+        ``options`` are the constructor's keywords (limits, ``duration``, ``tolerance``).
+
+        Examples
+        --------
+        >>> from routesearch.search.route import Route
+        >>> turn = np.array([np.cos(3 * np.pi / 8), 0, 0, np.sin(3 * np.pi / 8)])  # 135° about z
+        >>> r = Route([1, 2], np.array([[1.0, 0, 0, 0], turn]), symmetry="4")
+        >>> m = NonstopMotion.from_route(r, omega_max=1.0, alpha_max=1.0)  # 45° under 4
+        >>> round(float(m.report()["total_rotation_rad"] / np.pi), 12)
+        0.25
+        """
+        to_motion = getattr(route, "motion_route", None)
+        if callable(to_motion):
+            route = to_motion()
+        closed = bool(getattr(route, "closed", False))
+        return cls(route.quaternions, shortest=shortest, closed=closed, **options)
+
     def _build(self, plan: Plan, limits: Limits) -> None:
         """The piece table: per step the out-half of node k, the arc, the in-half of node k+1."""
         n = len(self._arcs)
