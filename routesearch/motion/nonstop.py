@@ -303,6 +303,8 @@ class NonstopMotion:
         out = [np.empty((flat.size, 4)) for _ in range(order + 1)]
         for lo in range(0, flat.size, BLOCK):  # cache-sized blocks
             self._state_block(flat[lo : lo + BLOCK], [x[lo : lo + BLOCK] for x in out])
+        if order:  # at rest at the end: its time's rounding would leave α_max · ulp(t)
+            out[1][flat == end] = 0.0
         shape = t.shape + (4,)
         return tuple(x.reshape(shape) for x in out)
 

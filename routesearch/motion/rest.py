@@ -302,6 +302,8 @@ class RouteMotion:
         last = t == self._times[-1]
         if last.any():
             out[0][last] = self._nodes[-1]
+            if order:  # at rest there: the end time's rounding would leave α_max · ulp(t)
+                out[1][last] = 0.0
         return [x.reshape(shape + (4,)) for x in out]
 
     def _evaluate_block(self, t: np.ndarray, out: list[np.ndarray]) -> None:
