@@ -3,7 +3,8 @@
 Up to :data:`~.exact.costs.DENSE_LIMIT` orientations the solver keeps dense tables (the arcs,
 the LP's reduced costs while pricing: a few ``n x n`` float arrays); above, only O(n k) arrays
 (neighbour lists, the tour, the candidate graph and its 1-tree, the k-d tree over both signs of
-each quaternion). The estimate is generous; it is compared with the machine's physical memory.
+each quaternion), and up to :data:`~.exact.solver.PRICED_LP_MAX` the root LP. The estimate is
+generous; it is compared with the machine's physical memory.
 """
 
 from __future__ import annotations
@@ -12,13 +13,17 @@ import os
 
 from routesearch.errors import TooLargeError
 from routesearch.search.solve.exact.costs import DENSE_LIMIT
+from routesearch.search.solve.exact.solver import PRICED_LP_MAX
 
-__all__ = ["BYTES_PER_NODE", "DENSE_COPIES", "check_memory", "estimate_bytes"]
+__all__ = ["BYTES_PER_NODE", "DENSE_COPIES", "LP_BYTES_PER_NODE", "check_memory", "estimate_bytes"]
 
 #: n x n float64 arrays the dense path holds at its peak (arcs, LP pricing blocks, cost views).
 DENSE_COPIES = 6
 #: Bytes per orientation on the sparse path (measured peak at 36,864 orientations, doubled).
 BYTES_PER_NODE = 20_000
+#: Bytes per orientation of the root LP and its pricing blocks, up to ``PRICED_LP_MAX``
+#: orientations (hopf:2: the LP alone peaked at 0.39 GB, 85 kB per orientation; rounded up).
+LP_BYTES_PER_NODE = 100_000
 
 
 def estimate_bytes(n: int) -> int:
@@ -30,7 +35,7 @@ def estimate_bytes(n: int) -> int:
     (True, True)
     """
     n = int(n)
-    base = BYTES_PER_NODE * n
+    base = BYTES_PER_NODE * n + (LP_BYTES_PER_NODE * n if n <= PRICED_LP_MAX else 0)
     return base + (DENSE_COPIES * 8 * n * n if n <= DENSE_LIMIT else 0)
 
 

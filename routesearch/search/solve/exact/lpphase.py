@@ -78,7 +78,9 @@ def _cheap_pairs(root) -> tuple[np.ndarray, np.ndarray]:
 def priced_bound(costs: TourCosts, tour, upper, hk, deadline, keep) -> tuple[float, str]:
     """The root LP alone, for sets too large for branch-and-cut: its proved bound and what
     proves it. The pricing takes :data:`.root.BLOCK` rows of costs at a time, computed on
-    demand, so no ``N x N`` table is held."""
+    demand, so no ``N x N`` table is held. The local search after it keeps its own lists: on
+    hopf:2, 90 s of it on lists that also held the LP's cheap edges found nothing, on the
+    nearest-neighbour lists it found the optimum."""
     root = root_lp(costs, _start_edges(tour, hk, keep["cand"]), upper, deadline)
     why = (
         f"the subtour/2-matching LP on the complete graph ({root.rounds} pricing rounds over "

@@ -64,7 +64,7 @@ CANDIDATES = 10
 BRANCH_CUT_MAX = 2000
 #: Up to this many orientations the sets above BRANCH_CUT_MAX still get the root LP, priced
 #: over every pair without an n x n table (:func:`.lpphase.priced_bound`): at hopf:2 (4,608)
-#: it proves 583.539647452 (the optimum) in 47-65 s wall with the other core busy (30 s CPU),
+#: it proves 583.539647452 (the optimum) in 47-66 s wall with the other core busy (30 s CPU),
 #: 0.4 GB, where the Held-Karp ascent stops 1.6e-3 rad lower.
 PRICED_LP_MAX = 5000
 #: Time kept for that LP after the local search: seconds per pair of tour nodes (hopf:2:
@@ -303,28 +303,20 @@ def _solve(costs, t0, time_limit, gap, seed, progress, keep) -> ExactOutcome:
         return _no_time(costs, done, keep)
     large = costs.size - 1 > BRANCH_CUT_MAX
     tour, upper, hk, stats, hk_why = _route_and_bound(costs, deadline, seed, progress, t0, keep)
-    lp_time = LP_SECONDS_PER_PAIR * costs.size**2 if _priced(costs) else 0.0
-    if large and upper - hk.bound > max(LENGTH_TOL, gap * upper):
-        until = deadline - lp_time
-        tour, upper = improve_large(costs, tour, upper, hk.bound, until, gap, seed, keep)
+    bound, why = hk.bound, hk_why
+    if _priced(costs) and upper - bound > max(LENGTH_TOL, gap * upper):
+        bound, why = _priced_phase(costs, tour, upper, hk, deadline, keep, stats)
+        if progress is not None:
+            progress(upper, bound, time.perf_counter() - t0)
+    if large and upper - bound > max(LENGTH_TOL, gap * upper):
+        tour, upper = improve_large(costs, tour, upper, bound, deadline, gap, seed, keep)
         stats["ils_rounds"] = keep.get("rounds", 0)
         if progress is not None:
-            progress(upper, hk.bound, time.perf_counter() - t0)
+            progress(upper, bound, time.perf_counter() - t0)
     if hk.is_tour and hk.tree is not None:  # the 1-tree is itself a route: take it if shorter
         t = tour_from_edges(costs.size, hk.tree.edges())
         if valid_tour(costs, t) and costs.tour_length(t) < upper:
             tour, upper = t, costs.tour_length(t)
-    bound, why = hk.bound, hk_why
-    # with less than half its time left the LP could not finish
-    lp_fits = lp_time and deadline - time.perf_counter() >= 0.5 * lp_time
-    if lp_fits and upper - bound > max(LENGTH_TOL, gap * upper):
-        lp_bound, lp_why = priced_bound(costs, tour, upper, hk, deadline, keep)
-        stats["lp_bound"] = lp_bound
-        if lp_bound > bound:
-            bound, why = lp_bound, f"{hk_why}; {lp_why}"
-            keep["bound"], keep["why"] = bound, why
-            if progress is not None:
-                progress(upper, bound, time.perf_counter() - t0)
     if upper - bound <= LENGTH_TOL or costs.dense is None or large:
         if upper - bound > LENGTH_TOL:
             why += (
@@ -345,6 +337,23 @@ def _solve(costs, t0, time_limit, gap, seed, progress, keep) -> ExactOutcome:
 def _priced(costs) -> bool:
     """Whether a set too large for branch-and-cut still gets the priced root LP."""
     return BRANCH_CUT_MAX < costs.size - 1 <= PRICED_LP_MAX
+
+
+def _priced_phase(costs, tour, upper, hk, deadline, keep, stats) -> tuple[float, str]:
+    """The priced root LP of a set too large for branch-and-cut, before its last local search
+    (which then stops as soon as a route meets the LP's bound): the better bound and its
+    proof. With less than half the LP's estimated time left it is not started (it could not
+    finish); it may take 80 % of the time left."""
+    lp_time = LP_SECONDS_PER_PAIR * costs.size**2
+    left = deadline - time.perf_counter()
+    if left < 0.5 * lp_time:
+        return hk.bound, keep["why"]
+    lp_bound, lp_why = priced_bound(costs, tour, upper, hk, deadline - 0.2 * left, keep)
+    stats["lp_bound"] = lp_bound
+    if lp_bound <= hk.bound:
+        return hk.bound, keep["why"]
+    keep["bound"], keep["why"] = lp_bound, f"{keep['why']}; {lp_why}"
+    return lp_bound, keep["why"]
 
 
 def _setup_seconds(costs) -> float:
