@@ -107,18 +107,46 @@ def orientation_file_given(args) -> str | None:
 
 
 def symmetry_of(args, rows) -> str | None:
-    """``--symmetry``, else the point group the file states (an EBSD phase's, said in a note)."""
+    """``--symmetry``, else the point group the file states (an EBSD phase's, said in a note).
+
+    The phase's group is the crystal's, a symmetry of the body: on the world side it would
+    make other orientations one, so ``--symmetry-side world`` needs its own ``--symmetry``;
+    a group given on the body side must be one of the crystal's (a subgroup of its rotations).
+    """
     given = getattr(args, "symmetry", None)
-    if given is not None or rows is None or rows.symmetry is None:
+    if rows is None or rows.symmetry is None:
         return given
     from routesearch.core.point_groups import point_group
 
     proper = point_group(rows.symmetry).name
+    side = getattr(args, "symmetry_side", "body")
+    if given is None and side == "world":
+        raise InvalidInputError(
+            f"the EBSD phase's point group {rows.symmetry} is the crystal's, a symmetry of the "
+            "body; --symmetry-side world needs --symmetry GROUP of the surroundings",
+            param="symmetry_side",
+        )
+    if given is not None:
+        if side == "body" and not _within(point_group(given), point_group(proper)):
+            raise InvalidInputError(
+                f"{point_group(given).name} is not a subgroup of the EBSD phase's point group "
+                f"{rows.symmetry} (rotations {proper}); give {proper}, a subgroup of it, or 1",
+                param="symmetry",
+            )
+        return given
     note(
         f"routesearch: note: symmetry {rows.symmetry} (its rotations: {proper}, "
         f"{args.symmetry_side} side) from the EBSD phase; --symmetry 1 routes without it"
     )
     return rows.symmetry
+
+
+def _within(sub, group) -> bool:
+    """Whether every rotation of the point group ``sub`` is one of ``group``'s (up to sign)."""
+    import numpy as np
+
+    overlap = np.abs(sub.quaternions @ group.quaternions.T).max(axis=1)
+    return bool(np.all(overlap > 1.0 - 1e-9))
 
 
 def problem_from_args(args):

@@ -10,6 +10,7 @@ from the error, never from the words of the message.
 from __future__ import annotations
 
 import argparse
+import re
 
 from routesearch.errors import RouteSearchError, spelled
 
@@ -24,7 +25,16 @@ __all__ = [
 
 
 class Parser(argparse.ArgumentParser):
-    """argparse with one-line errors (exit status 2) instead of usage dumps."""
+    """argparse with one-line errors (exit status 2) instead of usage dumps.
+
+    A word that begins with a dash and a digit is a value, never an option: point groups such
+    as ``-3m``, ``-43m`` and ``-6m2`` follow ``--symmetry`` as their own word (argparse before
+    Python 3.13 took them for unknown options; no option of this tool begins with a digit).
+    """
+
+    def __init__(self, *args, **kwargs) -> None:
+        super().__init__(*args, **kwargs)
+        self._negative_number_matcher = re.compile(r"^-\.?\d")
 
     def error(self, message: str):  # noqa: D401 - argparse API
         self.exit(2, f"{self.prog}: error: {message} (see --help)\n")

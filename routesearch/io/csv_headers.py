@@ -23,9 +23,20 @@ Examples
 
 from __future__ import annotations
 
-from routesearch.errors import RouteFileError, shown
+from routesearch.errors import RouteFileError, mention, shown
 
-__all__ = ["EULER_HEADERS", "QUATERNION_HEADERS", "euler_columns", "quaternion_columns", "clean"]
+__all__ = [
+    "EULER_HEADERS",
+    "IMPLIED_CONVENTION",
+    "QUATERNION_HEADERS",
+    "clean",
+    "check_bunge_sequence",
+    "check_implied",
+    "euler_columns",
+    "matrix_columns",
+    "quaternion_columns",
+    "quaternion_header",
+]
 
 #: Quaternion header names, each tuple scalar first (w, x, y, z).
 QUATERNION_HEADERS: tuple[tuple[str, str, str, str], ...] = (
@@ -45,6 +56,12 @@ EULER_HEADERS: tuple[tuple[str, str, str], ...] = (
 )
 
 _ROS_SUFFIXES = ("orientation.", "rotation.")
+_MATRIX_HEADER = tuple(f"r{i}{j}" for i in (1, 2, 3) for j in (1, 2, 3))
+
+#: The convention quaternion header names imply (see :func:`quaternion_header`).
+IMPLIED_CONVENTION: dict[tuple[str, ...], str] = {("a", "b", "c", "d"): "passive"}
+#: The columns besides qx..qw that make a header TUM's.
+_TUM_POSE = ("timestamp", "tx", "ty", "tz")
 
 
 def clean(name: str) -> str:
@@ -89,11 +106,61 @@ def _ros_columns(header: list[str], name: str) -> list[int] | None:
 
 def quaternion_columns(header: list[str], name: str) -> list[int] | None:
     """Columns of w, x, y, z in a cleaned header (see the module docstring), or None."""
+    return quaternion_header(header, name)[0]
+
+
+def quaternion_header(header: list[str], name: str) -> tuple[list[int] | None, str | None]:
+    """The columns of w, x, y, z in a cleaned header, and the convention its names imply.
+
+    ``"passive"`` for orix's and MTEX's ``a,b,c,d`` (their orientations map sample to crystal
+    coordinates), ``"active"`` for ROS message fields and TUM's ``qx..qw`` (the pose of a frame
+    in its parent, by their specifications), None for names that imply none.
+
+    Examples
+    --------
+    >>> quaternion_header(["a", "b", "c", "d"], "f"), quaternion_header(["w", "x", "y", "z"], "f")
+    (([0, 1, 2, 3], 'passive'), ([0, 1, 2, 3], None))
+    """
     for names in QUATERNION_HEADERS:
         cols = _located(header, names, name)
         if cols is not None:
-            return cols
-    return _ros_columns(header, name)
+            tum = names[0] == "qw" and all(c in header for c in _TUM_POSE)
+            return cols, "active" if tum else IMPLIED_CONVENTION.get(names)
+    cols = _ros_columns(header, name)
+    return cols, None if cols is None else "active"
+
+
+def check_implied(convention: str | None, passive: bool, name: str, names: str) -> None:
+    """Refuse a convention declared (``passive``) that the column ``names`` contradict, and a
+    passive convention the names imply but the reader left unsaid."""
+    if convention == "passive" and not passive:
+        raise RouteFileError(
+            f"{name}: columns {names} are orix's and MTEX's names, whose orientations are passive "
+            f"(sample to crystal coordinates); pass {mention('passive')}, or name the columns "
+            "w,x,y,z if these quaternions are active"
+        )
+    if convention == "active" and passive:
+        raise RouteFileError(
+            f"{name}: {names} hold active rotations by their specification (the pose of the "
+            f"frame in its parent); drop {mention('passive')}"
+        )
+
+
+def check_bunge_sequence(header: list[str] | None, cols: list[int] | None, seq: str, name: str):
+    """Refuse Euler columns named phi1, Phi, phi2 (Bunge's: intrinsic ZXZ) read in another
+    sequence ``seq``, where they would be other rotations."""
+    if header and cols and [header[c] for c in cols] == list(EULER_HEADERS[0]) and seq != "ZXZ":
+        raise RouteFileError(
+            f"{name}: columns phi1, Phi, phi2 are Bunge's Euler angles (intrinsic ZXZ, passive, "
+            f"degrees); read them with {mention('seq', 'bunge')}, not as {seq}"
+        )
+
+
+def matrix_columns(header: list[str]) -> list[int] | None:
+    """Columns of R11, R12, ..., R33 (row-major) in a cleaned header, or None."""
+    if all(c in header for c in _MATRIX_HEADER):
+        return [header.index(c) for c in _MATRIX_HEADER]
+    return None
 
 
 def euler_columns(header: list[str], axes: int, name: str) -> list[int] | None:

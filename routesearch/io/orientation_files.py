@@ -53,7 +53,13 @@ from routesearch.core.orientations import MIN_ROUTE, OrientationSet
 from routesearch.core.quaternions import UNIT_TOL, canonical_sign, row_norms
 from routesearch.errors import RouteFileError, mention, python_spelling, shown, spelled
 from routesearch.io.bounded_read import load_json_text, load_npy, read_text
-from routesearch.io.csv_headers import euler_columns, quaternion_columns
+from routesearch.io.csv_headers import (
+    check_bunge_sequence,
+    check_implied,
+    euler_columns,
+    matrix_columns,
+    quaternion_header,
+)
 from routesearch.io.ebsd_files import EBSD_SUFFIXES
 from routesearch.io.read_options import FORMS, ReadOptions
 from routesearch.io.text_tables import Table, numbers, read_table
@@ -77,7 +83,6 @@ MAX_EULER_ANGLE_DEG = 360e6
 #: Largest Euler angle read as radians without ``degrees`` (a little over a turn either way).
 RADIAN_LIMIT = 2 * math.pi + 1e-9
 
-_MATRIX_HEADER = tuple(f"r{i}{j}" for i in (1, 2, 3) for j in (1, 2, 3))
 _ORDER = (
     f"say their order with {mention('scalar_first')} (w, x, y, z) or {mention('scalar_last')} "
     "(x, y, z, w, the order of scipy's as_quat() by default)"
@@ -136,7 +141,15 @@ def _where(t: Table) -> list[str]:
 
 
 def _npy(path, name: str, shapes) -> np.ndarray:
-    return load_npy(path, what="orientation file", shapes=shapes, max_rows=MAX_ORIENTATIONS)
+    arr = load_npy(path, what="orientation file", shapes=shapes, max_rows=MAX_ORIENTATIONS)
+    return _filled(arr, name)
+
+
+def _filled(rows, name: str):
+    """``rows`` (an array or a list), refused when there is none."""
+    if len(rows) == 0:
+        raise RouteFileError(f"{name} holds no orientations")
+    return rows
 
 
 def _ordered(q: np.ndarray, o: ReadOptions, name: str, what: str) -> np.ndarray:
@@ -151,20 +164,23 @@ def _no_order_given(o: ReadOptions, name: str, why: str) -> None:
         raise RouteFileError(f"{name}: {why}; {flag} is only for files that do not")
 
 
-def _quaternion_table(text: str, name: str, o: ReadOptions, tum: bool) -> tuple:
-    t = read_table(text, name)
+def _quaternion_table(t: Table, name: str, o: ReadOptions, tum: bool) -> tuple:
     if tum:
         _no_order_given(o, name, "a TUM trajectory fixes its columns (qx qy qz qw)")
+        check_implied("active", o.passive, name, "a TUM trajectory's quaternions")
         if t.header is None and {len(r) for r in t.rows} != {8}:
             bad = next(k for k, r in zip(t.lines, t.rows, strict=True) if len(r) != 8)
             raise RouteFileError(
                 f"{name} line {bad}: a TUM trajectory line holds 8 values, timestamp tx ty tz "
                 "qx qy qz qw"
             )
-        cols = [7, 4, 5, 6] if t.header is None else quaternion_columns(t.header, name)
+        cols = [7, 4, 5, 6] if t.header is None else quaternion_header(t.header, name)[0]
     elif t.header is not None:
         _no_order_given(o, name, "its header names the columns")
-        cols = quaternion_columns(t.header, name)
+        cols, convention = quaternion_header(t.header, name)
+        if cols is not None:
+            named = ",".join(t.header[c] for c in cols)
+            check_implied(convention, o.passive, name, "ROS fields" if "." in named else named)
     else:
         if {len(r) for r in t.rows} != {4}:
             bad = next(k for k, r in zip(t.lines, t.rows, strict=True) if len(r) != 4)
@@ -193,6 +209,7 @@ def _quaternion_json(text: str, name: str, o: ReadOptions) -> tuple:
         )
     if len(data) > MAX_ORIENTATIONS:
         raise RouteFileError(f"{name} has {len(data):,} quaternions; at most {MAX_ORIENTATIONS:,}")
+    _filled(data, name)
     q = np.array(data, dtype=np.float64).reshape(-1, 4)
     return q, [f"quaternion {k}" for k in range(1, len(q) + 1)]
 
@@ -217,10 +234,11 @@ def _read_quaternions(path, suffix: str, name: str, o: ReadOptions) -> tuple:
         return _ordered(arr, o, name, ".npy quaternions"), [
             f"row {k}" for k in range(1, len(arr) + 1)
         ]
-    text = _text(path, suffix, name, ".csv, .txt, .tum, .npy, .json")
+    accepted = ".csv, .txt, .tum, .npy, .json"
     if suffix == ".json":
-        return _quaternion_json(text, name, o)
-    return _quaternion_table(text, name, o, tum=suffix == ".tum")
+        return _quaternion_json(_text(path, suffix, name, accepted), name, o)
+    t = read_table(_text(path, suffix, name, accepted), name)
+    return _quaternion_table(t, name, o, tum=suffix == ".tum")
 
 
 def _columns_or_positions(t: Table, found, width: int, name: str, what: str) -> list[int]:
@@ -239,7 +257,7 @@ def _read_matrices(path, suffix: str, name: str, o: ReadOptions) -> tuple:
         where = [f"row {k}" for k in range(1, len(arr) + 1)]
     else:
         t = read_table(_text(path, suffix, name, ".csv, .txt, .npy"), name)
-        found = None if t.header is None else _located_matrix(t.header)
+        found = None if t.header is None else matrix_columns(t.header)
         what = (
             "expected 9 row-major columns R11,R12,R13,R21,...,R33 per row (header optional, "
             "or naming R11..R33 in any order)"
@@ -270,12 +288,6 @@ def _read_matrices(path, suffix: str, name: str, o: ReadOptions) -> tuple:
         m = m / scale[:, None, None]  # the nearest rotation of s R is that of R, for s > 0
         note = f"projected onto rotations, worst |R R^T - I| {off[worst]:.3g} ({where[worst]})"
     return quaternions_from_rotation(Rotation.from_matrix(m)), where, note
-
-
-def _located_matrix(header: list[str]) -> list[int] | None:
-    if all(c in header for c in _MATRIX_HEADER):
-        return [header.index(c) for c in _MATRIX_HEADER]
-    return None
 
 
 def _euler_units(arr: np.ndarray, where: list[str], name: str, o: ReadOptions) -> str:
@@ -328,6 +340,7 @@ def _read_euler(path, suffix: str, name: str, o: ReadOptions) -> tuple:
     else:
         t = read_table(_text(path, suffix, name, ".csv, .txt, .npy"), name)
         found = None if t.header is None else euler_columns(t.header, len(seq), name)
+        check_bunge_sequence(t.header, found, seq, name)
         what = (
             f"expected {len(seq)} angle columns for sequence {seq!r}, or a header naming them "
             "(phi1,Phi,phi2; alpha,beta,gamma; euler1,euler2,euler3; other columns ignored)"

@@ -6,8 +6,9 @@
   ``rostopic echo -p`` included); header names are cleaned by
   :func:`routesearch.io.csv_headers.clean`.
 * Columns are separated by commas when the first data line holds one, else by whitespace.
-* With a header every row holds as many values as the header names (an empty trailing cell is no
-  value): a row with more or fewer is refused, naming its line.
+* A header needs at least one data row under it; with a header every row holds as many values
+  as the header names (an empty trailing cell is no value): a row with more or fewer is
+  refused, naming its line.
 
 Examples
 --------
@@ -95,6 +96,8 @@ def read_table(text: str, name: str) -> Table:
         rows, lines = rows[1:], lines[1:]
     elif rows:
         header = _comment_header(comments, len(rows[0]), comma)
+    if not rows:
+        raise RouteFileError(f"{name} has a header and no data rows")
     if len(rows) > MAX_ROWS:
         raise RouteFileError(f"{name} has {len(rows):,} rows; at most {MAX_ROWS:,}")
     if header is not None:

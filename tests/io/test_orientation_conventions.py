@@ -90,8 +90,49 @@ def test_orix_abcd_columns_are_scalar_first_and_passive(tmp_path):
     o = Orientation(g, symmetry=orix_symmetry.Oh)
     ref = o.angle_with_outer(o)
     assert np.abs(2 * misorientation_matrix(active, "m-3m") - ref).max() < 2e-7
-    plain = read_orientation_rows(p).quaternions  # without passive: the conjugates, and
-    assert np.abs(2 * misorientation_matrix(plain, "m-3m") - ref).max() > 0.1  # wrong distances
+    # read as active they would be the conjugates, with wrong distances under a crystal
+    # symmetry (it would act on the sample's side): the names say passive, so passive is asked
+    assert np.abs(2 * misorientation_matrix(_conj(active), "m-3m") - ref).max() > 0.1
+    with pytest.raises(RouteFileError, match=r"a,b,c,d.*passive=True.*w,x,y,z"):
+        read_orientation_rows(p)
+
+
+def _ros_and_tum(tmp_path):
+    xyzw = Rotation.random(3, random_state=8).as_quat()
+    ros = tmp_path / "pose.csv"
+    ros.write_text(
+        "%time,field.pose.orientation.x,field.pose.orientation.y,field.pose.orientation.z,"
+        "field.pose.orientation.w\n"
+        + "\n".join(f"{k}," + ",".join(repr(float(c)) for c in xyzw[k]) for k in range(3))
+    )
+    tum = tmp_path / "traj.tum"
+    tum.write_text("\n".join(f"{k} 0 0 0 " + " ".join(repr(float(c)) for c in xyzw[k])
+                             for k in range(3)))  # fmt: skip
+    txt = tmp_path / "traj.txt"
+    txt.write_text("# timestamp tx ty tz qx qy qz qw\n" + tum.read_text())
+    return (ros, tum, txt), xyzw[:, [3, 0, 1, 2]]
+
+
+def test_ros_and_tum_quaternions_are_active_by_their_specifications(tmp_path):
+    """A ROS orientation and a TUM pose rotate the body's (child frame's, camera's) coordinates
+    into the parent's: active. Declaring them passive contradicts the file: refused."""
+    files, wxyz = _ros_and_tum(tmp_path)
+    for p in files:
+        assert _same(read_orientation_rows(p).quaternions, wxyz)
+        with pytest.raises(RouteFileError, match=r"active.*drop passive=True"):
+            read_orientation_rows(p, passive=True)
+
+
+@pytest.mark.parametrize("seq", ["zxz", "ZYZ", "XYZ", "zyx", "ZXY"])
+def test_bunge_column_names_with_another_sequence_are_refused(tmp_path, seq):
+    """phi1, Phi, phi2 are Bunge's angles (intrinsic ZXZ): read in another sequence they are
+    other rotations (zxz, extrinsic, swaps phi1 and phi2), with no error to show it."""
+    e = np.array([[30.0, 40.0, 75.0], [120.0, 80.0, 10.0], [200.0, 30.0, 300.0]])
+    p = _bunge_csv(tmp_path, e)
+    other = Rotation.from_euler(seq, e, degrees=True).as_quat()[:, [3, 0, 1, 2]]
+    assert not _same(other, _conj(Orientation.from_euler(np.radians(e)).data), tol=1e-3)
+    with pytest.raises(RouteFileError, match=r"phi1, Phi, phi2.*Bunge.*seq='bunge'"):
+        read_orientation_rows(p, form="euler", seq=seq, degrees=True)
 
 
 def _bunge_csv(tmp_path, angles_deg):
