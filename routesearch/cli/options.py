@@ -135,7 +135,8 @@ ANGLE_UNITS = {"deg": math.pi / 180.0, "°": math.pi / 180.0, "rad": 1.0}
 
 def step_angle_arg(text: str) -> float:
     """A step bound as an S³ arc (``π/3``, ``0.5``) or, with a unit, as the rotation angle the
-    body makes (``25deg``, ``25°``, ``0.4rad``; the arc is half of it). Returns the arc.
+    body makes (``25deg``, ``25°``, ``0.4rad``; the arc is half of it). Returns the arc; a bare
+    number is said to be an arc in a note.
 
     Examples
     --------
@@ -161,6 +162,14 @@ def step_angle_arg(text: str) -> float:
             f"cannot read angle {raw[:30]!r}; expected a positive step bound: an S³ arc such as "
             "π/3 or 0.5, or a rotation angle with its unit such as 25deg, 25° or 0.4rad (at most "
             "360°)"
+        )
+    if unit is None:  # 0.5 and 0.5rad differ by a factor two: say which a bare number is
+        from routesearch.cli.output import note
+
+        note(
+            f"routesearch: note: --max-step {raw[:30]} is an S³ arc (half the rotation angle): "
+            f"steps of at most a {math.degrees(2 * arc):.2f}° rotation; give a unit (25deg, "
+            "0.4rad) for a rotation angle"
         )
     return float(arc)
 

@@ -82,11 +82,17 @@ class RouteCheck(Result):
         else:
             name = f"custom-set ({self.reference})" if self.reference else "custom-set"
         of = f"of {self.orientations} " if self.orientations is not None else ""
-        length = (
-            f"recomputed length {format_angle(self.length)}"
-            if np.isfinite(self.length)
-            else "length not recomputed (labels outside the set)"
-        )
+        if not np.isfinite(self.length):
+            length = "length not recomputed (labels outside the set)"
+        elif self.metric == "quotient":  # an S³ arc is half the rotation the body makes
+            from routesearch.search.solve.result import rotation_text
+
+            length = (
+                f"recomputed total rotation {rotation_text(2 * self.length)}, length (S³ arc) "
+                f"{format_angle(self.length)}"
+            )
+        else:  # the paper's metric measures arcs between chosen signs, not rotations
+            length = f"recomputed length {format_angle(self.length)}"
         lines = [
             f"{self.path or 'route'}: {state} {name} route, metric {self.metric}, "
             + (f"symmetry {self.symmetry}, " if self.symmetry else "")

@@ -3,7 +3,7 @@
 * Lines that are empty or start with ``#`` are comments, except a last ``#`` line before the data
   that names as many columns as the data has (TUM's ``# timestamp tx ty tz qx qy qz qw``).
 * A line whose cells are not all numbers before the data is the header (``%time,field...`` of
-  ``rostopic echo -p`` included); header names are cleaned by
+  ``rostopic echo -p`` and MATLAB's ``% phi1 Phi phi2`` included); header names are cleaned by
   :func:`routesearch.io.csv_headers.clean`.
 * Columns are separated by commas when the first data line holds one, else by whitespace.
 * A header needs at least one data row under it; with a header every row holds as many values
@@ -92,7 +92,9 @@ def read_table(text: str, name: str) -> Table:
     lines = [k for k, _ in data]
     header = None
     if rows and not all(_is_number(c) for c in rows[0] if c):
-        header = [clean(c) for c in rows[0]]
+        # MATLAB's "% phi1 Phi phi2": the mark split off as a cell of its own names no column
+        cells = rows[0][1:] if rows[0] and rows[0][0] == "%" else rows[0]
+        header = [clean(c) for c in cells]
         rows, lines = rows[1:], lines[1:]
     elif rows:
         header = _comment_header(comments, len(rows[0]), comma)

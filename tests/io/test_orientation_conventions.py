@@ -330,3 +330,18 @@ def test_ctf_from_its_layout(tmp_path):
     from routesearch.core.point_groups import point_group
 
     assert point_group(rows_read.symmetry).name == "432"  # Laue class 11 is m-3m
+
+
+@pytest.mark.parametrize("mark", ["% ", "%", "%\t"])
+def test_matlab_percent_header_with_whitespace_columns(tmp_path, mark):
+    """A MATLAB-style header ``% phi1 Phi phi2`` over whitespace columns (as MATLAB and MTEX
+    scripts write text files) names the columns; the ``%`` is no column of its own."""
+    e = np.array([[30.0, 40.0, 75.0], [120.0, 80.0, 10.0], [200.0, 30.0, 300.0]])
+    p = tmp_path / "mtex.txt"
+    p.write_text(f"{mark}phi1 Phi phi2\n" + "\n".join(" ".join(f"{v:10.4f}" for v in r) for r in e))
+    got = read_orientation_rows(p, form="euler", seq="bunge").quaternions
+    assert _same(got, _conj(Orientation.from_euler(np.radians(e)).data))
+    g = random_quaternions(3, seed=12)
+    q = tmp_path / "abcd.txt"
+    q.write_text(f"{mark}a b c d\n" + "\n".join(" ".join(repr(float(v)) for v in r) for r in g))
+    assert _same(read_orientation_rows(q, passive=True).quaternions, _conj(g))

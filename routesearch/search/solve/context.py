@@ -15,7 +15,7 @@ import numpy as np
 from routesearch.errors import InfeasibleRouteError, RouteSearchError
 from routesearch.search.problem import RouteProblem
 from routesearch.search.solve.bounds import route_length
-from routesearch.search.solve.options import MAX_STEP_TOL
+from routesearch.search.solve.options import MAX_STEP_TOL, step_text
 from routesearch.search.solve.result import SolveResult
 
 __all__ = ["LevelContext", "trivial_route"]
@@ -101,7 +101,7 @@ def trivial_route(ctx: LevelContext, step_cap: float | None) -> SolveResult:
         order = order[::-1]
     if n == 2 and step_cap is not None and a[0, 1] > step_cap + MAX_STEP_TOL:
         raise InfeasibleRouteError(
-            f"the only step is {a[0, 1]:.6f} rad, longer than {step_cap:.6f} rad; no route",
+            f"the only step is {step_text(a[0, 1])}, longer than {step_text(step_cap)}; no route",
             param="max_step",
         )
     return ctx.result(

@@ -38,6 +38,7 @@ from routesearch.search.solve.options import (
     check_first_route,
     check_max_step,
     check_solve_options,
+    step_text,
 )
 from routesearch.search.solve.result import DENSE_LEVELS_MAX, SolveResult
 
@@ -215,16 +216,16 @@ def refuse_max_step(p: RouteProblem, step: float) -> None:
     if not len(i):
         smallest = float(p.neighbours(1)[1].min())
         raise InfeasibleRouteError(
-            f"{step:.6f} rad is below the shortest distance {smallest:.6f} rad "
+            f"{step_text(step)} is below the shortest distance {step_text(smallest)} "
             "between orientations; no route",
             param="max_step",
         )
     g = coo_matrix((np.ones(2 * len(i), dtype=bool), (np.r_[i, j], np.r_[j, i])), (p.n, p.n))
     if not admits_route(g.tocsr(), p.start, p.end, p.closed):
         raise InfeasibleRouteError(
-            f"no {p.kind} through all {p.n} orientations has every step at most {step:.9f} "
-            "rad: some orientation has too few such steps or they do not connect all "
-            "orientations (found before the search)",
+            f"no {p.kind} through all {p.n} orientations has every step at most "
+            f"{step_text(step)}: some orientation has too few such steps or they do not "
+            "connect all orientations (found before the search)",
             param="max_step",
         )
 

@@ -77,6 +77,7 @@ from routesearch.search.solve.options import (
     MAX_STEP_TOL,
     check_max_step,
     check_solve_options,
+    step_text,
 )
 from routesearch.search.solve.result import SolveResult
 from routesearch.search.solve.rounding import InsideBound, inside_bound
@@ -177,8 +178,8 @@ class _Search:
             admissible &= a <= step_cap + MAX_STEP_TOL
             if not admissible.any():
                 raise InfeasibleRouteError(
-                    f"{step_cap:.6f} rad is below the shortest distance {values[0]:.6f} rad "
-                    "between orientations; no route",
+                    f"{step_text(step_cap)} is below the shortest distance "
+                    f"{step_text(values[0])} between orientations; no route",
                     param="max_step",
                 )
         # values[0] is the smallest distance of level 0, i.e. the true minimum pairwise distance

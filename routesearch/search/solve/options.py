@@ -26,6 +26,7 @@ __all__ = [
     "check_first_route",
     "check_max_step",
     "check_solve_options",
+    "step_text",
 ]
 
 #: Distances within this of ``max_step`` count as at most ``max_step`` (float noise).
@@ -69,6 +70,18 @@ def check_max_step(max_step) -> float | None:
     if math.isnan(value):
         raise InvalidInputError("is NaN; give an angle in radians", param="max_step")
     return value
+
+
+def step_text(arc: float) -> str:
+    """A step's S³ arc for a message, with the rotation angle it is half of (the unit
+    ``--max-step 25deg`` is given in).
+
+    Examples
+    --------
+    >>> step_text(math.radians(12.5))
+    '0.218166 rad (S³ arc, a 25.00° rotation)'
+    """
+    return f"{arc:.6f} rad (S³ arc, a {math.degrees(2 * arc):.2f}° rotation)"
 
 
 def check_first_route(first_route, n: int | None = None) -> str:
