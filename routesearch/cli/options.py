@@ -79,9 +79,9 @@ def add_orientation_files(p: argparse.ArgumentParser) -> None:
         "-q",
         metavar="FILE",
         help="unit quaternions: .csv with named columns (w,x,y,z or x,y,z,w in any order; "
-        "q_w,...; qw,...; a,b,c,d as orix and MTEX, with --passive; ROS *.orientation.x|y|z|w; "
-        "TUM timestamp tx ty tz qx qy qz qw; other columns ignored) or headerless; .tum; .npy "
-        "(n, 4); .json",
+        "q_w,...; qw,...; a,b,c,d as orix and MTEX, with --passive; ROS *.orientation.x|y|z|w "
+        "(or rotation., quaternion.); TUM timestamp tx ty tz qx qy qz qw; other columns "
+        "ignored) or headerless; .tum; .npy (n, 4); .json",
     )
     g.add_argument(
         "--matrices",

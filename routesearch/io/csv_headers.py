@@ -5,7 +5,8 @@ Names are compared lower-cased, after stripping spaces and a leading ``%`` or ``
 Quaternions (scalar-first order returned)
     ``w,x,y,z`` (any order of the four), ``q_w,q_x,q_y,q_z``, ``qw,qx,qy,qz``, ``a,b,c,d``
     (orix's and MTEX's names, scalar first), and ROS message fields: any prefix ending in
-    ``orientation.x|y|z|w`` or ``rotation.x|y|z|w`` (``rostopic echo -p`` writes
+    ``orientation.x|y|z|w``, ``rotation.x|y|z|w`` or ``quaternion.x|y|z|w``, and a bare
+    ``geometry_msgs/Quaternion``'s ``field.x|y|z|w`` (``rostopic echo -p`` writes
     ``field.pose.orientation.x``; ``field.transform.rotation.x`` for transforms). The TUM
     trajectory header ``timestamp tx ty tz qx qy qz qw`` is ``qx,qy,qz,qw``.
 Euler angles (in the order of the sequence)
@@ -55,7 +56,9 @@ EULER_HEADERS: tuple[tuple[str, str, str], ...] = (
     ("angle1", "angle2", "angle3"),
 )
 
-_ROS_SUFFIXES = ("orientation.", "rotation.")
+#: ROS fields holding a quaternion: a pose's orientation, a transform's rotation, a
+#: QuaternionStamped's quaternion, and the members of a bare geometry_msgs/Quaternion.
+_ROS_SUFFIXES = ("orientation.", "rotation.", "quaternion.", "field.")
 _MATRIX_HEADER = tuple(f"r{i}{j}" for i in (1, 2, 3) for j in (1, 2, 3))
 
 #: The convention quaternion header names imply (see :func:`quaternion_header`).
@@ -148,11 +151,21 @@ def check_implied(convention: str | None, passive: bool, name: str, names: str) 
 
 def check_bunge_sequence(header: list[str] | None, cols: list[int] | None, seq: str, name: str):
     """Refuse Euler columns named phi1, Phi, phi2 (Bunge's: intrinsic ZXZ) read in another
-    sequence ``seq``, where they would be other rotations."""
-    if header and cols and [header[c] for c in cols] == list(EULER_HEADERS[0]) and seq != "ZXZ":
+    sequence ``seq``, and alpha, beta, gamma (Matthies' ZYZ, as MTEX exports them) read as
+    Bunge's (``seq="bunge"``): either way they would be other rotations."""
+    named = [header[c] for c in cols] if header and cols else []
+    bunge = seq.strip().lower() == "bunge"
+    if named == list(EULER_HEADERS[0]) and not (bunge or seq.strip() == "ZXZ"):
         raise RouteFileError(
             f"{name}: columns phi1, Phi, phi2 are Bunge's Euler angles (intrinsic ZXZ, passive, "
             f"degrees); read them with {mention('seq', 'bunge')}, not as {seq}"
+        )
+    if named == list(EULER_HEADERS[1]) and bunge:
+        raise RouteFileError(
+            f"{name}: columns alpha, beta, gamma are Matthies' Euler angles (ZYZ) as MTEX names "
+            f"them, not Bunge's (ZXZ); read them with {mention('seq', 'ZYZ')} and "
+            f"{mention('degrees')} (and {mention('passive')} for MTEX's), or name Bunge's "
+            "columns phi1, Phi, phi2"
         )
 
 

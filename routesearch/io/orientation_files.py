@@ -192,7 +192,8 @@ def _quaternion_table(t: Table, name: str, o: ReadOptions, tum: bool) -> tuple:
         raise RouteFileError(
             f"{name}: header {shown(','.join(t.header or [])[:60])} names no quaternion columns; "
             "accepted headers: w,x,y,z or x,y,z,w (any order), q_w,..., qw,..., a,b,c,d (orix, "
-            "MTEX), ROS *.orientation.x|y|z|w, TUM timestamp tx ty tz qx qy qz qw, or no header"
+            "MTEX), ROS *.orientation|rotation|quaternion.x|y|z|w, TUM timestamp tx ty tz qx qy "
+            "qz qw, or no header"
         )
     return numbers(t, cols, name), _where(t)
 
@@ -340,7 +341,7 @@ def _read_euler(path, suffix: str, name: str, o: ReadOptions) -> tuple:
     else:
         t = read_table(_text(path, suffix, name, ".csv, .txt, .npy"), name)
         found = None if t.header is None else euler_columns(t.header, len(seq), name)
-        check_bunge_sequence(t.header, found, seq, name)
+        check_bunge_sequence(t.header, found, o.seq or seq, name)
         what = (
             f"expected {len(seq)} angle columns for sequence {seq!r}, or a header naming them "
             "(phi1,Phi,phi2; alpha,beta,gamma; euler1,euler2,euler3; other columns ignored)"

@@ -345,3 +345,35 @@ def test_matlab_percent_header_with_whitespace_columns(tmp_path, mark):
     q = tmp_path / "abcd.txt"
     q.write_text(f"{mark}a b c d\n" + "\n".join(" ".join(repr(float(v)) for v in r) for r in g))
     assert _same(read_orientation_rows(q, passive=True).quaternions, _conj(g))
+
+
+@pytest.mark.parametrize(
+    "fields",
+    [
+        # geometry_msgs/QuaternionStamped: a header and a quaternion field
+        ["field.header.seq", "field.header.stamp", "field.header.frame_id", "field.quaternion"],
+        # geometry_msgs/Quaternion itself: its members are the message's fields
+        ["field"],
+    ],
+)
+def test_ros_quaternion_messages(tmp_path, fields):
+    xyzw = Rotation.random(4, random_state=6).as_quat()
+    *meta, q = fields
+    head = ["%time", *meta, *(f"{q}.{c}" for c in "xyzw")]
+    rows = [[str(k), *(["7", "8", "map"][: len(meta)]), *map(repr, map(float, xyzw[k]))]
+            for k in range(4)]  # fmt: skip
+    p = tmp_path / "quat.csv"
+    p.write_text("\n".join(",".join(r) for r in [head, *rows]) + "\n")
+    assert _same(read_orientation_rows(p).quaternions, xyzw[:, [3, 0, 1, 2]])
+
+
+def test_matthies_columns_read_as_bunge_are_refused(tmp_path):
+    """MTEX exports Matthies' angles (ZYZ) as alpha, beta, gamma: read as Bunge's (ZXZ) they are
+    other rotations. Another sequence for them is the user's to state."""
+    e = np.array([[30.0, 40.0, 75.0], [120.0, 80.0, 10.0], [200.0, 30.0, 300.0]])
+    p = tmp_path / "abg.csv"
+    p.write_text("alpha,beta,gamma\n" + "\n".join(",".join(map(str, r)) for r in e))
+    with pytest.raises(RouteFileError, match=r"alpha, beta, gamma.*Matthies.*ZYZ"):
+        read_orientation_rows(p, form="euler", seq="bunge")
+    zyz = read_orientation_rows(p, form="euler", seq="ZYZ", degrees=True).quaternions
+    assert _same(zyz, Rotation.from_euler("ZYZ", e, degrees=True).as_quat()[:, [3, 0, 1, 2]])
