@@ -104,6 +104,8 @@ class RouteMotion:
         The quaternions actually interpolated (after the sign choice). The motion passes through
         ``nodes[k]`` exactly at ``times[k]``.
     times : ndarray, shape (n + 1,)
+        Node times. Under limits a zero-length step (an orientation repeated, as q or -q)
+        takes no time: its two nodes share one time.
     flipped : ndarray of bool, shape (n + 1,)
         Which input quaternions were negated (always all False if ``shortest=False``).
     arc_angles : ndarray, shape (n,)
@@ -162,7 +164,15 @@ class RouteMotion:
             duration=None if duration is None else check_duration(duration),
         )
         if limits is not None:
-            t = check_node_times(timing.times, k)
+            if not np.any(theta > 0):
+                raise InvalidInputError(
+                    "every node is the same orientation (q or -q): there is no motion to time "
+                    "under the limits; give two different orientations at least",
+                    param="quaternions",
+                )
+            # given times were checked above; times from the limits may repeat where a step
+            # has zero length (a repeated orientation is passed at the same instant)
+            t = np.asarray(timing.times, dtype=np.float64)
         elif times is None:
             d = 1.0 if duration is None else check_duration(duration)
             t = np.linspace(0.0, d, k)
@@ -202,7 +212,14 @@ class RouteMotion:
         Node times: ``times`` if given, else the route's own ``times``, else ``duration`` spread
         uniformly from 0. A closed route's closing node (its first orientation again) needs a time:
         with ``times`` give one for it, otherwise it is placed at t_0 + ``duration``.
+
+        Under a symmetry (a route that records a point group) the motion moves through the
+        equivalents the route chooses (its ``motion_route()``: each step the misorientation),
+        as the command line does.
         """
+        to_motion = getattr(route, "motion_route", None)
+        if callable(to_motion):  # the route itself without a symmetry
+            route = to_motion()
         q = np.asarray(route.quaternions, dtype=np.float64)
         closed = bool(getattr(route, "closed", False))
         if closed:
@@ -285,6 +302,8 @@ class RouteMotion:
         last = t == self._times[-1]
         if last.any():
             out[0][last] = self._nodes[-1]
+            if order:  # at rest there: the end time's rounding would leave α_max · ulp(t)
+                out[1][last] = 0.0
         return [x.reshape(shape + (4,)) for x in out]
 
     def _evaluate_block(self, t: np.ndarray, out: list[np.ndarray]) -> None:
@@ -299,6 +318,8 @@ class RouteMotion:
             slerp_state(out, a, u, *(0.5 * x for x in rates[: len(out)]))
             return
         step = self._step[idx]
+        # a zero-length step under limits takes no time (θ = 0 there: the body holds still)
+        step = np.where(step > 0, step, 1.0)
         s = t - self._start[idx]
         s /= step
         theta = self._theta[idx]
@@ -371,7 +392,9 @@ class RouteMotion:
         """The law, the limits, the duration and (under limits) its lower bound, as plain values.
 
         The bound is Σθ/ω_max + ω_max/α_max over the steps' rotation angles θ (body angles,
-        twice the S³ arcs), or 2 sqrt(Σθ/α_max) when the speed limit cannot be reached.
+        twice the S³ arcs; the smaller rotation where a step as given turns the long way), or
+        2 sqrt(Σθ/α_max) when the speed limit cannot be reached: no motion through the same
+        orientations is faster.
         """
         return motion_report(self._law, self.limits, self.duration, self.rotation_angles)
 
