@@ -119,7 +119,7 @@ def symmetry_of(args, rows) -> str | None:
     from routesearch.core.point_groups import point_group
 
     proper = point_group(rows.symmetry).name
-    side = getattr(args, "symmetry_side", "body")
+    side = _side(args)
     if given is None and side == "world":
         raise InvalidInputError(
             f"the EBSD phase's point group {rows.symmetry} is the crystal's, a symmetry of the "
@@ -136,9 +136,21 @@ def symmetry_of(args, rows) -> str | None:
         return given
     note(
         f"routesearch: note: symmetry {rows.symmetry} (its rotations: {proper}, "
-        f"{args.symmetry_side} side) from the EBSD phase; --symmetry 1 routes without it"
+        f"{side} side) from the EBSD phase; --symmetry 1 routes without it"
     )
     return rows.symmetry
+
+
+def _side(args) -> str:
+    """``--symmetry-side``, body unless given."""
+    return getattr(args, "symmetry_side", None) or "body"
+
+
+def _side_alone(args) -> InvalidInputError:
+    return InvalidInputError(
+        "a side without a group changes nothing; give --symmetry GROUP with it (or drop it)",
+        param="symmetry_side",
+    )
 
 
 def _within(sub, group) -> bool:
@@ -156,11 +168,14 @@ def problem_from_args(args):
     oset, rows = orientation_input(args)
     # outputs are written in the input's convention (route files, samples)
     args.input_passive = bool(rows is not None and rows.passive)
+    symmetry = symmetry_of(args, rows)
+    if symmetry is None and getattr(args, "symmetry_side", None) is not None:
+        raise _side_alone(args)
     return RouteProblem(
         oset,
         metric=args.metric,
-        symmetry=symmetry_of(args, rows),
-        symmetry_side=getattr(args, "symmetry_side", "body"),
+        symmetry=symmetry,
+        symmetry_side=_side(args),
         **route_variant(args),
     )
 
@@ -173,10 +188,15 @@ def route_symmetry(args, route):
     from routesearch.core.point_groups import point_group
 
     given = getattr(args, "symmetry", None)
+    stated = getattr(args, "symmetry_side", None)
     if given is None:
-        return route
+        if stated is None:
+            return route
+        if route.symmetry is None:
+            raise _side_alone(args)
+        given = route.symmetry  # the side alone is checked against the file's record
     group = point_group(given).name
-    side = getattr(args, "symmetry_side", "body")
+    side = _side(args)
     if route.symmetry is None:
         if group == "1":
             return route
@@ -188,8 +208,9 @@ def route_symmetry(args, route):
     if (group, side) != (point_group(route.symmetry).name, route.symmetry_side):
         raise InvalidInputError(
             f"the route file records symmetry {route.symmetry} ({route.symmetry_side} side); "
-            f"{group} ({side} side) contradicts it (drop --symmetry to use the file's)",
-            param="symmetry",
+            f"{group} ({side} side) contradicts it (drop --symmetry and --symmetry-side to use "
+            "the file's)",
+            param="symmetry" if getattr(args, "symmetry", None) else "symmetry_side",
         )
     return route
 

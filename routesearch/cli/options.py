@@ -186,9 +186,10 @@ def add_symmetry(p: argparse.ArgumentParser) -> None:
     p.add_argument(
         "--symmetry-side",
         choices=("body", "world"),
-        default="body",
+        default=None,
         help="body: a symmetry of the body or crystal (equivalents q g); world: of the "
-        "surroundings (g q) (default: body)",
+        "surroundings (g q) (default: body; with --symmetry, or a route file's or EBSD phase's "
+        "group)",
     )
 
 

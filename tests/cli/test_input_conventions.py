@@ -147,3 +147,28 @@ def test_orix_abcd_columns_without_passive_are_one_line(tmp_path):
     o = run_forked(["solve", "-q", "o.csv", "--symmetry", "m-3m"], tmp_path, timeout=30)
     assert_contract(o, 2)
     assert "--passive" in o.err and "w,x,y,z" in o.err, o.describe()
+
+
+def test_a_symmetry_side_without_a_group_is_one_line(tmp_path):
+    """``--symmetry-side`` alone changes nothing: said, not ignored."""
+    o = run_forked(["solve", "--grid", "random:5:1", "--symmetry-side", "world"], tmp_path,
+                   timeout=30)  # fmt: skip
+    assert_contract(o, 2)
+    assert "--symmetry-side" in o.err and "--symmetry GROUP" in o.err, o.describe()
+
+
+@pytest.mark.parametrize("recorded", [None, "432"])
+def test_a_symmetry_side_the_route_file_contradicts_is_one_line(tmp_path, recorded):
+    """A route file records its group and side; ``--symmetry-side world`` alone on a file that
+    records the body side (or no group at all) would be ignored: refused instead."""
+    extra = [] if recorded is None else ["--symmetry", recorded]
+    rc, _, err = run_main(tmp_path, "solve", "--grid", "random:5:1", *extra, "-o", "r.json",
+                          "--quiet")  # fmt: skip
+    assert rc == 0, err
+    argv = ["interpolate", "r.json", "--duration", "2", "--samples", "5", "-o", "m.csv"]
+    o = run_forked([*argv, "--symmetry-side", "world"], tmp_path, timeout=30)
+    assert_contract(o, 2)
+    assert "--symmetry-side" in o.err, o.describe()
+    if recorded is not None:  # the side the file records is accepted as a statement of it
+        rc, _, err = run_main(tmp_path, *argv, "--symmetry-side", "body")
+        assert rc == 0, err
