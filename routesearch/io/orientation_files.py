@@ -312,14 +312,14 @@ def _euler_units(arr: np.ndarray, where: list[str], name: str, o: ReadOptions) -
             f"degrees, pass {mention('degrees')}"
         )
     if degrees and len(arr) > 1 and not np.any(turns):
+        fix = (  # bunge reads degrees whatever is given: its radians are passive ZXZ
+            f"read them as {mention('seq', 'ZXZ')} with {mention('passive')} (Bunge's in radians)"
+            if (o.seq or "").strip().lower() == "bunge"
+            else f"drop {mention('degrees')}"
+        )
         return (
             "all Euler angles lie within ±2π (±6.28) yet are read as degrees; if they are "
-            f"radians, drop {mention('degrees')}"
-            + (
-                f" (bunge reads degrees: use {mention('seq', 'ZXZ')} for radians)"
-                if o.seq and o.seq.lower() == "bunge"
-                else ""
-            )
+            f"radians, {fix}"
         )
     return ""
 

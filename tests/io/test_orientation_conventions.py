@@ -377,3 +377,17 @@ def test_matthies_columns_read_as_bunge_are_refused(tmp_path):
         read_orientation_rows(p, form="euler", seq="bunge")
     zyz = read_orientation_rows(p, form="euler", seq="ZYZ", degrees=True).quaternions
     assert _same(zyz, Rotation.from_euler("ZYZ", e, degrees=True).as_quat()[:, [3, 0, 1, 2]])
+
+
+def test_bunge_angles_in_radians_get_a_note_naming_the_radian_reading(tmp_path):
+    """orix's ``to_euler()`` gives radians; ``bunge`` reads degrees. The note names the reading
+    that gives orix's orientations back (ZXZ in radians, passive), not a flag never given."""
+    g = random_quaternions(4, seed=13)
+    e = Orientation(g).to_euler()
+    p = tmp_path / "rad.csv"
+    p.write_text("phi1,Phi,phi2\n" + "\n".join(",".join(repr(float(v)) for v in r) for r in e))
+    note = read_orientation_rows(p, form="euler", seq="bunge").note
+    assert "within ±2π" in note and "degrees=True" not in note, note
+    assert "seq='ZXZ'" in note and "passive=True" in note, note
+    radians = read_orientation_rows(p, form="euler", seq="ZXZ", passive=True).quaternions
+    assert _same(radians, _conj(g), tol=1e-9)  # the reading the note names is orix's
