@@ -5,7 +5,8 @@ Names are compared lower-cased, after stripping spaces and a leading ``%`` or ``
 Quaternions (scalar-first order returned)
     ``w,x,y,z`` (any order of the four), ``q_w,q_x,q_y,q_z``, ``qw,qx,qy,qz``, ``a,b,c,d``
     (orix's and MTEX's names, scalar first), and ROS message fields: any prefix ending in
-    ``orientation.x|y|z|w`` or ``rotation.x|y|z|w`` (``rostopic echo -p`` writes
+    ``orientation.x|y|z|w``, ``rotation.x|y|z|w`` or ``quaternion.x|y|z|w``, and a bare
+    ``geometry_msgs/Quaternion``'s ``field.x|y|z|w`` (``rostopic echo -p`` writes
     ``field.pose.orientation.x``; ``field.transform.rotation.x`` for transforms). The TUM
     trajectory header ``timestamp tx ty tz qx qy qz qw`` is ``qx,qy,qz,qw``.
 Euler angles (in the order of the sequence)
@@ -23,9 +24,20 @@ Examples
 
 from __future__ import annotations
 
-from routesearch.errors import RouteFileError, shown
+from routesearch.errors import RouteFileError, mention, shown
 
-__all__ = ["EULER_HEADERS", "QUATERNION_HEADERS", "euler_columns", "quaternion_columns", "clean"]
+__all__ = [
+    "EULER_HEADERS",
+    "IMPLIED_CONVENTION",
+    "QUATERNION_HEADERS",
+    "clean",
+    "check_bunge_sequence",
+    "check_implied",
+    "euler_columns",
+    "matrix_columns",
+    "quaternion_columns",
+    "quaternion_header",
+]
 
 #: Quaternion header names, each tuple scalar first (w, x, y, z).
 QUATERNION_HEADERS: tuple[tuple[str, str, str, str], ...] = (
@@ -44,7 +56,15 @@ EULER_HEADERS: tuple[tuple[str, str, str], ...] = (
     ("angle1", "angle2", "angle3"),
 )
 
-_ROS_SUFFIXES = ("orientation.", "rotation.")
+#: ROS fields holding a quaternion: a pose's orientation, a transform's rotation, a
+#: QuaternionStamped's quaternion, and the members of a bare geometry_msgs/Quaternion.
+_ROS_SUFFIXES = ("orientation.", "rotation.", "quaternion.", "field.")
+_MATRIX_HEADER = tuple(f"r{i}{j}" for i in (1, 2, 3) for j in (1, 2, 3))
+
+#: The convention quaternion header names imply (see :func:`quaternion_header`).
+IMPLIED_CONVENTION: dict[tuple[str, ...], str] = {("a", "b", "c", "d"): "passive"}
+#: The columns besides qx..qw that make a header TUM's.
+_TUM_POSE = ("timestamp", "tx", "ty", "tz")
 
 
 def clean(name: str) -> str:
@@ -89,11 +109,71 @@ def _ros_columns(header: list[str], name: str) -> list[int] | None:
 
 def quaternion_columns(header: list[str], name: str) -> list[int] | None:
     """Columns of w, x, y, z in a cleaned header (see the module docstring), or None."""
+    return quaternion_header(header, name)[0]
+
+
+def quaternion_header(header: list[str], name: str) -> tuple[list[int] | None, str | None]:
+    """The columns of w, x, y, z in a cleaned header, and the convention its names imply.
+
+    ``"passive"`` for orix's and MTEX's ``a,b,c,d`` (their orientations map sample to crystal
+    coordinates), ``"active"`` for ROS message fields and TUM's ``qx..qw`` (the pose of a frame
+    in its parent, by their specifications), None for names that imply none.
+
+    Examples
+    --------
+    >>> quaternion_header(["a", "b", "c", "d"], "f"), quaternion_header(["w", "x", "y", "z"], "f")
+    (([0, 1, 2, 3], 'passive'), ([0, 1, 2, 3], None))
+    """
     for names in QUATERNION_HEADERS:
         cols = _located(header, names, name)
         if cols is not None:
-            return cols
-    return _ros_columns(header, name)
+            tum = names[0] == "qw" and all(c in header for c in _TUM_POSE)
+            return cols, "active" if tum else IMPLIED_CONVENTION.get(names)
+    cols = _ros_columns(header, name)
+    return cols, None if cols is None else "active"
+
+
+def check_implied(convention: str | None, passive: bool, name: str, names: str) -> None:
+    """Refuse a convention declared (``passive``) that the column ``names`` contradict, and a
+    passive convention the names imply but the reader left unsaid."""
+    if convention == "passive" and not passive:
+        raise RouteFileError(
+            f"{name}: columns {names} are orix's and MTEX's names, whose orientations are passive "
+            f"(sample to crystal coordinates); pass {mention('passive')}, or name the columns "
+            "w,x,y,z if these quaternions are active"
+        )
+    if convention == "active" and passive:
+        raise RouteFileError(
+            f"{name}: {names} hold active rotations by their specification (the pose of the "
+            f"frame in its parent); drop {mention('passive')}"
+        )
+
+
+def check_bunge_sequence(header: list[str] | None, cols: list[int] | None, seq: str, name: str):
+    """Refuse Euler columns named phi1, Phi, phi2 (Bunge's: intrinsic ZXZ) read in another
+    sequence ``seq``, and alpha, beta, gamma (Matthies' ZYZ, as MTEX exports them) read as
+    Bunge's (``seq="bunge"``): either way they would be other rotations."""
+    named = [header[c] for c in cols] if header and cols else []
+    bunge = seq.strip().lower() == "bunge"
+    if named == list(EULER_HEADERS[0]) and not (bunge or seq.strip() == "ZXZ"):
+        raise RouteFileError(
+            f"{name}: columns phi1, Phi, phi2 are Bunge's Euler angles (intrinsic ZXZ, passive, "
+            f"degrees); read them with {mention('seq', 'bunge')}, not as {seq}"
+        )
+    if named == list(EULER_HEADERS[1]) and bunge:
+        raise RouteFileError(
+            f"{name}: columns alpha, beta, gamma are Matthies' Euler angles (ZYZ) as MTEX names "
+            f"them, not Bunge's (ZXZ); read them with {mention('seq', 'ZYZ')} and "
+            f"{mention('degrees')} (and {mention('passive')} for MTEX's), or name Bunge's "
+            "columns phi1, Phi, phi2"
+        )
+
+
+def matrix_columns(header: list[str]) -> list[int] | None:
+    """Columns of R11, R12, ..., R33 (row-major) in a cleaned header, or None."""
+    if all(c in header for c in _MATRIX_HEADER):
+        return [header.index(c) for c in _MATRIX_HEADER]
+    return None
 
 
 def euler_columns(header: list[str], axes: int, name: str) -> list[int] | None:

@@ -90,8 +90,49 @@ def test_orix_abcd_columns_are_scalar_first_and_passive(tmp_path):
     o = Orientation(g, symmetry=orix_symmetry.Oh)
     ref = o.angle_with_outer(o)
     assert np.abs(2 * misorientation_matrix(active, "m-3m") - ref).max() < 2e-7
-    plain = read_orientation_rows(p).quaternions  # without passive: the conjugates, and
-    assert np.abs(2 * misorientation_matrix(plain, "m-3m") - ref).max() > 0.1  # wrong distances
+    # read as active they would be the conjugates, with wrong distances under a crystal
+    # symmetry (it would act on the sample's side): the names say passive, so passive is asked
+    assert np.abs(2 * misorientation_matrix(_conj(active), "m-3m") - ref).max() > 0.1
+    with pytest.raises(RouteFileError, match=r"a,b,c,d.*passive=True.*w,x,y,z"):
+        read_orientation_rows(p)
+
+
+def _ros_and_tum(tmp_path):
+    xyzw = Rotation.random(3, random_state=8).as_quat()
+    ros = tmp_path / "pose.csv"
+    ros.write_text(
+        "%time,field.pose.orientation.x,field.pose.orientation.y,field.pose.orientation.z,"
+        "field.pose.orientation.w\n"
+        + "\n".join(f"{k}," + ",".join(repr(float(c)) for c in xyzw[k]) for k in range(3))
+    )
+    tum = tmp_path / "traj.tum"
+    tum.write_text("\n".join(f"{k} 0 0 0 " + " ".join(repr(float(c)) for c in xyzw[k])
+                             for k in range(3)))  # fmt: skip
+    txt = tmp_path / "traj.txt"
+    txt.write_text("# timestamp tx ty tz qx qy qz qw\n" + tum.read_text())
+    return (ros, tum, txt), xyzw[:, [3, 0, 1, 2]]
+
+
+def test_ros_and_tum_quaternions_are_active_by_their_specifications(tmp_path):
+    """A ROS orientation and a TUM pose rotate the body's (child frame's, camera's) coordinates
+    into the parent's: active. Declaring them passive contradicts the file: refused."""
+    files, wxyz = _ros_and_tum(tmp_path)
+    for p in files:
+        assert _same(read_orientation_rows(p).quaternions, wxyz)
+        with pytest.raises(RouteFileError, match=r"active.*drop passive=True"):
+            read_orientation_rows(p, passive=True)
+
+
+@pytest.mark.parametrize("seq", ["zxz", "ZYZ", "XYZ", "zyx", "ZXY"])
+def test_bunge_column_names_with_another_sequence_are_refused(tmp_path, seq):
+    """phi1, Phi, phi2 are Bunge's angles (intrinsic ZXZ): read in another sequence they are
+    other rotations (zxz, extrinsic, swaps phi1 and phi2), with no error to show it."""
+    e = np.array([[30.0, 40.0, 75.0], [120.0, 80.0, 10.0], [200.0, 30.0, 300.0]])
+    p = _bunge_csv(tmp_path, e)
+    other = Rotation.from_euler(seq, e, degrees=True).as_quat()[:, [3, 0, 1, 2]]
+    assert not _same(other, _conj(Orientation.from_euler(np.radians(e)).data), tol=1e-3)
+    with pytest.raises(RouteFileError, match=r"phi1, Phi, phi2.*Bunge.*seq='bunge'"):
+        read_orientation_rows(p, form="euler", seq=seq, degrees=True)
 
 
 def _bunge_csv(tmp_path, angles_deg):
@@ -289,3 +330,64 @@ def test_ctf_from_its_layout(tmp_path):
     from routesearch.core.point_groups import point_group
 
     assert point_group(rows_read.symmetry).name == "432"  # Laue class 11 is m-3m
+
+
+@pytest.mark.parametrize("mark", ["% ", "%", "%\t"])
+def test_matlab_percent_header_with_whitespace_columns(tmp_path, mark):
+    """A MATLAB-style header ``% phi1 Phi phi2`` over whitespace columns (as MATLAB and MTEX
+    scripts write text files) names the columns; the ``%`` is no column of its own."""
+    e = np.array([[30.0, 40.0, 75.0], [120.0, 80.0, 10.0], [200.0, 30.0, 300.0]])
+    p = tmp_path / "mtex.txt"
+    p.write_text(f"{mark}phi1 Phi phi2\n" + "\n".join(" ".join(f"{v:10.4f}" for v in r) for r in e))
+    got = read_orientation_rows(p, form="euler", seq="bunge").quaternions
+    assert _same(got, _conj(Orientation.from_euler(np.radians(e)).data))
+    g = random_quaternions(3, seed=12)
+    q = tmp_path / "abcd.txt"
+    q.write_text(f"{mark}a b c d\n" + "\n".join(" ".join(repr(float(v)) for v in r) for r in g))
+    assert _same(read_orientation_rows(q, passive=True).quaternions, _conj(g))
+
+
+@pytest.mark.parametrize(
+    "fields",
+    [
+        # geometry_msgs/QuaternionStamped: a header and a quaternion field
+        ["field.header.seq", "field.header.stamp", "field.header.frame_id", "field.quaternion"],
+        # geometry_msgs/Quaternion itself: its members are the message's fields
+        ["field"],
+    ],
+)
+def test_ros_quaternion_messages(tmp_path, fields):
+    xyzw = Rotation.random(4, random_state=6).as_quat()
+    *meta, q = fields
+    head = ["%time", *meta, *(f"{q}.{c}" for c in "xyzw")]
+    rows = [[str(k), *(["7", "8", "map"][: len(meta)]), *map(repr, map(float, xyzw[k]))]
+            for k in range(4)]  # fmt: skip
+    p = tmp_path / "quat.csv"
+    p.write_text("\n".join(",".join(r) for r in [head, *rows]) + "\n")
+    assert _same(read_orientation_rows(p).quaternions, xyzw[:, [3, 0, 1, 2]])
+
+
+def test_matthies_columns_read_as_bunge_are_refused(tmp_path):
+    """MTEX exports Matthies' angles (ZYZ) as alpha, beta, gamma: read as Bunge's (ZXZ) they are
+    other rotations. Another sequence for them is the user's to state."""
+    e = np.array([[30.0, 40.0, 75.0], [120.0, 80.0, 10.0], [200.0, 30.0, 300.0]])
+    p = tmp_path / "abg.csv"
+    p.write_text("alpha,beta,gamma\n" + "\n".join(",".join(map(str, r)) for r in e))
+    with pytest.raises(RouteFileError, match=r"alpha, beta, gamma.*Matthies.*ZYZ"):
+        read_orientation_rows(p, form="euler", seq="bunge")
+    zyz = read_orientation_rows(p, form="euler", seq="ZYZ", degrees=True).quaternions
+    assert _same(zyz, Rotation.from_euler("ZYZ", e, degrees=True).as_quat()[:, [3, 0, 1, 2]])
+
+
+def test_bunge_angles_in_radians_get_a_note_naming_the_radian_reading(tmp_path):
+    """orix's ``to_euler()`` gives radians; ``bunge`` reads degrees. The note names the reading
+    that gives orix's orientations back (ZXZ in radians, passive), not a flag never given."""
+    g = random_quaternions(4, seed=13)
+    e = Orientation(g).to_euler()
+    p = tmp_path / "rad.csv"
+    p.write_text("phi1,Phi,phi2\n" + "\n".join(",".join(repr(float(v)) for v in r) for r in e))
+    note = read_orientation_rows(p, form="euler", seq="bunge").note
+    assert "within ±2π" in note and "degrees=True" not in note, note
+    assert "seq='ZXZ'" in note and "passive=True" in note, note
+    radians = read_orientation_rows(p, form="euler", seq="ZXZ", passive=True).quaternions
+    assert _same(radians, _conj(g), tol=1e-9)  # the reading the note names is orix's
