@@ -272,7 +272,8 @@ class MotionSamples:
 
         ``seq`` is scipy's sequence (``"ZYZ"`` intrinsic, ``"xyz"`` extrinsic), columns
         ``euler1, euler2, euler3`` (rad, or degrees with ``degrees``), or ``"bunge"``: ZXZ in
-        degrees, columns ``phi1, Phi, phi2``. The angles are those the orientation readers take
+        degrees, columns ``phi1, Phi, phi2`` in Bunge's ranges (``phi1, phi2`` in [0, 360),
+        ``Phi`` in [0, 180]). The angles are those the orientation readers take
         back (``--euler SEQ``, ``--euler bunge``): the active rotation is ``seq`` of the angles,
         which for Bunge angles is the frame rotation g's inverse, as orix has it. Call it on the
         active quaternions (the samples a motion gives).
@@ -296,6 +297,10 @@ class MotionSamples:
             warnings.simplefilter("ignore", UserWarning)
             r = Rotation.from_quat(self.quaternions, scalar_first=True)
             angles = r.as_euler(order, degrees=bunge or degrees) + 0.0
+        if bunge:  # Bunge's ranges, as orix and MTEX write them: phi1, phi2 in [0, 360)
+            angles[:, [0, 2]] = np.mod(angles[:, [0, 2]], 360.0) + 0.0
+            angles[angles[:, 0] >= 360.0, 0] = 0.0  # mod of a tiny negative rounds up to 360
+            angles[angles[:, 2] >= 360.0, 2] = 0.0
         names = ("phi1", "Phi", "phi2") if bunge else ("euler1", "euler2", "euler3")
         return replace(self, euler=angles, euler_columns=names)
 

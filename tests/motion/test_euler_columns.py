@@ -68,6 +68,19 @@ def test_bunge_columns_are_orix_s_euler_angles_of_the_passive_orientation():
     assert np.allclose(np.mod(angles[away] - s.euler[away] + 180.0, 360.0), 180.0, atol=1e-7)
 
 
+def test_bunge_columns_take_bunge_s_ranges_as_orix_writes_them():
+    orix_quaternion = pytest.importorskip("orix.quaternion")
+    q = random_quaternions(300, 5)
+    e = _samples(q).with_euler("bunge").euler
+    assert np.all((e[:, [0, 2]] >= 0.0) & (e[:, [0, 2]] < 360.0))
+    assert np.all((e[:, 1] >= 0.0) & (e[:, 1] <= 180.0))
+    conjugate = q * np.array([1.0, -1.0, -1.0, -1.0])
+    orix = np.degrees(orix_quaternion.Orientation(conjugate).to_euler())
+    away = np.abs(np.sin(np.radians(e[:, 1]))) > 1e-3
+    away &= np.all(np.abs(np.mod(orix[:, [0, 2]] + 180.0, 360.0) - 180.0) > 1e-6, axis=1)
+    assert np.allclose(e[away], orix[away], atol=1e-7)  # the same numbers, not just mod 360
+
+
 def test_gimbal_lock_is_exact_and_silent(recwarn):
     q = Rotation.from_euler("ZXZ", [[30.0, 0.0, 0.0], [10.0, 180.0, 0.0]], degrees=True)
     s = _samples(q.as_quat(scalar_first=True)).with_euler("bunge")
