@@ -72,31 +72,33 @@ def run(args: argparse.Namespace) -> int:
         )
     except SolveInterrupted as exc:  # the best route so far, said to be interrupted
         r, interrupted = exc.result, exc.cause
-    if args.output is not None:
-        route = r.to_route()
-        if getattr(args, "input_passive", False):
-            from routesearch.cli.output import note
+    route = r.to_route()
+    if getattr(args, "input_passive", False) and (args.output is not None or args.json):
+        from routesearch.cli.output import note
 
-            route.convention = "passive"
-            note(
-                "routesearch: note: the route file is written passive, as the input: its "
-                "quaternions map world (sample) to body (crystal) coordinates"
-            )
+        route.convention = "passive"
+        note(
+            f"routesearch: note: the route {'file is written' if args.output else 'is printed'}"
+            " passive, as the input: its quaternions map world (sample) to body (crystal) "
+            "coordinates"
+        )
+    if args.output is not None:
         save_route(route, args.output, force=args.force)
     if interrupted is not None:
-        _print(args, r)
+        _print(args, r, route)
         if isinstance(interrupted, KeyboardInterrupt):  # the guard: one line, exit 130 / 143
             raise KeyboardInterrupt(
                 f"interrupted (SIGINT) after {r.solve_time_s:.1f} s: the best route found is "
                 f"printed{' and written' if args.output is not None else ''}, {r.status}"
             )
         raise interrupted
-    return _print(args, r)
+    return _print(args, r, route)
 
 
-def _print(args, r) -> int:
-    if args.json:
+def _print(args, r, route) -> int:
+    if args.json:  # the route file's fields, in its convention, and the search's own
         d = r.to_dict()
+        d.update({k: route.to_dict()[k] for k in ("quaternions", "convention")})
         d["output"] = args.output
         print_json(d)
         return 0

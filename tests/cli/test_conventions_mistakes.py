@@ -61,6 +61,21 @@ def test_bunge_angles_round_trip_to_orix_through_a_passive_route_file(tmp_path):
     assert rc == 0 and "valid" in out
 
 
+def test_json_of_a_passive_input_is_the_passive_route_file(tmp_path):
+    e = _bunge(tmp_path)
+    rc, out, err = _run(tmp_path, "solve", "--euler", "bunge", "bunge.csv", "--json", "-o",
+                        "r.json", "--quiet")  # fmt: skip
+    printed, written = json.loads(out), json.loads((tmp_path / "r.json").read_text())
+    assert rc == 0 and printed["convention"] == written["convention"] == "passive"
+    assert printed["quaternions"] == written["quaternions"]
+    given = Orientation.from_euler(np.radians(e)).data  # orix's orientations, passive
+    nodes = np.asarray(printed["quaternions"])
+    labels = np.asarray(printed["labels"]) - 1
+    assert np.allclose(np.abs(np.einsum("ij,ij->i", nodes, given[labels])), 1.0, atol=1e-12)
+    rc, out, err = _run(tmp_path, "solve", "--euler", "bunge", "bunge.csv", "--json", "--quiet")
+    assert json.loads(out)["quaternions"] == printed["quaternions"] and "printed passive" in err
+
+
 def test_bunge_read_as_plain_zxz_gives_the_same_route_and_active_quaternions(tmp_path):
     """scipy's ZXZ of Bunge angles is the body's active rotation: the route is right; only the
     file's convention differs (active), and the file says so."""
