@@ -18,6 +18,7 @@ def run(args: argparse.Namespace) -> int:
     from routesearch.io.routefile import read_route_file
 
     route, claims = read_route_file(args.route)
+    _check_symmetry_recorded(args, route)
     route = route_symmetry(args, route)
     given = orientation_file_given(args) or args.grid
     ref = orientation_source(args) if given else None
@@ -28,6 +29,22 @@ def run(args: argparse.Namespace) -> int:
     else:
         print(v.summary())
     return 0 if v.ok else 1
+
+
+def _check_symmetry_recorded(args, route) -> None:
+    """A route file that records no symmetry states plain distances: checked under a group
+    they would all be "contradicted", which says nothing about the route. Refused instead."""
+    from routesearch.core.point_groups import point_group
+    from routesearch.errors import InvalidInputError
+
+    given = getattr(args, "symmetry", None)
+    if route.symmetry is None and given is not None and point_group(given).name != "1":
+        raise InvalidInputError(
+            f"the route file records no symmetry, so its lengths are plain distances, which "
+            f"{given} would contradict; validate it without --symmetry, or solve again with "
+            f"--symmetry {given} for a route under {given}",
+            param="symmetry",
+        )
 
 
 def register(sub) -> None:

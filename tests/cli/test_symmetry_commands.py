@@ -69,6 +69,16 @@ def test_validate_refuses_a_contradicting_symmetry(tmp_path, cubic):
     assert "--symmetry" in o.err and "432" in o.err
 
 
+def test_validate_refuses_a_symmetry_that_a_plain_route_file_does_not_record(tmp_path, cubic):
+    assert _run(tmp_path, "solve", "-q", "q.csv", "-o", "plain.json")[0] == 0
+    o = run_forked(["validate", "plain.json", "-q", "q.csv", "--symmetry", "432"], tmp_path,
+                   timeout=30)  # fmt: skip
+    assert_contract(o, 2)
+    assert "--symmetry" in o.err and "records no symmetry" in o.err
+    rc, out, _ = _run(tmp_path, "validate", "plain.json", "-q", "q.csv", "--symmetry", "1")
+    assert rc == 0 and "valid" in out  # the trivial group changes nothing
+
+
 def test_interpolate_moves_through_the_recorded_equivalents(tmp_path, cubic):
     assert _run(tmp_path, "solve", "-q", "q.csv", "--symmetry", "622", "-o", "r.json")[0] == 0
     d = json.loads((tmp_path / "r.json").read_text())
