@@ -186,10 +186,14 @@ class EstimateResult(Counted, Result):
 
     @property
     def _step(self) -> str:
-        return self.smallest_step_symbol or f"{self.smallest_step:.6g}"
+        # an S³ arc, said as such, with the rotation the body makes (twice the arc between
+        # the nearer signs of the two quaternions)
+        arc = self.smallest_step_symbol or f"{self.smallest_step:.6g}"
+        turn = math.degrees(2.0 * min(self.smallest_step, math.pi - self.smallest_step))
+        return f"{arc} rad (S³ arc; a {turn:.2f}° rotation)"
 
     def _proved_zero(self) -> str:
-        step = f" (smallest step {self._step})" if self.smallest_step > 0 else ""
+        step = f"; the smallest step is {self._step}" if self.smallest_step > 0 else ""
         return (
             f"{self.proof}{step}, so no route has every step at the smallest distance (proved, "
             "before any sampling)."

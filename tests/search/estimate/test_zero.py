@@ -93,3 +93,17 @@ def test_the_command_refuses_a_grid_without_routes_at_once(capsys, monkeypatch):
     assert main(["estimate", "--grid", "hopf:2", "--json"]) == 0
     d = json.loads(capsys.readouterr().out)
     assert d["proved_zero"] and d["batches"] == 0 and "no neighbour" in d["proof"]
+
+
+def test_the_proof_says_the_smallest_step_as_an_arc_and_as_the_rotation(tmp_path, capsys):
+    from scipy.spatial.transform import Rotation
+
+    # two pairs 10 degrees apart about z, the pairs 80 degrees apart: the smallest steps join
+    # only the pairs, so no route has them all
+    r = Rotation.from_euler("z", [[0.0], [10.0], [90.0], [100.0]], degrees=True)
+    xyzw = r.as_quat()
+    np.save(tmp_path / "q.npy", xyzw)
+    assert main(["estimate", "-q", str(tmp_path / "q.npy"), "--scalar-last"]) == 0
+    out = capsys.readouterr().out
+    turn = np.degrees((r[0].inv() * r[1]).magnitude())  # scipy's rotation between them
+    assert f"{np.radians(turn) / 2:.6g} rad (S³ arc; a {turn:.2f}° rotation)" in out
