@@ -444,7 +444,16 @@ def _route_and_bound(costs, deadline, seed, progress, t0, keep):
         if progress is None
         else (lambda b: progress(upper, b, time.perf_counter() - t0)),
     )
-    if widen and "pool" in keep and hk.tree is not None and upper - hk.bound > LENGTH_TOL:
+    # runs that all ended at one length leave the widened runs little to find (curve-500:
+    # 2 s more for the same route)
+    agree = "pool" in keep and len(keep["pool"].tours) == 1
+    if (
+        widen
+        and "pool" in keep
+        and not agree
+        and hk.tree is not None
+        and upper - hk.bound > LENGTH_TOL
+    ):
         tour, more = widened_runs(costs, tour, hk, deadline=first_until, seed=seed, keep=keep)
         source = f"{source}, {more}"
         keep["tour"], keep["first_route"] = tour, source
