@@ -31,7 +31,7 @@ from routesearch.core.point_groups import (
     misorientation_matrix,
     point_group,
 )
-from routesearch.core.quaternions import TOL
+from routesearch.core.quaternions import ARCCOS_DOT, TOL, chord_arcs
 from routesearch.errors import InvalidInputError, shown
 
 __all__ = [
@@ -139,12 +139,13 @@ def angle_matrix(
     group = check_symmetry(metric, symmetry, symmetry_side)
     if group is not None:
         return misorientation_matrix(orientation_quaternions(orientations), group, symmetry_side)
-    d = _dots(orientation_quaternions(orientations))
-    if metric == "quotient":
-        d = np.abs(d)
-    a = np.arccos(d)
-    # Snap near-coincident dot products to exact zero angle (arccos is ill-conditioned at 1).
-    a[np.abs(d - 1.0) < TOL] = 0.0
+    q = orientation_quaternions(orientations)
+    d = _dots(q)
+    a = np.arccos(np.abs(d) if metric == "quotient" else d)
+    # arccos is ill-conditioned near |dot| = 1: those pairs (few) from the chord instead
+    i, j = np.nonzero(np.abs(d) > ARCCOS_DOT)
+    off = i != j
+    a[i[off], j[off]] = chord_arcs(q[i[off]], q[j[off]], either_sign=metric == "quotient")
     np.fill_diagonal(a, 0.0)
     return a
 
@@ -180,10 +181,12 @@ def pair_angles(
         arcs = misorientation_arcs(q[i.ravel()], q[j.ravel()], group, symmetry_side)
         return np.where(i == j, 0.0, arcs.reshape(i.shape))
     d = np.clip(np.einsum("...k,...k->...", quaternions[i], quaternions[j]), -1.0, 1.0)
-    if metric == "quotient":
-        d = np.abs(d)
-    # as angle_matrix: coincident directions (and a point with itself) are at 0
-    return np.where((np.abs(d - 1.0) < TOL) | (i == j), 0.0, np.arccos(d))
+    a = np.atleast_1d(np.arccos(np.abs(d) if metric == "quotient" else d))
+    # as angle_matrix: the chord where arccos is ill-conditioned, 0 from a point to itself
+    near = np.atleast_1d(np.abs(d) > ARCCOS_DOT)
+    i1, j1 = np.atleast_1d(i)[near], np.atleast_1d(j)[near]
+    a[near] = chord_arcs(quaternions[i1], quaternions[j1], either_sign=metric == "quotient")
+    return np.where(i == j, 0.0, a.reshape(i.shape))
 
 
 def rotation_angle_matrix(orientations: Orientations) -> np.ndarray:

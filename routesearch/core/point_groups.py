@@ -35,7 +35,7 @@ Examples
 >>> g.name, g.schoenflies, g.order
 ('432', 'O', 24)
 >>> q = np.array([[1.0, 0, 0, 0], [np.cos(np.pi / 4), 0, 0, np.sin(np.pi / 4)]])  # 90° about z
->>> float(misorientation_matrix(q, g)[0, 1])  # a four-fold of the cube: the same orientation
+>>> round(float(misorientation_matrix(q, g)[0, 1]), 12)  # a four-fold of the cube: the same
 0.0
 """
 
@@ -47,7 +47,13 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import ArrayLike
 
-from routesearch.core.quaternions import TOL, canonical_sign, quaternion_multiply
+from routesearch.core.quaternions import (
+    ARCCOS_DOT,
+    TOL,
+    canonical_sign,
+    chord_arcs,
+    quaternion_multiply,
+)
 from routesearch.errors import InvalidInputError, shown
 
 __all__ = [
@@ -258,12 +264,17 @@ def equivalents(q: ArrayLike, group: str | PointGroup, side: str = "body") -> np
     return quaternion_multiply(g[None, :, :], arr[:, None, :])
 
 
-def _arcs(best: np.ndarray) -> np.ndarray:
-    """arccos of the largest |dot| (clipped), snapped to 0 within TOL of 1 as the metrics do."""
-    best = np.minimum(best, 1.0)
-    a = np.arccos(best)
-    a[np.abs(best - 1.0) < TOL] = 0.0
-    return a
+def _arcs(best: np.ndarray, a: np.ndarray, e: np.ndarray) -> np.ndarray:
+    """arccos of the largest |dot| ``best`` (clipped) between rows of ``a`` and equivalents ``e``
+    (``best[k]`` of ``a[k]`` and ``e[k]``, or ``best[i, j]`` of ``a[i]`` and ``e[j]``); where that
+    is ill-conditioned (|dot| near 1) the chord to the nearest equivalent instead."""
+    out = np.arccos(np.minimum(best, 1.0))
+    near = np.nonzero(best > ARCCOS_DOT)
+    i, j = (near[0], near[0]) if best.ndim == 1 else near
+    p, eq = a[i], e[j]
+    k = np.argmax(np.abs(np.einsum("kd,kmd->km", p, eq)), axis=1)
+    out[near] = chord_arcs(p, eq[np.arange(len(k)), k])
+    return out
 
 
 def misorientation_arcs(
@@ -285,7 +296,7 @@ def misorientation_arcs(
     a = np.asarray(p, dtype=np.float64).reshape(-1, 4)
     e = equivalents(q, group, side)
     best = np.abs(np.einsum("kd,kmd->km", a, e)).max(axis=1)
-    return _arcs(best)
+    return _arcs(best, a, e)
 
 
 def misorientation_matrix(q: ArrayLike, group: str | PointGroup, side: str = "body") -> np.ndarray:
@@ -304,7 +315,7 @@ def misorientation_matrix(q: ArrayLike, group: str | PointGroup, side: str = "bo
 
     a = np.ascontiguousarray(np.asarray(q, dtype=np.float64).reshape(-1, 4))
     e = np.ascontiguousarray(equivalents(a, group, side))
-    out = _arcs(largest_dots(a, e))
+    out = _arcs(largest_dots(a, e), a, e)
     np.fill_diagonal(out, 0.0)
     return out
 

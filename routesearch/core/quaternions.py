@@ -16,6 +16,7 @@ from numpy.typing import ArrayLike
 from routesearch.errors import InvalidInputError, shown
 
 __all__ = [
+    "ARCCOS_DOT",
     "FRAMES",
     "TOL",
     "UNIT_TOL",
@@ -23,6 +24,7 @@ __all__ = [
     "as_real_array",
     "canonical_sign",
     "check_quaternions",
+    "chord_arcs",
     "direction_cosines_from_quaternion",
     "matrix_from_quaternion",
     "quaternion_conjugate",
@@ -221,6 +223,33 @@ def quaternion_conjugate(q: ArrayLike) -> np.ndarray:
     out = np.array(_as_quaternion_array(q), dtype=np.float64, copy=True)
     out[..., 1:] *= -1.0
     return out
+
+
+#: Above this ``|p . q|`` an S^3 arc is taken from :func:`chord_arcs`, not ``arccos``: arccos of a
+#: dot product rounded to 1e-16 errs by about 1e-16 / sin(arc), 4e-10 at the arc of 1e-6 rad
+#: between the closest orientations a set may hold, against 1e-14 below this (arcs > 0.02 rad).
+ARCCOS_DOT = 0.9998
+
+
+def chord_arcs(p: ArrayLike, q: ArrayLike, *, either_sign: bool = True) -> np.ndarray:
+    """S^3 arcs between rows of unit quaternions, ``2 atan2(|p - s q|, |p + s q|)``.
+
+    Well conditioned at every arc, also near 0 and pi where ``arccos(p . q)`` is not.
+    ``either_sign``: ``s`` is the sign of ``p . q`` (the arc between orientations, q ~ -q);
+    otherwise ``s = 1`` (the arc between the representatives given).
+
+    Examples
+    --------
+    >>> q = [[np.cos(1e-7), np.sin(1e-7), 0.0, 0.0]]  # 1e-7 rad from the identity
+    >>> a = chord_arcs([[1.0, 0.0, 0.0, 0.0]], q)
+    >>> round(float(a[0]) * 1e7, 9), round(float(np.arccos(np.cos(1e-7))) * 1e7, 4)
+    (1.0, 0.9996)
+    """
+    a = np.asarray(p, dtype=np.float64)
+    b = np.asarray(q, dtype=np.float64)
+    if either_sign:
+        b = b * np.where(np.einsum("...k,...k->...", a, b) < 0.0, -1.0, 1.0)[..., None]
+    return 2.0 * np.arctan2(np.linalg.norm(a - b, axis=-1), np.linalg.norm(a + b, axis=-1))
 
 
 def quaternion_multiply(p: ArrayLike, q: ArrayLike) -> np.ndarray:
