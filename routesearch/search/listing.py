@@ -193,13 +193,26 @@ def iter_route_blocks(
     p = problem
     t = path_tables(p, max_states)
     group = RouteGroup.for_problem(p) if unique == "symmetry" else None
+    if group is not None and t.routes is not None and len(group.aut) > 1:
+        raise InvalidInputError(
+            f"{p.name}: route lengths differ by less than the length tolerance without being "
+            "equal (near-ties), so the label symmetries of the distance levels need not map an "
+            "optimal route to an optimal one and their orbits are not defined; accepted here: "
+            "none, reversal",
+            param="unique",
+        )
 
     def gen():
         left = limit
         # With a reduction the raw stream is thinned, so the raw limit cannot be used.
         raw_limit = limit if unique is None else None
         pf = None if group is None else group.prefix_filter
-        for block in _chunks(t, limit=raw_limit, chunk=chunk, prefilter=pf):
+        if t.routes is None:
+            source = _chunks(t, limit=raw_limit, chunk=chunk, prefilter=pf)
+        else:  # near-ties: the tables listed the optimal routes themselves
+            stored = t.routes[:raw_limit]
+            source = (stored[a : a + chunk] for a in range(0, len(stored), chunk))
+        for block in source:
             reps, sizes = _reduce(t, block, unique, group)
             if left is not None:
                 reps = reps[:left]

@@ -19,6 +19,7 @@ from routesearch.search.problem import RouteProblem
 
 __all__ = [
     "MAX_DP_STATES",
+    "NEAR_TIE_ROUTES_MAX",
     "PathTables",
     "QUICK_ESTIMATE_MAX_N",
     "bytes_per_route",
@@ -105,19 +106,23 @@ def _max_n(max_states: int) -> int:
 
 
 # -------------------------------------------------------------------------------- subset DP
-def _subset_dp(w: np.ndarray, init: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+def _subset_dp(w: np.ndarray, init: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Held-Karp with counting: ``f[S, v]`` min length of a path covering ``S`` ending at ``v``.
 
     The path starts at some ``s`` with finite ``init[s]`` (its cost is added once). ``c[S, v]``
-    counts the paths attaining ``f[S, v]`` within :data:`LENGTH_TOL`. Vectorised over all subsets
-    of one size at a time (pull form), so the Python loop is only over sizes and end vertices.
+    counts the paths whose every step extends a shortest path to within :data:`LENGTH_TOL` of
+    ``f[S, v]``, and ``g[S, v]`` is the longest of them: these include every path within
+    ``LENGTH_TOL`` of ``f[S, v]`` (and are exactly those when ``g <= f + LENGTH_TOL``, see
+    :func:`path_tables`). Vectorised over all subsets of one size at a time (pull form), so the
+    Python loop is only over sizes and end vertices.
     """
     n = len(w)
     size = 1 << n
     f = np.full((size, n), np.inf)
+    g = np.full((size, n), -np.inf)
     c = np.zeros((size, n), dtype=np.int64)
     for s in np.flatnonzero(np.isfinite(init)):
-        f[1 << s, s] = init[s]
+        f[1 << s, s] = g[1 << s, s] = init[s]
         c[1 << s, s] = 1
     masks = np.arange(size, dtype=np.int64)
     pop = np.zeros(size, dtype=np.int64)
@@ -135,7 +140,8 @@ def _subset_dp(w: np.ndarray, init: np.ndarray) -> tuple[np.ndarray, np.ndarray]
             tie = cand <= best[:, None] + LENGTH_TOL
             f[mu, u] = best
             c[mu, u] = np.where(np.isfinite(best), (c[prev] * tie).sum(axis=1), 0)
-    return f, c
+            g[mu, u] = np.where(tie, g[prev] + w[:, u], -np.inf).max(axis=1)
+    return f, c, g
 
 
 @dataclass
@@ -149,6 +155,10 @@ class PathTables:
     optimum: float
     count: int
     _next: tuple | None = None
+    #: Where sub-tolerance differences add up past LENGTH_TOL (near-ties), the optimal routes
+    #: themselves, lexicographic (0-based, shape (count, n)); None otherwise, where the tables'
+    #: tie steps give exactly the optimal routes.
+    routes: np.ndarray | None = None
 
     def next_steps(self) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
         """Listing tables, built once: ``nxt[T, v]`` bitmask of the optimal next orientations
@@ -194,14 +204,57 @@ def path_tables(p: RouteProblem, max_states: int = MAX_DP_STATES) -> PathTables:
             init[p.end] = 0.0
     if n == 1:
         init = np.zeros(1)
-    fe, ce = _subset_dp(w, init)
+    fe, ce, ge = _subset_dp(w, init)
     full = (1 << n) - 1
     first = np.arange(n) if p.first is None else np.array([p.first])
     lengths = fe[full, first]
     optimum = float(lengths.min())
     hit = first[lengths <= optimum + LENGTH_TOL]
     count = int(ce[full, hit].sum()) if np.isfinite(optimum) else 0
-    return PathTables(p, fe, ce, hit, optimum, count)
+    t = PathTables(p, fe, ce, hit, optimum, count)
+    # Every optimal route takes only tie steps (a suffix more than LENGTH_TOL above the shortest
+    # completion would leave a shorter route), but tie steps can add up to more than LENGTH_TOL
+    # in all: then the optimal routes are listed by their exact remaining budget.
+    if count and float(ge[full, hit].max()) > optimum + LENGTH_TOL:
+        t.routes = _routes_within(t, optimum + LENGTH_TOL)
+        t.count = len(t.routes)
+    return t
+
+
+#: Most optimal routes listed when near-ties make the tables' counts an over-count.
+NEAR_TIE_ROUTES_MAX = 1 << 20
+
+
+def _routes_within(t: PathTables, budget: float) -> np.ndarray:
+    """Every route (0-based, lexicographic) from ``t.starts`` no longer than ``budget``.
+
+    Grown one step at a time, keeping a step only if the exact shortest completion
+    (``t.fe``) still fits the budget, so every partial route kept leads to a route counted.
+    """
+    p = t.p
+    n, w = p.n, p.angles
+    full = (1 << n) - 1
+    pre = t.starts.astype(np.int16)[:, None]
+    vis = np.int64(1) << t.starts.astype(np.int64)
+    length = np.zeros(len(pre))
+    bits = np.int64(1) << np.arange(n, dtype=np.int64)
+    for _ in range(n - 1):
+        rest = full & ~vis
+        v = pre[:, -1].astype(np.int64)
+        with np.errstate(invalid="ignore"):
+            total = length[:, None] + w[v] + t.fe[rest[:, None], np.arange(n)[None, :]]
+        ok = ((rest[:, None] & bits[None, :]) != 0) & (total <= budget)
+        rows, us = np.nonzero(ok)  # row-major: lexicographic order kept
+        if len(rows) > NEAR_TIE_ROUTES_MAX:
+            raise TooLargeError(
+                f"{p.name}: route lengths differ by less than {LENGTH_TOL:g} rad without being "
+                f"equal (near-ties), so the optimal routes are counted one by one, and there are "
+                f"more than {NEAR_TIE_ROUTES_MAX:,}"
+            )
+        pre = np.concatenate([pre[rows], us.astype(np.int16)[:, None]], axis=1)
+        vis = vis[rows] | bits[us]
+        length = length[rows] + w[v[rows], us]
+    return pre
 
 
 def bytes_per_route(n: int, fmt: str) -> int:
@@ -219,6 +272,8 @@ def first_optimal_route(t: PathTables) -> np.ndarray | None:
     """
     if t.count == 0 or len(t.starts) == 0:
         return None
+    if t.routes is not None:
+        return t.routes[:1].astype(np.int64)
     n, w = t.p.n, t.p.angles
     v = int(t.starts.min())
     rest = ((1 << n) - 1) ^ (1 << v)
