@@ -161,3 +161,30 @@ def random_walk_route(seed: int, n: int, step: float, *, flip_signs: bool = Fals
         r = np.concatenate([[np.cos(arc)], np.sin(arc) * axis])
         q.append(quaternion_multiply(q[-1], r) * (rng.choice([-1.0, 1.0]) if flip_signs else 1.0))
     return np.array(q)
+
+
+def check_solve_result(p, r, optimum: float) -> None:
+    """A shortest_route answer ``r`` to problem ``p`` against the true ``optimum``: a valid route
+    (each orientation once, the fixed ends kept) whose length is its steps' sum on ``p.angles``,
+    a lower bound no higher than the optimum, ``OPTIMAL`` only when the route is the optimum
+    (all within :data:`TOL`), and the gap that goes with the status."""
+    import math
+
+    order = [k - 1 for k in r.labels]
+    assert sorted(order) == list(range(p.n))
+    if p.start is not None:
+        assert order[0] == p.start
+    if p.end is not None:
+        assert order[-1] == p.end
+    steps = list(zip(order[:-1], order[1:], strict=True))
+    if p.closed:
+        steps.append((order[-1], order[0]))
+    assert abs(r.length - math.fsum(p.angles[i, j] for i, j in steps)) <= 1e-12
+    assert r.lower_bound <= optimum + TOL
+    assert r.length >= optimum - TOL
+    assert r.status in ("OPTIMAL", "FEASIBLE")
+    if r.status == "OPTIMAL":
+        assert r.length <= optimum + TOL
+        assert r.gap == 0.0
+    else:
+        assert abs(r.gap - (r.length - r.lower_bound)) <= 1e-12

@@ -86,7 +86,8 @@ class LevelContext:
                 bound = min(bound, length)
                 if length - bound < 1e-12:
                     bound = length  # equal up to float summation order; report no noise as a gap
-            return length, bound, status, proof, max(length - bound, 0.0)
+            gap = 0.0 if status == "OPTIMAL" else max(length - bound, 0.0)  # 0 when optimal
+            return length, bound, status, proof, gap
 
         return SolveResult.from_order(
             self.problem, order, levels_used=levels_used, settle=settle, t0=self.t0, log=self.log
