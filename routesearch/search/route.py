@@ -15,6 +15,7 @@ from routesearch.core.metrics import check_metric, check_symmetry
 from routesearch.core.orientations import OrientationSet, orientation_set
 from routesearch.core.point_groups import misorientation_arcs, route_equivalents
 from routesearch.core.polytopes import POLYTOPES
+from routesearch.core.quaternions import ARCCOS_DOT, chord_arcs
 
 __all__ = ["SCHEMA", "Route", "route_from_labels", "step_angles"]
 
@@ -52,6 +53,11 @@ def step_angles(
     d = np.clip(np.einsum("ij,ij->i", a, b), -1.0, 1.0)
     angle = np.arccos(np.abs(d) if metric == "quotient" else d)
     rotation = 2.0 * np.arccos(np.abs(d))
+    # as the metrics: the chord where arccos is ill-conditioned (|dot| near 1)
+    near = np.abs(d) > ARCCOS_DOT
+    arc = chord_arcs(a[near], b[near])
+    angle[near] = arc if metric == "quotient" else chord_arcs(a[near], b[near], either_sign=False)
+    rotation[near] = 2.0 * arc
     return angle, rotation
 
 

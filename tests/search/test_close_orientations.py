@@ -95,3 +95,18 @@ def test_counts_in_a_cluster_of_close_orientations():
         assert c.count == len(routes)
         assert c.optimal_length == pytest.approx(best, rel=1e-6)
         assert set(iter_optimal_routes(p)) == routes
+
+
+@pytest.mark.parametrize("metric", ["quotient", "paper"])
+def test_the_route_file_records_the_lengths_the_solver_proved(metric):
+    q = triangle((4.4e-5, 4.2e-5, 4.0e-5))
+    r = shortest_route(RouteProblem(q, metric=metric), time_limit=10)
+    d = r.to_dict()
+    ref = chord_arcs(r.quaternions)
+    want = [ref[0, 1], ref[1, 2]]
+    assert [s["angle"] for s in d["steps"]] == pytest.approx(want, rel=1e-9, abs=0)
+    assert [s["rotation_angle"] for s in d["steps"]] == pytest.approx(
+        [2 * x for x in want], rel=1e-9, abs=0
+    )
+    assert d["length"] == pytest.approx(r.length, rel=1e-9, abs=0)
+    assert d["lower_bound"] <= d["length"] + LENGTH_TOL
