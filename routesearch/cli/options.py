@@ -79,8 +79,9 @@ def add_orientation_files(p: argparse.ArgumentParser) -> None:
         "-q",
         metavar="FILE",
         help="unit quaternions: .csv with named columns (w,x,y,z or x,y,z,w in any order; "
-        "q_w,...; qw,...; a,b,c,d as orix and MTEX; ROS *.orientation.x|y|z|w; TUM timestamp "
-        "tx ty tz qx qy qz qw; other columns ignored) or headerless; .tum; .npy (n, 4); .json",
+        "q_w,...; qw,...; a,b,c,d as orix and MTEX, with --passive; ROS *.orientation.x|y|z|w "
+        "(or rotation., quaternion.); TUM timestamp tx ty tz qx qy qz qw; other columns "
+        "ignored) or headerless; .tum; .npy (n, 4); .json",
     )
     g.add_argument(
         "--matrices",
@@ -134,7 +135,8 @@ ANGLE_UNITS = {"deg": math.pi / 180.0, "°": math.pi / 180.0, "rad": 1.0}
 
 def step_angle_arg(text: str) -> float:
     """A step bound as an S³ arc (``π/3``, ``0.5``) or, with a unit, as the rotation angle the
-    body makes (``25deg``, ``25°``, ``0.4rad``; the arc is half of it). Returns the arc.
+    body makes (``25deg``, ``25°``, ``0.4rad``; the arc is half of it). Returns the arc; a bare
+    number is said to be an arc in a note.
 
     Examples
     --------
@@ -161,6 +163,14 @@ def step_angle_arg(text: str) -> float:
             "π/3 or 0.5, or a rotation angle with its unit such as 25deg, 25° or 0.4rad (at most "
             "360°)"
         )
+    if unit is None:  # 0.5 and 0.5rad differ by a factor two: say which a bare number is
+        from routesearch.cli.output import note
+
+        note(
+            f"routesearch: note: --max-step {raw[:30]} is an S³ arc (half the rotation angle): "
+            f"steps of at most a {math.degrees(2 * arc):.2f}° rotation; give a unit (25deg, "
+            "0.4rad) for a rotation angle"
+        )
     return float(arc)
 
 
@@ -176,9 +186,10 @@ def add_symmetry(p: argparse.ArgumentParser) -> None:
     p.add_argument(
         "--symmetry-side",
         choices=("body", "world"),
-        default="body",
+        default=None,
         help="body: a symmetry of the body or crystal (equivalents q g); world: of the "
-        "surroundings (g q) (default: body)",
+        "surroundings (g q) (default: body; with --symmetry, or a route file's or EBSD phase's "
+        "group)",
     )
 
 

@@ -45,7 +45,7 @@ import numpy as np
 
 from routesearch.errors import InvalidInputError, mention
 from routesearch.motion.blends import evaluate_pieces
-from routesearch.motion.checks import check_duration
+from routesearch.motion.checks import check_duration, check_nodes
 from routesearch.motion.laws import check_total_time, motion_report
 from routesearch.motion.limits import check_limit
 from routesearch.motion.nonstop_planning import (
@@ -53,6 +53,7 @@ from routesearch.motion.nonstop_planning import (
     Plan,
     check_resolution,
     nonstop_plan,
+    repeated_nodes,
     route_geometry,
     spline_timing_of,
     unscale,
@@ -97,6 +98,8 @@ class NonstopMotion:
         The quaternions the motion passes (or passes near, with a tolerance), at ``times``.
     times : ndarray
         When each node is passed (closest approach for fly-by nodes); ``times[-1] = duration``.
+        A node repeating the one before it (q or -q, a zero-length step) is passed with it, at
+        the same time.
     stops : ndarray of int
         Interior nodes where the motion comes to rest because that is faster there.
     closest_approach : ndarray
@@ -150,6 +153,7 @@ class NonstopMotion:
                 f"a jerk limit needs {mention('omega_max', None)} and {mention('alpha_max', None)}",
                 param="jerk_max",
             )
+        check_nodes(quaternions)  # at least two finite unit quaternions, as rest motion asks
         grid = check_resolution(resolution)
         limited = omega_max is not None
         limits = Limits(omega_max, alpha_max, jerk_max) if limited else Limits(1.0, 1.0)
@@ -157,7 +161,12 @@ class NonstopMotion:
             tolerance = check_limit(tolerance, "tolerance")
             if tolerance >= math.pi:
                 raise InvalidInputError("must be an angle below π rad", param="tolerance")
-        self.nodes, self._tangents, self._arcs = route_geometry(quaternions, shortest, closed)
+        repeats = repeated_nodes(quaternions, shortest, closed)
+        if repeats is None:
+            self.nodes, self._tangents, self._arcs = route_geometry(quaternions, shortest, closed)
+        else:  # the distinct nodes (already signed and closed), expanded again at the end
+            self.nodes, self._tangents, self._arcs = route_geometry(repeats[1], False, False)
+        self._arc_nodes = self.nodes
         self.shortest, self.closed = bool(shortest), bool(closed)
         self.limits = limits if limited else None
         self.omega_max = limits.omega_max if limited else None
@@ -198,6 +207,39 @@ class NonstopMotion:
         self.stops = np.flatnonzero(plan.kind[1:-1] == 0) + 1
         self.closest_approach = plan.approach
         self.plan = plan
+        if repeats is not None:
+            self._expand(*repeats[::2])
+
+    def _expand(self, nodes: np.ndarray, group: np.ndarray) -> None:
+        """Node attributes for every node, a repeated one with its twin's time and approach."""
+        self.nodes = nodes
+        self.times = self.times[group]
+        self.closest_approach = self.closest_approach[group]
+        self.stops = np.flatnonzero(np.isin(group, self.stops))
+        self.stops = self.stops[(self.stops > 0) & (self.stops < len(nodes) - 1)]
+
+    @classmethod
+    def from_route(cls, route, *, shortest: bool = True, **options) -> NonstopMotion:
+        """The non-stop motion along a :class:`~routesearch.search.route.Route` (or a result's
+        ``to_route()``): under a symmetry through the equivalents the route chooses (its
+        ``motion_route()``, each step the misorientation), a closed route back to its start.
+
+        ``options`` are the constructor's keywords (limits, ``duration``, ``tolerance``).
+
+        Examples
+        --------
+        >>> from routesearch.search.route import Route
+        >>> turn = np.array([np.cos(3 * np.pi / 8), 0, 0, np.sin(3 * np.pi / 8)])  # 135° about z
+        >>> r = Route([1, 2], np.array([[1.0, 0, 0, 0], turn]), symmetry="4")
+        >>> m = NonstopMotion.from_route(r, omega_max=1.0, alpha_max=1.0)  # 45° under 4
+        >>> round(float(m.report()["total_rotation_rad"] / np.pi), 12)
+        0.25
+        """
+        to_motion = getattr(route, "motion_route", None)
+        if callable(to_motion):
+            route = to_motion()
+        closed = bool(getattr(route, "closed", False))
+        return cls(route.quaternions, shortest=shortest, closed=closed, **options)
 
     def _build(self, plan: Plan, limits: Limits) -> None:
         """The piece table: per step the out-half of node k, the arc, the in-half of node k+1."""
@@ -261,6 +303,8 @@ class NonstopMotion:
         out = [np.empty((flat.size, 4)) for _ in range(order + 1)]
         for lo in range(0, flat.size, BLOCK):  # cache-sized blocks
             self._state_block(flat[lo : lo + BLOCK], [x[lo : lo + BLOCK] for x in out])
+        if order:  # at rest at the end: its time's rounding would leave α_max · ulp(t)
+            out[1][flat == end] = 0.0
         shape = t.shape + (4,)
         return tuple(x.reshape(shape) for x in out)
 
@@ -280,7 +324,7 @@ class NonstopMotion:
             pos, vel, acc, jerk = self._profiles.evaluate(k, tau[arc])
             rates = [0.5 * (self._arc_offset[k] + pos), 0.5 * vel, 0.5 * acc, 0.5 * jerk]
             part = [np.empty((int(arc.sum()), 4)) for _ in out]
-            slerp_state(part, self.nodes[k], self._tangents[k], *rates[: len(out)])
+            slerp_state(part, self._arc_nodes[k], self._tangents[k], *rates[: len(out)])
             for o, p in zip(out, part, strict=True):
                 o[arc] = p
         blend = ~arc

@@ -39,10 +39,16 @@ from routesearch.search.solve.exact.costs import (
     tour_costs,
 )
 from routesearch.search.solve.exact.ils import neighbour_lists
-from routesearch.search.solve.exact.lpphase import prove
+from routesearch.search.solve.exact.lpphase import priced_bound, prove
 from routesearch.search.solve.exact.lptour import tour_from_edges
 from routesearch.search.solve.exact.onetree import dense_proof, held_karp
-from routesearch.search.solve.exact.primal import first_tour, start_tour
+from routesearch.search.solve.exact.primal import (
+    PLAIN_SHARE,
+    first_tour,
+    lkh_available,
+    start_tour,
+    widened_runs,
+)
 from routesearch.search.solve.exact.refine import improve_large, valid_tour
 from routesearch.search.solve.exact.sparsebound import degree_bound, sparse_bound
 from routesearch.search.solve.options import check_first_route
@@ -56,6 +62,14 @@ CANDIDATES = 10
 #: Above this many orientations no branch-and-cut is tried: the answer is the best route and
 #: the Held-Karp bound (an LP of that size does not close in minutes in this implementation).
 BRANCH_CUT_MAX = 2000
+#: Up to this many orientations the sets above BRANCH_CUT_MAX still get the root LP, priced
+#: over every pair without an n x n table (:func:`.lpphase.priced_bound`): at hopf:2 (4,608)
+#: it proves 583.539647452 (the optimum) in 47-66 s wall with the other core busy (30 s CPU),
+#: 0.4 GB, where the Held-Karp ascent stops 1.6e-3 rad lower.
+PRICED_LP_MAX = 5000
+#: Time kept for that LP after the local search: seconds per pair of tour nodes (hopf:2:
+#: 30 s CPU for 21 million pairs, so 1.4e-6, rounded up).
+LP_SECONDS_PER_PAIR = 1.5e-6
 #: Share of the time limit kept back after the search's deadline.
 DEADLINE_RESERVE = 0.005
 #: Seconds kept back per orientation for what follows the search: the result's steps and
@@ -289,25 +303,27 @@ def _solve(costs, t0, time_limit, gap, seed, progress, keep) -> ExactOutcome:
         return _no_time(costs, done, keep)
     large = costs.size - 1 > BRANCH_CUT_MAX
     tour, upper, hk, stats, hk_why = _route_and_bound(costs, deadline, seed, progress, t0, keep)
-    if large and upper - hk.bound > max(LENGTH_TOL, gap * upper):
-        tour, upper = improve_large(costs, tour, upper, hk.bound, deadline, gap, seed, keep)
+    bound, why = hk.bound, hk_why
+    if _priced(costs) and upper - bound > max(LENGTH_TOL, gap * upper):
+        bound, why = _priced_phase(costs, tour, upper, hk, deadline, keep, stats)
+        if progress is not None:
+            progress(upper, bound, time.perf_counter() - t0)
+    if large and upper - bound > max(LENGTH_TOL, gap * upper):
+        tour, upper = improve_large(costs, tour, upper, bound, deadline, gap, seed, keep)
         stats["ils_rounds"] = keep.get("rounds", 0)
         if progress is not None:
-            progress(upper, hk.bound, time.perf_counter() - t0)
+            progress(upper, bound, time.perf_counter() - t0)
     if hk.is_tour and hk.tree is not None:  # the 1-tree is itself a route: take it if shorter
         t = tour_from_edges(costs.size, hk.tree.edges())
         if valid_tour(costs, t) and costs.tour_length(t) < upper:
             tour, upper = t, costs.tour_length(t)
-    if upper - hk.bound <= LENGTH_TOL or costs.dense is None or large:
-        why = (
-            hk_why
-            if upper - hk.bound <= LENGTH_TOL
-            else (
-                hk_why + f"; {n} orientations are more than the {BRANCH_CUT_MAX} of the "
+    if upper - bound <= LENGTH_TOL or costs.dense is None or large:
+        if upper - bound > LENGTH_TOL:
+            why += (
+                f"; {n} orientations are more than the {BRANCH_CUT_MAX} of the "
                 "branch-and-cut, so this is the bound"
             )
-        )
-        return done(tour, hk.bound, why, stats)
+        return done(tour, bound, why, stats)
     if gap > 0 and (upper - hk.bound) <= gap * upper:
         return done(tour, hk.bound, hk_why + f"; within the requested gap {gap:g}", stats)
     if deadline - time.perf_counter() < SECONDS_PER_EDGE * costs.size**2:
@@ -316,6 +332,28 @@ def _solve(costs, t0, time_limit, gap, seed, progress, keep) -> ExactOutcome:
     return _lp_phase(
         costs, tour, upper, hk, deadline, gap, progress, t0, stats, hk_why, done, keep, seed
     )
+
+
+def _priced(costs) -> bool:
+    """Whether a set too large for branch-and-cut still gets the priced root LP."""
+    return BRANCH_CUT_MAX < costs.size - 1 <= PRICED_LP_MAX
+
+
+def _priced_phase(costs, tour, upper, hk, deadline, keep, stats) -> tuple[float, str]:
+    """The priced root LP of a set too large for branch-and-cut, before its last local search
+    (which then stops as soon as a route meets the LP's bound): the better bound and its
+    proof. With less than half the LP's estimated time left it is not started (it could not
+    finish); it may take 80 % of the time left."""
+    lp_time = LP_SECONDS_PER_PAIR * costs.size**2
+    left = deadline - time.perf_counter()
+    if left < 0.5 * lp_time:
+        return hk.bound, keep["why"]
+    lp_bound, lp_why = priced_bound(costs, tour, upper, hk, deadline - 0.2 * left, keep)
+    stats["lp_bound"] = lp_bound
+    if lp_bound <= hk.bound:
+        return hk.bound, keep["why"]
+    keep["bound"], keep["why"] = lp_bound, f"{keep['why']}; {lp_why}"
+    return lp_bound, keep["why"]
 
 
 def _setup_seconds(costs) -> float:
@@ -369,9 +407,18 @@ def _route_and_bound(costs, deadline, seed, progress, t0, keep):
     large = costs.size - 1 > BRANCH_CUT_MAX
     share = 0.5 if large else 0.3
     budget = share * (deadline - time.perf_counter())
+    first_until = time.perf_counter() + budget
     keep["nbr"] = neighbour_lists(costs)
+    # the built-in search on a stored matrix runs twice: on the nearest-neighbour lists, then,
+    # once the ascent has penalties, on lists widened by alpha-nearness (widened_runs)
+    widen = costs.dense is not None and not large and not (keep["use_lkh"] and lkh_available())
     tour, source = first_tour(
-        costs, budget=budget, seed=seed, keep=keep, nbr=keep["nbr"], use_lkh=keep["use_lkh"]
+        costs,
+        budget=budget * (PLAIN_SHARE if widen else 1.0),
+        seed=seed,
+        keep=keep,
+        nbr=keep["nbr"],
+        use_lkh=keep["use_lkh"],
     )
     keep["tour"], keep["first_route"] = tour, source
     upper = costs.tour_length(tour)
@@ -380,7 +427,7 @@ def _route_and_bound(costs, deadline, seed, progress, t0, keep):
     cand = keep["cand"] = candidate_edges(costs, CANDIDATES, edges)
     # large: the rest for more local search; otherwise the priced LP gives the bound, and the
     # ascent only its penalties' 1-tree edges as the LP's first columns
-    hk_share = 0.7 if large else 0.1
+    hk_share = 0.1 if not large else 0.2 if _priced(costs) else 0.7
     hk_deadline = time.perf_counter() + hk_share * (deadline - time.perf_counter())
     prove_seconds = 0.0 if costs.dense is not None else PROVE_SECONDS_PER_NODE * costs.size
     hk_deadline = min(hk_deadline, deadline - prove_seconds)  # the bound is proved after it
@@ -397,6 +444,12 @@ def _route_and_bound(costs, deadline, seed, progress, t0, keep):
         if progress is None
         else (lambda b: progress(upper, b, time.perf_counter() - t0)),
     )
+    if widen and "pool" in keep and hk.tree is not None and upper - hk.bound > LENGTH_TOL:
+        tour, more = widened_runs(costs, tour, hk, deadline=first_until, seed=seed, keep=keep)
+        source = f"{source}, {more}"
+        keep["tour"], keep["first_route"] = tour, source
+        upper = costs.tour_length(tour)
+        steps.append(f"{more}: {upper:.9f} rad")
     stats = {"first_route": source, "held_karp": hk.bound, "hk_iterations": hk.iterations}
     hk_why = _hk_why(hk)
     steps.append(hk_why)
