@@ -20,6 +20,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from routesearch.core.quaternions import ARCCOS_DOT, chord_arcs
+
 __all__ = ["TourCosts", "arc_rows", "candidate_edges", "nearest_neighbours", "tour_costs"]
 
 #: Above this many orientations the arcs are computed row by row (memory O(n) per row).
@@ -42,9 +44,23 @@ def arc_rows(q: np.ndarray, rows: np.ndarray, metric: str) -> np.ndarray:
     dot = a[:, None, 0] * q[None, :, 0]
     for c in (1, 2, 3):
         dot = dot + a[:, None, c] * q[None, :, c]
-    if metric == "quotient":
-        dot = np.abs(dot)
-    return np.arccos(np.clip(dot, -1.0, 1.0))
+    out = np.arccos(np.clip(np.abs(dot) if metric == "quotient" else dot, -1.0, 1.0))
+    _near_from_chords(out, a, q, dot, metric)
+    return out
+
+
+def _near_from_chords(out, a, b, dot, metric) -> None:
+    """Replace the arcs of pairs with ``|dot| > ARCCOS_DOT`` (few) by the chord formula,
+    well conditioned where arccos is not (the distances of :func:`.core.metrics.angle_matrix`);
+    ``out`` and ``dot`` of shape (len(a), len(b)), or (k,) for the pairs ``(a[i], b[i])``."""
+    near = np.abs(dot) > ARCCOS_DOT
+    if not near.any():
+        return
+    if out.ndim == 1:
+        out[near] = chord_arcs(a[near], b[near], either_sign=metric == "quotient")
+        return
+    i, j = np.nonzero(near)
+    out[i, j] = chord_arcs(a[i], b[j], either_sign=metric == "quotient")
 
 
 @dataclass
@@ -123,9 +139,9 @@ class TourCosts:
             dot = a[:, 0] * b[:, 0]
             for c in (1, 2, 3):
                 dot = dot + a[:, c] * b[:, c]
-            if self.metric == "quotient":
-                dot = np.abs(dot)
-            out[rest] = np.arccos(np.clip(dot, -1.0, 1.0))
+            arcs = np.arccos(np.clip(np.abs(dot) if self.metric == "quotient" else dot, -1, 1))
+            _near_from_chords(arcs, a, b, dot, self.metric)
+            out[rest] = arcs
         return out
 
     def tour_length(self, tour) -> float:
