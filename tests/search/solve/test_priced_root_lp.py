@@ -102,7 +102,8 @@ def test_refined_duals_solve_the_basis_equations_and_sharpen_a_degenerate_bound(
     after = np.abs(_basic_residuals(lp, refined)).max()
     assert after < max(before, 1e-12)  # near rounding, never worse than a tolerance
     plain, _ = lp.safe_bound(y, lower, upper)
-    sharp, _ = lp.safe_bound(refined, lower, upper)
+    sharp, _ = lp.safe_bound(refined, lower, upper, exact=True)
+    assert sharp >= lp.safe_bound(refined, lower, upper)[0]  # exact sums only lift it
     assert sharp >= plain - 1e-12
     assert sharp <= lp.objective() + 1e-12 and sharp >= lp.objective() - 1e-10
     optimum = solve_exact(hopf_grid(0), closed=closed, time_limit=60)

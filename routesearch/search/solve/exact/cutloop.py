@@ -179,7 +179,7 @@ def node_lp(lp, lower, upper, deadline, *, min_cut=True):
         tried.append((x, lp.refined_duals(y)))
     for cx, cy in tried:
         full = _padded(lp, cy)
-        bound, r_lo = lp.safe_bound(full, lower, upper)
+        bound, r_lo = lp.safe_bound(full, lower, upper, exact=min_cut)
         if best is None or bound > best[1]:
             best = (cx, bound, r_lo, full)
     return best

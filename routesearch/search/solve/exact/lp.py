@@ -381,9 +381,12 @@ class SubtourLP:
             y = y + np.asarray(delta)
         return y
 
-    def safe_bound(self, y, lower, upper) -> tuple[float, np.ndarray]:
+    def safe_bound(self, y, lower, upper, *, exact: bool = False) -> tuple[float, np.ndarray]:
         """Real lower bound on c.x over the box [lower, upper] from multipliers ``y``, and the
-        reduced costs rounded down (for fixing)."""
+        reduced costs rounded down (for fixing). ``exact``: the reduced costs just below 0
+        summed exactly (a Python loop over them: for the root, where degenerate LPs have
+        thousands and the bound must be sharp; at every branch-and-cut node it took 4.4 of
+        60 s on random:1000:1)."""
         at, lo_rows, hi_rows, count = self.matrix()
         y = self.signed_duals(y)
         ay = np.abs(y)
@@ -394,7 +397,8 @@ class SubtourLP:
         # near 0 the widening is most of what a negative reduced cost costs the bound (on
         # degenerate LPs thousands of columns are there): those are summed exactly instead
         # (correctly rounded, then one step down: the coefficients are 1, the terms exact)
-        for e in np.nonzero((r_lo < 0.0) & (r_lo > -EXACT_NEAR))[0].tolist():
+        near = np.nonzero((r_lo < 0.0) & (r_lo > -EXACT_NEAR))[0] if exact else []
+        for e in list(near):
             lo, hi = at.indptr[e], at.indptr[e + 1]
             terms = [float(self.cost[e])] + (-at.data[lo:hi] * y[at.indices[lo:hi]]).tolist()
             r_lo[e] = max(r_lo[e], math.nextafter(math.fsum(terms), -math.inf))

@@ -21,12 +21,13 @@ import numpy as np
 from routesearch.search.solve.exact.costs import TourCosts
 from routesearch.search.solve.exact.ils import compiled_loaded, guided_neighbours, ils_tour
 from routesearch.search.solve.exact.merge import MERGE_RUNS, ils_runs
-from routesearch.search.solve.exact.onetree import HeldKarp, alpha_nearest
+from routesearch.search.solve.exact.onetree import HeldKarp, alpha_nearest, one_tree
 
 __all__ = [
     "first_tour",
     "lkh_available",
     "lkh_tour",
+    "missing_alpha_share",
     "start_tour",
     "two_opt_tour",
     "widened_runs",
@@ -256,6 +257,23 @@ ALPHA_NEIGHBOURS = 5
 #: Share of the first route's budget that the runs on the nearest-neighbour lists take; the
 #: runs on the widened lists (:func:`widened_runs`) take the rest.
 PLAIN_SHARE = 0.5
+#: The lists are widened only where at least this share of the alpha-nearest (for penalties
+#: 0) are missing from them (:func:`missing_alpha_share`): measured 0.000-0.002 on random,
+#: curve and near-tie sets, where the widened runs only took time from the plain ones (random
+#: 1000 at 60 s: proved in 56.6 s without them, FEASIBLE at 0.0015 % with them), and
+#: 0.021-0.059 on the clustered sets and mixtures they shorten.
+MISSING_ALPHA_MIN = 0.01
+
+
+def missing_alpha_share(costs: TourCosts, nbr: np.ndarray) -> float:
+    """The share of the :data:`ALPHA_NEIGHBOURS` alpha-nearest others of each orientation (for
+    penalties 0: the minimum spanning tree's) that the move lists ``nbr`` lack. Stored
+    matrices only (O(N^2))."""
+    pi = np.zeros(costs.size - 1)
+    i, j = alpha_nearest(costs, one_tree(costs, pi), pi, ALPHA_NEIGHBOURS)
+    lists = nbr[: costs.size - 1]
+    held = (lists[i] == j[:, None]).any(axis=1) | (nbr[j] == i[:, None]).any(axis=1)
+    return float(np.mean(~held))
 
 
 def widened_runs(

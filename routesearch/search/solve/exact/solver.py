@@ -43,9 +43,11 @@ from routesearch.search.solve.exact.lpphase import priced_bound, prove
 from routesearch.search.solve.exact.lptour import tour_from_edges
 from routesearch.search.solve.exact.onetree import dense_proof, held_karp
 from routesearch.search.solve.exact.primal import (
+    MISSING_ALPHA_MIN,
     PLAIN_SHARE,
     first_tour,
     lkh_available,
+    missing_alpha_share,
     start_tour,
     widened_runs,
 )
@@ -409,9 +411,11 @@ def _route_and_bound(costs, deadline, seed, progress, t0, keep):
     budget = share * (deadline - time.perf_counter())
     first_until = time.perf_counter() + budget
     keep["nbr"] = neighbour_lists(costs)
-    # the built-in search on a stored matrix runs twice: on the nearest-neighbour lists, then,
-    # once the ascent has penalties, on lists widened by alpha-nearness (widened_runs)
+    # on sets whose move lists lack many alpha-near edges (clusters) the built-in search runs
+    # twice: on the nearest-neighbour lists, then, once the ascent has penalties, on lists
+    # widened by alpha-nearness (widened_runs)
     widen = costs.dense is not None and not large and not (keep["use_lkh"] and lkh_available())
+    widen = widen and missing_alpha_share(costs, keep["nbr"]) >= MISSING_ALPHA_MIN
     tour, source = first_tour(
         costs,
         budget=budget * (PLAIN_SHARE if widen else 1.0),
