@@ -58,6 +58,19 @@ def new_highs():
     return h
 
 
+def _slack_signs(two_slacks: bool, hi: float) -> tuple[float, ...]:
+    """Coefficients of a row's slack columns, which relax it: +1 for >= rows, -1 for <= rows,
+    both for equalities."""
+    return (1.0, -1.0) if two_slacks else ((1.0,) if hi == math.inf else (-1.0,))
+
+
+def _exact_reduced_cost(at, cost: np.ndarray, y: np.ndarray, e: int) -> float:
+    """``c_e - a_e^T y`` correctly rounded (``math.fsum``): the coefficients are 1, so every
+    term is exact. ``at`` is the rows' matrix transposed (CSR, a row per edge column)."""
+    lo, hi = at.indptr[e], at.indptr[e + 1]
+    return math.fsum([float(cost[e])] + (-at.data[lo:hi] * y[at.indices[lo:hi]]).tolist())
+
+
 class SubtourLP:
     """The LP with its cut pool; ``ei, ej, cost`` are the edge columns (0-based node pairs)."""
 
@@ -122,10 +135,8 @@ class SubtourLP:
             self.cut_sets.add(key)
             if self.pool.pop(key, None) is not None:
                 self.pool_version += 1
-        # a slack that relaxes the row: +1 for >= rows, -1 for <= rows, both for equalities
-        signs = (1.0, -1.0) if two_slacks else ((1.0,) if hi == math.inf else (-1.0,))
         self.slacks.append([])
-        for sign in signs:
+        for sign in _slack_signs(two_slacks, hi):
             self.h.addCol(
                 self.slack_cost, 0.0, 2.0, 1, np.array([r], dtype=np.int32), np.array([sign])
             )
@@ -351,13 +362,7 @@ class SubtourLP:
         edge_of[self.col] = np.arange(self.m)
         slack_of: dict[int, tuple[int, float]] = {}
         for r, cols in enumerate(self.slacks):
-            signs = (
-                (1.0, -1.0)
-                if len(cols) == 2
-                else (1.0,)
-                if self.rows[r][2] == math.inf
-                else (-1.0,)
-            )
+            signs = _slack_signs(len(cols) == 2, self.rows[r][2])
             slack_of.update({c: (r, s) for c, s in zip(cols, signs, strict=True)})
         y = np.asarray(y, dtype=float).copy()
         for _ in range(rounds):
@@ -366,12 +371,7 @@ class SubtourLP:
                 if v < 0:  # the logical of row -v - 1 (coefficient +1, cost 0)
                     res[k] = -y[-v - 1]
                 elif edge_of[v] >= 0:
-                    e = int(edge_of[v])
-                    lo, hi = at.indptr[e], at.indptr[e + 1]
-                    terms = [float(self.cost[e])] + (
-                        -at.data[lo:hi] * y[at.indices[lo:hi]]
-                    ).tolist()
-                    res[k] = math.fsum(terms)
+                    res[k] = _exact_reduced_cost(at, self.cost, y, int(edge_of[v]))
                 else:
                     r, sign = slack_of[v]
                     res[k] = math.fsum([self.slack_cost, -sign * y[r]])
@@ -399,9 +399,8 @@ class SubtourLP:
         # (correctly rounded, then one step down: the coefficients are 1, the terms exact)
         near = np.nonzero((r_lo < 0.0) & (r_lo > -EXACT_NEAR))[0] if exact else []
         for e in list(near):
-            lo, hi = at.indptr[e], at.indptr[e + 1]
-            terms = [float(self.cost[e])] + (-at.data[lo:hi] * y[at.indices[lo:hi]]).tolist()
-            r_lo[e] = max(r_lo[e], math.nextafter(math.fsum(terms), -math.inf))
+            exact_r = _exact_reduced_cost(at, self.cost, y, int(e))
+            r_lo[e] = max(r_lo[e], math.nextafter(exact_r, -math.inf))
         terms = np.minimum(lower * r_lo, upper * r_lo)
         # Slack columns: cost P, bounds [0, 2], coefficient +-1, so reduced cost >= P - |y_k|
         # and each contributes min(0, 2 (P - |y_k|)) at worst (two per equality row).

@@ -450,14 +450,8 @@ def _route_and_bound(costs, deadline, seed, progress, t0, keep):
     )
     # runs that all ended at one length leave the widened runs little to find (curve-500:
     # 2 s more for the same route)
-    agree = "pool" in keep and len(keep["pool"].tours) == 1
-    if (
-        widen
-        and "pool" in keep
-        and not agree
-        and hk.tree is not None
-        and upper - hk.bound > LENGTH_TOL
-    ):
+    disagree = "pool" in keep and len(keep["pool"].tours) > 1
+    if widen and disagree and hk.tree is not None and upper - hk.bound > LENGTH_TOL:
         tour, more = widened_runs(costs, tour, hk, deadline=first_until, seed=seed, keep=keep)
         source = f"{source}, {more}"
         keep["tour"], keep["first_route"] = tour, source
