@@ -397,9 +397,9 @@ class SubtourLP:
         # near 0 the widening is most of what a negative reduced cost costs the bound (on
         # degenerate LPs thousands of columns are there): those are summed exactly instead
         # (correctly rounded, then one step down: the coefficients are 1, the terms exact)
-        near = np.nonzero((r_lo < 0.0) & (r_lo > -EXACT_NEAR))[0] if exact else []
-        for e in list(near):
-            exact_r = _exact_reduced_cost(at, self.cost, y, int(e))
+        near = np.nonzero((r_lo < 0.0) & (r_lo > -EXACT_NEAR))[0].tolist() if exact else []
+        for e in near:
+            exact_r = _exact_reduced_cost(at, self.cost, y, e)
             r_lo[e] = max(r_lo[e], math.nextafter(exact_r, -math.inf))
         terms = np.minimum(lower * r_lo, upper * r_lo)
         # Slack columns: cost P, bounds [0, 2], coefficient +-1, so reduced cost >= P - |y_k|
