@@ -14,10 +14,12 @@ from __future__ import annotations
 
 import math
 import time
+from importlib import import_module
 
 import numpy as np
 
 from routesearch.core.metrics import LENGTH_TOL
+from routesearch.core.misorientation_kernels import largest_dots
 from routesearch.core.orientations import Label
 from routesearch.core.seeds import check_seed
 from routesearch.errors import (
@@ -31,6 +33,7 @@ from routesearch.search.problem import ProblemInput, RouteProblem, as_problem
 from routesearch.search.solve.bounds import admits_route
 from routesearch.search.solve.exact import ExactInterrupted, solve_exact
 from routesearch.search.solve.exact.costs import DENSE_LIMIT
+from routesearch.search.solve.exact.primal import lkh_available
 from routesearch.search.solve.levels import level_route
 from routesearch.search.solve.memory import check_memory
 from routesearch.search.solve.options import (
@@ -46,6 +49,23 @@ __all__ = ["METHODS", "refuse_max_step", "shortest_route"]
 
 #: ``method=`` values: choose by the problem, or force one solver.
 METHODS = ("auto", "levels", "exact")
+
+
+def _load_solver_libraries() -> None:
+    """Load what the solvers would otherwise load inside the first call, where it would spend
+    that call's time limit: the graph and LP libraries the exact solver imports where it first
+    uses them (scipy's csgraph alone took 0.24 s of a first call), LKH-3 (optional), and
+    numba's compiler runtime, which the first compiled call of a process sets up (0.32 s
+    measured; the symmetric distance table is such a call), here by one call of that kernel
+    with the argument types it always gets."""
+    import_module("scipy.sparse.csgraph")
+    import_module("highspy")
+    lkh_available()
+    q = np.array([[1.0, 0.0, 0.0, 0.0]])
+    largest_dots(q, q[:, None, :].copy())
+
+
+_load_solver_libraries()
 
 
 def _check_gap(gap) -> float:
@@ -87,8 +107,9 @@ def shortest_route(
     max_step : float, optional
         Forbid longer steps (radians); level method only.
     time_limit : float
-        Wall-clock seconds for the whole call; on expiry the result is ``FEASIBLE`` with its
-        proved lower bound and gap.
+        Wall-clock seconds for the whole call, counted from it (the solvers' libraries are
+        loaded when this module is imported, not in the call); on expiry the result is
+        ``FEASIBLE`` with its proved lower bound and gap.
     seed, workers : int
         Heuristic seed; CP-SAT workers of the level method.
     gap : float
@@ -253,7 +274,7 @@ def _exact(p: RouteProblem, t0, tl, gap, seed, progress, first_route) -> SolveRe
             start=p.start,
             end=p.end,
             closed=p.closed,
-            time_limit=max(left, 0.05),
+            time_limit=max(left, 0.0),  # what is left, however little: the quick answer
             gap=gap,
             seed=seed,
             progress=progress,
