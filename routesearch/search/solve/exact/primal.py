@@ -27,6 +27,7 @@ __all__ = [
     "first_tour",
     "lkh_available",
     "lkh_tour",
+    "MERGED_RUNS_MIN_SECONDS",
     "missing_alpha_share",
     "start_tour",
     "two_opt_tour",
@@ -191,6 +192,13 @@ def start_tour(costs: TourCosts, nbr: np.ndarray | None = None) -> list[int]:
     return greedy_tour(costs, i[ok], j[ok], np.ones(int(ok.sum())))
 
 
+#: Seconds of first-route budget below which the local search makes one run, not merged runs:
+#: the merge's branch-and-cut overran the budget (random 200, 1000, 2000 orientations: 0.03 s
+#: took 0.046, 0.031, 0.032 s; 0.1 s took 0.114, 0.150, 0.256 s; 0.5 s took 0.565 s at 1000 and
+#: 0.636 s at 2000), where one run kept it to a millisecond or two and was as short or
+#: shorter (random 1000, 0.5 s: 149.66 rad, merged 150.04; random 200, 0.3 s: 50.944, merged
+#: 50.909).
+MERGED_RUNS_MIN_SECONDS = 1.0
 #: Double-bridge kicks of the first iterated local search, per node (fixed: deterministic).
 KICKS_PER_NODE = 100
 #: Seconds that loading the compiled local search takes on its first call in a process (0.6-0.7
@@ -213,8 +221,9 @@ def first_tour(
     LKH-3 when installed and ``use_lkh``; else (or when LKH-3 gives no tour in its share of the
     budget) iterated 2-opt/3-opt/Or-opt (:func:`ils_tour`, on neighbour lists ``nbr`` when
     given) from nearest neighbour, for any size (memory O(N) beyond the costs): with a stored
-    matrix, several runs merged (:func:`.merge.ils_runs`; ``keep["pool"]`` then holds their
-    tours for later merges), else one run.
+    matrix and at least :data:`MERGED_RUNS_MIN_SECONDS` to spend, several runs merged
+    (:func:`.merge.ils_runs`; ``keep["pool"]`` then holds their tours for later merges), else
+    one run.
     ``keep["tour"]`` holds the best tour so far while the search runs (see :func:`ils_tour`).
     """
     deadline = time.perf_counter() + budget
@@ -233,9 +242,10 @@ def first_tour(
         deadline -= COMPILED_LOAD_SECONDS
     nn, start = _local_start(costs, nbr, deadline, seed, keep)
     kicks = KICKS_PER_NODE * costs.size
-    if costs.dense is None:
+    if costs.dense is None or deadline - time.perf_counter() < MERGED_RUNS_MIN_SECONDS:
         # large sets (no stored matrix): one long run; the merge's branch-and-cut is sized for
-        # the sets that get a branch-and-cut themselves
+        # the sets that get a branch-and-cut themselves. Short budgets: one run too, which
+        # keeps the deadline (see MERGED_RUNS_MIN_SECONDS)
         tour, done = ils_tour(
             costs, nn, kicks=kicks, deadline=deadline, seed=seed, keep=keep, nbr=nbr
         )
