@@ -29,6 +29,7 @@ import io
 import os
 import signal
 import sys
+import time
 
 from routesearch.cli.output import NOTES, process_age
 from routesearch.cli.parser import error_line
@@ -229,9 +230,10 @@ def run_guarded(argv: list[str] | None, called: float, build_parser) -> int:
     NOTES.clear()
     try:
         # when the user's clock started: the process's start for a real command line (so
-        # --time-limit covers start-up and imports), this call's start when called in-process
+        # --time-limit covers start-up and imports), this call's start when called in-process;
+        # the age is taken from the moment it is read, or the parsing would count twice
         args = build_parser().parse_args(argv)
-        args.started = called - (process_age() if argv is None else 0.0)
+        args.started = time.perf_counter() - process_age() if argv is None else called
         rc = int(args.func(args) or 0)
         if rc in (0, 1):  # done (1: a verdict); an interrupted run said its one line already
             sys.stderr.write("".join(f"{line}\n" for line in NOTES))
