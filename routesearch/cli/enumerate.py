@@ -183,7 +183,7 @@ def _run_least_turning(args, problem) -> int:
 
     limit = DEFAULT_TIME_LIMIT if args.time_limit is None else args.time_limit
     # the limit counts from the process's start, as for solve (imports and set-up inside it)
-    res = least_turning_route(problem, time_limit=time_left(args, limit))
+    res = least_turning_route(problem, time_limit=time_left(args, limit, "the search"))
     if args.json:
         print_json(res.to_dict())
     else:

@@ -44,7 +44,7 @@ def options_from_args(args: argparse.Namespace):
     )  # fmt: skip
     if options.time_limit is None:
         return options
-    return replace(options, time_limit=time_left(args, options.time_limit))
+    return replace(options, time_limit=time_left(args, options.time_limit, "the estimate"))
 
 
 def _exact_check(problem, r) -> dict:

@@ -42,14 +42,40 @@ def _strict_json(obj):
 EXIT_RESERVE = 0.3
 
 
-def time_left(args, limit: float) -> float:
+def time_left(args, limit: float, after: str = "the work") -> float:
     """What is left of ``limit`` seconds counted from ``args.started`` (the process's start,
-    set by :func:`routesearch.cli.main.main`), less :data:`EXIT_RESERVE`; at least a sliver."""
+    set by :func:`routesearch.cli.main.main`), less :data:`EXIT_RESERVE`.
+
+    Refused (:class:`~routesearch.errors.InvalidInputError` for ``time_limit``) when nothing
+    is left: the limit is a promise, and an answer after it would break it. The refusal names
+    the least limit accepted at that moment, and ``after``, what the limit must still cover.
+
+    Examples
+    --------
+    >>> import argparse, time
+    >>> args = argparse.Namespace(started=time.perf_counter() - 0.5)  # started 0.5 s ago
+    >>> round(time_left(args, 10.0), 1)
+    9.2
+    >>> time_left(args, 0.6)
+    Traceback (most recent call last):
+    ...
+    routesearch.errors.InvalidInputError: time_limit: 0.6 s from the start ...
+    """
     import time
+
+    from routesearch.errors import InvalidInputError
 
     started = getattr(args, "started", None)
     spent = 0.0 if started is None else time.perf_counter() - started
-    return max(limit - spent - EXIT_RESERVE, min(limit, 0.05))
+    left = limit - spent - EXIT_RESERVE
+    if left <= 0:
+        raise InvalidInputError(
+            f"{limit:g} s from the start of the command cannot be kept: {spent:.2f} s of it had "
+            f"passed and {EXIT_RESERVE:g} s is kept to print the result and exit; accepted: "
+            f"more than {spent + EXIT_RESERVE:.2f} s and time for {after}",
+            param="time_limit",
+        )
+    return left
 
 
 def process_age() -> float:

@@ -40,10 +40,17 @@ def run(args: argparse.Namespace) -> int:
     ``--time-limit`` counts from the start of the process (``args.started``, set by
     :func:`routesearch.cli.main.main`; from here when run without it): start-up, reading the
     input and building the distance tables are inside it, and
-    :data:`~routesearch.cli.output.EXIT_RESERVE` is kept for printing and leaving.
+    :data:`~routesearch.cli.output.EXIT_RESERVE` is kept for printing and leaving. A limit
+    that leaves nothing after that, or less than the quickest answer for the set, is refused
+    (:func:`~routesearch.cli.output.time_left`, then ``shortest_route``).
     """
     if not hasattr(args, "started"):
         args.started = time.perf_counter()
+    tl = args.time_limit
+    timed = math.isfinite(tl) and tl > 0  # else refused as given, by shortest_route
+    if timed:
+        # refused before the solver is imported when nothing is left
+        time_left(args, tl, "loading the solver, reading the input and the quickest answer")
     from routesearch.io.outputs import check_output_path
     from routesearch.io.routefile import save_route
     from routesearch.search.solve import shortest_route
@@ -57,9 +64,8 @@ def run(args: argparse.Namespace) -> int:
     interrupted = None
     try:
         problem = problem_from_args(args)
-        tl = args.time_limit
-        if math.isfinite(tl) and tl > 0:  # else refused as given, by shortest_route
-            tl = time_left(args, tl)
+        if timed:
+            tl = time_left(args, tl, "the quickest answer")
         r = shortest_route(
             problem,
             max_step=args.max_step,

@@ -541,7 +541,7 @@ def test_killed_run_leaves_nothing_the_next_run_keeps(tmp_path, what, expect):
 @pytest.mark.parametrize(
     "n, limit, expect",
     [
-        case(300, 1.0, "wallclock", "time-limit:solve 300 orientations"),
+        case(300, 4.0, "wallclock", "time-limit:solve 300 orientations"),
         case(1000, 5.0, "wallclock", "time-limit:solve 1000 orientations"),
     ],
 )
@@ -550,11 +550,12 @@ def test_time_limit_is_wall_clock(tmp_path, n, limit, expect):
     qf = _random_set(d, n, 7)
     o = run_process(["solve", "-q", qf, "--time-limit", str(limit)], d, timeout=60)
     assert_contract(o, 0, lines=None)
-    # the promise: the solve, set-up and proof checks included, within the limit + 0.5 s;
-    # interpreter start-up and imports (about a second, more on a loaded machine) come on top
+    # the promise counts from the process's start: interpreter start-up, imports, set-up,
+    # the solve and printing (0.3 s kept for it and the exit) within the limit; the margin
+    # is for the interpreter's teardown on a loaded machine
     solve_time = float(re.search(rb"time: ([\d.]+) s", o.out).group(1))
-    assert solve_time < limit + 0.5, f"--time-limit {limit}: the solve took {solve_time:.1f} s"
-    assert o.seconds < limit + 8.0, f"--time-limit {limit} took {o.seconds:.1f} s in all"
+    assert solve_time < limit, f"--time-limit {limit}: the solve took {solve_time:.1f} s"
+    assert o.seconds < limit + 2.0, f"--time-limit {limit} took {o.seconds:.1f} s in all"
 
 
 @pytest.mark.parametrize(

@@ -202,10 +202,12 @@ def refuse_short_limit(
         what = "the exact solver", "a first route and a bound alone take"
     left = time_limit - (time.perf_counter() - t0)
     if need > left:
+        # "by", not "to": the caller's limit may count more than this call (the command
+        # line's counts its start-up)
         raise InvalidInputError(
             f"the {max(left, 0.0):.3g} s left of it is too short for {what[0]} "
             f"on {p.n:,} orientations: {what[1]} about {need:.3g} s; raise it "
-            f"to at least {2 * need:.3g} s",
+            f"by at least {2 * need - left:.3g} s",
             param="time_limit",
         )
 
