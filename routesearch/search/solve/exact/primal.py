@@ -4,9 +4,9 @@ iterated local search.
 LKH-3 (Keld Helsgaun) is free for academic and non-commercial use only; ``elkai`` (which
 bundles it) carries the same restriction. It is therefore an *optional* dependency: without
 it the solver starts from its own iterated 2-opt/3-opt/Or-opt tour (:mod:`.ils`) and still
-proves the same optimum, only later. LKH runs in a child process that is killed at its time
-budget, so time limits hold even though ``elkai`` keeps the GIL and LKH's preprocessing ignores
-its own ``TIME_LIMIT``.
+proves the same optimum, only later. LKH runs in a child process, which also writes LKH's
+problem text (O(N^2)), killed at its time budget, so time limits hold even though ``elkai``
+keeps the GIL and LKH's preprocessing ignores its own ``TIME_LIMIT``.
 """
 
 from __future__ import annotations
@@ -77,7 +77,7 @@ def _lkh_matrix(costs: TourCosts) -> str:
     return head + "\n".join(lines) + "\nEOF\n"
 
 
-def _lkh_child(problem: str, params: str, conn) -> None:
+def _lkh_child(costs: TourCosts, params: str, conn) -> None:
     import elkai
 
     # The forked child inherits the command's handlers, which turn SIGTERM into an exception:
@@ -85,31 +85,36 @@ def _lkh_child(problem: str, params: str, conn) -> None:
     signal.signal(signal.SIGTERM, signal.SIG_DFL)
     signal.signal(signal.SIGINT, signal.SIG_IGN)
     try:
-        conn.send([x - 1 for x in elkai._elkai.solve_problem(params, problem)])
+        # the problem text is written here, in the process the budget kills: O(N^2) numbers
+        # (1.5 s at 2,500 orientations on an idle machine), the parent's budget would not hold
+        # if it wrote them itself
+        tour = elkai._elkai.solve_problem(params, _lkh_matrix(costs))
+        conn.send([x - 1 for x in tour])
     except Exception as exc:  # reported to the parent, never raised in the child
         conn.send(repr(exc))
     conn.close()
 
 
 def lkh_tour(costs: TourCosts, *, budget: float, seed: int = 0, runs: int = 1) -> list[int] | None:
-    """An LKH-3 tour over the ``N`` nodes, or None if LKH is missing or out of time."""
+    """An LKH-3 tour over the ``N`` nodes, or None if LKH is missing or out of time.
+
+    All of LKH's work, writing its problem text included, runs in a forked child that is
+    killed when ``budget`` (wall-clock seconds) ends, so the call returns by then whatever
+    LKH does; LKH's own ``TIME_LIMIT`` is a share of the budget.
+    """
     if not lkh_available() or costs.size < 5 or costs.size > LKH_MAX or budget <= 0.05:
         return None
     t_end = time.perf_counter() + budget
-    problem = _lkh_matrix(costs)
-    left = t_end - time.perf_counter()
-    if left <= 0.05:
-        return None
     # LKH's TIME_LIMIT counts CPU seconds and leaves out its preprocessing: on a shared
     # machine a wall-clock budget holds only with a wide margin (the kill below enforces it).
     period = "INITIAL_PERIOD = 100\n" if costs.size > 300 else ""
     params = (
         f"PROBLEM_FILE = :stdin:\nRUNS = {runs}\nSEED = {seed + 1}\n{period}"
-        f"TIME_LIMIT = {max(0.1, 0.25 * left):.3f}\nTRACE_LEVEL = 0\n"
+        f"TIME_LIMIT = {max(0.05, 0.25 * budget):.3f}\nTRACE_LEVEL = 0\n"
     )
     ctx = multiprocessing.get_context("fork")
     parent, child = ctx.Pipe(duplex=False)
-    proc = ctx.Process(target=_lkh_child, args=(problem, params, child), daemon=True)
+    proc = ctx.Process(target=_lkh_child, args=(costs, params, child), daemon=True)
     proc.start()
     child.close()
     tour = None
