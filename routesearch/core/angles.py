@@ -8,7 +8,16 @@ import numpy as np
 
 from routesearch.errors import InvalidInputError, shown
 
-__all__ = ["format_angle", "parse_angle_symbol", "symbolic_angle", "symbolic_angles"]
+__all__ = [
+    "format_angle",
+    "parse_angle_symbol",
+    "significant",
+    "symbolic_angle",
+    "symbolic_angles",
+]
+
+#: Fewest significant figures a printed angle shows (see :func:`significant`).
+MIN_FIGURES = 3
 
 
 def symbolic_angle(theta: float, *, max_denominator: int = 12, tol: float = 1e-9) -> str | None:
@@ -76,15 +85,33 @@ def parse_angle_symbol(symbol: str) -> float:
         ) from None
 
 
+def significant(x: float, places: int) -> str:
+    """``x`` with ``places`` decimals, or with :data:`MIN_FIGURES` significant figures where
+    those decimals would show fewer: a small non-zero angle never prints as 0.
+
+    Examples
+    --------
+    >>> significant(1320.0, 1), significant(0.0103, 1), significant(1.8e-4, 2)
+    ('1320.0', '0.0103', '0.000180')
+    >>> significant(2.5e-6, 6), significant(0.0, 6)
+    ('2.50e-06', '0.000000')
+    """
+    x = float(x)
+    if x == 0 or not np.isfinite(x) or abs(x) >= 10.0 ** (MIN_FIGURES - 1 - places):
+        return f"{x:.{places}f}"
+    return f"{x:#.{MIN_FIGURES}g}"
+
+
 def format_angle(x: float) -> str:
-    """An angle in radians for people: its symbol where it has one, and its value.
+    """An angle in radians for people: its symbol where it has one, and its value (six
+    decimals, or three significant figures where those would show fewer).
 
     Examples
     --------
     >>> format_angle(11 * np.pi / 3)
     '11π/3 = 11.519173 rad'
-    >>> format_angle(0.25)
-    '0.250000 rad'
+    >>> format_angle(0.25), format_angle(4.5e-5)
+    ('0.250000 rad', '4.50e-05 rad')
     """
     s = symbolic_angle(x, max_denominator=60)
-    return f"{s} = {x:.6f} rad" if s else f"{x:.6f} rad"
+    return f"{s} = {significant(x, 6)} rad" if s else f"{significant(x, 6)} rad"

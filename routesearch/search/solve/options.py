@@ -18,6 +18,7 @@ import math
 
 import numpy as np
 
+from routesearch.core.angles import significant
 from routesearch.errors import InvalidInputError, shown
 
 __all__ = [
@@ -81,7 +82,9 @@ def step_text(arc: float) -> str:
     >>> step_text(math.radians(12.5))
     '0.218166 rad (S³ arc, a 25.00° rotation)'
     """
-    return f"{arc:.6f} rad (S³ arc, a {math.degrees(2 * arc):.2f}° rotation)"
+    return (
+        f"{significant(arc, 6)} rad (S³ arc, a {significant(math.degrees(2 * arc), 2)}° rotation)"
+    )
 
 
 def check_first_route(first_route, n: int | None = None) -> str:

@@ -23,7 +23,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from routesearch.core.angles import format_angle, symbolic_angle
+from routesearch.core.angles import format_angle, significant, symbolic_angle
 from routesearch.core.metrics import level_starts
 from routesearch.core.quaternions import TOL
 from routesearch.errors import InvalidInputError
@@ -45,14 +45,15 @@ Settle = Callable[[np.ndarray], tuple[float, float, str, str, float]]
 
 
 def rotation_text(radians: float) -> str:
-    """A rotation angle for people: degrees first, then radians.
+    """A rotation angle for people: degrees first, then radians (one and two decimals, or
+    three significant figures where those would show fewer).
 
     Examples
     --------
-    >>> rotation_text(3.9514)
-    '226.4° (3.95 rad)'
+    >>> rotation_text(3.9514), rotation_text(1.8e-4)
+    ('226.4° (3.95 rad)', '0.0103° (0.000180 rad)')
     """
-    return f"{math.degrees(radians):.1f}° ({radians:.2f} rad)"
+    return f"{significant(math.degrees(radians), 1)}° ({significant(radians, 2)} rad)"
 
 
 #: Above this many orientations a result's levels are read from its steps (see from_order).
@@ -291,7 +292,7 @@ class SolveResult(Result):
         # many levels: the compact form, without a symbol per step (O(n) for large routes)
         if len(np.unique(self.step_levels)) <= MAX_STEP_GROUPS:
             steps = zip(self.step_levels, self.step_symbols, self.step_angles, strict=True)
-            groups = Counter((int(lv), sym or f"{x:.6f}") for lv, sym, x in steps)
+            groups = Counter((int(lv), sym or significant(x, 6)) for lv, sym, x in steps)
         if groups and len(groups) <= MAX_STEP_GROUPS:
             rot = self.rotation_angles
             turn_of = {int(lv): x for lv, x in zip(self.step_levels, rot, strict=True)}
@@ -304,7 +305,7 @@ class SolveResult(Result):
         parts = []
         for label, arc in picks.items():
             turn = math.degrees(2.0 * min(arc, math.pi - arc))
-            parts.append(f"{label} {arc:.6f} rad ({turn:.2f}° rotation)")
+            parts.append(f"{label} {significant(arc, 6)} rad ({significant(turn, 2)}° rotation)")
         distinct = len(groups) or len(np.unique(self.step_levels))
         return f"{distinct} distinct lengths (S³ arcs): " + ", ".join(parts)
 
