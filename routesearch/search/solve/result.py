@@ -84,7 +84,8 @@ class SolveResult(Result):
         1-based labels in route order (a closed tour lists each label once; the closing step
         returns to ``labels[0]``).
     quaternions : ndarray, shape (n, 4)
-        The representatives ``(w, x, y, z)`` in route order.
+        The orientations ``(w, x, y, z)`` in route order, as given. Under a symmetry a motion
+        along the route passes other equivalents of them: :attr:`motion_quaternions`.
     step_angles : ndarray, shape (k,)
         Angle of each step under ``metric`` (radians); ``k = n - 1`` open, ``n`` closed.
     step_levels : ndarray of int, shape (k,)
@@ -222,6 +223,38 @@ class SolveResult(Result):
     def step_symbols(self) -> list[str | None]:
         """Each step's angle as a symbol such as ``"π/3"`` (None if not a simple multiple of π)."""
         return [symbolic_angle(x) for x in self.step_angles]
+
+    def motion_route(self) -> Route:
+        """The route a motion along this result follows
+        (:meth:`~routesearch.search.route.Route.motion_route` of :meth:`to_route`): under a
+        symmetry an open route through :attr:`motion_quaternions`, without one the route
+        itself. ``NonstopMotion.from_route(result)`` and ``RouteMotion.from_route(result)``
+        move along it."""
+        return self.to_route().motion_route()
+
+    @property
+    def motion_quaternions(self) -> np.ndarray:
+        """The quaternions ``(w, x, y, z)`` a motion along this result passes, in route order.
+
+        Under a symmetry, each orientation's equivalent chosen in order so that every step is
+        the misorientation (the step the result measures, :attr:`step_angles`), shape (n, 4),
+        or (n + 1, 4) for a closed tour, whose last node is the start's equivalent nearest the
+        one before; a motion through :attr:`quaternions` instead would take longer,
+        non-shortest steps. ``NonstopMotion(result.motion_quaternions, shortest=True, ...)``
+        is the motion ``NonstopMotion.from_route(result, ...)`` builds. Without a symmetry,
+        :attr:`quaternions` (a closed tour's motion then closes back to the first).
+
+        Examples
+        --------
+        >>> from routesearch.search.problem import RouteProblem
+        >>> from routesearch.search.solve import shortest_route
+        >>> q = np.array([[1.0, 0, 0, 0], [np.cos(0.7), 0, 0, np.sin(0.7)]])  # 80.2° about z
+        >>> r = shortest_route(RouteProblem(q, symmetry="432"))  # 9.8° from a four-fold turn
+        >>> m = r.motion_quaternions
+        >>> round(math.degrees(2 * math.acos(abs(float(m[0] @ m[1])))), 2), r.rotation_angles
+        (9.79, array([0.17...]))
+        """
+        return np.asarray(self.motion_route().quaternions)
 
     def to_route(self):
         """The :class:`~routesearch.search.route.Route` of this result (routesearch.route/1)."""
