@@ -227,20 +227,22 @@ def distance_levels(angles: ArrayLike, *, tol: float = TOL) -> tuple[np.ndarray,
     n = a.shape[0]
     if n < 2:
         return np.empty(0), np.full((n, n), -1, dtype=np.int64)
-    if not np.array_equal(a, a.T):  # a table given by hand may be asymmetric: every cell
-        off = ~np.eye(n, dtype=bool)
-        values = level_starts(np.unique(a[off]), tol)
-        level = np.searchsorted(values, a, side="right") - 1
-        return values, np.where(off, level, -1).astype(np.int64)
-    # symmetric (every metric here): the upper triangle only, and each pair's level through its
-    # distinct value (np.unique's inverse), not a search over all n² cells (4x faster at n=2000)
+    # Each unordered pair through the upper triangle, plus the lower cells that differ from their
+    # mirror (none for a symmetric table; a few for a misorientation table, whose near pairs'
+    # chords are rounded per order): every level through the distinct values (np.unique's
+    # inverse), not a search over all n^2 cells, which is 5x slower at n=2000 when the table is
+    # asymmetric in a single cell.
     iu = np.triu_indices(n, 1)
-    distinct, inverse = np.unique(a[iu], return_inverse=True)
+    upper = a[iu]
+    odd = np.flatnonzero(upper != a.T[iu])
+    cells = np.concatenate([upper, a[iu[1][odd], iu[0][odd]]])
+    distinct, inverse = np.unique(cells, return_inverse=True)
     values = level_starts(distinct, tol)
-    of_pair = (np.searchsorted(values, distinct, side="right") - 1)[inverse]
+    of_cell = (np.searchsorted(values, distinct, side="right") - 1)[inverse]
     level = np.full((n, n), -1, dtype=np.int64)
-    level[iu] = of_pair
-    level[iu[1], iu[0]] = of_pair
+    level[iu] = of_cell[: len(upper)]
+    level[iu[1], iu[0]] = of_cell[: len(upper)]
+    level[iu[1][odd], iu[0][odd]] = of_cell[len(upper) :]
     return values, level
 
 

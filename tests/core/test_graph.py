@@ -145,18 +145,23 @@ def testlevel_starts_equal_the_sequential_greedy_sweep(pairs):
 @given(
     n=st.integers(2, 12),
     seed=st.integers(0, 10_000),
-    symmetric=st.booleans(),
+    shape=st.sampled_from(["symmetric", "nearly symmetric", "asymmetric"]),
     grain=st.sampled_from([0.0, 1e-10, 5e-10, 2e-9]),
 )
-def test_distance_levels_match_a_plain_greedy_sweep(n, seed, symmetric, grain):
+def test_distance_levels_match_a_plain_greedy_sweep(n, seed, shape, grain):
     """Levels against a plain Python sweep over every off-diagonal cell: ties, near-ties
-    within and beyond the tolerance, symmetric tables (the fast path) and asymmetric ones."""
+    within and beyond the tolerance, symmetric tables, asymmetric ones, and symmetric ones but
+    for a few cells a rounding or a tolerance away from their mirror (as a misorientation
+    table's near pairs are)."""
     rng = np.random.default_rng(seed)
     base = rng.choice([0.5, 0.5 + 1e-9, 0.7, 1.1], size=(n, n))  # many exact and near ties
     a = base + grain * rng.integers(0, 3, size=(n, n))
-    if symmetric:
+    if shape != "asymmetric":
         a = np.triu(a, 1) + np.triu(a, 1).T
-    np.fill_diagonal(a, 0.0)
+    if shape == "nearly symmetric":
+        r, c = rng.integers(0, n, size=(2, 3))
+        a[r, c] = np.where(rng.random(3) < 0.5, np.nextafter(a[r, c], 2.0), a[r, c] + 1e-9)
+    np.fill_diagonal(a, rng.choice([0.0, 0.3]))  # the diagonal never counts
     values, level = distance_levels(a, tol=1e-9)
     cells = sorted({float(a[i, j]) for i in range(n) for j in range(n) if i != j})
     starts = []
