@@ -40,6 +40,28 @@ def random_unit(rng: np.random.Generator, n: int) -> np.ndarray:
     return q / np.linalg.norm(q, axis=1)[:, None]
 
 
+def close_pairs(n: int, seed: int, arc: float, symmetry: str | None) -> np.ndarray:
+    """``n`` random orientations and, beside each, one turned by ``arc`` (S^3 arc) and then by
+    a random rotation of the point group ``symmetry`` (body side, by scipy): pairs whose
+    misorientation comes from the chord (|dot| near 1), not from arccos, through a group
+    product's rounding."""
+    from scipy.spatial.transform import Rotation
+
+    from routesearch.core.point_groups import point_group
+
+    rng = np.random.default_rng(seed)
+    q = random_quaternions(n, seed)
+    axis = rng.normal(size=(n, 3))
+    axis /= np.linalg.norm(axis, axis=1, keepdims=True)
+    turn = np.hstack([np.full((n, 1), np.cos(arc)), np.sin(arc) * axis])
+    group = point_group(symmetry or "1").quaternions
+    g = group[rng.integers(0, len(group), n)]
+    xyzw = [1, 2, 3, 0]
+    r = Rotation.from_quat(q[:, xyzw]) * Rotation.from_quat(turn[:, xyzw])
+    moved = (r * Rotation.from_quat(g[:, xyzw])).as_quat()[:, [3, 0, 1, 2]]
+    return np.vstack([q, moved])
+
+
 def distances(q, metric: str) -> np.ndarray:
     """Pairwise arcs under ``metric``, from the quaternions alone."""
     d = np.clip(np.asarray(q) @ np.asarray(q).T, -1, 1)

@@ -177,8 +177,10 @@ def pair_angles(
     group = check_symmetry(metric, symmetry, symmetry_side)
     i, j = np.broadcast_arrays(np.asarray(i, dtype=np.intp), np.asarray(j, dtype=np.intp))
     if group is not None:
+        # each pair from its lower index, as the table computes it: one arc in either order
         q = np.asarray(quaternions, dtype=np.float64)
-        arcs = misorientation_arcs(q[i.ravel()], q[j.ravel()], group, symmetry_side)
+        lo, hi = np.minimum(i, j).ravel(), np.maximum(i, j).ravel()
+        arcs = misorientation_arcs(q[lo], q[hi], group, symmetry_side)
         return np.where(i == j, 0.0, arcs.reshape(i.shape))
     d = np.clip(np.einsum("...k,...k->...", quaternions[i], quaternions[j]), -1.0, 1.0)
     a = np.atleast_1d(np.arccos(np.abs(d) if metric == "quotient" else d))
@@ -235,7 +237,7 @@ def distance_levels(angles: ArrayLike, *, tol: float = TOL) -> tuple[np.ndarray,
     iu = np.triu_indices(n, 1)
     upper = a[iu]
     odd = np.flatnonzero(upper != a.T[iu])
-    cells = np.concatenate([upper, a[iu[1][odd], iu[0][odd]]])
+    cells = np.concatenate([upper, a[iu[1][odd], iu[0][odd]]]) if len(odd) else upper
     distinct, inverse = np.unique(cells, return_inverse=True)
     values = level_starts(distinct, tol)
     of_cell = (np.searchsorted(values, distinct, side="right") - 1)[inverse]

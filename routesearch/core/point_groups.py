@@ -264,16 +264,20 @@ def equivalents(q: ArrayLike, group: str | PointGroup, side: str = "body") -> np
     return quaternion_multiply(g[None, :, :], arr[:, None, :])
 
 
+def _nearest_chords(p: np.ndarray, e: np.ndarray) -> np.ndarray:
+    """The chord arc from each ``p[k]`` to its nearest of the equivalents ``e[k]`` (k, m, 4)."""
+    k = np.argmax(np.abs(np.einsum("kd,kmd->km", p, e)), axis=1)
+    return chord_arcs(p, e[np.arange(len(k)), k])
+
+
 def _arcs(best: np.ndarray, a: np.ndarray, e: np.ndarray) -> np.ndarray:
-    """arccos of the largest |dot| ``best`` (clipped) between rows of ``a`` and equivalents ``e``
-    (``best[k]`` of ``a[k]`` and ``e[k]``, or ``best[i, j]`` of ``a[i]`` and ``e[j]``); where that
-    is ill-conditioned (|dot| near 1) the chord to the nearest equivalent instead."""
+    """arccos of the largest |dot| ``best[i, j]`` (clipped) between row ``a[i]`` and the
+    equivalents ``e[j]``; where that is ill-conditioned (|dot| near 1) the chord to the nearest
+    equivalent instead, the smaller of the two ends' chords (see :func:`misorientation_arcs`)."""
     out = np.arccos(np.minimum(best, 1.0))
-    near = np.nonzero(best > ARCCOS_DOT)
-    i, j = (near[0], near[0]) if best.ndim == 1 else near
-    p, eq = a[i], e[j]
-    k = np.argmax(np.abs(np.einsum("kd,kmd->km", p, eq)), axis=1)
-    out[near] = chord_arcs(p, eq[np.arange(len(k)), k])
+    i, j = np.nonzero(best > ARCCOS_DOT)  # symmetric: both orders of each near pair
+    out[i, j] = _nearest_chords(a[i], e[j])
+    out[i, j] = np.minimum(out[i, j], out[j, i])
     return out
 
 
@@ -283,7 +287,10 @@ def misorientation_arcs(
     """The misorientation arc between rows ``p[k]`` and ``q[k]`` (radians, S^3 arc), shape (k,).
 
     ``min over g and ± of arccos(p . (q g))`` (``q g`` becomes ``g q`` on the world side): half
-    the smallest rotation angle taking one orientation to an equivalent of the other.
+    the smallest rotation angle taking one orientation to an equivalent of the other. Where
+    ``|dot|`` is near 1 (arccos ill-conditioned) the arc is the chord's, taken from both ends
+    (``q`` to the nearest equivalent of ``p`` as well) and the smaller kept: the two are one
+    arc but round differently, and so the arc of a pair is the same in either order.
 
     Examples
     --------
@@ -294,9 +301,15 @@ def misorientation_arcs(
     (0.5, 0.285398)
     """
     a = np.asarray(p, dtype=np.float64).reshape(-1, 4)
-    e = equivalents(q, group, side)
+    b = np.asarray(q, dtype=np.float64).reshape(-1, 4)
+    e = equivalents(b, group, side)
     best = np.abs(np.einsum("kd,kmd->km", a, e)).max(axis=1)
-    return _arcs(best, a, e)
+    out = np.arccos(np.minimum(best, 1.0))
+    near = np.flatnonzero(best > ARCCOS_DOT)
+    there = _nearest_chords(a[near], e[near])
+    back = _nearest_chords(b[near], equivalents(a[near], group, side))
+    out[near] = np.minimum(there, back)
+    return out
 
 
 def misorientation_matrix(q: ArrayLike, group: str | PointGroup, side: str = "body") -> np.ndarray:

@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from helpers import random_quaternions
+from helpers import close_pairs, random_quaternions
 from hypothesis import given, settings
 from hypothesis import strategies as st
 from orix.quaternion import Orientation
@@ -89,6 +89,32 @@ def test_matrix_is_the_brute_force_minimum_over_the_group(name, side):
     np.fill_diagonal(ref, 0.0)
     assert np.abs(ours - ref).max() < 1e-7
     assert np.array_equal(ours, ours.T)
+
+
+@pytest.mark.parametrize("side", ["body", "world"])
+@pytest.mark.parametrize("name", ["432", "622", "532"])
+def test_close_pairs_are_one_distance_both_ways(name, side):
+    """Near pairs take the chord to the nearest equivalent, which rounds differently from
+    either end: the table, the pairs and each pair's two orders still give one value, and it is
+    the brute force's (scipy's rotation angles, independent of the chord formula)."""
+    q = close_pairs(20, 8, 0.004, name)  # 20 pairs close under the body-side symmetry
+    if side == "world":  # the world side on the conjugates is the body side
+        q = quaternion_conjugate(q)
+    m = misorientation_matrix(q, name, side)
+    assert np.array_equal(m, m.T)
+    i, j = np.nonzero(~np.eye(len(q), dtype=bool))
+    d = pair_angles(q, i, j, symmetry=name, symmetry_side=side)
+    assert np.array_equal(d, pair_angles(q, j, i, symmetry=name, symmetry_side=side))
+    assert np.allclose(d, m[i, j], rtol=0, atol=1e-13)  # arccos of dots rounded apart
+    near = m[i, j] < 0.01
+    assert near.sum() == 2 * 20
+    assert np.array_equal(d[near], m[i, j][near])  # the same chord formula, bit for bit
+    there = misorientation_arcs(q[i[near]], q[j[near]], name, side)
+    assert np.array_equal(there, misorientation_arcs(q[j[near]], q[i[near]], name, side))
+    assert np.array_equal(there, m[i, j][near])
+    ref = _brute_force(q, name, side)
+    np.fill_diagonal(ref, 0.0)
+    assert np.abs(m - ref).max() < 1e-12
 
 
 @pytest.mark.parametrize("name", GROUPS)

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from helpers import SEARCHES, distances, random_quaternions
+from helpers import SEARCHES, close_pairs, distances, random_quaternions
 
 from routesearch import OrientationSet, orientation_set
 from routesearch.errors import InvalidInputError
@@ -227,29 +227,12 @@ def test_each_search_validates_the_set_once_and_builds_its_tables_once(name, mon
     assert calls["table"] <= 1, f"{name} built the distance table {calls['table']} times"
 
 
-def _close_pairs(n: int, seed: int, arc: float, symmetry: str | None) -> np.ndarray:
-    """``n`` random orientations and, beside each, one turned by ``arc`` (S^3 arc) and then by
-    a symmetry of the body: pairs whose misorientation comes from the chord (|dot| near 1), not
-    from arccos, through a group product's rounding."""
-    from routesearch.core.point_groups import point_group
-    from routesearch.core.quaternions import quaternion_multiply
-
-    rng = np.random.default_rng(seed)
-    q = random_quaternions(n, seed)
-    axis = rng.normal(size=(n, 3))
-    axis /= np.linalg.norm(axis, axis=1, keepdims=True)
-    turn = np.hstack([np.full((n, 1), np.cos(arc)), np.sin(arc) * axis])
-    g = point_group(symmetry or "1").quaternions
-    moved = quaternion_multiply(quaternion_multiply(q, turn), g[rng.integers(0, len(g), n)])
-    return np.vstack([q, moved])
-
-
 @pytest.mark.parametrize("symmetry", [None, "432", "622"])
 def test_levels_rank_every_pair_as_a_sweep_over_every_cell(symmetry):
     """The level table against its definition, cell by cell (the greedy starts over every
     off-diagonal distance, each cell in the last level starting at or below it), on a set
     whose close pairs take the chord formula."""
-    p = RouteProblem(_close_pairs(40, 5, 0.004, symmetry), symmetry=symmetry)
+    p = RouteProblem(close_pairs(40, 5, 0.004, symmetry), symmetry=symmetry)
     a = p.angles
     off = ~np.eye(p.n, dtype=bool)
     starts: list[float] = []
