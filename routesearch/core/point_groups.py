@@ -47,11 +47,11 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import ArrayLike
 
+from routesearch.core.misorientation_blocks import PAIR_BLOCK, abs_dots, nearest_chords
 from routesearch.core.quaternions import (
     ARCCOS_DOT,
     TOL,
     canonical_sign,
-    chord_arcs,
     quaternion_multiply,
 )
 from routesearch.errors import InvalidInputError, shown
@@ -264,23 +264,6 @@ def equivalents(q: ArrayLike, group: str | PointGroup, side: str = "body") -> np
     return quaternion_multiply(g[None, :, :], arr[:, None, :])
 
 
-def _nearest_chords(p: np.ndarray, e: np.ndarray) -> np.ndarray:
-    """The chord arc from each ``p[k]`` to its nearest of the equivalents ``e[k]`` (k, m, 4)."""
-    k = np.argmax(np.abs(np.einsum("kd,kmd->km", p, e)), axis=1)
-    return chord_arcs(p, e[np.arange(len(k)), k])
-
-
-def _arcs(best: np.ndarray, a: np.ndarray, e: np.ndarray) -> np.ndarray:
-    """arccos of the largest |dot| ``best[i, j]`` (clipped) between row ``a[i]`` and the
-    equivalents ``e[j]``; where that is ill-conditioned (|dot| near 1) the chord to the nearest
-    equivalent instead, the smaller of the two ends' chords (see :func:`misorientation_arcs`)."""
-    out = np.arccos(np.minimum(best, 1.0))
-    i, j = np.nonzero(best > ARCCOS_DOT)  # symmetric: both orders of each near pair
-    out[i, j] = _nearest_chords(a[i], e[j])
-    out[i, j] = np.minimum(out[i, j], out[j, i])
-    return out
-
-
 def misorientation_arcs(
     p: ArrayLike, q: ArrayLike, group: str | PointGroup, side: str = "body"
 ) -> np.ndarray:
@@ -290,7 +273,10 @@ def misorientation_arcs(
     the smallest rotation angle taking one orientation to an equivalent of the other. Where
     ``|dot|`` is near 1 (arccos ill-conditioned) the arc is the chord's, taken from both ends
     (``q`` to the nearest equivalent of ``p`` as well) and the smaller kept: the two are one
-    arc but round differently, and so the arc of a pair is the same in either order.
+    arc but round differently, and so the arc of a pair is the same in either order. The
+    values are :func:`misorientation_matrix`'s ``[i, j]`` for ``p = q_i``, ``q = q_j``, bit for
+    bit; memory is bounded by a block of pairs
+    (:data:`~routesearch.core.misorientation_blocks.PAIR_BLOCK`), not k m.
 
     Examples
     --------
@@ -302,12 +288,22 @@ def misorientation_arcs(
     """
     a = np.asarray(p, dtype=np.float64).reshape(-1, 4)
     b = np.asarray(q, dtype=np.float64).reshape(-1, 4)
+    pg = point_group(group)
+    out = np.empty(len(a))
+    for s in range(0, len(a), PAIR_BLOCK):
+        block = slice(s, s + PAIR_BLOCK)
+        out[block] = _block_arcs(a[block], b[block], pg, side)
+    return out
+
+
+def _block_arcs(a: np.ndarray, b: np.ndarray, group: PointGroup, side: str) -> np.ndarray:
     e = equivalents(b, group, side)
-    best = np.abs(np.einsum("kd,kmd->km", a, e)).max(axis=1)
+    best = abs_dots(a, e).max(axis=1)
     out = np.arccos(np.minimum(best, 1.0))
     near = np.flatnonzero(best > ARCCOS_DOT)
-    there = _nearest_chords(a[near], e[near])
-    back = _nearest_chords(b[near], equivalents(a[near], group, side))
+    own = np.arange(len(near))
+    there = nearest_chords(a, e, near, near)
+    back = nearest_chords(b[near], equivalents(a[near], group, side), own, own)
     out[near] = np.minimum(there, back)
     return out
 
@@ -316,7 +312,8 @@ def misorientation_matrix(q: ArrayLike, group: str | PointGroup, side: str = "bo
     """Pairwise misorientation arcs (radians, S^3 arcs), shape (n, n), symmetric, zero diagonal.
 
     One compiled pass over the unordered pairs (:mod:`routesearch.core.misorientation_kernels`),
-    m dot products each, memory n² for the table alone.
+    m dot products each, memory n² for the table alone; near pairs (|dot| near 1) from the
+    smaller chord of their two ends, as :func:`misorientation_arcs`.
 
     Examples
     --------
@@ -328,7 +325,11 @@ def misorientation_matrix(q: ArrayLike, group: str | PointGroup, side: str = "bo
 
     a = np.ascontiguousarray(np.asarray(q, dtype=np.float64).reshape(-1, 4))
     e = np.ascontiguousarray(equivalents(a, group, side))
-    out = _arcs(largest_dots(a, e), a, e)
+    best = largest_dots(a, e)
+    out = np.arccos(np.minimum(best, 1.0))
+    i, j = np.nonzero(best > ARCCOS_DOT)  # symmetric: both orders of each near pair
+    out[i, j] = nearest_chords(a, e, i, j)
+    out[i, j] = np.minimum(out[i, j], out[j, i])
     np.fill_diagonal(out, 0.0)
     return out
 

@@ -117,6 +117,29 @@ def test_close_pairs_are_one_distance_both_ways(name, side):
     assert np.abs(m - ref).max() < 1e-12
 
 
+def test_pair_arcs_hold_a_block_of_pairs_not_every_pair_s_equivalents(monkeypatch):
+    """Memory of misorientation_arcs is bounded by its block of pairs, whatever their number:
+    the equivalents of all k pairs (k m 4 floats) would take 8 times the bound here (a block
+    of 100 pairs holds about 0.8 MB at once); and the blocks do not change a bit of the
+    result."""
+    import tracemalloc
+
+    from routesearch.core import misorientation_blocks, point_groups
+
+    q = close_pairs(3000, 9, 0.004, "532")  # near pairs (the chord) in every block
+    i, j = np.arange(6000), np.roll(np.arange(6000), 3000)
+    whole = misorientation_arcs(q[i], q[j], "532")
+    block = 100
+    for module in (point_groups, misorientation_blocks):
+        monkeypatch.setattr(module, "PAIR_BLOCK", block)
+    tracemalloc.start()
+    blocked = misorientation_arcs(q[i], q[j], "532")
+    peak = tracemalloc.get_traced_memory()[1]
+    tracemalloc.stop()
+    assert np.array_equal(blocked, whole)
+    assert peak < 6000 * 60 * 4 * 8 / 8  # 60 rotations, 4 floats of 8 bytes each
+
+
 @pytest.mark.parametrize("name", GROUPS)
 def test_pair_arcs_are_the_matrix_entries(name):
     q = random_quaternions(12, seed=7)

@@ -125,6 +125,19 @@ def test_distance_on_demand_equals_the_table(metric):
     assert np.all(np.diag(fresh.distance(i, j)) == 0.0)
 
 
+@pytest.mark.parametrize("side", ["body", "world"])
+@pytest.mark.parametrize("symmetry", ["432", "622"])
+def test_distance_on_demand_is_the_table_bit_for_bit_under_a_symmetry(symmetry, side):
+    """Misorientations on demand (any size) and from the table are one computation: the same
+    bits in either order, close pairs (the chord) included."""
+    q = close_pairs(30, 4, 0.004, symmetry)
+    fresh = RouteProblem(q, symmetry=symmetry, symmetry_side=side)
+    a = RouteProblem(q, symmetry=symmetry, symmetry_side=side).angles
+    i, j = np.meshgrid(np.arange(60), np.arange(60), indexing="ij")
+    assert np.array_equal(fresh.distance(i, j), a)
+    assert np.array_equal(fresh.distance(j, i), a)
+
+
 def test_as_problem_keeps_a_problem_and_refuses_parameters_beside_it():
     p = RouteProblem("24-cell", metric="paper", start=1)
     assert as_problem(p) is p
