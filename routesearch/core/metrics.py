@@ -230,21 +230,24 @@ def distance_levels(angles: ArrayLike, *, tol: float = TOL) -> tuple[np.ndarray,
     if n < 2:
         return np.empty(0), np.full((n, n), -1, dtype=np.int64)
     # Each unordered pair through the upper triangle, plus the lower cells that differ from their
-    # mirror (none for a symmetric table; a few for a misorientation table, whose near pairs'
-    # chords are rounded per order): every level through the distinct values (np.unique's
-    # inverse), not a search over all n^2 cells, which is 5x slower at n=2000 when the table is
-    # asymmetric in a single cell.
+    # mirror (none in the tables routesearch builds; a table given by hand or computed by other
+    # code may differ in a few cells by rounding): every level through the distinct values
+    # (np.unique's inverse), not a search over all n^2 cells, 5x slower at n = 2,000.
     iu = np.triu_indices(n, 1)
-    upper = a[iu]
-    odd = np.flatnonzero(upper != a.T[iu])
-    cells = np.concatenate([upper, a[iu[1][odd], iu[0][odd]]]) if len(odd) else upper
+    pairs = len(iu[0])
+    cells = a[iu]
+    odd = np.flatnonzero(cells != a.T[iu])
+    if len(odd):
+        cells = np.concatenate([cells, a[iu[1][odd], iu[0][odd]]])
     distinct, inverse = np.unique(cells, return_inverse=True)
+    del cells
     values = level_starts(distinct, tol)
     of_cell = (np.searchsorted(values, distinct, side="right") - 1)[inverse]
+    del inverse  # the level table is the largest array here: no n^2 / 2 temporary beside it
     level = np.full((n, n), -1, dtype=np.int64)
-    level[iu] = of_cell[: len(upper)]
-    level[iu[1], iu[0]] = of_cell[: len(upper)]
-    level[iu[1][odd], iu[0][odd]] = of_cell[len(upper) :]
+    level[iu] = of_cell[:pairs]
+    level[iu[1], iu[0]] = of_cell[:pairs]
+    level[iu[1][odd], iu[0][odd]] = of_cell[pairs:]
     return values, level
 
 
