@@ -8,6 +8,11 @@ whose many equal distances slow it). routesearch solves
 ``RouteProblem(active quaternions, symmetry="432")`` and proves what it can. Both sides get the
 same orientations: orix's passive data, conjugated for routesearch (its active convention).
 
+A second kind of row times the distance levels a solve builds first (inside its time limit):
+``RouteProblem(q, symmetry="432").levels`` (the misorientation table and its levels) against
+the same set's ``RouteProblem(q).levels`` without symmetry, in one run, so that the ratio says
+what the symmetry costs (1,000 Haar-random orientations; 300 in quick mode).
+
 Sets: orix's 15° and 10° cubic samples of the fundamental zone
 (``get_sample_fundamental(resolution, point_group=Oh)``: 265 and 791 orientations) and 200
 Haar-random cubic orientations. Reported: time, length (S³ arcs, half the rotation), whether it
@@ -24,7 +29,7 @@ import time
 
 import numpy as np
 
-from bench.harness import row, side, skipped_side
+from bench.harness import measure, row, side, skipped_side
 
 __all__ = ["SETS", "compare", "main", "run"]
 
@@ -92,9 +97,35 @@ def compare(kind: tuple, limit: float) -> dict:
     return out
 
 
+#: Orientations of the levels row (quick mode: 300).
+LEVELS_N = 1_000
+
+
+def levels_row(n: int) -> dict:
+    """The distance levels of ``n`` random orientations with and without the symmetry 432."""
+    from routesearch.core.grids import random_orientations
+    from routesearch.search.problem import RouteProblem
+
+    q = random_orientations(n, 1)
+    timed = {
+        sym: measure(lambda sym=sym: RouteProblem(q, symmetry=sym).levels, runs=3, warmup=1)
+        for sym in ("432", None)
+    }  # the warm-up run loads the compiled misorientation kernel
+    ours = side(
+        "RouteProblem(q, symmetry='432').levels (misorientation table + levels)",
+        timed["432"],
+        short="levels under 432",
+    )
+    plain = side("RouteProblem(q).levels (no symmetry)", timed[None], short="levels, plain")
+    work = f"distance levels of {n:,} random orientations (random:{n}:1), with and without 432"
+    return row("symmetry", work, ours, plain, note="ratio: plain / symmetric time")
+
+
 def run(ctx) -> list[dict]:
-    """Harness rows: routesearch under 432 against orix distances + LKH-3."""
-    rows = []
+    """Harness rows: routesearch under 432 against orix distances + LKH-3, and the cost of the
+    symmetry in the distance levels."""
+    rows = [levels_row(300 if ctx.quick else LEVELS_N)]
+    ctx.log(f"  symmetry levels: ratio plain / symmetric {rows[0]['ratio']:.2f}")
     if ctx.quick:
         sets = [("60 random cubic, 432", ("random", 60), 10.0)]
     else:  # the 10-degree sample (791 orientations, two minutes) is a long row
