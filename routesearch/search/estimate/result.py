@@ -5,6 +5,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field
 
+from routesearch.core.angles import significant
 from routesearch.results import Result
 
 __all__ = ["HEAVY_TAIL", "BatchResult", "Counted", "EstimateResult"]
@@ -188,9 +189,10 @@ class EstimateResult(Counted, Result):
     def _step(self) -> str:
         # an S³ arc, said as such, with the rotation the body makes (twice the arc between
         # the nearer signs of the two quaternions)
-        arc = self.smallest_step_symbol or f"{self.smallest_step:.6g}"
+        # (six decimals and two, or three significant figures where those would show fewer)
+        arc = self.smallest_step_symbol or significant(self.smallest_step, 6)
         turn = math.degrees(2.0 * min(self.smallest_step, math.pi - self.smallest_step))
-        return f"{arc} rad (S³ arc; a {turn:.2f}° rotation)"
+        return f"{arc} rad (S³ arc; a {significant(turn, 2)}° rotation)"
 
     def _proved_zero(self) -> str:
         step = f"; the smallest step is {self._step}" if self.smallest_step > 0 else ""

@@ -106,4 +106,4 @@ def test_the_proof_says_the_smallest_step_as_an_arc_and_as_the_rotation(tmp_path
     assert main(["estimate", "-q", str(tmp_path / "q.npy"), "--scalar-last"]) == 0
     out = capsys.readouterr().out
     turn = np.degrees((r[0].inv() * r[1]).magnitude())  # scipy's rotation between them
-    assert f"{np.radians(turn) / 2:.6g} rad (S³ arc; a {turn:.2f}° rotation)" in out
+    assert f"{np.radians(turn) / 2:.6f} rad (S³ arc; a {turn:.2f}° rotation)" in out
