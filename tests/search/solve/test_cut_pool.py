@@ -49,6 +49,11 @@ def _row_value(what, cols, ei, ej, x):
     kind, arg = what
     if kind == "S":
         return float(x[arg[ei] != arg[ej]].sum())
+    if kind == "C":  # a comb: x(E(H)) + sum_i x(E(T_i))
+        handle, teeth = arg
+        return float(x[handle[ei] & handle[ej]].sum()) + sum(
+            float(x[t[ei] & t[ej]].sum()) for t in teeth
+        )
     inside = arg[ei] & arg[ej]
     teeth = np.setdiff1d(cols, np.nonzero(inside)[0])
     return float(x[inside].sum() + x[teeth].sum())
@@ -86,7 +91,7 @@ def test_violated_pool_rows_come_back_and_others_stay(seed):
     # x = 0 violates every subtour row (x(delta(S)) >= 2) and no blossom row (<=)
     zero = np.zeros(lp.m)
     assert lp.restore_violated(zero)
-    for key, (what, cols, lo, hi) in pooled.items():
+    for key, (what, cols, lo, hi, _) in pooled.items():
         value = _row_value(what, cols, lp.ei, lp.ej, zero)
         violated = value < lo - 1e-6 or value > hi + 1e-6
         assert (key in lp.cut_sets) == violated and (key in lp.pool) == (not violated)

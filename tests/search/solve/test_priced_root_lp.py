@@ -75,15 +75,16 @@ def _basic_residuals(lp, y) -> np.ndarray:
     lists (not from the matrix the refinement uses)."""
     _, basic = lp.h.getBasicVariables()
     edge_of = {int(col): e for e, col in enumerate(lp.col.tolist())}
-    rows_of: dict[int, list[int]] = {}
-    for r, (cols, _, _) in enumerate(lp.rows):
-        for e in cols.tolist():
-            rows_of.setdefault(e, []).append(r)
+    rows_of: dict[int, list[tuple[int, float]]] = {}
+    for r, (cols, _, _, coef) in enumerate(lp.rows):
+        for e, a in zip(cols.tolist(), coef.tolist(), strict=True):
+            rows_of.setdefault(e, []).append((r, a))
     out = []
     for v in np.asarray(basic).tolist():
         if v >= 0 and v in edge_of:
             e = edge_of[v]
-            out.append(math.fsum([float(lp.cost[e])] + [-float(y[r]) for r in rows_of[e]]))
+            terms = [-a * float(y[r]) for r, a in rows_of[e]]
+            out.append(math.fsum([float(lp.cost[e]), *terms]))
     return np.array(out)
 
 

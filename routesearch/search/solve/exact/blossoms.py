@@ -29,7 +29,7 @@ import numpy as np
 
 from routesearch.search.solve.exact.mincut import gusfield
 
-__all__ = ["best_teeth", "exact_blossoms", "fast_blossoms", "row_violation"]
+__all__ = ["best_teeth", "exact_blossoms", "fast_blossoms", "row_violation", "subtree_sides"]
 
 
 def best_teeth(handle: np.ndarray, ei, ej, x) -> tuple[np.ndarray, float]:
@@ -131,9 +131,15 @@ def fast_blossoms(n: int, ei, ej, x, eps: float = 1e-6) -> list[tuple[np.ndarray
     return out
 
 
-def _subtrees(parent: np.ndarray) -> list[np.ndarray]:
+def subtree_sides(parent: np.ndarray) -> list[np.ndarray | None]:
     """For a tree given by ``parent`` (the root is its own parent), the node set below each
-    non-root node (the side of its fundamental cut)."""
+    node (the side of its fundamental cut), None for the root.
+
+    Examples
+    --------
+    >>> [None if s is None else s.astype(int).tolist() for s in subtree_sides(np.array([0, 0, 1]))]
+    [None, [0, 1, 1], [0, 0, 1]]
+    """
     k = len(parent)
     root = int(np.nonzero(parent == np.arange(k))[0][0])
     depth = np.zeros(k, dtype=np.int64)
@@ -147,7 +153,7 @@ def _subtrees(parent: np.ndarray) -> list[np.ndarray]:
         below[v][v] = True
         if v != root:
             below[int(parent[v])] |= below[v]
-    return [below[v] for v in range(k) if v != root]
+    return [None if v == root else below[v] for v in range(k)]
 
 
 def _cut_tree_sides(k, a, b, w, deadline) -> list[np.ndarray]:
@@ -157,7 +163,7 @@ def _cut_tree_sides(k, a, b, w, deadline) -> list[np.ndarray]:
     if time.perf_counter() > deadline:
         return []
     sides, _, parent = gusfield(k, a, b, w)
-    return list(sides) + _subtrees(parent)
+    return list(sides) + [s for s in subtree_sides(parent) if s is not None]
 
 
 def exact_blossoms(

@@ -1,8 +1,9 @@
 """Branch-and-cut on the surviving sparse graph: HiGHS LPs, subtour cuts, safe dual bounds.
 
-The LP is the subtour relaxation of the symmetric tour problem with 2-matching cuts:
-``x(delta(v)) = 2`` at every node, ``x(delta(S)) >= 2`` and blossoms for the node sets and
-handles separated on fractional points (the cut loop of :mod:`.cutloop`), ``0 <= x_e <= 1``. Every
+The LP is the subtour relaxation of the symmetric tour problem with 2-matching and comb cuts:
+``x(delta(v)) = 2`` at every node, ``x(delta(S)) >= 2``, blossoms and combs for the node sets
+and handles separated on fractional points (the cut loop of :mod:`.cutloop`; combs at the
+root), ``0 <= x_e <= 1``. Every
 row has a slack column (cost :data:`SLACK_FACTOR` times the incumbent, above any route) so
 that every LP is feasible and every node's bound comes from duals.
 

@@ -6,7 +6,9 @@ components of the support graph (each a violated subtour constraint); blossoms w
 from the fractional components (:func:`.blossoms.fast_blossoms`); at the root only, subtour
 constraints from minimum cuts (Gusfield's maximum flows, :func:`subtour_cuts`), then the exact
 odd-cut blossom separation (:func:`.blossoms.exact_blossoms`, its :data:`EXACT_CUTS` most
-violated cuts, within :data:`EXACT_SHARE` of the time left). The loop stops when no cut is
+violated cuts) and, in the same round, combs with node-set teeth from the graph shrunk on the
+tight subtour sets (:func:`.combs.find_combs`, as many), both within :data:`EXACT_SHARE` of the
+time left. The loop stops when no cut is
 found, when the LP value has risen by less than :data:`TAIL` (relative) over the last
 :data:`TAIL_ROUNDS` rounds (tailing off), or at the deadline.
 
@@ -24,6 +26,7 @@ import time
 import numpy as np
 
 from routesearch.search.solve.exact.blossoms import exact_blossoms, fast_blossoms, row_violation
+from routesearch.search.solve.exact.combs import find_combs
 
 __all__ = [
     "EXACT_CUTS",
@@ -135,7 +138,14 @@ def _round(lp, x, *, root: bool, deadline: float, exact_until: float) -> bool:
     # the most violated few: the cut tree gives one candidate per tree edge, and the large
     # handles among them make dense rows that slow every later LP more than they lift it
     found.sort(key=lambda ht: -row_violation(ht[0], ht[1], ei, ej, x))
-    return any([lp.add_blossom(h, t) for h, t in found[:EXACT_CUTS]])
+    added = any([lp.add_blossom(h, t) for h, t in found[:EXACT_CUTS]])
+    # in the same round as the blossoms, not instead of them: on the orientation grids
+    # (orix's 10-degree sample under 432) combs taking the blossoms' rounds left the root LP
+    # lower (48.2855 against 48.2949), and after them they never came (clustered sets)
+    combs_found = find_combs(
+        n, ei, ej, x, lp.subtour_sets(), enough=EXACT_CUTS, deadline=exact_until
+    )
+    return any([lp.add_comb(h, t) for h, t in combs_found[:EXACT_CUTS]]) or added
 
 
 def _padded(lp, y) -> np.ndarray:

@@ -2,10 +2,12 @@
 
 Columns are edges (more can be added: pricing), then one or two slack columns per row (cost
 ``slack_cost``, above any route) so that every LP is feasible and every bound comes from duals.
-Rows are the degree equations ``x(delta(v)) = 2``, subtour cuts ``x(delta(S)) >= 2`` and
-2-matching (blossom) cuts ``x(E(H)) + x(T) <= |H| + (|T| - 1) / 2``. Each cut is kept by its
-definition (the node set, the handle and teeth), so that an edge added later gets its right
-coefficient in every row.
+Rows are the degree equations ``x(delta(v)) = 2``, subtour cuts ``x(delta(S)) >= 2``,
+2-matching (blossom) cuts ``x(E(H)) + x(T) <= |H| + (|T| - 1) / 2`` and combs with node-set
+teeth ``x(E(H)) + sum_i x(E(T_i)) <= |H| + sum_i (|T_i| - 1) - (k + 1) / 2``. Each cut is kept
+by its definition (the node set, the handle and teeth), so that an edge added later gets its
+right coefficient in every row. Coefficients are 1, or 2 for an edge inside a comb's handle and
+one of its teeth: every product with a multiplier is exact.
 
 Bounds in real arithmetic (Neumaier & Shcherbina 2004): for *any* row multipliers ``y`` (those
 of cut rows clipped to their sign), every ``x`` in a box satisfies
@@ -65,8 +67,8 @@ def _slack_signs(two_slacks: bool, hi: float) -> tuple[float, ...]:
 
 
 def _exact_reduced_cost(at, cost: np.ndarray, y: np.ndarray, e: int) -> float:
-    """``c_e - a_e^T y`` correctly rounded (``math.fsum``): the coefficients are 1, so every
-    term is exact. ``at`` is the rows' matrix transposed (CSR, a row per edge column)."""
+    """``c_e - a_e^T y`` correctly rounded (``math.fsum``): the coefficients are 1 or 2, so
+    every term is exact. ``at`` is the rows' matrix transposed (CSR, a row per edge column)."""
     lo, hi = at.indptr[e], at.indptr[e + 1]
     return math.fsum([float(cost[e])] + (-at.data[lo:hi] * y[at.indices[lo:hi]]).tolist())
 
@@ -87,8 +89,10 @@ class SubtourLP:
         self.ej = np.asarray(ej, dtype=np.int64)
         self.cost = np.asarray(cost, dtype=float)
         self.slack_cost = float(slack_cost)
-        self.rows: list[tuple[np.ndarray, float, float]] = []  # (edge indices, lower, upper)
-        self.defs: list[tuple] = []  # what each row is: ("deg", v), ("S", mask), ("B", handle)
+        # (edge indices, lower, upper, coefficients)
+        self.rows: list[tuple[np.ndarray, float, float, np.ndarray]] = []
+        # what each row is: ("deg", v), ("S", mask), ("B", handle), ("C", (handle, teeth))
+        self.defs: list[tuple] = []
         self.cut_sets: set[bytes] = set()  # the keys of the cut rows in the LP
         self.keys: list[bytes | None] = []  # each row's key (None: a degree row)
         self.slacks: list[list[int]] = []  # each row's slack columns in HiGHS
@@ -121,14 +125,20 @@ class SubtourLP:
         """Cuts found so far, in the LP or in the pool."""
         return len(self.cut_sets) + len(self.pool)
 
-    def _add_row(self, cols, lo, hi, what, *, two_slacks=False, key=None):
+    @property
+    def comb_count(self) -> int:
+        """Combs with node-set teeth among :attr:`cut_count`."""
+        return sum(key[:1] == b"C" for key in [*self.cut_sets, *self.pool])
+
+    def _add_row(self, cols, lo, hi, what, *, two_slacks=False, key=None, coef=None):
         cols = np.asarray(cols, dtype=np.int64)
+        coef = np.ones(len(cols)) if coef is None else np.asarray(coef, dtype=float)
         self.version += 1
         h_lo = lo if lo > -math.inf else -self.inf
         h_hi = hi if hi < math.inf else self.inf
-        self.h.addRow(h_lo, h_hi, len(cols), self.col[cols], np.ones(len(cols)))
+        self.h.addRow(h_lo, h_hi, len(cols), self.col[cols], coef)
         r = len(self.rows)
-        self.rows.append((cols, lo, hi))
+        self.rows.append((cols, lo, hi, coef))
         self.defs.append(what)
         self.keys.append(key)
         if key is not None:
@@ -143,14 +153,18 @@ class SubtourLP:
             self.slacks[-1].append(self.n_cols)
             self.n_cols += 1
 
-    def _member(self, what, ei, ej) -> np.ndarray:
-        """Which of the edges ``(ei, ej)`` have coefficient 1 in the row defined by ``what``."""
+    @staticmethod
+    def _coefficients(what, ei, ej) -> np.ndarray:
+        """The coefficients of the edges ``(ei, ej)`` in the row defined by ``what``."""
         kind, arg = what
         if kind == "deg":
-            return (ei == arg) | (ej == arg)
+            return ((ei == arg) | (ej == arg)).astype(float)
         if kind == "S":
-            return arg[ei] != arg[ej]
-        return arg[ei] & arg[ej]  # blossom: inside the handle (new edges are never teeth)
+            return (arg[ei] != arg[ej]).astype(float)
+        if kind == "C":
+            handle, teeth = arg
+            return (handle[ei] & handle[ej]) + sum((t[ei] & t[ej]).astype(float) for t in teeth)
+        return (arg[ei] & arg[ej]).astype(float)  # blossom: inside (new edges are never teeth)
 
     def add_columns(self, ei, ej, cost) -> None:
         """New edge columns at bounds [0, 1], with their coefficients in every row so far."""
@@ -161,13 +175,15 @@ class SubtourLP:
         k = len(ei)
         if k == 0:
             return
-        rr, cc = [], []
+        rr, cc, vv = [], [], []
         for r, what in enumerate(self.defs):
-            hit = np.nonzero(self._member(what, ei, ej))[0]
+            coef = self._coefficients(what, ei, ej)
+            hit = np.nonzero(coef)[0]
             rr.append(np.full(len(hit), r))
             cc.append(hit)
+            vv.append(coef[hit])
         rows, cols = np.concatenate(rr), np.concatenate(cc)
-        a = coo_matrix((np.ones(len(rows)), (rows, cols)), shape=(len(self.defs), k)).tocsc()
+        a = coo_matrix((np.concatenate(vv), (rows, cols)), shape=(len(self.defs), k)).tocsc()
         self.h.addCols(
             k,
             np.asarray(cost, dtype=float),
@@ -190,13 +206,26 @@ class SubtourLP:
             np.concatenate([self.bounds[1], np.ones(k)]),
         )
         csr = a.tocsr()
-        for r, (old, lo, hi) in enumerate(self.rows):
-            new = csr.indices[csr.indptr[r] : csr.indptr[r + 1]] + first
-            if len(new):
-                self.rows[r] = (np.concatenate([old, new]), lo, hi)
-        for key, (what, old, lo, hi) in self.pool.items():
-            new = np.nonzero(self._member(what, ei, ej))[0] + first
-            self.pool[key] = (what, np.concatenate([old, new]), lo, hi)
+        for r, (old, lo, hi, old_coef) in enumerate(self.rows):
+            span = slice(csr.indptr[r], csr.indptr[r + 1])
+            if span.stop > span.start:
+                new, new_coef = csr.indices[span] + first, csr.data[span]
+                self.rows[r] = (
+                    np.concatenate([old, new]),
+                    lo,
+                    hi,
+                    np.concatenate([old_coef, new_coef]),
+                )
+        for key, (what, old, lo, hi, old_coef) in self.pool.items():
+            coef = self._coefficients(what, ei, ej)
+            hit = np.nonzero(coef)[0]
+            self.pool[key] = (
+                what,
+                np.concatenate([old, hit + first]),
+                lo,
+                hi,
+                np.concatenate([old_coef, coef[hit]]),
+            )
         self.version += 1
         self.pool_version += 1
 
@@ -219,6 +248,27 @@ class SubtourLP:
         rhs = float(handle.sum() + (len(teeth) - 1) // 2)
         self._add_row(cols, -math.inf, rhs, ("B", handle), key=key)
         return True
+
+    def add_comb(self, handle: np.ndarray, teeth: list[np.ndarray]) -> bool:
+        """Comb constraint ``x(E(H)) + sum_i x(E(T_i)) <= |H| + sum_i (|T_i| - 1) - (k + 1) / 2``
+        for the handle ``H`` and ``k`` (odd, at least 3) pairwise disjoint node-set teeth, each
+        meeting ``H`` and leaving it."""
+        teeth = sorted((t.copy() for t in teeth), key=lambda t: t.tobytes())
+        packed = [np.packbits(m).tobytes() for m in (handle, *teeth)]
+        key = b"C" + b"".join(packed)
+        if key in self.cut_sets:
+            return False
+        what = ("C", (handle.copy(), teeth))
+        coef = self._coefficients(what, self.ei, self.ej)
+        cols = np.nonzero(coef)[0]
+        rhs = float(handle.sum() + sum(int(t.sum()) - 1 for t in teeth) - (len(teeth) + 1) // 2)
+        self._add_row(cols, -math.inf, rhs, what, key=key, coef=coef[cols])
+        return True
+
+    def subtour_sets(self) -> list[np.ndarray]:
+        """The node sets of the subtour cuts known, in the LP and in the pool."""
+        defs = self.defs + [entry[0] for entry in self.pool.values()]
+        return [arg for kind, arg in defs if kind == "S"]
 
     def purge(self) -> int:
         """Move to the pool every cut row that the last LP, solved to optimality, left slack
@@ -275,9 +325,8 @@ class SubtourLP:
             entries = list(self.pool.items())
             cols = [e[1][1] for e in entries]
             rows = np.repeat(np.arange(len(entries)), [len(c) for c in cols])
-            a = csr_matrix(
-                (np.ones(len(rows)), (rows, np.concatenate(cols))), shape=(len(entries), self.m)
-            )
+            values = np.concatenate([e[1][4] for e in entries])
+            a = csr_matrix((values, (rows, np.concatenate(cols))), shape=(len(entries), self.m))
             lo = np.array([e[1][2] for e in entries])
             hi = np.array([e[1][3] for e in entries])
             self._pool_cache = ((self.pool_version, self.m), entries, a, lo, hi)
@@ -285,8 +334,8 @@ class SubtourLP:
         lhs = a @ x
         hit = np.nonzero((lhs < lo - eps) | (lhs > hi + eps))[0]
         for k in hit.tolist():
-            key, (what, c, row_lo, row_hi) = entries[k]
-            self._add_row(c, row_lo, row_hi, what, key=key)
+            key, (what, c, row_lo, row_hi, coef) = entries[k]
+            self._add_row(c, row_lo, row_hi, what, key=key, coef=coef)
         return len(hit) > 0
 
     def set_bounds(self, lower, upper):
@@ -323,7 +372,8 @@ class SubtourLP:
         if getattr(self, "_cache", (None, -1))[1] != self.version:
             cols = np.concatenate([r[0] for r in self.rows])
             rows = np.repeat(np.arange(len(self.rows)), [len(r[0]) for r in self.rows])
-            a = csr_matrix((np.ones(len(cols)), (rows, cols)), shape=(len(self.rows), self.m))
+            values = np.concatenate([r[3] for r in self.rows])
+            a = csr_matrix((values, (rows, cols)), shape=(len(self.rows), self.m))
             lo = np.array([r[1] for r in self.rows])
             hi = np.array([r[2] for r in self.rows])
             self._cache = (
@@ -396,7 +446,7 @@ class SubtourLP:
         r_lo = r - 2.0 * (count + 2) * UNIT_ROUNDOFF * mag
         # near 0 the widening is most of what a negative reduced cost costs the bound (on
         # degenerate LPs thousands of columns are there): those are summed exactly instead
-        # (correctly rounded, then one step down: the coefficients are 1, the terms exact)
+        # (correctly rounded, then one step down: coefficients 1 or 2, the terms exact)
         near = np.nonzero((r_lo < 0.0) & (r_lo > -EXACT_NEAR))[0].tolist() if exact else []
         for e in near:
             exact_r = _exact_reduced_cost(at, self.cost, y, e)

@@ -84,13 +84,20 @@ def priced_bound(costs: TourCosts, tour, upper, hk, deadline, keep) -> tuple[flo
     root = root_lp(costs, _start_edges(tour, hk, keep["cand"]), upper, deadline)
     why = (
         f"the subtour/2-matching LP on the complete graph ({root.rounds} pricing rounds over "
-        f"every pair, {root.priced} edges priced in, {root.lp.cut_count} cuts; bound from "
+        f"every pair, {root.priced} edges priced in, {_cuts(root.lp)}; bound from "
         f"HiGHS duals refined on the basis and checked in real arithmetic) proves "
         f"{root.bound:.9f}"
     )
     if not root.complete:
         why += " (pricing stopped by the time limit; every edge's reduced cost still counted)"
     return root.bound, why
+
+
+def _cuts(lp) -> str:
+    """The cuts an LP found, for the proof: how many, and how many of them are combs."""
+    combs = lp.comb_count
+    some = f", {combs} of them combs with node-set teeth" if combs else ""
+    return f"{lp.cut_count} cuts{some}"
 
 
 def prove(costs: TourCosts, tour, upper, hk, deadline, gap, seed, keep, stats, report):
@@ -105,7 +112,7 @@ def prove(costs: TourCosts, tour, upper, hk, deadline, gap, seed, keep, stats, r
     stats.update(lp_bound=root.bound, pricing_rounds=root.rounds, priced_edges=root.priced)
     why = (
         f"the subtour/2-matching LP on the complete graph ({root.rounds} pricing rounds, "
-        f"{root.priced} edges priced in, {root.lp.cut_count} cuts; bound from HiGHS duals "
+        f"{root.priced} edges priced in, {_cuts(root.lp)}; bound from HiGHS duals "
         f"checked in real arithmetic) proves {root.bound:.9f}"
     )
     if not root.complete:
@@ -186,8 +193,8 @@ def prove(costs: TourCosts, tour, upper, hk, deadline, gap, seed, keep, stats, r
     lb = max(bound, min(bc.bound, excluded))
     why += (
         f"; {lp.m} edges have a reduced cost below the gap (every route through another is "
-        f">= {excluded:.9f}); branch-and-cut on them ({bc.nodes} nodes, {bc.cuts} subtour and "
-        f"2-matching cuts): {bc.status.lower()}, bound {bc.bound:.9f}"
+        f">= {excluded:.9f}); branch-and-cut on them ({bc.nodes} nodes, {_cuts(lp)}): "
+        f"{bc.status.lower()}, bound {bc.bound:.9f}"
     )
     if bc.status != "OPTIMAL":
         why += " (stopped by the time limit or the requested gap)"

@@ -97,13 +97,19 @@ def tour_edge_costs(costs: TourCosts, i: np.ndarray, j: np.ndarray) -> np.ndarra
 
 def _cut_terms(lp: SubtourLP, y: np.ndarray) -> tuple:
     """The cut rows with a non-zero multiplier: subtour memberships ``M`` (N, k) with their
-    multipliers, blossom handles ``H`` with theirs, and the sum of all their |y|."""
+    multipliers, blossom handles and comb handles and teeth ``H`` with theirs (an edge's
+    coefficient is the number of them it lies inside), and the sum of all their |y|."""
     sub: list = []
     ys: list = []
     hand: list = []
     yb: list = []
     for r, (kind, arg) in enumerate(lp.defs):
         if kind == "deg" or y[r] == 0.0:
+            continue
+        if kind == "C":  # a comb: inside its handle and inside each tooth, one term each
+            handle, teeth = arg
+            hand.extend([handle, *teeth])
+            yb.extend([y[r]] * (1 + len(teeth)))
             continue
         (sub if kind == "S" else hand).append(arg)
         (ys if kind == "S" else yb).append(y[r])
@@ -255,6 +261,7 @@ def root_lp(
         rounds += 1
         if not len(neg.i) or time.perf_counter() > lp_deadline:
             break
+        lp.purge()  # rows left slack (kept in the pool): the new columns' LPs are smaller
         lp.add_columns(neg.i, neg.j, tour_edge_costs(costs, neg.i, neg.j))
         priced += len(neg.i)
     bound = complete_bound(sparse, neg.negative_sum)
