@@ -40,7 +40,6 @@ __all__ = [
     "angle_matrix",
     "check_metric",
     "check_symmetry",
-    "pair_angles",
     "distance_levels",
     "level_starts",
     "pair_angles",
