@@ -81,7 +81,27 @@ def main(argv: list[str] | None = None) -> int:
     except KeyboardInterrupt:
         sys.stderr.write("routesearch: interrupted (SIGINT) while starting; nothing was done\n")
         return 130
-    return run_guarded(argv, called, build_parser)
+    rc = run_guarded(argv, called, build_parser)
+    if argv is None:
+        leave(rc)
+    return rc
+
+
+def leave(rc: int) -> None:
+    """End a command-line process now, with status ``rc``, its output flushed and its unfinished
+    temporary files removed, but without the interpreter's teardown: collecting every object
+    of a large solve took 0.4-0.6 s after the result was printed (2,000 orientations under
+    432), which a ``--time-limit`` counted from the process's start would not cover."""
+    import contextlib
+    import os
+
+    from routesearch.io.outputs import remove_live_temporaries
+
+    remove_live_temporaries()
+    for stream in (sys.stdout, sys.stderr):
+        with contextlib.suppress(OSError, ValueError, AttributeError):  # closed, or None
+            stream.flush()
+    os._exit(rc)
 
 
 if __name__ == "__main__":  # pragma: no cover

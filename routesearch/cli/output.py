@@ -37,8 +37,9 @@ def _strict_json(obj):
     return obj
 
 
-#: Seconds of a ``--time-limit`` kept back for printing the result and leaving the process (the
-#: interpreter's teardown alone took 0.2 s after a 2,000-orientation solve).
+#: Seconds of a ``--time-limit`` kept back for printing the result and leaving the process
+#: (which skips the interpreter's teardown, :func:`routesearch.cli.main.leave`: that alone took
+#: 0.4-0.6 s after a 2,000-orientation solve under 432).
 EXIT_RESERVE = 0.3
 
 

@@ -58,6 +58,7 @@ __all__ = [
     "check_output_target",
     "commit_exclusive",
     "live_temporaries",
+    "remove_live_temporaries",
     "partial_name",
     "remove_stale_temporaries",
     "safe_output",
@@ -100,7 +101,9 @@ def live_temporaries() -> list[str]:
 
 
 @atexit.register
-def _cleanup_at_exit() -> None:
+def remove_live_temporaries() -> None:
+    """Remove the temporary files this process has not finished (run at exit; also by a
+    command that leaves without the interpreter's teardown)."""
     for tmp in live_temporaries():
         with contextlib.suppress(OSError):
             os.unlink(tmp)

@@ -561,7 +561,9 @@ def test_time_limit_is_wall_clock(tmp_path, n, limit, expect):
 @pytest.mark.parametrize(
     "argv, limit",
     [
-        case(["enumerate", "-p", "120-cell", "--rank", "turning"], 2.0, "time-limit:ranking"),
+        # 6 s, not 2: start-up alone took 1.74 s under a loaded test run, and a limit the
+        # command cannot keep is refused
+        case(["enumerate", "-p", "120-cell", "--rank", "turning"], 6.0, "time-limit:ranking"),
     ],
 )
 def test_time_limit_of_a_ranking_is_wall_clock(tmp_path, argv, limit):
@@ -570,7 +572,7 @@ def test_time_limit_of_a_ranking_is_wall_clock(tmp_path, argv, limit):
     d = _case_dir(tmp_path)
     o = run_process([*argv, "--time-limit", str(limit)], d, timeout=60)
     assert_contract(o, 0, lines=None)
-    assert b"time limit 2 s" in o.out, o.describe()
+    assert f"time limit {limit:g} s".encode() in o.out, o.describe()
     assert o.seconds < limit + 8.0, f"--time-limit {limit} took {o.seconds:.1f} s in all"
 
 

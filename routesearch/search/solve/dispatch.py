@@ -267,11 +267,15 @@ def _exact(p: RouteProblem, t0, tl, gap, seed, progress, first_route) -> SolveRe
         # the result's step levels come from the set's level table, O(n^2) (0.46 s at 2,000
         # orientations): built first, so that it counts inside the time limit, not after it
         p.levels  # noqa: B018
+    # the table too before the clock is read: under a symmetry it is the misorientations,
+    # seconds at 2,000 orientations, which were counted after the limit handed over
+    # (random:2000:1 --symmetry 432 --time-limit 20 ended after 21.06 s wall)
+    angles = p.angles if _keeps_table(p) else None
     left = tl - (time.perf_counter() - t0)
     try:
         out = solve_exact(
             None if p.symmetry is not None else p.quaternions,
-            angles=p.angles if _keeps_table(p) else None,
+            angles=angles,
             metric=p.metric,
             start=p.start,
             end=p.end,

@@ -154,6 +154,8 @@ def branch_and_cut(
     returns the length of a route it found (or None); a shorter one becomes the incumbent that
     prunes (its route is the caller's to keep).
     """
+    if time.perf_counter() >= deadline:  # not even a root LP: nothing proved, nothing found
+        return BranchCutOutcome("STOPPED", None, upper, -math.inf, 0, 0, ["no time left"])
     lower = fixed_one.astype(float)
     upper_b = np.ones(len(ei))
     if lp is None:
@@ -201,6 +203,9 @@ def branch_and_cut(
         lo, hi, x = _unpack(packed, base)
         if nodes >= every["next"]:
             try_heuristic(x)
+            if time.perf_counter() > deadline:  # the node stays open, with its bound
+                heapq.heappush(heap, (node_bound, counter, packed))
+                break
         tour = _is_tour(n_nodes, ei, ej, x)
         e = None
         if tour is not None:
@@ -214,10 +219,15 @@ def branch_and_cut(
         if nodes % PURGE_EVERY == 0:
             lp.purge()
         if e is None:
-            e = choose_edge(lp, x, lo, hi, pc, node_bound)
+            e = choose_edge(lp, x, lo, hi, pc, node_bound, deadline)
         for val in (1.0, 0.0):
             clo, chi = lo.copy(), hi.copy()
             clo[e] = chi[e] = val
+            if time.perf_counter() > deadline:
+                # no LP past the deadline: the child stays open with its parent's bound
+                heapq.heappush(heap, (node_bound, counter, _pack(clo, chi, x, base)))
+                counter += 1
+                continue
             cx, cb, cr, _ = node_lp(lp, clo, chi, deadline, min_cut=False)
             if lp.optimal:
                 pc.record(e, val, float(x[e]), cb - node_bound)

@@ -14,6 +14,9 @@ than strong branching on every node (each HiGHS run costs milliseconds) for abou
 
 from __future__ import annotations
 
+import math
+import time
+
 import numpy as np
 
 __all__ = ["Pseudocosts", "STRONG_CANDIDATES", "choose_edge"]
@@ -58,21 +61,25 @@ class Pseudocosts:
         return out
 
 
-def _strong(lp, lo, hi, e: int, base: float) -> tuple[float, float]:
-    """The LP value's rises with ``e`` fixed to 0 and to 1 (a few iterations each)."""
+def _strong(lp, lo, hi, e: int, base: float, deadline: float) -> tuple[float, float]:
+    """The LP value's rises with ``e`` fixed to 0 and to 1 (a few iterations each, none past
+    ``deadline``)."""
     rises = []
     for val in (0.0, 1.0):
         clo, chi = lo.copy(), hi.copy()
         clo[e] = chi[e] = val
         lp.set_bounds(clo, chi)
+        left = max(0.001, deadline - time.perf_counter())
+        lp.h.setOptionValue("time_limit", lp.h.getRunTime() + left)
         lp.h.run()
         rises.append(float(lp.h.getInfo().objective_function_value) - base)
     return rises[0], rises[1]
 
 
-def choose_edge(lp, x, lo, hi, pc: Pseudocosts, base: float) -> int:
+def choose_edge(lp, x, lo, hi, pc: Pseudocosts, base: float, deadline: float = math.inf) -> int:
     """The branching edge at a node with LP solution ``x``, edge bounds ``lo``, ``hi`` and
-    bound ``base`` (the rises of strong branching are measured from it)."""
+    bound ``base`` (the rises of strong branching are measured from it); strong branching
+    stops at ``deadline``, the estimates then standing for the candidates left."""
     free = np.nonzero((lo < hi) & (x > 1e-6) & (x < 1 - 1e-6))[0]
     if len(free) == 0:
         return int(np.nonzero(lo < hi)[0][0])
@@ -82,11 +89,14 @@ def choose_edge(lp, x, lo, hi, pc: Pseudocosts, base: float) -> int:
     if unreliable and len(cand) > 1:
         lp.h.setOptionValue("simplex_iteration_limit", STRONG_ITERATIONS)
         for k in unreliable[:STRONG_CANDIDATES]:
+            if time.perf_counter() > deadline:
+                break
             e = int(cand[k])
-            down, up = _strong(lp, lo, hi, e, base)
+            down, up = _strong(lp, lo, hi, e, base, deadline)
             pc.record(e, 0.0, float(x[e]), down)
             pc.record(e, 1.0, float(x[e]), up)
             est[:, k] = (down, up)
         lp.h.setOptionValue("simplex_iteration_limit", 2**31 - 1)
+        lp.h.setOptionValue("time_limit", lp.inf)  # solves after this one set their own
     score = np.maximum(est[0], 1e-9) * np.maximum(est[1], 1e-9)
     return int(cand[int(np.argmax(score))])

@@ -65,7 +65,7 @@ def merge_tours(costs: TourCosts, tours: list, deadline: float) -> list[int]:
     (True, True)
     """
     best = min(tours, key=costs.tour_length)
-    if len(tours) < 2:
+    if len(tours) < 2 or time.perf_counter() >= deadline:
         return list(best)
     ei, ej, count = _cycle_edges(tours)
     sp = costs.size - 1
