@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import itertools
 import math
+import time
 
 import numpy as np
 import pytest
@@ -23,7 +24,9 @@ from bench.families import clusters
 from routesearch.search.solve.exact import LENGTH_TOL, solve_exact
 from routesearch.search.solve.exact.branchcut import slack_cost
 from routesearch.search.solve.exact.combs import comb_violation, find_combs, tight_levels
+from routesearch.search.solve.exact.costs import candidate_edges, tour_costs
 from routesearch.search.solve.exact.lp import SubtourLP
+from routesearch.search.solve.exact.root import root_lp
 
 
 def _complete(n):
@@ -183,3 +186,16 @@ def test_clustered_sets_stay_optimal_with_combs(closed):
     assert out.status == "OPTIMAL"
     assert out.length == pytest.approx(want, abs=LENGTH_TOL)
     assert out.lower_bound <= want + 1e-12
+
+
+def test_combs_lift_the_root_lp_of_a_clustered_set_and_stay_below_the_optimum():
+    q = clusters(15, 4, 1.0, seed=3)  # 60 orientations in 15 tight clusters, open route
+    c = tour_costs(n=len(q), closed=False, start=None, end=None, q=q)
+    i, j, _ = candidate_edges(c, 4)
+    plain = root_lp(c, (i, j), upper=100.0, deadline=time.perf_counter() + 60)
+    with_combs = root_lp(c, (i, j), upper=100.0, deadline=time.perf_counter() + 60, combs=True)
+    assert plain.lp.comb_count == 0 and with_combs.lp.comb_count > 0
+    assert with_combs.bound > plain.bound + 1e-3  # a fractional 2-matching between clusters
+    optimum = solve_exact(q, time_limit=120)
+    assert optimum.status == "OPTIMAL"
+    assert with_combs.bound <= optimum.length + 1e-12

@@ -139,6 +139,8 @@ def _round(lp, x, *, root: bool, deadline: float, exact_until: float) -> bool:
     # handles among them make dense rows that slow every later LP more than they lift it
     found.sort(key=lambda ht: -row_violation(ht[0], ht[1], ei, ej, x))
     added = any([lp.add_blossom(h, t) for h, t in found[:EXACT_CUTS]])
+    if not lp.combs:
+        return added
     # in the same round as the blossoms, not instead of them: on the orientation grids
     # (orix's 10-degree sample under 432) combs taking the blossoms' rounds left the root LP
     # lower (48.2855 against 48.2949), and after them they never came (clustered sets)

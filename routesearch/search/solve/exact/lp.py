@@ -106,6 +106,7 @@ class SubtourLP:
         self.status_optimal = highspy.HighsModelStatus.kOptimal
         self.status_ok = highspy.HighsStatus.kOk
         self.optimal = False  # whether the last solve ended at an optimum (not stopped by time)
+        self.combs = False  # whether the root's cut loop separates combs (.combs) for this LP
         m = len(self.ei)
         self.h.addCols(m, self.cost, lower, upper, 0, [], [], [])
         self.col = np.arange(m, dtype=np.int32)  # HiGHS column of each edge

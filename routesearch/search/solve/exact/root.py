@@ -232,10 +232,12 @@ def root_lp(
     deadline: float,
     *,
     per_round: int | None = None,
+    combs: bool = False,
 ) -> RootLP:
     """The subtour/2-matching LP on the complete graph, by pricing from ``edges`` (node pairs;
-    the forced end edges are added). Stops at ``deadline`` (the bound is then still valid:
-    the reduced costs of every outside edge are counted)."""
+    the forced end edges are added), with combs of node-set teeth when ``combs``. Stops at
+    ``deadline`` (the bound is then still valid: the reduced costs of every outside edge are
+    counted)."""
     n = costs.size
     sp = n - 1
     ei, ej = (np.asarray(e, dtype=np.int64) for e in edges)
@@ -248,6 +250,7 @@ def root_lp(
     fixed = (ej == sp) & np.isin(ei, forced) | (ei == sp) & np.isin(ej, forced)
     cost = tour_edge_costs(costs, ei, ej)
     lp = SubtourLP(n, ei, ej, cost, fixed.astype(float), np.ones(len(ei)), slack_cost(upper))
+    lp.combs = combs
     per_round = per_round or max(100, n)
     rounds = priced = 0
     lp_deadline = deadline - SCAN_SECONDS_PER_PAIR * n * n  # the last pass comes after it

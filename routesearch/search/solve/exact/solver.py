@@ -414,8 +414,12 @@ def _route_and_bound(costs, deadline, seed, progress, t0, keep):
     # on sets whose move lists lack many alpha-near edges (clusters) the built-in search runs
     # twice: on the nearest-neighbour lists, then, once the ascent has penalties, on lists
     # widened by alpha-nearness (widened_runs)
-    widen = costs.dense is not None and not large and not (keep["use_lkh"] and lkh_available())
-    widen = widen and missing_alpha_share(costs, keep["nbr"]) >= MISSING_ALPHA_MIN
+    # (and the root LP gets combs with node-set teeth, :mod:`.combs`: on random sets they
+    # only slowed the LPs, random:1000:1 149 branch-and-cut nodes in 60 s against 370)
+    clustered = costs.dense is not None and not large
+    clustered = clustered and missing_alpha_share(costs, keep["nbr"]) >= MISSING_ALPHA_MIN
+    keep["clustered"] = clustered
+    widen = clustered and not (keep["use_lkh"] and lkh_available())
     tour, source = first_tour(
         costs,
         budget=budget * (PLAIN_SHARE if widen else 1.0),
