@@ -154,8 +154,9 @@ def tight_levels(n: int, ei, ej, x, sets: list[np.ndarray]) -> list[np.ndarray]:
 def _disjoint_teeth(a, b, handle_s, teeth_s) -> tuple[np.ndarray, list[int]] | None:
     """Handle and teeth of a blossom of the shrunk graph made pairwise disjoint: where two
     tooth edges share a set (a path at 1 through it), the set changes side and both edges stop
-    being teeth. Its other edges are at 0 there, so the parity form's left-hand side stays the
-    same and the teeth stay odd in number. None when a set ends three or more teeth."""
+    being teeth, so the teeth stay odd in number; where the set's other edges are at 0 the
+    parity form's left-hand side stays the same (either way the comb is checked on ``x``).
+    None when a set ends three or more teeth."""
     teeth = [int(t) for t in teeth_s]
     at: dict[int, list[int]] = {}
     for t in teeth:
