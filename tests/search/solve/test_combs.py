@@ -21,12 +21,16 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from bench.families import clusters
+from routesearch.core.grids import hopf_grid, random_orientations
 from routesearch.search.solve.exact import LENGTH_TOL, solve_exact
 from routesearch.search.solve.exact.branchcut import slack_cost
 from routesearch.search.solve.exact.combs import comb_violation, find_combs, tight_levels
 from routesearch.search.solve.exact.costs import candidate_edges, tour_costs
+from routesearch.search.solve.exact.ils import neighbour_lists
 from routesearch.search.solve.exact.lp import SubtourLP
+from routesearch.search.solve.exact.primal import distinct_share
 from routesearch.search.solve.exact.root import root_lp
+from routesearch.search.solve.exact.solver import LATTICE_DISTINCT
 
 
 def _complete(n):
@@ -199,3 +203,20 @@ def test_combs_lift_the_root_lp_of_a_clustered_set_and_stay_below_the_optimum():
     optimum = solve_exact(q, time_limit=120)
     assert optimum.status == "OPTIMAL"
     assert with_combs.bound <= optimum.length + 1e-12
+
+
+def test_lattices_are_told_from_measured_sets_by_their_distinct_lengths():
+    def share(q):
+        c = tour_costs(n=len(q), closed=True, start=None, end=None, q=q)
+        nbr = neighbour_lists(c)
+        # the lengths counted here from the quaternions, pair by pair
+        d = distances(q, "quotient")
+        pairs = {(min(i, j), max(i, j)) for i in range(len(q)) for j in nbr[i] if 0 <= j < len(q)}
+        lengths = [round(float(d[i, j]), 9) for i, j in pairs]
+        return distinct_share(c, nbr), len(set(lengths)) / len(lengths)
+
+    lattice, lattice_pairs = share(hopf_grid(1))
+    measured, measured_pairs = share(clusters(10, 10, 3.0, seed=1))
+    assert lattice < LATTICE_DISTINCT <= measured
+    assert lattice_pairs < LATTICE_DISTINCT <= measured_pairs  # the same verdict, pair by pair
+    assert share(random_orientations(150, seed=2))[0] >= LATTICE_DISTINCT

@@ -28,6 +28,7 @@ __all__ = [
     "lkh_available",
     "lkh_tour",
     "MERGED_RUNS_MIN_SECONDS",
+    "distinct_share",
     "missing_alpha_share",
     "start_tour",
     "two_opt_tour",
@@ -289,6 +290,18 @@ def missing_alpha_share(costs: TourCosts, nbr: np.ndarray) -> float:
     lists = nbr[: costs.size - 1]
     held = (lists[i] == j[:, None]).any(axis=1) | (nbr[j] == i[:, None]).any(axis=1)
     return float(np.mean(~held))
+
+
+def distinct_share(costs: TourCosts, nbr: np.ndarray) -> float:
+    """The share of distinct lengths (to 1e-9 rad) among the edges of the move lists ``nbr``:
+    near 0 on lattices (Hopf r = 1: 0.003; orix's cubic samples of the fundamental zone under
+    432: 0.017-0.019), 0.55-0.67 on random, clustered, curve and near-tie sets."""
+    m = costs.size - 1
+    i = np.repeat(np.arange(m), nbr.shape[1])
+    j = nbr[:m].ravel()
+    ok = (j >= 0) & (j < m)
+    lengths = costs.edge_cost(i[ok], j[ok])
+    return len(np.unique(np.round(lengths, 9))) / max(len(lengths), 1)
 
 
 def widened_runs(

@@ -45,6 +45,7 @@ from routesearch.search.solve.exact.onetree import dense_proof, held_karp
 from routesearch.search.solve.exact.primal import (
     MISSING_ALPHA_MIN,
     PLAIN_SHARE,
+    distinct_share,
     first_tour,
     lkh_available,
     missing_alpha_share,
@@ -72,6 +73,8 @@ PRICED_LP_MAX = 5000
 #: Time kept for that LP after the local search: seconds per pair of tour nodes (hopf:2:
 #: 30 s CPU for 21 million pairs, so 1.4e-6, rounded up).
 LP_SECONDS_PER_PAIR = 1.5e-6
+#: Sets whose move lists hold fewer distinct lengths than this share are lattices (no combs).
+LATTICE_DISTINCT = 0.1
 #: Share of the time limit kept back after the search's deadline.
 DEADLINE_RESERVE = 0.005
 #: Seconds kept back per orientation for what follows the search: the result's steps and
@@ -414,11 +417,14 @@ def _route_and_bound(costs, deadline, seed, progress, t0, keep):
     # on sets whose move lists lack many alpha-near edges (clusters) the built-in search runs
     # twice: on the nearest-neighbour lists, then, once the ascent has penalties, on lists
     # widened by alpha-nearness (widened_runs)
-    # (and the root LP gets combs with node-set teeth, :mod:`.combs`: on random sets they
-    # only slowed the LPs, random:1000:1 149 branch-and-cut nodes in 60 s against 370)
     clustered = costs.dense is not None and not large
     clustered = clustered and missing_alpha_share(costs, keep["nbr"]) >= MISSING_ALPHA_MIN
-    keep["clustered"] = clustered
+    # there the root LP gets combs with node-set teeth (:mod:`.combs`), but not on lattices:
+    # on random sets they only slowed the LPs (random:1000:1: 149 branch-and-cut nodes in
+    # 60 s against 370), and on the degenerate LPs of a lattice's equal distances they added
+    # rows without lifting the bound (orix's 15-degree sample under 432: proved in 16 s
+    # without them, FEASIBLE after 60 s with them)
+    keep["combs"] = clustered and distinct_share(costs, keep["nbr"]) >= LATTICE_DISTINCT
     widen = clustered and not (keep["use_lkh"] and lkh_available())
     tour, source = first_tour(
         costs,
