@@ -35,12 +35,26 @@ from numba import njit
 
 from routesearch.search.solve.exact.blossoms import exact_blossoms, fast_blossoms
 
-__all__ = ["comb_violation", "find_combs", "tight_levels"]
+__all__ = ["comb_coefficients", "comb_rhs", "comb_violation", "find_combs", "tight_levels"]
 
 #: A set is tight when ``x(delta(S))`` is at most 2 plus this.
 TIGHT = 1e-6
 #: Shrunk graphs with fewer nodes than this hold no comb worth its row.
 MIN_SHRUNK = 6
+
+
+def comb_coefficients(handle: np.ndarray, teeth: list[np.ndarray], ei, ej) -> np.ndarray:
+    """The comb row's coefficients of the edges ``(ei, ej)``: 1 inside the handle, 1 more
+    inside a tooth (teeth are disjoint, so at most 2)."""
+    inside = (handle[ei] & handle[ej]).astype(float)
+    for t in teeth:
+        inside += t[ei] & t[ej]
+    return inside
+
+
+def comb_rhs(handle: np.ndarray, teeth: list[np.ndarray]) -> float:
+    """``|H| + sum_i (|T_i| - 1) - (k + 1) / 2`` of a comb with ``k`` teeth."""
+    return float(int(handle.sum()) + sum(int(t.sum()) - 1 for t in teeth) - (len(teeth) + 1) // 2)
 
 
 def comb_violation(handle: np.ndarray, teeth: list[np.ndarray], ei, ej, x) -> float:
@@ -57,11 +71,7 @@ def comb_violation(handle: np.ndarray, teeth: list[np.ndarray], ei, ej, x) -> fl
     >>> comb_violation(h, teeth, ei, ej, x)
     0.5
     """
-    inside = (handle[ei] & handle[ej]).astype(float)
-    for t in teeth:
-        inside += t[ei] & t[ej]
-    rhs = int(handle.sum()) + sum(int(t.sum()) - 1 for t in teeth) - (len(teeth) + 1) // 2
-    return float(inside @ x) - rhs
+    return float(comb_coefficients(handle, teeth, ei, ej) @ x) - comb_rhs(handle, teeth)
 
 
 def _aggregate(label, ei, ej, x):

@@ -23,6 +23,8 @@ import time
 
 import numpy as np
 
+from routesearch.search.solve.exact.combs import comb_coefficients, comb_rhs
+
 __all__ = ["SubtourLP", "UNIT_ROUNDOFF", "new_highs"]
 
 UNIT_ROUNDOFF = 2.0**-53
@@ -164,7 +166,7 @@ class SubtourLP:
             return (arg[ei] != arg[ej]).astype(float)
         if kind == "C":
             handle, teeth = arg
-            return (handle[ei] & handle[ej]) + sum((t[ei] & t[ej]).astype(float) for t in teeth)
+            return comb_coefficients(handle, teeth, ei, ej)
         return (arg[ei] & arg[ej]).astype(float)  # blossom: inside (new edges are never teeth)
 
     def add_columns(self, ei, ej, cost) -> None:
@@ -262,8 +264,7 @@ class SubtourLP:
         what = ("C", (handle.copy(), teeth))
         coef = self._coefficients(what, self.ei, self.ej)
         cols = np.nonzero(coef)[0]
-        rhs = float(handle.sum() + sum(int(t.sum()) - 1 for t in teeth) - (len(teeth) + 1) // 2)
-        self._add_row(cols, -math.inf, rhs, what, key=key, coef=coef[cols])
+        self._add_row(cols, -math.inf, comb_rhs(handle, teeth), what, key=key, coef=coef[cols])
         return True
 
     def subtour_sets(self) -> list[np.ndarray]:

@@ -264,9 +264,11 @@ def root_lp(
         rounds += 1
         if not len(neg.i) or time.perf_counter() > lp_deadline:
             break
-        if lp.combs:  # their dense rows left slack go to the pool: the next LPs are smaller
-            lp.purge()  # (clusters-50x10-1deg open at 30 s: 0.054 % with, 0.077 % without; on
-            # orix's 15-degree sample under 432, without combs, it cost the proof in 60 s)
+        # with combs, their dense rows left slack go to the pool and the next LPs are smaller
+        # (clusters-50x10-1deg open at 30 s: 0.054 % with, 0.077 % without); without combs
+        # the purge cost orix's 15-degree sample under 432 its proof in 60 s
+        if lp.combs:
+            lp.purge()
         lp.add_columns(neg.i, neg.j, tour_edge_costs(costs, neg.i, neg.j))
         priced += len(neg.i)
     bound = complete_bound(sparse, neg.negative_sum)
