@@ -45,6 +45,13 @@ def slack_cost(upper: float) -> float:
 
 #: Nodes between two calls of the caller's route heuristic.
 HEURISTIC_EVERY = 10
+#: Share of the search's time that route heuristic calls finding nothing may take: a call is
+#: skipped while those calls took more than this share of the time since the search began.
+#: On random:1000:1 the first route is optimal, and its five calls (each a local search and a
+#: merge with the pool of routes) took 12 of the 39 s of the search: at 0.1 the tree closes
+#: in 49 s of the 60, at 1 it did not close. Calls that find a shorter route are not counted:
+#: on near-ties-O-8 closed, three of fifteen did.
+HEURISTIC_SHARE = 0.1
 #: Nodes between two purges of the cut rows left slack (:meth:`.lp.SubtourLP.purge`).
 PURGE_EVERY = 10
 
@@ -167,11 +174,18 @@ def branch_and_cut(
 
     # a call that finds nothing doubles the nodes to the next one (on random:1000:1, whose
     # first route was already optimal, the calls every 10 nodes took 30 % of the search)
-    every = {"gap": HEURISTIC_EVERY, "next": HEURISTIC_EVERY}
+    every = {"gap": HEURISTIC_EVERY, "next": HEURISTIC_EVERY, "spent": 0.0}
+    started = time.perf_counter()
 
     def try_heuristic(xv):
         nonlocal best, best_edges
-        found = heuristic(xv) if heuristic is not None else None
+        t0 = time.perf_counter()
+        if heuristic is None or every["spent"] > HEURISTIC_SHARE * (t0 - started):
+            every["next"] += every["gap"]
+            return
+        found = heuristic(xv)
+        if found is None or found >= best:
+            every["spent"] += time.perf_counter() - t0
         if found is not None and found < best:
             best, best_edges = found, None
             every["gap"] = HEURISTIC_EVERY
