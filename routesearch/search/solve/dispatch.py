@@ -21,6 +21,7 @@ import numpy as np
 from routesearch.core.metrics import LENGTH_TOL
 from routesearch.core.misorientation_kernels import largest_dots
 from routesearch.core.orientations import Label
+from routesearch.core.quaternions import quaternion_conjugate
 from routesearch.core.seeds import check_seed
 from routesearch.errors import (
     InfeasibleRouteError,
@@ -29,7 +30,7 @@ from routesearch.errors import (
     mention,
     shown,
 )
-from routesearch.search.problem import ProblemInput, RouteProblem, as_problem
+from routesearch.search.problem import MAX_DENSE, ProblemInput, RouteProblem, as_problem
 from routesearch.search.solve.bounds import admits_route
 from routesearch.search.solve.exact import ExactInterrupted, solve_exact
 from routesearch.search.solve.exact.costs import DENSE_LIMIT
@@ -157,7 +158,7 @@ def shortest_route(
             refuse_max_step(p, step)
         refuse_short_limit(p, tl, t0)
     else:
-        check_memory(p.n)
+        check_memory(p.n, 1 if _keeps_table(p) or p.symmetry is None else p.symmetry.order)
         refuse_short_limit(p, tl, t0, method="exact")
     if levels:
         return level_route(p, max_step=max_step, time_limit=tl, seed=seed, workers=workers)
@@ -253,11 +254,32 @@ def refuse_max_step(p: RouteProblem, step: float) -> None:
         )
 
 
+#: Under a symmetry the exact solver works on the misorientation table up to this many
+#: orientations (the problem's dense limit): the table's one compiled pass over the pairs is
+#: quicker there than misorientations asked for as the search goes, and the paths below it
+#: stay as they were. Above, its arcs come from the quaternions and no table is built.
+SYMMETRIC_TABLE_MAX = MAX_DENSE
+
+
 def _keeps_table(p: RouteProblem) -> bool:
-    """Whether the exact solver works on the problem's n x n table: under a symmetry (the arcs
-    are misorientations, from the table only), without quaternions, or up to ``DENSE_LIMIT``
-    orientations; otherwise its rows come from the quaternions, and no table is built."""
-    return p.symmetry is not None or p.n <= DENSE_LIMIT or p.quaternions is None
+    """Whether the exact solver works on the problem's n x n table: without quaternions, up to
+    ``DENSE_LIMIT`` orientations, and under a symmetry up to :data:`SYMMETRIC_TABLE_MAX`;
+    otherwise its arcs come from the quaternions, and no table is built."""
+    if p.quaternions is None or p.n <= DENSE_LIMIT:
+        return True
+    return p.symmetry is not None and p.n <= SYMMETRIC_TABLE_MAX
+
+
+def _body_side(p: RouteProblem) -> tuple[np.ndarray | None, np.ndarray | None]:
+    """The quaternions the exact solver's arcs come from, and the group acting on their body
+    side (None without a symmetry): a world-side group acts on the body side of the
+    conjugates (``|p . g q| = |p* . q* g*|``, and ``g*`` runs over the group)."""
+    if p.symmetry is None:
+        return p.quaternions, None
+    q = p.quaternions
+    if p.symmetry_side == "world":
+        q = quaternion_conjugate(q)
+    return q, p.symmetry.quaternions
 
 
 def _exact(p: RouteProblem, t0, tl, gap, seed, progress, first_route) -> SolveResult:
@@ -271,10 +293,13 @@ def _exact(p: RouteProblem, t0, tl, gap, seed, progress, first_route) -> SolveRe
     # seconds at 2,000 orientations, which were counted after the limit handed over
     # (random:2000:1 --symmetry 432 --time-limit 20 ended after 21.06 s wall)
     angles = p.angles if _keeps_table(p) else None
+    q, group = _body_side(p)
+    if angles is not None and group is not None:
+        q, group = None, None  # the misorientation table is the distances
     left = tl - (time.perf_counter() - t0)
     try:
         out = solve_exact(
-            None if p.symmetry is not None else p.quaternions,
+            q,
             angles=angles,
             metric=p.metric,
             start=p.start,
@@ -285,6 +310,7 @@ def _exact(p: RouteProblem, t0, tl, gap, seed, progress, first_route) -> SolveRe
             seed=seed,
             progress=progress,
             first_route=first_route,
+            group=group,
         )
     except ExactInterrupted as exc:  # a signal: the best route so far, said to be interrupted
         o = exc.outcome

@@ -10,7 +10,10 @@ nodes, the last of which is the *special node* of the 1-tree bound:
 
 Costs between orientations are the metric's arcs ``a_ij`` (radians), made exactly symmetric by
 taking ``min(a_ij, a_ji)`` (a smaller cost only lowers a lower bound). For large sets the arcs
-are computed row by row and never stored as an ``n x n`` matrix.
+are computed row by row and never stored as an ``n x n`` matrix; under a symmetry group they
+are the misorientations, computed as asked for by the compiled kernels of
+:mod:`routesearch.core.misorientation_kernels` (the quaternions kept on the body side: a
+world-side group acts on the body side of the conjugates).
 """
 
 from __future__ import annotations
@@ -20,6 +23,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from routesearch.core.misorientation_kernels import pair_arcs, row_arcs
 from routesearch.core.quaternions import ARCCOS_DOT, chord_arcs
 
 __all__ = ["TourCosts", "arc_rows", "candidate_edges", "nearest_neighbours", "tour_costs"]
@@ -80,6 +84,9 @@ class TourCosts:
     forced : tuple of int
         Neighbours of the special node that every tour must use (the fixed ends of an open
         route).
+    group : ndarray, shape (m, 4), or None
+        A symmetry group acting on the body side of ``q``: the arcs computed from ``q`` are
+        then misorientations.
     """
 
     n: int
@@ -92,10 +99,13 @@ class TourCosts:
     forced: tuple[int, ...] = ()
     start: int | None = None
     end: int | None = None
+    group: np.ndarray | None = None
     #: :func:`nearest_neighbours` by ``k``, kept: the move lists and the ascent's candidates
     #: ask for the same ones, and above ``DENSE_LIMIT`` each query is a k-d tree pass (0.8 s at
     #: 32,000 orientations).
     near: dict = field(default_factory=dict, init=False, repr=False, compare=False)
+    #: :meth:`tree`, built once (under a group its 2 m n points are the largest structure).
+    kd: list = field(default_factory=list, init=False, repr=False, compare=False)
 
     @property
     def size(self) -> int:
@@ -113,12 +123,23 @@ class TourCosts:
             raise ValueError("these costs were built from an arc matrix, without quaternions")
         return self.q
 
+    def tree(self):
+        """The :class:`~routesearch.core.neighbours.OrientationTree` of all ``n`` orientations
+        (over their equivalents under :attr:`group`), built on first use and kept."""
+        if not self.kd:
+            from routesearch.core.neighbours import OrientationTree
+
+            self.kd.append(OrientationTree(self.quaternions(), self.metric, self.group))
+        return self.kd[0]
+
     def rows(self, idx) -> np.ndarray:
         """Costs from the non-special nodes ``idx`` to all ``N - 1`` non-special nodes."""
         idx = np.atleast_1d(np.asarray(idx, dtype=np.int64))
         if self.dense is not None:
             return self.dense[idx]
         m = self.size - 1
+        if self.group is not None:
+            return row_arcs(self.quaternions()[:m], self.group, idx)
         return arc_rows(self.quaternions()[:m], idx, self.metric)
 
     def edge_cost(self, i: np.ndarray, j: np.ndarray) -> np.ndarray:
@@ -133,6 +154,8 @@ class TourCosts:
         rest = ~on_sp
         if self.dense is not None:
             out[rest] = self.dense[i[rest], j[rest]]
+        elif self.group is not None:
+            out[rest] = pair_arcs(self.quaternions(), self.group, i[rest], j[rest])
         else:
             q = self.quaternions()
             a, b = q[i[rest]], q[j[rest]]
@@ -159,10 +182,28 @@ def tour_costs(
     angles: np.ndarray | None = None,
     q: np.ndarray | None = None,
     metric: str = "quotient",
+    group: np.ndarray | None = None,
 ) -> TourCosts:
-    """Build the tour problem from a dense arc matrix ``angles`` or from quaternions ``q``."""
+    """Build the tour problem from a dense arc matrix ``angles`` or from quaternions ``q``
+    (under ``group``, a symmetry acting on their body side, the misorientations; quaternions
+    alone, never a table: the caller passes the misorientation table as ``angles`` where it
+    keeps one).
+
+    Examples
+    --------
+    >>> from routesearch.core.grids import random_orientations
+    >>> from routesearch.core.point_groups import misorientation_matrix, point_group
+    >>> q = random_orientations(5, seed=1)
+    >>> g = point_group("432").quaternions
+    >>> c = tour_costs(n=5, closed=True, start=None, end=None, q=q, group=g)
+    >>> table = misorientation_matrix(q, "432")
+    >>> c.dense is None, bool(np.allclose(c.rows([0])[0, :4], table[0, :4]))
+    (True, True)
+    """
     if angles is None and q is None:
         raise ValueError("give angles= or q=")
+    if group is not None:
+        return _symmetric_costs(n, closed, start, end, np.ascontiguousarray(q, dtype=float), group)
     if angles is not None:
         a = np.asarray(angles, dtype=float)
         a = np.minimum(a, a.T)
@@ -172,24 +213,40 @@ def tour_costs(
         np.fill_diagonal(a, 0.0)
     else:
         a = None
-    forced: tuple[int, ...] = ()
+    special, forced = _special_edges(n, closed, start, end)
+    dense = a
     if closed:
         if a is not None:
             special, dense = a[n - 1, : n - 1].copy(), a[: n - 1, : n - 1].copy()
         else:
             special = arc_rows(np.asarray(q), np.array([n - 1]), metric)[0, : n - 1]
-            dense = None
-    else:
-        # The dummy's two tour edges are the route's ends: cost 0 to every orientation allowed
-        # as an end; a fixed end is an edge every tour must use.
-        ends = tuple(x for x in (start, end) if x is not None)
-        special = np.zeros(n)
-        if len(ends) == 2:
-            special[:] = math.inf
-            special[list(ends)] = 0.0
-        forced, dense = ends, a
     max_arc = float(np.max(a)) if a is not None else math.pi
     return TourCosts(n, closed, special, dense, q, metric, max_arc, forced, start, end)
+
+
+def _symmetric_costs(n, closed, start, end, q, group) -> TourCosts:
+    """The costs of :func:`tour_costs` under a symmetry group, from the quaternions alone."""
+    g = np.ascontiguousarray(group, dtype=float)
+    special, forced = _special_edges(n, closed, start, end)
+    if closed:
+        special = row_arcs(q, g, np.array([n - 1]))[0, : n - 1]
+    # a misorientation is at most pi / 2 (q ~ -q), all the bound margins need to know
+    return TourCosts(n, closed, special, None, q, "quotient", math.pi / 2, forced, start, end, g)
+
+
+def _special_edges(n, closed, start, end) -> tuple[np.ndarray, tuple[int, ...]]:
+    """The special node's costs of an open route and its forced neighbours; a closed tour's
+    are filled by the caller (an empty array here). The dummy's two tour edges are the route's
+    ends: cost 0 to every orientation allowed as an end; a fixed end is an edge every tour
+    must use."""
+    if closed:
+        return np.empty(0), ()
+    ends = tuple(x for x in (start, end) if x is not None)
+    special = np.zeros(n)
+    if len(ends) == 2:
+        special[:] = math.inf
+        special[list(ends)] = 0.0
+    return special, ends
 
 
 def nearest_neighbours(costs: TourCosts, k: int) -> np.ndarray:
@@ -204,6 +261,8 @@ def nearest_neighbours(costs: TourCosts, k: int) -> np.ndarray:
         d = costs.dense.copy()
         np.fill_diagonal(d, math.inf)
         nbr = np.argpartition(d, k - 1, axis=1)[:, :k]
+    elif costs.group is not None or m == costs.n:
+        nbr = _tree_neighbours(costs, k)
     else:
         from routesearch.core.neighbours import OrientationTree
 
@@ -214,6 +273,18 @@ def nearest_neighbours(costs: TourCosts, k: int) -> np.ndarray:
     out.flags.writeable = False  # shared by every caller
     costs.near[k] = out
     return out
+
+
+def _tree_neighbours(costs: TourCosts, k: int) -> np.ndarray:
+    """The ``k`` nearest non-special orientations of each non-special one from the costs' own
+    tree (:meth:`TourCosts.tree`, over all ``n``): for a closed tour ``k + 1`` asked for and
+    the special orientation dropped, so that no second tree is built."""
+    m = costs.size - 1
+    if m == costs.n:
+        return costs.tree().query(k)[0]
+    idx = costs.tree().query(k + 1)[0][:m]
+    place = np.argsort(idx >= m, axis=1, kind="stable")[:, :k]
+    return np.take_along_axis(idx, place, axis=1)
 
 
 def candidate_edges(

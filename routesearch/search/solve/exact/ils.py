@@ -93,9 +93,10 @@ def _special_costs(costs: TourCosts) -> np.ndarray:
 
 
 def cost_arrays(costs: TourCosts) -> tuple:
-    """``(dense, q, special, quotient)`` for the compiled cost (:func:`.lk.arc`): the ``N x N``
-    node matrix when the costs are stored (else an empty one), the quaternions (else an empty
-    array), the special node's costs (:func:`_special_costs`).
+    """``(dense, q, special, quotient, group)`` for the compiled cost (:func:`.lk.arc`): the
+    ``N x N`` node matrix when the costs are stored (else an empty one), the quaternions (else
+    an empty array), the special node's costs (:func:`_special_costs`), the symmetry group the
+    arcs from the quaternions are misorientations under (else an empty array).
 
     Examples
     --------
@@ -115,7 +116,8 @@ def cost_arrays(costs: TourCosts) -> tuple:
         q = np.zeros((0, 4))
     else:
         dense, q = np.zeros((0, 0)), np.ascontiguousarray(costs.quaternions()[:m], dtype=float)
-    return dense, q, sp, costs.metric == "quotient"
+    group = np.zeros((0, 4)) if costs.group is None else costs.group
+    return dense, q, sp, costs.metric == "quotient", group
 
 
 def neighbour_lists(costs: TourCosts, k: int = NEIGHBOURS) -> np.ndarray:

@@ -23,6 +23,8 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
+from routesearch.core.misorientation_kernels import symmetric_arc
+
 __all__ = ["arc", "keep_changes", "new_tour", "place", "reverse", "swap", "three_opt_at", "undo"]
 
 
@@ -51,11 +53,12 @@ def arc(cm, a, b):
 
     Examples
     --------
-    >>> cm = (np.zeros((0, 0)), np.array([[1.0, 0, 0, 0], [0, 1.0, 0, 0]]), np.zeros(2), True)
+    >>> q = np.array([[1.0, 0, 0, 0], [0, 1.0, 0, 0]])
+    >>> cm = (np.zeros((0, 0)), q, np.zeros(2), True, np.zeros((0, 4)))
     >>> round(float(arc(cm, 0, 1)), 6), float(arc(cm, 0, 2))
     (1.570796, 0.0)
     """
-    dense, q, sp, quot = cm
+    dense, q, sp, quot, group = cm
     if dense.shape[0] > 0:  # first and alone: a branchy lookup here costs ten times more
         return dense[a, b]
     m = sp.shape[0]
@@ -63,6 +66,8 @@ def arc(cm, a, b):
         return 0.0
     if a == m or b == m:
         return sp[a + b - m]
+    if group.shape[0] > 0:
+        return symmetric_arc(q, group, a, b)
     dot = q[a, 0] * q[b, 0]
     dot = dot + q[a, 1] * q[b, 1]
     dot = dot + q[a, 2] * q[b, 2]
@@ -238,7 +243,8 @@ def three_opt_at(cm, nbr, tr, ends, t2, depth, eps):
     Six points on a line visited as 0 1 4 3 2 5: the move from node 1 takes 2-opt's shortcut.
 
     >>> x = np.array([0.0, 1, 2, 3, 4, 5])
-    >>> cm = (np.abs(x[:, None] - x[None, :]), np.zeros((0, 4)), np.zeros(5), True)
+    >>> none = np.zeros((0, 4))
+    >>> cm = (np.abs(x[:, None] - x[None, :]), none, np.zeros(5), True, none)
     >>> nbr = np.ascontiguousarray(np.argsort(cm[0], axis=1, kind="stable")[:, 1:])
     >>> tr, ends = new_tour([0, 1, 4, 3, 2, 5]), np.zeros(6, np.int64)
     >>> float(three_opt_at(cm, nbr, tr, ends, 1, 3, 1e-12)), tr[0].tolist()

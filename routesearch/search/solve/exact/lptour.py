@@ -107,7 +107,7 @@ def _near_ends(costs: TourCosts, ends: np.ndarray, k: int) -> tuple[np.ndarray, 
 
     sp = costs.size - 1
     pts = ends[ends < costs.n]  # orientations (the dummy of an open route has no quaternion)
-    tree = OrientationTree(costs.quaternions()[pts], costs.metric)
+    tree = OrientationTree(costs.quaternions()[pts], costs.metric, costs.group)
     idx, _ = tree.query(min(k, len(pts) - 1))
     a = np.repeat(pts, idx.shape[1])
     b = pts[idx.ravel()]

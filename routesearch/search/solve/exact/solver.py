@@ -30,7 +30,6 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from routesearch.core.metrics import LENGTH_TOL
-from routesearch.core.neighbours import OrientationTree
 from routesearch.errors import Terminated
 from routesearch.search.solve.exact.costs import (
     DENSE_LIMIT,
@@ -202,6 +201,7 @@ def solve_exact(
     seed: int = 0,
     progress=None,
     first_route: str = "auto",
+    group: np.ndarray | None = None,
 ) -> ExactOutcome:
     """Shortest route through every orientation, proved optimal or with a proved gap.
 
@@ -230,6 +230,10 @@ def solve_exact(
         LKH-3 where ``elkai`` is installed and the set fits it, else the built-in local search;
         LKH-3 (refused when it cannot run); the built-in iterated 2-opt/3-opt/Or-opt alone.
         The proof names the one that ran.
+    group : ndarray, shape (m, 4), optional
+        A symmetry group acting on the body side of ``q`` (quotient metric): the distances are
+        then the misorientations, computed from ``q`` as needed (no table; give the
+        misorientation table as ``angles`` instead, without ``q``, where it is kept).
 
     Examples
     --------
@@ -241,9 +245,11 @@ def solve_exact(
     t0 = time.perf_counter()
     n = len(angles) if angles is not None else len(np.asarray(q))
     check_first_route(first_route, n)
-    if q is not None and n > DENSE_LIMIT:
+    if q is not None and (n > DENSE_LIMIT or group is not None):
         angles = None  # arcs row by row from the quaternions: memory O(n), not n x n
-    costs = tour_costs(n=n, closed=closed, start=start, end=end, angles=angles, q=q, metric=metric)
+    costs = tour_costs(
+        n=n, closed=closed, start=start, end=end, angles=angles, q=q, metric=metric, group=group
+    )
     # the best route and proved bound so far, for a signal that stops the search
     keep: dict = {"tour": None, "bound": 0.0, "why": "no bound proved yet", "steps": []}
     keep["use_lkh"] = first_route != "local-search"
@@ -374,11 +380,9 @@ def _prover(costs, keep):
     :mod:`.sparsebound` (k-d tree radius queries) when no matrix is stored."""
     if costs.dense is not None:
         return dense_proof
-    if "tree" not in keep:
-        keep["tree"] = OrientationTree(costs.quaternions(), costs.metric)
 
     def prove(c, pi):
-        return sparse_bound(c, pi, keep["tree"]).bound, None
+        return sparse_bound(c, pi, costs.tree()).bound, None
 
     return prove
 
@@ -391,9 +395,7 @@ def _no_time(costs, done, keep) -> ExactOutcome:
     tour = start_tour(costs, nbr)
     late = keep["deadline"] - time.perf_counter() < BOUND_SECONDS_PER_NODE * costs.size
     if late and nbr is not None:  # not even the sparse 1-tree fits: the cheapest bound
-        if "tree" not in keep:
-            keep["tree"] = OrientationTree(costs.quaternions(), costs.metric)
-        bound = degree_bound(costs, keep["tree"])
+        bound = degree_bound(costs, costs.tree())
         what = "degree bound from each orientation's two nearest others"
     else:
         bound, _ = _prover(costs, keep)(costs, np.zeros(costs.size - 1))
