@@ -222,12 +222,14 @@ def as_orientation_set(orientations: Orientations) -> OrientationSet:
 
 
 def check_distinct_under(
-    oset: OrientationSet, symmetry: str | PointGroup, side: str = "body"
+    oset: OrientationSet, symmetry: str | PointGroup, side: str = "body", *, tree=None
 ) -> None:
     """Refuse a set two of whose orientations are one under the point group ``symmetry``.
 
     Under a symmetry, q and its equivalents ``q g`` (``g q`` on the world side) are one
-    orientation: a route visits each once, so the set must not hold two of them.
+    orientation: a route visits each once, so the set must not hold two of them. ``tree``: the
+    caller's :class:`~routesearch.core.neighbours.OrientationTree` of the set under the group
+    and side, when it has one (see :func:`~routesearch.core.point_groups.equivalent_pair`).
 
     Raises
     ------
@@ -247,7 +249,7 @@ def check_distinct_under(
     group = point_group(symmetry)
     if group.trivial:
         return
-    pair = equivalent_pair(oset.quaternions, group, side)
+    pair = equivalent_pair(oset.quaternions, group, side, tree=tree)
     if pair is not None:
         i, j, arc = pair
         raise InvalidInputError(

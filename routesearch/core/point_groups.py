@@ -373,6 +373,12 @@ def route_equivalents(
     whole group as ``g`` does. A closed tour appends the equivalent of the first node nearest
     the last choice (it may be another equivalent of the start: the same orientation).
 
+    The choice needs no quaternion product in a loop over the nodes: the element ``h`` nearest
+    the relative rotation ``r = q_k* q_{k+1}`` (``q_{k+1} q_k*`` on the world side) depends on
+    the two nodes alone, and the next element is ``h^-1 g_k`` (``g_k h^-1``), a running product
+    in the group's table (the lowest-numbered element where several are equally near, within
+    :data:`TIE_DOT`); the signs are a running product too. O(n m) time and memory.
+
     Returns
     -------
     quaternions : ndarray, shape (n, 4), or (n + 1, 4) when ``closed``
@@ -388,28 +394,77 @@ def route_equivalents(
     """
     a = np.asarray(q, dtype=np.float64).reshape(-1, 4)
     pg = point_group(group)
+    body = check_side(side) == "body"
     nodes = np.vstack([a, a[:1]]) if closed else a
-    out = np.empty_like(nodes)
+    g = pg.quaternions
+    conj = nodes * np.array([1.0, -1.0, -1.0, -1.0])
+    if body:
+        r = quaternion_multiply(conj[:-1], nodes[1:])
+    else:
+        r = quaternion_multiply(nodes[1:], conj[:-1])
+    d = np.abs(r @ g.T)
+    near = d >= d.max(axis=1, keepdims=True) - TIE_DOT  # equally near elements: ties
+    table, inverse = _group_table(pg)
     index = np.zeros(len(nodes), dtype=np.int64)
-    out[0] = nodes[0]
-    for k in range(1, len(nodes)):
-        e, i = nearest_equivalents(out[k - 1 : k], nodes[k : k + 1], pg, side)
-        out[k], index[k] = e[0], i[0]
-    return out, index
+    h = np.argmax(d, axis=1).tolist()
+    tied = set(np.flatnonzero(near.sum(axis=1) > 1).tolist())
+    for k in range(1, len(nodes)):  # ints only: 10^5 nodes in 0.1 s
+        prev = index[k - 1]
+        if k - 1 in tied:  # the lowest-numbered of the equally near equivalents
+            steps = inverse[np.flatnonzero(near[k - 1])]
+            index[k] = min(table[steps, prev]) if body else min(table[prev, steps])
+        else:
+            step = inverse[h[k - 1]]
+            index[k] = table[step, prev] if body else table[prev, step]
+    e = quaternion_multiply(nodes, g[index]) if body else quaternion_multiply(g[index], nodes)
+    signs = _chained_signs(np.einsum("kd,kd->k", e[:-1], e[1:]))
+    return e * signs[:, None] + 0.0, index  # + 0.0: no -0.0 in files
+
+
+def _chained_signs(dots: np.ndarray) -> np.ndarray:
+    """The sign of each node that makes every step's dot non-negative, the first node's +1:
+    a running product of the steps' signs, restarted at +1 after a step of dot 0 (a quarter
+    turn on S^3, where either sign is as short)."""
+    k = np.arange(len(dots) + 1)
+    flips = np.concatenate([[0], np.cumsum(dots < 0)])
+    restart = np.maximum.accumulate(np.where(np.concatenate([[True], dots == 0]), k, 0))
+    return np.where((flips - flips[restart]) % 2 == 1, -1.0, 1.0)
+
+
+#: Dots this close count as one: equally near equivalents, chosen by their index.
+TIE_DOT = 1e-12
+
+
+def _group_table(pg: PointGroup) -> tuple[np.ndarray, np.ndarray]:
+    """The group's multiplication table (``table[a, b]`` the element ``± g_a g_b``) and each
+    element's inverse, as indices into its quaternions."""
+    g = pg.quaternions
+    prod = quaternion_multiply(g[:, None, :], g[None, :, :])
+    table = np.argmax(np.abs(prod @ g.T), axis=2)
+    inverse = np.argmax(table == 0, axis=1)  # the identity is element 0
+    return table, inverse
 
 
 def equivalent_pair(
-    q: ArrayLike, group: str | PointGroup, side: str = "body", *, tol: float = 1e-6
+    q: ArrayLike,
+    group: str | PointGroup,
+    side: str = "body",
+    *,
+    tol: float = 1e-6,
+    tree=None,
 ) -> tuple[int, int, float] | None:
     """The first two rows that are one orientation under the group (arc at most ``tol``), or None.
 
-    A k-d tree over the ``2 n m`` signed equivalents finds, for every row, the equivalents of
-    other rows within the chord of ``tol``: O(n m log(n m)), no n x n table.
+    A k-d tree over the ``2 n m`` signed equivalents
+    (:class:`~routesearch.core.neighbours.OrientationTree`; ``tree``, when the caller has
+    built it for ``q``, the group and the side) finds, for every row, the equivalents of other
+    rows within the chord of ``tol``: O(n m log(n m)), no n x n table.
 
     Returns
     -------
     (i, j, arc) or None
-        0-based rows ``i < j`` (the smallest ``i`` with a partner) and their misorientation arc.
+        0-based rows ``i < j`` (the smallest ``i`` with a partner, and its smallest partner)
+        and their misorientation arc.
 
     Examples
     --------
@@ -419,24 +474,23 @@ def equivalent_pair(
     >>> equivalent_pair(q, "1") is None
     True
     """
-    from scipy.spatial import cKDTree
+    from routesearch.core.neighbours import OrientationTree
 
     a = np.asarray(q, dtype=np.float64).reshape(-1, 4)
-    n = len(a)
     pg = point_group(group)
-    if n < 2:
+    if len(a) < 2:
         return None
-    flat = equivalents(a, pg, side).reshape(n * pg.order, 4)
-    tree = cKDTree(np.vstack([flat, -flat]))
-    chord = 2.0 * np.sin(tol / 2.0) * (1 + 1e-12) + 1e-15
-    found = tree.query_ball_point(a, r=chord, return_sorted=True)
-    for i, near in enumerate(found):
-        others = sorted({(k % (n * pg.order)) // pg.order for k in near} - {i})
-        if others:
-            j = others[0]
-            arc = float(misorientation_arcs(a[i : i + 1], a[j : j + 1], pg, side)[0])
-            return min(i, j), max(i, j), arc
-    return None
+    if tree is None:
+        tree = OrientationTree(a, group=pg.quaternions, side=check_side(side))
+    i, j = tree.within(np.full(len(a), tol))  # pairs in order: the smallest i, then j
+    if not len(i):
+        return None
+    arc = misorientation_arcs(a[i], a[j], pg, side)
+    inside = np.flatnonzero(arc <= tol)
+    if not len(inside):
+        return None
+    k = int(inside[0])
+    return int(i[k]), int(j[k]), float(arc[k])
 
 
 def smallest_misorientation(q: ArrayLike, group: str | PointGroup, side: str = "body") -> float:

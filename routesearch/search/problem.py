@@ -143,7 +143,9 @@ class RouteProblem:
         self.symmetry = check_symmetry(metric, symmetry, symmetry_side)
         self.symmetry_side = symmetry_side
         if self.symmetry is not None:
-            check_distinct_under(oset, self.symmetry, symmetry_side)
+            # through the problem's tree of the equivalents, which the solver and the result's
+            # neighbours use too: built once (seconds at 10^5 orientations)
+            check_distinct_under(oset, self.symmetry, symmetry_side, tree=self.tree)
 
     def _init(self, oset, name, n, metric, start, end, closed) -> None:
         if n < MIN_ROUTE:
@@ -314,17 +316,14 @@ class RouteProblem:
         both signs of each quaternion under the quotient metric, and over every equivalent under
         a symmetry), built on first use."""
         from routesearch.core.neighbours import OrientationTree
-        from routesearch.core.quaternions import quaternion_conjugate
 
         if self.quaternions is None:
             raise InvalidInputError("a problem given by distances has no k-d tree", param="problem")
         if self.symmetry is None:
             return OrientationTree(self.quaternions, self.metric)
-        q = self.quaternions
-        if self.symmetry_side == "world":
-            # |<p, g q>| = |<p*, q* g*>| and g* runs over the group: body-side on conjugates
-            q = quaternion_conjugate(q)
-        return OrientationTree(q, self.metric, group=self.symmetry.quaternions)
+        return OrientationTree(
+            self.quaternions, self.metric, self.symmetry.quaternions, self.symmetry_side
+        )
 
     def neighbours(self, k: int) -> tuple[np.ndarray, np.ndarray]:
         """Each orientation's ``k`` nearest others, ``(indices, distances)`` of shape (n, k),

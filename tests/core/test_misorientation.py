@@ -222,6 +222,52 @@ def test_route_equivalents_make_every_step_the_misorientation(name, side):
     assert np.allclose(steps, want, atol=1e-7)
 
 
+def _step_by_step(q, name, side, closed):
+    """The route's equivalents chosen one node after another, each the nearest equivalent of
+    the next node to the previous choice (``nearest_equivalents``, one product per element)."""
+    nodes = np.vstack([q, q[:1]]) if closed else q
+    out, index = [nodes[0]], [0]
+    for k in range(1, len(nodes)):
+        e, i = nearest_equivalents(out[-1][None], nodes[k][None], name, side)
+        out.append(e[0])
+        index.append(int(i[0]))
+    return np.array(out), np.array(index)
+
+
+@pytest.mark.parametrize("side", ["body", "world"])
+@pytest.mark.parametrize("name", ["2", "32", "432", "532"])
+@pytest.mark.parametrize("closed", [False, True])
+def test_route_equivalents_are_the_step_by_step_choice(name, side, closed):
+    q = random_quaternions(200, seed=13)
+    e, index = route_equivalents(q, name, side, closed=closed)
+    want_e, want_index = _step_by_step(q, name, side, closed)
+    assert np.array_equal(index, want_index)  # no ties on random sets: the same elements
+    assert np.allclose(e, want_e, atol=1e-14)
+
+
+@pytest.mark.parametrize("side", ["body", "world"])
+def test_route_equivalents_through_ties_take_the_lowest_numbered(side):
+    # the cube's rotations up to 222: six orientations whose every step has several equally
+    # near equivalents (a lattice's ties)
+    cube = point_group("432").quaternions
+    a = misorientation_matrix(cube, "222", side)
+    keep = [0]
+    for i in range(1, len(cube)):  # one rotation of each coset
+        if a[i, keep].min() > 1e-9:
+            keep.append(i)
+    q = cube[keep][::-1]
+    assert len(q) == 6
+    e, index = route_equivalents(q, "222", side, closed=True)
+    node = np.vstack([q, q[:1]])
+    dots = np.einsum("ij,ij->i", e[:-1], e[1:])
+    assert np.all(dots >= 0)
+    steps = np.arccos(np.clip(dots, -1, 1))
+    assert np.allclose(steps, misorientation_arcs(node[:-1], node[1:], "222", side), atol=1e-7)
+    for k in range(1, len(node)):  # of the equally near, the lowest-numbered element
+        near = np.abs(equivalents(node[k][None], "222", side)[0] @ e[k - 1])
+        assert index[k] == int(np.flatnonzero(near >= near.max() - 1e-12)[0])
+
+
 def test_nearest_equivalent_beats_every_other_equivalent():
     ref = random_quaternions(15, seed=10)
     q = random_quaternions(15, seed=11)

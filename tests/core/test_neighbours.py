@@ -1,7 +1,9 @@
 """k-d tree neighbour lists and radius queries on orientations (routesearch.core.neighbours).
 
 References: brute force over every pair from the dot products (numpy), under both metrics, on
-sets with duplicates, antipodes (the same orientation under the quotient metric) and ties.
+sets with duplicates, antipodes (the same orientation under the quotient metric) and ties; under
+a symmetry group the dense misorientation table (every equivalent of every pair compared), on
+sets holding near pairs a group rotation apart, for both sides.
 """
 
 from __future__ import annotations
@@ -12,7 +14,9 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from scipy.spatial.transform import Rotation
 
+from routesearch.core.grids import random_orientations
 from routesearch.core.neighbours import OrientationTree, nearest_neighbours
+from routesearch.core.point_groups import misorientation_matrix, point_group
 
 
 def _arcs(q, metric):
@@ -75,3 +79,53 @@ def test_nearest_under_a_symmetry_match_brute_force(side):
     np.fill_diagonal(a, np.inf)
     _, arc = nearest_neighbours(q, 3, "quotient", group, side)
     assert np.allclose(arc, np.sort(a, axis=1)[:, :3], atol=1e-7)
+
+
+def _group_set(name, seed, n=250):
+    """Random orientations with near pairs under ``name`` (a rotation of the group and a small
+    turn apart), so that equivalents of one orientation crowd a neighbour list."""
+    from helpers import close_pairs
+
+    return np.vstack([random_orientations(n - 40, seed), close_pairs(20, seed, 1e-3, name)])
+
+
+@pytest.mark.parametrize("side", ["body", "world"])
+@pytest.mark.parametrize("name", ["432", "622", "222", "532"])
+def test_symmetric_nearest_match_the_dense_table(name, side):
+    q = _group_set(name, 7)
+    a = misorientation_matrix(q, name, side)  # every equivalent compared: brute force
+    np.fill_diagonal(a, np.inf)
+    k = 8
+    idx, arc = OrientationTree(q, group=point_group(name).quaternions, side=side).query(k)
+    assert np.allclose(arc, np.sort(a, axis=1)[:, :k], atol=1e-12)  # the k smallest, in order
+    assert np.allclose(np.take_along_axis(a, idx, axis=1), arc, atol=1e-12)
+    assert np.all(idx != np.arange(len(q))[:, None])
+    assert all(len(set(row)) == k for row in idx.tolist())  # distinct orientations
+
+
+@pytest.mark.parametrize("side", ["body", "world"])
+@pytest.mark.parametrize("name", ["432", "622", "222", "532"])
+def test_symmetric_radius_query_finds_every_pair(name, side):
+    q = _group_set(name, 8)
+    a = misorientation_matrix(q, name, side)
+    r = np.random.default_rng(9).uniform(0.0, 0.35, len(q))
+    r[:5] = np.pi / 2  # a radius that takes in every orientation
+    i, j = OrientationTree(q, group=point_group(name).quaternions, side=side).within(r)
+    got = set(zip(i.tolist(), j.tolist(), strict=True))
+    n = len(q)
+    iu, ju = np.triu_indices(n, 1)
+    inside = a[iu, ju] <= np.maximum(r[iu], r[ju])
+    want = set(zip(iu[inside].tolist(), ju[inside].tolist(), strict=True))
+    assert want <= got
+    assert all(a[u, v] <= max(r[u], r[v]) + 1e-9 for u, v in got)
+
+
+@pytest.mark.parametrize("n", [3, 5, 12])
+def test_symmetric_nearest_on_sets_smaller_than_the_lists(n):
+    q = random_orientations(n, 4)
+    a = misorientation_matrix(q, "532")
+    np.fill_diagonal(a, np.inf)
+    idx, arc = OrientationTree(q, group=point_group("532").quaternions).query(6)
+    k = min(6, n - 1)
+    assert idx.shape == (n, k)
+    assert np.allclose(arc, np.sort(a, axis=1)[:, :k], atol=1e-12)

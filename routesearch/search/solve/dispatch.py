@@ -274,7 +274,7 @@ def _body_side(p: RouteProblem) -> tuple[np.ndarray | None, np.ndarray | None]:
     """The quaternions the exact solver's arcs come from, and the group acting on their body
     side (None without a symmetry): a world-side group acts on the body side of the
     conjugates (``|p . g q| = |p* . q* g*|``, and ``g*`` runs over the group)."""
-    if p.symmetry is None:
+    if p.symmetry is None or p.quaternions is None:
         return p.quaternions, None
     q = p.quaternions
     if p.symmetry_side == "world":
@@ -296,6 +296,9 @@ def _exact(p: RouteProblem, t0, tl, gap, seed, progress, first_route) -> SolveRe
     q, group = _body_side(p)
     if angles is not None and group is not None:
         q, group = None, None  # the misorientation table is the distances
+    # the problem's tree of the equivalents is the solver's (the same points), built once: the
+    # result reads its smallest step from it after the search, within the time limit
+    tree = p.tree if group is not None else None
     left = tl - (time.perf_counter() - t0)
     try:
         out = solve_exact(
@@ -311,6 +314,7 @@ def _exact(p: RouteProblem, t0, tl, gap, seed, progress, first_route) -> SolveRe
             progress=progress,
             first_route=first_route,
             group=group,
+            tree=tree,
         )
     except ExactInterrupted as exc:  # a signal: the best route so far, said to be interrupted
         o = exc.outcome

@@ -202,6 +202,7 @@ def solve_exact(
     progress=None,
     first_route: str = "auto",
     group: np.ndarray | None = None,
+    tree=None,
 ) -> ExactOutcome:
     """Shortest route through every orientation, proved optimal or with a proved gap.
 
@@ -234,6 +235,9 @@ def solve_exact(
         A symmetry group acting on the body side of ``q`` (quotient metric): the distances are
         then the misorientations, computed from ``q`` as needed (no table; give the
         misorientation table as ``angles`` instead, without ``q``, where it is kept).
+    tree : OrientationTree, optional
+        The caller's k-d tree of ``q`` under ``group`` (the same points, built once: under a
+        group it is the largest structure and takes seconds at 10^5 orientations).
 
     Examples
     --------
@@ -250,6 +254,8 @@ def solve_exact(
     costs = tour_costs(
         n=n, closed=closed, start=start, end=end, angles=angles, q=q, metric=metric, group=group
     )
+    if tree is not None and costs.dense is None:
+        costs.kd.append(tree)
     # the best route and proved bound so far, for a signal that stops the search
     keep: dict = {"tour": None, "bound": 0.0, "why": "no bound proved yet", "steps": []}
     keep["use_lkh"] = first_route != "local-search"
