@@ -81,10 +81,10 @@ def _child(cmd: list[str]) -> tuple[str, str, int, float, float]:
     return out, err, proc.returncode, wall, float(kib) / 1024.0
 
 
-def measure_cli(grid: str, limit: float) -> dict:
-    """``routesearch solve --grid GRID --time-limit LIMIT`` in a child: wall time, peak RSS
-    (MiB), status, length, bound and relative gap as printed."""
-    cmd = [sys.executable, "-m", "routesearch.cli", "solve", "--grid", grid]
+def measure_cli(grid: str, limit: float, extra: tuple[str, ...] = ()) -> dict:
+    """``routesearch solve --grid GRID --time-limit LIMIT [EXTRA]`` in a child: wall time, peak
+    RSS (MiB), status, length, bound and relative gap as printed."""
+    cmd = [sys.executable, "-m", "routesearch.cli", "solve", "--grid", grid, *extra]
     out, err, code, wall, peak = _child([*cmd, "--time-limit", str(limit), "--quiet"])
 
     def grab(name):

@@ -48,6 +48,7 @@ CASES = {
     "ranking": "case_ranking",
     "scale": "case_scale",
     "symmetry": "case_symmetry",
+    "symmetry_scale": "case_symmetry_scale",
     "shapes": "case_shapes",
     "general": "case_general",
     # the longest last: on a loaded machine the budget leaves it out, not the others

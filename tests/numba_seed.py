@@ -27,8 +27,9 @@ def orix_kernels() -> None:
 
 def solve_kernels() -> None:
     """One small solve of each kind that runs compiled code: a stored matrix, a symmetry, and
-    the arcs computed on demand (the path above ``DENSE_LIMIT``, forced here on a small set
-    as its tests force it, since its functions compile for other argument types)."""
+    the arcs computed on demand, without and with a symmetry (the paths above ``DENSE_LIMIT``
+    and the symmetric table's limit, forced here on small sets as their tests force them,
+    since their functions compile for other argument types)."""
     import sys
 
     sys.modules["elkai"] = None  # LKH-3, where installed, would take the compiled search's place
@@ -37,12 +38,18 @@ def solve_kernels() -> None:
 
     shortest_route(RouteProblem(random_orientations(60, seed=1)), time_limit=20)
     shortest_route(RouteProblem(random_orientations(40, seed=2), symmetry="432"), time_limit=20)
-    limit = costs.DENSE_LIMIT
-    costs.DENSE_LIMIT = solver.DENSE_LIMIT = 0
+    from routesearch.search.solve import dispatch
+
+    limit, table = costs.DENSE_LIMIT, dispatch.SYMMETRIC_TABLE_MAX
+    costs.DENSE_LIMIT = solver.DENSE_LIMIT = dispatch.DENSE_LIMIT = 0
+    dispatch.SYMMETRIC_TABLE_MAX = 0  # misorientations on demand: the symmetric kernels
     try:
         shortest_route(RouteProblem(random_orientations(60, seed=3)), time_limit=20)
+        p = RouteProblem(random_orientations(40, seed=4), symmetry="432")
+        shortest_route(p, time_limit=20)
     finally:
-        costs.DENSE_LIMIT = solver.DENSE_LIMIT = limit
+        costs.DENSE_LIMIT = solver.DENSE_LIMIT = dispatch.DENSE_LIMIT = limit
+        dispatch.SYMMETRIC_TABLE_MAX = table
 
 
 def smc_kernels() -> None:
