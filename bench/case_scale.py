@@ -28,7 +28,17 @@ import time
 
 from bench.harness import row, side, skipped_side
 
-__all__ = ["DEFAULT_ROWS", "LONG_ROWS", "SWEEP_ROWS", "main", "measure_cli", "primal", "run"]
+__all__ = [
+    "DEFAULT_ROWS",
+    "LONG_ROWS",
+    "SWEEP_ROWS",
+    "cli_side",
+    "main",
+    "measure_cli",
+    "primal",
+    "result_line",
+    "run",
+]
 
 #: (grid, time limit in s) of the default rows, of the sweep and of the long ones.
 DEFAULT_ROWS = [("random:8000:1", 3)]
@@ -112,12 +122,13 @@ def _size(grid: str) -> int:
     return len(grid_orientations(grid))
 
 
-def _row(grid: str, limit: float, r: dict) -> dict:
-    ours = side(
-        f"routesearch solve --grid {grid} --time-limit {limit}",
+def cli_side(name: str, short: str, limit: float, r: dict) -> dict:
+    """The side of a row for one :func:`measure_cli` result ``r`` under ``limit``."""
+    return side(
+        name,
         median_s=r["seconds"],
         runs=1,
-        short="routesearch",
+        short=short,
         proved_optimal=r["status"] == "OPTIMAL",
         note=(
             f"{r['status']}, proved gap {100 * r['gap']:.3f}%, wall {r['seconds']:.1f} s for "
@@ -126,6 +137,19 @@ def _row(grid: str, limit: float, r: dict) -> dict:
         peak_mib=r["peak_mib"],
         gap=r["gap"],
     )
+
+
+def result_line(r: dict) -> str:
+    """One :func:`measure_cli` result as the command-line listing prints it."""
+    return (
+        f"{r['status']}, gap {100 * r['gap']:.3f}%, wall {r['seconds']:.1f} s, peak "
+        f"{r['peak_mib']:.0f} MiB {r['stderr']}"
+    )
+
+
+def _row(grid: str, limit: float, r: dict) -> dict:
+    name = f"routesearch solve --grid {grid} --time-limit {limit}"
+    ours = cli_side(name, "routesearch", limit, r)
     base = skipped_side(
         "LKH-3 alone (elkai)",
         "its input is a full matrix of N^2 numbers (no sparse input in elkai)",
@@ -261,12 +285,7 @@ def main(argv=None) -> int:
         return 0
     sets = DEFAULT_ROWS + SWEEP_ROWS + (LONG_ROWS if args.long else [])
     for grid, limit in sorted(sets, key=lambda s: _size(s[0])):
-        r = measure_cli(grid, limit)
-        print(
-            f"{grid:18s} limit {limit:6g} s: {r['status']}, gap {100 * r['gap']:.3f}%, wall "
-            f"{r['seconds']:.1f} s, peak {r['peak_mib']:.0f} MiB {r['stderr']}",
-            flush=True,
-        )
+        print(f"{grid:18s} limit {limit:6g} s: {result_line(measure_cli(grid, limit))}", flush=True)
     return 0
 
 

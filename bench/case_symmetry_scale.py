@@ -17,8 +17,8 @@ from __future__ import annotations
 import argparse
 import sys
 
-from bench.case_scale import measure_cli
-from bench.harness import row, side
+from bench.case_scale import cli_side, measure_cli, result_line
+from bench.harness import row
 
 __all__ = ["DEFAULT_ROWS", "GROUP", "LONG_ROWS", "main", "run"]
 
@@ -30,19 +30,8 @@ GROUP = "432"
 
 def _side(grid: str, limit: float, r: dict, symmetric: bool) -> dict:
     sym = f" --symmetry {GROUP}" if symmetric else ""
-    return side(
-        f"routesearch solve --grid {grid}{sym} --time-limit {limit}",
-        median_s=r["seconds"],
-        runs=1,
-        short=f"routesearch, {GROUP}" if symmetric else "routesearch, no symmetry",
-        proved_optimal=r["status"] == "OPTIMAL",
-        note=(
-            f"{r['status']}, proved gap {100 * r['gap']:.3f}%, wall {r['seconds']:.1f} s for "
-            f"a {limit} s limit, peak RSS {r['peak_mib']:.0f} MiB"
-        ),
-        peak_mib=r["peak_mib"],
-        gap=r["gap"],
-    )
+    name = f"routesearch solve --grid {grid}{sym} --time-limit {limit}"
+    return cli_side(name, f"routesearch, {GROUP if symmetric else 'no symmetry'}", limit, r)
 
 
 def measure(grid: str, limit: float) -> tuple[dict, dict]:
@@ -80,12 +69,7 @@ def main(argv=None) -> int:
     args = ap.parse_args(argv)
     for grid, limit in DEFAULT_ROWS + (LONG_ROWS if args.long else []):
         for what, r in zip((GROUP, "none"), measure(grid, limit), strict=True):
-            print(
-                f"{grid:18s} symmetry {what:4s} limit {limit:6g} s: {r['status']}, gap "
-                f"{100 * r['gap']:.3f}%, wall {r['seconds']:.1f} s, peak {r['peak_mib']:.0f} MiB "
-                f"{r['stderr']}",
-                flush=True,
-            )
+            print(f"{grid:18s} symmetry {what:4s} limit {limit:6g} s: {result_line(r)}", flush=True)
     return 0
 
 
