@@ -27,6 +27,7 @@ import time
 
 import numpy as np
 
+from routesearch.search.solve.exact.components import components
 from routesearch.search.solve.exact.mincut import gusfield
 
 __all__ = ["best_teeth", "exact_blossoms", "fast_blossoms", "row_violation", "subtree_sides"]
@@ -85,11 +86,7 @@ def row_violation(handle: np.ndarray, teeth: np.ndarray, ei, ej, x) -> float:
 
 
 def _components(n, ei, ej, keep) -> tuple[int, np.ndarray]:
-    from scipy.sparse import coo_matrix
-    from scipy.sparse.csgraph import connected_components
-
-    g = coo_matrix((np.ones(int(keep.sum())), (ei[keep], ej[keep])), shape=(n, n))
-    return connected_components(g, directed=False)
+    return components(n, ei[keep], ej[keep])
 
 
 def fast_blossoms(n: int, ei, ej, x, eps: float = 1e-6) -> list[tuple[np.ndarray, np.ndarray]]:

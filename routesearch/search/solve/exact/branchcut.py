@@ -26,6 +26,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from routesearch.search.solve.exact.branching import Pseudocosts, choose_edge
+from routesearch.search.solve.exact.components import components
 from routesearch.search.solve.exact.cutloop import node_lp
 from routesearch.search.solve.exact.lp import SubtourLP
 
@@ -79,11 +80,7 @@ def _is_tour(n, ei, ej, x) -> list[tuple[int, int]] | None:
     deg = np.bincount(ei[chosen], minlength=n) + np.bincount(ej[chosen], minlength=n)
     if np.any(deg != 2):
         return None
-    from scipy.sparse import coo_matrix
-    from scipy.sparse.csgraph import connected_components
-
-    g = coo_matrix((np.ones(len(chosen)), (ei[chosen], ej[chosen])), shape=(n, n))
-    if connected_components(g, directed=False)[0] != 1:
+    if components(n, ei[chosen], ej[chosen])[0] != 1:
         return None
     return list(zip(ei[chosen].tolist(), ej[chosen].tolist(), strict=True))
 

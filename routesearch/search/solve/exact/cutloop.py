@@ -27,6 +27,7 @@ import numpy as np
 
 from routesearch.search.solve.exact.blossoms import exact_blossoms, fast_blossoms, row_violation
 from routesearch.search.solve.exact.combs import find_combs
+from routesearch.search.solve.exact.components import components
 
 __all__ = [
     "EXACT_CUTS",
@@ -64,13 +65,12 @@ def subtour_cuts(n, ei, ej, x, *, min_cut: bool, eps=1e-6, deadline=math.inf) ->
     scipy's C code on capacities scaled to integers); every cut found is checked against ``x``
     itself, and any node set gives a valid constraint, so the scaling costs nothing in rigour.
     """
-    from scipy.sparse import coo_matrix, csr_matrix
-    from scipy.sparse.csgraph import breadth_first_order, connected_components, maximum_flow
+    from scipy.sparse import csr_matrix
+    from scipy.sparse.csgraph import breadth_first_order, maximum_flow
 
     sup = x > 1e-9
     a, b, w = ei[sup], ej[sup], x[sup]
-    g = coo_matrix((w, (a, b)), shape=(n, n))
-    k, label = connected_components(g, directed=False)
+    k, label = components(n, a, b)
     if k > 1:
         return [label == c for c in range(k)]
     if not min_cut:
@@ -78,9 +78,7 @@ def subtour_cuts(n, ei, ej, x, *, min_cut: bool, eps=1e-6, deadline=math.inf) ->
     # Shrink the edges at 1 (Padberg & Rinaldi): a cut through none of them is found on the
     # smaller graph; the cut sets are node sets all the same, checked against x below.
     one = w >= 1.0 - 1e-9
-    ng, group = connected_components(
-        coo_matrix((np.ones(one.sum()), (a[one], b[one])), shape=(n, n)), directed=False
-    )
+    ng, group = components(n, a[one], b[one])
     if ng <= 2:
         return (
             [group == 0] if ng == 2 and float(x[(group[ei] != group[ej])].sum()) < 2 - eps else []
