@@ -34,10 +34,11 @@ __all__ = ["ROOT_SHARE", "priced_bound", "prove"]
 #: Share of the time left that the root LP may take (the rest: local search, branch-and-cut).
 ROOT_SHARE = 0.6
 #: Share of the time left after the root for more local search on the LP's neighbour lists.
-SEARCH_SHARE = 0.2
-#: ... and after a first route from LKH-3, which these rounds seldom shorten (on random:1000:1
-#: never), so that branch-and-cut gets the time.
-SEARCH_SHARE_AFTER_LKH = 0.1
+#: Measured without LKH-3, runs alternating, each twice: 0.1 against 0.2 proved random:1000:1
+#: (open, 60 s) in 48.6-48.9 s against 53.3-53.4 s, mixture-500 open (30 s) in 21.3-21.6 s
+#: against 23.2-24.2 s, near-ties-O-8 open in 23.7-24.6 s against 25.1-25.2 s, with the same
+#: routes; these rounds seldom shorten a route from LKH-3 (on random:1000:1 never).
+SEARCH_SHARE = 0.1
 #: Kicks per node of the local search after each route built from a branch-and-cut node's LP.
 HEURISTIC_KICKS = 5
 #: LP edges of smallest reduced cost added to each node's neighbour list.
@@ -146,9 +147,7 @@ def prove(costs: TourCosts, tour, upper, hk, deadline, gap, seed, keep, stats, r
     if open_gap(upper):
         # the route from the root LP and the rounds after it share one share of the time
         # left: its KICKS_PER_NODE kicks alone would take 28 of 60 s on random:1000:1
-        lkh = str(stats.get("first_route", "")).startswith("LKH-3")
-        share = SEARCH_SHARE_AFTER_LKH if lkh else SEARCH_SHARE
-        t_end = time.perf_counter() + share * (deadline - time.perf_counter())
+        t_end = time.perf_counter() + SEARCH_SHARE * (deadline - time.perf_counter())
         keep["nbr"] = guided_neighbours(costs, keep["nbr"], *_cheap_pairs(root))
         from_lp(root.x, KICKS_PER_NODE * costs.size, t_end)
         tour, upper, rounds = ils_rounds(
