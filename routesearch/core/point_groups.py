@@ -493,12 +493,16 @@ def equivalent_pair(
     return int(i[k]), int(j[k]), float(arc[k])
 
 
-def smallest_misorientation(q: ArrayLike, group: str | PointGroup, side: str = "body") -> float:
+def smallest_misorientation(
+    q: ArrayLike, group: str | PointGroup, side: str = "body", *, tree=None
+) -> float:
     """The smallest misorientation arc between two different rows (radians), O(n m log(n m)).
 
-    Each row's nearest equivalent of another row comes from a k-d tree over all signed
-    equivalents (the ``2m`` nearest points may all be the row's own; the ``2m + 1``-th is not);
-    the arc is then computed as :func:`misorientation_arcs` computes it.
+    Each row's nearest other orientation comes from a k-d tree over all signed equivalents
+    (:meth:`~routesearch.core.neighbours.OrientationTree.query`, exact; ``tree``, when the
+    caller has built it for ``q``, the group and the side); the arc is then computed as
+    :func:`misorientation_arcs` computes it, from the pair's lower row: the table's value
+    (:func:`misorientation_matrix`), bit for bit. Fewer than two rows: ``inf``.
 
     Examples
     --------
@@ -508,19 +512,18 @@ def smallest_misorientation(q: ArrayLike, group: str | PointGroup, side: str = "
     >>> round(smallest_misorientation(q, "1"), 6)
     0.1
     """
-    from scipy.spatial import cKDTree
+    from routesearch.core.neighbours import OrientationTree
 
     a = np.asarray(q, dtype=np.float64).reshape(-1, 4)
-    n = len(a)
     pg = point_group(group)
-    m = pg.order
-    flat = equivalents(a, pg, side).reshape(n * m, 4)
-    _, idx = cKDTree(np.vstack([flat, -flat])).query(a, k=min(2 * m + 1, 2 * n * m))
-    owner = (np.atleast_2d(idx) % (n * m)) // m
-    other = owner != np.arange(n)[:, None]
-    first = np.argmax(other, axis=1)
-    j = owner[np.arange(n), first]
-    return float(misorientation_arcs(a, a[j], pg, side).min())
+    if len(a) < 2:
+        return float("inf")
+    if tree is None:
+        tree = OrientationTree(a, group=pg.quaternions, side=check_side(side))
+    j = tree.query(1)[0][:, 0]
+    i = np.arange(len(a))
+    lo, hi = np.minimum(i, j), np.maximum(i, j)  # each pair from its lower row, as the table
+    return float(misorientation_arcs(a[lo], a[hi], pg, side).min())
 
 
 def fundamental_representatives(

@@ -26,6 +26,7 @@ from routesearch.core.point_groups import (
     nearest_equivalents,
     point_group,
     route_equivalents,
+    smallest_misorientation,
 )
 from routesearch.core.quaternions import quaternion_conjugate, quaternion_multiply
 from routesearch.errors import InvalidInputError
@@ -266,6 +267,19 @@ def test_route_equivalents_through_ties_take_the_lowest_numbered(side):
     for k in range(1, len(node)):  # of the equally near, the lowest-numbered element
         near = np.abs(equivalents(node[k][None], "222", side)[0] @ e[k - 1])
         assert index[k] == int(np.flatnonzero(near >= near.max() - 1e-12)[0])
+
+
+@pytest.mark.parametrize("side", ["body", "world"])
+@pytest.mark.parametrize("name", ["2", "432", "622", "532"])
+def test_smallest_misorientation_is_the_tables_smallest(name, side):
+    q = close_pairs(40, seed=14, arc=1e-5, symmetry=name)
+    a = misorientation_matrix(q, name, side)
+    np.fill_diagonal(a, np.inf)
+    assert smallest_misorientation(q, name, side) == a.min()  # a near pair: the chord
+    far = random_quaternions(50, seed=15)  # no near pair: the smallest comes from arccos
+    a = misorientation_matrix(far, name, side)
+    np.fill_diagonal(a, np.inf)
+    assert smallest_misorientation(far, name, side) == a.min()
 
 
 def test_nearest_equivalent_beats_every_other_equivalent():
