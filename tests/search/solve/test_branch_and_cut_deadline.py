@@ -104,3 +104,40 @@ def test_a_node_open_when_the_time_ran_out_keeps_its_bound(monkeypatch, seed):
     assert len(calls) == 2
     assert out.status == "STOPPED"
     assert out.bound <= optimum + 1e-9
+
+
+def test_no_heuristic_and_no_purge_when_the_root_lp_ends_past_the_deadline(monkeypatch):
+    n = 14
+    a, c, iu, ju, cost = _problem(n, 16)
+    optimum = held_karp_dp(a, closed=True)
+    clock = _Clock()
+    monkeypatch.setattr(branchcut, "time", clock)
+    real_node_lp = branchcut.node_lp
+
+    def late_root(*args, **kwargs):
+        out = real_node_lp(*args, **kwargs)
+        clock.ahead = 3600.0  # the root's LP took all the time
+        return out
+
+    monkeypatch.setattr(branchcut, "node_lp", late_root)
+    purged = []
+    monkeypatch.setattr(SubtourLP, "purge", lambda self: purged.append(1) or 0)
+    calls = []
+    out = _search(
+        c, iu, ju, cost, optimum + 1.0, time.perf_counter() + 600.0, lambda x: calls.append(x)
+    )
+    assert not calls and not purged
+    assert out.status == "STOPPED" and out.bound <= optimum + 1e-9
+
+
+def test_no_separation_round_starts_that_the_bounds_after_it_would_not_leave_time_for():
+    _, c, iu, ju, cost = _problem(14, 16)  # a root LP whose first solve is not a tour
+    lower, upper = np.zeros(len(iu)), np.ones(len(iu))
+    lp = SubtourLP(c.size, iu, ju, cost, lower, upper, slack_cost(100.0))
+    lp.finish_seconds = 3600.0  # longer than any time left below
+    _, bound, _, _ = node_lp(lp, lower, upper, time.perf_counter() + 600.0)
+    assert lp.cut_count == 0  # the first LP only
+    fresh = SubtourLP(c.size, iu, ju, cost, lower, upper, slack_cost(100.0))
+    _, full, _, _ = node_lp(fresh, lower, upper, math.inf)
+    assert fresh.cut_count > 0 and bound <= full + 1e-9
+    assert 0.0 < fresh.finish_seconds < 600.0  # measured, and kept for the next loop

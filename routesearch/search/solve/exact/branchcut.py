@@ -167,7 +167,8 @@ def branch_and_cut(
     best, best_edges = upper, None
     x, root, r_lo, _ = node_lp(lp, lower, upper_b, deadline)
     log = [f"root LP with {lp.cut_count} cuts: real bound {root:.9f}"]
-    lp.purge()
+    if time.perf_counter() < deadline:  # past it, the search below ends at once
+        lp.purge()
 
     # a call that finds nothing doubles the nodes to the next one (on random:1000:1, whose
     # first route was already optimal, the calls every 10 nodes took 30 % of the search)
@@ -190,7 +191,8 @@ def branch_and_cut(
             every["gap"] *= 2
         every["next"] += every["gap"]
 
-    try_heuristic(x)
+    if time.perf_counter() < deadline:
+        try_heuristic(x)
     base = (lower, upper_b)
     # open nodes hold only their bound changes and the LP solution's support (memory: a few
     # kB a node, not 4 arrays over every edge); reduced-cost fixing is applied when a node is

@@ -170,7 +170,9 @@ def node_lp(lp, lower, upper, deadline, *, min_cut=True):
     exact_until = time.perf_counter() + EXACT_SHARE * max(deadline - time.perf_counter(), 0.0)
     window = TAIL_ROUNDS if min_cut else NODE_TAIL_ROUNDS
     for _ in range(ROOT_ROUNDS if min_cut else MAX_ROUNDS):
-        if time.perf_counter() > deadline or not lp.optimal:
+        # the bounds below take time too (at the root 15-20 ms at 200 orientations): the
+        # rounds stop when the last ones took so long that what is left would not hold them
+        if time.perf_counter() + lp.finish_seconds > deadline or not lp.optimal:
             break
         if not _round(lp, x, root=min_cut, deadline=deadline, exact_until=exact_until):
             break
@@ -184,6 +186,7 @@ def node_lp(lp, lower, upper, deadline, *, min_cut=True):
         ):
             break
     best = None
+    started = time.perf_counter()
     tried = [(x, y)] + ([kept] if kept is not None and kept[1] is not y else [])
     if min_cut and lp.optimal:  # the root's basis is current: its duals refined as well
         tried.append((x, lp.refined_duals(y)))
@@ -192,4 +195,5 @@ def node_lp(lp, lower, upper, deadline, *, min_cut=True):
         bound, r_lo = lp.safe_bound(full, lower, upper, exact=min_cut)
         if best is None or bound > best[1]:
             best = (cx, bound, r_lo, full)
+    lp.finish_seconds = max(lp.finish_seconds, time.perf_counter() - started)
     return best

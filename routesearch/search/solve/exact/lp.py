@@ -109,6 +109,9 @@ class SubtourLP:
         self.status_ok = highspy.HighsStatus.kOk
         self.optimal = False  # whether the last solve ended at an optimum (not stopped by time)
         self.combs = False  # whether the root's cut loop separates combs (.combs) for this LP
+        # the longest time that the bounds after a cut loop took (.cutloop.node_lp): the loop
+        # stops that long before its deadline
+        self.finish_seconds = 0.0
         m = len(self.ei)
         self.h.addCols(m, self.cost, lower, upper, 0, [], [], [])
         self.col = np.arange(m, dtype=np.int32)  # HiGHS column of each edge

@@ -39,6 +39,9 @@ ROOT_SHARE = 0.6
 #: against 23.2-24.2 s, near-ties-O-8 open in 23.7-24.6 s against 25.1-25.2 s, with the same
 #: routes; these rounds seldom shorten a route from LKH-3 (on random:1000:1 never).
 SEARCH_SHARE = 0.1
+#: Branch-and-cut starts only with the time of this many of the root's scans of every pair
+#: left: one prices the edges it needs, and adding them to the LP takes about as long again.
+SURVIVOR_SCANS = 2
 #: Kicks per node of the local search after each route built from a branch-and-cut node's LP.
 HEURISTIC_KICKS = 5
 #: LP edges of smallest reduced cost added to each node's neighbour list.
@@ -144,7 +147,7 @@ def prove(costs: TourCosts, tour, upper, hk, deadline, gap, seed, keep, stats, r
             return length
         return None
 
-    if open_gap(upper):
+    if open_gap(upper) and time.perf_counter() < deadline:
         # the route from the root LP and the rounds after it share one share of the time
         # left: its KICKS_PER_NODE kicks alone would take 28 of 60 s on random:1000:1
         t_end = time.perf_counter() + SEARCH_SHARE * (deadline - time.perf_counter())
@@ -158,6 +161,12 @@ def prove(costs: TourCosts, tour, upper, hk, deadline, gap, seed, keep, stats, r
     if not open_gap(upper) or time.perf_counter() > deadline:
         return tour, bound, why
     left = deadline - time.perf_counter()
+    if left < SURVIVOR_SCANS * root.scan_seconds:
+        why += (
+            f"; the {max(left, 0.0):.2g} s left would not hold the pricing of every pair that "
+            "branch-and-cut needs first, so this is the bound"
+        )
+        return best["tour"], bound, why
     excluded = add_survivors(
         root, costs, upper, LENGTH_TOL / 2, limit=int(left / SECONDS_PER_KEPT_EDGE)
     )

@@ -63,6 +63,7 @@ class RootLP:
     rounds: int  # pricing rounds
     priced: int  # columns added by pricing
     complete: bool  # pricing found no negative reduced cost outside (else stopped by time)
+    scan_seconds: float = 0.0  # the longest scan of every pair (:func:`scan_outside`) it made
 
 
 def cost_block(costs: TourCosts, lo: int, hi: int) -> np.ndarray:
@@ -253,16 +254,20 @@ def root_lp(
     lp.combs = combs
     per_round = per_round or max(100, n)
     rounds = priced = 0
-    lp_deadline = deadline - SCAN_SECONDS_PER_PAIR * n * n  # the last pass comes after it
+    # the last scan comes after the last LP: a first guess of its time, then the longest
+    # measured (with many cuts it is several times the guess: 30 ms at 200 orientations)
+    scan = SCAN_SECONDS_PER_PAIR * n * n
     while True:
         lower = np.zeros(lp.m)
         lower[: len(fixed)] = fixed
-        x, sparse, r_lo, y = node_lp(lp, lower, np.ones(lp.m), lp_deadline)
+        x, sparse, r_lo, y = node_lp(lp, lower, np.ones(lp.m), deadline - scan)
         y = lp.signed_duals(y)
+        started = time.perf_counter()
         neg = scan_outside(costs, lp, y, -PRICE_TOL, most=per_round)
         assert neg is not None  # no limit
+        scan = max(scan, time.perf_counter() - started)
         rounds += 1
-        if not len(neg.i) or time.perf_counter() > lp_deadline:
+        if not len(neg.i) or time.perf_counter() > deadline - scan:
             break
         # with combs, their dense rows left slack go to the pool and the next LPs are smaller
         # (clusters-50x10-1deg open at 30 s: 0.054 % with, 0.077 % without); without combs
@@ -272,7 +277,7 @@ def root_lp(
         lp.add_columns(neg.i, neg.j, tour_edge_costs(costs, neg.i, neg.j))
         priced += len(neg.i)
     bound = complete_bound(sparse, neg.negative_sum)
-    return RootLP(lp, bound, sparse, x, y, r_lo, rounds, priced, not len(neg.i))
+    return RootLP(lp, bound, sparse, x, y, r_lo, rounds, priced, not len(neg.i), scan)
 
 
 def add_survivors(

@@ -99,6 +99,9 @@ BOUND_SECONDS_PER_NODE = 4e-5
 #: twice what it took at N = 2000 on the shared 2-core machine): with less time left than that
 #: the Held-Karp bound is the answer, so that the time limit holds.
 SECONDS_PER_EDGE = 2.5e-7
+#: ... plus this per node: the root LP's first solve and its bounds, whatever the time limit
+#: (19 ms at 200 orientations, under load 2), which would otherwise overrun short limits.
+LP_SECONDS_PER_NODE = 1e-4
 
 
 @dataclass
@@ -331,7 +334,7 @@ def _solve(costs, t0, time_limit, gap, seed, progress, keep) -> ExactOutcome:
         return done(tour, bound, why, stats)
     if gap > 0 and (upper - hk.bound) <= gap * upper:
         return done(tour, hk.bound, hk_why + f"; within the requested gap {gap:g}", stats)
-    if deadline - time.perf_counter() < SECONDS_PER_EDGE * costs.size**2:
+    if deadline - time.perf_counter() < _lp_seconds(costs):
         why = hk_why + "; no time left for the LP and branch-and-cut, so this is the bound"
         return done(tour, hk.bound, why, stats)
     return _lp_phase(
@@ -365,8 +368,13 @@ def _setup_seconds(costs) -> float:
     """Time the search needs before it can improve on the quick answer of :func:`_no_time`:
     O(N^2) with a stored matrix (the LP prices every pair), O(N k log N) without."""
     if costs.dense is not None:
-        return SECONDS_PER_EDGE * costs.size**2
+        return _lp_seconds(costs)
     return SECONDS_PER_NODE * costs.size
+
+
+def _lp_seconds(costs) -> float:
+    """Time the LP phase needs at least (the first root LP, pricing every pair)."""
+    return SECONDS_PER_EDGE * costs.size**2 + LP_SECONDS_PER_NODE * costs.size
 
 
 def _prover(costs, keep):
