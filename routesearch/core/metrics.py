@@ -23,6 +23,7 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import ArrayLike
 
+from routesearch.core.metric_names import METRICS, check_metric
 from routesearch.core.orientations import Orientations, orientation_quaternions
 from routesearch.core.point_groups import (
     PointGroup,
@@ -32,7 +33,7 @@ from routesearch.core.point_groups import (
     point_group,
 )
 from routesearch.core.quaternions import ARCCOS_DOT, TOL, chord_arcs
-from routesearch.errors import InvalidInputError, shown
+from routesearch.errors import InvalidInputError
 
 __all__ = [
     "LENGTH_TOL",
@@ -46,20 +47,9 @@ __all__ = [
     "rotation_angle_matrix",
 ]
 
-METRICS: tuple[str, ...] = ("quotient", "paper")
-
 #: Two route lengths (radians) closer than this are the same length, everywhere in routesearch:
 #: "optimal" means no route is shorter by more than this.
 LENGTH_TOL = 1e-9
-
-
-def check_metric(metric: str) -> str:
-    """Return ``metric`` if it is one of :data:`METRICS`, else raise a clear error."""
-    if metric not in METRICS:
-        raise InvalidInputError(
-            f"unknown metric {shown(metric)}; accepted: {', '.join(METRICS)}", param="metric"
-        )
-    return metric
 
 
 def check_symmetry(

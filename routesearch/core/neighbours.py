@@ -16,7 +16,7 @@ import math
 
 import numpy as np
 
-from routesearch.core.metrics import check_metric
+from routesearch.core.metric_names import check_metric
 from routesearch.core.quaternions import quaternion_conjugate, quaternion_multiply
 
 __all__ = ["OrientationTree", "chord", "nearest_neighbours"]

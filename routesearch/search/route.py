@@ -13,9 +13,10 @@ import numpy as np
 from routesearch.core.angles import symbolic_angle, symbolic_angles
 from routesearch.core.metrics import check_metric, check_symmetry
 from routesearch.core.orientations import OrientationSet, orientation_set
-from routesearch.core.point_groups import misorientation_arcs, route_equivalents
+from routesearch.core.point_groups import misorientation_arcs
 from routesearch.core.polytopes import POLYTOPES
 from routesearch.core.quaternions import ARCCOS_DOT, chord_arcs
+from routesearch.core.route_equivalents import route_equivalents
 
 __all__ = ["SCHEMA", "Route", "route_from_labels", "step_angles"]
 
@@ -110,7 +111,7 @@ class Route:
         """The equivalents the motion uses under the symmetry (None without one): each node's
         quaternion ``(w, x, y, z)`` (the closing node appended for a closed tour) and its
         group element, chosen in order so that each step is the shortest
-        (:func:`~routesearch.core.point_groups.route_equivalents`)."""
+        (:func:`~routesearch.core.route_equivalents.route_equivalents`)."""
         group = check_symmetry(self.metric, self.symmetry, self.symmetry_side)
         if group is None:
             return None

@@ -25,10 +25,10 @@ from routesearch.core.point_groups import (
     misorientation_matrix,
     nearest_equivalents,
     point_group,
-    route_equivalents,
     smallest_misorientation,
 )
 from routesearch.core.quaternions import quaternion_conjugate, quaternion_multiply
+from routesearch.core.route_equivalents import route_equivalents
 from routesearch.errors import InvalidInputError
 
 ORIX = {"1": "C1", "2": "C2", "222": "D2", "4": "C4", "422": "D4", "3": "C3", "32": "D3",

@@ -183,11 +183,14 @@ def tour_costs(
     q: np.ndarray | None = None,
     metric: str = "quotient",
     group: np.ndarray | None = None,
+    tree=None,
 ) -> TourCosts:
     """Build the tour problem from a dense arc matrix ``angles`` or from quaternions ``q``
     (under ``group``, a symmetry acting on their body side, the misorientations; quaternions
     alone, never a table: the caller passes the misorientation table as ``angles`` where it
-    keeps one).
+    keeps one). ``tree``: the caller's :class:`~routesearch.core.neighbours.OrientationTree`
+    of ``q`` under ``group``, taken as :meth:`TourCosts.tree` (built once: under a group it is
+    the largest structure, seconds at 10^5 orientations).
 
     Examples
     --------
@@ -203,7 +206,9 @@ def tour_costs(
     if angles is None and q is None:
         raise ValueError("give angles= or q=")
     if group is not None:
-        return _symmetric_costs(n, closed, start, end, np.ascontiguousarray(q, dtype=float), group)
+        c = _symmetric_costs(n, closed, start, end, np.ascontiguousarray(q, dtype=float), group)
+        c.kd.extend([] if tree is None else [tree])
+        return c
     if angles is not None:
         a = np.asarray(angles, dtype=float)
         a = np.minimum(a, a.T)

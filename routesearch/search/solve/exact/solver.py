@@ -234,13 +234,9 @@ def solve_exact(
         LKH-3 where ``elkai`` is installed and the set fits it, else the built-in local search;
         LKH-3 (refused when it cannot run); the built-in iterated 2-opt/3-opt/Or-opt alone.
         The proof names the one that ran.
-    group : ndarray, shape (m, 4), optional
-        A symmetry group acting on the body side of ``q`` (quotient metric): the distances are
-        then the misorientations, computed from ``q`` as needed (no table; give the
-        misorientation table as ``angles`` instead, without ``q``, where it is kept).
-    tree : OrientationTree, optional
-        The caller's k-d tree of ``q`` under ``group`` (the same points, built once: under a
-        group it is the largest structure and takes seconds at 10^5 orientations).
+    group, tree : optional
+        A symmetry group (m, 4) acting on the body side of ``q``: the arcs are misorientations,
+        from ``q`` on demand; the caller's k-d tree of ``q`` under it (:func:`.tour_costs`).
 
     Examples
     --------
@@ -254,11 +250,8 @@ def solve_exact(
     check_first_route(first_route, n)
     if q is not None and (n > DENSE_LIMIT or group is not None):
         angles = None  # arcs row by row from the quaternions: memory O(n), not n x n
-    costs = tour_costs(
-        n=n, closed=closed, start=start, end=end, angles=angles, q=q, metric=metric, group=group
-    )
-    if tree is not None and costs.dense is None:
-        costs.kd.append(tree)
+    kw = {"angles": angles, "q": q, "metric": metric, "group": group, "tree": tree}
+    costs = tour_costs(n=n, closed=closed, start=start, end=end, **kw)
     # the best route and proved bound so far, for a signal that stops the search
     keep: dict = {"tour": None, "bound": 0.0, "why": "no bound proved yet", "steps": []}
     keep["use_lkh"] = first_route != "local-search"
