@@ -129,3 +129,22 @@ def test_symmetric_nearest_on_sets_smaller_than_the_lists(n):
     k = min(6, n - 1)
     assert idx.shape == (n, k)
     assert np.allclose(arc, np.sort(a, axis=1)[:, :k], atol=1e-12)
+
+
+@settings(max_examples=30, deadline=None)
+@given(
+    n=st.integers(2, 60),
+    k=st.integers(1, 12),
+    seed=st.integers(0, 10**6),
+    name=st.sampled_from(["2", "222", "32", "432", "622", "532"]),
+    side=st.sampled_from(["body", "world"]),
+)
+def test_symmetric_nearest_are_the_k_smallest_misorientations(n, k, seed, name, side):
+    q = random_orientations(n, seed)
+    a = misorientation_matrix(q, name, side)
+    np.fill_diagonal(a, np.inf)
+    idx, arc = OrientationTree(q, group=point_group(name).quaternions, side=side).query(k)
+    k = min(k, n - 1)
+    assert idx.shape == (n, k)
+    assert np.allclose(arc, np.sort(a, axis=1)[:, :k], atol=1e-12)
+    assert np.allclose(np.take_along_axis(a, idx, axis=1), arc, atol=1e-12)
