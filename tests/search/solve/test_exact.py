@@ -20,7 +20,7 @@ from scipy.spatial.transform import Rotation
 
 from bench.families import clusters
 from routesearch.core.grids import group_orientations, hopf_grid, random_orientations
-from routesearch.search.solve.exact import LENGTH_TOL, solve_exact
+from routesearch.search.solve.exact import LENGTH_TOL, budgets, solve_exact
 from routesearch.search.solve.exact.branchcut import branch_and_cut
 from routesearch.search.solve.exact.costs import DENSE_LIMIT, tour_costs
 from routesearch.search.solve.exact.ils import ils_tour
@@ -522,10 +522,8 @@ def test_time_for_a_bound_but_not_the_search_gives_the_one_tree(monkeypatch, clo
     # node is the last orientation, joined by its two shortest steps)
     from scipy.sparse.csgraph import minimum_spanning_tree
 
-    import routesearch.search.solve.exact.solver as solver
-
-    monkeypatch.setattr(solver, "SECONDS_PER_NODE", 1e9)
-    monkeypatch.setattr(solver, "BOUND_SECONDS_PER_NODE", 0.0)
+    monkeypatch.setattr(budgets, "SECONDS_PER_NODE", 1e9)
+    monkeypatch.setattr(budgets, "BOUND_SECONDS_PER_NODE", 0.0)
     q = random_orientations(DENSE_LIMIT + 50, seed=4)
     out = solve_exact(q, closed=closed, time_limit=60)
     assert out.stats["first_route"] == "greedy on neighbour lists"

@@ -32,6 +32,7 @@ import numpy as np
 from routesearch.core.metrics import LENGTH_TOL
 from routesearch.core.neighbours import OrientationTree
 from routesearch.errors import Terminated
+from routesearch.search.solve.exact import budgets
 from routesearch.search.solve.exact.costs import (
     DENSE_LIMIT,
     TourCosts,
@@ -70,38 +71,8 @@ BRANCH_CUT_MAX = 2000
 #: it proves 583.539647452 (the optimum) in 47-66 s wall with the other core busy (30 s CPU),
 #: 0.4 GB, where the Held-Karp ascent stops 1.6e-3 rad lower.
 PRICED_LP_MAX = 5000
-#: Time kept for that LP after the local search: seconds per pair of tour nodes (hopf:2:
-#: 30 s CPU for 21 million pairs, so 1.4e-6, rounded up).
-LP_SECONDS_PER_PAIR = 1.5e-6
 #: Sets whose move lists hold fewer distinct lengths than this share are lattices (no combs).
 LATTICE_DISTINCT = 0.1
-#: Share of the time limit kept back after the search's deadline.
-DEADLINE_RESERVE = 0.005
-#: Seconds kept back per orientation for what follows the search: the result's steps and
-#: levels, the summary and the interpreter's exit (0.35 s at random 32,000 and 0.7 s at random
-#: 100,000 measured, 1.1e-5 and 7e-6 s per orientation), with a margin. The search's own phases
-#: keep their deadlines (the sparse bound's proof is budgeted, :data:`PROVE_SECONDS_PER_NODE`).
-RESERVE_PER_NODE = 1.5e-5
-#: Time per orientation that the sparse path needs before it can improve on the quick answer
-#: (neighbour lists, greedy route, loading the compiled local search, candidate edges, a
-#: subgradient step and the sparse bound proved for its penalties): 7.3e-5 s at random 32,000
-#: and 8.3e-5 s at random 100,000 measured (phases timed in the process, the other core busy),
-#: with a margin for a loaded machine.
-SECONDS_PER_NODE = 1e-4
-#: Time per orientation that proving the sparse bound (:mod:`.sparsebound`) for the ascent's
-#: penalties takes, kept back from the ascent: 2.9e-5 s at random 32,000, 4.5e-5 s at random
-#: 100,000 (the radius queries return more pairs once the penalties spread), with a margin.
-PROVE_SECONDS_PER_NODE = 6e-5
-#: The same without penalties (the quick answer's bound, else the degree bound): 1.7e-5 s at
-#: random 32,000, 2.8e-5 s at random 100,000, with a margin.
-BOUND_SECONDS_PER_NODE = 4e-5
-#: Time per edge of the complete graph that the priced LP and its elimination need (O(N^2) arrays;
-#: twice what it took at N = 2000 on the shared 2-core machine): with less time left than that
-#: the Held-Karp bound is the answer, so that the time limit holds.
-SECONDS_PER_EDGE = 2.5e-7
-#: ... plus this per node: the root LP's first solve and its bounds, whatever the time limit
-#: (19 ms at 200 orientations, under load 2), which would otherwise overrun short limits.
-LP_SECONDS_PER_NODE = 1e-4
 
 
 @dataclass
@@ -289,8 +260,10 @@ def _solve(costs, t0, time_limit, gap, seed, progress, keep) -> ExactOutcome:
     # 0.5 % of the time kept back: the last LP of branch-and-cut, the result and the exit run
     # after the deadline (random:1000:1 with --time-limit 300 ended 0.57 s late on a loaded
     # machine without it)
-    # and per orientation for what follows the search (RESERVE_PER_NODE)
-    deadline = t0 + (1.0 - DEADLINE_RESERVE) * time_limit - RESERVE_PER_NODE * costs.n
+    # and per orientation for what follows the search (budgets.RESERVE_PER_NODE)
+    deadline = (
+        t0 + (1.0 - budgets.DEADLINE_RESERVE) * time_limit - budgets.RESERVE_PER_NODE * costs.n
+    )
     keep["deadline"] = deadline
     n = costs.n
     steps: list[str] = keep["steps"]
@@ -307,7 +280,7 @@ def _solve(costs, t0, time_limit, gap, seed, progress, keep) -> ExactOutcome:
         tour, length = _enumerate(costs)
         why = f"every route through the {n} orientations was enumerated and compared"
         return done(tour, length, why, {"method": "enumeration"})
-    if deadline - time.perf_counter() < _setup_seconds(costs):
+    if deadline - time.perf_counter() < budgets.setup_seconds(costs):
         return _no_time(costs, done, keep)
     large = costs.size - 1 > BRANCH_CUT_MAX
     tour, upper, hk, stats, hk_why = _route_and_bound(costs, deadline, seed, progress, t0, keep)
@@ -334,7 +307,7 @@ def _solve(costs, t0, time_limit, gap, seed, progress, keep) -> ExactOutcome:
         return done(tour, bound, why, stats)
     if gap > 0 and (upper - hk.bound) <= gap * upper:
         return done(tour, hk.bound, hk_why + f"; within the requested gap {gap:g}", stats)
-    if deadline - time.perf_counter() < _lp_seconds(costs):
+    if deadline - time.perf_counter() < budgets.lp_seconds(costs):
         why = hk_why + "; no time left for the LP and branch-and-cut, so this is the bound"
         return done(tour, hk.bound, why, stats)
     return _lp_phase(
@@ -352,7 +325,7 @@ def _priced_phase(costs, tour, upper, hk, deadline, keep, stats) -> tuple[float,
     (which then stops as soon as a route meets the LP's bound): the better bound and its
     proof. With less than half the LP's estimated time left it is not started (it could not
     finish); it may take 80 % of the time left."""
-    lp_time = LP_SECONDS_PER_PAIR * costs.size**2
+    lp_time = budgets.LP_SECONDS_PER_PAIR * costs.size**2
     left = deadline - time.perf_counter()
     if left < 0.5 * lp_time:
         return hk.bound, keep["why"]
@@ -362,19 +335,6 @@ def _priced_phase(costs, tour, upper, hk, deadline, keep, stats) -> tuple[float,
         return hk.bound, keep["why"]
     keep["bound"], keep["why"] = lp_bound, f"{keep['why']}; {lp_why}"
     return lp_bound, keep["why"]
-
-
-def _setup_seconds(costs) -> float:
-    """Time the search needs before it can improve on the quick answer of :func:`_no_time`:
-    O(N^2) with a stored matrix (the LP prices every pair), O(N k log N) without."""
-    if costs.dense is not None:
-        return _lp_seconds(costs)
-    return SECONDS_PER_NODE * costs.size
-
-
-def _lp_seconds(costs) -> float:
-    """Time the LP phase needs at least (the first root LP, pricing every pair)."""
-    return SECONDS_PER_EDGE * costs.size**2 + LP_SECONDS_PER_NODE * costs.size
 
 
 def _prover(costs, keep):
@@ -397,7 +357,7 @@ def _no_time(costs, done, keep) -> ExactOutcome:
     :mod:`.onetree` or :mod:`.sparsebound`), or the degree bound when not even that fits."""
     nbr = None if costs.dense is not None else neighbour_lists(costs)
     tour = start_tour(costs, nbr)
-    late = keep["deadline"] - time.perf_counter() < BOUND_SECONDS_PER_NODE * costs.size
+    late = keep["deadline"] - time.perf_counter() < budgets.BOUND_SECONDS_PER_NODE * costs.size
     if late and nbr is not None:  # not even the sparse 1-tree fits: the cheapest bound
         if "tree" not in keep:
             keep["tree"] = OrientationTree(costs.quaternions(), costs.metric)
@@ -451,7 +411,7 @@ def _route_and_bound(costs, deadline, seed, progress, t0, keep):
     # ascent only its penalties' 1-tree edges as the LP's first columns
     hk_share = 0.1 if not large else 0.2 if _priced(costs) else 0.7
     hk_deadline = time.perf_counter() + hk_share * (deadline - time.perf_counter())
-    prove_seconds = 0.0 if costs.dense is not None else PROVE_SECONDS_PER_NODE * costs.size
+    prove_seconds = 0.0 if costs.dense is not None else budgets.PROVE_SECONDS_PER_NODE * costs.size
     hk_deadline = min(hk_deadline, deadline - prove_seconds)  # the bound is proved after it
     # large sets get no branch-and-cut: let the ascent use the time it is given
     hk = held_karp(
