@@ -14,7 +14,13 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-__all__ = ["FAR_DOT", "largest_dots", "pair_arcs", "row_arcs", "symmetric_arc"]
+__all__ = [
+    "FAR_DOT",
+    "largest_dots",
+    "pair_arcs",
+    "row_arcs",
+    "symmetric_arc",
+]
 
 
 @njit(cache=True)

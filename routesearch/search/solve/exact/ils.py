@@ -93,10 +93,10 @@ def _special_costs(costs: TourCosts) -> np.ndarray:
 
 
 def cost_arrays(costs: TourCosts) -> tuple:
-    """``(dense, q, special, quotient, group)`` for the compiled cost (:func:`.lk.arc`): the
-    ``N x N`` node matrix when the costs are stored (else an empty one), the quaternions (else
-    an empty array), the special node's costs (:func:`_special_costs`), the symmetry group the
-    arcs from the quaternions are misorientations under (else an empty array).
+    """``(dense, q, special, quotient)`` for the compiled cost (:func:`.lk.arc`): the ``N x N``
+    node matrix when the costs are stored (else an empty one), the quaternions (else an empty
+    array), the special node's costs (:func:`_special_costs`); under a symmetry group a fifth
+    entry, the group (the arcs from the quaternions are then misorientations).
 
     Examples
     --------
@@ -116,8 +116,9 @@ def cost_arrays(costs: TourCosts) -> tuple:
         q = np.zeros((0, 4))
     else:
         dense, q = np.zeros((0, 0)), np.ascontiguousarray(costs.quaternions()[:m], dtype=float)
-    group = np.zeros((0, 4)) if costs.group is None else costs.group
-    return dense, q, sp, costs.metric == "quotient", group
+    if costs.group is not None and costs.dense is None:
+        return dense, q, sp, costs.metric == "quotient", costs.group
+    return dense, q, sp, costs.metric == "quotient"
 
 
 def neighbour_lists(costs: TourCosts, k: int = NEIGHBOURS) -> np.ndarray:

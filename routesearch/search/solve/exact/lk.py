@@ -20,8 +20,12 @@ reversals (:func:`swap`), which keep the array a valid tour after every step.
 
 from __future__ import annotations
 
+import warnings
+
 import numpy as np
 from numba import njit
+from numba.core.errors import NumbaIRAssumptionWarning
+from numba.extending import overload
 
 from routesearch.core.misorientation_kernels import symmetric_arc
 
@@ -53,12 +57,15 @@ def arc(cm, a, b):
 
     Examples
     --------
-    >>> q = np.array([[1.0, 0, 0, 0], [0, 1.0, 0, 0]])
-    >>> cm = (np.zeros((0, 0)), q, np.zeros(2), True, np.zeros((0, 4)))
+    >>> cm = (np.zeros((0, 0)), np.array([[1.0, 0, 0, 0], [0, 1.0, 0, 0]]), np.zeros(2), True)
     >>> round(float(arc(cm, 0, 1)), 6), float(arc(cm, 0, 2))
     (1.570796, 0.0)
+    >>> z2 = np.array([[1.0, 0, 0, 0], [0, 0, 0, 1.0]])  # the two-fold about z: 2 ~ 1 z
+    >>> cm = (np.zeros((0, 0)), np.array([[0, 1.0, 0, 0], [0, 0, 1.0, 0]]), np.zeros(2), True, z2)
+    >>> float(arc(cm, 0, 1))
+    0.0
     """
-    dense, q, sp, quot, group = cm
+    dense, sp = cm[0], cm[2]
     if dense.shape[0] > 0:  # first and alone: a branchy lookup here costs ten times more
         return dense[a, b]
     m = sp.shape[0]
@@ -66,19 +73,48 @@ def arc(cm, a, b):
         return 0.0
     if a == m or b == m:
         return sp[a + b - m]
-    if group.shape[0] > 0:
-        return symmetric_arc(q, group, a, b)
-    dot = q[a, 0] * q[b, 0]
-    dot = dot + q[a, 1] * q[b, 1]
-    dot = dot + q[a, 2] * q[b, 2]
-    dot = dot + q[a, 3] * q[b, 3]
-    if quot:
-        dot = abs(dot)
-    if dot > 1.0:
-        dot = 1.0
-    elif dot < -1.0:
-        dot = -1.0
-    return np.arccos(dot)
+    return _orientation_arc(cm, a, b)
+
+
+def _orientation_arc(cm, a, b):  # pragma: no cover - compiled through the overload below
+    """The arc between orientations ``a`` and ``b`` from their quaternions (compiled only)."""
+    raise NotImplementedError
+
+
+# numba's IR inlining of the overload below trips one of its internal pedantic checks
+# ("variable ... is not in scope") at compile time; the code it compiles is right (the tours
+# are the same as without inlining), and only these variables' warnings are silenced
+warnings.filterwarnings(
+    "ignore", message=r".*_orientation_arc_for__locals__", category=NumbaIRAssumptionWarning
+)
+
+
+@overload(_orientation_arc, inline="always")
+def _orientation_arc_for(cm, a, b):
+    """``_orientation_arc`` compiled for the shape of ``cm``: with a fifth entry (a symmetry
+    group) the misorientation, else the metric's arc. Chosen when the caller is compiled and
+    inlined, so that the local search without a symmetry runs the code it ran before: a
+    run-time test of the group inside :func:`arc`, even calling a function it does not inline,
+    made every kick twice as slow, on stored costs too (20,000 kicks on random 1,000: 3.6 s
+    against 1.8 s), and an overload not inlined 2.4 times."""
+    if len(cm.types) == 5:
+        return lambda cm, a, b: symmetric_arc(cm[1], cm[4], a, b)
+
+    def plain(cm, a, b):
+        q, quot = cm[1], cm[3]
+        dot = q[a, 0] * q[b, 0]
+        dot = dot + q[a, 1] * q[b, 1]
+        dot = dot + q[a, 2] * q[b, 2]
+        dot = dot + q[a, 3] * q[b, 3]
+        if quot:
+            dot = abs(dot)
+        if dot > 1.0:
+            dot = 1.0
+        elif dot < -1.0:
+            dot = -1.0
+        return np.arccos(dot)
+
+    return plain
 
 
 @njit(cache=True, inline="always")
