@@ -39,6 +39,10 @@ ROOT_SHARE = 0.6
 #: against 23.2-24.2 s, near-ties-O-8 open in 23.7-24.6 s against 25.1-25.2 s, with the same
 #: routes; these rounds seldom shorten a route from LKH-3 (on random:1000:1 never).
 SEARCH_SHARE = 0.1
+#: ... on clustered sets (the solver's rule of the widened runs), whose links between clusters
+#: these rounds still repair: on clusters-50x10-1deg closed (30 s) 0.1 left routes of 23.4458
+#: and 23.3021 rad in two runs, 0.2 routes of 23.3076 and 23.3021.
+SEARCH_SHARE_CLUSTERED = 0.2
 #: Branch-and-cut starts only with the time of this many of the root's scans of every pair
 #: left: one prices the edges it needs, and adding them to the LP takes about as long again.
 SURVIVOR_SCANS = 2
@@ -150,7 +154,8 @@ def prove(costs: TourCosts, tour, upper, hk, deadline, gap, seed, keep, stats, r
     if open_gap(upper) and time.perf_counter() < deadline:
         # the route from the root LP and the rounds after it share one share of the time
         # left: its KICKS_PER_NODE kicks alone would take 28 of 60 s on random:1000:1
-        t_end = time.perf_counter() + SEARCH_SHARE * (deadline - time.perf_counter())
+        share = SEARCH_SHARE_CLUSTERED if keep.get("clustered") else SEARCH_SHARE
+        t_end = time.perf_counter() + share * (deadline - time.perf_counter())
         keep["nbr"] = guided_neighbours(costs, keep["nbr"], *_cheap_pairs(root))
         from_lp(root.x, KICKS_PER_NODE * costs.size, t_end)
         tour, upper, rounds = ils_rounds(

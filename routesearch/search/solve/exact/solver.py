@@ -387,6 +387,7 @@ def _route_and_bound(costs, deadline, seed, progress, t0, keep):
     # widened by alpha-nearness (widened_runs)
     clustered = costs.dense is not None and not large
     clustered = clustered and missing_alpha_share(costs, keep["nbr"]) >= MISSING_ALPHA_MIN
+    keep["clustered"] = clustered
     # there the root LP gets combs with node-set teeth (:mod:`.combs`), but not on lattices:
     # on random sets they only slowed the LPs (random:1000:1: 149 branch-and-cut nodes in
     # 60 s against 370), and on the degenerate LPs of a lattice's equal distances they added
