@@ -67,7 +67,6 @@ __all__ = [
     "misorientation_matrix",
     "nearest_equivalents",
     "point_group",
-    "route_equivalents",
     "smallest_misorientation",
     "equivalent_pair",
 ]
@@ -362,54 +361,26 @@ def nearest_equivalents(
     return e[rows, index] * sign[:, None] + 0.0, index  # + 0.0: no -0.0 in files
 
 
-def route_equivalents(
-    q: ArrayLike, group: str | PointGroup, side: str = "body", *, closed: bool = False
-) -> tuple[np.ndarray, np.ndarray]:
-    """The equivalents a motion along a route uses: each step the shortest, chosen in order.
-
-    The first node keeps its quaternion; each next node takes its equivalent nearest the
-    previous node's choice (and the sign of a non-negative dot). Every step then has the
-    misorientation arc: ``arc(q_k g_k, q_{k+1} g) = arc(q_k, q_{k+1} g g_k^-1)`` runs over the
-    whole group as ``g`` does. A closed tour appends the equivalent of the first node nearest
-    the last choice (it may be another equivalent of the start: the same orientation).
-
-    Returns
-    -------
-    quaternions : ndarray, shape (n, 4), or (n + 1, 4) when ``closed``
-    index : ndarray of int
-        The group element of each node (into ``point_group(group).quaternions``).
-
-    Examples
-    --------
-    >>> q = [[1.0, 0, 0, 0], [0, 0, 0, 1.0], [0, 1.0, 0, 0]]
-    >>> e, k = route_equivalents(q, "2")
-    >>> e.round(6).tolist(), k.tolist()
-    ([[1.0, 0.0, 0.0, 0.0], [1.0, 0.0, 0.0, 0.0], [0.0, 1.0, 0.0, 0.0]], [0, 1, 0])
-    """
-    a = np.asarray(q, dtype=np.float64).reshape(-1, 4)
-    pg = point_group(group)
-    nodes = np.vstack([a, a[:1]]) if closed else a
-    out = np.empty_like(nodes)
-    index = np.zeros(len(nodes), dtype=np.int64)
-    out[0] = nodes[0]
-    for k in range(1, len(nodes)):
-        e, i = nearest_equivalents(out[k - 1 : k], nodes[k : k + 1], pg, side)
-        out[k], index[k] = e[0], i[0]
-    return out, index
-
-
 def equivalent_pair(
-    q: ArrayLike, group: str | PointGroup, side: str = "body", *, tol: float = 1e-6
+    q: ArrayLike,
+    group: str | PointGroup,
+    side: str = "body",
+    *,
+    tol: float = 1e-6,
+    tree=None,
 ) -> tuple[int, int, float] | None:
     """The first two rows that are one orientation under the group (arc at most ``tol``), or None.
 
-    A k-d tree over the ``2 n m`` signed equivalents finds, for every row, the equivalents of
-    other rows within the chord of ``tol``: O(n m log(n m)), no n x n table.
+    A k-d tree over the ``2 n m`` signed equivalents
+    (:class:`~routesearch.core.neighbours.OrientationTree`; ``tree``, when the caller has
+    built it for ``q``, the group and the side) finds, for every row, the equivalents of other
+    rows within the chord of ``tol``: O(n m log(n m)), no n x n table.
 
     Returns
     -------
     (i, j, arc) or None
-        0-based rows ``i < j`` (the smallest ``i`` with a partner) and their misorientation arc.
+        0-based rows ``i < j`` (the smallest ``i`` with a partner, and its smallest partner)
+        and their misorientation arc.
 
     Examples
     --------
@@ -419,32 +390,35 @@ def equivalent_pair(
     >>> equivalent_pair(q, "1") is None
     True
     """
-    from scipy.spatial import cKDTree
+    from routesearch.core.neighbours import OrientationTree
 
     a = np.asarray(q, dtype=np.float64).reshape(-1, 4)
-    n = len(a)
     pg = point_group(group)
-    if n < 2:
+    if len(a) < 2:
         return None
-    flat = equivalents(a, pg, side).reshape(n * pg.order, 4)
-    tree = cKDTree(np.vstack([flat, -flat]))
-    chord = 2.0 * np.sin(tol / 2.0) * (1 + 1e-12) + 1e-15
-    found = tree.query_ball_point(a, r=chord, return_sorted=True)
-    for i, near in enumerate(found):
-        others = sorted({(k % (n * pg.order)) // pg.order for k in near} - {i})
-        if others:
-            j = others[0]
-            arc = float(misorientation_arcs(a[i : i + 1], a[j : j + 1], pg, side)[0])
-            return min(i, j), max(i, j), arc
-    return None
+    if tree is None:
+        tree = OrientationTree(a, group=pg.quaternions, side=check_side(side))
+    i, j = tree.within(np.full(len(a), tol))  # pairs in order: the smallest i, then j
+    if not len(i):
+        return None
+    arc = misorientation_arcs(a[i], a[j], pg, side)
+    inside = np.flatnonzero(arc <= tol)
+    if not len(inside):
+        return None
+    k = int(inside[0])
+    return int(i[k]), int(j[k]), float(arc[k])
 
 
-def smallest_misorientation(q: ArrayLike, group: str | PointGroup, side: str = "body") -> float:
+def smallest_misorientation(
+    q: ArrayLike, group: str | PointGroup, side: str = "body", *, tree=None
+) -> float:
     """The smallest misorientation arc between two different rows (radians), O(n m log(n m)).
 
-    Each row's nearest equivalent of another row comes from a k-d tree over all signed
-    equivalents (the ``2m`` nearest points may all be the row's own; the ``2m + 1``-th is not);
-    the arc is then computed as :func:`misorientation_arcs` computes it.
+    Each row's nearest other orientation comes from a k-d tree over all signed equivalents
+    (:meth:`~routesearch.core.neighbours.OrientationTree.query`, exact; ``tree``, when the
+    caller has built it for ``q``, the group and the side); the arc is then computed as
+    :func:`misorientation_arcs` computes it, from the pair's lower row: the table's value
+    (:func:`misorientation_matrix`), bit for bit. Fewer than two rows: ``inf``.
 
     Examples
     --------
@@ -454,19 +428,18 @@ def smallest_misorientation(q: ArrayLike, group: str | PointGroup, side: str = "
     >>> round(smallest_misorientation(q, "1"), 6)
     0.1
     """
-    from scipy.spatial import cKDTree
+    from routesearch.core.neighbours import OrientationTree
 
     a = np.asarray(q, dtype=np.float64).reshape(-1, 4)
-    n = len(a)
     pg = point_group(group)
-    m = pg.order
-    flat = equivalents(a, pg, side).reshape(n * m, 4)
-    _, idx = cKDTree(np.vstack([flat, -flat])).query(a, k=min(2 * m + 1, 2 * n * m))
-    owner = (np.atleast_2d(idx) % (n * m)) // m
-    other = owner != np.arange(n)[:, None]
-    first = np.argmax(other, axis=1)
-    j = owner[np.arange(n), first]
-    return float(misorientation_arcs(a, a[j], pg, side).min())
+    if len(a) < 2:
+        return float("inf")
+    if tree is None:
+        tree = OrientationTree(a, group=pg.quaternions, side=check_side(side))
+    j = tree.query(1)[0][:, 0]
+    i = np.arange(len(a))
+    lo, hi = np.minimum(i, j), np.maximum(i, j)  # each pair from its lower row, as the table
+    return float(misorientation_arcs(a[lo], a[hi], pg, side).min())
 
 
 def fundamental_representatives(
