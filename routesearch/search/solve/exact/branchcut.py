@@ -182,12 +182,11 @@ def branch_and_cut(
             every["next"] += every["gap"]
             return
         found = heuristic(xv)
-        if found is None or found >= best:
-            every["spent"] += time.perf_counter() - t0
         if found is not None and found < best:
             best, best_edges = found, None
             every["gap"] = HEURISTIC_EVERY
         else:
+            every["spent"] += time.perf_counter() - t0
             every["gap"] *= 2
         every["next"] += every["gap"]
 

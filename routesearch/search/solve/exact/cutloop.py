@@ -170,8 +170,8 @@ def node_lp(lp, lower, upper, deadline, *, min_cut=True):
     exact_until = time.perf_counter() + EXACT_SHARE * max(deadline - time.perf_counter(), 0.0)
     window = TAIL_ROUNDS if min_cut else NODE_TAIL_ROUNDS
     for _ in range(ROOT_ROUNDS if min_cut else MAX_ROUNDS):
-        # the bounds below take time too (at the root 15-20 ms at 200 orientations): the
-        # rounds stop when the last ones took so long that what is left would not hold them
+        # the bounds below take time too (at the root 15-20 ms at 200 orientations): no round
+        # starts once the time left is less than they took at their longest
         if time.perf_counter() + lp.finish_seconds > deadline or not lp.optimal:
             break
         if not _round(lp, x, root=min_cut, deadline=deadline, exact_until=exact_until):
