@@ -30,6 +30,7 @@ __all__ = [
     "MERGED_RUNS_MIN_SECONDS",
     "distinct_share",
     "missing_alpha_share",
+    "nn_seconds",
     "start_tour",
     "two_opt_tour",
     "widened_runs",
@@ -345,6 +346,17 @@ def widened_runs(
 #: it may take above ``DENSE_LIMIT``.
 NN_SECONDS_PER_PAIR = 4e-8
 NN_SHARE = 0.05
+#: Under a symmetry group of m elements a row of misorientations costs about
+#: ``1 + m / GROUP_ELEMENTS_PER_ROW`` rows of plain arcs: at random 6,000 the route took
+#: 3.6e-8 s a pair plain, 5.8e-8 under 432 (1.6 times) and 1.06e-7 under 532 (2.9 times).
+GROUP_ELEMENTS_PER_ROW = 32
+
+
+def nn_seconds(costs) -> float:
+    """The time the nearest-neighbour route on the fly is expected to take on ``costs``."""
+    group = getattr(costs, "group", None)
+    per_row = 1.0 if group is None else 1.0 + len(group) / GROUP_ELEMENTS_PER_ROW
+    return NN_SECONDS_PER_PAIR * per_row * costs.size**2
 
 
 def _local_start(costs, nbr, deadline, seed, keep) -> tuple[list[int], str]:
@@ -359,7 +371,7 @@ def _local_start(costs, nbr, deadline, seed, keep) -> tuple[list[int], str]:
         keep["tour"] = first
     if costs.dense is not None or nbr is None:
         return first, "nearest neighbour"
-    if NN_SECONDS_PER_PAIR * costs.size**2 > NN_SHARE * (deadline - time.perf_counter()):
+    if nn_seconds(costs) > NN_SHARE * (deadline - time.perf_counter()):
         return first, "the greedy route"
     starts = {"the greedy route": first, "nearest neighbour": two_opt_tour(costs, deadline=0.0)}
     best, name, length = first, "the greedy route", math.inf
