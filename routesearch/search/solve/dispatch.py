@@ -35,6 +35,8 @@ from routesearch.search.solve.bounds import admits_route
 from routesearch.search.solve.exact import ExactInterrupted, solve_exact
 from routesearch.search.solve.exact.costs import DENSE_LIMIT
 from routesearch.search.solve.exact.primal import lkh_available
+from routesearch.search.solve.exact.solver import BRANCH_CUT_MAX
+from routesearch.search.solve.exact.symmetries import node_permutations
 from routesearch.search.solve.levels import level_route
 from routesearch.search.solve.memory import check_memory
 from routesearch.search.solve.options import (
@@ -294,6 +296,10 @@ def _exact(p: RouteProblem, t0, tl, gap, seed, progress, first_route) -> SolveRe
     # (random:2000:1 --symmetry 432 --time-limit 20 ended after 21.06 s wall)
     angles = p.angles if _keeps_table(p) else None
     q, group = _body_side(p)
+    # the rotations that map the set onto itself, for orbital branching (O(n |G| log n))
+    twins = None
+    if q is not None and group is not None and p.n <= BRANCH_CUT_MAX:
+        twins = node_permutations(q, group)
     if angles is not None and group is not None:
         q, group = None, None  # the misorientation table is the distances
     # the problem's tree of the equivalents is the solver's (the same points), built once: the
@@ -315,6 +321,7 @@ def _exact(p: RouteProblem, t0, tl, gap, seed, progress, first_route) -> SolveRe
             first_route=first_route,
             group=group,
             tree=tree,
+            automorphisms=twins,
         )
     except ExactInterrupted as exc:  # a signal: the best route so far, said to be interrupted
         o = exc.outcome

@@ -68,6 +68,10 @@ class BranchCutOutcome:
     nodes: int
     cuts: int
     log: list[str] = field(default_factory=list)
+    orbital: int = 0  # orbital branchings made (:mod:`.symmetries`)
+    # how much longer a route's twin can be after the orbital branchings on a path: ``bound``
+    # is lowered by it, and so must be any other bound the caller combines with it
+    twin_margin: float = 0.0
 
 
 def _is_tour(n, ei, ej, x) -> list[tuple[int, int]] | None:
@@ -115,21 +119,50 @@ def _tie_edge(lp, lo, hi, x, deadline) -> int | None:
     return int(np.argmin(np.where(tie, r_lo, math.inf)))
 
 
-def _pack(lo, hi, x, base):
-    """An open node: the edges whose bounds differ from ``base`` and the support of ``x``."""
+def _pack(lo, hi, x, base, decided):
+    """An open node: the edges whose bounds differ from ``base``, the support of ``x`` and
+    ``decided``, its branching decisions (:class:`Decisions`)."""
     idx = np.nonzero((lo != base[0]) | (hi != base[1]))[0].astype(np.int32)
     sup = np.nonzero(x)[0].astype(np.int32)
-    return idx, lo[idx].astype(np.int8), hi[idx].astype(np.int8), sup, x[sup].copy()
+    return idx, lo[idx].astype(np.int8), hi[idx].astype(np.int8), sup, x[sup].copy(), decided
 
 
 def _unpack(packed, base):
-    """``(lo, hi, x)`` of a node packed by :func:`_pack` (exactly as they were)."""
-    idx, lo8, hi8, sup, xs = packed
+    """``(lo, hi, x, decided)`` of a node packed by :func:`_pack` (exactly as they were)."""
+    idx, lo8, hi8, sup, xs, decided = packed
     lo, hi = base[0].copy(), base[1].copy()
     lo[idx], hi[idx] = lo8, hi8
     x = np.zeros(len(lo))
     x[sup] = xs
-    return lo, hi, x
+    return lo, hi, x, decided
+
+
+@dataclass(frozen=True)
+class Decisions:
+    """The branching decisions on the path to a node: the edges set to 1 and to 0 by
+    branching (not by reduced costs), and how many of the branchings were orbital."""
+
+    ones: np.ndarray = field(default_factory=lambda: np.empty(0, dtype=np.int64))
+    zeros: np.ndarray = field(default_factory=lambda: np.empty(0, dtype=np.int64))
+    orbital: int = 0
+
+    def child(self, value: float, edges: np.ndarray, orbital: bool) -> Decisions:
+        """The decisions of the child that sets ``edges`` to ``value``."""
+        extra = int(orbital)
+        if value == 1.0:
+            return Decisions(np.union1d(self.ones, edges), self.zeros, self.orbital + extra)
+        return Decisions(self.ones, np.union1d(self.zeros, edges), self.orbital + extra)
+
+
+def _branch_sets(symmetry, decided: Decisions, e: int) -> tuple[np.ndarray, bool]:
+    """The edges the 0-child of a branching on ``e`` sets to 0: ``e``'s orbit under the
+    automorphisms that keep the node's decisions (:mod:`.symmetries`), and whether that is more
+    than ``e`` itself."""
+    one = np.array([e], dtype=np.int64)
+    if symmetry is None:
+        return one, False
+    orbit = symmetry.orbit(e, symmetry.stabilizer(decided.ones, decided.zeros))
+    return orbit, len(orbit) > 1
 
 
 def branch_and_cut(
@@ -146,6 +179,7 @@ def branch_and_cut(
     on_progress=None,
     lp: SubtourLP | None = None,
     heuristic=None,
+    symmetry=None,
 ) -> BranchCutOutcome:
     """Shortest tour on the edges ``(ei, ej)`` with real costs ``cost``.
 
@@ -156,7 +190,9 @@ def branch_and_cut(
     when given, is called with the LP solution of the root and of nodes
     :data:`HEURISTIC_EVERY` apart (twice as far after each call that finds nothing) and
     returns the length of a route it found (or None); a shorter one becomes the incumbent that
-    prunes (its route is the caller's to keep).
+    prunes (its route is the caller's to keep). ``symmetry``, when given, is the problem's
+    :class:`~.symmetries.EdgeSymmetry`: branchings then set a whole orbit to 0 (orbital
+    branching), and the bound is lowered by ``N * eps`` for each on a path (the twins' rounding).
     """
     if time.perf_counter() >= deadline:  # not even a root LP: nothing proved, nothing found
         return BranchCutOutcome("STOPPED", None, upper, -math.inf, 0, 0, ["no time left"])
@@ -197,7 +233,8 @@ def branch_and_cut(
     # kB a node, not 4 arrays over every edge); reduced-cost fixing is applied when a node is
     # made, against the best route then
     lo0, hi0 = _fix_by_reduced_cost(lower, upper_b, root, r_lo, best - prune_tol)
-    heap = [(root, 0, _pack(lo0, hi0, x, base))]
+    heap = [(root, 0, _pack(lo0, hi0, x, base, Decisions()))]
+    orbital_depth = orbital_count = 0
     pc = Pseudocosts(len(ei))
     counter, nodes = 1, 0
     closed_bound = math.inf  # smallest bound among leaves closed (pruned or a tour)
@@ -212,7 +249,7 @@ def branch_and_cut(
         if node_bound >= best - prune_tol:
             closed_bound = min(closed_bound, node_bound)
             continue
-        lo, hi, x = _unpack(packed, base)
+        lo, hi, x, decided = _unpack(packed, base)
         if nodes >= every["next"]:
             try_heuristic(x)
             if time.perf_counter() > deadline:  # the node stays open, with its bound
@@ -232,16 +269,23 @@ def branch_and_cut(
             lp.purge()
         if e is None:
             e = choose_edge(lp, x, lo, hi, pc, node_bound, deadline)
+            zeros, orbital = _branch_sets(symmetry, decided, e)
+            orbital_depth = max(orbital_depth, decided.orbital + int(orbital))
+            orbital_count += int(orbital)
+        else:  # a tie edge: a plain branching
+            zeros, orbital = np.array([e], dtype=np.int64), False
         for val in (1.0, 0.0):
             clo, chi = lo.copy(), hi.copy()
-            clo[e] = chi[e] = val
+            edges = np.array([e], dtype=np.int64) if val == 1.0 else zeros
+            clo[edges] = chi[edges] = val
+            cdec = decided.child(val, edges, orbital and val == 0.0)
             if time.perf_counter() > deadline:
                 # no LP past the deadline: the child stays open with its parent's bound
-                heapq.heappush(heap, (node_bound, counter, _pack(clo, chi, x, base)))
+                heapq.heappush(heap, (node_bound, counter, _pack(clo, chi, x, base, cdec)))
                 counter += 1
                 continue
             cx, cb, cr, _ = node_lp(lp, clo, chi, deadline, min_cut=False)
-            if lp.optimal:
+            if lp.optimal and not (orbital and val == 0.0):  # an orbit's rise is not e's
                 pc.record(e, val, float(x[e]), cb - node_bound)
             # the parent's bound holds for the child too: an LP stopped by the deadline gives a
             # weak bound, which as an open node's would become the search's final bound
@@ -250,12 +294,20 @@ def branch_and_cut(
                 closed_bound = min(closed_bound, cb)
                 continue
             clo, chi = _fix_by_reduced_cost(clo, chi, cb, cr, best - prune_tol)
-            heapq.heappush(heap, (cb, counter, _pack(clo, chi, cx, base)))
+            heapq.heappush(heap, (cb, counter, _pack(clo, chi, cx, base, cdec)))
             counter += 1
     open_bound = heap[0][0] if heap else math.inf
     # Reduced-cost fixing keeps only what can beat best - prune_tol, so leaf bounds speak for
     # those tours alone: the bound proved is at most best - prune_tol.
     bound = min(open_bound, closed_bound, best - prune_tol)
+    margin = 0.0
+    if orbital_depth and symmetry is not None:
+        # each orbital branching on a path may have traded a route for its twin, longer by up
+        # to N * eps (rounding of the permuted costs)
+        margin = orbital_depth * n_nodes * symmetry.eps
+        bound = math.nextafter(bound - margin, -math.inf)
     status = "OPTIMAL" if not heap else "STOPPED"
     log.append(f"branch-and-cut: {nodes} nodes, {lp.cut_count} cuts, {status.lower()}")
-    return BranchCutOutcome(status, best_edges, best, bound, nodes, lp.cut_count, log)
+    return BranchCutOutcome(
+        status, best_edges, best, bound, nodes, lp.cut_count, log, orbital_count, margin
+    )

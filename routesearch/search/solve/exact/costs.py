@@ -100,6 +100,9 @@ class TourCosts:
     start: int | None = None
     end: int | None = None
     group: np.ndarray | None = None
+    #: Permutations ``(k, n)`` of the orientations that keep every cost (the rotations mapping
+    #: the set onto itself, :mod:`.symmetries`), for orbital branching; None: none known.
+    automorphisms: np.ndarray | None = None
     #: :func:`nearest_neighbours` by ``k``, kept: the move lists and the ascent's candidates
     #: ask for the same ones, and above ``DENSE_LIMIT`` each query is a k-d tree pass (0.8 s at
     #: 32,000 orientations).

@@ -28,6 +28,7 @@ from routesearch.search.solve.exact.merge import TourPool
 from routesearch.search.solve.exact.primal import KICKS_PER_NODE
 from routesearch.search.solve.exact.refine import ils_rounds, valid_tour
 from routesearch.search.solve.exact.root import add_survivors, root_lp
+from routesearch.search.solve.exact.symmetries import edge_symmetry
 
 __all__ = ["ROOT_SHARE", "priced_bound", "prove"]
 
@@ -186,6 +187,7 @@ def prove(costs: TourCosts, tour, upper, hk, deadline, gap, seed, keep, stats, r
     fixed = ((lp.ei == m) & np.isin(lp.ej, costs.forced)) | (
         (lp.ej == m) & np.isin(lp.ei, costs.forced)
     )
+    symmetry = edge_symmetry(costs, lp.ei, lp.ej, lp.cost)
     bc = branch_and_cut(
         costs.size,
         lp.ei,
@@ -199,17 +201,24 @@ def prove(costs: TourCosts, tour, upper, hk, deadline, gap, seed, keep, stats, r
         on_progress=lambda u, b: report(u, max(bound, min(b, excluded))),
         lp=lp,
         heuristic=lambda x: from_lp(x, HEURISTIC_KICKS * costs.size),
+        symmetry=symmetry,
     )
     stats.update(nodes=bc.nodes, cuts=bc.cuts, lp_routes=best["calls"])
     tour = best["tour"]
     if bc.tour_edges is not None and bc.tour_length < best["upper"]:
         tour = tour_from_edges(costs.size, bc.tour_edges)
-    lb = max(bound, min(bc.bound, excluded))
+    # a route through an excluded edge may have a twin on the kept ones only up to the margin
+    lb = max(bound, min(bc.bound, math.nextafter(excluded - bc.twin_margin, -math.inf)))
     why += (
         f"; {lp.m} edges have a reduced cost below the gap (every route through another is "
         f">= {excluded:.9f}); branch-and-cut on them ({bc.nodes} nodes, {_cuts(lp)}): "
         f"{bc.status.lower()}, bound {bc.bound:.9f}"
     )
+    if bc.orbital and symmetry is not None:
+        why += (
+            f" ({bc.orbital} orbital branchings under the {symmetry.count + 1} rotations that map "
+            f"the set onto itself; costs changed by at most {symmetry.eps:.1g} under them)"
+        )
     if bc.status != "OPTIMAL":
         why += " (stopped by the time limit or the requested gap)"
     return tour, lb, why

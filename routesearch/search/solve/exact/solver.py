@@ -177,6 +177,7 @@ def solve_exact(
     first_route: str = "auto",
     group: np.ndarray | None = None,
     tree=None,
+    automorphisms: np.ndarray | None = None,
 ) -> ExactOutcome:
     """Shortest route through every orientation, proved optimal or with a proved gap.
 
@@ -208,6 +209,9 @@ def solve_exact(
     group, tree : optional
         A symmetry group (m, 4) acting on the body side of ``q``: the arcs are misorientations,
         from ``q`` on demand; the caller's k-d tree of ``q`` under it (:func:`.tour_costs`).
+    automorphisms : ndarray, shape (k, n), optional
+        Permutations of the orientations that keep every distance
+        (:func:`.symmetries.node_permutations`): branch-and-cut then branches on orbits.
 
     Examples
     --------
@@ -223,6 +227,7 @@ def solve_exact(
         angles = None  # arcs row by row from the quaternions: memory O(n), not n x n
     kw = {"angles": angles, "q": q, "metric": metric, "group": group, "tree": tree}
     costs = tour_costs(n=n, closed=closed, start=start, end=end, **kw)
+    costs.automorphisms = automorphisms
     # the best route and proved bound so far, for a signal that stops the search
     keep: dict = {"tour": None, "bound": 0.0, "why": "no bound proved yet", "steps": []}
     keep["use_lkh"] = first_route != "local-search"
