@@ -6,6 +6,7 @@ STAMP  := $(VENV)/.installed-stamp
 UV     := UV_LINK_MODE=copy $(VENV)/bin/uv
 EXTRAS := dev,report,distributed
 SEED   := $(VENV)/.numba-seed-stamp
+WARM   := $(VENV)/.numba-warm-stamp
 SOURCES := $(shell find routesearch -name '*.py')
 
 # Bytecode is written on first import, as Python does by default: where the environment says
@@ -50,10 +51,19 @@ chromium:
 	    >/dev/null) || echo "could not install chromium: browser tests will be skipped"; \
 	fi
 
-reports: $(STAMP)
+# numba's compiled functions in the cache a user's commands read (beside the package), before
+# anything is timed: a first run compiles for 8-20 s that no time limit can interrupt
+# (docs/contract.md), and a benchmark row timed then measures the compiler. Two processes,
+# one per core, as for the seed above.
+$(WARM): $(STAMP) tests/numba_seed.py $(SOURCES)
+	env -u NUMBA_CACHE_DIR $(PY) tests/numba_seed.py orix frontier & o=$$!; \
+	  env -u NUMBA_CACHE_DIR $(PY) tests/numba_seed.py solve smc motion && wait $$o
+	touch $(WARM)
+
+reports: $(STAMP) $(WARM)
 	$(PY) -m routesearch.cli report --out reports
 
-bench: $(STAMP)
+bench: $(STAMP) $(WARM)
 	$(UV) pip install --quiet --python $(PY) -e '.[$(EXTRAS),bench]' || \
 	  $(PY) -m pip install --quiet --disable-pip-version-check -e '.[$(EXTRAS),bench]'
 	$(PY) -m bench --out reports
