@@ -32,7 +32,6 @@ from routesearch.search.solve.exact.components import components
 __all__ = [
     "EXACT_CUTS",
     "EXACT_SHARE",
-    "LATTICE_TAIL_ROUNDS",
     "MAX_ROUNDS",
     "NODE_TAIL_ROUNDS",
     "ROOT_ROUNDS",
@@ -52,11 +51,6 @@ TAIL = 1e-6
 #: distances stay flat for several rounds of new cuts before they rise), and at other nodes.
 TAIL_ROUNDS = 8
 NODE_TAIL_ROUNDS = 4
-#: ... and at the root on lattices (:attr:`.lp.SubtourLP.tail_rounds`), whose LPs stay flat
-#: longer: on orix's 15-degree sample under 432 (LKH-3 out) the root stopped at 8 flat rounds
-#: and branch-and-cut had not closed after 60 s (1,332 nodes); with 16 it closed in 7 nodes,
-#: 12.9 s in all.
-LATTICE_TAIL_ROUNDS = 16
 #: Share of the time left that the exact blossom separation may take at the root.
 EXACT_SHARE = 0.2
 #: Most blossoms from one exact separation that enter the LP (the most violated).
@@ -174,7 +168,7 @@ def node_lp(lp, lower, upper, deadline, *, min_cut=True):
     kept = (x, y) if lp.optimal else None
     values = [lp.objective()]
     exact_until = time.perf_counter() + EXACT_SHARE * max(deadline - time.perf_counter(), 0.0)
-    window = (lp.tail_rounds or TAIL_ROUNDS) if min_cut else NODE_TAIL_ROUNDS
+    window = TAIL_ROUNDS if min_cut else NODE_TAIL_ROUNDS
     for _ in range(ROOT_ROUNDS if min_cut else MAX_ROUNDS):
         # the bounds below take time too (at the root 15-20 ms at 200 orientations): no round
         # starts once the time left is less than they took at their longest

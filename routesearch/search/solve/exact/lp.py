@@ -109,8 +109,6 @@ class SubtourLP:
         self.status_ok = highspy.HighsStatus.kOk
         self.optimal = False  # whether the last solve ended at an optimum (not stopped by time)
         self.combs = False  # whether the root's cut loop separates combs (.combs) for this LP
-        # rounds of a flat LP value after which the root's cut loop stops (None: the default)
-        self.tail_rounds: int | None = None
         # the longest time that the bounds after a cut loop took (.cutloop.node_lp): the loop
         # stops that long before its deadline
         self.finish_seconds = 0.0

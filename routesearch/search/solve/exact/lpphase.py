@@ -117,14 +117,7 @@ def prove(costs: TourCosts, tour, upper, hk, deadline, gap, seed, keep, stats, r
     m = costs.size - 1
     t_root = time.perf_counter() + ROOT_SHARE * (deadline - time.perf_counter())
     edges = _start_edges(tour, hk, keep["cand"])
-    root = root_lp(
-        costs,
-        edges,
-        upper,
-        t_root,
-        combs=keep.get("combs", False),
-        lattice=keep.get("lattice", False),
-    )
+    root = root_lp(costs, edges, upper, t_root, combs=keep.get("combs", False))
     bound = max(hk.bound, root.bound)
     stats.update(lp_bound=root.bound, pricing_rounds=root.rounds, priced_edges=root.priced)
     why = (

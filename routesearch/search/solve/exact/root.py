@@ -25,7 +25,7 @@ import numpy as np
 
 from routesearch.search.solve.exact.branchcut import slack_cost
 from routesearch.search.solve.exact.costs import TourCosts
-from routesearch.search.solve.exact.cutloop import LATTICE_TAIL_ROUNDS, node_lp
+from routesearch.search.solve.exact.cutloop import node_lp
 from routesearch.search.solve.exact.lp import UNIT_ROUNDOFF, SubtourLP
 
 __all__ = [
@@ -234,11 +234,9 @@ def root_lp(
     *,
     per_round: int | None = None,
     combs: bool = False,
-    lattice: bool = False,
 ) -> RootLP:
     """The subtour/2-matching LP on the complete graph, by pricing from ``edges`` (node pairs;
-    the forced end edges are added), with combs of node-set teeth when ``combs`` and the
-    lattices' longer tail of flat cut rounds when ``lattice``. Stops at
+    the forced end edges are added), with combs of node-set teeth when ``combs``. Stops at
     ``deadline`` (the bound is then still valid: the reduced costs of every outside edge are
     counted)."""
     n = costs.size
@@ -254,7 +252,6 @@ def root_lp(
     cost = tour_edge_costs(costs, ei, ej)
     lp = SubtourLP(n, ei, ej, cost, fixed.astype(float), np.ones(len(ei)), slack_cost(upper))
     lp.combs = combs
-    lp.tail_rounds = LATTICE_TAIL_ROUNDS if lattice else None
     per_round = per_round or max(100, n)
     rounds = priced = 0
     # the last scan comes after the last LP: a first guess of its time, then the longest

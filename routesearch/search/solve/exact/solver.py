@@ -400,10 +400,6 @@ def _route_and_bound(costs, deadline, seed, progress, t0, keep):
     # rows without lifting the bound (orix's 15-degree sample under 432: proved in 16 s
     # without them, FEASIBLE after 60 s with them)
     keep["combs"] = clustered and distinct_share(costs, keep["nbr"]) >= LATTICE_DISTINCT
-    # lattices where branch-and-cut runs get a longer tail of flat root cut rounds
-    keep["lattice"] = (
-        costs.size - 1 <= BRANCH_CUT_MAX and distinct_share(costs, keep["nbr"]) < LATTICE_DISTINCT
-    )
     widen = clustered and not (keep["use_lkh"] and lkh_available())
     tour, source = first_tour(
         costs,
