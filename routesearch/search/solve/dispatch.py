@@ -296,10 +296,11 @@ def _exact(p: RouteProblem, t0, tl, gap, seed, progress, first_route) -> SolveRe
     # (random:2000:1 --symmetry 432 --time-limit 20 ended after 21.06 s wall)
     angles = p.angles if _keeps_table(p) else None
     q, group = _body_side(p)
-    # the rotations that map the set onto itself, for orbital branching (O(n |G| log n))
+    # the rotations that map the set onto itself, for orbital branching (O(n |G| log n), on
+    # the problem's tree of the equivalents)
     twins = None
     if q is not None and group is not None and p.n <= BRANCH_CUT_MAX:
-        twins = node_permutations(q, group)
+        twins = node_permutations(q, group, p.tree)
     if angles is not None and group is not None:
         q, group = None, None  # the misorientation table is the distances
     # the problem's tree of the equivalents is the solver's (the same points), built once: the

@@ -354,8 +354,7 @@ GROUP_ELEMENTS_PER_ROW = 32
 
 def nn_seconds(costs) -> float:
     """The time the nearest-neighbour route on the fly is expected to take on ``costs``."""
-    group = getattr(costs, "group", None)
-    per_row = 1.0 if group is None else 1.0 + len(group) / GROUP_ELEMENTS_PER_ROW
+    per_row = 1.0 if costs.group is None else 1.0 + len(costs.group) / GROUP_ELEMENTS_PER_ROW
     return NN_SECONDS_PER_PAIR * per_row * costs.size**2
 
 

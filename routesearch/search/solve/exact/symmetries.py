@@ -35,10 +35,12 @@ __all__ = ["CHORD_TOL", "EdgeSymmetry", "edge_symmetry", "node_permutations"]
 CHORD_TOL = 1e-9
 
 
-def node_permutations(q: np.ndarray, group: np.ndarray) -> np.ndarray:
+def node_permutations(q: np.ndarray, group: np.ndarray, tree=None) -> np.ndarray:
     """The permutations ``h q_i = q_perm[i]`` (up to the group, and q ~ -q) of the elements
     ``h`` of ``group`` (unit quaternions ``(m, 4)`` acting on the body side) that map the set
-    onto itself, the identity left out: shape ``(k, n)``.
+    onto itself, the identity left out: shape ``(k, n)``. ``tree``, when the caller has built
+    it, is the :class:`~routesearch.core.neighbours.OrientationTree` of ``q`` under the group
+    (its points are the signed equivalents that the images are looked up among).
 
     Examples
     --------
@@ -50,24 +52,21 @@ def node_permutations(q: np.ndarray, group: np.ndarray) -> np.ndarray:
     >>> node_permutations(orbit, g).shape
     (3, 4)
     """
-    from scipy.spatial import cKDTree
-
+    from routesearch.core.neighbours import OrientationTree
     from routesearch.core.quaternions import quaternion_multiply
 
     q = np.asarray(q, dtype=float)
     g = np.asarray(group, dtype=float)
-    n, m = len(q), len(g)
-    # the signed equivalents q_j g, row j * m + k for element k
-    eq = quaternion_multiply(np.repeat(q, m, axis=0), np.tile(g, (n, 1)))
-    tree = cKDTree(np.vstack([eq, -eq]))
-    owner = np.tile(np.repeat(np.arange(n), m), 2)
+    n = len(q)
+    if tree is None:
+        tree = OrientationTree(q, "quotient", g)
     found = []
     for h in g:
         image = quaternion_multiply(np.broadcast_to(h, q.shape), q)
-        dist, idx = tree.query(image, k=1)
+        dist, idx = tree.tree.query(image, k=1)
         if np.any(dist > CHORD_TOL):
             continue
-        perm = owner[idx]
+        perm = idx % n  # the tree's row c n + j is an equivalent of orientation j
         if len(np.unique(perm)) == n and np.any(perm != np.arange(n)):
             found.append(perm)
     return np.array(found, dtype=np.int64).reshape(len(found), n)
