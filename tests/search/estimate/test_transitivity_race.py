@@ -502,20 +502,31 @@ def torus_timing():
 
 def _only_the_old_way_finishes(a, limits, **kw) -> float | None:
     """The first time limit at which use_symmetry=False finishes 2 or more batches and the
-    default (the race) fails for too few; None if there is none. Timing on a shared machine
-    varies, so several limits are tried; each run is itself bounded by its limit."""
+    default (the race) fails for too few, in each of :data:`ROUNDS` rounds; None if there is
+    none. Both ways run side by side in every round: a batch that another process slows down
+    (the test workers share two cores) can cost either way its second batch once, but a race
+    that takes the batches' time does so every time."""
     for limit in limits:
-        try:
-            old = estimate_path_count(a, time_limit=limit, seed=1, use_symmetry=False, **kw)
-        except InvalidInputError:
-            continue  # too tight even without symmetry: no evidence either way
-        try:
-            estimate_path_count(a, time_limit=limit, seed=1, **kw)
-        except InvalidInputError as exc:
-            assert exc.param == "time_limit" and "finished within" in exc.message
-            if old.batches >= 2:
-                return limit
+        if all(_old_way_alone_finishes(a, limit, **kw) for _ in range(ROUNDS)):
+            return limit
     return None
+
+
+#: Rounds a time limit must fail the race in (and not the old way) to count as evidence.
+ROUNDS = 3
+
+
+def _old_way_alone_finishes(a, limit, **kw) -> bool:
+    try:
+        old = estimate_path_count(a, time_limit=limit, seed=1, use_symmetry=False, **kw)
+    except InvalidInputError:
+        return False  # too tight even without symmetry: no evidence either way
+    try:
+        estimate_path_count(a, time_limit=limit, seed=1, **kw)
+    except InvalidInputError as exc:
+        assert exc.param == "time_limit" and "finished within" in exc.message
+        return old.batches >= 2
+    return False
 
 
 def test_method_frontier_under_a_time_limit_still_runs_its_batches(torus_timing):
