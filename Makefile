@@ -39,7 +39,7 @@ $(SEED): $(STAMP) tests/numba_seed.py $(SOURCES)
 # core (pytest-xdist -n auto); --dist loadgroup keeps tests that share a costly fixture
 # (xdist_group) on one process.
 test:
-	@$(MAKE) --no-print-directory -j2 $(SEED) chromium
+	@$(MAKE) --no-print-directory -j2 $(WARM) chromium
 	$(PY) -m pytest -n auto --dist loadgroup --durations=10
 
 # The browser tests drive Debian's Chromium. Install it when missing and we are root; offline or
@@ -51,13 +51,11 @@ chromium:
 	    >/dev/null) || echo "could not install chromium: browser tests will be skipped"; \
 	fi
 
-# numba's compiled functions in the cache a user's commands read (beside the package), before
-# anything is timed: a first run compiles for 8-20 s that no time limit can interrupt
-# (docs/contract.md), and a benchmark row timed then measures the compiler. Two processes,
-# one per core, as for the seed above.
-$(WARM): $(STAMP) tests/numba_seed.py $(SOURCES)
-	env -u NUMBA_CACHE_DIR $(PY) tests/numba_seed.py orix frontier & o=$$!; \
-	  env -u NUMBA_CACHE_DIR $(PY) tests/numba_seed.py solve smc motion && wait $$o
+# numba's compiled functions in the cache a user's commands read (beside the package), copied
+# from the seed, before anything is timed: a first run would compile for 8-20 s that no time
+# limit can interrupt (docs/contract.md), and a benchmark row timed then measures the compiler.
+$(WARM): $(SEED)
+	$(PY) tests/numba_seed.py beside-sources $(VENV)/numba-seed
 	touch $(WARM)
 
 reports: $(STAMP) $(WARM)

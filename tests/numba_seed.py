@@ -6,7 +6,8 @@ orix compiles about 26 s of numba code on its first import and routesearch's sol
 and motion kernels about as much on their first calls; once here instead of once per worker.
 It also keeps first-call compilation out of the tests that hold commands to their time limits
 (a first run after an install compiles, as docs/contract.md says). Run as
-``python tests/numba_seed.py [orix] [solve] [smc] [frontier] [motion]``.
+``python tests/numba_seed.py [orix] [solve] [smc] [frontier] [motion]``, and
+``python tests/numba_seed.py beside-sources SEED`` to give the user's commands the same cache.
 """
 
 from __future__ import annotations
@@ -50,6 +51,28 @@ def solve_kernels() -> None:
     finally:
         costs.DENSE_LIMIT = solver.DENSE_LIMIT = dispatch.DENSE_LIMIT = limit
         dispatch.SYMMETRIC_TABLE_MAX = table
+    _local_search_kernels()
+
+
+def _local_search_kernels() -> None:
+    """The iterated local search on each kind of costs, with kicks. The solves above reach the
+    kicks only when their deadline leaves time after compiling, which a loaded machine does
+    not (the kicks on costs under a symmetry, missed, cost a user's first large symmetric
+    solve 7 s)."""
+    from routesearch import random_orientations
+    from routesearch.core.point_groups import point_group
+    from routesearch.search.solve.exact import costs
+    from routesearch.search.solve.exact.ils import ils_tour
+
+    q = random_orientations(40, seed=5)
+    g = point_group("432").quaternions
+    for dense_limit, group in ((costs.DENSE_LIMIT, None), (0, None), (0, g)):
+        limit, costs.DENSE_LIMIT = costs.DENSE_LIMIT, dense_limit
+        try:
+            c = costs.tour_costs(n=40, closed=False, start=None, end=None, q=q, group=group)
+        finally:
+            costs.DENSE_LIMIT = limit
+        ils_tour(c, list(range(c.size)), kicks=32, deadline=float("inf"))
 
 
 def smc_kernels() -> None:
@@ -76,8 +99,41 @@ def motion_kernels() -> None:
         motion.angular_velocity(np.linspace(0.0, motion.duration, 50))
 
 
+def copy_beside_sources(seed: str) -> int:
+    """Copy a seed made in ``NUMBA_CACHE_DIR`` (``seed``) into the caches numba reads without
+    it: ``__pycache__`` beside each compiled module, of routesearch and of orix. numba names a
+    directory of that cache ``<name>_<sha1 of the module's directory>``; the files themselves
+    (an index stamped with the module's source, and the machine code) are the same in both
+    places, so copying them is compiling them. Returns the number of files copied."""
+    import hashlib
+    import importlib.util
+    import shutil
+    from pathlib import Path
+
+    copied = 0
+    for package in ("routesearch", "orix"):
+        spec = importlib.util.find_spec(package)
+        if spec is None or spec.origin is None:
+            continue
+        for folder in {p.parent for p in Path(spec.origin).parent.rglob("*.py")}:
+            here = str(folder.resolve())
+            cached = Path(seed) / f"{folder.name}_{hashlib.sha1(here.encode()).hexdigest()}"
+            if not cached.is_dir():
+                continue
+            target = folder / "__pycache__"
+            target.mkdir(exist_ok=True)
+            for f in cached.iterdir():
+                shutil.copy2(f, target / f.name)
+                copied += 1
+    return copied
+
+
 if __name__ == "__main__":
     import sys
+
+    if sys.argv[1:2] == ["beside-sources"]:
+        print(f"numba cache: {copy_beside_sources(sys.argv[2])} files beside the sources")
+        sys.exit(0)
 
     # The parts are disjoint: make runs two processes side by side, one per core, with about
     # the same compile time each (measured alone: orix 26 s, solve 22 s, the estimators 23 s,
