@@ -99,6 +99,39 @@ def test_violated_pool_rows_come_back_and_others_stay(seed):
     assert lp.optimal
 
 
+@pytest.mark.parametrize("seed", [1, 3])
+def test_pooled_rows_come_back_exactly_when_violated_through_cycles_of_purging(seed):
+    """Rows are pooled, put back (by a violation, or found again by a separation) and pooled
+    again: each time exactly the rows that ``x`` violates, by their definitions, come back,
+    each once."""
+    lp, x, _, _, _ = _root(30, seed)
+    rng = np.random.default_rng(seed)
+    assert lp.purge() > 0
+    for cycle in range(6):
+        for _ in range(2 if cycle == 1 else 0):
+            # separation finds pooled subtour sets again (they leave the pool), the purge
+            # pools them again, twice before the next look at the pool
+            for what, *_ in [e for e in lp.pool.values() if e[0][0] == "S"]:
+                lp.add_cut(what[1])
+            x, _ = lp.solve()
+            lp.purge()
+        pooled = dict(lp.pool)
+        y = [x, np.zeros(lp.m), rng.uniform(0.0, 0.2, lp.m)][cycle % 3]
+        rows_before = len(lp.rows)
+        lp.restore_violated(y)
+        violated = {
+            key
+            for key, (what, cols, lo, hi, _) in pooled.items()
+            if not lo - 1e-6 <= _row_value(what, cols, lp.ei, lp.ej, y) <= hi + 1e-6
+        }
+        assert {k for k in pooled if k in lp.cut_sets} == violated
+        assert set(lp.pool) == set(pooled) - violated
+        assert len(lp.rows) == rows_before + len(violated)  # each row once
+        x, _ = lp.solve()
+        assert lp.optimal
+        lp.purge()
+
+
 ROUTES = [
     (10, 0, True, None, None),
     (11, 2, False, None, None),

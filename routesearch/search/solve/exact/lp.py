@@ -101,8 +101,9 @@ class SubtourLP:
         # cuts taken out of the LP by purge(): key -> (definition, edge indices, lower, upper)
         self.pool: dict[bytes, tuple] = {}
         self.version = 0  # changes whenever a row or a column is added or removed
-        self.pool_version = 0  # changes whenever the pool does
-        self._pool_cache: tuple = (None,)
+        # sparse blocks of the pooled cuts (see _pool_blocks) and the cuts pooled since
+        self._pool_cache: tuple = (None, [], 0)
+        self._pooled_since: list[bytes] = []
         self.inf = highspy.kHighsInf
         self.basic = highspy.HighsBasisStatus.kBasic
         self.status_optimal = highspy.HighsModelStatus.kOptimal
@@ -149,8 +150,7 @@ class SubtourLP:
         self.keys.append(key)
         if key is not None:
             self.cut_sets.add(key)
-            if self.pool.pop(key, None) is not None:
-                self.pool_version += 1
+            self.pool.pop(key, None)
         self.slacks.append([])
         for sign in _slack_signs(two_slacks, hi):
             self.h.addCol(
@@ -233,7 +233,6 @@ class SubtourLP:
                 np.concatenate([old_coef, coef[hit]]),
             )
         self.version += 1
-        self.pool_version += 1
 
     def add_cut(self, mask: np.ndarray) -> bool:
         """Subtour constraint x(delta(S)) >= 2 for the node set ``mask``."""
@@ -308,6 +307,7 @@ class SubtourLP:
             key = self.keys[r]
             assert key is not None  # only cut rows are dropped
             self.pool[key] = (self.defs[r], *self.rows[r])
+            self._pooled_since.append(key)
             self.cut_sets.discard(key)
         self.rows = [v for v, k in zip(self.rows, keep, strict=True) if k]
         self.defs = [v for v, k in zip(self.defs, keep, strict=True) if k]
@@ -316,32 +316,54 @@ class SubtourLP:
         self.col = shift(self.col).astype(np.int32)
         self.n_cols -= len(gone)
         self.version += 1
-        self.pool_version += 1
         return len(drop)
 
     def restore_violated(self, x, eps: float = 1e-6) -> bool:
         """Put back into the LP every pooled cut that ``x`` violates by more than ``eps``;
         whether there was one."""
-        from scipy.sparse import csr_matrix
-
         if not self.pool:
             return False
-        if self._pool_cache[0] != (self.pool_version, self.m):
-            entries = list(self.pool.items())
-            cols = [e[1][1] for e in entries]
-            rows = np.repeat(np.arange(len(entries)), [len(c) for c in cols])
-            values = np.concatenate([e[1][4] for e in entries])
-            a = csr_matrix((values, (rows, np.concatenate(cols))), shape=(len(entries), self.m))
-            lo = np.array([e[1][2] for e in entries])
-            hi = np.array([e[1][3] for e in entries])
-            self._pool_cache = ((self.pool_version, self.m), entries, a, lo, hi)
-        _, entries, a, lo, hi = self._pool_cache
-        lhs = a @ x
-        hit = np.nonzero((lhs < lo - eps) | (lhs > hi + eps))[0]
-        for k in hit.tolist():
-            key, (what, c, row_lo, row_hi, coef) = entries[k]
+        hits: list = []
+        for entries, a, lo, hi in self._pool_blocks():
+            lhs = a @ x
+            for k in np.nonzero((lhs < lo - eps) | (lhs > hi + eps))[0].tolist():
+                key, entry = entries[k]
+                if self.pool.get(key) is entry:  # not put back, or pooled again, since
+                    hits.append((key, entry))
+        for key, (what, c, row_lo, row_hi, coef) in hits:
             self._add_row(c, row_lo, row_hi, what, key=key, coef=coef)
-        return len(hit) > 0
+        return len(hits) > 0
+
+    def _pool_blocks(self) -> list:
+        """The pooled cuts as sparse row blocks ``(entries, matrix, lo, hi)``, in the pool's
+        order. A block is built once for the cuts pooled since the last one: rebuilding the
+        whole pool whenever it changed took 22 ms a time, 2 s of a 30-s solve of 500 clustered
+        orientations. Rows of cuts put back since are skipped by their entry (identity); the
+        blocks are built anew when columns were added or stale rows outnumber live ones."""
+        if self._pool_cache[0] != self.m or self._pool_cache[2] > 2 * len(self.pool) + 64:
+            self._pool_cache = (self.m, [], 0)
+            self._pooled_since = list(self.pool)
+        _, blocks, rows = self._pool_cache
+        # a cut pooled, put back and pooled again is listed twice: its last place is its place
+        # in the pool's order
+        last = list(dict.fromkeys(reversed(self._pooled_since)))[::-1]
+        fresh = [(key, self.pool[key]) for key in last if key in self.pool]
+        self._pooled_since = []
+        if fresh:
+            blocks.append(self._pool_block(fresh))
+            self._pool_cache = (self.m, blocks, rows + len(fresh))
+        return blocks
+
+    def _pool_block(self, entries: list) -> tuple:
+        from scipy.sparse import csr_matrix
+
+        cols = [e[1][1] for e in entries]
+        rows = np.repeat(np.arange(len(entries)), [len(c) for c in cols])
+        values = np.concatenate([e[1][4] for e in entries])
+        a = csr_matrix((values, (rows, np.concatenate(cols))), shape=(len(entries), self.m))
+        lo = np.array([e[1][2] for e in entries])
+        hi = np.array([e[1][3] for e in entries])
+        return entries, a, lo, hi
 
     def set_bounds(self, lower, upper):
         """Set the edge bounds, passing HiGHS only the columns that change."""
