@@ -55,6 +55,15 @@ HEURISTIC_EVERY = 10
 HEURISTIC_SHARE = 0.1
 #: Nodes between two purges of the cut rows left slack (:meth:`.lp.SubtourLP.purge`).
 PURGE_EVERY = 10
+#: The children of the first this many nodes get the root's separation (every separator,
+#: exact blossoms, the longer tail), the others the quick one. The cuts they find hold in the
+#: whole tree, and on degenerate LPs branching alone barely lifts them. LKH-3 hidden, 30 s:
+#: near-ties-O-8 closed ends at a gap of 0.057 % (0.21 % without), orix's 15-degree sample
+#: under 432 is proved in 31.7 s (FEASIBLE after 60 s), its 10-degree one reaches 48.3374 in
+#: 60 s (48.3222). It costs time where the quick cuts suffice: random:1000:1 proved in 51.6 s
+#: (44.2 s), mixture-500 open in 27.2 s (22.1 s); with 31 nodes near-ties-O-8 closed ended at
+#: 0.092 %.
+FULL_SEPARATION_NODES = 7
 
 
 @dataclass
@@ -284,7 +293,8 @@ def branch_and_cut(
                 heapq.heappush(heap, (node_bound, counter, _pack(clo, chi, x, base, cdec)))
                 counter += 1
                 continue
-            cx, cb, cr, _ = node_lp(lp, clo, chi, deadline, min_cut=False)
+            full = nodes <= FULL_SEPARATION_NODES
+            cx, cb, cr, _ = node_lp(lp, clo, chi, deadline, min_cut=full)
             if lp.optimal and not (orbital and val == 0.0):  # an orbit's rise is not e's
                 pc.record(e, val, float(x[e]), cb - node_bound)
             # the parent's bound holds for the child too: an LP stopped by the deadline gives a
