@@ -60,9 +60,10 @@ PURGE_EVERY = 10
 #: whole tree, and on degenerate LPs branching alone barely lifts them. LKH-3 hidden, 30 s:
 #: near-ties-O-8 closed ends at a gap of 0.057 % (0.21 % without), orix's 15-degree sample
 #: under 432 is proved in 31.7 s (FEASIBLE after 60 s), its 10-degree one reaches 48.3374 in
-#: 60 s (48.3222). It costs time where the quick cuts suffice: random:1000:1 proved in 51.6 s
-#: (44.2 s), mixture-500 open in 27.2 s (22.1 s); with 31 nodes near-ties-O-8 closed ended at
-#: 0.092 %.
+#: 60 s (48.3222). It costs time where the quick cuts suffice: random:1000:1 proved in 57.6 s
+#: against 52.5 s without, run in turn (the children's full cut loops took 5.4 s; every call of
+#: branch-and-cut has them, the merge of first routes too), mixture-500 open in 27.2 s (22.1
+#: s); with 31 nodes near-ties-O-8 closed ended at 0.092 %.
 FULL_SEPARATION_NODES = 7
 
 
