@@ -101,26 +101,28 @@ def motion_kernels() -> None:
 
 def copy_beside_sources(seed: str) -> int:
     """Copy a seed made in ``NUMBA_CACHE_DIR`` (``seed``) into the caches numba reads without
-    it: ``__pycache__`` beside each compiled module, of routesearch and of orix. numba names a
-    directory of that cache ``<name>_<sha1 of the module's directory>``; the files themselves
-    (an index stamped with the module's source, and the machine code) are the same in both
-    places, so copying them is compiling them. Returns the number of files copied."""
-    import hashlib
+    it: ``__pycache__`` beside each compiled module, of routesearch and of orix. The files
+    themselves (an index stamped with the module's source, and the machine code) are the same
+    in both places, so copying them is compiling them; numba's own locator names the seed's
+    folder of each module (a private function: if numba renames it, this fails loudly rather
+    than copying nothing). Returns the number of files copied."""
     import importlib.util
     import shutil
     from pathlib import Path
+
+    from numba.core.caching import _CacheLocator
 
     copied = 0
     for package in ("routesearch", "orix"):
         spec = importlib.util.find_spec(package)
         if spec is None or spec.origin is None:
             continue
-        for folder in {p.parent for p in Path(spec.origin).parent.rglob("*.py")}:
-            here = str(folder.resolve())
-            cached = Path(seed) / f"{folder.name}_{hashlib.sha1(here.encode()).hexdigest()}"
+        # one module of each folder: numba's folder name depends on the folder only
+        for module in {p.parent: p for p in Path(spec.origin).parent.rglob("*.py")}.values():
+            cached = Path(seed) / _CacheLocator.get_suitable_cache_subpath(str(module))
             if not cached.is_dir():
                 continue
-            target = folder / "__pycache__"
+            target = module.parent / "__pycache__"
             target.mkdir(exist_ok=True)
             for f in cached.iterdir():
                 shutil.copy2(f, target / f.name)
